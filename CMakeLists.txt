@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.20)
+project(VirEnWorkstation VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(VIREN_BUILD_TESTS "Build tests and benchmarks" ON)
+option(VIREN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Build-tree layout mirrors the install: bin/ for programs, plugins/ for module plugins.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(VIREN_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
+include(GNUInstallDirs)
+set(VIREN_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/viren/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+set(CMAKE_AUTOUIC ON)
+
+find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
+# Debian's VTK 9.1 CMake config refers to MPI::MPI_C.
+find_package(MPI COMPONENTS C)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
+             IOXML IOImage ImagingCore)
+find_package(GDCM REQUIRED)
+find_package(ZLIB REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(VIREN_BUILD_FUZZERS)
+  # Instrument everything for coverage and sanitizers; only fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/VirenModule.cmake)
+
+add_subdirectory(modules)
+add_subdirectory(ui)
+add_subdirectory(app)
+if(VIREN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,19 @@
+# viren_core: data model, world geometry, plugin API, registries, progress, undo.
+# Links VTK data types and QtCore only: never QtWidgets.
+add_library(viren_core SHARED
+  src/ImageGeometry.cpp
+  src/Volume.cpp
+  src/Progress.cpp
+  src/Study.cpp
+  src/UndoStack.cpp
+  src/VolumeIO.cpp
+  src/PluginManager.cpp
+  src/BackgroundJob.cpp
+  include/viren/core/Study.h
+  include/viren/core/UndoStack.h
+  include/viren/core/PluginManager.h
+  include/viren/core/BackgroundJob.h
+)
+target_include_directories(viren_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(viren_core PUBLIC Qt5::Core VTK::CommonCore VTK::CommonDataModel)
+install(TARGETS viren_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,41 @@
+#pragma once
+/// \file CliCommand.h
+/// A `viren-cli` sub-command that a module registers. Exit codes: 0 success, 2 bad input or
+/// bad arguments (message on stderr), 1 unexpected internal failure.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "viren/core/Registry.h"
+
+namespace viren {
+
+class ModuleContext;
+class Progress;
+
+struct CliContext {
+  std::ostream& out;
+  std::ostream& err;
+  ModuleContext& modules;
+  Progress& progress;  ///< commands report here; viren-cli prints it on stderr
+};
+
+class CliCommand {
+ public:
+  virtual ~CliCommand() = default;
+  virtual std::string name() const = 0;
+  /// One line for `viren-cli --help`.
+  virtual std::string summary() const = 0;
+  /// Full usage text for `viren-cli NAME --help`.
+  virtual std::string usage() const = 0;
+  /// Runs with the arguments after the command name.
+  virtual int run(const std::vector<std::string>& args, CliContext& ctx) const = 0;
+};
+
+using CommandRegistry = Registry<CliCommand>;
+
+/// Exit codes shared by every command.
+enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitBadInput = 2 };
+
+}  // namespace viren

@@ -1,0 +1,325 @@
+#include "viren/core/PluginManager.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonParseError>
+#include <QLibrary>
+#include <QFileInfo>
+#include <QPluginLoader>
+#include <QRegularExpression>
+#include <QSet>
+#include <functional>
+
+#include "viren/core/ModuleInterface.h"
+
+namespace viren {
+
+QString pluginStateName(PluginState s) {
+  switch (s) {
+    case PluginState::Discovered: return "discovered";
+    case PluginState::Resolved: return "resolved";
+    case PluginState::Loaded: return "loaded";
+    case PluginState::Running: return "running";
+    case PluginState::Stopped: return "stopped";
+    case PluginState::Error: return "error";
+  }
+  return "unknown";
+}
+
+int compareVersions(const QString& a, const QString& b) {
+  const QStringList pa = a.split('.'), pb = b.split('.');
+  for (int i = 0; i < std::max(pa.size(), pb.size()); ++i) {
+    const int va = i < pa.size() ? pa[i].toInt() : 0;
+    const int vb = i < pb.size() ? pb[i].toInt() : 0;
+    if (va != vb) return va < vb ? -1 : 1;
+  }
+  return 0;
+}
+
+namespace {
+bool validVersion(const QString& v) {
+  static const QRegularExpression re(QStringLiteral("^\\d+(\\.\\d+){0,3}$"));
+  return re.match(v).hasMatch();
+}
+
+/// Fills spec from the "MetaData" object; sets state Error with a message when invalid.
+void parseMetaData(PluginSpec& spec, const QJsonObject& md) {
+  auto fail = [&](const QString& why) {
+    spec.state = PluginState::Error;
+    spec.errorString = why;
+  };
+  spec.name = md.value("Name").toString();
+  spec.version = md.value("Version").toString();
+  spec.compatVersion = md.value("CompatVersion").toString(spec.version);
+  spec.description = md.value("Description").toString();
+  spec.vendor = md.value("Vendor").toString();
+  if (spec.name.isEmpty()) return fail("metadata has no \"Name\"");
+  if (!validVersion(spec.version))
+    return fail(QString("metadata \"Version\" '%1' is not a dotted version").arg(spec.version));
+  if (!validVersion(spec.compatVersion))
+    return fail(QString("metadata \"CompatVersion\" '%1' is not a dotted version")
+                    .arg(spec.compatVersion));
+  const QJsonValue deps = md.value("Dependencies");
+  if (!deps.isUndefined() && !deps.isArray()) return fail("\"Dependencies\" must be an array");
+  for (const QJsonValue& d : deps.toArray()) {
+    PluginDependency dep;
+    if (d.isString()) {
+      dep.name = d.toString();
+    } else if (d.isObject()) {
+      dep.name = d.toObject().value("Name").toString();
+      dep.version = d.toObject().value("Version").toString();
+    }
+    if (dep.name.isEmpty()) return fail("a dependency has no name");
+    if (!dep.version.isEmpty() && !validVersion(dep.version))
+      return fail(QString("dependency %1 has an invalid version '%2'").arg(dep.name, dep.version));
+    spec.dependencies.push_back(dep);
+  }
+}
+}  // namespace
+
+PluginManager::PluginManager(QObject* parent) : QObject(parent) {}
+PluginManager::~PluginManager() = default;
+
+QStringList PluginManager::defaultSearchPaths() {
+  QStringList paths;
+  const QByteArray env = qgetenv("VIREN_PLUGIN_PATH");
+  if (!env.isEmpty())
+    for (const QString& p : QString::fromLocal8Bit(env).split(':', Qt::SkipEmptyParts)) paths << p;
+  const QString bin = QCoreApplication::applicationDirPath();
+  for (const QString& rel : {QStringLiteral("../plugins"), QStringLiteral("../lib/viren/plugins"),
+                             QStringLiteral("../lib/x86_64-linux-gnu/viren/plugins")}) {
+    const QString p = QDir::cleanPath(bin + "/" + rel);
+    if (QDir(p).exists() && !paths.contains(p)) paths << p;
+  }
+  return paths;
+}
+
+void PluginManager::discover() {
+  for (const QString& dirPath : searchPaths_) {
+    QDir dir(dirPath);
+    const QStringList files = dir.entryList(QDir::Files, QDir::Name);
+    for (const QString& f : files) {
+      const QString path = dir.absoluteFilePath(f);
+      if (!QLibrary::isLibrary(path)) continue;
+      QPluginLoader loader(path);
+      const QJsonObject meta = loader.metaData();  // reads the embedded JSON, loads nothing
+      if (meta.isEmpty()) continue;                // not a Qt plugin
+      addSpec(meta, path);
+    }
+  }
+}
+
+PluginSpec& PluginManager::addSpec(const QJsonObject& pluginMetaData, const QString& libraryPath) {
+  auto spec = std::make_unique<PluginSpec>();
+  spec->libraryPath = libraryPath;
+  spec->iid = pluginMetaData.value("IID").toString();
+  const QString base = QStringLiteral(VIREN_MODULE_IID_BASE);
+  parseMetaData(*spec, pluginMetaData.value("MetaData").toObject());
+  if (spec->state != PluginState::Error) {
+    if (!spec->iid.startsWith(base + "/")) {
+      spec->state = PluginState::Error;
+      spec->errorString = QString("not a VirEn module (interface '%1')").arg(spec->iid);
+    } else if (spec->iid != QStringLiteral(VIREN_MODULE_IID)) {
+      spec->state = PluginState::Error;
+      spec->errorString = QString("built for module interface %1, this VirEn provides %2")
+                              .arg(spec->iid.mid(base.size() + 1),
+                                   QStringLiteral(VIREN_MODULE_IID).mid(base.size() + 1));
+    }
+  }
+  if (spec->name.isEmpty()) spec->name = QFileInfo(libraryPath).baseName();
+  for (const auto& s : specs_)
+    if (s->name == spec->name && s->state != PluginState::Error) {
+      spec->state = PluginState::Error;
+      spec->errorString =
+          QString("another plugin named %1 was found first (%2)").arg(spec->name, s->libraryPath);
+    }
+  specs_.push_back(std::move(spec));
+  return *specs_.back();
+}
+
+PluginSpec& PluginManager::addSpecFromJson(const QByteArray& json, const QString& libraryPath) {
+  QJsonParseError err;
+  const QJsonDocument doc = QJsonDocument::fromJson(json, &err);
+  if (err.error != QJsonParseError::NoError || !doc.isObject()) {
+    auto spec = std::make_unique<PluginSpec>();
+    spec->libraryPath = libraryPath;
+    spec->name = QFileInfo(libraryPath).baseName();
+    spec->state = PluginState::Error;
+    spec->errorString = err.error != QJsonParseError::NoError
+                            ? QString("broken JSON metadata at offset %1: %2")
+                                  .arg(err.offset)
+                                  .arg(err.errorString())
+                            : QString("JSON metadata is not an object");
+    specs_.push_back(std::move(spec));
+    return *specs_.back();
+  }
+  QJsonObject wrapper;
+  wrapper["IID"] = QStringLiteral(VIREN_MODULE_IID);
+  wrapper["MetaData"] = doc.object();
+  return addSpec(wrapper, libraryPath);
+}
+
+const PluginSpec* PluginManager::plugin(const QString& name) const {
+  for (const auto& s : specs_)
+    if (s->name == name) return s.get();
+  return nullptr;
+}
+
+QStringList PluginManager::errors() const {
+  QStringList out;
+  for (const auto& s : specs_)
+    if (s->state == PluginState::Error) out << s->name + ": " + s->errorString;
+  return out;
+}
+
+void PluginManager::resolve() {
+  QHash<QString, PluginSpec*> byName;
+  for (const auto& s : specs_)
+    if (s->state != PluginState::Error && !byName.contains(s->name)) byName[s->name] = s.get();
+
+  // Missing dependencies and version mismatches.
+  for (const auto& s : specs_) {
+    if (s->state == PluginState::Error) continue;
+    for (const auto& d : s->dependencies) {
+      const PluginSpec* dep = byName.value(d.name, nullptr);
+      if (!dep) {
+        const PluginSpec* broken = plugin(d.name);
+        s->state = PluginState::Error;
+        s->errorString = broken ? QString("dependency %1 failed: %2").arg(d.name, broken->errorString)
+                                : QString("missing dependency: %1 %2").arg(d.name, d.version);
+        break;
+      }
+      if (!d.version.isEmpty() && (compareVersions(dep->version, d.version) < 0 ||
+                                   compareVersions(dep->compatVersion, d.version) > 0)) {
+        s->state = PluginState::Error;
+        s->errorString = QString("needs %1 version %2, found %3 (compatible back to %4)")
+                             .arg(d.name, d.version, dep->version, dep->compatVersion);
+        break;
+      }
+    }
+  }
+
+  // Depth-first topological order; cycles are reported with their path.
+  enum Mark { None, Visiting, Done };
+  QHash<PluginSpec*, Mark> mark;
+  QStringList stack;
+  loadOrder_.clear();
+  std::function<bool(PluginSpec*)> visit = [&](PluginSpec* s) -> bool {
+    if (s->state == PluginState::Error) return false;
+    if (mark[s] == Done) return true;
+    if (mark[s] == Visiting) {
+      const int from = stack.indexOf(s->name);
+      QStringList cycle = stack.mid(from);
+      cycle << s->name;
+      for (const QString& n : stack.mid(from)) {
+        PluginSpec* c = byName.value(n);
+        c->state = PluginState::Error;
+        c->errorString = "circular dependency: " + cycle.join(" -> ");
+      }
+      return false;
+    }
+    mark[s] = Visiting;
+    stack << s->name;
+    bool ok = true;
+    for (const auto& d : s->dependencies) {
+      PluginSpec* dep = byName.value(d.name);
+      if (!visit(dep)) {
+        if (s->state != PluginState::Error) {
+          s->state = PluginState::Error;
+          s->errorString = QString("dependency %1 failed: %2").arg(d.name, dep->errorString);
+        }
+        ok = false;
+        break;
+      }
+    }
+    stack.removeLast();
+    mark[s] = Done;
+    if (ok && s->state != PluginState::Error) {
+      s->state = PluginState::Resolved;
+      loadOrder_ << s->name;
+    }
+    return ok && s->state != PluginState::Error;
+  };
+  for (const auto& s : specs_) visit(s.get());
+}
+
+void PluginManager::loadAll(ModuleContext& context) {
+  resolve();
+  const QStringList order = loadOrder_;
+  loadOrder_.clear();
+  for (const QString& name : order) {
+    PluginSpec* s = const_cast<PluginSpec*>(plugin(name));
+    // A dependency may have failed while loading.
+    for (const auto& d : s->dependencies) {
+      const PluginSpec* dep = plugin(d.name);
+      if (!dep || dep->state != PluginState::Running) {
+        s->state = PluginState::Error;
+        s->errorString = QString("dependency %1 failed: %2")
+                             .arg(d.name, dep ? dep->errorString : QString("not loaded"));
+        break;
+      }
+    }
+    if (s->state == PluginState::Error) continue;
+    if (s->libraryPath.isEmpty()) {
+      s->state = PluginState::Error;
+      s->errorString = "no library to load";
+      continue;
+    }
+    QPluginLoader loader(s->libraryPath);
+    QObject* obj = loader.instance();
+    if (!obj) {
+      s->state = PluginState::Error;
+      s->errorString = "cannot load library: " + loader.errorString();
+      continue;
+    }
+    auto* module = qobject_cast<ModuleInterface*>(obj);
+    if (!module) {
+      s->state = PluginState::Error;
+      s->errorString = "library does not implement " + QStringLiteral(VIREN_MODULE_IID);
+      continue;
+    }
+    s->instanceObject = obj;
+    s->instance = module;
+    s->state = PluginState::Loaded;
+    try {
+      module->initialize(context, s->name.toStdString());
+      s->state = PluginState::Running;
+      loadOrder_ << s->name;
+    } catch (const std::exception& e) {
+      context.removeOwnedBy(s->name.toStdString());
+      s->state = PluginState::Error;
+      s->errorString = QString("initialize failed: %1").arg(QString::fromUtf8(e.what()));
+    }
+  }
+  for (const QString& name : loadOrder_) {
+    PluginSpec* s = const_cast<PluginSpec*>(plugin(name));
+    try {
+      s->instance->extensionsInitialized(context);
+    } catch (const std::exception& e) {
+      context.removeOwnedBy(s->name.toStdString());
+      s->state = PluginState::Error;
+      s->errorString = QString("extensionsInitialized failed: %1").arg(e.what());
+    }
+  }
+}
+
+void PluginManager::shutdown(ModuleContext& context) {
+  for (auto it = loadOrder_.rbegin(); it != loadOrder_.rend(); ++it) {
+    PluginSpec* s = const_cast<PluginSpec*>(plugin(*it));
+    if (!s || !s->instance) continue;
+    if (s->state == PluginState::Running) {
+      try {
+        s->instance->aboutToShutdown();
+      } catch (...) {
+      }
+      s->state = PluginState::Stopped;
+    }
+    // Registered objects' code lives in the plugin library: drop them before it goes.
+    context.removeOwnedBy(s->name.toStdString());
+  }
+  loadOrder_.clear();
+}
+
+}  // namespace viren

@@ -1,0 +1,154 @@
+#include "viren/core/Study.h"
+
+#include <algorithm>
+
+#include "viren/core/Error.h"
+
+namespace viren {
+
+/// Undoable add: redo inserts the item (keeping its id after the first time), undo removes it.
+class StudyAddCommand : public UndoCommand {
+ public:
+  StudyAddCommand(Study& s, std::shared_ptr<StudyItem> item, std::string text)
+      : study_(s), item_(std::move(item)), text_(std::move(text)) {}
+  std::string text() const override { return text_; }
+  void redo() override {
+    if (item_->id() == 0)
+      study_.addItem(item_);
+    else
+      study_.reinsert(item_, study_.items().size());
+  }
+  void undo() override { study_.removeItem(item_->id()); }
+  ItemId id() const { return item_->id(); }
+
+ private:
+  Study& study_;
+  std::shared_ptr<StudyItem> item_;
+  std::string text_;
+};
+
+/// Undoable remove: keeps the item alive and its position for undo.
+class StudyRemoveCommand : public UndoCommand {
+ public:
+  StudyRemoveCommand(Study& s, ItemId id) : study_(s), id_(id) {}
+  std::string text() const override { return "Delete " + name_; }
+  void redo() override {
+    const auto& items = study_.items();
+    auto it = std::find_if(items.begin(), items.end(),
+                           [&](const auto& p) { return p->id() == id_; });
+    if (it == items.end()) throw Error("no item with id " + std::to_string(id_));
+    position_ = static_cast<std::size_t>(it - items.begin());
+    name_ = (*it)->name();
+    item_ = study_.removeItem(id_);
+  }
+  void undo() override { study_.reinsert(item_, position_); }
+
+ private:
+  Study& study_;
+  ItemId id_;
+  std::shared_ptr<StudyItem> item_;
+  std::size_t position_ = 0;
+  std::string name_;
+};
+
+class StudyRenameCommand : public UndoCommand {
+ public:
+  StudyRenameCommand(Study& s, ItemId id, std::string name)
+      : study_(s), id_(id), newName_(std::move(name)) {}
+  std::string text() const override { return "Rename to " + newName_; }
+  void redo() override { apply(newName_, &oldName_); }
+  void undo() override { apply(oldName_, nullptr); }
+
+ private:
+  void apply(const std::string& name, std::string* previous) {
+    auto item = study_.item(id_);
+    if (!item) throw Error("no item with id " + std::to_string(id_));
+    if (previous) *previous = item->name();
+    item->setName(name);
+    study_.notifyItemChanged(id_);
+  }
+  Study& study_;
+  ItemId id_;
+  std::string newName_, oldName_;
+};
+
+Study::Study(QObject* parent) : QObject(parent) {
+  qRegisterMetaType<viren::ItemId>("viren::ItemId");
+}
+Study::~Study() = default;
+
+ItemId Study::addItem(std::shared_ptr<StudyItem> item) {
+  if (!item) throw Error("cannot add an empty item");
+  if (item->id_ != 0 && this->item(item->id_)) throw Error("item is already in the study");
+  item->id_ = nextId_++;
+  items_.push_back(item);
+  emit itemAdded(item->id_);
+  if (activeVolume_ == 0 && dynamic_cast<VolumeItem*>(item.get())) setActiveVolume(item->id_);
+  return item->id_;
+}
+
+void Study::reinsert(std::shared_ptr<StudyItem> item, std::size_t position) {
+  position = std::min(position, items_.size());
+  items_.insert(items_.begin() + static_cast<std::ptrdiff_t>(position), item);
+  emit itemAdded(item->id_);
+  if (activeVolume_ == 0 && dynamic_cast<VolumeItem*>(item.get())) setActiveVolume(item->id_);
+}
+
+std::shared_ptr<StudyItem> Study::removeItem(ItemId id) {
+  auto it = std::find_if(items_.begin(), items_.end(), [&](const auto& p) { return p->id() == id; });
+  if (it == items_.end()) return nullptr;
+  auto item = *it;
+  items_.erase(it);
+  emit itemRemoved(id);
+  if (activeVolume_ == id) {
+    auto vols = itemsOf<VolumeItem>();
+    setActiveVolume(vols.empty() ? 0 : vols.front()->id());
+  }
+  return item;
+}
+
+ItemId Study::addItemUndoable(std::shared_ptr<StudyItem> item, const std::string& text) {
+  auto cmd = std::make_unique<StudyAddCommand>(*this, item, text.empty() ? "Add " + item->name() : text);
+  auto* raw = cmd.get();
+  undo_.push(std::move(cmd));
+  return raw->id();
+}
+
+void Study::removeItemUndoable(ItemId id) {
+  undo_.push(std::make_unique<StudyRemoveCommand>(*this, id));
+}
+
+void Study::renameItemUndoable(ItemId id, const std::string& newName) {
+  undo_.push(std::make_unique<StudyRenameCommand>(*this, id, newName));
+}
+
+void Study::notifyItemChanged(ItemId id) { emit itemChanged(id); }
+
+std::shared_ptr<StudyItem> Study::item(ItemId id) const {
+  for (const auto& it : items_)
+    if (it->id() == id) return it;
+  return nullptr;
+}
+
+std::vector<ItemId> Study::derivedFrom(ItemId id) const {
+  std::vector<ItemId> out;
+  for (const auto& it : items_) {
+    const auto& src = it->provenance().sources;
+    if (std::find(src.begin(), src.end(), id) != src.end()) out.push_back(it->id());
+  }
+  return out;
+}
+
+void Study::setActiveVolume(ItemId id) {
+  if (id == activeVolume_) return;
+  activeVolume_ = id;
+  emit activeVolumeChanged(id);
+}
+
+void Study::clear() {
+  undo_.clear();
+  while (!items_.empty()) removeItem(items_.back()->id());
+  activeVolume_ = 0;
+}
+
+}  // namespace viren

@@ -1,0 +1,176 @@
+#include "viren/core/Volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkType.h>
+
+#include "viren/core/Error.h"
+
+namespace viren {
+
+std::string scalarTypeName(ScalarType t) {
+  switch (t) {
+    case ScalarType::UInt8: return "uint8";
+    case ScalarType::Int8: return "int8";
+    case ScalarType::UInt16: return "uint16";
+    case ScalarType::Int16: return "int16";
+    case ScalarType::UInt32: return "uint32";
+    case ScalarType::Int32: return "int32";
+    case ScalarType::Float32: return "float32";
+    case ScalarType::Float64: return "float64";
+  }
+  return "unknown";
+}
+
+int scalarTypeSize(ScalarType t) {
+  switch (t) {
+    case ScalarType::UInt8:
+    case ScalarType::Int8: return 1;
+    case ScalarType::UInt16:
+    case ScalarType::Int16: return 2;
+    case ScalarType::UInt32:
+    case ScalarType::Int32:
+    case ScalarType::Float32: return 4;
+    case ScalarType::Float64: return 8;
+  }
+  return 1;
+}
+
+int toVtkScalarType(ScalarType t) {
+  switch (t) {
+    case ScalarType::UInt8: return VTK_UNSIGNED_CHAR;
+    case ScalarType::Int8: return VTK_SIGNED_CHAR;
+    case ScalarType::UInt16: return VTK_UNSIGNED_SHORT;
+    case ScalarType::Int16: return VTK_SHORT;
+    case ScalarType::UInt32: return VTK_UNSIGNED_INT;
+    case ScalarType::Int32: return VTK_INT;
+    case ScalarType::Float32: return VTK_FLOAT;
+    case ScalarType::Float64: return VTK_DOUBLE;
+  }
+  return VTK_SHORT;
+}
+
+ScalarType fromVtkScalarType(int vtkType) {
+  switch (vtkType) {
+    case VTK_UNSIGNED_CHAR: return ScalarType::UInt8;
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR: return ScalarType::Int8;
+    case VTK_UNSIGNED_SHORT: return ScalarType::UInt16;
+    case VTK_SHORT: return ScalarType::Int16;
+    case VTK_UNSIGNED_INT: return ScalarType::UInt32;
+    case VTK_INT: return ScalarType::Int32;
+    case VTK_FLOAT: return ScalarType::Float32;
+    case VTK_DOUBLE: return ScalarType::Float64;
+    default: break;
+  }
+  throw Error("unsupported voxel type (VTK type " + std::to_string(vtkType) + ")");
+}
+
+Volume::Volume() : image_(vtkSmartPointer<vtkImageData>::New()) {}
+
+Volume::Volume(const ImageGeometry& geometry, ScalarType type)
+    : geometry_(geometry), type_(type), image_(vtkSmartPointer<vtkImageData>::New()) {
+  if (geometry.voxelCount() <= 0) throw Error("cannot create a volume with an empty grid");
+  image_->SetDimensions(static_cast<int>(geometry.dimensions[0]),
+                        static_cast<int>(geometry.dimensions[1]),
+                        static_cast<int>(geometry.dimensions[2]));
+  image_->AllocateScalars(toVtkScalarType(type), 1);
+  std::memset(image_->GetScalarPointer(), 0, byteSize());
+  syncImageGeometry();
+}
+
+void Volume::setGeometry(const ImageGeometry& g) {
+  if (g.dimensions != geometry_.dimensions)
+    throw Error("setGeometry: dimensions differ from the voxel grid");
+  geometry_ = g;
+  syncImageGeometry();
+}
+
+void Volume::syncImageGeometry() {
+  image_->SetOrigin(geometry_.origin.data());
+  image_->SetSpacing(geometry_.spacing.data());
+  image_->SetDirectionMatrix(geometry_.direction.data());
+}
+
+void* Volume::data() { return image_->GetNumberOfPoints() ? image_->GetScalarPointer() : nullptr; }
+const void* Volume::data() const {
+  return image_->GetNumberOfPoints() ? image_->GetScalarPointer() : nullptr;
+}
+
+std::size_t Volume::byteSize() const {
+  return static_cast<std::size_t>(geometry_.voxelCount()) * scalarTypeSize(type_);
+}
+
+double Volume::valueAt(std::int64_t i, std::int64_t j, std::int64_t k) const {
+  const auto& d = geometry_.dimensions;
+  const std::int64_t off = i + d[0] * (j + d[1] * k);
+  return dispatchScalar(type_, const_cast<void*>(data()),
+                        [off](auto* p) { return static_cast<double>(p[off]); });
+}
+
+double Volume::sampleNearest(const Vec3& index, double outside) const {
+  const auto& d = geometry_.dimensions;
+  const std::int64_t i = std::llround(index[0]), j = std::llround(index[1]),
+                     k = std::llround(index[2]);
+  if (i < 0 || j < 0 || k < 0 || i >= d[0] || j >= d[1] || k >= d[2]) return outside;
+  return valueAt(i, j, k);
+}
+
+double Volume::sampleLinear(const Vec3& index, double outside) const {
+  const auto& d = geometry_.dimensions;
+  if (!geometry_.containsContinuous(index)) return outside;
+  // Clamp to the voxel-centre box so edge voxels extend half a voxel outward.
+  double x = std::clamp(index[0], 0.0, double(d[0] - 1));
+  double y = std::clamp(index[1], 0.0, double(d[1] - 1));
+  double z = std::clamp(index[2], 0.0, double(d[2] - 1));
+  const std::int64_t i0 = static_cast<std::int64_t>(std::floor(x));
+  const std::int64_t j0 = static_cast<std::int64_t>(std::floor(y));
+  const std::int64_t k0 = static_cast<std::int64_t>(std::floor(z));
+  const std::int64_t i1 = std::min(i0 + 1, d[0] - 1), j1 = std::min(j0 + 1, d[1] - 1),
+                     k1 = std::min(k0 + 1, d[2] - 1);
+  const double fx = x - i0, fy = y - j0, fz = z - k0;
+  return dispatchScalar(type_, const_cast<void*>(data()), [&](auto* p) {
+    auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+      return static_cast<double>(p[i + d[0] * (j + d[1] * k)]);
+    };
+    const double c00 = at(i0, j0, k0) * (1 - fx) + at(i1, j0, k0) * fx;
+    const double c10 = at(i0, j1, k0) * (1 - fx) + at(i1, j1, k0) * fx;
+    const double c01 = at(i0, j0, k1) * (1 - fx) + at(i1, j0, k1) * fx;
+    const double c11 = at(i0, j1, k1) * (1 - fx) + at(i1, j1, k1) * fx;
+    const double c0 = c00 * (1 - fy) + c10 * fy;
+    const double c1 = c01 * (1 - fy) + c11 * fy;
+    return c0 * (1 - fz) + c1 * fz;
+  });
+}
+
+std::pair<double, double> Volume::range() const {
+  if (rangeValid_) return range_;
+  const std::int64_t n = geometry_.voxelCount();
+  if (n <= 0 || !data()) return {0, 0};
+  range_ = dispatchScalar(type_, const_cast<void*>(data()), [n](auto* p) {
+    auto [mn, mx] = std::minmax_element(p, p + n);
+    return std::pair<double, double>(static_cast<double>(*mn), static_cast<double>(*mx));
+  });
+  rangeValid_ = true;
+  return range_;
+}
+
+Volume Volume::clone() const {
+  Volume v;
+  v.geometry_ = geometry_;
+  v.type_ = type_;
+  v.image_->DeepCopy(image_);
+  v.metadata_ = metadata_;
+  v.rangeValid_ = rangeValid_;
+  v.range_ = range_;
+  return v;
+}
+
+}  // namespace viren

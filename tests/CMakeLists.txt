@@ -1,0 +1,48 @@
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+set(VIREN_TEST_DEFS VIREN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VIREN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# Logic unit tests, no display. One executable per area; files are picked up by glob.
+function(viren_unit_tests name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  add_executable(${name} ${srcs})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_compile_definitions(${name} PRIVATE ${VIREN_TEST_DEFS})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARGN})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+add_subdirectory(fakeplugins)
+viren_unit_tests(viren_core_tests unit/core viren_core Qt5::Test)
+add_dependencies(viren_core_tests viren_fake_plugins)
+target_compile_definitions(viren_core_tests PRIVATE
+  VIREN_FAKE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fakeplugins/out")
+viren_unit_tests(viren_io_tests unit/io viren_io_logic viren_core gdcmMSFF gdcmDSED gdcmCommon
+  ZLIB::ZLIB VTK::IOXML)
+
+# Benchmarks (reported, never asserted as timings).
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+if(bench_srcs)
+  add_executable(viren_benchmarks ${bench_srcs})
+  target_include_directories(viren_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_compile_definitions(viren_benchmarks PRIVATE ${VIREN_TEST_DEFS})
+  target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_logic viren_core
+    gdcmMSFF gdcmDSED gdcmCommon)
+endif()
+
+# libFuzzer targets: one per reader we parse ourselves (configure with clang and
+# -DVIREN_BUILD_FUZZERS=ON).
+if(VIREN_BUILD_FUZZERS)
+  file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(src ${fuzz_srcs})
+    get_filename_component(fname ${src} NAME_WE)
+    add_executable(${fname} ${src})
+    target_compile_options(${fname} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${fname} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${fname} PRIVATE viren_io_logic viren_core)
+  endforeach()
+endif()
+
+add_subdirectory(gui)
