@@ -36,11 +36,12 @@ find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
 # Debian's VTK 9.1 CMake config refers to MPI::MPI_C.
 find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
-             IOXML IOImage ImagingCore)
+             IOXML IOImage ImagingCore GUISupportQt RenderingOpenGL2)
 find_package(GDCM REQUIRED)
 find_package(ZLIB REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_definitions(VIREN_VERSION="${PROJECT_VERSION}")
 if(VIREN_BUILD_FUZZERS)
   # Instrument everything for coverage and sanitizers; only fuzz targets link libFuzzer's main.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)

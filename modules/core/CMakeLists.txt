@@ -9,6 +9,7 @@ add_library(viren_core SHARED
   src/VolumeIO.cpp
   src/PluginManager.cpp
   src/BackgroundJob.cpp
+  src/CliArgs.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h

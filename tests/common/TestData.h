@@ -1,5 +1,8 @@
 #pragma once
 // Where tests find the real data (../shared/data beside the repository) and scratch space.
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -21,9 +24,11 @@ inline std::filesystem::path sharedData(const std::string& relative) {
   return std::filesystem::exists(p) ? p : std::filesystem::path{};
 }
 
-/// A fresh scratch folder under the build tree's test output (removed and recreated).
+/// A fresh scratch folder in the temp dir (removed and recreated), unique per process so that
+/// ctest -j can run tests of one suite side by side.
 inline std::filesystem::path scratchDir(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("viren_test_" + name);
+  auto p = std::filesystem::temp_directory_path() /
+           ("viren_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

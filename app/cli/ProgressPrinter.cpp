@@ -1,0 +1,41 @@
+#include "ProgressPrinter.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace viren {
+
+ProgressPrinter::ProgressPrinter(Progress& p) : progress_(p) {
+  thread_ = std::thread([this] {
+    const bool tty = isatty(STDERR_FILENO);
+    int lastStep = -1;
+    std::string lastMessage;
+    bool printed = false;
+    while (!stop_.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      const double f = progress_.fraction();
+      const std::string m = progress_.message();
+      const int step = static_cast<int>(f * 10);
+      if (f <= 0 && m.empty()) continue;
+      if (tty) {
+        std::fprintf(stderr, "\r[%3d%%] %-60.60s", static_cast<int>(f * 100), m.c_str());
+        printed = true;
+      } else if (step != lastStep || m != lastMessage) {
+        std::fprintf(stderr, "[%3d%%] %s\n", static_cast<int>(f * 100), m.c_str());
+      }
+      lastStep = step;
+      lastMessage = m;
+    }
+    if (tty && printed) std::fprintf(stderr, "\r%70s\r", "");
+  });
+}
+
+ProgressPrinter::~ProgressPrinter() {
+  stop_.store(true);
+  thread_.join();
+}
+
+}  // namespace viren

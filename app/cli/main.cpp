@@ -1,0 +1,95 @@
+// viren-cli: runs VirEn's pipeline without a display. Sub-commands come from the module plugins.
+#include <QCoreApplication>
+#include <iostream>
+#include <map>
+
+#include <vtkObject.h>
+
+#include "ProgressPrinter.h"
+#include "viren/core/Error.h"
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/PluginManager.h"
+
+using namespace viren;
+
+namespace {
+void printHelp(const ModuleContext& ctx) {
+  std::cout << "usage: viren-cli COMMAND [ARGS...]\n"
+               "       viren-cli COMMAND --help\n\ncommands:\n";
+  std::map<std::string, const CliCommand*> sorted;
+  for (auto* c : ctx.commands.all()) sorted[c->name()] = c;
+  sorted.emplace("modules", nullptr);
+  for (const auto& [name, c] : sorted)
+    std::cout << "  " << name << std::string(name.size() < 12 ? 12 - name.size() : 1, ' ')
+              << (c ? c->summary() : "list the module plugins with their state and errors")
+              << "\n";
+}
+
+int listModules(const PluginManager& pm) {
+  for (const auto& s : pm.plugins()) {
+    std::cout << s->name.toStdString() << " " << s->version.toStdString() << "  "
+              << pluginStateName(s->state).toStdString();
+    if (!s->errorString.isEmpty()) std::cout << "  (" << s->errorString.toStdString() << ")";
+    std::cout << "\n    " << s->libraryPath.toStdString() << "\n";
+  }
+  return kExitOk;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  QCoreApplication app(argc, argv);
+  QCoreApplication::setApplicationName("viren-cli");
+  QCoreApplication::setApplicationVersion(VIREN_VERSION);
+  // VTK's own warnings go to stderr as text; readers turn real errors into messages.
+  vtkObject::GlobalWarningDisplayOff();
+
+  ModuleContext context;
+  PluginManager plugins;
+  plugins.setSearchPaths(PluginManager::defaultSearchPaths());
+  plugins.discover();
+  plugins.loadAll(context);
+  for (const QString& e : plugins.errors())
+    std::cerr << "viren-cli: warning: module " << e.toStdString() << "\n";
+
+  std::vector<std::string> args(argv + 1, argv + argc);
+  int rc = kExitOk;
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    printHelp(context);
+    rc = args.empty() ? kExitBadInput : kExitOk;
+  } else if (args[0] == "--version") {
+    std::cout << "viren-cli " << VIREN_VERSION << "\n";
+  } else if (args[0] == "modules") {
+    rc = listModules(plugins);
+  } else {
+    const CliCommand* cmd = nullptr;
+    for (auto* c : context.commands.all())
+      if (c->name() == args[0]) cmd = c;
+    if (!cmd) {
+      std::cerr << "viren-cli: unknown command '" << args[0] << "' (see viren-cli --help)\n";
+      rc = kExitBadInput;
+    } else {
+      const std::vector<std::string> rest(args.begin() + 1, args.end());
+      if (!rest.empty() && (rest[0] == "--help" || rest[0] == "-h")) {
+        std::cout << cmd->usage();
+      } else {
+        Progress progress;
+        CliContext ctx{std::cout, std::cerr, context, progress};
+        try {
+          ProgressPrinter printer(progress);
+          rc = cmd->run(rest, ctx);
+        } catch (const Error& e) {
+          std::cerr << "viren-cli " << args[0] << ": error: " << e.what() << "\n";
+          rc = kExitBadInput;
+        } catch (const std::bad_alloc&) {
+          std::cerr << "viren-cli " << args[0] << ": error: out of memory\n";
+          rc = kExitBadInput;
+        } catch (const std::exception& e) {
+          std::cerr << "viren-cli " << args[0] << ": internal error: " << e.what() << "\n";
+          rc = kExitInternal;
+        }
+      }
+    }
+  }
+  plugins.shutdown(context);
+  return rc;
+}

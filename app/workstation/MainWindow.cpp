@@ -1,0 +1,480 @@
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <algorithm>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QSettings>
+#include <QStatusBar>
+#include <QToolButton>
+#include <iostream>
+
+#include "ModulesDialog.h"
+#include "viren/core/BackgroundJob.h"
+#include "viren/core/Error.h"
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/PluginManager.h"
+#include "viren/core/Study.h"
+#include "viren/core/Volume.h"
+#include "viren/core/VolumeIO.h"
+#include "viren/ui/LayoutManager.h"
+#include "viren/ui/SliceView.h"
+#include "viren/ui/SliceViewerModel.h"
+#include "viren/ui/StudyPane.h"
+#include "viren/ui/WindowLevel.h"
+
+namespace viren {
+
+namespace {
+const char* kPaneIds[3] = {"viren.slice.axial", "viren.slice.coronal", "viren.slice.sagittal"};
+constexpr const char* kStudyPaneId = "viren.study";
+constexpr int kMaxRecent = 10;
+}  // namespace
+
+MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options options,
+                       QWidget* parent)
+    : QMainWindow(parent),
+      modules_(modules),
+      plugins_(plugins),
+      options_(options),
+      study_(std::make_unique<Study>()),
+      viewer_(std::make_unique<SliceViewerModel>()) {
+  setObjectName("VirEnMainWindow");
+  setWindowIcon(QIcon(":/viren/icons/viren.svg"));
+  setAcceptDrops(true);
+  ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
+                                              this, [this](BackgroundJob* j) { runJob(j); }});
+  connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
+  connect(&study_->undoStack(), &UndoStack::cleanChanged, this, &MainWindow::updateTitle);
+
+  createPanes();
+  loadUiModules();
+  registerPresets();
+  createStatusBar();
+  createMenus();
+  resize(1400, 900);
+  layouts_->applyPreset("Slices");
+  if (options_.useSettings) {
+    layouts_->restoreUserLayout();
+    recent_ = QSettings().value("recentFiles").toStringList();
+    rebuildRecentMenu();
+  }
+  updateTitle();
+}
+
+MainWindow::~MainWindow() {
+  if (job_) {
+    job_->cancel();
+    job_->wait();
+  }
+}
+
+void MainWindow::createPanes() {
+  layouts_ = new LayoutManager(this);
+  // The workstation's own panes go through the same registry as the plugins' panes.
+  for (int o = 0; o < 3; ++o) {
+    panes_.add("workstation",
+               std::make_unique<PaneFactory>(PaneFactory{
+                   kPaneIds[o], orientationName(SliceOrientation(o)), Qt::TopDockWidgetArea,
+                   [this, o](UiContext&, QWidget* parent) -> QWidget* {
+                     auto* v = new SliceView(*viewer_, SliceOrientation(o), parent);
+                     views_[o] = v;
+                     connect(v, &SliceView::cursorMoved, this, &MainWindow::updateCursorReadout);
+                     connect(v, &SliceView::cursorLeft, this, [this] { cursorLabel_->clear(); });
+                     return v;
+                   }}));
+  }
+  panes_.add("workstation", std::make_unique<PaneFactory>(PaneFactory{
+                                kStudyPaneId, tr("Study"), Qt::LeftDockWidgetArea,
+                                [this](UiContext&, QWidget* parent) -> QWidget* {
+                                  return new StudyPane(*study_, parent);
+                                }}));
+}
+
+void MainWindow::loadUiModules() {
+  for (const QString& name : plugins_.loadOrder()) {
+    const PluginSpec* s = plugins_.plugin(name);
+    auto* uiModule = s ? qobject_cast<UiModuleInterface*>(s->instanceObject) : nullptr;
+    if (!uiModule) continue;
+    try {
+      uiModule->initializeUi(*ui_, name.toStdString());
+    } catch (const std::exception& e) {
+      std::cerr << "viren: module " << name.toStdString() << " UI failed: " << e.what() << "\n";
+    }
+  }
+  for (const auto& e : panes_.entries()) {
+    QWidget* w = e.object->create(*ui_, this);
+    layouts_->addPane(e.object->id, e.object->title, w, Qt::DockWidgetArea(e.object->defaultArea));
+  }
+}
+
+void MainWindow::registerPresets() {
+  // Three slice views side by side, the study pane on the left.
+  layouts_->addPreset("Slices", [this](LayoutManager& lm) {
+    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
+                *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
+    addDockWidget(Qt::LeftDockWidgetArea, st);
+    addDockWidget(Qt::RightDockWidgetArea, ax);
+    splitDockWidget(ax, co, Qt::Horizontal);
+    splitDockWidget(co, sa, Qt::Horizontal);
+    lm.showOnly({kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId});
+    resizeDocks({st, ax, co, sa}, {260, 400, 400, 400}, Qt::Horizontal);
+  });
+  // A large axial view with coronal and sagittal stacked beside it.
+  layouts_->addPreset("Axial focus", [this](LayoutManager& lm) {
+    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
+                *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
+    addDockWidget(Qt::LeftDockWidgetArea, st);
+    addDockWidget(Qt::RightDockWidgetArea, ax);
+    splitDockWidget(ax, co, Qt::Horizontal);
+    splitDockWidget(co, sa, Qt::Vertical);
+    lm.showOnly({kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId});
+    resizeDocks({st, ax, co}, {220, 800, 380}, Qt::Horizontal);
+  });
+  // One axial view over the whole window.
+  layouts_->addPreset("Axial only", [](LayoutManager& lm) { lm.showOnly({kPaneIds[0]}); });
+}
+
+void MainWindow::createStatusBar() {
+  cursorLabel_ = new QLabel(this);
+  cursorLabel_->setObjectName("CursorReadout");
+  cursorLabel_->setMinimumWidth(520);
+  statusBar()->addWidget(cursorLabel_, 1);
+  jobLabel_ = new QLabel(this);
+  progressBar_ = new QProgressBar(this);
+  progressBar_->setRange(0, 1000);
+  progressBar_->setMaximumWidth(220);
+  cancelButton_ = new QToolButton(this);
+  cancelButton_->setText(tr("Cancel"));
+  cancelButton_->setObjectName("CancelJobButton");
+  statusBar()->addPermanentWidget(jobLabel_);
+  statusBar()->addPermanentWidget(progressBar_);
+  statusBar()->addPermanentWidget(cancelButton_);
+  jobLabel_->hide();
+  progressBar_->hide();
+  cancelButton_->hide();
+  connect(cancelButton_, &QToolButton::clicked, this, [this] {
+    if (job_) job_->cancel();
+  });
+}
+
+void MainWindow::createMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&Open File..."), this, [this] {
+    QStringList filters;
+    QStringList all;
+    for (auto* r : modules_.readers.all()) {
+      QStringList pats;
+      for (const auto& f : r->fileFilters()) pats << QString::fromStdString(f);
+      if (pats.isEmpty()) continue;
+      all << pats;
+      filters << QString("%1 (%2)").arg(QString::fromStdString(r->formatName()), pats.join(' '));
+    }
+    filters.prepend(tr("All volumes (%1)").arg(all.join(' ')));
+    filters << tr("DICOM files (*)");
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open volume"), QString(),
+                                                      filters.join(";;"));
+    if (!path.isEmpty()) openPath(path);
+  }, QKeySequence::Open);
+  file->addAction(tr("Open &DICOM Folder..."), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
+    if (!dir.isEmpty()) openPath(dir);
+  }, QKeySequence(tr("Ctrl+Shift+O")));
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  rebuildRecentMenu();
+  file->addSeparator();
+  file->addAction(tr("&Save Volume As..."), this, &MainWindow::saveVolumeAs, QKeySequence::SaveAs);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = edit->addAction(tr("&Undo"), this, [this] { study_->undoStack().undo(); },
+                                  QKeySequence::Undo);
+  QAction* redo = edit->addAction(tr("&Redo"), this, [this] { study_->undoStack().redo(); },
+                                  QKeySequence::Redo);
+  auto refreshUndo = [this, undo, redo] {
+    const UndoStack& u = study_->undoStack();
+    undo->setEnabled(u.canUndo());
+    redo->setEnabled(u.canRedo());
+    undo->setText(u.canUndo() ? tr("&Undo %1").arg(QString::fromStdString(u.undoText())) : tr("&Undo"));
+    redo->setText(u.canRedo() ? tr("&Redo %1").arg(QString::fromStdString(u.redoText())) : tr("&Redo"));
+  };
+  connect(&study_->undoStack(), &UndoStack::changed, this, refreshUndo);
+  refreshUndo();
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  layouts_->populateViewMenu(view);
+  QMenu* wl = view->addMenu(tr("&Window/Level"));
+  for (const auto& p : ctWindowPresets()) {
+    QAction* a = wl->addAction(QString("%1  (W %2, L %3)").arg(p.name).arg(p.wl.window).arg(p.wl.level),
+                               this, [this, w = p.wl] { viewer_->setWindowLevel(w); });
+    a->setShortcut(QKeySequence(p.shortcut));
+  }
+  wl->addAction(tr("Automatic"), this, [this] {
+    if (viewer_->volume()) viewer_->setWindowLevel(defaultWindowLevel(*viewer_->volume()));
+  });
+  QAction* interp = view->addAction(tr("Smooth (linear) interpolation"));
+  interp->setCheckable(true);
+  interp->setChecked(viewer_->linearInterpolation());
+  connect(interp, &QAction::toggled, viewer_.get(), &SliceViewerModel::setLinearInterpolation);
+  view->addAction(tr("Reset Zoom and Pan"), this, [this] {
+    for (auto* v : views_)
+      if (v) v->resetCamera();
+  }, QKeySequence(tr("Ctrl+0")));
+  view->addAction(tr("Centre Crosshair"), this, [this] {
+    if (viewer_->volume()) viewer_->setCrosshair(viewer_->volume()->geometry().worldCenter());
+  });
+
+  // Tools: crosshair navigation plus what modules registered; then module actions by menu.
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  auto* group = new QActionGroup(this);
+  QAction* nav = tools->addAction(tr("Navigate (crosshair)"), this,
+                                  [this] { viewer_->setActiveTool(nullptr); });
+  nav->setCheckable(true);
+  nav->setChecked(true);
+  group->addAction(nav);
+  for (auto* t : tools_.all()) {
+    QAction* a = tools->addAction(t->name(), this, [this, t] { viewer_->setActiveTool(t); });
+    a->setCheckable(true);
+    a->setStatusTip(t->statusTip());
+    group->addAction(a);
+  }
+  for (auto* entry : actions_.all()) {
+    const QStringList parts = entry->menuPath.split('/', Qt::SkipEmptyParts);
+    QMenu* menu = nullptr;
+    for (QAction* a : menuBar()->actions())
+      if (a->menu() && a->text().remove('&') == parts.value(0)) menu = a->menu();
+    if (!menu) menu = menuBar()->addMenu(parts.value(0, tr("Tools")));
+    for (int i = 1; i < parts.size(); ++i) menu = menu->addMenu(parts[i]);
+    menu->addAction(entry->text, this, [this, entry] { entry->trigger(*ui_); }, entry->shortcut);
+  }
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&Modules..."), this, [this] {
+    ModulesDialog d(plugins_, modules_, *ui_, this);
+    d.exec();
+  });
+  help->addAction(tr("&About VirEn"), this, [this] {
+    QMessageBox::about(this, tr("About VirEn Workstation"),
+                       tr("<b>VirEn Workstation %1</b><p>Virtual endoscopy after Vilanova, "
+                          "K&ouml;nig and Gr&ouml;ller.<p>Mouse in slice views: wheel = slices, "
+                          "left = crosshair, right-drag = window/level, middle-drag = pan, "
+                          "Ctrl+wheel = zoom.")
+                           .arg(VIREN_VERSION));
+  });
+}
+
+void MainWindow::runJob(BackgroundJob* job) {
+  if (job_) {
+    showError(tr("Busy"), tr("Please wait for \"%1\" to finish or cancel it.").arg(job_->title()));
+    delete job;
+    return;
+  }
+  job_ = job;
+  job->setParent(this);
+  jobLabel_->setText(job->title());
+  progressBar_->setValue(0);
+  jobLabel_->show();
+  progressBar_->show();
+  cancelButton_->show();
+  connect(job, &BackgroundJob::progressChanged, this, [this](double f, const QString& msg) {
+    progressBar_->setValue(static_cast<int>(f * 1000));
+    if (!msg.isEmpty()) progressBar_->setToolTip(msg);
+  });
+  connect(job, &BackgroundJob::finished, this, [this, job] {
+    jobLabel_->hide();
+    progressBar_->hide();
+    cancelButton_->hide();
+    job_ = nullptr;
+    job->deleteLater();
+  });
+  job->start();
+}
+
+void MainWindow::openPath(const QString& path, std::function<void(bool, const QString&)> done) {
+  auto result = std::make_shared<std::shared_ptr<Volume>>();
+  const std::string p = QFileInfo(path).absoluteFilePath().toStdString();
+  auto* job = new BackgroundJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
+                                [this, result, p](Progress& progress) {
+                                  *result = std::make_shared<Volume>(
+                                      readVolume(modules_.readers, p, progress.range()));
+                                });
+  connect(job, &BackgroundJob::finished, this,
+          [this, result, path, done](bool ok, bool canceled, const QString& error) {
+            if (ok) {
+              std::shared_ptr<Volume> v = *result;
+              const VolumeMetadata& md = v->metadata();
+              std::string name = md.seriesDescription.empty()
+                                     ? QFileInfo(path).fileName().toStdString()
+                                     : md.seriesDescription;
+              auto item = std::make_shared<VolumeItem>(v);
+              item->setName(name);
+              item->setProvenance({{}, "read " + md.sourceFormat, md.sourcePath});
+              const ItemId id = study_->addItem(item);
+              study_->setActiveVolume(id);
+              addRecent(path);
+              statusBar()->showMessage(tr("Loaded %1").arg(path), 5000);
+            } else if (canceled) {
+              statusBar()->showMessage(tr("Loading canceled"), 5000);
+            } else {
+              showError(tr("Cannot open %1").arg(QFileInfo(path).fileName()), error);
+            }
+            if (done) done(ok, canceled ? tr("canceled") : error);
+          });
+  runJob(job);
+}
+
+void MainWindow::onActiveVolumeChanged(ItemId id) {
+  auto item = study_->itemAs<VolumeItem>(id);
+  viewer_->setVolume(item ? item->volume() : nullptr);
+  updateTitle();
+}
+
+void MainWindow::updateCursorReadout(const Vec3& w, bool inside) {
+  const auto& v = viewer_->volume();
+  if (!v) return;
+  QString text = QString("x %1  y %2  z %3 mm (LPS)")
+                     .arg(w[0], 0, 'f', 1)
+                     .arg(w[1], 0, 'f', 1)
+                     .arg(w[2], 0, 'f', 1);
+  if (inside) {
+    const Index3 i = v->geometry().worldToNearestIndex(w);
+    const Index3 c{std::clamp<std::int64_t>(i[0], 0, v->geometry().dimensions[0] - 1),
+                   std::clamp<std::int64_t>(i[1], 0, v->geometry().dimensions[1] - 1),
+                   std::clamp<std::int64_t>(i[2], 0, v->geometry().dimensions[2] - 1)};
+    const double value = v->valueAt(c[0], c[1], c[2]);
+    const bool ct = v->metadata().modality == "CT" || v->metadata().modality.empty();
+    text += QString("   voxel (%1, %2, %3)   %4 %5")
+                .arg(c[0])
+                .arg(c[1])
+                .arg(c[2])
+                .arg(value, 0, 'f', v->scalarType() == ScalarType::Float32 ? 1 : 0)
+                .arg(ct ? "HU" : "");
+  } else {
+    text += tr("   outside the volume");
+  }
+  cursorLabel_->setText(text);
+}
+
+void MainWindow::addRecent(const QString& path) {
+  const QString abs = QFileInfo(path).absoluteFilePath();
+  recent_.removeAll(abs);
+  recent_.prepend(abs);
+  while (recent_.size() > kMaxRecent) recent_.removeLast();
+  if (options_.useSettings) QSettings().setValue("recentFiles", recent_);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  if (!recentMenu_) return;
+  recentMenu_->clear();
+  for (const QString& p : recent_) recentMenu_->addAction(p, this, [this, p] { openPath(p); });
+  if (!recent_.isEmpty()) {
+    recentMenu_->addSeparator();
+    recentMenu_->addAction(tr("Clear"), this, [this] {
+      recent_.clear();
+      if (options_.useSettings) QSettings().remove("recentFiles");
+      rebuildRecentMenu();
+    });
+  }
+  recentMenu_->setEnabled(!recent_.isEmpty());
+}
+
+void MainWindow::showError(const QString& title, const QString& text) {
+  if (options_.interactive)
+    QMessageBox::critical(this, title, text);
+  else
+    std::cerr << "viren: " << title.toStdString() << ": " << text.toStdString() << "\n";
+}
+
+void MainWindow::saveVolumeAs() {
+  auto item = study_->itemAs<VolumeItem>(study_->activeVolume());
+  if (!item) {
+    showError(tr("Save volume"), tr("There is no volume to save."));
+    return;
+  }
+  QStringList filters;
+  for (auto* w : modules_.writers.all()) {
+    QStringList pats;
+    for (const auto& e : w->extensions()) pats << "*" + QString::fromStdString(e);
+    filters << QString("%1 (%2)").arg(QString::fromStdString(w->formatName()), pats.join(' '));
+  }
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save volume as"),
+                                                    QString::fromStdString(item->name()) + ".nrrd",
+                                                    filters.join(";;"));
+  if (path.isEmpty()) return;
+  const std::string p = path.toStdString();
+  std::shared_ptr<const Volume> v = item->volume();
+  if (!findWriter(modules_.writers, p)) {
+    showError(tr("Save volume"), tr("Unknown extension: %1").arg(path));
+    return;
+  }
+  auto* job = new BackgroundJob(tr("Saving %1").arg(QFileInfo(path).fileName()),
+                                [this, v, p](Progress& progress) {
+                                  writeVolume(modules_.writers, *v, p, progress.range());
+                                });
+  connect(job, &BackgroundJob::finished, this, [this, path](bool ok, bool, const QString& err) {
+    if (ok)
+      statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
+    else
+      showError(tr("Cannot save %1").arg(path), err);
+  });
+  runJob(job);
+}
+
+void MainWindow::updateTitle() {
+  QString title = "VirEn Workstation";
+  if (auto item = study_->item(study_->activeVolume()))
+    title = QString::fromStdString(item->name()) + " - " + title;
+  if (study_->isModified()) title.prepend("* ");
+  setWindowTitle(title);
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (job_ && options_.interactive) {
+    if (QMessageBox::question(this, tr("Quit"), tr("\"%1\" is still running. Cancel it and quit?")
+                                                    .arg(job_->title())) != QMessageBox::Yes) {
+      e->ignore();
+      return;
+    }
+  }
+  if (study_->isModified() && options_.interactive) {
+    if (QMessageBox::question(this, tr("Quit"),
+                              tr("The study has unsaved changes. Quit and discard them?")) !=
+        QMessageBox::Yes) {
+      e->ignore();
+      return;
+    }
+  }
+  if (job_) {
+    job_->cancel();
+    job_->wait();
+  }
+  if (options_.useSettings) layouts_->saveUserLayout();
+  e->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
+  if (e->mimeData()->hasUrls()) e->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* e) {
+  for (const QUrl& url : e->mimeData()->urls())
+    if (url.isLocalFile()) {
+      openPath(url.toLocalFile());
+      break;  // one load at a time
+    }
+}
+
+}  // namespace viren

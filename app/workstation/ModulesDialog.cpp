@@ -1,0 +1,69 @@
+#include "ModulesDialog.h"
+
+#include <QDialogButtonBox>
+#include <QHeaderView>
+#include <QLabel>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/PluginManager.h"
+#include "viren/ui/UiModuleInterface.h"
+
+namespace viren {
+
+namespace {
+template <typename R>
+int countOwned(const R& registry, const std::string& owner) {
+  int n = 0;
+  for (const auto& e : registry.entries()) n += e.owner == owner;
+  return n;
+}
+}  // namespace
+
+ModulesDialog::ModulesDialog(const PluginManager& plugins, const ModuleContext& modules,
+                             const UiContext& ui, QWidget* parent)
+    : QDialog(parent) {
+  setObjectName("ModulesDialog");
+  setWindowTitle(tr("Modules"));
+  auto* layout = new QVBoxLayout(this);
+  QStringList paths = plugins.searchPaths();
+  layout->addWidget(new QLabel(tr("Plugin folders: %1").arg(paths.join(", ")), this));
+  auto* table = new QTableWidget(static_cast<int>(plugins.plugins().size()), 6, this);
+  table->setObjectName("ModulesTable");
+  table->setHorizontalHeaderLabels(
+      {tr("Module"), tr("Version"), tr("State"), tr("Provides"), tr("Error"), tr("Library")});
+  int row = 0;
+  for (const auto& s : plugins.plugins()) {
+    const std::string owner = s->name.toStdString();
+    QStringList provides;
+    auto add = [&](int n, const QString& what) {
+      if (n) provides << QString("%1 %2").arg(n).arg(what);
+    };
+    add(countOwned(modules.readers, owner), tr("readers"));
+    add(countOwned(modules.writers, owner), tr("writers"));
+    add(countOwned(modules.commands, owner), tr("commands"));
+    add(countOwned(ui.panes, owner), tr("panes"));
+    add(countOwned(ui.actions, owner), tr("actions"));
+    add(countOwned(ui.tools, owner), tr("tools"));
+    const QStringList cells = {s->name, s->version, pluginStateName(s->state),
+                               provides.join(", "), s->errorString, s->libraryPath};
+    for (int c = 0; c < cells.size(); ++c) {
+      auto* item = new QTableWidgetItem(cells[c]);
+      item->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+      if (s->state == PluginState::Error) item->setForeground(QColor(200, 40, 40));
+      item->setToolTip(s->description);
+      table->setItem(row, c, item);
+    }
+    ++row;
+  }
+  table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table->horizontalHeader()->setStretchLastSection(true);
+  layout->addWidget(table);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  layout->addWidget(buttons);
+  resize(900, 320);
+}
+
+}  // namespace viren

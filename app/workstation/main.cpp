@@ -1,0 +1,114 @@
+// viren: the VirEn workstation.
+//   viren [FILE_OR_DICOM_DIR] [--screenshot OUT.png] [--size WxH] [--layout NAME]
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QScreen>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <iostream>
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkObject.h>
+
+#include "MainWindow.h"
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/PluginManager.h"
+#include "viren/ui/LayoutManager.h"
+
+using namespace viren;
+
+int main(int argc, char** argv) {
+  // VTK's OpenGL widgets need their surface format before the application exists.
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  Q_INIT_RESOURCE(viren);  // resources live in the viren_workstation static library
+  QApplication::setOrganizationName("VirEn");
+  QApplication::setApplicationName("Workstation");
+  QApplication::setApplicationVersion(VIREN_VERSION);
+  vtkObject::GlobalWarningDisplayOff();
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription("VirEn virtual endoscopy workstation");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("path", "Volume file or DICOM folder to open");
+  QCommandLineOption shot("screenshot", "Open PATH, render the default layout, write OUT.png, exit.",
+                          "OUT.png");
+  QCommandLineOption size("size", "Window size for --screenshot (default 1400x900).", "WxH",
+                          "1400x900");
+  QCommandLineOption layout("layout", "Layout preset to apply (default: Slices).", "NAME");
+  QCommandLineOption noSettings("no-settings", "Do not restore or save the user's layout.");
+  parser.addOptions({shot, size, layout, noSettings});
+  parser.process(app);
+  const QStringList pos = parser.positionalArguments();
+  const bool screenshot = parser.isSet(shot);
+
+  ModuleContext modules;
+  PluginManager plugins;
+  plugins.setSearchPaths(PluginManager::defaultSearchPaths());
+  plugins.discover();
+  plugins.loadAll(modules);
+  for (const QString& e : plugins.errors())
+    std::cerr << "viren: warning: module " << e.toStdString() << "\n";
+
+  MainWindow::Options opt;
+  opt.useSettings = !screenshot && !parser.isSet(noSettings);
+  opt.interactive = !screenshot;
+  int rc = 0;
+  {
+    MainWindow w(modules, plugins, opt);
+    if (parser.isSet(layout) && !w.layouts().applyPreset(parser.value(layout))) {
+      std::cerr << "viren: unknown layout '" << parser.value(layout).toStdString() << "' (have: "
+                << w.layouts().presetNames().join(", ").toStdString() << ")\n";
+      return 2;
+    }
+    if (screenshot) {
+      const QStringList wh = parser.value(size).split('x');
+      const int W = wh.value(0).toInt(), H = wh.value(1).toInt();
+      if (wh.size() != 2 || W < 200 || H < 200 || W > 8000 || H > 8000) {
+        std::cerr << "viren: --size must be WxH between 200 and 8000\n";
+        return 2;
+      }
+      w.resize(W, H);
+    }
+    w.show();
+    if (screenshot) {
+      const QString out = parser.value(shot);
+      auto grabAndQuit = [&w, out, &rc] {
+        // Let the layout settle, then grab the window as the user sees it.
+        QTimer::singleShot(300, &w, [&w, out, &rc] {
+          QApplication::processEvents();
+          const QImage img = w.grab().toImage();
+          if (img.isNull() || !img.save(out)) {
+            std::cerr << "viren: cannot write screenshot " << out.toStdString() << "\n";
+            rc = 1;
+          } else {
+            std::cout << "wrote " << out.toStdString() << " (" << img.width() << "x"
+                      << img.height() << ")\n";
+          }
+          QApplication::exit(rc);
+        });
+      };
+      if (pos.isEmpty()) {
+        QTimer::singleShot(0, &w, grabAndQuit);
+      } else {
+        QTimer::singleShot(0, &w, [&w, &pos, &rc, grabAndQuit] {
+          w.openPath(pos[0], [&rc, grabAndQuit](bool ok, const QString&) {
+            if (!ok) {
+              rc = 2;
+              QApplication::exit(2);
+              return;
+            }
+            grabAndQuit();
+          });
+        });
+      }
+    } else if (!pos.isEmpty()) {
+      QTimer::singleShot(0, &w, [&w, &pos] { w.openPath(pos[0]); });
+    }
+    const int code = app.exec();
+    if (rc == 0) rc = code;
+  }
+  plugins.shutdown(modules);
+  return rc;
+}

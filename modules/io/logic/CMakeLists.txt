@@ -1,0 +1,9 @@
+# viren_io_logic: readers and writers (own header parsers for NRRD, NIfTI, MetaImage; GDCM for
+# DICOM; VTK XML for .vti). No QtWidgets.
+file(GLOB IO_LOGIC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(viren_io_logic SHARED ${IO_LOGIC_SOURCES})
+target_include_directories(viren_io_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(viren_io_logic
+  PUBLIC viren_core
+  PRIVATE ZLIB::ZLIB VTK::IOXML VTK::IOImage gdcmMSFF gdcmDSED gdcmCommon gdcmIOD)
+install(TARGETS viren_io_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,74 @@
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <ostream>
+
+#include "IoCommands.h"
+#include "viren/core/Error.h"
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/Progress.h"
+#include "viren/core/VolumeIO.h"
+
+namespace viren {
+
+std::string volumeInfoJson(const Volume& v) {
+  const ImageGeometry& g = v.geometry();
+  auto arr = [](auto begin, auto end) {
+    QJsonArray a;
+    for (auto it = begin; it != end; ++it) a.append(static_cast<double>(*it));
+    return a;
+  };
+  QJsonObject o;
+  o["dimensions"] = arr(g.dimensions.begin(), g.dimensions.end());
+  o["spacing"] = arr(g.spacing.begin(), g.spacing.end());
+  o["origin"] = arr(g.origin.begin(), g.origin.end());
+  o["direction"] = arr(g.direction.begin(), g.direction.end());
+  o["orientation"] = QString::fromStdString(orientationCode(g));
+  o["scalar_type"] = QString::fromStdString(scalarTypeName(v.scalarType()));
+  const auto [mn, mx] = v.range();
+  o["range"] = QJsonArray{mn, mx};
+  o["voxel_count"] = static_cast<double>(g.voxelCount());
+  const VolumeMetadata& m = v.metadata();
+  o["format"] = QString::fromStdString(m.sourceFormat);
+  o["path"] = QString::fromStdString(m.sourcePath);
+  if (!m.modality.empty()) o["modality"] = QString::fromStdString(m.modality);
+  if (!m.seriesDescription.empty())
+    o["series_description"] = QString::fromStdString(m.seriesDescription);
+  if (!m.studyDate.empty()) o["study_date"] = QString::fromStdString(m.studyDate);
+  if (!m.extra.empty()) {
+    QJsonObject extra;
+    for (const auto& [k, val] : m.extra) extra[QString::fromStdString(k)] = QString::fromStdString(val);
+    o["metadata"] = extra;
+  }
+  return QJsonDocument(o).toJson(QJsonDocument::Indented).toStdString();
+}
+
+namespace {
+class InfoCommand : public CliCommand {
+ public:
+  std::string name() const override { return "info"; }
+  std::string summary() const override {
+    return "print a volume's geometry and metadata as JSON";
+  }
+  std::string usage() const override {
+    return "usage: viren-cli info FILE_OR_DICOM_DIR\n"
+           "Reads the volume (DICOM folder, .nii/.nii.gz, .nrrd/.nhdr, .mha/.mhd, .vti) and prints\n"
+           "JSON: dimensions, spacing (mm), origin (world LPS mm of voxel 0,0,0), direction\n"
+           "(row-major 3x3, columns are the i, j, k axes), scalar_type, range, modality,\n"
+           "series_description. Exit 0, or 2 with the reason on stderr for bad input.\n";
+  }
+  int run(const std::vector<std::string>& args, CliContext& ctx) const override {
+    if (args.size() != 1) {
+      ctx.err << usage();
+      return kExitBadInput;
+    }
+    const Volume v = readVolume(ctx.modules.readers, args[0], ctx.progress.range());
+    ctx.out << volumeInfoJson(v);
+    return kExitOk;
+  }
+};
+}  // namespace
+
+std::unique_ptr<CliCommand> makeInfoCommand() { return std::make_unique<InfoCommand>(); }
+
+}  // namespace viren

@@ -1,0 +1,27 @@
+#include "IoModule.h"
+
+#include "IoCommands.h"
+#include "logic/DicomSeriesReader.h"
+#include "logic/MetaImageFormat.h"
+#include "logic/NiftiFormat.h"
+#include "logic/NrrdFormat.h"
+#include "logic/VtiFormat.h"
+
+namespace viren {
+
+void IoModule::initialize(ModuleContext& c, const std::string& name) {
+  c.readers.add(name, std::make_unique<io::DicomSeriesReader>());
+  c.readers.add(name, std::make_unique<io::NiftiReader>());
+  c.readers.add(name, std::make_unique<io::NrrdReader>());
+  c.readers.add(name, std::make_unique<io::MetaImageReader>());
+  c.readers.add(name, std::make_unique<io::VtiReader>());
+  c.writers.add(name, std::make_unique<io::NrrdWriter>());
+  c.writers.add(name, std::make_unique<io::NiftiWriter>());
+  c.writers.add(name, std::make_unique<io::MetaImageWriter>());
+  c.writers.add(name, std::make_unique<io::VtiWriter>());
+  c.commands.add(name, makeInfoCommand());
+  c.commands.add(name, makeConvertCommand());
+  c.commands.add(name, makePhantomCommand());
+}
+
+}  // namespace viren

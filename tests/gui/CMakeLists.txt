@@ -1,0 +1,23 @@
+# Rendering and GUI tests (run under Xvfb by packaging/run-tests.sh; Qt's offscreen platform
+# works too). Screenshots are compared with tests/baselines within a tolerance.
+add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp)
+target_include_directories(viren_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_gui_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
+  Qt5::Test)
+get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
+add_dependencies(viren_gui_tests ${plugins})
+gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
+  ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+
+# The program's own --screenshot path, end to end: phantom -> viren --screenshot -> baseline.
+add_executable(viren_image_compare image_compare_main.cpp)
+target_include_directories(viren_image_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_image_compare PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_image_compare PRIVATE Qt5::Gui)
+add_test(NAME gui.screenshot.head_phantom
+  COMMAND ${CMAKE_COMMAND}
+    -DCLI=$<TARGET_FILE:viren-cli> -DVIREN=$<TARGET_FILE:viren>
+    -DCOMPARE=$<TARGET_FILE:viren_image_compare> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/screenshot
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_test.cmake)
+set_tests_properties(gui.screenshot.head_phantom PROPERTIES LABELS gui TIMEOUT 120)

@@ -1,0 +1,63 @@
+#pragma once
+/// \file SliceView.h
+/// One linked slice view (axial, coronal or sagittal). Mouse: wheel moves through slices,
+/// left click/drag sets the shared crosshair, right-drag changes window (x) and level (y),
+/// middle-drag or Shift+left-drag pans, Ctrl+wheel zooms. Keys: Up/Down and Page Up/Down move
+/// through slices, +/- zoom, Home resets zoom and pan.
+
+#include <QImage>
+#include <QWidget>
+
+#include "viren/ui/SliceRenderer.h"
+
+namespace viren {
+
+class SliceViewerModel;
+
+class SliceView : public QWidget {
+  Q_OBJECT
+ public:
+  SliceView(SliceViewerModel& model, SliceOrientation o, QWidget* parent = nullptr);
+
+  SliceOrientation orientation() const { return orientation_; }
+  SliceViewerModel& model() const { return model_; }
+  const SliceCamera& camera() const { return camera_; }
+  void setCamera(const SliceCamera& c);
+  void resetCamera();
+  /// Current mapping between this widget's pixels and world mm.
+  SliceFrame frame() const;
+  /// Moves the crosshair by `steps` slices along this view's normal.
+  void stepSlices(int steps);
+
+  QSize sizeHint() const override { return {400, 400}; }
+  QSize minimumSizeHint() const override { return {120, 120}; }
+
+ signals:
+  /// The mouse is over world position `world` (LPS mm); `inside` is false off the volume.
+  void cursorMoved(const viren::Vec3& world, bool inside);
+  void cursorLeft();
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+  void resizeEvent(QResizeEvent*) override;
+  void wheelEvent(QWheelEvent*) override;
+  void mousePressEvent(QMouseEvent*) override;
+  void mouseMoveEvent(QMouseEvent*) override;
+  void mouseReleaseEvent(QMouseEvent*) override;
+  void keyPressEvent(QKeyEvent*) override;
+  void leaveEvent(QEvent*) override;
+
+ private:
+  void invalidate();
+  enum class Drag { None, Crosshair, WindowLevel, Pan, Tool };
+  SliceViewerModel& model_;
+  SliceOrientation orientation_;
+  SliceCamera camera_;
+  QImage cache_;
+  bool cacheValid_ = false;
+  Drag drag_ = Drag::None;
+  QPoint lastPos_;
+  double wheelRemainder_ = 0;
+};
+
+}  // namespace viren

@@ -1,0 +1,56 @@
+#pragma once
+/// \file SliceViewerModel.h
+/// State the linked slice views share: the displayed volume, the crosshair (world LPS mm) and
+/// window/level. Views observe it; a click in one view moves the crosshair in all.
+
+#include <QObject>
+#include <memory>
+
+#include "viren/core/ImageGeometry.h"
+#include "viren/ui/WindowLevel.h"
+
+namespace viren {
+
+class Volume;
+class SliceTool;
+
+class SliceViewerModel : public QObject {
+  Q_OBJECT
+ public:
+  explicit SliceViewerModel(QObject* parent = nullptr);
+
+  /// Shows `v` (may be null); resets the crosshair to its centre and window/level to its default
+  /// unless `keepView` and the geometry is the same.
+  void setVolume(std::shared_ptr<const Volume> v, bool keepView = false);
+  const std::shared_ptr<const Volume>& volume() const { return volume_; }
+
+  const Vec3& crosshair() const { return crosshair_; }
+  /// Moves the crosshair, clamped to the volume's world bounding box.
+  void setCrosshair(const Vec3& world);
+
+  const WindowLevel& windowLevel() const { return wl_; }
+  void setWindowLevel(const WindowLevel& wl);
+
+  /// The tool that gets the slice views' left-button events (null: crosshair navigation).
+  SliceTool* activeTool() const { return tool_; }
+  void setActiveTool(SliceTool* tool);
+
+  bool linearInterpolation() const { return linear_; }
+  void setLinearInterpolation(bool on);
+
+ signals:
+  void volumeChanged();
+  void crosshairChanged(const viren::Vec3& world);
+  void windowLevelChanged();
+  void displayChanged();  ///< interpolation or other display options
+  void activeToolChanged();
+
+ private:
+  std::shared_ptr<const Volume> volume_;
+  Vec3 crosshair_{0, 0, 0};
+  WindowLevel wl_;
+  bool linear_ = true;
+  SliceTool* tool_ = nullptr;
+};
+
+}  // namespace viren

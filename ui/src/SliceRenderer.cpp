@@ -1,0 +1,220 @@
+#include "viren/ui/SliceRenderer.h"
+
+#include <QFont>
+#include <QPainter>
+#include <algorithm>
+#include <cmath>
+
+#include "viren/core/Volume.h"
+#include "viren/ui/SliceViewerModel.h"
+
+namespace viren {
+
+namespace {
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+}  // namespace
+
+QString orientationName(SliceOrientation o) {
+  switch (o) {
+    case SliceOrientation::Axial: return QStringLiteral("Axial");
+    case SliceOrientation::Coronal: return QStringLiteral("Coronal");
+    case SliceOrientation::Sagittal: return QStringLiteral("Sagittal");
+  }
+  return {};
+}
+
+QColor SliceRenderer::orientationColor(SliceOrientation o) {
+  switch (o) {
+    case SliceOrientation::Axial: return QColor(240, 80, 80);
+    case SliceOrientation::Coronal: return QColor(80, 200, 80);
+    case SliceOrientation::Sagittal: return QColor(230, 210, 60);
+  }
+  return Qt::white;
+}
+
+Vec3 SliceFrame::screenToWorld(const QPointF& p) const {
+  const double u = centerU + (p.x() - size.width() / 2.0) / pixelsPerMm;
+  const double v = centerV + (p.y() - size.height() / 2.0) / pixelsPerMm;
+  Vec3 w;
+  for (int a = 0; a < 3; ++a) w[a] = u * right[a] + v * down[a] + slice * normal[a];
+  return w;
+}
+
+QPointF SliceFrame::worldToScreen(const Vec3& w) const {
+  return {size.width() / 2.0 + (dot(w, right) - centerU) * pixelsPerMm,
+          size.height() / 2.0 + (dot(w, down) - centerV) * pixelsPerMm};
+}
+
+void SliceRenderer::basis(SliceOrientation o, Vec3& right, Vec3& down, Vec3& normal) {
+  switch (o) {
+    case SliceOrientation::Axial:  // looking from the feet: L on screen right, P at the bottom
+      right = {1, 0, 0};
+      down = {0, 1, 0};
+      normal = {0, 0, 1};
+      break;
+    case SliceOrientation::Coronal:  // looking from the front: L right, I at the bottom
+      right = {1, 0, 0};
+      down = {0, 0, -1};
+      normal = {0, 1, 0};
+      break;
+    case SliceOrientation::Sagittal:  // looking from the left: P right, I at the bottom
+      right = {0, 1, 0};
+      down = {0, 0, -1};
+      normal = {1, 0, 0};
+      break;
+  }
+}
+
+SliceFrame SliceRenderer::frame(const SliceViewerModel& m, SliceOrientation o,
+                                const SliceCamera& cam, QSize size) {
+  SliceFrame f;
+  basis(o, f.right, f.down, f.normal);
+  f.size = size;
+  f.slice = dot(m.crosshair(), f.normal);
+  if (!m.volume()) return f;
+  const ImageGeometry& g = m.volume()->geometry();
+  double loU = 1e300, hiU = -1e300, loV = 1e300, hiV = -1e300;
+  for (const Vec3& c : g.worldCorners()) {
+    loU = std::min(loU, dot(c, f.right));
+    hiU = std::max(hiU, dot(c, f.right));
+    loV = std::min(loV, dot(c, f.down));
+    hiV = std::max(hiV, dot(c, f.down));
+  }
+  // Add half a voxel on each side so edge voxels are fully shown.
+  const double margin = 0.5 * std::max({g.spacing[0], g.spacing[1], g.spacing[2]});
+  const double extU = hiU - loU + 2 * margin, extV = hiV - loV + 2 * margin;
+  const double fit = std::min(size.width() / extU, size.height() / extV);
+  f.pixelsPerMm = std::max(1e-6, fit * cam.zoomFactor);
+  f.centerU = (loU + hiU) / 2 + cam.panU;
+  f.centerV = (loV + hiV) / 2 + cam.panV;
+  return f;
+}
+
+QImage SliceRenderer::renderSlice(const Volume& v, const SliceFrame& f, const WindowLevel& wl,
+                                  bool linear) {
+  const int W = f.size.width(), H = f.size.height();
+  QImage img(std::max(W, 1), std::max(H, 1), QImage::Format_RGB32);
+  img.fill(Qt::black);
+  if (W <= 0 || H <= 0 || !v.data()) return img;
+  const ImageGeometry& g = v.geometry();
+  // Continuous index of the centre of pixel (0,0) and its increments along screen x and y.
+  const Vec3 i0 = g.worldToIndex(f.screenToWorld({0.5, 0.5}));
+  const Vec3 ix = g.worldToIndex(f.screenToWorld({1.5, 0.5}));
+  const Vec3 iy = g.worldToIndex(f.screenToWorld({0.5, 1.5}));
+  const Vec3 dx{ix[0] - i0[0], ix[1] - i0[1], ix[2] - i0[2]};
+  const Vec3 dy{iy[0] - i0[0], iy[1] - i0[1], iy[2] - i0[2]};
+  const double lo = wl.level - wl.window / 2, scale = 255.0 / wl.window;
+  for (int y = 0; y < H; ++y) {
+    auto* line = reinterpret_cast<QRgb*>(img.scanLine(y));
+    Vec3 idx{i0[0] + y * dy[0], i0[1] + y * dy[1], i0[2] + y * dy[2]};
+    for (int x = 0; x < W; ++x, idx[0] += dx[0], idx[1] += dx[1], idx[2] += dx[2]) {
+      if (!g.containsContinuous(idx)) continue;
+      const double val = linear ? v.sampleLinear(idx, 0) : v.sampleNearest(idx, 0);
+      const int grey = static_cast<int>(std::clamp((val - lo) * scale, 0.0, 255.0));
+      line[x] = qRgb(grey, grey, grey);
+    }
+  }
+  return img;
+}
+
+double SliceRenderer::sliceStep(const Volume& v, SliceOrientation o) {
+  Vec3 r, d, n;
+  basis(o, r, d, n);
+  const ImageGeometry& g = v.geometry();
+  int best = 0;
+  double bestDot = -1;
+  for (int c = 0; c < 3; ++c) {
+    const double a = std::abs(dot(g.axisDirection(c), n));
+    if (a > bestDot) {
+      bestDot = a;
+      best = c;
+    }
+  }
+  return g.spacing[best] * std::max(bestDot, 1e-3);
+}
+
+std::pair<int, int> SliceRenderer::sliceNumber(const Volume& v, SliceOrientation o,
+                                               const Vec3& world) {
+  Vec3 r, d, n;
+  basis(o, r, d, n);
+  const ImageGeometry& g = v.geometry();
+  int axis = 0;
+  double bestDot = -1;
+  for (int c = 0; c < 3; ++c) {
+    const double a = std::abs(dot(g.axisDirection(c), n));
+    if (a > bestDot) {
+      bestDot = a;
+      axis = c;
+    }
+  }
+  const Vec3 idx = g.worldToIndex(world);
+  const int count = static_cast<int>(g.dimensions[axis]);
+  const int k = std::clamp(static_cast<int>(std::lround(idx[axis])), 0, count - 1);
+  return {k + 1, count};
+}
+
+void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceViewerModel& m,
+                                 SliceOrientation o) {
+  if (!m.volume()) return;
+  const QPointF c = f.worldToScreen(m.crosshair());
+  const int W = f.size.width(), H = f.size.height();
+  const double gap = 8;
+  p.setRenderHint(QPainter::Antialiasing, false);
+  // The vertical line is the plane whose normal is `right`, the horizontal one the plane whose
+  // normal is `down`: colour them like the views that show those planes.
+  auto colorOfNormal = [](const Vec3& n) {
+    if (std::abs(n[2]) > 0.5) return orientationColor(SliceOrientation::Axial);
+    if (std::abs(n[1]) > 0.5) return orientationColor(SliceOrientation::Coronal);
+    return orientationColor(SliceOrientation::Sagittal);
+  };
+  p.setPen(QPen(colorOfNormal(f.right), 1));
+  p.drawLine(QPointF(c.x(), 0), QPointF(c.x(), c.y() - gap));
+  p.drawLine(QPointF(c.x(), c.y() + gap), QPointF(c.x(), H));
+  p.setPen(QPen(colorOfNormal(f.down), 1));
+  p.drawLine(QPointF(0, c.y()), QPointF(c.x() - gap, c.y()));
+  p.drawLine(QPointF(c.x() + gap, c.y()), QPointF(W, c.y()));
+
+  // Orientation labels at the edge midpoints.
+  static const char* posLabel[3] = {"L", "P", "S"};
+  static const char* negLabel[3] = {"R", "A", "I"};
+  auto label = [&](const Vec3& dir, bool positive) {
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::abs(dir[a]) > std::abs(dir[axis])) axis = a;
+    const bool pos = (dir[axis] > 0) == positive;
+    return QString::fromLatin1(pos ? posLabel[axis] : negLabel[axis]);
+  };
+  QFont font = p.font();
+  font.setPixelSize(14);
+  font.setBold(true);
+  p.setFont(font);
+  p.setPen(QColor(255, 220, 120));
+  const QFontMetrics fm(font);
+  p.drawText(QPointF(6, H / 2.0 + fm.ascent() / 2.0), label(f.right, false));
+  const QString rightText = label(f.right, true);
+  p.drawText(QPointF(W - 6 - fm.horizontalAdvance(rightText), H / 2.0 + fm.ascent() / 2.0),
+             rightText);
+  const QString topText = label(f.down, false);
+  p.drawText(QPointF(W / 2.0 - fm.horizontalAdvance(topText) / 2.0, fm.ascent() + 4), topText);
+  const QString bottomText = label(f.down, true);
+  p.drawText(QPointF(W / 2.0 - fm.horizontalAdvance(bottomText) / 2.0, H - 6), bottomText);
+
+  // Slice and window text.
+  font.setBold(false);
+  font.setPixelSize(12);
+  p.setFont(font);
+  const QFontMetrics fm2(font);
+  const auto [k, count] = sliceNumber(*m.volume(), o, m.crosshair());
+  p.setPen(orientationColor(o));
+  p.drawText(QPointF(6, 18 + fm2.ascent() - 12),
+             QString("%1  %2/%3  %4 mm")
+                 .arg(orientationName(o))
+                 .arg(k)
+                 .arg(count)
+                 .arg(f.slice, 0, 'f', 1));
+  p.setPen(QColor(200, 200, 200));
+  const WindowLevel& wl = m.windowLevel();
+  p.drawText(QPointF(6, H - 6), QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
+}
+
+}  // namespace viren

@@ -1,0 +1,171 @@
+#include "viren/ui/SliceView.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+#include <cmath>
+
+#include "viren/core/Volume.h"
+#include "viren/ui/SliceViewerModel.h"
+#include "viren/ui/UiModuleInterface.h"
+
+namespace viren {
+
+SliceView::SliceView(SliceViewerModel& model, SliceOrientation o, QWidget* parent)
+    : QWidget(parent), model_(model), orientation_(o) {
+  setObjectName(orientationName(o) + "View");
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  connect(&model_, &SliceViewerModel::volumeChanged, this, [this] {
+    camera_ = {};
+    invalidate();
+  });
+  connect(&model_, &SliceViewerModel::crosshairChanged, this, &SliceView::invalidate);
+  connect(&model_, &SliceViewerModel::windowLevelChanged, this, &SliceView::invalidate);
+  connect(&model_, &SliceViewerModel::displayChanged, this, &SliceView::invalidate);
+}
+
+void SliceView::setCamera(const SliceCamera& c) {
+  camera_ = c;
+  camera_.zoomFactor = std::clamp(camera_.zoomFactor, 0.05, 50.0);
+  invalidate();
+}
+
+void SliceView::resetCamera() { setCamera({}); }
+
+SliceFrame SliceView::frame() const {
+  return SliceRenderer::frame(model_, orientation_, camera_, size());
+}
+
+void SliceView::invalidate() {
+  cacheValid_ = false;
+  update();
+}
+
+void SliceView::resizeEvent(QResizeEvent*) { invalidate(); }
+
+void SliceView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  if (!model_.volume()) {
+    p.fillRect(rect(), QColor(20, 20, 24));
+    p.setPen(QColor(150, 150, 150));
+    p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap,
+               orientationName(orientation_) +
+                   "\n\nNo study loaded.\nFile > Open, or drop a file or DICOM folder here.");
+    return;
+  }
+  const SliceFrame f = frame();
+  if (!cacheValid_ || cache_.size() != size()) {
+    cache_ = SliceRenderer::renderSlice(*model_.volume(), f, model_.windowLevel(),
+                                        model_.linearInterpolation());
+    cacheValid_ = true;
+  }
+  p.drawImage(0, 0, cache_);
+  SliceRenderer::drawOverlays(p, f, model_, orientation_);
+  if (model_.activeTool()) model_.activeTool()->paint(*this, p);
+  if (hasFocus()) {
+    p.setPen(QPen(SliceRenderer::orientationColor(orientation_), 2));
+    p.drawRect(rect().adjusted(1, 1, -1, -1));
+  }
+}
+
+void SliceView::stepSlices(int steps) {
+  if (!model_.volume() || steps == 0) return;
+  const SliceFrame f = frame();
+  const double step = SliceRenderer::sliceStep(*model_.volume(), orientation_);
+  Vec3 c = model_.crosshair();
+  for (int a = 0; a < 3; ++a) c[a] += steps * step * f.normal[a];
+  model_.setCrosshair(c);
+}
+
+void SliceView::wheelEvent(QWheelEvent* e) {
+  const double notches = e->angleDelta().y() / 120.0 + wheelRemainder_;
+  const int whole = static_cast<int>(notches);
+  wheelRemainder_ = notches - whole;
+  if (e->modifiers() & Qt::ControlModifier) {
+    camera_.zoomFactor = std::clamp(camera_.zoomFactor * std::pow(1.15, notches), 0.05, 50.0);
+    wheelRemainder_ = 0;
+    invalidate();
+  } else {
+    stepSlices(whole);
+  }
+  e->accept();
+}
+
+void SliceView::mousePressEvent(QMouseEvent* e) {
+  lastPos_ = e->pos();
+  setFocus();
+  if (e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier) &&
+      model_.activeTool() && model_.activeTool()->mousePress(*this, e)) {
+    drag_ = Drag::Tool;
+    return;
+  }
+  if (e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier)) {
+    drag_ = Drag::Crosshair;
+    if (model_.volume()) model_.setCrosshair(frame().screenToWorld(e->pos()));
+  } else if (e->button() == Qt::RightButton) {
+    drag_ = Drag::WindowLevel;
+  } else if (e->button() == Qt::MiddleButton || e->button() == Qt::LeftButton) {
+    drag_ = Drag::Pan;
+  }
+}
+
+void SliceView::mouseMoveEvent(QMouseEvent* e) {
+  const QPoint d = e->pos() - lastPos_;
+  lastPos_ = e->pos();
+  switch (drag_) {
+    case Drag::Tool:
+      if (model_.activeTool()) model_.activeTool()->mouseMove(*this, e);
+      break;
+    case Drag::Crosshair:
+      if (model_.volume()) model_.setCrosshair(frame().screenToWorld(e->pos()));
+      break;
+    case Drag::WindowLevel: {
+      WindowLevel wl = model_.windowLevel();
+      const double k = std::max(1.0, wl.window / 200.0);  // faster for wide windows
+      wl.window = std::max(1.0, wl.window + d.x() * k);
+      wl.level -= d.y() * k;
+      model_.setWindowLevel(wl);
+      break;
+    }
+    case Drag::Pan: {
+      const double ppm = frame().pixelsPerMm;
+      camera_.panU -= d.x() / ppm;
+      camera_.panV -= d.y() / ppm;
+      invalidate();
+      break;
+    }
+    case Drag::None: break;
+  }
+  if (model_.volume()) {
+    const Vec3 w = frame().screenToWorld(e->pos());
+    emit cursorMoved(w, model_.volume()->geometry().containsContinuous(
+                            model_.volume()->geometry().worldToIndex(w)));
+  }
+}
+
+void SliceView::mouseReleaseEvent(QMouseEvent* e) {
+  if (drag_ == Drag::Tool && model_.activeTool()) model_.activeTool()->mouseRelease(*this, e);
+  drag_ = Drag::None;
+}
+
+void SliceView::leaveEvent(QEvent*) { emit cursorLeft(); }
+
+void SliceView::keyPressEvent(QKeyEvent* e) {
+  switch (e->key()) {
+    case Qt::Key_Up: stepSlices(1); break;
+    case Qt::Key_Down: stepSlices(-1); break;
+    case Qt::Key_PageUp: stepSlices(10); break;
+    case Qt::Key_PageDown: stepSlices(-10); break;
+    case Qt::Key_Plus:
+    case Qt::Key_Equal: setCamera({camera_.zoomFactor * 1.25, camera_.panU, camera_.panV}); break;
+    case Qt::Key_Minus: setCamera({camera_.zoomFactor / 1.25, camera_.panU, camera_.panV}); break;
+    case Qt::Key_Home: resetCamera(); break;
+    default: QWidget::keyPressEvent(e); return;
+  }
+  e->accept();
+}
+
+}  // namespace viren

@@ -1,0 +1,63 @@
+#include "viren/ui/SliceViewerModel.h"
+
+#include <algorithm>
+
+#include "viren/core/Volume.h"
+
+namespace viren {
+
+SliceViewerModel::SliceViewerModel(QObject* parent) : QObject(parent) {
+  qRegisterMetaType<viren::Vec3>("viren::Vec3");
+}
+
+void SliceViewerModel::setVolume(std::shared_ptr<const Volume> v, bool keepView) {
+  const bool sameGrid = volume_ && v && volume_->geometry() == v->geometry();
+  volume_ = std::move(v);
+  if (volume_ && !(keepView && sameGrid)) {
+    crosshair_ = volume_->geometry().worldCenter();
+    wl_ = defaultWindowLevel(*volume_);
+  }
+  emit volumeChanged();
+  emit crosshairChanged(crosshair_);
+  emit windowLevelChanged();
+}
+
+void SliceViewerModel::setCrosshair(const Vec3& world) {
+  Vec3 p = world;
+  if (volume_) {
+    // Clamp to the world bounding box of the voxel centres.
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const Vec3& c : volume_->geometry().worldCorners())
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], c[a]);
+        hi[a] = std::max(hi[a], c[a]);
+      }
+    for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], lo[a], hi[a]);
+  }
+  if (p == crosshair_) return;
+  crosshair_ = p;
+  emit crosshairChanged(crosshair_);
+}
+
+void SliceViewerModel::setWindowLevel(const WindowLevel& wl) {
+  WindowLevel w = wl;
+  w.window = std::max(w.window, 1e-3);
+  if (w == wl_) return;
+  wl_ = w;
+  emit windowLevelChanged();
+}
+
+void SliceViewerModel::setActiveTool(SliceTool* tool) {
+  if (tool == tool_) return;
+  tool_ = tool;
+  emit activeToolChanged();
+  emit displayChanged();
+}
+
+void SliceViewerModel::setLinearInterpolation(bool on) {
+  if (on == linear_) return;
+  linear_ = on;
+  emit displayChanged();
+}
+
+}  // namespace viren

@@ -1,0 +1,41 @@
+#include "viren/ui/WindowLevel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "viren/core/Volume.h"
+
+namespace viren {
+
+const std::vector<WindowLevelPreset>& ctWindowPresets() {
+  static const std::vector<WindowLevelPreset> presets = {
+      {"Soft tissue", {400, 40}, "F1"},
+      {"Lung", {1500, -600}, "F2"},
+      {"Bone", {2000, 400}, "F3"},
+      {"Air / lumen", {1000, -500}, "F4"},
+      {"Brain", {80, 40}, "F5"},
+  };
+  return presets;
+}
+
+WindowLevel defaultWindowLevel(const Volume& v) {
+  const auto [mn, mx] = v.range();
+  const bool ctLike = v.metadata().modality == "CT" || (mn <= -900 && mx >= 200 && mx < 5000);
+  if (ctLike) return ctWindowPresets()[0].wl;
+  // Percentiles from a strided sample of the voxels (fast on big volumes).
+  const std::int64_t n = v.geometry().voxelCount();
+  const std::int64_t stride = std::max<std::int64_t>(1, n / 200000);
+  std::vector<double> s;
+  s.reserve(static_cast<std::size_t>(n / stride + 1));
+  dispatchScalar(v.scalarType(), const_cast<void*>(v.data()), [&](auto* p) {
+    for (std::int64_t i = 0; i < n; i += stride) s.push_back(static_cast<double>(p[i]));
+  });
+  if (s.empty()) return {1, 0};
+  std::sort(s.begin(), s.end());
+  const double lo = s[s.size() / 100], hi = s[s.size() - 1 - s.size() / 100];
+  const double w = std::max(hi - lo, 1e-6);
+  return {w, (hi + lo) / 2};
+}
+
+}  // namespace viren
