@@ -10,7 +10,8 @@ function(viren_add_plugin)
   set_target_properties(${target} PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${VIREN_PLUGIN_OUTPUT_DIR}
     OUTPUT_NAME viren_${P_NAME}
-    PREFIX "lib")
+    PREFIX "lib"
+    INSTALL_RPATH "$ORIGIN/../..")
   install(TARGETS ${target} LIBRARY DESTINATION ${VIREN_PLUGIN_INSTALL_DIR})
   set_property(GLOBAL APPEND PROPERTY VIREN_PLUGINS ${target})
 endfunction()
