@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <limits>
 
 #include <vtkImageData.h>
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
+#include <sys/mman.h>
+
+#include <vtkDataArray.h>
 #include <vtkPointData.h>
 #include <vtkType.h>
 
@@ -73,6 +78,33 @@ ScalarType fromVtkScalarType(int vtkType) {
   throw Error("unsupported voxel type (VTK type " + std::to_string(vtkType) + ")");
 }
 
+namespace {
+/// Allocates zeroed voxel memory. Large buffers are 2 MiB aligned and marked for transparent huge
+/// pages: first-touch page faults dominate loading a CT on virtual machines (measured: 400 ms of
+/// a 500 ms DICOM load for 100 MB with 4 KiB pages).
+vtkSmartPointer<vtkDataArray> allocateScalars(ScalarType type, std::int64_t count) {
+  vtkSmartPointer<vtkDataArray> array;
+  array.TakeReference(vtkDataArray::CreateDataArray(toVtkScalarType(type)));
+  array->SetNumberOfComponents(1);
+  const std::size_t bytes = static_cast<std::size_t>(count) * scalarTypeSize(type);
+  constexpr std::size_t kHuge = std::size_t(2) << 20;
+  if (bytes < 4 * kHuge) {
+    array->SetNumberOfTuples(count);
+    std::memset(array->GetVoidPointer(0), 0, bytes);
+    return array;
+  }
+  void* mem = nullptr;
+  const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+  if (posix_memalign(&mem, kHuge, rounded) != 0 || !mem) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  madvise(mem, rounded, MADV_HUGEPAGE);
+#endif
+  std::memset(mem, 0, bytes);
+  array->SetVoidArray(mem, count, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  return array;
+}
+}  // namespace
+
 Volume::Volume() : image_(vtkSmartPointer<vtkImageData>::New()) {}
 
 Volume::Volume(const ImageGeometry& geometry, ScalarType type)
@@ -81,8 +113,7 @@ Volume::Volume(const ImageGeometry& geometry, ScalarType type)
   image_->SetDimensions(static_cast<int>(geometry.dimensions[0]),
                         static_cast<int>(geometry.dimensions[1]),
                         static_cast<int>(geometry.dimensions[2]));
-  image_->AllocateScalars(toVtkScalarType(type), 1);
-  std::memset(image_->GetScalarPointer(), 0, byteSize());
+  image_->GetPointData()->SetScalars(allocateScalars(type, geometry.voxelCount()));
   syncImageGeometry();
 }
 
