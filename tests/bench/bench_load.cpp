@@ -1,0 +1,227 @@
+// Load benchmarks: a 512 x 512 x 400 int16 CT-like volume from NRRD (raw and gzip), a
+// 512 x 512 x 200 uncompressed int16 DICOM series (one and several decoding threads), and the
+// real JPEG-2000 series of ../shared/data when present.
+//
+// The input files are generated once and cached in /tmp/viren_bench ($VIREN_BENCH_DIR): about
+// 200 MB of raw NRRD, a smaller gzip NRRD and 100 MB of DICOM (200 files of 512 KB).
+// Reported: time per load (wall clock; the DICOM reader decodes on several threads), bytes per
+// second of voxels delivered (SetBytesProcessed) and slices per second (SetItemsProcessed).
+
+#include <benchmark/benchmark.h>
+#include <gdcmDataElement.h>
+#include <gdcmDataSet.h>
+#include <gdcmFile.h>
+#include <gdcmImage.h>
+#include <gdcmImageWriter.h>
+#include <gdcmPhotometricInterpretation.h>
+#include <gdcmPixelFormat.h>
+#include <gdcmTag.h>
+#include <gdcmTrace.h>
+#include <gdcmTransferSyntax.h>
+#include <gdcmVR.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "TestData.h"
+#include "logic/DicomSeriesReader.h"
+#include "logic/NrrdFormat.h"
+#include "viren/core/Progress.h"
+#include "viren/core/Volume.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path cacheDir() {
+  if (const char* env = std::getenv("VIREN_BENCH_DIR")) return env;
+  return "/tmp/viren_bench";
+}
+
+/// A CT-like slice in HU: air outside an elliptic body of soft tissue with noise, a spine-like
+/// bright disc and a dark airway, so that compression behaves roughly like real CT.
+void ctSlice(std::int16_t* out, int nx, int ny, int k, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 15.0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double x = (i - nx / 2.0) / (nx * 0.42), y = (j - ny / 2.0) / (ny * 0.32);
+      double hu = -1000.0;
+      if (x * x + y * y < 1.0) {
+        hu = 40.0;
+        const double sx = (i - nx / 2.0), sy = (j - ny * 0.72);
+        if (sx * sx + sy * sy < 900) hu = 700.0;
+        const double ax = (i - nx / 2.0 - 10 * std::sin(k * 0.02)), ay = (j - ny * 0.4);
+        if (ax * ax + ay * ay < 150) hu = -950.0;
+      }
+      out[j * nx + i] = static_cast<std::int16_t>(std::lround(hu + noise(rng)));
+    }
+}
+
+constexpr int kNx = 512, kNy = 512, kNzNrrd = 400, kNzDicom = 200;
+
+std::string ensureNrrd(bool gzip) {
+  const fs::path dir = cacheDir();
+  fs::create_directories(dir);
+  const fs::path file = dir / (std::string("ct_512x512x400_") + (gzip ? "gzip" : "raw") + ".nrrd");
+  const fs::path done = fs::path(file.string() + ".complete");
+  if (fs::exists(done) && fs::exists(file)) return file.string();
+  std::cerr << "generating " << file << " (once)\n";
+  viren::ImageGeometry g;
+  g.dimensions = {kNx, kNy, kNzNrrd};
+  g.spacing = {0.78, 0.78, 1.0};
+  g.origin = {-200, -200, -300};
+  viren::Volume v(g, viren::ScalarType::Int16);
+  std::mt19937 rng(42);
+  auto* p = v.dataAs<std::int16_t>();
+  for (int k = 0; k < kNzNrrd; ++k) ctSlice(p + std::size_t(k) * kNx * kNy, kNx, kNy, k, rng);
+  viren::io::NrrdWriter(gzip).write(v, file.string(), viren::nullProgress().range());
+  std::ofstream(done) << "ok\n";
+  return file.string();
+}
+
+void setString(gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e, gdcm::VR::VRType vr,
+               std::string value) {
+  if (value.size() % 2) value.push_back(vr == gdcm::VR::UI ? '\0' : ' ');
+  gdcm::DataElement de(gdcm::Tag(g, e));
+  de.SetVR(vr);
+  de.SetByteValue(value.data(), static_cast<std::uint32_t>(value.size()));
+  ds.Replace(de);
+}
+
+std::string ensureDicom() {
+  const fs::path dir = cacheDir() / "dicom_512x512x200_uncompressed";
+  const fs::path done = cacheDir() / "dicom_512x512x200_uncompressed.complete";
+  if (fs::exists(done) && fs::is_directory(dir)) return dir.string();
+  std::cerr << "generating " << dir << " (once)\n";
+  gdcm::Trace::WarningOff();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::mt19937 rng(43);
+  std::vector<std::int16_t> hu(std::size_t(kNx) * kNy), stored(hu.size());
+  for (int k = 0; k < kNzDicom; ++k) {
+    ctSlice(hu.data(), kNx, kNy, k, rng);
+    for (std::size_t q = 0; q < hu.size(); ++q) stored[q] = static_cast<std::int16_t>(hu[q] + 1024);
+    gdcm::ImageWriter writer;
+    gdcm::Image& img = writer.GetImage();
+    img.SetNumberOfDimensions(2);
+    img.SetDimension(0, kNx);
+    img.SetDimension(1, kNy);
+    img.SetPixelFormat(gdcm::PixelFormat(gdcm::PixelFormat::INT16));
+    img.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+    img.SetOrigin(0, -200.0);
+    img.SetOrigin(1, -200.0);
+    img.SetOrigin(2, -300.0 + 1.0 * k);
+    const double dc[6] = {1, 0, 0, 0, 1, 0};
+    img.SetDirectionCosines(dc);
+    img.SetSpacing(0, 0.78);
+    img.SetSpacing(1, 0.78);
+    img.SetIntercept(-1024);
+    img.SetSlope(1);
+    gdcm::DataElement pixels(gdcm::Tag(0x7FE0, 0x0010));
+    pixels.SetByteValue(reinterpret_cast<const char*>(stored.data()),
+                        static_cast<std::uint32_t>(stored.size() * 2));
+    img.SetDataElement(pixels);
+    img.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+    gdcm::DataSet& ds = writer.GetFile().GetDataSet();
+    setString(ds, 0x0008, 0x0016, gdcm::VR::UI, "1.2.840.10008.5.1.4.1.1.2");
+    setString(ds, 0x0008, 0x0060, gdcm::VR::CS, "CT");
+    setString(ds, 0x0008, 0x103E, gdcm::VR::LO, "bench 512x512x200");
+    setString(ds, 0x0020, 0x000D, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.2");
+    setString(ds, 0x0020, 0x000E, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.2.1");
+    setString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
+    writer.SetFileName((dir / ("IM" + std::to_string(100000 + k))).string().c_str());
+    if (!writer.Write()) {
+      std::cerr << "cannot write the benchmark DICOM series in " << dir << "\n";
+      std::exit(1);
+    }
+  }
+  std::ofstream(done) << "ok\n";
+  return dir.string();
+}
+
+/// What one load delivered (kept small: the volume itself is released every iteration).
+struct Loaded {
+  std::size_t bytes = 0;
+  std::array<std::int64_t, 3> dims{0, 0, 0};
+  std::string type;
+  void take(const viren::Volume& v) {
+    bytes = v.byteSize();
+    dims = v.geometry().dimensions;
+    type = viren::scalarTypeName(v.scalarType());
+  }
+};
+
+void report(benchmark::State& state, const Loaded& l) {
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(l.bytes));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * l.dims[2]);
+  state.counters["MB_per_load"] = static_cast<double>(l.bytes) / 1e6;
+  state.SetLabel(std::to_string(l.dims[0]) + "x" + std::to_string(l.dims[1]) + "x" +
+                 std::to_string(l.dims[2]) + " " + l.type);
+}
+
+void BM_LoadNrrd(benchmark::State& state, bool gzip) {
+  const std::string path = ensureNrrd(gzip);
+  viren::io::NrrdReader reader;
+  Loaded last;
+  for (auto _ : state) {
+    viren::Volume v = reader.read(path, viren::nullProgress().range());
+    benchmark::DoNotOptimize(v.data());
+    last.take(v);
+  }
+  report(state, last);
+}
+
+void BM_LoadDicomUncompressed(benchmark::State& state) {
+  const std::string dir = ensureDicom();
+  viren::io::DicomSeriesReader reader;
+  if (state.range(0) > 0) reader.setMaxThreads(static_cast<unsigned>(state.range(0)));
+  state.counters["threads"] = reader.maxThreads();
+  Loaded last;
+  for (auto _ : state) {
+    viren::Volume v = reader.read(dir, viren::nullProgress().range());
+    benchmark::DoNotOptimize(v.data());
+    last.take(v);
+  }
+  report(state, last);
+}
+
+void BM_LoadDicomJpeg2000Real(benchmark::State& state) {
+  const auto dir = viren::test::sharedData("dicom_jpeg2000_series");
+  if (dir.empty()) {
+    state.SkipWithError("../shared/data/dicom_jpeg2000_series not found");
+    return;
+  }
+  viren::io::DicomSeriesReader reader;
+  if (state.range(0) > 0) reader.setMaxThreads(static_cast<unsigned>(state.range(0)));
+  state.counters["threads"] = reader.maxThreads();
+  Loaded last;
+  for (auto _ : state) {
+    viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
+    benchmark::DoNotOptimize(v.data());
+    last.take(v);
+  }
+  report(state, last);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_LoadNrrd, raw_512x512x400_int16, false)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_LoadNrrd, gzip_512x512x400_int16, true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// Argument: decoding threads (0 = the reader's default: hardware concurrency, at most 4).
+BENCHMARK(BM_LoadDicomUncompressed)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadDicomJpeg2000Real)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
