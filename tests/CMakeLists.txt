@@ -22,6 +22,9 @@ target_compile_definitions(viren_core_tests PRIVATE
 viren_unit_tests(viren_io_tests unit/io viren_io_logic viren_core gdcmMSFF gdcmDSED gdcmCommon
   ZLIB::ZLIB VTK::IOXML)
 
+viren_unit_tests(viren_cli_tests unit/cli Qt5::Core)
+add_dependencies(viren_cli_tests viren-cli)
+
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(bench_srcs)
@@ -46,3 +49,11 @@ if(VIREN_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(gui)
+
+# A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
+# absent): proves the benchmark binary works; its figures are printed, never asserted.
+if(TARGET viren_benchmarks)
+  add_test(NAME bench.smoke COMMAND viren_benchmarks --benchmark_filter=Jpeg2000Real/0
+           --benchmark_min_time=0.01)
+  set_tests_properties(bench.smoke PROPERTIES LABELS bench TIMEOUT 300)
+endif()

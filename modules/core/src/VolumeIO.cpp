@@ -54,6 +54,14 @@ Volume readVolume(const ReaderRegistry& readers, const std::string& path,
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError("no such file or folder: " + path);
   const VolumeReader* reader = findReader(readers, path);
+  if (!reader && std::filesystem::is_directory(path, ec)) {
+    std::size_t files = 0;
+    for (auto it = std::filesystem::recursive_directory_iterator(path, ec);
+         it != std::filesystem::recursive_directory_iterator() && files < 100000; it.increment(ec))
+      files += it->is_regular_file(ec);
+    throw IoError("no DICOM files found in " + path + " (the folder holds " +
+                  std::to_string(files) + " files, none of them DICOM)");
+  }
   if (!reader) {
     std::string formats;
     for (auto* r : readers.all()) formats += (formats.empty() ? "" : ", ") + r->formatName();
