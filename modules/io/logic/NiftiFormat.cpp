@@ -1,0 +1,627 @@
+#include "logic/NiftiFormat.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "logic/IoUtil.h"
+#include "viren/core/Error.h"
+
+namespace viren::io {
+
+namespace {
+
+constexpr const char* kFormat = "NIfTI";
+constexpr int kNifti1HeaderSize = 348;
+constexpr int kNifti2HeaderSize = 540;
+
+/// The fields of a NIfTI-1 or NIfTI-2 header VirEn uses, widened to common types.
+struct NiftiHeader {
+  int version = 1;
+  bool swap = false;  ///< header (and data) byte order differs from the host's
+  bool pair = false;  ///< "ni1"/"ni2": the voxels are in a separate .img file
+  std::array<std::int64_t, 8> dim{};
+  int datatype = 0;
+  int bitpix = 0;
+  std::array<double, 8> pixdim{};
+  double voxOffset = 0;
+  double slope = 0, inter = 0;
+  int xyztUnits = 0;
+  int qformCode = 0, sformCode = 0;
+  double qb = 0, qc = 0, qd = 0, qx = 0, qy = 0, qz = 0;
+  std::array<double, 12> srow{};
+  std::string descrip, auxFile, intentName;
+  int intentCode = 0;
+};
+
+std::string cString(std::string_view bytes, std::size_t offset, std::size_t n) {
+  std::string s(bytes.substr(offset, n));
+  const auto nul = s.find('\0');
+  if (nul != std::string::npos) s.resize(nul);
+  // Keep printable text only.
+  std::string out;
+  for (char c : s) out += (static_cast<unsigned char>(c) >= 32 && c != 127) ? c : ' ';
+  return trim(out);
+}
+
+/// Which header the first 4 bytes announce: {version, swap}, or nullopt.
+std::optional<std::pair<int, bool>> sniffVersion(std::string_view bytes) {
+  if (bytes.size() < 4) return std::nullopt;
+  std::int32_t n;
+  std::memcpy(&n, bytes.data(), 4);
+  std::int32_t swapped = n;
+  swapBytes(&swapped, 1, 4);
+  if (n == kNifti1HeaderSize) return std::make_pair(1, false);
+  if (swapped == kNifti1HeaderSize) return std::make_pair(1, true);
+  if (n == kNifti2HeaderSize) return std::make_pair(2, false);
+  if (swapped == kNifti2HeaderSize) return std::make_pair(2, true);
+  return std::nullopt;
+}
+
+NiftiHeader parseHeader(std::string_view b) {
+  const auto version = sniffVersion(b);
+  if (!version)
+    throw IoError("not a NIfTI file: the header does not start with sizeof_hdr 348 or 540");
+  NiftiHeader h;
+  h.version = version->first;
+  h.swap = version->second;
+  const bool s = h.swap;
+  if (h.version == 1) {
+    if (b.size() < kNifti1HeaderSize)
+      throw IoError("NIfTI-1 header is truncated: " + std::to_string(b.size()) + " of 348 bytes");
+    const std::string magic(b.substr(344, 4));
+    if (magic == std::string("n+1\0", 4)) {
+      h.pair = false;
+    } else if (magic == std::string("ni1\0", 4)) {
+      h.pair = true;
+    } else {
+      throw IoError(
+          "NIfTI-1 header has no NIfTI magic ('n+1' or 'ni1'): an Analyze 7.5 file "
+          "or corrupt; not supported");
+    }
+    for (int i = 0; i < 8; ++i) h.dim[i] = readValue<std::int16_t>(b, 40 + 2 * i, s);
+    h.datatype = readValue<std::int16_t>(b, 70, s);
+    h.bitpix = readValue<std::int16_t>(b, 72, s);
+    for (int i = 0; i < 8; ++i) h.pixdim[i] = readValue<float>(b, 76 + 4 * i, s);
+    h.voxOffset = readValue<float>(b, 108, s);
+    h.slope = readValue<float>(b, 112, s);
+    h.inter = readValue<float>(b, 116, s);
+    h.xyztUnits = static_cast<unsigned char>(b[123]);
+    h.descrip = cString(b, 148, 80);
+    h.auxFile = cString(b, 228, 24);
+    h.qformCode = readValue<std::int16_t>(b, 252, s);
+    h.sformCode = readValue<std::int16_t>(b, 254, s);
+    h.qb = readValue<float>(b, 256, s);
+    h.qc = readValue<float>(b, 260, s);
+    h.qd = readValue<float>(b, 264, s);
+    h.qx = readValue<float>(b, 268, s);
+    h.qy = readValue<float>(b, 272, s);
+    h.qz = readValue<float>(b, 276, s);
+    for (int i = 0; i < 12; ++i) h.srow[i] = readValue<float>(b, 280 + 4 * i, s);
+    h.intentCode = readValue<std::int16_t>(b, 68, s);
+    h.intentName = cString(b, 328, 16);
+  } else {
+    if (b.size() < kNifti2HeaderSize)
+      throw IoError("NIfTI-2 header is truncated: " + std::to_string(b.size()) + " of 540 bytes");
+    const std::string magic(b.substr(4, 4));
+    if (magic == std::string("n+2\0", 4)) {
+      h.pair = false;
+    } else if (magic == std::string("ni2\0", 4)) {
+      h.pair = true;
+    } else {
+      throw IoError("NIfTI-2 header has no NIfTI magic ('n+2' or 'ni2')");
+    }
+    h.datatype = readValue<std::int16_t>(b, 12, s);
+    h.bitpix = readValue<std::int16_t>(b, 14, s);
+    for (int i = 0; i < 8; ++i) h.dim[i] = readValue<std::int64_t>(b, 16 + 8 * i, s);
+    for (int i = 0; i < 8; ++i) h.pixdim[i] = readValue<double>(b, 104 + 8 * i, s);
+    h.voxOffset = static_cast<double>(readValue<std::int64_t>(b, 168, s));
+    h.slope = readValue<double>(b, 176, s);
+    h.inter = readValue<double>(b, 184, s);
+    h.descrip = cString(b, 240, 80);
+    h.auxFile = cString(b, 320, 24);
+    h.qformCode = readValue<std::int32_t>(b, 344, s);
+    h.sformCode = readValue<std::int32_t>(b, 348, s);
+    h.qb = readValue<double>(b, 352, s);
+    h.qc = readValue<double>(b, 360, s);
+    h.qd = readValue<double>(b, 368, s);
+    h.qx = readValue<double>(b, 376, s);
+    h.qy = readValue<double>(b, 384, s);
+    h.qz = readValue<double>(b, 392, s);
+    for (int i = 0; i < 12; ++i) h.srow[i] = readValue<double>(b, 400 + 8 * i, s);
+    h.xyztUnits = readValue<std::int32_t>(b, 500, s);
+    h.intentCode = readValue<std::int32_t>(b, 504, s);
+    h.intentName = cString(b, 508, 16);
+  }
+  return h;
+}
+
+std::optional<StoredType> storedTypeOf(int datatype) {
+  switch (datatype) {
+    case 2:
+      return StoredType::UInt8;
+    case 4:
+      return StoredType::Int16;
+    case 8:
+      return StoredType::Int32;
+    case 16:
+      return StoredType::Float32;
+    case 64:
+      return StoredType::Float64;
+    case 256:
+      return StoredType::Int8;
+    case 512:
+      return StoredType::UInt16;
+    case 768:
+      return StoredType::UInt32;
+    case 1024:
+      return StoredType::Int64;
+    case 1280:
+      return StoredType::UInt64;
+    default:
+      return std::nullopt;
+  }
+}
+
+std::string datatypeName(int datatype) {
+  switch (datatype) {
+    case 1:
+      return "binary (1 bit)";
+    case 32:
+      return "complex64";
+    case 128:
+      return "RGB24";
+    case 1536:
+      return "float128";
+    case 1792:
+      return "complex128";
+    case 2048:
+      return "complex256";
+    case 2304:
+      return "RGBA32";
+    default:
+      return "code " + std::to_string(datatype);
+  }
+}
+
+int niftiDatatype(ScalarType t) {
+  switch (t) {
+    case ScalarType::UInt8:
+      return 2;
+    case ScalarType::Int8:
+      return 256;
+    case ScalarType::UInt16:
+      return 512;
+    case ScalarType::Int16:
+      return 4;
+    case ScalarType::UInt32:
+      return 768;
+    case ScalarType::Int32:
+      return 8;
+    case ScalarType::Float32:
+      return 16;
+    case ScalarType::Float64:
+      return 64;
+  }
+  return 4;
+}
+
+/// 3x4 RAS affine of the qform (NIfTI method 2).
+std::array<double, 12> qformAffine(const NiftiHeader& h) {
+  double b = h.qb, c = h.qc, d = h.qd;
+  double a2 = 1.0 - (b * b + c * c + d * d);
+  double a;
+  if (a2 < 1e-7) {  // 180 degree rotation: renormalise b, c, d
+    const double n = std::sqrt(b * b + c * c + d * d);
+    if (!(n > 0)) throw IoError("NIfTI qform quaternion is invalid");
+    b /= n;
+    c /= n;
+    d /= n;
+    a = 0;
+  } else {
+    a = std::sqrt(a2);
+  }
+  const double r[9] = {
+      a * a + b * b - c * c - d * d, 2 * (b * c - a * d),           2 * (b * d + a * c),
+      2 * (b * c + a * d),           a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
+      2 * (b * d - a * c),           2 * (c * d + a * b),           a * a + d * d - c * c - b * b};
+  const double qfac = h.pixdim[0] < 0 ? -1.0 : 1.0;
+  double step[3];
+  for (int i = 0; i < 3; ++i) {
+    const double p = h.pixdim[i + 1];
+    step[i] = (std::isfinite(p) && p > 0) ? p : 1.0;
+  }
+  step[2] *= qfac;
+  std::array<double, 12> m{};
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) m[row * 4 + col] = r[row * 3 + col] * step[col];
+  m[3] = h.qx;
+  m[7] = h.qy;
+  m[11] = h.qz;
+  return m;
+}
+
+/// 3x4 RAS affine of pixdim alone (NIfTI method 1).
+std::array<double, 12> pixdimAffine(const NiftiHeader& h) {
+  std::array<double, 12> m{};
+  for (int i = 0; i < 3; ++i) {
+    const double p = std::fabs(h.pixdim[i + 1]);
+    m[i * 4 + i] = (std::isfinite(p) && p > 0) ? p : 1.0;
+  }
+  return m;
+}
+
+/// Geometry in LPS from a RAS affine; throws when the affine is unusable.
+ImageGeometry geometryFromRas(std::array<double, 12> m, const std::array<std::int64_t, 3>& dims,
+                              double unitScale, std::string* warning) {
+  for (int c = 0; c < 4; ++c) {
+    m[c] = -m[c];          // x: R -> L
+    m[4 + c] = -m[4 + c];  // y: A -> P
+  }
+  for (double& v : m) v *= unitScale;
+  ImageGeometry g = geometryFromAffine(m, dims, "NIfTI header");
+  checkAndCleanGeometry(g, "NIfTI header", warning);
+  return g;
+}
+
+struct Layout {
+  NiftiHeader header;
+  ImageGeometry geometry;
+  StoredType stored = StoredType::UInt8;
+  std::uint64_t dataOffset = 0;
+  std::uint64_t dataBytes = 0;
+  std::string geometrySource;
+  std::string warning;
+};
+
+/// Everything the header says about the voxels, checked before any allocation.
+Layout interpret(std::string_view headerBytes) {
+  Layout L;
+  L.header = parseHeader(headerBytes);
+  const NiftiHeader& h = L.header;
+
+  const auto stored = storedTypeOf(h.datatype);
+  if (!stored)
+    throw IoError("NIfTI datatype " + datatypeName(h.datatype) +
+                  " is not supported (VirEn reads scalar integer and float voxels)");
+  L.stored = *stored;
+
+  const std::int64_t ndim = h.dim[0];
+  if (ndim < 1 || ndim > 7)
+    throw IoError("NIfTI header: dim[0] is " + std::to_string(ndim) + " (must be 1 to 7)");
+  std::array<std::int64_t, 3> dims{1, 1, 1};
+  for (int i = 1; i <= ndim; ++i) {
+    if (h.dim[i] <= 0)
+      throw IoError("NIfTI header: dim[" + std::to_string(i) + "] is " + std::to_string(h.dim[i]) +
+                    "; every dimension must be at least 1");
+    if (i <= 3) {
+      dims[i - 1] = h.dim[i];
+    } else if (h.dim[i] != 1) {
+      throw IoError("NIfTI header: dim[" + std::to_string(i) + "] is " + std::to_string(h.dim[i]) +
+                    " (" + (i == 4 ? "time points" : "components") +
+                    "); VirEn reads single 3D volumes only");
+    }
+  }
+  L.dataBytes = checkDeclaredSize(dims, storedTypeSize(L.stored), -1, "NIfTI header: 'dim'");
+
+  const double minOffset = h.pair ? 0.0 : (h.version == 1 ? 352.0 : 544.0);
+  double off = h.voxOffset;
+  if (!std::isfinite(off) || off < 0 || off > 1e12)
+    throw IoError("NIfTI header: vox_offset " + formatDouble(off) + " is not a valid offset");
+  if (off < minOffset) off = minOffset;  // some writers leave it 0
+  L.dataOffset = static_cast<std::uint64_t>(std::floor(off));
+
+  double unit = 1.0;
+  switch (h.xyztUnits & 7) {
+    case 1:
+      unit = 1000.0;
+      break;  // metres
+    case 3:
+      unit = 0.001;
+      break;  // microns
+    default:
+      break;  // mm or unknown
+  }
+
+  std::string why;
+  if (h.sformCode > 0) {
+    try {
+      L.geometry = geometryFromRas(h.srow, dims, unit, &L.warning);
+      L.geometrySource = "sform";
+    } catch (const IoError& e) {
+      why = std::string("sform unusable (") + e.what() + ")";
+    }
+  }
+  if (L.geometrySource.empty() && h.qformCode > 0) {
+    try {
+      L.geometry = geometryFromRas(qformAffine(h), dims, unit, &L.warning);
+      L.geometrySource = "qform";
+    } catch (const IoError& e) {
+      why += std::string(why.empty() ? "" : "; ") + "qform unusable (" + e.what() + ")";
+    }
+  }
+  if (L.geometrySource.empty()) {
+    L.geometry = geometryFromRas(pixdimAffine(h), dims, unit, &L.warning);
+    L.geometrySource = "pixdim";
+  }
+  if (!why.empty()) L.warning += std::string(L.warning.empty() ? "" : "; ") + why;
+  return L;
+}
+
+void fillMetadata(Volume& v, const Layout& L) {
+  VolumeMetadata& md = v.metadata();
+  const NiftiHeader& h = L.header;
+  md.sourceFormat = kFormat;
+  md.seriesDescription = h.descrip;
+  md.extra["NIfTI version"] = std::to_string(h.version);
+  md.extra["geometry from"] = L.geometrySource;
+  md.extra["qform_code"] = std::to_string(h.qformCode);
+  md.extra["sform_code"] = std::to_string(h.sformCode);
+  if (!h.auxFile.empty()) md.extra["aux_file"] = h.auxFile;
+  if (!h.intentName.empty()) md.extra["intent_name"] = h.intentName;
+  if (h.intentCode != 0) md.extra["intent_code"] = std::to_string(h.intentCode);
+  if (std::isfinite(h.slope) && h.slope != 0 && !(h.slope == 1 && h.inter == 0)) {
+    md.extra["scl_slope"] = formatDouble(h.slope);
+    md.extra["scl_inter"] = formatDouble(h.inter);
+  }
+  if (!L.warning.empty()) md.extra["warning"] = L.warning;
+}
+
+bool fileIsBigEndian(const NiftiHeader& h) { return h.swap == hostIsLittleEndian(); }
+
+/// Reads the voxels of `L` from `src` and builds the volume.
+Volume readVoxels(const ByteSource& src, const Layout& L, const Progress::Range& progress) {
+  const std::uint64_t avail = src.size() > L.dataOffset ? src.size() - L.dataOffset : 0;
+  if (avail < L.dataBytes)
+    throw IoError("file is truncated: header declares " + std::to_string(L.dataBytes) +
+                  " bytes of voxel data at offset " + std::to_string(L.dataOffset) +
+                  ", file holds " + std::to_string(avail));
+  Volume v = readRawVolume(src, L.dataOffset, L.geometry, L.stored, fileIsBigEndian(L.header),
+                           L.header.slope, L.header.inter, progress);
+  fillMetadata(v, L);
+  return v;
+}
+
+/// Decompresses the header, then exactly the bytes up to the end of the voxel data.
+std::shared_ptr<std::string> inflateNifti(std::string_view compressed, std::uint64_t extraBytes,
+                                          Layout* layoutOut, const Progress::Range& progress) {
+  Inflater inf(compressed, "NIfTI gzip data");
+  auto out = std::make_shared<std::string>();
+  inf.inflateTo(*out, kNifti2HeaderSize);
+  if (layoutOut) {
+    *layoutOut = interpret(*out);
+    const std::uint64_t end =
+        layoutOut->header.pair ? out->size() : layoutOut->dataOffset + layoutOut->dataBytes;
+    if (!inf.inflateTo(*out, end, &progress))
+      throw IoError("file is truncated: header declares " + std::to_string(layoutOut->dataBytes) +
+                    " bytes of voxel data, the gzip "
+                    "stream holds " +
+                    std::to_string(out->size() > layoutOut->dataOffset
+                                       ? out->size() - layoutOut->dataOffset
+                                       : 0));
+  } else {
+    if (!inf.inflateTo(*out, extraBytes, &progress))
+      throw IoError("file is truncated: the image needs " + std::to_string(extraBytes) +
+                    " bytes, the gzip stream holds " + std::to_string(out->size()));
+  }
+  return out;
+}
+
+/// The image file of a .hdr header: .img or .img.gz beside it.
+std::string pairedImageOf(const std::string& headerPath) {
+  std::string base = headerPath;
+  if (hasExtension(base, ".gz")) base.resize(base.size() - 3);
+  if (hasExtension(base, ".hdr")) base.resize(base.size() - 4);
+  for (const char* ext : {".img", ".img.gz", ".IMG", ".IMG.GZ"}) {
+    std::error_code ec;
+    if (std::filesystem::exists(base + ext, ec)) return base + ext;
+  }
+  throw IoError("NIfTI pair: no image file " + base + ".img beside the header");
+}
+
+Volume readPairImage(const Layout& L, const std::string& imagePath,
+                     const Progress::Range& progress) {
+  const std::string head = readFilePrefix(imagePath, 2);
+  if (isGzip(head)) {
+    const std::string compressed = readFile(imagePath, kMaxVoxelBytes);
+    auto bytes = inflateNifti(compressed, L.dataOffset + L.dataBytes, nullptr, progress);
+    auto src = ByteSource::fromMemory(bytes, imagePath);
+    return readVoxels(*src, L, progress);
+  }
+  auto src = ByteSource::fromFile(imagePath);
+  return readVoxels(*src, L, progress);
+}
+
+Volume readFromMemory(const std::string& bytes, const std::string& pairedImagePath,
+                      const Progress::Range& progress) {
+  Layout L;
+  std::shared_ptr<const std::string> data;
+  if (isGzip(bytes)) {
+    data = inflateNifti(bytes, 0, &L, progress);
+  } else {
+    L = interpret(bytes);
+    data = std::shared_ptr<const std::string>(&bytes, [](const std::string*) {});
+  }
+  if (L.header.pair) {
+    if (pairedImagePath.empty())
+      throw IoError("NIfTI header of a .hdr/.img pair: the image file is not available here");
+    return readPairImage(L, pairedImagePath, progress);
+  }
+  auto src = ByteSource::fromMemory(data);
+  return readVoxels(*src, L, progress);
+}
+
+}  // namespace
+
+int NiftiReader::canRead(const std::string& path) const {
+  const bool byName =
+      hasExtension(path, ".nii") || hasExtension(path, ".nii.gz") || hasExtension(path, ".hdr");
+  try {
+    std::string head = readFilePrefix(path, 1u << 16);
+    if (isGzip(head)) {
+      Inflater inf(head, "NIfTI");
+      std::string out;
+      inf.inflateTo(out, kNifti2HeaderSize);
+      head = out;
+    }
+    parseHeader(head);
+    return 2;
+  } catch (const std::exception&) {
+    return byName ? 1 : 0;
+  }
+}
+
+Volume NiftiReader::read(const std::string& path, const Progress::Range& progress) const {
+  return guardReader("NIfTI " + path, [&] {
+    const std::string head = readFilePrefix(path, kNifti2HeaderSize);
+    Volume v;
+    if (isGzip(head)) {
+      const std::string compressed = readFile(path, kMaxVoxelBytes);
+      Layout L;
+      auto bytes = inflateNifti(compressed, 0, &L, progress);
+      if (L.header.pair) {
+        v = readPairImage(L, pairedImageOf(path), progress);
+      } else {
+        auto src = ByteSource::fromMemory(bytes, path);
+        v = readVoxels(*src, L, progress);
+      }
+    } else {
+      if (head.empty()) throw IoError("NIfTI: " + path + " is empty or cannot be read");
+      const Layout L = interpret(head);
+      if (L.header.pair) {
+        v = readPairImage(L, pairedImageOf(path), progress);
+      } else {
+        auto src = ByteSource::fromFile(path);
+        v = readVoxels(*src, L, progress);
+      }
+    }
+    v.metadata().sourcePath = path;
+    return v;
+  });
+}
+
+Volume NiftiReader::readFromBuffer(const std::string& bytes, const std::string& pairedImagePath,
+                                   const Progress::Range& progress) {
+  return guardReader("NIfTI", [&] { return readFromMemory(bytes, pairedImagePath, progress); });
+}
+
+namespace {
+
+template <typename T>
+void put(std::string& b, std::size_t offset, T v) {
+  if (!hostIsLittleEndian()) swapBytes(&v, 1, static_cast<int>(sizeof(T)));
+  std::memcpy(b.data() + offset, &v, sizeof(T));
+}
+
+/// Unit quaternion (b, c, d) of a proper rotation matrix (row-major), with a >= 0.
+std::array<double, 3> quaternionOf(const double r[9]) {
+  double a, b, c, d;
+  const double trace = r[0] + r[4] + r[8];
+  if (trace > 0) {
+    const double s = 0.5 / std::sqrt(trace + 1.0);
+    a = 0.25 / s;
+    b = (r[7] - r[5]) * s;
+    c = (r[2] - r[6]) * s;
+    d = (r[3] - r[1]) * s;
+  } else if (r[0] > r[4] && r[0] > r[8]) {
+    const double s = 2.0 * std::sqrt(1.0 + r[0] - r[4] - r[8]);
+    a = (r[7] - r[5]) / s;
+    b = 0.25 * s;
+    c = (r[1] + r[3]) / s;
+    d = (r[2] + r[6]) / s;
+  } else if (r[4] > r[8]) {
+    const double s = 2.0 * std::sqrt(1.0 + r[4] - r[0] - r[8]);
+    a = (r[2] - r[6]) / s;
+    b = (r[1] + r[3]) / s;
+    c = 0.25 * s;
+    d = (r[5] + r[7]) / s;
+  } else {
+    const double s = 2.0 * std::sqrt(1.0 + r[8] - r[0] - r[4]);
+    a = (r[3] - r[1]) / s;
+    b = (r[2] + r[6]) / s;
+    c = (r[5] + r[7]) / s;
+    d = 0.25 * s;
+  }
+  if (a < 0) {
+    b = -b;
+    c = -c;
+    d = -d;
+  }
+  return {b, c, d};
+}
+
+}  // namespace
+
+std::string NiftiWriter::encode(const Volume& volume) {
+  const ImageGeometry& g = volume.geometry();
+  for (int a = 0; a < 3; ++a)
+    if (g.dimensions[a] < 1 || g.dimensions[a] > 32767)
+      throw IoError("NIfTI-1 stores dimensions up to 32767; axis " + std::to_string(a) + " has " +
+                    std::to_string(g.dimensions[a]));
+  if (!volume.data()) throw IoError("NIfTI: cannot write an empty volume");
+  const ScalarType t = volume.scalarType();
+  std::string b(352, '\0');
+  put<std::int32_t>(b, 0, kNifti1HeaderSize);
+  put<std::int16_t>(b, 40, 3);
+  for (int i = 0; i < 3; ++i)
+    put<std::int16_t>(b, 42 + 2 * i, static_cast<std::int16_t>(g.dimensions[i]));
+  for (int i = 4; i < 8; ++i) put<std::int16_t>(b, 40 + 2 * i, 1);
+  put<std::int16_t>(b, 70, static_cast<std::int16_t>(niftiDatatype(t)));
+  put<std::int16_t>(b, 72, static_cast<std::int16_t>(8 * scalarTypeSize(t)));
+
+  // RAS rotation and steps: A = diag(-1,-1,1) * D * diag(spacing), translation likewise.
+  double r[9];
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col)
+      r[row * 3 + col] = (row < 2 ? -1.0 : 1.0) * g.direction[row * 3 + col];
+  const double ras[3] = {-g.origin[0], -g.origin[1], g.origin[2]};
+  const double det = r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6]) +
+                     r[2] * (r[3] * r[7] - r[4] * r[6]);
+  double qfac = 1.0;
+  double rq[9];
+  std::copy(r, r + 9, rq);
+  if (det < 0) {  // left-handed: the qform stores it as qfac = -1 on the third axis
+    qfac = -1.0;
+    for (int row = 0; row < 3; ++row) rq[row * 3 + 2] = -rq[row * 3 + 2];
+  }
+  put<float>(b, 76, static_cast<float>(qfac));
+  for (int i = 0; i < 3; ++i) put<float>(b, 80 + 4 * i, static_cast<float>(g.spacing[i]));
+  put<float>(b, 92, 1.0f);
+  put<float>(b, 108, 352.0f);  // vox_offset
+  put<float>(b, 112, 1.0f);    // scl_slope
+  put<float>(b, 116, 0.0f);    // scl_inter
+  b[123] = 2;                  // xyzt_units: mm
+  const std::string desc = volume.metadata().seriesDescription.substr(0, 79);
+  std::memcpy(b.data() + 148, desc.data(), desc.size());
+  put<std::int16_t>(b, 252, 1);  // qform_code: scanner anatomical
+  put<std::int16_t>(b, 254, 1);  // sform_code
+  const auto q = quaternionOf(rq);
+  for (int i = 0; i < 3; ++i) put<float>(b, 256 + 4 * i, static_cast<float>(q[i]));
+  for (int i = 0; i < 3; ++i) put<float>(b, 268 + 4 * i, static_cast<float>(ras[i]));
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col)
+      put<float>(b, 280 + 16 * row + 4 * col,
+                 static_cast<float>(r[row * 3 + col] * g.spacing[col]));
+    put<float>(b, 280 + 16 * row + 12, static_cast<float>(ras[row]));
+  }
+  std::memcpy(b.data() + 344, "n+1\0", 4);
+  // Bytes 348..351: extension flag, all zero (no extensions).
+  b += volumeBytesLittleEndian(volume);
+  return b;
+}
+
+void NiftiWriter::write(const Volume& volume, const std::string& path,
+                        const Progress::Range& progress) const {
+  progress.setMessage("Writing " + path);
+  std::string bytes = encode(volume);
+  progress.throwIfCanceled();
+  if (hasExtension(path, ".gz")) bytes = gzipCompress(bytes);
+  progress.setFraction(0.8);
+  writeFile(path, bytes);
+  progress.setFraction(1.0);
+}
+
+}  // namespace viren::io
