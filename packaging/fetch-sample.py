@@ -49,7 +49,7 @@ def main():
         "encoding: gzip\n"
         f"space origin: (0,{sy * (ny - 1)},0)\n"
         f"modality:=CT\n"
-        f"series_description:=InVesalius Cranium head CT\n"
+        "content: InVesalius Cranium head CT\n"
         "\n"
     )
     with open(out, "wb") as f:
