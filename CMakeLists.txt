@@ -39,6 +39,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecut
              IOXML IOImage ImagingCore GUISupportQt RenderingOpenGL2)
 find_package(GDCM REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo videoio)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 add_compile_definitions(VIREN_VERSION="${PROJECT_VERSION}")
@@ -50,8 +51,8 @@ endif()
 
 include(cmake/VirenModule.cmake)
 
-add_subdirectory(modules)
 add_subdirectory(ui)
+add_subdirectory(modules)
 add_subdirectory(app)
 if(VIREN_BUILD_TESTS)
   enable_testing()

@@ -7,6 +7,14 @@ set(VIREN_TEST_DEFS VIREN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VIREN_BINARY_DIR="$
 # Logic unit tests, no display. One executable per area; files are picked up by glob.
 function(viren_unit_tests name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  foreach(lib ${ARGN})
+    if(lib MATCHES "^viren_" AND NOT TARGET ${lib})
+      return()  # the module under test is not built yet
+    endif()
+  endforeach()
   add_executable(${name} ${srcs})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(${name} PRIVATE ${VIREN_TEST_DEFS})
@@ -22,6 +30,10 @@ target_compile_definitions(viren_core_tests PRIVATE
 viren_unit_tests(viren_io_tests unit/io viren_io_logic viren_core gdcmMSFF gdcmDSED gdcmCommon
   ZLIB::ZLIB VTK::IOXML)
 
+viren_unit_tests(viren_enhancement_tests unit/enhancement viren_enhancement_logic viren_io_logic
+  viren_core)
+viren_unit_tests(viren_segmentation_tests unit/segmentation viren_segmentation_logic
+  viren_io_logic viren_core)
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core)
 add_dependencies(viren_cli_tests viren-cli)
 
@@ -49,6 +61,12 @@ if(VIREN_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(gui)
+
+foreach(lib viren_enhancement_logic viren_segmentation_logic)
+  if(TARGET viren_benchmarks AND TARGET ${lib})
+    target_link_libraries(viren_benchmarks PRIVATE ${lib})
+  endif()
+endforeach()
 
 # A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
 # absent): proves the benchmark binary works; its figures are printed, never asserted.
