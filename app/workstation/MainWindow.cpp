@@ -23,6 +23,7 @@
 #include "ModulesDialog.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
+#include "viren/core/LabelMap.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/core/Study.h"
@@ -56,6 +57,10 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
                                               this, [this](BackgroundJob* j) { runJob(j); }});
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
+  // Label maps and seeds of the study are drawn in every slice view.
+  connect(study_.get(), &Study::itemAdded, this, &MainWindow::syncOverlays);
+  connect(study_.get(), &Study::itemRemoved, this, &MainWindow::syncOverlays);
+  connect(study_.get(), &Study::itemChanged, this, &MainWindow::syncOverlays);
   connect(&study_->undoStack(), &UndoStack::cleanChanged, this, &MainWindow::updateTitle);
 
   createPanes();
@@ -339,6 +344,16 @@ void MainWindow::onActiveVolumeChanged(ItemId id) {
   auto item = study_->itemAs<VolumeItem>(id);
   viewer_->setVolume(item ? item->volume() : nullptr);
   updateTitle();
+}
+
+void MainWindow::syncOverlays() {
+  std::vector<std::shared_ptr<const LabelMapItem>> maps;
+  for (const auto& lm : study_->itemsOf<LabelMapItem>()) maps.push_back(lm);
+  viewer_->setLabelMaps(std::move(maps));
+  std::vector<Vec3> seeds;
+  for (const auto& s : study_->itemsOf<SeedsItem>())
+    seeds.insert(seeds.end(), s->points().begin(), s->points().end());
+  viewer_->setSeeds(std::move(seeds));
 }
 
 void MainWindow::updateCursorReadout(const Vec3& w, bool inside) {

@@ -61,6 +61,7 @@ class MainWindow : public QMainWindow {
   void loadUiModules();
   void updateCursorReadout(const Vec3& world, bool inside);
   void onActiveVolumeChanged(ItemId id);
+  void syncOverlays();
   void addRecent(const QString& path);
   void rebuildRecentMenu();
   void showError(const QString& title, const QString& text);

@@ -10,6 +10,7 @@ add_library(viren_core SHARED
   src/PluginManager.cpp
   src/BackgroundJob.cpp
   src/CliArgs.cpp
+  src/LabelMap.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "viren/core/LabelMap.h"
 #include "viren/core/Volume.h"
 #include "viren/ui/SliceViewerModel.h"
 
@@ -117,6 +118,71 @@ QImage SliceRenderer::renderSlice(const Volume& v, const SliceFrame& f, const Wi
   return img;
 }
 
+void SliceRenderer::blendOverlays(QImage& img, const Volume& v, const SliceFrame& f,
+                                  const SliceOverlays& ov) {
+  if (ov.labelMaps.empty() && !ov.thresholdPreview) return;
+  const int W = img.width(), H = img.height();
+  struct MapState {
+    const LabelMapItem* item;
+    Vec3 i0, dx, dy;
+    std::array<QRgb, 256> lut;
+    std::array<bool, 256> shown;
+  };
+  std::vector<MapState> maps;
+  for (const auto& lm : ov.labelMaps) {
+    const ImageGeometry& g = lm->volume()->geometry();
+    MapState m{lm.get(), g.worldToIndex(f.screenToWorld({0.5, 0.5})), {}, {}, {}, {}};
+    const Vec3 ix = g.worldToIndex(f.screenToWorld({1.5, 0.5}));
+    const Vec3 iy = g.worldToIndex(f.screenToWorld({0.5, 1.5}));
+    for (int a = 0; a < 3; ++a) {
+      m.dx[a] = ix[a] - m.i0[a];
+      m.dy[a] = iy[a] - m.i0[a];
+    }
+    m.shown.fill(false);
+    for (int val = 1; val < 256; ++val) {
+      const Label* l = lm->label(static_cast<std::uint8_t>(val));
+      m.shown[val] = !l || l->visible;
+      // Unnamed values get a colour from a fixed palette.
+      const QColor c = l ? QColor(l->color[0], l->color[1], l->color[2])
+                         : QColor::fromHsv((val * 47) % 360, 200, 230);
+      m.lut[val] = c.rgb();
+    }
+    maps.push_back(m);
+  }
+  const ImageGeometry& g = v.geometry();
+  const Vec3 v0 = g.worldToIndex(f.screenToWorld({0.5, 0.5}));
+  const Vec3 vx = g.worldToIndex(f.screenToWorld({1.5, 0.5}));
+  const Vec3 vy = g.worldToIndex(f.screenToWorld({0.5, 1.5}));
+  const QRgb tc = thresholdColor().rgb();
+  auto blend = [](QRgb base, QRgb over, double a) {
+    return qRgb(static_cast<int>(qRed(base) * (1 - a) + qRed(over) * a),
+                static_cast<int>(qGreen(base) * (1 - a) + qGreen(over) * a),
+                static_cast<int>(qBlue(base) * (1 - a) + qBlue(over) * a));
+  };
+  for (int y = 0; y < H; ++y) {
+    auto* line = reinterpret_cast<QRgb*>(img.scanLine(y));
+    for (int x = 0; x < W; ++x) {
+      if (ov.thresholdPreview) {
+        const Vec3 idx{v0[0] + x * (vx[0] - v0[0]) + y * (vy[0] - v0[0]),
+                       v0[1] + x * (vx[1] - v0[1]) + y * (vy[1] - v0[1]),
+                       v0[2] + x * (vx[2] - v0[2]) + y * (vy[2] - v0[2])};
+        if (g.containsContinuous(idx)) {
+          const double val = v.sampleNearest(idx, 0);
+          if (val >= ov.lower && val <= ov.upper) line[x] = blend(line[x], tc, 0.45);
+        }
+      }
+      for (const MapState& m : maps) {
+        const Vec3 idx{m.i0[0] + x * m.dx[0] + y * m.dy[0], m.i0[1] + x * m.dx[1] + y * m.dy[1],
+                       m.i0[2] + x * m.dx[2] + y * m.dy[2]};
+        const ImageGeometry& lg = m.item->volume()->geometry();
+        if (!lg.containsContinuous(idx)) continue;
+        const std::uint8_t val = static_cast<std::uint8_t>(m.item->volume()->sampleNearest(idx, 0));
+        if (val && m.shown[val]) line[x] = blend(line[x], m.lut[val], m.item->opacity());
+      }
+    }
+  }
+}
+
 double SliceRenderer::sliceStep(const Volume& v, SliceOrientation o) {
   Vec3 r, d, n;
   basis(o, r, d, n);
@@ -173,6 +239,20 @@ void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceVi
   p.setPen(QPen(colorOfNormal(f.down), 1));
   p.drawLine(QPointF(0, c.y()), QPointF(c.x() - gap, c.y()));
   p.drawLine(QPointF(c.x() + gap, c.y()), QPointF(W, c.y()));
+
+  // Seeds: a filled marker on the slice that holds them, a ring within three slices of it.
+  const double halfStep = 0.5 * sliceStep(*m.volume(), o);
+  for (const Vec3& sd : m.overlays().seeds) {
+    const double dn = std::abs(dot(sd, f.normal) - f.slice);
+    if (dn > 6 * halfStep) continue;
+    const QPointF sp = f.worldToScreen(sd);
+    p.setRenderHint(QPainter::Antialiasing, true);
+    p.setPen(QPen(QColor(255, 60, 200), 2));
+    p.setBrush(dn <= halfStep ? QBrush(QColor(255, 60, 200)) : Qt::NoBrush);
+    p.drawEllipse(sp, 4.5, 4.5);
+    p.setBrush(Qt::NoBrush);
+    p.setRenderHint(QPainter::Antialiasing, false);
+  }
 
   // Orientation labels at the edge midpoints.
   static const char* posLabel[3] = {"L", "P", "S"};

@@ -60,6 +60,7 @@ void SliceView::paintEvent(QPaintEvent*) {
   if (!cacheValid_ || cache_.size() != size()) {
     cache_ = SliceRenderer::renderSlice(*model_.volume(), f, model_.windowLevel(),
                                         model_.linearInterpolation());
+    SliceRenderer::blendOverlays(cache_, *model_.volume(), f, model_.overlays());
     cacheValid_ = true;
   }
   p.drawImage(0, 0, cache_);
@@ -115,6 +116,7 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = e->pos() - lastPos_;
   lastPos_ = e->pos();
+  if (model_.activeTool()) update();  // tools draw cursors that follow the mouse
   switch (drag_) {
     case Drag::Tool:
       if (model_.activeTool()) model_.activeTool()->mouseMove(*this, e);

@@ -54,6 +54,25 @@ void SliceViewerModel::setActiveTool(SliceTool* tool) {
   emit displayChanged();
 }
 
+void SliceViewerModel::setLabelMaps(std::vector<std::shared_ptr<const LabelMapItem>> maps) {
+  overlays_.labelMaps = std::move(maps);
+  emit displayChanged();
+}
+
+void SliceViewerModel::setSeeds(std::vector<Vec3> seeds) {
+  overlays_.seeds = std::move(seeds);
+  emit displayChanged();
+}
+
+void SliceViewerModel::setThresholdPreview(bool on, double lower, double upper) {
+  if (on == overlays_.thresholdPreview && lower == overlays_.lower && upper == overlays_.upper)
+    return;
+  overlays_.thresholdPreview = on;
+  overlays_.lower = lower;
+  overlays_.upper = upper;
+  emit displayChanged();
+}
+
 void SliceViewerModel::setLinearInterpolation(bool on) {
   if (on == linear_) return;
   linear_ = on;

@@ -51,6 +51,11 @@ class SliceRenderer {
   /// Grey-level image of the slice (black outside the volume).
   static QImage renderSlice(const Volume& v, const SliceFrame& f, const WindowLevel& wl,
                             bool linear);
+  /// Blends label maps and the threshold preview over `img` (rendered for frame `f`).
+  static void blendOverlays(QImage& img, const Volume& v, const SliceFrame& f,
+                            const struct SliceOverlays& overlays);
+  /// Colour of the live threshold overlay.
+  static QColor thresholdColor() { return QColor(60, 200, 255); }
   /// Crosshair, orientation labels and slice/window text.
   static void drawOverlays(QPainter& p, const SliceFrame& f, const SliceViewerModel& m,
                            SliceOrientation o);

@@ -5,6 +5,7 @@
 
 #include <QObject>
 #include <memory>
+#include <vector>
 
 #include "viren/core/ImageGeometry.h"
 #include "viren/ui/WindowLevel.h"
@@ -13,6 +14,15 @@ namespace viren {
 
 class Volume;
 class SliceTool;
+class LabelMapItem;
+
+/// What is drawn over the grey levels: label maps, a live threshold range, seed markers.
+struct SliceOverlays {
+  std::vector<std::shared_ptr<const LabelMapItem>> labelMaps;
+  bool thresholdPreview = false;  ///< colour voxels whose value lies in [lower, upper]
+  double lower = 0, upper = 0;
+  std::vector<Vec3> seeds;  ///< world mm
+};
 
 class SliceViewerModel : public QObject {
   Q_OBJECT
@@ -35,6 +45,14 @@ class SliceViewerModel : public QObject {
   SliceTool* activeTool() const { return tool_; }
   void setActiveTool(SliceTool* tool);
 
+  const SliceOverlays& overlays() const { return overlays_; }
+  void setLabelMaps(std::vector<std::shared_ptr<const LabelMapItem>> maps);
+  void setSeeds(std::vector<Vec3> seeds);
+  /// Live threshold overlay; `on` false hides it.
+  void setThresholdPreview(bool on, double lower = 0, double upper = 0);
+  /// Redraw after label voxels changed in place.
+  void labelsChanged() { emit displayChanged(); }
+
   bool linearInterpolation() const { return linear_; }
   void setLinearInterpolation(bool on);
 
@@ -51,6 +69,7 @@ class SliceViewerModel : public QObject {
   WindowLevel wl_;
   bool linear_ = true;
   SliceTool* tool_ = nullptr;
+  SliceOverlays overlays_;
 };
 
 }  // namespace viren
