@@ -8,16 +8,9 @@
 // second of voxels delivered (SetBytesProcessed) and slices per second (SetItemsProcessed).
 
 #include <benchmark/benchmark.h>
-#include <gdcmDataElement.h>
 #include <gdcmDataSet.h>
 #include <gdcmFile.h>
-#include <gdcmImage.h>
 #include <gdcmImageWriter.h>
-#include <gdcmPhotometricInterpretation.h>
-#include <gdcmPixelFormat.h>
-#include <gdcmTag.h>
-#include <gdcmTrace.h>
-#include <gdcmTransferSyntax.h>
 #include <gdcmVR.h>
 
 #include <array>
@@ -31,13 +24,16 @@
 #include <string>
 #include <vector>
 
+#include "DicomSeriesWriter.h"
 #include "TestData.h"
 #include "logic/DicomSeriesReader.h"
 #include "logic/NrrdFormat.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/core/VolumeIO.h"
 
 namespace fs = std::filesystem;
+using viren::test::setDicomString;
 
 namespace {
 
@@ -87,56 +83,34 @@ std::string ensureNrrd(bool gzip) {
   return file.string();
 }
 
-void setString(gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e, gdcm::VR::VRType vr,
-               std::string value) {
-  if (value.size() % 2) value.push_back(vr == gdcm::VR::UI ? '\0' : ' ');
-  gdcm::DataElement de(gdcm::Tag(g, e));
-  de.SetVR(vr);
-  de.SetByteValue(value.data(), static_cast<std::uint32_t>(value.size()));
-  ds.Replace(de);
-}
-
 std::string ensureDicom() {
   const fs::path dir = cacheDir() / "dicom_512x512x200_uncompressed";
   const fs::path done = cacheDir() / "dicom_512x512x200_uncompressed.complete";
   if (fs::exists(done) && fs::is_directory(dir)) return dir.string();
   std::cerr << "generating " << dir << " (once)\n";
-  gdcm::Trace::WarningOff();
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::mt19937 rng(43);
   std::vector<std::int16_t> hu(std::size_t(kNx) * kNy), stored(hu.size());
+  viren::test::DicomSlice slice;  // axial, 0.78 x 0.78 x 1 mm, stored = HU + 1024
+  slice.cols = kNx;
+  slice.rows = kNy;
+  slice.colSpacing = slice.rowSpacing = 0.78;
+  slice.intercept = -1024;
+  slice.pixels = {reinterpret_cast<const char*>(stored.data()), stored.size() * 2};
   for (int k = 0; k < kNzDicom; ++k) {
     ctSlice(hu.data(), kNx, kNy, k, rng);
     for (std::size_t q = 0; q < hu.size(); ++q) stored[q] = static_cast<std::int16_t>(hu[q] + 1024);
+    slice.position = {-200.0, -200.0, -300.0 + 1.0 * k};
     gdcm::ImageWriter writer;
-    gdcm::Image& img = writer.GetImage();
-    img.SetNumberOfDimensions(2);
-    img.SetDimension(0, kNx);
-    img.SetDimension(1, kNy);
-    img.SetPixelFormat(gdcm::PixelFormat(gdcm::PixelFormat::INT16));
-    img.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
-    img.SetOrigin(0, -200.0);
-    img.SetOrigin(1, -200.0);
-    img.SetOrigin(2, -300.0 + 1.0 * k);
-    const double dc[6] = {1, 0, 0, 0, 1, 0};
-    img.SetDirectionCosines(dc);
-    img.SetSpacing(0, 0.78);
-    img.SetSpacing(1, 0.78);
-    img.SetIntercept(-1024);
-    img.SetSlope(1);
-    gdcm::DataElement pixels(gdcm::Tag(0x7FE0, 0x0010));
-    pixels.SetByteValue(reinterpret_cast<const char*>(stored.data()),
-                        static_cast<std::uint32_t>(stored.size() * 2));
-    img.SetDataElement(pixels);
-    img.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+    viren::test::setDicomImage(writer.GetImage(), slice);
     gdcm::DataSet& ds = writer.GetFile().GetDataSet();
-    setString(ds, 0x0008, 0x0016, gdcm::VR::UI, "1.2.840.10008.5.1.4.1.1.2");
-    setString(ds, 0x0008, 0x0060, gdcm::VR::CS, "CT");
-    setString(ds, 0x0008, 0x103E, gdcm::VR::LO, "bench 512x512x200");
-    setString(ds, 0x0020, 0x000D, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.2");
-    setString(ds, 0x0020, 0x000E, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.2.1");
-    setString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
+    setDicomString(ds, 0x0008, 0x0016, gdcm::VR::UI, viren::test::kCtImageStorage);
+    setDicomString(ds, 0x0008, 0x0060, gdcm::VR::CS, "CT");
+    setDicomString(ds, 0x0008, 0x103E, gdcm::VR::LO, "bench 512x512x200");
+    setDicomString(ds, 0x0020, 0x000D, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.2");
+    setDicomString(ds, 0x0020, 0x000E, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.2.1");
+    setDicomString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
     writer.SetFileName((dir / ("IM" + std::to_string(100000 + k))).string().c_str());
     if (!writer.Write()) {
       std::cerr << "cannot write the benchmark DICOM series in " << dir << "\n";
@@ -168,9 +142,9 @@ void report(benchmark::State& state, const Loaded& l) {
                  std::to_string(l.dims[2]) + " " + l.type);
 }
 
-void BM_LoadNrrd(benchmark::State& state, bool gzip) {
-  const std::string path = ensureNrrd(gzip);
-  viren::io::NrrdReader reader;
+/// Times one load of `path` per iteration and reports what the last one delivered.
+void timeLoads(benchmark::State& state, const viren::VolumeReader& reader,
+               const std::string& path) {
   Loaded last;
   for (auto _ : state) {
     viren::Volume v = reader.read(path, viren::nullProgress().range());
@@ -180,19 +154,20 @@ void BM_LoadNrrd(benchmark::State& state, bool gzip) {
   report(state, last);
 }
 
-void BM_LoadDicomUncompressed(benchmark::State& state) {
-  const std::string dir = ensureDicom();
+/// Times loads of a DICOM folder; the argument is the number of decoding threads (0: the
+/// reader's default).
+void timeDicomLoads(benchmark::State& state, const std::string& dir) {
   viren::io::DicomSeriesReader reader;
   if (state.range(0) > 0) reader.setMaxThreads(static_cast<unsigned>(state.range(0)));
   state.counters["threads"] = reader.maxThreads();
-  Loaded last;
-  for (auto _ : state) {
-    viren::Volume v = reader.read(dir, viren::nullProgress().range());
-    benchmark::DoNotOptimize(v.data());
-    last.take(v);
-  }
-  report(state, last);
+  timeLoads(state, reader, dir);
 }
+
+void BM_LoadNrrd(benchmark::State& state, bool gzip) {
+  timeLoads(state, viren::io::NrrdReader(), ensureNrrd(gzip));
+}
+
+void BM_LoadDicomUncompressed(benchmark::State& state) { timeDicomLoads(state, ensureDicom()); }
 
 void BM_LoadDicomJpeg2000Real(benchmark::State& state) {
   const auto dir = viren::test::sharedData("dicom_jpeg2000_series");
@@ -200,16 +175,7 @@ void BM_LoadDicomJpeg2000Real(benchmark::State& state) {
     state.SkipWithError("../shared/data/dicom_jpeg2000_series not found");
     return;
   }
-  viren::io::DicomSeriesReader reader;
-  if (state.range(0) > 0) reader.setMaxThreads(static_cast<unsigned>(state.range(0)));
-  state.counters["threads"] = reader.maxThreads();
-  Loaded last;
-  for (auto _ : state) {
-    viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
-    benchmark::DoNotOptimize(v.data());
-    last.take(v);
-  }
-  report(state, last);
+  timeDicomLoads(state, dir.string());
 }
 
 }  // namespace

@@ -1,18 +1,21 @@
 #pragma once
-// Helpers shared by the NRRD, NIfTI and MetaImage tests: test volumes of every scalar type with
-// anisotropic, oblique and mirrored geometry, and comparisons of voxels and world geometry.
+// Helpers shared by the I/O tests: test volumes of every scalar type with anisotropic, oblique
+// and mirrored geometry, comparisons of voxels and world geometry, file bytes, and the messages
+// of the errors a read throws.
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "viren/core/Error.h"
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/Volume.h"
 
@@ -52,6 +55,14 @@ inline ImageGeometry obliqueGeometry() {
                  t * x * z - s * y, t * y * z + s * x, t * z * z + c};
   return g;
 }
+
+/// The geometries every round trip goes through: anisotropic, oblique and mirrored, oblique.
+inline std::vector<ImageGeometry> roundTripGeometries() {
+  return {anisotropicGeometry(), obliqueMirroredGeometry(), obliqueGeometry()};
+}
+
+/// Voxels 0..7 of a 2x2x2 uint8 volume, for hand-written headers.
+inline const std::string kVoxels8("\x00\x01\x02\x03\x04\x05\x06\x07", 8);
 
 /// Deterministic values covering the type's sign and, for floats, fractions.
 inline double patternValue(ScalarType t, std::int64_t n) {
@@ -145,6 +156,35 @@ inline std::string bigEndian16(const std::vector<std::int16_t>& values) {
     s += static_cast<char>(u & 0xff);
   }
   return s;
+}
+
+/// The message of the IoError that f throws; "<wrong exception type> ..." for another exception,
+/// "<no error>" when nothing is thrown (for tests that look for words in the message).
+template <typename F>
+std::string errorMessageOf(F&& f) {
+  try {
+    f();
+  } catch (const IoError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("<wrong exception type> ") + e.what();
+  }
+  return "<no error>";
+}
+
+/// Runs f and returns the IoError message (fails when no IoError is thrown).
+template <typename F>
+std::string ioErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const IoError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected IoError, got: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected IoError, nothing thrown";
+  return {};
 }
 
 /// Milliseconds a callable takes.

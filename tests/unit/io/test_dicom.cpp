@@ -9,16 +9,11 @@
 //   series fail with an IoError naming the file ("truncated"), as does pixel data that cannot be
 //   decoded ("corrupt").
 
-#include <gdcmDataElement.h>
 #include <gdcmDataSet.h>
 #include <gdcmFile.h>
-#include <gdcmImage.h>
 #include <gdcmImageChangeTransferSyntax.h>
 #include <gdcmImageWriter.h>
-#include <gdcmPhotometricInterpretation.h>
 #include <gdcmPixelFormat.h>
-#include <gdcmTag.h>
-#include <gdcmTrace.h>
 #include <gdcmTransferSyntax.h>
 #include <gdcmVR.h>
 #include <gtest/gtest.h>
@@ -27,13 +22,14 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "DicomSeriesWriter.h"
+#include "IoTestHelpers.h"
 #include "TestData.h"
 #include "logic/DicomSeriesReader.h"
 #include "viren/core/Error.h"
@@ -44,6 +40,10 @@ namespace fs = std::filesystem;
 using viren::Vec3;
 using viren::io::DicomSeriesInfo;
 using viren::io::DicomSeriesReader;
+using viren::test::ioErrorOf;
+using viren::test::readAll;
+using viren::test::setDicomString;
+using viren::test::writeAll;
 
 namespace {
 
@@ -83,22 +83,14 @@ struct SeriesSpec {
   Vec3 row() const { return rotate({1, 0, 0}, azimuth, tilt); }
   Vec3 col() const { return rotate({0, 1, 0}, azimuth, tilt); }
   Vec3 normal() const { return rotate({0, 0, 1}, azimuth, tilt); }
-  Vec3 ipp(int k) const {
-    if (position) return position(*this, k);
+  /// origin + slot * sliceSpacing * normal.
+  Vec3 onNormal(int slot) const {
     const Vec3 n = normal();
-    return {origin[0] + k * sliceSpacing * n[0], origin[1] + k * sliceSpacing * n[1],
-            origin[2] + k * sliceSpacing * n[2]};
+    return {origin[0] + slot * sliceSpacing * n[0], origin[1] + slot * sliceSpacing * n[1],
+            origin[2] + slot * sliceSpacing * n[2]};
   }
+  Vec3 ipp(int k) const { return position ? position(*this, k) : onNormal(k); }
 };
-
-void setString(gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e, gdcm::VR::VRType vr,
-               std::string value) {
-  if (value.size() % 2) value.push_back(vr == gdcm::VR::UI ? '\0' : ' ');
-  gdcm::DataElement de(gdcm::Tag(g, e));
-  de.SetVR(vr);
-  de.SetByteValue(value.data(), static_cast<std::uint32_t>(value.size()));
-  ds.Replace(de);
-}
 
 template <typename T>
 std::vector<char> pixelBytes(const SeriesSpec& s, int k) {
@@ -111,25 +103,6 @@ std::vector<char> pixelBytes(const SeriesSpec& s, int k) {
 
 /// Writes slice k of a series to `file`.
 void writeSlice(const SeriesSpec& s, int k, const fs::path& file, int instanceNumber) {
-  gdcm::Trace::WarningOff();
-  gdcm::ImageWriter writer;
-  gdcm::Image& img = writer.GetImage();
-  img.SetNumberOfDimensions(2);
-  img.SetDimension(0, static_cast<unsigned>(s.cols));
-  img.SetDimension(1, static_cast<unsigned>(s.rows));
-  img.SetPixelFormat(gdcm::PixelFormat(s.pixelType));
-  img.SetPhotometricInterpretation(s.monochrome1 ? gdcm::PhotometricInterpretation::MONOCHROME1
-                                                 : gdcm::PhotometricInterpretation::MONOCHROME2);
-  const Vec3 p = s.ipp(k);
-  for (unsigned a = 0; a < 3; ++a) img.SetOrigin(a, p[a]);  // SetOrigin(double*) keeps 2 only
-  const Vec3 r = s.row(), c = s.col();
-  const double dc[6] = {r[0], r[1], r[2], c[0], c[1], c[2]};
-  img.SetDirectionCosines(dc);
-  img.SetSpacing(0, s.colSpacing);
-  img.SetSpacing(1, s.rowSpacing);
-  img.SetSpacing(2, s.sliceSpacing);
-  img.SetIntercept(s.intercept);
-  img.SetSlope(s.slope);
   std::vector<char> bytes;
   switch (s.pixelType) {
     case gdcm::PixelFormat::UINT8:
@@ -145,29 +118,41 @@ void writeSlice(const SeriesSpec& s, int k, const fs::path& file, int instanceNu
       bytes = pixelBytes<std::int16_t>(s, k);
       break;
   }
-  gdcm::DataElement pixels(gdcm::Tag(0x7FE0, 0x0010));
-  pixels.SetByteValue(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-  img.SetDataElement(pixels);
-  img.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+  viren::test::DicomSlice slice;
+  slice.cols = static_cast<unsigned>(s.cols);
+  slice.rows = static_cast<unsigned>(s.rows);
+  slice.pixelType = s.pixelType;
+  slice.monochrome1 = s.monochrome1;
+  slice.position = s.ipp(k);
+  const Vec3 r = s.row(), c = s.col();
+  slice.orientation = {r[0], r[1], r[2], c[0], c[1], c[2]};
+  slice.colSpacing = s.colSpacing;
+  slice.rowSpacing = s.rowSpacing;
+  slice.sliceSpacing = s.sliceSpacing;
+  slice.slope = s.slope;
+  slice.intercept = s.intercept;
+  slice.pixels = {bytes.data(), bytes.size()};
+  gdcm::ImageWriter writer;
+  viren::test::setDicomImage(writer.GetImage(), slice);
   if (s.jpeg2000) {
     gdcm::ImageChangeTransferSyntax change;
     change.SetTransferSyntax(gdcm::TransferSyntax::JPEG2000Lossless);
-    change.SetInput(img);
+    change.SetInput(writer.GetImage());
     ASSERT_TRUE(change.Change());
     writer.SetImage(change.GetOutput());
   }
   gdcm::DataSet& ds = writer.GetFile().GetDataSet();
-  setString(ds, 0x0008, 0x0016, gdcm::VR::UI, "1.2.840.10008.5.1.4.1.1.2");  // CT Image Storage
-  setString(ds, 0x0008, 0x0020, gdcm::VR::DA, "20240102");
-  setString(ds, 0x0008, 0x0060, gdcm::VR::CS, s.modality);
-  setString(ds, 0x0008, 0x103E, gdcm::VR::LO, s.description);
-  setString(ds, 0x0010, 0x0010, gdcm::VR::PN, "Test^Patient");
-  setString(ds, 0x0018, 0x0050, gdcm::VR::DS, "1.25");
-  setString(ds, 0x0020, 0x000D, gdcm::VR::UI, s.studyUid);
-  setString(ds, 0x0020, 0x000E, gdcm::VR::UI, s.seriesUid);  // may be empty: stays empty
-  setString(ds, 0x0020, 0x0011, gdcm::VR::IS, s.seriesNumber);
-  setString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(instanceNumber));
-  setString(ds, 0x0020, 0x0052, gdcm::VR::UI, s.frameOfReference);
+  setDicomString(ds, 0x0008, 0x0016, gdcm::VR::UI, viren::test::kCtImageStorage);
+  setDicomString(ds, 0x0008, 0x0020, gdcm::VR::DA, "20240102");
+  setDicomString(ds, 0x0008, 0x0060, gdcm::VR::CS, s.modality);
+  setDicomString(ds, 0x0008, 0x103E, gdcm::VR::LO, s.description);
+  setDicomString(ds, 0x0010, 0x0010, gdcm::VR::PN, "Test^Patient");
+  setDicomString(ds, 0x0018, 0x0050, gdcm::VR::DS, "1.25");
+  setDicomString(ds, 0x0020, 0x000D, gdcm::VR::UI, s.studyUid);
+  setDicomString(ds, 0x0020, 0x000E, gdcm::VR::UI, s.seriesUid);  // may be empty: stays empty
+  setDicomString(ds, 0x0020, 0x0011, gdcm::VR::IS, s.seriesNumber);
+  setDicomString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(instanceNumber));
+  setDicomString(ds, 0x0020, 0x0052, gdcm::VR::UI, s.frameOfReference);
   writer.SetFileName(file.string().c_str());
   ASSERT_TRUE(writer.Write()) << file;
 }
@@ -200,33 +185,19 @@ std::vector<fs::path> writeSeries(const SeriesSpec& s, const fs::path& dir, std:
   return paths;
 }
 
-void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
+/// Reads `path` (folder or file) with a default reader.
+viren::Volume readVolume(const fs::path& path) {
+  return DicomSeriesReader().read(path.string(), viren::nullProgress().range());
 }
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+/// Reads `path` with a default reader and returns the IoError message (fails when none is
+/// thrown).
+std::string readErrorOf(const fs::path& path) {
+  return ioErrorOf([&] { readVolume(path); });
 }
 
 void expectNear(const Vec3& a, const Vec3& b, double tol, const char* what) {
   for (int q = 0; q < 3; ++q) EXPECT_NEAR(a[q], b[q], tol) << what << " component " << q;
-}
-
-/// Runs f and returns the IoError message (fails when no IoError is thrown).
-template <typename F>
-std::string ioErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const viren::IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected IoError, got: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected IoError, nothing thrown";
-  return {};
 }
 
 }  // namespace
@@ -237,14 +208,14 @@ TEST(DicomSeriesReader, SyntheticObliqueSeriesShuffledWithGarbage) {
   std::mt19937 rng(1234);
   SeriesSpec s;
   writeSeries(s, dir, rng, /*nestedEvery=*/4);
-  writeText(dir / "notes.txt", "this folder holds a synthetic CT series\n");
-  writeText(dir / "sub" / "README", "not DICOM either");
+  writeAll(dir / "notes.txt", "this folder holds a synthetic CT series\n");
+  writeAll(dir / "sub" / "README", "not DICOM either");
   {
     std::string junk(3000, '\0');
     for (auto& c : junk) c = static_cast<char>(rng());
-    writeText(dir / "sub" / "junk.bin", junk);
+    writeAll(dir / "sub" / "junk.bin", junk);
   }
-  writeText(dir / "DICOMDIR", std::string(128, '\0') + "DICM" + std::string(40, 'x'));
+  writeAll(dir / "DICOMDIR", std::string(128, '\0') + "DICM" + std::string(40, 'x'));
 
   DicomSeriesReader reader;
   EXPECT_EQ(reader.canRead(dir.string()), 2);
@@ -383,14 +354,10 @@ TEST(DicomSeriesReader, InconsistentSpacingIsRefused) {
   SeriesSpec s;
   s.slices = 10;
   s.position = [](const SeriesSpec& sp, int k) {
-    const int slot = k < 6 ? k : k + 1;  // slot 6 missing
-    const Vec3 n = sp.normal();
-    return Vec3{sp.origin[0] + slot * 1.25 * n[0], sp.origin[1] + slot * 1.25 * n[1],
-                sp.origin[2] + slot * 1.25 * n[2]};
+    return sp.onNormal(k < 6 ? k : k + 1);  // slot 6 missing
   };
   writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  std::string msg = ioErrorOf([&] { reader.read(dir.string(), viren::nullProgress().range()); });
+  std::string msg = readErrorOf(dir);
   EXPECT_NE(msg.find("spacing"), std::string::npos) << msg;
   EXPECT_NE(msg.find("1.250"), std::string::npos) << msg;
   EXPECT_NE(msg.find("2.500"), std::string::npos) << msg;
@@ -410,8 +377,7 @@ TEST(DicomSeriesReader, GantryTiltIsDetected) {
                 sp.origin[2] + z};
   };
   writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  std::string msg = ioErrorOf([&] { reader.read(dir.string(), viren::nullProgress().range()); });
+  std::string msg = readErrorOf(dir);
   EXPECT_NE(msg.find("tilt"), std::string::npos) << msg;
   EXPECT_NE(msg.find("10.0 degrees"), std::string::npos) << msg;
 }
@@ -422,14 +388,10 @@ TEST(DicomSeriesReader, DuplicatePositionKeepsFirstWithWarning) {
   SeriesSpec s;
   s.slices = 6;
   s.position = [](const SeriesSpec& sp, int k) {
-    const int slot = k == 5 ? 2 : k;  // the last file repeats position 2
-    const Vec3 n = sp.normal();
-    return Vec3{sp.origin[0] + slot * 1.25 * n[0], sp.origin[1] + slot * 1.25 * n[1],
-                sp.origin[2] + slot * 1.25 * n[2]};
+    return sp.onNormal(k == 5 ? 2 : k);  // the last file repeats position 2
   };
   writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
+  viren::Volume v = readVolume(dir);
   EXPECT_EQ(v.geometry().dimensions[2], 5);
   ASSERT_EQ(v.metadata().extra.count("warning"), 1u);
   EXPECT_NE(v.metadata().extra.at("warning").find("1 slice"), std::string::npos);
@@ -446,8 +408,7 @@ TEST(DicomSeriesReader, DifferentSizesInOneSeriesAreRefused) {
   other.slices = 1;
   other.origin = s.ipp(4);
   writeSeries(other, dir, rng);
-  DicomSeriesReader reader;
-  std::string msg = ioErrorOf([&] { reader.read(dir.string(), viren::nullProgress().range()); });
+  std::string msg = readErrorOf(dir);
   EXPECT_NE(msg.find("different sizes"), std::string::npos) << msg;
 }
 
@@ -457,8 +418,7 @@ TEST(DicomSeriesReader, SingleSliceUsesSliceThickness) {
   SeriesSpec s;
   s.slices = 1;
   auto paths = writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  viren::Volume v = reader.read(paths[0].string(), viren::nullProgress().range());
+  viren::Volume v = readVolume(paths[0]);
   EXPECT_EQ(v.geometry().dimensions, (std::array<std::int64_t, 3>{64, 48, 1}));
   EXPECT_NEAR(v.geometry().spacing[2], 1.25, 1e-9);  // SliceThickness written as 1.25
   expectNear(v.geometry().origin, s.ipp(0), 1e-4, "origin");
@@ -473,8 +433,7 @@ TEST(DicomSeriesReader, NonIntegralRescaleGivesFloat) {
   s.slope = 0.5;
   s.intercept = 0.25;
   writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
+  viren::Volume v = readVolume(dir);
   EXPECT_EQ(v.scalarType(), viren::ScalarType::Float32);
   EXPECT_FLOAT_EQ(v.valueAt(3, 4, 2), (3 + 8 + 6) * 0.5 + 0.25);
 }
@@ -489,8 +448,7 @@ TEST(DicomSeriesReader, ValuesBeyondInt16GiveFloat) {
   s.intercept = 0;
   s.stored = [](int i, int j, int k) { return k == 3 && i == 1 && j == 1 ? 40000.0 : i + j + k; };
   writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
+  viren::Volume v = readVolume(dir);
   EXPECT_EQ(v.scalarType(), viren::ScalarType::Float32);
   EXPECT_EQ(v.valueAt(1, 1, 3), 40000.0);
   EXPECT_EQ(v.valueAt(2, 3, 1), 6.0);
@@ -506,8 +464,7 @@ TEST(DicomSeriesReader, Uint8AndMonochrome1) {
   s.intercept = 0;
   s.monochrome1 = true;
   writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
+  viren::Volume v = readVolume(dir);
   EXPECT_EQ(v.scalarType(), viren::ScalarType::Int16);
   // MONOCHROME1: inverted to MONOCHROME2 (255 - stored).
   EXPECT_EQ(v.valueAt(4, 5, 2), 255 - (4 + 10 + 6));
@@ -520,8 +477,7 @@ TEST(DicomSeriesReader, Jpeg2000SyntheticSeries) {
   s.slices = 4;
   s.jpeg2000 = true;
   writeSeries(s, dir, rng);
-  DicomSeriesReader reader;
-  viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
+  viren::Volume v = readVolume(dir);
   ASSERT_EQ(v.geometry().dimensions, (std::array<std::int64_t, 3>{64, 48, 4}));
   for (int k = 0; k < 4; ++k)
     for (int j = 0; j < 48; ++j)
@@ -545,27 +501,25 @@ TEST(DicomSeriesReader, EmptyFolderAndGarbageOnly) {
   DicomSeriesReader reader;
   const fs::path empty = viren::test::scratchDir("dicom_empty");
   EXPECT_EQ(reader.canRead(empty.string()), 0);
-  std::string msg = ioErrorOf([&] { reader.read(empty.string(), viren::nullProgress().range()); });
+  std::string msg = readErrorOf(empty);
   EXPECT_NE(msg.find("no DICOM files found in " + empty.string()), std::string::npos) << msg;
 
   const fs::path garbage = viren::test::scratchDir("dicom_garbage");
-  writeText(garbage / "a.txt", "hello\n");
-  writeText(garbage / "empty", "");
-  writeText(garbage / "zeros", std::string(4096, '\0'));
-  writeText(garbage / "fake_preamble", std::string(128, 'x') + "DICMgarbage-garbage-garbage");
+  writeAll(garbage / "a.txt", "hello\n");
+  writeAll(garbage / "empty", "");
+  writeAll(garbage / "zeros", std::string(4096, '\0'));
+  writeAll(garbage / "fake_preamble", std::string(128, 'x') + "DICMgarbage-garbage-garbage");
   std::mt19937 rng(21);
   std::string junk(10000, '\0');
   for (auto& c : junk) c = static_cast<char>(rng());
-  writeText(garbage / "random.bin", junk);
+  writeAll(garbage / "random.bin", junk);
   EXPECT_EQ(reader.canRead(garbage.string()), 0);
   EXPECT_EQ(reader.canRead((garbage / "a.txt").string()), 0);
-  msg = ioErrorOf([&] { reader.read(garbage.string(), viren::nullProgress().range()); });
+  msg = readErrorOf(garbage);
   EXPECT_NE(msg.find("no DICOM files found"), std::string::npos) << msg;
-  msg =
-      ioErrorOf([&] { reader.read((garbage / "a.txt").string(), viren::nullProgress().range()); });
+  msg = readErrorOf(garbage / "a.txt");
   EXPECT_NE(msg.find("not a DICOM file"), std::string::npos) << msg;
-  msg = ioErrorOf(
-      [&] { reader.read((garbage / "does_not_exist").string(), viren::nullProgress().range()); });
+  msg = readErrorOf(garbage / "does_not_exist");
   EXPECT_NE(msg.find("no such file"), std::string::npos) << msg;
   msg = ioErrorOf([&] {
     reader.scanFolder((garbage / "does_not_exist").string(), viren::nullProgress().range());
@@ -580,21 +534,20 @@ TEST(DicomSeriesReader, FileTruncatedInItsHeaderIsSkipped) {
   SeriesSpec s;
   s.slices = 5;
   auto paths = writeSeries(s, dir, rng);
-  const std::string bytes = readBytes(paths[0]);
+  const std::string bytes = readAll(paths[0]);
   // Every cut inside the header: GDCM itself would abort on these (assertions).
   for (std::size_t cut : {10u, 131u, 140u, 200u, 300u, 400u, 600u}) {
-    writeText(dir / ("cut_" + std::to_string(cut)), bytes.substr(0, cut));
+    writeAll(dir / ("cut_" + std::to_string(cut)), bytes.substr(0, cut));
     EXPECT_FALSE(DicomSeriesReader::isDicomFile((dir / ("cut_" + std::to_string(cut))).string()));
   }
-  DicomSeriesReader reader;
-  viren::Volume v = reader.read(dir.string(), viren::nullProgress().range());
+  viren::Volume v = readVolume(dir);
   EXPECT_EQ(v.geometry().dimensions[2], 5);
   ASSERT_EQ(v.metadata().extra.count("skipped_files"), 1u);
 
   // Only truncated files left: a clear message.
   const fs::path only = viren::test::scratchDir("dicom_trunc_only");
-  writeText(only / "cut", bytes.substr(0, 500));
-  std::string msg = ioErrorOf([&] { reader.read(only.string(), viren::nullProgress().range()); });
+  writeAll(only / "cut", bytes.substr(0, 500));
+  std::string msg = readErrorOf(only);
   EXPECT_NE(msg.find("no DICOM files found"), std::string::npos) << msg;
   EXPECT_NE(msg.find("truncated or corrupt"), std::string::npos) << msg;
 }
@@ -605,10 +558,9 @@ TEST(DicomSeriesReader, FileTruncatedInItsPixelDataFailsClearly) {
   SeriesSpec s;
   s.slices = 5;
   auto paths = writeSeries(s, dir, rng);
-  const std::string bytes = readBytes(paths[2]);
-  writeText(paths[2], bytes.substr(0, bytes.size() - 1000));
-  DicomSeriesReader reader;
-  std::string msg = ioErrorOf([&] { reader.read(dir.string(), viren::nullProgress().range()); });
+  const std::string bytes = readAll(paths[2]);
+  writeAll(paths[2], bytes.substr(0, bytes.size() - 1000));
+  std::string msg = readErrorOf(dir);
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
   EXPECT_NE(msg.find(paths[2].string()), std::string::npos) << msg;
 }
@@ -623,7 +575,7 @@ TEST(DicomSeriesReader, FileTruncatedInCompressedPixelDataFailsClearly) {
     return static_cast<double>((i * 7919 + j * 104729 + k * 1299709 + i * j * 31) % 2000);
   };
   auto paths = writeSeries(s, dir, rng);
-  const std::string bytes = readBytes(paths[1]);
+  const std::string bytes = readAll(paths[1]);
   const auto pixelTag = bytes.find(std::string("\xE0\x7F\x10\x00", 4));
   ASSERT_NE(pixelTag, std::string::npos);
   ASSERT_GT(bytes.size() - pixelTag, 2000u);
@@ -633,9 +585,8 @@ TEST(DicomSeriesReader, FileTruncatedInCompressedPixelDataFailsClearly) {
        {pixelTag + 6, pixelTag + 14, pixelTag + 30, pixelTag + 1000, bytes.size() - 4}) {
     SCOPED_TRACE("kept " + std::to_string(keep) + " of " + std::to_string(bytes.size()) +
                  " bytes, pixel data at " + std::to_string(pixelTag));
-    writeText(paths[1], bytes.substr(0, keep));
-    DicomSeriesReader reader;
-    std::string msg = ioErrorOf([&] { reader.read(dir.string(), viren::nullProgress().range()); });
+    writeAll(paths[1], bytes.substr(0, keep));
+    std::string msg = readErrorOf(dir);
     EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
   }
 }
@@ -653,14 +604,13 @@ TEST(DicomSeriesReader, CorruptPixelDataFailsClearly) {
     shortSlice.rows = 20;  // writes 64 x 20 pixels ...
     writeSlice(shortSlice, 1, paths[1], 1);
     // ... then claim 48 rows again in the header.
-    std::string bytes = readBytes(paths[1]);
+    std::string bytes = readAll(paths[1]);
     const char rowsTag[] = {0x28, 0x00, 0x10, 0x00, 'U', 'S', 0x02, 0x00};
     auto pos = bytes.find(std::string(rowsTag, 8));
     ASSERT_NE(pos, std::string::npos);
     bytes[pos + 8] = 48;
-    writeText(paths[1], bytes);
-    DicomSeriesReader reader;
-    std::string msg = ioErrorOf([&] { reader.read(dir.string(), viren::nullProgress().range()); });
+    writeAll(paths[1], bytes);
+    std::string msg = readErrorOf(dir);
     EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
     EXPECT_NE(msg.find(paths[1].string()), std::string::npos) << msg;
   }
@@ -672,14 +622,13 @@ TEST(DicomSeriesReader, CorruptPixelDataFailsClearly) {
     s.slices = 3;
     s.jpeg2000 = true;
     auto paths = writeSeries(s, dir, rng);
-    std::string bytes = readBytes(paths[0]);
+    std::string bytes = readAll(paths[0]);
     const std::string soc("\xFF\x4F\xFF\x51", 4);  // J2K start of codestream + SIZ marker
     auto pos = bytes.find(soc);
     ASSERT_NE(pos, std::string::npos);
     for (std::size_t q = pos; q < bytes.size() - 20; ++q) bytes[q] = static_cast<char>(rng());
-    writeText(paths[0], bytes);
-    DicomSeriesReader reader;
-    std::string msg = ioErrorOf([&] { reader.read(dir.string(), viren::nullProgress().range()); });
+    writeAll(paths[0], bytes);
+    std::string msg = readErrorOf(dir);
     EXPECT_NE(msg.find(paths[0].string()), std::string::npos) << msg;
   }
 }
@@ -690,12 +639,12 @@ TEST(DicomSeriesReader, RandomTruncationsNeverCrash) {
   SeriesSpec s;
   s.slices = 1;
   auto paths = writeSeries(s, dir, rng);
-  const std::string bytes = readBytes(paths[0]);
+  const std::string bytes = readAll(paths[0]);
   DicomSeriesReader reader;
   const fs::path file = dir / "f";
   fs::remove(paths[0]);
   for (std::size_t cut = 0; cut < bytes.size(); cut += 37) {
-    writeText(file, bytes.substr(0, cut));
+    writeAll(file, bytes.substr(0, cut));
     try {
       reader.read(dir.string(), viren::nullProgress().range());
       ADD_FAILURE() << "a file cut at " << cut << " of " << bytes.size() << " was read";

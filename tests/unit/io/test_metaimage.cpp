@@ -14,6 +14,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using test::kVoxels8;
+
 Volume readPath(const fs::path& p) {
   return MetaImageReader().read(p.string(), nullProgress().range());
 }
@@ -22,14 +24,7 @@ Volume readText(const std::string& b, const std::string& baseDir = {}) {
 }
 
 std::string errorOf(const std::string& bytes, const std::string& baseDir = {}) {
-  try {
-    readText(bytes, baseDir);
-  } catch (const IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<wrong exception type> ") + e.what();
-  }
-  return "<no error>";
+  return test::errorMessageOf([&] { readText(bytes, baseDir); });
 }
 
 /// A 2x2x2 MET_UCHAR header with `extra` lines before ElementDataFile.
@@ -39,8 +34,6 @@ std::string header8(const std::string& extra, const std::string& type = "MET_UCH
          "ElementDataFile = " + dataFile + "\n";
 }
 
-const std::string kVoxels8("\x00\x01\x02\x03\x04\x05\x06\x07", 8);
-
 }  // namespace
 
 class MetaImageRoundTrip
@@ -49,8 +42,7 @@ class MetaImageRoundTrip
 TEST_P(MetaImageRoundTrip, VoxelsAndGeometryIdentical) {
   const auto [type, ext, compress] = GetParam();
   const auto dir = test::scratchDir("mha_rt");
-  for (const ImageGeometry& g :
-       {test::anisotropicGeometry(), test::obliqueMirroredGeometry(), test::obliqueGeometry()}) {
+  for (const ImageGeometry& g : test::roundTripGeometries()) {
     Volume v = test::makePatternVolume(g, type);
     const fs::path p = dir / ("v" + ext);
     MetaImageWriter(compress).write(v, p.string(), nullProgress().range());

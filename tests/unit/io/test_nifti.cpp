@@ -20,14 +20,7 @@ Volume readPath(const fs::path& p) {
 Volume readBytes(const std::string& b) { return NiftiReader::readFromBuffer(b); }
 
 std::string errorOf(const std::string& bytes) {
-  try {
-    readBytes(bytes);
-  } catch (const IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<wrong exception type> ") + e.what();
-  }
-  return "<no error>";
+  return test::errorMessageOf([&] { readBytes(bytes); });
 }
 
 /// Writes values in a chosen byte order.
@@ -101,8 +94,7 @@ class NiftiRoundTrip : public ::testing::TestWithParam<std::tuple<ScalarType, bo
 TEST_P(NiftiRoundTrip, VoxelsAndGeometryIdentical) {
   const auto [type, gz] = GetParam();
   const auto dir = test::scratchDir("nifti_rt");
-  for (const ImageGeometry& g :
-       {test::anisotropicGeometry(), test::obliqueMirroredGeometry(), test::obliqueGeometry()}) {
+  for (const ImageGeometry& g : test::roundTripGeometries()) {
     Volume v = test::makePatternVolume(g, type);
     v.metadata().seriesDescription = "round trip";
     const fs::path p = dir / (gz ? "v.nii.gz" : "v.nii");
@@ -122,8 +114,7 @@ INSTANTIATE_TEST_SUITE_P(AllTypes, NiftiRoundTrip,
                                             ::testing::Bool()));
 
 TEST(Nifti, WrittenQformMatchesTheSform) {
-  for (const ImageGeometry& g :
-       {test::anisotropicGeometry(), test::obliqueMirroredGeometry(), test::obliqueGeometry()}) {
+  for (const ImageGeometry& g : test::roundTripGeometries()) {
     std::string bytes = NiftiWriter::encode(test::makePatternVolume(g, ScalarType::Int16));
     bytes[254] = bytes[255] = 0;  // sform_code = 0: the reader must use the qform
     const Volume r = readBytes(bytes);

@@ -14,6 +14,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using test::kVoxels8;
+
 Volume readPath(const fs::path& p) { return NrrdReader().read(p.string(), nullProgress().range()); }
 
 Volume readText(const std::string& bytes, const std::string& baseDir = {}) {
@@ -21,14 +23,7 @@ Volume readText(const std::string& bytes, const std::string& baseDir = {}) {
 }
 
 std::string errorOf(const std::string& bytes, const std::string& baseDir = {}) {
-  try {
-    readText(bytes, baseDir);
-  } catch (const IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<wrong exception type> ") + e.what();
-  }
-  return "<no error>";
+  return test::errorMessageOf([&] { readText(bytes, baseDir); });
 }
 
 /// A minimal raw 2x2x2 header with attached data.
@@ -36,7 +31,13 @@ std::string header8(const std::string& extra, const std::string& type = "uchar")
   return "NRRD0004\ntype: " + type + "\ndimension: 3\nsizes: 2 2 2\n" + extra + "\n\n";
 }
 
-const std::string kVoxels8("\x00\x01\x02\x03\x04\x05\x06\x07", 8);
+/// A raw 2x2x2 uchar file in `space` with its geometry `fields` (each line ending in "\n"),
+/// followed by kVoxels8.
+std::string spaceFile8(const std::string& space, const std::string& fields,
+                       const std::string& magic = "NRRD0004") {
+  return magic + "\ntype: uchar\ndimension: 3\nspace: " + space + "\nsizes: 2 2 2\n" + fields +
+         "encoding: raw\n\n" + kVoxels8;
+}
 
 }  // namespace
 
@@ -45,8 +46,7 @@ class NrrdRoundTrip : public ::testing::TestWithParam<std::tuple<ScalarType, boo
 TEST_P(NrrdRoundTrip, VoxelsAndGeometryIdentical) {
   const auto [type, compress, detached] = GetParam();
   const auto dir = test::scratchDir("nrrd_rt");
-  for (const ImageGeometry& g :
-       {test::anisotropicGeometry(), test::obliqueMirroredGeometry(), test::obliqueGeometry()}) {
+  for (const ImageGeometry& g : test::roundTripGeometries()) {
     Volume v = test::makePatternVolume(g, type);
     v.metadata().seriesDescription = "round trip\nsecond line";
     const fs::path p = dir / (detached ? "v.nhdr" : "v.nrrd");
@@ -89,11 +89,9 @@ TEST(Nrrd, AnisotropicWorldPositions) {
 }
 
 TEST(Nrrd, RasSpaceIsConvertedToLps) {
-  const std::string h =
-      "NRRD0005\ntype: uchar\ndimension: 3\nspace: right-anterior-superior\nsizes: 2 2 2\n"
-      "space directions: (0.5,0,0) (0,0.5,0) (0,0,2)\nspace origin: (10,20,30)\n"
-      "encoding: raw\n\n" +
-      kVoxels8;
+  const std::string h = spaceFile8(
+      "right-anterior-superior",
+      "space directions: (0.5,0,0) (0,0.5,0) (0,0,2)\nspace origin: (10,20,30)\n", "NRRD0005");
   const Volume v = readText(h);
   const ImageGeometry& g = v.geometry();
   EXPECT_EQ(g.spacing, (Vec3{0.5, 0.5, 2}));
@@ -106,10 +104,8 @@ TEST(Nrrd, RasSpaceIsConvertedToLps) {
 TEST(Nrrd, MirroredDirectionsKeepTheirSign) {
   // The case VTK's reader gets wrong (docs/pitfalls.md).
   const std::string h =
-      "NRRD0004\ntype: uchar\ndimension: 3\nspace: left-posterior-superior\nsizes: 2 2 2\n"
-      "space directions: (-0.88,0,0) (0,-0.88,0) (0,0,1.5)\nspace origin: (1,2,3)\n"
-      "encoding: raw\n\n" +
-      kVoxels8;
+      spaceFile8("left-posterior-superior",
+                 "space directions: (-0.88,0,0) (0,-0.88,0) (0,0,1.5)\nspace origin: (1,2,3)\n");
   const ImageGeometry g = readText(h).geometry();
   EXPECT_NEAR(g.spacing[0], 0.88, 1e-12);
   EXPECT_NEAR(g.spacing[2], 1.5, 1e-12);
@@ -119,9 +115,7 @@ TEST(Nrrd, MirroredDirectionsKeepTheirSign) {
 
 TEST(Nrrd, LasSpace) {
   const std::string h =
-      "NRRD0004\ntype: uchar\ndimension: 3\nspace: LAS\nsizes: 2 2 2\n"
-      "space directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (1,2,3)\nencoding: raw\n\n" +
-      kVoxels8;
+      spaceFile8("LAS", "space directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (1,2,3)\n");
   const ImageGeometry g = readText(h).geometry();
   test::expectWorld(g, {0, 0, 0}, {1, -2, 3});
   test::expectWorld(g, {0, 1, 0}, {1, -3, 3});
@@ -130,9 +124,7 @@ TEST(Nrrd, LasSpace) {
 TEST(Nrrd, ObliqueSpaceDirections) {
   // 90-degree rotation about z with spacing (2, 3, 4).
   const std::string h =
-      "NRRD0004\ntype: uchar\ndimension: 3\nspace: left-posterior-superior\nsizes: 2 2 2\n"
-      "space directions: (0, 2, 0) (-3, 0,0) ( 0,0,4)\nencoding: raw\n\n" +
-      kVoxels8;
+      spaceFile8("left-posterior-superior", "space directions: (0, 2, 0) (-3, 0,0) ( 0,0,4)\n");
   const ImageGeometry g = readText(h).geometry();
   EXPECT_EQ(g.spacing, (Vec3{2, 3, 4}));
   test::expectWorld(g, {1, 1, 1}, {-3, 2, 4});

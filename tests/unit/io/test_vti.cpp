@@ -11,10 +11,10 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <string>
 
+#include "IoTestHelpers.h"
 #include "TestData.h"
 #include "logic/VtiFormat.h"
 #include "viren/core/Error.h"
@@ -27,6 +27,9 @@ using viren::Vec3;
 using viren::Volume;
 using viren::io::VtiReader;
 using viren::io::VtiWriter;
+using viren::test::ioErrorOf;
+using viren::test::readAll;
+using viren::test::writeAll;
 
 namespace {
 
@@ -44,30 +47,6 @@ ImageGeometry obliqueGeometry() {
   g.direction = viren::matMul(rz, rx);
   for (int r = 0; r < 3; ++r) g.direction[r * 3] = -g.direction[r * 3];
   return g;
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void writeBytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
-
-template <typename F>
-std::string ioErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const viren::IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected IoError, got: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected IoError, nothing thrown";
-  return {};
 }
 
 Volume patternVolume(viren::ScalarType type) {
@@ -163,22 +142,22 @@ TEST(VtiFormat, BrokenFilesGiveIoError) {
   Volume v = patternVolume(viren::ScalarType::Int16);
   const fs::path good = dir / "good.vti";
   VtiWriter().write(v, good.string(), viren::nullProgress().range());
-  const std::string bytes = readBytes(good);
+  const std::string bytes = readAll(good);
   VtiReader reader;
 
   // Truncated at several places: inside the XML, inside the appended data.
   for (double frac : {0.05, 0.3, 0.6, 0.9, 0.99}) {
     const fs::path f = dir / ("cut_" + std::to_string(int(frac * 100)) + ".vti");
-    writeBytes(f, bytes.substr(0, static_cast<std::size_t>(bytes.size() * frac)));
+    writeAll(f, bytes.substr(0, static_cast<std::size_t>(bytes.size() * frac)));
     std::string msg = ioErrorOf([&] { reader.read(f.string(), viren::nullProgress().range()); });
     EXPECT_NE(msg.find(f.string()), std::string::npos) << msg;
   }
   // Garbage with a .vti name, an empty file, XML of another type, a missing file.
-  writeBytes(dir / "garbage.vti", "this is not XML at all\n");
-  writeBytes(dir / "empty.vti", "");
-  writeBytes(dir / "poly.vti",
-             "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\"><PolyData>"
-             "</PolyData></VTKFile>\n");
+  writeAll(dir / "garbage.vti", "this is not XML at all\n");
+  writeAll(dir / "empty.vti", "");
+  writeAll(dir / "poly.vti",
+           "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\"><PolyData>"
+           "</PolyData></VTKFile>\n");
   for (const char* name : {"garbage.vti", "empty.vti", "poly.vti", "missing.vti"}) {
     std::string msg =
         ioErrorOf([&] { reader.read((dir / name).string(), viren::nullProgress().range()); });
@@ -191,7 +170,7 @@ TEST(VtiFormat, BrokenFilesGiveIoError) {
     ASSERT_NE(start, std::string::npos);
     const auto data = noisy.find('_', start) + 1;
     for (std::size_t q = data + 40; q < noisy.size() - 40; ++q) noisy[q] = char(q * 7919);
-    writeBytes(dir / "noise.vti", noisy);
+    writeAll(dir / "noise.vti", noisy);
     std::string msg = ioErrorOf(
         [&] { reader.read((dir / "noise.vti").string(), viren::nullProgress().range()); });
     EXPECT_FALSE(msg.empty());
@@ -201,10 +180,9 @@ TEST(VtiFormat, BrokenFilesGiveIoError) {
 TEST(VtiFormat, CanRead) {
   const fs::path dir = viren::test::scratchDir("vti_canread");
   VtiReader reader;
-  writeBytes(dir / "a.vti", "junk");
-  writeBytes(dir / "b.xml",
-             "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\">");
-  writeBytes(dir / "c.txt", "hello");
+  writeAll(dir / "a.vti", "junk");
+  writeAll(dir / "b.xml", "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\">");
+  writeAll(dir / "c.txt", "hello");
   EXPECT_EQ(reader.canRead((dir / "a.vti").string()), 1);
   EXPECT_EQ(reader.canRead((dir / "b.xml").string()), 2);
   EXPECT_EQ(reader.canRead((dir / "c.txt").string()), 0);
