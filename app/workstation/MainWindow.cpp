@@ -125,26 +125,56 @@ void MainWindow::loadUiModules() {
 }
 
 void MainWindow::registerPresets() {
-  // Three slice views side by side, the study pane on the left.
-  layouts_->addPreset("Slices", [this](LayoutManager& lm) {
+  // Panes the modules added (segmentation editor, enhancement...) share one tabbed column on
+  // the right in the slice layouts.
+  auto toolPanes = [this](LayoutManager& lm) {
+    QStringList ids;
+    for (const QString& id : lm.paneIds())
+      if (id != kStudyPaneId && !QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2]}.contains(id))
+        ids << id;
+    return ids;
+  };
+  auto placeToolPanes = [this](LayoutManager& lm, const QStringList& ids, QDockWidget* beside) {
+    QDockWidget* first = nullptr;
+    for (const QString& id : ids) {
+      QDockWidget* d = lm.dock(id);
+      if (!first) {
+        splitDockWidget(beside, d, Qt::Horizontal);
+        first = d;
+      } else {
+        tabifyDockWidget(first, d);
+      }
+    }
+    if (first) first->raise();
+    return first;
+  };
+  // Three slice views side by side, the study pane on the left, module panes on the right.
+  layouts_->addPreset("Slices", [this, toolPanes, placeToolPanes](LayoutManager& lm) {
     QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
                 *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
     addDockWidget(Qt::LeftDockWidgetArea, st);
     addDockWidget(Qt::RightDockWidgetArea, ax);
     splitDockWidget(ax, co, Qt::Horizontal);
     splitDockWidget(co, sa, Qt::Horizontal);
-    lm.showOnly({kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId});
-    resizeDocks({st, ax, co, sa}, {260, 400, 400, 400}, Qt::Horizontal);
+    const QStringList tools = toolPanes(lm);
+    QDockWidget* first = placeToolPanes(lm, tools, sa);
+    lm.showOnly(QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId} + tools);
+    if (first)
+      resizeDocks({st, ax, co, sa, first}, {220, 360, 360, 360, 320}, Qt::Horizontal);
+    else
+      resizeDocks({st, ax, co, sa}, {260, 400, 400, 400}, Qt::Horizontal);
   });
   // A large axial view with coronal and sagittal stacked beside it.
-  layouts_->addPreset("Axial focus", [this](LayoutManager& lm) {
+  layouts_->addPreset("Axial focus", [this, toolPanes, placeToolPanes](LayoutManager& lm) {
     QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
                 *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
     addDockWidget(Qt::LeftDockWidgetArea, st);
     addDockWidget(Qt::RightDockWidgetArea, ax);
     splitDockWidget(ax, co, Qt::Horizontal);
     splitDockWidget(co, sa, Qt::Vertical);
-    lm.showOnly({kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId});
+    const QStringList tools = toolPanes(lm);
+    placeToolPanes(lm, tools, co);
+    lm.showOnly(QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId} + tools);
     resizeDocks({st, ax, co}, {220, 800, 380}, Qt::Horizontal);
   });
   // One axial view over the whole window.
