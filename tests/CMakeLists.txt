@@ -32,6 +32,9 @@ viren_unit_tests(viren_io_tests unit/io viren_io_logic viren_core gdcmMSFF gdcmD
 
 viren_unit_tests(viren_enhancement_tests unit/enhancement viren_enhancement_logic viren_io_logic
   viren_core)
+if(TARGET viren_enhancement_tests)
+  add_dependencies(viren_enhancement_tests viren-cli)
+endif()
 viren_unit_tests(viren_segmentation_tests unit/segmentation viren_segmentation_logic
   viren_io_logic viren_core)
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core)

@@ -285,8 +285,9 @@ void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceVi
   p.setFont(font);
   const QFontMetrics fm2(font);
   const auto [k, count] = sliceNumber(*m.volume(), o, m.crosshair());
+  // Slice and window text in the bottom-left corner, clear of the orientation labels.
   p.setPen(orientationColor(o));
-  p.drawText(QPointF(6, 18 + fm2.ascent() - 12),
+  p.drawText(QPointF(6, H - 8 - fm2.height()),
              QString("%1  %2/%3  %4 mm")
                  .arg(orientationName(o))
                  .arg(k)
