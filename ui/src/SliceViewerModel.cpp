@@ -14,7 +14,10 @@ void SliceViewerModel::setVolume(std::shared_ptr<const Volume> v, bool keepView)
   const bool sameGrid = volume_ && v && volume_->geometry() == v->geometry();
   volume_ = std::move(v);
   if (volume_ && !(keepView && sameGrid)) {
-    crosshair_ = volume_->geometry().worldCenter();
+    // Start on a voxel centre so each view shows whole slices (no blend of two neighbours).
+    const auto& d = volume_->geometry().dimensions;
+    crosshair_ = volume_->geometry().indexToWorld(
+        {double((d[0] - 1) / 2), double((d[1] - 1) / 2), double((d[2] - 1) / 2)});
     wl_ = defaultWindowLevel(*volume_);
   }
   emit volumeChanged();

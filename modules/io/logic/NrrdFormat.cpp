@@ -612,6 +612,22 @@ std::string NrrdWriter::header(const Volume& volume, bool compress, const std::s
   if (!md.seriesDescription.empty()) h += "content: " + oneLine(md.seriesDescription) + "\n";
   if (!dataFile.empty()) h += "data file: " + dataFile + "\n";
   if (!md.modality.empty()) h += "modality:=" + oneLine(md.modality) + "\n";
+  // Other key/value pairs (3D Slicer's seg.nrrd segment descriptions, keys read from a NRRD).
+  // Keys the readers synthesise to describe the file they read are not written back.
+  static const char* const kSynthesised[] = {"warning",       "modality",  "qform_code",
+                                             "sform_code",    "scl_slope", "scl_inter",
+                                             "skipped_files", "other_series", "ElementDataFile"};
+  for (const auto& [key, value] : md.extra) {
+    if (key.empty() || key.size() > 200 || key[0] == '#') continue;
+    if (key.find_first_of(" \t\r\n:") != std::string::npos) continue;
+    if (std::find_if(std::begin(kSynthesised), std::end(kSynthesised), [&](const char* s) {
+          return toLower(key) == toLower(s);
+        }) != std::end(kSynthesised))
+      continue;
+    std::string v;
+    for (char c : value) v += (c == '\n' || c == '\r') ? ' ' : c;
+    h += key + ":=" + v.substr(0, 2000) + "\n";
+  }
   if (dataFile.empty()) h += "\n";
   return h;
 }

@@ -1,0 +1,256 @@
+#include "SegmentationTools.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <cmath>
+
+#include "SegmentationSession.h"
+#include "logic/Contour.h"
+#include "viren/core/Study.h"
+#include "viren/ui/SliceView.h"
+#include "viren/ui/SliceViewerModel.h"
+
+namespace viren {
+
+int gridAxisOfView(const SliceView& view, const ImageGeometry& g) {
+  const Vec3 n = view.frame().normal;
+  int best = 0;
+  double bestDot = -1;
+  for (int c = 0; c < 3; ++c) {
+    const Vec3 d = g.axisDirection(c);
+    const double a = std::abs(d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
+    if (a > bestDot) {
+      bestDot = a;
+      best = c;
+    }
+  }
+  return best;
+}
+
+namespace {
+std::vector<LabelChange> toLabelChanges(const std::vector<seg::ChangedVoxel>& in) {
+  std::vector<LabelChange> out;
+  out.reserve(in.size());
+  for (const auto& c : in) out.push_back({c.index, c.before, c.after});
+  return out;
+}
+}  // namespace
+
+// --- seeds -----------------------------------------------------------------------------------
+
+bool SeedTool::mousePress(SliceView& view, QMouseEvent* e) {
+  auto vol = s_.activeVolume();
+  if (!vol) return false;
+  const SliceFrame f = view.frame();
+  const Vec3 w = f.screenToWorld(e->pos());
+  auto seeds = s_.seeds(false);
+  std::vector<Vec3> pts = seeds ? seeds->points() : std::vector<Vec3>{};
+  // The nearest seed drawn on this slice within 8 pixels.
+  int hit = -1;
+  double best = 8;
+  const double halfStep = 0.5 * SliceRenderer::sliceStep(*vol->volume(), view.orientation());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double dn = std::abs(pts[i][0] * f.normal[0] + pts[i][1] * f.normal[1] +
+                               pts[i][2] * f.normal[2] - f.slice);
+    const double d = QLineF(f.worldToScreen(pts[i]), e->pos()).length();
+    if (dn <= halfStep && d < best) {
+      best = d;
+      hit = static_cast<int>(i);
+    }
+  }
+  if (e->modifiers() & Qt::ShiftModifier) {
+    if (hit >= 0) {
+      pts.erase(pts.begin() + hit);
+      s_.setSeedPoints(pts, "Delete seed");
+    }
+    return true;
+  }
+  if (hit >= 0) {
+    dragging_ = hit;
+    before_ = pts;
+    return true;
+  }
+  if (!vol->volume()->geometry().containsContinuous(vol->volume()->geometry().worldToIndex(w)))
+    return true;  // outside the volume: no seed
+  pts.push_back(w);
+  s_.setSeedPoints(pts, "Place seed");
+  return true;
+}
+
+bool SeedTool::mouseMove(SliceView& view, QMouseEvent* e) {
+  auto seeds = s_.seeds(false);
+  if (dragging_ < 0 || !seeds || dragging_ >= int(seeds->points().size())) return false;
+  // Move live, commit one undoable edit on release.
+  seeds->points()[dragging_] = view.frame().screenToWorld(e->pos());
+  s_.study().notifyItemChanged(seeds->id());
+  return true;
+}
+
+bool SeedTool::mouseRelease(SliceView&, QMouseEvent*) {
+  auto seeds = s_.seeds(false);
+  if (dragging_ >= 0 && seeds) {
+    std::vector<Vec3> after = seeds->points();
+    seeds->points() = before_;
+    s_.setSeedPoints(after, "Move seed");
+  }
+  dragging_ = -1;
+  return true;
+}
+
+// --- brush -----------------------------------------------------------------------------------
+
+void BrushTool::dab(SliceView& view, const QPointF& pos) {
+  auto lm = s_.labelMap(true);
+  if (!lm) return;
+  const Vec3 w = view.frame().screenToWorld(pos);
+  std::vector<seg::ChangedVoxel> changes;
+  seg::paintBrush(*lm->volume(), w, s_.brushRadiusMm(),
+                  gridAxisOfView(view, lm->volume()->geometry()), erase_ ? 0 : s_.currentLabel(),
+                  &changes);
+  for (const auto& c : toLabelChanges(changes)) changes_.push_back(c);
+  view.model().labelsChanged();
+}
+
+bool BrushTool::mousePress(SliceView& view, QMouseEvent* e) {
+  if (!s_.activeVolume()) return false;
+  active_ = true;
+  changes_.clear();
+  dab(view, e->pos());
+  last_ = e->pos();
+  return true;
+}
+
+bool BrushTool::mouseMove(SliceView& view, QMouseEvent* e) {
+  if (!active_) return false;
+  // Dab along the stroke at steps of a third of the radius so fast strokes stay continuous.
+  const double stepPx = std::max(1.0, s_.brushRadiusMm() * view.frame().pixelsPerMm / 3);
+  const QPointF d = e->pos() - last_;
+  const int n = std::max(1, static_cast<int>(std::hypot(d.x(), d.y()) / stepPx));
+  for (int i = 1; i <= n; ++i) dab(view, last_ + d * (double(i) / n));
+  last_ = e->pos();
+  return true;
+}
+
+bool BrushTool::mouseRelease(SliceView&, QMouseEvent*) {
+  if (!active_) return false;
+  active_ = false;
+  // Voxels touched twice in one stroke: keep the first "before" and the last "after".
+  std::vector<LabelChange> merged;
+  std::unordered_map<std::int64_t, std::size_t> at;
+  for (const LabelChange& c : changes_) {
+    auto it = at.find(c.index);
+    if (it == at.end()) {
+      at[c.index] = merged.size();
+      merged.push_back(c);
+    } else {
+      merged[it->second].after = c.after;
+    }
+  }
+  changes_.clear();
+  s_.commitChanges(std::move(merged), erase_ ? "Erase" : "Paint");
+  return true;
+}
+
+void BrushTool::paint(SliceView& view, QPainter& p) {
+  const QPoint pos = view.mapFromGlobal(QCursor::pos());
+  if (!view.rect().contains(pos)) return;
+  const double r = s_.brushRadiusMm() * view.frame().pixelsPerMm;
+  p.setRenderHint(QPainter::Antialiasing, true);
+  p.setPen(QPen(erase_ ? QColor(255, 255, 255) : QColor(255, 200, 60), 1, Qt::DashLine));
+  p.setBrush(Qt::NoBrush);
+  p.drawEllipse(QPointF(pos), r, r);
+}
+
+// --- contours --------------------------------------------------------------------------------
+
+QString ContourTool::id() const {
+  return QString("segmentation.%1.%2")
+      .arg(freehand_ ? "freehand" : "polygon", erase_ ? "erase" : "fill");
+}
+
+QString ContourTool::name() const {
+  return QString("%1 (%2)").arg(
+      freehand_ ? QObject::tr("Freehand contour") : QObject::tr("Polygon contour"),
+      erase_ ? QObject::tr("erase") : QObject::tr("fill"));
+}
+
+QString ContourTool::statusTip() const {
+  return freehand_
+             ? QObject::tr("Press, draw the outline, release to close")
+             : QObject::tr("Click the vertices; click the first vertex or Ctrl+click to close");
+}
+
+bool ContourTool::mousePress(SliceView& view, QMouseEvent* e) {
+  if (!s_.activeVolume()) return false;
+  if (view_ != &view) {
+    points_.clear();
+    view_ = &view;
+  }
+  const Vec3 w = view.frame().screenToWorld(e->pos());
+  if (freehand_) {
+    points_ = {w};
+    return true;
+  }
+  if (points_.size() >= 3 &&
+      (QLineF(view.frame().worldToScreen(points_.front()), e->pos()).length() < 8 ||
+       (e->modifiers() & Qt::ControlModifier))) {
+    close(view);
+    return true;
+  }
+  points_.push_back(w);
+  view.update();
+  return true;
+}
+
+bool ContourTool::mouseMove(SliceView& view, QMouseEvent* e) {
+  if (!freehand_ || points_.isEmpty() || view_ != &view) return false;
+  const Vec3 w = view.frame().screenToWorld(e->pos());
+  if (QLineF(view.frame().worldToScreen(points_.back()), e->pos()).length() >= 2)
+    points_.push_back(w);
+  view.update();
+  return true;
+}
+
+bool ContourTool::mouseRelease(SliceView& view, QMouseEvent*) {
+  if (freehand_ && points_.size() >= 3) close(view);
+  return true;
+}
+
+void ContourTool::close(SliceView& view) {
+  auto lm = s_.labelMap(true);
+  if (!lm || points_.size() < 3) {
+    points_.clear();
+    return;
+  }
+  const ImageGeometry& g = lm->volume()->geometry();
+  const int axis = gridAxisOfView(view, g);
+  const int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;  // the two in-plane grid axes
+  std::vector<std::array<double, 2>> poly;
+  double slice = 0;
+  for (const Vec3& w : points_) {
+    const Vec3 idx = g.worldToIndex(w);
+    poly.push_back({idx[a], idx[b]});
+    slice += idx[axis];
+  }
+  const int sliceIndex = static_cast<int>(std::lround(slice / points_.size()));
+  std::vector<seg::ChangedVoxel> changes;
+  if (sliceIndex >= 0 && sliceIndex < g.dimensions[axis])
+    seg::fillPolygon(*lm->volume(), axis, sliceIndex, poly, erase_ ? 0 : s_.currentLabel(),
+                     &changes);
+  points_.clear();
+  s_.commitChanges(toLabelChanges(changes), erase_ ? "Erase contour" : "Fill contour");
+  view.update();
+}
+
+void ContourTool::paint(SliceView& view, QPainter& p) {
+  if (view_ != &view || points_.isEmpty()) return;
+  QPolygonF poly;
+  for (const Vec3& w : points_) poly << view.frame().worldToScreen(w);
+  p.setRenderHint(QPainter::Antialiasing, true);
+  p.setPen(QPen(erase_ ? QColor(255, 255, 255) : QColor(255, 200, 60), 1.5));
+  p.setBrush(Qt::NoBrush);
+  p.drawPolyline(poly);
+  for (const QPointF& q : poly) p.drawRect(QRectF(q - QPointF(2, 2), QSizeF(4, 4)));
+}
+
+}  // namespace viren

@@ -1,0 +1,103 @@
+// The segmentation editor through the workstation as a user drives it: place a seed with the
+// Seeds tool, grow, undo, redo; the overlay is compared with a baseline.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QMenuBar>
+#include <QPushButton>
+#include <QTest>
+
+#include "ImageCompare.h"
+#include "MainWindow.h"
+#include "TestData.h"
+#include "logic/Phantoms.h"
+#include "viren/core/LabelMap.h"
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/PluginManager.h"
+#include "viren/core/Study.h"
+#include "viren/core/VolumeIO.h"
+#include "viren/ui/SliceView.h"
+#include "viren/ui/SliceViewerModel.h"
+
+using namespace viren;
+
+namespace {
+QAction* findAction(QWidget* w, const QString& text) {
+  for (QAction* a : w->findChildren<QAction*>())
+    if (a->text().remove('&') == text) return a;
+  return nullptr;
+}
+
+std::int64_t labelCount(Study& s) {
+  auto maps = s.itemsOf<LabelMapItem>();
+  if (maps.empty()) return 0;
+  std::int64_t n = 0;
+  const std::uint8_t* p = maps[0]->voxels();
+  for (std::int64_t i = 0; i < maps[0]->volume()->geometry().voxelCount(); ++i) n += p[i] != 0;
+  return n;
+}
+}  // namespace
+
+TEST(SegmentationGui, SeedGrowUndoRedo) {
+  PluginManager plugins;
+  ModuleContext modules;
+  plugins.setSearchPaths(PluginManager::defaultSearchPaths());
+  plugins.discover();
+  plugins.loadAll(modules);
+  const PluginSpec* seg = plugins.plugin("segmentation");
+  ASSERT_NE(seg, nullptr);
+  ASSERT_EQ(seg->state, PluginState::Running) << seg->errorString.toStdString();
+
+  const auto dir = test::scratchDir("gui_segmentation");
+  PhantomOptions o;
+  o.kind = "tube";
+  o.dimensions = {60, 60, 40};
+  o.spacing = {1.0, 1.0, 2.0};
+  o.noiseHu = 15;
+  const std::string path = (dir / "tube.nrrd").string();
+  writeVolume(modules.writers, makePhantom(o), path, nullProgress().range());
+  {
+    MainWindow w(modules, plugins, {false, false});
+    w.resize(1400, 800);
+    w.show();
+    bool done = false;
+    w.openPath(QString::fromStdString(path), [&](bool ok, const QString&) { done = ok; });
+    for (int i = 0; i < 300 && !done; ++i) QTest::qWait(20);
+    ASSERT_TRUE(done);
+
+    QAction* seedTool = findAction(&w, "Seeds");
+    ASSERT_NE(seedTool, nullptr);
+    seedTool->trigger();
+    SliceView* axial = w.sliceView(0);
+    QTest::qWait(50);
+    const QPointF p = axial->frame().worldToScreen({0, 0, w.viewer().crosshair()[2]});
+    QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, p.toPoint());
+    auto seeds = w.study().itemsOf<SeedsItem>();
+    ASSERT_EQ(seeds.size(), 1u);
+    ASSERT_EQ(seeds[0]->points().size(), 1u);
+
+    auto* grow = w.findChild<QPushButton*>("GrowButton");
+    ASSERT_NE(grow, nullptr);
+    QTest::mouseClick(grow, Qt::LeftButton);
+    for (int i = 0; i < 500 && w.isBusy(); ++i) QTest::qWait(20);
+    ASSERT_FALSE(w.isBusy());
+    const std::int64_t grown = labelCount(w.study());
+    // The tube is 6 mm in radius over 78 mm: about pi*36*78 = 8800 mm3 = 4400 voxels of 2 mm3.
+    EXPECT_GT(grown, 3000);
+    EXPECT_LT(grown, 6000);
+
+    // A view of fixed size on the same viewer state, so the picture does not depend on how the
+    // window manager laid out the docks.
+    SliceView fixedView(w.viewer(), SliceOrientation::Axial);
+    fixedView.resize(300, 300);
+    const std::string why =
+        test::checkBaseline(fixedView.grab().toImage(), "segmentation_grow_axial", 24, 0.01);
+    EXPECT_TRUE(why.empty()) << why;
+
+    w.study().undoStack().undo();
+    EXPECT_EQ(labelCount(w.study()), 0);
+    w.study().undoStack().redo();
+    EXPECT_EQ(labelCount(w.study()), grown);
+  }
+  plugins.shutdown(modules);
+}

@@ -1,0 +1,177 @@
+// `viren-cli segment`: the command-line contract (JSON summary, mask geometry and seg.nrrd keys,
+// NIfTI output, --auto) and exit code 2 for seeds outside the volume or the range.
+#include <gtest/gtest.h>
+
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "SegTestHelpers.h"
+#include "TestData.h"
+#include "logic/LabelMapIO.h"
+#include "logic/Morphology.h"
+#include "logic/NiftiFormat.h"
+#include "logic/NrrdFormat.h"
+
+using namespace viren;
+using namespace viren::segtest;
+
+namespace {
+struct Result {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+Result runCli(const std::string& args) {
+  const std::string exe = std::string(VIREN_BINARY_DIR) + "/bin/viren-cli";
+  if (!std::filesystem::exists(exe)) return {-1, {}, "viren-cli is not built: " + exe};
+  const auto dir = viren::test::scratchDir("seg_cli_run");
+  const std::string errFile = (dir / "stderr.txt").string();
+  const std::string cmd = exe + " " + args + " 2>" + errFile;
+  Result r{-1, {}, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(errFile);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+QJsonObject json(const std::string& text) {
+  return QJsonDocument::fromJson(QByteArray::fromStdString(text)).object();
+}
+
+std::string vec(const Vec3& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f", v[0], v[1], v[2]);
+  return buf;
+}
+
+/// The airway phantom on an oblique anisotropic grid, written as NRRD once per test.
+struct CliPhantom {
+  std::filesystem::path dir;
+  std::string input;
+  Phantom p;
+};
+CliPhantom writePhantom(const std::string& name) {
+  ImageGeometry g = grid(70, 64, 80, {0.9, 0.75, 1.4}, {0, 0, 0});
+  g.direction = obliqueDirection(25);
+  const Vec3 c = g.worldCenter();
+  for (int r = 0; r < 3; ++r) g.origin[r] -= c[r];
+  CliPhantom cp{viren::test::scratchDir(name), {}, airwayPhantom(40, 5, &g)};
+  cp.input = (cp.dir / "airway.nrrd").string();
+  io::NrrdWriter().write(cp.p.image, cp.input, nullProgress().range());
+  return cp;
+}
+}  // namespace
+
+TEST(SegmentCli, GrowsPhantomWritesSegNrrdAndJson) {
+  const CliPhantom cp = writePhantom("seg_cli_nrrd");
+  const std::string out = (cp.dir / "mask.seg.nrrd").string();
+  const Result r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
+                          " --lower -1100 --upper -480 --name trachea -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const QJsonObject j = json(r.out);
+  ASSERT_TRUE(j.contains("voxels")) << r.out;
+  EXPECT_NEAR(j["lower"].toDouble(), -1100, 1e-9);
+  EXPECT_NEAR(j["upper"].toDouble(), -480, 1e-9);
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+  const auto [mask, infos] = seg::loadLabelMap(out);
+  EXPECT_TRUE(mask.geometry().approxEquals(cp.p.image.geometry(), 1e-9));
+  EXPECT_EQ(static_cast<double>(seg::countVoxels(mask)), j["voxels"].toDouble());
+  EXPECT_NEAR(seg::volumeMl(mask), j["volume_ml"].toDouble(), 1e-9);
+  EXPECT_GE(seg::dice(mask, cp.p.truth), 0.95);
+  ASSERT_EQ(infos.size(), 1u);
+  EXPECT_EQ(infos[0].name, "trachea");
+  const Volume raw = io::NrrdReader().read(out, nullProgress().range());
+  EXPECT_EQ(raw.metadata().extra.at("Segmentation_MasterRepresentation"), "Binary labelmap");
+  EXPECT_EQ(raw.metadata().extra.at("Segment0_LabelValue"), "1");
+}
+
+TEST(SegmentCli, NiftiOutputAutoModeAndOptions) {
+  const CliPhantom cp = writePhantom("seg_cli_nii");
+  const std::string nii = (cp.dir / "mask.nii.gz").string();
+  Result r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
+                    " --lower=-1100 --upper=-480 --connectivity 26 --fill-holes --max-distance 30 "
+                    "-o " +
+                    nii);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Volume m = io::NiftiReader().read(nii, nullProgress().range());
+  EXPECT_TRUE(m.geometry().approxEquals(cp.p.image.geometry(), 1e-5));
+  EXPECT_EQ(m.scalarType(), ScalarType::UInt8);
+  const double voxels = json(r.out)["voxels"].toDouble();
+  EXPECT_GT(voxels, 1000);
+  // Every mask voxel lies within 30 mm of the seed.
+  const ImageGeometry& g = m.geometry();
+  const auto* p = m.dataAs<std::uint8_t>();
+  const Vec3 seedCentre = g.indexToWorld({double(g.worldToNearestIndex(cp.p.seed)[0]),
+                                          double(g.worldToNearestIndex(cp.p.seed)[1]),
+                                          double(g.worldToNearestIndex(cp.p.seed)[2])});
+  std::int64_t n = 0;
+  for (std::int64_t k = 0; k < g.dimensions[2]; ++k)
+    for (std::int64_t jj = 0; jj < g.dimensions[1]; ++jj)
+      for (std::int64_t i = 0; i < g.dimensions[0]; ++i, ++n)
+        if (p[n]) {
+          ASSERT_LE(dist(g.indexToWorld({double(i), double(jj), double(k)}), seedCentre),
+                    30.0 + 1e-6);
+        }
+
+  const std::string autoOut = (cp.dir / "auto.nrrd").string();
+  r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
+             " --auto --multiplier 3 --iterations 2 -o " + autoOut);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const QJsonObject j = json(r.out);
+  EXPECT_EQ(j["mode"].toString(), "confidence");
+  EXPECT_LT(j["lower"].toDouble(), -1000);
+  EXPECT_LT(j["upper"].toDouble(), -600);
+  EXPECT_GT(j["voxels"].toDouble(), 1000);
+}
+
+TEST(SegmentCli, BadSeedsAndArgumentsExitTwo) {
+  const CliPhantom cp = writePhantom("seg_cli_bad");
+  const std::string out = (cp.dir / "m.nrrd").string();
+  const std::string in = cp.input;
+  // Seed outside the volume.
+  Result r = runCli("segment " + in + " --seed 500,0,0 --lower -1100 --upper -480 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("outside the volume"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("seed 1"), std::string::npos) << r.err;
+  // Seed in soft tissue: outside the range, the message names value and range.
+  r = runCli("segment " + in + " --seed " + vec(cp.p.seed) +
+             " --seed 20,20,40 --lower -1100 --upper -480 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("seed 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("outside the threshold range"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Missing or bad arguments.
+  EXPECT_EQ(runCli("segment " + in + " --seed 0,0,40 --lower -1100 -o " + out).code, 2);
+  EXPECT_EQ(runCli("segment " + in + " --lower -1100 --upper -480 -o " + out).code, 2);
+  EXPECT_EQ(runCli("segment " + in + " --seed 0,0 --lower -1100 --upper -480 -o " + out).code, 2);
+  EXPECT_EQ(runCli("segment " + in + " --seed 0,0,40 --lower -1100 --upper -480").code, 2);
+  EXPECT_EQ(runCli("segment " + in +
+                   " --seed 0,0,40 --lower -1100 --upper -480 --connectivity 8 -o " + out)
+                .code,
+            2);
+  EXPECT_EQ(runCli("segment " + in + " --seed 0,0,40 --auto --lower -1100 -o " + out).code, 2);
+  r = runCli("segment " + in + " --seed 0,0,40 --lower -1100 --upper -480 -o " +
+             (cp.dir / "m.xyz").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("output format"), std::string::npos) << r.err;
+  EXPECT_EQ(runCli("segment " + (cp.dir / "missing.nrrd").string() +
+                   " --seed 0,0,40 --lower -1100 --upper -480 -o " + out)
+                .code,
+            2);
+  // Help and the module list.
+  r = runCli("segment --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--max-distance"), std::string::npos);
+  r = runCli("modules");
+  EXPECT_NE(r.out.find("segmentation 0.1.0  running"), std::string::npos) << r.out;
+}
