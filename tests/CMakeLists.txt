@@ -37,6 +37,9 @@ if(TARGET viren_enhancement_tests)
 endif()
 viren_unit_tests(viren_segmentation_tests unit/segmentation viren_segmentation_logic
   viren_io_logic viren_core)
+if(TARGET viren_segmentation_tests)
+  add_dependencies(viren_segmentation_tests viren-cli)
+endif()
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core)
 add_dependencies(viren_cli_tests viren-cli)
 

@@ -17,6 +17,7 @@
 #include <QProgressBar>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 #include <QToolButton>
 #include <iostream>
 
@@ -312,8 +313,10 @@ void MainWindow::createMenus() {
 
 void MainWindow::runJob(BackgroundJob* job) {
   if (job_) {
-    showError(tr("Busy"), tr("Please wait for \"%1\" to finish or cancel it.").arg(job_->title()));
-    delete job;
+    const QString why = tr("Please wait for \"%1\" to finish or cancel it.").arg(job_->title());
+    showError(tr("Busy"), why);
+    emit job->finished(false, false, why);  // callers waiting on it hear why
+    job->deleteLater();
     return;
   }
   job_ = job;
@@ -365,7 +368,43 @@ void MainWindow::openPath(const QString& path, std::function<void(bool, const QS
             } else {
               showError(tr("Cannot open %1").arg(QFileInfo(path).fileName()), error);
             }
-            if (done) done(ok, canceled ? tr("canceled") : error);
+            // After runJob's own handler has freed the job slot, so `done` may start another.
+            if (done)
+              QTimer::singleShot(0, this, [done, ok, canceled, error] {
+                done(ok, canceled ? tr("canceled") : error);
+              });
+          });
+  runJob(job);
+}
+
+void MainWindow::openLabelMap(const QString& path,
+                              std::function<void(bool, const QString&)> done) {
+  auto result = std::make_shared<std::shared_ptr<Volume>>();
+  const std::string p = QFileInfo(path).absoluteFilePath().toStdString();
+  auto* job = new BackgroundJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
+                                [this, result, p](Progress& progress) {
+                                  *result = std::make_shared<Volume>(
+                                      readVolume(modules_.readers, p, progress.range()));
+                                });
+  connect(job, &BackgroundJob::finished, this,
+          [this, result, path, done](bool ok, bool, const QString& error) {
+            QString why = error;
+            auto vol = study_->itemAs<VolumeItem>(study_->activeVolume());
+            if (ok && (!vol || (*result)->scalarType() != ScalarType::UInt8 ||
+                       !(*result)->geometry().approxEquals(vol->volume()->geometry(), 1e-4))) {
+              ok = false;
+              why = tr("%1 is not a uint8 label map on the grid of the open volume").arg(path);
+            }
+            if (ok) {
+              (*result)->setGeometry(vol->volume()->geometry());
+              auto item = std::make_shared<LabelMapItem>(*result);
+              item->setName(QFileInfo(path).fileName().toStdString());
+              item->setProvenance({{vol->id()}, "read label map", path.toStdString()});
+              study_->addItem(item);
+            } else {
+              showError(tr("Cannot open label map %1").arg(QFileInfo(path).fileName()), why);
+            }
+            if (done) QTimer::singleShot(0, this, [done, ok, why] { done(ok, why); });
           });
   runJob(job);
 }

@@ -38,6 +38,8 @@ class MainWindow : public QMainWindow {
 
   /// Loads a file or DICOM folder off the GUI thread; `done(ok)` runs when it has finished.
   void openPath(const QString& path, std::function<void(bool ok, const QString& error)> done = {});
+  /// Loads a uint8 volume on the active volume's grid as a label map (for --labelmap).
+  void openLabelMap(const QString& path, std::function<void(bool ok, const QString& error)> done);
   /// Runs a job with the status bar's progress bar and cancel button (takes ownership).
   void runJob(BackgroundJob* job);
   bool isBusy() const { return job_ != nullptr; }

@@ -14,6 +14,7 @@
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/ui/LayoutManager.h"
+#include "viren/ui/SliceViewerModel.h"
 
 using namespace viren;
 
@@ -38,7 +39,10 @@ int main(int argc, char** argv) {
                           "1400x900");
   QCommandLineOption layout("layout", "Layout preset to apply (default: Slices).", "NAME");
   QCommandLineOption noSettings("no-settings", "Do not restore or save the user's layout.");
-  parser.addOptions({shot, size, layout, noSettings});
+  QCommandLineOption labelMap("labelmap", "Label map (uint8, same grid) to show over the volume.",
+                              "MASK");
+  QCommandLineOption crosshair("crosshair", "Crosshair position in world LPS mm.", "X,Y,Z");
+  parser.addOptions({shot, size, layout, noSettings, labelMap, crosshair});
   parser.process(app);
   const QStringList pos = parser.positionalArguments();
   const bool screenshot = parser.isSet(shot);
@@ -72,6 +76,22 @@ int main(int argc, char** argv) {
       w.resize(W, H);
     }
     w.show();
+    // --crosshair X,Y,Z once the volume is shown; false (and exit 2) when it does not parse.
+    auto applyCrosshair = [&]() -> bool {
+      if (!parser.isSet(crosshair)) return true;
+      const QStringList xyz = parser.value(crosshair).split(',');
+      bool ok = xyz.size() == 3;
+      Vec3 c{};
+      for (int a = 0; ok && a < 3; ++a) c[a] = xyz[a].toDouble(&ok);
+      if (!ok) {
+        std::cerr << "viren: --crosshair must be X,Y,Z in mm\n";
+        rc = 2;
+        QApplication::exit(2);
+        return false;
+      }
+      w.viewer().setCrosshair(c);
+      return true;
+    };
     if (screenshot) {
       const QString out = parser.value(shot);
       auto grabAndQuit = [&w, out, &rc] {
@@ -92,19 +112,37 @@ int main(int argc, char** argv) {
       if (pos.isEmpty()) {
         QTimer::singleShot(0, &w, grabAndQuit);
       } else {
-        QTimer::singleShot(0, &w, [&w, &pos, &rc, grabAndQuit] {
-          w.openPath(pos[0], [&rc, grabAndQuit](bool ok, const QString&) {
+        QTimer::singleShot(0, &w, [&] {
+          w.openPath(pos[0], [&](bool ok, const QString&) {
             if (!ok) {
               rc = 2;
               QApplication::exit(2);
               return;
             }
-            grabAndQuit();
+            if (!applyCrosshair()) return;
+            if (!parser.isSet(labelMap)) {
+              grabAndQuit();
+              return;
+            }
+            w.openLabelMap(parser.value(labelMap), [&](bool ok2, const QString&) {
+              if (!ok2) {
+                rc = 2;
+                QApplication::exit(2);
+                return;
+              }
+              grabAndQuit();
+            });
           });
         });
       }
     } else if (!pos.isEmpty()) {
-      QTimer::singleShot(0, &w, [&w, &pos] { w.openPath(pos[0]); });
+      QTimer::singleShot(0, &w, [&] {
+        w.openPath(pos[0], [&](bool ok, const QString&) {
+          if (!ok) return;
+          applyCrosshair();
+          if (parser.isSet(labelMap)) w.openLabelMap(parser.value(labelMap), {});
+        });
+      });
     }
     const int code = app.exec();
     if (rc == 0) rc = code;

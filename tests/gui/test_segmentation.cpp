@@ -98,6 +98,40 @@ TEST(SegmentationGui, SeedGrowUndoRedo) {
     EXPECT_EQ(labelCount(w.study()), 0);
     w.study().undoStack().redo();
     EXPECT_EQ(labelCount(w.study()), grown);
+
+    // Paint brush: a drag across the axial view adds label voxels in one undoable edit.
+    QAction* brush = findAction(&w, "Paint brush");
+    ASSERT_NE(brush, nullptr);
+    brush->trigger();
+    const SliceFrame f = axial->frame();
+    const QPoint a = f.worldToScreen({-20, 20, w.viewer().crosshair()[2]}).toPoint();
+    const QPoint b = f.worldToScreen({20, 20, w.viewer().crosshair()[2]}).toPoint();
+    QTest::mousePress(axial, Qt::LeftButton, Qt::NoModifier, a);
+    for (int i = 1; i <= 10; ++i) {
+      QMouseEvent move(QEvent::MouseMove, QPointF(a + (b - a) * i / 10), Qt::LeftButton,
+                       Qt::LeftButton, Qt::NoModifier);
+      QApplication::sendEvent(axial, &move);
+    }
+    QTest::mouseRelease(axial, Qt::LeftButton, Qt::NoModifier, b);
+    const std::int64_t painted = labelCount(w.study());
+    // A 40 mm stroke with a 3 mm brush on 1 mm pixels: at least 40 x 5 voxels.
+    EXPECT_GT(painted - grown, 200);
+    EXPECT_EQ(QString::fromStdString(w.study().undoStack().undoText()), "Paint");
+    w.study().undoStack().undo();
+    EXPECT_EQ(labelCount(w.study()), grown);
+
+    // Polygon contour: four clicks and a click on the first vertex fill a 20 x 10 mm rectangle.
+    QAction* polygon = findAction(&w, "Polygon contour (fill)");
+    ASSERT_NE(polygon, nullptr);
+    polygon->trigger();
+    const double z = w.viewer().crosshair()[2];
+    for (Vec3 c : {Vec3{-10, -25, z}, Vec3{10, -25, z}, Vec3{10, -15, z}, Vec3{-10, -15, z},
+                   Vec3{-10, -25, z}})
+      QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, f.worldToScreen(c).toPoint());
+    const std::int64_t filled = labelCount(w.study()) - grown;
+    EXPECT_GT(filled, 150);  // about 200 voxels of 1 x 1 mm
+    EXPECT_LT(filled, 260);
+    EXPECT_EQ(QString::fromStdString(w.study().undoStack().undoText()), "Fill contour");
   }
   plugins.shutdown(modules);
 }

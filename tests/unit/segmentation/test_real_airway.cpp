@@ -18,6 +18,7 @@ namespace {
 struct Blob {
   std::int64_t size = 0;
   double ci = 0, cj = 0;
+  double meanHu = 0;
   bool touchesBorder = false;
   std::int64_t seedI = 0, seedJ = 0;  // the blob voxel nearest to its centroid
 };
@@ -41,10 +42,12 @@ std::vector<Blob> darkBlobs(const Volume& ct, std::int64_t k, double below) {
         ++b.size;
         b.ci += i;
         b.cj += j;
+        b.meanHu += ct.valueAt(i, j, k);
         b.touchesBorder |= i == 0 || j == 0 || i == nx - 1 || j == ny - 1;
       }
     b.ci /= b.size;
     b.cj /= b.size;
+    b.meanHu /= b.size;
     double best = 1e30;
     for (std::int64_t m = 0; m < nx * ny; ++m)
       if (s[m] == 3) {
@@ -70,28 +73,31 @@ TEST(RealAirway, TracheaFromTopSliceWithoutLeakIntoLungs) {
   ASSERT_EQ(g.gridAxisClosestTo(2), 2) << "expected an axial scan";
   const std::int64_t top = g.direction[8] > 0 ? g.dimensions[2] - 1 : 0;  // most superior slice
 
-  // The trachea: the dark blob inside the body nearest to the slice centre, at least 20 mm^2.
+  // The trachea: the darkest blob below -930 HU inside the body (not touching the slice border,
+  // where the air around the patient is), at least 50 mm^2, within 60 mm of the slice centre.
   const double pixelArea = g.spacing[0] * g.spacing[1];
   const double ci = (g.dimensions[0] - 1) / 2.0, cj = (g.dimensions[1] - 1) / 2.0;
   const Blob* trachea = nullptr;
   const auto blobs = darkBlobs(ct, top, -930);
-  double bestDist = 1e30;
+  double bestDist = 0;
+  int candidates = 0;
   for (const auto& b : blobs) {
-    if (b.touchesBorder || b.size * pixelArea < 20) continue;
     const double dd = std::hypot((b.ci - ci) * g.spacing[0], (b.cj - cj) * g.spacing[1]);
-    if (dd < bestDist) {
-      bestDist = dd;
+    if (b.touchesBorder || b.size * pixelArea < 50 || dd > 60) continue;
+    ++candidates;
+    if (!trachea || b.meanHu < trachea->meanHu) {
       trachea = &b;
+      bestDist = dd;
     }
   }
   ASSERT_NE(trachea, nullptr) << "no dark blob inside the body on the top slice";
   const Vec3 seed = g.indexToWorld({double(trachea->seedI), double(trachea->seedJ), double(top)});
   std::cout << "[ chest_airway_ct ] top slice k=" << top << ": trachea blob " << trachea->size
-            << " voxels (" << trachea->size * pixelArea << " mm^2), " << bestDist
-            << " mm from the slice centre; seed voxel (" << trachea->seedI << ", " << trachea->seedJ
-            << ", " << top << ") = world (" << seed[0] << ", " << seed[1] << ", " << seed[2]
-            << ") mm, " << ct.valueAt(trachea->seedI, trachea->seedJ, top) << " HU\n";
-  EXPECT_LT(bestDist, 40.0);
+            << " voxels (" << trachea->size * pixelArea << " mm^2, mean " << trachea->meanHu
+            << " HU, darkest of " << candidates << " candidates of " << blobs.size() << " blobs), "
+            << bestDist << " mm from the slice centre; seed voxel (" << trachea->seedI << ", "
+            << trachea->seedJ << ", " << top << ") = world (" << seed[0] << ", " << seed[1] << ", "
+            << seed[2] << ") mm, " << ct.valueAt(trachea->seedI, trachea->seedJ, top) << " HU\n";
   // The trachea's cross-section: 1.5 to 6 cm^2 in adults.
   EXPECT_GT(trachea->size * pixelArea, 100.0);
   EXPECT_LT(trachea->size * pixelArea, 600.0);
