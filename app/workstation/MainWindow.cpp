@@ -340,7 +340,11 @@ void MainWindow::runJob(BackgroundJob* job) {
   job->start();
 }
 
-void MainWindow::openPath(const QString& path, std::function<void(bool, const QString&)> done) {
+void MainWindow::readInBackground(
+    const QString& path,
+    std::function<QString(std::shared_ptr<Volume> volume, bool canceled, const QString& error)>
+        handle,
+    std::function<void(bool, const QString&)> done) {
   auto result = std::make_shared<std::shared_ptr<Volume>>();
   const std::string p = QFileInfo(path).absoluteFilePath().toStdString();
   auto* job = new BackgroundJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
@@ -349,64 +353,62 @@ void MainWindow::openPath(const QString& path, std::function<void(bool, const QS
                                       readVolume(modules_.readers, p, progress.range()));
                                 });
   connect(job, &BackgroundJob::finished, this,
-          [this, result, path, done](bool ok, bool canceled, const QString& error) {
-            if (ok) {
-              std::shared_ptr<Volume> v = *result;
-              const VolumeMetadata& md = v->metadata();
-              std::string name = md.seriesDescription.empty()
-                                     ? QFileInfo(path).fileName().toStdString()
-                                     : md.seriesDescription;
-              auto item = std::make_shared<VolumeItem>(v);
-              item->setName(name);
-              item->setProvenance({{}, "read " + md.sourceFormat, md.sourcePath});
-              const ItemId id = study_->addItem(item);
-              study_->setActiveVolume(id);
-              addRecent(path);
-              statusBar()->showMessage(tr("Loaded %1").arg(path), 5000);
-            } else if (canceled) {
-              statusBar()->showMessage(tr("Loading canceled"), 5000);
-            } else {
-              showError(tr("Cannot open %1").arg(QFileInfo(path).fileName()), error);
-            }
+          [this, result, handle, done](bool ok, bool canceled, const QString& error) {
+            const QString why = handle(ok ? *result : nullptr, canceled, error);
             // After runJob's own handler has freed the job slot, so `done` may start another.
-            if (done)
-              QTimer::singleShot(0, this, [done, ok, canceled, error] {
-                done(ok, canceled ? tr("canceled") : error);
-              });
+            if (done) QTimer::singleShot(0, this, [done, why] { done(why.isEmpty(), why); });
           });
   runJob(job);
 }
 
+void MainWindow::openPath(const QString& path, std::function<void(bool, const QString&)> done) {
+  readInBackground(
+      path,
+      [this, path](std::shared_ptr<Volume> v, bool canceled, const QString& error) -> QString {
+        if (!v) {
+          if (canceled) {
+            statusBar()->showMessage(tr("Loading canceled"), 5000);
+            return tr("canceled");
+          }
+          showError(tr("Cannot open %1").arg(QFileInfo(path).fileName()), error);
+          return error;
+        }
+        const VolumeMetadata& md = v->metadata();
+        auto item = std::make_shared<VolumeItem>(v);
+        item->setName(md.seriesDescription.empty() ? QFileInfo(path).fileName().toStdString()
+                                                   : md.seriesDescription);
+        item->setProvenance({{}, "read " + md.sourceFormat, md.sourcePath});
+        study_->setActiveVolume(study_->addItem(item));
+        addRecent(path);
+        statusBar()->showMessage(tr("Loaded %1").arg(path), 5000);
+        return {};
+      },
+      std::move(done));
+}
+
 void MainWindow::openLabelMap(const QString& path,
                               std::function<void(bool, const QString&)> done) {
-  auto result = std::make_shared<std::shared_ptr<Volume>>();
-  const std::string p = QFileInfo(path).absoluteFilePath().toStdString();
-  auto* job = new BackgroundJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
-                                [this, result, p](Progress& progress) {
-                                  *result = std::make_shared<Volume>(
-                                      readVolume(modules_.readers, p, progress.range()));
-                                });
-  connect(job, &BackgroundJob::finished, this,
-          [this, result, path, done](bool ok, bool, const QString& error) {
-            QString why = error;
-            auto vol = study_->itemAs<VolumeItem>(study_->activeVolume());
-            if (ok && (!vol || (*result)->scalarType() != ScalarType::UInt8 ||
-                       !(*result)->geometry().approxEquals(vol->volume()->geometry(), 1e-4))) {
-              ok = false;
-              why = tr("%1 is not a uint8 label map on the grid of the open volume").arg(path);
-            }
-            if (ok) {
-              (*result)->setGeometry(vol->volume()->geometry());
-              auto item = std::make_shared<LabelMapItem>(*result);
-              item->setName(QFileInfo(path).fileName().toStdString());
-              item->setProvenance({{vol->id()}, "read label map", path.toStdString()});
-              study_->addItem(item);
-            } else {
-              showError(tr("Cannot open label map %1").arg(QFileInfo(path).fileName()), why);
-            }
-            if (done) QTimer::singleShot(0, this, [done, ok, why] { done(ok, why); });
-          });
-  runJob(job);
+  readInBackground(
+      path,
+      [this, path](std::shared_ptr<Volume> v, bool canceled, const QString& error) -> QString {
+        if (canceled) return tr("canceled");
+        QString why = error;
+        auto vol = study_->itemAs<VolumeItem>(study_->activeVolume());
+        if (v && (!vol || v->scalarType() != ScalarType::UInt8 ||
+                  !v->geometry().approxEquals(vol->volume()->geometry(), 1e-4)))
+          why = tr("%1 is not a uint8 label map on the grid of the open volume").arg(path);
+        if (!why.isEmpty() || !v) {
+          showError(tr("Cannot open label map %1").arg(QFileInfo(path).fileName()), why);
+          return why.isEmpty() ? tr("cannot read %1").arg(path) : why;
+        }
+        v->setGeometry(vol->volume()->geometry());
+        auto item = std::make_shared<LabelMapItem>(v);
+        item->setName(QFileInfo(path).fileName().toStdString());
+        item->setProvenance({{vol->id()}, "read label map", path.toStdString()});
+        study_->addItem(item);
+        return {};
+      },
+      std::move(done));
 }
 
 void MainWindow::onActiveVolumeChanged(ItemId id) {

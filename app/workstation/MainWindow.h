@@ -16,6 +16,7 @@ class QMenu;
 namespace viren {
 
 class BackgroundJob;
+class Volume;
 class LayoutManager;
 class ModuleContext;
 class PluginManager;
@@ -56,6 +57,12 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* e) override;
 
  private:
+  /// Reads `path` in a background job; `handle` gets the volume (null on failure) on the GUI
+  /// thread and returns an error text (empty on success), which `done` then receives.
+  void readInBackground(
+      const QString& path,
+      std::function<QString(std::shared_ptr<Volume>, bool canceled, const QString& error)> handle,
+      std::function<void(bool, const QString&)> done);
   void createPanes();
   void createMenus();
   void createStatusBar();

@@ -7,32 +7,12 @@
 #include <cstdio>
 #include <fstream>
 
+#include "CliRunner.h"
 #include "TestData.h"
 
 namespace {
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-Result runCli(const std::string& args) {
-  const auto dir = viren::test::scratchDir("cli_run");
-  const std::string errFile = (dir / "stderr.txt").string();
-  const std::string cmd = std::string(VIREN_BINARY_DIR) + "/bin/viren-cli " + args + " 2>" + errFile;
-  Result r{-1, {}, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errFile);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
-
+using viren::test::cliPath;
+using viren::test::runCli;
 QJsonObject json(const std::string& text) {
   return QJsonDocument::fromJson(QByteArray::fromStdString(text)).object();
 }
@@ -43,7 +23,7 @@ TEST(Cli, PhantomInfoConvertRoundTrip) {
   const std::string nrrd = (dir / "p.nrrd").string(), nii = (dir / "p.nii.gz").string(),
                     mha = (dir / "p.mha").string();
   ASSERT_EQ(runCli("phantom tube --size 30,20,16 --spacing 0.7,0.8,1.25 --oblique -o " + nrrd).code, 0);
-  const Result a = runCli("info " + nrrd);
+  const viren::test::CliResult a = runCli("info " + nrrd);
   ASSERT_EQ(a.code, 0) << a.err;
   const QJsonObject ja = json(a.out);
   EXPECT_EQ(ja["dimensions"].toArray(), (QJsonArray{30, 20, 16}));
@@ -65,7 +45,7 @@ TEST(Cli, PhantomInfoConvertRoundTrip) {
 
 TEST(Cli, DicomSeriesInfo) {
   VIREN_REQUIRE_SHARED_DATA(dicom, "dicom_jpeg2000_series");
-  const Result r = runCli("info " + dicom.string());
+  const viren::test::CliResult r = runCli("info " + dicom.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const QJsonObject j = json(r.out);
   EXPECT_EQ(j["dimensions"].toArray(), (QJsonArray{512, 512, 20}));
@@ -81,7 +61,7 @@ TEST(Cli, BadInputExitsTwoWithReason) {
     std::ofstream f(dir / "absurd.nrrd");
     f << "NRRD0004\ntype: short\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n1234";
   }
-  Result r = runCli("info " + (dir / "absurd.nrrd").string());
+  viren::test::CliResult r = runCli("info " + (dir / "absurd.nrrd").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
   r = runCli("info " + dir.string());  // empty folder
@@ -100,7 +80,7 @@ TEST(Cli, BadInputExitsTwoWithReason) {
 }
 
 TEST(Cli, ModulesListsIo) {
-  const Result r = runCli("modules");
+  const viren::test::CliResult r = runCli("modules");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("io "), std::string::npos);
   EXPECT_NE(r.out.find("running"), std::string::npos);

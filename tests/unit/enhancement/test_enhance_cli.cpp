@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "EnhanceTestUtil.h"
+#include "CliRunner.h"
 #include "TestData.h"
 #include "logic/Filters.h"
 #include "logic/NrrdFormat.h"
@@ -16,31 +17,8 @@
 using namespace viren;
 
 namespace {
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-std::string cliPath() { return std::string(VIREN_BINARY_DIR) + "/bin/viren-cli"; }
-
-Result runCli(const std::string& args) {
-  const auto dir = viren::test::scratchDir("enhance_cli_run");
-  const std::string errFile = (dir / "stderr.txt").string();
-  const std::string cmd = cliPath() + " " + args + " 2>" + errFile;
-  Result r{-1, {}, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errFile);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
-
+using viren::test::cliPath;
+using viren::test::runCli;
 class EnhanceCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -63,7 +41,7 @@ class EnhanceCli : public ::testing::Test {
 
 TEST_F(EnhanceCli, AppliesTheChainInOrderAndWritesTheSameVoxelsAsTheLibrary) {
   const std::string out = (dir_ / "out.nrrd").string();
-  const Result r = runCli("enhance " + in_ +
+  const viren::test::CliResult r = runCli("enhance " + in_ +
                           " --filter median:radius=1 --filter gaussian3d:sigma_mm=4 "
                           "--filter=diffusion3d:iterations=2,kappa_hu=30 -o " +
                           out);
@@ -87,7 +65,7 @@ TEST_F(EnhanceCli, AppliesTheChainInOrderAndWritesTheSameVoxelsAsTheLibrary) {
 }
 
 TEST_F(EnhanceCli, ListShowsEveryFilterWithParametersAndRanges) {
-  const Result r = runCli("enhance --list");
+  const viren::test::CliResult r = runCli("enhance --list");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const auto& f : enhance::filterSpecs()) {
     EXPECT_NE(r.out.find(f.name + " ("), std::string::npos) << f.name;
@@ -116,12 +94,12 @@ TEST_F(EnhanceCli, BadFiltersAndParametersExitTwoWithTheReason) {
       {"", "no --filter given"},
   };
   for (const auto& c : cases) {
-    const Result r = runCli("enhance " + in_ + " " + c.args + " -o " + out);
+    const viren::test::CliResult r = runCli("enhance " + in_ + " " + c.args + " -o " + out);
     EXPECT_EQ(r.code, 2) << c.args;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
-  Result r = runCli("enhance " + in_ + " --filter median");
+  viren::test::CliResult r = runCli("enhance " + in_ + " --filter median");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
   r = runCli("enhance " + in_ + " --filter median -o " + (dir_ / "x.xyz").string());

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "SegTestHelpers.h"
+#include "CliRunner.h"
 #include "TestData.h"
 #include "logic/LabelMapIO.h"
 #include "logic/Morphology.h"
@@ -19,31 +20,8 @@ using namespace viren;
 using namespace viren::segtest;
 
 namespace {
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-Result runCli(const std::string& args) {
-  const std::string exe = std::string(VIREN_BINARY_DIR) + "/bin/viren-cli";
-  if (!std::filesystem::exists(exe)) return {-1, {}, "viren-cli is not built: " + exe};
-  const auto dir = viren::test::scratchDir("seg_cli_run");
-  const std::string errFile = (dir / "stderr.txt").string();
-  const std::string cmd = exe + " " + args + " 2>" + errFile;
-  Result r{-1, {}, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errFile);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
-
+using viren::test::cliPath;
+using viren::test::runCli;
 QJsonObject json(const std::string& text) {
   return QJsonDocument::fromJson(QByteArray::fromStdString(text)).object();
 }
@@ -75,7 +53,7 @@ CliPhantom writePhantom(const std::string& name) {
 TEST(SegmentCli, GrowsPhantomWritesSegNrrdAndJson) {
   const CliPhantom cp = writePhantom("seg_cli_nrrd");
   const std::string out = (cp.dir / "mask.seg.nrrd").string();
-  const Result r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
+  const viren::test::CliResult r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
                           " --lower -1100 --upper -480 --name trachea -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const QJsonObject j = json(r.out);
@@ -98,7 +76,7 @@ TEST(SegmentCli, GrowsPhantomWritesSegNrrdAndJson) {
 TEST(SegmentCli, NiftiOutputAutoModeAndOptions) {
   const CliPhantom cp = writePhantom("seg_cli_nii");
   const std::string nii = (cp.dir / "mask.nii.gz").string();
-  Result r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
+  viren::test::CliResult r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
                     " --lower=-1100 --upper=-480 --connectivity 26 --fill-holes --max-distance 30 "
                     "-o " +
                     nii);
@@ -139,7 +117,7 @@ TEST(SegmentCli, BadSeedsAndArgumentsExitTwo) {
   const std::string out = (cp.dir / "m.nrrd").string();
   const std::string in = cp.input;
   // Seed outside the volume.
-  Result r = runCli("segment " + in + " --seed 500,0,0 --lower -1100 --upper -480 -o " + out);
+  viren::test::CliResult r = runCli("segment " + in + " --seed 500,0,0 --lower -1100 --upper -480 -o " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("outside the volume"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("seed 1"), std::string::npos) << r.err;
