@@ -14,6 +14,7 @@ SegmentationSession::SegmentationSession(UiContext& ui) : ui_(ui) {
     emit changed();
   });
   connect(&ui_.study, &Study::itemChanged, this, [this](ItemId) { emit changed(); });
+  connect(&ui_.study, &Study::itemAdded, this, [this](ItemId) { emit changed(); });
   connect(&ui_.study, &Study::activeVolumeChanged, this, [this] {
     labelMap_ = 0;
     seeds_ = 0;
