@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <new>
 #include <limits>
 
@@ -181,7 +182,22 @@ double Volume::sampleLinear(const Vec3& index, double outside) const {
   });
 }
 
+namespace {
+// One lock for every volume's range cache: computing a range is rare, and a per-volume mutex
+// would make Volume immovable.
+std::mutex& rangeMutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+void Volume::invalidateRange() {
+  std::lock_guard<std::mutex> lock(rangeMutex());
+  rangeValid_ = false;
+}
+
 std::pair<double, double> Volume::range() const {
+  std::lock_guard<std::mutex> lock(rangeMutex());
   if (rangeValid_) return range_;
   const std::int64_t n = geometry_.voxelCount();
   if (n <= 0 || !data()) return {0, 0};

@@ -74,8 +74,9 @@ class Volume {
   double sampleNearest(const Vec3& index, double outside) const;
 
   /// Minimum and maximum voxel value (computed once, cached; call invalidateRange() after edits).
+  /// Safe to call from several threads.
   std::pair<double, double> range() const;
-  void invalidateRange() { rangeValid_ = false; }
+  void invalidateRange();
 
   VolumeMetadata& metadata() { return metadata_; }
   const VolumeMetadata& metadata() const { return metadata_; }
