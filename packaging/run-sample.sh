@@ -13,6 +13,6 @@ if [ ! -f "$sample" ]; then
 fi
 if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ]; then
   echo "run-sample: no display; running under xvfb-run" >&2
-  exec xvfb-run -a -s "-screen 0 1600x1000x24" "$build/bin/viren" "$sample" "$@"
+  exec xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" "$build/bin/viren" "$sample" "$@"
 fi
 exec "$build/bin/viren" "$sample" "$@"
