@@ -7,6 +7,7 @@
 #include <QPushButton>
 #include <QTest>
 
+#include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "TestData.h"
 #include "logic/Phantoms.h"
@@ -21,9 +22,7 @@ using namespace viren;
 TEST(EnhancementGui, PreviewApplyUndo) {
   PluginManager plugins;
   ModuleContext modules;
-  plugins.setSearchPaths(PluginManager::defaultSearchPaths());
-  plugins.discover();
-  plugins.loadAll(modules);
+  test::loadPlugins(plugins, modules);
   ASSERT_NE(plugins.plugin("enhancement"), nullptr);
   ASSERT_EQ(plugins.plugin("enhancement")->state, PluginState::Running);
   const auto dir = test::scratchDir("gui_enhancement");
@@ -36,10 +35,7 @@ TEST(EnhancementGui, PreviewApplyUndo) {
     MainWindow w(modules, plugins, {false, false});
     w.resize(1400, 800);
     w.show();
-    bool done = false;
-    w.openPath(QString::fromStdString(path), [&](bool ok, const QString&) { done = ok; });
-    for (int i = 0; i < 300 && !done; ++i) QTest::qWait(20);
-    ASSERT_TRUE(done);
+    ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(path)).first);
     QWidget* pane = w.findChild<QWidget*>("EnhancementPane");
     ASSERT_NE(pane, nullptr);
     auto* combo = pane->findChild<QComboBox*>("FilterCombo");

@@ -12,6 +12,7 @@
 #include <QToolButton>
 #include <thread>
 
+#include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "ModulesDialog.h"
 #include "TestData.h"
@@ -34,9 +35,7 @@ class Workstation : public ::testing::Test {
   static void SetUpTestSuite() {
     plugins = new PluginManager;
     modules = new ModuleContext;
-    plugins->setSearchPaths(PluginManager::defaultSearchPaths());
-    plugins->discover();
-    plugins->loadAll(*modules);
+    test::loadPlugins(*plugins, *modules);
     dir = test::scratchDir("gui_workstation");
     PhantomOptions o;
     o.dimensions = {64, 64, 40};
@@ -51,20 +50,6 @@ class Workstation : public ::testing::Test {
   }
   void SetUp() override { QSettings().clear(); }
 
-  /// Opens a path and waits for the background load to finish.
-  static std::pair<bool, QString> openAndWait(MainWindow& w, const QString& path) {
-    bool finished = false, ok = false;
-    QString error;
-    w.openPath(path, [&](bool o, const QString& e) {
-      finished = true;
-      ok = o;
-      error = e;
-    });
-    EXPECT_TRUE(w.isBusy());  // loading runs as a job, not on the GUI thread
-    for (int i = 0; i < 300 && !finished; ++i) QTest::qWait(20);
-    EXPECT_TRUE(finished);
-    return {ok, error};
-  }
 
   static inline PluginManager* plugins = nullptr;
   static inline ModuleContext* modules = nullptr;
@@ -84,7 +69,7 @@ TEST_F(Workstation, OpensVolumeAndShowsReadout) {
   MainWindow w(*modules, *plugins, {false, false});
   w.resize(1200, 700);
   w.show();
-  auto [ok, error] = openAndWait(w, QString::fromStdString(phantomPath));
+  auto [ok, error] = test::openAndWait(w, QString::fromStdString(phantomPath));
   ASSERT_TRUE(ok) << error.toStdString();
   ASSERT_EQ(w.study().itemsOf<VolumeItem>().size(), 1u);
   ASSERT_TRUE(w.viewer().volume());
@@ -106,7 +91,7 @@ TEST_F(Workstation, OpensVolumeAndShowsReadout) {
 
 TEST_F(Workstation, BadFilesGiveAnErrorAndKeepTheStudy) {
   MainWindow w(*modules, *plugins, {false, false});
-  auto [ok1, e1] = openAndWait(w, QString::fromStdString(phantomPath));
+  auto [ok1, e1] = test::openAndWait(w, QString::fromStdString(phantomPath));
   ASSERT_TRUE(ok1);
   const auto truncated = dir / "truncated.nrrd";
   {
@@ -117,10 +102,10 @@ TEST_F(Workstation, BadFilesGiveAnErrorAndKeepTheStudy) {
     ASSERT_TRUE(out.open(QIODevice::WriteOnly));
     out.write(bytes.left(bytes.size() / 3));
   }
-  auto [ok2, e2] = openAndWait(w, QString::fromStdString(truncated.string()));
+  auto [ok2, e2] = test::openAndWait(w, QString::fromStdString(truncated.string()));
   EXPECT_FALSE(ok2);
   EXPECT_FALSE(e2.isEmpty());
-  auto [ok3, e3] = openAndWait(w, QString::fromStdString((dir / "missing.nii").string()));
+  auto [ok3, e3] = test::openAndWait(w, QString::fromStdString((dir / "missing.nii").string()));
   EXPECT_FALSE(ok3);
   EXPECT_TRUE(e3.contains("no such file")) << e3.toStdString();
   EXPECT_EQ(w.study().itemsOf<VolumeItem>().size(), 1u);  // nothing lost
@@ -196,7 +181,7 @@ TEST_F(Workstation, CancelButtonStopsAJob) {
 
 TEST_F(Workstation, UndoRenameThroughEditMenu) {
   MainWindow w(*modules, *plugins, {false, false});
-  auto [ok, e] = openAndWait(w, QString::fromStdString(phantomPath));
+  auto [ok, e] = test::openAndWait(w, QString::fromStdString(phantomPath));
   ASSERT_TRUE(ok);
   const ItemId id = w.study().activeVolume();
   w.study().renameItemUndoable(id, "renamed CT");

@@ -8,6 +8,7 @@
 #include <QTest>
 
 #include "ImageCompare.h"
+#include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "TestData.h"
 #include "logic/Phantoms.h"
@@ -41,9 +42,7 @@ std::int64_t labelCount(Study& s) {
 TEST(SegmentationGui, SeedGrowUndoRedo) {
   PluginManager plugins;
   ModuleContext modules;
-  plugins.setSearchPaths(PluginManager::defaultSearchPaths());
-  plugins.discover();
-  plugins.loadAll(modules);
+  test::loadPlugins(plugins, modules);
   const PluginSpec* seg = plugins.plugin("segmentation");
   ASSERT_NE(seg, nullptr);
   ASSERT_EQ(seg->state, PluginState::Running) << seg->errorString.toStdString();
@@ -60,10 +59,7 @@ TEST(SegmentationGui, SeedGrowUndoRedo) {
     MainWindow w(modules, plugins, {false, false});
     w.resize(1400, 800);
     w.show();
-    bool done = false;
-    w.openPath(QString::fromStdString(path), [&](bool ok, const QString&) { done = ok; });
-    for (int i = 0; i < 300 && !done; ++i) QTest::qWait(20);
-    ASSERT_TRUE(done);
+    ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(path)).first);
 
     QAction* seedTool = findAction(&w, "Seeds");
     ASSERT_NE(seedTool, nullptr);
