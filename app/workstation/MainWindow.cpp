@@ -149,34 +149,38 @@ void MainWindow::registerPresets() {
     if (first) first->raise();
     return first;
   };
-  // Three slice views side by side, the study pane on the left, module panes on the right.
-  layouts_->addPreset("Slices", [this, toolPanes, placeToolPanes](LayoutManager& lm) {
+  // Study pane on the left, axial view, then coronal beside it and sagittal beside (Horizontal)
+  // or below (Vertical) the coronal view; module panes in a tabbed column next to `toolsBeside`.
+  // Returns the first module pane (or null).
+  auto arrangeSlices = [this, toolPanes, placeToolPanes](LayoutManager& lm,
+                                                         Qt::Orientation sagittalSplit,
+                                                         int toolsBeside) {
     QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
                 *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
     addDockWidget(Qt::LeftDockWidgetArea, st);
     addDockWidget(Qt::RightDockWidgetArea, ax);
     splitDockWidget(ax, co, Qt::Horizontal);
-    splitDockWidget(co, sa, Qt::Horizontal);
+    splitDockWidget(co, sa, sagittalSplit);
     const QStringList tools = toolPanes(lm);
-    QDockWidget* first = placeToolPanes(lm, tools, sa);
+    QDockWidget* first = placeToolPanes(lm, tools, lm.dock(kPaneIds[toolsBeside]));
     lm.showOnly(QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId} + tools);
+    return first;
+  };
+  // Three slice views side by side, the study pane on the left, module panes on the right.
+  layouts_->addPreset("Slices", [this, arrangeSlices](LayoutManager& lm) {
+    QDockWidget* first = arrangeSlices(lm, Qt::Horizontal, 2);
+    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
+                *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
     if (first)
       resizeDocks({st, ax, co, sa, first}, {220, 360, 360, 360, 320}, Qt::Horizontal);
     else
       resizeDocks({st, ax, co, sa}, {260, 400, 400, 400}, Qt::Horizontal);
   });
   // A large axial view with coronal and sagittal stacked beside it.
-  layouts_->addPreset("Axial focus", [this, toolPanes, placeToolPanes](LayoutManager& lm) {
-    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
-                *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
-    addDockWidget(Qt::LeftDockWidgetArea, st);
-    addDockWidget(Qt::RightDockWidgetArea, ax);
-    splitDockWidget(ax, co, Qt::Horizontal);
-    splitDockWidget(co, sa, Qt::Vertical);
-    const QStringList tools = toolPanes(lm);
-    placeToolPanes(lm, tools, co);
-    lm.showOnly(QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId} + tools);
-    resizeDocks({st, ax, co}, {220, 800, 380}, Qt::Horizontal);
+  layouts_->addPreset("Axial focus", [this, arrangeSlices](LayoutManager& lm) {
+    arrangeSlices(lm, Qt::Vertical, 1);
+    resizeDocks({lm.dock(kStudyPaneId), lm.dock(kPaneIds[0]), lm.dock(kPaneIds[1])},
+                {220, 800, 380}, Qt::Horizontal);
   });
   // One axial view over the whole window.
   layouts_->addPreset("Axial only", [](LayoutManager& lm) { lm.showOnly({kPaneIds[0]}); });
