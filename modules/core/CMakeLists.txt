@@ -3,6 +3,7 @@
 add_library(viren_core SHARED
   src/ImageGeometry.cpp
   src/Volume.cpp
+  src/LargeBuffer.cpp
   src/Progress.cpp
   src/Study.cpp
   src/UndoStack.cpp

@@ -1,5 +1,7 @@
 #include "viren/core/Volume.h"
 
+#include "viren/core/LargeBuffer.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -94,13 +96,7 @@ vtkSmartPointer<vtkDataArray> allocateScalars(ScalarType type, std::int64_t coun
     std::memset(array->GetVoidPointer(0), 0, bytes);
     return array;
   }
-  void* mem = nullptr;
-  const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-  if (posix_memalign(&mem, kHuge, rounded) != 0 || !mem) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-  madvise(mem, rounded, MADV_HUGEPAGE);
-#endif
-  std::memset(mem, 0, bytes);
+  void* mem = allocateZeroedLarge(bytes);
   array->SetVoidArray(mem, count, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
   return array;
 }

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "viren/core/Error.h"
+#include "viren/core/LargeBuffer.h"
 #include "logic/ThinningTemplates.h"
 
 namespace viren::path {
@@ -35,7 +36,7 @@ struct Candidate {
 
 class Thinner {
  public:
-  Thinner(std::vector<std::uint8_t>& pad, const Dims3& pd, const ParallelThinningOptions& options)
+  Thinner(std::uint8_t* pad, const Dims3& pd, const ParallelThinningOptions& options)
       : pad_(pad), pd_(pd), options_(options), off_(neighbourOffsets(pd)) {
     for (int axis = 0; axis < 3; ++axis) axisOff_[axis] = off_[faceBit(axis, 1)];
     for (const ThinningTemplate& t : thinningTemplates())
@@ -47,7 +48,7 @@ class Thinner {
   /// Template match of the point at p with the orientation `orient`, restricted to the classes
   /// in `classMask` (bit c = class c). Returns the class matched, or -1.
   int match(std::int64_t p, int orient, unsigned classMask) const {
-    const Mask27 m = packNeighbourhood(pad_.data() + p, off_);
+    const Mask27 m = packNeighbourhood(pad_ + p, off_);
     if (options_.keepEndPoints && isEndPoint(m)) return -1;
     if (!isBorderPoint(m)) return -1;
     // Deletable when any template of the classes asked for matches and passes its extended
@@ -119,7 +120,7 @@ class Thinner {
     return t.open[0][1] == preferred(a1);
   }
 
-  std::vector<std::uint8_t>& pad_;
+  std::uint8_t* pad_;
   Dims3 pd_;
   ParallelThinningOptions options_;
   std::array<std::int64_t, 27> off_;
@@ -137,65 +138,74 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
   if (nx <= 0 || ny <= 0 || nz <= 0 || static_cast<std::int64_t>(grid.size()) != nx * ny * nz)
     throw Error("parallelThinning: the grid size does not match its dimensions");
   ParallelThinningStats stats;
-
-  // Bounding box of the object, then a copy of the box padded with one background voxel.
+  // Bounding box of the object (rows scanned a 64-bit word at a time: most of a CT-sized mask
+  // is empty), then a copy of the box padded with one background voxel.
+  auto firstNonZero = [](const std::uint8_t* row, std::int64_t n) -> std::int64_t {
+    std::int64_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, row + i, 8);
+      if (w) break;
+    }
+    for (; i < n; ++i)
+      if (row[i]) return i;
+    return -1;
+  };
   std::int64_t lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
   for (std::int64_t k = 0; k < nz; ++k) {
     if ((k & 15) == 0) progress.throwIfCanceled();
     for (std::int64_t j = 0; j < ny; ++j) {
       const std::uint8_t* row = grid.data() + nx * (j + ny * k);
-      const std::uint8_t* first = std::find_if(row, row + nx, [](std::uint8_t v) { return v != 0; });
-      if (first == row + nx) continue;
-      const std::uint8_t* last = row + nx - 1;
-      while (*last == 0) --last;
-      lo[0] = std::min<std::int64_t>(lo[0], first - row);
-      hi[0] = std::max<std::int64_t>(hi[0], last - row);
+      const std::int64_t first = firstNonZero(row, nx);
+      if (first < 0) continue;
+      std::int64_t last = nx - 1;
+      while (row[last] == 0) --last;
+      lo[0] = std::min(lo[0], first), hi[0] = std::max(hi[0], last);
       lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
       lo[2] = std::min(lo[2], k), hi[2] = std::max(hi[2], k);
     }
   }
   if (hi[0] < 0) {  // empty object
-    std::fill(grid.begin(), grid.end(), 0);
     progress.setFraction(1.0);
     return stats;
   }
   const Dims3 pd{hi[0] - lo[0] + 3, hi[1] - lo[1] + 3, hi[2] - lo[2] + 3};
-  std::vector<std::uint8_t> pad(static_cast<std::size_t>(pd[0] * pd[1] * pd[2]), 0);
+  const std::int64_t boxX = hi[0] - lo[0] + 1;
+  // Voxel states in the padded box: bit 0 = object, bit 1 = on the border list.
+  LargeBuffer<std::uint8_t> pad(static_cast<std::size_t>(pd[0] * pd[1] * pd[2]));
   auto padIndex = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
     return (i - lo[0] + 1) + pd[0] * ((j - lo[1] + 1) + pd[1] * (k - lo[2] + 1));
   };
+  std::vector<std::int64_t> objectList;
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
       const std::uint8_t* src = grid.data() + lo[0] + nx * (j + ny * k);
-      std::uint8_t* dst = pad.data() + padIndex(lo[0], j, k);
-      for (std::int64_t i = 0; i <= hi[0] - lo[0]; ++i) {
-        dst[i] = src[i] != 0;
-        stats.objectVoxels += dst[i];
-      }
+      if (firstNonZero(src, boxX) < 0) continue;
+      const std::int64_t base = padIndex(lo[0], j, k);
+      std::uint8_t* dst = pad.data() + base;
+      for (std::int64_t i = 0; i < boxX; ++i) dst[i] = src[i] != 0;
+      for (std::int64_t i = 0; i < boxX; ++i)
+        if (dst[i]) objectList.push_back(base + i);
     }
+  stats.objectVoxels = static_cast<std::int64_t>(objectList.size());
 
-  Thinner thinner(pad, pd, options);
+  Thinner thinner(pad.data(), pd, options);
   const auto& off = thinner.offsets();
   std::array<std::int64_t, 6> face{};
   for (int f = 0, b = 0; b < 27; ++b)
     if ((kN6Mask >> b) & 1u) face[static_cast<std::size_t>(f++)] = off[static_cast<std::size_t>(b)];
 
   // Border list: object voxels with a background 6-neighbour (only they can match a template).
-  std::vector<std::uint8_t> inBorder(pad.size(), 0);
+  constexpr std::uint8_t kObject = 1, kListed = 2;
   std::vector<std::int64_t> border;
-  for (std::int64_t k = 1; k < pd[2] - 1; ++k)
-    for (std::int64_t j = 1; j < pd[1] - 1; ++j)
-      for (std::int64_t i = 1; i < pd[0] - 1; ++i) {
-        const std::int64_t p = i + pd[0] * (j + pd[1] * k);
-        if (!pad[p]) continue;
-        for (std::int64_t f : face)
-          if (!pad[p + f]) {
-            border.push_back(p);
-            inBorder[static_cast<std::size_t>(p)] = 1;
-            break;
-          }
+  for (std::int64_t p : objectList)
+    for (std::int64_t f : face)
+      if (!(pad[static_cast<std::size_t>(p + f)] & kObject)) {
+        border.push_back(p);
+        pad[static_cast<std::size_t>(p)] |= kListed;
+        break;
       }
-
+  objectList = {};
   const bool viren = options.variant == ThinningVariant::Viren;
   std::int64_t deletedTotal = 0;
   const double expected = std::max(1.0, 0.97 * static_cast<double>(stats.objectVoxels));
@@ -208,7 +218,12 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
   // removes a simple point and the topology is preserved; the order alternates per iteration.
   auto applyDeletions = [&](bool guard, bool reverse) {
     deleted.clear();
-    if (reverse) std::reverse(candidates.begin(), candidates.end());
+    // Index order, forwards or backwards: the guard's choices do not depend on list history.
+    if (guard) {
+      std::sort(candidates.begin(), candidates.end(),
+                [](const Candidate& a, const Candidate& b) { return a.p < b.p; });
+      if (reverse) std::reverse(candidates.begin(), candidates.end());
+    }
     if (!guard) {
       for (const Candidate& c : candidates) {
         deleted.push_back(c.p);
@@ -230,12 +245,11 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
     // Update the border list: drop the deleted, add their object 6-neighbours.
     if (deleted.empty()) return std::int64_t{0};
     for (std::int64_t p : deleted) {
-      inBorder[static_cast<std::size_t>(p)] = 0;
       for (std::int64_t f : face) {
-        const std::int64_t q = p + f;
-        if (pad[static_cast<std::size_t>(q)] && !inBorder[static_cast<std::size_t>(q)]) {
-          inBorder[static_cast<std::size_t>(q)] = 1;
-          border.push_back(q);
+        std::uint8_t& q = pad[static_cast<std::size_t>(p + f)];
+        if (q == kObject) {  // object, not listed yet
+          q |= kListed;
+          border.push_back(p + f);
         }
       }
     }
@@ -255,14 +269,11 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
     progress.throwIfCanceled();
     const int orient = viren ? kOrientationCycle[stats.iterations % 8] : 0;
     std::int64_t removed = 0;
-    // Sort the border list so the order (and the guard's result) does not depend on history.
-    std::sort(border.begin(), border.end());
     if (viren) {
       const bool reverse = (stats.iterations & 1) != 0;
       thinner.findCandidates(border, orient, kABC, candidates);
       removed += applyDeletions(true, reverse);
       progress.throwIfCanceled();
-      std::sort(border.begin(), border.end());
       thinner.findCandidates(border, orient, kD, candidates);
       removed += applyDeletions(true, reverse);
     } else {
@@ -275,12 +286,14 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
     if (idleIterations >= idleLimit) break;
   }
 
-  // Copy back.
-  std::fill(grid.begin(), grid.end(), 0);
+  // Copy back (outside the box the grid is background already).
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-    for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-      std::memcpy(grid.data() + lo[0] + nx * (j + ny * k), pad.data() + padIndex(lo[0], j, k),
-                  static_cast<std::size_t>(hi[0] - lo[0] + 1));
+    for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
+      std::uint8_t* dst = grid.data() + lo[0] + nx * (j + ny * k);
+      if (firstNonZero(dst, boxX) < 0) continue;  // no object in this row to begin with
+      const std::uint8_t* src = pad.data() + padIndex(lo[0], j, k);
+      for (std::int64_t i = 0; i < boxX; ++i) dst[i] = src[i] & kObject;
+    }
   stats.skeletonVoxels = stats.objectVoxels - deletedTotal;
   progress.setFraction(1.0);
   return stats;
