@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstring>
 #include <thread>
 
@@ -28,10 +29,15 @@ namespace {
 /// VirEn cycles through the eight octants, each followed by its opposite, so that neither side of
 /// any axis is favoured for more than one iteration in a row.
 constexpr int kOrientationCycle[8] = {0, 7, 1, 6, 2, 5, 4, 3};
+/// Orientation values of the passes without a preferred side: symmetric (two-voxel-thick parts
+/// are left alone) and intrinsic (the layer with fewer object neighbours goes, ties stay).
+constexpr int kSymmetric = -1;
+constexpr int kIntrinsic = -2;
 
 struct Candidate {
   std::int64_t p;
   int cls;
+  bool robust = false;  ///< simple even with every other candidate around it deleted
 };
 
 class Thinner {
@@ -51,6 +57,7 @@ class Thinner {
     const Mask27 m = packNeighbourhood(pad_ + p, off_);
     if (options_.keepEndPoints && isEndPoint(m)) return -1;
     if (!isBorderPoint(m)) return -1;
+    if (orient < 0 && isRodTip(p)) return -1;  // symmetric and intrinsic passes
     // Deletable when any template of the classes asked for matches and passes its extended
     // check (D also the simple-point test). B and C conditions contain A's, so the class counted
     // is the most specific one that passes: C, then B, then A.
@@ -99,7 +106,23 @@ class Thinner {
   /// Where the object is two voxels thick along an open direction d (p - d object, p - 2d
   /// background), only the side the orientation prefers may be deleted.
   bool extendedOk(std::int64_t p, const ThinningTemplate& t, int orient) const {
-    auto preferred = [&](int axis) { return ((orient >> axis) & 1) ? 1 : -1; };
+    // Which of the two layers of a two-voxel-thick part (p and its partner q behind it) may go:
+    // none in a symmetric pass; otherwise (VirEn) the one with fewer object neighbours in N26,
+    // then N18, then N6 (properties of the object, not of its orientation); on a tie none in an
+    // intrinsic pass, and in an oriented pass the one on the side the orientation prefers along
+    // `axis` (the sign of p's open direction on it). Ma-Sonka as published: always the preferred
+    // side of its one orientation.
+    auto mayGo = [&](std::int64_t q, int axis, int sign) {
+      if (orient == kSymmetric) return false;
+      const bool preferred = orient >= 0 && sign == (((orient >> axis) & 1) ? 1 : -1);
+      if (options_.variant != ThinningVariant::Viren) return preferred;  // as published
+      const Mask27 mp = packNeighbourhood(pad_ + p, off_), mq = packNeighbourhood(pad_ + q, off_);
+      for (Mask27 ring : {kN26Mask, kN18Mask, kN6Mask}) {
+        const int np = std::popcount(mp & ring), nq = std::popcount(mq & ring);
+        if (np != nq) return np < nq;
+      }
+      return preferred;  // kIntrinsic: a tie leaves both
+    };
     bool faceSupport = false;
     for (const auto& od : t.open) {
       const int axis = od[0];
@@ -109,15 +132,51 @@ class Thinner {
       if (!pad_[p - step]) continue;                    // no support behind along this axis
       faceSupport = true;
       if (pad_[p - 2 * step] != 0) continue;  // at least three voxels thick
-      if (sign != preferred(axis)) return false;
+      if (!mayGo(p - step, axis, sign)) return false;
     }
     if (faceSupport || t.cls != TemplateClass::D) return true;
-    // D supported only by the edge neighbour -(d1 + d2): a diagonal ribbon. Two thick along the
-    // diagonal -> only the side whose sign on d1's axis is preferred.
+    // D supported only by the edge neighbour -(d1 + d2): a diagonal ribbon, two thick along the
+    // diagonal; the tie is broken by the sign on d1's axis.
     const int a1 = t.open[0][0], a2 = t.open[1][0];
     const std::int64_t diag = axisOff_[a1] * t.open[0][1] + axisOff_[a2] * t.open[1][1];
     if (pad_[p - 2 * diag] != 0) return true;
-    return t.open[0][1] == preferred(a1);
+    return mayGo(p - diag, a1, t.open[0][1]);
+  }
+
+
+  /// Length (1..3, 3 meaning "3 or more") of the run of object voxels through q along `axis`.
+  int run(std::int64_t q, int axis) const {
+    const std::int64_t a = axisOff_[axis];
+    int n = 1;
+    if (pad_[q + a]) n += pad_[q + 2 * a] ? 2 : 1;
+    if (pad_[q - a]) n += pad_[q - 2 * a] ? 2 : 1;
+    return std::min(n, 3);
+  }
+
+  /// Geometry preservation for rods one or two voxels thick (VirEn's symmetric passes, which leave
+  /// two-voxel-thick cross sections alone): p is the tip of such a rod
+  /// along some axis when it is open on one side (p + s a background), the rod goes on for two
+  /// more voxels on the other side, and at p and those two voxels the object is at most two
+  /// voxels thick along both other axes. Tips are kept like end points, so a rod whose cross
+  /// section is two voxels wide (an even-diameter tube in its last iterations) does not shrink
+  /// from its ends while the symmetric passes leave its cross section alone.
+  bool isRodTip(std::int64_t p) const {
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sign : {1, -1}) {
+        const std::int64_t step = axisOff_[axis] * sign;
+        if (pad_[p + step] || !pad_[p - step] || !pad_[p - 2 * step]) continue;
+        bool thin = true;
+        for (int other = 0; other < 3 && thin; ++other) {
+          if (other == axis) continue;
+          for (std::int64_t q : {p, p - step, p - 2 * step})
+            if (run(q, other) > 2) {
+              thin = false;
+              break;
+            }
+        }
+        if (thin) return true;
+      }
+    return false;
   }
 
   std::uint8_t* pad_;
@@ -169,12 +228,16 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
     progress.setFraction(1.0);
     return stats;
   }
-  const Dims3 pd{hi[0] - lo[0] + 3, hi[1] - lo[1] + 3, hi[2] - lo[2] + 3};
+  // Two background voxels of padding: the extended checks and the rod-tip test look two voxels
+  // beyond a border point.
+  constexpr std::int64_t kPad = 2;
+  const Dims3 pd{hi[0] - lo[0] + 1 + 2 * kPad, hi[1] - lo[1] + 1 + 2 * kPad,
+                 hi[2] - lo[2] + 1 + 2 * kPad};
   const std::int64_t boxX = hi[0] - lo[0] + 1;
   // Voxel states in the padded box: bit 0 = object, bit 1 = on the border list.
   LargeBuffer<std::uint8_t> pad(static_cast<std::size_t>(pd[0] * pd[1] * pd[2]));
   auto padIndex = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return (i - lo[0] + 1) + pd[0] * ((j - lo[1] + 1) + pd[1] * (k - lo[2] + 1));
+    return (i - lo[0] + kPad) + pd[0] * ((j - lo[1] + kPad) + pd[1] * (k - lo[2] + kPad));
   };
   std::vector<std::int64_t> objectList;
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
@@ -196,7 +259,7 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
     if ((kN6Mask >> b) & 1u) face[static_cast<std::size_t>(f++)] = off[static_cast<std::size_t>(b)];
 
   // Border list: object voxels with a background 6-neighbour (only they can match a template).
-  constexpr std::uint8_t kObject = 1, kListed = 2;
+  constexpr std::uint8_t kObject = 1, kListed = 2, kCandidate = 4;
   std::vector<std::int64_t> border;
   for (std::int64_t p : objectList)
     for (std::int64_t f : face)
@@ -218,11 +281,24 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
   // removes a simple point and the topology is preserved; the order alternates per iteration.
   auto applyDeletions = [&](bool guard, bool reverse) {
     deleted.clear();
-    // Index order, forwards or backwards: the guard's choices do not depend on list history.
+    // Guard order: first the candidates that stay simple (and not end points) even when every
+    // other candidate of their neighbourhood is deleted, whose deletion does not depend on the
+    // order; then the others. Within each group index order, forwards or backwards.
     if (guard) {
-      std::sort(candidates.begin(), candidates.end(),
-                [](const Candidate& a, const Candidate& b) { return a.p < b.p; });
-      if (reverse) std::reverse(candidates.begin(), candidates.end());
+      for (const Candidate& c : candidates) pad[static_cast<std::size_t>(c.p)] |= kCandidate;
+      for (Candidate& c : candidates) {
+        Mask27 rest = 0;
+        const std::uint8_t* q = pad.data() + c.p;
+        for (int b = 0; b < 27; ++b)
+          rest |= Mask27{(q[off[static_cast<std::size_t>(b)]] & (kObject | kCandidate)) == kObject} << b;
+        c.robust = isSimplePoint(rest) && !(options.keepEndPoints && objectNeighbourCount(rest) <= 1);
+      }
+      for (const Candidate& c : candidates)
+        pad[static_cast<std::size_t>(c.p)] &= static_cast<std::uint8_t>(~kCandidate);
+      std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+        if (a.robust != b.robust) return a.robust;
+        return reverse ? a.p > b.p : a.p < b.p;
+      });
     }
     if (!guard) {
       for (const Candidate& c : candidates) {
@@ -231,7 +307,11 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
       }
       for (std::int64_t p : deleted) pad[static_cast<std::size_t>(p)] = 0;
     } else {
+      // Candidates that are not robust wait for the next iteration (their neighbourhood will have
+      // changed) unless no candidate is robust: then they go one by one, so thinning progresses.
+      const bool anyRobust = !candidates.empty() && candidates.front().robust;
       for (const Candidate& c : candidates) {
+        if (anyRobust && !c.robust) break;
         const Mask27 m = packNeighbourhood(pad.data() + c.p, off);
         if ((options.keepEndPoints && isEndPoint(m)) || !isSimplePoint(m)) {
           ++stats.keptByTopologyGuard;
@@ -261,13 +341,14 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
   };
 
   constexpr unsigned kABC = 0b0111, kD = 0b1000, kAll = 0b1111;
-  int idleIterations = 0;
-  // Ma-Sonka: one orientation, stop at the first iteration without deletions. VirEn: stop when a
-  // whole cycle of the eight orientations deleted nothing.
-  const int idleLimit = viren ? 8 : 1;
-  while (options.maxIterations <= 0 || stats.iterations < options.maxIterations) {
+  // Ma-Sonka: one fixed orientation, stop at the first iteration without deletions.
+  // VirEn: symmetric iterations (parts two voxels thick are left alone, so the result does not
+  // depend on the object's orientation) until one deletes nothing; then an intrinsic iteration
+  // (of two layers the one with fewer neighbours goes); only when that deletes nothing either an
+  // oriented iteration (orientation cycled through the eight octants) settles the ties; stop when
+  // a whole cycle of eight oriented iterations deleted nothing.
+  auto runIteration = [&](int orient) {
     progress.throwIfCanceled();
-    const int orient = viren ? kOrientationCycle[stats.iterations % 8] : 0;
     std::int64_t removed = 0;
     if (viren) {
       const bool reverse = (stats.iterations & 1) != 0;
@@ -282,8 +363,25 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
     }
     ++stats.iterations;
     progress.setFraction(std::min(0.99, static_cast<double>(deletedTotal) / expected));
-    idleIterations = removed == 0 ? idleIterations + 1 : 0;
-    if (idleIterations >= idleLimit) break;
+    return removed;
+  };
+  auto mayIterate = [&] {
+    return options.maxIterations <= 0 || stats.iterations < options.maxIterations;
+  };
+  if (!viren) {
+    while (mayIterate() && runIteration(0) > 0) {
+    }
+  } else {
+    int oriented = 0, orientedIdle = 0;
+    while (mayIterate()) {
+      if (runIteration(kSymmetric) > 0) continue;
+      if (!mayIterate()) break;
+      if (runIteration(kIntrinsic) > 0) continue;
+      if (!mayIterate()) break;
+      const std::int64_t removed = runIteration(kOrientationCycle[oriented++ % 8]);
+      orientedIdle = removed == 0 ? orientedIdle + 1 : 0;
+      if (orientedIdle >= 8) break;
+    }
   }
 
   // Copy back (outside the box the grid is background already).

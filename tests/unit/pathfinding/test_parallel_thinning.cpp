@@ -180,8 +180,9 @@ TEST(ParallelThinning, VolumeInterfaceKeepsGeometryAndCancels) {
   const Volume s = parallelThinning(mask, {}, nullProgress().range(), &st);
   EXPECT_EQ(s.geometry().spacing, geo.spacing);
   EXPECT_EQ(s.geometry().origin, geo.origin);
-  EXPECT_GT(st.skeletonVoxels, 10);
-  EXPECT_LT(st.skeletonVoxels, 40);
+  // An 8 x 8 x 26 bar: its axis and short branches towards the corners of its end faces.
+  EXPECT_GE(st.skeletonVoxels, 20);
+  EXPECT_LT(st.skeletonVoxels, st.objectVoxels / 20);
 
   Progress prog;
   prog.cancel();
