@@ -237,6 +237,9 @@ def fmt(v):
 
 def print_table(results):
     names = list(results)
+    if not names:
+        print("(nothing run)")
+        return
     keys = []
     for r in results.values():
         for k in r:
