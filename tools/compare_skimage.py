@@ -98,7 +98,8 @@ class Tube:
         for c0 in range(0, len(self.mm), chunk):
             pts = self.mm[c0:c0 + chunk + 1]
             lo = np.maximum(np.floor(pts.min(axis=0) / self.spacing - pad), 0).astype(int)
-            hi = np.minimum(np.ceil(pts.max(axis=0) / self.spacing + pad), self.size - 1).astype(int)
+            hi = np.minimum(np.ceil(pts.max(axis=0) / self.spacing + pad),
+                            self.size - 1).astype(int)
             if np.any(hi < lo):
                 continue
             ii, jj, kk = np.meshgrid(np.arange(lo[0], hi[0] + 1), np.arange(lo[1], hi[1] + 1),
@@ -266,7 +267,8 @@ def main():
     ap.add_argument("--cli", default=os.path.join(REPO, "build", "bin", "viren-cli"))
     ap.add_argument("--work", help="folder for the mask and the outputs (kept)")
     ap.add_argument("--keep", action="store_true", help="keep the temporary work folder")
-    ap.add_argument("--size", type=int, nargs=3, default=[512, 512, 400], metavar=("NX", "NY", "NZ"))
+    ap.add_argument("--size", type=int, nargs=3, default=[512, 512, 400],
+                    metavar=("NX", "NY", "NZ"))
     ap.add_argument("--spacing", type=float, nargs=3, default=[1.0, 1.0, 1.0],
                     metavar=("SX", "SY", "SZ"), help="voxel size in mm (default 1 1 1)")
     ap.add_argument("--radius-mm", type=float,

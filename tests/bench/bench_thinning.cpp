@@ -59,13 +59,15 @@ TubeMask makeTubeMask(const std::array<std::int64_t, 3>& n, double radius) {
     std::int64_t lo[3], hi[3];
     for (int c = 0; c < 3; ++c) {
       lo[c] = std::max<std::int64_t>(0, std::int64_t(std::floor(std::min(a[c], b[c]) - radius)));
-      hi[c] = std::min<std::int64_t>(n[c] - 1, std::int64_t(std::ceil(std::max(a[c], b[c]) + radius)));
+      hi[c] = std::min<std::int64_t>(n[c] - 1,
+                                     std::int64_t(std::ceil(std::max(a[c], b[c]) + radius)));
     }
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
         for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
           const double qx = i - a[0], qy = j - a[1], qz = k - a[2];
-          const double u = dd > 0 ? std::clamp((qx * d[0] + qy * d[1] + qz * d[2]) / dd, 0.0, 1.0) : 0;
+          const double u =
+              dd > 0 ? std::clamp((qx * d[0] + qy * d[1] + qz * d[2]) / dd, 0.0, 1.0) : 0;
           const double x = qx - u * d[0], y = qy - u * d[1], z = qz - u * d[2];
           if (x * x + y * y + z * z <= radius * radius) m[i + n[0] * (j + n[1] * k)] = 1;
         }

@@ -9,9 +9,10 @@
 /// a skeleton end point near each free tube end (reference and viren), exactly two on a straight
 /// tube (viren; before pruning).
 ///
-/// ThinningOrientation: a shape is thinned as is and mirrored / axis-permuted, the transform is
-/// undone on the second skeleton and the symmetric Hausdorff distance (voxels) between the two is
-/// asserted <= 1.74 (sqrt(3), issue 4) for viren and printed for the others.
+/// ThinningOrientation: a shape (helix, Y, random blobs, and the oblique tube, torus, trefoil and
+/// 4-way bifurcation) is thinned as is and mirrored / axis-permuted, the transform is undone on
+/// the second skeleton and the symmetric Hausdorff distance (voxels) between the two is asserted
+/// <= 1.74 (sqrt(3), issue 4) for viren and printed for the others.
 
 #include <gtest/gtest.h>
 
@@ -70,7 +71,8 @@ struct VoxelGrid {
     std::int64_t lo[3], hi[3];
     for (int c = 0; c < 3; ++c) {
       lo[c] = std::max<std::int64_t>(0, std::int64_t(std::floor(std::min(a[c], b[c]) - r)));
-      hi[c] = std::min<std::int64_t>(dims[c] - 1, std::int64_t(std::ceil(std::max(a[c], b[c]) + r)));
+      hi[c] = std::min<std::int64_t>(dims[c] - 1,
+                                     std::int64_t(std::ceil(std::max(a[c], b[c]) + r)));
     }
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
@@ -239,7 +241,8 @@ Shape blockWithTunnels() {
   });
   s.grid.fill([](double x, double y, double) { return std::hypot(x - 15.3, y - 14.6) <= 4.5; }, 0);
   s.grid.fill([](double x, double y, double) { return std::hypot(x - 42.2, y - 15.1) <= 5.5; }, 0);
-  s.grid.fill([](double x, double, double z) { return x >= 24 && x <= 33 && z >= 9 && z <= 15; }, 0);
+  s.grid.fill([](double x, double, double z) { return x >= 24 && x <= 33 && z >= 9 && z <= 15; },
+              0);
   s.expected = {1, 0, 3};
   return s;
 }
@@ -523,7 +526,8 @@ const std::vector<Transform> kTransforms{
 
 VoxelGrid apply(const VoxelGrid& g, const Transform& t) {
   Dims3 d{};
-  for (int c = 0; c < 3; ++c) d[static_cast<std::size_t>(t.perm[c])] = g.dims[static_cast<std::size_t>(c)];
+  for (int c = 0; c < 3; ++c)
+    d[static_cast<std::size_t>(t.perm[c])] = g.dims[static_cast<std::size_t>(c)];
   VoxelGrid out(d);
   for (std::int64_t k = 0; k < g.dims[2]; ++k)
     for (std::int64_t j = 0; j < g.dims[1]; ++j)
@@ -603,7 +607,11 @@ const std::vector<Shape>& orientationShapes() {
     std::vector<Shape> v;
     v.push_back(helixTube());
     v.push_back(yBifurcation());
-    v.push_back(randomBlob(7, false));
+    v.push_back(obliqueTube());
+    v.push_back(torus());
+    v.push_back(trefoilKnot());
+    v.push_back(fourWayBifurcation());
+    for (unsigned seed : {7u, 8u, 9u}) v.push_back(randomBlob(seed, false));
     return v;
   }();
   return shapes;
@@ -640,7 +648,9 @@ TEST_P(ThinningOrientation, TransformedSkeletonsAgree) {
 
 INSTANTIATE_TEST_SUITE_P(
     Shapes, ThinningOrientation,
-    ::testing::Combine(::testing::Values("helix-tube", "y-bifurcation", "random-blob-7"),
+    ::testing::Combine(::testing::Values("helix-tube", "y-bifurcation", "random-blob-7",
+                                         "oblique-tube", "torus", "trefoil-knot",
+                                         "4-way-bifurcation", "random-blob-8", "random-blob-9"),
                        ::testing::ValuesIn(kMethods)),
     [](const auto& info) {
       return testName(std::get<0>(info.param) + "_" + methodName(std::get<1>(info.param)));
