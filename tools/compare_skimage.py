@@ -232,7 +232,7 @@ def fmt(v):
     if v is None:
         return "-"
     if isinstance(v, float):
-        return f"{v:.3f}" if abs(v) < 1000 else f"{v:.0f}"
+        return f"{v:.3f}" if abs(v) < 1000 else f"{v:.1f}"
     return str(v)
 
 
