@@ -35,6 +35,9 @@ struct SkeletonBranch {
   int nodeA = -1, nodeB = -1;          ///< node indices (equal for a closed loop without junction)
   std::vector<std::int64_t> voxels;    ///< chain from nodeA to nodeB, linear grid indices, nodes' voxels excluded
   std::vector<Vec3> pointsMm;          ///< world positions of nodeA, the chain, nodeB
+  /// For each voxel, the index of its point in pointsMm: q + 1 for chain voxel q as built; the
+  /// voxels of a node merged into the branch (mergeDegreeTwoNodes) share the node's one point.
+  std::vector<int> voxelPoints;
   std::vector<double> radiusMm;        ///< lumen radius at each point
   double lengthMm = 0;                 ///< polyline length of pointsMm
   bool removed = false;                ///< pruned or cut to make a tree, or merged

@@ -1,0 +1,523 @@
+/// \file SkeletonGraph.cpp
+/// Lumen radius map, skeleton voxel classification, graph extraction, pruning and loop breaking.
+
+#include "logic/SkeletonGraph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+#include "logic/Morphology.h"
+#include "viren/core/Error.h"
+
+namespace viren::path {
+
+namespace {
+
+std::int64_t voxelCountOf(const Dims3& d) { return d[0] * d[1] * d[2]; }
+
+/// Calls f(neighbour linear index) for the in-grid 26-neighbours of voxel `v`.
+template <typename F>
+void forEachNeighbour26(std::int64_t v, const Dims3& d, F&& f) {
+  const std::int64_t nx = d[0], ny = d[1], nz = d[2];
+  const std::int64_t i = v % nx, j = (v / nx) % ny, k = v / (nx * ny);
+  for (int dz = -1; dz <= 1; ++dz) {
+    const std::int64_t kk = k + dz;
+    if (kk < 0 || kk >= nz) continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const std::int64_t jj = j + dy;
+      if (jj < 0 || jj >= ny) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::int64_t ii = i + dx;
+        if (ii < 0 || ii >= nx || (dx == 0 && dy == 0 && dz == 0)) continue;
+        f(ii + nx * (jj + ny * kk));
+      }
+    }
+  }
+}
+
+Vec3 voxelWorld(const ImageGeometry& g, std::int64_t v) {
+  const std::int64_t nx = g.dimensions[0], ny = g.dimensions[1];
+  return g.indexToWorld({static_cast<double>(v % nx), static_cast<double>((v / nx) % ny),
+                         static_cast<double>(v / (nx * ny))});
+}
+
+double distance(const Vec3& a, const Vec3& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+double polylineLength(const std::vector<Vec3>& p) {
+  double l = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) l += distance(p[i - 1], p[i]);
+  return l;
+}
+
+void reverseBranch(SkeletonBranch& b) {
+  std::swap(b.nodeA, b.nodeB);
+  std::reverse(b.voxels.begin(), b.voxels.end());
+  std::reverse(b.pointsMm.begin(), b.pointsMm.end());
+  std::reverse(b.radiusMm.begin(), b.radiusMm.end());
+  std::reverse(b.voxelPoints.begin(), b.voxelPoints.end());
+  const int last = static_cast<int>(b.pointsMm.size()) - 1;
+  for (int& p : b.voxelPoints) p = last - p;
+}
+
+/// Removes one occurrence of branch `b` from the incident list of node `n`.
+void detach(SkeletonNode& n, int b) {
+  auto it = std::find(n.branches.begin(), n.branches.end(), b);
+  if (it != n.branches.end()) n.branches.erase(it);
+}
+
+/// Marks branch `b` removed and detaches it from its nodes; nodes left without branches are
+/// removed too.
+void removeBranch(SkeletonGraph& g, int b) {
+  SkeletonBranch& br = g.branches[static_cast<std::size_t>(b)];
+  if (br.removed) return;
+  br.removed = true;
+  for (int n : {br.nodeA, br.nodeB}) {
+    SkeletonNode& node = g.nodes[static_cast<std::size_t>(n)];
+    detach(node, b);
+    if (node.branches.empty()) node.removed = true;
+  }
+}
+
+/// Appends a branch and registers it with its nodes (twice at one node for a loop).
+int addBranch(SkeletonGraph& g, SkeletonBranch b) {
+  b.lengthMm = polylineLength(b.pointsMm);
+  const int id = static_cast<int>(g.branches.size());
+  g.nodes[static_cast<std::size_t>(b.nodeA)].branches.push_back(id);
+  g.nodes[static_cast<std::size_t>(b.nodeB)].branches.push_back(id);
+  g.branches.push_back(std::move(b));
+  return id;
+}
+
+/// Joins the two different branches at node `n` (degree 2). Returns false when `n` does not
+/// qualify (degree other than 2, or both ends of one loop branch).
+bool mergeNode(SkeletonGraph& g, int n) {
+  SkeletonNode& node = g.nodes[static_cast<std::size_t>(n)];
+  if (node.removed || node.degree() != 2 || node.branches[0] == node.branches[1]) return false;
+  const int i1 = node.branches[0], i2 = node.branches[1];
+  SkeletonBranch b1 = g.branches[static_cast<std::size_t>(i1)];
+  SkeletonBranch b2 = g.branches[static_cast<std::size_t>(i2)];
+  if (b1.nodeB != n) reverseBranch(b1);  // b1 ends at n
+  if (b2.nodeA != n) reverseBranch(b2);  // b2 starts at n
+  SkeletonBranch m;
+  m.nodeA = b1.nodeA;
+  m.nodeB = b2.nodeB;
+  m.voxels = b1.voxels;
+  m.voxels.insert(m.voxels.end(), node.voxels.begin(), node.voxels.end());
+  m.voxels.insert(m.voxels.end(), b2.voxels.begin(), b2.voxels.end());
+  // Both polylines carry the node's position (b1's last point, b2's first): keep it once. The
+  // node's voxels all map to that point.
+  const int nodePoint = static_cast<int>(b1.pointsMm.size()) - 1;
+  m.voxelPoints = b1.voxelPoints;
+  m.voxelPoints.insert(m.voxelPoints.end(), node.voxels.size(), nodePoint);
+  for (int p : b2.voxelPoints) m.voxelPoints.push_back(p + nodePoint);
+  m.pointsMm = b1.pointsMm;
+  m.pointsMm.insert(m.pointsMm.end(), b2.pointsMm.begin() + 1, b2.pointsMm.end());
+  m.radiusMm = b1.radiusMm;
+  m.radiusMm.insert(m.radiusMm.end(), b2.radiusMm.begin() + 1, b2.radiusMm.end());
+
+  for (int b : {i1, i2}) {
+    SkeletonBranch& old = g.branches[static_cast<std::size_t>(b)];
+    old.removed = true;
+    for (int e : {old.nodeA, old.nodeB}) detach(g.nodes[static_cast<std::size_t>(e)], b);
+  }
+  const int id = addBranch(g, std::move(m));
+  g.branches[static_cast<std::size_t>(i1)].mergedInto = id;
+  g.branches[static_cast<std::size_t>(i2)].mergedInto = id;
+  node.removed = true;
+  node.branches.clear();
+  return true;
+}
+
+/// Drops removed nodes and branches and renumbers (used once, right after building).
+void compact(SkeletonGraph& g) {
+  std::vector<int> nodeMap(g.nodes.size(), -1), branchMap(g.branches.size(), -1);
+  SkeletonGraph out;
+  out.geometry = g.geometry;
+  for (std::size_t n = 0; n < g.nodes.size(); ++n) {
+    if (g.nodes[n].removed) continue;
+    nodeMap[n] = static_cast<int>(out.nodes.size());
+    out.nodes.push_back(std::move(g.nodes[n]));
+  }
+  for (std::size_t b = 0; b < g.branches.size(); ++b) {
+    if (g.branches[b].removed) continue;
+    branchMap[b] = static_cast<int>(out.branches.size());
+    SkeletonBranch br = std::move(g.branches[b]);
+    br.nodeA = nodeMap[static_cast<std::size_t>(br.nodeA)];
+    br.nodeB = nodeMap[static_cast<std::size_t>(br.nodeB)];
+    out.branches.push_back(std::move(br));
+  }
+  for (auto& node : out.nodes)
+    for (int& b : node.branches) b = branchMap[static_cast<std::size_t>(b)];
+  g = std::move(out);
+}
+
+}  // namespace
+
+double SkeletonBranch::meanRadiusMm() const {
+  if (radiusMm.empty()) return 0;
+  return std::accumulate(radiusMm.begin(), radiusMm.end(), 0.0) /
+         static_cast<double>(radiusMm.size());
+}
+
+std::int64_t SkeletonGraph::voxelCount() const {
+  std::int64_t n = 0;
+  for (const auto& node : nodes)
+    if (!node.removed) n += static_cast<std::int64_t>(node.voxels.size());
+  for (const auto& b : branches)
+    if (!b.removed) n += static_cast<std::int64_t>(b.voxels.size());
+  return n;
+}
+
+int SkeletonGraph::endPointCount() const {
+  int n = 0;
+  for (const auto& node : nodes) n += !node.removed && node.degree() == 1;
+  return n;
+}
+
+int SkeletonGraph::junctionCount() const {
+  int n = 0;
+  for (const auto& node : nodes) n += !node.removed && node.degree() >= 3;
+  return n;
+}
+
+std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
+                                 const Progress::Range& progress) {
+  const Dims3 d{geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]};
+  const std::int64_t n = voxelCountOf(d);
+  if (n <= 0) throw Error("lumenRadiusMm: the grid is empty");
+  std::vector<float> out(static_cast<std::size_t>(n));
+  {
+    std::vector<std::uint8_t> background(static_cast<std::size_t>(n));
+    for (std::int64_t v = 0; v < n; ++v) background[static_cast<std::size_t>(v)] = mask[v] == 0;
+    seg::squaredDistanceTransform(background.data(), d, geometry.spacing, out.data(),
+                                  progress.sub(0.0, 0.9));
+  }
+  // Outside the grid is background: the nearest outside voxel centre along axis a is at
+  // (i + 1) or (n_a - i) voxels, which bounds the distance (the axes are orthogonal in mm).
+  const Vec3& s = geometry.spacing;
+  std::vector<double> bx(static_cast<std::size_t>(d[0]));
+  for (std::int64_t i = 0; i < d[0]; ++i)
+    bx[static_cast<std::size_t>(i)] = static_cast<double>(std::min(i + 1, d[0] - i)) * s[0];
+  for (std::int64_t k = 0; k < d[2]; ++k) {
+    progress.throwIfCanceled();
+    const double bz = static_cast<double>(std::min(k + 1, d[2] - k)) * s[2];
+    for (std::int64_t j = 0; j < d[1]; ++j) {
+      const double byz = std::min(bz, static_cast<double>(std::min(j + 1, d[1] - j)) * s[1]);
+      float* row = out.data() + d[0] * (j + d[1] * k);
+      for (std::int64_t i = 0; i < d[0]; ++i) {
+        const double b = std::min(byz, bx[static_cast<std::size_t>(i)]);
+        row[i] = static_cast<float>(std::sqrt(std::min(static_cast<double>(row[i]), b * b)));
+      }
+    }
+  }
+  progress.setFraction(1.0);
+  return out;
+}
+
+std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skeleton,
+                                                      const Dims3& dims) {
+  const std::int64_t n = voxelCountOf(dims);
+  std::vector<SkeletonVoxelKind> kind(static_cast<std::size_t>(std::max<std::int64_t>(n, 0)),
+                                      SkeletonVoxelKind::None);
+  for (std::int64_t v = 0; v < n; ++v) {
+    if (!skeleton[v]) continue;
+    int count = 0;
+    forEachNeighbour26(v, dims, [&](std::int64_t u) { count += skeleton[u] != 0; });
+    kind[static_cast<std::size_t>(v)] = count == 0   ? SkeletonVoxelKind::Isolated
+                                        : count == 1 ? SkeletonVoxelKind::End
+                                        : count == 2 ? SkeletonVoxelKind::Branch
+                                                     : SkeletonVoxelKind::Junction;
+  }
+  return kind;
+}
+
+SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeometry& geometry,
+                                 const float* radiusMm) {
+  const Dims3 d{geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]};
+  const std::vector<SkeletonVoxelKind> kind = classifySkeletonVoxels(skeleton, d);
+  SkeletonGraph g;
+  g.geometry = geometry;
+  auto radiusAt = [&](std::int64_t v) { return radiusMm ? static_cast<double>(radiusMm[v]) : 0.0; };
+  auto kindAt = [&](std::int64_t v) { return kind[static_cast<std::size_t>(v)]; };
+
+  // Nodes: end and isolated voxels, and 26-connected clusters of junction voxels.
+  std::unordered_map<std::int64_t, int> nodeOf;
+  auto addNode = [&](SkeletonNode::Kind k, std::vector<std::int64_t> voxels) {
+    SkeletonNode node;
+    node.kind = k;
+    node.voxels = std::move(voxels);
+    Vec3 sum{0, 0, 0};
+    for (std::int64_t v : node.voxels) {
+      const Vec3 p = voxelWorld(geometry, v);
+      for (int a = 0; a < 3; ++a) sum[a] += p[a];
+      node.radiusMm = std::max(node.radiusMm, radiusAt(v));
+      nodeOf[v] = static_cast<int>(g.nodes.size());
+    }
+    for (int a = 0; a < 3; ++a)
+      node.positionMm[a] = sum[a] / static_cast<double>(node.voxels.size());
+    g.nodes.push_back(std::move(node));
+  };
+  const std::int64_t n = voxelCountOf(d);
+  for (std::int64_t v = 0; v < n; ++v) {
+    const SkeletonVoxelKind k = kindAt(v);
+    if (k == SkeletonVoxelKind::End) {
+      addNode(SkeletonNode::Kind::End, {v});
+    } else if (k == SkeletonVoxelKind::Isolated) {
+      addNode(SkeletonNode::Kind::Isolated, {v});
+    } else if (k == SkeletonVoxelKind::Junction && !nodeOf.count(v)) {
+      std::vector<std::int64_t> cluster{v};
+      nodeOf[v] = -1;  // claimed
+      for (std::size_t q = 0; q < cluster.size(); ++q)
+        forEachNeighbour26(cluster[q], d, [&](std::int64_t u) {
+          if (kindAt(u) == SkeletonVoxelKind::Junction && !nodeOf.count(u)) {
+            nodeOf[u] = -1;
+            cluster.push_back(u);
+          }
+        });
+      addNode(SkeletonNode::Kind::Junction, std::move(cluster));
+    }
+  }
+
+  // Branches: from every node voxel, follow each unvisited chain of branch voxels (exactly two
+  // neighbours each) to the node where it ends; node voxels adjacent to another node's voxel give
+  // a branch without chain voxels.
+  std::unordered_set<std::int64_t> visited;  // branch voxels already in a chain
+  std::set<std::pair<int, int>> directLinks;
+  auto isNodeVoxel = [&](std::int64_t v) { return nodeOf.count(v) != 0; };
+  auto pointBranch = [&](int a, int b, const std::vector<std::int64_t>& chain) {
+    SkeletonBranch br;
+    br.nodeA = a;
+    br.nodeB = b;
+    br.voxels = chain;
+    for (std::size_t q = 0; q < chain.size(); ++q)
+      br.voxelPoints.push_back(static_cast<int>(q + 1));
+    br.pointsMm.push_back(g.nodes[static_cast<std::size_t>(a)].positionMm);
+    br.radiusMm.push_back(g.nodes[static_cast<std::size_t>(a)].radiusMm);
+    for (std::int64_t v : chain) {
+      br.pointsMm.push_back(voxelWorld(geometry, v));
+      br.radiusMm.push_back(radiusAt(v));
+    }
+    br.pointsMm.push_back(g.nodes[static_cast<std::size_t>(b)].positionMm);
+    br.radiusMm.push_back(g.nodes[static_cast<std::size_t>(b)].radiusMm);
+    addBranch(g, std::move(br));
+  };
+  // Follows the chain that leaves node voxel `from` (of node `start`) through branch voxel
+  // `first`: a branch voxel has two neighbours, one of them is where the chain came from.
+  auto trace = [&](int start, std::int64_t from, std::int64_t first) {
+    std::vector<std::int64_t> chain{first};
+    visited.insert(first);
+    std::int64_t prev = from, cur = first;
+    while (true) {
+      std::int64_t next = -1;
+      forEachNeighbour26(cur, d, [&](std::int64_t u) {
+        if (next >= 0 || u == prev || !skeleton[u]) return;
+        if (!isNodeVoxel(u) && visited.count(u)) return;
+        next = u;
+      });
+      if (next < 0) {
+        // Not reached for a proper branch voxel; end the chain at its start node.
+        pointBranch(start, start, chain);
+        return;
+      }
+      if (isNodeVoxel(next)) {
+        pointBranch(start, nodeOf.at(next), chain);
+        return;
+      }
+      visited.insert(next);
+      chain.push_back(next);
+      prev = cur;
+      cur = next;
+    }
+  };
+  const int initialNodes = static_cast<int>(g.nodes.size());
+  for (int a = 0; a < initialNodes; ++a) {
+    const std::vector<std::int64_t> voxels = g.nodes[static_cast<std::size_t>(a)].voxels;
+    for (std::int64_t v : voxels)
+      forEachNeighbour26(v, d, [&](std::int64_t u) {
+        if (!skeleton[u]) return;
+        if (!isNodeVoxel(u)) {
+          if (!visited.count(u)) trace(a, v, u);
+          return;
+        }
+        const int b = nodeOf.at(u);
+        if (b == a) return;
+        if (directLinks.insert({std::min(a, b), std::max(a, b)}).second) pointBranch(a, b, {});
+      });
+  }
+  // Closed loops without junction: every voxel has two neighbours. One voxel becomes the node.
+  for (std::int64_t v = 0; v < n; ++v) {
+    if (kindAt(v) != SkeletonVoxelKind::Branch || visited.count(v) || isNodeVoxel(v)) continue;
+    addNode(SkeletonNode::Kind::Loop, {v});
+    const int loopNode = static_cast<int>(g.nodes.size()) - 1;
+    std::int64_t first = -1;
+    forEachNeighbour26(v, d, [&](std::int64_t u) {
+      if (first < 0 && skeleton[u]) first = u;
+    });
+    if (first >= 0 && !isNodeVoxel(first) && !visited.count(first)) trace(loopNode, v, first);
+  }
+
+  // Clumps of junction voxels on a curve (degree 2) are not junctions of the graph.
+  mergeDegreeTwoNodes(g);
+  compact(g);
+  return g;
+}
+
+int mergeDegreeTwoNodes(SkeletonGraph& graph) {
+  int merged = 0;
+  for (std::size_t n = 0; n < graph.nodes.size(); ++n)
+    merged += mergeNode(graph, static_cast<int>(n));
+  return merged;
+}
+
+int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
+  int removed = 0;
+  mergeDegreeTwoNodes(graph);
+  while (true) {
+    // Candidates: terminal branches (one end of degree 1, the other of degree >= 3) shorter than
+    // both limits.
+    std::vector<std::pair<double, int>> candidates;
+    for (std::size_t b = 0; b < graph.branches.size(); ++b) {
+      const SkeletonBranch& br = graph.branches[b];
+      if (br.removed || br.nodeA == br.nodeB) continue;
+      const SkeletonNode& a = graph.nodes[static_cast<std::size_t>(br.nodeA)];
+      const SkeletonNode& c = graph.nodes[static_cast<std::size_t>(br.nodeB)];
+      const SkeletonNode* junction = nullptr;
+      if (a.degree() == 1 && c.degree() >= 3) junction = &c;
+      if (c.degree() == 1 && a.degree() >= 3) junction = &a;
+      if (!junction) continue;
+      if (br.lengthMm < options.factor * junction->radiusMm && br.lengthMm < options.minLengthMm)
+        candidates.push_back({br.lengthMm, static_cast<int>(b)});
+    }
+    if (candidates.empty()) break;
+    std::sort(candidates.begin(), candidates.end());
+    int removedNow = 0;
+    for (const auto& [length, b] : candidates) {
+      // Earlier removals in this pass may have left the junction with degree 2: the branch is
+      // then part of a longer one after merging, judged in the next pass.
+      const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
+      const int da = graph.nodes[static_cast<std::size_t>(br.nodeA)].degree();
+      const int dc = graph.nodes[static_cast<std::size_t>(br.nodeB)].degree();
+      if (!((da == 1 && dc >= 3) || (dc == 1 && da >= 3))) continue;
+      removeBranch(graph, b);
+      ++removedNow;
+    }
+    removed += removedNow;
+    mergeDegreeTwoNodes(graph);
+    if (removedNow == 0) break;
+  }
+  return removed;
+}
+
+int breakLoops(SkeletonGraph& graph) {
+  mergeDegreeTwoNodes(graph);
+  std::vector<int> parent(graph.nodes.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  };
+  // Maximum spanning forest by mean radius: a branch closing a cycle is the thinnest of it.
+  std::vector<int> order;
+  for (std::size_t b = 0; b < graph.branches.size(); ++b)
+    if (!graph.branches[b].removed) order.push_back(static_cast<int>(b));
+  std::vector<double> meanRadius(graph.branches.size(), 0.0);
+  for (int b : order)
+    meanRadius[static_cast<std::size_t>(b)] =
+        graph.branches[static_cast<std::size_t>(b)].meanRadiusMm();
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+    return meanRadius[static_cast<std::size_t>(x)] > meanRadius[static_cast<std::size_t>(y)];
+  });
+  std::vector<int> cut, selfLoops;
+  for (int b : order) {
+    const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
+    if (br.nodeA == br.nodeB) {
+      selfLoops.push_back(b);
+      continue;
+    }
+    const int ra = find(br.nodeA), rb = find(br.nodeB);
+    if (ra == rb)
+      cut.push_back(b);
+    else
+      parent[static_cast<std::size_t>(ra)] = rb;
+  }
+  for (int b : cut) removeBranch(graph, b);
+
+  // Single-branch loops: open at the thinnest point that stands for one chain voxel, which is
+  // dropped; the points on either side become end nodes.
+  for (int b : selfLoops) {
+    const SkeletonBranch loop = graph.branches[static_cast<std::size_t>(b)];
+    const int points = static_cast<int>(loop.pointsMm.size());
+    std::vector<int> voxelsAt(static_cast<std::size_t>(points), 0);
+    for (int p : loop.voxelPoints) ++voxelsAt[static_cast<std::size_t>(p)];
+    int cutPoint = -1;
+    for (int p = 2; p + 2 < points; ++p)
+      if (voxelsAt[static_cast<std::size_t>(p)] == 1 &&
+          (cutPoint < 0 || loop.radiusMm[static_cast<std::size_t>(p)] <
+                               loop.radiusMm[static_cast<std::size_t>(cutPoint)]))
+        cutPoint = p;
+    const int node = loop.nodeA;
+    removeBranch(graph, b);
+    // The loop was perhaps the node's only branch: the node stays (inside the opened curve, or
+    // alone where a loop of a few voxels is dropped).
+    graph.nodes[static_cast<std::size_t>(node)].removed = false;
+    if (cutPoint < 0) continue;
+    auto endNode = [&](int p) {
+      SkeletonNode e;
+      e.kind = SkeletonNode::Kind::End;
+      for (std::size_t q = 0; q < loop.voxels.size(); ++q)
+        if (loop.voxelPoints[q] == p) e.voxels.push_back(loop.voxels[q]);
+      e.positionMm = loop.pointsMm[static_cast<std::size_t>(p)];
+      e.radiusMm = loop.radiusMm[static_cast<std::size_t>(p)];
+      graph.nodes.push_back(std::move(e));
+      return static_cast<int>(graph.nodes.size()) - 1;
+    };
+    // Points [p0, p1] of the loop as a branch from node a to node c.
+    auto half = [&](int a, int c, int p0, int p1) {
+      SkeletonBranch h;
+      h.nodeA = a;
+      h.nodeB = c;
+      for (std::size_t q = 0; q < loop.voxels.size(); ++q)
+        if (loop.voxelPoints[q] > p0 && loop.voxelPoints[q] < p1) {
+          h.voxels.push_back(loop.voxels[q]);
+          h.voxelPoints.push_back(loop.voxelPoints[q] - p0);
+        }
+      h.pointsMm.assign(loop.pointsMm.begin() + p0, loop.pointsMm.begin() + p1 + 1);
+      h.radiusMm.assign(loop.radiusMm.begin() + p0, loop.radiusMm.begin() + p1 + 1);
+      addBranch(graph, std::move(h));
+    };
+    const int e1 = endNode(cutPoint - 1), e2 = endNode(cutPoint + 1);
+    half(node, e1, 0, cutPoint - 1);
+    half(e2, node, cutPoint + 1, points - 1);
+  }
+  mergeDegreeTwoNodes(graph);
+  return static_cast<int>(cut.size() + selfLoops.size());
+}
+
+std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph) {
+  std::vector<std::uint8_t> grid(static_cast<std::size_t>(graph.geometry.voxelCount()), 0);
+  auto set = [&](std::int64_t v) {
+    if (v >= 0 && v < static_cast<std::int64_t>(grid.size())) grid[static_cast<std::size_t>(v)] = 1;
+  };
+  for (const auto& node : graph.nodes)
+    if (!node.removed)
+      for (std::int64_t v : node.voxels) set(v);
+  for (const auto& b : graph.branches)
+    if (!b.removed)
+      for (std::int64_t v : b.voxels) set(v);
+  return grid;
+}
+
+}  // namespace viren::path
