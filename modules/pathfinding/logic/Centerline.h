@@ -48,6 +48,9 @@ struct CenterlineOptions {
   bool breakLoops = true;
   DistanceCostOptions distance;  ///< method distance only
   double stepMm = 1.0;          ///< resampling step of the output path
+  /// Length of the moving-average window of the path smoothing, in units of the local lumen
+  /// radius (the window spans window/2 x radius on each side); 0 = no smoothing.
+  double smoothingWindow = 1.0;
 };
 
 /// A path in world LPS mm with the lumen radius at each point. Points are stepMm apart along the
@@ -103,13 +106,16 @@ Volume prepareCenterlineMask(const Volume& mask, const MaskPreparation& preparat
 std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& geometry,
                           const Vec3& pointMm, const char* what);
 
-/// The output path from a raw polyline (voxel centres, world mm): moving average over a window
-/// of about the local lumen radius on each side, each point pulled back towards the raw polyline
+/// The output path from a raw polyline (voxel centres, world mm): two passes of a moving average
+/// over a window of `window` x the local lumen radius (half on each side, shrunk near the ends so
+/// that they stay where they are), each point pulled back towards the raw polyline
 /// where it would leave the object or come closer to the wall than half the local radius, then
-/// resampled every stepMm, with the radius sampled (trilinear) from `radiusMm`.
+/// resampled every stepMm (straight-line distance between consecutive points), with the radius
+/// at each point taken from `radiusMm` as the smallest radius(v) + |p - v| over the 8 voxel
+/// centres v around it (no flattening of the map's ridge on the axis, as trilinear would do).
 CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint8_t* mask,
                                  const float* radiusMm, const ImageGeometry& geometry,
-                                 double stepMm);
+                                 double stepMm, double window = 1.0);
 
 /// Route through a skeleton graph: start and end are snapped to object voxels (snapToObject),
 /// then to the skeleton voxel of the live graph nearest along a path inside the object (Dijkstra
@@ -136,7 +142,7 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const float* r
 CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radiusMm,
                                      const ImageGeometry& geometry, const Vec3& startMm,
                                      const Vec3& endMm, const DistanceCostOptions& cost = {},
-                                     double stepMm = 1.0,
+                                     double stepMm = 1.0, double smoothingWindow = 1.0,
                                      const Progress::Range& progress = nullProgress().range());
 
 }  // namespace viren::path

@@ -1,0 +1,496 @@
+/// \file CenterlinePath.cpp
+/// The stages of the optimal path that do not depend on the thinning: mask preparation, snapping
+/// to the object and to the skeleton, the shortest route on the skeleton graph, smoothing inside
+/// the lumen and uniform resampling (Centerline.h).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+
+#include "logic/Centerline.h"
+#include "logic/Morphology.h"
+#include "viren/core/Error.h"
+
+namespace viren::path {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double distance(const Vec3& a, const Vec3& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+std::string formatMm(const Vec3& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.1f, %.1f, %.1f) mm", p[0], p[1], p[2]);
+  return buf;
+}
+
+/// Lumen radius at a world point from the radius map: the smallest radius(v) + |p - v| over the
+/// 8 voxel centres v around p. Each term bounds the distance from p to the nearest background
+/// centre (triangle inequality) and the smallest is tight where the wall lies beyond one of them;
+/// unlike trilinear interpolation it does not flatten the ridge of the map on the axis of a tube.
+/// Outside the grid the nearest voxels are used.
+double radiusAtPoint(const float* radiusMm, const ImageGeometry& g, const Vec3& pointMm) {
+  const auto& d = g.dimensions;
+  const Vec3 ci = g.worldToIndex(pointMm);
+  std::int64_t i0[3];
+  for (int a = 0; a < 3; ++a)
+    i0[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(ci[a])), 0,
+                                     std::max<std::int64_t>(d[a] - 2, 0));
+  double best = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 8; ++c) {
+    std::int64_t idx[3];
+    for (int a = 0; a < 3; ++a) idx[a] = std::min(i0[a] + ((c >> a) & 1), d[a] - 1);
+    const double r = radiusMm[idx[0] + d[0] * (idx[1] + d[1] * idx[2])];
+    const Vec3 v = g.indexToWorld({double(idx[0]), double(idx[1]), double(idx[2])});
+    best = std::min(best, r + distance(pointMm, v));
+  }
+  return best;
+}
+
+bool insideObject(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& pointMm) {
+  const Index3 n = g.worldToNearestIndex(pointMm);
+  if (!g.contains(n)) return false;
+  return mask[n[0] + g.dimensions[0] * (n[1] + g.dimensions[1] * n[2])] != 0;
+}
+
+/// Points along a polyline from its first point, each exactly `step` mm (straight-line distance)
+/// from the one before, so the spacing is uniform even where the polyline wiggles; the last point
+/// of the polyline ends the result (a sample closer than 1 % of a step to it is replaced by it).
+std::vector<Vec3> resamplePolyline(const std::vector<Vec3>& p, double step) {
+  std::vector<Vec3> out;
+  if (p.empty()) return out;
+  out.push_back(p.front());
+  Vec3 cur = p.front();  // last sample
+  Vec3 a = p.front();    // where the search continues, on segment (i - 1, i)
+  const double step2 = step * step;
+  for (std::size_t i = 1; i < p.size();) {
+    const Vec3& b = p[i];
+    const Vec3 e{b[0] - cur[0], b[1] - cur[1], b[2] - cur[2]};
+    if (e[0] * e[0] + e[1] * e[1] + e[2] * e[2] < step2) {
+      a = b;
+      ++i;
+      continue;
+    }
+    // |a + u (b - a) - cur| = step with |a - cur| < step <= |b - cur|: one root in (0, 1].
+    const Vec3 dv{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const Vec3 f{a[0] - cur[0], a[1] - cur[1], a[2] - cur[2]};
+    const double qa = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
+    const double qb = 2 * (f[0] * dv[0] + f[1] * dv[1] + f[2] * dv[2]);
+    const double qc = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - step2;
+    const double u =
+        std::clamp((-qb + std::sqrt(std::max(0.0, qb * qb - 4 * qa * qc))) / (2 * qa), 0.0, 1.0);
+    cur = {a[0] + u * dv[0], a[1] + u * dv[1], a[2] + u * dv[2]};
+    out.push_back(cur);
+    a = cur;
+  }
+  if (out.size() > 1 && distance(out.back(), p.back()) < 0.01 * step)
+    out.back() = p.back();
+  else if (distance(out.back(), p.back()) > 0)
+    out.push_back(p.back());
+  return out;
+}
+
+/// Where a skeleton voxel lies in the graph: a node, or point `point` of branch `branch`.
+struct SkeletonLocation {
+  int node = -1;
+  int branch = -1;
+  int point = -1;
+};
+
+struct Neighbour26 {
+  int dx, dy, dz;
+  double mm;
+};
+std::vector<Neighbour26> neighbourSteps(const ImageGeometry& g) {
+  std::vector<Neighbour26> steps;
+  const Vec3 o = g.indexToWorld({0, 0, 0});
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        steps.push_back(
+            {dx, dy, dz, distance(o, g.indexToWorld({double(dx), double(dy), double(dz)}))});
+      }
+  return steps;
+}
+
+/// Dijkstra through object voxels from `from` until a voxel of `located` is reached.
+SkeletonLocation snapToSkeleton(const std::uint8_t* mask, const ImageGeometry& g,
+                                const std::unordered_map<std::int64_t, SkeletonLocation>& located,
+                                std::int64_t from, const Vec3& pointMm, const char* what,
+                                const Progress::Range& progress) {
+  const auto& d = g.dimensions;
+  const std::int64_t nx = d[0], ny = d[1], nz = d[2];
+  const std::vector<Neighbour26> steps = neighbourSteps(g);
+  std::unordered_map<std::int64_t, double> dist;
+  using Item = std::pair<double, std::int64_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  dist[from] = 0;
+  heap.push({0.0, from});
+  std::int64_t pops = 0;
+  while (!heap.empty()) {
+    const auto [du, u] = heap.top();
+    heap.pop();
+    if (du > dist[u]) continue;
+    auto it = located.find(u);
+    if (it != located.end()) return it->second;
+    if ((++pops & 0xffff) == 0) progress.throwIfCanceled();
+    const std::int64_t i = u % nx, j = (u / nx) % ny, k = u / (nx * ny);
+    for (const auto& s : steps) {
+      const std::int64_t ii = i + s.dx, jj = j + s.dy, kk = k + s.dz;
+      if (ii < 0 || jj < 0 || kk < 0 || ii >= nx || jj >= ny || kk >= nz) continue;
+      const std::int64_t v = ii + nx * (jj + ny * kk);
+      if (!mask[v]) continue;
+      const double dv = du + s.mm;
+      auto [pos, inserted] = dist.try_emplace(v, dv);
+      if (!inserted) {
+        if (dv >= pos->second) continue;
+        pos->second = dv;
+      }
+      heap.push({dv, v});
+    }
+  }
+  throw Error(std::string(what) + " " + formatMm(pointMm) +
+              ": no skeleton voxel can be reached from it inside the object");
+}
+
+}  // namespace
+
+const char* centerlineMethodName(CenterlineMethod m) {
+  return m == CenterlineMethod::Distance ? "distance" : "thinning";
+}
+
+CenterlineMethod parseCenterlineMethod(const std::string& name) {
+  if (name == "thinning") return CenterlineMethod::Thinning;
+  if (name == "distance") return CenterlineMethod::Distance;
+  throw Error("unknown centerline method '" + name + "' (use thinning or distance)");
+}
+
+Volume prepareCenterlineMask(const Volume& mask, const MaskPreparation& preparation,
+                             const Progress::Range& progress) {
+  const ImageGeometry& g = mask.geometry();
+  if (!mask.data() || g.voxelCount() <= 0) throw Error("the mask is empty");
+  Volume bin(g, ScalarType::UInt8);
+  bin.metadata() = mask.metadata();
+  std::uint8_t* o = bin.dataAs<std::uint8_t>();
+  const std::int64_t n = g.voxelCount();
+  std::int64_t objectVoxels = 0;
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
+    for (std::int64_t v = 0; v < n; ++v) {
+      const double x = static_cast<double>(p[v]);
+      o[v] = static_cast<std::uint8_t>(x > 0 || x < 0);  // NaN is background
+      objectVoxels += o[v];
+    }
+  });
+  if (objectVoxels == 0) throw Error("the mask has no object voxels (every voxel is zero)");
+  progress.throwIfCanceled();
+  if (preparation.fillCavities) bin = seg::fillHoles(bin, 6, progress.sub(0.0, 0.4));
+  if (preparation.closeHandlesMm > 0)
+    bin = seg::close(bin, preparation.closeHandlesMm, progress.sub(0.4, 1.0));
+  progress.setFraction(1.0);
+  return bin;
+}
+
+std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& pointMm,
+                          const char* what) {
+  const auto& d = g.dimensions;
+  const Index3 n = g.worldToNearestIndex(pointMm);
+  if (g.contains(n) && mask[n[0] + d[0] * (n[1] + d[1] * n[2])])
+    return n[0] + d[0] * (n[1] + d[1] * n[2]);
+  const double diagonal = std::sqrt(g.spacing[0] * g.spacing[0] + g.spacing[1] * g.spacing[1] +
+                                    g.spacing[2] * g.spacing[2]);
+  const Vec3 ci = g.worldToIndex(pointMm);
+  std::int64_t lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    const double reach = diagonal / g.spacing[a] + 1;
+    lo[a] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(ci[a] - reach)));
+    hi[a] = std::min<std::int64_t>(d[a] - 1, static_cast<std::int64_t>(std::ceil(ci[a] + reach)));
+  }
+  std::int64_t best = -1;
+  double bestMm = std::numeric_limits<double>::infinity();
+  for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+    for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+      for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+        const std::int64_t v = i + d[0] * (j + d[1] * k);
+        if (!mask[v]) continue;
+        const double dm = distance(pointMm, g.indexToWorld({double(i), double(j), double(k)}));
+        if (dm < bestMm) {
+          bestMm = dm;
+          best = v;
+        }
+      }
+  if (best < 0 || bestMm > diagonal) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f", diagonal);
+    throw Error(std::string(what) + " " + formatMm(pointMm) +
+                " is outside the object: no object voxel within one voxel diagonal (" + buf +
+                " mm)");
+  }
+  return best;
+}
+
+CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint8_t* mask,
+                                 const float* radiusMm, const ImageGeometry& g, double stepMm,
+                                 double window) {
+  if (!(stepMm > 0)) throw Error("the path step must be positive");
+  CenterlinePath path;
+  if (rawMm.empty()) return path;
+  auto radiusAt = [&](const Vec3& p) { return radiusAtPoint(radiusMm, g, p); };
+  const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  const double h = std::min(0.25 * minSpacing, 0.5 * stepMm);
+  const std::vector<Vec3> fine = resamplePolyline(rawMm, h);
+  const std::size_t n = fine.size();
+
+  std::vector<Vec3> smooth = fine;
+  if (n > 2 && window > 0) {
+    // Half-width (in fine samples) of the window at each point, from the local radius; shrunk
+    // near the ends so that the window stays symmetric and the ends stay where they are.
+    std::vector<double> r(n);
+    std::vector<std::size_t> k(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      r[i] = radiusAt(fine[i]);
+      k[i] = static_cast<std::size_t>(std::lround(0.5 * window * std::max(r[i], minSpacing) / h));
+      k[i] = std::min({k[i], i, n - 1 - i});
+    }
+    // Two passes of the moving average (a triangular kernel): the voxel staircase is damped
+    // much more than by one pass of twice the width, with less shrinking of real bends.
+    std::vector<Vec3> prefix(n + 1);
+    for (int pass = 0; pass < 2; ++pass) {
+      prefix[0] = {0, 0, 0};
+      for (std::size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a) prefix[i + 1][a] = prefix[i][a] + smooth[i][a];
+      for (std::size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a)
+          smooth[i][a] =
+              (prefix[i + k[i] + 1][a] - prefix[i - k[i]][a]) / static_cast<double>(2 * k[i] + 1);
+    }
+    // Stay inside the lumen: pull each point back towards the raw one while it would leave the
+    // object or come closer to the wall than half the local radius.
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& p = fine[i];
+      const Vec3 q = smooth[i];
+      smooth[i] = p;
+      for (double t : {1.0, 0.75, 0.5, 0.25}) {
+        const Vec3 x{p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), p[2] + t * (q[2] - p[2])};
+        if (insideObject(mask, g, x) && radiusAt(x) >= 0.5 * r[i]) {
+          smooth[i] = x;
+          break;
+        }
+      }
+    }
+  }
+  path.pointsMm = resamplePolyline(smooth, stepMm);
+  path.radiusMm.reserve(path.pointsMm.size());
+  for (const Vec3& p : path.pointsMm) path.radiusMm.push_back(radiusAt(p));
+  for (std::size_t i = 1; i < path.pointsMm.size(); ++i)
+    path.lengthMm += distance(path.pointsMm[i - 1], path.pointsMm[i]);
+  return path;
+}
+
+std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* mask,
+                                const Vec3& startMm, const Vec3& endMm,
+                                const Progress::Range& progress) {
+  const ImageGeometry& g = graph.geometry;
+  const std::int64_t startVoxel = snapToObject(mask, g, startMm, "start point");
+  const std::int64_t endVoxel = snapToObject(mask, g, endMm, "end point");
+
+  std::unordered_map<std::int64_t, SkeletonLocation> located;
+  for (std::size_t n = 0; n < graph.nodes.size(); ++n)
+    if (!graph.nodes[n].removed)
+      for (std::int64_t v : graph.nodes[n].voxels) located[v] = {static_cast<int>(n), -1, -1};
+  for (std::size_t b = 0; b < graph.branches.size(); ++b)
+    if (!graph.branches[b].removed)
+      for (std::size_t q = 0; q < graph.branches[b].voxels.size(); ++q)
+        located[graph.branches[b].voxels[q]] = {-1, static_cast<int>(b),
+                                                graph.branches[b].voxelPoints[q]};
+  if (located.empty()) throw Error("the skeleton is empty");
+
+  const SkeletonLocation s =
+      snapToSkeleton(mask, g, located, startVoxel, startMm, "start point", progress.sub(0.0, 0.2));
+  const SkeletonLocation t =
+      snapToSkeleton(mask, g, located, endVoxel, endMm, "end point", progress.sub(0.2, 0.4));
+
+  auto cumulative = [&](int b) {
+    const auto& p = graph.branches[static_cast<std::size_t>(b)].pointsMm;
+    std::vector<double> c(p.size(), 0.0);
+    for (std::size_t i = 1; i < p.size(); ++i) c[i] = c[i - 1] + distance(p[i - 1], p[i]);
+    return c;
+  };
+  // Points q0..q1 of branch b (either direction), inclusive.
+  auto branchPoints = [&](int b, int q0, int q1, std::vector<Vec3>& out) {
+    const auto& p = graph.branches[static_cast<std::size_t>(b)].pointsMm;
+    if (q0 <= q1)
+      for (int q = q0; q <= q1; ++q) out.push_back(p[static_cast<std::size_t>(q)]);
+    else
+      for (int q = q0; q >= q1; --q) out.push_back(p[static_cast<std::size_t>(q)]);
+  };
+  auto lastPoint = [&](int b) {
+    return static_cast<int>(graph.branches[static_cast<std::size_t>(b)].pointsMm.size()) - 1;
+  };
+
+  if (s.node >= 0 && s.node == t.node)
+    return {graph.nodes[static_cast<std::size_t>(s.node)].positionMm};
+
+  // Dijkstra over nodes. A node reached from the start's partial branch has fromNode -1 and
+  // side 0 (start point towards point 0, nodeA) or 1 (towards the last point, nodeB).
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Pred {
+    int branch = -1, fromNode = -1, side = -1;
+  };
+  std::vector<double> dist(graph.nodes.size(), inf);
+  std::vector<Pred> pred(graph.nodes.size());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  std::vector<double> startCum;
+  if (s.node >= 0) {
+    dist[static_cast<std::size_t>(s.node)] = 0;
+    heap.push({0.0, s.node});
+  } else {
+    const SkeletonBranch& b = graph.branches[static_cast<std::size_t>(s.branch)];
+    startCum = cumulative(s.branch);
+    const double toA = startCum[static_cast<std::size_t>(s.point)];
+    const double toB = startCum.back() - toA;
+    dist[static_cast<std::size_t>(b.nodeA)] = toA;
+    pred[static_cast<std::size_t>(b.nodeA)] = {s.branch, -1, 0};
+    if (toB < dist[static_cast<std::size_t>(b.nodeB)]) {
+      dist[static_cast<std::size_t>(b.nodeB)] = toB;
+      pred[static_cast<std::size_t>(b.nodeB)] = {s.branch, -1, 1};
+    }
+    heap.push({dist[static_cast<std::size_t>(b.nodeA)], b.nodeA});
+    heap.push({dist[static_cast<std::size_t>(b.nodeB)], b.nodeB});
+  }
+  while (!heap.empty()) {
+    const auto [du, u] = heap.top();
+    heap.pop();
+    if (du > dist[static_cast<std::size_t>(u)]) continue;
+    for (int b : graph.nodes[static_cast<std::size_t>(u)].branches) {
+      const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
+      if (br.removed || br.nodeA == br.nodeB) continue;
+      const int v = br.nodeA == u ? br.nodeB : br.nodeA;
+      const double dv = du + br.lengthMm;
+      if (dv < dist[static_cast<std::size_t>(v)]) {
+        dist[static_cast<std::size_t>(v)] = dv;
+        pred[static_cast<std::size_t>(v)] = {b, u, -1};
+        heap.push({dv, v});
+      }
+    }
+  }
+  progress.throwIfCanceled();
+
+  // Best way to the target: through a node, or along the start's own branch.
+  double best = inf;
+  int entryNode = -1, entrySide = -1;  // side 0: enter t's branch at nodeA, 1: at nodeB
+  bool direct = false;
+  std::vector<double> endCum;
+  if (t.node >= 0) {
+    best = dist[static_cast<std::size_t>(t.node)];
+    entryNode = t.node;
+  } else {
+    const SkeletonBranch& b = graph.branches[static_cast<std::size_t>(t.branch)];
+    endCum = cumulative(t.branch);
+    const double fromA = endCum[static_cast<std::size_t>(t.point)];
+    const double viaA = dist[static_cast<std::size_t>(b.nodeA)] + fromA;
+    const double viaB = dist[static_cast<std::size_t>(b.nodeB)] + (endCum.back() - fromA);
+    if (viaA <= viaB) {
+      best = viaA;
+      entryNode = b.nodeA;
+      entrySide = 0;
+    } else {
+      best = viaB;
+      entryNode = b.nodeB;
+      entrySide = 1;
+    }
+    if (s.branch == t.branch) {
+      const double along = std::abs(startCum[static_cast<std::size_t>(s.point)] - fromA);
+      if (along <= best) {
+        best = along;
+        direct = true;
+      }
+    }
+  }
+  if (!(best < inf))
+    throw Error("end point " + formatMm(endMm) + " is not connected to the start point " +
+                formatMm(startMm) + " inside the object");
+
+  std::vector<Vec3> route;
+  if (direct) {
+    branchPoints(s.branch, s.point, t.point, route);
+    return route;
+  }
+  // Node sequence from the start side to the entry node.
+  std::vector<int> chain;
+  for (int v = entryNode; v >= 0; v = pred[static_cast<std::size_t>(v)].fromNode)
+    chain.push_back(v);
+  std::reverse(chain.begin(), chain.end());
+  const Pred& first = pred[static_cast<std::size_t>(chain.front())];
+  if (s.node >= 0)
+    route.push_back(graph.nodes[static_cast<std::size_t>(s.node)].positionMm);
+  else
+    branchPoints(s.branch, s.point, first.side == 0 ? 0 : lastPoint(s.branch), route);
+  for (std::size_t c = 1; c < chain.size(); ++c) {
+    const Pred& p = pred[static_cast<std::size_t>(chain[c])];
+    const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(p.branch)];
+    std::vector<Vec3> pts;
+    if (br.nodeA == p.fromNode)
+      branchPoints(p.branch, 0, lastPoint(p.branch), pts);
+    else
+      branchPoints(p.branch, lastPoint(p.branch), 0, pts);
+    route.insert(route.end(), pts.begin() + 1, pts.end());
+  }
+  if (t.node < 0) {
+    std::vector<Vec3> pts;
+    branchPoints(t.branch, entrySide == 0 ? 0 : lastPoint(t.branch), t.point, pts);
+    route.insert(route.end(), pts.begin() + 1, pts.end());
+  }
+  progress.setFraction(1.0);
+  return route;
+}
+
+CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const float* radiusMm,
+                                        const std::uint8_t* skeleton, const ImageGeometry& geometry,
+                                        const Vec3& startMm, const Vec3& endMm,
+                                        const CenterlineOptions& options,
+                                        const Progress::Range& progress) {
+  CenterlineResult result;
+  result.method = CenterlineMethod::Thinning;
+  result.variant = options.thinning.variant;
+  // Fail early on points outside the object.
+  snapToObject(mask, geometry, startMm, "start point");
+  snapToObject(mask, geometry, endMm, "end point");
+
+  auto t0 = Clock::now();
+  result.skeleton = buildSkeletonGraph(skeleton, geometry, radiusMm);
+  result.seconds.push_back({"graph", secondsSince(t0)});
+  progress.setFraction(0.2);
+  progress.throwIfCanceled();
+
+  t0 = Clock::now();
+  if (options.pruneEnabled) pruneSkeleton(result.skeleton, options.prune);
+  if (options.breakLoops) breakLoops(result.skeleton);
+  result.seconds.push_back({"prune", secondsSince(t0)});
+  progress.setFraction(0.3);
+  progress.throwIfCanceled();
+
+  t0 = Clock::now();
+  const std::vector<Vec3> route =
+      skeletonRoute(result.skeleton, mask, startMm, endMm, progress.sub(0.3, 0.9));
+  result.path =
+      smoothAndResample(route, mask, radiusMm, geometry, options.stepMm, options.smoothingWindow);
+  result.seconds.push_back({"path", secondsSince(t0)});
+  progress.setFraction(1.0);
+  return result;
+}
+
+}  // namespace viren::path
