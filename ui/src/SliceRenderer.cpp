@@ -219,6 +219,68 @@ std::pair<int, int> SliceRenderer::sliceNumber(const Volume& v, SliceOrientation
   return {k + 1, count};
 }
 
+void SliceRenderer::drawWorldOverlay(QPainter& p, const SliceFrame& f, const WorldOverlay& ov,
+                                     double halfSlabMm) {
+  if (ov.points.empty()) return;
+  const double fade = std::max(ov.fadeMm, halfSlabMm);
+  QColor faded = ov.color;
+  faded.setAlphaF(0.35 * ov.color.alphaF());
+  p.save();
+  p.setRenderHint(QPainter::Antialiasing, true);
+  auto distance = [&](const Vec3& w) { return dot(w, f.normal) - f.slice; };
+  if (ov.polyline && ov.points.size() > 1) {
+    const QPen fullPen(ov.color, ov.lineWidth, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
+    const QPen fadedPen(faded, std::max(1.0, 0.6 * ov.lineWidth), Qt::SolidLine, Qt::RoundCap);
+    for (std::size_t i = 0; i + 1 < ov.points.size(); ++i) {
+      const Vec3 &a = ov.points[i], &b = ov.points[i + 1];
+      const double da = distance(a), db = distance(b);
+      // Parameter interval of the segment inside the slab |d| <= halfSlabMm.
+      double t0 = 0, t1 = 1;
+      if (da == db) {
+        if (std::abs(da) > halfSlabMm) {
+          t0 = 1;
+          t1 = 0;
+        }
+      } else {
+        double lo = (-halfSlabMm - da) / (db - da), hi = (halfSlabMm - da) / (db - da);
+        if (lo > hi) std::swap(lo, hi);
+        t0 = std::max(0.0, lo);
+        t1 = std::min(1.0, hi);
+      }
+      const QPointF sa = f.worldToScreen(a), sb = f.worldToScreen(b);
+      if (t0 > 0 || t1 < 1) {  // part of the segment lies outside the slab
+        const bool crosses = (da > 0) != (db > 0);
+        if (std::min(std::abs(da), std::abs(db)) <= fade || crosses) {
+          p.setPen(fadedPen);
+          p.drawLine(sa, sb);
+        }
+      }
+      if (t0 <= t1) {
+        p.setPen(fullPen);
+        p.drawLine(sa + (sb - sa) * t0, sa + (sb - sa) * t1);
+      }
+    }
+  } else {
+    const double r = ov.pointSize / 2;
+    p.setPen(Qt::NoPen);
+    for (const Vec3& w : ov.points) {
+      const double d = std::abs(distance(w));
+      if (d > fade) continue;
+      p.setBrush(d <= halfSlabMm ? ov.color : faded);
+      p.drawEllipse(f.worldToScreen(w), r, r);
+    }
+  }
+  if (!ov.label.isEmpty() && std::abs(distance(ov.points.front())) <= fade) {
+    QFont font = p.font();
+    font.setPixelSize(13);
+    font.setBold(true);
+    p.setFont(font);
+    p.setPen(std::abs(distance(ov.points.front())) <= halfSlabMm ? ov.color : faded);
+    p.drawText(f.worldToScreen(ov.points.front()) + QPointF(ov.pointSize / 2 + 3, -3), ov.label);
+  }
+  p.restore();
+}
+
 void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceViewerModel& m,
                                  SliceOrientation o) {
   if (!m.volume()) return;
@@ -253,6 +315,9 @@ void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceVi
     p.setBrush(Qt::NoBrush);
     p.setRenderHint(QPainter::Antialiasing, false);
   }
+
+  // Modules' world overlays: full inside the slab of half a slice step, faded up to fadeMm.
+  for (const WorldOverlay& ov : m.overlays().world) drawWorldOverlay(p, f, ov, halfStep);
 
   // Orientation labels at the edge midpoints.
   static const char* posLabel[3] = {"L", "P", "S"};

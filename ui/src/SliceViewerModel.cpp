@@ -76,6 +76,25 @@ void SliceViewerModel::setThresholdPreview(bool on, double lower, double upper) 
   emit displayChanged();
 }
 
+void SliceViewerModel::setWorldOverlay(WorldOverlay overlay) {
+  auto& w = overlays_.world;
+  auto it = std::find_if(w.begin(), w.end(),
+                         [&](const WorldOverlay& o) { return o.id == overlay.id; });
+  if (it != w.end())
+    *it = std::move(overlay);
+  else
+    w.push_back(std::move(overlay));
+  emit displayChanged();
+}
+
+void SliceViewerModel::removeWorldOverlay(const QString& id) {
+  auto& w = overlays_.world;
+  auto it = std::find_if(w.begin(), w.end(), [&](const WorldOverlay& o) { return o.id == id; });
+  if (it == w.end()) return;
+  w.erase(it);
+  emit displayChanged();
+}
+
 void SliceViewerModel::setLinearInterpolation(bool on) {
   if (on == linear_) return;
   linear_ = on;

@@ -56,9 +56,14 @@ class SliceRenderer {
                             const struct SliceOverlays& overlays);
   /// Colour of the live threshold overlay.
   static QColor thresholdColor() { return QColor(60, 200, 255); }
-  /// Crosshair, orientation labels and slice/window text.
+  /// Crosshair, seed markers, the model's world overlays, orientation labels and slice/window
+  /// text.
   static void drawOverlays(QPainter& p, const SliceFrame& f, const SliceViewerModel& m,
                            SliceOrientation o);
+  /// One world overlay projected onto the plane of `f`: full within `halfSlabMm` of it, faded
+  /// up to the overlay's fadeMm (see WorldOverlay).
+  static void drawWorldOverlay(QPainter& p, const SliceFrame& f, const struct WorldOverlay& ov,
+                               double halfSlabMm);
   /// Step (mm) between slices along the view normal: the spacing of the grid axis closest to it.
   static double sliceStep(const Volume& v, SliceOrientation o);
   /// Slice number (1-based) and count along the grid axis closest to the view normal.

@@ -3,7 +3,9 @@
 /// State the linked slice views share: the displayed volume, the crosshair (world LPS mm) and
 /// window/level. Views observe it; a click in one view moves the crosshair in all.
 
+#include <QColor>
 #include <QObject>
+#include <QString>
 #include <memory>
 #include <vector>
 
@@ -16,12 +18,30 @@ class Volume;
 class SliceTool;
 class LabelMapItem;
 
-/// What is drawn over the grey levels: label maps, a live threshold range, seed markers.
+/// Points or a polyline in world LPS mm that modules draw over the slices (skeletons, paths,
+/// markers), projected onto each view's plane. What lies within half a slice step of the plane
+/// (the slab the view shows) is drawn at full opacity; what lies farther but within `fadeMm`
+/// is drawn at 35 % opacity (polylines thinner); the rest is omitted. A polyline segment that
+/// crosses the slab is drawn fully over the part inside it.
+struct WorldOverlay {
+  QString id;                 ///< owner's key: setting an overlay with the same id replaces it
+  std::vector<Vec3> points;   ///< world LPS mm
+  bool polyline = false;      ///< false: a filled dot at each point; true: a line through them
+  QColor color = Qt::yellow;
+  double pointSize = 3;       ///< dot diameter in screen pixels (point sets; label offset)
+  double lineWidth = 2;       ///< line width in screen pixels (polylines)
+  double fadeMm = 0;          ///< distance from the plane (mm) up to which faded parts show
+  QString label;              ///< text drawn beside the first point (e.g. "S"), may be empty
+};
+
+/// What is drawn over the grey levels: label maps, a live threshold range, seed markers, and
+/// modules' world-space point sets and polylines.
 struct SliceOverlays {
   std::vector<std::shared_ptr<const LabelMapItem>> labelMaps;
   bool thresholdPreview = false;  ///< colour voxels whose value lies in [lower, upper]
   double lower = 0, upper = 0;
   std::vector<Vec3> seeds;  ///< world mm
+  std::vector<WorldOverlay> world;  ///< drawn in order, after the seeds
 };
 
 class SliceViewerModel : public QObject {
@@ -50,6 +70,10 @@ class SliceViewerModel : public QObject {
   void setSeeds(std::vector<Vec3> seeds);
   /// Live threshold overlay; `on` false hides it.
   void setThresholdPreview(bool on, double lower = 0, double upper = 0);
+  /// Adds a world overlay, or replaces the one with the same id.
+  void setWorldOverlay(WorldOverlay overlay);
+  /// Removes the world overlay `id` (nothing happens when there is none).
+  void removeWorldOverlay(const QString& id);
   /// Redraw after label voxels changed in place.
   void labelsChanged() { emit displayChanged(); }
 
