@@ -2,6 +2,9 @@
 # works too). Screenshots are compared with tests/baselines within a tolerance.
 add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp
   test_enhancement.cpp test_segmentation.cpp)
+if(TARGET viren_plugin_pathfinding)
+  target_sources(viren_gui_tests PRIVATE test_pathfinding.cpp)
+endif()
 target_include_directories(viren_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest

@@ -1,0 +1,241 @@
+/// \file CenterlineCommand.cpp
+/// `viren-cli centerline` and `viren-cli skeleton`: the pathfinding pipeline of Centerline.h on
+/// a mask file. Other tools call these; the arguments, PATH.json and the exit codes are a
+/// contract (tests/unit/cli/test_centerline_cli.cpp).
+
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+
+#include "PathfindingModule.h"
+#include "logic/Centerline.h"
+#include "viren/core/CliArgs.h"
+#include "viren/core/Error.h"
+#include "viren/core/Progress.h"
+#include "viren/core/VolumeIO.h"
+
+namespace viren {
+namespace {
+
+/// Value options and flags both commands share (mask preparation, thinning, pruning).
+const char* kCommonUsage =
+    "  --variant       viren (default: topology-preserving VirEn variant) or ma-sonka (the\n"
+    "                  published fully parallel algorithm)\n"
+    "  --prune-factor  a terminal branch shorter than F x the lumen radius at its junction\n"
+    "                  (default 2) ...\n"
+    "  --prune-min-mm  ... and shorter than L mm (default 5) is pruned, repeatedly\n"
+    "  --no-fill-cavities  keep enclosed background (cavities are filled by default;\n"
+    "                  --fill-cavities says so explicitly)\n"
+    "  --close-mm      close handles narrower than about 2 R mm (morphological closing with\n"
+    "                  radius R mm) before thinning (default 0 = off)\n";
+
+/// Reads the options both commands share into `o`; throws viren::Error for bad values.
+void readCommonOptions(const CliArgs& a, path::CenterlineOptions& o) {
+  o.thinning.variant = path::parseThinningVariant(a.value("variant", "viren"));
+  o.prune.factor = a.number("prune-factor", o.prune.factor);
+  if (o.prune.factor < 0) throw Error("--prune-factor must not be negative");
+  o.prune.minLengthMm = a.number("prune-min-mm", o.prune.minLengthMm);
+  if (o.prune.minLengthMm < 0) throw Error("--prune-min-mm must not be negative");
+  if (a.flag("fill-cavities") && a.flag("no-fill-cavities"))
+    throw Error("give either --fill-cavities or --no-fill-cavities, not both");
+  o.preparation.fillCavities = !a.flag("no-fill-cavities");
+  o.preparation.closeHandlesMm = a.number("close-mm", 0);
+  if (o.preparation.closeHandlesMm < 0 || o.preparation.closeHandlesMm > 100)
+    throw Error("--close-mm must be 0 to 100 mm");
+}
+
+/// Throws unless `path` can be written by a volume writer (checked before the work starts).
+void requireVolumeWriter(const ModuleContext& modules, const std::string& path,
+                         const std::string& what) {
+  if (!findWriter(modules.writers, path))
+    throw IoError("cannot tell the format of " + what + " '" + path +
+                  "' from its extension: use .nrrd, .nhdr, .nii.gz, .nii, .mha or .vti");
+}
+
+/// Throws unless the folder of `path` exists (so a long computation is not wasted).
+void requireFolder(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent))
+    throw IoError("cannot write '" + path + "': no such folder " + parent.string());
+}
+
+/// The live skeleton as a 0/1 uint8 volume in the mask's grid and geometry.
+Volume skeletonVolume(const path::SkeletonGraph& graph, const Volume& mask,
+                      const std::string& source) {
+  const std::vector<std::uint8_t> grid = path::rasterizeSkeleton(graph);
+  Volume v(mask.geometry(), ScalarType::UInt8);
+  if (static_cast<std::int64_t>(grid.size()) != v.geometry().voxelCount())
+    throw Error("the skeleton grid does not match the mask's grid");
+  std::copy(grid.begin(), grid.end(), v.dataAs<std::uint8_t>());
+  v.metadata().seriesDescription = "skeleton of " + source;
+  return v;
+}
+
+double totalSeconds(const std::vector<std::pair<std::string, double>>& stages) {
+  double s = 0;
+  for (const auto& [name, t] : stages) s += t;
+  return s;
+}
+
+class CenterlineCommand : public CliCommand {
+ public:
+  std::string name() const override { return "centerline"; }
+  std::string summary() const override {
+    return "optimal path between two points through a hollow organ's mask";
+  }
+  std::string usage() const override {
+    return std::string(
+               "usage: viren-cli centerline MASK --start X,Y,Z --end X,Y,Z\n"
+               "                         [--method thinning|distance] [--variant viren|ma-sonka]\n"
+               "                         [--prune-factor F] [--prune-min-mm L] [--step-mm S]\n"
+               "                         [--no-fill-cavities] [--close-mm R]\n"
+               "                         [--skeleton SKEL.nrrd] -o PATH.json\n"
+               "The centerline of the object of MASK (any readable volume; nonzero voxels are\n"
+               "the object) from --start to --end (world LPS mm in the mask's frame, as `info`\n"
+               "reports them).\n"
+               "  --method        thinning (default: thin, skeleton graph, prune, route on the\n"
+               "                  graph, smooth) or distance (minimum-cost route with a cost\n"
+               "                  falling with the distance to the wall)\n"
+               "  --step-mm       spacing of the output points (default 1 mm)\n"
+               "  --skeleton      also write the pruned skeleton (0/1 uint8, the mask's grid);\n"
+               "                  thinning method only\n") +
+           kCommonUsage +
+           "PATH.json: points_mm, radius_mm, length_mm, method, variant, skeleton {voxels,\n"
+           "end_points, junctions, branches}, seconds {per stage}.\n"
+           "Prints one JSON line: {\"length_mm\", \"points\", \"skeleton_voxels\",\n"
+           "\"end_points\", \"junctions\", \"seconds\", ...}.\n"
+           "Exit 2 with the reason on stderr for bad arguments, an unreadable mask, a start or\n"
+           "end outside the object, or an end not connected to the start.\n";
+  }
+
+  int run(const std::vector<std::string>& args, CliContext& ctx) const override {
+    const CliArgs a(args,
+                    {"start", "end", "method", "variant", "prune-factor", "prune-min-mm",
+                     "step-mm", "skeleton", "close-mm", "out"},
+                    {"fill-cavities", "no-fill-cavities"}, {{"-o", "out"}});
+    a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
+    const std::string in = a.positional()[0];
+    const std::string out = a.required("out");
+    const Vec3 start = CliArgs::parseVec3(a.required("start"), "--start");
+    const Vec3 end = CliArgs::parseVec3(a.required("end"), "--end");
+    path::CenterlineOptions o;
+    o.method = path::parseCenterlineMethod(a.value("method", "thinning"));
+    readCommonOptions(a, o);
+    o.stepMm = a.number("step-mm", o.stepMm);
+    if (!(o.stepMm >= 0.01 && o.stepMm <= 100)) throw Error("--step-mm must be 0.01 to 100 mm");
+    const std::string skeletonOut = a.value("skeleton", "");
+    if (!skeletonOut.empty()) {
+      if (o.method != path::CenterlineMethod::Thinning)
+        throw Error("--skeleton needs --method thinning (the distance method builds no skeleton)");
+      requireVolumeWriter(ctx.modules, skeletonOut, "--skeleton");
+      requireFolder(skeletonOut);
+    }
+    requireFolder(out);
+
+    ctx.progress.setMessage("reading " + in);
+    const Volume mask = readVolume(ctx.modules.readers, in, ctx.progress.range(0, 0.15));
+    ctx.progress.setMessage("computing the centerline");
+    const path::CenterlineResult r =
+        path::computeCenterline(mask, start, end, o, ctx.progress.range(0.15, 0.95));
+
+    {
+      std::ofstream f(out, std::ios::binary);
+      f << path::centerlineToJson(r);
+      if (!f) throw IoError("cannot write '" + out + "'");
+    }
+    if (!skeletonOut.empty())
+      writeVolume(ctx.modules.writers, skeletonVolume(r.skeleton, mask, in), skeletonOut,
+                  ctx.progress.range(0.95, 1));
+
+    QJsonObject j;
+    j["length_mm"] = r.path.lengthMm;
+    j["points"] = static_cast<double>(r.path.pointsMm.size());
+    j["skeleton_voxels"] = static_cast<double>(r.skeleton.voxelCount());
+    j["end_points"] = r.skeleton.endPointCount();
+    j["junctions"] = r.skeleton.junctionCount();
+    j["seconds"] = totalSeconds(r.seconds);
+    j["method"] = path::centerlineMethodName(r.method);
+    j["variant"] = path::thinningVariantName(r.variant);
+    j["output"] = QString::fromStdString(out);
+    ctx.out << QJsonDocument(j).toJson(QJsonDocument::Compact).toStdString() << "\n";
+    ctx.err << "wrote " << out << (skeletonOut.empty() ? "" : " and " + skeletonOut) << "\n";
+    return kExitOk;
+  }
+};
+
+class SkeletonCommand : public CliCommand {
+ public:
+  std::string name() const override { return "skeleton"; }
+  std::string summary() const override {
+    return "curve skeleton of a mask by 3D parallel thinning, as a 0/1 volume";
+  }
+  std::string usage() const override {
+    return std::string(
+               "usage: viren-cli skeleton MASK [--variant viren|ma-sonka] [--no-prune]\n"
+               "                         [--prune-factor F] [--prune-min-mm L]\n"
+               "                         [--no-fill-cavities] [--close-mm R] -o SKEL.nrrd\n"
+               "The curve skeleton of the object of MASK (nonzero voxels) by parallel\n"
+               "thinning, pruned of short side branches unless --no-prune.\n") +
+           kCommonUsage +
+           "SKEL: 0/1 uint8 volume with the mask's sizes and geometry (the output extension\n"
+           "picks the writer).\n"
+           "Prints one JSON line: {\"skeleton_voxels\", \"end_points\", \"junctions\", "
+           "\"branches\",\n\"iterations\", \"seconds\", ...}.\n"
+           "Exit 2 with the reason on stderr for bad arguments or an unreadable or empty mask.\n";
+  }
+
+  int run(const std::vector<std::string>& args, CliContext& ctx) const override {
+    const CliArgs a(args, {"variant", "prune-factor", "prune-min-mm", "close-mm", "out"},
+                    {"no-prune", "fill-cavities", "no-fill-cavities"}, {{"-o", "out"}});
+    a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
+    const std::string in = a.positional()[0];
+    const std::string out = a.required("out");
+    path::CenterlineOptions o;
+    readCommonOptions(a, o);
+    o.pruneEnabled = !a.flag("no-prune");
+    if (!o.pruneEnabled && (a.has("prune-factor") || a.has("prune-min-mm")))
+      throw Error("--prune-factor and --prune-min-mm have no effect with --no-prune");
+    requireVolumeWriter(ctx.modules, out, "the output");
+    requireFolder(out);
+
+    ctx.progress.setMessage("reading " + in);
+    const Volume mask = readVolume(ctx.modules.readers, in, ctx.progress.range(0, 0.15));
+    ctx.progress.setMessage("thinning");
+    const auto t0 = std::chrono::steady_clock::now();
+    path::ParallelThinningStats stats;
+    const path::SkeletonGraph g =
+        path::computeSkeleton(mask, o, ctx.progress.range(0.15, 0.9), &stats);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    writeVolume(ctx.modules.writers, skeletonVolume(g, mask, in), out,
+                ctx.progress.range(0.9, 1));
+
+    int branches = 0;
+    for (const auto& b : g.branches) branches += !b.removed;
+    QJsonObject j;
+    j["skeleton_voxels"] = static_cast<double>(g.voxelCount());
+    j["end_points"] = g.endPointCount();
+    j["junctions"] = g.junctionCount();
+    j["branches"] = branches;
+    j["iterations"] = stats.iterations;
+    j["seconds"] = seconds;
+    j["variant"] = path::thinningVariantName(o.thinning.variant);
+    j["pruned"] = o.pruneEnabled;
+    j["output"] = QString::fromStdString(out);
+    ctx.out << QJsonDocument(j).toJson(QJsonDocument::Compact).toStdString() << "\n";
+    ctx.err << "wrote " << out << "\n";
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<CliCommand> makeCenterlineCommand() {
+  return std::make_unique<CenterlineCommand>();
+}
+std::unique_ptr<CliCommand> makeSkeletonCommand() { return std::make_unique<SkeletonCommand>(); }
+
+}  // namespace viren

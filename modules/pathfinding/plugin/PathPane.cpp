@@ -1,0 +1,444 @@
+#include "PathPane.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QScrollArea>
+#include <QTabWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "PathSession.h"
+#include "PathView3D.h"
+#include "viren/core/LabelMap.h"
+#include "viren/core/Study.h"
+#include "viren/core/Volume.h"
+
+namespace viren {
+
+namespace {
+QDoubleSpinBox* spin(double lo, double hi, double value, double step, const QString& suffix,
+                     int decimals) {
+  auto* s = new QDoubleSpinBox;
+  s->setRange(lo, hi);
+  s->setDecimals(decimals);
+  s->setSingleStep(step);
+  s->setValue(value);
+  s->setSuffix(suffix);
+  return s;
+}
+
+QLabel* valueLabel(const char* objectName) {
+  auto* l = new QLabel(QStringLiteral("-"));
+  l->setObjectName(objectName);
+  l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  return l;
+}
+}  // namespace
+
+PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(session) {
+  setObjectName("CenterlinePane");
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(4, 4, 4, 4);
+  status_ = new QLabel;
+  status_->setObjectName("PathStatus");
+  status_->setWordWrap(true);
+  outer->addWidget(status_);
+  // Two tabs: what to compute, and what came out (with the 3D view, which needs the height).
+  tabs_ = new QTabWidget;
+  tabs_->setObjectName("PathTabs");
+  outer->addWidget(tabs_, 1);
+  auto* scroll = new QScrollArea;
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  auto* controls = new QWidget;
+  auto* layout = new QVBoxLayout(controls);
+  layout->setContentsMargins(2, 4, 2, 4);
+  scroll->setWidget(controls);
+  tabs_->addTab(scroll, tr("Setup"));
+
+  // Mask, start and target.
+  auto* inBox = new QGroupBox(tr("Object and end points"));
+  auto* inForm = new QFormLayout(inBox);
+  mask_ = new QComboBox;
+  mask_->setObjectName("PathMaskCombo");
+  mask_->setToolTip(tr("The hollow organ: a label map of the study or a uint8 mask volume"));
+  label_ = new QComboBox;
+  label_->setObjectName("PathLabelCombo");
+  inForm->addRow(tr("Mask"), mask_);
+  inForm->addRow(tr("Label"), label_);
+  start_ = new QLineEdit;
+  start_->setObjectName("PathStartEdit");
+  target_ = new QLineEdit;
+  target_->setObjectName("PathTargetEdit");
+  for (QLineEdit* e : {start_, target_}) {
+    e->setPlaceholderText(tr("x, y, z (mm, LPS)"));
+    e->setToolTip(tr("World position in mm (LPS, as the status bar shows it)"));
+  }
+  auto* setStart = new QPushButton(tr("Set start here"));
+  setStart->setObjectName("SetStartButton");
+  setStart->setToolTip(tr("Start at the crosshair position"));
+  auto* setTarget = new QPushButton(tr("Set target here"));
+  setTarget->setObjectName("SetTargetButton");
+  setTarget->setToolTip(tr("Target at the crosshair position"));
+  auto* startRow = new QHBoxLayout;
+  startRow->addWidget(start_, 1);
+  startRow->addWidget(setStart);
+  auto* targetRow = new QHBoxLayout;
+  targetRow->addWidget(target_, 1);
+  targetRow->addWidget(setTarget);
+  inForm->addRow(tr("Start"), startRow);
+  inForm->addRow(tr("Target"), targetRow);
+  auto* fromSeeds = new QPushButton(tr("From seeds"));
+  fromSeeds->setObjectName("PathFromSeedsButton");
+  fromSeeds->setToolTip(tr("Start at the first seed of the seed list (Tools > Seeds), target at "
+                           "the last one when there are two or more"));
+  auto* swap = new QPushButton(tr("Swap"));
+  swap->setObjectName("SwapStartTargetButton");
+  auto* seedRow = new QHBoxLayout;
+  seedRow->addWidget(fromSeeds);
+  seedRow->addWidget(swap);
+  seedRow->addStretch(1);
+  inForm->addRow(seedRow);
+  layout->addWidget(inBox);
+
+  // Method and options.
+  auto* optBox = new QGroupBox(tr("Method"));
+  auto* optForm = new QFormLayout(optBox);
+  method_ = new QComboBox;
+  method_->setObjectName("PathMethodCombo");
+  method_->addItem(tr("Thinning (skeleton graph)"), "thinning");
+  method_->addItem(tr("Distance (penalised route)"), "distance");
+  variant_ = new QComboBox;
+  variant_->setObjectName("PathVariantCombo");
+  variant_->addItem(tr("VirEn (topology-preserving)"), "viren");
+  variant_->addItem(tr("Ma-Sonka (as published)"), "ma-sonka");
+  optForm->addRow(tr("Method"), method_);
+  optForm->addRow(tr("Thinning"), variant_);
+  const path::CenterlineOptions defaults;
+  prune_ = new QCheckBox(tr("Prune short side branches"));
+  prune_->setObjectName("PathPruneCheck");
+  prune_->setChecked(defaults.pruneEnabled);
+  optForm->addRow(prune_);
+  pruneFactor_ = spin(0, 20, defaults.prune.factor, 0.5, tr(" x radius"), 1);
+  pruneFactor_->setObjectName("PathPruneFactor");
+  pruneFactor_->setToolTip(tr("A side branch shorter than this many lumen radii (at its "
+                              "junction) and shorter than the minimum length is removed"));
+  pruneMin_ = spin(0, 500, defaults.prune.minLengthMm, 1, tr(" mm"), 1);
+  pruneMin_->setObjectName("PathPruneMinMm");
+  optForm->addRow(tr("Prune factor"), pruneFactor_);
+  optForm->addRow(tr("Min length"), pruneMin_);
+  step_ = spin(0.1, 20, defaults.stepMm, 0.1, tr(" mm"), 2);
+  step_->setObjectName("PathStepMm");
+  step_->setToolTip(tr("Spacing of the points of the output path"));
+  optForm->addRow(tr("Step"), step_);
+  fillCavities_ = new QCheckBox(tr("Fill enclosed cavities first"));
+  fillCavities_->setObjectName("PathFillCavities");
+  fillCavities_->setChecked(defaults.preparation.fillCavities);
+  optForm->addRow(fillCavities_);
+  closeMm_ = spin(0, 20, defaults.preparation.closeHandlesMm, 0.5, tr(" mm"), 1);
+  closeMm_->setObjectName("PathCloseMm");
+  closeMm_->setSpecialValueText(tr("off"));
+  closeMm_->setToolTip(tr("Close small handles (tunnels) with a morphological closing of this "
+                          "radius before thinning"));
+  optForm->addRow(tr("Close handles"), closeMm_);
+  layout->addWidget(optBox);
+
+  layout->addStretch(1);
+
+  // Results and the 3D view.
+  auto* resultPage = new QWidget;
+  auto* resultLayout = new QVBoxLayout(resultPage);
+  resultLayout->setContentsMargins(2, 4, 2, 2);
+  auto* grid = new QGridLayout;
+  length_ = valueLabel("PathLengthValue");
+  points_ = valueLabel("PathPointsValue");
+  skeletonVoxels_ = valueLabel("PathSkeletonVoxelsValue");
+  endPoints_ = valueLabel("PathEndPointsValue");
+  junctions_ = valueLabel("PathJunctionsValue");
+  seconds_ = valueLabel("PathSecondsValue");
+  const std::pair<QString, QLabel*> cells[] = {
+      {tr("Length"), length_},           {tr("Points"), points_},
+      {tr("Skeleton"), skeletonVoxels_}, {tr("End points"), endPoints_},
+      {tr("Junctions"), junctions_},     {tr("Time"), seconds_}};
+  for (int i = 0; i < 6; ++i) {
+    grid->addWidget(new QLabel(cells[i].first), i / 2, (i % 2) * 2);
+    grid->addWidget(cells[i].second, i / 2, (i % 2) * 2 + 1);
+  }
+  grid->setColumnStretch(1, 1);
+  grid->setColumnStretch(3, 1);
+  showSkeleton_ = new QCheckBox(tr("Show skeleton"));
+  showSkeleton_->setObjectName("PathShowSkeleton");
+  showSkeleton_->setChecked(s_.showSkeleton());
+  showPath_ = new QCheckBox(tr("Show path"));
+  showPath_->setObjectName("PathShowPath");
+  showPath_->setChecked(s_.showPath());
+  grid->addWidget(showSkeleton_, 3, 0, 1, 2);
+  grid->addWidget(showPath_, 3, 2, 1, 2);
+  savePath_ = new QPushButton(tr("Save path..."));
+  savePath_->setObjectName("SavePathButton");
+  saveSkeleton_ = new QPushButton(tr("Save skeleton..."));
+  saveSkeleton_->setObjectName("SaveSkeletonButton");
+  grid->addWidget(savePath_, 4, 0, 1, 2);
+  grid->addWidget(saveSkeleton_, 4, 2, 1, 2);
+  resultLayout->addLayout(grid);
+  view3d_ = new PathView3D;
+  view3d_->setMinimumHeight(200);
+  resultLayout->addWidget(view3d_, 1);
+  auto* resetView = new QPushButton(tr("Reset 3D view"));
+  resetView->setObjectName("PathReset3DButton");
+  resultLayout->addWidget(resetView);
+  tabs_->addTab(resultPage, tr("Result and 3D"));
+
+  compute_ = new QPushButton(tr("Compute centerline"));
+  compute_->setObjectName("ComputePathButton");
+  outer->addWidget(compute_);
+
+  connect(&s_, &PathSession::inputsChanged, this, &PathPane::refreshInputs);
+  connect(&s_, &PathSession::resultChanged, this, [this] {
+    if (s_.result() && s_.result() != shown_) tabs_->setCurrentIndex(1);  // a new result
+    shown_ = s_.result();
+    showResult();
+  });
+  connect(&s_, &PathSession::computingChanged, this, [this](bool) {
+    if (s_.isComputing()) lastError_.clear();
+    updateStatus();
+  });
+  connect(&s_, &PathSession::failed, this, &PathPane::showError);
+  connect(&s_, &PathSession::canceled, this, [this] {
+    lastError_ = tr("Canceled.");
+    updateStatus();
+  });
+  connect(mask_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
+    s_.setMaskItem(mask_->itemData(i).toULongLong());
+  });
+  connect(label_, qOverload<int>(&QComboBox::activated), this,
+          [this](int i) { s_.setMaskLabel(label_->itemData(i).toInt()); });
+  connect(setStart, &QPushButton::clicked, &s_, &PathSession::setStartAtCrosshair);
+  connect(setTarget, &QPushButton::clicked, &s_, &PathSession::setTargetAtCrosshair);
+  connect(start_, &QLineEdit::editingFinished, this, [this] {
+    if (auto p = parsePoint(start_->text()))
+      s_.setStart(p);
+    else if (start_->text().trimmed().isEmpty())
+      s_.setStart(std::nullopt);
+    else
+      start_->setText(formatPoint(s_.start()));
+  });
+  connect(target_, &QLineEdit::editingFinished, this, [this] {
+    if (auto p = parsePoint(target_->text()))
+      s_.setTarget(p);
+    else if (target_->text().trimmed().isEmpty())
+      s_.setTarget(std::nullopt);
+    else
+      target_->setText(formatPoint(s_.target()));
+  });
+  connect(fromSeeds, &QPushButton::clicked, this, [this] {
+    if (!s_.takeSeeds())
+      showError(tr("There are no seeds: place them with Tools > Seeds (Segmentation)."));
+  });
+  connect(swap, &QPushButton::clicked, this, [this] {
+    const auto a = s_.start(), b = s_.target();
+    s_.setStart(b);
+    s_.setTarget(a);
+  });
+  connect(method_, qOverload<int>(&QComboBox::currentIndexChanged), this, &PathPane::syncOptions);
+  connect(variant_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          &PathPane::syncOptions);
+  for (QCheckBox* c : {prune_, fillCavities_})
+    connect(c, &QCheckBox::toggled, this, &PathPane::syncOptions);
+  for (QDoubleSpinBox* b : {pruneFactor_, pruneMin_, step_, closeMm_})
+    connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &PathPane::syncOptions);
+  connect(compute_, &QPushButton::clicked, this, [this] {
+    syncOptions();
+    s_.compute();
+  });
+  connect(showSkeleton_, &QCheckBox::toggled, &s_, &PathSession::setShowSkeleton);
+  connect(showPath_, &QCheckBox::toggled, &s_, &PathSession::setShowPath);
+  connect(savePath_, &QPushButton::clicked, this, &PathPane::savePath);
+  connect(resetView, &QPushButton::clicked, view3d_, &PathView3D::resetCamera);
+  connect(saveSkeleton_, &QPushButton::clicked, this, &PathPane::saveSkeleton);
+
+  syncOptions();
+  refreshInputs();
+  showResult();
+}
+
+std::optional<Vec3> PathPane::parsePoint(const QString& text) {
+  const QStringList parts =
+      text.split(QRegularExpression("[,;\\s]+"), Qt::SkipEmptyParts);
+  if (parts.size() != 3) return std::nullopt;
+  Vec3 p{};
+  for (int a = 0; a < 3; ++a) {
+    bool ok = false;
+    p[a] = parts[a].toDouble(&ok);
+    if (!ok || !std::isfinite(p[a])) return std::nullopt;
+  }
+  return p;
+}
+
+QString PathPane::formatPoint(const std::optional<Vec3>& p) {
+  if (!p) return {};
+  return QString("%1, %2, %3").arg((*p)[0], 0, 'f', 1).arg((*p)[1], 0, 'f', 1).arg((*p)[2], 0,
+                                                                                   'f', 1);
+}
+
+void PathPane::syncOptions() {
+  path::CenterlineOptions& o = s_.options();
+  o.method = path::parseCenterlineMethod(method_->currentData().toString().toStdString());
+  o.thinning.variant = path::parseThinningVariant(variant_->currentData().toString().toStdString());
+  o.pruneEnabled = prune_->isChecked();
+  o.prune.factor = pruneFactor_->value();
+  o.prune.minLengthMm = pruneMin_->value();
+  o.stepMm = step_->value();
+  o.preparation.fillCavities = fillCavities_->isChecked();
+  o.preparation.closeHandlesMm = closeMm_->value();
+  const bool thinning = o.method == path::CenterlineMethod::Thinning;
+  variant_->setEnabled(thinning);
+  prune_->setEnabled(thinning);
+  pruneFactor_->setEnabled(thinning && o.pruneEnabled);
+  pruneMin_->setEnabled(thinning && o.pruneEnabled);
+}
+
+void PathPane::refreshInputs() {
+  lastError_.clear();  // the inputs changed: the last error may no longer apply
+  const ItemId current = s_.maskItem();
+  mask_->clear();
+  for (const auto& c : s_.maskChoices())
+    mask_->addItem(c.labelMap ? c.name : tr("%1 (uint8 volume)").arg(c.name),
+                   QVariant::fromValue<qulonglong>(c.id));
+  const int index = mask_->findData(QVariant::fromValue<qulonglong>(current));
+  mask_->setCurrentIndex(index);
+  mask_->setEnabled(mask_->count() > 0);
+  refreshLabels();
+  if (!start_->hasFocus()) start_->setText(formatPoint(s_.start()));
+  if (!target_->hasFocus()) target_->setText(formatPoint(s_.target()));
+  if (s_.start() != shownStart_ || s_.target() != shownTarget_) {  // the spheres moved
+    view3d_->setScene(s_.result(), s_.showSkeleton(), s_.showPath(), s_.start(), s_.target());
+    shownStart_ = s_.start();
+    shownTarget_ = s_.target();
+  }
+  updateStatus();
+}
+
+void PathPane::refreshLabels() {
+  label_->clear();
+  auto lm = s_.study().itemAs<LabelMapItem>(s_.maskItem());
+  if (!lm) {
+    label_->addItem(tr("nonzero voxels"), 0);
+    label_->setEnabled(false);
+    return;
+  }
+  label_->addItem(tr("All labels"), 0);
+  for (const Label& l : lm->labels())
+    label_->addItem(QString("%1  %2").arg(l.value).arg(QString::fromStdString(l.name)), l.value);
+  label_->setCurrentIndex(std::max(0, label_->findData(s_.maskLabel())));
+  label_->setEnabled(true);
+}
+
+void PathPane::showResult() {
+  const auto& r = s_.result();
+  const bool thinning = r && r->result.method == path::CenterlineMethod::Thinning;
+  savePath_->setEnabled(r != nullptr);
+  saveSkeleton_->setEnabled(thinning);
+  if (!r) {
+    for (QLabel* l : {length_, points_, skeletonVoxels_, endPoints_, junctions_, seconds_})
+      l->setText("-");
+    seconds_->setToolTip({});
+  } else {
+    const auto& c = r->result;
+    length_->setText(tr("%1 mm").arg(c.path.lengthMm, 0, 'f', 1));
+    points_->setText(QString::number(c.path.pointsMm.size()));
+    skeletonVoxels_->setText(thinning ? tr("%1 voxels").arg(c.skeleton.voxelCount()) : "-");
+    endPoints_->setText(thinning ? QString::number(c.skeleton.endPointCount()) : "-");
+    junctions_->setText(thinning ? QString::number(c.skeleton.junctionCount()) : "-");
+    seconds_->setText(tr("%1 s").arg(r->totalSeconds, 0, 'f', 2));
+    QStringList stages;
+    for (const auto& [stage, s] : c.seconds)
+      stages << QString("%1: %2 s").arg(QString::fromStdString(stage)).arg(s, 0, 'f', 3);
+    seconds_->setToolTip(stages.join('\n'));
+  }
+  view3d_->setScene(r, s_.showSkeleton(), s_.showPath(), s_.start(), s_.target());
+  shownStart_ = s_.start();
+  shownTarget_ = s_.target();
+  updateStatus();
+}
+
+void PathPane::updateStatus() {
+  QString text;
+  QString color;
+  compute_->setEnabled(!s_.isComputing());
+  if (s_.isComputing()) {
+    text = tr("Computing the centerline (progress and Cancel in the status bar)...");
+  } else if (!lastError_.isEmpty()) {
+    text = lastError_;
+    color = "#d04040";
+  } else if (mask_->count() == 0) {
+    text = tr("No mask yet: segment the organ (Segmentation pane) or load a label map.");
+  } else if (!s_.start() || !s_.target()) {
+    text = tr("Move the crosshair into the object and press \"Set start here\" and \"Set target "
+              "here\" (or take the seeds), then Compute.");
+  } else if (const auto& r = s_.result()) {
+    text = tr("Centerline through %1: %2 mm, %3 points (%4).")
+               .arg(r->maskName)
+               .arg(r->result.path.lengthMm, 0, 'f', 1)
+               .arg(r->result.path.pointsMm.size())
+               .arg(QString::fromLatin1(path::centerlineMethodName(r->result.method)));
+  } else {
+    text = tr("Ready: Compute finds the centerline from S to T. The 3D view then shows the mask "
+              "surface, the skeleton and the path.");
+  }
+  status_->setText(text);
+  status_->setStyleSheet(color.isEmpty() ? QString() : QString("color: %1").arg(color));
+}
+
+void PathPane::showError(const QString& message) {
+  lastError_ = message;
+  updateStatus();
+  // Not modal for the event loop (open(), not exec()): the job's callbacks carry on.
+  if (errorBox_) errorBox_->deleteLater();
+  errorBox_ = new QMessageBox(QMessageBox::Warning, tr("Centerline"), message, QMessageBox::Ok,
+                              this);
+  errorBox_->setObjectName("PathErrorBox");
+  errorBox_->setAttribute(Qt::WA_DeleteOnClose);
+  connect(errorBox_, &QObject::destroyed, this, [this](QObject* o) {
+    if (o == errorBox_) errorBox_ = nullptr;
+  });
+  errorBox_->open();
+}
+
+void PathPane::savePath() {
+  if (!s_.result()) return;
+  const QString file = QFileDialog::getSaveFileName(this, tr("Save path"), "path.json",
+                                                    tr("Path JSON (*.json)"));
+  if (file.isEmpty()) return;
+  try {
+    s_.savePath(file.toStdString());
+  } catch (const std::exception& e) {
+    showError(QString::fromUtf8(e.what()));
+  }
+}
+
+void PathPane::saveSkeleton() {
+  if (!s_.result()) return;
+  const QString file = QFileDialog::getSaveFileName(
+      this, tr("Save skeleton"), "skeleton.nrrd",
+      tr("NRRD (*.nrrd *.nhdr);;NIfTI (*.nii.gz *.nii);;MetaImage (*.mha);;VTK image (*.vti)"));
+  if (file.isEmpty()) return;
+  try {
+    s_.saveSkeleton(file.toStdString());
+  } catch (const std::exception& e) {
+    showError(QString::fromUtf8(e.what()));
+  }
+}
+
+}  // namespace viren

@@ -1,0 +1,131 @@
+#pragma once
+/// \file PathSession.h
+/// State the Centerline pane and the module's menu actions share: the mask (a label map, one of
+/// its labels or all, or a uint8 volume of the study), start and target (world LPS mm), the
+/// options, and the last result with the mask snapshot it was computed from. Computing runs as
+/// a background job (UiContext::runJob). The session draws start, target, skeleton and path over
+/// the slice views as world overlays (SliceViewerModel::setWorldOverlay).
+
+#include <QColor>
+#include <QObject>
+#include <QString>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include "logic/Centerline.h"
+#include "viren/core/StudyItem.h"
+
+namespace viren {
+
+class Study;
+class Volume;
+struct UiContext;
+
+/// One computed centerline with what it was computed from.
+struct PathComputation {
+  path::CenterlineResult result;
+  std::shared_ptr<const Volume> mask;     ///< the 0/1 uint8 snapshot the job used
+  vtkSmartPointer<vtkPolyData> surface;   ///< mask surface in grid index coordinates
+  QString maskName;
+  Vec3 start{0, 0, 0}, target{0, 0, 0};   ///< as requested (world LPS mm)
+  double totalSeconds = 0;                ///< sum of result.seconds
+};
+
+/// Colour of a PathSession overlay (by its id), shared by the slice overlays and the 3D view.
+QColor pathOverlayColor(const char* overlayId);
+
+class PathSession : public QObject {
+  Q_OBJECT
+ public:
+  /// Ids of the world overlays the session sets.
+  static constexpr const char* kSkeletonOverlay = "pathfinding.skeleton";
+  static constexpr const char* kPathOverlay = "pathfinding.path";
+  static constexpr const char* kStartOverlay = "pathfinding.start";
+  static constexpr const char* kTargetOverlay = "pathfinding.target";
+
+  explicit PathSession(UiContext& ui);
+  ~PathSession() override;
+
+  UiContext& ui() { return ui_; }
+  Study& study();
+
+  /// A study item that can serve as the mask: a label map, or a uint8 volume.
+  struct MaskChoice {
+    ItemId id = 0;
+    QString name;
+    bool labelMap = false;
+  };
+  /// Label maps first, then uint8 volumes, in study order.
+  std::vector<MaskChoice> maskChoices() const;
+  /// The chosen mask item; when none was chosen (or it is gone), the label map derived from the
+  /// active volume, else the first choice; 0 when the study has none.
+  ItemId maskItem() const;
+  void setMaskItem(ItemId id);
+  /// Label value of a label map that is the object; 0 = every nonzero label.
+  int maskLabel() const { return label_; }
+  void setMaskLabel(int value);
+  /// The chosen mask as a fresh 0/1 uint8 volume (label maps are copied, so later edits do not
+  /// reach a running job). Throws viren::Error when there is no mask.
+  std::shared_ptr<const Volume> maskSnapshot() const;
+
+  const std::optional<Vec3>& start() const { return start_; }
+  const std::optional<Vec3>& target() const { return target_; }
+  void setStart(std::optional<Vec3> world);
+  void setTarget(std::optional<Vec3> world);
+  /// Start at the slice views' crosshair.
+  void setStartAtCrosshair();
+  void setTargetAtCrosshair();
+  /// Start at the first seed of the study's seed list (the active volume's, else any); target at
+  /// the last seed when there are two or more. False when there are no seeds.
+  bool takeSeeds();
+
+  path::CenterlineOptions& options() { return options_; }
+
+  /// Starts the computation in a background job. Problems found before starting (no mask, no
+  /// start or target, a job running) and failures of the job arrive as failed(); a result as
+  /// resultChanged().
+  void compute();
+  bool isComputing() const { return computing_; }
+
+  /// The last successful computation (null before the first).
+  const std::shared_ptr<const PathComputation>& result() const { return result_; }
+  void clearResult();
+
+  bool showSkeleton() const { return showSkeleton_; }
+  bool showPath() const { return showPath_; }
+  void setShowSkeleton(bool on);
+  void setShowPath(bool on);
+
+  /// Writes the last result's PATH.json (the `viren-cli centerline` format). Throws viren::Error.
+  void savePath(const std::string& file) const;
+  /// Writes the last result's skeleton as a 0/1 uint8 volume in the mask's grid. Throws.
+  void saveSkeleton(const std::string& file) const;
+
+ signals:
+  /// The study's candidate masks, the choice, start or target changed.
+  void inputsChanged();
+  void computingChanged(bool computing);
+  void resultChanged();
+  /// A computation could not start or failed (not when canceled); `message` says why.
+  void failed(const QString& message);
+  /// The last computation was canceled by the user.
+  void canceled();
+
+ private:
+  void updateOverlays();
+
+  UiContext& ui_;
+  ItemId mask_ = 0;
+  int label_ = 0;
+  std::optional<Vec3> start_, target_;
+  path::CenterlineOptions options_;
+  std::shared_ptr<const PathComputation> result_;
+  bool computing_ = false;
+  bool showSkeleton_ = true, showPath_ = true;
+};
+
+}  // namespace viren

@@ -1,0 +1,233 @@
+#include "PathView3D.h"
+
+#include <QVariant>
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkFlyingEdges3D.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkPoints.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkSphereSource.h>
+#include <vtkTubeFilter.h>
+#include <vtkWindowedSincPolyDataFilter.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "PathSession.h"
+#include "viren/core/Volume.h"
+
+namespace viren {
+
+namespace {
+
+void setColor(vtkActor* a, const QColor& c) {
+  a->GetProperty()->SetColor(c.redF(), c.greenF(), c.blueF());
+}
+
+vtkSmartPointer<vtkActor> actorFor(vtkPolyData* data) {
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(data);
+  mapper->ScalarVisibilityOff();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  return actor;
+}
+
+/// A polyline through `pts`, consecutive duplicates dropped (the tube filter needs that).
+vtkSmartPointer<vtkPolyData> polyline(const std::vector<Vec3>& pts) {
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  for (const Vec3& p : pts) {
+    const vtkIdType n = points->GetNumberOfPoints();
+    if (n > 0) {
+      double q[3];
+      points->GetPoint(n - 1, q);
+      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) continue;
+    }
+    points->InsertNextPoint(p.data());
+  }
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  lines->InsertNextCell(points->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) lines->InsertCellPoint(i);
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(points);
+  pd->SetLines(lines);
+  return pd;
+}
+
+/// Median lumen radius along the path (mm), for sizing the tube and the spheres.
+double medianRadius(const PathComputation* c) {
+  if (!c || c->result.path.radiusMm.empty()) return 2.0;
+  std::vector<double> r = c->result.path.radiusMm;
+  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+  return std::max(0.5, r[r.size() / 2]);
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkMatrix4x4> indexToWorldMatrix(const ImageGeometry& g) {
+  auto m = vtkSmartPointer<vtkMatrix4x4>::New();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m->SetElement(r, c, g.direction[r * 3 + c] * g.spacing[c]);
+    m->SetElement(r, 3, g.origin[r]);
+  }
+  return m;
+}
+
+vtkSmartPointer<vtkPolyData> extractMaskSurface(const Volume& mask,
+                                                const Progress::Range& progress) {
+  // The voxels in index space (shared, not copied); the actor's user matrix places them.
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->ShallowCopy(mask.image());
+  image->SetOrigin(0, 0, 0);
+  image->SetSpacing(1, 1, 1);
+  image->SetDirectionMatrix(1, 0, 0, 0, 1, 0, 0, 0, 1);
+  auto surface = vtkSmartPointer<vtkFlyingEdges3D>::New();
+  surface->SetInputData(image);
+  surface->SetValue(0, 0.5);
+  surface->ComputeNormalsOff();
+  surface->ComputeGradientsOff();
+  surface->ComputeScalarsOff();
+  surface->Update();
+  progress.setFraction(0.4);
+  progress.throwIfCanceled();
+  // Windowed-sinc smoothing takes the voxel steps off without shrinking the surface.
+  auto smooth = vtkSmartPointer<vtkWindowedSincPolyDataFilter>::New();
+  smooth->SetInputConnection(surface->GetOutputPort());
+  smooth->SetNumberOfIterations(12);
+  smooth->SetPassBand(0.1);
+  smooth->NonManifoldSmoothingOn();
+  smooth->NormalizeCoordinatesOn();
+  smooth->BoundarySmoothingOff();
+  auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
+  normals->SetInputConnection(smooth->GetOutputPort());
+  normals->SplittingOff();
+  normals->ConsistencyOn();
+  normals->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->ShallowCopy(normals->GetOutput());
+  progress.setFraction(1);
+  return out;
+}
+
+PathView3D::PathView3D(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
+  setObjectName("PathView3D");
+  // The workstation sets this as the default format; set it here too for hosts that do not.
+  setFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  setRenderWindow(window_);
+  renderer_ = vtkSmartPointer<vtkRenderer>::New();
+  renderer_->SetBackground(0.05, 0.05, 0.07);
+  renderer_->SetBackground2(0.18, 0.19, 0.24);
+  renderer_->GradientBackgroundOn();
+  window_->AddRenderer(renderer_);
+  if (vtkRenderWindowInteractor* i = window_->GetInteractor()) {
+    auto style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
+    i->SetInteractorStyle(style);
+  }
+  setToolTip(tr("3D view: left drag rotates, right drag or wheel zooms, middle drag pans"));
+  setProperty("parts", QVariant(parts_));
+}
+
+PathView3D::~PathView3D() = default;
+
+void PathView3D::setScene(std::shared_ptr<const PathComputation> c, bool showSkeleton,
+                          bool showPath, std::optional<Vec3> start, std::optional<Vec3> target) {
+  const bool newResult = c.get() != shown_.get();
+  shown_ = std::move(c);
+  renderer_->RemoveAllViewProps();
+  parts_.clear();
+  const PathComputation* pc = shown_.get();
+  const double radius = medianRadius(pc);
+
+  if (pc && pc->surface && pc->surface->GetNumberOfPoints() > 0) {
+    auto a = actorFor(pc->surface);
+    a->SetUserMatrix(indexToWorldMatrix(pc->mask->geometry()));
+    a->GetProperty()->SetColor(0.90, 0.72, 0.50);
+    a->GetProperty()->SetOpacity(0.28);
+    a->GetProperty()->SetSpecular(0.2);
+    renderer_->AddActor(a);
+    parts_ << "surface";
+  }
+  if (pc && showSkeleton && !pc->result.skeleton.branches.empty()) {
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    for (const auto& b : pc->result.skeleton.branches) {
+      if (b.removed || b.pointsMm.size() < 2) continue;
+      lines->InsertNextCell(static_cast<int>(b.pointsMm.size()));
+      for (const Vec3& p : b.pointsMm) lines->InsertCellPoint(points->InsertNextPoint(p.data()));
+    }
+    if (lines->GetNumberOfCells() > 0) {
+      auto pd = vtkSmartPointer<vtkPolyData>::New();
+      pd->SetPoints(points);
+      pd->SetLines(lines);
+      auto a = actorFor(pd);
+      setColor(a, pathOverlayColor(PathSession::kSkeletonOverlay));
+      a->GetProperty()->SetLineWidth(2);
+      a->GetProperty()->LightingOff();
+      renderer_->AddActor(a);
+      parts_ << "skeleton";
+    }
+  }
+  if (pc && showPath && pc->result.path.pointsMm.size() >= 2) {
+    auto tube = vtkSmartPointer<vtkTubeFilter>::New();
+    tube->SetInputData(polyline(pc->result.path.pointsMm));
+    tube->SetRadius(std::clamp(0.2 * radius, 0.3, 2.0));
+    tube->SetNumberOfSides(12);
+    tube->CappingOn();
+    tube->Update();
+    auto a = actorFor(tube->GetOutput());
+    setColor(a, pathOverlayColor(PathSession::kPathOverlay));
+    renderer_->AddActor(a);
+    parts_ << "path";
+  }
+  auto sphere = [&](const std::optional<Vec3>& p, const char* id, const char* part) {
+    if (!p) return;
+    auto s = vtkSmartPointer<vtkSphereSource>::New();
+    s->SetCenter((*p)[0], (*p)[1], (*p)[2]);
+    s->SetRadius(std::clamp(0.5 * radius, 1.0, 6.0));
+    s->SetThetaResolution(24);
+    s->SetPhiResolution(16);
+    s->Update();
+    auto a = actorFor(s->GetOutput());
+    setColor(a, pathOverlayColor(id));
+    renderer_->AddActor(a);
+    parts_ << part;
+  };
+  sphere(start, PathSession::kStartOverlay, "start");
+  sphere(target, PathSession::kTargetOverlay, "target");
+  setProperty("parts", QVariant(parts_));
+  if (newResult) resetCamera();
+  render();
+}
+
+void PathView3D::resetCamera() {
+  vtkCamera* cam = renderer_->GetActiveCamera();
+  // LPS: anterior is -y, superior +z. Looking along +y with +z up puts +x (left) on the right.
+  cam->SetFocalPoint(0, 0, 0);
+  cam->SetPosition(0, -1, 0);
+  cam->SetViewUp(0, 0, 1);
+  renderer_->ResetCamera();
+  cam->Zoom(1.15);
+  renderer_->ResetCameraClippingRange();
+  render();
+}
+
+void PathView3D::render() {
+  // paintGL only shows the last frame: a changed scene must be rendered. Before the widget has
+  // its OpenGL context, the first paint renders.
+  if (isValid())
+    window_->Render();
+  else
+    update();
+}
+
+}  // namespace viren

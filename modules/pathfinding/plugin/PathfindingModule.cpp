@@ -1,0 +1,37 @@
+#include "PathfindingModule.h"
+
+#include "PathPane.h"
+#include "PathSession.h"
+
+namespace viren {
+
+PathfindingModule::PathfindingModule() = default;
+PathfindingModule::~PathfindingModule() = default;
+
+void PathfindingModule::initialize(ModuleContext& c, const std::string& name) {
+  c.commands.add(name, makeCenterlineCommand());
+  c.commands.add(name, makeSkeletonCommand());
+}
+
+void PathfindingModule::initializeUi(UiContext& ui, const std::string& name) {
+  session_ = std::make_unique<PathSession>(ui);
+  PathSession* s = session_.get();
+  ui.panes.add(name, std::make_unique<PaneFactory>(PaneFactory{
+                         "viren.pathfinding", tr("Centerline"), Qt::RightDockWidgetArea,
+                         [s](UiContext&, QWidget* parent) -> QWidget* {
+                           return new PathPane(*s, parent);
+                         }}));
+  ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{
+                           "Tools/Centerline", tr("Set start at crosshair"), QKeySequence(),
+                           [s](UiContext&) { s->setStartAtCrosshair(); }}));
+  ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{
+                           "Tools/Centerline", tr("Set target at crosshair"), QKeySequence(),
+                           [s](UiContext&) { s->setTargetAtCrosshair(); }}));
+  ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{
+                           "Tools/Centerline", tr("Compute centerline"), QKeySequence(),
+                           [s](UiContext&) { s->compute(); }}));
+}
+
+void PathfindingModule::aboutToShutdown() { session_.reset(); }
+
+}  // namespace viren
