@@ -4,9 +4,16 @@
 
 #include "logic/Centerline.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <type_traits>
 
 #include "viren/core/Error.h"
+#include "viren/core/LargeBuffer.h"
+#include "logic/Morphology.h"
 
 namespace viren::path {
 
@@ -18,6 +25,108 @@ double secondsSince(Clock::time_point t0) {
 }
 
 Dims3 dimsOf(const ImageGeometry& g) { return {g.dimensions[0], g.dimensions[1], g.dimensions[2]}; }
+
+/// The prepared mask cropped to the object's bounding box plus `margin` background voxels on
+/// every side (the box may reach beyond the grid: outside the grid is background anyway). Every
+/// later stage works in world mm, so it runs on the box unchanged; `offset` maps box indices back.
+struct Cropped {
+  Volume mask;
+  std::array<std::int64_t, 3> offset{};  ///< full index = box index + offset
+};
+
+Cropped cropToObject(const Volume& mask, std::int64_t margin) {
+  const ImageGeometry& g = mask.geometry();
+  if (!mask.data() || g.voxelCount() <= 0) throw Error("the mask is empty");
+  const std::int64_t nx = g.dimensions[0], ny = g.dimensions[1], nz = g.dimensions[2];
+  std::int64_t lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
+  Cropped out;
+  // Any scalar type: nonzero is object (NaN is background). Two passes over the typed voxels:
+  // the bounding box, then the box's rows into a 0/1 uint8 grid; no full-size copy.
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
+    auto isObject = [](auto v) {
+      const double x = static_cast<double>(v);
+      return x > 0 || x < 0;
+    };
+    using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
+    for (std::int64_t k = 0; k < nz; ++k)
+      for (std::int64_t j = 0; j < ny; ++j) {
+        const auto* row = p + nx * (j + ny * k);
+        std::int64_t first = 0;
+        if constexpr (std::is_integral_v<T>) {  // skip zero runs eight bytes at a time
+          const auto* bytes = reinterpret_cast<const std::uint8_t*>(row);
+          const std::int64_t nb = nx * static_cast<std::int64_t>(sizeof(T));
+          std::int64_t b = 0;
+          for (std::uint64_t w; b + 8 <= nb; b += 8) {
+            std::memcpy(&w, bytes + b, 8);
+            if (w) break;
+          }
+          first = b / static_cast<std::int64_t>(sizeof(T));
+        }
+        while (first < nx && !isObject(row[first])) ++first;
+        if (first == nx) continue;
+        std::int64_t last = nx - 1;
+        while (!isObject(row[last])) --last;
+        lo[0] = std::min(lo[0], first), hi[0] = std::max(hi[0], last);
+        lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
+        lo[2] = std::min(lo[2], k), hi[2] = std::max(hi[2], k);
+      }
+    if (hi[0] < 0) throw Error("the mask has no object voxels (every voxel is zero)");
+    ImageGeometry box = g;
+    for (int a = 0; a < 3; ++a) {
+      out.offset[static_cast<std::size_t>(a)] = lo[a] - margin;
+      box.dimensions[static_cast<std::size_t>(a)] = hi[a] - lo[a] + 1 + 2 * margin;
+    }
+    box.origin =
+        g.indexToWorld({double(out.offset[0]), double(out.offset[1]), double(out.offset[2])});
+    out.mask = Volume(box, ScalarType::UInt8);
+    out.mask.metadata() = mask.metadata();
+    std::uint8_t* dst = out.mask.dataAs<std::uint8_t>();
+    const std::int64_t bx = box.dimensions[0], by = box.dimensions[1];
+    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
+        const auto* src = p + nx * (j + ny * k);
+        std::uint8_t* row =
+            dst + (lo[0] - out.offset[0]) + bx * ((j - out.offset[1]) + by * (k - out.offset[2]));
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) row[i - lo[0]] = isObject(src[i]);
+      }
+  });
+  return out;
+}
+
+/// Cavity filling and handle closing on the (already 0/1) box.
+Volume prepareBox(Volume box, const MaskPreparation& p, const Progress::Range& progress) {
+  if (p.fillCavities) box = seg::fillHoles(box, 6, progress.sub(0.0, 0.4));
+  if (p.closeHandlesMm > 0) box = seg::close(box, p.closeHandlesMm, progress.sub(0.4, 1.0));
+  progress.setFraction(1.0);
+  return box;
+}
+
+/// Moves a graph built on the box back onto the full grid (voxels outside it are dropped).
+void moveGraphToGrid(SkeletonGraph& graph, const std::array<std::int64_t, 3>& offset,
+                     const ImageGeometry& full) {
+  const auto& bd = graph.geometry.dimensions;
+  const auto& fd = full.dimensions;
+  auto move = [&](std::vector<std::int64_t>& voxels) {
+    std::vector<std::int64_t> out;
+    out.reserve(voxels.size());
+    for (std::int64_t v : voxels) {
+      const std::int64_t i = v % bd[0] + offset[0], j = (v / bd[0]) % bd[1] + offset[1],
+                         k = v / (bd[0] * bd[1]) + offset[2];
+      if (i < 0 || j < 0 || k < 0 || i >= fd[0] || j >= fd[1] || k >= fd[2]) continue;
+      out.push_back(i + fd[0] * (j + fd[1] * k));
+    }
+    voxels = std::move(out);
+  };
+  for (auto& n : graph.nodes) move(n.voxels);
+  for (auto& b : graph.branches) move(b.voxels);
+  graph.geometry = full;
+}
+
+/// Margin of the box: one background voxel, plus the reach of the handle-closing dilation.
+std::int64_t cropMargin(const ImageGeometry& g, const MaskPreparation& p) {
+  const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  return 1 + (p.closeHandlesMm > 0 ? static_cast<std::int64_t>(std::ceil(p.closeHandlesMm / minSpacing)) + 1 : 0);
+}
 
 }  // namespace
 
@@ -31,8 +140,10 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 
   progress.setMessage("Preparing the mask");
   auto t0 = Clock::now();
+  // Crop first (cheap, and every later stage then costs the object's box, not the CT's grid).
+  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation));
   const Volume prepared =
-      prepareCenterlineMask(mask, options.preparation, progress.sub(0.0, pPrepare));
+      prepareBox(std::move(box.mask), options.preparation, progress.sub(0.01, pPrepare));
   const ImageGeometry& g = prepared.geometry();
   const std::uint8_t* m = prepared.dataAs<std::uint8_t>();
   // Points outside the object are the user's most likely mistake: say so before the slow work.
@@ -46,7 +157,11 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 
   progress.setMessage("Distance map");
   t0 = Clock::now();
-  const std::vector<float> radius = lumenRadiusMm(m, g, progress.sub(pPrepare, pMap));
+  // The distance method needs the radius at every object voxel (dense exact EDT); the thinning
+  // method only along the skeleton and the path (exact, on demand).
+  const std::vector<float> dense =
+      distance ? lumenRadiusMm(m, g, progress.sub(pPrepare, pMap)) : std::vector<float>{};
+  const LumenRadius radius = distance ? LumenRadius(dense.data()) : LumenRadius::onDemand(m, g);
   result.seconds.push_back({"distance_map", secondsSince(t0)});
   progress.throwIfCanceled();
 
@@ -54,7 +169,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
     progress.setMessage("Minimum-cost path");
     t0 = Clock::now();
     result.path =
-        distanceTransformPath(m, radius.data(), g, startMm, endMm, options.distance, options.stepMm,
+        distanceTransformPath(m, dense.data(), g, startMm, endMm, options.distance, options.stepMm,
                               options.smoothingWindow, progress.sub(pMap, 1.0));
     result.seconds.push_back({"path", secondsSince(t0)});
     progress.setFraction(1.0);
@@ -63,17 +178,19 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 
   progress.setMessage("Thinning");
   t0 = Clock::now();
-  std::vector<std::uint8_t> skeleton(m, m + g.voxelCount());
+  LargeBuffer<std::uint8_t> skeleton(static_cast<std::size_t>(g.voxelCount()));
+  std::memcpy(skeleton.data(), m, skeleton.size());
   result.thinningStats =
-      parallelThinning(skeleton, dimsOf(g), options.thinning, progress.sub(pMap, pThin));
+      parallelThinning(skeleton.data(), dimsOf(g), options.thinning, progress.sub(pMap, pThin));
   result.seconds.push_back({"thinning", secondsSince(t0)});
   progress.throwIfCanceled();
 
   progress.setMessage("Skeleton graph and path");
-  CenterlineResult rest = centerlineFromSkeleton(m, radius.data(), skeleton.data(), g, startMm,
-                                                 endMm, options, progress.sub(pThin, 1.0));
+  CenterlineResult rest = centerlineFromSkeleton(m, radius, skeleton.data(), g, startMm, endMm,
+                                                 options, progress.sub(pThin, 1.0));
   result.path = std::move(rest.path);
   result.skeleton = std::move(rest.skeleton);
+  moveGraphToGrid(result.skeleton, box.offset, mask.geometry());
   result.seconds.insert(result.seconds.end(), rest.seconds.begin(), rest.seconds.end());
   progress.setFraction(1.0);
   return result;
@@ -82,21 +199,25 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& options,
                               const Progress::Range& progress, ParallelThinningStats* stats) {
   progress.setMessage("Preparing the mask");
-  const Volume prepared = prepareCenterlineMask(mask, options.preparation, progress.sub(0.0, 0.05));
+  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation));
+  const Volume prepared =
+      prepareBox(std::move(box.mask), options.preparation, progress.sub(0.01, 0.05));
   const ImageGeometry& g = prepared.geometry();
   const std::uint8_t* m = prepared.dataAs<std::uint8_t>();
   progress.setMessage("Distance map");
-  const std::vector<float> radius = lumenRadiusMm(m, g, progress.sub(0.05, 0.15));
+  const LumenRadius radius = LumenRadius::onDemand(m, g);
   progress.setMessage("Thinning");
-  std::vector<std::uint8_t> skeleton(m, m + g.voxelCount());
+  LargeBuffer<std::uint8_t> skeleton(static_cast<std::size_t>(g.voxelCount()));
+  std::memcpy(skeleton.data(), m, skeleton.size());
   const ParallelThinningStats s =
-      parallelThinning(skeleton, dimsOf(g), options.thinning, progress.sub(0.15, 0.95));
+      parallelThinning(skeleton.data(), dimsOf(g), options.thinning, progress.sub(0.15, 0.95));
   if (stats) *stats = s;
   progress.throwIfCanceled();
   progress.setMessage("Skeleton graph");
-  SkeletonGraph graph = buildSkeletonGraph(skeleton.data(), g, radius.data());
+  SkeletonGraph graph = buildSkeletonGraph(skeleton.data(), g, radius);
   if (options.pruneEnabled) pruneSkeleton(graph, options.prune);
   if (options.breakLoops) breakLoops(graph);
+  moveGraphToGrid(graph, box.offset, mask.geometry());
   progress.setFraction(1.0);
   return graph;
 }

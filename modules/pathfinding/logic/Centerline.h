@@ -114,7 +114,7 @@ std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& geometr
 /// at each point taken from `radiusMm` as the smallest radius(v) + |p - v| over the 8 voxel
 /// centres v around it (no flattening of the map's ridge on the axis, as trilinear would do).
 CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint8_t* mask,
-                                 const float* radiusMm, const ImageGeometry& geometry,
+                                 const LumenRadius& radiusMm, const ImageGeometry& geometry,
                                  double stepMm, double window = 1.0);
 
 /// Route through a skeleton graph: start and end are snapped to object voxels (snapToObject),
@@ -130,7 +130,7 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
 /// (options.breakLoops), skeletonRoute, smoothAndResample. `mask` is the prepared 0/1 mask,
 /// `radiusMm` its lumenRadiusMm, `skeleton` the 0/1 skeleton grid, all of `geometry`'s size.
 /// Fills path, skeleton and the seconds of "graph", "prune" and "path".
-CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const float* radiusMm,
+CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRadius& radiusMm,
                                         const std::uint8_t* skeleton, const ImageGeometry& geometry,
                                         const Vec3& startMm, const Vec3& endMm,
                                         const CenterlineOptions& options = {},

@@ -41,7 +41,7 @@ std::string formatMm(const Vec3& p) {
 /// centre (triangle inequality) and the smallest is tight where the wall lies beyond one of them;
 /// unlike trilinear interpolation it does not flatten the ridge of the map on the axis of a tube.
 /// Outside the grid the nearest voxels are used.
-double radiusAtPoint(const float* radiusMm, const ImageGeometry& g, const Vec3& pointMm) {
+double radiusAtPoint(const LumenRadius& radiusMm, const ImageGeometry& g, const Vec3& pointMm) {
   const auto& d = g.dimensions;
   const Vec3 ci = g.worldToIndex(pointMm);
   std::int64_t i0[3];
@@ -52,7 +52,7 @@ double radiusAtPoint(const float* radiusMm, const ImageGeometry& g, const Vec3& 
   for (int c = 0; c < 8; ++c) {
     std::int64_t idx[3];
     for (int a = 0; a < 3; ++a) idx[a] = std::min(i0[a] + ((c >> a) & 1), d[a] - 1);
-    const double r = radiusMm[idx[0] + d[0] * (idx[1] + d[1] * idx[2])];
+    const double r = radiusMm(idx[0] + d[0] * (idx[1] + d[1] * idx[2]));
     const Vec3 v = g.indexToWorld({double(idx[0]), double(idx[1]), double(idx[2])});
     best = std::min(best, r + distance(pointMm, v));
   }
@@ -242,7 +242,7 @@ std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& g, cons
 }
 
 CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint8_t* mask,
-                                 const float* radiusMm, const ImageGeometry& g, double stepMm,
+                                 const LumenRadius& radiusMm, const ImageGeometry& g, double stepMm,
                                  double window) {
   if (!(stepMm > 0)) throw Error("the path step must be positive");
   CenterlinePath path;
@@ -458,7 +458,7 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
   return route;
 }
 
-CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const float* radiusMm,
+CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRadius& radiusMm,
                                         const std::uint8_t* skeleton, const ImageGeometry& geometry,
                                         const Vec3& startMm, const Vec3& endMm,
                                         const CenterlineOptions& options,

@@ -193,9 +193,17 @@ class Thinner {
 ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Dims3& dims,
                                        const ParallelThinningOptions& options,
                                        const Progress::Range& progress) {
-  const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
-  if (nx <= 0 || ny <= 0 || nz <= 0 || static_cast<std::int64_t>(grid.size()) != nx * ny * nz)
+  if (dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0 ||
+      static_cast<std::int64_t>(grid.size()) != dims[0] * dims[1] * dims[2])
     throw Error("parallelThinning: the grid size does not match its dimensions");
+  return parallelThinning(grid.data(), dims, options, progress);
+}
+
+ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
+                                       const ParallelThinningOptions& options,
+                                       const Progress::Range& progress) {
+  const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+  if (nx <= 0 || ny <= 0 || nz <= 0) throw Error("parallelThinning: empty grid");
   ParallelThinningStats stats;
   // Bounding box of the object (rows scanned a 64-bit word at a time: most of a CT-sized mask
   // is empty), then a copy of the box padded with one background voxel.
@@ -214,7 +222,7 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
   for (std::int64_t k = 0; k < nz; ++k) {
     if ((k & 15) == 0) progress.throwIfCanceled();
     for (std::int64_t j = 0; j < ny; ++j) {
-      const std::uint8_t* row = grid.data() + nx * (j + ny * k);
+      const std::uint8_t* row = grid + nx * (j + ny * k);
       const std::int64_t first = firstNonZero(row, nx);
       if (first < 0) continue;
       std::int64_t last = nx - 1;
@@ -242,7 +250,7 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
   std::vector<std::int64_t> objectList;
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
-      const std::uint8_t* src = grid.data() + lo[0] + nx * (j + ny * k);
+      const std::uint8_t* src = grid + lo[0] + nx * (j + ny * k);
       if (firstNonZero(src, boxX) < 0) continue;
       const std::int64_t base = padIndex(lo[0], j, k);
       std::uint8_t* dst = pad.data() + base;
@@ -387,7 +395,7 @@ ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Di
   // Copy back (outside the box the grid is background already).
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
-      std::uint8_t* dst = grid.data() + lo[0] + nx * (j + ny * k);
+      std::uint8_t* dst = grid + lo[0] + nx * (j + ny * k);
       if (firstNonZero(dst, boxX) < 0) continue;  // no object in this row to begin with
       const std::uint8_t* src = pad.data() + padIndex(lo[0], j, k);
       for (std::int64_t i = 0; i < boxX; ++i) dst[i] = src[i] & kObject;
@@ -403,11 +411,11 @@ Volume parallelThinning(const Volume& mask, const ParallelThinningOptions& optio
   const auto& g = mask.geometry();
   const Dims3 dims{g.dimensions[0], g.dimensions[1], g.dimensions[2]};
   const std::uint8_t* src = mask.dataAs<std::uint8_t>();
-  std::vector<std::uint8_t> grid(src, src + g.voxelCount());
+  Volume out(g, ScalarType::UInt8);
+  std::uint8_t* grid = out.dataAs<std::uint8_t>();
+  std::memcpy(grid, src, static_cast<std::size_t>(g.voxelCount()));
   const ParallelThinningStats s = parallelThinning(grid, dims, options, progress);
   if (stats) *stats = s;
-  Volume out(g, ScalarType::UInt8);
-  std::memcpy(out.dataAs<std::uint8_t>(), grid.data(), grid.size());
   out.metadata() = mask.metadata();
   out.metadata().seriesDescription =
       std::string("skeleton (") + thinningVariantName(options.variant) + " thinning)";

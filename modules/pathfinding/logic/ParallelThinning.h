@@ -50,6 +50,10 @@ struct ParallelThinningStats {
 
 /// Thins a byte grid in place (nonzero = object; result 0/1). Outside the grid is background.
 /// Progress and cancel (viren::Canceled) between sub-iterations.
+ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
+                                       const ParallelThinningOptions& options = {},
+                                       const Progress::Range& progress = nullProgress().range());
+/// The same on a vector (its size must be the product of the dimensions).
 ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Dims3& dims,
                                        const ParallelThinningOptions& options = {},
                                        const Progress::Range& progress = nullProgress().range());

@@ -4,6 +4,7 @@
 #include "logic/SkeletonGraph.h"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -241,13 +242,44 @@ std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skelet
 }
 
 SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeometry& geometry,
-                                 const float* radiusMm) {
+                                 const LumenRadius& radiusMm) {
   const Dims3 d{geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]};
-  const std::vector<SkeletonVoxelKind> kind = classifySkeletonVoxels(skeleton, d);
+  // The skeleton voxels in index order (a CT-sized grid holds a few thousand: rows are skipped
+  // eight bytes at a time), and their kinds.
+  std::vector<std::int64_t> voxelsInOrder;
+  {
+    const std::int64_t total = voxelCountOf(d);
+    std::int64_t v = 0;
+    while (v < total) {
+      if (v + 8 <= total) {
+        std::uint64_t w;
+        std::memcpy(&w, skeleton + v, 8);
+        if (!w) {
+          v += 8;
+          continue;
+        }
+      }
+      if (skeleton[v]) voxelsInOrder.push_back(v);
+      ++v;
+    }
+  }
+  std::unordered_map<std::int64_t, SkeletonVoxelKind> kind;
+  kind.reserve(voxelsInOrder.size() * 2);
+  for (std::int64_t v : voxelsInOrder) {
+    int count = 0;
+    forEachNeighbour26(v, d, [&](std::int64_t u) { count += skeleton[u] != 0; });
+    kind[v] = count == 0   ? SkeletonVoxelKind::Isolated
+              : count == 1 ? SkeletonVoxelKind::End
+              : count == 2 ? SkeletonVoxelKind::Branch
+                           : SkeletonVoxelKind::Junction;
+  }
   SkeletonGraph g;
   g.geometry = geometry;
-  auto radiusAt = [&](std::int64_t v) { return radiusMm ? static_cast<double>(radiusMm[v]) : 0.0; };
-  auto kindAt = [&](std::int64_t v) { return kind[static_cast<std::size_t>(v)]; };
+  auto radiusAt = [&](std::int64_t v) { return static_cast<double>(radiusMm(v)); };
+  auto kindAt = [&](std::int64_t v) {
+    const auto it = kind.find(v);
+    return it == kind.end() ? SkeletonVoxelKind::None : it->second;
+  };
 
   // Nodes: end and isolated voxels, and 26-connected clusters of junction voxels.
   std::unordered_map<std::int64_t, int> nodeOf;
@@ -266,8 +298,7 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
       node.positionMm[a] = sum[a] / static_cast<double>(node.voxels.size());
     g.nodes.push_back(std::move(node));
   };
-  const std::int64_t n = voxelCountOf(d);
-  for (std::int64_t v = 0; v < n; ++v) {
+  for (std::int64_t v : voxelsInOrder) {
     const SkeletonVoxelKind k = kindAt(v);
     if (k == SkeletonVoxelKind::End) {
       addNode(SkeletonNode::Kind::End, {v});
@@ -354,7 +385,7 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
       });
   }
   // Closed loops without junction: every voxel has two neighbours. One voxel becomes the node.
-  for (std::int64_t v = 0; v < n; ++v) {
+  for (std::int64_t v : voxelsInOrder) {
     if (kindAt(v) != SkeletonVoxelKind::Branch || visited.count(v) || isNodeVoxel(v)) continue;
     addNode(SkeletonNode::Kind::Loop, {v});
     const int loopNode = static_cast<int>(g.nodes.size()) - 1;

@@ -12,6 +12,7 @@
 
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/Progress.h"
+#include "logic/LumenRadius.h"
 #include "logic/Neighbourhood.h"
 
 namespace viren::path {
@@ -57,16 +58,16 @@ struct SkeletonGraph {
 };
 
 /// Lumen radius map: for every voxel the Euclidean distance in mm from its centre to the nearest
-/// background voxel centre of `mask` (outside the grid counts as background), minus nothing.
+/// background voxel centre of `mask` (outside the grid counts as background).
 std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
                                  const Progress::Range& progress = nullProgress().range());
 
-/// Builds the graph of a 0/1 skeleton grid (dimensions from geometry). `radiusMm` is
-/// lumenRadiusMm of the mask (one float per voxel) or null (radii 0). Junction clusters left with
+/// Builds the graph of a 0/1 skeleton grid (dimensions from geometry). `radiusMm` is the mask's
+/// lumen radius (LumenRadius.h: lumenRadiusMm's dense map, the on-demand field, or null = 0). Junction clusters left with
 /// two branches (a clump on a curve) are merged away, so every node of the result has degree 0
 /// (isolated), 1 (end) or >= 3 (junction), except the node of a closed loop without junction.
 SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeometry& geometry,
-                                 const float* radiusMm);
+                                 const LumenRadius& radiusMm);
 
 /// Per-voxel classification of a skeleton grid.
 std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skeleton, const Dims3& dims);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "viren/core/Error.h"
+#include "viren/core/LargeBuffer.h"
 
 namespace viren::seg {
 
@@ -475,7 +476,7 @@ Volume fillHoles(const Volume& mask, int backgroundConnectivity, const Progress:
   checkConnectivity(backgroundConnectivity);
   const Dims3& d = mask.geometry().dimensions;
   const std::int64_t nx = d[0], ny = d[1], nz = d[2];
-  std::vector<std::uint8_t> state(static_cast<std::size_t>(voxelCount(d)));
+  LargeBuffer<std::uint8_t> state(static_cast<std::size_t>(voxelCount(d)));
   const std::uint8_t* m = mask.dataAs<std::uint8_t>();
   std::int64_t background = 0;
   for (std::size_t i = 0; i < state.size(); ++i) {

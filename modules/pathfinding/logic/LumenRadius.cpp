@@ -1,0 +1,119 @@
+#include "logic/LumenRadius.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace viren::path {
+
+struct LumenRadius::Sparse {
+  const std::uint8_t* mask = nullptr;
+  std::array<std::int64_t, 3> dims{};
+  Vec3 spacing{1, 1, 1};
+  double minSpacing = 1;
+  static constexpr int kCell = 8;  ///< bucket edge in voxels
+  std::array<std::int64_t, 3> cells{};
+  /// Boundary background voxels (index coordinates, -1..n), grouped by bucket.
+  std::vector<std::array<std::int32_t, 3>> points;
+  std::vector<std::int64_t> cellStart;  ///< points of bucket c: [cellStart[c], cellStart[c+1])
+  mutable std::unordered_map<std::int64_t, float> cache;
+
+  std::int64_t cellOf(std::int64_t i, int a) const {
+    return std::clamp<std::int64_t>((i + 1) / kCell, 0, cells[static_cast<std::size_t>(a)] - 1);
+  }
+
+  float query(std::int64_t v) const {
+    const std::int64_t nx = dims[0], ny = dims[1];
+    const std::int64_t p[3] = {v % nx, (v / nx) % ny, v / (nx * ny)};
+    const std::int64_t c[3] = {cellOf(p[0], 0), cellOf(p[1], 1), cellOf(p[2], 2)};
+    double best2 = std::numeric_limits<double>::infinity();
+    for (std::int64_t ring = 0;; ++ring) {
+      // Every voxel of a bucket `ring` buckets away is at least (ring - 1) * kCell + 1 voxels
+      // away along some axis.
+      if (ring >= 1) {
+        const double bound = static_cast<double>((ring - 1) * kCell + 1) * minSpacing;
+        if (bound * bound >= best2) break;
+      }
+      bool any = false;
+      for (std::int64_t z = c[2] - ring; z <= c[2] + ring; ++z) {
+        if (z < 0 || z >= cells[2]) continue;
+        for (std::int64_t y = c[1] - ring; y <= c[1] + ring; ++y) {
+          if (y < 0 || y >= cells[1]) continue;
+          const bool yzShell = std::abs(z - c[2]) == ring || std::abs(y - c[1]) == ring;
+          for (std::int64_t x = c[0] - ring; x <= c[0] + ring; ++x) {
+            if (x < 0 || x >= cells[0]) continue;
+            if (!yzShell && std::abs(x - c[0]) != ring) continue;
+            any = true;
+            const std::int64_t cell = x + cells[0] * (y + cells[1] * z);
+            for (std::int64_t q = cellStart[static_cast<std::size_t>(cell)];
+                 q < cellStart[static_cast<std::size_t>(cell) + 1]; ++q) {
+              const auto& b = points[static_cast<std::size_t>(q)];
+              const double dx = (b[0] - p[0]) * spacing[0], dy = (b[1] - p[1]) * spacing[1],
+                           dz = (b[2] - p[2]) * spacing[2];
+              best2 = std::min(best2, dx * dx + dy * dy + dz * dz);
+            }
+          }
+        }
+      }
+      if (!any) break;  // the rings left the bucket grid
+    }
+    return static_cast<float>(std::sqrt(best2));
+  }
+};
+
+LumenRadius LumenRadius::onDemand(const std::uint8_t* mask, const ImageGeometry& geometry) {
+  auto s = std::make_shared<Sparse>();
+  s->mask = mask;
+  s->dims = {geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]};
+  s->spacing = geometry.spacing;
+  s->minSpacing = std::min({geometry.spacing[0], geometry.spacing[1], geometry.spacing[2]});
+  const std::int64_t nx = s->dims[0], ny = s->dims[1], nz = s->dims[2];
+  // Boundary background voxels: 6-neighbours of object voxels that are background or outside.
+  std::vector<std::array<std::int32_t, 3>> found;
+  const std::int64_t off[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (std::int64_t k = 0; k < nz; ++k)
+    for (std::int64_t j = 0; j < ny; ++j) {
+      const std::uint8_t* row = mask + nx * (j + ny * k);
+      for (std::int64_t i = 0; i < nx; ++i) {
+        if (!row[i]) continue;
+        for (const auto& o : off) {
+          const std::int64_t x = i + o[0], y = j + o[1], z = k + o[2];
+          const bool outside = x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz;
+          if (outside || !mask[x + nx * (y + ny * z)])
+            found.push_back({static_cast<std::int32_t>(x), static_cast<std::int32_t>(y),
+                             static_cast<std::int32_t>(z)});
+        }
+      }
+    }
+  for (int a = 0; a < 3; ++a)
+    s->cells[static_cast<std::size_t>(a)] = (s->dims[static_cast<std::size_t>(a)] + 2) / Sparse::kCell + 1;
+  auto cellIndex = [&](const std::array<std::int32_t, 3>& b) {
+    return s->cellOf(b[0], 0) + s->cells[0] * (s->cellOf(b[1], 1) + s->cells[1] * s->cellOf(b[2], 2));
+  };
+  std::sort(found.begin(), found.end());
+  found.erase(std::unique(found.begin(), found.end()), found.end());
+  const std::int64_t cellCount = s->cells[0] * s->cells[1] * s->cells[2];
+  s->cellStart.assign(static_cast<std::size_t>(cellCount) + 1, 0);
+  for (const auto& b : found) ++s->cellStart[static_cast<std::size_t>(cellIndex(b)) + 1];
+  for (std::int64_t c = 0; c < cellCount; ++c)
+    s->cellStart[static_cast<std::size_t>(c) + 1] += s->cellStart[static_cast<std::size_t>(c)];
+  s->points.resize(found.size());
+  std::vector<std::int64_t> fill(s->cellStart.begin(), s->cellStart.end() - 1);
+  for (const auto& b : found) s->points[static_cast<std::size_t>(fill[static_cast<std::size_t>(cellIndex(b))]++)] = b;
+  LumenRadius r;
+  r.sparse_ = std::move(s);
+  return r;
+}
+
+float LumenRadius::operator()(std::int64_t v) const {
+  if (dense_) return dense_[v];
+  if (!sparse_ || !sparse_->mask[v]) return 0.0f;
+  auto it = sparse_->cache.find(v);
+  if (it != sparse_->cache.end()) return it->second;
+  const float r = sparse_->query(v);
+  sparse_->cache.emplace(v, r);
+  return r;
+}
+
+}  // namespace viren::path
