@@ -215,8 +215,9 @@ SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& optio
   progress.throwIfCanceled();
   progress.setMessage("Skeleton graph");
   SkeletonGraph graph = buildSkeletonGraph(skeleton.data(), g, radius);
-  if (options.pruneEnabled) pruneSkeleton(graph, options.prune);
+  // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(graph);
+  if (options.pruneEnabled) pruneSkeleton(graph, options.prune);
   moveGraphToGrid(graph, box.offset, mask.geometry());
   progress.setFraction(1.0);
   return graph;

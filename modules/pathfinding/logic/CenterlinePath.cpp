@@ -477,8 +477,9 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
   progress.throwIfCanceled();
 
   t0 = Clock::now();
-  if (options.pruneEnabled) pruneSkeleton(result.skeleton, options.prune);
+  // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(result.skeleton);
+  if (options.pruneEnabled) pruneSkeleton(result.skeleton, options.prune);
   result.seconds.push_back({"prune", secondsSince(t0)});
   progress.setFraction(0.3);
   progress.throwIfCanceled();
