@@ -122,6 +122,17 @@ void moveGraphToGrid(SkeletonGraph& graph, const std::array<std::int64_t, 3>& of
   graph.geometry = full;
 }
 
+/// The on-demand lumen radius of the box with the walls limited to the original grid.
+LumenRadius radiusField(const std::uint8_t* m, const ImageGeometry& box,
+                        const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
+  std::array<std::int64_t, 3> lo{}, hi{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    lo[a] = -offset[a];
+    hi[a] = full.dimensions[a] - 1 - offset[a];
+  }
+  return LumenRadius::onDemand(m, box, lo, hi);
+}
+
 /// Margin of the box: one background voxel, plus the reach of the handle-closing dilation.
 std::int64_t cropMargin(const ImageGeometry& g, const MaskPreparation& p) {
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
@@ -161,7 +172,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   // method only along the skeleton and the path (exact, on demand).
   const std::vector<float> dense =
       distance ? lumenRadiusMm(m, g, progress.sub(pPrepare, pMap)) : std::vector<float>{};
-  const LumenRadius radius = distance ? LumenRadius(dense.data()) : LumenRadius::onDemand(m, g);
+  const LumenRadius radius = distance ? LumenRadius(dense.data()) : radiusField(m, g, box.offset, mask.geometry());
   result.seconds.push_back({"distance_map", secondsSince(t0)});
   progress.throwIfCanceled();
 
@@ -205,7 +216,7 @@ SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& optio
   const ImageGeometry& g = prepared.geometry();
   const std::uint8_t* m = prepared.dataAs<std::uint8_t>();
   progress.setMessage("Distance map");
-  const LumenRadius radius = LumenRadius::onDemand(m, g);
+  const LumenRadius radius = radiusField(m, g, box.offset, mask.geometry());
   progress.setMessage("Thinning");
   LargeBuffer<std::uint8_t> skeleton(static_cast<std::size_t>(g.voxelCount()));
   std::memcpy(skeleton.data(), m, skeleton.size());

@@ -17,6 +17,7 @@ struct LumenRadius::Sparse {
   /// Boundary background voxels (index coordinates, -1..n), grouped by bucket.
   std::vector<std::array<std::int32_t, 3>> points;
   std::vector<std::int64_t> cellStart;  ///< points of bucket c: [cellStart[c], cellStart[c+1])
+  std::array<std::int64_t, 3> wallLo{}, wallHi{};
   mutable std::unordered_map<std::int64_t, float> cache;
 
   std::int64_t cellOf(std::int64_t i, int a) const {
@@ -58,12 +59,30 @@ struct LumenRadius::Sparse {
       }
       if (!any) break;  // the rings left the bucket grid
     }
+    if (std::isinf(best2)) {  // no wall at all: the distance to the edge of the wall region
+      best2 = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < 3; ++a) {
+        const double e = static_cast<double>(std::min(p[a] - wallLo[static_cast<std::size_t>(a)] + 1,
+                                                      wallHi[static_cast<std::size_t>(a)] - p[a] + 1)) *
+                         spacing[static_cast<std::size_t>(a)];
+        best2 = std::min(best2, e * e);
+      }
+    }
     return static_cast<float>(std::sqrt(best2));
   }
 };
 
 LumenRadius LumenRadius::onDemand(const std::uint8_t* mask, const ImageGeometry& geometry) {
+  return onDemand(mask, geometry, {-1, -1, -1},
+                  {geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]});
+}
+
+LumenRadius LumenRadius::onDemand(const std::uint8_t* mask, const ImageGeometry& geometry,
+                                  const std::array<std::int64_t, 3>& wallLo,
+                                  const std::array<std::int64_t, 3>& wallHi) {
   auto s = std::make_shared<Sparse>();
+  s->wallLo = wallLo;
+  s->wallHi = wallHi;
   s->mask = mask;
   s->dims = {geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]};
   s->spacing = geometry.spacing;
@@ -79,6 +98,9 @@ LumenRadius LumenRadius::onDemand(const std::uint8_t* mask, const ImageGeometry&
         if (!row[i]) continue;
         for (const auto& o : off) {
           const std::int64_t x = i + o[0], y = j + o[1], z = k + o[2];
+          if (x < wallLo[0] || y < wallLo[1] || z < wallLo[2] || x > wallHi[0] || y > wallHi[1] ||
+              z > wallHi[2])
+            continue;  // not a wall
           const bool outside = x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz;
           if (outside || !mask[x + nx * (y + ny * z)])
             found.push_back({static_cast<std::int32_t>(x), static_cast<std::int32_t>(y),

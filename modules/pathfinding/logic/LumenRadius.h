@@ -10,6 +10,7 @@
 /// The thinning method needs radii only along the skeleton and the path, a few thousand queries,
 /// so it does not pay for a full EDT of a CT-sized grid (3.4 s of a 5.4 s centerline before).
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <unordered_map>
@@ -29,6 +30,16 @@ class LumenRadius {
   /// On-demand exact field of a byte mask (nonzero = object) on `geometry`'s grid. The mask must
   /// outlive the field. Queries are cached; not thread-safe.
   static LumenRadius onDemand(const std::uint8_t* mask, const ImageGeometry& geometry);
+  /// The same where only background voxels with index in [wallLo, wallHi] (inclusive, this grid's
+  /// index space; may reach outside the grid) are walls. The centerline pipeline passes the
+  /// original grid of a cropped and padded mask: where an organ leaves the scanned volume (the
+  /// trachea at the top slice, a tube cut by the field of view) the volume's edge is not a wall, so
+  /// the radius there is the organ's and the fork that the cut face leaves in the skeleton is
+  /// pruned like any other spur. A voxel without any wall in reach gets its distance to the edge
+  /// of [wallLo, wallHi].
+  static LumenRadius onDemand(const std::uint8_t* mask, const ImageGeometry& geometry,
+                              const std::array<std::int64_t, 3>& wallLo,
+                              const std::array<std::int64_t, 3>& wallHi);
 
   /// Radius in mm at voxel `v` (linear index); 0 for a background voxel.
   float operator()(std::int64_t v) const;

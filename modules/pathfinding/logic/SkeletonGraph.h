@@ -74,9 +74,12 @@ std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skelet
 
 struct PruneOptions {
   /// A terminal branch shorter than factor x the lumen radius at its junction ...
-  double factor = 2.0;
-  /// ... and shorter than this many mm is removed, repeatedly until none is left.
-  double minLengthMm = 5.0;
+  /// (3: a bump on a noisy wall or a thin tube on anisotropic voxels leaves spurs up to about
+  /// three radii long; measured on the phantoms and the chest CT airway, see NOTES.md)
+  double factor = 3.0;
+  /// ... and shorter than this many mm is removed, repeatedly until none is left (the cap keeps
+  /// real short branches of wide organs).
+  double minLengthMm = 20.0;
 };
 /// Prunes in place (marks branches removed, merges degree-2 nodes). Returns branches removed.
 /// Only terminal branches whose other node has degree >= 3 are candidates, shortest first, so the
