@@ -52,3 +52,23 @@ TEST(LumenRadius, DenseViewAndZeroField) {
   const LumenRadius zero(nullptr);
   EXPECT_EQ(zero(1), 0.0f);
 }
+
+// A tube leaving the scanned volume: with the walls limited to the grid, the radius at its cut
+// end is the tube's, not the distance to the volume's edge.
+TEST(LumenRadius, VolumeEdgeIsNotAWallWhenWallsAreLimitedToTheGrid) {
+  ImageGeometry g;
+  g.dimensions = {21, 21, 30};
+  g.spacing = {0.8, 0.8, 1.5};
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(g.voxelCount()), 0);
+  for (int k = 0; k < 30; ++k)
+    for (int j = 0; j < 21; ++j)
+      for (int i = 0; i < 21; ++i)
+        if (std::hypot((i - 10) * 0.8, (j - 10) * 0.8) <= 6.0) mask[i + 21 * (j + 21 * k)] = 1;
+  const std::int64_t endCentre = 10 + 21 * 10;  // k = 0, on the axis
+  const LumenRadius walled = LumenRadius::onDemand(mask.data(), g);
+  const LumenRadius open = LumenRadius::onDemand(mask.data(), g, {0, 0, 0}, {20, 20, 29});
+  EXPECT_NEAR(walled(endCentre), 1.5, 1e-5);  // the virtual voxel below the grid
+  EXPECT_GT(open(endCentre), 6.0);            // the tube wall (first background voxel at 6.4 mm)
+  EXPECT_LT(open(endCentre), 7.3);
+  EXPECT_NEAR(open(endCentre + 21 * 21 * 15), walled(endCentre + 21 * 21 * 15), 1e-5);
+}
