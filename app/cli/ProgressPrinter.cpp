@@ -14,8 +14,13 @@ ProgressPrinter::ProgressPrinter(Progress& p) : progress_(p) {
     int lastStep = -1;
     std::string lastMessage;
     bool printed = false;
-    while (!stop_.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    while (true) {
+      {
+        // Wakes at once when the command ends (a plain sleep kept every command alive for up
+        // to 200 ms after its work was done).
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (wake_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_; })) break;
+      }
       const double f = progress_.fraction();
       const std::string m = progress_.message();
       const int step = static_cast<int>(f * 10);
@@ -34,7 +39,11 @@ ProgressPrinter::ProgressPrinter(Progress& p) : progress_(p) {
 }
 
 ProgressPrinter::~ProgressPrinter() {
-  stop_.store(true);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
   thread_.join();
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-#include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include "viren/core/Progress.h"
@@ -15,7 +16,9 @@ class ProgressPrinter {
 
  private:
   Progress& progress_;
-  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
   std::thread thread_;
 };
 
