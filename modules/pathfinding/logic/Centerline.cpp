@@ -93,9 +93,34 @@ Cropped cropToObject(const Volume& mask, std::int64_t margin) {
   return out;
 }
 
+/// seg::fillHoles done in the box's own buffer (no second and third grid): background 6-connected
+/// to the box's faces is outside; the rest of the background (cavities) becomes object.
+void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
+  const auto& d = box.geometry().dimensions;
+  const std::int64_t nx = d[0], ny = d[1], nz = d[2], n = nx * ny * nz;
+  std::uint8_t* v = box.dataAs<std::uint8_t>();
+  std::int64_t background = 0;
+  for (std::int64_t i = 0; i < n; ++i) {  // object -> 0, background -> 2
+    v[i] = v[i] ? 0 : 2;
+    background += v[i] != 0;
+  }
+  std::vector<std::int64_t> seeds;
+  for (std::int64_t k = 0; k < nz; ++k)
+    for (std::int64_t j = 0; j < ny; ++j) {
+      const bool faceRow = k == 0 || k == nz - 1 || j == 0 || j == ny - 1;
+      for (std::int64_t i = 0; i < nx; i += (faceRow || i == nx - 1) ? 1 : nx - 1) {
+        const std::int64_t idx = i + nx * (j + ny * k);
+        if (v[idx] == 2) seeds.push_back(idx);
+      }
+    }
+  seg::floodFill(v, {nx, ny, nz}, seeds, 2, 1, 6, progress.sub(0.0, 0.9), background);
+  for (std::int64_t i = 0; i < n; ++i) v[i] = v[i] != 1;  // outside (1) -> 0, the rest -> 1
+  progress.setFraction(1.0);
+}
+
 /// Cavity filling and handle closing on the (already 0/1) box.
 Volume prepareBox(Volume box, const MaskPreparation& p, const Progress::Range& progress) {
-  if (p.fillCavities) box = seg::fillHoles(box, 6, progress.sub(0.0, 0.4));
+  if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.0, 0.4));
   if (p.closeHandlesMm > 0) box = seg::close(box, p.closeHandlesMm, progress.sub(0.4, 1.0));
   progress.setFraction(1.0);
   return box;
