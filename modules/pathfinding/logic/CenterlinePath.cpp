@@ -292,6 +292,35 @@ CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint
     }
   }
   path.pointsMm = resamplePolyline(smooth, stepMm);
+  // A resampled point lies on the straight segment between two smoothed samples, which can cut a
+  // corner of the wall where neighbouring samples were pulled back by different amounts (and the
+  // raw route itself can, next to the centroid of a curved junction cluster): move such a point
+  // towards the nearest raw sample inside the object until it is inside.
+  std::vector<char> fineInside;
+  for (Vec3& p : path.pointsMm) {
+    if (insideObject(mask, g, p)) continue;
+    if (fineInside.empty()) {
+      fineInside.resize(n);
+      for (std::size_t i = 0; i < n; ++i) fineInside[i] = insideObject(mask, g, fine[i]);
+    }
+    std::size_t nearest = n;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = distance(p, fine[i]);
+      if (fineInside[i] && d < best) best = d, nearest = i;
+    }
+    if (nearest == n) continue;  // no raw sample inside (cannot happen for a skeleton route)
+    const Vec3 raw = fine[nearest];
+    Vec3 moved = raw;
+    for (double t : {0.25, 0.5, 0.75}) {  // keep as much of the smoothing as stays inside
+      const Vec3 x{p[0] + t * (raw[0] - p[0]), p[1] + t * (raw[1] - p[1]), p[2] + t * (raw[2] - p[2])};
+      if (insideObject(mask, g, x)) {
+        moved = x;
+        break;
+      }
+    }
+    p = moved;
+  }
   path.radiusMm.reserve(path.pointsMm.size());
   for (const Vec3& p : path.pointsMm) path.radiusMm.push_back(radiusAt(p));
   for (std::size_t i = 1; i < path.pointsMm.size(); ++i)
