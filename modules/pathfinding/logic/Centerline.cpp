@@ -254,6 +254,7 @@ SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& optio
   // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(graph);
   if (options.pruneEnabled) pruneSkeleton(graph, options.prune);
+  orientFromRoot(graph, widestEndPosition(graph));
   moveGraphToGrid(graph, box.offset, mask.geometry());
   progress.setFraction(1.0);
   return graph;

@@ -78,7 +78,21 @@ std::string centerlineToJson(const CenterlineResult& result) {
   out += ",\n  \"skeleton\": {\n    \"voxels\": " + std::to_string(g.voxelCount());
   out += ",\n    \"end_points\": " + std::to_string(g.endPointCount());
   out += ",\n    \"junctions\": " + std::to_string(g.junctionCount());
+  if (g.rootNode >= 0) {
+    const Vec3& root = g.nodes[static_cast<std::size_t>(g.rootNode)].positionMm;
+    out += ",\n    \"root_mm\": [";
+    for (int a = 0; a < 3; ++a) {
+      if (a) out += ", ";
+      appendMm(out, root[a]);
+    }
+    out += ']';
+  }
   out += ",\n    \"branches\": [";
+  // Output index of each live branch (the parent refers to it).
+  std::vector<int> outIndex(g.branches.size(), -1);
+  int live = 0;
+  for (std::size_t i = 0; i < g.branches.size(); ++i)
+    if (!g.branches[i].removed) outIndex[i] = live++;
   bool first = true;
   for (const SkeletonBranch& b : g.branches) {
     if (b.removed) continue;
@@ -87,6 +101,9 @@ std::string centerlineToJson(const CenterlineResult& result) {
     appendPoints(out, b.pointsMm);
     out += ", \"length_mm\": ";
     appendMm(out, b.lengthMm);
+    const int parent = b.parent >= 0 ? outIndex[static_cast<std::size_t>(b.parent)] : -1;
+    out += ", \"parent\": " + std::to_string(parent);
+    out += ", \"generation\": " + std::to_string(b.generation);
     out += '}';
   }
   out += first ? "]\n  },\n  \"seconds\": {" : "\n    ]\n  },\n  \"seconds\": {";

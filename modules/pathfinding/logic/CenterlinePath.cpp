@@ -509,6 +509,7 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
   // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(result.skeleton);
   if (options.pruneEnabled) pruneSkeleton(result.skeleton, options.prune);
+  orientFromRoot(result.skeleton, startMm);  // the start is the root (e.g. the trachea)
   result.seconds.push_back({"prune", secondsSince(t0)});
   progress.setFraction(0.3);
   progress.throwIfCanceled();

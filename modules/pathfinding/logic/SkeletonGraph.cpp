@@ -551,4 +551,66 @@ std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph) {
   return grid;
 }
 
+void orientFromRoot(SkeletonGraph& graph, const Vec3& rootMm) {
+  graph.rootNode = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+    const SkeletonNode& n = graph.nodes[i];
+    if (n.removed) continue;
+    const double dx = n.positionMm[0] - rootMm[0], dy = n.positionMm[1] - rootMm[1],
+                 dz = n.positionMm[2] - rootMm[2];
+    const double d = dx * dx + dy * dy + dz * dz;
+    if (d < best) best = d, graph.rootNode = static_cast<int>(i);
+  }
+  for (SkeletonBranch& b : graph.branches) b.parent = -1, b.generation = 0;
+  if (graph.rootNode < 0) return;
+  std::vector<char> seen(graph.branches.size(), 0);
+  // Breadth first from the root: (node, branch it was reached through).
+  std::vector<std::pair<int, int>> queue{{graph.rootNode, -1}};
+  std::vector<char> nodeSeen(graph.nodes.size(), 0);
+  nodeSeen[static_cast<std::size_t>(graph.rootNode)] = 1;
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const auto [node, via] = queue[q];
+    for (int bi : graph.nodes[static_cast<std::size_t>(node)].branches) {
+      SkeletonBranch& b = graph.branches[static_cast<std::size_t>(bi)];
+      if (b.removed || seen[static_cast<std::size_t>(bi)]) continue;
+      seen[static_cast<std::size_t>(bi)] = 1;
+      if (b.nodeA != node) {  // make it run away from the root
+        std::swap(b.nodeA, b.nodeB);
+        std::reverse(b.pointsMm.begin(), b.pointsMm.end());
+        std::reverse(b.radiusMm.begin(), b.radiusMm.end());
+        std::reverse(b.voxels.begin(), b.voxels.end());
+        const int last = static_cast<int>(b.pointsMm.size()) - 1;
+        std::reverse(b.voxelPoints.begin(), b.voxelPoints.end());
+        for (int& vp : b.voxelPoints) vp = last - vp;
+      }
+      b.parent = via;
+      b.generation = via < 0 ? 0 : graph.branches[static_cast<std::size_t>(via)].generation + 1;
+      const int other = b.nodeB;
+      if (other >= 0 && !nodeSeen[static_cast<std::size_t>(other)]) {
+        nodeSeen[static_cast<std::size_t>(other)] = 1;
+        queue.push_back({other, bi});
+      }
+    }
+  }
+}
+
+Vec3 widestEndPosition(const SkeletonGraph& graph) {
+  const SkeletonNode* best = nullptr;
+  double bestRadius = -1;
+  for (const SkeletonNode& n : graph.nodes) {
+    if (n.removed || n.kind != SkeletonNode::Kind::End) continue;
+    for (int bi : n.branches) {
+      const SkeletonBranch& b = graph.branches[static_cast<std::size_t>(bi)];
+      if (b.removed || b.meanRadiusMm() <= bestRadius) continue;
+      bestRadius = b.meanRadiusMm();
+      best = &n;
+    }
+  }
+  if (best) return best->positionMm;
+  for (const SkeletonNode& n : graph.nodes)
+    if (!n.removed) return n.positionMm;
+  return {0, 0, 0};
+}
+
 }  // namespace viren::path

@@ -45,6 +45,11 @@ struct SkeletonBranch {
   /// When removed by merging two branches at a node of degree 2: the branch that now holds its
   /// points (otherwise -1).
   int mergedInto = -1;
+  /// Tree structure after orientFromRoot: the branch one step closer to the root (-1 for a branch
+  /// at the root or in a component without the root) and the generation (0 at the root, +1 per
+  /// junction passed, as bronchi are counted from the trachea).
+  int parent = -1;
+  int generation = 0;
   double meanRadiusMm() const;         ///< mean of radiusMm (0 when empty)
 };
 
@@ -52,6 +57,7 @@ struct SkeletonGraph {
   ImageGeometry geometry;
   std::vector<SkeletonNode> nodes;
   std::vector<SkeletonBranch> branches;
+  int rootNode = -1;                   ///< set by orientFromRoot
   std::int64_t voxelCount() const;     ///< skeleton voxels of the branches and nodes not removed
   int endPointCount() const;           ///< end nodes of the live graph
   int junctionCount() const;           ///< junction nodes of degree >= 3 in the live graph
@@ -98,6 +104,15 @@ int breakLoops(SkeletonGraph& graph);
 /// Merges every live node of degree 2 whose two branches differ (joins the branches, the node's
 /// voxels become chain voxels). Returns the nodes merged.
 int mergeDegreeTwoNodes(SkeletonGraph& graph);
+
+/// Makes the live graph a rooted tree (call after breakLoops): the root is the live node nearest
+/// to `rootMm`; every branch reachable from it is reversed where needed so that it runs away
+/// from the root (nodeA, pointsMm, radiusMm, voxels), and gets its parent branch and generation.
+void orientFromRoot(SkeletonGraph& graph, const Vec3& rootMm);
+/// The default root of a branching organ: the end node of the terminal branch with the largest
+/// mean lumen radius (the trachea's end of an airway tree; a spur's tip can sit in a wide lumen,
+/// its branch's mean radius is still small); the first live node when there is no end node.
+Vec3 widestEndPosition(const SkeletonGraph& graph);
 
 /// Writes the live graph's voxels (nodes and chains) into a 0/1 grid of the geometry's size.
 std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph);

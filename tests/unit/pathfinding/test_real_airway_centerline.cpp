@@ -54,6 +54,19 @@ TEST(RealAirwayCenterline, PrunedTreeAndPathFromTracheaIntoASmallBronchus) {
   EXPECT_GE(tree.junctionCount(), 5);
   // A tree: one component, so branches = nodes - 1 (no loop left).
   EXPECT_EQ(liveBranches, liveNodes - 1);
+  // Rooted at its widest end (the trachea at the top slice): generation 0 is the trachea and
+  // generation 1 the two main bronchi.
+  ASSERT_GE(tree.rootNode, 0);
+  const Vec3 root = tree.nodes[static_cast<std::size_t>(tree.rootNode)].positionMm;
+  std::cout << "[ airway ] root (" << root[0] << ", " << root[1] << ", " << root[2] << ") mm\n";
+  EXPECT_LT(dist(root, seed), 15.0);
+  int generation[3] = {0, 0, 0};
+  for (const auto& b : tree.branches)
+    if (!b.removed && b.generation < 3) ++generation[b.generation];
+  std::cout << "[ airway ] branches of generation 0, 1, 2: " << generation[0] << ", "
+            << generation[1] << ", " << generation[2] << "\n";
+  EXPECT_EQ(generation[0], 1);
+  EXPECT_EQ(generation[1], 2);
 
   // Target: the end node farthest from the trachea along the tree.
   int startNode = -1;

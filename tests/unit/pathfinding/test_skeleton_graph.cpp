@@ -201,6 +201,43 @@ TEST(SkeletonGraph, HandDrawnYHasThreeEndsOneJunctionThreeBranches) {
   EXPECT_EQ(rasterizeSkeleton(g), d.v);
 }
 
+// A two-generation tree rooted at the stem's end: stem generation 0, the arms 1 with the stem
+// as parent, a twig on one arm 2; every branch runs away from the root.
+TEST(SkeletonGraph, OrientFromRootGivesParentsAndGenerations) {
+  Drawing d({40, 30, 8});
+  d.line({10, 10, 4}, {30, 10, 4});  // stem, root end at x = 30
+  d.line({9, 11, 4}, {3, 17, 4});    // arm 1
+  d.line({9, 9, 4}, {3, 3, 4});      // arm 2 ...
+  d.line({6, 5, 4}, {6, 0, 4});      // ... with a twig at (6, 6)
+  SkeletonGraph g = d.graph();
+  ASSERT_EQ(g.junctionCount(), 2);
+  orientFromRoot(g, d.world(30, 10, 4));
+  ASSERT_GE(g.rootNode, 0);
+  EXPECT_NEAR(g.nodes[static_cast<std::size_t>(g.rootNode)].positionMm[0], d.world(30, 10, 4)[0], 1e-9);
+  int gen[3] = {0, 0, 0};
+  for (const auto& b : g.branches) {
+    if (b.removed) continue;
+    ASSERT_LE(b.generation, 2);
+    ++gen[b.generation];
+    EXPECT_EQ(b.nodeA == g.rootNode, b.parent < 0);
+    if (b.parent >= 0) {  // starts where its parent ends
+      const auto& p = g.branches[static_cast<std::size_t>(b.parent)];
+      EXPECT_EQ(p.nodeB, b.nodeA);
+      EXPECT_EQ(p.generation + 1, b.generation);
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(p.pointsMm.back()[a], b.pointsMm.front()[a], 1e-9);
+    }
+  }
+  EXPECT_EQ(gen[0], 1);
+  EXPECT_EQ(gen[1], 2);
+  EXPECT_EQ(gen[2], 2);  // the arm beyond the twig's junction and the twig
+  // The widest end is the default root; with equal radii it is one of the ends.
+  const Vec3 w = widestEndPosition(g);
+  bool isEnd = false;
+  for (const auto& n : g.nodes)
+    if (!n.removed && n.kind == SkeletonNode::Kind::End && n.positionMm == w) isEnd = true;
+  EXPECT_TRUE(isEnd);
+}
+
 TEST(SkeletonGraph, ClosedLoopWithoutJunctionHasOneNodeAndOneBranch) {
   Drawing d({20, 20, 6});
   d.line({5, 5, 3}, {14, 5, 3});
