@@ -93,6 +93,29 @@ Case foldedTube() {
   return c;
 }
 
+/// Y bifurcation: stem radius 3.5 mm, arms 3 mm; the analytic curve runs up the stem and into
+/// the left arm.
+Case yBifurcation() {
+  Case c(obliqueGeometry({64, 40, 40}));
+  const Vec3 base = c.w(22, 14, 5), fork = c.w(22, 14, 22), left = c.w(9, 14, 41),
+             right = c.w(35, 14, 41);
+  stampTube(c.mask, segment(base, fork), 3.5);
+  stampTube(c.mask, segment(fork, left), 3.0);
+  stampTube(c.mask, segment(fork, right), 3.0);
+  c.finish();
+  c.curve = [=](double t) {
+    const double stem = dist(base, fork), arm = dist(fork, left);
+    const Vec3& a = t <= stem ? base : fork;
+    const Vec3& b = t <= stem ? fork : left;
+    const double u = t <= stem ? t / stem : std::min(1.0, (t - stem) / arm);
+    return Vec3{a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]), a[2] + u * (b[2] - a[2])};
+  };
+  c.tStart = 3;
+  c.tEnd = dist(base, fork) + dist(fork, left) - 3;
+  c.tubeRadius = 3.0;
+  return c;
+}
+
 struct Measured {
   PathDeviation dev;
   double analyticMm = 0;
@@ -206,28 +229,8 @@ TEST(Centerline, FoldedSinusoidalTubePathStaysCentred) {
 }
 
 TEST(Centerline, PathThroughAYBifurcationFollowsTheArms) {
-  Case c(obliqueGeometry({64, 40, 40}));
-  const Vec3 base = c.w(22, 14, 5), fork = c.w(22, 14, 22), left = c.w(9, 14, 41),
-             right = c.w(35, 14, 41);
-  stampTube(c.mask, segment(base, fork), 3.5);
-  stampTube(c.mask, segment(fork, left), 3.0);
-  stampTube(c.mask, segment(fork, right), 3.0);
-  c.finish();
   // Start on the stem 3 mm above its end, stop on the left arm 3 mm before its end.
-  c.curve = [=](double t) {
-    const double stem = dist(base, fork), arm = dist(fork, left);
-    if (t <= stem) {
-      const double u = t / stem;
-      return Vec3{base[0] + u * (fork[0] - base[0]), base[1] + u * (fork[1] - base[1]),
-                  base[2] + u * (fork[2] - base[2])};
-    }
-    const double u = std::min(1.0, (t - stem) / arm);
-    return Vec3{fork[0] + u * (left[0] - fork[0]), fork[1] + u * (left[1] - fork[1]),
-                fork[2] + u * (left[2] - fork[2])};
-  };
-  c.tStart = 3;
-  c.tEnd = dist(base, fork) + dist(fork, left) - 3;
-  c.tubeRadius = 3.0;
+  const Case c = yBifurcation();
   const CenterlineResult r = c.thinningPath();
   const Measured m = measure("y_thinning", c, r.path);
   EXPECT_EQ(r.skeleton.junctionCount(), 1);
@@ -238,6 +241,30 @@ TEST(Centerline, PathThroughAYBifurcationFollowsTheArms) {
   EXPECT_NEAR(r.path.lengthMm, m.analyticMm, 0.06 * m.analyticMm);
   // Never into the right arm.
   for (const Vec3& p : r.path.pointsMm) EXPECT_GT(dist(p, right), 15.0);
+}
+
+// The whole pipeline as `viren-cli centerline` runs it (viren thinning, default pruning) on the
+// anisotropic oblique phantoms: centred, the analytic length, and no spurious end point left.
+TEST(Centerline, DefaultPipelineOnThePhantomsIsCentredWithoutSpuriousEnds) {
+  struct Item {
+    const char* name;
+    Case c;
+    int ends;  // true end points of the organ
+  };
+  Item items[] = {{"pipeline_helix", helix(), 2},
+                  {"pipeline_folded", foldedTube(), 2},
+                  {"pipeline_y", yBifurcation(), 3}};
+  for (Item& it : items) {
+    const CenterlineResult r = computeCenterline(it.c.mask, it.c.start(), it.c.end());
+    const Measured m = measure(it.name, it.c, r.path);
+    std::printf("  %s: %d end points, %d junctions after pruning (%d expected ends)\n", it.name,
+                r.skeleton.endPointCount(), r.skeleton.junctionCount(), it.ends);
+    EXPECT_EQ(r.skeleton.endPointCount(), it.ends) << it.name;
+    EXPECT_LT(m.dev.meanMm, 0.25 * it.c.tubeRadius) << it.name;
+    EXPECT_LT(m.dev.maxMm, 0.8 * it.c.tubeRadius) << it.name;
+    EXPECT_NEAR(r.path.lengthMm, m.analyticMm, 0.05 * m.analyticMm) << it.name;
+    expectUniformStep(r.path, 1.0);
+  }
 }
 
 TEST(Centerline, PointsOutsideTheObjectAreRejectedWithTheirPosition) {
