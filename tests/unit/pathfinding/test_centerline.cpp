@@ -239,7 +239,8 @@ TEST(Centerline, PathThroughAYBifurcationFollowsTheArms) {
   EXPECT_LT(m.dev.meanMm, 0.25 * c.tubeRadius);
   EXPECT_LT(m.dev.maxMm, 0.8 * c.tubeRadius);
   EXPECT_NEAR(r.path.lengthMm, m.analyticMm, 0.06 * m.analyticMm);
-  // Never into the right arm.
+  // Never into the right arm (its tip is the grid point (35, 14, 41)).
+  const Vec3 right = c.w(35, 14, 41);
   for (const Vec3& p : r.path.pointsMm) EXPECT_GT(dist(p, right), 15.0);
 }
 
