@@ -53,41 +53,77 @@ class Thinner {
 
   /// Template match of the point at p with the orientation `orient`, restricted to the classes
   /// in `classMask` (bit c = class c). Returns the class matched, or -1.
-  int match(std::int64_t p, int orient, unsigned classMask) const {
+  /// Template match of the point at p with the orientation `orient`, restricted to the classes
+  /// in `classMask` (bit c = class c). Returns the class matched, or -1. Sets `blocked` when a
+  /// template matched but the point was kept only by the extended check or as a rod tip, i.e.
+  /// when another kind of pass could delete it.
+  int match(std::int64_t p, int orient, unsigned classMask, bool& blocked) const {
     const Mask27 m = packNeighbourhood(pad_ + p, off_);
     if (options_.keepEndPoints && isEndPoint(m)) return -1;
     if (!isBorderPoint(m)) return -1;
-    if (orient < 0 && isRodTip(p)) return -1;  // symmetric and intrinsic passes
     // Deletable when any template of the classes asked for matches and passes its extended
     // check (D also the simple-point test). B and C conditions contain A's, so the class counted
     // is the most specific one that passes: C, then B, then A.
+    int found = -1;
+    bool held = false;
     for (int cls : {2, 1, 0}) {
-      if (!((classMask >> cls) & 1u)) continue;
-      for (const ThinningTemplate* t : byClass_[static_cast<std::size_t>(cls)])
-        if (t->matches(m) && extendedOk(p, *t, orient)) return cls;
+      if (found >= 0 || !((classMask >> cls) & 1u)) continue;
+      for (const ThinningTemplate* t : byClass_[static_cast<std::size_t>(cls)]) {
+        if (!t->matches(m)) continue;
+        const Extended e = extendedOk(p, *t, orient);
+        if (e == kGo) {
+          found = cls;
+          break;
+        }
+        held = held || e == kHeld;
+      }
     }
-    if ((classMask >> 3) & 1u) {
-      for (const ThinningTemplate* t : byClass_[3])
-        if (t->matches(m) && extendedOk(p, *t, orient)) return isSimplePoint(m) ? 3 : -1;
+    if (found < 0 && ((classMask >> 3) & 1u)) {
+      int simple = -1;  // unknown
+      for (const ThinningTemplate* t : byClass_[3]) {
+        if (!t->matches(m)) continue;
+        if (simple < 0) simple = isSimplePoint(m);
+        if (!simple) return -1;  // no pass can delete it while the image stays as it is
+        const Extended e = extendedOk(p, *t, orient);
+        if (e == kGo) {
+          found = 3;
+          break;
+        }
+        held = held || e == kHeld;
+      }
     }
-    return -1;
+    if (found < 0) {
+      blocked = blocked || held;
+      return -1;
+    }
+    if (orient < 0 && isRodTip(p)) {  // symmetric and intrinsic passes keep rod tips
+      blocked = true;
+      return -1;
+    }
+    return found;
   }
 
-  /// Candidates among `border` (parallel over threads; the image is only read).
-  void findCandidates(const std::vector<std::int64_t>& border, int orient, unsigned classMask,
-                      std::vector<Candidate>& out) const {
+  /// Candidates among `border` (parallel over threads; the image is only read). Returns the
+  /// number of points blocked (see match).
+  std::int64_t findCandidates(const std::vector<std::int64_t>& border, int orient,
+                              unsigned classMask, std::vector<Candidate>& out) const {
     out.clear();
     const std::size_t n = border.size();
     const int threads = n < 20000 ? 1 : threads_;
     std::vector<std::vector<Candidate>> parts(static_cast<std::size_t>(threads));
+    std::vector<std::int64_t> blockedCount(static_cast<std::size_t>(threads), 0);
     auto work = [&](int t) {
       const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
       const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
       auto& part = parts[static_cast<std::size_t>(t)];
+      std::int64_t blockedHere = 0;
       for (std::size_t i = begin; i < end; ++i) {
-        const int cls = match(border[i], orient, classMask);
+        bool blocked = false;
+        const int cls = match(border[i], orient, classMask, blocked);
         if (cls >= 0) part.push_back({border[i], cls});
+        blockedHere += blocked;
       }
+      blockedCount[static_cast<std::size_t>(t)] = blockedHere;
     };
     if (threads == 1) {
       work(0);
@@ -98,6 +134,9 @@ class Thinner {
       for (auto& th : pool) th.join();
     }
     for (auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+    std::int64_t blocked = 0;
+    for (std::int64_t b : blockedCount) blocked += b;
+    return blocked;
   }
 
   const std::array<std::int64_t, 27>& offsets() const { return off_; }
@@ -105,7 +144,11 @@ class Thinner {
  private:
   /// Where the object is two voxels thick along an open direction d (p - d object, p - 2d
   /// background), only the side the orientation prefers may be deleted.
-  bool extendedOk(std::int64_t p, const ThinningTemplate& t, int orient) const {
+  /// Result of the extended check: deletable in this pass, held (another kind of pass could
+  /// delete it), or not deletable while the image stays as it is.
+  enum Extended { kGo = 0, kHeld = 1, kNo = 2 };
+
+  Extended extendedOk(std::int64_t p, const ThinningTemplate& t, int orient) const {
     // Which of the two layers of a two-voxel-thick part (p and its partner q behind it) may go:
     // none in a symmetric pass; otherwise (VirEn) the one with fewer object neighbours in N26,
     // then N18, then N6 (properties of the object, not of its orientation); on a tie none in an
@@ -113,16 +156,25 @@ class Thinner {
     // `axis` (the sign of p's open direction on it). Ma-Sonka as published: always the preferred
     // side of its one orientation.
     auto mayGo = [&](std::int64_t q, int axis, int sign) {
-      if (orient == kSymmetric) return false;
       const bool preferred = orient >= 0 && sign == (((orient >> axis) & 1) ? 1 : -1);
-      if (options_.variant != ThinningVariant::Viren) return preferred;  // as published
+      if (options_.variant != ThinningVariant::Viren) return preferred ? kGo : kNo;
       const Mask27 mp = packNeighbourhood(pad_ + p, off_), mq = packNeighbourhood(pad_ + q, off_);
+      int order = 0;  // < 0: p has fewer neighbours (p goes), > 0: q has fewer (p stays)
       for (Mask27 ring : {kN26Mask, kN18Mask, kN6Mask}) {
         const int np = std::popcount(mp & ring), nq = std::popcount(mq & ring);
-        if (np != nq) return np < nq;
+        if (np != nq) {
+          order = np < nq ? -1 : 1;
+          break;
+        }
       }
-      return preferred;  // kIntrinsic: a tie leaves both
+      if (order > 0) return kNo;                   // q's layer goes in every pass that thins
+      if (orient == kSymmetric) return kHeld;      // the intrinsic or an oriented pass decides
+      if (order < 0) return kGo;
+      if (orient == kIntrinsic) return kHeld;      // a tie: an oriented pass decides
+      return preferred ? kGo : kHeld;              // another orientation would take it
     };
+    Extended result = kGo;
+    auto combine = [&](Extended e) { result = std::max(result, e); };
     bool faceSupport = false;
     for (const auto& od : t.open) {
       const int axis = od[0];
@@ -132,16 +184,19 @@ class Thinner {
       if (!pad_[p - step]) continue;                    // no support behind along this axis
       faceSupport = true;
       if (pad_[p - 2 * step] != 0) continue;  // at least three voxels thick
-      if (!mayGo(p - step, axis, sign)) return false;
+      combine(mayGo(p - step, axis, sign));
+      if (result == kNo) return kNo;
     }
-    if (faceSupport || t.cls != TemplateClass::D) return true;
+    if (faceSupport || t.cls != TemplateClass::D) return result;
     // D supported only by the edge neighbour -(d1 + d2): a diagonal ribbon, two thick along the
     // diagonal; the tie is broken by the sign on d1's axis.
     const int a1 = t.open[0][0], a2 = t.open[1][0];
     const std::int64_t diag = axisOff_[a1] * t.open[0][1] + axisOff_[a2] * t.open[1][1];
-    if (pad_[p - 2 * diag] != 0) return true;
-    return mayGo(p - diag, a1, t.open[0][1]);
+    if (pad_[p - 2 * diag] != 0) return result;
+    combine(mayGo(p - diag, a1, t.open[0][1]));
+    return result;
   }
+
 
 
   /// Length (1..3, 3 meaning "3 or more") of the run of object voxels through q along `axis`.
@@ -355,15 +410,16 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
   // (of two layers the one with fewer neighbours goes); only when that deletes nothing either an
   // oriented iteration (orientation cycled through the eight octants) settles the ties; stop when
   // a whole cycle of eight oriented iterations deleted nothing.
+  // Returns {points deleted, points blocked (another kind of pass could delete them)}.
   auto runIteration = [&](int orient) {
     progress.throwIfCanceled();
-    std::int64_t removed = 0;
+    std::int64_t removed = 0, blocked = 0;
     if (viren) {
       const bool reverse = (stats.iterations & 1) != 0;
-      thinner.findCandidates(border, orient, kABC, candidates);
+      blocked += thinner.findCandidates(border, orient, kABC, candidates);
       removed += applyDeletions(true, reverse);
       progress.throwIfCanceled();
-      thinner.findCandidates(border, orient, kD, candidates);
+      blocked += thinner.findCandidates(border, orient, kD, candidates);
       removed += applyDeletions(true, reverse);
     } else {
       thinner.findCandidates(border, orient, kAll, candidates);
@@ -371,23 +427,27 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
     }
     ++stats.iterations;
     progress.setFraction(std::min(0.99, static_cast<double>(deletedTotal) / expected));
-    return removed;
+    return std::pair<std::int64_t, std::int64_t>{removed, blocked};
   };
   auto mayIterate = [&] {
     return options.maxIterations <= 0 || stats.iterations < options.maxIterations;
   };
   if (!viren) {
-    while (mayIterate() && runIteration(0) > 0) {
+    while (mayIterate() && runIteration(0).first > 0) {
     }
   } else {
+    // A pass that deletes nothing and blocks nothing leaves nothing for any other pass: done.
     int oriented = 0, orientedIdle = 0;
     while (mayIterate()) {
-      if (runIteration(kSymmetric) > 0) continue;
-      if (!mayIterate()) break;
-      if (runIteration(kIntrinsic) > 0) continue;
-      if (!mayIterate()) break;
-      const std::int64_t removed = runIteration(kOrientationCycle[oriented++ % 8]);
-      orientedIdle = removed == 0 ? orientedIdle + 1 : 0;
+      const auto sym = runIteration(kSymmetric);
+      if (sym.first > 0) continue;
+      if (sym.second == 0 || !mayIterate()) break;
+      const auto intrinsic = runIteration(kIntrinsic);
+      if (intrinsic.first > 0) continue;
+      if (intrinsic.second == 0 || !mayIterate()) break;
+      const auto o = runIteration(kOrientationCycle[oriented++ % 8]);
+      if (o.first == 0 && o.second == 0) break;
+      orientedIdle = o.first == 0 ? orientedIdle + 1 : 0;
       if (orientedIdle >= 8) break;
     }
   }
