@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
@@ -120,8 +121,12 @@ void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
 
 /// Cavity filling and handle closing on the (already 0/1) box.
 Volume prepareBox(Volume box, const MaskPreparation& p, const Progress::Range& progress) {
-  if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.0, 0.4));
-  if (p.closeHandlesMm > 0) box = seg::close(box, p.closeHandlesMm, progress.sub(0.4, 1.0));
+  if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.0, 0.3));
+  if (p.closeHandlesMm > 0) {
+    box = seg::close(box, p.closeHandlesMm, progress.sub(0.3, 0.8));
+    // Closing can seal a hole of the wall into a new cavity: fill again.
+    if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.8, 1.0));
+  }
   progress.setFraction(1.0);
   return box;
 }
@@ -158,10 +163,194 @@ LumenRadius radiusField(const std::uint8_t* m, const ImageGeometry& box,
   return LumenRadius::onDemand(m, box, lo, hi);
 }
 
-/// Margin of the box: one background voxel, plus the reach of the handle-closing dilation.
-std::int64_t cropMargin(const ImageGeometry& g, const MaskPreparation& p) {
+/// The prune options with the cut faces of the original grid marked (box voxels whose full-grid
+/// index lies on a face of the grid; the prepared mask only touches them where the organ does).
+PruneOptions withCutFaces(PruneOptions prune, const ImageGeometry& box,
+                          const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
+  const auto bd = box.dimensions, fd = full.dimensions;
+  prune.onCutFace = [bd, fd, offset](std::int64_t v) {
+    const std::int64_t idx[3] = {v % bd[0] + offset[0], (v / bd[0]) % bd[1] + offset[1],
+                                 v / (bd[0] * bd[1]) + offset[2]};
+    for (int a = 0; a < 3; ++a)
+      if (idx[a] == 0 || idx[a] == fd[static_cast<std::size_t>(a)] - 1) return true;
+    return false;
+  };
+  return prune;
+}
+
+/// Where the organ leaves the scanned volume (it touches a face of the grid), a flat cut face
+/// would make the thinning fork towards the face's rim. The pipeline extrudes the object through
+/// such faces before thinning (a tube goes on straight beyond the grid), so the skeleton reaches
+/// the face on the axis, and cuts the skeleton back at the face afterwards. The reach of the
+/// extrusion, in voxels: the radius of the widest cross-section the object has on a face (half
+/// its largest extent in mm) over the smallest spacing, plus two; 0 where it touches no face.
+std::array<std::int64_t, 3> cutFaceReach(const Volume& mask) {
+  const ImageGeometry& g = mask.geometry();
+  const auto& d = g.dimensions;
+  double radiusMm = -1;
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
+    auto isObject = [](auto v) {
+      const double x = static_cast<double>(v);
+      return x > 0 || x < 0;
+    };
+    for (int a = 0; a < 3; ++a) {
+      const int u = (a + 1) % 3, w = (a + 2) % 3;
+      for (std::int64_t f : {std::int64_t{0}, d[static_cast<std::size_t>(a)] - 1}) {
+        std::int64_t lo[2] = {d[static_cast<std::size_t>(u)], d[static_cast<std::size_t>(w)]};
+        std::int64_t hi[2] = {-1, -1};
+        std::int64_t idx[3];
+        idx[a] = f;
+        for (idx[w] = 0; idx[w] < d[static_cast<std::size_t>(w)]; ++idx[w])
+          for (idx[u] = 0; idx[u] < d[static_cast<std::size_t>(u)]; ++idx[u])
+            if (isObject(p[idx[0] + d[0] * (idx[1] + d[1] * idx[2])])) {
+              lo[0] = std::min(lo[0], idx[u]), hi[0] = std::max(hi[0], idx[u]);
+              lo[1] = std::min(lo[1], idx[w]), hi[1] = std::max(hi[1], idx[w]);
+            }
+        if (hi[0] < 0) continue;
+        const double extent =
+            std::max(static_cast<double>(hi[0] - lo[0] + 1) * g.spacing[static_cast<std::size_t>(u)],
+                     static_cast<double>(hi[1] - lo[1] + 1) * g.spacing[static_cast<std::size_t>(w)]);
+        radiusMm = std::max(radiusMm, 0.5 * extent);
+      }
+    }
+  });
+  std::array<std::int64_t, 3> reach{0, 0, 0};
+  if (radiusMm < 0) return reach;
+  // The thinning peels one voxel per iteration in index space, so a flat end retreats as many
+  // voxels as the cross-section has in its finest direction: the reach is the radius over the
+  // smallest spacing on every axis.
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
-  return 1 + (p.closeHandlesMm > 0 ? static_cast<std::int64_t>(std::ceil(p.closeHandlesMm / minSpacing)) + 1 : 0);
+  for (std::size_t a = 0; a < 3; ++a)
+    reach[a] = static_cast<std::int64_t>(std::ceil(radiusMm / minSpacing)) + 2;
+  return reach;
+}
+
+/// Index range of the original grid in box indices.
+struct GridRange {
+  std::array<std::int64_t, 3> lo{}, hi{};
+  bool contains(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return i >= lo[0] && j >= lo[1] && k >= lo[2] && i <= hi[0] && j <= hi[1] && k <= hi[2];
+  }
+};
+GridRange gridRange(const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
+  GridRange r;
+  for (std::size_t a = 0; a < 3; ++a) {
+    r.lo[a] = -offset[a];
+    r.hi[a] = full.dimensions[a] - 1 - offset[a];
+  }
+  return r;
+}
+
+/// Extrudes the object through the original grid's faces by `reach` voxels (see cutFaceReach),
+/// axis by axis, so edges and corners extend too.
+void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid,
+                     const std::array<std::int64_t, 3>& reach) {
+  const std::int64_t stride[3] = {1, d[0], d[0] * d[1]};
+  for (int a = 2; a >= 0; --a) {
+    if (reach[static_cast<std::size_t>(a)] <= 0) continue;
+    const int u = (a + 1) % 3, w = (a + 2) % 3;
+    for (int side : {-1, 1}) {
+      const std::int64_t f = side < 0 ? grid.lo[static_cast<std::size_t>(a)]
+                                      : grid.hi[static_cast<std::size_t>(a)];
+      if (f < 0 || f >= d[static_cast<std::size_t>(a)]) continue;
+      // The face's object region with its holes filled (background not 4-connected to the
+      // face's border), so the extruded prism has no tunnels a noisy mask's holes would make.
+      const std::int64_t nu = d[static_cast<std::size_t>(u)], nw = d[static_cast<std::size_t>(w)];
+      std::vector<std::uint8_t> face(static_cast<std::size_t>(nu * nw));  // 0 bg, 1 obj, 2 outside
+      std::vector<std::int64_t> stack;
+      for (std::int64_t y = 0; y < nw; ++y)
+        for (std::int64_t x = 0; x < nu; ++x) {
+          face[static_cast<std::size_t>(x + nu * y)] = m[x * stride[u] + y * stride[w] + f * stride[a]] != 0;
+          if ((x == 0 || y == 0 || x == nu - 1 || y == nw - 1) && !face[static_cast<std::size_t>(x + nu * y)]) {
+            face[static_cast<std::size_t>(x + nu * y)] = 2;
+            stack.push_back(x + nu * y);
+          }
+        }
+      while (!stack.empty()) {
+        const std::int64_t q = stack.back();
+        stack.pop_back();
+        const std::int64_t x = q % nu, y = q / nu;
+        const std::int64_t next[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+        for (const auto& n : next) {
+          if (n[0] < 0 || n[1] < 0 || n[0] >= nu || n[1] >= nw) continue;
+          std::uint8_t& v = face[static_cast<std::size_t>(n[0] + nu * n[1])];
+          if (v == 0) {
+            v = 2;
+            stack.push_back(n[0] + nu * n[1]);
+          }
+        }
+      }
+      for (std::int64_t y = 0; y < nw; ++y)
+        for (std::int64_t x = 0; x < nu; ++x) {
+          const std::int64_t base = x * stride[u] + y * stride[w];
+          if (face[static_cast<std::size_t>(x + nu * y)] == 2) continue;
+          for (std::int64_t t = 1; t <= reach[static_cast<std::size_t>(a)]; ++t) {
+            const std::int64_t c = f + side * t;
+            if (c < 0 || c >= d[static_cast<std::size_t>(a)]) break;
+            m[base + c * stride[a]] = 1;
+          }
+        }
+    }
+  }
+}
+
+/// Clears every voxel outside the original grid (the extrusion, and anything closing grew there).
+/// Returns the nonzero voxels left.
+std::int64_t clearOutsideGrid(std::uint8_t* m, const Dims3& d, const GridRange& grid) {
+  std::int64_t left = 0;
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j) {
+      std::uint8_t* row = m + d[0] * (j + d[1] * k);
+      const bool rowInside = j >= grid.lo[1] && j <= grid.hi[1] && k >= grid.lo[2] && k <= grid.hi[2];
+      for (std::int64_t i = 0; i < d[0]; ++i) {
+        if (rowInside && i >= grid.lo[0] && i <= grid.hi[0])
+          left += row[i] != 0;
+        else
+          row[i] = 0;
+      }
+    }
+  return left;
+}
+
+/// The dense exact lumen radius of the box for the distance method, with the same walls as the
+/// on-demand field: background within the original grid only (the volume's edge is not a wall).
+std::vector<float> denseRadius(const std::uint8_t* m, const ImageGeometry& g, const GridRange& grid,
+                               const Progress::Range& progress) {
+  const Dims3 d = dimsOf(g);
+  const std::int64_t n = g.voxelCount();
+  std::vector<std::uint8_t> walls(static_cast<std::size_t>(n), 0);
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i) {
+        const std::int64_t v = i + d[0] * (j + d[1] * k);
+        walls[static_cast<std::size_t>(v)] = !m[v] && grid.contains(i, j, k);
+      }
+  std::vector<float> out(static_cast<std::size_t>(n));
+  seg::squaredDistanceTransform(walls.data(), d, g.spacing, out.data(), progress);
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i) {
+        float& r = out[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))];
+        if (r >= seg::kFarSquared) {  // no wall at all: the distance to the grid's edge
+          double e = std::numeric_limits<double>::infinity();
+          const std::int64_t idx[3] = {i, j, k};
+          for (std::size_t a = 0; a < 3; ++a)
+            e = std::min(e, static_cast<double>(std::min(idx[a] - grid.lo[a] + 1, grid.hi[a] - idx[a] + 1)) *
+                                g.spacing[a]);
+          r = static_cast<float>(e * e);
+        }
+        r = std::sqrt(r);
+      }
+  return out;
+}
+
+/// Margin of the box: one background voxel, plus the reach of the handle-closing dilation.
+std::int64_t cropMargin(const ImageGeometry& g, const MaskPreparation& p,
+                        const std::array<std::int64_t, 3>& reach = {0, 0, 0}) {
+  const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  const std::int64_t closing =
+      p.closeHandlesMm > 0 ? static_cast<std::int64_t>(std::ceil(p.closeHandlesMm / minSpacing)) + 1 : 0;
+  return 1 + std::max({closing, reach[0], reach[1], reach[2]});
 }
 
 }  // namespace
@@ -177,11 +366,24 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   progress.setMessage("Preparing the mask");
   auto t0 = Clock::now();
   // Crop first (cheap, and every later stage then costs the object's box, not the CT's grid).
-  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation));
-  const Volume prepared =
+  const std::array<std::int64_t, 3> reach =
+      distance ? std::array<std::int64_t, 3>{0, 0, 0} : cutFaceReach(mask);
+  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation, reach));
+  const GridRange grid = gridRange(box.offset, mask.geometry());
+  // Extruded through the cut faces first, so that holes of a noisy mask on a cut face are
+  // cavities (filled) like anywhere else, and the thinning sees the organ go on.
+  extrudeCutFaces(box.mask.dataAs<std::uint8_t>(), dimsOf(box.mask.geometry()), grid, reach);
+  Volume prepared =
       prepareBox(std::move(box.mask), options.preparation, progress.sub(0.01, pPrepare));
   const ImageGeometry& g = prepared.geometry();
-  const std::uint8_t* m = prepared.dataAs<std::uint8_t>();
+  std::uint8_t* m = prepared.dataAs<std::uint8_t>();
+  // The thinning works on the extruded mask; everything else on the mask within the grid.
+  LargeBuffer<std::uint8_t> skeleton;
+  if (!distance) {
+    skeleton = LargeBuffer<std::uint8_t>(static_cast<std::size_t>(g.voxelCount()));
+    std::memcpy(skeleton.data(), m, skeleton.size());
+  }
+  clearOutsideGrid(m, dimsOf(g), grid);
   // Points outside the object are the user's most likely mistake: say so before the slow work.
   snapToObject(m, g, startMm, "start point");
   snapToObject(m, g, endMm, "end point");
@@ -196,7 +398,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   // The distance method needs the radius at every object voxel (dense exact EDT); the thinning
   // method only along the skeleton and the path (exact, on demand).
   const std::vector<float> dense =
-      distance ? lumenRadiusMm(m, g, progress.sub(pPrepare, pMap)) : std::vector<float>{};
+      distance ? denseRadius(m, g, grid, progress.sub(pPrepare, pMap)) : std::vector<float>{};
   const LumenRadius radius = distance ? LumenRadius(dense.data()) : radiusField(m, g, box.offset, mask.geometry());
   result.seconds.push_back({"distance_map", secondsSince(t0)});
   progress.throwIfCanceled();
@@ -214,16 +416,17 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 
   progress.setMessage("Thinning");
   t0 = Clock::now();
-  LargeBuffer<std::uint8_t> skeleton(static_cast<std::size_t>(g.voxelCount()));
-  std::memcpy(skeleton.data(), m, skeleton.size());
   result.thinningStats =
       parallelThinning(skeleton.data(), dimsOf(g), options.thinning, progress.sub(pMap, pThin));
+  result.thinningStats.skeletonVoxels = clearOutsideGrid(skeleton.data(), dimsOf(g), grid);
   result.seconds.push_back({"thinning", secondsSince(t0)});
   progress.throwIfCanceled();
 
   progress.setMessage("Skeleton graph and path");
+  CenterlineOptions boxOptions = options;
+  boxOptions.prune = withCutFaces(options.prune, g, box.offset, mask.geometry());
   CenterlineResult rest = centerlineFromSkeleton(m, radius, skeleton.data(), g, startMm, endMm,
-                                                 options, progress.sub(pThin, 1.0));
+                                                 boxOptions, progress.sub(pThin, 1.0));
   result.path = std::move(rest.path);
   result.skeleton = std::move(rest.skeleton);
   moveGraphToGrid(result.skeleton, box.offset, mask.geometry());
@@ -235,25 +438,31 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& options,
                               const Progress::Range& progress, ParallelThinningStats* stats) {
   progress.setMessage("Preparing the mask");
-  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation));
-  const Volume prepared =
+  const std::array<std::int64_t, 3> reach = cutFaceReach(mask);
+  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation, reach));
+  const GridRange grid = gridRange(box.offset, mask.geometry());
+  extrudeCutFaces(box.mask.dataAs<std::uint8_t>(), dimsOf(box.mask.geometry()), grid, reach);
+  Volume prepared =
       prepareBox(std::move(box.mask), options.preparation, progress.sub(0.01, 0.05));
   const ImageGeometry& g = prepared.geometry();
-  const std::uint8_t* m = prepared.dataAs<std::uint8_t>();
+  std::uint8_t* m = prepared.dataAs<std::uint8_t>();
+  LargeBuffer<std::uint8_t> skeleton(static_cast<std::size_t>(g.voxelCount()));
+  std::memcpy(skeleton.data(), m, skeleton.size());
+  clearOutsideGrid(m, dimsOf(g), grid);
   progress.setMessage("Distance map");
   const LumenRadius radius = radiusField(m, g, box.offset, mask.geometry());
   progress.setMessage("Thinning");
-  LargeBuffer<std::uint8_t> skeleton(static_cast<std::size_t>(g.voxelCount()));
-  std::memcpy(skeleton.data(), m, skeleton.size());
-  const ParallelThinningStats s =
+  ParallelThinningStats s =
       parallelThinning(skeleton.data(), dimsOf(g), options.thinning, progress.sub(0.15, 0.95));
+  s.skeletonVoxels = clearOutsideGrid(skeleton.data(), dimsOf(g), grid);
   if (stats) *stats = s;
   progress.throwIfCanceled();
   progress.setMessage("Skeleton graph");
   SkeletonGraph graph = buildSkeletonGraph(skeleton.data(), g, radius);
   // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(graph);
-  if (options.pruneEnabled) pruneSkeleton(graph, options.prune);
+  if (options.pruneEnabled)
+    pruneSkeleton(graph, withCutFaces(options.prune, g, box.offset, mask.geometry()));
   orientFromRoot(graph, widestEndPosition(graph));
   moveGraphToGrid(graph, box.offset, mask.geometry());
   progress.setFraction(1.0);

@@ -52,11 +52,13 @@ double radiusAtPoint(const LumenRadius& radiusMm, const ImageGeometry& g, const 
   for (int c = 0; c < 8; ++c) {
     std::int64_t idx[3];
     for (int a = 0; a < 3; ++a) idx[a] = std::min(i0[a] + ((c >> a) & 1), d[a] - 1);
-    const double r = radiusMm(idx[0] + d[0] * (idx[1] + d[1] * idx[2]));
+    const std::int64_t vi = idx[0] + d[0] * (idx[1] + d[1] * idx[2]);
+    const double r = radiusMm(vi);
+    if (r == 0 && !radiusMm.isWall(vi)) continue;  // background beyond a cut face: no bound
     const Vec3 v = g.indexToWorld({double(idx[0]), double(idx[1]), double(idx[2])});
     best = std::min(best, r + distance(pointMm, v));
   }
-  return best;
+  return std::isinf(best) ? 0.0 : best;
 }
 
 bool insideObject(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& pointMm) {

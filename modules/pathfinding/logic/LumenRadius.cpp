@@ -138,4 +138,17 @@ float LumenRadius::operator()(std::int64_t v) const {
   return r;
 }
 
+bool LumenRadius::isWall(std::int64_t v) const {
+  if (dense_) return dense_[v] == 0.0f;
+  if (!sparse_) return false;
+  if (sparse_->mask[v]) return false;
+  const std::int64_t nx = sparse_->dims[0], ny = sparse_->dims[1];
+  const std::int64_t p[3] = {v % nx, (v / nx) % ny, v / (nx * ny)};
+  for (int a = 0; a < 3; ++a)
+    if (p[a] < sparse_->wallLo[static_cast<std::size_t>(a)] ||
+        p[a] > sparse_->wallHi[static_cast<std::size_t>(a)])
+      return false;
+  return true;
+}
+
 }  // namespace viren::path

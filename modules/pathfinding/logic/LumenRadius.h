@@ -43,6 +43,9 @@ class LumenRadius {
 
   /// Radius in mm at voxel `v` (linear index); 0 for a background voxel.
   float operator()(std::int64_t v) const;
+  /// True when voxel `v` is background that counts as a wall (false for object voxels and for
+  /// background outside the wall region, e.g. beyond a cut face).
+  bool isWall(std::int64_t v) const;
 
  private:
   struct Sparse;

@@ -4,6 +4,7 @@
 #include "logic/SkeletonGraph.h"
 
 #include <algorithm>
+#include <map>
 #include <cstring>
 #include <cmath>
 #include <limits>
@@ -294,8 +295,18 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
       node.radiusMm = std::max(node.radiusMm, radiusAt(v));
       nodeOf[v] = static_cast<int>(g.nodes.size());
     }
-    for (int a = 0; a < 3; ++a)
-      node.positionMm[a] = sum[a] / static_cast<double>(node.voxels.size());
+    // The cluster voxel nearest to the cluster's centroid: a voxel of the skeleton, so inside
+    // the object (the centroid of a curved cluster can lie in the background).
+    Vec3 centroid;
+    for (int a = 0; a < 3; ++a) centroid[a] = sum[a] / static_cast<double>(node.voxels.size());
+    double best = std::numeric_limits<double>::infinity();
+    for (std::int64_t v : node.voxels) {
+      const Vec3 p = voxelWorld(geometry, v);
+      const double d = (p[0] - centroid[0]) * (p[0] - centroid[0]) +
+                       (p[1] - centroid[1]) * (p[1] - centroid[1]) +
+                       (p[2] - centroid[2]) * (p[2] - centroid[2]);
+      if (d < best) best = d, node.positionMm = p;
+    }
     g.nodes.push_back(std::move(node));
   };
   for (std::int64_t v : voxelsInOrder) {
@@ -425,21 +436,36 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
       if (a.degree() == 1 && c.degree() >= 3) junction = &c;
       if (c.degree() == 1 && a.degree() >= 3) junction = &a;
       if (!junction) continue;
-      if (br.lengthMm < options.factor * junction->radiusMm && br.lengthMm < options.minLengthMm)
+      const SkeletonNode& tip = junction == &c ? a : c;
+      bool cut = false;
+      if (options.onCutFace)
+        for (std::int64_t v : tip.voxels) cut = cut || options.onCutFace(v);
+      if (!cut && br.lengthMm < options.factor * junction->radiusMm &&
+          br.lengthMm < options.minLengthMm)
         candidates.push_back({br.lengthMm, static_cast<int>(b)});
     }
     if (candidates.empty()) break;
-    std::sort(candidates.begin(), candidates.end());
-    int removedNow = 0;
+    // Judge the spurs of a junction together: all of them go, so a fork whose arms are all spurs
+    // but one (the two short arms a cut face leaves at a tube's end) becomes an end point on the
+    // axis instead of keeping its longest spur as the tube's end; where every branch of the
+    // junction is a spur (the whole component is a small star) the two longest stay, as one
+    // branch through it.
+    std::map<int, std::vector<std::pair<double, int>>> byJunction;
     for (const auto& [length, b] : candidates) {
-      // Earlier removals in this pass may have left the junction with degree 2: the branch is
-      // then part of a longer one after merging, judged in the next pass.
       const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
-      const int da = graph.nodes[static_cast<std::size_t>(br.nodeA)].degree();
-      const int dc = graph.nodes[static_cast<std::size_t>(br.nodeB)].degree();
-      if (!((da == 1 && dc >= 3) || (dc == 1 && da >= 3))) continue;
-      removeBranch(graph, b);
-      ++removedNow;
+      const int j = graph.nodes[static_cast<std::size_t>(br.nodeA)].degree() == 1 ? br.nodeB : br.nodeA;
+      byJunction[j].push_back({length, b});
+    }
+    int removedNow = 0;
+    for (auto& [j, spurs] : byJunction) {
+      std::sort(spurs.begin(), spurs.end());
+      const int degree = graph.nodes[static_cast<std::size_t>(j)].degree();
+      std::size_t count = spurs.size();
+      if (static_cast<int>(count) >= degree) count = count >= 2 ? count - 2 : 0;  // keep two
+      for (std::size_t i = 0; i < count; ++i) {
+        removeBranch(graph, spurs[i].second);
+        ++removedNow;
+      }
     }
     removed += removedNow;
     mergeDegreeTwoNodes(graph);
@@ -599,7 +625,7 @@ Vec3 widestEndPosition(const SkeletonGraph& graph) {
   const SkeletonNode* best = nullptr;
   double bestRadius = -1;
   for (const SkeletonNode& n : graph.nodes) {
-    if (n.removed || n.kind != SkeletonNode::Kind::End) continue;
+    if (n.removed || n.degree() != 1) continue;  // an end (also a junction pruned to one)
     for (int bi : n.branches) {
       const SkeletonBranch& b = graph.branches[static_cast<std::size_t>(bi)];
       if (b.removed || b.meanRadiusMm() <= bestRadius) continue;

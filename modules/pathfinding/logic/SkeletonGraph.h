@@ -8,6 +8,7 @@
 /// chosen root (loops broken at their thinnest branch).
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "viren/core/ImageGeometry.h"
@@ -24,7 +25,7 @@ struct SkeletonNode {
   enum class Kind { End, Junction, Isolated, Loop };
   Kind kind = Kind::End;
   std::vector<std::int64_t> voxels;  ///< linear grid indices (one for an end, a cluster for a junction)
-  Vec3 positionMm{0, 0, 0};          ///< world LPS mm (mean of the voxels)
+  Vec3 positionMm{0, 0, 0};          ///< world LPS mm (the voxel nearest the voxels' mean)
   double radiusMm = 0;               ///< lumen radius at the node
   std::vector<int> branches;         ///< incident live branch indices (a loop's twice)
   bool removed = false;              ///< left without branches by pruning, or merged into a branch
@@ -86,6 +87,11 @@ struct PruneOptions {
   /// ... and shorter than this many mm is removed, repeatedly until none is left (the cap keeps
   /// real short branches of wide organs).
   double minLengthMm = 20.0;
+  /// Optional: true for the voxels where the organ leaves the scanned volume (its cut faces). A
+  /// terminal branch whose tip lies there is the organ going on beyond the scan (the trachea at
+  /// the top slice), not a spur, and is never pruned, however short. (The pipeline extrudes the
+  /// object through the cut faces before thinning, so a cut face leaves no fork there.)
+  std::function<bool(std::int64_t voxel)> onCutFace;
 };
 /// Prunes in place (marks branches removed, merges degree-2 nodes). Returns branches removed.
 /// Only terminal branches whose other node has degree >= 3 are candidates, shortest first, so the

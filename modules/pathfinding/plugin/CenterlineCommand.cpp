@@ -178,7 +178,8 @@ class SkeletonCommand : public CliCommand {
                "                         [--prune-factor F] [--prune-min-mm L]\n"
                "                         [--no-fill-cavities] [--close-mm R] -o SKEL.nrrd\n"
                "The curve skeleton of the object of MASK (nonzero voxels) by parallel\n"
-               "thinning, pruned of short side branches unless --no-prune.\n") +
+               "thinning, loops broken and pruned of short side branches unless --no-prune (then the\n"
+               "thinning's skeleton as it is).\n") +
            kCommonUsage +
            "SKEL: 0/1 uint8 volume with the mask's sizes and geometry (the output extension\n"
            "picks the writer).\n"
@@ -196,6 +197,7 @@ class SkeletonCommand : public CliCommand {
     path::CenterlineOptions o;
     readCommonOptions(a, o);
     o.pruneEnabled = !a.flag("no-prune");
+    o.breakLoops = o.pruneEnabled;  // --no-prune: the thinning's skeleton as it is, loops kept
     if (!o.pruneEnabled && (a.has("prune-factor") || a.has("prune-min-mm")))
       throw Error("--prune-factor and --prune-min-mm have no effect with --no-prune");
     requireVolumeWriter(ctx.modules, out, "the output");

@@ -81,8 +81,9 @@ void PathSession::setMaskItem(ItemId id) {
 }
 
 void PathSession::setMaskLabel(int value) {
-  if (value == label_) return;
+  if (value == label_ && labelFor_ == maskItem()) return;
   label_ = value;
+  labelFor_ = maskItem();
   emit inputsChanged();
 }
 
@@ -92,7 +93,10 @@ std::shared_ptr<const Volume> PathSession::maskSnapshot() const {
   int label = 0;
   if (auto lm = ui_.study.itemAs<LabelMapItem>(id)) {
     src = lm->volume();
-    label = label_;
+    // The label chosen applies to the item it was chosen for; when the mask item changed without
+    // setMaskItem (the chosen one removed, the active volume changed) all labels are used, as the
+    // pane then shows.
+    label = labelFor_ == id ? label_ : 0;
   } else if (auto v = ui_.study.itemAs<VolumeItem>(id)) {
     src = v->volume();
   }

@@ -66,7 +66,7 @@ class PathSession : public QObject {
   ItemId maskItem() const;
   void setMaskItem(ItemId id);
   /// Label value of a label map that is the object; 0 = every nonzero label.
-  int maskLabel() const { return label_; }
+  int maskLabel() const { return labelFor_ == maskItem() ? label_ : 0; }
   void setMaskLabel(int value);
   /// The chosen mask as a fresh 0/1 uint8 volume (label maps are copied, so later edits do not
   /// reach a running job). Throws viren::Error when there is no mask.
@@ -121,6 +121,7 @@ class PathSession : public QObject {
   UiContext& ui_;
   ItemId mask_ = 0;
   int label_ = 0;
+  ItemId labelFor_ = 0;  ///< the mask item label_ was chosen for (another item: all labels)
   std::optional<Vec3> start_, target_;
   path::CenterlineOptions options_;
   std::shared_ptr<const PathComputation> result_;

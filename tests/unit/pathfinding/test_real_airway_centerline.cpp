@@ -98,7 +98,7 @@ TEST(RealAirwayCenterline, PrunedTreeAndPathFromTracheaIntoASmallBronchus) {
   }
   int target = -1;
   for (const auto& [n, d] : far)
-    if (tree.nodes[static_cast<std::size_t>(n)].kind == SkeletonNode::Kind::End &&
+    if (tree.nodes[static_cast<std::size_t>(n)].degree() == 1 &&
         (target < 0 || d > far[target]))
       target = n;
   ASSERT_GE(target, 0);

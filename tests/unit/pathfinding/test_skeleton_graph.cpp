@@ -56,9 +56,9 @@ struct Drawing {
 };
 
 /// Pruning for skeletons of the reference thinning: on these oblique anisotropic grids it leaves
-/// spurs from the axis to near the wall up to about 7 mm long (NOTES.md, known problem), longer
-/// than the default 5 mm; real branches here are 12 mm and more.
-constexpr PruneOptions kReferencePrune{3.0, 10.0};
+/// spurs from the axis to near the wall up to about 7 mm long; real branches here are 12 mm and
+/// more.
+const PruneOptions kReferencePrune{3.0, 10.0};
 
 int liveBranches(const SkeletonGraph& g) {
   int n = 0;
@@ -234,7 +234,7 @@ TEST(SkeletonGraph, OrientFromRootGivesParentsAndGenerations) {
   const Vec3 w = widestEndPosition(g);
   bool isEnd = false;
   for (const auto& n : g.nodes)
-    if (!n.removed && n.kind == SkeletonNode::Kind::End && n.positionMm == w) isEnd = true;
+    if (!n.removed && n.degree() == 1 && n.positionMm == w) isEnd = true;
   EXPECT_TRUE(isEnd);
 }
 
@@ -257,8 +257,8 @@ TEST(SkeletonGraph, ClosedLoopWithoutJunctionHasOneNodeAndOneBranch) {
 TEST(SkeletonGraph, PruneRemovesShortSpursRepeatedlyAndMerges) {
   Drawing d({40, 24, 6});
   d.line({2, 10, 3}, {34, 10, 3});
-  // A spur whose tip forks into two twigs: the shorter twig goes first, then the spur with the
-  // other twig, merged into one terminal branch, goes in the next pass.
+  // A spur whose tip forks into two twigs: both twigs go together (all the junction's branches but
+  // one are spurs), then the spur, now terminal, goes in the next pass.
   d.line({18, 11, 3}, {18, 13, 3});
   d.line({17, 14, 3}, {17, 15, 3});
   d.line({19, 14, 3}, {20, 16, 3});
@@ -268,7 +268,7 @@ TEST(SkeletonGraph, PruneRemovesShortSpursRepeatedlyAndMerges) {
   ASSERT_EQ(g.endPointCount(), 4);
   ASSERT_EQ(g.junctionCount(), 2);
   const int removed = pruneSkeleton(g, {3.0, 6.0});
-  EXPECT_EQ(removed, 2);
+  EXPECT_EQ(removed, 3);
   EXPECT_EQ(g.endPointCount(), 2);
   EXPECT_EQ(g.junctionCount(), 0);
   ASSERT_EQ(liveBranches(g), 1);
