@@ -199,8 +199,11 @@ Volume prepareCenterlineMask(const Volume& mask, const MaskPreparation& preparat
   if (objectVoxels == 0) throw Error("the mask has no object voxels (every voxel is zero)");
   progress.throwIfCanceled();
   if (preparation.fillCavities) bin = seg::fillHoles(bin, 6, progress.sub(0.0, 0.4));
-  if (preparation.closeHandlesMm > 0)
-    bin = seg::close(bin, preparation.closeHandlesMm, progress.sub(0.4, 1.0));
+  if (preparation.closeHandlesMm > 0) {
+    bin = seg::close(bin, preparation.closeHandlesMm, progress.sub(0.4, 0.9));
+    // Closing can seal a hole of the wall into a new cavity: fill again.
+    if (preparation.fillCavities) bin = seg::fillHoles(bin, 6, progress.sub(0.9, 1.0));
+  }
   progress.setFraction(1.0);
   return bin;
 }

@@ -18,6 +18,7 @@
 
 #include "TubePhantom.h"
 #include "logic/Centerline.h"
+#include "logic/Topology.h"
 #include "logic/ReferenceThinning.h"
 #include "viren/core/Error.h"
 
@@ -266,6 +267,73 @@ TEST(Centerline, DefaultPipelineOnThePhantomsIsCentredWithoutSpuriousEnds) {
     EXPECT_NEAR(r.path.lengthMm, m.analyticMm, 0.05 * m.analyticMm) << it.name;
     expectUniformStep(r.path, 1.0);
   }
+}
+
+// A tube leaving the scanned volume at both ends (cut by the grid's faces, anisotropic voxels):
+// the skeleton reaches each face on the axis, without the fork a flat cut face leaves, and the
+// radius there is the tube's.
+TEST(Centerline, TubeCutByTheVolumeReachesBothFacesOnTheAxis) {
+  ImageGeometry g;
+  g.dimensions = {40, 40, 36};
+  g.spacing = {0.8, 0.8, 1.5};
+  g.origin = {-16, -16, 0};
+  Volume mask(g, ScalarType::UInt8);
+  const double r = 6.0;
+  auto axis = [](double z) { return Vec3{2.0 * std::sin(z / 20.0), 0.0, z}; };
+  for (std::int64_t k = 0; k < 36; ++k)
+    for (std::int64_t j = 0; j < 40; ++j)
+      for (std::int64_t i = 0; i < 40; ++i) {
+        const Vec3 p = g.indexToWorld({double(i), double(j), double(k)});
+        const Vec3 c = axis(p[2]);
+        if (std::hypot(p[0] - c[0], p[1] - c[1]) <= r)
+          mask.dataAs<std::uint8_t>()[i + 40 * (j + 40 * k)] = 1;
+      }
+  const double zTop = 35 * 1.5;
+  const CenterlineResult res = computeCenterline(mask, axis(0), axis(zTop));
+  std::printf("cut tube: %d ends, %d junctions, path %.1f mm, ends at z %.2f and %.2f, off axis "
+              "%.2f and %.2f mm, radius %.2f and %.2f mm\n",
+              res.skeleton.endPointCount(), res.skeleton.junctionCount(), res.path.lengthMm,
+              res.path.pointsMm.front()[2], res.path.pointsMm.back()[2],
+              std::hypot(res.path.pointsMm.front()[0] - axis(res.path.pointsMm.front()[2])[0],
+                         res.path.pointsMm.front()[1]),
+              std::hypot(res.path.pointsMm.back()[0] - axis(res.path.pointsMm.back()[2])[0],
+                         res.path.pointsMm.back()[1]),
+              res.path.radiusMm.front(), res.path.radiusMm.back());
+  EXPECT_EQ(res.skeleton.endPointCount(), 2);
+  EXPECT_EQ(res.skeleton.junctionCount(), 0);
+  for (const Vec3& p : {res.path.pointsMm.front(), res.path.pointsMm.back()}) {
+    const Vec3 c = axis(p[2]);
+    EXPECT_LT(std::hypot(p[0] - c[0], p[1] - c[1]), 1.0);  // on the axis
+  }
+  EXPECT_LT(res.path.pointsMm.front()[2], 1.6);            // at the bottom face
+  EXPECT_GT(res.path.pointsMm.back()[2], zTop - 1.6);      // at the top face
+  EXPECT_GT(res.path.radiusMm.front(), 0.8 * r);           // the face is not a wall
+  EXPECT_GT(res.path.radiusMm.back(), 0.8 * r);
+}
+
+// A hollow ball whose shell has a small hole: handle closing seals the hole, and the cavity it
+// makes is filled too, so the object is solid and its skeleton is not a closed surface.
+TEST(Centerline, ClosingThatSealsAHoleIsFollowedByCavityFilling) {
+  ImageGeometry g;
+  g.dimensions = {30, 30, 30};
+  Volume mask(g, ScalarType::UInt8);
+  for (int k = 0; k < 30; ++k)
+    for (int j = 0; j < 30; ++j)
+      for (int i = 0; i < 30; ++i) {
+        const double d = std::hypot(i - 14.5, j - 14.5, k - 14.5);
+        const bool hole = std::hypot(i - 14.5, j - 14.5) < 1.6 && k > 14;
+        if (d <= 12 && d >= 8 && !hole) mask.dataAs<std::uint8_t>()[i + 30 * (j + 30 * k)] = 1;
+      }
+  CenterlineOptions o;
+  o.preparation.closeHandlesMm = 3.0;
+  const Volume prepared = prepareCenterlineMask(mask, o.preparation);
+  const auto t = analyseTopology(prepared.dataAs<std::uint8_t>(), {30, 30, 30});
+  EXPECT_EQ(t.cavities, 0);
+  EXPECT_EQ(t.components, 1);
+  const SkeletonGraph sk = computeSkeleton(mask, o);
+  std::printf("sealed shell: skeleton %lld voxels, %d ends\n", static_cast<long long>(sk.voxelCount()),
+              sk.endPointCount());
+  EXPECT_LT(sk.voxelCount(), 60);  // a point or short curve, not the 500-voxel closed surface
 }
 
 TEST(Centerline, PointsOutsideTheObjectAreRejectedWithTheirPosition) {
