@@ -410,6 +410,8 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
         distanceTransformPath(m, dense.data(), g, startMm, endMm, options.distance, options.stepMm,
                               options.smoothingWindow, progress.sub(pMap, 1.0));
     result.seconds.push_back({"path", secondsSince(t0)});
+    // The contract's "seconds" always names the thinning: this method spends no time on it.
+    result.seconds.insert(result.seconds.begin() + 2, {"thinning", 0.0});
     progress.setFraction(1.0);
     return result;
   }

@@ -68,7 +68,7 @@ struct CenterlineResult {
   SkeletonGraph skeleton;            ///< pruned graph (thinning method; empty for distance)
   ParallelThinningStats thinningStats;
   /// Seconds per stage, in order: "prepare", "distance_map", "thinning", "graph", "prune", "path".
-  /// The distance method has "prepare", "distance_map" and "path" only.
+  /// The distance method has "prepare", "distance_map", "thinning" (0: it does not thin), "path".
   std::vector<std::pair<std::string, double>> seconds;
 };
 

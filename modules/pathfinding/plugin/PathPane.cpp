@@ -353,6 +353,7 @@ void PathPane::showResult() {
   const bool thinning = r && r->result.method == path::CenterlineMethod::Thinning;
   savePath_->setEnabled(r != nullptr);
   saveSkeleton_->setEnabled(thinning);
+  showSkeleton_->setEnabled(thinning);  // the distance method builds no skeleton
   if (!r) {
     for (QLabel* l : {length_, points_, skeletonVoxels_, endPoints_, junctions_, seconds_})
       l->setText("-");

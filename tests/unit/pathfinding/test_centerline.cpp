@@ -474,10 +474,12 @@ TEST(Centerline, PipelineOnAnInt16HelixMaskWithBothMethods) {
   const CenterlineResult d = computeCenterline(mask, c.start(), c.end(), o);
   const Measured md = measure("helix_pipeline_distance", c, d.path);
   expectCentred(c, md);
-  ASSERT_EQ(d.seconds.size(), 3u);
+  ASSERT_EQ(d.seconds.size(), 4u);
   EXPECT_EQ(d.seconds[0].first, "prepare");
   EXPECT_EQ(d.seconds[1].first, "distance_map");
-  EXPECT_EQ(d.seconds[2].first, "path");
+  EXPECT_EQ(d.seconds[2].first, "thinning");  // 0: the method does not thin
+  EXPECT_EQ(d.seconds[2].second, 0.0);
+  EXPECT_EQ(d.seconds[3].first, "path");
   EXPECT_EQ(d.skeleton.voxelCount(), 0);
   EXPECT_NEAR(d.path.lengthMm, r.path.lengthMm, 0.05 * r.path.lengthMm);
 
