@@ -36,7 +36,8 @@ find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
 # Debian's VTK 9.1 CMake config refers to MPI::MPI_C.
 find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
-             IOXML IOImage ImagingCore GUISupportQt RenderingOpenGL2)
+             CommonTransforms FiltersCore FiltersGeneral IOXML IOImage IOGeometry IOPLY
+             ImagingCore GUISupportQt RenderingOpenGL2)
 find_package(GDCM REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo videoio)

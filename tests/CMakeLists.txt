@@ -42,6 +42,7 @@ if(TARGET viren_segmentation_tests)
 endif()
 viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logic
   viren_segmentation_logic viren_io_logic viren_core)
+viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic
   viren_segmentation_logic viren_core)
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core)

@@ -1,7 +1,7 @@
 # viren_plugin_pathfinding: `viren-cli centerline` / `skeleton`, the Centerline pane and its 3D
 # view. Skipped while the logic library it calls is incomplete.
 set(logic ${CMAKE_CURRENT_SOURCE_DIR}/../logic)
-if(NOT TARGET viren_pathfinding_logic OR NOT EXISTS ${logic}/Centerline.cpp
+if(NOT TARGET viren_pathfinding_logic OR NOT TARGET viren_surface_logic OR NOT EXISTS ${logic}/Centerline.cpp
    OR NOT EXISTS ${logic}/ParallelThinning.cpp)
   message(STATUS "pathfinding plugin: logic not complete yet, not built")
   return()
@@ -13,7 +13,7 @@ file(GLOB PLUGIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 viren_add_plugin(NAME pathfinding
   SOURCES ${PLUGIN_SOURCES} pathfinding.json
-  LIBS viren_pathfinding_logic viren_core viren_ui VTK::CommonCore VTK::CommonDataModel
+  LIBS viren_pathfinding_logic viren_surface_logic viren_core viren_ui VTK::CommonCore VTK::CommonDataModel
        VTK::CommonMath VTK::FiltersCore VTK::FiltersSources VTK::GUISupportQt
        VTK::InteractionStyle VTK::RenderingCore VTK::RenderingOpenGL2)
 # Object factories (OpenGL renderer, interactor styles) of the modules the plugin uses.

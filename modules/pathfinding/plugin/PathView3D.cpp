@@ -5,9 +5,7 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
-#include <vtkFlyingEdges3D.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkImageData.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkPoints.h>
 #include <vtkPolyDataMapper.h>
@@ -17,12 +15,12 @@
 #include <vtkRenderer.h>
 #include <vtkSphereSource.h>
 #include <vtkTubeFilter.h>
-#include <vtkWindowedSincPolyDataFilter.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "PathSession.h"
+#include "logic/Surface.h"
 #include "viren/core/Volume.h"
 
 namespace viren {
@@ -84,38 +82,11 @@ vtkSmartPointer<vtkMatrix4x4> indexToWorldMatrix(const ImageGeometry& g) {
 
 vtkSmartPointer<vtkPolyData> extractMaskSurface(const Volume& mask,
                                                 const Progress::Range& progress) {
-  // The voxels in index space (shared, not copied); the actor's user matrix places them.
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->ShallowCopy(mask.image());
-  image->SetOrigin(0, 0, 0);
-  image->SetSpacing(1, 1, 1);
-  image->SetDirectionMatrix(1, 0, 0, 0, 1, 0, 0, 0, 1);
-  auto surface = vtkSmartPointer<vtkFlyingEdges3D>::New();
-  surface->SetInputData(image);
-  surface->SetValue(0, 0.5);
-  surface->ComputeNormalsOff();
-  surface->ComputeGradientsOff();
-  surface->ComputeScalarsOff();
-  surface->Update();
-  progress.setFraction(0.4);
-  progress.throwIfCanceled();
-  // Windowed-sinc smoothing takes the voxel steps off without shrinking the surface.
-  auto smooth = vtkSmartPointer<vtkWindowedSincPolyDataFilter>::New();
-  smooth->SetInputConnection(surface->GetOutputPort());
-  smooth->SetNumberOfIterations(12);
-  smooth->SetPassBand(0.1);
-  smooth->NonManifoldSmoothingOn();
-  smooth->NormalizeCoordinatesOn();
-  smooth->BoundarySmoothingOff();
-  auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
-  normals->SetInputConnection(smooth->GetOutputPort());
-  normals->SplittingOff();
-  normals->ConsistencyOn();
-  normals->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->ShallowCopy(normals->GetOutput());
-  progress.setFraction(1);
-  return out;
+  // The surface module's mesh in index space; the actor's user matrix places it.
+  surface::SurfaceOptions o;
+  o.smoothingIterations = 12;
+  o.indexSpace = true;
+  return surface::extractSurface(mask, o, progress).mesh;
 }
 
 PathView3D::PathView3D(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
