@@ -37,7 +37,7 @@ find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
 find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
              CommonTransforms FiltersCore FiltersGeneral IOXML IOImage IOGeometry IOPLY
-             ImagingCore GUISupportQt RenderingOpenGL2)
+             ImagingCore GUISupportQt RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2)
 find_package(GDCM REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo videoio)

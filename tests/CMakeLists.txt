@@ -45,7 +45,7 @@ viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logi
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic
   viren_segmentation_logic viren_core)
-viren_unit_tests(viren_cli_tests unit/cli Qt5::Core)
+viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui)
 add_dependencies(viren_cli_tests viren-cli)
 
 # Benchmarks (reported, never asserted as timings).

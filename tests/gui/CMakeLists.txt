@@ -25,3 +25,13 @@ add_test(NAME gui.screenshot.head_phantom
     -DCOMPARE=$<TARGET_FILE:viren_image_compare> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/screenshot
     -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_test.cmake)
 set_tests_properties(gui.screenshot.head_phantom PROPERTIES LABELS gui TIMEOUT 120)
+
+# The endoscopic view rendered offscreen (VTK GPU ray casting on the display's OpenGL).
+if(TARGET viren_rendering_logic)
+  add_executable(viren_render_tests test_endoscopic_render.cpp)
+  target_include_directories(viren_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+  target_compile_definitions(viren_render_tests PRIVATE ${VIREN_TEST_DEFS})
+  target_link_libraries(viren_render_tests PRIVATE viren_rendering_logic Qt5::Gui GTest::gtest
+    GTest::gtest_main)
+  gtest_discover_tests(viren_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
+endif()

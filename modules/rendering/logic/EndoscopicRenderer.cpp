@@ -1,0 +1,180 @@
+#include "logic/EndoscopicRenderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <algorithm>
+#include <cstring>
+
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkPNGWriter.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "viren/core/Error.h"
+
+namespace viren::render {
+
+LumenPreset parseLumenPreset(const std::string& name) {
+  if (name == "air") return LumenPreset::Air;
+  if (name == "contrast") return LumenPreset::Contrast;
+  throw Error("unknown lumen preset '" + name + "' (use air or contrast)");
+}
+
+struct EndoscopicRenderer::Impl {
+  vtkSmartPointer<vtkImageData> image;
+  vtkSmartPointer<vtkGPUVolumeRayCastMapper> mapper;
+  vtkSmartPointer<vtkVolume> volume;
+  vtkSmartPointer<vtkVolumeProperty> property;
+  vtkSmartPointer<vtkRenderer> renderer;
+  vtkSmartPointer<vtkRenderWindow> window;
+  double minSpacing = 1;
+  LumenPreset preset = LumenPreset::Air;
+  bool presetSet = false;
+};
+
+namespace {
+
+void applyPreset(vtkVolumeProperty* p, LumenPreset preset) {
+  auto color = vtkSmartPointer<vtkColorTransferFunction>::New();
+  auto opacity = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  if (preset == LumenPreset::Air) {
+    // Air (below about -700 HU) transparent; the mucosa and wall (-500 HU and up) opaque,
+    // coloured like tissue.
+    opacity->AddPoint(-1024, 0.0);
+    opacity->AddPoint(-700, 0.0);
+    opacity->AddPoint(-500, 0.6);
+    opacity->AddPoint(3000, 0.9);
+    color->AddRGBPoint(-1024, 0.0, 0.0, 0.0);
+    color->AddRGBPoint(-600, 0.75, 0.45, 0.40);
+    color->AddRGBPoint(0, 0.90, 0.62, 0.55);
+    color->AddRGBPoint(400, 1.0, 0.95, 0.85);
+  } else {
+    // Contrast blood (about 200 HU and more) transparent; the vessel wall and soft tissue
+    // (below about 150 HU) opaque.
+    opacity->AddPoint(-1024, 0.9);
+    opacity->AddPoint(120, 0.9);
+    opacity->AddPoint(180, 0.0);
+    opacity->AddPoint(3000, 0.0);
+    color->AddRGBPoint(-1024, 0.3, 0.2, 0.2);
+    color->AddRGBPoint(40, 0.85, 0.45, 0.40);
+    color->AddRGBPoint(150, 0.95, 0.75, 0.65);
+  }
+  p->SetColor(color);
+  p->SetScalarOpacity(opacity);
+  p->SetInterpolationTypeToLinear();
+  p->ShadeOn();
+  p->SetAmbient(0.25);
+  p->SetDiffuse(0.7);
+  p->SetSpecular(0.3);
+  p->SetSpecularPower(20);
+}
+
+}  // namespace
+
+EndoscopicRenderer::EndoscopicRenderer(const Volume& ct) : impl_(std::make_unique<Impl>()) {
+  const ImageGeometry& g = ct.geometry();
+  if (!ct.data() || g.voxelCount() <= 0) throw Error("endoscopic view: the volume is empty");
+  // The voxels (shared, not copied) with the spacing; origin and direction go to the matrix.
+  impl_->image = vtkSmartPointer<vtkImageData>::New();
+  impl_->image->ShallowCopy(ct.image());
+  impl_->image->SetOrigin(0, 0, 0);
+  impl_->image->SetSpacing(g.spacing.data());
+  impl_->image->SetDirectionMatrix(1, 0, 0, 0, 1, 0, 0, 0, 1);
+  impl_->minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  auto m = vtkSmartPointer<vtkMatrix4x4>::New();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m->SetElement(r, c, g.direction[r * 3 + c]);
+    m->SetElement(r, 3, g.origin[r]);
+  }
+  impl_->mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+  impl_->mapper->SetInputData(impl_->image);
+  impl_->mapper->AutoAdjustSampleDistancesOff();
+  impl_->property = vtkSmartPointer<vtkVolumeProperty>::New();
+  impl_->volume = vtkSmartPointer<vtkVolume>::New();
+  impl_->volume->SetMapper(impl_->mapper);
+  impl_->volume->SetProperty(impl_->property);
+  impl_->volume->SetUserMatrix(m);
+  impl_->renderer = vtkSmartPointer<vtkRenderer>::New();
+  impl_->renderer->AddVolume(impl_->volume);
+  impl_->renderer->SetBackground(0, 0, 0);
+  impl_->window = vtkSmartPointer<vtkRenderWindow>::New();
+  impl_->window->SetOffScreenRendering(1);
+  impl_->window->AddRenderer(impl_->renderer);
+}
+
+EndoscopicRenderer::~EndoscopicRenderer() = default;
+
+Frame EndoscopicRenderer::render(const nav::Camera& camera, const FrameOptions& o) {
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+    throw Error("endoscopic view: the size must be 16 to 8192 pixels per side");
+  if (!(o.fieldOfViewDeg >= 30 && o.fieldOfViewDeg <= 140))
+    throw Error("endoscopic view: the field of view must be 30 to 140 degrees");
+  if (!impl_->presetSet || impl_->preset != o.preset) {
+    applyPreset(impl_->property, o.preset);
+    impl_->preset = o.preset;
+    impl_->presetSet = true;
+  }
+  impl_->mapper->SetSampleDistance(
+      static_cast<float>(o.sampleDistanceMm > 0 ? o.sampleDistanceMm : 0.5 * impl_->minSpacing));
+  vtkCamera* c = impl_->renderer->GetActiveCamera();
+  const nav::dvec3 p = camera.position, f = camera.position + camera.forward(), u = camera.up();
+  c->SetPosition(p.x, p.y, p.z);
+  c->SetFocalPoint(f.x, f.y, f.z);
+  c->SetViewUp(u.x, u.y, u.z);
+  c->SetViewAngle(o.fieldOfViewDeg);
+  c->SetClippingRange(0.1, 2000.0);  // the camera is inside the volume
+  impl_->window->SetSize(o.width, o.height);
+  const auto t0 = std::chrono::steady_clock::now();
+  impl_->window->Render();
+  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
+  grab->SetInput(impl_->window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  lastSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  vtkImageData* img = grab->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  if (dims[0] != o.width || dims[1] != o.height)
+    throw Error("endoscopic view: no OpenGL context for offscreen rendering (is a display set?)");
+  Frame out;
+  out.width = dims[0];
+  out.height = dims[1];
+  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  const auto* src = static_cast<const std::uint8_t*>(img->GetScalarPointer());
+  // VTK's rows start at the bottom.
+  for (int y = 0; y < out.height; ++y)
+    std::memcpy(out.rgb.data() + static_cast<std::size_t>(y) * out.width * 3,
+                src + static_cast<std::size_t>(out.height - 1 - y) * out.width * 3,
+                static_cast<std::size_t>(out.width) * 3);
+  return out;
+}
+
+void writePng(const Frame& frame, const std::string& path) {
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(frame.width, frame.height, 1);
+  img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  auto* dst = static_cast<std::uint8_t*>(img->GetScalarPointer());
+  for (int y = 0; y < frame.height; ++y)
+    std::memcpy(dst + static_cast<std::size_t>(frame.height - 1 - y) * frame.width * 3,
+                frame.rgb.data() + static_cast<std::size_t>(y) * frame.width * 3,
+                static_cast<std::size_t>(frame.width) * 3);
+  auto w = vtkSmartPointer<vtkPNGWriter>::New();
+  w->SetFileName(path.c_str());
+  w->SetInputData(img);
+  w->Write();
+  if (w->GetErrorCode() != 0) throw Error("cannot write " + path);
+}
+
+}  // namespace viren::render

@@ -1,0 +1,91 @@
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <cstdio>
+#include <ostream>
+
+#include "RenderingModule.h"
+#include "logic/EndoscopicRenderer.h"
+#include "logic/PathFrames.h"
+#include "viren/core/CliArgs.h"
+#include "viren/core/Error.h"
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/VolumeIO.h"
+
+namespace viren {
+namespace {
+
+/// points_mm of a PATH.json written by `viren-cli centerline`.
+std::vector<std::array<double, 3>> readPathPoints(const std::string& path) {
+  QFile f(QString::fromStdString(path));
+  if (!f.open(QIODevice::ReadOnly)) throw IoError("cannot open " + path);
+  QJsonParseError pe;
+  const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &pe);
+  if (pe.error != QJsonParseError::NoError || !doc.isObject())
+    throw IoError(path + " is not JSON: " + pe.errorString().toStdString());
+  const QJsonArray pts = doc.object().value("points_mm").toArray();
+  std::vector<std::array<double, 3>> out;
+  for (const auto& v : pts) {
+    const QJsonArray p = v.toArray();
+    if (p.size() != 3) throw IoError(path + ": points_mm must hold [x, y, z] triples");
+    out.push_back({p[0].toDouble(), p[1].toDouble(), p[2].toDouble()});
+  }
+  if (out.size() < 2) throw IoError(path + ": points_mm needs at least two points");
+  return out;
+}
+
+class RenderCommand : public CliCommand {
+ public:
+  std::string name() const override { return "render"; }
+  std::string summary() const override {
+    return "render the endoscopic view at a distance along a path (PNG)";
+  }
+  std::string usage() const override {
+    return "usage: viren-cli render IN --path PATH.json --at S_MM [--fov DEG] [--size WxH]\n"
+           "                         [--preset air|contrast] [--backward] -o FRAME.png\n"
+           "Renders the endoscopic view (perspective GPU ray casting) of volume IN from the\n"
+           "camera at arc length S_MM (mm from the first point) along the path's points_mm\n"
+           "(viren-cli centerline), looking along the path (or back with --backward), its up\n"
+           "transported without twist. --fov: vertical field of view, 30..140 degrees (default\n"
+           "100); --size default 512x512; --preset: air (colon, airway; default) or contrast\n"
+           "(aorta). Needs an OpenGL context (a display, e.g. Xvfb). Prints the frame time.\n"
+           "Exit 0, or 2 with the reason on stderr for bad input.\n";
+  }
+  int run(const std::vector<std::string>& args, CliContext& ctx) const override {
+    CliArgs a(args, {"path", "at", "fov", "size", "preset", "out"}, {"backward"},
+              {{"-o", "out"}});
+    a.requirePositional(1, 1, "one input volume; see --help");
+    render::FrameOptions o;
+    o.fieldOfViewDeg = a.number("fov", o.fieldOfViewDeg);
+    if (a.has("size")) {
+      const std::string s = a.required("size");
+      if (std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height) != 2)
+        throw Error("--size must be WIDTHxHEIGHT, e.g. 512x512");
+    }
+    if (a.has("preset")) o.preset = render::parseLumenPreset(a.required("preset"));
+    const double at = a.number("at", 0);
+    if (!a.has("at")) throw Error("--at S_MM is required (arc length along the path)");
+    const std::string out = a.required("out");
+    const nav::PathFrames frames(readPathPoints(a.required("path")));
+    if (at < 0 || at > frames.length() + 1e-6)
+      throw Error("--at " + std::to_string(at) + " mm is outside the path (0 to " +
+                  std::to_string(frames.length()) + " mm)");
+    ctx.progress.setMessage("reading " + a.positional()[0]);
+    const Volume in = readVolume(ctx.modules.readers, a.positional()[0], ctx.progress.range(0, 0.5));
+    render::EndoscopicRenderer renderer(in);
+    const render::Frame f = renderer.render(frames.cameraAt(at, a.flag("backward") ? -1 : 1), o);
+    render::writePng(f, out);
+    ctx.out << "{\"output\": \"" << out << "\", \"width\": " << f.width << ", \"height\": " << f.height
+            << ", \"at_mm\": " << at << ", \"fov_deg\": " << o.fieldOfViewDeg
+            << ", \"frame_seconds\": " << renderer.lastSeconds() << "}\n";
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<CliCommand> makeRenderCommand() { return std::make_unique<RenderCommand>(); }
+
+}  // namespace viren

@@ -1,0 +1,9 @@
+#include "RenderingModule.h"
+
+namespace viren {
+
+void RenderingModule::initialize(ModuleContext& c, const std::string& name) {
+  c.commands.add(name, makeRenderCommand());
+}
+
+}  // namespace viren
