@@ -73,7 +73,8 @@ endif()
 
 add_subdirectory(gui)
 
-foreach(lib viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic)
+foreach(lib viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic
+    viren_rendering_logic viren_navigation_logic)
   if(TARGET viren_benchmarks AND TARGET ${lib})
     target_link_libraries(viren_benchmarks PRIVATE ${lib})
   endif()
