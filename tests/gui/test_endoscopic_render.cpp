@@ -10,6 +10,10 @@
 
 #include "ImageCompare.h"
 #include "logic/EndoscopicRenderer.h"
+#include "logic/FlyThrough.h"
+#include "TestData.h"
+
+#include <opencv2/videoio.hpp>
 #include "viren/core/Error.h"
 
 using namespace viren;
@@ -89,4 +93,34 @@ TEST(EndoscopicRender, OptionsAreChecked) {
   o.preset = render::LumenPreset::Contrast;
   const render::Frame f = r.render(cam, o);
   EXPECT_EQ(f.width, 64);
+}
+
+// A video of N frames has N frames (read back with OpenCV).
+TEST(EndoscopicRender, FlyThroughVideoHasItsFrames) {
+  const Volume ct = tubeCt();
+  render::EndoscopicRenderer r(ct);
+  const nav::PathFrames path({{0, 0, 8}, {0, 0, 30}, {0, 0, 56}});  // 48 mm
+  render::FlyThroughOptions o;
+  o.frame.width = o.frame.height = 64;
+  o.fps = 10;
+  o.speedMmPerS = 16;  // 1.6 mm per frame: 31 frames
+  const int expected = render::flyThroughFrameCount(path.length(), o);
+  EXPECT_EQ(expected, 31);
+  const auto dir = test::scratchDir("flythrough");
+  for (const char* ext : {"mp4", "avi"}) {
+    const std::string file = (dir / (std::string("fly.") + ext)).string();
+    EXPECT_EQ(render::writeFlyThrough(r, path, o, file), expected);
+    cv::VideoCapture cap(file);
+    ASSERT_TRUE(cap.isOpened()) << file;
+    int n = 0;
+    cv::Mat frame;
+    while (cap.read(frame)) {
+      EXPECT_EQ(frame.cols, 64);
+      ++n;
+    }
+    EXPECT_EQ(n, expected) << file;
+  }
+  EXPECT_THROW(render::writeFlyThrough(r, path, o, (dir / "fly.gif").string()), Error);
+  o.fps = 0;
+  EXPECT_THROW(render::writeFlyThrough(r, path, o, (dir / "fly.mp4").string()), Error);
 }

@@ -7,7 +7,8 @@ add_library(viren_rendering_logic SHARED ${RENDER_SOURCES})
 target_include_directories(viren_rendering_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(viren_rendering_logic PUBLIC viren_core viren_navigation_logic
   PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::RenderingCore
-          VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage)
+          VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
+          opencv_core opencv_imgproc opencv_videoio)
 vtk_module_autoinit(TARGETS viren_rendering_logic
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 install(TARGETS viren_rendering_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

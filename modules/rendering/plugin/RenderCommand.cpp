@@ -8,6 +8,7 @@
 
 #include "RenderingModule.h"
 #include "logic/EndoscopicRenderer.h"
+#include "logic/FlyThrough.h"
 #include "logic/PathFrames.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
@@ -36,6 +37,8 @@ std::vector<std::array<double, 3>> readPathPoints(const std::string& path) {
   return out;
 }
 
+void parseFrameOptions(const CliArgs& a, render::FrameOptions& o);
+
 class RenderCommand : public CliCommand {
  public:
   std::string name() const override { return "render"; }
@@ -58,13 +61,7 @@ class RenderCommand : public CliCommand {
               {{"-o", "out"}});
     a.requirePositional(1, 1, "one input volume; see --help");
     render::FrameOptions o;
-    o.fieldOfViewDeg = a.number("fov", o.fieldOfViewDeg);
-    if (a.has("size")) {
-      const std::string s = a.required("size");
-      if (std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height) != 2)
-        throw Error("--size must be WIDTHxHEIGHT, e.g. 512x512");
-    }
-    if (a.has("preset")) o.preset = render::parseLumenPreset(a.required("preset"));
+    parseFrameOptions(a, o);
     const double at = a.number("at", 0);
     if (!a.has("at")) throw Error("--at S_MM is required (arc length along the path)");
     const std::string out = a.required("out");
@@ -84,8 +81,61 @@ class RenderCommand : public CliCommand {
   }
 };
 
+void parseFrameOptions(const CliArgs& a, render::FrameOptions& o) {
+  o.fieldOfViewDeg = a.number("fov", o.fieldOfViewDeg);
+  if (a.has("size")) {
+    const std::string s = a.required("size");
+    if (std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height) != 2)
+      throw Error("--size must be WIDTHxHEIGHT, e.g. 512x512");
+  }
+  if (a.has("preset")) o.preset = render::parseLumenPreset(a.required("preset"));
+  if (!(o.fieldOfViewDeg >= 30 && o.fieldOfViewDeg <= 140))
+    throw Error("--fov must be 30 to 140 degrees");
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+    throw Error("--size must be 16 to 8192 pixels per side");
+}
+
+class FlyThroughCommand : public CliCommand {
+ public:
+  std::string name() const override { return "flythrough"; }
+  std::string summary() const override { return "write a fly-through video along a path"; }
+  std::string usage() const override {
+    return "usage: viren-cli flythrough IN --path PATH.json -o FLY.mp4 [--fps N] [--size WxH]\n"
+           "                             [--fov DEG] [--speed MM_PER_S] [--preset air|contrast]\n"
+           "                             [--backward]\n"
+           "Renders the endoscopic view of IN along the path's points_mm (viren-cli centerline)\n"
+           "at --speed mm/s (default 10), --fps frames per second (default 25): frame i at arc\n"
+           "length i x speed / fps, to the path's end (from the end with --backward). .mp4\n"
+           "(MPEG-4) or .avi (Motion JPEG). Progress on stderr; prints the frames written.\n"
+           "Exit 0, or 2 with the reason on stderr for bad input.\n";
+  }
+  int run(const std::vector<std::string>& args, CliContext& ctx) const override {
+    CliArgs a(args, {"path", "fps", "size", "fov", "speed", "preset", "out"}, {"backward"},
+              {{"-o", "out"}});
+    a.requirePositional(1, 1, "one input volume; see --help");
+    render::FlyThroughOptions o;
+    parseFrameOptions(a, o.frame);
+    o.fps = a.number("fps", o.fps);
+    o.speedMmPerS = a.number("speed", o.speedMmPerS);
+    o.direction = a.flag("backward") ? -1 : 1;
+    if (!(o.fps >= 1 && o.fps <= 120)) throw Error("--fps must be 1 to 120");
+    if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000)) throw Error("--speed must be in (0, 1000] mm/s");
+    const std::string out = a.required("out");
+    const nav::PathFrames frames(readPathPoints(a.required("path")));
+    ctx.progress.setMessage("reading " + a.positional()[0]);
+    const Volume in = readVolume(ctx.modules.readers, a.positional()[0], ctx.progress.range(0, 0.1));
+    render::EndoscopicRenderer renderer(in);
+    ctx.progress.setMessage("rendering " + std::to_string(render::flyThroughFrameCount(frames.length(), o)) + " frames");
+    const int n = render::writeFlyThrough(renderer, frames, o, out, ctx.progress.range(0.1, 1.0));
+    ctx.out << "{\"output\": \"" << out << "\", \"frames\": " << n << ", \"fps\": " << o.fps
+            << ", \"path_mm\": " << frames.length() << "}\n";
+    return kExitOk;
+  }
+};
+
 }  // namespace
 
 std::unique_ptr<CliCommand> makeRenderCommand() { return std::make_unique<RenderCommand>(); }
+std::unique_ptr<CliCommand> makeFlyThroughCommand() { return std::make_unique<FlyThroughCommand>(); }
 
 }  // namespace viren

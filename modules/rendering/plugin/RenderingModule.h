@@ -19,5 +19,8 @@ class RenderingModule : public QObject, public ModuleInterface {
 /// `viren-cli render IN --path PATH.json --at S_MM [--fov DEG] [--size WxH]
 /// [--preset air|contrast] [--backward] -o FRAME.png`.
 std::unique_ptr<CliCommand> makeRenderCommand();
+/// `viren-cli flythrough IN --path PATH.json -o FLY.mp4 [--fps N] [--size WxH] [--fov DEG]
+/// [--speed MM_PER_S] [--preset air|contrast] [--backward]`.
+std::unique_ptr<CliCommand> makeFlyThroughCommand();
 
 }  // namespace viren

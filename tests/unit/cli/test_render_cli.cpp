@@ -32,7 +32,9 @@ TEST(RenderCli, BadInputExitsTwoWithReason) {
   };
   const Case cases[] = {
       {"render " + ct + " --path " + path + " --at 70 -o " + png, "outside the path"},
-      {"render " + ct + " --path " + path + " --at 5 --fov 10 -o " + png, "field of view"},
+      {"render " + ct + " --path " + path + " --at 5 --fov 10 -o " + png, "--fov"},
+      {"flythrough " + ct + " --path " + path + " --fps 0 -o " + (dir / "f.mp4").string(), "--fps"},
+      {"flythrough " + ct + " --path " + path + " --speed -3 -o " + (dir / "f.mp4").string(), "--speed"},
       {"render " + ct + " --path " + path + " --at 5 --preset bone -o " + png, "preset"},
       {"render " + ct + " --path " + (dir / "none.json").string() + " --at 5 -o " + png,
        "cannot open"},
@@ -58,4 +60,18 @@ TEST(RenderCli, WritesAFrameOfTheRequestedSize) {
   EXPECT_EQ(img.width(), 96);
   EXPECT_EQ(img.height(), 64);
   EXPECT_NE(r.out.find("frame_seconds"), std::string::npos);
+}
+
+TEST(RenderCli, FlyThroughWritesTheFramesOfItsSpeed) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no display: the endoscopic view needs OpenGL";
+  const auto dir = viren::test::scratchDir("flythrough_cli");
+  const std::string ct = (dir / "tube.nrrd").string();
+  ASSERT_EQ(runCli("phantom tube -o " + ct).code, 0);
+  const std::string mp4 = (dir / "fly.mp4").string();
+  // A 40 mm path at 20 mm/s and 5 fps: a frame every 4 mm, 11 frames.
+  const auto r = runCli("flythrough " + ct + " --path " + writePath(dir) +
+                        " --speed 20 --fps 5 --size 64x64 -o " + mp4);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"frames\": 11"), std::string::npos) << r.out;
+  EXPECT_GT(std::filesystem::file_size(mp4), 1000u);
 }

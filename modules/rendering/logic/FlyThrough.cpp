@@ -1,0 +1,50 @@
+#include "logic/FlyThrough.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "viren/core/Error.h"
+
+namespace viren::render {
+
+int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o) {
+  const double step = o.speedMmPerS / o.fps;
+  return 1 + static_cast<int>(std::floor(std::max(0.0, lengthMm) / step + 1e-9));
+}
+
+int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
+                    const FlyThroughOptions& o, const std::string& outPath,
+                    const Progress::Range& progress) {
+  if (!(o.fps >= 1 && o.fps <= 120)) throw Error("fly-through: fps must be 1 to 120");
+  if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000))
+    throw Error("fly-through: the speed must be above 0 and at most 1000 mm/s");
+  std::string ext = outPath.substr(outPath.find_last_of('.') + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  int fourcc = 0;
+  if (ext == "mp4") fourcc = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+  else if (ext == "avi") fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  else throw Error("fly-through: write .mp4 or .avi, not '" + outPath + "'");
+  const int frames = flyThroughFrameCount(path.length(), o);
+  cv::VideoWriter writer(outPath, fourcc, o.fps, cv::Size(o.frame.width, o.frame.height), true);
+  if (!writer.isOpened()) throw Error("fly-through: cannot open " + outPath + " for writing");
+  const double step = o.speedMmPerS / o.fps;
+  cv::Mat bgr;
+  for (int i = 0; i < frames; ++i) {
+    progress.throwIfCanceled();
+    const double s = o.direction >= 0 ? i * step : path.length() - i * step;
+    const Frame f = renderer.render(path.cameraAt(s, o.direction >= 0 ? 1 : -1), o.frame);
+    const cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data()));
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    writer.write(bgr);
+    progress.setFraction(static_cast<double>(i + 1) / frames);
+  }
+  writer.release();
+  return frames;
+}
+
+}  // namespace viren::render

@@ -1,0 +1,31 @@
+#pragma once
+/// \file FlyThrough.h
+/// A fly-through video: the endoscopic view along the path at a speed in mm/s, one frame every
+/// 1/fps seconds (frame i at arc length i x speed / fps, to the path's end), written with
+/// OpenCV's VideoWriter (.mp4: MPEG-4 part 2, .avi: Motion JPEG).
+
+#include <string>
+
+#include "viren/core/Progress.h"
+#include "logic/EndoscopicRenderer.h"
+#include "logic/PathFrames.h"
+
+namespace viren::render {
+
+struct FlyThroughOptions {
+  FrameOptions frame;
+  double fps = 25;
+  double speedMmPerS = 10;
+  int direction = 1;  ///< +1 from the path's start, -1 from its end backwards
+};
+
+/// Number of frames for a path of `lengthMm` (at least 1).
+int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o);
+
+/// Renders and writes the video; returns the frames written. Throws viren::Error for bad options,
+/// an unknown extension or a writer that cannot open the file; viren::Canceled on cancel.
+int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
+                    const FlyThroughOptions& options, const std::string& outPath,
+                    const Progress::Range& progress = nullProgress().range());
+
+}  // namespace viren::render
