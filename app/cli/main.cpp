@@ -47,11 +47,18 @@ int main(int argc, char** argv) {
   PluginManager plugins;
   plugins.setSearchPaths(PluginManager::defaultSearchPaths());
   plugins.discover();
-  plugins.loadAll(context);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  // A command a plugin declares in its metadata needs only that plugin and its dependencies
+  // (starting costs: the rendering plugin alone pulls in OpenGL, VTK rendering and FFmpeg).
+  const PluginSpec* owner =
+      args.empty() ? nullptr : plugins.pluginForCommand(QString::fromStdString(args[0]));
+  if (owner)
+    plugins.loadOnly(context, {owner->name});
+  else
+    plugins.loadAll(context);
   for (const QString& e : plugins.errors())
     std::cerr << "viren-cli: warning: module " << e.toStdString() << "\n";
 
-  std::vector<std::string> args(argv + 1, argv + argc);
   int rc = kExitOk;
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     printHelp(context);

@@ -55,6 +55,7 @@ void parseMetaData(PluginSpec& spec, const QJsonObject& md) {
   spec.compatVersion = md.value("CompatVersion").toString(spec.version);
   spec.description = md.value("Description").toString();
   spec.vendor = md.value("Vendor").toString();
+  for (const auto& c : md.value("Commands").toArray()) spec.commands << c.toString();
   if (spec.name.isEmpty()) return fail("metadata has no \"Name\"");
   if (!validVersion(spec.version))
     return fail(QString("metadata \"Version\" '%1' is not a dotted version").arg(spec.version));
@@ -245,11 +246,29 @@ void PluginManager::resolve() {
   for (const auto& s : specs_) visit(s.get());
 }
 
-void PluginManager::loadAll(ModuleContext& context) {
+void PluginManager::loadAll(ModuleContext& context) { loadOnly(context, {}); }
+
+const PluginSpec* PluginManager::pluginForCommand(const QString& command) const {
+  for (const auto& s : specs_)
+    if (s->state != PluginState::Error && s->commands.contains(command)) return s.get();
+  return nullptr;
+}
+
+void PluginManager::loadOnly(ModuleContext& context, const QStringList& names) {
   resolve();
+  // The closure of the names under dependencies (all plugins when no names are given).
+  QSet<QString> wanted;
+  std::function<void(const QString&)> want = [&](const QString& n) {
+    if (wanted.contains(n)) return;
+    wanted.insert(n);
+    if (const PluginSpec* s = plugin(n))
+      for (const auto& d : s->dependencies) want(d.name);
+  };
+  for (const QString& n : names) want(n);
   const QStringList order = loadOrder_;
   loadOrder_.clear();
   for (const QString& name : order) {
+    if (!names.isEmpty() && !wanted.contains(name)) continue;
     PluginSpec* s = const_cast<PluginSpec*>(plugin(name));
     // A dependency may have failed while loading.
     for (const auto& d : s->dependencies) {

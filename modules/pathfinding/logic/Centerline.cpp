@@ -35,7 +35,12 @@ struct Cropped {
   std::array<std::int64_t, 3> offset{};  ///< full index = box index + offset
 };
 
-Cropped cropToObject(const Volume& mask, std::int64_t margin) {
+/// Margins in voxels per side of each axis.
+struct Margins {
+  std::array<std::int64_t, 3> lo{0, 0, 0}, hi{0, 0, 0};
+};
+
+Cropped cropToObject(const Volume& mask, const Margins& margin) {
   const ImageGeometry& g = mask.geometry();
   if (!mask.data() || g.voxelCount() <= 0) throw Error("the mask is empty");
   const std::int64_t nx = g.dimensions[0], ny = g.dimensions[1], nz = g.dimensions[2];
@@ -73,9 +78,9 @@ Cropped cropToObject(const Volume& mask, std::int64_t margin) {
       }
     if (hi[0] < 0) throw Error("the mask has no object voxels (every voxel is zero)");
     ImageGeometry box = g;
-    for (int a = 0; a < 3; ++a) {
-      out.offset[static_cast<std::size_t>(a)] = lo[a] - margin;
-      box.dimensions[static_cast<std::size_t>(a)] = hi[a] - lo[a] + 1 + 2 * margin;
+    for (std::size_t a = 0; a < 3; ++a) {
+      out.offset[a] = lo[a] - margin.lo[a];
+      box.dimensions[a] = hi[a] - lo[a] + 1 + margin.lo[a] + margin.hi[a];
     }
     box.origin =
         g.indexToWorld({double(out.offset[0]), double(out.offset[1]), double(out.offset[2])});
@@ -178,16 +183,21 @@ PruneOptions withCutFaces(PruneOptions prune, const ImageGeometry& box,
   return prune;
 }
 
+/// Longest extrusion through a cut face, voxels.
+constexpr std::int64_t kMaxReach = 64;
+
 /// Where the organ leaves the scanned volume (it touches a face of the grid), a flat cut face
 /// would make the thinning fork towards the face's rim. The pipeline extrudes the object through
 /// such faces before thinning (a tube goes on straight beyond the grid), so the skeleton reaches
 /// the face on the axis, and cuts the skeleton back at the face afterwards. The reach of the
-/// extrusion, in voxels: the radius of the widest cross-section the object has on a face (half
-/// its largest extent in mm) over the smallest spacing, plus two; 0 where it touches no face.
-std::array<std::int64_t, 3> cutFaceReach(const Volume& mask) {
+/// extrusion per face, in voxels: the radius of the object's cross-section on that face (half its
+/// largest extent in mm) over the smallest spacing, plus two, at most kMaxReach; 0 where the
+/// object does not touch the face.
+Margins cutFaceReach(const Volume& mask) {
   const ImageGeometry& g = mask.geometry();
   const auto& d = g.dimensions;
-  double radiusMm = -1;
+  const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  Margins reach;
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
     auto isObject = [](auto v) {
       const double x = static_cast<double>(v);
@@ -195,7 +205,8 @@ std::array<std::int64_t, 3> cutFaceReach(const Volume& mask) {
     };
     for (int a = 0; a < 3; ++a) {
       const int u = (a + 1) % 3, w = (a + 2) % 3;
-      for (std::int64_t f : {std::int64_t{0}, d[static_cast<std::size_t>(a)] - 1}) {
+      for (int side = 0; side < 2; ++side) {
+        const std::int64_t f = side == 0 ? 0 : d[static_cast<std::size_t>(a)] - 1;
         std::int64_t lo[2] = {d[static_cast<std::size_t>(u)], d[static_cast<std::size_t>(w)]};
         std::int64_t hi[2] = {-1, -1};
         std::int64_t idx[3];
@@ -206,22 +217,19 @@ std::array<std::int64_t, 3> cutFaceReach(const Volume& mask) {
               lo[0] = std::min(lo[0], idx[u]), hi[0] = std::max(hi[0], idx[u]);
               lo[1] = std::min(lo[1], idx[w]), hi[1] = std::max(hi[1], idx[w]);
             }
-        if (hi[0] < 0) continue;
-        const double extent =
-            std::max(static_cast<double>(hi[0] - lo[0] + 1) * g.spacing[static_cast<std::size_t>(u)],
-                     static_cast<double>(hi[1] - lo[1] + 1) * g.spacing[static_cast<std::size_t>(w)]);
-        radiusMm = std::max(radiusMm, 0.5 * extent);
+        if (hi[0] < 0) continue;  // the object does not touch this face
+        const double radiusMm =
+            0.5 * std::max(static_cast<double>(hi[0] - lo[0] + 1) * g.spacing[static_cast<std::size_t>(u)],
+                           static_cast<double>(hi[1] - lo[1] + 1) * g.spacing[static_cast<std::size_t>(w)]);
+        // The thinning peels one voxel per pass in index space, so a flat end retreats as many
+        // voxels as the cross-section has in its finest direction; capped so that an organ
+        // cut over a wide area (the lungs at the field of view's edge) cannot blow up the box.
+        const std::int64_t r = std::min<std::int64_t>(
+            kMaxReach, static_cast<std::int64_t>(std::ceil(radiusMm / minSpacing)) + 2);
+        (side == 0 ? reach.lo : reach.hi)[static_cast<std::size_t>(a)] = r;
       }
     }
   });
-  std::array<std::int64_t, 3> reach{0, 0, 0};
-  if (radiusMm < 0) return reach;
-  // The thinning peels one voxel per iteration in index space, so a flat end retreats as many
-  // voxels as the cross-section has in its finest direction: the reach is the radius over the
-  // smallest spacing on every axis.
-  const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
-  for (std::size_t a = 0; a < 3; ++a)
-    reach[a] = static_cast<std::int64_t>(std::ceil(radiusMm / minSpacing)) + 2;
   return reach;
 }
 
@@ -244,12 +252,13 @@ GridRange gridRange(const std::array<std::int64_t, 3>& offset, const ImageGeomet
 /// Extrudes the object through the original grid's faces by `reach` voxels (see cutFaceReach),
 /// axis by axis, so edges and corners extend too.
 void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid,
-                     const std::array<std::int64_t, 3>& reach) {
+                     const Margins& reach) {
   const std::int64_t stride[3] = {1, d[0], d[0] * d[1]};
   for (int a = 2; a >= 0; --a) {
-    if (reach[static_cast<std::size_t>(a)] <= 0) continue;
     const int u = (a + 1) % 3, w = (a + 2) % 3;
     for (int side : {-1, 1}) {
+      const std::int64_t length = (side < 0 ? reach.lo : reach.hi)[static_cast<std::size_t>(a)];
+      if (length <= 0) continue;
       const std::int64_t f = side < 0 ? grid.lo[static_cast<std::size_t>(a)]
                                       : grid.hi[static_cast<std::size_t>(a)];
       if (f < 0 || f >= d[static_cast<std::size_t>(a)]) continue;
@@ -284,7 +293,7 @@ void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid,
         for (std::int64_t x = 0; x < nu; ++x) {
           const std::int64_t base = x * stride[u] + y * stride[w];
           if (face[static_cast<std::size_t>(x + nu * y)] == 2) continue;
-          for (std::int64_t t = 1; t <= reach[static_cast<std::size_t>(a)]; ++t) {
+          for (std::int64_t t = 1; t <= length; ++t) {
             const std::int64_t c = f + side * t;
             if (c < 0 || c >= d[static_cast<std::size_t>(a)]) break;
             m[base + c * stride[a]] = 1;
@@ -345,12 +354,16 @@ std::vector<float> denseRadius(const std::uint8_t* m, const ImageGeometry& g, co
 }
 
 /// Margin of the box: one background voxel, plus the reach of the handle-closing dilation.
-std::int64_t cropMargin(const ImageGeometry& g, const MaskPreparation& p,
-                        const std::array<std::int64_t, 3>& reach = {0, 0, 0}) {
+Margins cropMargin(const ImageGeometry& g, const MaskPreparation& p, const Margins& reach = {}) {
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   const std::int64_t closing =
       p.closeHandlesMm > 0 ? static_cast<std::int64_t>(std::ceil(p.closeHandlesMm / minSpacing)) + 1 : 0;
-  return 1 + std::max({closing, reach[0], reach[1], reach[2]});
+  Margins m;
+  for (std::size_t a = 0; a < 3; ++a) {
+    m.lo[a] = 1 + std::max(closing, reach.lo[a]);
+    m.hi[a] = 1 + std::max(closing, reach.hi[a]);
+  }
+  return m;
 }
 
 }  // namespace
@@ -366,8 +379,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   progress.setMessage("Preparing the mask");
   auto t0 = Clock::now();
   // Crop first (cheap, and every later stage then costs the object's box, not the CT's grid).
-  const std::array<std::int64_t, 3> reach =
-      distance ? std::array<std::int64_t, 3>{0, 0, 0} : cutFaceReach(mask);
+  const Margins reach = distance ? Margins{} : cutFaceReach(mask);
   Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation, reach));
   const GridRange grid = gridRange(box.offset, mask.geometry());
   // Extruded through the cut faces first, so that holes of a noisy mask on a cut face are
@@ -440,7 +452,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& options,
                               const Progress::Range& progress, ParallelThinningStats* stats) {
   progress.setMessage("Preparing the mask");
-  const std::array<std::int64_t, 3> reach = cutFaceReach(mask);
+  const Margins reach = cutFaceReach(mask);
   Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation, reach));
   const GridRange grid = gridRange(box.offset, mask.geometry());
   extrudeCutFaces(box.mask.dataAs<std::uint8_t>(), dimsOf(box.mask.geometry()), grid, reach);

@@ -132,3 +132,25 @@ TEST(PluginManagerJson, DuplicateNamesFirstWins) {
   EXPECT_EQ(second.state, PluginState::Error);
   EXPECT_TRUE(second.errorString.contains("found first"));
 }
+
+// Metadata "Commands" name a plugin's CLI commands; loadOnly touches that plugin and its
+// dependencies only (here specs without libraries: those two fail with "no library", the
+// unrelated one is left alone).
+TEST(PluginManagerJson, CommandsAndLoadOnly) {
+  PluginManager m;
+  m.addSpecFromJson("{ \"Name\": \"base\", \"Version\": \"1\" }", "");
+  m.addSpecFromJson(
+      "{ \"Name\": \"tool\", \"Version\": \"1\", \"Dependencies\": [\"base\"], "
+      "\"Commands\": [\"render\", \"flythrough\"] }",
+      "");
+  m.addSpecFromJson("{ \"Name\": \"other\", \"Version\": \"1\", \"Commands\": [\"info\"] }", "");
+  ASSERT_NE(m.pluginForCommand("flythrough"), nullptr);
+  EXPECT_EQ(m.pluginForCommand("flythrough")->name, "tool");
+  EXPECT_EQ(m.pluginForCommand("info")->name, "other");
+  EXPECT_EQ(m.pluginForCommand("nothing"), nullptr);
+  ModuleContext ctx;
+  m.loadOnly(ctx, {"tool"});
+  EXPECT_TRUE(m.plugin("base")->errorString.contains("no library"));
+  EXPECT_TRUE(m.plugin("tool")->errorString.contains("dependency base failed"));
+  EXPECT_EQ(m.plugin("other")->state, PluginState::Resolved);  // not touched
+}

@@ -39,6 +39,9 @@ struct PluginSpec {
   QString libraryPath;  ///< empty for specs added from JSON without a library
   QString iid;
   std::vector<PluginDependency> dependencies;
+  /// CLI commands the plugin registers, from its metadata's "Commands" (optional): viren-cli
+  /// then loads only that plugin and its dependencies for one of them.
+  QStringList commands;
   PluginState state = PluginState::Discovered;
   QString errorString;
   QObject* instanceObject = nullptr;
@@ -71,6 +74,10 @@ class PluginManager : public QObject {
   /// Resolves dependencies, loads and initializes every plugin in dependency order. Plugins that
   /// fail (and those depending on them) get state Error with a message; the rest run.
   void loadAll(ModuleContext& context);
+  /// The same for the named plugins and their dependencies only (the others stay unloaded).
+  void loadOnly(ModuleContext& context, const QStringList& names);
+  /// The plugin whose metadata declares CLI command `command`, or null.
+  const PluginSpec* pluginForCommand(const QString& command) const;
   /// Calls aboutToShutdown() in reverse order, removes their registrations and unloads.
   void shutdown(ModuleContext& context);
 
