@@ -7,23 +7,4 @@ set -euo pipefail
 
 PACKAGES=(python3 python3-numpy python3-scipy python3-skimage)
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-
-missing=()
-for p in "${PACKAGES[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
-
-if [ "${#missing[@]}" -eq 0 ]; then
-  echo "install-bench-deps: all ${#PACKAGES[@]} packages already installed"
-  exit 0
-fi
-
-echo "install-bench-deps: installing ${#missing[@]} packages: ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "install-bench-deps: done"
+exec "$(dirname "${BASH_SOURCE[0]}")/apt-install.sh" install-bench-deps "${PACKAGES[@]}"
