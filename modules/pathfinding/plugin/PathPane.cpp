@@ -23,20 +23,11 @@
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
+#include "viren/ui/FormWidgets.h"
 
 namespace viren {
 
 namespace {
-QDoubleSpinBox* spin(double lo, double hi, double value, double step, const QString& suffix,
-                     int decimals) {
-  auto* s = new QDoubleSpinBox;
-  s->setRange(lo, hi);
-  s->setDecimals(decimals);
-  s->setSingleStep(step);
-  s->setValue(value);
-  s->setSuffix(suffix);
-  return s;
-}
 
 QLabel* valueLabel(const char* objectName) {
   auto* l = new QLabel(QStringLiteral("-"));
@@ -130,15 +121,15 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   prune_->setObjectName("PathPruneCheck");
   prune_->setChecked(defaults.pruneEnabled);
   optForm->addRow(prune_);
-  pruneFactor_ = spin(0, 20, defaults.prune.factor, 0.5, tr(" x radius"), 1);
+  pruneFactor_ = doubleSpinBox(0, 20, defaults.prune.factor, 0.5, tr(" x radius"), 1);
   pruneFactor_->setObjectName("PathPruneFactor");
   pruneFactor_->setToolTip(tr("A side branch shorter than this many lumen radii (at its "
                               "junction) and shorter than the minimum length is removed"));
-  pruneMin_ = spin(0, 500, defaults.prune.minLengthMm, 1, tr(" mm"), 1);
+  pruneMin_ = doubleSpinBox(0, 500, defaults.prune.minLengthMm, 1, tr(" mm"), 1);
   pruneMin_->setObjectName("PathPruneMinMm");
   optForm->addRow(tr("Prune factor"), pruneFactor_);
   optForm->addRow(tr("Min length"), pruneMin_);
-  step_ = spin(0.1, 20, defaults.stepMm, 0.1, tr(" mm"), 2);
+  step_ = doubleSpinBox(0.1, 20, defaults.stepMm, 0.1, tr(" mm"), 2);
   step_->setObjectName("PathStepMm");
   step_->setToolTip(tr("Spacing of the points of the output path"));
   optForm->addRow(tr("Step"), step_);
@@ -146,7 +137,7 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   fillCavities_->setObjectName("PathFillCavities");
   fillCavities_->setChecked(defaults.preparation.fillCavities);
   optForm->addRow(fillCavities_);
-  closeMm_ = spin(0, 20, defaults.preparation.closeHandlesMm, 0.5, tr(" mm"), 1);
+  closeMm_ = doubleSpinBox(0, 20, defaults.preparation.closeHandlesMm, 0.5, tr(" mm"), 1);
   closeMm_->setObjectName("PathCloseMm");
   closeMm_->setSpecialValueText(tr("off"));
   closeMm_->setToolTip(tr("Close small handles (tunnels) with a morphological closing of this "

@@ -26,22 +26,10 @@
 #include "viren/core/Error.h"
 #include "viren/core/Study.h"
 #include "viren/ui/SliceViewerModel.h"
+#include "viren/ui/FormWidgets.h"
 #include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
-
-namespace {
-QDoubleSpinBox* spin(double lo, double hi, double value, double step, const QString& suffix,
-                     int decimals = 0) {
-  auto* s = new QDoubleSpinBox;
-  s->setRange(lo, hi);
-  s->setDecimals(decimals);
-  s->setSingleStep(step);
-  s->setValue(value);
-  s->setSuffix(suffix);
-  return s;
-}
-}  // namespace
 
 SegmentationPane::SegmentationPane(SegmentationSession& session, QWidget* parent)
     : QWidget(parent), s_(session) {
@@ -77,20 +65,20 @@ SegmentationPane::SegmentationPane(SegmentationSession& session, QWidget* parent
   seedRow->addWidget(seedCount_, 1);
   seedRow->addWidget(clearSeeds);
   gf->addRow(tr("Seeds"), seedRow);
-  lower_ = spin(-3000, 5000, -1100, 10, " HU");
-  upper_ = spin(-3000, 5000, -930, 10, " HU");
+  lower_ = doubleSpinBox(-3000, 5000, -1100, 10, " HU");
+  upper_ = doubleSpinBox(-3000, 5000, -930, 10, " HU");
   gf->addRow(tr("Lower"), lower_);
   gf->addRow(tr("Upper"), upper_);
   preview_ = new QCheckBox(tr("Show threshold range live"));
   gf->addRow(preview_);
   autoRange_ = new QCheckBox(tr("Automatic range from the seeds (confidence connected)"));
-  multiplier_ = spin(0.5, 10, 2.5, 0.1, " x SD", 1);
+  multiplier_ = doubleSpinBox(0.5, 10, 2.5, 0.1, " x SD", 1);
   gf->addRow(autoRange_);
   gf->addRow(tr("Multiplier"), multiplier_);
   connectivity_ = new QComboBox;
   connectivity_->addItems({tr("6 (faces)"), tr("26 (faces, edges, corners)")});
   gf->addRow(tr("Connectivity"), connectivity_);
-  maxDistance_ = spin(0, 2000, 0, 5, " mm");
+  maxDistance_ = doubleSpinBox(0, 2000, 0, 5, " mm");
   maxDistance_->setSpecialValueText(tr("off"));
   maxDistance_->setToolTip(tr("Leak guard: nothing farther than this from a seed is grown"));
   gf->addRow(tr("Max distance"), maxDistance_);
@@ -108,8 +96,8 @@ SegmentationPane::SegmentationPane(SegmentationSession& session, QWidget* parent
   // Morphology.
   auto* morphBox = new QGroupBox(tr("Clean up"), this);
   auto* mf = new QFormLayout(morphBox);
-  radius_ = spin(0.1, 50, 2, 0.5, " mm", 1);
-  islands_ = spin(0, 1e6, 100, 10, " mm\u00b3");
+  radius_ = doubleSpinBox(0.1, 50, 2, 0.5, " mm", 1);
+  islands_ = doubleSpinBox(0, 1e6, 100, 10, " mm\u00b3");
   auto* fill = new QPushButton(tr("Fill holes"));
   auto* open = new QPushButton(tr("Open"));
   auto* closeB = new QPushButton(tr("Close"));
@@ -135,7 +123,7 @@ SegmentationPane::SegmentationPane(SegmentationSession& session, QWidget* parent
   // Manual editing.
   auto* editBox = new QGroupBox(tr("Manual editing (Tools menu)"), this);
   auto* ef = new QFormLayout(editBox);
-  brush_ = spin(0.2, 100, 3, 0.5, " mm", 1);
+  brush_ = doubleSpinBox(0.2, 100, 3, 0.5, " mm", 1);
   ef->addRow(tr("Brush radius"), brush_);
   layout->addWidget(editBox);
 
