@@ -20,8 +20,7 @@ MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
   std::int64_t objects = 0;
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
     for (std::int64_t v = 0; v < n; ++v) {
-      const double x = static_cast<double>(p[v]);
-      mask_[static_cast<std::size_t>(v)] = x > 0 || x < 0;
+      mask_[static_cast<std::size_t>(v)] = isObjectValue(p[v]);
       objects += mask_[static_cast<std::size_t>(v)];
     }
   });

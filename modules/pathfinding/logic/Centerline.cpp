@@ -49,10 +49,6 @@ Cropped cropToObject(const Volume& mask, const Margins& margin) {
   // Any scalar type: nonzero is object (NaN is background). Two passes over the typed voxels:
   // the bounding box, then the box's rows into a 0/1 uint8 grid; no full-size copy.
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
-    auto isObject = [](auto v) {
-      const double x = static_cast<double>(v);
-      return x > 0 || x < 0;
-    };
     using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
     for (std::int64_t k = 0; k < nz; ++k)
       for (std::int64_t j = 0; j < ny; ++j) {
@@ -68,10 +64,10 @@ Cropped cropToObject(const Volume& mask, const Margins& margin) {
           }
           first = b / static_cast<std::int64_t>(sizeof(T));
         }
-        while (first < nx && !isObject(row[first])) ++first;
+        while (first < nx && !isObjectValue(row[first])) ++first;
         if (first == nx) continue;
         std::int64_t last = nx - 1;
-        while (!isObject(row[last])) --last;
+        while (!isObjectValue(row[last])) --last;
         lo[0] = std::min(lo[0], first), hi[0] = std::max(hi[0], last);
         lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
         lo[2] = std::min(lo[2], k), hi[2] = std::max(hi[2], k);
@@ -93,7 +89,7 @@ Cropped cropToObject(const Volume& mask, const Margins& margin) {
         const auto* src = p + nx * (j + ny * k);
         std::uint8_t* row =
             dst + (lo[0] - out.offset[0]) + bx * ((j - out.offset[1]) + by * (k - out.offset[2]));
-        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) row[i - lo[0]] = isObject(src[i]);
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) row[i - lo[0]] = isObjectValue(src[i]);
       }
   });
   return out;
@@ -199,10 +195,6 @@ Margins cutFaceReach(const Volume& mask) {
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   Margins reach;
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
-    auto isObject = [](auto v) {
-      const double x = static_cast<double>(v);
-      return x > 0 || x < 0;
-    };
     for (int a = 0; a < 3; ++a) {
       const int u = (a + 1) % 3, w = (a + 2) % 3;
       for (int side = 0; side < 2; ++side) {
@@ -213,7 +205,7 @@ Margins cutFaceReach(const Volume& mask) {
         idx[a] = f;
         for (idx[w] = 0; idx[w] < d[static_cast<std::size_t>(w)]; ++idx[w])
           for (idx[u] = 0; idx[u] < d[static_cast<std::size_t>(u)]; ++idx[u])
-            if (isObject(p[idx[0] + d[0] * (idx[1] + d[1] * idx[2])])) {
+            if (isObjectValue(p[idx[0] + d[0] * (idx[1] + d[1] * idx[2])])) {
               lo[0] = std::min(lo[0], idx[u]), hi[0] = std::max(hi[0], idx[u]);
               lo[1] = std::min(lo[1], idx[w]), hi[1] = std::max(hi[1], idx[w]);
             }

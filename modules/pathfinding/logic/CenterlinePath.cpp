@@ -191,8 +191,7 @@ Volume prepareCenterlineMask(const Volume& mask, const MaskPreparation& preparat
   std::int64_t objectVoxels = 0;
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
     for (std::int64_t v = 0; v < n; ++v) {
-      const double x = static_cast<double>(p[v]);
-      o[v] = static_cast<std::uint8_t>(x > 0 || x < 0);  // NaN is background
+      o[v] = isObjectValue(p[v]);
       objectVoxels += o[v];
     }
   });

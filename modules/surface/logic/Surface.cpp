@@ -81,9 +81,8 @@ SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
   std::int64_t voxels = 0;
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
     for (std::int64_t v = 0; v < n; ++v) {
-      const double x = static_cast<double>(p[v]);
       // 0 / 255: a reduction's box average keeps the partial voxels (0..255), the level is 127.5.
-      const bool in = o.label == 0 ? (x > 0 || x < 0) : x == o.label;
+      const bool in = o.label == 0 ? isObjectValue(p[v]) : static_cast<double>(p[v]) == o.label;
       dst[v] = in ? 255 : 0;
       voxels += in;
     }

@@ -95,6 +95,13 @@ class Volume {
   mutable std::pair<double, double> range_{0, 0};
 };
 
+/// Whether a mask voxel of any scalar type counts as object: nonzero (NaN does not).
+template <class T>
+constexpr bool isObjectValue(T v) {
+  const double x = static_cast<double>(v);
+  return x > 0 || x < 0;
+}
+
 /// Calls f(ptr) with ptr typed to the volume's scalar type (e.g. `dispatch(v, [&](auto* p){...})`).
 template <typename F>
 decltype(auto) dispatchScalar(ScalarType t, void* data, F&& f) {
