@@ -12,6 +12,7 @@
 #include <cstring>
 #include <type_traits>
 
+#include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
 #include "logic/Morphology.h"
@@ -55,13 +56,9 @@ Cropped cropToObject(const Volume& mask, const Margins& margin) {
         const auto* row = p + nx * (j + ny * k);
         std::int64_t first = 0;
         if constexpr (std::is_integral_v<T>) {  // skip zero runs eight bytes at a time
-          const auto* bytes = reinterpret_cast<const std::uint8_t*>(row);
-          const std::int64_t nb = nx * static_cast<std::int64_t>(sizeof(T));
-          std::int64_t b = 0;
-          for (std::uint64_t w; b + 8 <= nb; b += 8) {
-            std::memcpy(&w, bytes + b, 8);
-            if (w) break;
-          }
+          const std::int64_t b = firstNonZeroByte(reinterpret_cast<const std::uint8_t*>(row),
+                                                  nx * static_cast<std::int64_t>(sizeof(T)));
+          if (b < 0) continue;
           first = b / static_cast<std::int64_t>(sizeof(T));
         }
         while (first < nx && !isObjectValue(row[first])) ++first;

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <thread>
 
+#include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
 #include "logic/ThinningTemplates.h"
@@ -262,23 +263,13 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
   ParallelThinningStats stats;
   // Bounding box of the object (rows scanned a 64-bit word at a time: most of a CT-sized mask
   // is empty), then a copy of the box padded with one background voxel.
-  auto firstNonZero = [](const std::uint8_t* row, std::int64_t n) -> std::int64_t {
-    std::int64_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, row + i, 8);
-      if (w) break;
-    }
-    for (; i < n; ++i)
-      if (row[i]) return i;
-    return -1;
-  };
+
   std::int64_t lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
   for (std::int64_t k = 0; k < nz; ++k) {
     if ((k & 15) == 0) progress.throwIfCanceled();
     for (std::int64_t j = 0; j < ny; ++j) {
       const std::uint8_t* row = grid + nx * (j + ny * k);
-      const std::int64_t first = firstNonZero(row, nx);
+      const std::int64_t first = firstNonZeroByte(row, nx);
       if (first < 0) continue;
       std::int64_t last = nx - 1;
       while (row[last] == 0) --last;
@@ -306,7 +297,7 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
       const std::uint8_t* src = grid + lo[0] + nx * (j + ny * k);
-      if (firstNonZero(src, boxX) < 0) continue;
+      if (firstNonZeroByte(src, boxX) < 0) continue;
       const std::int64_t base = padIndex(lo[0], j, k);
       std::uint8_t* dst = pad.data() + base;
       for (std::int64_t i = 0; i < boxX; ++i) dst[i] = src[i] != 0;
@@ -456,7 +447,7 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
       std::uint8_t* dst = grid + lo[0] + nx * (j + ny * k);
-      if (firstNonZero(dst, boxX) < 0) continue;  // no object in this row to begin with
+      if (firstNonZeroByte(dst, boxX) < 0) continue;  // no object in this row to begin with
       const std::uint8_t* src = pad.data() + padIndex(lo[0], j, k);
       for (std::int64_t i = 0; i < boxX; ++i) dst[i] = src[i] & kObject;
     }

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "logic/Morphology.h"
+#include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 
 namespace viren::path {
@@ -250,18 +251,11 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
   std::vector<std::int64_t> voxelsInOrder;
   {
     const std::int64_t total = voxelCountOf(d);
-    std::int64_t v = 0;
-    while (v < total) {
-      if (v + 8 <= total) {
-        std::uint64_t w;
-        std::memcpy(&w, skeleton + v, 8);
-        if (!w) {
-          v += 8;
-          continue;
-        }
-      }
-      if (skeleton[v]) voxelsInOrder.push_back(v);
-      ++v;
+    for (std::int64_t v = 0; v < total; ++v) {
+      const std::int64_t next = firstNonZeroByte(skeleton + v, total - v);
+      if (next < 0) break;
+      v += next;
+      voxelsInOrder.push_back(v);
     }
   }
   std::unordered_map<std::int64_t, SkeletonVoxelKind> kind;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
 
@@ -33,16 +34,11 @@ IndexBox nonzeroBox(const std::uint8_t* m, const Dims3& d) {
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j) {
       const std::uint8_t* row = m + d[0] * (j + d[1] * k);
-      const std::uint8_t* first = nullptr;
-      for (std::int64_t i = 0; i < d[0]; ++i)
-        if (row[i]) {
-          first = row + i;
-          break;
-        }
-      if (!first) continue;
+      const std::int64_t first = firstNonZeroByte(row, d[0]);
+      if (first < 0) continue;
       std::int64_t last = d[0] - 1;
       while (!row[last]) --last;
-      b.lo[0] = std::min(b.lo[0], static_cast<std::int64_t>(first - row));
+      b.lo[0] = std::min(b.lo[0], first);
       b.hi[0] = std::max(b.hi[0], last);
       b.lo[1] = std::min(b.lo[1], j);
       b.hi[1] = std::max(b.hi[1], j);
