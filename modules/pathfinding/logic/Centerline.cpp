@@ -310,38 +310,6 @@ std::int64_t clearOutsideGrid(std::uint8_t* m, const Dims3& d, const GridRange& 
   return left;
 }
 
-/// The dense exact lumen radius of the box for the distance method, with the same walls as the
-/// on-demand field: background within the original grid only (the volume's edge is not a wall).
-std::vector<float> denseRadius(const std::uint8_t* m, const ImageGeometry& g, const GridRange& grid,
-                               const Progress::Range& progress) {
-  const Dims3 d = dimsOf(g);
-  const std::int64_t n = g.voxelCount();
-  std::vector<std::uint8_t> walls(static_cast<std::size_t>(n), 0);
-  for (std::int64_t k = 0; k < d[2]; ++k)
-    for (std::int64_t j = 0; j < d[1]; ++j)
-      for (std::int64_t i = 0; i < d[0]; ++i) {
-        const std::int64_t v = i + d[0] * (j + d[1] * k);
-        walls[static_cast<std::size_t>(v)] = !m[v] && grid.contains(i, j, k);
-      }
-  std::vector<float> out(static_cast<std::size_t>(n));
-  seg::squaredDistanceTransform(walls.data(), d, g.spacing, out.data(), progress);
-  for (std::int64_t k = 0; k < d[2]; ++k)
-    for (std::int64_t j = 0; j < d[1]; ++j)
-      for (std::int64_t i = 0; i < d[0]; ++i) {
-        float& r = out[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))];
-        if (r >= seg::kFarSquared) {  // no wall at all: the distance to the grid's edge
-          double e = std::numeric_limits<double>::infinity();
-          const std::int64_t idx[3] = {i, j, k};
-          for (std::size_t a = 0; a < 3; ++a)
-            e = std::min(e, static_cast<double>(std::min(idx[a] - grid.lo[a] + 1, grid.hi[a] - idx[a] + 1)) *
-                                g.spacing[a]);
-          r = static_cast<float>(e * e);
-        }
-        r = std::sqrt(r);
-      }
-  return out;
-}
-
 /// Margin of the box: one background voxel, plus the reach of the handle-closing dilation.
 Margins cropMargin(const ImageGeometry& g, const MaskPreparation& p, const Margins& reach = {}) {
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
@@ -399,7 +367,8 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   // The distance method needs the radius at every object voxel (dense exact EDT); the thinning
   // method only along the skeleton and the path (exact, on demand).
   const std::vector<float> dense =
-      distance ? denseRadius(m, g, grid, progress.sub(pPrepare, pMap)) : std::vector<float>{};
+      distance ? lumenRadiusMm(m, g, grid.lo, grid.hi, progress.sub(pPrepare, pMap))
+               : std::vector<float>{};
   const LumenRadius radius = distance ? LumenRadius(dense.data()) : radiusField(m, g, box.offset, mask.geometry());
   result.seconds.push_back({"distance_map", secondsSince(t0)});
   progress.throwIfCanceled();

@@ -194,33 +194,55 @@ int SkeletonGraph::junctionCount() const {
 
 std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
                                  const Progress::Range& progress) {
+  const auto& d = geometry.dimensions;
+  return lumenRadiusMm(mask, geometry, {-1, -1, -1}, {d[0], d[1], d[2]}, progress);
+}
+
+std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
+                                 const std::array<std::int64_t, 3>& wallLo,
+                                 const std::array<std::int64_t, 3>& wallHi,
+                                 const Progress::Range& progress) {
   const Dims3 d{geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]};
   const std::int64_t n = voxelCountOf(d);
   if (n <= 0) throw Error("lumenRadiusMm: the grid is empty");
+  auto inRange = [&](std::int64_t i, std::size_t a) { return i >= wallLo[a] && i <= wallHi[a]; };
   std::vector<float> out(static_cast<std::size_t>(n));
   {
-    std::vector<std::uint8_t> background(static_cast<std::size_t>(n));
-    for (std::int64_t v = 0; v < n; ++v) background[static_cast<std::size_t>(v)] = mask[v] == 0;
-    seg::squaredDistanceTransform(background.data(), d, geometry.spacing, out.data(),
+    std::vector<std::uint8_t> walls(static_cast<std::size_t>(n));
+    for (std::int64_t k = 0; k < d[2]; ++k)
+      for (std::int64_t j = 0; j < d[1]; ++j)
+        for (std::int64_t i = 0; i < d[0]; ++i) {
+          const std::int64_t v = i + d[0] * (j + d[1] * k);
+          walls[static_cast<std::size_t>(v)] =
+              mask[v] == 0 && inRange(i, 0) && inRange(j, 1) && inRange(k, 2);
+        }
+    seg::squaredDistanceTransform(walls.data(), d, geometry.spacing, out.data(),
                                   progress.sub(0.0, 0.9));
   }
-  // Outside the grid is background: the nearest outside voxel centre along axis a is at
-  // (i + 1) or (n_a - i) voxels, which bounds the distance (the axes are orthogonal in mm).
+  // The grid's outside is background: where the wall region reaches beyond the grid on a side,
+  // the virtual voxel just outside bounds the distance (the axes are orthogonal in mm). A voxel
+  // with no wall at all gets the distance to the wall region's edge (as LumenRadius::onDemand).
   const Vec3& s = geometry.spacing;
-  std::vector<double> bx(static_cast<std::size_t>(d[0]));
-  for (std::int64_t i = 0; i < d[0]; ++i)
-    bx[static_cast<std::size_t>(i)] = static_cast<double>(std::min(i + 1, d[0] - i)) * s[0];
   for (std::int64_t k = 0; k < d[2]; ++k) {
     progress.throwIfCanceled();
-    const double bz = static_cast<double>(std::min(k + 1, d[2] - k)) * s[2];
-    for (std::int64_t j = 0; j < d[1]; ++j) {
-      const double byz = std::min(bz, static_cast<double>(std::min(j + 1, d[1] - j)) * s[1]);
-      float* row = out.data() + d[0] * (j + d[1] * k);
+    for (std::int64_t j = 0; j < d[1]; ++j)
       for (std::int64_t i = 0; i < d[0]; ++i) {
-        const double b = std::min(byz, bx[static_cast<std::size_t>(i)]);
-        row[i] = static_cast<float>(std::sqrt(std::min(static_cast<double>(row[i]), b * b)));
+        const std::int64_t idx[3] = {i, j, k};
+        double bound2 = std::numeric_limits<double>::infinity();
+        double edge2 = std::numeric_limits<double>::infinity();
+        for (std::size_t a = 0; a < 3; ++a) {
+          const double lo = static_cast<double>(idx[a] + 1) * s[a];
+          const double hi = static_cast<double>(d[a] - idx[a]) * s[a];
+          if (wallLo[a] < 0) bound2 = std::min(bound2, lo * lo);
+          if (wallHi[a] >= d[a]) bound2 = std::min(bound2, hi * hi);
+          const double e = static_cast<double>(std::min(idx[a] - wallLo[a] + 1, wallHi[a] - idx[a] + 1)) * s[a];
+          edge2 = std::min(edge2, e * e);
+        }
+        float& r = out[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))];
+        double r2 = std::min(static_cast<double>(r), bound2);
+        if (r2 >= seg::kFarSquared) r2 = edge2;
+        r = static_cast<float>(std::sqrt(r2));
       }
-    }
   }
   progress.setFraction(1.0);
   return out;

@@ -7,6 +7,7 @@
 /// spacing) along them. Pruning removes short terminal branches; a tree can be extracted from a
 /// chosen root (loops broken at their thinnest branch).
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -67,6 +68,14 @@ struct SkeletonGraph {
 /// Lumen radius map: for every voxel the Euclidean distance in mm from its centre to the nearest
 /// background voxel centre of `mask` (outside the grid counts as background).
 std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
+                                 const Progress::Range& progress = nullProgress().range());
+/// The same where only background voxels with index in [wallLo, wallHi] (inclusive; may reach
+/// beyond the grid, whose outside is background) are walls: the dense twin of
+/// LumenRadius::onDemand's wall region (a voxel without any wall gets its distance to the
+/// region's edge).
+std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
+                                 const std::array<std::int64_t, 3>& wallLo,
+                                 const std::array<std::int64_t, 3>& wallHi,
                                  const Progress::Range& progress = nullProgress().range());
 
 /// Builds the graph of a 0/1 skeleton grid (dimensions from geometry). `radiusMm` is the mask's

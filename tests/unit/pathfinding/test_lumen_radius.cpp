@@ -71,4 +71,8 @@ TEST(LumenRadius, VolumeEdgeIsNotAWallWhenWallsAreLimitedToTheGrid) {
   EXPECT_GT(open(endCentre), 6.0);            // the tube wall (first background voxel at 6.4 mm)
   EXPECT_LT(open(endCentre), 7.3);
   EXPECT_NEAR(open(endCentre + 21 * 21 * 15), walled(endCentre + 21 * 21 * 15), 1e-5);
+  // The dense map with the same wall region gives the same values everywhere.
+  const std::vector<float> dense = lumenRadiusMm(mask.data(), g, {0, 0, 0}, {20, 20, 29});
+  for (std::int64_t v = 0; v < g.voxelCount(); ++v)
+    if (mask[static_cast<std::size_t>(v)]) ASSERT_NEAR(dense[static_cast<std::size_t>(v)], open(v), 1e-4) << v;
 }
