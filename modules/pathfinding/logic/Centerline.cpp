@@ -118,7 +118,7 @@ void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
 }
 
 /// Cavity filling and handle closing on the (already 0/1) box.
-Volume prepareBox(Volume box, const MaskPreparation& p, const Progress::Range& progress) {
+Volume fillAndClose(Volume box, const MaskPreparation& p, const Progress::Range& progress) {
   if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.0, 0.3));
   if (p.closeHandlesMm > 0) {
     box = seg::close(box, p.closeHandlesMm, progress.sub(0.3, 0.8));
@@ -127,6 +127,22 @@ Volume prepareBox(Volume box, const MaskPreparation& p, const Progress::Range& p
   }
   progress.setFraction(1.0);
   return box;
+}
+
+/// Index range of the original grid in box indices.
+struct GridRange {
+  std::array<std::int64_t, 3> lo{}, hi{};
+  bool contains(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return i >= lo[0] && j >= lo[1] && k >= lo[2] && i <= hi[0] && j <= hi[1] && k <= hi[2];
+  }
+};
+GridRange gridRange(const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
+  GridRange r;
+  for (std::size_t a = 0; a < 3; ++a) {
+    r.lo[a] = -offset[a];
+    r.hi[a] = full.dimensions[a] - 1 - offset[a];
+  }
+  return r;
 }
 
 /// Moves a graph built on the box back onto the full grid (voxels outside it are dropped).
@@ -151,26 +167,18 @@ void moveGraphToGrid(SkeletonGraph& graph, const std::array<std::int64_t, 3>& of
 }
 
 /// The on-demand lumen radius of the box with the walls limited to the original grid.
-LumenRadius radiusField(const std::uint8_t* m, const ImageGeometry& box,
-                        const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
-  std::array<std::int64_t, 3> lo{}, hi{};
-  for (std::size_t a = 0; a < 3; ++a) {
-    lo[a] = -offset[a];
-    hi[a] = full.dimensions[a] - 1 - offset[a];
-  }
-  return LumenRadius::onDemand(m, box, lo, hi);
+LumenRadius radiusField(const std::uint8_t* m, const ImageGeometry& box, const GridRange& grid) {
+  return LumenRadius::onDemand(m, box, grid.lo, grid.hi);
 }
 
-/// The prune options with the cut faces of the original grid marked (box voxels whose full-grid
-/// index lies on a face of the grid; the prepared mask only touches them where the organ does).
-PruneOptions withCutFaces(PruneOptions prune, const ImageGeometry& box,
-                          const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
-  const auto bd = box.dimensions, fd = full.dimensions;
-  prune.onCutFace = [bd, fd, offset](std::int64_t v) {
-    const std::int64_t idx[3] = {v % bd[0] + offset[0], (v / bd[0]) % bd[1] + offset[1],
-                                 v / (bd[0] * bd[1]) + offset[2]};
-    for (int a = 0; a < 3; ++a)
-      if (idx[a] == 0 || idx[a] == fd[static_cast<std::size_t>(a)] - 1) return true;
+/// The prune options with the cut faces of the original grid marked (box voxels on a face of
+/// the grid; the prepared mask only touches them where the organ does).
+PruneOptions withCutFaces(PruneOptions prune, const ImageGeometry& box, const GridRange& grid) {
+  const auto bd = box.dimensions;
+  prune.onCutFace = [bd, grid](std::int64_t v) {
+    const std::int64_t idx[3] = {v % bd[0], (v / bd[0]) % bd[1], v / (bd[0] * bd[1])};
+    for (std::size_t a = 0; a < 3; ++a)
+      if (idx[a] == grid.lo[a] || idx[a] == grid.hi[a]) return true;
     return false;
   };
   return prune;
@@ -222,21 +230,6 @@ Margins cutFaceReach(const Volume& mask) {
   return reach;
 }
 
-/// Index range of the original grid in box indices.
-struct GridRange {
-  std::array<std::int64_t, 3> lo{}, hi{};
-  bool contains(std::int64_t i, std::int64_t j, std::int64_t k) const {
-    return i >= lo[0] && j >= lo[1] && k >= lo[2] && i <= hi[0] && j <= hi[1] && k <= hi[2];
-  }
-};
-GridRange gridRange(const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
-  GridRange r;
-  for (std::size_t a = 0; a < 3; ++a) {
-    r.lo[a] = -offset[a];
-    r.hi[a] = full.dimensions[a] - 1 - offset[a];
-  }
-  return r;
-}
 
 /// Extrudes the object through the original grid's faces by `reach` voxels (see cutFaceReach),
 /// axis by axis, so edges and corners extend too.
@@ -323,7 +316,67 @@ Margins cropMargin(const ImageGeometry& g, const MaskPreparation& p, const Margi
   return m;
 }
 
+/// The mask as every stage after the preparation sees it, on the object's box.
+struct Box {
+  Volume mask;  ///< 0/1, cavities filled, handles closed; 0 outside the original grid
+  /// The same extruded through the cut faces (the thinning's input; empty when not asked for).
+  LargeBuffer<std::uint8_t> extruded;
+  std::array<std::int64_t, 3> offset{};  ///< full-grid index = box index + offset
+  GridRange grid;                        ///< the original grid in box indices
+};
+
+/// Crop, extrude through the cut faces (so that holes of a noisy mask on a cut face are cavities,
+/// filled like anywhere else, and the thinning sees the organ go on), fill and close; keep the
+/// extruded copy for the thinning when asked, then clear everything outside the grid.
+Box prepareBox(const Volume& mask, const MaskPreparation& p, bool forThinning,
+               const Progress::Range& progress) {
+  const Margins reach = forThinning ? cutFaceReach(mask) : Margins{};
+  Cropped crop = cropToObject(mask, cropMargin(mask.geometry(), p, reach));
+  Box box;
+  box.offset = crop.offset;
+  box.grid = gridRange(crop.offset, mask.geometry());
+  extrudeCutFaces(crop.mask.dataAs<std::uint8_t>(), dimsOf(crop.mask.geometry()), box.grid, reach);
+  box.mask = fillAndClose(std::move(crop.mask), p, progress);
+  std::uint8_t* m = box.mask.dataAs<std::uint8_t>();
+  const Dims3 d = dimsOf(box.mask.geometry());
+  if (forThinning) {
+    box.extruded = LargeBuffer<std::uint8_t>(static_cast<std::size_t>(box.mask.geometry().voxelCount()));
+    std::memcpy(box.extruded.data(), m, box.extruded.size());
+  }
+  clearOutsideGrid(m, d, box.grid);
+  return box;
+}
+
+/// Thins the box's extruded copy in place and cuts the skeleton back at the grid's faces.
+ParallelThinningStats thinBox(Box& box, const ParallelThinningOptions& o,
+                              const Progress::Range& progress) {
+  const Dims3 d = dimsOf(box.mask.geometry());
+  ParallelThinningStats s = parallelThinning(box.extruded.data(), d, o, progress);
+  s.skeletonVoxels = clearOutsideGrid(box.extruded.data(), d, box.grid);
+  return s;
+}
+
 }  // namespace
+
+Volume prepareCenterlineMask(const Volume& mask, const MaskPreparation& preparation,
+                             const Progress::Range& progress) {
+  const ImageGeometry& g = mask.geometry();
+  if (!mask.data() || g.voxelCount() <= 0) throw Error("the mask is empty");
+  Volume bin(g, ScalarType::UInt8);
+  bin.metadata() = mask.metadata();
+  std::uint8_t* o = bin.dataAs<std::uint8_t>();
+  const std::int64_t n = g.voxelCount();
+  std::int64_t objectVoxels = 0;
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
+    for (std::int64_t v = 0; v < n; ++v) {
+      o[v] = isObjectValue(p[v]);
+      objectVoxels += o[v];
+    }
+  });
+  if (objectVoxels == 0) throw Error("the mask has no object voxels (every voxel is zero)");
+  progress.throwIfCanceled();
+  return fillAndClose(std::move(bin), preparation, progress);
+}
 
 CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, const Vec3& endMm,
                                    const CenterlineOptions& options,
@@ -336,23 +389,9 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   progress.setMessage("Preparing the mask");
   auto t0 = Clock::now();
   // Crop first (cheap, and every later stage then costs the object's box, not the CT's grid).
-  const Margins reach = distance ? Margins{} : cutFaceReach(mask);
-  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation, reach));
-  const GridRange grid = gridRange(box.offset, mask.geometry());
-  // Extruded through the cut faces first, so that holes of a noisy mask on a cut face are
-  // cavities (filled) like anywhere else, and the thinning sees the organ go on.
-  extrudeCutFaces(box.mask.dataAs<std::uint8_t>(), dimsOf(box.mask.geometry()), grid, reach);
-  Volume prepared =
-      prepareBox(std::move(box.mask), options.preparation, progress.sub(0.01, pPrepare));
-  const ImageGeometry& g = prepared.geometry();
-  std::uint8_t* m = prepared.dataAs<std::uint8_t>();
-  // The thinning works on the extruded mask; everything else on the mask within the grid.
-  LargeBuffer<std::uint8_t> skeleton;
-  if (!distance) {
-    skeleton = LargeBuffer<std::uint8_t>(static_cast<std::size_t>(g.voxelCount()));
-    std::memcpy(skeleton.data(), m, skeleton.size());
-  }
-  clearOutsideGrid(m, dimsOf(g), grid);
+  Box box = prepareBox(mask, options.preparation, !distance, progress.sub(0.0, pPrepare));
+  const ImageGeometry& g = box.mask.geometry();
+  const std::uint8_t* m = box.mask.dataAs<std::uint8_t>();
   // Points outside the object are the user's most likely mistake: say so before the slow work.
   snapToObject(m, g, startMm, "start point");
   snapToObject(m, g, endMm, "end point");
@@ -367,9 +406,9 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   // The distance method needs the radius at every object voxel (dense exact EDT); the thinning
   // method only along the skeleton and the path (exact, on demand).
   const std::vector<float> dense =
-      distance ? lumenRadiusMm(m, g, grid.lo, grid.hi, progress.sub(pPrepare, pMap))
+      distance ? lumenRadiusMm(m, g, box.grid.lo, box.grid.hi, progress.sub(pPrepare, pMap))
                : std::vector<float>{};
-  const LumenRadius radius = distance ? LumenRadius(dense.data()) : radiusField(m, g, box.offset, mask.geometry());
+  const LumenRadius radius = distance ? LumenRadius(dense.data()) : radiusField(m, g, box.grid);
   result.seconds.push_back({"distance_map", secondsSince(t0)});
   progress.throwIfCanceled();
 
@@ -388,16 +427,14 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 
   progress.setMessage("Thinning");
   t0 = Clock::now();
-  result.thinningStats =
-      parallelThinning(skeleton.data(), dimsOf(g), options.thinning, progress.sub(pMap, pThin));
-  result.thinningStats.skeletonVoxels = clearOutsideGrid(skeleton.data(), dimsOf(g), grid);
+  result.thinningStats = thinBox(box, options.thinning, progress.sub(pMap, pThin));
   result.seconds.push_back({"thinning", secondsSince(t0)});
   progress.throwIfCanceled();
 
   progress.setMessage("Skeleton graph and path");
   CenterlineOptions boxOptions = options;
-  boxOptions.prune = withCutFaces(options.prune, g, box.offset, mask.geometry());
-  CenterlineResult rest = centerlineFromSkeleton(m, radius, skeleton.data(), g, startMm, endMm,
+  boxOptions.prune = withCutFaces(options.prune, g, box.grid);
+  CenterlineResult rest = centerlineFromSkeleton(m, radius, box.extruded.data(), g, startMm, endMm,
                                                  boxOptions, progress.sub(pThin, 1.0));
   result.path = std::move(rest.path);
   result.skeleton = std::move(rest.skeleton);
@@ -410,31 +447,19 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& options,
                               const Progress::Range& progress, ParallelThinningStats* stats) {
   progress.setMessage("Preparing the mask");
-  const Margins reach = cutFaceReach(mask);
-  Cropped box = cropToObject(mask, cropMargin(mask.geometry(), options.preparation, reach));
-  const GridRange grid = gridRange(box.offset, mask.geometry());
-  extrudeCutFaces(box.mask.dataAs<std::uint8_t>(), dimsOf(box.mask.geometry()), grid, reach);
-  Volume prepared =
-      prepareBox(std::move(box.mask), options.preparation, progress.sub(0.01, 0.05));
-  const ImageGeometry& g = prepared.geometry();
-  std::uint8_t* m = prepared.dataAs<std::uint8_t>();
-  LargeBuffer<std::uint8_t> skeleton(static_cast<std::size_t>(g.voxelCount()));
-  std::memcpy(skeleton.data(), m, skeleton.size());
-  clearOutsideGrid(m, dimsOf(g), grid);
+  Box box = prepareBox(mask, options.preparation, true, progress.sub(0.0, 0.05));
+  const ImageGeometry& g = box.mask.geometry();
   progress.setMessage("Distance map");
-  const LumenRadius radius = radiusField(m, g, box.offset, mask.geometry());
+  const LumenRadius radius = radiusField(box.mask.dataAs<std::uint8_t>(), g, box.grid);
   progress.setMessage("Thinning");
-  ParallelThinningStats s =
-      parallelThinning(skeleton.data(), dimsOf(g), options.thinning, progress.sub(0.15, 0.95));
-  s.skeletonVoxels = clearOutsideGrid(skeleton.data(), dimsOf(g), grid);
+  const ParallelThinningStats s = thinBox(box, options.thinning, progress.sub(0.15, 0.95));
   if (stats) *stats = s;
   progress.throwIfCanceled();
   progress.setMessage("Skeleton graph");
-  SkeletonGraph graph = buildSkeletonGraph(skeleton.data(), g, radius);
+  SkeletonGraph graph = buildSkeletonGraph(box.extruded.data(), g, radius);
   // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(graph);
-  if (options.pruneEnabled)
-    pruneSkeleton(graph, withCutFaces(options.prune, g, box.offset, mask.geometry()));
+  if (options.pruneEnabled) pruneSkeleton(graph, withCutFaces(options.prune, g, box.grid));
   orientFromRoot(graph, widestEndPosition(graph));
   moveGraphToGrid(graph, box.offset, mask.geometry());
   progress.setFraction(1.0);

@@ -13,7 +13,6 @@
 #include <unordered_map>
 
 #include "logic/Centerline.h"
-#include "logic/Morphology.h"
 #include "viren/core/Error.h"
 
 namespace viren::path {
@@ -178,33 +177,6 @@ CenterlineMethod parseCenterlineMethod(const std::string& name) {
   if (name == "thinning") return CenterlineMethod::Thinning;
   if (name == "distance") return CenterlineMethod::Distance;
   throw Error("unknown centerline method '" + name + "' (use thinning or distance)");
-}
-
-Volume prepareCenterlineMask(const Volume& mask, const MaskPreparation& preparation,
-                             const Progress::Range& progress) {
-  const ImageGeometry& g = mask.geometry();
-  if (!mask.data() || g.voxelCount() <= 0) throw Error("the mask is empty");
-  Volume bin(g, ScalarType::UInt8);
-  bin.metadata() = mask.metadata();
-  std::uint8_t* o = bin.dataAs<std::uint8_t>();
-  const std::int64_t n = g.voxelCount();
-  std::int64_t objectVoxels = 0;
-  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
-    for (std::int64_t v = 0; v < n; ++v) {
-      o[v] = isObjectValue(p[v]);
-      objectVoxels += o[v];
-    }
-  });
-  if (objectVoxels == 0) throw Error("the mask has no object voxels (every voxel is zero)");
-  progress.throwIfCanceled();
-  if (preparation.fillCavities) bin = seg::fillHoles(bin, 6, progress.sub(0.0, 0.4));
-  if (preparation.closeHandlesMm > 0) {
-    bin = seg::close(bin, preparation.closeHandlesMm, progress.sub(0.4, 0.9));
-    // Closing can seal a hole of the wall into a new cavity: fill again.
-    if (preparation.fillCavities) bin = seg::fillHoles(bin, 6, progress.sub(0.9, 1.0));
-  }
-  progress.setFraction(1.0);
-  return bin;
 }
 
 std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& pointMm,
