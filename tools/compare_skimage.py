@@ -327,6 +327,20 @@ def main():
         start_arg = ",".join(f"{v:.4f}" for v in start)
         end_arg = ",".join(f"{v:.4f}" for v in end)
         prune_modes = {"both": [True, False], "on": [True], "off": [False]}[a.prune]
+        def run_and_measure(name, cmd, measure):
+            """Runs one viren-cli command, times it and records the measures of its output."""
+            wall, info, err = run_cli(cmd)
+            r = {"wall_s": wall}
+            if info and "seconds" in info:
+                r["cli_compute_s"] = info["seconds"]
+            if err:
+                r["error"] = err
+            else:
+                r.update(measure())
+            results[name] = r
+            print(f"{name}: {wall:.2f} s{' ' + err if err else ''}", flush=True)
+            return 1 if err else 0
+
         for variant in a.variants:
             for prune in prune_modes:
                 name = f"{variant}{'' if prune else ' no-prune'}"
@@ -334,32 +348,14 @@ def main():
                 cmd = [a.cli, "skeleton", mask_path, "-o", out, "--variant", variant]
                 if not prune:
                     cmd.append("--no-prune")
-                wall, info, err = run_cli(cmd)
-                r = {"wall_s": wall}
-                if info and "seconds" in info:
-                    r["cli_compute_s"] = info["seconds"]
-                if err:
-                    r["error"] = err
-                    status = 1
-                else:
-                    r.update(skeleton_measures(read_nrrd(out), tube))
-                results[name] = r
-                print(f"{name}: {wall:.2f} s{' ' + err if err else ''}", flush=True)
+                status |= run_and_measure(name, cmd,
+                                          lambda out=out: skeleton_measures(read_nrrd(out), tube))
             if not a.no_centerline:
-                name = f"{variant} path"
                 out = os.path.join(work, f"path_{variant}.json")
-                wall, info, err = run_cli([a.cli, "centerline", mask_path, "--start", start_arg,
-                                           "--end", end_arg, "-o", out, "--variant", variant])
-                r = {"wall_s": wall}
-                if info and "seconds" in info:
-                    r["cli_compute_s"] = info["seconds"]
-                if err:
-                    r["error"] = err
-                    status = 1
-                else:
-                    r.update(path_measures(out, tube))
-                results[name] = r
-                print(f"{name}: {wall:.2f} s{' ' + err if err else ''}", flush=True)
+                cmd = [a.cli, "centerline", mask_path, "--start", start_arg, "--end", end_arg,
+                       "-o", out, "--variant", variant]
+                status |= run_and_measure(f"{variant} path", cmd,
+                                          lambda out=out: path_measures(out, tube))
 
         print()
         print_table(results)
