@@ -12,6 +12,7 @@ add_library(viren_core SHARED
   src/BackgroundJob.cpp
   src/CliArgs.cpp
   src/LabelMap.cpp
+  src/PathItem.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h

@@ -1,11 +1,18 @@
 #include "viren/core/BackgroundJob.h"
 
 #include <QThread>
+#include <atomic>
 #include <exception>
 
 #include "viren/core/Error.h"
 
 namespace viren {
+
+namespace {
+std::atomic<int> runningJobs{0};
+}
+
+int BackgroundJob::runningCount() { return runningJobs.load(); }
 
 BackgroundJob::BackgroundJob(QString title, std::function<void(Progress&)> work, QObject* parent)
     : QObject(parent), title_(std::move(title)), work_(std::move(work)) {
@@ -16,6 +23,7 @@ BackgroundJob::BackgroundJob(QString title, std::function<void(Progress&)> work,
 }
 
 BackgroundJob::~BackgroundJob() {
+  if (running_) --runningJobs;  // destroyed before its finished() was handled
   if (thread_) {
     progress_.cancel();
     thread_->wait();
@@ -26,6 +34,7 @@ BackgroundJob::~BackgroundJob() {
 void BackgroundJob::start() {
   if (running_ || thread_) return;
   running_ = true;
+  ++runningJobs;
   thread_ = QThread::create([this] {
     try {
       work_(progress_);
@@ -48,6 +57,7 @@ void BackgroundJob::start() {
 void BackgroundJob::onThreadFinished() {
   poll_.stop();
   running_ = false;
+  --runningJobs;
   emit progressChanged(progress_.fraction(), QString::fromStdString(progress_.message()));
   emit finished(ok_, canceled_, error_);
 }

@@ -33,6 +33,9 @@ class BackgroundJob : public QObject {
   void cancel() { progress_.cancel(); }
   /// Blocks until the worker ends (tests, the CLI).
   void wait();
+  /// Jobs started and not yet finished, in the whole program (the main window's job and the
+  /// modules' own, e.g. the navigation's preparation): a screenshot waits until it is 0.
+  static int runningCount();
 
  signals:
   void progressChanged(double fraction, const QString& message);

@@ -1,0 +1,43 @@
+#pragma once
+/// \file PathItem.h
+/// A centerline in the study: the optimal path the pathfinding module computed (or a PATH.json
+/// read from disk), with the lumen radius along it, the skeleton's branches for the overview,
+/// and the lumen mask it was computed in (the navigation's collision field; may be absent for a
+/// path read from a file). Everything is in world LPS mm. The pathfinding module publishes its
+/// result as one of these; the rendering module's endoscopic and overview panes fly along it.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "viren/core/ImageGeometry.h"
+#include "viren/core/StudyItem.h"
+
+namespace viren {
+
+struct PathData {
+  std::vector<Vec3> pointsMm;                    ///< the path, first point = the start
+  std::vector<double> radiusMm;                  ///< lumen radius per point (may be empty)
+  std::vector<std::vector<Vec3>> skeletonMm;     ///< live skeleton branches as polylines
+  std::shared_ptr<const Volume> lumenMask;       ///< 0/1 mask of the lumen, or null
+  double lengthMm() const;                       ///< polyline length of pointsMm
+};
+
+class PathItem : public StudyItem {
+ public:
+  explicit PathItem(PathData data) : data_(std::move(data)) {}
+  std::string typeName() const override { return "path"; }
+  const PathData& data() const { return data_; }
+  /// Replaces the content (the owner then calls Study::notifyItemChanged).
+  void setData(PathData data) { data_ = std::move(data); }
+
+ private:
+  PathData data_;
+};
+
+/// Reads a PATH.json written by `viren-cli centerline` (points_mm, radius_mm when present,
+/// skeleton.branches[].points_mm when present). Throws viren::IoError with the reason for an
+/// unreadable file, bad JSON or fewer than two points.
+PathData readPathJson(const std::string& file);
+
+}  // namespace viren

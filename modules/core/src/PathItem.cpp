@@ -1,0 +1,65 @@
+#include "viren/core/PathItem.h"
+
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <cmath>
+
+#include "viren/core/Error.h"
+
+namespace viren {
+
+double PathData::lengthMm() const {
+  double len = 0;
+  for (std::size_t i = 1; i < pointsMm.size(); ++i)
+    len += std::sqrt((pointsMm[i][0] - pointsMm[i - 1][0]) * (pointsMm[i][0] - pointsMm[i - 1][0]) +
+                     (pointsMm[i][1] - pointsMm[i - 1][1]) * (pointsMm[i][1] - pointsMm[i - 1][1]) +
+                     (pointsMm[i][2] - pointsMm[i - 1][2]) * (pointsMm[i][2] - pointsMm[i - 1][2]));
+  return len;
+}
+
+namespace {
+
+std::vector<Vec3> readPoints(const QJsonArray& pts, const std::string& file, const char* what) {
+  std::vector<Vec3> out;
+  out.reserve(static_cast<std::size_t>(pts.size()));
+  for (const auto& v : pts) {
+    const QJsonArray p = v.toArray();
+    if (p.size() != 3 || !p[0].isDouble() || !p[1].isDouble() || !p[2].isDouble())
+      throw IoError(file + ": " + what + " must hold [x, y, z] number triples");
+    const Vec3 q{p[0].toDouble(), p[1].toDouble(), p[2].toDouble()};
+    if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]))
+      throw IoError(file + ": " + what + " holds a point that is not finite");
+    out.push_back(q);
+  }
+  return out;
+}
+
+}  // namespace
+
+PathData readPathJson(const std::string& file) {
+  QFile f(QString::fromStdString(file));
+  if (!f.open(QIODevice::ReadOnly)) throw IoError("cannot open " + file);
+  if (f.size() > (std::int64_t(1) << 30)) throw IoError(file + " is larger than 1 GB: not a path");
+  QJsonParseError pe;
+  const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &pe);
+  if (pe.error != QJsonParseError::NoError || !doc.isObject())
+    throw IoError(file + " is not JSON: " + pe.errorString().toStdString());
+  const QJsonObject o = doc.object();
+  if (!o.value("points_mm").isArray()) throw IoError(file + ": no points_mm (not a PATH.json)");
+  PathData d;
+  d.pointsMm = readPoints(o.value("points_mm").toArray(), file, "points_mm");
+  if (d.pointsMm.size() < 2) throw IoError(file + ": points_mm needs at least two points");
+  const QJsonArray r = o.value("radius_mm").toArray();
+  if (r.size() == static_cast<int>(d.pointsMm.size()))
+    for (const auto& v : r) d.radiusMm.push_back(v.toDouble());
+  const QJsonArray branches = o.value("skeleton").toObject().value("branches").toArray();
+  for (const auto& b : branches) {
+    auto pts = readPoints(b.toObject().value("points_mm").toArray(), file, "skeleton branch points_mm");
+    if (pts.size() >= 2) d.skeletonMm.push_back(std::move(pts));
+  }
+  return d;
+}
+
+}  // namespace viren
