@@ -13,24 +13,49 @@ namespace viren::nav {
 // ---------------------------------------------------------------------------------------------
 
 MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
-  const auto& d = geometry_.dimensions;
+  const auto full = geometry_.dimensions;
   const std::int64_t n = geometry_.voxelCount();
   if (n <= 0 || !mask.data()) throw Error("clearance: the mask is empty");
-  mask_.resize(static_cast<std::size_t>(n));
-  std::int64_t objects = 0;
+  // The lumen's bounding box with two voxels of wall around it (clamped to the grid): the
+  // distances inside it are those of the whole grid, at a fraction of the memory and time.
+  std::int64_t lo[3] = {full[0], full[1], full[2]}, hi[3] = {-1, -1, -1};
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
-    for (std::int64_t v = 0; v < n; ++v) {
-      mask_[static_cast<std::size_t>(v)] = isObjectValue(p[v]);
-      objects += mask_[static_cast<std::size_t>(v)];
-    }
+    std::int64_t v = 0;
+    for (std::int64_t k = 0; k < full[2]; ++k)
+      for (std::int64_t j = 0; j < full[1]; ++j)
+        for (std::int64_t i = 0; i < full[0]; ++i, ++v)
+          if (isObjectValue(p[v])) {
+            const std::int64_t ijk[3] = {i, j, k};
+            for (int a = 0; a < 3; ++a) {
+              lo[a] = std::min(lo[a], ijk[a]);
+              hi[a] = std::max(hi[a], ijk[a]);
+            }
+          }
   });
-  if (objects == 0) throw Error("clearance: the mask has no lumen voxels");
+  if (hi[0] < 0) throw Error("clearance: the mask has no lumen voxels");
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max<std::int64_t>(0, lo[a] - 2);
+    hi[a] = std::min<std::int64_t>(full[a] - 1, hi[a] + 2);
+  }
+  geometry_.origin = geometry_.indexToWorld(
+      {static_cast<double>(lo[0]), static_cast<double>(lo[1]), static_cast<double>(lo[2])});
+  geometry_.dimensions = {hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1};
+  const auto& d = geometry_.dimensions;
+  mask_.resize(static_cast<std::size_t>(geometry_.voxelCount()));
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
+    std::size_t v = 0;
+    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i, ++v)
+          mask_[v] = isObjectValue(p[i + full[0] * (j + full[1] * k)]);
+  });
   std::vector<std::uint8_t> background(mask_.size());
   for (std::size_t v = 0; v < mask_.size(); ++v) background[v] = !mask_[v];
   distance_.resize(mask_.size());
   seg::squaredDistanceTransform(background.data(), {d[0], d[1], d[2]}, geometry_.spacing,
                                 distance_.data());
-  // Outside the grid is wall too: bound by the distance to the grid's edge.
+  // Outside the grid is wall too: bound by the distance to the grid's edge (the crop's edges lie
+  // beyond its wall margin, so the bound changes nothing there).
   const Vec3& s = geometry_.spacing;
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j)
@@ -214,9 +239,24 @@ void GuidedNavigator::turn(double yaw, double pitch, double roll) {
   relative_ = glm::normalize(glm::inverse(frame.orientation) * camera_.orientation);
 }
 
-void GuidedNavigator::recentre() {
+void GuidedNavigator::setOrientation(const dquat& orientation) {
+  camera_.orientation = glm::normalize(orientation);
+  const PathFrame f = path_->at(s_);
+  const Camera frame = Camera::looking(f.position, f.tangent, f.normal);
+  relative_ = glm::normalize(glm::inverse(frame.orientation) * camera_.orientation);
+}
+
+void GuidedNavigator::jumpTo(double s) {
+  const dquat keep = relative_;
+  recentre(std::clamp(s, 0.0, path_->length()));
+  relative_ = keep;
+  placeOnPath(s_);
+}
+
+void GuidedNavigator::recentre() { recentre(path_->nearestS(camera_.position)); }
+
+void GuidedNavigator::recentre(double s) {
   relative_ = dquat(1, 0, 0, 0);
-  double s = path_->nearestS(camera_.position);
   // The nearest path point keeps the clearance (the guided start did); if not, the closest that does.
   if (lumen_->at(path_->at(s).position) < options_.minClearanceMm) {
     for (double d = 0.5; d < path_->length(); d += 0.5) {

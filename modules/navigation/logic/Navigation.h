@@ -30,9 +30,10 @@ class Clearance {
   virtual double at(const dvec3& worldMm) const = 0;
 };
 
-/// Clearance of a uint8 mask (nonzero = lumen): the exact Euclidean distance transform of the
+/// Clearance of a mask (nonzero = lumen): the exact Euclidean distance transform of the
 /// background (anisotropic spacing, direction matrix), interpolated trilinearly, and 0 where the
-/// nearest voxel is background or outside the grid.
+/// nearest voxel is background or outside the grid. Only the lumen's bounding box (with a wall
+/// margin) is kept, so a small organ in a large study costs little.
 class MaskClearance : public Clearance {
  public:
   explicit MaskClearance(const Volume& mask);
@@ -114,8 +115,14 @@ class GuidedNavigator {
   void turn(double yaw, double pitch, double roll = 0);
   /// Back on the path at the nearest point, looking along it.
   void recentre();
+  /// On the path at arc length s (or the nearest point to it that keeps the clearance), the view
+  /// kept relative to the path frame (both modes).
+  void jumpTo(double s);
+  /// Sets the view direction (the position stays); OnPath keeps it relative to the path frame.
+  void setOrientation(const dquat& orientation);
 
  private:
+  void recentre(double s);
   void placeOnPath(double s);
   std::shared_ptr<const PathFrames> path_;
   std::shared_ptr<const Clearance> lumen_;

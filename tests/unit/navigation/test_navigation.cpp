@@ -266,3 +266,53 @@ TEST(GuidedNavigation, NoInputSequenceLeavesTheLumen) {
   free.move({0, 0, 50});
   EXPECT_FALSE(tube.inside(free.camera().position));
 }
+
+TEST(Clearance, CropToTheLumenGivesTheDistancesOfTheWholeGrid) {
+  // The helix tube's mask placed in a grid three times as wide (with a direction matrix): the
+  // clearance keeps only the lumen's box, and must equal the tight grid's everywhere.
+  const HelixTube tube;
+  const ImageGeometry& g = tube.mask.geometry();
+  ImageGeometry big = g;
+  big.dimensions = {3 * g.dimensions[0], 3 * g.dimensions[1], g.dimensions[2] + 10};
+  big.origin = {g.origin[0] - g.dimensions[0] * g.spacing[0], g.origin[1] - g.dimensions[1] * g.spacing[1],
+                g.origin[2] - 5 * g.spacing[2]};
+  Volume wide(big, ScalarType::UInt8);
+  for (std::int64_t k = 0; k < g.dimensions[2]; ++k)
+    for (std::int64_t j = 0; j < g.dimensions[1]; ++j)
+      for (std::int64_t i = 0; i < g.dimensions[0]; ++i)
+        wide.dataAs<std::uint8_t>()[(i + g.dimensions[0]) + big.dimensions[0] * ((j + g.dimensions[1]) + big.dimensions[1] * (k + 5))] =
+            tube.mask.dataAs<std::uint8_t>()[i + g.dimensions[0] * (j + g.dimensions[1] * k)];
+  const MaskClearance tight(tube.mask), cropped(wide);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  int inside = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const dvec3 p{-20 + 40 * u(rng), -20 + 40 * u(rng), -2 + 42 * u(rng)};
+    const double a = tight.at(p), b = cropped.at(p);
+    inside += a > 0;
+    // Equal, except that the tight grid's edge is a wall the wide grid does not have (the helix
+    // touches z = 0 and the top of the tight grid).
+    if (p.z > 2 && p.z < 36) EXPECT_NEAR(a, b, 1e-4) << p.x << "," << p.y << "," << p.z;
+  }
+  EXPECT_GT(inside, 100);
+  EXPECT_EQ(cropped.at({100, 100, 100}), 0.0);  // far outside the box
+}
+
+TEST(GuidedNavigation, JumpToKeepsTheViewRelativeToThePath) {
+  const HelixTube tube;
+  auto path = std::make_shared<PathFrames>(tube.centre);
+  auto lumen = std::make_shared<MaskClearance>(tube.mask);
+  GuidedNavigator g(path, lumen);
+  g.turn(0.4, 0.0);  // look 0.4 rad to the left of the path
+  g.jumpTo(0.6 * path->length());
+  EXPECT_NEAR(g.pathPosition(), 0.6 * path->length(), 1e-6);
+  const Camera frame = path->cameraAt(g.pathPosition());
+  EXPECT_NEAR(std::acos(std::clamp(glm::dot(g.camera().forward(), frame.forward()), -1.0, 1.0)), 0.4, 1e-6);
+  // setOrientation: the view turns, the position stays.
+  const dvec3 before = g.camera().position;
+  g.setOrientation(frame.orientation);
+  expectNear(g.camera().forward(), frame.forward(), 1e-9);
+  expectNear(g.camera().position, before, 1e-12);
+  g.alongPath(2.0);
+  expectNear(g.camera().forward(), path->cameraAt(g.pathPosition()).forward(), 1e-6);
+}
