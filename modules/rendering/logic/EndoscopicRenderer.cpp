@@ -8,6 +8,7 @@
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkExtractVOI.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPNGWriter.h>
@@ -32,15 +33,9 @@ LumenPreset parseLumenPreset(const std::string& name) {
 }
 
 struct EndoscopicRenderer::Impl {
-  vtkSmartPointer<vtkImageData> image;
-  vtkSmartPointer<vtkGPUVolumeRayCastMapper> mapper;
-  vtkSmartPointer<vtkVolume> volume;
-  vtkSmartPointer<vtkVolumeProperty> property;
+  std::unique_ptr<EndoscopicVolume> volume;
   vtkSmartPointer<vtkRenderer> renderer;
   vtkSmartPointer<vtkRenderWindow> window;
-  double minSpacing = 1;
-  LumenPreset preset = LumenPreset::Air;
-  bool presetSet = false;
 };
 
 namespace {
@@ -82,31 +77,112 @@ void applyPreset(vtkVolumeProperty* p, LumenPreset preset) {
 
 }  // namespace
 
-EndoscopicRenderer::EndoscopicRenderer(const Volume& ct) : impl_(std::make_unique<Impl>()) {
-  const ImageGeometry& g = ct.geometry();
+EndoscopicVolume::EndoscopicVolume(const Volume& ct) : geometry_(ct.geometry()) {
+  const ImageGeometry& g = geometry_;
   if (!ct.data() || g.voxelCount() <= 0) throw Error("endoscopic view: the volume is empty");
   // The voxels (shared, not copied) with the spacing; origin and direction go to the matrix.
-  impl_->image = vtkSmartPointer<vtkImageData>::New();
-  impl_->image->ShallowCopy(ct.image());
-  impl_->image->SetOrigin(0, 0, 0);
-  impl_->image->SetSpacing(g.spacing.data());
-  impl_->image->SetDirectionMatrix(1, 0, 0, 0, 1, 0, 0, 0, 1);
-  impl_->minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  image_ = vtkSmartPointer<vtkImageData>::New();
+  image_->ShallowCopy(ct.image());
+  image_->SetOrigin(0, 0, 0);
+  image_->SetSpacing(g.spacing.data());
+  image_->SetDirectionMatrix(1, 0, 0, 0, 1, 0, 0, 0, 1);
+  minSpacing_ = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   auto m = vtkSmartPointer<vtkMatrix4x4>::New();
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) m->SetElement(r, c, g.direction[r * 3 + c]);
     m->SetElement(r, 3, g.origin[r]);
   }
-  impl_->mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-  impl_->mapper->SetInputData(impl_->image);
-  impl_->mapper->AutoAdjustSampleDistancesOff();
-  impl_->property = vtkSmartPointer<vtkVolumeProperty>::New();
-  impl_->volume = vtkSmartPointer<vtkVolume>::New();
-  impl_->volume->SetMapper(impl_->mapper);
-  impl_->volume->SetProperty(impl_->property);
-  impl_->volume->SetUserMatrix(m);
+  mapper_ = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+  mapper_->SetInputData(image_);
+  mapper_->AutoAdjustSampleDistancesOff();
+  mapper_->SetSampleDistance(static_cast<float>(fineSampleDistance()));
+  property_ = vtkSmartPointer<vtkVolumeProperty>::New();
+  applyPreset(property_, preset_);
+  volume_ = vtkSmartPointer<vtkVolume>::New();
+  volume_->SetMapper(mapper_);
+  volume_->SetProperty(property_);
+  volume_->SetUserMatrix(m);
+}
+
+EndoscopicVolume::~EndoscopicVolume() = default;
+vtkVolume* EndoscopicVolume::prop() const { return volume_; }
+vtkGPUVolumeRayCastMapper* EndoscopicVolume::mapper() const { return mapper_; }
+
+void EndoscopicVolume::setPreset(LumenPreset p) {
+  if (p == preset_) return;
+  preset_ = p;
+  applyPreset(property_, p);
+}
+
+void EndoscopicVolume::setSampleDistance(double mm) {
+  mapper_->SetSampleDistance(static_cast<float>(mm > 0 ? mm : fineSampleDistance()));
+}
+
+void EndoscopicVolume::setSubvolumeSize(double edgeMm) {
+  edgeMm = std::max(0.0, edgeMm);
+  if (edgeMm == subEdge_) return;
+  subEdge_ = edgeMm;
+  subValid_ = false;
+  if (subEdge_ == 0) {
+    sub_ = nullptr;
+    mapper_->SetInputData(image_);
+  }
+}
+
+bool EndoscopicVolume::followCamera(const nav::dvec3& p) {
+  if (subEdge_ <= 0) return false;
+  if (subValid_) {
+    const nav::dvec3 d = glm::abs(p - subCentre_);
+    if (std::max({d.x, d.y, d.z}) < 0.25 * subEdge_) return false;
+  }
+  // The index box of the world cube around p (any direction matrix: the cube's 8 corners).
+  const auto& dims = geometry_.dimensions;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  const double h = 0.5 * subEdge_;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 w{p.x + ((c & 1) ? h : -h), p.y + ((c & 2) ? h : -h), p.z + ((c & 4) ? h : -h)};
+    const Vec3 ijk = geometry_.worldToIndex(w);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], ijk[a]);
+      hi[a] = std::max(hi[a], ijk[a]);
+    }
+  }
+  int ext[6];
+  for (int a = 0; a < 3; ++a) {
+    ext[2 * a] = static_cast<int>(std::clamp<double>(std::floor(lo[a]), 0, dims[a] - 1));
+    ext[2 * a + 1] = static_cast<int>(std::clamp<double>(std::ceil(hi[a]), 0, dims[a] - 1));
+  }
+  auto voi = vtkSmartPointer<vtkExtractVOI>::New();
+  voi->SetInputData(image_);
+  voi->SetVOI(ext);
+  voi->Update();
+  sub_ = voi->GetOutput();
+  mapper_->SetInputData(sub_);
+  subCentre_ = p;
+  subValid_ = true;
+  return true;
+}
+
+std::int64_t EndoscopicVolume::voxelsSent() const {
+  vtkImageData* in = sub_ ? sub_.Get() : image_.Get();
+  int d[3];
+  in->GetDimensions(d);
+  return static_cast<std::int64_t>(d[0]) * d[1] * d[2];
+}
+
+void placeCamera(vtkCamera* c, const nav::Camera& camera, double fov) {
+  const nav::dvec3 p = camera.position, f = camera.position + 20.0 * camera.forward(), u = camera.up();
+  c->SetPosition(p.x, p.y, p.z);
+  c->SetFocalPoint(f.x, f.y, f.z);
+  c->SetViewUp(u.x, u.y, u.z);
+  c->SetViewAngle(fov);
+  c->SetClippingRange(0.1, 2000.0);  // the camera is inside the volume
+}
+
+EndoscopicRenderer::EndoscopicRenderer(const Volume& ct) : impl_(std::make_unique<Impl>()) {
+  impl_->volume = std::make_unique<EndoscopicVolume>(ct);
   impl_->renderer = vtkSmartPointer<vtkRenderer>::New();
-  impl_->renderer->AddVolume(impl_->volume);
+  impl_->renderer->AddVolume(impl_->volume->prop());
   impl_->renderer->SetBackground(0, 0, 0);
   impl_->window = vtkSmartPointer<vtkRenderWindow>::New();
   impl_->window->SetOffScreenRendering(1);
@@ -120,20 +196,9 @@ Frame EndoscopicRenderer::render(const nav::Camera& camera, const FrameOptions& 
     throw Error("endoscopic view: the size must be 16 to 8192 pixels per side");
   if (!(o.fieldOfViewDeg >= 30 && o.fieldOfViewDeg <= 140))
     throw Error("endoscopic view: the field of view must be 30 to 140 degrees");
-  if (!impl_->presetSet || impl_->preset != o.preset) {
-    applyPreset(impl_->property, o.preset);
-    impl_->preset = o.preset;
-    impl_->presetSet = true;
-  }
-  impl_->mapper->SetSampleDistance(
-      static_cast<float>(o.sampleDistanceMm > 0 ? o.sampleDistanceMm : 0.5 * impl_->minSpacing));
-  vtkCamera* c = impl_->renderer->GetActiveCamera();
-  const nav::dvec3 p = camera.position, f = camera.position + camera.forward(), u = camera.up();
-  c->SetPosition(p.x, p.y, p.z);
-  c->SetFocalPoint(f.x, f.y, f.z);
-  c->SetViewUp(u.x, u.y, u.z);
-  c->SetViewAngle(o.fieldOfViewDeg);
-  c->SetClippingRange(0.1, 2000.0);  // the camera is inside the volume
+  impl_->volume->setPreset(o.preset);
+  impl_->volume->setSampleDistance(o.sampleDistanceMm);
+  placeCamera(impl_->renderer->GetActiveCamera(), camera, o.fieldOfViewDeg);
   impl_->window->SetSize(o.width, o.height);
   const auto t0 = std::chrono::steady_clock::now();
   impl_->window->Render();

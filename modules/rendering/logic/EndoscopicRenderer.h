@@ -13,8 +13,16 @@
 #include <string>
 #include <vector>
 
+#include <vtkSmartPointer.h>
+
 #include "viren/core/Volume.h"
 #include "logic/Camera.h"
+
+class vtkCamera;
+class vtkGPUVolumeRayCastMapper;
+class vtkImageData;
+class vtkVolume;
+class vtkVolumeProperty;
 
 namespace viren::render {
 
@@ -28,6 +36,51 @@ struct FrameOptions {
   LumenPreset preset = LumenPreset::Air;
   double sampleDistanceMm = 0;  ///< ray step; 0 = half the smallest spacing
 };
+
+/// The endoscopic view's volume prop, shared by the offscreen renderer and the workstation's
+/// pane: the CT's voxels (shared, not copied) with its spacing in a GPU ray-cast mapper, placed
+/// in world mm by the prop's matrix, the lumen preset with shading, the ray step, and the
+/// optional subvolume: only the voxels within a box around the camera go to the mapper (the
+/// paper's navigation structure: what lies near the camera along the path), moved when the
+/// camera comes near the box's edge.
+class EndoscopicVolume {
+ public:
+  /// Throws viren::Error for an empty volume.
+  explicit EndoscopicVolume(const Volume& ct);
+  ~EndoscopicVolume();
+  vtkVolume* prop() const;
+  vtkGPUVolumeRayCastMapper* mapper() const;
+  void setPreset(LumenPreset preset);
+  LumenPreset preset() const { return preset_; }
+  /// Ray step in mm (0: half the smallest spacing).
+  void setSampleDistance(double mm);
+  double fineSampleDistance() const { return 0.5 * minSpacing_; }
+  /// Edge of the subvolume box in mm (0: the whole volume).
+  void setSubvolumeSize(double edgeMm);
+  double subvolumeSize() const { return subEdge_; }
+  /// Recentres the subvolume on `worldMm` when the camera is nearer than a quarter edge to the
+  /// box's side (or outside it). True when the mapper's input changed.
+  bool followCamera(const nav::dvec3& worldMm);
+  /// Voxels the mapper holds now.
+  std::int64_t voxelsSent() const;
+
+ private:
+  vtkSmartPointer<vtkImageData> image_, sub_;
+  vtkSmartPointer<vtkGPUVolumeRayCastMapper> mapper_;
+  vtkSmartPointer<vtkVolume> volume_;
+  vtkSmartPointer<vtkVolumeProperty> property_;
+  ImageGeometry geometry_;
+  double minSpacing_ = 1;
+  LumenPreset preset_ = LumenPreset::Air;
+  double subEdge_ = 0;
+  nav::dvec3 subCentre_{0.0};
+  bool subValid_ = false;
+};
+
+/// Puts the VTK camera at the endoscope camera: position, view direction, up, vertical field
+/// of view, a focal point 20 mm ahead (the stereo eye separation follows from it) and the near
+/// plane at 0.1 mm (VTK's automatic range puts it too far inside a volume).
+void placeCamera(vtkCamera* c, const nav::Camera& camera, double fieldOfViewDeg);
 
 /// An RGB frame, rows from the top.
 struct Frame {

@@ -1,8 +1,3 @@
-#include <QFile>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
-
 #include <cstdio>
 #include <ostream>
 
@@ -13,6 +8,7 @@
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/ModuleInterface.h"
+#include "viren/core/PathItem.h"
 #include "viren/core/VolumeIO.h"
 
 namespace viren {
@@ -20,21 +16,7 @@ namespace {
 
 /// points_mm of a PATH.json written by `viren-cli centerline`.
 std::vector<std::array<double, 3>> readPathPoints(const std::string& path) {
-  QFile f(QString::fromStdString(path));
-  if (!f.open(QIODevice::ReadOnly)) throw IoError("cannot open " + path);
-  QJsonParseError pe;
-  const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &pe);
-  if (pe.error != QJsonParseError::NoError || !doc.isObject())
-    throw IoError(path + " is not JSON: " + pe.errorString().toStdString());
-  const QJsonArray pts = doc.object().value("points_mm").toArray();
-  std::vector<std::array<double, 3>> out;
-  for (const auto& v : pts) {
-    const QJsonArray p = v.toArray();
-    if (p.size() != 3) throw IoError(path + ": points_mm must hold [x, y, z] triples");
-    out.push_back({p[0].toDouble(), p[1].toDouble(), p[2].toDouble()});
-  }
-  if (out.size() < 2) throw IoError(path + ": points_mm needs at least two points");
-  return out;
+  return readPathJson(path).pointsMm;
 }
 
 void parseFrameOptions(const CliArgs& a, render::FrameOptions& o);
