@@ -7,6 +7,7 @@
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/ModuleInterface.h"
+#include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
@@ -178,6 +179,7 @@ void PathSession::compute() {
             emit computingChanged(false);
             if (ok) {
               result_ = job;
+              publishPath();
               updateOverlays();
               emit resultChanged();
             } else if (wasCanceled) {
@@ -187,6 +189,33 @@ void PathSession::compute() {
             }
           });
   ui_.runJob(bg);
+}
+
+void PathSession::publishPath() {
+  PathData d;
+  d.pointsMm = result_->result.path.pointsMm;
+  d.radiusMm = result_->result.path.radiusMm;
+  for (const auto& b : result_->result.skeleton.branches)
+    if (!b.removed && b.pointsMm.size() >= 2) d.skeletonMm.push_back(b.pointsMm);
+  d.lumenMask = result_->mask;
+  Provenance prov;
+  prov.sources = {maskItem()};
+  prov.operation = "centerline";
+  prov.parameters = QString("start %1,%2,%3 target %4,%5,%6")
+                        .arg(result_->start[0]).arg(result_->start[1]).arg(result_->start[2])
+                        .arg(result_->target[0]).arg(result_->target[1]).arg(result_->target[2])
+                        .toStdString();
+  Study& st = ui_.study;
+  if (auto item = st.itemAs<PathItem>(published_)) {
+    item->setData(std::move(d));
+    item->setProvenance(prov);
+    st.notifyItemChanged(published_);
+    return;
+  }
+  auto item = std::make_shared<PathItem>(std::move(d));
+  item->setName(("Centerline of " + result_->maskName).toStdString());
+  item->setProvenance(prov);
+  published_ = st.addItem(item);
 }
 
 void PathSession::clearResult() {

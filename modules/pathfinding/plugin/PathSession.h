@@ -91,7 +91,8 @@ class PathSession : public QObject {
   void compute();
   bool isComputing() const { return computing_; }
 
-  /// The last successful computation (null before the first).
+  /// The last successful computation (null before the first). It is also in the study as a
+  /// PathItem ("Centerline of <mask>"), updated by each new result.
   const std::shared_ptr<const PathComputation>& result() const { return result_; }
   void clearResult();
 
@@ -117,6 +118,9 @@ class PathSession : public QObject {
 
  private:
   void updateOverlays();
+  /// Puts the result into the study as a PathItem (the one published before is updated), so the
+  /// endoscopic and overview panes can fly along it.
+  void publishPath();
 
   UiContext& ui_;
   ItemId mask_ = 0;
@@ -127,6 +131,7 @@ class PathSession : public QObject {
   std::shared_ptr<const PathComputation> result_;
   bool computing_ = false;
   bool showSkeleton_ = true, showPath_ = true;
+  ItemId published_ = 0;  ///< the PathItem holding the last result
 };
 
 }  // namespace viren
