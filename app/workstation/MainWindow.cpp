@@ -184,6 +184,33 @@ void MainWindow::registerPresets() {
   });
   // One axial view over the whole window.
   layouts_->addPreset("Axial only", [](LayoutManager& lm) { lm.showOnly({kPaneIds[0]}); });
+  // Virtual endoscopy: the endoscopic view large on the left, the overview above the three
+  // linked slice views in the middle, the other module panes tabbed on the right. Offered when
+  // the rendering module's panes are there.
+  const QString endo = "viren.rendering.endoscopic", overview = "viren.rendering.overview";
+  if (layouts_->dock(endo) && layouts_->dock(overview))
+    layouts_->addPreset("Endoscopy", [this, toolPanes, placeToolPanes, endo, overview](LayoutManager& lm) {
+      QDockWidget *en = lm.dock(endo), *ov = lm.dock(overview), *ax = lm.dock(kPaneIds[0]),
+                  *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]);
+      addDockWidget(Qt::RightDockWidgetArea, en);
+      splitDockWidget(en, ov, Qt::Horizontal);
+      splitDockWidget(ov, ax, Qt::Vertical);
+      splitDockWidget(ax, co, Qt::Horizontal);
+      splitDockWidget(co, sa, Qt::Horizontal);
+      QStringList tools = toolPanes(lm);
+      tools.removeAll(endo);
+      tools.removeAll(overview);
+      QDockWidget* first = placeToolPanes(lm, tools, ov);
+      lm.showOnly(QStringList{endo, overview, kPaneIds[0], kPaneIds[1], kPaneIds[2]} + tools);
+      if (first) {
+        resizeDocks({en, ov, first}, {640, 600, 300}, Qt::Horizontal);
+        // The Centerline pane first: the path comes from there.
+        if (QDockWidget* c = lm.dock("viren.pathfinding")) c->raise();
+      } else {
+        resizeDocks({en, ov}, {700, 600}, Qt::Horizontal);
+      }
+      resizeDocks({ov, ax}, {420, 280}, Qt::Vertical);
+    });
 }
 
 void MainWindow::createStatusBar() {

@@ -1,18 +1,25 @@
 // viren: the VirEn workstation.
-//   viren [FILE_OR_DICOM_DIR] [--screenshot OUT.png] [--size WxH] [--layout NAME]
+//   viren [FILE_OR_DICOM_DIR] [--labelmap MASK] [--path PATH.json] [--crosshair X,Y,Z]
+//         [--layout NAME] [--screenshot OUT.png] [--size WxH]
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QFileInfo>
 #include <QScreen>
 #include <QSurfaceFormat>
 #include <QTimer>
+#include <functional>
 #include <iostream>
+#include <memory>
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkObject.h>
 
 #include "MainWindow.h"
+#include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
+#include "viren/core/PathItem.h"
 #include "viren/core/PluginManager.h"
+#include "viren/core/Study.h"
 #include "viren/ui/LayoutManager.h"
 #include "viren/ui/SliceViewerModel.h"
 
@@ -42,7 +49,9 @@ int main(int argc, char** argv) {
   QCommandLineOption labelMap("labelmap", "Label map (uint8, same grid) to show over the volume.",
                               "MASK");
   QCommandLineOption crosshair("crosshair", "Crosshair position in world LPS mm.", "X,Y,Z");
-  parser.addOptions({shot, size, layout, noSettings, labelMap, crosshair});
+  QCommandLineOption pathFile("path", "Centerline (PATH.json of viren-cli centerline) to fly along.",
+                              "PATH.json");
+  parser.addOptions({shot, size, layout, noSettings, labelMap, crosshair, pathFile});
   parser.process(app);
   const QStringList pos = parser.positionalArguments();
   const bool screenshot = parser.isSet(shot);
@@ -92,11 +101,33 @@ int main(int argc, char** argv) {
       w.viewer().setCrosshair(c);
       return true;
     };
+    // --path PATH.json into the study (the endoscopic and overview panes fly along it); false
+    // (and exit 2) when it cannot be read.
+    auto applyPath = [&]() -> bool {
+      if (!parser.isSet(pathFile)) return true;
+      try {
+        auto item = std::make_shared<PathItem>(readPathJson(parser.value(pathFile).toStdString()));
+        item->setName(QFileInfo(parser.value(pathFile)).fileName().toStdString());
+        w.study().addItem(item);
+      } catch (const std::exception& e) {
+        std::cerr << "viren: " << e.what() << "\n";
+        rc = 2;
+        QApplication::exit(2);
+        return false;
+      }
+      return true;
+    };
     if (screenshot) {
       const QString out = parser.value(shot);
-      auto grabAndQuit = [&w, out, &rc] {
+      std::function<void()> grabAndQuit;
+      grabAndQuit = [&w, out, &rc, &grabAndQuit] {
+        // Wait for background work the load started (a path's collision field and surface).
+        if (w.isBusy() || BackgroundJob::runningCount() > 0) {
+          QTimer::singleShot(100, &w, grabAndQuit);
+          return;
+        }
         // Let the layout settle, then grab the window as the user sees it.
-        QTimer::singleShot(300, &w, [&w, out, &rc] {
+        QTimer::singleShot(500, &w, [&w, out, &rc] {
           QApplication::processEvents();
           const QImage img = w.grab().toImage();
           if (img.isNull() || !img.save(out)) {
@@ -121,7 +152,7 @@ int main(int argc, char** argv) {
             }
             if (!applyCrosshair()) return;
             if (!parser.isSet(labelMap)) {
-              grabAndQuit();
+              if (applyPath()) grabAndQuit();
               return;
             }
             w.openLabelMap(parser.value(labelMap), [&](bool ok2, const QString&) {
@@ -130,7 +161,7 @@ int main(int argc, char** argv) {
                 QApplication::exit(2);
                 return;
               }
-              grabAndQuit();
+              if (applyPath()) grabAndQuit();
             });
           });
         });
@@ -140,7 +171,12 @@ int main(int argc, char** argv) {
         w.openPath(pos[0], [&](bool ok, const QString&) {
           if (!ok) return;
           applyCrosshair();
-          if (parser.isSet(labelMap)) w.openLabelMap(parser.value(labelMap), {});
+          if (parser.isSet(labelMap))
+            w.openLabelMap(parser.value(labelMap), [&](bool ok2, const QString&) {
+              if (ok2) applyPath();
+            });
+          else
+            applyPath();
         });
       });
     }
