@@ -5,6 +5,9 @@ add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window
 if(TARGET viren_plugin_pathfinding)
   target_sources(viren_gui_tests PRIVATE test_pathfinding.cpp)
 endif()
+if(TARGET viren_plugin_rendering)
+  target_sources(viren_gui_tests PRIVATE test_endoscopic.cpp)
+endif()
 target_include_directories(viren_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
@@ -13,6 +16,19 @@ get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
 add_dependencies(viren_gui_tests ${plugins})
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+
+# The Overview pane on its own (the rendering panes' library, no main window).
+if(TARGET viren_rendering_ui)
+  add_executable(viren_overview_tests gui_main.cpp test_overview.cpp)
+  target_include_directories(viren_overview_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+  target_compile_definitions(viren_overview_tests PRIVATE ${VIREN_TEST_DEFS})
+  target_link_libraries(viren_overview_tests PRIVATE viren_rendering_ui viren_workstation
+    GTest::gtest Qt5::Test)
+  vtk_module_autoinit(TARGETS viren_overview_tests
+    MODULES VTK::FiltersCore VTK::InteractionStyle VTK::RenderingCore VTK::RenderingFreeType
+            VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::GUISupportQt)
+  gtest_discover_tests(viren_overview_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
+endif()
 
 # The program's own --screenshot path, end to end: phantom -> viren --screenshot -> baseline.
 add_executable(viren_image_compare image_compare_main.cpp)

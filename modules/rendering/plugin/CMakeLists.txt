@@ -1,5 +1,24 @@
-# viren_plugin_rendering: `viren-cli render` (the endoscopic and overview panes come later).
-file(GLOB PLUGIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+# viren_plugin_rendering: `viren-cli render` / `flythrough`, and the Endoscopic view and Overview
+# panes with their shared NavigationSession. The panes are a static library of their own
+# (position-independent) so that the GUI tests can link them; the plugin is the module entry
+# point and the commands.
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore FiltersSources
+             GUISupportQt InteractionStyle RenderingCore RenderingFreeType RenderingOpenGL2
+             RenderingVolume RenderingVolumeOpenGL2)
+set(rendering_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersSources
+    VTK::GUISupportQt VTK::InteractionStyle VTK::RenderingCore VTK::RenderingFreeType
+    VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
+add_library(viren_rendering_ui STATIC
+  NavigationSession.cpp NavigationSession.h EndoscopicView.cpp EndoscopicView.h
+  EndoscopicPane.cpp EndoscopicPane.h OverviewView.cpp OverviewView.h
+  OverviewPane.cpp OverviewPane.h)
+set_target_properties(viren_rendering_ui PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(viren_rendering_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(viren_rendering_ui PUBLIC viren_rendering_logic viren_navigation_logic
+  viren_surface_logic viren_core viren_ui ${rendering_vtk})
 viren_add_plugin(NAME rendering
-  SOURCES ${PLUGIN_SOURCES} rendering.json
-  LIBS viren_rendering_logic viren_navigation_logic viren_core)
+  SOURCES RenderingModule.cpp RenderingModule.h RenderCommand.cpp rendering.json
+  LIBS viren_rendering_ui)
+vtk_module_autoinit(TARGETS viren_plugin_rendering
+  MODULES VTK::FiltersCore VTK::InteractionStyle VTK::RenderingCore VTK::RenderingFreeType
+          VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::GUISupportQt)

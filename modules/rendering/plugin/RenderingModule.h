@@ -1,19 +1,33 @@
 #pragma once
+/// \file RenderingModule.h
+/// The rendering module (issue 5): `viren-cli render` and `flythrough`, and in the workstation
+/// the Endoscopic view pane (perspective GPU ray casting or the lumen surface from inside, with
+/// planned, guided and manual navigation) and the Overview pane (surface, skeleton, path and
+/// the endoscope camera), sharing one NavigationSession, with the Navigate menu.
+
 #include <QObject>
 #include <memory>
 
 #include "viren/core/ModuleInterface.h"
+#include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
 
-/// The rendering module: `viren-cli render` (the endoscopic view and overview panes come with
-/// the rest of issue 5).
-class RenderingModule : public QObject, public ModuleInterface {
+class NavigationSession;
+
+class RenderingModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "rendering.json")
-  Q_INTERFACES(viren::ModuleInterface)
+  Q_INTERFACES(viren::ModuleInterface viren::UiModuleInterface)
  public:
+  RenderingModule();
+  ~RenderingModule() override;
   void initialize(ModuleContext& context, const std::string& moduleName) override;
+  void initializeUi(UiContext& context, const std::string& moduleName) override;
+  void aboutToShutdown() override;
+
+ private:
+  std::unique_ptr<NavigationSession> session_;
 };
 
 /// `viren-cli render IN --path PATH.json --at S_MM [--fov DEG] [--size WxH]

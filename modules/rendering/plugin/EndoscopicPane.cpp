@@ -1,0 +1,314 @@
+#include "EndoscopicPane.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSlider>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "EndoscopicView.h"
+#include "NavigationSession.h"
+#include "viren/ui/FormWidgets.h"
+
+namespace viren {
+
+namespace {
+constexpr int kSliderStepsPerMm = 10;
+}
+
+EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
+    : QWidget(parent), s_(session) {
+  setObjectName("EndoscopicPane");
+  auto* top = new QVBoxLayout(this);
+  top->setContentsMargins(4, 4, 4, 4);
+  top->setSpacing(4);
+
+  // Path and navigation mode.
+  auto* row1 = new QHBoxLayout;
+  path_ = new QComboBox;
+  path_->setObjectName("EndoPath");
+  path_->setToolTip(tr("The path to fly along (computed centerlines and opened PATH.json files)"));
+  auto* open = new QPushButton(tr("Open..."));
+  open->setObjectName("EndoOpenPath");
+  open->setToolTip(tr("Open a PATH.json written by viren-cli centerline"));
+  mode_ = new QComboBox;
+  mode_->setObjectName("EndoMode");
+  for (int m = 0; m < 4; ++m)
+    mode_->addItem(NavigationSession::modeName(static_cast<NavigationSession::Mode>(m)), m);
+  mode_->setToolTip(tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it "
+                       "while the walls push (the camera never leaves the lumen). Manual: free "
+                       "flight, collision optional."));
+  collision_ = new QCheckBox(tr("Collision"));
+  collision_->setObjectName("EndoCollision");
+  collision_->setToolTip(tr("Manual flight: stop at the wall instead of passing through it"));
+  row1->addWidget(new QLabel(tr("Path")));
+  row1->addWidget(path_, 1);
+  row1->addWidget(open);
+  row1->addWidget(mode_);
+  row1->addWidget(collision_);
+  top->addLayout(row1);
+
+  // Autopilot and position.
+  auto* row2 = new QHBoxLayout;
+  auto* back = new QPushButton(tr("<<"));
+  back->setObjectName("EndoStepBack");
+  back->setToolTip(tr("Back along the path by 5 mm (Page Down)"));
+  play_ = new QPushButton(tr("Play"));
+  play_->setObjectName("EndoPlay");
+  play_->setToolTip(tr("Start or stop the autopilot (Space)"));
+  auto* fwd = new QPushButton(tr(">>"));
+  fwd->setObjectName("EndoStepForward");
+  fwd->setToolTip(tr("On along the path by 5 mm (Page Up)"));
+  reverse_ = new QPushButton(tr("Reverse"));
+  reverse_->setObjectName("EndoReverse");
+  reverse_->setToolTip(tr("Reverse the direction along the path (R)"));
+  speed_ = doubleSpinBox(0.5, 200, s_.speed(), 1, tr(" mm/s"), 1);
+  speed_->setObjectName("EndoSpeed");
+  speed_->setToolTip(tr("Autopilot speed"));
+  position_ = new QSlider(Qt::Horizontal);
+  position_->setObjectName("EndoPosition");
+  position_->setToolTip(tr("Position along the path"));
+  positionLabel_ = new QLabel;
+  positionLabel_->setObjectName("EndoPositionLabel");
+  positionLabel_->setMinimumWidth(150);
+  for (QWidget* w : {static_cast<QWidget*>(back), static_cast<QWidget*>(play_),
+                     static_cast<QWidget*>(fwd), static_cast<QWidget*>(reverse_),
+                     static_cast<QWidget*>(speed_)})
+    row2->addWidget(w);
+  row2->addWidget(position_, 1);
+  row2->addWidget(positionLabel_);
+  top->addLayout(row2);
+
+  // The navigation's preparation (collision field, surface) with its progress and cancel.
+  prepRow_ = new QWidget;
+  auto* prep = new QHBoxLayout(prepRow_);
+  prep->setContentsMargins(0, 0, 0, 0);
+  prepLabel_ = new QLabel(tr("Preparing navigation"));
+  prepBar_ = new QProgressBar;
+  prepBar_->setObjectName("EndoPrepProgress");
+  prepBar_->setRange(0, 1000);
+  auto* cancelPrep = new QPushButton(tr("Cancel"));
+  cancelPrep->setObjectName("EndoPrepCancel");
+  retryPrep_ = new QPushButton(tr("Prepare navigation"));
+  retryPrep_->setObjectName("EndoPrepRetry");
+  retryPrep_->setToolTip(tr("Compute the collision field and the lumen surface again"));
+  prep->addWidget(prepLabel_);
+  prep->addWidget(prepBar_, 1);
+  prep->addWidget(cancelPrep);
+  prep->addWidget(retryPrep_);
+  top->addWidget(prepRow_);
+  connect(cancelPrep, &QPushButton::clicked, this, [this] { s_.cancelPreparation(); });
+  connect(retryPrep_, &QPushButton::clicked, this, [this] { s_.prepare(); });
+  connect(&s_, &NavigationSession::preparingChanged, this, &EndoscopicPane::syncFromSession);
+  connect(&s_, &NavigationSession::preparationProgress, this, [this](double f, const QString& m) {
+    prepBar_->setValue(static_cast<int>(f * 1000));
+    prepLabel_->setText(m.isEmpty() ? tr("Preparing navigation") : m);
+  });
+
+  view_ = new EndoscopicView(s_, this);
+  top->addWidget(view_, 1);
+
+  // View options.
+  auto* opts = new QGridLayout;
+  display_ = new QComboBox;
+  display_->setObjectName("EndoDisplay");
+  display_->addItems({tr("Volume rendering"), tr("Surface rendering"), tr("Volume | surface")});
+  display_->setToolTip(tr("Direct volume rendering, the segmented surface, or both side by side"));
+  preset_ = new QComboBox;
+  preset_->setObjectName("EndoPreset");
+  preset_->addItems({tr("Air-filled lumen (colon, airway)"), tr("Contrast-filled lumen (aorta)")});
+  fov_ = new QSpinBox;
+  fov_->setObjectName("EndoFov");
+  fov_->setRange(30, 140);
+  fov_->setValue(static_cast<int>(s_.fieldOfView()));
+  fov_->setSuffix(tr(" deg"));
+  fov_->setToolTip(tr("Vertical field of view"));
+  stereo_ = new QComboBox;
+  stereo_->setObjectName("EndoStereo");
+  stereo_->addItems({tr("Mono"), tr("Stereo: anaglyph"), tr("Stereo: side by side")});
+  subvolume_ = doubleSpinBox(0, 1000, 0, 20, tr(" mm"));
+  subvolume_->setObjectName("EndoSubvolume");
+  subvolume_->setSpecialValueText(tr("whole volume"));
+  subvolume_->setToolTip(tr("Send only a cube of this edge around the camera to the GPU (0: the "
+                            "whole volume); it follows the camera"));
+  adaptive_ = new QCheckBox(tr("Coarse while moving"));
+  adaptive_->setObjectName("EndoAdaptive");
+  adaptive_->setChecked(true);
+  adaptive_->setToolTip(tr("Adaptive refinement: coarse rays while the camera moves, full "
+                           "quality once it rests"));
+  frameTime_ = new QCheckBox(tr("Frame time"));
+  frameTime_->setObjectName("EndoFrameTime");
+  frameTime_->setChecked(true);
+  follow_ = new QCheckBox(tr("Slices follow"));
+  follow_->setObjectName("EndoFollow");
+  follow_->setChecked(s_.followSlices());
+  follow_->setToolTip(tr("The slice views' crosshair follows the camera"));
+  opts->addWidget(display_, 0, 0);
+  opts->addWidget(preset_, 0, 1);
+  opts->addWidget(new QLabel(tr("FOV")), 0, 2);
+  opts->addWidget(fov_, 0, 3);
+  opts->addWidget(stereo_, 0, 4);
+  opts->addWidget(new QLabel(tr("Subvolume")), 1, 0, Qt::AlignRight);
+  opts->addWidget(subvolume_, 1, 1);
+  opts->addWidget(adaptive_, 1, 2, 1, 2);
+  opts->addWidget(frameTime_, 1, 4);
+  opts->addWidget(follow_, 1, 5);
+  top->addLayout(opts);
+
+  // Keyframes.
+  auto* row4 = new QHBoxLayout;
+  auto* store = new QPushButton(tr("Store pose"));
+  store->setObjectName("EndoStoreKey");
+  store->setToolTip(tr("Store the camera pose as a keyframe"));
+  playKeys_ = new QPushButton(tr("Play"));
+  playKeys_->setObjectName("EndoPlayKeys");
+  playKeys_->setToolTip(tr("Fly smoothly through the stored poses (2 s from one to the next)"));
+  auto* clear = new QPushButton(tr("Clear"));
+  clear->setObjectName("EndoClearKeys");
+  keyLabel_ = new QLabel;
+  keyLabel_->setObjectName("EndoKeyLabel");
+  row4->addWidget(new QLabel(tr("Keyframes")));
+  row4->addWidget(store);
+  row4->addWidget(playKeys_);
+  row4->addWidget(clear);
+  row4->addWidget(keyLabel_, 1);
+  top->addLayout(row4);
+
+  connect(path_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    s_.setPathItem(path_->itemData(i).toULongLong());
+  });
+  connect(open, &QPushButton::clicked, this, &EndoscopicPane::openPath);
+  connect(mode_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    s_.setMode(static_cast<NavigationSession::Mode>(mode_->itemData(i).toInt()));
+    view_->setFocus();
+  });
+  connect(collision_, &QCheckBox::toggled, this, [this](bool on) {
+    if (!syncing_) s_.setCollision(on);
+  });
+  connect(play_, &QPushButton::clicked, this, [this] {
+    s_.toggleAutopilot();
+    view_->setFocus();
+  });
+  connect(back, &QPushButton::clicked, this, [this] { s_.stepAlongPath(-5); });
+  connect(fwd, &QPushButton::clicked, this, [this] { s_.stepAlongPath(5); });
+  connect(reverse_, &QPushButton::clicked, this, [this] { s_.reverse(); });
+  connect(speed_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
+    if (!syncing_) s_.setSpeed(v);
+  });
+  connect(position_, &QSlider::sliderMoved, this, [this](int v) {
+    s_.jumpToPath(static_cast<double>(v) / kSliderStepsPerMm);
+  });
+  connect(display_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    view_->setDisplay(static_cast<EndoscopicView::Display>(i));
+  });
+  connect(preset_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    view_->setPreset(i == 0 ? render::LumenPreset::Air : render::LumenPreset::Contrast);
+  });
+  connect(fov_, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int v) {
+    if (!syncing_) s_.setFieldOfView(v);
+  });
+  connect(stereo_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    view_->setStereo(static_cast<EndoscopicView::Stereo>(i));
+  });
+  connect(subvolume_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+          [this](double v) { view_->setSubvolumeSize(v); });
+  connect(adaptive_, &QCheckBox::toggled, view_, &EndoscopicView::setAdaptive);
+  connect(frameTime_, &QCheckBox::toggled, view_, &EndoscopicView::setFrameTimeShown);
+  connect(follow_, &QCheckBox::toggled, this, [this](bool on) { s_.setFollowSlices(on); });
+  connect(store, &QPushButton::clicked, this, [this] { s_.storeKeyframe(); });
+  connect(playKeys_, &QPushButton::clicked, this, [this] {
+    if (s_.playingKeyframes())
+      s_.stopAutopilot();
+    else if (!s_.playKeyframes())
+      showError(tr("Store at least two poses first (Store pose)."));
+  });
+  connect(clear, &QPushButton::clicked, this, [this] { s_.clearKeyframes(); });
+
+  connect(&s_, &NavigationSession::stateChanged, this, &EndoscopicPane::syncFromSession);
+  connect(&s_, &NavigationSession::pathChanged, this, &EndoscopicPane::syncFromSession);
+  connect(&s_, &NavigationSession::clearanceChanged, this, &EndoscopicPane::syncFromSession);
+  connect(&s_, &NavigationSession::cameraChanged, this, &EndoscopicPane::syncPosition);
+  connect(&s_, &NavigationSession::failed, this, &EndoscopicPane::showError);
+  syncFromSession();
+}
+
+void EndoscopicPane::syncFromSession() {
+  syncing_ = true;
+  path_->clear();
+  for (const auto& c : s_.pathChoices()) path_->addItem(c.name, QVariant::fromValue<qulonglong>(c.id));
+  if (path_->count() == 0) path_->addItem(tr("(no path)"), QVariant::fromValue<qulonglong>(0));
+  const int pi = path_->findData(QVariant::fromValue<qulonglong>(s_.pathItem()));
+  path_->setCurrentIndex(pi < 0 ? 0 : pi);
+  mode_->setCurrentIndex(mode_->findData(static_cast<int>(s_.mode())));
+  const bool field = s_.clearance() != nullptr;
+  collision_->setChecked(s_.collision());
+  collision_->setEnabled(field);
+  const bool has = s_.frames() != nullptr;
+  for (QWidget* w : std::initializer_list<QWidget*>{mode_, play_, reverse_, position_, speed_})
+    w->setEnabled(has);
+  play_->setText(s_.autopilotRunning() ? tr("Pause") : tr("Play"));
+  speed_->setValue(s_.speed());
+  fov_->setValue(static_cast<int>(std::lround(s_.fieldOfView())));
+  follow_->setChecked(s_.followSlices());
+  if (has) position_->setRange(0, static_cast<int>(std::lround(s_.frames()->length() * kSliderStepsPerMm)));
+  keyLabel_->setText(tr("%n stored", "", static_cast<int>(s_.keyframes().size())));
+  playKeys_->setText(s_.playingKeyframes() ? tr("Stop") : tr("Play"));
+  QString tip = tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it while "
+                   "the walls push (the camera never leaves the lumen). Manual: free flight.");
+  if (has && !field)
+    tip += s_.lumenMask() ? tr("\nThe collision field is being computed.")
+                          : tr("\nGuided modes need a lumen mask (label map); there is none.");
+  mode_->setToolTip(tip);
+  // The preparation row: progress while it runs, the retry button when it was canceled or failed.
+  const bool unprepared = has && s_.lumenMask() && !field;
+  prepRow_->setVisible(s_.preparing() || unprepared);
+  prepBar_->setVisible(s_.preparing());
+  prepRow_->findChild<QPushButton*>("EndoPrepCancel")->setVisible(s_.preparing());
+  retryPrep_->setVisible(!s_.preparing() && unprepared);
+  if (!s_.preparing() && unprepared) prepLabel_->setText(tr("Navigation not prepared (guided modes need it)"));
+  syncing_ = false;
+  syncPosition();
+}
+
+void EndoscopicPane::syncPosition() {
+  if (!s_.frames()) {
+    positionLabel_->setText(tr("no path"));
+    return;
+  }
+  if (!position_->isSliderDown())
+    position_->setValue(static_cast<int>(std::lround(s_.pathPosition() * kSliderStepsPerMm)));
+  const double r = s_.radiusAtCamera();
+  positionLabel_->setText(tr("%1 / %2 mm%3%4")
+                              .arg(s_.pathPosition(), 0, 'f', 1)
+                              .arg(s_.frames()->length(), 0, 'f', 1)
+                              .arg(s_.direction() > 0 ? QString::fromUtf8(" \u2192") : QString::fromUtf8(" \u2190"))
+                              .arg(r > 0 ? tr(", wall %1 mm").arg(r, 0, 'f', 1) : QString()));
+  if (play_->text() != (s_.autopilotRunning() ? tr("Pause") : tr("Play")))
+    play_->setText(s_.autopilotRunning() ? tr("Pause") : tr("Play"));
+}
+
+void EndoscopicPane::openPath() {
+  const QString file = QFileDialog::getOpenFileName(this, tr("Open path"), QString(),
+                                                    tr("Paths (*.json);;All files (*)"));
+  if (!file.isEmpty()) s_.openPathFile(file);
+}
+
+void EndoscopicPane::showError(const QString& message) {
+  if (errorBox_) errorBox_->deleteLater();
+  errorBox_ = new QMessageBox(QMessageBox::Warning, tr("Endoscopic view"), message,
+                              QMessageBox::Ok, this);
+  errorBox_->setObjectName("EndoErrorBox");
+  errorBox_->setAttribute(Qt::WA_DeleteOnClose);
+  errorBox_->open();  // not exec(): the autopilot and jobs carry on
+}
+
+}  // namespace viren

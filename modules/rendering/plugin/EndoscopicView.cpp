@@ -1,0 +1,328 @@
+#include "EndoscopicView.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QWheelEvent>
+#include <chrono>
+#include <cmath>
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkVolume.h>
+
+#include "NavigationSession.h"
+#include "viren/core/Study.h"
+#include "viren/core/Volume.h"
+#include "viren/ui/UiModuleInterface.h"
+
+namespace viren {
+
+namespace {
+constexpr double kCoarseStepFactor = 4.0;   ///< ray step while moving, in fine steps
+constexpr double kCoarseImageSample = 2.0;  ///< rays every 2 pixels while moving
+}  // namespace
+
+EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
+    : QVTKOpenGLNativeWidget(parent), session_(session) {
+  setObjectName("EndoscopicView");
+  setFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  setFocusPolicy(Qt::StrongFocus);
+  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  setRenderWindow(window_);
+  volumeRenderer_ = vtkSmartPointer<vtkRenderer>::New();
+  volumeRenderer_->SetBackground(0, 0, 0);
+  surfaceRenderer_ = vtkSmartPointer<vtkRenderer>::New();
+  surfaceRenderer_->SetBackground(0, 0, 0);
+  surfaceRenderer_->SetActiveCamera(volumeRenderer_->GetActiveCamera());
+  window_->AddRenderer(volumeRenderer_);
+  // No VTK interactor style: the keys and the mouse drive the endoscope, not VTK's camera.
+  if (vtkRenderWindowInteractor* i = window_->GetInteractor()) i->SetInteractorStyle(nullptr);
+
+  timeText_ = vtkSmartPointer<vtkTextActor>::New();
+  timeText_->GetTextProperty()->SetFontSize(14);
+  timeText_->GetTextProperty()->SetColor(1.0, 1.0, 0.6);
+  timeText_->SetDisplayPosition(8, 8);
+  hint_ = vtkSmartPointer<vtkTextActor>::New();
+  hint_->GetTextProperty()->SetFontSize(15);
+  hint_->GetTextProperty()->SetColor(0.85, 0.85, 0.85);
+  hint_->GetTextProperty()->SetJustificationToCentered();
+  hint_->GetTextProperty()->SetVerticalJustificationToCentered();
+  hint_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  hint_->GetPositionCoordinate()->SetValue(0.5, 0.5);
+  volumeRenderer_->AddActor2D(hint_);
+  volumeRenderer_->AddActor2D(timeText_);
+
+  setToolTip(tr("Endoscopic view: click to give it the keyboard. W/S or Up/Down forward and back, "
+                "A/D or Left/Right turn, Q/E up and down, Shift+A/D sideways, Z/X roll, "
+                "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
+                "path; left drag turns, wheel moves."));
+
+  connect(&session_, &NavigationSession::cameraChanged, this, &EndoscopicView::scheduleRender);
+  connect(&session_, &NavigationSession::pathChanged, this, &EndoscopicView::scheduleRender);
+  connect(&session_, &NavigationSession::surfaceChanged, this, [this] {
+    rebuildSurface();
+    scheduleRender();
+  });
+  connect(&session_, &NavigationSession::movingChanged, this, [this](bool moving) {
+    if (!moving && adaptive_ && lastCoarse_) scheduleRender();  // the full-quality frame
+  });
+  connect(&session_.ui().study, &Study::activeVolumeChanged, this, &EndoscopicView::scheduleRender);
+}
+
+EndoscopicView::~EndoscopicView() = default;
+
+void EndoscopicView::setDisplay(Display d) {
+  if (d == display_) return;
+  display_ = d;
+  updateViewports();
+  scheduleRender();
+}
+
+void EndoscopicView::setPreset(render::LumenPreset p) {
+  preset_ = p;
+  if (volume_) volume_->setPreset(p);
+  scheduleRender();
+}
+
+render::LumenPreset EndoscopicView::preset() const { return preset_; }
+
+void EndoscopicView::setStereo(Stereo s) {
+  if (s == stereo_) return;
+  stereo_ = s;
+  if (s == Stereo::Off) {
+    window_->StereoRenderOff();
+  } else {
+    if (s == Stereo::Anaglyph)
+      window_->SetStereoTypeToAnaglyph();
+    else
+      window_->SetStereoTypeToSplitViewportHorizontal();
+    window_->StereoRenderOn();
+  }
+  scheduleRender();
+}
+
+void EndoscopicView::setSubvolumeSize(double edgeMm) {
+  subEdge_ = std::max(0.0, edgeMm);
+  if (volume_) volume_->setSubvolumeSize(subEdge_);
+  scheduleRender();
+}
+
+void EndoscopicView::setAdaptive(bool on) {
+  adaptive_ = on;
+  scheduleRender();
+}
+
+void EndoscopicView::setFrameTimeShown(bool on) {
+  showTime_ = on;
+  timeText_->SetVisibility(on);
+  scheduleRender();
+}
+
+std::int64_t EndoscopicView::voxelsSent() const { return volume_ ? volume_->voxelsSent() : 0; }
+
+QString EndoscopicView::frameTimeText() const {
+  return QString::fromUtf8(timeText_->GetInput() ? timeText_->GetInput() : "");
+}
+
+QString EndoscopicView::hintText() const {
+  return hint_->GetVisibility() && hint_->GetInput() ? QString::fromUtf8(hint_->GetInput()) : QString();
+}
+
+QObject* EndoscopicView::sessionObject() const { return &session_; }
+
+void EndoscopicView::rebuildVolume() {
+  if (volume_) volumeRenderer_->RemoveVolume(volume_->prop());
+  volume_.reset();
+  volumeSource_ = session_.volume();
+  if (!volumeSource_) return;
+  try {
+    volume_ = std::make_unique<render::EndoscopicVolume>(*volumeSource_);
+  } catch (const std::exception&) {
+    volumeSource_.reset();
+    return;
+  }
+  volume_->setPreset(preset_);
+  volume_->setSubvolumeSize(subEdge_);
+  volumeRenderer_->AddVolume(volume_->prop());
+}
+
+void EndoscopicView::rebuildSurface() {
+  if (surfaceActor_) surfaceRenderer_->RemoveActor(surfaceActor_);
+  surfaceActor_ = nullptr;
+  vtkSmartPointer<vtkPolyData> mesh = session_.surface();
+  if (!mesh) return;
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(mesh);
+  mapper->ScalarVisibilityOff();
+  surfaceActor_ = vtkSmartPointer<vtkActor>::New();
+  surfaceActor_->SetMapper(mapper);
+  vtkProperty* p = surfaceActor_->GetProperty();
+  p->SetColor(0.90, 0.62, 0.55);  // the air preset's wall colour
+  p->SetAmbient(0.2);
+  p->SetDiffuse(0.75);
+  p->SetSpecular(0.25);
+  p->SetSpecularPower(20);
+  surfaceRenderer_->AddActor(surfaceActor_);
+}
+
+void EndoscopicView::updateViewports() {
+  const bool hasSurface = window_->HasRenderer(surfaceRenderer_);
+  switch (display_) {
+    case Display::Volume:
+      if (hasSurface) window_->RemoveRenderer(surfaceRenderer_);
+      volumeRenderer_->SetViewport(0, 0, 1, 1);
+      volumeRenderer_->DrawOn();
+      break;
+    case Display::Surface:
+      if (!hasSurface) window_->AddRenderer(surfaceRenderer_);
+      surfaceRenderer_->SetViewport(0, 0, 1, 1);
+      volumeRenderer_->SetViewport(0, 0, 1, 1);
+      volumeRenderer_->DrawOff();
+      break;
+    case Display::SideBySide:
+      if (!hasSurface) window_->AddRenderer(surfaceRenderer_);
+      volumeRenderer_->SetViewport(0, 0, 0.5, 1);
+      surfaceRenderer_->SetViewport(0.5, 0, 1, 1);
+      volumeRenderer_->DrawOn();
+      break;
+  }
+  // The readouts stay in the renderer that is drawn.
+  vtkRenderer* text = display_ == Display::Surface ? surfaceRenderer_.Get() : volumeRenderer_.Get();
+  for (vtkRenderer* r : {volumeRenderer_.Get(), surfaceRenderer_.Get()}) {
+    r->RemoveActor2D(timeText_);
+    r->RemoveActor2D(hint_);
+  }
+  text->AddActor2D(hint_);
+  text->AddActor2D(timeText_);
+}
+
+void EndoscopicView::scheduleRender() {
+  if (renderPending_) return;
+  renderPending_ = true;
+  QTimer::singleShot(0, this, [this] {
+    renderPending_ = false;
+    if (isVisible()) renderNow();
+  });
+}
+
+void EndoscopicView::renderNow() {
+  if (session_.volume() != volumeSource_) rebuildVolume();
+  const bool hasPath = session_.frames() != nullptr;
+  const char* hint = nullptr;
+  if (!hasPath)
+    hint = "No path yet: compute a centerline (Centerline pane)\nor open a PATH.json (Navigate menu)";
+  else if (display_ != Display::Surface && !volume_)
+    hint = "No volume to render: open a study";
+  else if (display_ != Display::Volume && !surfaceActor_)
+    hint = session_.lumenMask() ? "Building the lumen surface..." : "No lumen mask for the surface mode";
+  hint_->SetInput(hint ? hint : "");
+  hint_->SetVisibility(hint != nullptr);
+  if (volume_) volume_->prop()->SetVisibility(hasPath);
+  if (surfaceActor_) surfaceActor_->SetVisibility(hasPath);
+
+  const bool coarse = adaptive_ && session_.moving();
+  if (volume_) {
+    volume_->setSampleDistance(coarse ? kCoarseStepFactor * volume_->fineSampleDistance() : 0);
+    volume_->mapper()->SetImageSampleDistance(coarse ? kCoarseImageSample : 1.0);
+    if (hasPath) volume_->followCamera(session_.camera().position);
+  }
+  const int w = std::max(1, static_cast<int>(width() * devicePixelRatioF()));
+  const int h = std::max(1, static_cast<int>(height() * devicePixelRatioF()));
+  session_.setAspect(display_ == Display::SideBySide ? 0.5 * w / h : static_cast<double>(w) / h);
+  vtkCamera* cam = volumeRenderer_->GetActiveCamera();
+  render::placeCamera(cam, session_.camera(), session_.fieldOfView());
+  cam->SetEyeAngle(3.0);  // with the focal point 20 mm ahead: about 1 mm between the eyes
+
+  const auto t0 = std::chrono::steady_clock::now();
+  window_->Render();
+  window_->WaitForCompletion();
+  lastSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  lastCoarse_ = coarse;
+  ++frames_;
+  // Shown with the next frame (the text is part of the image it measures).
+  if (hasPath) {
+    QString t = QString("%1 %2 ms (%3 fps)")
+                    .arg(coarse ? "moving, coarse" : "full quality")
+                    .arg(lastSeconds_ * 1000, 0, 'f', 1)
+                    .arg(1.0 / std::max(lastSeconds_, 1e-6), 0, 'f', 1);
+    if (volume_ && subEdge_ > 0) t += QString("  subvolume %1 Mvoxels").arg(volume_->voxelsSent() / 1e6, 0, 'f', 1);
+    timeText_->SetInput(t.toUtf8().constData());
+  } else {
+    timeText_->SetInput("");
+  }
+  emit frameRendered(lastSeconds_, coarse);
+}
+
+void EndoscopicView::resizeEvent(QResizeEvent* e) {
+  QVTKOpenGLNativeWidget::resizeEvent(e);
+  scheduleRender();
+}
+
+void EndoscopicView::keyPressEvent(QKeyEvent* e) {
+  const bool shift = e->modifiers() & Qt::ShiftModifier;
+  const double move = shift ? 5.0 : 1.0;               // mm
+  const double turn = (shift ? 15.0 : 3.0) * M_PI / 180;  // radians
+  const double along = shift ? 25.0 : 5.0;             // mm
+  NavigationSession& s = session_;
+  switch (e->key()) {
+    case Qt::Key_Up:
+    case Qt::Key_W: s.moveLocal({0, 0, move}); break;
+    case Qt::Key_Down:
+    case Qt::Key_S: s.moveLocal({0, 0, -move}); break;
+    case Qt::Key_Left: s.turn(turn, 0); break;
+    case Qt::Key_Right: s.turn(-turn, 0); break;
+    case Qt::Key_A: shift ? s.moveLocal({-1, 0, 0}) : s.turn(turn, 0); break;
+    case Qt::Key_D: shift ? s.moveLocal({1, 0, 0}) : s.turn(-turn, 0); break;
+    case Qt::Key_Q: s.moveLocal({0, move, 0}); break;
+    case Qt::Key_E: s.moveLocal({0, -move, 0}); break;
+    case Qt::Key_Z: s.turn(0, 0, -turn); break;
+    case Qt::Key_X: s.turn(0, 0, turn); break;
+    case Qt::Key_PageUp: s.stepAlongPath(along); break;
+    case Qt::Key_PageDown: s.stepAlongPath(-along); break;
+    case Qt::Key_Space: s.toggleAutopilot(); break;
+    case Qt::Key_R: s.reverse(); break;
+    case Qt::Key_Home: s.lookAlongPath(); break;
+    default: QVTKOpenGLNativeWidget::keyPressEvent(e); return;
+  }
+  e->accept();
+}
+
+void EndoscopicView::mousePressEvent(QMouseEvent* e) {
+  setFocus(Qt::MouseFocusReason);
+  if (e->button() == Qt::LeftButton) {
+    dragging_ = true;
+    dragFrom_ = e->pos();
+  }
+  e->accept();
+}
+
+void EndoscopicView::mouseMoveEvent(QMouseEvent* e) {
+  if (!dragging_) return;
+  const QPoint d = e->pos() - dragFrom_;
+  dragFrom_ = e->pos();
+  // Degrees per pixel so that the image follows the mouse (vertical field over the height).
+  const double radPerPixel = session_.fieldOfView() * M_PI / 180 / std::max(1, height());
+  session_.turn(d.x() * radPerPixel, d.y() * radPerPixel);
+  e->accept();
+}
+
+void EndoscopicView::mouseReleaseEvent(QMouseEvent* e) {
+  dragging_ = false;
+  e->accept();
+}
+
+void EndoscopicView::wheelEvent(QWheelEvent* e) {
+  const double steps = e->angleDelta().y() / 120.0;
+  session_.moveLocal({0, 0, 2.0 * steps});
+  e->accept();
+}
+
+}  // namespace viren

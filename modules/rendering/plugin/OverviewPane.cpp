@@ -1,0 +1,175 @@
+/// \file OverviewPane.cpp
+/// The Overview pane: the 3D overview, its control row and the surface / position read-out.
+#include "OverviewPane.h"
+
+#include <QBoxLayout>
+#include <QCheckBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QResizeEvent>
+#include <QSlider>
+#include <QStackedWidget>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+#include "NavigationSession.h"
+#include "OverviewView.h"
+
+namespace viren {
+
+QString OverviewPane::noPathHint() {
+  return tr("No path yet: compute a centerline (Centerline pane) or open a PATH.json");
+}
+
+OverviewPane::OverviewPane(NavigationSession& session, QWidget* parent)
+    : QWidget(parent), session_(session) {
+  setObjectName("OverviewPane");
+
+  stack_ = new QStackedWidget;
+  hint_ = new QLabel(noPathHint());
+  hint_->setObjectName("OverviewHint");
+  hint_->setAlignment(Qt::AlignCenter);
+  hint_->setWordWrap(true);
+  hint_->setMargin(12);
+  view_ = new OverviewView(session_);
+  stack_->addWidget(hint_);
+  stack_->addWidget(view_);
+
+  opacity_ = new QSlider(Qt::Horizontal);
+  opacity_->setObjectName("OverviewOpacity");
+  opacity_->setRange(0, 100);
+  opacity_->setValue(static_cast<int>(std::lround(view_->surfaceOpacity() * 100)));
+  opacity_->setToolTip(tr("Opacity of the lumen surface"));
+  opacity_->setMinimumWidth(60);
+  opacityValue_ = new QLabel;
+  opacityValue_->setObjectName("OverviewOpacityValue");
+  // Wide enough for "100 %", so the row does not shift while dragging.
+  opacityValue_->setMinimumWidth(opacityValue_->fontMetrics().horizontalAdvance("100 %"));
+  auto showOpacity = [this](int v) { opacityValue_->setText(tr("%1 %").arg(v)); };
+  showOpacity(opacity_->value());
+  connect(opacity_, &QSlider::valueChanged, this, [this, showOpacity](int v) {
+    showOpacity(v);
+    view_->setSurfaceOpacity(v / 100.0);
+  });
+
+  auto check = [this](const QString& text, const char* name, const char* part) {
+    auto* c = new QCheckBox(text);
+    c->setObjectName(name);
+    c->setChecked(view_->partVisible(part));
+    connect(c, &QCheckBox::toggled, this, [this, part](bool on) {
+      view_->setPartVisible(part, on);
+      if (QString(part) == OverviewView::kSurface) opacity_->setEnabled(on);
+    });
+    return c;
+  };
+  showSurface_ = check(tr("Surface"), "OverviewShowSurface", OverviewView::kSurface);
+  showSkeleton_ = check(tr("Skeleton"), "OverviewShowSkeleton", OverviewView::kSkeleton);
+  showPath_ = check(tr("Path"), "OverviewShowPath", OverviewView::kPath);
+  showCamera_ = check(tr("Camera"), "OverviewShowCamera", OverviewView::kCamera);
+  showSurface_->setToolTip(tr("The lumen surface (from the lumen mask)"));
+  showSkeleton_->setToolTip(tr("The skeleton's branches"));
+  showPath_->setToolTip(tr("The path flown; click it to move the endoscope there"));
+  showCamera_->setToolTip(tr("The endoscope: its view frustum, image plane and up direction"));
+
+  reset_ = new QPushButton(tr("Reset view"));
+  reset_->setObjectName("OverviewResetView");
+  reset_->setToolTip(tr("Look from anterior again, fitting the organ"));
+  connect(reset_, &QPushButton::clicked, view_, &OverviewView::resetCamera);
+
+  info_ = new QLabel;
+  info_->setObjectName("OverviewInfo");
+  info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  info_->setWordWrap(true);
+
+  // The control row: opacity on the left, the check boxes and Reset view on the right; in a
+  // narrow dock the two halves stack (resizeEvent).
+  opacityGroup_ = new QWidget;
+  auto* opacityRow = new QHBoxLayout(opacityGroup_);
+  opacityRow->setContentsMargins(0, 0, 0, 0);
+  opacityRow->setSpacing(6);
+  opacityRow->addWidget(new QLabel(tr("Opacity")));
+  opacityRow->addWidget(opacity_, 1);
+  opacityRow->addWidget(opacityValue_);
+  toggleGroup_ = new QWidget;
+  auto* toggleRow = new QHBoxLayout(toggleGroup_);
+  toggleRow->setContentsMargins(0, 0, 0, 0);
+  toggleRow->setSpacing(6);
+  toggleRow->addWidget(showSurface_);
+  toggleRow->addWidget(showSkeleton_);
+  toggleRow->addWidget(showPath_);
+  toggleRow->addWidget(showCamera_);
+  toggleRow->addStretch(1);
+  toggleRow->addWidget(reset_);
+  controlsBox_ = new QWidget;
+  controls_ = new QBoxLayout(QBoxLayout::LeftToRight, controlsBox_);
+  controls_->setContentsMargins(0, 0, 0, 0);
+  controls_->setSpacing(6);
+  controls_->addWidget(opacityGroup_, 1);
+  controls_->addWidget(toggleGroup_);
+  // Its width asks for no more than the wider half, so the pane can become narrow enough for
+  // the halves to stack.
+  controlsBox_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  controlsBox_->setMinimumWidth(
+      std::max(opacityGroup_->minimumSizeHint().width(), toggleGroup_->sizeHint().width()));
+
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setSpacing(4);
+  layout->addWidget(stack_, 1);
+  layout->addWidget(controlsBox_);
+  layout->addWidget(info_);
+
+  connect(&session_, &NavigationSession::pathChanged, this, &OverviewPane::updateState);
+  connect(&session_, &NavigationSession::surfaceChanged, this, &OverviewPane::updateInfo);
+  connect(&session_, &NavigationSession::cameraChanged, this, &OverviewPane::updateInfo);
+  connect(&session_, &NavigationSession::stateChanged, this, &OverviewPane::updateInfo);
+  updateState();
+}
+
+OverviewPane::~OverviewPane() = default;
+
+void OverviewPane::resizeEvent(QResizeEvent* e) {
+  QWidget::resizeEvent(e);
+  const QMargins m = layout()->contentsMargins();
+  const int oneRow = opacityGroup_->minimumSizeHint().width() + controls_->spacing() +
+                     toggleGroup_->sizeHint().width() + m.left() + m.right();
+  const auto dir = width() >= oneRow ? QBoxLayout::LeftToRight : QBoxLayout::TopToBottom;
+  if (controls_->direction() == dir) return;
+  controls_->setDirection(dir);
+  controlsBox_->updateGeometry();  // one line or two: the pane's layout gives it its new height
+}
+
+void OverviewPane::updateState() {
+  const bool hasPath = session_.path() != nullptr;
+  stack_->setCurrentWidget(hasPath ? static_cast<QWidget*>(view_) : hint_);
+  for (QWidget* w : std::initializer_list<QWidget*>{showSurface_, showSkeleton_, showPath_,
+                                                    showCamera_, reset_})
+    w->setEnabled(hasPath);
+  opacity_->setEnabled(hasPath && showSurface_->isChecked());
+  updateInfo();
+}
+
+void OverviewPane::updateInfo() {
+  if (!session_.path()) {
+    info_->clear();
+    return;
+  }
+  QString surface;
+  if (session_.surface())
+    surface = tr("Surface %1 mm\u00b2, %2 ml")
+                  .arg(session_.surfaceAreaMm2(), 0, 'f', 0)
+                  .arg(session_.surfaceVolumeMl(), 0, 'f', 2);
+  else if (session_.lumenMask())
+    surface = tr("Surface: being computed");
+  else
+    surface = tr("No surface (no lumen mask)");
+  const double length = session_.frames() ? session_.frames()->length() : session_.path()->lengthMm();
+  const QString camera = tr("camera at %1 of %2 mm")
+                             .arg(session_.pathPosition(), 0, 'f', 1)
+                             .arg(length, 0, 'f', 1);
+  info_->setText(surface + QStringLiteral(" \u00b7 ") + camera);
+}
+
+}  // namespace viren
