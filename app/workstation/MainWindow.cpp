@@ -193,14 +193,15 @@ void MainWindow::registerPresets() {
       QDockWidget *en = lm.dock(endo), *ov = lm.dock(overview), *ax = lm.dock(kPaneIds[0]),
                   *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]);
       addDockWidget(Qt::RightDockWidgetArea, en);
+      // The tool column first, so that it spans the window's height beside the middle column.
+      QStringList tools = toolPanes(lm);
+      tools.removeAll(endo);
+      tools.removeAll(overview);
+      QDockWidget* first = placeToolPanes(lm, tools, en);
       splitDockWidget(en, ov, Qt::Horizontal);
       splitDockWidget(ov, ax, Qt::Vertical);
       splitDockWidget(ax, co, Qt::Horizontal);
       splitDockWidget(co, sa, Qt::Horizontal);
-      QStringList tools = toolPanes(lm);
-      tools.removeAll(endo);
-      tools.removeAll(overview);
-      QDockWidget* first = placeToolPanes(lm, tools, ov);
       lm.showOnly(QStringList{endo, overview, kPaneIds[0], kPaneIds[1], kPaneIds[2]} + tools);
       if (first) {
         resizeDocks({en, ov, first}, {640, 600, 300}, Qt::Horizontal);

@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
                 << w.layouts().presetNames().join(", ").toStdString() << ")\n";
       return 2;
     }
+    QSize screenshotSize;
     if (screenshot) {
       const QStringList wh = parser.value(size).split('x');
       const int W = wh.value(0).toInt(), H = wh.value(1).toInt();
@@ -82,9 +83,12 @@ int main(int argc, char** argv) {
         std::cerr << "viren: --size must be WxH between 200 and 8000\n";
         return 2;
       }
-      w.resize(W, H);
+      screenshotSize = QSize(W, H);
+      w.resize(screenshotSize);
     }
     w.show();
+    // Again once shown: showing lays the docks out first, which can grow the window.
+    if (screenshot) w.resize(screenshotSize);
     // --crosshair X,Y,Z once the volume is shown; false (and exit 2) when it does not parse.
     auto applyCrosshair = [&]() -> bool {
       if (!parser.isSet(crosshair)) return true;
@@ -117,9 +121,9 @@ int main(int argc, char** argv) {
       }
       return true;
     };
+    std::function<void()> grabAndQuit;  // outlives the block below: its timers call it again
     if (screenshot) {
       const QString out = parser.value(shot);
-      std::function<void()> grabAndQuit;
       grabAndQuit = [&w, out, &rc, &grabAndQuit] {
         // Wait for background work the load started (a path's collision field and surface).
         if (w.isBusy() || BackgroundJob::runningCount() > 0) {

@@ -53,9 +53,11 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   row1->addWidget(new QLabel(tr("Path")));
   row1->addWidget(path_, 1);
   row1->addWidget(open);
-  row1->addWidget(mode_);
-  row1->addWidget(collision_);
   top->addLayout(row1);
+  auto* rowMode = new QHBoxLayout;
+  rowMode->addWidget(mode_, 1);
+  rowMode->addWidget(collision_);
+  top->addLayout(rowMode);
 
   // Autopilot and position.
   auto* row2 = new QHBoxLayout;
@@ -79,14 +81,16 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   position_->setToolTip(tr("Position along the path"));
   positionLabel_ = new QLabel;
   positionLabel_->setObjectName("EndoPositionLabel");
-  positionLabel_->setMinimumWidth(150);
+  positionLabel_->setMinimumWidth(120);
   for (QWidget* w : {static_cast<QWidget*>(back), static_cast<QWidget*>(play_),
                      static_cast<QWidget*>(fwd), static_cast<QWidget*>(reverse_),
                      static_cast<QWidget*>(speed_)})
     row2->addWidget(w);
-  row2->addWidget(position_, 1);
-  row2->addWidget(positionLabel_);
   top->addLayout(row2);
+  auto* rowPos = new QHBoxLayout;
+  rowPos->addWidget(position_, 1);
+  rowPos->addWidget(positionLabel_);
+  top->addLayout(rowPos);
 
   // The navigation's preparation (collision field, surface) with its progress and cancel.
   prepRow_ = new QWidget;
@@ -122,10 +126,13 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   display_ = new QComboBox;
   display_->setObjectName("EndoDisplay");
   display_->addItems({tr("Volume rendering"), tr("Surface rendering"), tr("Volume | surface")});
+  display_->setMinimumContentsLength(10);
   display_->setToolTip(tr("Direct volume rendering, the segmented surface, or both side by side"));
   preset_ = new QComboBox;
   preset_->setObjectName("EndoPreset");
-  preset_->addItems({tr("Air-filled lumen (colon, airway)"), tr("Contrast-filled lumen (aorta)")});
+  preset_->addItems({tr("Air-filled lumen"), tr("Contrast-filled lumen")});
+  preset_->setToolTip(tr("Transfer function: air-filled lumen (colon, airway: air transparent) or "
+                         "contrast-filled lumen (aorta: bright blood transparent)"));
   fov_ = new QSpinBox;
   fov_->setObjectName("EndoFov");
   fov_->setRange(30, 140);
@@ -152,16 +159,18 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   follow_->setObjectName("EndoFollow");
   follow_->setChecked(s_.followSlices());
   follow_->setToolTip(tr("The slice views' crosshair follows the camera"));
-  opts->addWidget(display_, 0, 0);
-  opts->addWidget(preset_, 0, 1);
-  opts->addWidget(new QLabel(tr("FOV")), 0, 2);
-  opts->addWidget(fov_, 0, 3);
-  opts->addWidget(stereo_, 0, 4);
-  opts->addWidget(new QLabel(tr("Subvolume")), 1, 0, Qt::AlignRight);
-  opts->addWidget(subvolume_, 1, 1);
-  opts->addWidget(adaptive_, 1, 2, 1, 2);
-  opts->addWidget(frameTime_, 1, 4);
-  opts->addWidget(follow_, 1, 5);
+  opts->addWidget(display_, 0, 0, 1, 2);
+  opts->addWidget(preset_, 0, 2, 1, 2);
+  opts->addWidget(new QLabel(tr("FOV")), 1, 0, Qt::AlignRight);
+  opts->addWidget(fov_, 1, 1);
+  opts->addWidget(stereo_, 1, 2, 1, 2);
+  opts->addWidget(new QLabel(tr("Subvolume")), 2, 0, Qt::AlignRight);
+  opts->addWidget(subvolume_, 2, 1);
+  opts->addWidget(adaptive_, 2, 2, 1, 2);
+  opts->addWidget(frameTime_, 3, 1);
+  opts->addWidget(follow_, 3, 2, 1, 2);
+  opts->setColumnStretch(1, 1);
+  opts->setColumnStretch(3, 1);
   top->addLayout(opts);
 
   // Keyframes.

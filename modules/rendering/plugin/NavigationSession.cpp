@@ -246,7 +246,7 @@ QString NavigationSession::modeName(Mode m) {
   switch (m) {
     case Mode::Planned: return tr("Planned (autopilot)");
     case Mode::GuidedOnPath: return tr("Guided: on the path");
-    case Mode::GuidedSoft: return tr("Guided: soft (pulled to the path)");
+    case Mode::GuidedSoft: return tr("Guided: soft");
     case Mode::Manual: return tr("Manual (free flight)");
   }
   return {};
