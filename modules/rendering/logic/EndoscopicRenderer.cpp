@@ -198,9 +198,12 @@ Frame EndoscopicRenderer::render(const nav::Camera& camera, const FrameOptions& 
     throw Error("endoscopic view: the field of view must be 30 to 140 degrees");
   impl_->volume->setPreset(o.preset);
   impl_->volume->setSampleDistance(o.sampleDistanceMm);
+  impl_->volume->mapper()->SetImageSampleDistance(static_cast<float>(std::max(1.0, o.imageSampleDistance)));
+  impl_->volume->setSubvolumeSize(o.subvolumeMm);
   placeCamera(impl_->renderer->GetActiveCamera(), camera, o.fieldOfViewDeg);
   impl_->window->SetSize(o.width, o.height);
   const auto t0 = std::chrono::steady_clock::now();
+  impl_->volume->followCamera(camera.position);  // the subvolume's extraction counts too
   impl_->window->Render();
   auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
   grab->SetInput(impl_->window);
