@@ -232,6 +232,17 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   QMetaObject::invokeMethod(s, "jumpTo", Q_ARG(double, 8.0));
   const QImage rest = grabAtRest();
   w.findChild<QCheckBox*>("EndoFrameTime")->setChecked(true);
+  // The overview at the same moment: surface, skeleton-less path and the camera's frustum 8 mm
+  // along it, from anterior.
+  auto* overview = w.findChild<QOpenGLWidget*>("OverviewView");
+  ASSERT_NE(overview, nullptr);
+  overview->setFixedSize(320, 320);
+  QTest::mouseClick(w.findChild<QPushButton*>("OverviewResetView"), Qt::LeftButton);
+  QTest::qWait(300);
+  const std::string omsg = test::checkBaseline(overview->grabFramebuffer(), "overview_pane_tube", 30, 0.03);
+  EXPECT_TRUE(omsg.empty()) << omsg;
+  overview->setMinimumSize(0, 0);
+  overview->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);
   const std::string msg = test::checkBaseline(rest, "endoscopic_pane_tube", 30, 0.03);
   EXPECT_TRUE(msg.empty()) << msg;
 
@@ -312,15 +323,17 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   const auto bad = test::scratchDir("gui_endoscopic") / "bad.json";
   std::ofstream(bad) << "{\"points_mm\": [[0, 0, 0]]}";
   ASSERT_NE(w.findChild<QPushButton*>("EndoOpenPath"), nullptr);
+  // Nothing above was refused (no message box).
+  for (QMessageBox* b : w.findChildren<QMessageBox*>("EndoErrorBox"))
+    EXPECT_FALSE(b->isVisible()) << b->text().toStdString();
   // Through the session (the button's file dialog is the user's): the error box opens.
-  bool shown = false;
-  QTimer::singleShot(200, [&] {
-    auto* box = w.findChild<QMessageBox*>("EndoErrorBox");
-    shown = box && box->text().contains("at least two");
-    if (box) box->close();
-  });
   QMetaObject::invokeMethod(s, "openPathFile", Q_ARG(QString, QString::fromStdString(bad.string())));
-  QTest::qWait(400);
-  EXPECT_TRUE(shown);
+  QTest::qWait(100);
+  QMessageBox* box = nullptr;
+  for (QMessageBox* b : w.findChildren<QMessageBox*>("EndoErrorBox"))
+    if (b->isVisible()) box = b;
+  ASSERT_NE(box, nullptr);
+  EXPECT_TRUE(box->text().contains("at least two")) << box->text().toStdString();
+  box->close();
   EXPECT_NEAR(s->property("pathLength").toDouble(), length, 0.5);
 }
