@@ -17,13 +17,16 @@ class PhantomCommand : public CliCommand {
   std::string usage() const override {
     return "usage: viren-cli phantom KIND -o OUT [--size NX,NY,NZ] [--spacing SX,SY,SZ]\n"
            "                         [--origin X,Y,Z] [--oblique] [--noise HU] [--seed N]\n"
-           "KIND: head (skull, sinuses, nasal airway) or tube (curved air tube in tissue).\n"
-           "Writes an int16 HU volume centred on --origin (world LPS mm, default 0,0,0).\n";
+           "KIND: head (skull, sinuses, nasal airway), tube (curved air tube in tissue) or\n"
+           "      colon (tortuous air-filled colon segment with haustral folds and two polyps,\n"
+           "      closed at both ends, 40 HU wall in -100 HU fat; scaled to the grid).\n"
+           "Writes an int16 HU volume centred on --origin (world LPS mm, default 0,0,0).\n"
+           "Defaults: --size 128,128,96 --spacing 1,1,1.5 --noise 20 --seed 1.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     CliArgs a(args, {"out", "size", "spacing", "origin", "noise", "seed"}, {"oblique"},
               {{"-o", "out"}});
-    a.requirePositional(1, 1, "one phantom kind (head or tube)");
+    a.requirePositional(1, 1, "one phantom kind (head, tube or colon)");
     PhantomOptions o;
     o.kind = a.positional()[0];
     if (a.has("size")) {
