@@ -45,7 +45,9 @@ viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logi
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic
   viren_segmentation_logic viren_core)
-viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui)
+# The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
+# takes the colon phantom's centre curve (colonCentreCurve).
+viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic)
 add_dependencies(viren_cli_tests viren-cli)
 
 # Benchmarks (reported, never asserted as timings).

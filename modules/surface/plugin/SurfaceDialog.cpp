@@ -1,0 +1,203 @@
+#include "SurfaceDialog.h"
+
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <algorithm>
+
+#include "SurfaceModule.h"
+#include "viren/core/LabelMap.h"
+#include "viren/core/Study.h"
+#include "viren/ui/FormWidgets.h"
+#include "viren/ui/UiModuleInterface.h"
+
+namespace viren {
+
+namespace {
+
+QSpinBox* intSpinBox(int lo, int hi, int value, const QString& suffix) {
+  auto* s = new QSpinBox;
+  s->setRange(lo, hi);
+  s->setValue(value);
+  s->setSuffix(suffix);
+  return s;
+}
+
+/// The mesh file filters of the file dialog and the extension each stands for.
+const std::pair<const char*, const char*> kFilters[] = {
+    {"STL (*.stl)", ".stl"},
+    {"Wavefront OBJ (*.obj)", ".obj"},
+    {"PLY (*.ply)", ".ply"},
+    {"VTK polygon data (*.vtp)", ".vtp"}};
+
+}  // namespace
+
+SurfaceDialog::SurfaceDialog(SurfaceExporter& exporter, QWidget* parent)
+    : QDialog(parent), exporter_(exporter) {
+  setObjectName("SurfaceExportDialog");
+  setWindowTitle(tr("Export surface"));
+  setMinimumWidth(460);
+  const SurfaceExportSettings s = exporter_.settings();
+  auto* outer = new QVBoxLayout(this);
+
+  auto* inBox = new QGroupBox(tr("Organ"));
+  auto* inForm = new QFormLayout(inBox);
+  mask_ = new QComboBox;
+  mask_->setObjectName("SurfaceMaskCombo");
+  mask_->setToolTip(tr("A label map of the study or a uint8 mask volume"));
+  for (const SurfaceMaskChoice& c : exporter_.maskChoices())
+    mask_->addItem(c.labelMap ? c.name : tr("%1 (uint8 volume)").arg(c.name),
+                   QVariant::fromValue<qulonglong>(c.id));
+  mask_->setCurrentIndex(std::max(0, mask_->findData(QVariant::fromValue<qulonglong>(s.mask))));
+  label_ = new QComboBox;
+  label_->setObjectName("SurfaceLabelCombo");
+  inForm->addRow(tr("Mask"), mask_);
+  inForm->addRow(tr("Label"), label_);
+  outer->addWidget(inBox);
+
+  auto* meshBox = new QGroupBox(tr("Mesh"));
+  auto* meshForm = new QFormLayout(meshBox);
+  reduction_ = intSpinBox(1, 16, s.options.reduction, tr(" x"));
+  reduction_->setObjectName("SurfaceReduction");
+  reduction_->setSpecialValueText(tr("full resolution"));
+  reduction_->setToolTip(tr("Average n x n x n voxels before the iso-surface: fewer, larger "
+                            "triangles for a large organ"));
+  smoothing_ = intSpinBox(0, 500, s.options.smoothingIterations, tr(" iterations"));
+  smoothing_->setObjectName("SurfaceSmoothing");
+  smoothing_->setSpecialValueText(tr("off"));
+  smoothing_->setToolTip(tr("Windowed-sinc smoothing: takes the voxel steps off without "
+                            "shrinking the organ"));
+  passBand_ = doubleSpinBox(0.001, 2, s.options.passBand, 0.01, QString(), 3);
+  passBand_->setObjectName("SurfacePassBand");
+  passBand_->setToolTip(tr("Pass band of the smoothing: smaller is smoother (0.1 is typical)"));
+  decimation_ = doubleSpinBox(0, 95, s.options.decimation * 100, 5, tr(" %"), 0);
+  decimation_->setObjectName("SurfaceDecimation");
+  decimation_->setToolTip(tr("Share of the triangles removed by quadric decimation (the shape "
+                             "and volume are kept)"));
+  meshForm->addRow(tr("Reduction"), reduction_);
+  meshForm->addRow(tr("Smoothing"), smoothing_);
+  meshForm->addRow(tr("Pass band"), passBand_);
+  meshForm->addRow(tr("Decimation"), decimation_);
+  outer->addWidget(meshBox);
+
+  auto* outBox = new QGroupBox(tr("Output"));
+  auto* outForm = new QFormLayout(outBox);
+  file_ = new QLineEdit(s.file);
+  file_->setObjectName("SurfaceFileEdit");
+  file_->setPlaceholderText(tr("mesh.stl (STL, OBJ, PLY or VTP)"));
+  file_->setToolTip(tr("The extension picks the format: .stl, .obj, .ply or .vtp"));
+  auto* browse = new QPushButton(tr("Browse..."));
+  browse->setObjectName("SurfaceBrowseButton");
+  auto* fileRow = new QHBoxLayout;
+  fileRow->addWidget(file_, 1);
+  fileRow->addWidget(browse);
+  outForm->addRow(tr("File"), fileRow);
+  outer->addWidget(outBox);
+
+  status_ = new QLabel;
+  status_->setObjectName("SurfaceDialogStatus");
+  status_->setWordWrap(true);
+  outer->addWidget(status_);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  buttons->setObjectName("SurfaceDialogButtons");
+  buttons->button(QDialogButtonBox::Ok)->setText(tr("Export"));
+  outer->addWidget(buttons);
+
+  connect(buttons, &QDialogButtonBox::accepted, this, &SurfaceDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, this, &SurfaceDialog::reject);
+  connect(browse, &QPushButton::clicked, this, &SurfaceDialog::browse);
+  connect(mask_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this] { refreshLabels(0); });
+  connect(smoothing_, qOverload<int>(&QSpinBox::valueChanged), this,
+          [this](int n) { passBand_->setEnabled(n > 0); });
+  passBand_->setEnabled(s.options.smoothingIterations > 0);
+  refreshLabels(s.options.label);
+  setStatus(tr("The surface is computed in the background (progress and Cancel in the status "
+               "bar); the result shows when the file is written."),
+            false);
+}
+
+void SurfaceDialog::refreshLabels(int label) {
+  label_->clear();
+  const ItemId id = mask_->currentData().toULongLong();
+  auto lm = exporter_.ui().study.itemAs<LabelMapItem>(id);
+  if (!lm) {
+    label_->addItem(tr("nonzero voxels"), 0);
+    label_->setEnabled(false);
+    return;
+  }
+  label_->addItem(tr("All labels"), 0);
+  for (const Label& l : lm->labels())
+    label_->addItem(QString("%1  %2").arg(l.value).arg(QString::fromStdString(l.name)), l.value);
+  label_->setCurrentIndex(std::max(0, label_->findData(label)));
+  label_->setEnabled(true);
+}
+
+SurfaceExportSettings SurfaceDialog::settings() const {
+  SurfaceExportSettings s;
+  s.mask = mask_->currentData().toULongLong();
+  s.options.label = label_->currentData().toInt();
+  s.options.reduction = reduction_->value();
+  s.options.smoothingIterations = smoothing_->value();
+  s.options.passBand = passBand_->value();
+  s.options.decimation = decimation_->value() / 100.0;
+  s.file = file_->text().trimmed();
+  return s;
+}
+
+void SurfaceDialog::browse() {
+  QStringList filters;
+  for (const auto& [filter, ext] : kFilters) filters << tr(filter);
+  QString selected = filters[0];
+  const QString current = file_->text().trimmed();
+  for (int i = 0; i < filters.size(); ++i)
+    if (current.endsWith(kFilters[i].second, Qt::CaseInsensitive)) selected = filters[i];
+  const QString start = current.isEmpty() ? QDir::home().filePath("surface.stl") : current;
+  QString file = QFileDialog::getSaveFileName(this, tr("Export surface"), start,
+                                              filters.join(";;"), &selected);
+  if (file.isEmpty()) return;
+  bool known = false;
+  for (const auto& [filter, ext] : kFilters) known |= file.endsWith(ext, Qt::CaseInsensitive);
+  if (!known)  // no extension typed: the chosen filter's
+    for (int i = 0; i < filters.size(); ++i)
+      if (filters[i] == selected) file += kFilters[i].second;
+  file_->setText(file);
+  setStatus({}, false);
+}
+
+void SurfaceDialog::accept() {
+  const SurfaceExportSettings s = settings();
+  if (mask_->count() == 0 || s.mask == 0) {
+    setStatus(tr("There is no mask: segment the organ first or load a label map."), true);
+    return;
+  }
+  if (s.file.isEmpty()) {
+    setStatus(tr("Choose the output file (Browse...)."), true);
+    return;
+  }
+  try {
+    requireMeshOutput(QFileInfo(s.file).absoluteFilePath().toStdString());
+  } catch (const std::exception& e) {
+    setStatus(QString::fromUtf8(e.what()), true);
+    return;
+  }
+  QDialog::accept();
+}
+
+void SurfaceDialog::setStatus(const QString& text, bool error) {
+  status_->setText(text);
+  status_->setStyleSheet(error ? QString("color: #d04040") : QString());
+}
+
+}  // namespace viren
