@@ -129,10 +129,13 @@ void MainWindow::registerPresets() {
   // Panes the modules added (segmentation editor, enhancement...) share one tabbed column on
   // the right in the slice layouts.
   auto toolPanes = [this](LayoutManager& lm) {
+    // The 3D endoscopy panes have a layout of their own (Endoscopy); the slice layouts leave
+    // them closed (View > Panes opens them anywhere).
+    const QStringList own{kStudyPaneId, kPaneIds[0], kPaneIds[1], kPaneIds[2],
+                          "viren.rendering.endoscopic", "viren.rendering.overview"};
     QStringList ids;
     for (const QString& id : lm.paneIds())
-      if (id != kStudyPaneId && !QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2]}.contains(id))
-        ids << id;
+      if (!own.contains(id)) ids << id;
     return ids;
   };
   auto placeToolPanes = [this](LayoutManager& lm, const QStringList& ids, QDockWidget* beside) {
@@ -194,9 +197,7 @@ void MainWindow::registerPresets() {
                   *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]);
       addDockWidget(Qt::RightDockWidgetArea, en);
       // The tool column first, so that it spans the window's height beside the middle column.
-      QStringList tools = toolPanes(lm);
-      tools.removeAll(endo);
-      tools.removeAll(overview);
+      const QStringList tools = toolPanes(lm);
       QDockWidget* first = placeToolPanes(lm, tools, en);
       splitDockWidget(en, ov, Qt::Horizontal);
       splitDockWidget(ov, ax, Qt::Vertical);
