@@ -295,9 +295,9 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
     for (const Vec3& k : f.corners) centre += glmOf(k) / 4.0;
     EXPECT_GT(glm::dot(glm::normalize(centre - c.position), c.forward()), 0.9999);
     EXPECT_NEAR(glm::length(centre - c.position), f.distanceMm, 1e-9);
-    // The image plane lies max(5 mm, 3 x the lumen radius at the camera) ahead: about 12 mm.
-    EXPECT_NEAR(f.distanceMm, std::max(5.0, 3 * session->radiusAtCamera()), 1e-9);
-    EXPECT_GT(f.distanceMm, 8);
+    // The image plane lies max(5 mm, 1.2 x the lumen radius at the camera) ahead: about 5 mm.
+    EXPECT_NEAR(f.distanceMm, std::max(5.0, 1.2 * session->radiusAtCamera()), 1e-9);
+    EXPECT_GE(f.distanceMm, 5.0);
     const double height = dist(f.corners[1], f.corners[2]), width = dist(f.corners[0], f.corners[1]);
     EXPECT_NEAR(width / height, 1.5, 1e-9);
     EXPECT_NEAR(height, 2 * f.distanceMm * std::tan(session->fieldOfView() * M_PI / 360), 1e-9);

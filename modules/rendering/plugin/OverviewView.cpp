@@ -306,7 +306,7 @@ void OverviewView::updateCamera() {
     return;
   }
   const nav::Camera& cam = session_.camera();
-  const double d = std::max(5.0, 3.0 * session_.radiusAtCamera());
+  const double d = std::max(5.0, 1.2 * session_.radiusAtCamera());  // about the lumen's width
   frustum_ = frustumOf(cam, session_.fieldOfView(), session_.aspect(), d);
 
   frustumPoints_->SetPoint(0, frustum_.apex.data());

@@ -4,7 +4,7 @@
 /// organ. It shows the lumen surface of the navigation session (semi-transparent, opacity
 /// adjustable), the skeleton's branches as thin lines, the path flown as a tube, and the
 /// endoscope camera as its view frustum: lines from the camera position to the four corners of
-/// the image plane at a distance (max(5 mm, 3 x the lumen radius at the camera)), the image plane
+/// the image plane at a distance (max(5 mm, 1.2 x the lumen radius at the camera)), the image plane
 /// as a translucent quad, the up vector as an arrow and the position as a small sphere. The
 /// camera glyph follows NavigationSession::cameraChanged() live (its points are moved, nothing
 /// else is rebuilt); the surface actor is rebuilt only when the surface or the path changes.
