@@ -87,8 +87,14 @@ int main(int argc, char** argv) {
       w.resize(screenshotSize);
     }
     w.show();
-    // Again once shown: showing lays the docks out first, which can grow the window.
-    if (screenshot) w.resize(screenshotSize);
+    // Again once shown: showing lays the docks out first, which can grow the window (past the
+    // screen, too).
+    if (screenshot) {
+      w.resize(screenshotSize);
+    } else if (QScreen* sc = w.screen()) {
+      const QSize avail = sc->availableGeometry().size();
+      if (w.width() > avail.width() || w.height() > avail.height()) w.resize(w.size().boundedTo(avail));
+    }
     // --crosshair X,Y,Z once the volume is shown; false (and exit 2) when it does not parse.
     auto applyCrosshair = [&]() -> bool {
       if (!parser.isSet(crosshair)) return true;

@@ -54,6 +54,10 @@ PathData readPathJson(const std::string& file) {
   const QJsonArray r = o.value("radius_mm").toArray();
   if (r.size() == static_cast<int>(d.pointsMm.size()))
     for (const auto& v : r) d.radiusMm.push_back(v.toDouble());
+  const QJsonObject prep = o.value("preparation").toObject();
+  d.fillCavities = prep.value("fill_cavities").toBool(true);
+  d.closeMm = prep.value("close_mm").toDouble(0.0);
+  if (!(d.closeMm >= 0 && d.closeMm <= 50)) throw IoError(file + ": preparation.close_mm must be 0 to 50 mm");
   const QJsonArray branches = o.value("skeleton").toObject().value("branches").toArray();
   for (const auto& b : branches) {
     auto pts = readPoints(b.toObject().value("points_mm").toArray(), file, "skeleton branch points_mm");

@@ -396,6 +396,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   snapToObject(m, g, startMm, "start point");
   snapToObject(m, g, endMm, "end point");
   CenterlineResult result;
+  result.preparation = options.preparation;
   result.method = options.method;
   result.variant = options.thinning.variant;
   result.seconds.push_back({"prepare", secondsSince(t0)});

@@ -64,6 +64,7 @@ struct CenterlinePath {
 struct CenterlineResult {
   CenterlineMethod method = CenterlineMethod::Thinning;
   ThinningVariant variant = ThinningVariant::Viren;
+  MaskPreparation preparation;       ///< how the mask was prepared (the lumen the path lies in)
   CenterlinePath path;
   SkeletonGraph skeleton;            ///< pruned graph (thinning method; empty for distance)
   ParallelThinningStats thinningStats;
@@ -86,6 +87,7 @@ SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& optio
                               ParallelThinningStats* stats = nullptr);
 
 /// PATH.json text of the contract in docs (points_mm, radius_mm, length_mm, method, variant,
+/// preparation {fill_cavities, close_mm},
 /// skeleton {voxels, end_points, junctions, branches [{points_mm, length_mm}]}, seconds {...}).
 /// Coordinates in mm with 4 decimals, seconds with 6.
 std::string centerlineToJson(const CenterlineResult& result);

@@ -73,6 +73,11 @@ std::string centerlineToJson(const CenterlineResult& result) {
   appendString(out, centerlineMethodName(result.method));
   out += ",\n  \"variant\": ";
   appendString(out, thinningVariantName(result.variant));
+  out += ",\n  \"preparation\": {\"fill_cavities\": ";
+  out += result.preparation.fillCavities ? "true" : "false";
+  out += ", \"close_mm\": ";
+  appendMm(out, result.preparation.closeHandlesMm);
+  out += "}";
 
   const SkeletonGraph& g = result.skeleton;
   out += ",\n  \"skeleton\": {\n    \"voxels\": " + std::to_string(g.voxelCount());

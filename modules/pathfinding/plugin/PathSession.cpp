@@ -198,6 +198,8 @@ void PathSession::publishPath() {
   for (const auto& b : result_->result.skeleton.branches)
     if (!b.removed && b.pointsMm.size() >= 2) d.skeletonMm.push_back(b.pointsMm);
   d.lumenMask = result_->mask;
+  d.fillCavities = result_->result.preparation.fillCavities;
+  d.closeMm = result_->result.preparation.closeHandlesMm;
   Provenance prov;
   prov.sources = {maskItem()};
   prov.operation = "centerline";

@@ -1,6 +1,7 @@
 #include "EndoscopicView.h"
 
 #include <QKeyEvent>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QWheelEvent>
 #include <chrono>
@@ -46,10 +47,13 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
   // No VTK interactor style: the keys and the mouse drive the endoscope, not VTK's camera.
   if (vtkRenderWindowInteractor* i = window_->GetInteractor()) i->SetInteractorStyle(nullptr);
 
-  timeText_ = vtkSmartPointer<vtkTextActor>::New();
-  timeText_->GetTextProperty()->SetFontSize(14);
-  timeText_->GetTextProperty()->SetColor(1.0, 1.0, 0.6);
-  timeText_->SetDisplayPosition(8, 8);
+  // The readout is a Qt label over the GL widget, so it shows the time of the frame under it
+  // (a VTK text actor would show the previous frame's: it is part of the image it measures).
+  timeLabel_ = new QLabel(this);
+  timeLabel_->setObjectName("EndoFrameTimeLabel");
+  timeLabel_->setStyleSheet("QLabel { color: #ffff99; background: rgba(0, 0, 0, 120); padding: 2px 5px; }");
+  timeLabel_->setAttribute(Qt::WA_TransparentForMouseEvents);
+  timeLabel_->hide();
   hint_ = vtkSmartPointer<vtkTextActor>::New();
   hint_->GetTextProperty()->SetFontSize(15);
   hint_->GetTextProperty()->SetColor(0.85, 0.85, 0.85);
@@ -58,7 +62,6 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
   hint_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   hint_->GetPositionCoordinate()->SetValue(0.5, 0.5);
   volumeRenderer_->AddActor2D(hint_);
-  volumeRenderer_->AddActor2D(timeText_);
 
   setToolTip(tr("Endoscopic view: click to give it the keyboard. W/S or Up/Down forward and back, "
                 "A/D or Left/Right turn, Q/E up and down, Shift+A/D sideways, Z/X roll, "
@@ -73,6 +76,17 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
   });
   connect(&session_, &NavigationSession::movingChanged, this, [this](bool moving) {
     if (!moving && adaptive_ && lastCoarse_) scheduleRender();  // the full-quality frame
+  });
+  // And a check after every coarse frame, so the refinement never depends on the order in which
+  // the rest signal and a pending render arrive.
+  refineTimer_.setSingleShot(true);
+  refineTimer_.setInterval(300);
+  connect(&refineTimer_, &QTimer::timeout, this, [this] {
+    if (!lastCoarse_) return;
+    if (session_.moving())
+      refineTimer_.start();
+    else
+      scheduleRender();
   });
   connect(&session_.ui().study, &Study::activeVolumeChanged, this, &EndoscopicView::scheduleRender);
 }
@@ -122,15 +136,12 @@ void EndoscopicView::setAdaptive(bool on) {
 
 void EndoscopicView::setFrameTimeShown(bool on) {
   showTime_ = on;
-  timeText_->SetVisibility(on);
-  scheduleRender();
+  timeLabel_->setVisible(on && !timeLabel_->text().isEmpty());
 }
 
 std::int64_t EndoscopicView::voxelsSent() const { return volume_ ? volume_->voxelsSent() : 0; }
 
-QString EndoscopicView::frameTimeText() const {
-  return QString::fromUtf8(timeText_->GetInput() ? timeText_->GetInput() : "");
-}
+QString EndoscopicView::frameTimeText() const { return timeLabel_->text(); }
 
 QString EndoscopicView::hintText() const {
   return hint_->GetVisibility() && hint_->GetInput() ? QString::fromUtf8(hint_->GetInput()) : QString();
@@ -196,12 +207,8 @@ void EndoscopicView::updateViewports() {
   }
   // The readouts stay in the renderer that is drawn.
   vtkRenderer* text = display_ == Display::Surface ? surfaceRenderer_.Get() : volumeRenderer_.Get();
-  for (vtkRenderer* r : {volumeRenderer_.Get(), surfaceRenderer_.Get()}) {
-    r->RemoveActor2D(timeText_);
-    r->RemoveActor2D(hint_);
-  }
+  for (vtkRenderer* r : {volumeRenderer_.Get(), surfaceRenderer_.Get()}) r->RemoveActor2D(hint_);
   text->AddActor2D(hint_);
-  text->AddActor2D(timeText_);
 }
 
 void EndoscopicView::scheduleRender() {
@@ -246,23 +253,28 @@ void EndoscopicView::renderNow() {
   window_->WaitForCompletion();
   lastSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   lastCoarse_ = coarse;
+  if (coarse) refineTimer_.start();
   ++frames_;
-  // Shown with the next frame (the text is part of the image it measures).
   if (hasPath) {
     QString t = QString("%1 %2 ms (%3 fps)")
                     .arg(coarse ? "moving, coarse" : "full quality")
                     .arg(lastSeconds_ * 1000, 0, 'f', 1)
                     .arg(1.0 / std::max(lastSeconds_, 1e-6), 0, 'f', 1);
     if (volume_ && subEdge_ > 0) t += QString("  subvolume %1 Mvoxels").arg(volume_->voxelsSent() / 1e6, 0, 'f', 1);
-    timeText_->SetInput(t.toUtf8().constData());
+    timeLabel_->setText(t);
+    timeLabel_->adjustSize();
+    timeLabel_->move(6, height() - timeLabel_->height() - 6);
+    timeLabel_->setVisible(showTime_);
   } else {
-    timeText_->SetInput("");
+    timeLabel_->clear();
+    timeLabel_->hide();
   }
   emit frameRendered(lastSeconds_, coarse);
 }
 
 void EndoscopicView::resizeEvent(QResizeEvent* e) {
   QVTKOpenGLNativeWidget::resizeEvent(e);
+  timeLabel_->move(6, height() - timeLabel_->height() - 6);
   scheduleRender();
 }
 

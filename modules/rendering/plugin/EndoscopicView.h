@@ -8,7 +8,7 @@
 /// Interactive quality (adaptive refinement): while the camera moves the rays take a coarse step
 /// and the image is cast at half resolution; 250 ms after the last move one full-quality frame
 /// follows. With a subvolume set, only the voxels in a box around the camera go to the GPU (it
-/// follows the camera). A frame-time readout sits in the top-left corner (toggle). Stereo:
+/// follows the camera). A frame-time readout sits in the bottom-left corner (toggle). Stereo:
 /// anaglyph (red/cyan) or side by side, through VTK's stereo modes.
 ///
 /// Keys (the view takes the keyboard focus on click): Up/W forward, Down/S back, Left/A and
@@ -30,6 +30,7 @@ class vtkActor;
 class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
 class vtkTextActor;
+class QLabel;
 
 namespace viren {
 
@@ -107,7 +108,8 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> volumeRenderer_, surfaceRenderer_;
   vtkSmartPointer<vtkActor> surfaceActor_;
-  vtkSmartPointer<vtkTextActor> timeText_, hint_;
+  vtkSmartPointer<vtkTextActor> hint_;
+  QLabel* timeLabel_ = nullptr;
   std::unique_ptr<render::EndoscopicVolume> volume_;
   std::shared_ptr<const Volume> volumeSource_;
   Display display_ = Display::Volume;
@@ -116,6 +118,7 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   double subEdge_ = 0;
   bool adaptive_ = true, showTime_ = true;
   bool renderPending_ = false;
+  QTimer refineTimer_;
   double lastSeconds_ = 0;
   bool lastCoarse_ = false;
   int frames_ = 0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "logic/Morphology.h"
 #include "logic/Surface.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
@@ -16,6 +17,51 @@
 namespace viren {
 
 namespace {
+
+/// The lumen as the centerline saw it: the mask's object cropped to its box (with room for the
+/// closing), enclosed cavities filled, handles closed by `closeMm`, filled again; 0/1 uint8.
+Volume prepareLumen(const Volume& mask, bool fill, double closeMm, const Progress::Range& p) {
+  const ImageGeometry& g = mask.geometry();
+  const auto& d = g.dimensions;
+  std::int64_t lo[3] = {d[0], d[1], d[2]}, hi[3] = {-1, -1, -1};
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* v) {
+    std::int64_t n = 0;
+    for (std::int64_t k = 0; k < d[2]; ++k)
+      for (std::int64_t j = 0; j < d[1]; ++j)
+        for (std::int64_t i = 0; i < d[0]; ++i, ++n)
+          if (isObjectValue(v[n])) {
+            lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i);
+            lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
+            lo[2] = std::min(lo[2], k), hi[2] = std::max(hi[2], k);
+          }
+  });
+  if (hi[0] < 0) throw Error("the lumen mask has no object voxels");
+  const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  const std::int64_t margin = static_cast<std::int64_t>(std::ceil(closeMm / minSpacing)) + 2;
+  ImageGeometry c = g;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max<std::int64_t>(0, lo[a] - margin);
+    hi[a] = std::min<std::int64_t>(d[a] - 1, hi[a] + margin);
+    c.dimensions[a] = hi[a] - lo[a] + 1;
+  }
+  c.origin = g.indexToWorld({double(lo[0]), double(lo[1]), double(lo[2])});
+  Volume out(c, ScalarType::UInt8);
+  auto* o = out.dataAs<std::uint8_t>();
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* v) {
+    std::size_t n = 0;
+    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i, ++n) o[n] = isObjectValue(v[i + d[0] * (j + d[1] * k)]);
+  });
+  p.throwIfCanceled();
+  if (fill) out = seg::fillHoles(out, 6, p.sub(0, 0.3));
+  if (closeMm > 0) {
+    out = seg::close(out, closeMm, p.sub(0.3, 0.8));
+    if (fill) out = seg::fillHoles(out, 6, p.sub(0.8, 1));
+  }
+  return out;
+}
+
 constexpr int kTickMs = 16;       ///< autopilot tick (the view renders as fast as it can)
 constexpr int kRestMs = 250;      ///< no move for this long: the camera rests
 }  // namespace
@@ -179,15 +225,20 @@ void NavigationSession::startBackgroundWork() {
   auto out = std::make_shared<Out>();
   auto mask = mask_;
   const unsigned gen = generation_;
+  const bool fill = path_->data().fillCavities;
+  const double closeMm = path_->data().closeMm;
   if (prepJob_) prepJob_->cancel();  // an older path's: its result is dropped
-  auto* job = new BackgroundJob(tr("Navigation: collision field and surface"), [out, mask](Progress& p) {
+  auto* job = new BackgroundJob(tr("Navigation: collision field and surface"), [out, mask, fill, closeMm](Progress& p) {
+    // Enclosed cavities of a segmented lumen (noise, mucus) and handles the centerline closed
+    // are not walls: the path passes through them, so may the camera, and the surface has none.
+    p.setMessage("preparing the lumen as the path's");
+    const Volume filled = prepareLumen(*mask, fill, closeMm, p.range(0, 0.2));
+    p.throwIfCanceled();
     p.setMessage("distance field of the lumen");
-    out->clearance = std::make_shared<nav::MaskClearance>(*mask);
+    out->clearance = std::make_shared<nav::MaskClearance>(filled);
     p.throwIfCanceled();
     p.setMessage("lumen surface");
-    surface::SurfaceOptions o;
-    o.decimation = 0.5;
-    out->surface = surface::extractSurface(*mask, o, p.range(0.4, 1));
+    out->surface = surface::extractSurface(filled, surface::SurfaceOptions{}, p.range(0.4, 1));
   });
   connect(job, &BackgroundJob::progressChanged, this, [this, job](double f, const QString& m) {
     if (job == prepJob_) emit preparationProgress(f, m);

@@ -134,12 +134,14 @@ TEST_F(CenterlineCli, PathFromStartToEndThroughTheTube) {
 
   const QJsonObject j = json(readFile(out));
   for (const char* key :
-       {"points_mm", "radius_mm", "length_mm", "method", "variant", "skeleton", "seconds"})
+       {"points_mm", "radius_mm", "length_mm", "method", "variant", "preparation", "skeleton", "seconds"})
     EXPECT_TRUE(j.contains(key)) << key << " missing in PATH.json";
   for (const char* key : {"voxels", "end_points", "junctions", "branches"})
     EXPECT_TRUE(j["skeleton"].toObject().contains(key)) << "skeleton." << key;
   EXPECT_EQ(j["method"].toString(), "thinning");
   EXPECT_EQ(j["variant"].toString(), "viren");
+  EXPECT_TRUE(j["preparation"].toObject()["fill_cavities"].toBool());
+  EXPECT_EQ(j["preparation"].toObject()["close_mm"].toDouble(), 0.0);
 
   const QJsonArray pts = j["points_mm"].toArray();
   ASSERT_GE(pts.size(), 10);
@@ -181,6 +183,10 @@ TEST_F(CenterlineCli, PathFromStartToEndThroughTheTube) {
                         " --no-fill-cavities --close-mm 1 -o " + file("m.json"));
   ASSERT_EQ(m.code, 0) << m.err;
   EXPECT_EQ(json(readFile(file("m.json")))["variant"].toString(), "ma-sonka");
+  // The preparation the path was computed with (the navigation prepares its lumen the same way).
+  const QJsonObject prep = json(readFile(file("m.json")))["preparation"].toObject();
+  EXPECT_FALSE(prep["fill_cavities"].toBool(true));
+  EXPECT_DOUBLE_EQ(prep["close_mm"].toDouble(), 1.0);
 }
 
 TEST_F(CenterlineCli, SkeletonVolumeKeepsTheMasksGrid) {

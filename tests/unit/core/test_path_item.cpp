@@ -30,6 +30,12 @@ TEST(PathItem, ReadsPointsRadiiAndSkeleton) {
   EXPECT_DOUBLE_EQ(d.lengthMm(), 17.0);
   ASSERT_EQ(d.skeletonMm.size(), 1u);  // the one-point branch is not a polyline
   EXPECT_EQ(d.lumenMask, nullptr);
+  EXPECT_TRUE(d.fillCavities);  // no "preparation": the defaults
+  EXPECT_EQ(d.closeMm, 0.0);
+  const PathData p = readPathJson(write("prep.json", R"({"points_mm": [[0, 0, 0], [1, 0, 0]],
+    "preparation": {"fill_cavities": false, "close_mm": 1.5}})"));
+  EXPECT_FALSE(p.fillCavities);
+  EXPECT_DOUBLE_EQ(p.closeMm, 1.5);
 
   Study s;
   auto item = std::make_shared<PathItem>(d);
@@ -52,5 +58,6 @@ TEST(PathItem, BadFilesGiveClearErrors) {
   EXPECT_NE(message(write("nopts.json", R"({"length_mm": 3})")).find("no points_mm"), std::string::npos);
   EXPECT_NE(message(write("one.json", R"({"points_mm": [[0, 0, 0]]})")).find("at least two"), std::string::npos);
   EXPECT_NE(message(write("pair.json", R"({"points_mm": [[0, 0], [1, 1]]})")).find("triples"), std::string::npos);
+  EXPECT_NE(message(write("close.json", R"({"points_mm": [[0, 0, 0], [1, 1, 1]], "preparation": {"close_mm": -2}})")).find("close_mm"), std::string::npos);
   EXPECT_NE(message(write("text.json", R"({"points_mm": [["a", 0, 0], [1, 1, 1]]})")).find("triples"), std::string::npos);
 }
