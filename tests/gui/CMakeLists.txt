@@ -51,7 +51,7 @@ if(TARGET viren_rendering_logic)
   add_executable(viren_render_tests test_endoscopic_render.cpp)
   target_include_directories(viren_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
   target_compile_definitions(viren_render_tests PRIVATE ${VIREN_TEST_DEFS})
-  target_link_libraries(viren_render_tests PRIVATE viren_rendering_logic Qt5::Gui opencv_core
+  target_link_libraries(viren_render_tests PRIVATE viren_rendering_logic viren_io_logic Qt5::Gui opencv_core
     opencv_videoio GTest::gtest GTest::gtest_main)
   gtest_discover_tests(viren_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
 endif()

@@ -277,6 +277,13 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   emit stereo->activated(1);
   const QImage ana = grabAtRest().convertToFormat(QImage::Format_RGB32);
   EXPECT_GT(test::compareImages(ana, rest, 30).fractionDifferent, 0.05);
+  // Side by side: the two eyes' images in the two halves, each lit, different from mono.
+  stereo->setCurrentIndex(2);
+  emit stereo->activated(2);
+  const QImage sbs = grabAtRest();
+  EXPECT_GT(test::compareImages(sbs, rest, 30).fractionDifferent, 0.05);
+  EXPECT_GT(meanLevel(sbs.copy(0, 0, sbs.width() / 2, sbs.height())), 15.0);
+  EXPECT_GT(meanLevel(sbs.copy(sbs.width() / 2, 0, sbs.width() / 2, sbs.height())), 15.0);
   stereo->setCurrentIndex(0);
   emit stereo->activated(0);
 

@@ -11,6 +11,8 @@
 #include "ImageCompare.h"
 #include "logic/EndoscopicRenderer.h"
 #include "logic/FlyThrough.h"
+#include "logic/PathFrames.h"
+#include "logic/Phantoms.h"
 #include "TestData.h"
 
 #include <opencv2/videoio.hpp>
@@ -123,4 +125,28 @@ TEST(EndoscopicRender, FlyThroughVideoHasItsFrames) {
   EXPECT_THROW(render::writeFlyThrough(r, path, o, (dir / "fly.gif").string()), Error);
   o.fps = 0;
   EXPECT_THROW(render::writeFlyThrough(r, path, o, (dir / "fly.mp4").string()), Error);
+}
+
+TEST(EndoscopicRender, ColonPhantomFromInsideMatchesBaseline) {
+  // The synthetic colon (default grid, oblique direction matrix) seen from its centre curve at
+  // 35 % of its length looking along it: folds and the first polyp ahead; the frame is lit
+  // tissue, not black, and matches the stored baseline.
+  PhantomOptions o;
+  o.kind = "colon";
+  o.oblique = true;
+  const Volume ct = makePhantom(o);
+  const std::vector<Vec3> curve = colonCentreCurve(o);
+  ASSERT_GT(curve.size(), 100u);
+  std::vector<std::array<double, 3>> pts(curve.begin(), curve.end());
+  const nav::PathFrames frames(pts);
+  render::EndoscopicRenderer r(ct);
+  render::FrameOptions fo;
+  fo.width = fo.height = 256;
+  const render::Frame f = r.render(frames.cameraAt(0.30 * frames.length()), fo);
+  QImage img(f.rgb.data(), f.width, f.height, 3 * f.width, QImage::Format_RGB888);
+  double mean = 0;
+  for (std::uint8_t c : f.rgb) mean += c;
+  EXPECT_GT(mean / f.rgb.size(), 40.0);
+  const std::string msg = test::checkBaseline(img.copy(), "endoscopic_colon", 24, 0.02);
+  EXPECT_TRUE(msg.empty()) << msg;
 }
