@@ -13,6 +13,7 @@ add_library(viren_core SHARED
   src/CliArgs.cpp
   src/LabelMap.cpp
   src/PathItem.cpp
+  src/MaskChoices.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "MainWindow.h"
+#include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 
@@ -32,6 +33,12 @@ inline std::pair<bool, QString> openAndWait(MainWindow& w, const QString& path) 
   for (int i = 0; i < 300 && !finished; ++i) QTest::qWait(20);
   EXPECT_TRUE(finished);
   return {ok, error};
+}
+
+/// Waits (up to `ms`) until the main window's job and every other background job have ended.
+inline void waitIdle(MainWindow& w, int ms = 60000) {
+  for (int i = 0; i < ms / 20 && (w.isBusy() || BackgroundJob::runningCount() > 0); ++i)
+    QTest::qWait(20);
 }
 
 }  // namespace viren::test

@@ -47,10 +47,6 @@ Vec3 tubeCentre(double z, double halfZ) {
   return {18 * std::sin(t * M_PI), 10 * std::sin(t * M_PI * 0.5), z};
 }
 
-void waitAllJobs(MainWindow& w, int ms = 60000) {
-  for (int i = 0; i < ms / 20 && (w.isBusy() || BackgroundJob::runningCount() > 0); ++i) QTest::qWait(20);
-}
-
 /// Mean brightness of an image (0..255).
 double meanLevel(const QImage& img0) {
   const QImage img = img0.convertToFormat(QImage::Format_RGB32);
@@ -136,7 +132,7 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   auto item = std::make_shared<PathItem>(f.path());
   item->setName("tube centre");
   w.study().addItem(item);
-  waitAllJobs(w);
+  test::waitIdle(w);
   ASSERT_TRUE(s->property("prepared").toBool());
   QTest::qWait(400);  // rest: a full-quality frame
   EXPECT_TRUE(view->property("hint").toString().isEmpty());

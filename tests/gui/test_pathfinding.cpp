@@ -62,10 +62,6 @@ int countColour(const QImage& img0, QColor c, int tol) {
   return n;
 }
 
-void waitIdle(MainWindow& w, int ms = 60000) {
-  for (int i = 0; i < ms / 20 && w.isBusy(); ++i) QTest::qWait(20);
-}
-
 template <typename T>
 T* child(QWidget* w, const char* name) {
   T* c = w->findChild<T*>(name);
@@ -112,7 +108,7 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     w.openLabelMap(QString::fromStdString(maskPath), [&](bool ok, const QString&) {
       loaded = ok;
     });
-    waitIdle(w);
+    test::waitIdle(w);
     ASSERT_TRUE(loaded);
     ASSERT_EQ(w.study().itemsOf<LabelMapItem>().size(), 1u);
 
@@ -148,7 +144,7 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     ASSERT_NE(tabs, nullptr);
     QTest::mouseClick(child<QPushButton>(pane, "ComputePathButton"), Qt::LeftButton);
     EXPECT_TRUE(w.isBusy());
-    waitIdle(w);
+    test::waitIdle(w);
     ASSERT_FALSE(w.isBusy());
     EXPECT_EQ(tabs->currentIndex(), 1);
     const QString lengthText = child<QLabel>(pane, "PathLengthValue")->text();
@@ -224,7 +220,7 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     w.viewer().setCrosshair({-25, 25, -31});
     QTest::mouseClick(child<QPushButton>(pane, "SetStartButton"), Qt::LeftButton);
     QTest::mouseClick(child<QPushButton>(pane, "ComputePathButton"), Qt::LeftButton);
-    waitIdle(w);
+    test::waitIdle(w);
     ASSERT_FALSE(w.isBusy());
     QMessageBox* box = nullptr;
     for (int i = 0; i < 50 && !box; ++i) {
@@ -241,7 +237,7 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     w.viewer().setCrosshair(start);
     QTest::mouseClick(child<QPushButton>(pane, "SetStartButton"), Qt::LeftButton);
     QTest::mouseClick(child<QPushButton>(pane, "ComputePathButton"), Qt::LeftButton);
-    waitIdle(w);
+    test::waitIdle(w);
     QMessageBox* again = pane->findChild<QMessageBox*>("PathErrorBox");
     EXPECT_TRUE(!again || !again->isVisible());
     EXPECT_EQ(child<QLabel>(pane, "PathLengthValue")->text(), lengthText);

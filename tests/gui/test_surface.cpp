@@ -40,10 +40,6 @@ using namespace viren;
 
 namespace {
 
-void waitIdle(MainWindow& w, int ms = 60000) {
-  for (int i = 0; i < ms / 20 && w.isBusy(); ++i) QTest::qWait(20);
-}
-
 template <typename T>
 T* child(QWidget* w, const char* name) {
   T* c = w ? w->findChild<T*>(name) : nullptr;
@@ -183,7 +179,7 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
       EXPECT_FALSE(d->isVisible());
     });
     EXPECT_TRUE(w.isBusy());  // the extraction runs as a job, not on the GUI thread
-    waitIdle(w);
+    test::waitIdle(w);
     ASSERT_FALSE(w.isBusy());
     QMessageBox* box = waitForBox(w, "SurfaceResultBox");
     ASSERT_NE(box, nullptr) << "no result box";
@@ -232,7 +228,7 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
       QTest::mouseClick(ok, Qt::LeftButton);
       EXPECT_FALSE(d->isVisible());
     });
-    waitIdle(w);
+    test::waitIdle(w);
     QMessageBox* half = waitForBox(w, "SurfaceResultBox");
     ASSERT_NE(half, nullptr);
     const double ratio = half->property("triangles").toDouble() / triangles;
@@ -256,7 +252,7 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
       QTest::mouseClick(child<QDialogButtonBox>(d, "SurfaceDialogButtons")->button(QDialogButtonBox::Ok),
                         Qt::LeftButton);
     });
-    waitIdle(w);
+    test::waitIdle(w);
     QMessageBox* error = waitForBox(w, "SurfaceErrorBox");
     ASSERT_NE(error, nullptr);
     EXPECT_TRUE(error->text().contains("no object voxels")) << error->text().toStdString();

@@ -216,4 +216,44 @@ Volume Volume::clone() const {
   return v;
 }
 
+std::optional<IndexBox> objectBox(const Volume& mask, std::int64_t margin) {
+  const auto& d = mask.geometry().dimensions;
+  IndexBox b{{d[0], d[1], d[2]}, {-1, -1, -1}};
+  if (!mask.data()) return std::nullopt;
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* v) {
+    std::int64_t n = 0;
+    for (std::int64_t k = 0; k < d[2]; ++k)
+      for (std::int64_t j = 0; j < d[1]; ++j)
+        for (std::int64_t i = 0; i < d[0]; ++i, ++n)
+          if (isObjectValue(v[n])) {
+            b.lo = {std::min(b.lo[0], i), std::min(b.lo[1], j), std::min(b.lo[2], k)};
+            b.hi = {std::max(b.hi[0], i), std::max(b.hi[1], j), std::max(b.hi[2], k)};
+          }
+  });
+  if (b.hi[0] < 0) return std::nullopt;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] = std::max<std::int64_t>(0, b.lo[a] - margin);
+    b.hi[a] = std::min<std::int64_t>(d[a] - 1, b.hi[a] + margin);
+  }
+  return b;
+}
+
+Volume cropObjectMask(const Volume& mask, const IndexBox& b) {
+  const ImageGeometry& g = mask.geometry();
+  const auto& d = g.dimensions;
+  ImageGeometry c = g;
+  for (int a = 0; a < 3; ++a) c.dimensions[a] = b.hi[a] - b.lo[a] + 1;
+  c.origin = g.indexToWorld({double(b.lo[0]), double(b.lo[1]), double(b.lo[2])});
+  Volume out(c, ScalarType::UInt8);
+  auto* o = out.dataAs<std::uint8_t>();
+  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* v) {
+    std::size_t n = 0;
+    for (std::int64_t k = b.lo[2]; k <= b.hi[2]; ++k)
+      for (std::int64_t j = b.lo[1]; j <= b.hi[1]; ++j)
+        for (std::int64_t i = b.lo[0]; i <= b.hi[0]; ++i, ++n)
+          o[n] = isObjectValue(v[i + d[0] * (j + d[1] * k)]);
+  });
+  return out;
+}
+
 }  // namespace viren

@@ -13,42 +13,16 @@ namespace viren::nav {
 // ---------------------------------------------------------------------------------------------
 
 MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
-  const auto full = geometry_.dimensions;
-  const std::int64_t n = geometry_.voxelCount();
-  if (n <= 0 || !mask.data()) throw Error("clearance: the mask is empty");
+  if (geometry_.voxelCount() <= 0 || !mask.data()) throw Error("clearance: the mask is empty");
   // The lumen's bounding box with two voxels of wall around it (clamped to the grid): the
   // distances inside it are those of the whole grid, at a fraction of the memory and time.
-  std::int64_t lo[3] = {full[0], full[1], full[2]}, hi[3] = {-1, -1, -1};
-  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
-    std::int64_t v = 0;
-    for (std::int64_t k = 0; k < full[2]; ++k)
-      for (std::int64_t j = 0; j < full[1]; ++j)
-        for (std::int64_t i = 0; i < full[0]; ++i, ++v)
-          if (isObjectValue(p[v])) {
-            const std::int64_t ijk[3] = {i, j, k};
-            for (int a = 0; a < 3; ++a) {
-              lo[a] = std::min(lo[a], ijk[a]);
-              hi[a] = std::max(hi[a], ijk[a]);
-            }
-          }
-  });
-  if (hi[0] < 0) throw Error("clearance: the mask has no lumen voxels");
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max<std::int64_t>(0, lo[a] - 2);
-    hi[a] = std::min<std::int64_t>(full[a] - 1, hi[a] + 2);
-  }
-  geometry_.origin = geometry_.indexToWorld(
-      {static_cast<double>(lo[0]), static_cast<double>(lo[1]), static_cast<double>(lo[2])});
-  geometry_.dimensions = {hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1};
+  const std::optional<IndexBox> box = objectBox(mask, 2);
+  if (!box) throw Error("clearance: the mask has no lumen voxels");
+  const Volume cropped = cropObjectMask(mask, *box);
+  geometry_ = cropped.geometry();
   const auto& d = geometry_.dimensions;
-  mask_.resize(static_cast<std::size_t>(geometry_.voxelCount()));
-  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
-    std::size_t v = 0;
-    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-        for (std::int64_t i = lo[0]; i <= hi[0]; ++i, ++v)
-          mask_[v] = isObjectValue(p[i + full[0] * (j + full[1] * k)]);
-  });
+  const auto* c = cropped.dataAs<std::uint8_t>();
+  mask_.assign(c, c + geometry_.voxelCount());
   std::vector<std::uint8_t> background(mask_.size());
   for (std::size_t v = 0; v < mask_.size(); ++v) background[v] = !mask_[v];
   distance_.resize(mask_.size());

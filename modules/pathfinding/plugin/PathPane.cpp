@@ -325,18 +325,7 @@ void PathPane::refreshInputs() {
 }
 
 void PathPane::refreshLabels() {
-  label_->clear();
-  auto lm = s_.study().itemAs<LabelMapItem>(s_.maskItem());
-  if (!lm) {
-    label_->addItem(tr("nonzero voxels"), 0);
-    label_->setEnabled(false);
-    return;
-  }
-  label_->addItem(tr("All labels"), 0);
-  for (const Label& l : lm->labels())
-    label_->addItem(QString("%1  %2").arg(l.value).arg(QString::fromStdString(l.name)), l.value);
-  label_->setCurrentIndex(std::max(0, label_->findData(s_.maskLabel())));
-  label_->setEnabled(true);
+  fillLabelCombo(label_, s_.study(), s_.maskItem(), s_.maskLabel());
 }
 
 void PathPane::showResult() {

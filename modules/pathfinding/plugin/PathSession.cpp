@@ -53,25 +53,13 @@ PathSession::~PathSession() = default;
 Study& PathSession::study() { return ui_.study; }
 
 std::vector<PathSession::MaskChoice> PathSession::maskChoices() const {
-  std::vector<MaskChoice> out;
-  for (const auto& lm : ui_.study.itemsOf<LabelMapItem>())
-    out.push_back({lm->id(), QString::fromStdString(lm->name()), true});
-  for (const auto& v : ui_.study.itemsOf<VolumeItem>())
-    if (v->volume() && v->volume()->scalarType() == ScalarType::UInt8)
-      out.push_back({v->id(), QString::fromStdString(v->name()), false});
-  return out;
+  return viren::maskChoices(ui_.study);
 }
 
 ItemId PathSession::maskItem() const {
-  const std::vector<MaskChoice> choices = maskChoices();
-  for (const MaskChoice& c : choices)
+  for (const MaskChoice& c : maskChoices())
     if (c.id == mask_) return mask_;
-  const ItemId active = ui_.study.activeVolume();
-  for (const auto& lm : ui_.study.itemsOf<LabelMapItem>()) {
-    const auto& src = lm->provenance().sources;
-    if (!src.empty() && src[0] == active) return lm->id();
-  }
-  return choices.empty() ? 0 : choices.front().id;
+  return defaultMaskChoice(ui_.study);
 }
 
 void PathSession::setMaskItem(ItemId id) {
@@ -90,17 +78,11 @@ void PathSession::setMaskLabel(int value) {
 
 std::shared_ptr<const Volume> PathSession::maskSnapshot() const {
   const ItemId id = maskItem();
-  std::shared_ptr<const Volume> src;
-  int label = 0;
-  if (auto lm = ui_.study.itemAs<LabelMapItem>(id)) {
-    src = lm->volume();
-    // The label chosen applies to the item it was chosen for; when the mask item changed without
-    // setMaskItem (the chosen one removed, the active volume changed) all labels are used, as the
-    // pane then shows.
-    label = labelFor_ == id ? label_ : 0;
-  } else if (auto v = ui_.study.itemAs<VolumeItem>(id)) {
-    src = v->volume();
-  }
+  const std::shared_ptr<const Volume> src = maskVoxels(ui_.study, id);
+  // The label chosen applies to the item it was chosen for; when the mask item changed without
+  // setMaskItem (the chosen one removed, the active volume changed) all labels are used, as the
+  // pane then shows.
+  const int label = ui_.study.itemAs<LabelMapItem>(id) && labelFor_ == id ? label_ : 0;
   if (!src || src->scalarType() != ScalarType::UInt8)
     throw Error("There is no mask: segment the organ first (Segmentation pane) or load a label "
                 "map or a uint8 mask volume.");

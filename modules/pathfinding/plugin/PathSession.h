@@ -17,6 +17,7 @@
 #include <vtkSmartPointer.h>
 
 #include "logic/Centerline.h"
+#include "viren/core/MaskChoices.h"
 #include "viren/core/StudyItem.h"
 
 namespace viren {
@@ -54,11 +55,7 @@ class PathSession : public QObject {
   Study& study();
 
   /// A study item that can serve as the mask: a label map, or a uint8 volume.
-  struct MaskChoice {
-    ItemId id = 0;
-    QString name;
-    bool labelMap = false;
-  };
+  using MaskChoice = viren::MaskChoice;
   /// Label maps first, then uint8 volumes, in study order.
   std::vector<MaskChoice> maskChoices() const;
   /// The chosen mask item; when none was chosen (or it is gone), the label map derived from the

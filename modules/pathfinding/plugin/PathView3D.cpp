@@ -22,52 +22,13 @@
 #include "PathSession.h"
 #include "logic/Surface.h"
 #include "viren/core/Volume.h"
+#include "viren/ui/VtkScene.h"
 
 namespace viren {
 
 namespace {
 
-void setColor(vtkActor* a, const QColor& c) {
-  a->GetProperty()->SetColor(c.redF(), c.greenF(), c.blueF());
-}
-
-vtkSmartPointer<vtkActor> actorFor(vtkPolyData* data) {
-  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper->SetInputData(data);
-  mapper->ScalarVisibilityOff();
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  return actor;
-}
-
-/// A polyline through `pts`, consecutive duplicates dropped (the tube filter needs that).
-vtkSmartPointer<vtkPolyData> polyline(const std::vector<Vec3>& pts) {
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  for (const Vec3& p : pts) {
-    const vtkIdType n = points->GetNumberOfPoints();
-    if (n > 0) {
-      double q[3];
-      points->GetPoint(n - 1, q);
-      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) continue;
-    }
-    points->InsertNextPoint(p.data());
-  }
-  auto lines = vtkSmartPointer<vtkCellArray>::New();
-  lines->InsertNextCell(points->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) lines->InsertCellPoint(i);
-  auto pd = vtkSmartPointer<vtkPolyData>::New();
-  pd->SetPoints(points);
-  pd->SetLines(lines);
-  return pd;
-}
-
-/// Median lumen radius along the path (mm), for sizing the tube and the spheres.
-double medianRadius(const PathComputation* c) {
-  if (!c || c->result.path.radiusMm.empty()) return 2.0;
-  std::vector<double> r = c->result.path.radiusMm;
-  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-  return std::max(0.5, r[r.size() / 2]);
-}
+using namespace vtkscene;
 
 }  // namespace
 
@@ -117,7 +78,7 @@ void PathView3D::setScene(std::shared_ptr<const PathComputation> c, bool showSke
   renderer_->RemoveAllViewProps();
   parts_.clear();
   const PathComputation* pc = shown_.get();
-  const double radius = medianRadius(pc);
+  const double radius = pc ? medianRadius(pc->result.path.radiusMm) : 2.0;
 
   if (pc && pc->surface && pc->surface->GetNumberOfPoints() > 0) {
     auto a = actorFor(pc->surface);

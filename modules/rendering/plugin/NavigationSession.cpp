@@ -21,38 +21,12 @@ namespace {
 /// The lumen as the centerline saw it: the mask's object cropped to its box (with room for the
 /// closing), enclosed cavities filled, handles closed by `closeMm`, filled again; 0/1 uint8.
 Volume prepareLumen(const Volume& mask, bool fill, double closeMm, const Progress::Range& p) {
-  const ImageGeometry& g = mask.geometry();
-  const auto& d = g.dimensions;
-  std::int64_t lo[3] = {d[0], d[1], d[2]}, hi[3] = {-1, -1, -1};
-  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* v) {
-    std::int64_t n = 0;
-    for (std::int64_t k = 0; k < d[2]; ++k)
-      for (std::int64_t j = 0; j < d[1]; ++j)
-        for (std::int64_t i = 0; i < d[0]; ++i, ++n)
-          if (isObjectValue(v[n])) {
-            lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i);
-            lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
-            lo[2] = std::min(lo[2], k), hi[2] = std::max(hi[2], k);
-          }
-  });
-  if (hi[0] < 0) throw Error("the lumen mask has no object voxels");
-  const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
-  const std::int64_t margin = static_cast<std::int64_t>(std::ceil(closeMm / minSpacing)) + 2;
-  ImageGeometry c = g;
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max<std::int64_t>(0, lo[a] - margin);
-    hi[a] = std::min<std::int64_t>(d[a] - 1, hi[a] + margin);
-    c.dimensions[a] = hi[a] - lo[a] + 1;
-  }
-  c.origin = g.indexToWorld({double(lo[0]), double(lo[1]), double(lo[2])});
-  Volume out(c, ScalarType::UInt8);
-  auto* o = out.dataAs<std::uint8_t>();
-  dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* v) {
-    std::size_t n = 0;
-    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-        for (std::int64_t i = lo[0]; i <= hi[0]; ++i, ++n) o[n] = isObjectValue(v[i + d[0] * (j + d[1] * k)]);
-  });
+  const Vec3& sp = mask.geometry().spacing;
+  const double minSpacing = std::min({sp[0], sp[1], sp[2]});
+  const auto margin = static_cast<std::int64_t>(std::ceil(closeMm / minSpacing)) + 2;
+  const std::optional<IndexBox> box = objectBox(mask, margin);
+  if (!box) throw Error("the lumen mask has no object voxels");
+  Volume out = cropObjectMask(mask, *box);
   p.throwIfCanceled();
   if (fill) out = seg::fillHoles(out, 6, p.sub(0, 0.3));
   if (closeMm > 0) {
@@ -411,6 +385,12 @@ void NavigationSession::setFollowSlices(bool on) {
   emit stateChanged();
 }
 
+nav::Camera NavigationSession::plannedCamera() const {
+  nav::Camera c = frames_->cameraAt(s_, direction_);
+  c.orientation = glm::normalize(c.orientation * viewOffset_);
+  return c;
+}
+
 void NavigationSession::setCamera(const nav::Camera& c, double s) {
   camera_ = c;
   if (frames_) s_ = s >= 0 ? s : frames_->nearestS(c.position);
@@ -493,9 +473,7 @@ void NavigationSession::reverse() {
     const nav::dquat half = glm::angleAxis(M_PI, nav::dvec3(0, 1, 0));  // about the camera's up
     switch (mode_) {
       case Mode::Planned: {
-        nav::Camera c = frames_->cameraAt(s_, direction_);
-        c.orientation = glm::normalize(c.orientation * viewOffset_);
-        setCamera(c, s_);
+        setCamera(plannedCamera(), s_);
         break;
       }
       case Mode::GuidedOnPath:
@@ -517,9 +495,7 @@ void NavigationSession::stepAlongPath(double mm) {
   switch (mode_) {
     case Mode::Planned: {
       s_ = std::clamp(s_ + direction_ * mm, 0.0, frames_->length());
-      nav::Camera c = frames_->cameraAt(s_, direction_);
-      c.orientation = glm::normalize(c.orientation * viewOffset_);
-      setCamera(c, s_);
+      setCamera(plannedCamera(), s_);
       break;
     }
     case Mode::GuidedOnPath:

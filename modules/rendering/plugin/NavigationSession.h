@@ -189,6 +189,8 @@ class NavigationSession : public QObject {
   /// The camera moved; `s` its path position when known (else the nearest path point's).
   void setCamera(const nav::Camera& c, double s = -1);
   void markMoved();
+  /// Planned mode: the path frame at s_ in the current direction, turned by the view offset.
+  nav::Camera plannedCamera() const;
   void tick();
   void rebuildNavigators(Mode m);
   std::shared_ptr<const Volume> studyMask() const;

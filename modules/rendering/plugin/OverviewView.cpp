@@ -31,66 +31,18 @@
 #include <vector>
 
 #include "NavigationSession.h"
+#include "viren/ui/VtkScene.h"
 
 namespace viren {
 
 namespace {
 
+using namespace vtkscene;
+
 /// Below this many logical pixels between press and release a left press is a click.
 constexpr double kClickSlopPx = 4.0;
 /// Pick tolerance, a fraction of the render window's diagonal.
 constexpr double kPickTolerance = 0.004;
-
-void setColor(vtkActor* a, const QColor& c) {
-  a->GetProperty()->SetColor(c.redF(), c.greenF(), c.blueF());
-}
-
-vtkSmartPointer<vtkActor> actorFor(vtkPolyData* data) {
-  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper->SetInputData(data);
-  mapper->ScalarVisibilityOff();
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  return actor;
-}
-
-vtkSmartPointer<vtkActor> actorForSource(vtkAlgorithm* source) {
-  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper->SetInputConnection(source->GetOutputPort());
-  mapper->ScalarVisibilityOff();
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  return actor;
-}
-
-/// A polyline through `pts`, consecutive duplicates dropped (the tube filter needs that).
-vtkSmartPointer<vtkPolyData> polyline(const std::vector<Vec3>& pts) {
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  for (const Vec3& p : pts) {
-    const vtkIdType n = points->GetNumberOfPoints();
-    if (n > 0) {
-      double q[3];
-      points->GetPoint(n - 1, q);
-      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) continue;
-    }
-    points->InsertNextPoint(p.data());
-  }
-  auto lines = vtkSmartPointer<vtkCellArray>::New();
-  lines->InsertNextCell(points->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) lines->InsertCellPoint(i);
-  auto pd = vtkSmartPointer<vtkPolyData>::New();
-  pd->SetPoints(points);
-  pd->SetLines(lines);
-  return pd;
-}
-
-/// Median lumen radius along the path (mm), for sizing the tube; 2 mm when unknown.
-double medianRadius(const PathData* d) {
-  if (!d || d->radiusMm.empty()) return 2.0;
-  std::vector<double> r = d->radiusMm;
-  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-  return std::max(0.5, r[r.size() / 2]);
-}
 
 Vec3 toVec3(const nav::dvec3& v) { return {v.x, v.y, v.z}; }
 
@@ -263,7 +215,7 @@ void OverviewView::rebuildPath() {
   if (d && d->pointsMm.size() >= 2) {
     auto tube = vtkSmartPointer<vtkTubeFilter>::New();
     tube->SetInputData(polyline(d->pointsMm));
-    tube->SetRadius(std::clamp(0.2 * medianRadius(d), 0.3, 2.0));
+    tube->SetRadius(std::clamp(0.2 * medianRadius(d->radiusMm), 0.3, 2.0));
     tube->SetNumberOfSides(12);
     tube->CappingOn();
     tube->Update();

@@ -129,19 +129,7 @@ SurfaceDialog::SurfaceDialog(SurfaceExporter& exporter, QWidget* parent)
 }
 
 void SurfaceDialog::refreshLabels(int label) {
-  label_->clear();
-  const ItemId id = mask_->currentData().toULongLong();
-  auto lm = exporter_.ui().study.itemAs<LabelMapItem>(id);
-  if (!lm) {
-    label_->addItem(tr("nonzero voxels"), 0);
-    label_->setEnabled(false);
-    return;
-  }
-  label_->addItem(tr("All labels"), 0);
-  for (const Label& l : lm->labels())
-    label_->addItem(QString("%1  %2").arg(l.value).arg(QString::fromStdString(l.name)), l.value);
-  label_->setCurrentIndex(std::max(0, label_->findData(label)));
-  label_->setEnabled(true);
+  fillLabelCombo(label_, exporter_.ui().study, mask_->currentData().toULongLong(), label);
 }
 
 SurfaceExportSettings SurfaceDialog::settings() const {

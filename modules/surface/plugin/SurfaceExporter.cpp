@@ -25,24 +25,10 @@ SurfaceExporter::~SurfaceExporter() {
 }
 
 std::vector<SurfaceMaskChoice> SurfaceExporter::maskChoices() const {
-  std::vector<SurfaceMaskChoice> out;
-  for (const auto& lm : ui_.study.itemsOf<LabelMapItem>())
-    out.push_back({lm->id(), QString::fromStdString(lm->name()), true});
-  for (const auto& v : ui_.study.itemsOf<VolumeItem>())
-    if (v->volume() && v->volume()->scalarType() == ScalarType::UInt8)
-      out.push_back({v->id(), QString::fromStdString(v->name()), false});
-  return out;
+  return viren::maskChoices(ui_.study);
 }
 
-ItemId SurfaceExporter::defaultMask() const {
-  const std::vector<SurfaceMaskChoice> choices = maskChoices();
-  const ItemId active = ui_.study.activeVolume();
-  for (const auto& lm : ui_.study.itemsOf<LabelMapItem>()) {
-    const auto& src = lm->provenance().sources;
-    if (!src.empty() && src[0] == active) return lm->id();
-  }
-  return choices.empty() ? 0 : choices.front().id;
-}
+ItemId SurfaceExporter::defaultMask() const { return defaultMaskChoice(ui_.study); }
 
 SurfaceExportSettings SurfaceExporter::settings() const {
   SurfaceExportSettings s = last_;
@@ -78,16 +64,9 @@ void SurfaceExporter::start(const SurfaceExportSettings& settings) {
   last_ = settings;
   // Copy the voxels now (on the GUI thread, a memcpy): the label map may be edited while the
   // job runs.
-  std::shared_ptr<Volume> src;
   QString maskName;
-  if (auto lm = ui_.study.itemAs<LabelMapItem>(settings.mask)) {
-    src = lm->volume();
-    maskName = QString::fromStdString(lm->name());
-  } else if (auto v = ui_.study.itemAs<VolumeItem>(settings.mask)) {
-    src = v->volume();
-    maskName = QString::fromStdString(v->name());
-  }
-  if (!src || src->scalarType() != ScalarType::UInt8) {
+  const std::shared_ptr<Volume> src = maskVoxels(ui_.study, settings.mask, &maskName);
+  if (!src) {
     fail(tr("The mask is not in the study any more: choose a label map or a uint8 volume."));
     return;
   }

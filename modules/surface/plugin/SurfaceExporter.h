@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "logic/Surface.h"
+#include "viren/core/MaskChoices.h"
 #include "viren/core/StudyItem.h"
 
 class QMessageBox;
@@ -23,11 +24,7 @@ namespace viren {
 struct UiContext;
 
 /// A study item that can give the surface: a label map, or a uint8 volume.
-struct SurfaceMaskChoice {
-  ItemId id = 0;
-  QString name;
-  bool labelMap = false;
-};
+using SurfaceMaskChoice = MaskChoice;
 
 /// What the dialog asks for.
 struct SurfaceExportSettings {

@@ -2,8 +2,13 @@
 /// \file FormWidgets.h
 /// Small builders for the module panes' option forms.
 
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QString>
+#include <algorithm>
+
+#include "viren/core/LabelMap.h"
+#include "viren/core/Study.h"
 
 namespace viren {
 
@@ -17,6 +22,23 @@ inline QDoubleSpinBox* doubleSpinBox(double lo, double hi, double value, double 
   s->setValue(value);
   s->setSuffix(suffix);
   return s;
+}
+
+/// Fills a label choice for mask item `mask`: a label map's labels after "All labels" (data = the
+/// label value, 0 = all), `selected` chosen; for any other item one disabled "nonzero voxels".
+inline void fillLabelCombo(QComboBox* combo, const Study& study, ItemId mask, int selected) {
+  combo->clear();
+  auto lm = study.itemAs<LabelMapItem>(mask);
+  if (!lm) {
+    combo->addItem(QObject::tr("nonzero voxels"), 0);
+    combo->setEnabled(false);
+    return;
+  }
+  combo->setEnabled(true);
+  combo->addItem(QObject::tr("All labels"), 0);
+  for (const Label& l : lm->labels())
+    combo->addItem(QString("%1  %2").arg(l.value).arg(QString::fromStdString(l.name)), l.value);
+  combo->setCurrentIndex(std::max(0, combo->findData(selected)));
 }
 
 }  // namespace viren

@@ -4,6 +4,7 @@
 /// can use them directly); the ImageGeometry is authoritative and kept in sync with it.
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include <vtkImageData.h>
@@ -117,5 +118,16 @@ decltype(auto) dispatchScalar(ScalarType t, void* data, F&& f) {
   }
   return f(static_cast<double*>(data));
 }
+
+/// An inclusive voxel index box.
+struct IndexBox {
+  Index3 lo{0, 0, 0}, hi{-1, -1, -1};
+};
+/// The box of a mask's object voxels (isObjectValue), grown by `margin` voxels per side and
+/// clamped to the grid; nullopt when there are none.
+std::optional<IndexBox> objectBox(const Volume& mask, std::int64_t margin = 0);
+/// The 0/1 uint8 object mask of the voxels in `box`, its geometry moved to the box's first voxel
+/// (so world positions are unchanged).
+Volume cropObjectMask(const Volume& mask, const IndexBox& box);
 
 }  // namespace viren
