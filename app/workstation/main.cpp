@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QFileInfo>
+#include <QMessageBox>
 #include <QScreen>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -121,6 +122,10 @@ int main(int argc, char** argv) {
         w.study().addItem(item);
       } catch (const std::exception& e) {
         std::cerr << "viren: " << e.what() << "\n";
+        if (!screenshot) {  // the user goes on with the study; the path is not there
+          QMessageBox::warning(&w, QObject::tr("Cannot open the path"), QString::fromUtf8(e.what()));
+          return false;
+        }
         rc = 2;
         QApplication::exit(2);
         return false;
@@ -151,7 +156,9 @@ int main(int argc, char** argv) {
         });
       };
       if (pos.isEmpty()) {
-        QTimer::singleShot(0, &w, grabAndQuit);
+        QTimer::singleShot(0, &w, [&] {
+          if (applyPath()) grabAndQuit();
+        });
       } else {
         QTimer::singleShot(0, &w, [&] {
           w.openPath(pos[0], [&](bool ok, const QString&) {
@@ -176,15 +183,15 @@ int main(int argc, char** argv) {
           });
         });
       }
+    } else if (pos.isEmpty()) {
+      QTimer::singleShot(0, &w, [&] { applyPath(); });
     } else if (!pos.isEmpty()) {
       QTimer::singleShot(0, &w, [&] {
         w.openPath(pos[0], [&](bool ok, const QString&) {
           if (!ok) return;
           applyCrosshair();
           if (parser.isSet(labelMap))
-            w.openLabelMap(parser.value(labelMap), [&](bool ok2, const QString&) {
-              if (ok2) applyPath();
-            });
+            w.openLabelMap(parser.value(labelMap), [&](bool, const QString&) { applyPath(); });
           else
             applyPath();
         });

@@ -129,6 +129,7 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
 
   // The path (as the Centerline pane publishes it) with the lumen mask; the session prepares
   // the collision field and the surface in its own background job.
+  const Vec3 crosshairBefore = w.viewer().crosshair();
   auto item = std::make_shared<PathItem>(f.path());
   item->setName("tube centre");
   w.study().addItem(item);
@@ -143,8 +144,9 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   EXPECT_NEAR(s->property("pathPosition").toDouble(), 0.0, 1e-6);
   const QImage first = view->grabFramebuffer();
   EXPECT_GT(meanLevel(first), 15.0);  // the wall, lit, not a black frame
-  // The slice views' crosshair is at the camera.
-  EXPECT_LT(dist(s->property("cameraPosition").value<QVector3D>(), w.viewer().crosshair()), 0.01);
+  // A new path does not move the slice views' crosshair (the user may be elsewhere); moving the
+  // camera does (below).
+  EXPECT_EQ(w.viewer().crosshair(), crosshairBefore);
 
   // Keys: Page Up goes 5 mm along the path; the frame right after a move is coarse, the one
   // after the camera rests is full quality; the slices follow.
@@ -316,6 +318,17 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
                   w.findChild<QPushButton*>("EndoPlayKeys")->text() == "Stop"; ++i)
     QTest::qWait(20);
   EXPECT_LT((s->property("cameraPosition").value<QVector3D>() - second).length(), 0.01);
+  // Clear during a playback stops it (the poses are gone); a key during one takes over.
+  QTest::mouseClick(w.findChild<QPushButton*>("EndoStoreKey"), Qt::LeftButton);
+  QMetaObject::invokeMethod(s, "jumpTo", Q_ARG(double, 50.0));
+  QTest::mouseClick(w.findChild<QPushButton*>("EndoStoreKey"), Qt::LeftButton);
+  QTest::mouseClick(w.findChild<QPushButton*>("EndoPlayKeys"), Qt::LeftButton);
+  QTest::qWait(150);
+  QTest::mouseClick(w.findChild<QPushButton*>("EndoClearKeys"), Qt::LeftButton);
+  EXPECT_EQ(s->property("keyframeCount").toInt(), 0);
+  QTest::qWait(150);
+  EXPECT_EQ(w.findChild<QPushButton*>("EndoPlayKeys")->text(), "Play");
+  EXPECT_TRUE(f.inside(s->property("cameraPosition").value<QVector3D>()));
 
   view->setMinimumSize(0, 0);
   view->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);

@@ -190,14 +190,16 @@ void PathSession::publishPath() {
                         .arg(result_->target[0]).arg(result_->target[1]).arg(result_->target[2])
                         .toStdString();
   Study& st = ui_.study;
+  const std::string name = ("Centerline of " + result_->maskName).toStdString();
   if (auto item = st.itemAs<PathItem>(published_)) {
     item->setData(std::move(d));
+    item->setName(name);
     item->setProvenance(prov);
     st.notifyItemChanged(published_);
     return;
   }
   auto item = std::make_shared<PathItem>(std::move(d));
-  item->setName(("Centerline of " + result_->maskName).toStdString());
+  item->setName(name);
   item->setProvenance(prov);
   published_ = st.addItem(item);
 }

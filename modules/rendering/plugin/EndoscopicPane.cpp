@@ -260,7 +260,7 @@ void EndoscopicPane::syncFromSession() {
   mode_->setCurrentIndex(mode_->findData(static_cast<int>(s_.mode())));
   const bool field = s_.clearance() != nullptr;
   collision_->setChecked(s_.collision());
-  collision_->setEnabled(field);
+  collision_->setEnabled(s_.frames() != nullptr);  // off works without a field; on asks for it
   const bool has = s_.frames() != nullptr;
   for (QWidget* w : std::initializer_list<QWidget*>{mode_, play_, reverse_, position_, speed_})
     w->setEnabled(has);
@@ -274,7 +274,7 @@ void EndoscopicPane::syncFromSession() {
   QString tip = tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it while "
                    "the walls push (the camera never leaves the lumen). Manual: free flight.");
   if (has && !field)
-    tip += s_.lumenMask() ? tr("\nThe collision field is being computed.")
+    tip += s_.preparing() ? tr("\nThe collision field is being computed.") : s_.lumenMask() ? tr("\nThe navigation is not prepared.")
                           : tr("\nGuided modes need a lumen mask (label map); there is none.");
   mode_->setToolTip(tip);
   // The preparation row: progress while it runs, the retry button when it was canceled or failed.

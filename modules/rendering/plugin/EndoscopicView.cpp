@@ -70,6 +70,7 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
 
   connect(&session_, &NavigationSession::cameraChanged, this, &EndoscopicView::scheduleRender);
   connect(&session_, &NavigationSession::pathChanged, this, &EndoscopicView::scheduleRender);
+  connect(&session_, &NavigationSession::preparingChanged, this, &EndoscopicView::scheduleRender);
   connect(&session_, &NavigationSession::surfaceChanged, this, [this] {
     rebuildSurface();
     scheduleRender();
@@ -229,7 +230,9 @@ void EndoscopicView::renderNow() {
   else if (display_ != Display::Surface && !volume_)
     hint = "No volume to render: open a study";
   else if (display_ != Display::Volume && !surfaceActor_)
-    hint = session_.lumenMask() ? "Building the lumen surface..." : "No lumen mask for the surface mode";
+    hint = session_.preparing()     ? "Building the lumen surface..."
+           : session_.lumenMask() ? "The lumen surface is not prepared\n(Prepare navigation)"
+                                  : "No lumen mask for the surface mode";
   hint_->SetInput(hint ? hint : "");
   hint_->SetVisibility(hint != nullptr);
   if (volume_) volume_->prop()->SetVisibility(hasPath);

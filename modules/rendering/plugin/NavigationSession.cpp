@@ -62,6 +62,13 @@ NavigationSession::NavigationSession(UiContext& ui) : ui_(ui) {
       emit stateChanged();  // the list of paths changed
     }
   });
+  // A label map that arrives after a path without a mask of its own becomes its lumen.
+  connect(&st, &Study::itemAdded, this, [this](ItemId id) {
+    if (!ui_.study.itemAs<LabelMapItem>(id) || !path_ || path_->data().lumenMask || mask_) return;
+    mask_ = studyMask();
+    if (mask_) startBackgroundWork();
+    emit stateChanged();
+  });
   connect(&st, &Study::itemChanged, this, [this](ItemId id) {
     if (id == pathId_) rebuildFromPath();
   });
@@ -157,6 +164,12 @@ QVector3D NavigationSession::cameraUp() const { return qt(camera_.up()); }
 void NavigationSession::rebuildFromPath() {
   stopAutopilot();
   ++generation_;
+  if (prepJob_) {  // an older path's preparation: canceled, its result dropped
+    prepJob_->cancel();
+    prepJob_ = nullptr;
+    emit preparingChanged(false);
+  }
+  keys_.clear();  // poses of another path
   guided_.reset();
   manual_.reset();
   clearance_.reset();
@@ -179,8 +192,7 @@ void NavigationSession::rebuildFromPath() {
   }
   if (path_) {
     mask_ = path_->data().lumenMask ? path_->data().lumenMask : studyMask();
-    camera_ = frames_->cameraAt(0, 1);
-    if (followSlices_) ui_.viewer.setCrosshair({camera_.position.x, camera_.position.y, camera_.position.z});
+    camera_ = frames_->cameraAt(0, 1);  // the slices follow once the user moves it
   }
   emit pathChanged();
   emit surfaceChanged();
@@ -201,7 +213,6 @@ void NavigationSession::startBackgroundWork() {
   const unsigned gen = generation_;
   const bool fill = path_->data().fillCavities;
   const double closeMm = path_->data().closeMm;
-  if (prepJob_) prepJob_->cancel();  // an older path's: its result is dropped
   auto* job = new BackgroundJob(tr("Navigation: collision field and surface"), [out, mask, fill, closeMm](Progress& p) {
     // Enclosed cavities of a segmented lumen (noise, mucus) and handles the centerline closed
     // are not walls: the path passes through them, so may the camera, and the surface has none.
@@ -267,6 +278,15 @@ void NavigationSession::setAspect(double a) {
   emit cameraChanged();
 }
 
+QString NavigationSession::fieldMissingMessage(const QString& what) const {
+  if (preparing()) return tr("The collision field is still being computed; try again in a moment.");
+  if (mask_)
+    return tr("The navigation is not prepared (it was canceled or failed): press \"Prepare "
+              "navigation\" in the Endoscopic view pane.");
+  return tr("%1 needs the lumen mask (a label map of the organ) to keep the camera inside; the "
+            "study has none.").arg(what);
+}
+
 QString NavigationSession::modeName(Mode m) {
   switch (m) {
     case Mode::Planned: return tr("Planned (autopilot)");
@@ -285,9 +305,7 @@ void NavigationSession::setMode(Mode m) {
   }
   const bool needsField = m == Mode::GuidedOnPath || m == Mode::GuidedSoft || (m == Mode::Manual && collision_);
   if (needsField && !clearance_) {
-    emit failed(mask_ ? tr("The collision field is still being computed; try again in a moment.")
-                      : tr("%1 needs the lumen mask (a label map of the organ) to keep the camera "
-                           "inside; the study has none.").arg(modeName(m)));
+    emit failed(fieldMissingMessage(modeName(m)));
     emit stateChanged();
     return;
   }
@@ -336,11 +354,7 @@ void NavigationSession::rebuildNavigators(Mode m) {
       if (collision_ && clearance_->at(start.position) < minClearance_) {
         // Off the lumen (keyframes, a loaded pose): start from the nearest path point.
         start.position = frames_->at(s).position;
-        if (clearance_->at(start.position) < minClearance_) {
-          nav::GuidedNavigator g(frames_, clearance_);
-          g.jumpTo(s);
-          start.position = g.camera().position;
-        }
+        if (clearance_->at(start.position) < minClearance_) start.position = pathPointKeepingClearance(s);
       }
       manual = std::make_unique<nav::ManualNavigator>(start, clearance_, minClearance_, collision_);
       now = manual->camera();
@@ -355,16 +369,18 @@ void NavigationSession::rebuildNavigators(Mode m) {
 void NavigationSession::setCollision(bool on) {
   if (on == collision_) return;
   if (on && !clearance_) {
-    emit failed(mask_ ? tr("The collision field is still being computed; try again in a moment.")
-                      : tr("Collision needs the lumen mask (a label map of the organ); the study has none."));
+    emit failed(fieldMissingMessage(tr("Collision")));
     emit stateChanged();
     return;
   }
+  interruptKeyframes();
+  const bool before = collision_;
   collision_ = on;
   if (mode_ == Mode::Manual && frames_) {
     try {
       rebuildNavigators(Mode::Manual);
     } catch (const std::exception& e) {
+      collision_ = before;  // the navigator kept the old setting
       emit failed(QString::fromUtf8(e.what()));
     }
   }
@@ -383,6 +399,28 @@ void NavigationSession::setFollowSlices(bool on) {
   followSlices_ = on;
   if (on && frames_) ui_.viewer.setCrosshair({camera_.position.x, camera_.position.y, camera_.position.z});
   emit stateChanged();
+}
+
+void NavigationSession::interruptKeyframes() {
+  if (playingKeys_) stopAutopilot();
+}
+
+nav::dvec3 NavigationSession::pathPointKeepingClearance(double s) const {
+  nav::GuidedNavigator::Options o;
+  o.minClearanceMm = minClearance_;
+  nav::GuidedNavigator g(frames_, clearance_, o);  // throws when no path point keeps it
+  g.jumpTo(s);
+  return g.camera().position;
+}
+
+void NavigationSession::placeManual(const nav::Camera& c) {
+  try {
+    manual_ = std::make_unique<nav::ManualNavigator>(c, clearance_, minClearance_, collision_ && clearance_);
+  } catch (const std::exception& e) {
+    emit failed(QString::fromUtf8(e.what()));
+    return;  // the camera stays where it was
+  }
+  setCamera(manual_->camera());
 }
 
 nav::Camera NavigationSession::plannedCamera() const {
@@ -435,9 +473,11 @@ void NavigationSession::stopAutopilot() {
   if (keys && frames_) {
     try {
       rebuildNavigators(mode_);  // the mode takes over from the last key pose
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
       mode_ = Mode::Planned;
       rebuildNavigators(mode_);
+      emit failed(tr("After the keyframes the camera went back to planned navigation: %1")
+                      .arg(QString::fromUtf8(e.what())));
     }
   }
   emit stateChanged();
@@ -446,9 +486,19 @@ void NavigationSession::stopAutopilot() {
 void NavigationSession::tick() {
   const double dt = std::min(0.5, clock_.restart() / 1000.0);  // a long stall does not jump
   if (playingKeys_) {
+    if (keys_.size() < 2) {
+      stopAutopilot();
+      return;
+    }
     keyTime_ += dt;
-    camera_ = nav::interpolateKeyframes(keys_, keyTime_);
-    setCamera(camera_);
+    nav::Camera c = nav::interpolateKeyframes(keys_, keyTime_);
+    // Where the mode keeps the camera in the lumen, so does the playback: the spline between
+    // two poses may cut a bend.
+    const bool keepInside = clearance_ && (mode_ == Mode::GuidedOnPath || mode_ == Mode::GuidedSoft ||
+                                           (mode_ == Mode::Manual && collision_));
+    if (keepInside && clearance_->at(camera_.position) >= minClearance_)
+      c.position = nav::constrainMove(*clearance_, camera_.position, c.position, minClearance_);
+    setCamera(c);
     if (keyTime_ >= keys_.back().time) stopAutopilot();
     return;
   }
@@ -468,6 +518,7 @@ void NavigationSession::tick() {
 }
 
 void NavigationSession::reverse() {
+  interruptKeyframes();
   direction_ = -direction_;
   if (frames_) {
     const nav::dquat half = glm::angleAxis(M_PI, nav::dvec3(0, 1, 0));  // about the camera's up
@@ -492,6 +543,7 @@ void NavigationSession::reverse() {
 
 void NavigationSession::stepAlongPath(double mm) {
   if (!frames_) return;
+  if (playingKeys_) interruptKeyframes();
   switch (mode_) {
     case Mode::Planned: {
       s_ = std::clamp(s_ + direction_ * mm, 0.0, frames_->length());
@@ -508,14 +560,14 @@ void NavigationSession::stepAlongPath(double mm) {
       nav::Camera c = camera_;
       const nav::dvec3 to = frames_->at(s).position;
       c.position = collision_ && clearance_ ? nav::constrainMove(*clearance_, camera_.position, to, minClearance_) : to;
-      manual_ = std::make_unique<nav::ManualNavigator>(c, clearance_, minClearance_, collision_ && clearance_);
-      setCamera(manual_->camera());
+      placeManual(c);
       break;
     }
   }
 }
 
 void NavigationSession::moveLocal(const nav::dvec3& mm) {
+  interruptKeyframes();
   if (!frames_) return;
   switch (mode_) {
     case Mode::Planned: {
@@ -537,6 +589,7 @@ void NavigationSession::moveLocal(const nav::dvec3& mm) {
 }
 
 void NavigationSession::turn(double yaw, double pitch, double roll) {
+  interruptKeyframes();
   if (!frames_) return;
   switch (mode_) {
     case Mode::Planned: {
@@ -562,6 +615,7 @@ void NavigationSession::turn(double yaw, double pitch, double roll) {
 }
 
 void NavigationSession::jumpToPath(double s) {
+  interruptKeyframes();
   if (!frames_) return;
   s = std::clamp(s, 0.0, frames_->length());
   switch (mode_) {
@@ -579,12 +633,14 @@ void NavigationSession::jumpToPath(double s) {
     case Mode::Manual: {
       nav::Camera c = frames_->cameraAt(s, direction_);
       if (collision_ && clearance_ && clearance_->at(c.position) < minClearance_) {
-        nav::GuidedNavigator g(frames_, clearance_);
-        g.jumpTo(s);
-        c.position = g.camera().position;
+        try {
+          c.position = pathPointKeepingClearance(s);
+        } catch (const std::exception& e) {
+          emit failed(QString::fromUtf8(e.what()));
+          return;
+        }
       }
-      manual_ = std::make_unique<nav::ManualNavigator>(c, clearance_, minClearance_, collision_ && clearance_);
-      setCamera(manual_->camera());
+      placeManual(c);
       break;
     }
   }
@@ -605,6 +661,7 @@ void NavigationSession::storeKeyframe() {
 }
 
 void NavigationSession::clearKeyframes() {
+  interruptKeyframes();
   keys_.clear();
   emit stateChanged();
 }

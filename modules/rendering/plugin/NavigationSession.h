@@ -189,6 +189,15 @@ class NavigationSession : public QObject {
   /// The camera moved; `s` its path position when known (else the nearest path point's).
   void setCamera(const nav::Camera& c, double s = -1);
   void markMoved();
+  /// Stops a keyframe playback (navigation input takes over from the pose reached).
+  void interruptKeyframes();
+  /// The nearest position on the path to arc length s that keeps the minimum clearance (throws
+  /// viren::Error when none does).
+  nav::dvec3 pathPointKeepingClearance(double s) const;
+  /// Manual flight from `c`; a message (and the camera kept) when `c` is not allowed.
+  void placeManual(const nav::Camera& c);
+  /// Why the collision field is not there for `what` (being computed, not prepared, no mask).
+  QString fieldMissingMessage(const QString& what) const;
   /// Planned mode: the path frame at s_ in the current direction, turned by the view offset.
   nav::Camera plannedCamera() const;
   void tick();

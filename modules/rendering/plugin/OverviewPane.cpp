@@ -125,6 +125,7 @@ OverviewPane::OverviewPane(NavigationSession& session, QWidget* parent)
   connect(&session_, &NavigationSession::surfaceChanged, this, &OverviewPane::updateInfo);
   connect(&session_, &NavigationSession::cameraChanged, this, &OverviewPane::updateInfo);
   connect(&session_, &NavigationSession::stateChanged, this, &OverviewPane::updateInfo);
+  connect(&session_, &NavigationSession::preparingChanged, this, &OverviewPane::updateInfo);
   updateState();
 }
 
@@ -161,8 +162,10 @@ void OverviewPane::updateInfo() {
     surface = tr("Surface %1 mm\u00b2, %2 ml")
                   .arg(session_.surfaceAreaMm2(), 0, 'f', 0)
                   .arg(session_.surfaceVolumeMl(), 0, 'f', 2);
-  else if (session_.lumenMask())
+  else if (session_.preparing())
     surface = tr("Surface: being computed");
+  else if (session_.lumenMask())
+    surface = tr("Surface: not prepared");
   else
     surface = tr("No surface (no lumen mask)");
   const double length = session_.frames() ? session_.frames()->length() : session_.path()->lengthMm();
