@@ -31,6 +31,7 @@
 #include "TestData.h"
 #include "logic/Phantoms.h"
 #include "viren/core/LabelMap.h"
+#include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
@@ -156,6 +157,12 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     EXPECT_GT(points, 60);
     EXPECT_GE(child<QLabel>(pane, "PathEndPointsValue")->text().toInt(), 2);
     EXPECT_FALSE(child<QLabel>(pane, "PathSecondsValue")->text().startsWith('-'));
+    // The result is in the study as a path the endoscopic view and the overview fly along.
+    const auto paths = w.study().itemsOf<PathItem>();
+    ASSERT_EQ(paths.size(), 1u);
+    EXPECT_EQ(paths[0]->name(), "Centerline of lumen.nrrd");
+    EXPECT_EQ(paths[0]->data().pointsMm.size(), static_cast<std::size_t>(points));
+    EXPECT_NE(paths[0]->data().lumenMask, nullptr);
 
     // Overlays in the slice views: skeleton, path, start and target markers.
     QStringList ids;
