@@ -2,6 +2,7 @@
 // Screenshot comparison against stored baselines (tests/baselines/NAME.png), f3d style: a
 // missing baseline fails and saves the image so it can be reviewed and committed; setting
 // VIREN_UPDATE_BASELINES=1 rewrites baselines.
+#include <QColor>
 #include <QDir>
 #include <QImage>
 #include <QString>
@@ -40,6 +41,19 @@ inline ImageDiff compareImages(const QImage& a0, const QImage& b0, int channelTo
   d.fractionDifferent = differing / n;
   d.meanAbsDiff = sum / (3 * n);
   return d;
+}
+
+/// Pixels of `img` within `tol` of `c` in every channel.
+inline int countColourPixels(const QImage& img0, const QColor& c, int tol) {
+  const QImage img = img0.convertToFormat(QImage::Format_RGB32);
+  int n = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const QRgb p = img.pixel(x, y);
+      n += std::abs(qRed(p) - c.red()) <= tol && std::abs(qGreen(p) - c.green()) <= tol &&
+           std::abs(qBlue(p) - c.blue()) <= tol;
+    }
+  return n;
 }
 
 /// Compares `actual` with tests/baselines/<name>.png. Returns an empty string when it matches

@@ -25,6 +25,7 @@
 #include <optional>
 #include <vector>
 
+#include "ImageCompare.h"
 #include "NavigationSession.h"
 #include "OverviewPane.h"
 #include "OverviewView.h"
@@ -107,19 +108,6 @@ int pathPixels(const QImage& img0) {
     for (int x = 0; x < img.width(); ++x) {
       const QRgb p = img.pixel(x, y);
       n += qRed(p) < 110 && qGreen(p) > 120 && qBlue(p) > 140;
-    }
-  return n;
-}
-
-/// Pixels within `tol` of `c` in every channel.
-int colourPixels(const QImage& img0, const QColor& c, int tol) {
-  const QImage img = img0.convertToFormat(QImage::Format_RGB32);
-  int n = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) {
-      const QRgb p = img.pixel(x, y);
-      n += std::abs(qRed(p) - c.red()) <= tol && std::abs(qGreen(p) - c.green()) <= tol &&
-           std::abs(qBlue(p) - c.blue()) <= tol;
     }
   return n;
 }
@@ -322,7 +310,7 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   translucent.save(outDir + "/overview_translucent.png");
   const int pathTranslucent = pathPixels(translucent);
   EXPECT_GT(pathTranslucent, 50);
-  EXPECT_GT(colourPixels(translucent, OverviewView::cameraColor(), 40), 10);
+  EXPECT_GT(test::countColourPixels(translucent, OverviewView::cameraColor(), 40), 10);
   auto* opacity = child<QSlider>(&pane, "OverviewOpacity");
   ASSERT_NE(opacity, nullptr);
   EXPECT_EQ(opacity->value(), 30);
@@ -344,7 +332,7 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   EXPECT_FALSE(view->parts().contains("camera"));
   view->renderNow();
   QTest::qWait(50);
-  EXPECT_EQ(colourPixels(view->grabFramebuffer(), OverviewView::cameraColor(), 40), 0);
+  EXPECT_EQ(test::countColourPixels(view->grabFramebuffer(), OverviewView::cameraColor(), 40), 0);
   showCamera->setChecked(true);
   EXPECT_TRUE(view->parts().contains("camera"));
 

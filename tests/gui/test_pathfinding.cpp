@@ -27,6 +27,7 @@
 #include <fstream>
 
 #include "GuiTestSupport.h"
+#include "ImageCompare.h"
 #include "MainWindow.h"
 #include "TestData.h"
 #include "logic/Phantoms.h"
@@ -48,19 +49,6 @@ namespace {
 Vec3 tubeCentre(double z, double halfZ) {
   const double t = z / halfZ;
   return {18 * std::sin(t * M_PI), 10 * std::sin(t * M_PI * 0.5), z};
-}
-
-/// Pixels of `img` within `tol` of `c` in every channel.
-int countColour(const QImage& img0, QColor c, int tol) {
-  const QImage img = img0.convertToFormat(QImage::Format_RGB32);
-  int n = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) {
-      const QRgb p = img.pixel(x, y);
-      n += std::abs(qRed(p) - c.red()) <= tol && std::abs(qGreen(p) - c.green()) <= tol &&
-           std::abs(qBlue(p) - c.blue()) <= tol;
-    }
-  return n;
 }
 
 template <typename T>
@@ -177,14 +165,14 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     w.viewer().setCrosshair(start);
     SliceView axial(w.viewer(), SliceOrientation::Axial);
     axial.resize(300, 300);
-    EXPECT_GT(countColour(axial.grab().toImage(), QColor(60, 230, 90), 30), 20);
+    EXPECT_GT(test::countColourPixels(axial.grab().toImage(), QColor(60, 230, 90), 30), 20);
     w.viewer().setCrosshair(tubeCentre(-1, halfZ));
     const QImage axialImage = axial.grab().toImage();
     axialImage.save(outDir + "/pathfinding_axial.png");
-    EXPECT_GT(countColour(axialImage, QColor(0, 230, 255), 30), 15);
+    EXPECT_GT(test::countColourPixels(axialImage, QColor(0, 230, 255), 30), 15);
     auto* showPath = child<QCheckBox>(pane, "PathShowPath");
     showPath->setChecked(false);
-    EXPECT_EQ(countColour(axial.grab().toImage(), QColor(0, 230, 255), 30), 0);
+    EXPECT_EQ(test::countColourPixels(axial.grab().toImage(), QColor(0, 230, 255), 30), 0);
     showPath->setChecked(true);
 
     // The 3D view shows every part and draws the path tube.

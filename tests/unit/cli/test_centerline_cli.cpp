@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "CliRunner.h"
+#include "RawNrrd.h"
 #include "TestData.h"
 
 namespace {
@@ -32,18 +33,13 @@ using P3 = std::array<double, 3>;
 
 /// The phantom's grid: 40 x 36 x 48 voxels of 0.9 x 1.0 x 1.2 mm, rotated 20 degrees about z,
 /// origin off zero, so world and index differ in every way the pipeline must respect.
-struct Grid {
-  int nx = 40, ny = 36, nz = 48;
-  P3 spacing{0.9, 1.0, 1.2};
-  P3 origin{-15.0, 8.0, -30.0};
-  double c = std::cos(20 * M_PI / 180), s = std::sin(20 * M_PI / 180);
-  /// Row-major direction; column a is the world direction of grid axis a.
-  std::array<double, 9> dir{c, -s, 0, s, c, 0, 0, 0, 1};
-  P3 world(double i, double j, double k) const {
-    const P3 v{i * spacing[0], j * spacing[1], k * spacing[2]};
-    return {origin[0] + dir[0] * v[0] + dir[1] * v[1] + dir[2] * v[2],
-            origin[1] + dir[3] * v[0] + dir[4] * v[1] + dir[5] * v[2],
-            origin[2] + dir[6] * v[0] + dir[7] * v[1] + dir[8] * v[2]};
+struct Grid : viren::test::TestGrid {
+  Grid() {
+    nx = 40, ny = 36, nz = 48;
+    spacing = {0.9, 1.0, 1.2};
+    origin = {-15.0, 8.0, -30.0};
+    const double c = std::cos(20 * M_PI / 180), s = std::sin(20 * M_PI / 180);
+    dir = {c, -s, 0, s, c, 0, 0, 0, 1};
   }
   /// Centre of the tube in slice k (index units).
   double tubeI(double k) const { return 20 + 6 * std::sin(M_PI * k / (nz - 1)); }
@@ -74,17 +70,7 @@ void writeMask(const std::string& path, const Grid& g, bool island) {
         if (island && bi * bi + bj * bj + bk * bk <= 3.0 * 3.0) in = true;
         v[i + g.nx * (j + static_cast<std::size_t>(g.ny) * k)] = in;
       }
-  std::ofstream f(path, std::ios::binary);
-  char dirs[256];
-  std::snprintf(dirs, sizeof dirs, "(%.10f,%.10f,%.10f) (%.10f,%.10f,%.10f) (%.10f,%.10f,%.10f)",
-                g.dir[0] * g.spacing[0], g.dir[3] * g.spacing[0], g.dir[6] * g.spacing[0],
-                g.dir[1] * g.spacing[1], g.dir[4] * g.spacing[1], g.dir[7] * g.spacing[1],
-                g.dir[2] * g.spacing[2], g.dir[5] * g.spacing[2], g.dir[8] * g.spacing[2]);
-  f << "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\nsizes: " << g.nx
-    << " " << g.ny << " " << g.nz << "\nspace directions: " << dirs
-    << "\nkinds: domain domain domain\nendian: little\nencoding: raw\nspace origin: ("
-    << g.origin[0] << "," << g.origin[1] << "," << g.origin[2] << ")\n\n";
-  f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size()));
+  viren::test::writeRawNrrdU8(path, g, v);
 }
 
 P3 point(const QJsonValue& v) {

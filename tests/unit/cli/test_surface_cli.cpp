@@ -19,6 +19,7 @@
 #include <vtkPolyData.h>
 
 #include "CliRunner.h"
+#include "RawNrrd.h"
 #include "TestData.h"
 #include "logic/Phantoms.h"
 #include "logic/Surface.h"
@@ -32,12 +33,11 @@ QJsonObject json(const std::string& text) {
 }
 
 /// A grid rotated about a tilted axis and mirrored (det -1), anisotropic, origin off zero.
-struct Grid {
-  int nx = 40, ny = 44, nz = 26;
-  P3 spacing{0.8, 0.7, 1.3};
-  P3 origin{-20.0, 12.0, -25.0};
-  std::array<double, 9> dir{};  // row-major; column a = world direction of grid axis a
+struct Grid : viren::test::TestGrid {
   Grid() {
+    nx = 40, ny = 44, nz = 26;
+    spacing = {0.8, 0.7, 1.3};
+    origin = {-20.0, 12.0, -25.0};
     const double ax = 0.3, ay = -0.5, az = 0.8, th = std::sqrt(ax * ax + ay * ay + az * az);
     const double x = ax / th, y = ay / th, z = az / th, c = std::cos(th), s = std::sin(th),
                  t = 1 - c;
@@ -46,12 +46,6 @@ struct Grid {
                                   t * x * z - s * y, t * y * z + s * x, t * z * z + c};
     dir = r;
     for (int row = 0; row < 3; ++row) dir[row * 3] = -r[row * 3];  // mirror axis i
-  }
-  P3 world(double i, double j, double k) const {
-    const P3 v{i * spacing[0], j * spacing[1], k * spacing[2]};
-    return {origin[0] + dir[0] * v[0] + dir[1] * v[1] + dir[2] * v[2],
-            origin[1] + dir[3] * v[0] + dir[4] * v[1] + dir[5] * v[2],
-            origin[2] + dir[6] * v[0] + dir[7] * v[1] + dir[8] * v[2]};
   }
   P3 centre() const { return world((nx - 1) / 2.0, (ny - 1) / 2.0, (nz - 1) / 2.0); }
 };
@@ -69,17 +63,7 @@ void writeMask(const std::string& path, const Grid& g,
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
         v[i + g.nx * (j + static_cast<std::size_t>(g.ny) * k)] = label(g.world(i, j, k));
-  std::ofstream f(path, std::ios::binary);
-  char dirs[256];
-  std::snprintf(dirs, sizeof dirs, "(%.10f,%.10f,%.10f) (%.10f,%.10f,%.10f) (%.10f,%.10f,%.10f)",
-                g.dir[0] * g.spacing[0], g.dir[3] * g.spacing[0], g.dir[6] * g.spacing[0],
-                g.dir[1] * g.spacing[1], g.dir[4] * g.spacing[1], g.dir[7] * g.spacing[1],
-                g.dir[2] * g.spacing[2], g.dir[5] * g.spacing[2], g.dir[8] * g.spacing[2]);
-  f << "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\nsizes: " << g.nx
-    << " " << g.ny << " " << g.nz << "\nspace directions: " << dirs
-    << "\nkinds: domain domain domain\nendian: little\nencoding: raw\nspace origin: ("
-    << g.origin[0] << "," << g.origin[1] << "," << g.origin[2] << ")\n\n";
-  f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size()));
+  viren::test::writeRawNrrdU8(path, g, v);
 }
 
 class SurfaceCli : public ::testing::Test {
