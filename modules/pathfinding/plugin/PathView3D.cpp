@@ -6,7 +6,6 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkPoints.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPolyDataNormals.h>
@@ -52,19 +51,7 @@ vtkSmartPointer<vtkPolyData> extractMaskSurface(const Volume& mask,
 
 PathView3D::PathView3D(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   setObjectName("PathView3D");
-  // The workstation sets this as the default format; set it here too for hosts that do not.
-  setFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
-  setRenderWindow(window_);
-  renderer_ = vtkSmartPointer<vtkRenderer>::New();
-  renderer_->SetBackground(0.05, 0.05, 0.07);
-  renderer_->SetBackground2(0.18, 0.19, 0.24);
-  renderer_->GradientBackgroundOn();
-  window_->AddRenderer(renderer_);
-  if (vtkRenderWindowInteractor* i = window_->GetInteractor()) {
-    auto style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
-    i->SetInteractorStyle(style);
-  }
+  renderer_ = setUpTrackballScene(this, window_);
   setToolTip(tr("3D view: left drag rotates, right drag or wheel zooms, middle drag pans"));
   setProperty("parts", QVariant(parts_));
 }

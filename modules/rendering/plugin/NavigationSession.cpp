@@ -309,7 +309,6 @@ void NavigationSession::setMode(Mode m) {
     emit stateChanged();
     return;
   }
-  const bool wasPlaying = timer_.isActive() && !playingKeys_;
   try {
     rebuildNavigators(m);
   } catch (const std::exception& e) {
@@ -318,7 +317,6 @@ void NavigationSession::setMode(Mode m) {
     return;
   }
   mode_ = m;
-  if (wasPlaying && !timer_.isActive()) toggleAutopilot();
   emit stateChanged();
 }
 

@@ -15,7 +15,6 @@
 #include <vtkCellPicker.h>
 #include <vtkConeSource.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkMath.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -90,19 +89,7 @@ const QColor& OverviewView::cameraColor() {
 OverviewView::OverviewView(NavigationSession& session, QWidget* parent)
     : QVTKOpenGLNativeWidget(parent), session_(session) {
   setObjectName("OverviewView");
-  // The workstation sets this as the default format; set it here too for hosts that do not.
-  setFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
-  setRenderWindow(window_);
-  renderer_ = vtkSmartPointer<vtkRenderer>::New();
-  renderer_->SetBackground(0.05, 0.05, 0.07);
-  renderer_->SetBackground2(0.18, 0.19, 0.24);
-  renderer_->GradientBackgroundOn();
-  window_->AddRenderer(renderer_);
-  if (vtkRenderWindowInteractor* i = window_->GetInteractor()) {
-    auto style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
-    i->SetInteractorStyle(style);
-  }
+  renderer_ = setUpTrackballScene(this, window_);
   setToolTip(tr("Overview: left drag rotates, right drag or wheel zooms, middle drag pans; "
                 "click the path (or double-click the surface) to move the endoscope there"));
 

@@ -14,11 +14,6 @@
 namespace viren {
 namespace {
 
-/// points_mm of a PATH.json written by `viren-cli centerline`.
-std::vector<std::array<double, 3>> readPathPoints(const std::string& path) {
-  return readPathJson(path).pointsMm;
-}
-
 void parseFrameOptions(const CliArgs& a, render::FrameOptions& o);
 
 class RenderCommand : public CliCommand {
@@ -47,7 +42,7 @@ class RenderCommand : public CliCommand {
     const double at = a.number("at", 0);
     if (!a.has("at")) throw Error("--at S_MM is required (arc length along the path)");
     const std::string out = a.required("out");
-    const nav::PathFrames frames(readPathPoints(a.required("path")));
+    const nav::PathFrames frames(readPathJson(a.required("path")).pointsMm);
     if (at < 0 || at > frames.length() + 1e-6)
       throw Error("--at " + std::to_string(at) + " mm is outside the path (0 to " +
                   std::to_string(frames.length()) + " mm)");
@@ -103,7 +98,7 @@ class FlyThroughCommand : public CliCommand {
     if (!(o.fps >= 1 && o.fps <= 120)) throw Error("--fps must be 1 to 120");
     if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000)) throw Error("--speed must be in (0, 1000] mm/s");
     const std::string out = a.required("out");
-    const nav::PathFrames frames(readPathPoints(a.required("path")));
+    const nav::PathFrames frames(readPathJson(a.required("path")).pointsMm);
     ctx.progress.setMessage("reading " + a.positional()[0]);
     const Volume in = readVolume(ctx.modules.readers, a.positional()[0], ctx.progress.range(0, 0.1));
     render::EndoscopicRenderer renderer(in);
