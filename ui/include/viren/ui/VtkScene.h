@@ -1,6 +1,7 @@
 #pragma once
 /// \file VtkScene.h
-/// Small builders the modules' VTK 3D views share (Centerline 3D view, overview): an actor for
+/// Small builders the modules' VTK 3D views share (Centerline 3D view, overview): their window
+/// and renderer, an actor for
 /// poly data or a source, its colour from a QColor, a polyline through world points, and the
 /// median lumen radius that sizes path tubes and markers. Header-only: the views link VTK,
 /// viren_ui does not.
@@ -9,18 +10,42 @@
 #include <algorithm>
 #include <vector>
 
+#include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
 #include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
 #include "viren/core/ImageGeometry.h"
 
 namespace viren::vtkscene {
+
+/// The scene of a 3D overview view (Centerline 3D view, overview): a render window for `view`
+/// (its surface format set too, for hosts that do not set the default), one renderer with the
+/// dark gradient background, trackball camera interaction. Returns the renderer; `window` gets
+/// the window.
+inline vtkSmartPointer<vtkRenderer> setUpTrackballScene(QVTKOpenGLNativeWidget* view,
+                                                        vtkSmartPointer<vtkGenericOpenGLRenderWindow>& window) {
+  view->setFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  view->setRenderWindow(window);
+  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  renderer->SetBackground(0.05, 0.05, 0.07);
+  renderer->SetBackground2(0.18, 0.19, 0.24);
+  renderer->GradientBackgroundOn();
+  window->AddRenderer(renderer);
+  if (vtkRenderWindowInteractor* i = window->GetInteractor())
+    i->SetInteractorStyle(vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New());
+  return renderer;
+}
 
 inline void setColor(vtkActor* a, const QColor& c) {
   a->GetProperty()->SetColor(c.redF(), c.greenF(), c.blueF());
