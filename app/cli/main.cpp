@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
         std::cout << cmd->usage();
       } else {
         Progress progress;
-        CliContext ctx{std::cout, std::cerr, context, progress};
+        CliContext ctx{std::cout, std::cerr, context, progress, args[0]};
         try {
           ProgressPrinter printer(progress);
           rc = cmd->run(rest, ctx);

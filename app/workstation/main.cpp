@@ -17,6 +17,7 @@
 
 #include "MainWindow.h"
 #include "viren/core/BackgroundJob.h"
+#include "viren/core/CliArgs.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/PluginManager.h"
@@ -78,13 +79,14 @@ int main(int argc, char** argv) {
     }
     QSize screenshotSize;
     if (screenshot) {
-      const QStringList wh = parser.value(size).split('x');
-      const int W = wh.value(0).toInt(), H = wh.value(1).toInt();
-      if (wh.size() != 2 || W < 200 || H < 200 || W > 8000 || H > 8000) {
-        std::cerr << "viren: --size must be WxH between 200 and 8000\n";
+      try {  // the one strict size parser of viren-cli: "1400x900junk" is refused
+        const auto wh = CliArgs::parseSize(parser.value(size).toStdString(), "--size", 2, 'x',
+                                           200, 8000);
+        screenshotSize = QSize(static_cast<int>(wh[0]), static_cast<int>(wh[1]));
+      } catch (const std::exception& e) {
+        std::cerr << "viren: " << e.what() << "\n";
         return 2;
       }
-      screenshotSize = QSize(W, H);
       w.resize(screenshotSize);
     }
     w.show();
@@ -99,12 +101,11 @@ int main(int argc, char** argv) {
     // --crosshair X,Y,Z once the volume is shown; false (and exit 2) when it does not parse.
     auto applyCrosshair = [&]() -> bool {
       if (!parser.isSet(crosshair)) return true;
-      const QStringList xyz = parser.value(crosshair).split(',');
-      bool ok = xyz.size() == 3;
       Vec3 c{};
-      for (int a = 0; ok && a < 3; ++a) c[a] = xyz[a].toDouble(&ok);
-      if (!ok) {
-        std::cerr << "viren: --crosshair must be X,Y,Z in mm\n";
+      try {  // three finite numbers: nan and inf are refused with the reason
+        c = CliArgs::parseVec3(parser.value(crosshair).toStdString(), "--crosshair");
+      } catch (const std::exception& e) {
+        std::cerr << "viren: " << e.what() << "; --crosshair takes X,Y,Z in world LPS mm\n";
         rc = 2;
         QApplication::exit(2);
         return false;

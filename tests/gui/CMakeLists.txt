@@ -45,6 +45,10 @@ add_test(NAME gui.screenshot.head_phantom
     -DCOMPARE=$<TARGET_FILE:viren_image_compare> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/screenshot
     -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_test.cmake)
 set_tests_properties(gui.screenshot.head_phantom PROPERTIES LABELS gui TIMEOUT 120)
+add_test(NAME gui.workstation.bad_arguments
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:viren-cli> -DVIREN=$<TARGET_FILE:viren>
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/workstation_args -P ${CMAKE_CURRENT_SOURCE_DIR}/workstation_args_test.cmake)
+set_tests_properties(gui.workstation.bad_arguments PROPERTIES LABELS gui TIMEOUT 120)
 
 # The endoscopic view rendered offscreen (VTK GPU ray casting on the display's OpenGL).
 if(TARGET viren_rendering_logic)

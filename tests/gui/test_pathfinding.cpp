@@ -236,6 +236,29 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     QMessageBox* again = pane->findChild<QMessageBox*>("PathErrorBox");
     EXPECT_TRUE(!again || !again->isVisible());
     EXPECT_EQ(child<QLabel>(pane, "PathLengthValue")->text(), lengthText);
+
+    // Start and target on the same point (issue 10): the pane gives the CLI's message, no
+    // one-point path.
+    tabs->setCurrentIndex(0);
+    w.viewer().setCrosshair(start);
+    QTest::mouseClick(child<QPushButton>(pane, "SetTargetButton"), Qt::LeftButton);
+    QTest::mouseClick(child<QPushButton>(pane, "ComputePathButton"), Qt::LeftButton);
+    test::waitIdle(w);
+    QMessageBox* same = nullptr;
+    for (int i = 0; i < 50; ++i) {
+      same = pane->findChild<QMessageBox*>("PathErrorBox");
+      if (same && same->isVisible()) break;
+      QTest::qWait(20);
+    }
+    ASSERT_NE(same, nullptr);
+    EXPECT_TRUE(same->isVisible());
+    EXPECT_TRUE(same->text().contains("start and target are the same point (after snapping to "
+                                      "the centerline"))
+        << same->text().toStdString();
+    same->accept();
+    EXPECT_EQ(child<QLabel>(pane, "PathLengthValue")->text(), lengthText);
+    EXPECT_EQ(w.study().itemsOf<PathItem>().size(), 1u);
+    EXPECT_GE(w.study().itemsOf<PathItem>()[0]->data().pointsMm.size(), 2u);
   }
   plugins.shutdown(modules);
 }

@@ -1,11 +1,17 @@
 #include "viren/core/CliArgs.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
+#include "viren/core/CliCommand.h"
 #include "viren/core/Error.h"
+#include "viren/core/ModuleInterface.h"
+#include "viren/core/VolumeIO.h"
+#include <ostream>
 
 namespace viren {
 
@@ -77,9 +83,46 @@ double CliArgs::parseNumber(const std::string& text, const std::string& what) {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0])) ||
+      end != text.c_str() + text.size())
     throw Error(what + ": '" + text + "' is not a number");
+  if (std::isnan(v)) throw Error(what + ": '" + text + "' is not a number (NaN is not accepted)");
+  if (errno == ERANGE && std::fabs(v) > 1)
+    throw Error(what + ": '" + text + "' is too large to represent (above about 1.8e308)");
+  if (std::isinf(v))
+    throw Error(what + ": '" + text + "' is not a finite number (infinity is not accepted)");
+  if (errno == ERANGE)  // underflow: below about 2.2e-308 in magnitude
+    throw Error(what + ": '" + text + "' is too small to represent (use 0 or a larger number)");
   return v;
+}
+
+std::vector<std::int64_t> CliArgs::parseSize(const std::string& text, const std::string& what,
+                                             std::size_t count, char separator, std::int64_t min,
+                                             std::int64_t max) {
+  std::string example;
+  for (std::size_t i = 0; i < count; ++i) example += (i ? std::string(1, separator) : "") + "256";
+  const std::string form = std::to_string(count) + " whole numbers joined by '" +
+                           std::string(1, separator) + "', e.g. " + example;
+  std::vector<std::int64_t> out;
+  std::size_t pos = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t stop = i + 1 < count ? text.find(separator, pos) : text.size();
+    if (stop == std::string::npos) break;
+    const std::string part = text.substr(pos, stop - pos);
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos)
+      throw Error(what + ": '" + text + "' is not " + form);
+    const std::size_t digits = part.find_first_not_of('0');
+    const std::int64_t v = digits == std::string::npos ? 0
+                           : part.size() - digits > 18 ? std::numeric_limits<std::int64_t>::max()
+                                                       : std::stoll(part.substr(digits));
+    if (v < min || v > max)
+      throw Error(what + ": " + part + " (in '" + text + "') is outside " + std::to_string(min) +
+                  ".." + std::to_string(max));
+    out.push_back(v);
+    pos = stop + 1;
+  }
+  if (out.size() != count) throw Error(what + ": '" + text + "' is not " + form);
+  return out;
 }
 
 double CliArgs::number(const std::string& name, double fallback) const {
@@ -105,6 +148,35 @@ Vec3 CliArgs::parseVec3(const std::string& text, const std::string& what) {
   while (std::getline(ss, part, ',')) parts.push_back(part);
   if (parts.size() != 3) throw Error(what + ": expected X,Y,Z but got '" + text + "'");
   return {parseNumber(parts[0], what), parseNumber(parts[1], what), parseNumber(parts[2], what)};
+}
+
+}  // namespace viren
+
+// --- helpers of CliCommand.h (the CLI's shared code lives with its argument parser) ----------
+
+namespace viren {
+
+void printReadWarnings(CliContext& ctx, const Volume& volume) {
+  const auto it = volume.metadata().extra.find("warning");
+  if (it == volume.metadata().extra.end() || it->second.empty()) return;
+  const std::string prefix =
+      "viren-cli" + (ctx.command.empty() ? std::string() : " " + ctx.command) + ": warning: ";
+  // Readers join several warnings with "; ".
+  const std::string& w = it->second;
+  std::size_t pos = 0;
+  while (pos <= w.size()) {
+    std::size_t stop = w.find("; ", pos);
+    if (stop == std::string::npos) stop = w.size();
+    if (stop > pos) ctx.err << prefix << w.substr(pos, stop - pos) << "\n";
+    pos = stop + 2;
+  }
+}
+
+Volume readInputVolume(CliContext& ctx, const std::string& path,
+                       const Progress::Range& progress) {
+  Volume v = readVolume(ctx.modules.readers, path, progress);
+  printReadWarnings(ctx, v);
+  return v;
 }
 
 }  // namespace viren

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <mutex>
 #include <new>
+#include <type_traits>
 #include <limits>
 
 #include <vtkImageData.h>
@@ -198,11 +199,36 @@ std::pair<double, double> Volume::range() const {
   const std::int64_t n = geometry_.voxelCount();
   if (n <= 0 || !data()) return {0, 0};
   range_ = dispatchScalar(type_, const_cast<void*>(data()), [n](auto* p) {
-    auto [mn, mx] = std::minmax_element(p, p + n);
-    return std::pair<double, double>(static_cast<double>(*mn), static_cast<double>(*mx));
+    using T = std::remove_pointer_t<decltype(p)>;
+    if constexpr (std::is_floating_point_v<T>) {
+      // Finite values only: a NaN would make every comparison false, an infinity the range.
+      T mn = std::numeric_limits<T>::infinity(), mx = -mn;
+      for (std::int64_t i = 0; i < n; ++i) {
+        const T v = p[i];
+        if (!std::isfinite(v)) continue;
+        mn = std::min(mn, v);
+        mx = std::max(mx, v);
+      }
+      if (mn > mx) return std::pair<double, double>(0, 0);
+      return std::pair<double, double>(static_cast<double>(mn), static_cast<double>(mx));
+    } else {
+      auto [mn, mx] = std::minmax_element(p, p + n);
+      return std::pair<double, double>(static_cast<double>(*mn), static_cast<double>(*mx));
+    }
   });
   rangeValid_ = true;
   return range_;
+}
+
+std::int64_t Volume::nonFiniteCount() const {
+  const std::int64_t n = geometry_.voxelCount();
+  if (n <= 0 || !data() || (type_ != ScalarType::Float32 && type_ != ScalarType::Float64))
+    return 0;
+  return dispatchScalar(type_, const_cast<void*>(data()), [n](auto* p) -> std::int64_t {
+    std::int64_t c = 0;
+    for (std::int64_t i = 0; i < n; ++i) c += !std::isfinite(static_cast<double>(p[i]));
+    return c;
+  });
 }
 
 Volume Volume::clone() const {

@@ -203,6 +203,17 @@ const FilterSpec& filterSpec(const std::string& name) {
   throw Error("unknown filter '" + name + "' (filters: " + joinNames(names) + ")");
 }
 
+namespace {
+/// Non-finite voxels (NaN, infinity) have no defined result in any filter (a median or a
+/// Gaussian would spread or reorder them, the 16-bit filters cannot hold them): refused.
+void requireFiniteVoxels(const Volume& v, const std::string& what) {
+  if (const std::int64_t bad = v.nonFiniteCount(); bad > 0)
+    throw Error(what + " has " + std::to_string(bad) +
+                " voxels that are not finite numbers (NaN or infinity); the enhancement filters "
+                "need finite values and refuse such volumes");
+}
+}  // namespace
+
 FilterParams resolveParams(const std::string& name, const FilterParams& given) {
   const FilterSpec& spec = filterSpec(name);
   std::vector<std::string> names;
@@ -279,6 +290,7 @@ Volume applyFilters(const Volume& in, const std::vector<FilterStep>& steps,
   for (const auto& s : steps) resolved.push_back(resolveParams(s.name, s.params));
   if (steps.empty()) throw Error("no filter given");
   if (in.geometry().voxelCount() <= 0 || !in.data()) throw Error("the volume is empty");
+  requireFiniteVoxels(in, "the volume");
   progress.throwIfCanceled();
   const double n = static_cast<double>(steps.size());
   Volume cur;
@@ -326,6 +338,7 @@ Volume previewSlice(const Volume& in, std::int64_t k, const std::vector<FilterSt
   const std::int64_t k0 = std::max<std::int64_t>(0, k - r),
                      k1 = std::min<std::int64_t>(d[2] - 1, k + r);
   Volume cur = extractSlab(in, k0, k1);
+  requireFiniteVoxels(cur, "the slices around slice " + std::to_string(k));
   const double n = static_cast<double>(steps.size());
   for (std::size_t i = 0; i < steps.size(); ++i) {
     // The first step sees the full volume's value range, as applyFilters does; later steps can

@@ -15,6 +15,8 @@
 ///  - Long work runs on OpenCV's thread pool (one slice or row per task), reports progress and
 ///    stops with viren::Canceled when the progress is canceled.
 ///  - Bad names or parameters throw viren::Error with a message that names the valid ones.
+///  - Float volumes with NaN or infinite voxels are refused (viren::Error with their count):
+///    no filter has a defined result for them. previewSlice checks the slices it filters.
 ///  - Every function may run on any thread, several at once (a preview beside a full run): the
 ///    input is only read (not even Volume::range()'s cache is filled).
 

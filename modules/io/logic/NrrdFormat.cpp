@@ -370,6 +370,7 @@ Volume readNrrd(const ByteSource& src, const std::string& baseDir, bool dataFile
 
   // --- geometry ------------------------------------------------------------------------------
   ImageGeometry g;
+  std::string unknownSpacing;  // 'spacings' of nan (the warning below)
   g.dimensions = dims;
   if (!directions.empty()) {
     for (int c = 0; c < 3; ++c) {
@@ -391,7 +392,12 @@ Volume readNrrd(const ByteSource& src, const std::string& baseDir, bool dataFile
       if (!s)
         throw IoError("NRRD header: 'spacings' holds '" + printable(parts[spatial[c]], 40) +
                       "', not a number");
-      double value = std::isnan(*s) ? 1.0 : *s;  // nan: spacing unknown
+      double value = *s;
+      if (std::isnan(value)) {  // nan: spacing unknown
+        value = 1.0;
+        unknownSpacing += std::string(unknownSpacing.empty() ? "" : "; ") + "spacing of axis " +
+                          std::to_string(spatial[c]) + " unknown (nan): taken as 1 mm";
+      }
       if (value == 0 || !std::isfinite(value))
         throw IoError("NRRD header: 'spacings' gives axis " + std::to_string(spatial[c]) +
                       " a spacing of " + printable(parts[spatial[c]], 40));
@@ -408,6 +414,7 @@ Volume readNrrd(const ByteSource& src, const std::string& baseDir, bool dataFile
   }
   std::string warning;
   checkAndCleanGeometry(g, "NRRD header", &warning);
+  if (!unknownSpacing.empty()) warning += (warning.empty() ? "" : "; ") + unknownSpacing;
 
   // --- encoding, endian, skips ------------------------------------------------------------
   const std::string* encText = field(h, "encoding");

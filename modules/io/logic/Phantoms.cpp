@@ -269,6 +269,11 @@ double colonLumenRadius(const ColonLayout& c, std::size_t i, double theta) {
   return c.radiusMm[i] - c.foldDepthMm * fold;
 }
 
+ImageGeometry phantomGrid(const PhantomOptions& o) {
+  checkSizes(o);
+  return phantomGeometry(o);
+}
+
 Volume makePhantom(const PhantomOptions& o) {
   checkSizes(o);
   bool known = false;

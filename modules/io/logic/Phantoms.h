@@ -32,6 +32,11 @@ std::vector<std::string> phantomKinds();
 /// Throws viren::Error for an unknown kind or absurd sizes.
 Volume makePhantom(const PhantomOptions& options);
 
+/// The grid makePhantom fills: `dimensions` and `spacing`, rotated when `oblique`, centred on
+/// `origin` (so its origin, voxel 0,0,0, lies half the extent away). Throws viren::Error for the
+/// sizes makePhantom refuses.
+ImageGeometry phantomGrid(const PhantomOptions& options);
+
 /// A polyp of the colon phantom: a soft-tissue sphere sitting on the wall, protruding into the
 /// lumen.
 struct ColonPolyp {

@@ -26,7 +26,9 @@ std::string volumeInfoJson(const Volume& v) {
   o["orientation"] = QString::fromStdString(orientationCode(g));
   o["scalar_type"] = QString::fromStdString(scalarTypeName(v.scalarType()));
   const auto [mn, mx] = v.range();
-  o["range"] = QJsonArray{mn, mx};
+  o["range"] = QJsonArray{mn, mx};  // of the finite values
+  if (v.scalarType() == ScalarType::Float32 || v.scalarType() == ScalarType::Float64)
+    o["non_finite_voxels"] = static_cast<double>(v.nonFiniteCount());  // NaN or infinite
   o["voxel_count"] = static_cast<double>(g.voxelCount());
   const VolumeMetadata& m = v.metadata();
   o["format"] = QString::fromStdString(m.sourceFormat);
@@ -54,15 +56,17 @@ class InfoCommand : public CliCommand {
     return "usage: viren-cli info FILE_OR_DICOM_DIR\n"
            "Reads the volume (DICOM folder, .nii/.nii.gz, .nrrd/.nhdr, .mha/.mhd, .vti) and prints\n"
            "JSON: dimensions, spacing (mm), origin (world LPS mm of voxel 0,0,0), direction\n"
-           "(row-major 3x3, columns are the i, j, k axes), scalar_type, range, modality,\n"
-           "series_description. Exit 0, or 2 with the reason on stderr for bad input.\n";
+           "(row-major 3x3, columns are the i, j, k axes), scalar_type, range (of the finite\n"
+           "values), non_finite_voxels (float volumes: NaN or infinite voxels), modality,\n"
+           "series_description. Reader warnings (e.g. a spacing of nan taken as 1 mm) are in\n"
+           "metadata.warning and on stderr. Exit 0, or 2 with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     if (args.size() != 1) {
       ctx.err << usage();
       return kExitBadInput;
     }
-    const Volume v = readVolume(ctx.modules.readers, args[0], ctx.progress.range());
+    const Volume v = readInputVolume(ctx, args[0], ctx.progress.range());
     ctx.out << volumeInfoJson(v);
     return kExitOk;
   }

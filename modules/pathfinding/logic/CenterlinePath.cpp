@@ -493,8 +493,17 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
   t0 = Clock::now();
   const std::vector<Vec3> route =
       skeletonRoute(result.skeleton, mask, startMm, endMm, progress.sub(0.3, 0.9));
+  // Start and target on the same skeleton voxel (the same point, or two points that snap to
+  // one): a one-point "path" that render, flythrough and the workstation refuse.
+  if (route.size() < 2 || route.front() == route.back())
+    throw Error("start and target are the same point (after snapping to the centerline at " +
+                formatMm(route.empty() ? startMm : route.front()) +
+                "): no path to compute; pick a target farther along the organ");
   result.path =
       smoothAndResample(route, mask, radiusMm, geometry, options.stepMm, options.smoothingWindow);
+  if (result.path.pointsMm.size() < 2)
+    throw Error("the path from " + formatMm(startMm) + " to " + formatMm(endMm) +
+                " has fewer than two points: no path to compute");
   result.seconds.push_back({"path", secondsSince(t0)});
   progress.setFraction(1.0);
   return result;

@@ -37,6 +37,12 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
   const std::int64_t startVoxel = snapToObject(mask, g, startMm, "start point");
   const std::int64_t endVoxel = snapToObject(mask, g, endMm, "end point");
   const auto& d = g.dimensions;
+  if (startVoxel == endVoxel) {
+    const Vec3 at = g.indexToWorld({double(startVoxel % d[0]), double((startVoxel / d[0]) % d[1]),
+                                    double(startVoxel / (d[0] * d[1]))});
+    throw Error("start and target are the same point (after snapping to the object voxel at " +
+                formatMm(at) + "): no path to compute; pick a target farther along the organ");
+  }
   const std::int64_t nx = d[0], ny = d[1], nz = d[2];
 
   // Object voxels in memory order with the first rank of every row (j, k): a voxel's rank is
@@ -169,6 +175,9 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
   std::reverse(raw.begin(), raw.end());
   progress.setFraction(0.95);
   CenterlinePath path = smoothAndResample(raw, mask, radiusMm, g, stepMm, smoothingWindow);
+  if (path.pointsMm.size() < 2)
+    throw Error("the path from " + formatMm(startMm) + " to " + formatMm(endMm) +
+                " has fewer than two points: no path to compute");
   progress.setFraction(1.0);
   return path;
 }

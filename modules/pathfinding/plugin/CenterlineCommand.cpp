@@ -136,7 +136,7 @@ class CenterlineCommand : public CliCommand {
     requireFolder(out);
 
     ctx.progress.setMessage("reading " + in);
-    const Volume mask = readVolume(ctx.modules.readers, in, ctx.progress.range(0, 0.15));
+    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15));
     ctx.progress.setMessage("computing the centerline");
     const path::CenterlineResult r =
         path::computeCenterline(mask, start, end, o, ctx.progress.range(0.15, 0.95));
@@ -204,7 +204,7 @@ class SkeletonCommand : public CliCommand {
     requireFolder(out);
 
     ctx.progress.setMessage("reading " + in);
-    const Volume mask = readVolume(ctx.modules.readers, in, ctx.progress.range(0, 0.15));
+    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15));
     ctx.progress.setMessage("thinning");
     const auto t0 = std::chrono::steady_clock::now();
     path::ParallelThinningStats stats;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -13,8 +14,20 @@
 namespace viren::render {
 
 int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o) {
+  if (!(std::isfinite(o.speedMmPerS) && o.speedMmPerS > 0 && std::isfinite(o.fps) && o.fps > 0))
+    throw Error("fly-through: the speed and the frame rate must be positive finite numbers");
+  if (!std::isfinite(lengthMm)) throw Error("fly-through: the path's length is not finite");
   const double step = o.speedMmPerS / o.fps;
-  return 1 + static_cast<int>(std::floor(std::max(0.0, lengthMm) / step + 1e-9));
+  const double frames = 1 + std::floor(std::max(0.0, lengthMm) / step + 1e-9);  // inf if step = 0
+  if (!(frames <= kMaxFlyThroughFrames)) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "fly-through: %.4g mm at %.4g mm/s and %.4g fps would be %.4g frames; at most "
+                  "%d are written (raise the speed or lower the frame rate)",
+                  lengthMm, o.speedMmPerS, o.fps, frames, kMaxFlyThroughFrames);
+    throw Error(buf);
+  }
+  return static_cast<int>(frames);
 }
 
 int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,

@@ -19,7 +19,12 @@ struct FlyThroughOptions {
   int direction = 1;  ///< +1 from the path's start, -1 from its end backwards
 };
 
-/// Number of frames for a path of `lengthMm` (at least 1).
+/// The most frames a fly-through writes (an hour at 25 fps is 90,000).
+constexpr int kMaxFlyThroughFrames = 100000;
+
+/// Number of frames for a path of `lengthMm` (at least 1), computed in double. Throws
+/// viren::Error saying how many it would be when that is above kMaxFlyThroughFrames (a tiny
+/// speed), and for a speed or frame rate that is not a positive finite number.
 int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o);
 
 /// Renders and writes the video; returns the frames written. Throws viren::Error for bad options,

@@ -1,4 +1,5 @@
-#include <cstdio>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <ostream>
 
 #include "RenderingModule.h"
@@ -30,7 +31,8 @@ class RenderCommand : public CliCommand {
            "(viren-cli centerline), looking along the path (or back with --backward), its up\n"
            "transported without twist. --fov: vertical field of view, 30..140 degrees (default\n"
            "100); --size default 512x512; --preset: air (colon, airway; default) or contrast\n"
-           "(aorta). Needs an OpenGL context (a display, e.g. Xvfb). Prints the frame time.\n"
+           "(aorta). Needs an OpenGL context (a display, e.g. Xvfb). Prints one JSON line\n"
+           "{\"output\", \"width\", \"height\", \"at_mm\", \"fov_deg\", \"frame_seconds\"}.\n"
            "Exit 0, or 2 with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
@@ -47,29 +49,32 @@ class RenderCommand : public CliCommand {
       throw Error("--at " + std::to_string(at) + " mm is outside the path (0 to " +
                   std::to_string(frames.length()) + " mm)");
     ctx.progress.setMessage("reading " + a.positional()[0]);
-    const Volume in = readVolume(ctx.modules.readers, a.positional()[0], ctx.progress.range(0, 0.5));
+    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.5));
     render::EndoscopicRenderer renderer(in);
     const render::Frame f = renderer.render(frames.cameraAt(at, a.flag("backward") ? -1 : 1), o);
     render::writePng(f, out);
-    ctx.out << "{\"output\": \"" << out << "\", \"width\": " << f.width << ", \"height\": " << f.height
-            << ", \"at_mm\": " << at << ", \"fov_deg\": " << o.fieldOfViewDeg
-            << ", \"frame_seconds\": " << renderer.lastSeconds() << "}\n";
+    QJsonObject j;  // QJsonDocument: paths escaped, never a bare inf or nan
+    j["output"] = QString::fromStdString(out);
+    j["width"] = f.width;
+    j["height"] = f.height;
+    j["at_mm"] = at;
+    j["fov_deg"] = o.fieldOfViewDeg;
+    j["frame_seconds"] = renderer.lastSeconds();
+    ctx.out << QJsonDocument(j).toJson(QJsonDocument::Compact).toStdString() << "\n";
     return kExitOk;
   }
 };
 
 void parseFrameOptions(const CliArgs& a, render::FrameOptions& o) {
   o.fieldOfViewDeg = a.number("fov", o.fieldOfViewDeg);
-  if (a.has("size")) {
-    const std::string s = a.required("size");
-    if (std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height) != 2)
-      throw Error("--size must be WIDTHxHEIGHT, e.g. 512x512");
+  if (a.has("size")) {  // WIDTHxHEIGHT, 16 to 8192 pixels per side
+    const auto wh = CliArgs::parseSize(a.required("size"), "--size", 2, 'x', 16, 8192);
+    o.width = static_cast<int>(wh[0]);
+    o.height = static_cast<int>(wh[1]);
   }
   if (a.has("preset")) o.preset = render::parseLumenPreset(a.required("preset"));
   if (!(o.fieldOfViewDeg >= 30 && o.fieldOfViewDeg <= 140))
     throw Error("--fov must be 30 to 140 degrees");
-  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
-    throw Error("--size must be 16 to 8192 pixels per side");
 }
 
 class FlyThroughCommand : public CliCommand {
@@ -83,7 +88,9 @@ class FlyThroughCommand : public CliCommand {
            "Renders the endoscopic view of IN along the path's points_mm (viren-cli centerline)\n"
            "at --speed mm/s (default 10), --fps frames per second (default 25): frame i at arc\n"
            "length i x speed / fps, to the path's end (from the end with --backward). .mp4\n"
-           "(MPEG-4) or .avi (Motion JPEG). Progress on stderr; prints the frames written.\n"
+           "(MPEG-4) or .avi (Motion JPEG); at most 100000 frames (a larger count is refused\n"
+           "with the number it would be). Progress on stderr; prints one JSON line\n"
+           "{\"output\", \"frames\", \"fps\", \"path_mm\"}.\n"
            "Exit 0, or 2 with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
@@ -99,13 +106,19 @@ class FlyThroughCommand : public CliCommand {
     if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000)) throw Error("--speed must be in (0, 1000] mm/s");
     const std::string out = a.required("out");
     const nav::PathFrames frames(readPathJson(a.required("path")).pointsMm);
+    // The frame count before anything is read or written: a tiny --speed asks for billions.
+    const int count = render::flyThroughFrameCount(frames.length(), o);
     ctx.progress.setMessage("reading " + a.positional()[0]);
-    const Volume in = readVolume(ctx.modules.readers, a.positional()[0], ctx.progress.range(0, 0.1));
+    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.1));
     render::EndoscopicRenderer renderer(in);
-    ctx.progress.setMessage("rendering " + std::to_string(render::flyThroughFrameCount(frames.length(), o)) + " frames");
+    ctx.progress.setMessage("rendering " + std::to_string(count) + " frames");
     const int n = render::writeFlyThrough(renderer, frames, o, out, ctx.progress.range(0.1, 1.0));
-    ctx.out << "{\"output\": \"" << out << "\", \"frames\": " << n << ", \"fps\": " << o.fps
-            << ", \"path_mm\": " << frames.length() << "}\n";
+    QJsonObject j;
+    j["output"] = QString::fromStdString(out);
+    j["frames"] = n;
+    j["fps"] = o.fps;
+    j["path_mm"] = frames.length();
+    ctx.out << QJsonDocument(j).toJson(QJsonDocument::Compact).toStdString() << "\n";
     return kExitOk;
   }
 };

@@ -70,6 +70,9 @@ std::vector<SeedVoxel> locateSeeds(const Volume& image, const std::vector<Vec3>&
     s.ijk = ijk;
     s.linear = ijk[0] + g.dimensions[0] * (ijk[1] + g.dimensions[1] * ijk[2]);
     s.value = image.valueAt(ijk[0], ijk[1], ijk[2]);
+    if (!std::isfinite(s.value))
+      throw Error(s.describe() + " lies on a voxel that is not a finite number: region growing "
+                  "starts from finite voxels only (NaN and infinite voxels never join a region)");
     out.push_back(s);
   }
   return out;
@@ -303,7 +306,8 @@ void regionStats(const Volume& image, const Volume& mask, double& sum, double& s
       std::int64_t c = 0;
       for (std::int64_t i = 0; i < nx; ++i) {
         const double w = mr[i];
-        const double v = static_cast<double>(p[row + i]);
+        // Outside the region the value does not count (0 x NaN would be NaN).
+        const double v = mr[i] ? static_cast<double>(p[row + i]) : 0.0;
         s += w * v;
         q += w * v * v;
         c += mr[i];
@@ -375,6 +379,7 @@ ConfidenceResult growConfidenceConnected(const Volume& image, const std::vector<
             const std::int64_t j = std::clamp<std::int64_t>(s.ijk[1] + dj, 0, d[1] - 1);
             const std::int64_t k = std::clamp<std::int64_t>(s.ijk[2] + dk, 0, d[2] - 1);
             const double v = image.valueAt(i, j, k);
+            if (!std::isfinite(v)) continue;  // NaN / infinite voxels carry no statistics
             sum += v;
             sumSq += v * v;
             count += 1;

@@ -7,6 +7,9 @@
 /// Both return a uint8 0/1 mask with the image's exact geometry (dimensions, origin, spacing,
 /// direction). The grower is a scanline flood fill on the output mask itself (no second visited
 /// map): one typed threshold pass marks candidate voxels, the fill walks runs along x.
+///
+/// Non-finite voxels (NaN, infinity in float volumes) never join a region and are left out of
+/// the confidence statistics; a seed on one is refused (viren::Error).
 
 #include <optional>
 #include <vector>

@@ -236,4 +236,25 @@ TEST_F(CenterlineCli, BadInputExitsTwoWithReason) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+TEST_F(CenterlineCli, StartAndEndOnTheSamePointExitTwo) {
+  // Issue 10: a one-point path was written with exit 0 (render and the workstation refuse it).
+  const std::string out = file("same.json");
+  const P3 nearStart = grid_.world(grid_.tubeI(5) + 0.2, 18.1, 5);  // snaps to the same voxel
+  for (const std::string& method : {"thinning", "distance"})
+    for (const P3& target : {start_, nearStart}) {
+      const auto r = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " +
+                            xyz(target) + " --method " + method + " -o " + out);
+      EXPECT_EQ(r.code, 2) << method << "\n" << r.err;
+      EXPECT_NE(r.err.find("start and target are the same point"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("no path to compute"), std::string::npos) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(out));
+    }
+  // Non-finite coordinates name the option.
+  const auto r = runCli("centerline " + mask_ + " --start nan,0,0 --end " + xyz(end_) + " -o " +
+                        out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--start: 'nan' is not a number"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace

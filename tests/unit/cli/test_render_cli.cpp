@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <QImage>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <fstream>
 
 #include "CliRunner.h"
@@ -27,6 +29,7 @@ TEST(RenderCli, BadInputExitsTwoWithReason) {
   ASSERT_EQ(runCli("phantom tube -o " + ct).code, 0);
   const std::string path = writePath(dir);
   const std::string png = (dir / "f.png").string();
+  const std::string mp4 = (dir / "bad.mp4").string();
   struct Case {
     std::string args, reason;
   };
@@ -40,12 +43,33 @@ TEST(RenderCli, BadInputExitsTwoWithReason) {
        "cannot open"},
       {"render " + ct + " --path " + path + " -o " + png, "--at"},
       {"render " + ct + " --path " + path + " --at 5 --size big -o " + png, "--size"},
+      // Issue 10: strict sizes, finite numbers, a bounded frame count.
+      {"render " + ct + " --path " + path + " --at 5 --size 64x64junk -o " + png,
+       "--size: '64x64junk' is not 2 whole numbers joined by 'x'"},
+      {"render " + ct + " --path " + path + " --at 5 --size 64x64x3 -o " + png, "--size"},
+      {"render " + ct + " --path " + path + " --at 5 --size 64.5x64 -o " + png, "--size"},
+      {"render " + ct + " --path " + path + " --at 5 --size 8x64 -o " + png, "16..8192"},
+      {"render " + ct + " --path " + path + " --at nan -o " + png, "--at: 'nan' is not a number"},
+      {"render " + ct + " --path " + path + " --at 5 --fov inf -o " + png,
+       "--fov: 'inf' is not a finite number"},
+      {"flythrough " + ct + " --path " + path + " --size 64x64junk -o " + mp4, "--size"},
+      {"flythrough " + ct + " --path " + path + " --speed 1e-300 -o " + mp4,
+       "would be 1e+303 frames; at most 100000"},
+      {"flythrough " + ct + " --path " + path + " --speed 1e-3 --fps 120 -o " + mp4,
+       "would be 4.8e+06 frames"},
+      {"flythrough " + ct + " --path " + path + " --speed nan -o " + mp4, "--speed"},
+      {"flythrough " + ct + " --path " + path + " --fps 1e999 -o " + mp4,
+       "--fps: '1e999' is too large"},
+      {"flythrough " + ct + " --path " + path + " --fov -inf -o " + mp4, "--fov"},
   };
   for (const Case& c : cases) {
     const auto r = runCli(c.args);
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.reason), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
   }
+  EXPECT_FALSE(std::filesystem::exists(png));
+  EXPECT_FALSE(std::filesystem::exists(mp4));
 }
 
 TEST(RenderCli, WritesAFrameOfTheRequestedSize) {
@@ -53,13 +77,21 @@ TEST(RenderCli, WritesAFrameOfTheRequestedSize) {
   const auto dir = viren::test::scratchDir("render_cli_ok");
   const std::string ct = (dir / "tube.nrrd").string();
   ASSERT_EQ(runCli("phantom tube -o " + ct).code, 0);
-  const std::string png = (dir / "f.png").string();
-  const auto r = runCli("render " + ct + " --path " + writePath(dir) + " --at 20 --size 96x64 -o " + png);
+  // A quote in the file name: the JSON line must escape it (it was written by hand).
+  const std::string png = (dir / "f\"q.png").string();
+  const auto r =
+      runCli("render " + ct + " --path " + writePath(dir) + " --at 20 --size 96x64 -o '" + png + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const QImage img(QString::fromStdString(png));
   EXPECT_EQ(img.width(), 96);
   EXPECT_EQ(img.height(), 64);
-  EXPECT_NE(r.out.find("frame_seconds"), std::string::npos);
+  QJsonParseError error;
+  const QJsonObject j = QJsonDocument::fromJson(QByteArray::fromStdString(r.out), &error).object();
+  ASSERT_EQ(error.error, QJsonParseError::NoError) << r.out;
+  EXPECT_EQ(j["output"].toString().toStdString(), png);
+  EXPECT_EQ(j["width"].toInt(), 96);
+  EXPECT_DOUBLE_EQ(j["at_mm"].toDouble(), 20);
+  EXPECT_GT(j["frame_seconds"].toDouble(), 0);
 }
 
 TEST(RenderCli, FlyThroughWritesTheFramesOfItsSpeed) {
@@ -72,6 +104,12 @@ TEST(RenderCli, FlyThroughWritesTheFramesOfItsSpeed) {
   const auto r = runCli("flythrough " + ct + " --path " + writePath(dir) +
                         " --speed 20 --fps 5 --size 64x64 -o " + mp4);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"frames\": 11"), std::string::npos) << r.out;
+  QJsonParseError error;
+  const QJsonObject j = QJsonDocument::fromJson(QByteArray::fromStdString(r.out), &error).object();
+  ASSERT_EQ(error.error, QJsonParseError::NoError) << r.out;
+  EXPECT_EQ(j["frames"].toInt(), 11) << r.out;
+  EXPECT_DOUBLE_EQ(j["fps"].toDouble(), 5);
+  EXPECT_NEAR(j["path_mm"].toDouble(), 40, 1e-9);
+  EXPECT_EQ(j["output"].toString().toStdString(), mp4);
   EXPECT_GT(std::filesystem::file_size(mp4), 1000u);
 }

@@ -128,3 +128,31 @@ TEST(Volume, RejectsEmptyGrid) {
   g.dimensions = {0, 1, 1};
   EXPECT_THROW(Volume(g, ScalarType::UInt8), std::exception);
 }
+
+TEST(Volume, RangeIsOfTheFiniteValuesAndNonFiniteVoxelsAreCounted) {
+  ImageGeometry g;
+  g.dimensions = {4, 2, 1};
+  for (ScalarType t : {ScalarType::Float32, ScalarType::Float64}) {
+    Volume v(g, t);
+    const double nan = std::nan(""), inf = INFINITY;
+    const double values[8] = {nan, 3, -inf, 7, inf, -2, nan, 5};
+    for (int i = 0; i < 8; ++i) {
+      if (t == ScalarType::Float32) v.dataAs<float>()[i] = static_cast<float>(values[i]);
+      else v.dataAs<double>()[i] = values[i];
+    }
+    EXPECT_EQ(v.range(), (std::pair<double, double>(-2, 7)));  // NaN first: no poisoned minmax
+    EXPECT_EQ(v.nonFiniteCount(), 4);
+    // No finite voxel at all: {0, 0}.
+    Volume all(g, t);
+    for (int i = 0; i < 8; ++i) {
+      if (t == ScalarType::Float32) all.dataAs<float>()[i] = NAN;
+      else all.dataAs<double>()[i] = NAN;
+    }
+    EXPECT_EQ(all.range(), (std::pair<double, double>(0, 0)));
+    EXPECT_EQ(all.nonFiniteCount(), 8);
+  }
+  Volume ints(g, ScalarType::Int16);
+  ints.dataAs<std::int16_t>()[3] = -7;
+  EXPECT_EQ(ints.range(), (std::pair<double, double>(-7, 0)));
+  EXPECT_EQ(ints.nonFiniteCount(), 0);
+}

@@ -499,3 +499,29 @@ TEST(EnhancePreview, OneSliceEqualsTheFullResultForEveryFilter) {
   EXPECT_THROW(en::previewSlice(head, d[2], "median", {}), Error);
   EXPECT_THROW(en::previewSlice(head, -1, "median", {}), Error);
 }
+
+TEST(EnhanceNonFinite, VolumesWithNanOrInfinityAreRefusedWithTheirCount) {
+  ImageGeometry g;
+  g.dimensions = {12, 12, 6};
+  for (ScalarType t : {ScalarType::Float32, ScalarType::Float64}) {
+    Volume v(g, t);
+    dispatchScalar(t, v.data(), [](auto* p) {
+      for (int n = 0; n < 12 * 12 * 6; ++n) p[n] = 10;
+      p[5] = NAN;  // slice 0
+      p[12 * 12 * 5 + 7] = INFINITY;  // slice 5
+    });
+    for (const std::string& name : allFilterNames()) {
+      try {
+        en::applyFilter(v, name, quickParams(name));
+        ADD_FAILURE() << name << " filtered NaN voxels";
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("has 2 voxels that are not finite numbers"),
+                  std::string::npos)
+            << name << ": " << e.what();
+      }
+    }
+    // The preview refuses the slices it would filter, and filters finite ones.
+    EXPECT_THROW(en::previewSlice(v, 0, "median", {}), Error);
+    EXPECT_NO_THROW(en::previewSlice(v, 2, "median", {}));
+  }
+}

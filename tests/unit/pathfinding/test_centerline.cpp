@@ -382,6 +382,37 @@ TEST(Centerline, DisconnectedTubesAreRejected) {
       centerlineFromSkeleton(c.m(), c.radius.data(), c.skeleton.data(), c.g(), s, c.w(30, 10, 14)));
 }
 
+TEST(Centerline, StartAndTargetOnTheSamePointAreRejected) {
+  // Issue 10: the same point (or two points snapping to one skeleton voxel) gave a one-point
+  // path with success, which render, flythrough and the workstation then refuse.
+  const Case c = foldedTube();
+  const Vec3 p = c.curve(30);
+  const Vec3 near = c.w(5 + 30 + 0.3, 14.5 + 6 * std::sin(2 * kPi), 14 + 0.2);  // same voxel
+  for (const Vec3& target : {p, near}) {
+    const std::string e1 = errorOf([&] {
+      centerlineFromSkeleton(c.m(), c.radius.data(), c.skeleton.data(), c.g(), p, target);
+    });
+    std::printf("same point (thinning): %s\n", e1.c_str());
+    EXPECT_TRUE(contains(e1, "start and target are the same point (after snapping to the "
+                             "centerline")) << e1;
+    EXPECT_TRUE(contains(e1, "no path to compute")) << e1;
+    const std::string e2 =
+        errorOf([&] { distanceTransformPath(c.m(), c.radius.data(), c.g(), p, p); });
+    EXPECT_TRUE(contains(e2, "start and target are the same point")) << e2;
+  }
+  // The whole pipeline (what viren-cli centerline and the Centerline pane call), both methods.
+  CenterlineOptions o;
+  EXPECT_TRUE(contains(errorOf([&] { computeCenterline(c.mask, p, p, o); }),
+                       "start and target are the same point"));
+  o.method = CenterlineMethod::Distance;
+  EXPECT_TRUE(contains(errorOf([&] { computeCenterline(c.mask, p, p, o); }),
+                       "start and target are the same point"));
+  // A short but real path still works: two points at least.
+  const CenterlineResult r =
+      centerlineFromSkeleton(c.m(), c.radius.data(), c.skeleton.data(), c.g(), p, c.curve(36));
+  EXPECT_GE(r.path.pointsMm.size(), 2u);
+}
+
 // ----- Method distance ----------------------------------------------------------------------
 
 TEST(Centerline, DistanceMethodOnTheHelixIsCentredWithASimilarLength) {

@@ -342,3 +342,36 @@ TEST(RegionGrower, CancelThrows) {
   growConnectedThreshold(p.image, {p.seed}, o, ok.range());
   EXPECT_DOUBLE_EQ(ok.fraction(), 1.0);
 }
+
+TEST(RegionGrower, NonFiniteVoxelsNeverJoinAndASeedOnOneIsRefused) {
+  // 10 x 10 x 10 float voxels of 100; the plane k = 5 NaN, voxel (2, 2, 2) +inf, (7, 7, 2) -inf.
+  ImageGeometry g;
+  g.dimensions = {10, 10, 10};
+  Volume v(g, ScalarType::Float32);
+  float* p = v.dataAs<float>();
+  std::fill(p, p + 1000, 100.0f);
+  for (int n = 0; n < 100; ++n) p[500 + n] = NAN;
+  p[2 + 10 * (2 + 10 * 2)] = INFINITY;
+  p[7 + 10 * (7 + 10 * 2)] = -INFINITY;
+  GrowOptions o;
+  o.lower = -1e30;
+  o.upper = 1e30;
+  o.connectivity = 26;
+  const Volume m = growConnectedThreshold(v, {{1, 1, 1}}, o);
+  EXPECT_EQ(countVoxels(m), 500 - 2);  // below the NaN plane, without the infinities
+  // Confidence connected beside the NaN plane and the infinities: finite statistics.
+  const ConfidenceResult c = growConfidenceConnected(v, {{2, 2, 4}}, 2.5, 3, 2, 6, 0);
+  EXPECT_EQ(countVoxels(c.mask), 500 - 2);
+  EXPECT_DOUBLE_EQ(c.mean, 100);
+  EXPECT_DOUBLE_EQ(c.lower, 100);
+  // Seeds on a NaN or infinite voxel.
+  for (const Vec3& seed : {Vec3{3, 3, 5}, Vec3{2, 2, 2}}) {
+    try {
+      growConnectedThreshold(v, {seed}, o);
+      ADD_FAILURE() << "seed on a non-finite voxel accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not a finite number"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(growConfidenceConnected(v, {seed}, 2.5, 3, 1, 6, 0), Error);
+  }
+}

@@ -39,8 +39,15 @@ class CliArgs {
 
   /// Parses "X,Y,Z" (three finite numbers).
   static Vec3 parseVec3(const std::string& text, const std::string& what);
-  /// Parses a finite number; `what` names it in the error.
+  /// Parses a finite number; `what` names it in the error. NaN, infinity and numbers beyond a
+  /// double's range ("1e999") are refused with a message that says so.
   static double parseNumber(const std::string& text, const std::string& what);
+  /// Parses a size: exactly `count` whole numbers joined by `separator` ("512x512" with 'x',
+  /// "128,128,96" with ','), digits only (no sign, spaces, decimals or trailing text), each in
+  /// [min, max]. The one size parser of viren-cli and viren (--size); `what` names the option.
+  static std::vector<std::int64_t> parseSize(const std::string& text, const std::string& what,
+                                             std::size_t count, char separator, std::int64_t min,
+                                             std::int64_t max);
 
  private:
   std::vector<std::string> positional_;

@@ -7,18 +7,19 @@
 #include <string>
 #include <vector>
 
+#include "viren/core/Progress.h"
 #include "viren/core/Registry.h"
 
 namespace viren {
 
 class ModuleContext;
-class Progress;
 
 struct CliContext {
   std::ostream& out;
   std::ostream& err;
   ModuleContext& modules;
   Progress& progress;  ///< commands report here; viren-cli prints it on stderr
+  std::string command = {};  ///< the command's name, for messages ("viren-cli info: ...")
 };
 
 class CliCommand {
@@ -34,6 +35,17 @@ class CliCommand {
 };
 
 using CommandRegistry = Registry<CliCommand>;
+
+class Volume;
+
+/// Reads a command's input volume with the context's readers (readVolume) and prints each
+/// warning the reader recorded (metadata().extra["warning"], e.g. a NaN spacing taken as 1 mm,
+/// non-perpendicular axes, a missing Pixel Spacing) on ctx.err as one line
+/// "viren-cli COMMAND: warning: ...". Every command that reads a volume goes through it.
+Volume readInputVolume(CliContext& ctx, const std::string& path,
+                       const Progress::Range& progress);
+/// The printing half of readInputVolume (for a volume read some other way).
+void printReadWarnings(CliContext& ctx, const Volume& volume);
 
 /// Exit codes shared by every command.
 enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitBadInput = 2 };

@@ -75,8 +75,11 @@ class Volume {
   double sampleNearest(const Vec3& index, double outside) const;
 
   /// Minimum and maximum voxel value (computed once, cached; call invalidateRange() after edits).
-  /// Safe to call from several threads.
+  /// Safe to call from several threads. Float volumes: the range of the finite values (NaN and
+  /// infinite voxels are left out; {0, 0} when no voxel is finite).
   std::pair<double, double> range() const;
+  /// Number of NaN or infinite voxels (always 0 for integer types; counted on each call).
+  std::int64_t nonFiniteCount() const;
   void invalidateRange();
 
   VolumeMetadata& metadata() { return metadata_; }
