@@ -40,6 +40,13 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecut
              ImagingCore GUISupportQt RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2)
 find_package(GDCM REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+# libdeflate (Debian libdeflate-dev): fast gzip for the volume formats. No CMake config in 1.14.
+find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)
+find_library(LIBDEFLATE_LIBRARY deflate REQUIRED)
+add_library(libdeflate::libdeflate UNKNOWN IMPORTED)
+set_target_properties(libdeflate::libdeflate PROPERTIES IMPORTED_LOCATION "${LIBDEFLATE_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${LIBDEFLATE_INCLUDE_DIR}")
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo videoio)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

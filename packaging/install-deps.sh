@@ -12,7 +12,7 @@ PACKAGES=(
   # DICOM through GDCM (with its VTK bridge)
   libgdcm-dev libvtkgdcm-dev libgdcm-tools
   # enhancement filters and video, camera maths, 6-DOF devices, compression
-  libopencv-dev libglm-dev libhidapi-dev zlib1g-dev
+  libopencv-dev libglm-dev libhidapi-dev zlib1g-dev libdeflate-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # headless rendering and GUI tests

@@ -47,7 +47,8 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
 # takes the colon phantom's centre curve (colonCentreCurve).
-viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic)
+viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic
+  ZLIB::ZLIB)
 add_dependencies(viren_cli_tests viren-cli)
 
 # Benchmarks (reported, never asserted as timings).

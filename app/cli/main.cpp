@@ -14,7 +14,7 @@ using namespace viren;
 
 namespace {
 void printHelp(const ModuleContext& ctx) {
-  std::cout << "usage: viren-cli COMMAND [ARGS...]\n"
+  std::cout << "usage: viren-cli [--allow-external-data] COMMAND [ARGS...]\n"
                "       viren-cli COMMAND --help\n\ncommands:\n";
   std::map<std::string, const CliCommand*> sorted;
   for (auto* c : ctx.commands.all()) sorted[c->name()] = c;
@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
   plugins.setSearchPaths(PluginManager::defaultSearchPaths());
   plugins.discover();
   std::vector<std::string> args(argv + 1, argv + argc);
+  // A global option, accepted anywhere on the line: detached data files outside the header's
+  // folder may be read.
+  const bool allowExternalData =
+      std::erase(args, std::string("--allow-external-data")) > 0;
   // A command a plugin declares in its metadata needs only that plugin and its dependencies
   // (starting costs: the rendering plugin alone pulls in OpenGL, VTK rendering and FFmpeg).
   const PluginSpec* owner =
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
         std::cout << cmd->usage();
       } else {
         Progress progress;
-        CliContext ctx{std::cout, std::cerr, context, progress, args[0]};
+        CliContext ctx{std::cout, std::cerr, context, progress, args[0], allowExternalData};
         try {
           ProgressPrinter printer(progress);
           rc = cmd->run(rest, ctx);

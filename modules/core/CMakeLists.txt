@@ -8,6 +8,7 @@ add_library(viren_core SHARED
   src/Study.cpp
   src/UndoStack.cpp
   src/VolumeIO.cpp
+  src/AtomicFile.cpp
   src/PluginManager.cpp
   src/BackgroundJob.cpp
   src/CliArgs.cpp

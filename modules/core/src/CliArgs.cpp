@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "viren/core/AtomicFile.h"
 #include "viren/core/CliCommand.h"
 #include "viren/core/Error.h"
 #include "viren/core/ModuleInterface.h"
@@ -173,10 +174,22 @@ void printReadWarnings(CliContext& ctx, const Volume& volume) {
 }
 
 Volume readInputVolume(CliContext& ctx, const std::string& path,
-                       const Progress::Range& progress) {
-  Volume v = readVolume(ctx.modules.readers, path, progress);
+                       const Progress::Range& progress, const std::vector<std::string>& outputs,
+                       const std::vector<std::string>& otherInputs) {
+  std::vector<std::string> inputs{path};
+  inputs.insert(inputs.end(), otherInputs.begin(), otherInputs.end());
+  checkOutputsAgainstInputs(outputs, inputs);
+  ReadOptions options;
+  options.allowExternalData = ctx.allowExternalData;
+  Volume v = readVolume(ctx.modules.readers, path, progress, options);
+  for (const auto& f : sourceFilesOf(v)) inputs.push_back(f);
+  checkOutputsAgainstInputs(outputs, inputs);
   printReadWarnings(ctx, v);
   return v;
+}
+
+std::vector<std::string> volumeOutputs(const CliContext& ctx, const std::string& path) {
+  return volumeOutputFiles(ctx.modules.writers, path);
 }
 
 }  // namespace viren

@@ -15,6 +15,38 @@ std::string lower(std::string s) {
 }
 }  // namespace
 
+ExternalDataRefused::ExternalDataRefused(const std::string& header, const std::string& dataFile)
+    : IoError("'" + header + "' names the data file '" + dataFile +
+              "', outside the header's folder; it is not read unless you allow data files "
+              "outside the folder (viren-cli --allow-external-data, or confirm in the "
+              "workstation)"),
+      header_(header),
+      dataFile_(dataFile) {}
+
+std::string resolveDataFile(const std::string& headerPath, const std::string& name,
+                            const ReadOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path header = fs::absolute(headerPath, ec);
+  const fs::path folder = header.parent_path();
+  const fs::path given(name);
+  const fs::path joined = given.is_absolute() ? given : folder / given;
+  if (options.allowExternalData) return joined.string();
+  // Inside means: the name is relative, has no '..' step, and (after symbolic links) still lies
+  // in the header's folder.
+  bool inside = !given.is_absolute();
+  for (const auto& part : given)
+    if (part == "..") inside = false;
+  if (inside) {
+    const fs::path realFolder = fs::weakly_canonical(folder, ec);
+    const fs::path realData = fs::weakly_canonical(joined, ec);
+    const std::string f = realFolder.string() + "/";
+    inside = realData.string().compare(0, f.size(), f) == 0;
+  }
+  if (!inside) throw ExternalDataRefused(headerPath, name);
+  return joined.string();
+}
+
 const VolumeReader* findReader(const ReaderRegistry& readers, const std::string& path) {
   const VolumeReader* best = nullptr;
   int bestScore = 0;
@@ -50,15 +82,20 @@ const VolumeWriter* findWriter(const WriterRegistry& writers, const std::string&
 }
 
 Volume readVolume(const ReaderRegistry& readers, const std::string& path,
-                  const Progress::Range& progress) {
+                  const Progress::Range& progress, const ReadOptions& options) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError("no such file or folder: " + path);
   const VolumeReader* reader = findReader(readers, path);
   if (!reader && std::filesystem::is_directory(path, ec)) {
-    std::size_t files = 0;
+    // Counted for the message, inside the job that reads: busy, canceled within 256 entries.
+    progress.setBusy("Counting the files of " + path);
+    std::size_t files = 0, entries = 0;
     for (auto it = std::filesystem::recursive_directory_iterator(path, ec);
-         it != std::filesystem::recursive_directory_iterator() && files < 100000; it.increment(ec))
+         it != std::filesystem::recursive_directory_iterator() && files < 100000;
+         it.increment(ec)) {
+      if ((++entries & 255) == 0) progress.throwIfCanceled();
       files += it->is_regular_file(ec);
+    }
     throw IoError("no DICOM files found in " + path + " (the folder holds " +
                   std::to_string(files) + " files, none of them DICOM)");
   }
@@ -68,11 +105,13 @@ Volume readVolume(const ReaderRegistry& readers, const std::string& path,
     throw IoError("unknown format: no reader recognises " + path + " (supported: " + formats +
                   ")");
   }
-  Volume v = reader->read(path, progress);
+  Volume v = reader->read(path, progress, options);
   const std::string why = v.geometry().validate();
   if (!why.empty()) throw IoError(path + ": invalid geometry: " + why);
   if (v.metadata().sourcePath.empty()) v.metadata().sourcePath = path;
   if (v.metadata().sourceFormat.empty()) v.metadata().sourceFormat = reader->formatName();
+  if (v.metadata().sourceFiles.empty() && !std::filesystem::is_directory(path, ec))
+    v.metadata().sourceFiles = {path};
   return v;
 }
 
@@ -86,6 +125,22 @@ void writeVolume(const WriterRegistry& writers, const Volume& volume, const std:
     throw IoError("cannot tell the output format from " + path + " (use one of: " + exts + ")");
   }
   writer->write(volume, path, progress);
+}
+
+}  // namespace viren
+
+namespace viren {
+
+std::vector<std::string> volumeOutputFiles(const WriterRegistry& writers, const std::string& path) {
+  const VolumeWriter* w = findWriter(writers, path);
+  return w ? w->filesWritten(path) : std::vector<std::string>{path};
+}
+
+std::vector<std::string> sourceFilesOf(const Volume& volume) {
+  const VolumeMetadata& md = volume.metadata();
+  if (!md.sourceFiles.empty()) return md.sourceFiles;
+  if (!md.sourcePath.empty()) return {md.sourcePath};
+  return {};
 }
 
 }  // namespace viren

@@ -5,5 +5,5 @@ add_library(viren_io_logic SHARED ${IO_LOGIC_SOURCES})
 target_include_directories(viren_io_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(viren_io_logic
   PUBLIC viren_core
-  PRIVATE ZLIB::ZLIB VTK::IOXML VTK::IOImage gdcmMSFF gdcmDSED gdcmCommon gdcmIOD)
+  PRIVATE ZLIB::ZLIB libdeflate::libdeflate Threads::Threads VTK::IOXML VTK::IOImage gdcmMSFF gdcmDSED gdcmCommon gdcmIOD)
 install(TARGETS viren_io_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

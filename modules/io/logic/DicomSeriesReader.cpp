@@ -957,7 +957,8 @@ std::vector<DicomSeriesInfo> DicomSeriesReader::scan(const std::string& dir, boo
   return series;
 }
 
-Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& progress) const {
+Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& progress,
+                         const ReadOptions& /*options*/) const {
   std::error_code ec;
   std::vector<DicomSeriesInfo> series;
   std::size_t chosen = 0;

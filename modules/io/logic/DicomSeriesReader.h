@@ -98,7 +98,8 @@ class DicomSeriesReader : public VolumeReader {
   /// for a DICOM file; 0 otherwise. Never throws.
   int canRead(const std::string& path) const override;
   /// Reads a folder or the series of one file; throws IoError or Canceled.
-  Volume read(const std::string& path, const Progress::Range& progress) const override;
+  Volume read(const std::string& path, const Progress::Range& progress,
+              const ReadOptions& options = {}) const override;
 
   /// Lists the series of a folder and its sub-folders (DICOMDIR itself and non-DICOM files are
   /// skipped), largest first. Throws IoError when the folder does not exist or holds no DICOM

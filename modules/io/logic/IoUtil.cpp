@@ -1,5 +1,8 @@
 #include "logic/IoUtil.h"
 
+#include "logic/GzipStream.h"
+#include "viren/core/AtomicFile.h"
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -52,11 +55,7 @@ std::string readFilePrefix(const std::string& path, std::size_t maxBytes) {
 }
 
 void writeFile(const std::string& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw IoError("cannot create " + path);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw IoError("cannot write " + path + " (disk full?)");
+  writeFileAtomically(path, bytes);
 }
 
 bool hasExtension(const std::string& path, std::string_view extension) {
@@ -229,50 +228,11 @@ std::string inflateExactly(std::string_view compressed, std::uint64_t expectedBy
   return out;
 }
 
-namespace {
+std::string gzipCompress(std::string_view data, int level) { return gzipMembers(data, level); }
 
-std::string deflateWith(std::string_view data, int level, int windowBits) {
-  z_stream zs{};
-  if (deflateInit2(&zs, level, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw IoError("cannot initialise compression");
-  std::string out;
-  constexpr std::size_t kPiece = 1u << 30;
-  std::size_t pos = 0;
-  int rc = Z_OK;
-  out.resize(static_cast<std::size_t>(
-                 deflateBound(&zs, static_cast<uLong>(std::min(data.size(), kPiece)))) +
-             64);
-  std::size_t written = 0;
-  do {
-    if (zs.avail_in == 0 && pos < data.size()) {
-      const std::size_t n = std::min(kPiece, data.size() - pos);
-      zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + pos));
-      zs.avail_in = static_cast<uInt>(n);
-      pos += n;
-    }
-    if (written == out.size()) out.resize(out.size() * 2);
-    const std::size_t room = std::min(out.size() - written, kPiece);
-    zs.next_out = reinterpret_cast<Bytef*>(out.data() + written);
-    zs.avail_out = static_cast<uInt>(room);
-    rc = deflate(&zs, pos >= data.size() && zs.avail_in == 0 ? Z_FINISH : Z_NO_FLUSH);
-    written += room - zs.avail_out;
-    if (rc == Z_STREAM_ERROR) {
-      deflateEnd(&zs);
-      throw IoError("compression failed");
-    }
-  } while (rc != Z_STREAM_END);
-  deflateEnd(&zs);
-  out.resize(written);
-  return out;
+std::string zlibCompress(std::string_view data, int level) {
+  return zlibCompressFast(data, level);
 }
-
-}  // namespace
-
-std::string gzipCompress(std::string_view data, int level) {
-  return deflateWith(data, level, 15 + 16);
-}
-
-std::string zlibCompress(std::string_view data, int level) { return deflateWith(data, level, 15); }
 
 // ---------------------------------------------------------------------------------------------
 // Byte order
@@ -539,10 +499,8 @@ StoredType toStoredType(ScalarType t) {
   return StoredType::Float64;
 }
 
-namespace {
-
 /// The ScalarType of a stored type when VirEn has one.
-std::optional<ScalarType> asScalar(StoredType t) {
+std::optional<ScalarType> toScalarIfExact(StoredType t) {
   switch (t) {
     case StoredType::UInt8:
       return ScalarType::UInt8;
@@ -566,6 +524,10 @@ std::optional<ScalarType> asScalar(StoredType t) {
   }
   return std::nullopt;
 }
+
+namespace {
+
+std::optional<ScalarType> asScalar(StoredType t) { return toScalarIfExact(t); }
 
 template <typename F>
 decltype(auto) dispatchStored(StoredType t, const void* data, F&& f) {
@@ -811,6 +773,7 @@ Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeo
   };
   const bool identity = !(std::isfinite(slope) && slope != 0) || (slope == 1 && intercept == 0);
   const auto same = asScalar(stored);
+  checkMemoryFor(total, "the volume (" + src.name() + ")");
   if (identity && same) {
     Volume v(g, *same);
     if (v.byteSize() != total)

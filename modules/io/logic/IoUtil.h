@@ -42,7 +42,8 @@ std::string readFile(const std::string& path, std::uint64_t maxBytes);
 /// Reads at most `maxBytes` from the start of a file (fewer when the file is shorter).
 std::string readFilePrefix(const std::string& path, std::size_t maxBytes);
 
-/// Writes `bytes` to `path` (replacing it); throws IoError on failure.
+/// Writes `bytes` to `path` atomically (core AtomicFile); throws IoError on failure, leaving an
+/// existing file as it was.
 void writeFile(const std::string& path, std::string_view bytes);
 
 /// Lower-case file name ending test, e.g. hasExtension("a/B.NII.GZ", ".nii.gz").
@@ -106,10 +107,11 @@ class Inflater {
 std::string inflateExactly(std::string_view compressed, std::uint64_t expectedBytes,
                            const std::string& what, const Progress::Range* progress = nullptr);
 
-/// Compresses with a gzip wrapper (gzip file format).
-std::string gzipCompress(std::string_view data, int level = 6);
-/// Compresses with a zlib wrapper (what MetaImage's CompressedData uses).
-std::string zlibCompress(std::string_view data, int level = 6);
+/// Compresses to gzip members of 1 MiB input each with libdeflate (GzipStream.h); `level` is
+/// libdeflate's (1 fastest .. 12).
+std::string gzipCompress(std::string_view data, int level = 1);
+/// Compresses with a zlib wrapper (what MetaImage's CompressedData uses), libdeflate.
+std::string zlibCompress(std::string_view data, int level = 1);
 
 // ---------------------------------------------------------------------------------------------
 // Byte order
@@ -187,6 +189,8 @@ int storedTypeSize(StoredType t);
 std::string storedTypeName(StoredType t);
 /// The stored type of a ScalarType.
 StoredType toStoredType(ScalarType t);
+/// The ScalarType that holds a stored type exactly (none for 64-bit integers).
+std::optional<ScalarType> toScalarIfExact(StoredType t);
 
 /// Checks a geometry read from a header: finite origin, spacing in (1e-9, 1e9) mm, a direction
 /// with non-degenerate columns. Normalises the direction columns and, when they are not

@@ -6,7 +6,9 @@
 #include <map>
 #include <memory>
 
+#include "logic/GzipStream.h"
 #include "logic/IoUtil.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 
 namespace viren::io {
@@ -131,8 +133,8 @@ const std::string* anyField(const MetaHeader& h, std::initializer_list<const cha
   return nullptr;
 }
 
-Volume readMeta(const ByteSource& src, const std::string& baseDir, bool dataFilesAllowed,
-                const Progress::Range& progress) {
+Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataFilesAllowed,
+                const ReadOptions& options, const Progress::Range& progress) {
   const MetaHeader h = readHeader(src);
 
   if (const std::string* ot = field(h, "objecttype"))
@@ -250,10 +252,10 @@ Volume readMeta(const ByteSource& src, const std::string& baseDir, bool dataFile
     if (toLower(parts[0]) == "list" || dataFile.find('%') != std::string::npos)
       throw IoError("MetaImage: data split over several files ('ElementDataFile = " +
                     printable(dataFile, 60) + "') is not supported");
-    if (!dataFilesAllowed || baseDir.empty())
+    if (!dataFilesAllowed || headerPath.empty())
       throw IoError("MetaImage: separate data file '" + printable(dataFile, 200) +
                     "' cannot be read here (header read from memory)");
-    dataPath = resolveRelative(baseDir, dataFile);
+    dataPath = resolveDataFile(headerPath, dataFile, options);
     separate = ByteSource::fromFile(dataPath);
     data = separate.get();
     start = 0;
@@ -278,16 +280,18 @@ Volume readMeta(const ByteSource& src, const std::string& baseDir, bool dataFile
     std::uint64_t len = available;
     if (compressed && compressedSize >= 0)
       len = std::min<std::uint64_t>(len, static_cast<std::uint64_t>(compressedSize));
-    const std::string region = data->readString(start, static_cast<std::size_t>(len));
-    std::string voxels;
     if (compressed) {
-      voxels = inflateExactly(region, bytes, "MetaImage compressed data", &progress);
+      // Streamed from the file straight into the volume.
+      volume = readCompressedVolume(*data, start, len, 0, g, *stored, bigEndian, 1.0, 0.0,
+                                    progress, "MetaImage compressed data");
     } else {
-      voxels = parseAsciiVoxels(region, static_cast<std::uint64_t>(g.voxelCount()), *stored,
-                                "MetaImage ASCII data");
+      checkMemoryFor(len + bytes, "the MetaImage text data");
+      const std::string region = data->readString(start, static_cast<std::size_t>(len));
+      std::string voxels = parseAsciiVoxels(region, static_cast<std::uint64_t>(g.voxelCount()),
+                                            *stored, "MetaImage ASCII data");
       bigEndian = !hostIsLittleEndian();
+      volume = makeVolume(g, *stored, bigEndian, voxels);
     }
-    volume = makeVolume(g, *stored, bigEndian, voxels);
   }
 
   VolumeMetadata& md = volume.metadata();
@@ -318,6 +322,8 @@ Volume readMeta(const ByteSource& src, const std::string& baseDir, bool dataFile
       md.extra[k] = v;
   }
   if (!dataPath.empty()) md.extra["ElementDataFile"] = dataPath;
+  if (!headerPath.empty() && dataFilesAllowed) md.sourceFiles.push_back(headerPath);
+  if (!dataPath.empty()) md.sourceFiles.push_back(dataPath);
   if (!warning.empty()) md.extra["warning"] = warning;
   return volume;
 }
@@ -360,11 +366,11 @@ int MetaImageReader::canRead(const std::string& path) const {
   return hasExtension(path, ".mha") || hasExtension(path, ".mhd") ? 1 : 0;
 }
 
-Volume MetaImageReader::read(const std::string& path, const Progress::Range& progress) const {
+Volume MetaImageReader::read(const std::string& path, const Progress::Range& progress,
+                         const ReadOptions& options) const {
   return guardReader("MetaImage " + path, [&] {
     auto src = ByteSource::fromFile(path);
-    Volume v =
-        readMeta(*src, parentDirectory(std::filesystem::absolute(path).string()), true, progress);
+    Volume v = readMeta(*src, path, true, options, progress);
     v.metadata().sourcePath = path;
     return v;
   });
@@ -376,7 +382,9 @@ Volume MetaImageReader::readFromBuffer(const std::string& bytes,
   return guardReader("MetaImage", [&] {
     auto view = std::shared_ptr<const std::string>(&bytes, [](const std::string*) {});
     auto src = ByteSource::fromMemory(view);
-    return readMeta(*src, baseDirForDetachedData, !baseDirForDetachedData.empty(), progress);
+    const std::string header =
+        baseDirForDetachedData.empty() ? std::string() : baseDirForDetachedData + "/memory.mhd";
+    return readMeta(*src, header, !header.empty(), ReadOptions{}, progress);
   });
 }
 
@@ -409,25 +417,40 @@ std::string MetaImageWriter::header(const Volume& volume, const std::string& dat
   return h;
 }
 
+std::vector<std::string> MetaImageWriter::filesWritten(const std::string& path) const {
+  const bool detached = hasExtension(path, ".mhd");
+  if (!detached) return {path};
+  const bool compress = compress_.value_or(!detached);
+  const std::filesystem::path p(path);
+  return {path, (p.parent_path() / (p.stem().string() + (compress ? ".zraw" : ".raw"))).string()};
+}
+
 void MetaImageWriter::write(const Volume& volume, const std::string& path,
                             const Progress::Range& progress) const {
   if (!volume.data()) throw IoError("MetaImage: cannot write an empty volume");
   progress.setMessage("Writing " + path);
   const bool detached = hasExtension(path, ".mhd");
   const bool compress = compress_.value_or(!detached);
-  std::string voxels = volumeBytesLittleEndian(volume);
-  progress.throwIfCanceled();
-  if (compress) voxels = zlibCompress(voxels);
-  progress.setFraction(0.8);
-  const long long csize = compress ? static_cast<long long>(voxels.size()) : -1;
-  if (detached) {
-    std::filesystem::path p(path);
-    const std::string dataName = p.stem().string() + (compress ? ".zraw" : ".raw");
-    writeFile((p.parent_path() / dataName).string(), voxels);
-    writeFile(path, header(volume, dataName, csize));
+  const auto files = filesWritten(path);
+  // The data file goes first and each file is renamed into place only when complete.
+  AtomicFile data(files.back());
+  std::unique_ptr<AtomicFile> head;
+  if (detached) head = std::make_unique<AtomicFile>(path);
+  const std::string dataName =
+      detached ? std::filesystem::path(files.back()).filename().string() : "LOCAL";
+  if (compress) {
+    // CompressedDataSize precedes the data: one zlib stream (libdeflate) in memory first.
+    const std::string voxels = zlibCompress(volumeBytesLittleEndian(volume));
+    progress.throwIfCanceled();
+    const std::string h = header(volume, dataName, static_cast<long long>(voxels.size()));
+    (head ? *head : data).write(h);
+    data.write(voxels);
   } else {
-    writeFile(path, header(volume, "LOCAL", csize) + voxels);
+    (head ? *head : data).write(header(volume, dataName, -1));
+    writeVoxelsLittleEndian(volume, data, false, progress);
   }
+  data.commit();
+  if (head) head->commit();
   progress.setFraction(1.0);
 }
 

@@ -24,7 +24,8 @@ class MetaImageReader : public VolumeReader {
   /// 2 when the start of the file looks like a MetaImage header ("ObjectType = Image" or an
   /// "NDims =" line), 1 for a .mha/.mhd name, else 0.
   int canRead(const std::string& path) const override;
-  Volume read(const std::string& path, const Progress::Range& progress) const override;
+  Volume read(const std::string& path, const Progress::Range& progress,
+              const ReadOptions& options = {}) const override;
 
   /// Reads a MetaImage held in memory (the fuzzing entry point). A separate ElementDataFile is
   /// looked up in `baseDirForDetachedData`; when that is empty, only LOCAL data is accepted.
@@ -43,6 +44,8 @@ class MetaImageWriter : public VolumeWriter {
   std::vector<std::string> extensions() const override { return {".mha", ".mhd"}; }
   void write(const Volume& volume, const std::string& path,
              const Progress::Range& progress) const override;
+  /// The file and, for .mhd, its data file <stem>.raw (or <stem>.zraw when compressed).
+  std::vector<std::string> filesWritten(const std::string& path) const override;
 
   /// The header text. `dataFile` is "LOCAL" for attached data, else the data file name;
   /// `compressedSize` < 0 when the data are not compressed.

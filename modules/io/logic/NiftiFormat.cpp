@@ -7,7 +7,9 @@
 #include <memory>
 #include <optional>
 
+#include "logic/GzipStream.h"
 #include "logic/IoUtil.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 
 namespace viren::io {
@@ -385,29 +387,35 @@ Volume readVoxels(const ByteSource& src, const Layout& L, const Progress::Range&
   return v;
 }
 
-/// Decompresses the header, then exactly the bytes up to the end of the voxel data.
-std::shared_ptr<std::string> inflateNifti(std::string_view compressed, std::uint64_t extraBytes,
-                                          Layout* layoutOut, const Progress::Range& progress) {
-  Inflater inf(compressed, "NIfTI gzip data");
-  auto out = std::make_shared<std::string>();
-  inf.inflateTo(*out, kNifti2HeaderSize);
-  if (layoutOut) {
-    *layoutOut = interpret(*out);
-    const std::uint64_t end =
-        layoutOut->header.pair ? out->size() : layoutOut->dataOffset + layoutOut->dataBytes;
-    if (!inf.inflateTo(*out, end, &progress))
-      throw IoError("file is truncated: header declares " + std::to_string(layoutOut->dataBytes) +
-                    " bytes of voxel data, the gzip "
-                    "stream holds " +
-                    std::to_string(out->size() > layoutOut->dataOffset
-                                       ? out->size() - layoutOut->dataOffset
-                                       : 0));
-  } else {
-    if (!inf.inflateTo(*out, extraBytes, &progress))
-      throw IoError("file is truncated: the image needs " + std::to_string(extraBytes) +
-                    " bytes, the gzip stream holds " + std::to_string(out->size()));
+/// Inflates the header of a gzip stream: 348 bytes, or 540 when sizeof_hdr says NIfTI-2.
+std::string inflateHeader(InflateStream& z) {
+  std::string head(kNifti1HeaderSize, '\0');
+  head.resize(static_cast<std::size_t>(z.read(head.data(), head.size())));
+  if (head.size() == kNifti1HeaderSize) {
+    const auto le = readValue<std::int32_t>(head, 0, !hostIsLittleEndian());
+    const auto be = readValue<std::int32_t>(head, 0, hostIsLittleEndian());
+    if (le == kNifti2HeaderSize || be == kNifti2HeaderSize) {
+      std::string rest(kNifti2HeaderSize - kNifti1HeaderSize, '\0');
+      rest.resize(static_cast<std::size_t>(z.read(rest.data(), rest.size())));
+      head += rest;
+    }
   }
-  return out;
+  return head;
+}
+
+/// Reads the gzip image of `L` from `src`: `consumed` bytes of it (a header) are already read
+/// from `z`; the rest up to the data offset is inflated and dropped, the voxels go straight
+/// into the volume.
+Volume readGzipVoxels(const ByteSource& src, InflateStream& z, std::uint64_t consumed,
+                      const Layout& L, const Progress::Range& progress) {
+  if (L.dataOffset < consumed)
+    throw IoError("NIfTI header: vox_offset lies inside the header");
+  checkCompressedSize(src.size(), L.dataOffset + L.dataBytes, "NIfTI gzip data");
+  Volume v = readCompressedVolume(z, L.dataOffset - consumed, L.geometry, L.stored,
+                                  fileIsBigEndian(L.header), L.header.slope, L.header.inter,
+                                  progress, "NIfTI gzip data");
+  fillMetadata(v, L);
+  return v;
 }
 
 /// The image file of a .hdr header: .img or .img.gz beside it.
@@ -425,32 +433,35 @@ std::string pairedImageOf(const std::string& headerPath) {
 Volume readPairImage(const Layout& L, const std::string& imagePath,
                      const Progress::Range& progress) {
   const std::string head = readFilePrefix(imagePath, 2);
-  if (isGzip(head)) {
-    const std::string compressed = readFile(imagePath, kMaxVoxelBytes);
-    auto bytes = inflateNifti(compressed, L.dataOffset + L.dataBytes, nullptr, progress);
-    auto src = ByteSource::fromMemory(bytes, imagePath);
-    return readVoxels(*src, L, progress);
-  }
   auto src = ByteSource::fromFile(imagePath);
+  if (isGzip(head)) {
+    InflateStream z(*src, 0, src->size(), "NIfTI gzip data");
+    return readGzipVoxels(*src, z, 0, L, progress);
+  }
   return readVoxels(*src, L, progress);
 }
 
 Volume readFromMemory(const std::string& bytes, const std::string& pairedImagePath,
                       const Progress::Range& progress) {
+  auto data = std::shared_ptr<const std::string>(&bytes, [](const std::string*) {});
+  auto src = ByteSource::fromMemory(data);
+  std::unique_ptr<InflateStream> z;
   Layout L;
-  std::shared_ptr<const std::string> data;
+  std::uint64_t consumed = 0;
   if (isGzip(bytes)) {
-    data = inflateNifti(bytes, 0, &L, progress);
+    z = std::make_unique<InflateStream>(*src, 0, src->size(), "NIfTI gzip data");
+    const std::string head = inflateHeader(*z);
+    consumed = head.size();
+    L = interpret(head);
   } else {
     L = interpret(bytes);
-    data = std::shared_ptr<const std::string>(&bytes, [](const std::string*) {});
   }
   if (L.header.pair) {
     if (pairedImagePath.empty())
       throw IoError("NIfTI header of a .hdr/.img pair: the image file is not available here");
     return readPairImage(L, pairedImagePath, progress);
   }
-  auto src = ByteSource::fromMemory(data);
+  if (z) return readGzipVoxels(*src, *z, consumed, L, progress);
   return readVoxels(*src, L, progress);
 }
 
@@ -474,25 +485,29 @@ int NiftiReader::canRead(const std::string& path) const {
   }
 }
 
-Volume NiftiReader::read(const std::string& path, const Progress::Range& progress) const {
+Volume NiftiReader::read(const std::string& path, const Progress::Range& progress,
+                         const ReadOptions& /*options*/) const {
   return guardReader("NIfTI " + path, [&] {
     const std::string head = readFilePrefix(path, kNifti2HeaderSize);
     Volume v;
     if (isGzip(head)) {
-      const std::string compressed = readFile(path, kMaxVoxelBytes);
-      Layout L;
-      auto bytes = inflateNifti(compressed, 0, &L, progress);
+      auto src = ByteSource::fromFile(path);
+      InflateStream z(*src, 0, src->size(), "NIfTI gzip data");
+      const std::string header = inflateHeader(z);
+      const Layout L = interpret(header);
       if (L.header.pair) {
         v = readPairImage(L, pairedImageOf(path), progress);
+        v.metadata().sourceFiles = {path, pairedImageOf(path)};
       } else {
-        auto src = ByteSource::fromMemory(bytes, path);
-        v = readVoxels(*src, L, progress);
+        v = readGzipVoxels(*src, z, header.size(), L, progress);
+        v.metadata().sourceFiles = {path};
       }
     } else {
       if (head.empty()) throw IoError("NIfTI: " + path + " is empty or cannot be read");
       const Layout L = interpret(head);
       if (L.header.pair) {
         v = readPairImage(L, pairedImageOf(path), progress);
+        v.metadata().sourceFiles = {path, pairedImageOf(path)};
       } else {
         auto src = ByteSource::fromFile(path);
         v = readVoxels(*src, L, progress);
@@ -556,6 +571,10 @@ std::array<double, 3> quaternionOf(const double r[9]) {
 }  // namespace
 
 std::string NiftiWriter::encode(const Volume& volume) {
+  return encodeHeader(volume) + volumeBytesLittleEndian(volume);
+}
+
+std::string NiftiWriter::encodeHeader(const Volume& volume) {
   const ImageGeometry& g = volume.geometry();
   for (int a = 0; a < 3; ++a)
     if (g.dimensions[a] < 1 || g.dimensions[a] > 32767)
@@ -609,18 +628,23 @@ std::string NiftiWriter::encode(const Volume& volume) {
   }
   std::memcpy(b.data() + 344, "n+1\0", 4);
   // Bytes 348..351: extension flag, all zero (no extensions).
-  b += volumeBytesLittleEndian(volume);
   return b;
 }
 
 void NiftiWriter::write(const Volume& volume, const std::string& path,
                         const Progress::Range& progress) const {
   progress.setMessage("Writing " + path);
-  std::string bytes = encode(volume);
-  progress.throwIfCanceled();
-  if (hasExtension(path, ".gz")) bytes = gzipCompress(bytes);
-  progress.setFraction(0.8);
-  writeFile(path, bytes);
+  const std::string head = encodeHeader(volume);
+  AtomicFile out(path);
+  if (hasExtension(path, ".gz")) {
+    GzipMemberWriter gz(out);
+    gz.write(head.data(), head.size());
+    writeVoxelsLittleEndian(volume, out, true, progress, &gz);
+  } else {
+    out.write(head);
+    writeVoxelsLittleEndian(volume, out, false, progress);
+  }
+  out.commit();
   progress.setFraction(1.0);
 }
 

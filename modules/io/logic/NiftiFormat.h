@@ -22,7 +22,8 @@ class NiftiReader : public VolumeReader {
   /// 2 when the (possibly gzipped) file holds a NIfTI-1/2 header with its magic, 1 for a
   /// .nii / .nii.gz / .hdr name, else 0.
   int canRead(const std::string& path) const override;
-  Volume read(const std::string& path, const Progress::Range& progress) const override;
+  Volume read(const std::string& path, const Progress::Range& progress,
+              const ReadOptions& options = {}) const override;
 
   /// Reads a single-file NIfTI held in memory, gzipped or not (the fuzzing entry point). For a
   /// header of a .hdr/.img pair, `pairedImagePath` names the image file; when it is empty such
@@ -43,6 +44,8 @@ class NiftiWriter : public VolumeWriter {
 
   /// The uncompressed .nii file (header, 4 empty extension bytes, voxels little-endian).
   static std::string encode(const Volume& volume);
+  /// The 352-byte header (with the 4 extension bytes) that encode() starts with.
+  static std::string encodeHeader(const Volume& volume);
 };
 
 }  // namespace viren::io

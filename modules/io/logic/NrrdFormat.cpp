@@ -7,7 +7,9 @@
 #include <memory>
 #include <optional>
 
+#include "logic/GzipStream.h"
 #include "logic/IoUtil.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 
 namespace viren::io {
@@ -277,8 +279,8 @@ std::string decodeHex(std::string_view text, std::uint64_t bytes) {
   return out;
 }
 
-Volume readNrrd(const ByteSource& src, const std::string& baseDir, bool dataFilesAllowed,
-                const Progress::Range& progress) {
+Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataFilesAllowed,
+                const ReadOptions& options, const Progress::Range& progress) {
   const auto [headerText, attachedOffset] = readHeaderText(src);
   const NrrdHeader h = parseHeader(headerText);
 
@@ -468,10 +470,10 @@ Volume readNrrd(const ByteSource& src, const std::string& baseDir, bool dataFile
     if (toLower(parts[0]) == "list" || df->find('%') != std::string::npos)
       throw IoError("NRRD header: data split over several files ('data file: " +
                     printable(*df, 60) + "') is not supported");
-    if (!dataFilesAllowed || baseDir.empty())
+    if (!dataFilesAllowed || headerPath.empty())
       throw IoError("NRRD header: detached data file '" + printable(*df, 200) +
                     "' cannot be read here (header read from memory)");
-    dataPath = resolveRelative(baseDir, *df);
+    dataPath = resolveDataFile(headerPath, *df, options);
     detached = ByteSource::fromFile(dataPath);
     data = detached.get();
     start = 0;
@@ -491,16 +493,21 @@ Volume readNrrd(const ByteSource& src, const std::string& baseDir, bool dataFile
     }
     volume = readRawVolume(*data, start, g, *stored, bigEndian, 1.0, 0.0, progress);
   } else {
-    const std::uint64_t bytes = checkDeclaredSize(dims, typeSize, -1, "NRRD header: 'sizes'");
+    checkDeclaredSize(dims, typeSize, -1, "NRRD header: 'sizes'");
     if (byteSkip == -1)
       throw IoError("NRRD header: 'byte skip: -1' is only allowed with raw encoding");
+    if (encoding == Enc::Gzip) {
+      // Streamed from the file straight into the volume; the byte skip is inflated and dropped.
+      volume = readCompressedVolume(*data, start, available, static_cast<std::uint64_t>(byteSkip),
+                                    g, *stored, bigEndian, 1.0, 0.0, progress, "NRRD gzip data");
+    }
+  }
+  if (encoding == Enc::Ascii || encoding == Enc::Hex) {
+    const std::uint64_t bytes = checkDeclaredSize(dims, typeSize, -1, "NRRD header: 'sizes'");
+    checkMemoryFor(available + bytes, "the NRRD text data");
     const std::string region = data->readString(start, static_cast<std::size_t>(available));
     std::string voxels;
-    if (encoding == Enc::Gzip) {
-      const std::uint64_t skip = static_cast<std::uint64_t>(byteSkip);
-      voxels = inflateExactly(region, skip + bytes, "NRRD gzip data", &progress);
-      voxels.erase(0, static_cast<std::size_t>(skip));
-    } else {
+    {
       if (static_cast<std::uint64_t>(byteSkip) > region.size())
         throw IoError("NRRD: 'byte skip' goes past the end of the data");
       const std::string_view text = std::string_view(region).substr(byteSkip);
@@ -524,6 +531,8 @@ Volume readNrrd(const ByteSource& src, const std::string& baseDir, bool dataFile
     warning += std::string(warning.empty() ? "" : "; ") +
                "space is not anatomical: coordinates taken as LPS";
   if (!dataPath.empty()) md.extra["data file"] = dataPath;
+  if (!headerPath.empty() && dataFilesAllowed) md.sourceFiles.push_back(headerPath);
+  if (!dataPath.empty()) md.sourceFiles.push_back(dataPath);
   for (const auto& [k, v] : h.keyValues) {
     if (toLower(k) == "modality") md.modality = v;
     md.extra[k] = v;
@@ -569,11 +578,11 @@ int NrrdReader::canRead(const std::string& path) const {
   return hasExtension(path, ".nrrd") || hasExtension(path, ".nhdr") ? 1 : 0;
 }
 
-Volume NrrdReader::read(const std::string& path, const Progress::Range& progress) const {
+Volume NrrdReader::read(const std::string& path, const Progress::Range& progress,
+                         const ReadOptions& options) const {
   return guardReader("NRRD " + path, [&] {
     auto src = ByteSource::fromFile(path);
-    Volume v =
-        readNrrd(*src, parentDirectory(std::filesystem::absolute(path).string()), true, progress);
+    Volume v = readNrrd(*src, path, true, options, progress);
     v.metadata().sourcePath = path;
     return v;
   });
@@ -586,7 +595,10 @@ Volume NrrdReader::readFromBuffer(const std::string& bytes,
     // Non-owning view: the buffer outlives the call.
     auto view = std::shared_ptr<const std::string>(&bytes, [](const std::string*) {});
     auto src = ByteSource::fromMemory(view);
-    return readNrrd(*src, baseDirForDetachedData, !baseDirForDetachedData.empty(), progress);
+    // A header read from memory stands for a file in that folder (the fuzzer's detached files).
+    const std::string header =
+        baseDirForDetachedData.empty() ? std::string() : baseDirForDetachedData + "/memory.nhdr";
+    return readNrrd(*src, header, !header.empty(), ReadOptions{}, progress);
   });
 }
 
@@ -639,22 +651,31 @@ std::string NrrdWriter::header(const Volume& volume, bool compress, const std::s
   return h;
 }
 
+std::vector<std::string> NrrdWriter::filesWritten(const std::string& path) const {
+  if (!hasExtension(path, ".nhdr")) return {path};
+  const std::filesystem::path p(path);
+  return {path, (p.parent_path() / (p.stem().string() + (compress_ ? ".raw.gz" : ".raw"))).string()};
+}
+
 void NrrdWriter::write(const Volume& volume, const std::string& path,
                        const Progress::Range& progress) const {
   if (!volume.data()) throw IoError("NRRD: cannot write an empty volume");
   progress.setMessage("Writing " + path);
-  std::string voxels = volumeBytesLittleEndian(volume);
-  progress.throwIfCanceled();
-  if (compress_) voxels = gzipCompress(voxels);
-  progress.setFraction(0.8);
-  if (hasExtension(path, ".nhdr")) {
-    std::filesystem::path p(path);
-    const std::string dataName = p.stem().string() + (compress_ ? ".raw.gz" : ".raw");
-    writeFile((p.parent_path() / dataName).string(), voxels);
-    writeFile(path, header(volume, compress_, dataName));
+  const auto files = filesWritten(path);
+  const bool detached = files.size() > 1;
+  // Data and header are each written to a temporary file and renamed only when complete; the
+  // data file goes first, so a header never names data that is not there.
+  AtomicFile data(files.back());
+  std::unique_ptr<AtomicFile> head;
+  if (detached) {
+    head = std::make_unique<AtomicFile>(path);
+    head->write(header(volume, compress_, std::filesystem::path(files[1]).filename().string()));
   } else {
-    writeFile(path, header(volume, compress_, "") + voxels);
+    data.write(header(volume, compress_, ""));
   }
+  writeVoxelsLittleEndian(volume, data, compress_, progress);
+  data.commit();
+  if (head) head->commit();
   progress.setFraction(1.0);
 }
 

@@ -22,7 +22,8 @@ class NrrdReader : public VolumeReader {
   std::vector<std::string> fileFilters() const override { return {"*.nrrd", "*.nhdr"}; }
   /// 2 when the file starts with the "NRRD000" magic, 1 for a .nrrd/.nhdr name, else 0.
   int canRead(const std::string& path) const override;
-  Volume read(const std::string& path, const Progress::Range& progress) const override;
+  Volume read(const std::string& path, const Progress::Range& progress,
+              const ReadOptions& options = {}) const override;
 
   /// Reads a NRRD held in memory (the fuzzing entry point). A detached `data file` is looked up
   /// in `baseDirForDetachedData`; when that is empty, detached headers are refused.
@@ -41,6 +42,8 @@ class NrrdWriter : public VolumeWriter {
   std::vector<std::string> extensions() const override { return {".nrrd", ".nhdr"}; }
   void write(const Volume& volume, const std::string& path,
              const Progress::Range& progress) const override;
+  /// The header and, for .nhdr, its data file <stem>.raw.gz (or <stem>.raw).
+  std::vector<std::string> filesWritten(const std::string& path) const override;
 
   /// The header text (ending with the blank line for attached data). `dataFile` is empty for
   /// attached data, else the detached data file name written into `data file:`.

@@ -1,5 +1,7 @@
 #include "logic/VtiFormat.h"
 
+#include "viren/core/AtomicFile.h"
+
 #include <vtkAlgorithm.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
@@ -90,7 +92,8 @@ int VtiReader::canRead(const std::string& path) const {
   return lowerExtension(path) == ".vti" ? 1 : 0;
 }
 
-Volume VtiReader::read(const std::string& path, const Progress::Range& progress) const {
+Volume VtiReader::read(const std::string& path, const Progress::Range& progress,
+                         const ReadOptions& /*options*/) const {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw IoError("no such file: " + path);
   progress.throwIfCanceled();
@@ -224,22 +227,21 @@ void VtiWriter::write(const Volume& volume, const std::string& path,
   writer->AddObserver(vtkCommand::ProgressEvent, observer);
   writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, observer);
   writer->SetInputData(image);
-  writer->SetFileName(path.c_str());
+  // Into memory first, then through AtomicFile: VTK's XML writers do not survive a full disk
+  // (SIGSEGV in VTK 9.1) and would leave a partial file.
+  writer->WriteToOutputStringOn();
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
   writer->SetCompressorTypeToZLib();
   progress.setMessage("Writing " + fs::path(path).filename().string());
   const int ok = writer->Write();
-  if (observer->canceled) {
-    std::error_code ec;
-    fs::remove(path, ec);
-    throw Canceled();
-  }
+  if (observer->canceled) throw Canceled();
   if (!ok || observer->errors > 0 || writer->GetErrorCode() != 0) {
     std::string why = observer->firstError.empty() ? std::string("the VTK writer failed")
                                                    : cleanVtkMessage(observer->firstError);
     throw IoError("cannot write VTK image file '" + path + "': " + why);
   }
+  writeFileAtomically(path, writer->GetOutputString());
   progress.setFraction(1.0);
 }
 

@@ -20,7 +20,8 @@ class VtiReader : public VolumeReader {
   std::vector<std::string> fileFilters() const override { return {"*.vti"}; }
   /// 2 when the file starts like `<VTKFile ... type="ImageData"`, 1 for a .vti name, else 0.
   int canRead(const std::string& path) const override;
-  Volume read(const std::string& path, const Progress::Range& progress) const override;
+  Volume read(const std::string& path, const Progress::Range& progress,
+              const ReadOptions& options = {}) const override;
 };
 
 /// Writes .vti (appended raw binary data, zlib compressed) with origin, spacing and direction.

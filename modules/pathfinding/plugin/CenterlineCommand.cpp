@@ -12,6 +12,7 @@
 
 #include "PathfindingModule.h"
 #include "logic/Centerline.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
@@ -19,6 +20,15 @@
 
 namespace viren {
 namespace {
+
+/// PATH.json and, with --skeleton, the skeleton volume's files.
+std::vector<std::string> centerlineOutputs(const CliContext& ctx, const std::string& out,
+                                           const std::string& skeletonOut) {
+  std::vector<std::string> files{out};
+  if (!skeletonOut.empty())
+    for (const auto& f : volumeOutputs(ctx, skeletonOut)) files.push_back(f);
+  return files;
+}
 
 /// Value options and flags both commands share (mask preparation, thinning, pruning).
 const char* kCommonUsage =
@@ -136,16 +146,12 @@ class CenterlineCommand : public CliCommand {
     requireFolder(out);
 
     ctx.progress.setMessage("reading " + in);
-    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15));
+    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15), centerlineOutputs(ctx, out, skeletonOut));
     ctx.progress.setMessage("computing the centerline");
     const path::CenterlineResult r =
         path::computeCenterline(mask, start, end, o, ctx.progress.range(0.15, 0.95));
 
-    {
-      std::ofstream f(out, std::ios::binary);
-      f << path::centerlineToJson(r);
-      if (!f) throw IoError("cannot write '" + out + "'");
-    }
+    writeFileAtomically(out, path::centerlineToJson(r));
     if (!skeletonOut.empty())
       writeVolume(ctx.modules.writers, skeletonVolume(r.skeleton, mask, in), skeletonOut,
                   ctx.progress.range(0.95, 1));
@@ -204,7 +210,7 @@ class SkeletonCommand : public CliCommand {
     requireFolder(out);
 
     ctx.progress.setMessage("reading " + in);
-    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15));
+    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15), volumeOutputs(ctx, out));
     ctx.progress.setMessage("thinning");
     const auto t0 = std::chrono::steady_clock::now();
     path::ParallelThinningStats stats;

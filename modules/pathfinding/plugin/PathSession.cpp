@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "PathView3D.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
@@ -274,9 +275,7 @@ void PathSession::updateOverlays() {
 
 void PathSession::savePath(const std::string& file) const {
   if (!result_) throw Error("There is no centerline to save yet.");
-  std::ofstream f(file, std::ios::binary);
-  f << path::centerlineToJson(result_->result);
-  if (!f) throw IoError("cannot write '" + file + "'");
+  writeFileAtomically(file, path::centerlineToJson(result_->result));
 }
 
 void PathSession::saveSkeleton(const std::string& file) const {

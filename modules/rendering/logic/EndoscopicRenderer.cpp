@@ -22,6 +22,8 @@
 #include <vtkVolumeProperty.h>
 #include <vtkWindowToImageFilter.h>
 
+#include "viren/core/AtomicFile.h"
+#include <vtkUnsignedCharArray.h>
 #include "viren/core/Error.h"
 
 namespace viren::render {
@@ -238,11 +240,17 @@ void writePng(const Frame& frame, const std::string& path) {
     std::memcpy(dst + static_cast<std::size_t>(frame.height - 1 - y) * frame.width * 3,
                 frame.rgb.data() + static_cast<std::size_t>(y) * frame.width * 3,
                 static_cast<std::size_t>(frame.width) * 3);
+  // Encoded in memory, then written through AtomicFile (vtkPNGWriter does not report a full
+  // disk).
   auto w = vtkSmartPointer<vtkPNGWriter>::New();
-  w->SetFileName(path.c_str());
+  w->WriteToMemoryOn();
   w->SetInputData(img);
   w->Write();
-  if (w->GetErrorCode() != 0) throw Error("cannot write " + path);
+  vtkUnsignedCharArray* png = w->GetResult();
+  if (w->GetErrorCode() != 0 || !png || png->GetNumberOfValues() == 0)
+    throw Error("cannot encode the frame for " + path);
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png->GetPointer(0)),
+                                             static_cast<std::size_t>(png->GetNumberOfValues())));
 }
 
 }  // namespace viren::render

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 
 namespace viren::render {
@@ -30,6 +31,12 @@ int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o) {
   return static_cast<int>(frames);
 }
 
+int videoFrameCount(const std::string& path) {
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  if (!cap.isOpened()) return -1;
+  return static_cast<int>(std::lround(cap.get(cv::CAP_PROP_FRAME_COUNT)));
+}
+
 int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
                     const FlyThroughOptions& o, const std::string& outPath,
                     const Progress::Range& progress) {
@@ -43,20 +50,32 @@ int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
   else if (ext == "avi") fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
   else throw Error("fly-through: write .mp4 or .avi, not '" + outPath + "'");
   const int frames = flyThroughFrameCount(path.length(), o);
-  cv::VideoWriter writer(outPath, fourcc, o.fps, cv::Size(o.frame.width, o.frame.height), true);
-  if (!writer.isOpened()) throw Error("fly-through: cannot open " + outPath + " for writing");
-  const double step = o.speedMmPerS / o.fps;
-  cv::Mat bgr;
-  for (int i = 0; i < frames; ++i) {
-    progress.throwIfCanceled();
-    const double s = o.direction >= 0 ? i * step : path.length() - i * step;
-    const Frame f = renderer.render(path.cameraAt(s, o.direction >= 0 ? 1 : -1), o.frame);
-    const cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data()));
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    writer.write(bgr);
-    progress.setFraction(static_cast<double>(i + 1) / frames);
-  }
-  writer.release();
+  // OpenCV's writer reports no write errors (a full disk gave "364 frames" in 64 KB): the video
+  // goes to a temporary file, is opened again and must hold every frame, and only then is
+  // renamed over the target.
+  writeThroughTemporary(outPath, "video", [&](const std::string& temp) {
+    cv::VideoWriter writer(temp, cv::CAP_FFMPEG, fourcc, o.fps,
+                           cv::Size(o.frame.width, o.frame.height), true);
+    if (!writer.isOpened()) throw Error("the video encoder cannot open the file");
+    const double step = o.speedMmPerS / o.fps;
+    cv::Mat bgr;
+    for (int i = 0; i < frames; ++i) {
+      progress.throwIfCanceled();
+      const double s = o.direction >= 0 ? i * step : path.length() - i * step;
+      const Frame f = renderer.render(path.cameraAt(s, o.direction >= 0 ? 1 : -1), o.frame);
+      const cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data()));
+      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+      writer.write(bgr);
+      progress.setFraction(0.98 * static_cast<double>(i + 1) / frames);
+    }
+    writer.release();
+    const int written = videoFrameCount(temp);
+    if (written != frames)
+      throw Error("the video holds " + std::to_string(std::max(written, 0)) + " of " +
+                  std::to_string(frames) + " frames (disk full?)");
+    return true;
+  });
+  progress.setFraction(1.0);
   return frames;
 }
 

@@ -27,8 +27,14 @@ constexpr int kMaxFlyThroughFrames = 100000;
 /// speed), and for a speed or frame rate that is not a positive finite number.
 int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o);
 
+/// Frames in a video file as its container reports them (-1 when it cannot be opened).
+int videoFrameCount(const std::string& path);
+
 /// Renders and writes the video; returns the frames written. Throws viren::Error for bad options,
-/// an unknown extension or a writer that cannot open the file; viren::Canceled on cancel.
+/// an unknown extension or a writer that cannot open the file; viren::Canceled on cancel. The
+/// video is written to a temporary file, re-opened and checked to hold every frame, then renamed
+/// over `outPath` (AtomicFile's writeThroughTemporary): a full disk is an IoError, never a
+/// short video with success.
 int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
                     const FlyThroughOptions& options, const std::string& outPath,
                     const Progress::Range& progress = nullProgress().range());

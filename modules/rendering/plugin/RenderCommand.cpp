@@ -49,7 +49,7 @@ class RenderCommand : public CliCommand {
       throw Error("--at " + std::to_string(at) + " mm is outside the path (0 to " +
                   std::to_string(frames.length()) + " mm)");
     ctx.progress.setMessage("reading " + a.positional()[0]);
-    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.5));
+    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.5), {out}, {a.required("path")});
     render::EndoscopicRenderer renderer(in);
     const render::Frame f = renderer.render(frames.cameraAt(at, a.flag("backward") ? -1 : 1), o);
     render::writePng(f, out);
@@ -109,7 +109,7 @@ class FlyThroughCommand : public CliCommand {
     // The frame count before anything is read or written: a tiny --speed asks for billions.
     const int count = render::flyThroughFrameCount(frames.length(), o);
     ctx.progress.setMessage("reading " + a.positional()[0]);
-    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.1));
+    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.1), {out}, {a.required("path")});
     render::EndoscopicRenderer renderer(in);
     ctx.progress.setMessage("rendering " + std::to_string(count) + " frames");
     const int n = render::writeFlyThrough(renderer, frames, o, out, ctx.progress.range(0.1, 1.0));

@@ -1,5 +1,9 @@
 #include "logic/LabelMapIO.h"
 
+#include <cstring>
+
+#include "viren/core/ByteScan.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -43,7 +47,20 @@ std::array<bool, 256> presentValues(const Volume& labels) {
   std::array<std::int64_t, 256> hist{};
   const std::uint8_t* m = labels.dataAs<std::uint8_t>();
   const std::int64_t n = labels.geometry().voxelCount();
-  for (std::int64_t i = 0; i < n; ++i) ++hist[m[i]];
+  for (std::int64_t i = 0; i < n;) {
+    // Skip the background eight bytes at a time (masks are mostly zero).
+    if (i + 8 <= n) {
+      std::uint64_t w;
+      std::memcpy(&w, m + i, 8);
+      if (!w) {
+        hist[0] += 8;
+        i += 8;
+        continue;
+      }
+    }
+    ++hist[m[i]];
+    ++i;
+  }
   std::array<bool, 256> present{};
   for (int v = 0; v < 256; ++v) present[v] = hist[v] > 0;
   return present;
@@ -75,13 +92,9 @@ std::string extentString(const Volume& labels) {
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j) {
       const std::uint8_t* row = m + d[0] * (j + d[1] * k);
-      std::int64_t first = -1, last = -1;
-      for (std::int64_t i = 0; i < d[0]; ++i)
-        if (row[i]) {
-          if (first < 0) first = i;
-          last = i;
-        }
+      const std::int64_t first = firstNonZeroByte(row, d[0]);
       if (first < 0) continue;
+      const std::int64_t last = lastNonZeroByte(row, d[0]);
       lo[0] = std::min(lo[0], first);
       hi[0] = std::max(hi[0], last);
       lo[1] = std::min(lo[1], j);

@@ -426,9 +426,7 @@ std::int64_t countVoxels(const Volume& mask) {
   requireMask(mask);
   const std::uint8_t* m = mask.dataAs<std::uint8_t>();
   const std::int64_t n = mask.geometry().voxelCount();
-  std::int64_t c = 0;
-  for (std::int64_t i = 0; i < n; ++i) c += m[i] != 0;
-  return c;
+  return countNonZeroBytes(m, n);
 }
 
 std::int64_t countVoxels(const Volume& mask, std::uint8_t label) {

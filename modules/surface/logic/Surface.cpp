@@ -3,21 +3,22 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 
 #include <vtkFlyingEdges3D.h>
+#include <vtkCellArray.h>
 #include <vtkImageData.h>
 #include <vtkImageShrink3D.h>
 #include <vtkMassProperties.h>
 #include <vtkMatrix4x4.h>
 #include <vtkOBJReader.h>
-#include <vtkOBJWriter.h>
 #include <vtkPLYReader.h>
-#include <vtkPLYWriter.h>
 #include <vtkPointData.h>
 #include <vtkPolyDataNormals.h>
 #include <vtkQuadricDecimation.h>
 #include <vtkSTLReader.h>
-#include <vtkSTLWriter.h>
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
 #include <vtkTriangleFilter.h>
@@ -26,6 +27,7 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 
 namespace viren::surface {
@@ -163,36 +165,145 @@ SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
   return r;
 }
 
+namespace {
+
+/// The mesh as triangles (flying edges and decimation give triangles; strips or quads of other
+/// sources are split).
+vtkSmartPointer<vtkPolyData> triangles(vtkPolyData* mesh) {
+  auto tri = vtkSmartPointer<vtkTriangleFilter>::New();
+  tri->SetInputData(mesh);
+  tri->PassVertsOff();
+  tri->PassLinesOff();
+  tri->Update();
+  return tri->GetOutput();
+}
+
+template <typename T>
+void append(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+/// Binary STL (little-endian: this code runs on little-endian hosts only, as VTK's does).
+std::string encodeStl(vtkPolyData* mesh) {
+  vtkSmartPointer<vtkPolyData> t = triangles(mesh);
+  const vtkIdType n = t->GetNumberOfPolys();
+  std::string out(80, '\0');
+  const char title[] = "VirEn Workstation surface (world LPS mm)";
+  std::memcpy(out.data(), title, sizeof title - 1);
+  out.reserve(84 + 50 * static_cast<std::size_t>(n));
+  append<std::uint32_t>(out, static_cast<std::uint32_t>(n));
+  vtkCellArray* polys = t->GetPolys();
+  vtkIdType npts = 0;
+  const vtkIdType* ids = nullptr;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, ids);) {
+    double p[3][3];
+    for (int k = 0; k < 3; ++k) t->GetPoint(ids[k], p[k]);
+    const double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const double w[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    double nrm[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                     u[0] * w[1] - u[1] * w[0]};
+    const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    for (double& c : nrm) c = len > 0 ? c / len : 0;
+    for (double c : nrm) append<float>(out, static_cast<float>(c));
+    for (auto& q : p)
+      for (double c : q) append<float>(out, static_cast<float>(c));
+    append<std::uint16_t>(out, 0);
+  }
+  return out;
+}
+
+/// Wavefront OBJ: vertices, normals when the mesh has them, triangles (1-based indices).
+std::string encodeObj(vtkPolyData* mesh) {
+  vtkSmartPointer<vtkPolyData> t = triangles(mesh);
+  std::string out = "# VirEn Workstation surface (world LPS mm)\n";
+  char line[160];
+  for (vtkIdType i = 0; i < t->GetNumberOfPoints(); ++i) {
+    double p[3];
+    t->GetPoint(i, p);
+    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", p[0], p[1], p[2]);
+    out += line;
+  }
+  vtkDataArray* normals = t->GetPointData()->GetNormals();
+  if (normals)
+    for (vtkIdType i = 0; i < normals->GetNumberOfTuples(); ++i) {
+      double n[3];
+      normals->GetTuple(i, n);
+      std::snprintf(line, sizeof line, "vn %.6g %.6g %.6g\n", n[0], n[1], n[2]);
+      out += line;
+    }
+  vtkCellArray* polys = t->GetPolys();
+  vtkIdType npts = 0;
+  const vtkIdType* ids = nullptr;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, ids);) {
+    const long long a = ids[0] + 1, b = ids[1] + 1, c = ids[2] + 1;
+    if (normals)
+      std::snprintf(line, sizeof line, "f %lld//%lld %lld//%lld %lld//%lld\n", a, a, b, b, c, c);
+    else
+      std::snprintf(line, sizeof line, "f %lld %lld %lld\n", a, b, c);
+    out += line;
+  }
+  return out;
+}
+
+/// Binary little-endian PLY: float vertices (and normals when present), uchar/int triangles.
+std::string encodePly(vtkPolyData* mesh) {
+  vtkSmartPointer<vtkPolyData> t = triangles(mesh);
+  vtkDataArray* normals = t->GetPointData()->GetNormals();
+  const vtkIdType np = t->GetNumberOfPoints(), nf = t->GetNumberOfPolys();
+  std::string out = "ply\nformat binary_little_endian 1.0\ncomment VirEn Workstation surface "
+                    "(world LPS mm)\nelement vertex " +
+                    std::to_string(np) + "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
+  out += "element face " + std::to_string(nf) +
+         "\nproperty list uchar int vertex_indices\nend_header\n";
+  out.reserve(out.size() + static_cast<std::size_t>(np) * (normals ? 24 : 12) +
+              static_cast<std::size_t>(nf) * 13);
+  for (vtkIdType i = 0; i < np; ++i) {
+    double p[3];
+    t->GetPoint(i, p);
+    for (double c : p) append<float>(out, static_cast<float>(c));
+    if (normals) {
+      double n[3];
+      normals->GetTuple(i, n);
+      for (double c : n) append<float>(out, static_cast<float>(c));
+    }
+  }
+  vtkCellArray* polys = t->GetPolys();
+  vtkIdType npts = 0;
+  const vtkIdType* ids = nullptr;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, ids);) {
+    append<std::uint8_t>(out, 3);
+    for (int k = 0; k < 3; ++k) append<std::int32_t>(out, static_cast<std::int32_t>(ids[k]));
+  }
+  return out;
+}
+
+}  // namespace
+
 void writeSurface(vtkPolyData* mesh, const std::string& path) {
+  // Every format is encoded in memory and written through AtomicFile: VTK's file writers do
+  // not check their writes (a full disk gave a short .obj and .ply with success) and its XML
+  // writer crashes when the disk fills.
   const std::string e = extensionOf(path);
-  int ok = 0;
+  std::string bytes;
   if (e == "stl") {
-    auto w = vtkSmartPointer<vtkSTLWriter>::New();
-    w->SetFileName(path.c_str());
-    w->SetInputData(mesh);
-    w->SetFileTypeToBinary();
-    ok = w->Write();
+    bytes = encodeStl(mesh);
   } else if (e == "obj") {
-    auto w = vtkSmartPointer<vtkOBJWriter>::New();
-    w->SetFileName(path.c_str());
-    w->SetInputData(mesh);
-    ok = w->Write();
+    bytes = encodeObj(mesh);
   } else if (e == "ply") {
-    auto w = vtkSmartPointer<vtkPLYWriter>::New();
-    w->SetFileName(path.c_str());
-    w->SetInputData(mesh);
-    w->SetFileTypeToBinary();
-    ok = w->Write();
+    bytes = encodePly(mesh);
   } else if (e == "vtp") {
     auto w = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
-    w->SetFileName(path.c_str());
+    w->WriteToOutputStringOn();
     w->SetInputData(mesh);
     w->SetDataModeToBinary();
-    ok = w->Write();
+    if (!w->Write()) throw Error("surface: encoding '" + path + "' failed");
+    bytes = w->GetOutputString();
   } else {
     throw Error("surface: cannot write '" + path + "': use .stl, .obj, .ply or .vtp");
   }
-  if (!ok) throw Error("surface: writing '" + path + "' failed");
+  if (bytes.empty()) throw Error("surface: encoding '" + path + "' gave no data");
+  writeFileAtomically(path, bytes);
 }
 
 vtkSmartPointer<vtkPolyData> readSurface(const std::string& path) {

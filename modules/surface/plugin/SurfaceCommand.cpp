@@ -88,7 +88,7 @@ class SurfaceCommand : public CliCommand {
     requireMeshOutput(out);
 
     ctx.progress.setMessage("reading " + in);
-    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.2));
+    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.2), {out});
     ctx.progress.setMessage("extracting the surface");
     const surface::SurfaceResult r = surface::extractSurface(mask, o, ctx.progress.range(0.2, 0.9));
     ctx.progress.setMessage("writing " + out);

@@ -20,6 +20,9 @@ struct CliContext {
   ModuleContext& modules;
   Progress& progress;  ///< commands report here; viren-cli prints it on stderr
   std::string command = {};  ///< the command's name, for messages ("viren-cli info: ...")
+  /// `viren-cli --allow-external-data`: detached data files outside the header's folder may be
+  /// read (ReadOptions::allowExternalData).
+  bool allowExternalData = false;
 };
 
 class CliCommand {
@@ -42,8 +45,18 @@ class Volume;
 /// warning the reader recorded (metadata().extra["warning"], e.g. a NaN spacing taken as 1 mm,
 /// non-perpendicular axes, a missing Pixel Spacing) on ctx.err as one line
 /// "viren-cli COMMAND: warning: ...". Every command that reads a volume goes through it.
+///
+/// `outputs` are every file the command will write (volumeOutputs() expands a volume output
+/// into its header and data file): an output that is the input, or a file the input was read
+/// from (a .nhdr's data file, a slice of a DICOM series), or one of `otherInputs` (a PATH.json
+/// read too), is refused with IoError (exit 2) - checked on the names before reading and on
+/// the files actually read after.
 Volume readInputVolume(CliContext& ctx, const std::string& path,
-                       const Progress::Range& progress);
+                       const Progress::Range& progress,
+                       const std::vector<std::string>& outputs = {},
+                       const std::vector<std::string>& otherInputs = {});
+/// Every file writing the volume `path` creates or replaces (for readInputVolume's outputs).
+std::vector<std::string> volumeOutputs(const CliContext& ctx, const std::string& path);
 /// The printing half of readInputVolume (for a volume read some other way).
 void printReadWarnings(CliContext& ctx, const Volume& volume);
 

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <vtkImageData.h>
 #include <vtkSmartPointer.h>
@@ -34,6 +35,7 @@ struct VolumeMetadata {
   std::string patientName;
   std::string studyDate;
   std::string sourcePath;          ///< file or folder it was read from
+  std::vector<std::string> sourceFiles;  ///< every file read (header, data file, slices)
   std::string sourceFormat;        ///< "DICOM", "NIfTI", "NRRD", "MetaImage", "VTI"
   std::map<std::string, std::string> extra;  ///< other key/value pairs worth showing
 };

@@ -1,0 +1,529 @@
+#include "logic/GzipStream.h"
+
+#include <libdeflate.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <thread>
+
+#include "viren/core/Error.h"
+
+namespace viren::io {
+
+namespace {
+
+constexpr std::size_t kInputBuffer = 4u << 20;       // compressed bytes held at once
+constexpr std::size_t kMaxFastMember = 16u << 20;    // larger 'VZ' members go through zlib
+constexpr std::size_t kMemberHeader = 20;            // gzip header with our extra field
+constexpr std::size_t kMaxBatch = 16;                // members decoded per batch
+
+std::uint32_t le32(const unsigned char* p) {
+  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
+}
+
+void putLe32(unsigned char* p, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<unsigned char>(v >> (8 * i));
+}
+
+/// Size of a VirEn member starting at `p` ('VZ' extra subfield), or 0 when it is another kind
+/// of gzip member (or not enough bytes are there to tell).
+std::size_t virenMemberSize(const unsigned char* p, std::size_t avail) {
+  if (avail < 12 || p[0] != 0x1f || p[1] != 0x8b || p[2] != 8 || !(p[3] & 4)) return 0;
+  const std::size_t xlen = p[10] | static_cast<std::size_t>(p[11]) << 8;
+  if (avail < 12 + xlen) return 0;
+  for (std::size_t i = 12; i + 4 <= 12 + xlen;) {
+    const std::size_t len = p[i + 2] | static_cast<std::size_t>(p[i + 3]) << 8;
+    if (i + 4 + len > 12 + xlen) return 0;
+    if (p[i] == 'V' && p[i + 1] == 'Z' && len == 4) return le32(p + i + 4);
+    i += 4 + len;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void checkCompressedSize(std::uint64_t compressedBytes, std::uint64_t declaredBytes,
+                         const std::string& what) {
+  if (declaredBytes / kMaxDeflateRatio > compressedBytes + 64)
+    throw IoError(what + ": the header declares " + humanBytes(static_cast<double>(declaredBytes)) +
+                  " of data, but " + humanBytes(static_cast<double>(compressedBytes)) +
+                  " of compressed data cannot hold that much (file truncated or crafted)");
+}
+
+void checkMemoryFor(std::uint64_t bytes, const std::string& what) {
+  std::ifstream mi("/proc/meminfo");
+  std::string key;
+  std::uint64_t value = 0, avail = 0, swap = 0;
+  bool known = false;
+  std::string unit;
+  while (mi >> key >> value >> unit) {
+    if (key == "MemAvailable:") {
+      avail = value * 1024;
+      known = true;
+    } else if (key == "SwapFree:") {
+      swap = value * 1024;
+    }
+  }
+  if (known && bytes > avail + swap)
+    throw IoError(what + " needs " + humanBytes(static_cast<double>(bytes)) +
+                  " of memory; this computer has " +
+                  humanBytes(static_cast<double>(avail + swap)) + " available");
+}
+
+// ---------------------------------------------------------------------------------------------
+// InflateStream
+// ---------------------------------------------------------------------------------------------
+
+struct InflateStream::State {
+  const ByteSource& src;
+  std::uint64_t begin, end, pos;
+  std::string what;
+  std::vector<unsigned char> in;
+  std::size_t inStart = 0, inEnd = 0;
+  enum class Mode { Boundary, Zlib, Ended } mode = Mode::Boundary;
+  bool first = true;
+  z_stream zs{};
+  bool zInit = false;
+  libdeflate_decompressor* ld[2] = {nullptr, nullptr};
+  std::vector<unsigned char> pending;  // decoded bytes of a member not yet handed out
+  std::size_t pendingPos = 0;
+  std::uint64_t fast = 0;
+  std::size_t peak = 0;
+
+  State(const ByteSource& s, std::uint64_t off, std::uint64_t len, std::string w)
+      : src(s), begin(off), end(off + len), pos(off), what(std::move(w)) {}
+  ~State() {
+    if (zInit) inflateEnd(&zs);
+    for (auto* d : ld)
+      if (d) libdeflate_free_decompressor(d);
+  }
+
+  std::size_t avail() const { return inEnd - inStart; }
+
+  /// Makes at least `want` bytes available when the source has them; returns avail().
+  std::size_t refill(std::size_t want) {
+    if (avail() >= want || pos >= end) return avail();
+    if (inStart > 0) {
+      std::memmove(in.data(), in.data() + inStart, avail());
+      inEnd -= inStart;
+      inStart = 0;
+    }
+    if (in.size() < std::max(want, kInputBuffer)) in.resize(std::max(want, kInputBuffer));
+    peak = std::max(peak, in.size());
+    const std::size_t room = in.size() - inEnd;
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(room, end - pos));
+    src.read(pos, in.data() + inEnd, n);
+    pos += n;
+    inEnd += n;
+    return avail();
+  }
+
+  libdeflate_decompressor* decompressor(int i) {
+    if (!ld[i]) ld[i] = libdeflate_alloc_decompressor();
+    if (!ld[i]) throw IoError(what + ": not enough memory to decompress");
+    return ld[i];
+  }
+
+  void startZlib() {
+    const int rc = zInit ? inflateReset2(&zs, 15 + 32) : inflateInit2(&zs, 15 + 32);
+    if (rc != Z_OK) throw IoError(what + ": cannot initialise decompression");
+    zInit = true;
+    mode = Mode::Zlib;
+  }
+
+  [[noreturn]] void corrupt(const std::string& why) {
+    throw IoError(what + ": compressed data is corrupt (" + why + ")");
+  }
+
+  void progressAt(const Progress::Range* progress) const {
+    if (!progress) return;
+    progress->throwIfCanceled();
+    const std::uint64_t done = pos - begin - avail();
+    if (end > begin)
+      progress->setFraction(static_cast<double>(done) / static_cast<double>(end - begin));
+  }
+
+  /// Decodes VirEn members that lie wholly in the buffer and in `dst` (two threads). Returns
+  /// the bytes produced; 0 when the next member is not one of ours or does not fit.
+  std::uint64_t fastBatch(unsigned char* dst, std::uint64_t room) {
+    struct Job {
+      std::size_t inOff, size, outOff, isize;
+      libdeflate_result rc = LIBDEFLATE_SUCCESS;
+      std::size_t actual = 0;
+    };
+    std::vector<Job> jobs;
+    std::size_t off = inStart;
+    std::uint64_t out = 0;
+    while (jobs.size() < kMaxBatch) {
+      const std::size_t s = virenMemberSize(in.data() + off, inEnd - off);
+      if (s < kMemberHeader + 8 || s > kMaxFastMember || s > inEnd - off) break;
+      const std::size_t isize = le32(in.data() + off + s - 4);
+      if (isize > room - out || isize > kMaxFastMember) break;
+      jobs.push_back({off, s, static_cast<std::size_t>(out), isize});
+      off += s;
+      out += isize;
+    }
+    if (jobs.empty()) return 0;
+    auto run = [&](int t) {
+      libdeflate_decompressor* d = ld[t];
+      for (std::size_t i = static_cast<std::size_t>(t); i < jobs.size(); i += 2) {
+        Job& j = jobs[i];
+        std::size_t actualIn = 0;
+        j.rc = libdeflate_gzip_decompress_ex(d, in.data() + j.inOff, j.size, dst + j.outOff,
+                                             j.isize, &actualIn, &j.actual);
+        if (j.rc == LIBDEFLATE_SUCCESS && actualIn != j.size) j.rc = LIBDEFLATE_BAD_DATA;
+      }
+    };
+    decompressor(0);
+    if (jobs.size() > 1) {
+      decompressor(1);
+      std::thread second(run, 1);
+      run(0);
+      second.join();
+    } else {
+      run(0);
+    }
+    for (const Job& j : jobs)
+      if (j.rc != LIBDEFLATE_SUCCESS || j.actual != j.isize)
+        corrupt(j.rc == LIBDEFLATE_SUCCESS ? "member size mismatch" : "bad deflate member");
+    inStart = off;
+    fast += jobs.size();
+    first = false;
+    return out;
+  }
+
+  /// Decodes one VirEn member that does not fit in the caller's room into `pending`.
+  bool fastIntoPending() {
+    const std::size_t s = virenMemberSize(in.data() + inStart, avail());
+    if (s < kMemberHeader + 8 || s > kMaxFastMember || s > avail()) return false;
+    const std::size_t isize = le32(in.data() + inStart + s - 4);
+    if (isize > kMaxFastMember) return false;
+    pending.resize(isize);
+    pendingPos = 0;
+    std::size_t actualIn = 0, actualOut = 0;
+    const auto rc = libdeflate_gzip_decompress_ex(decompressor(0), in.data() + inStart, s,
+                                                  pending.data(), isize, &actualIn, &actualOut);
+    if (rc != LIBDEFLATE_SUCCESS || actualIn != s || actualOut != isize)
+      corrupt("bad deflate member");
+    inStart += s;
+    ++fast;
+    first = false;
+    return true;
+  }
+};
+
+InflateStream::InflateStream(const ByteSource& src, std::uint64_t offset, std::uint64_t length,
+                             std::string what)
+    : s_(std::make_unique<State>(src, offset, std::min(length, src.size() - std::min(offset, src.size())),
+                                 std::move(what))) {}
+
+InflateStream::~InflateStream() = default;
+
+std::uint64_t InflateStream::fastMembers() const { return s_->fast; }
+std::size_t InflateStream::peakBufferBytes() const { return s_->peak; }
+
+std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress::Range* progress) {
+  State& s = *s_;
+  auto* dst = static_cast<unsigned char*>(dstVoid);
+  std::uint64_t produced = 0;
+  while (produced < n) {
+    if (s.pendingPos < s.pending.size()) {
+      const std::size_t k = static_cast<std::size_t>(
+          std::min<std::uint64_t>(n - produced, s.pending.size() - s.pendingPos));
+      std::memcpy(dst + produced, s.pending.data() + s.pendingPos, k);
+      s.pendingPos += k;
+      produced += k;
+      if (s.pendingPos == s.pending.size()) {
+        s.pending.clear();
+        s.pending.shrink_to_fit();
+        s.pendingPos = 0;
+      }
+      continue;
+    }
+    s.progressAt(progress);
+    if (s.mode == State::Mode::Ended) break;
+    if (s.mode == State::Mode::Boundary) {
+      s.refill(kInputBuffer);
+      if (s.avail() == 0) {
+        s.mode = State::Mode::Ended;
+        break;
+      }
+      const unsigned char* p = s.in.data() + s.inStart;
+      const bool gzipMagic = s.avail() >= 2 && p[0] == 0x1f && p[1] == 0x8b;
+      if (!gzipMagic && !s.first) {  // anything after the last member ends the data
+        s.mode = State::Mode::Ended;
+        break;
+      }
+      if (gzipMagic) {
+        const std::size_t member = virenMemberSize(p, s.avail());
+        if (member > s.avail() && member <= kMaxFastMember) s.refill(member);
+        if (const std::uint64_t got = s.fastBatch(dst + produced, n - produced)) {
+          produced += got;
+          continue;
+        }
+        if (s.fastIntoPending()) continue;
+      }
+      s.startZlib();
+    }
+    // zlib streaming straight into the caller's memory
+    if (s.avail() == 0 && s.refill(kInputBuffer) == 0) break;  // data ends inside a stream
+    s.zs.next_in = s.in.data() + s.inStart;
+    s.zs.avail_in = static_cast<uInt>(s.avail());
+    const std::size_t room =
+        static_cast<std::size_t>(std::min<std::uint64_t>(n - produced, 1u << 30));
+    s.zs.next_out = dst + produced;
+    s.zs.avail_out = static_cast<uInt>(room);
+    const int rc = inflate(&s.zs, Z_NO_FLUSH);
+    s.inStart += s.avail() - s.zs.avail_in;
+    produced += room - s.zs.avail_out;
+    if (rc == Z_STREAM_END) {
+      s.mode = State::Mode::Boundary;
+      s.first = false;
+    } else if (rc == Z_MEM_ERROR) {
+      throw IoError(s.what + ": not enough memory to decompress");
+    } else if (rc != Z_OK && rc != Z_BUF_ERROR) {
+      s.corrupt(s.zs.msg ? s.zs.msg : "error " + std::to_string(rc));
+    }
+  }
+  s.progressAt(progress);
+  return produced;
+}
+
+std::uint64_t InflateStream::skip(std::uint64_t n, const Progress::Range* progress) {
+  std::vector<unsigned char> scratch(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1u << 20)));
+  std::uint64_t done = 0;
+  while (done < n) {
+    const std::uint64_t k = read(scratch.data(), std::min<std::uint64_t>(n - done, scratch.size()),
+                                 progress);
+    if (k == 0) break;
+    done += k;
+  }
+  return done;
+}
+
+void InflateStream::readExactly(void* dst, std::uint64_t n, const Progress::Range* progress) {
+  const std::uint64_t got = read(dst, n, progress);
+  if (got < n)
+    throw IoError(s_->what + ": compressed data ends after " + std::to_string(got) + " of " +
+                  std::to_string(n) + " bytes the header declares (file truncated or corrupt)");
+}
+
+void InflateStream::checkTrailer() {
+  State& s = *s_;
+  if (s.mode != State::Mode::Zlib) return;  // libdeflate members were checked whole
+  // zlib checks a member's CRC (or a zlib stream's Adler-32) only when it reads the trailer:
+  // feed it what follows the last byte asked for.
+  unsigned char scratch[64];
+  for (int guard = 0; guard < 1000; ++guard) {
+    if (s.avail() == 0 && s.refill(kInputBuffer) == 0) return;  // truncated trailer: data was all there
+    s.zs.next_in = s.in.data() + s.inStart;
+    s.zs.avail_in = static_cast<uInt>(s.avail());
+    s.zs.next_out = scratch;
+    s.zs.avail_out = sizeof scratch;
+    const int rc = inflate(&s.zs, Z_NO_FLUSH);
+    s.inStart += s.avail() - s.zs.avail_in;
+    if (rc == Z_STREAM_END) {
+      s.mode = State::Mode::Boundary;
+      return;
+    }
+    if (rc == Z_DATA_ERROR) s.corrupt(s.zs.msg ? s.zs.msg : "check value mismatch");
+    if (rc != Z_OK || s.zs.avail_out == 0) return;  // more data than declared: not our concern
+  }
+}
+
+Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::uint64_t length,
+                            std::uint64_t skip, const ImageGeometry& g, StoredType stored,
+                            bool bigEndian, double slope, double intercept,
+                            const Progress::Range& progress, const std::string& what) {
+  const std::uint64_t total =
+      static_cast<std::uint64_t>(g.voxelCount()) * static_cast<std::uint64_t>(storedTypeSize(stored));
+  const std::uint64_t avail = offset < src.size() ? std::min(length, src.size() - offset) : 0;
+  if (skip <= kMaxCompressedSkipBytes) checkCompressedSize(avail, skip + total, what);
+  InflateStream z(src, offset, avail, what);
+  return readCompressedVolume(z, skip, g, stored, bigEndian, slope, intercept, progress, what);
+}
+
+Volume readCompressedVolume(InflateStream& z, std::uint64_t skip, const ImageGeometry& g,
+                            StoredType stored, bool bigEndian, double slope, double intercept,
+                            const Progress::Range& progress, const std::string& what) {
+  const std::uint64_t n = static_cast<std::uint64_t>(g.voxelCount());
+  const std::uint64_t total = n * static_cast<std::uint64_t>(storedTypeSize(stored));
+  if (skip > kMaxCompressedSkipBytes)
+    throw IoError(what + ": the header asks to skip " + humanBytes(static_cast<double>(skip)) +
+                  " of decompressed data before the voxels (at most " +
+                  humanBytes(static_cast<double>(kMaxCompressedSkipBytes)) +
+                  " is accepted: crafted or corrupt header)");
+  if (skip > 0 && z.skip(skip, nullptr) < skip)
+    throw IoError(what + ": compressed data ends before the " + std::to_string(skip) +
+                  " bytes the header says to skip (file truncated or corrupt)");
+  const bool identity = !(std::isfinite(slope) && slope != 0) || (slope == 1 && intercept == 0);
+  const auto same = toScalarIfExact(stored);
+  if (identity && same) {
+    checkMemoryFor(total, what);
+    Volume v(g, *same);
+    if (v.byteSize() != total)
+      throw IoError("not enough memory for a volume of " + humanBytes(static_cast<double>(total)));
+    z.readExactly(v.data(), total, &progress);
+    z.checkTrailer();
+    if (bigEndian == hostIsLittleEndian()) swapBytes(v.data(), n, storedTypeSize(stored));
+    v.invalidateRange();
+    return v;
+  }
+  checkMemoryFor(total, what);
+  std::string bytes(static_cast<std::size_t>(total), '\0');
+  z.readExactly(bytes.data(), total, &progress);
+  z.checkTrailer();
+  return makeVolume(g, stored, bigEndian, bytes, slope, intercept);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Compression
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+struct Compressor {
+  libdeflate_compressor* c = nullptr;
+  explicit Compressor(int level) : c(libdeflate_alloc_compressor(level)) {
+    if (!c) throw IoError("cannot initialise compression (level " + std::to_string(level) + ")");
+  }
+  ~Compressor() { libdeflate_free_compressor(c); }
+};
+
+/// One gzip member holding `data`, with its total size in the 'VZ' extra subfield.
+std::string compressMember(libdeflate_compressor* c, std::string_view data) {
+  const std::size_t bound = libdeflate_deflate_compress_bound(c, data.size());
+  std::string out(kMemberHeader + bound + 8, '\0');
+  auto* p = reinterpret_cast<unsigned char*>(out.data());
+  const unsigned char head[16] = {0x1f, 0x8b, 8, 4, 0, 0, 0, 0, 0, 3, 8, 0, 'V', 'Z', 4, 0};
+  std::memcpy(p, head, sizeof head);
+  const std::size_t deflated =
+      libdeflate_deflate_compress(c, data.data(), data.size(), p + kMemberHeader, bound);
+  if (deflated == 0) throw IoError("compression failed");
+  const std::size_t total = kMemberHeader + deflated + 8;
+  putLe32(p + 16, static_cast<std::uint32_t>(total));
+  putLe32(p + kMemberHeader + deflated,
+          libdeflate_crc32(0, data.data(), data.size()));
+  putLe32(p + kMemberHeader + deflated + 4, static_cast<std::uint32_t>(data.size()));
+  out.resize(total);
+  return out;
+}
+
+}  // namespace
+
+GzipMemberWriter::GzipMemberWriter(AtomicFile& out, int level, std::size_t blockBytes)
+    : out_(out), level_(level), blockBytes_(std::max<std::size_t>(blockBytes, 4096)) {}
+
+GzipMemberWriter::~GzipMemberWriter() = default;
+
+void GzipMemberWriter::write(const void* data, std::size_t n, const Progress::Range* progress) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    if (current_.capacity() < blockBytes_) current_.reserve(blockBytes_);
+    const std::size_t k = std::min(n, blockBytes_ - current_.size());
+    current_.append(p, k);
+    p += k;
+    n -= k;
+    if (current_.size() == blockBytes_) {
+      pending_.push_back(std::move(current_));
+      current_.clear();
+      if (pending_.size() >= 2 * kMaxBatch) flushBatch(false, progress);
+    }
+  }
+}
+
+void GzipMemberWriter::finish(const Progress::Range* progress) {
+  if (!current_.empty() || (pending_.empty() && compressed_ == 0)) {
+    pending_.push_back(std::move(current_));
+    current_.clear();
+  }
+  flushBatch(true, progress);
+}
+
+void GzipMemberWriter::flushBatch(bool all, const Progress::Range* progress) {
+  (void)all;
+  if (pending_.empty()) return;
+  if (progress) progress->throwIfCanceled();
+  std::vector<std::string> done(pending_.size());
+  std::exception_ptr error;
+  auto run = [&](std::size_t t) {
+    try {
+      Compressor c(level_);
+      for (std::size_t i = t; i < pending_.size(); i += 2) done[i] = compressMember(c.c, pending_[i]);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  };
+  if (pending_.size() > 1) {
+    std::thread second(run, 1);
+    run(0);
+    second.join();
+  } else {
+    run(0);
+  }
+  if (error) std::rethrow_exception(error);
+  for (const std::string& m : done) {
+    out_.write(m);
+    compressed_ += m.size();
+  }
+  pending_.clear();
+}
+
+void writeVoxelsLittleEndian(const Volume& v, AtomicFile& out, bool gzip,
+                             const Progress::Range& progress, GzipMemberWriter* gz) {
+  std::unique_ptr<GzipMemberWriter> own;
+  if (gzip && !gz) {
+    own = std::make_unique<GzipMemberWriter>(out);
+    gz = own.get();
+  }
+  const auto* p = static_cast<const char*>(v.data());
+  const std::size_t total = v.byteSize();
+  const int size = scalarTypeSize(v.scalarType());
+  constexpr std::size_t kChunk = 16u << 20;
+  std::string swapped;
+  for (std::size_t pos = 0; pos < total;) {
+    progress.throwIfCanceled();
+    const std::size_t k = std::min(kChunk, total - pos);
+    const char* chunk = p + pos;
+    if (!hostIsLittleEndian()) {
+      swapped.assign(chunk, k);
+      swapBytes(swapped.data(), k / size, size);
+      chunk = swapped.data();
+    }
+    if (gz) {
+      gz->write(chunk, k, &progress);
+    } else {
+      out.write(chunk, k);
+    }
+    pos += k;
+    progress.setFraction(0.95 * static_cast<double>(pos) / static_cast<double>(total));
+  }
+  if (gz) gz->finish(&progress);
+}
+
+std::string gzipMembers(std::string_view data, int level) {
+  Compressor c(level);
+  std::string out;
+  constexpr std::size_t kBlock = 1u << 20;
+  for (std::size_t pos = 0; pos < data.size() || (pos == 0 && out.empty()); pos += kBlock) {
+    out += compressMember(c.c, data.substr(pos, kBlock));
+    if (data.empty()) break;
+  }
+  return out;
+}
+
+std::string zlibCompressFast(std::string_view data, int level) {
+  Compressor c(level);
+  const std::size_t bound = libdeflate_zlib_compress_bound(c.c, data.size());
+  std::string out(bound, '\0');
+  const std::size_t n = libdeflate_zlib_compress(c.c, data.data(), data.size(), out.data(), bound);
+  if (n == 0) throw IoError("compression failed");
+  out.resize(n);
+  return out;
+}
+
+}  // namespace viren::io
