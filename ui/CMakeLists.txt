@@ -7,6 +7,7 @@ add_library(viren_ui SHARED
   src/WindowLevel.cpp include/viren/ui/WindowLevel.h
   src/LayoutManager.cpp include/viren/ui/LayoutManager.h
   src/StudyPane.cpp include/viren/ui/StudyPane.h
+  src/SaveGuard.cpp include/viren/ui/SaveGuard.h
   include/viren/ui/UiModuleInterface.h
 )
 target_include_directories(viren_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -28,6 +28,7 @@
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/core/Study.h"
+#include "viren/ui/SaveGuard.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
 #include "viren/ui/LayoutManager.h"
@@ -377,16 +378,44 @@ void MainWindow::readInBackground(
     const QString& path,
     std::function<QString(std::shared_ptr<Volume> volume, bool canceled, const QString& error)>
         handle,
-    std::function<void(bool, const QString&)> done) {
+    std::function<void(bool, const QString&)> done, bool allowExternal) {
   auto result = std::make_shared<std::shared_ptr<Volume>>();
+  auto refused = std::make_shared<std::string>();  // a data file outside the header's folder
   const std::string p = QFileInfo(path).absoluteFilePath().toStdString();
   auto* job = new BackgroundJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
-                                [this, result, p](Progress& progress) {
-                                  *result = std::make_shared<Volume>(
-                                      readVolume(modules_.readers, p, progress.range()));
+                                [this, result, refused, p, allowExternal](Progress& progress) {
+                                  ReadOptions options;
+                                  options.allowExternalData = allowExternal;
+                                  try {
+                                    *result = std::make_shared<Volume>(readVolume(
+                                        modules_.readers, p, progress.range(), options));
+                                  } catch (const ExternalDataRefused& e) {
+                                    *refused = e.dataFile();
+                                    throw;
+                                  }
                                 });
   connect(job, &BackgroundJob::finished, this,
-          [this, result, handle, done](bool ok, bool canceled, const QString& error) {
+          [this, path, result, refused, handle, done](bool ok, bool canceled,
+                                                      const QString& error) {
+            if (!ok && !refused->empty() && options_.interactive) {
+              // Ask once the job slot is free, then read again with the answer.
+              QTimer::singleShot(0, this, [this, path, refused, handle, done, error] {
+                const auto answer = QMessageBox::warning(
+                    this, tr("Data file outside the folder"),
+                    tr("%1 reads its voxels from\n\n%2\n\nwhich lies outside the header's "
+                       "folder. A header can name any file this way; read it only if you "
+                       "trust where the study came from. Read it?")
+                        .arg(QFileInfo(path).fileName(), QString::fromStdString(*refused)),
+                    QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
+                if (answer == QMessageBox::Yes) {
+                  readInBackground(path, handle, done, true);
+                } else {
+                  const QString why = handle(nullptr, false, error);
+                  if (done) done(false, why);
+                }
+              });
+              return;
+            }
             const QString why = handle(ok ? *result : nullptr, canceled, error);
             // After runJob's own handler has freed the job slot, so `done` may start another.
             if (done) QTimer::singleShot(0, this, [done, why] { done(why.isEmpty(), why); });
@@ -539,6 +568,9 @@ void MainWindow::saveVolumeAs() {
     showError(tr("Save volume"), tr("Unknown extension: %1").arg(path));
     return;
   }
+  if (!confirmOutputsAgainstStudy(this, *study_, volumeOutputFiles(modules_.writers, p),
+                                  tr("Save volume")))
+    return;
   auto* job = new BackgroundJob(tr("Saving %1").arg(QFileInfo(path).fileName()),
                                 [this, v, p](Progress& progress) {
                                   writeVolume(modules_.writers, *v, p, progress.range());

@@ -59,10 +59,13 @@ class MainWindow : public QMainWindow {
  private:
   /// Reads `path` in a background job; `handle` gets the volume (null on failure) on the GUI
   /// thread and returns an error text (empty on success), which `done` then receives.
+  /// Reads `path` in a background job. A header whose data file lies outside its folder is
+  /// read only after the user allows it (asked here; refused without asking when not
+  /// interactive); `allowExternal` is that answer.
   void readInBackground(
       const QString& path,
       std::function<QString(std::shared_ptr<Volume>, bool canceled, const QString& error)> handle,
-      std::function<void(bool, const QString&)> done);
+      std::function<void(bool, const QString&)> done, bool allowExternal = false);
   void createPanes();
   void createMenus();
   void createStatusBar();

@@ -2,6 +2,7 @@
 //   viren [FILE_OR_DICOM_DIR] [--labelmap MASK] [--path PATH.json] [--crosshair X,Y,Z]
 //         [--layout NAME] [--screenshot OUT.png] [--size WxH]
 #include <QApplication>
+#include <QBuffer>
 #include <QCommandLineParser>
 #include <QFileInfo>
 #include <QMessageBox>
@@ -16,6 +17,7 @@
 #include <vtkObject.h>
 
 #include "MainWindow.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/ModuleInterface.h"
@@ -146,8 +148,22 @@ int main(int argc, char** argv) {
         QTimer::singleShot(500, &w, [&w, out, &rc] {
           QApplication::processEvents();
           const QImage img = w.grab().toImage();
-          if (img.isNull() || !img.save(out)) {
-            std::cerr << "viren: cannot write screenshot " << out.toStdString() << "\n";
+          // Encoded in memory, written through AtomicFile (QImage::save does not say why).
+          QByteArray png;
+          QBuffer buffer(&png);
+          std::string why = "the window could not be grabbed";
+          bool written = false;
+          if (!img.isNull() && buffer.open(QIODevice::WriteOnly) && img.save(&buffer, "PNG")) {
+            try {
+              writeFileAtomically(out.toStdString(), std::string_view(png.constData(), png.size()));
+              written = true;
+            } catch (const std::exception& e) {
+              why = e.what();
+            }
+          }
+          if (!written) {
+            std::cerr << "viren: cannot write screenshot " << out.toStdString() << ": " << why
+                      << "\n";
             rc = 1;
           } else {
             std::cout << "wrote " << out.toStdString() << " (" << img.width() << "x"

@@ -1,7 +1,7 @@
 # Rendering and GUI tests (run under Xvfb by packaging/run-tests.sh; Qt's offscreen platform
 # works too). Screenshots are compared with tests/baselines within a tolerance.
 add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp
-  test_enhancement.cpp test_segmentation.cpp)
+  test_enhancement.cpp test_segmentation.cpp test_save_guard.cpp)
 if(TARGET viren_plugin_pathfinding)
   target_sources(viren_gui_tests PRIVATE test_pathfinding.cpp)
 endif()

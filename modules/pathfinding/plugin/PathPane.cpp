@@ -24,6 +24,7 @@
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/ui/FormWidgets.h"
+#include "viren/ui/SaveGuard.h"
 
 namespace viren {
 
@@ -405,6 +406,8 @@ void PathPane::savePath() {
   const QString file = QFileDialog::getSaveFileName(this, tr("Save path"), "path.json",
                                                     tr("Path JSON (*.json)"));
   if (file.isEmpty()) return;
+  if (!confirmOutputsAgainstStudy(this, s_.study(), {file.toStdString()}, tr("Save path")))
+    return;
   try {
     s_.savePath(file.toStdString());
   } catch (const std::exception& e) {
@@ -418,6 +421,9 @@ void PathPane::saveSkeleton() {
       this, tr("Save skeleton"), "skeleton.nrrd",
       tr("NRRD (*.nrrd *.nhdr);;NIfTI (*.nii.gz *.nii);;MetaImage (*.mha);;VTK image (*.vti)"));
   if (file.isEmpty()) return;
+  if (!confirmOutputsAgainstStudy(this, s_.study(), s_.skeletonOutputFiles(file.toStdString()),
+                                  tr("Save skeleton")))
+    return;
   try {
     s_.saveSkeleton(file.toStdString());
   } catch (const std::exception& e) {

@@ -278,6 +278,10 @@ void PathSession::savePath(const std::string& file) const {
   writeFileAtomically(file, path::centerlineToJson(result_->result));
 }
 
+std::vector<std::string> PathSession::skeletonOutputFiles(const std::string& file) const {
+  return volumeOutputFiles(ui_.modules.writers, file);
+}
+
 void PathSession::saveSkeleton(const std::string& file) const {
   if (!result_) throw Error("There is no skeleton to save yet.");
   const std::vector<std::uint8_t> grid = path::rasterizeSkeleton(result_->result.skeleton);

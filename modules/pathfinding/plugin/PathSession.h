@@ -53,6 +53,8 @@ class PathSession : public QObject {
 
   UiContext& ui() { return ui_; }
   Study& study();
+  /// Every file saveSkeleton(file) creates or replaces.
+  std::vector<std::string> skeletonOutputFiles(const std::string& file) const;
 
   /// A study item that can serve as the mask: a label map, or a uint8 volume.
   using MaskChoice = viren::MaskChoice;

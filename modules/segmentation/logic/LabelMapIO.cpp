@@ -169,6 +169,11 @@ std::map<std::string, std::string> segNrrdKeyValues(const Volume& labels,
   return kv;
 }
 
+std::vector<std::string> labelMapOutputFiles(const std::string& path) {
+  if (isNrrdName(path)) return io::NrrdWriter(true).filesWritten(path);
+  return {path};
+}
+
 void saveLabelMap(const Volume& labels, const std::vector<LabelInfo>& infos,
                   const std::string& path, const Progress::Range& progress) {
   requireMask(labels, "label map");

@@ -42,6 +42,9 @@ std::map<std::string, std::string> segNrrdKeyValues(const Volume& labels,
 /// colour; infos for values that are absent are still written (empty segments). Throws
 /// viren::IoError for other extensions or when writing fails, viren::Error for a non-uint8
 /// volume or duplicate/zero label values.
+/// Every file saveLabelMap(path) creates or replaces (a .nhdr header and its <stem>.raw.gz).
+std::vector<std::string> labelMapOutputFiles(const std::string& path);
+
 void saveLabelMap(const Volume& labels, const std::vector<LabelInfo>& infos,
                   const std::string& path,
                   const Progress::Range& progress = nullProgress().range());

@@ -27,6 +27,7 @@
 #include "viren/core/Study.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/FormWidgets.h"
+#include "viren/ui/SaveGuard.h"
 #include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
@@ -332,6 +333,9 @@ void SegmentationPane::saveLabelMap() {
       this, tr("Save label map"), QString::fromStdString(lm->name()) + ".seg.nrrd",
       tr("Segmentation (*.seg.nrrd *.nrrd);;NIfTI (*.nii.gz *.nii)"));
   if (path.isEmpty()) return;
+  if (!confirmOutputsAgainstStudy(this, s_.study(), seg::labelMapOutputFiles(path.toStdString()),
+                                  tr("Save label map")))
+    return;
   try {
     std::vector<seg::LabelInfo> infos;
     for (const Label& l : lm->labels())

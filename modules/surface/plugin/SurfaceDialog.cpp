@@ -20,6 +20,7 @@
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
 #include "viren/ui/FormWidgets.h"
+#include "viren/ui/SaveGuard.h"
 #include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
@@ -180,6 +181,10 @@ void SurfaceDialog::accept() {
     setStatus(QString::fromUtf8(e.what()), true);
     return;
   }
+  if (!confirmOutputsAgainstStudy(this, exporter_.ui().study,
+                                  {QFileInfo(s.file).absoluteFilePath().toStdString()},
+                                  tr("Export surface")))
+    return;
   QDialog::accept();
 }
 

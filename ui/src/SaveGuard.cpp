@@ -1,0 +1,43 @@
+#include "viren/ui/SaveGuard.h"
+
+#include <QMessageBox>
+#include <QString>
+#include <QStringList>
+
+#include "viren/core/AtomicFile.h"
+#include "viren/core/LabelMap.h"
+#include "viren/core/Study.h"
+#include "viren/core/StudyItem.h"
+#include "viren/core/VolumeIO.h"
+
+namespace viren {
+
+std::vector<std::string> studySourceFiles(const Study& study) {
+  std::vector<std::string> files;
+  auto add = [&](const std::shared_ptr<Volume>& v) {
+    if (!v) return;
+    for (const auto& f : sourceFilesOf(*v)) files.push_back(f);
+  };
+  for (const auto& item : study.itemsOf<VolumeItem>()) add(item->volume());
+  for (const auto& item : study.itemsOf<LabelMapItem>()) add(item->volume());
+  return files;
+}
+
+bool confirmOutputsAgainstStudy(QWidget* parent, const Study& study,
+                                const std::vector<std::string>& outputs, const QString& what) {
+  const std::vector<std::string> hit = inputsReplacedBy(outputs, studySourceFiles(study));
+  if (hit.empty()) return true;
+  QStringList names;
+  for (const auto& f : hit) names << QString::fromStdString(f);
+  const auto answer = QMessageBox::warning(
+      parent, what,
+      QObject::tr("Saving here replaces %n file(s) the open study was read from:\n\n%1\n\n"
+                  "The study stays as it is in memory, but the original file(s) will be gone. "
+                  "Replace them?",
+                  nullptr, names.size())
+          .arg(names.join("\n")),
+      QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
+  return answer == QMessageBox::Yes;
+}
+
+}  // namespace viren
