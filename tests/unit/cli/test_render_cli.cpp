@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "CliRunner.h"
+#include "SmallDisk.h"
 #include "TestData.h"
 
 using viren::test::runCli;
@@ -112,4 +113,31 @@ TEST(RenderCli, FlyThroughWritesTheFramesOfItsSpeed) {
   EXPECT_NEAR(j["path_mm"].toDouble(), 40, 1e-9);
   EXPECT_EQ(j["output"].toString().toStdString(), mp4);
   EXPECT_GT(std::filesystem::file_size(mp4), 1000u);
+}
+
+TEST(RenderCli, FullDiskFailsTheFrameAndTheVideoWithoutPartialFiles) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no display: the endoscopic view needs OpenGL";
+  // 64 KB: the frame and the videos below need more (OpenCV's writer reports no error itself: a
+  // full disk once gave "364 frames" in 64 KB with exit 0).
+  viren::test::SmallDisk disk("render_full", 64 * 1024, false, "old.avi", "old video");
+  VIREN_REQUIRE_DISK(disk);
+  const auto dir = viren::test::scratchDir("render_full_in");
+  const std::string ct = (dir / "tube.nrrd").string();
+  ASSERT_EQ(runCli("phantom tube -o " + ct).code, 0);
+  const std::string path = writePath(dir);
+  for (const std::string& c :
+       {"render " + ct + " --path " + path + " --at 20 --size 512x512 -o " +
+            disk.path("f.png").string(),
+        "flythrough " + ct + " --path " + path + " --speed 10 --fps 25 --size 160x160 -o " +
+            disk.path("fly.mp4").string(),
+        "flythrough " + ct + " --path " + path + " --speed 10 --fps 25 --size 160x160 -o " +
+            disk.path("old.avi").string()}) {
+    const auto r = runCli(c);
+    EXPECT_EQ(r.code, 2) << c << "\n" << r.out << r.err;
+    EXPECT_TRUE(r.err.find("No space left") != std::string::npos ||
+                r.err.find("disk") != std::string::npos)
+        << c << "\n" << r.err;
+  }
+  EXPECT_EQ(viren::test::slurp(disk.path("old.avi")), "old video");
+  EXPECT_EQ(disk.fileCount(), 1u);
 }
