@@ -58,7 +58,7 @@ if(bench_srcs)
   target_include_directories(viren_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(viren_benchmarks PRIVATE ${VIREN_TEST_DEFS})
   target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_logic viren_core
-    gdcmMSFF gdcmDSED gdcmCommon)
+    ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 endif()
 
 # libFuzzer targets: one per reader we parse ourselves (configure with clang and

@@ -8,6 +8,7 @@
 // second of voxels delivered (SetBytesProcessed) and slices per second (SetItemsProcessed).
 
 #include <benchmark/benchmark.h>
+#include <zlib.h>
 #include <gdcmDataSet.h>
 #include <gdcmFile.h>
 #include <gdcmImageWriter.h>
@@ -63,13 +64,7 @@ void ctSlice(std::int16_t* out, int nx, int ny, int k, std::mt19937& rng) {
 
 constexpr int kNx = 512, kNy = 512, kNzNrrd = 400, kNzDicom = 200;
 
-std::string ensureNrrd(bool gzip) {
-  const fs::path dir = cacheDir();
-  fs::create_directories(dir);
-  const fs::path file = dir / (std::string("ct_512x512x400_") + (gzip ? "gzip" : "raw") + ".nrrd");
-  const fs::path done = fs::path(file.string() + ".complete");
-  if (fs::exists(done) && fs::exists(file)) return file.string();
-  std::cerr << "generating " << file << " (once)\n";
+viren::Volume makeCt() {
   viren::ImageGeometry g;
   g.dimensions = {kNx, kNy, kNzNrrd};
   g.spacing = {0.78, 0.78, 1.0};
@@ -78,7 +73,41 @@ std::string ensureNrrd(bool gzip) {
   std::mt19937 rng(42);
   auto* p = v.dataAs<std::int16_t>();
   for (int k = 0; k < kNzNrrd; ++k) ctSlice(p + std::size_t(k) * kNx * kNy, kNx, kNy, k, rng);
-  viren::io::NrrdWriter(gzip).write(v, file.string(), viren::nullProgress().range());
+  return v;
+}
+
+/// The same CT as one zlib gzip member (level 6), as ITK, 3D Slicer and teem write it.
+std::string ensureForeignGzipNrrd() {
+  const fs::path file = cacheDir() / "ct_512x512x400_zlib6.nrrd";
+  const fs::path done = fs::path(file.string() + ".complete");
+  if (fs::exists(done) && fs::exists(file)) return file.string();
+  std::cerr << "generating " << file << " (once)\n";
+  const viren::Volume v = makeCt();
+  z_stream zs{};
+  deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&zs, v.byteSize()) + 64, '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<void*>(v.data()));
+  zs.avail_in = static_cast<uInt>(v.byteSize());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  deflate(&zs, Z_FINISH);
+  out.resize(zs.total_out);
+  deflateEnd(&zs);
+  std::ofstream(file, std::ios::binary) << viren::io::NrrdWriter::header(v, true, "") << out;
+  std::ofstream(done) << "ok\n";
+  return file.string();
+}
+
+std::string ensureNrrd(bool gzip) {
+  const fs::path dir = cacheDir();
+  fs::create_directories(dir);
+  // "members": VirEn's gzip since issue 10 (libdeflate, 1 MiB members); older caches were zlib.
+  const fs::path file =
+      dir / (std::string("ct_512x512x400_") + (gzip ? "gzip_members" : "raw") + ".nrrd");
+  const fs::path done = fs::path(file.string() + ".complete");
+  if (fs::exists(done) && fs::exists(file)) return file.string();
+  std::cerr << "generating " << file << " (once)\n";
+  viren::io::NrrdWriter(gzip).write(makeCt(), file.string(), viren::nullProgress().range());
   std::ofstream(done) << "ok\n";
   return file.string();
 }
@@ -167,6 +196,21 @@ void BM_LoadNrrd(benchmark::State& state, bool gzip) {
   timeLoads(state, viren::io::NrrdReader(), ensureNrrd(gzip));
 }
 
+void BM_LoadNrrdForeignGzip(benchmark::State& state) {
+  timeLoads(state, viren::io::NrrdReader(), ensureForeignGzipNrrd());
+}
+
+/// Writing the CT as gzip NRRD (libdeflate members on both cores, through AtomicFile).
+void BM_WriteNrrdGzip(benchmark::State& state) {
+  const viren::Volume v = makeCt();
+  const std::string out = (cacheDir() / "write_bench.nrrd").string();
+  for (auto _ : state) viren::io::NrrdWriter(true).write(v, out, viren::nullProgress().range());
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(v.byteSize()));
+  state.counters["file_MB"] = static_cast<double>(fs::file_size(out)) / 1e6;
+  fs::remove(out);
+}
+
 void BM_LoadDicomUncompressed(benchmark::State& state) { timeDicomLoads(state, ensureDicom()); }
 
 void BM_LoadDicomJpeg2000Real(benchmark::State& state) {
@@ -186,6 +230,8 @@ BENCHMARK_CAPTURE(BM_LoadNrrd, raw_512x512x400_int16, false)
 BENCHMARK_CAPTURE(BM_LoadNrrd, gzip_512x512x400_int16, true)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_LoadNrrdForeignGzip)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WriteNrrdGzip)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Argument: decoding threads (0 = the reader's default: hardware concurrency, at most 4).
 BENCHMARK(BM_LoadDicomUncompressed)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadDicomJpeg2000Real)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();

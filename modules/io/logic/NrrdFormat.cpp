@@ -639,8 +639,9 @@ std::string NrrdWriter::header(const Volume& volume, bool compress, const std::s
   for (const auto& [key, value] : md.extra) {
     if (key.empty() || key.size() > 200 || key[0] == '#') continue;
     if (key.find_first_of(" \t\r\n:") != std::string::npos) continue;
+    const std::string lowerKey = toLower(key);  // (clang 14 cannot capture a binding)
     if (std::find_if(std::begin(kSynthesised), std::end(kSynthesised), [&](const char* s) {
-          return toLower(key) == toLower(s);
+          return lowerKey == toLower(s);
         }) != std::end(kSynthesised))
       continue;
     std::string v;
