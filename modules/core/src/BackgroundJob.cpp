@@ -32,7 +32,7 @@ BackgroundJob::~BackgroundJob() {
 }
 
 void BackgroundJob::start() {
-  if (running_ || thread_) return;
+  if (running_ || thread_ || refused_) return;
   running_ = true;
   ++runningJobs;
   thread_ = QThread::create([this] {
@@ -52,6 +52,15 @@ void BackgroundJob::start() {
           Qt::QueuedConnection);
   poll_.start();
   thread_->start();
+}
+
+void BackgroundJob::refuse(const QString& why) {
+  if (running_ || thread_ || refused_) return;
+  refused_ = true;
+  canceled_ = true;
+  error_ = why;
+  progress_.cancel();
+  emit finished(false, true, why);
 }
 
 void BackgroundJob::onThreadFinished() {

@@ -7,15 +7,29 @@
 namespace viren {
 
 void Progress::setFraction(double f) {
+  busy_.store(false);
   f = std::clamp(f, 0.0, 1.0);
   double cur = fraction_.load();
   while (f > cur && !fraction_.compare_exchange_weak(cur, f)) {
   }
+  if (observer_) observer_(*this);
 }
 
 void Progress::setMessage(const std::string& message) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  message_ = message;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    message_ = message;
+  }
+  if (observer_) observer_(*this);
+}
+
+void Progress::setBusy(const std::string& message) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    message_ = message;
+  }
+  busy_.store(true);
+  if (observer_) observer_(*this);
 }
 
 std::string Progress::message() const {

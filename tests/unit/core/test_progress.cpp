@@ -2,7 +2,10 @@
 
 #include <QCoreApplication>
 #include <QSignalSpy>
+#include <string>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
@@ -81,4 +84,50 @@ TEST(BackgroundJob, CancelAndErrors) {
   EXPECT_FALSE(ok2);
   EXPECT_FALSE(canceled2);
   EXPECT_EQ(error2, "file is truncated");
+}
+
+TEST(Progress, BusyStagesAndTheObserver) {
+  // A stage without a fraction is busy (the GUI shows an indeterminate bar with its message)
+  // until the next fraction; the fraction stays where it was meanwhile.
+  Progress p;
+  std::vector<std::tuple<double, bool, std::string>> reports;
+  p.setObserver([&](const Progress& q) { reports.emplace_back(q.fraction(), q.isBusy(), q.message()); });
+  auto r = p.range(0.2, 0.6);
+  r.setFraction(0.5);
+  EXPECT_FALSE(p.isBusy());
+  r.setBusy("graph");
+  EXPECT_TRUE(p.isBusy());
+  EXPECT_EQ(p.message(), "graph");
+  EXPECT_DOUBLE_EQ(p.fraction(), 0.4);
+  r.setFraction(0.5);  // even a fraction that does not move the bar ends the busy stage
+  EXPECT_FALSE(p.isBusy());
+  r.setMessage("path");
+  ASSERT_EQ(reports.size(), 4u);
+  EXPECT_EQ(reports[1], std::make_tuple(0.4, true, std::string("graph")));
+  EXPECT_EQ(reports[2], std::make_tuple(0.4, false, std::string("graph")));
+  EXPECT_EQ(reports[3], std::make_tuple(0.4, false, std::string("path")));
+  p.setObserver({});
+  r.setFraction(1.0);
+  EXPECT_EQ(reports.size(), 4u);
+  EXPECT_DOUBLE_EQ(p.fraction(), 0.6);
+}
+
+TEST(BackgroundJob, RefusedJobFinishesCanceledWithTheReason) {
+  app();
+  bool ran = false;
+  BackgroundJob job("second", [&](Progress&) { ran = true; });
+  QSignalSpy done(&job, &BackgroundJob::finished);
+  job.refuse("\"first\" is still running");
+  ASSERT_EQ(done.count(), 1);  // at once, on the caller's thread
+  EXPECT_FALSE(done.first()[0].toBool());
+  EXPECT_TRUE(done.first()[1].toBool());
+  EXPECT_EQ(done.first()[2].toString(), "\"first\" is still running");
+  EXPECT_TRUE(job.wasRefused());
+  job.start();  // a refused job never runs
+  job.wait();
+  QCoreApplication::processEvents();
+  EXPECT_FALSE(ran);
+  EXPECT_FALSE(job.isRunning());
+  EXPECT_EQ(done.count(), 1);
+  EXPECT_EQ(BackgroundJob::runningCount(), 0);
 }

@@ -31,6 +31,12 @@ class BackgroundJob : public QObject {
   void start();
   /// Asks the work to stop (it sees isCanceled() and throws viren::Canceled).
   void cancel() { progress_.cancel(); }
+  /// Ends a job that was never started, because another one is running (the main window runs
+  /// one job at a time): emits finished(false, true, why) at once, so whoever started it hears
+  /// why without an error box over the running job (which would block its Cancel button).
+  void refuse(const QString& why);
+  /// True when the job ended through refuse().
+  bool wasRefused() const { return refused_; }
   /// Blocks until the worker ends (tests, the CLI).
   void wait();
   /// Jobs started and not yet finished, in the whole program (the main window's job and the
@@ -39,7 +45,8 @@ class BackgroundJob : public QObject {
 
  signals:
   void progressChanged(double fraction, const QString& message);
-  /// ok: finished normally. canceled: stopped by cancel(). error: the message otherwise.
+  /// ok: finished normally. canceled: stopped by cancel(), or refused (then `error` says why,
+  /// see refuse()). error: the message otherwise.
   void finished(bool ok, bool canceled, const QString& error);
 
  private:
@@ -50,7 +57,7 @@ class BackgroundJob : public QObject {
   QThread* thread_ = nullptr;
   QTimer poll_;
   bool running_ = false;
-  bool ok_ = false, canceled_ = false;
+  bool ok_ = false, canceled_ = false, refused_ = false;
   QString error_;
 };
 
