@@ -9,6 +9,7 @@ add_library(viren_ui SHARED
   src/StudyPane.cpp include/viren/ui/StudyPane.h
   src/SaveGuard.cpp include/viren/ui/SaveGuard.h
   include/viren/ui/UiModuleInterface.h
+  include/viren/ui/JobProgressBar.h
 )
 target_include_directories(viren_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(viren_ui PUBLIC viren_core Qt5::Widgets)

@@ -31,6 +31,7 @@
 #include "viren/ui/SaveGuard.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/ui/JobProgressBar.h"
 #include "viren/ui/LayoutManager.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
@@ -221,21 +222,38 @@ void MainWindow::createStatusBar() {
   cursorLabel_->setObjectName("CursorReadout");
   cursorLabel_->setMinimumWidth(520);
   statusBar()->addWidget(cursorLabel_, 1);
+  // Says why a job was not started while another runs; a label, not a box, so the running
+  // job's Cancel button stays reachable.
+  busyNotice_ = new QLabel(this);
+  busyNotice_->setObjectName("BusyNotice");
+  busyNotice_->setStyleSheet("QLabel { color: #b06000; font-weight: bold; }");
+  busyNoticeTimer_ = new QTimer(this);
+  busyNoticeTimer_->setSingleShot(true);
+  busyNoticeTimer_->setInterval(10000);
+  connect(busyNoticeTimer_, &QTimer::timeout, busyNotice_, &QWidget::hide);
   jobLabel_ = new QLabel(this);
+  jobLabel_->setObjectName("JobLabel");
   progressBar_ = new QProgressBar(this);
-  progressBar_->setRange(0, 1000);
+  progressBar_->setObjectName("JobProgress");
+  styleJobProgressBar(progressBar_);
+  progressBar_->setMinimumWidth(160);  // as wide busy (no text) as with a percentage
   progressBar_->setMaximumWidth(220);
   cancelButton_ = new QToolButton(this);
   cancelButton_->setText(tr("Cancel"));
   cancelButton_->setObjectName("CancelJobButton");
+  statusBar()->addPermanentWidget(busyNotice_);
   statusBar()->addPermanentWidget(jobLabel_);
   statusBar()->addPermanentWidget(progressBar_);
   statusBar()->addPermanentWidget(cancelButton_);
+  busyNotice_->hide();
   jobLabel_->hide();
   progressBar_->hide();
   cancelButton_->hide();
   connect(cancelButton_, &QToolButton::clicked, this, [this] {
-    if (job_) job_->cancel();
+    if (!job_) return;
+    job_->cancel();
+    cancelButton_->setEnabled(false);  // pressed: the job stops at its next check
+    showJobProgress(job_->progress().fraction(), true, {});
   });
 }
 
@@ -347,31 +365,63 @@ void MainWindow::createMenus() {
 
 void MainWindow::runJob(BackgroundJob* job) {
   if (job_) {
-    const QString why = tr("Please wait for \"%1\" to finish or cancel it.").arg(job_->title());
-    showError(tr("Busy"), why);
-    emit job->finished(false, false, why);  // callers waiting on it hear why
+    // One job at a time. The refusal is a notice in the status bar, never a box: a modal box
+    // would block the Cancel button of the running job that the notice points to.
+    const QString why = tr("\"%1\" was not started: \"%2\" is still running. Wait for it to "
+                           "finish or press Cancel, then try again.")
+                            .arg(job->title(), job_->title());
+    job->setParent(this);
+    job->refuse(why);  // its starter hears why (finished as canceled, with the reason)
     job->deleteLater();
+    showBusyNotice(why);
     return;
   }
   job_ = job;
   job->setParent(this);
-  jobLabel_->setText(job->title());
-  progressBar_->setValue(0);
+  busyNotice_->hide();
+  showJobProgress(0.0, false, {});
   jobLabel_->show();
   progressBar_->show();
   cancelButton_->show();
-  connect(job, &BackgroundJob::progressChanged, this, [this](double f, const QString& msg) {
-    progressBar_->setValue(static_cast<int>(f * 1000));
-    if (!msg.isEmpty()) progressBar_->setToolTip(msg);
+  cancelButton_->setEnabled(true);
+  connect(job, &BackgroundJob::progressChanged, this, [this, job](double f, const QString& msg) {
+    if (job == job_) showJobProgress(f, job->progress().isBusy(), msg);
   });
   connect(job, &BackgroundJob::finished, this, [this, job] {
     jobLabel_->hide();
     progressBar_->hide();
     cancelButton_->hide();
+    busyNotice_->hide();
     job_ = nullptr;
     job->deleteLater();
   });
   job->start();
+}
+
+void MainWindow::showJobProgress(double fraction, bool busy, QString message) {
+  if (!job_) return;
+  if (!cancelButton_->isEnabled()) {  // Cancel was pressed: the job is stopping
+    busy = true;
+    message = tr("canceling...");
+  }
+  // A stage that cannot say how far it is: a busy bar with its message, not a full one; a
+  // fraction otherwise, truncated, so the bar reads 100 % only when the work reported its end.
+  showJobFraction(progressBar_, fraction, busy);
+  const QString text = message.isEmpty() ? job_->title() : tr("%1: %2").arg(job_->title(), message);
+  jobLabel_->setText(jobLabel_->fontMetrics().elidedText(text, Qt::ElideMiddle, 560));
+  jobLabel_->setToolTip(text);
+  progressBar_->setToolTip(text);
+}
+
+void MainWindow::showBusyNotice(const QString& why) {
+  // The reason where status messages go (after whatever the refused job's starter showed), and
+  // a short notice beside the running job's progress bar and Cancel button.
+  statusBar()->showMessage(why, 10000);
+  busyNotice_->setText(tr("Busy: not started"));
+  busyNotice_->setToolTip(why);
+  busyNotice_->show();
+  busyNoticeTimer_->start();
+  if (!options_.interactive) std::cerr << "viren: busy: " << why.toStdString() << "\n";
 }
 
 void MainWindow::readInBackground(
@@ -491,7 +541,10 @@ void MainWindow::syncOverlays() {
 
 void MainWindow::updateCursorReadout(const Vec3& w, bool inside) {
   const auto& v = viewer_->volume();
-  if (!v) return;
+  if (!v) {
+    cursorLabel_->clear();
+    return;
+  }
   QString text = QString("x %1  y %2  z %3 mm (LPS)")
                      .arg(w[0], 0, 'f', 1)
                      .arg(w[1], 0, 'f', 1)
@@ -575,10 +628,11 @@ void MainWindow::saveVolumeAs() {
                                 [this, v, p](Progress& progress) {
                                   writeVolume(modules_.writers, *v, p, progress.range());
                                 });
-  connect(job, &BackgroundJob::finished, this, [this, path](bool ok, bool, const QString& err) {
+  connect(job, &BackgroundJob::finished, this, [this, path](bool ok, bool canceled,
+                                                            const QString& err) {
     if (ok)
       statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
-    else
+    else if (!canceled)  // canceled, or refused while another job runs (the status bar says so)
       showError(tr("Cannot save %1").arg(path), err);
   });
   runJob(job);

@@ -9,6 +9,7 @@
 #include "viren/ui/UiModuleInterface.h"
 
 class QLabel;
+class QTimer;
 class QProgressBar;
 class QToolButton;
 class QMenu;
@@ -72,6 +73,12 @@ class MainWindow : public QMainWindow {
   void registerPresets();
   void loadUiModules();
   void updateCursorReadout(const Vec3& world, bool inside);
+  /// The running job's progress in the status bar: a fraction, or a busy bar (a stage that
+  /// cannot say how far it is), and the job's title with the stage's message.
+  void showJobProgress(double fraction, bool busy, QString message);
+  /// Why a job was not started (another one runs): the status bar's message and a notice beside
+  /// the Cancel button, for 10 s; no box, so Cancel stays reachable.
+  void showBusyNotice(const QString& why);
   void onActiveVolumeChanged(ItemId id);
   void syncOverlays();
   void addRecent(const QString& path);
@@ -93,6 +100,8 @@ class MainWindow : public QMainWindow {
   SliceView* views_[3] = {nullptr, nullptr, nullptr};
   QLabel* cursorLabel_ = nullptr;
   QLabel* jobLabel_ = nullptr;
+  QLabel* busyNotice_ = nullptr;
+  QTimer* busyNoticeTimer_ = nullptr;
   QProgressBar* progressBar_ = nullptr;
   QToolButton* cancelButton_ = nullptr;
   QMenu* recentMenu_ = nullptr;

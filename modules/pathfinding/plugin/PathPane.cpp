@@ -214,6 +214,11 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
     lastError_ = tr("Canceled.");
     updateStatus();
   });
+  // Not started because other work runs: said in the pane, without a box over that work.
+  connect(&s_, &PathSession::notStarted, this, [this](const QString& why) {
+    lastError_ = why;
+    updateStatus();
+  });
   connect(mask_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
     s_.setMaskItem(mask_->itemData(i).toULongLong());
   });

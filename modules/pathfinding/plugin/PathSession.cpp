@@ -127,7 +127,8 @@ bool PathSession::takeSeeds() {
 
 void PathSession::compute() {
   if (computing_) {
-    emit failed(tr("A centerline is being computed already."));
+    emit notStarted(tr("A centerline is being computed already: wait for it or press Cancel in "
+                       "the status bar."));
     return;
   }
   if (!start_ || !target_) {
@@ -157,10 +158,12 @@ void PathSession::compute() {
   computing_ = true;
   emit computingChanged(true);
   connect(bg, &BackgroundJob::finished, this,
-          [this, job](bool ok, bool wasCanceled, const QString& error) {
+          [this, job, bg](bool ok, bool wasCanceled, const QString& error) {
             computing_ = false;
             emit computingChanged(false);
-            if (ok) {
+            if (bg->wasRefused()) {  // another job holds the main window's slot
+              emit notStarted(error);
+            } else if (ok) {
               result_ = job;
               publishPath();
               updateOverlays();

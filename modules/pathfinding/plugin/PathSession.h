@@ -114,6 +114,10 @@ class PathSession : public QObject {
   void failed(const QString& message);
   /// The last computation was canceled by the user.
   void canceled();
+  /// A computation was not started because other work is running (this one's, or another job
+  /// in the main window's slot); `message` says why. Shown without a box, so the running
+  /// work's Cancel button stays reachable.
+  void notStarted(const QString& message);
 
  private:
   void updateOverlays();

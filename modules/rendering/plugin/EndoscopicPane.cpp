@@ -18,6 +18,7 @@
 #include "EndoscopicView.h"
 #include "NavigationSession.h"
 #include "viren/ui/FormWidgets.h"
+#include "viren/ui/JobProgressBar.h"
 
 namespace viren {
 
@@ -99,7 +100,7 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   prepLabel_ = new QLabel(tr("Preparing navigation"));
   prepBar_ = new QProgressBar;
   prepBar_->setObjectName("EndoPrepProgress");
-  prepBar_->setRange(0, 1000);
+  styleJobProgressBar(prepBar_);
   auto* cancelPrep = new QPushButton(tr("Cancel"));
   cancelPrep->setObjectName("EndoPrepCancel");
   retryPrep_ = new QPushButton(tr("Prepare navigation"));
@@ -114,7 +115,7 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   connect(retryPrep_, &QPushButton::clicked, this, [this] { s_.prepare(); });
   connect(&s_, &NavigationSession::preparingChanged, this, &EndoscopicPane::syncFromSession);
   connect(&s_, &NavigationSession::preparationProgress, this, [this](double f, const QString& m) {
-    prepBar_->setValue(static_cast<int>(f * 1000));
+    showJobFraction(prepBar_, f, s_.preparationBusy());  // busy: a stage without a fraction
     prepLabel_->setText(m.isEmpty() ? tr("Preparing navigation") : m);
   });
 

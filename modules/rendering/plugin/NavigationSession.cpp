@@ -219,8 +219,9 @@ void NavigationSession::startBackgroundWork() {
     p.setMessage("preparing the lumen as the path's");
     const Volume filled = prepareLumen(*mask, fill, closeMm, p.range(0, 0.2));
     p.throwIfCanceled();
-    p.setMessage("distance field of the lumen");
+    p.setBusy("distance field of the lumen");  // no fraction: a busy bar with the message
     out->clearance = std::make_shared<nav::MaskClearance>(filled);
+    p.setFraction(0.4);
     p.throwIfCanceled();
     p.setMessage("lumen surface");
     out->surface = surface::extractSurface(filled, surface::SurfaceOptions{}, p.range(0.4, 1));
@@ -254,6 +255,10 @@ void NavigationSession::startBackgroundWork() {
   prepJob_ = job;
   job->start();
   emit preparingChanged(true);
+}
+
+bool NavigationSession::preparationBusy() const {
+  return prepJob_ && prepJob_->progress().isBusy();
 }
 
 void NavigationSession::cancelPreparation() {

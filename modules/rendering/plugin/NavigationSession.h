@@ -91,6 +91,9 @@ class NavigationSession : public QObject {
   /// True while the collision field and surface are computed (a background job of the session's
   /// own, with progress and cancel in the pane).
   bool preparing() const { return prepJob_ != nullptr; }
+  /// True while the preparation is in a stage that cannot report a fraction (the distance
+  /// field): the pane shows a busy bar then.
+  bool preparationBusy() const;
   void cancelPreparation();
   /// Starts the preparation again (after it was canceled or failed).
   void prepare();
