@@ -386,7 +386,8 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   // Progress shares per stage (distance: no thinning, the Dijkstra takes most of the time).
   const double pPrepare = 0.05, pMap = distance ? 0.2 : 0.12, pThin = distance ? 0.2 : 0.8;
 
-  progress.setMessage("Preparing the mask");
+  // Cropping scans the whole grid without a fraction: busy until the filling reports one.
+  progress.setBusy("Preparing the mask");
   auto t0 = Clock::now();
   // Crop first (cheap, and every later stage then costs the object's box, not the CT's grid).
   Box box = prepareBox(mask, options.preparation, !distance, progress.sub(0.0, pPrepare));
@@ -447,7 +448,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
 
 SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& options,
                               const Progress::Range& progress, ParallelThinningStats* stats) {
-  progress.setMessage("Preparing the mask");
+  progress.setBusy("Preparing the mask");
   Box box = prepareBox(mask, options.preparation, true, progress.sub(0.0, 0.05));
   const ImageGeometry& g = box.mask.geometry();
   progress.setMessage("Distance map");
@@ -456,7 +457,7 @@ SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& optio
   const ParallelThinningStats s = thinBox(box, options.thinning, progress.sub(0.15, 0.95));
   if (stats) *stats = s;
   progress.throwIfCanceled();
-  progress.setMessage("Skeleton graph");
+  progress.setBusy("Skeleton graph");
   SkeletonGraph graph = buildSkeletonGraph(box.extruded.data(), g, radius);
   // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(graph);

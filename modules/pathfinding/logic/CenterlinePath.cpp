@@ -475,13 +475,17 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
   snapToObject(mask, geometry, startMm, "start point");
   snapToObject(mask, geometry, endMm, "end point");
 
+  // The stages that cannot say how far they are show a busy bar with their message; each one's
+  // end is reported as a fraction.
   auto t0 = Clock::now();
+  progress.setBusy("Skeleton graph");
   result.skeleton = buildSkeletonGraph(skeleton, geometry, radiusMm);
   result.seconds.push_back({"graph", secondsSince(t0)});
   progress.setFraction(0.2);
   progress.throwIfCanceled();
 
   t0 = Clock::now();
+  progress.setBusy("Pruning the skeleton");
   // Loops first: the branches a cut leaves terminal are then pruned like any other spur.
   if (options.breakLoops) breakLoops(result.skeleton);
   if (options.pruneEnabled) pruneSkeleton(result.skeleton, options.prune);
@@ -491,6 +495,7 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
   progress.throwIfCanceled();
 
   t0 = Clock::now();
+  progress.setBusy("Route through the skeleton");
   const std::vector<Vec3> route =
       skeletonRoute(result.skeleton, mask, startMm, endMm, progress.sub(0.3, 0.9));
   // Start and target on the same skeleton voxel (the same point, or two points that snap to
@@ -499,6 +504,7 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
     throw Error("start and target are the same point (after snapping to the centerline at " +
                 formatMm(route.empty() ? startMm : route.front()) +
                 "): no path to compute; pick a target farther along the organ");
+  progress.setBusy("Smoothing and resampling the path");
   result.path =
       smoothAndResample(route, mask, radiusMm, geometry, options.stepMm, options.smoothingWindow);
   if (result.path.pointsMm.size() < 2)

@@ -417,7 +417,13 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
       removed += applyDeletions(false, false);
     }
     ++stats.iterations;
-    progress.setFraction(std::min(0.99, static_cast<double>(deletedTotal) / expected));
+    // Deleted voxels over the expected number: honest until the estimate runs out; the last
+    // passes (few deletions each, how many is unknown) show a busy bar instead of a frozen one.
+    const double done = static_cast<double>(deletedTotal) / expected;
+    if (done < 0.99)
+      progress.setFraction(done);
+    else
+      progress.setBusy("Thinning: last passes");
     return std::pair<std::int64_t, std::int64_t>{removed, blocked};
   };
   auto mayIterate = [&] {

@@ -187,7 +187,8 @@ SegmentationPane::SegmentationPane(SegmentationSession& session, QWidget* parent
   connect(growButton, &QPushButton::clicked, this, &SegmentationPane::grow);
   connect(thresholdButton, &QPushButton::clicked, this, [this] {
     const double lo = lower_->value(), hi = upper_->value();
-    runMaskJob(tr("Threshold"), [lo, hi](const Volume& image, const Volume&, Progress&) {
+    runMaskJob(tr("Threshold"), [lo, hi](const Volume& image, const Volume&, Progress& p) {
+      p.setBusy("thresholding");  // one pass without a fraction: a busy bar
       return seg::threshold(image, lo, hi);
     });
   });
@@ -198,8 +199,8 @@ SegmentationPane::SegmentationPane(SegmentationSession& session, QWidget* parent
   });
   connect(largest, &QPushButton::clicked, this, [this] {
     const int conn = connectivity_->currentIndex() == 0 ? 6 : 26;
-    runMaskJob(tr("Keep largest component"), [conn](const Volume&, const Volume& m, Progress&) {
-      return seg::keepLargestComponent(m, conn);
+    runMaskJob(tr("Keep largest component"), [conn](const Volume&, const Volume& m, Progress& p) {
+      return seg::keepLargestComponent(m, conn, p.range());
     });
   });
   connect(open, &QPushButton::clicked, this, [this] {
@@ -217,8 +218,8 @@ SegmentationPane::SegmentationPane(SegmentationSession& session, QWidget* parent
   connect(islandsB, &QPushButton::clicked, this, [this] {
     const double mm3 = islands_->value();
     const int conn = connectivity_->currentIndex() == 0 ? 6 : 26;
-    runMaskJob(tr("Remove islands"), [mm3, conn](const Volume&, const Volume& m, Progress&) {
-      return seg::removeIslandsSmallerThan(m, mm3, conn);
+    runMaskJob(tr("Remove islands"), [mm3, conn](const Volume&, const Volume& m, Progress& p) {
+      return seg::removeIslandsSmallerThan(m, mm3, conn, p.range());
     });
   });
   connect(interp, &QPushButton::clicked, this, [this] {
@@ -289,9 +290,13 @@ void SegmentationPane::grow() {
   auto range = std::make_shared<std::pair<double, double>>(o.lower, o.upper);
   runMaskJob(tr("Region growing"), [=](const Volume& image, const Volume&, Progress& p) {
     if (automatic) {
+      // The hole filling after the growing has its own share of the bar (it ran at 100 %).
       auto r = seg::growConfidenceConnected(image, pts, mult, 4, 1, o.connectivity, o.maxDistanceMm,
-                                            p.range());
-      if (o.fillHoles) r.mask = seg::fillHoles(r.mask);
+                                            o.fillHoles ? p.range(0, 0.8) : p.range());
+      if (o.fillHoles) {
+        p.setMessage("filling holes");
+        r.mask = seg::fillHoles(r.mask, 6, p.range(0.8, 1));
+      }
       *range = {r.lower, r.upper};
       return std::move(r.mask);
     }
