@@ -42,6 +42,20 @@ SliceFrame SliceView::frame() const {
 void SliceView::invalidate() {
   cacheValid_ = false;
   update();
+  // Whatever changed the picture (slice, camera, volume) may have changed what is under the
+  // mouse: the readout follows.
+  reportCursor();
+}
+
+void SliceView::reportCursor() {
+  if (!hovering_) return;
+  if (!model_.volume()) {
+    emit cursorLeft();
+    return;
+  }
+  const Vec3 w = frame().screenToWorld(hoverPos_);
+  emit cursorMoved(w, model_.volume()->geometry().containsContinuous(
+                          model_.volume()->geometry().worldToIndex(w)));
 }
 
 void SliceView::resizeEvent(QResizeEvent*) { invalidate(); }
@@ -82,6 +96,8 @@ void SliceView::stepSlices(int steps) {
 }
 
 void SliceView::wheelEvent(QWheelEvent* e) {
+  hovering_ = true;  // the wheel turns over this view: the readout is about this position
+  hoverPos_ = e->position().toPoint();
   const double notches = e->angleDelta().y() / 120.0 + wheelRemainder_;
   const int whole = static_cast<int>(notches);
   wheelRemainder_ = notches - whole;
@@ -97,6 +113,8 @@ void SliceView::wheelEvent(QWheelEvent* e) {
 
 void SliceView::mousePressEvent(QMouseEvent* e) {
   lastPos_ = e->pos();
+  hovering_ = true;
+  hoverPos_ = e->pos();
   setFocus();
   if (e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier) &&
       model_.activeTool() && model_.activeTool()->mousePress(*this, e)) {
@@ -114,6 +132,8 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
 }
 
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
+  hovering_ = true;
+  hoverPos_ = e->pos();
   const QPoint d = e->pos() - lastPos_;
   lastPos_ = e->pos();
   if (model_.activeTool()) update();  // tools draw cursors that follow the mouse
@@ -141,11 +161,7 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
     }
     case Drag::None: break;
   }
-  if (model_.volume()) {
-    const Vec3 w = frame().screenToWorld(e->pos());
-    emit cursorMoved(w, model_.volume()->geometry().containsContinuous(
-                            model_.volume()->geometry().worldToIndex(w)));
-  }
+  if (model_.volume()) reportCursor();
 }
 
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
@@ -153,7 +169,10 @@ void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   drag_ = Drag::None;
 }
 
-void SliceView::leaveEvent(QEvent*) { emit cursorLeft(); }
+void SliceView::leaveEvent(QEvent*) {
+  hovering_ = false;
+  emit cursorLeft();
+}
 
 void SliceView::keyPressEvent(QKeyEvent* e) {
   switch (e->key()) {

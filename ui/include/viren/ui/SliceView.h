@@ -4,6 +4,10 @@
 /// left click/drag sets the shared crosshair, right-drag changes window (x) and level (y),
 /// middle-drag or Shift+left-drag pans, Ctrl+wheel zooms. Keys: Up/Down and Page Up/Down move
 /// through slices, +/- zoom, Home resets zoom and pan.
+///
+/// While the mouse is over the view, cursorMoved is emitted whenever what lies under it changes
+/// (the mouse moved, or the slice, zoom, pan or volume changed by wheel, keys, another view or
+/// code), so a readout of the value under the cursor never goes stale.
 
 #include <QImage>
 #include <QWidget>
@@ -34,7 +38,9 @@ class SliceView : public QWidget {
 
  signals:
   /// The mouse is over world position `world` (LPS mm); `inside` is false off the volume.
+  /// Also emitted when the slice, camera or volume changes under a resting mouse.
   void cursorMoved(const viren::Vec3& world, bool inside);
+  /// The mouse left the view (or the volume under it went away).
   void cursorLeft();
 
  protected:
@@ -49,6 +55,9 @@ class SliceView : public QWidget {
 
  private:
   void invalidate();
+  /// Emits cursorMoved for the mouse's last position over the view (nothing when it is not over
+  /// the view), cursorLeft when there is no volume any more.
+  void reportCursor();
   enum class Drag { None, Crosshair, WindowLevel, Pan, Tool };
   SliceViewerModel& model_;
   SliceOrientation orientation_;
@@ -58,6 +67,8 @@ class SliceView : public QWidget {
   Drag drag_ = Drag::None;
   QPoint lastPos_;
   double wheelRemainder_ = 0;
+  bool hovering_ = false;  ///< the mouse is over the view (moved or wheeled there, not left)
+  QPoint hoverPos_;        ///< its position, widget pixels
 };
 
 }  // namespace viren
