@@ -480,6 +480,31 @@ class StructureWalker {
 
 StructureCheck checkStructure(const std::string& path) { return StructureWalker(path).run(); }
 
+/// A cheap first look at a file (one read of its first 132 bytes): false when it cannot be
+/// DICOM. It may be when it has the "DICM" magic at byte 128, or when it starts without preamble
+/// with a plausible first element of group 0002 (file meta) or 0008 (a valid explicit VR, or an
+/// implicit-VR length that fits the file). Every file checkStructure accepts passes; almost no
+/// other file does, so a folder of thousands of other files costs one small read per file.
+bool mayBeDicom(const std::string& path) {
+  unsigned char b[132];
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  const std::size_t n = std::fread(b, 1, sizeof b, f);
+  std::fclose(f);
+  if (n == sizeof b && std::memcmp(b + 128, "DICM", 4) == 0) return true;
+  if (n < 8) return false;
+  const unsigned group = b[0] | (b[1] << 8);
+  if (group != 0x0002 && group != 0x0008) return false;
+  if (isValidVr(static_cast<char>(b[4]), static_cast<char>(b[5]))) return true;  // explicit VR
+  // Implicit VR: the 32-bit length after the tag must fit the file.
+  const std::uint64_t length = static_cast<std::uint64_t>(b[4]) | (static_cast<std::uint64_t>(b[5]) << 8) |
+                               (static_cast<std::uint64_t>(b[6]) << 16) |
+                               (static_cast<std::uint64_t>(b[7]) << 24);
+  std::error_code ec;
+  const std::uintmax_t size = n < sizeof b ? n : fs::file_size(path, ec);
+  return !ec && length + 8 <= size;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Attribute access on a gdcm::DataSet
 // ---------------------------------------------------------------------------------------------
@@ -651,11 +676,20 @@ std::string groupingKey(const ProbedFile& f, bool& synthesized) {
 
 bool isDicomdirName(const fs::path& p) { return toLower(p.filename().string()) == "dicomdir"; }
 
-/// Regular files under dir (sorted), DICOMDIR excluded. `limit` 0 = no limit.
-std::vector<std::string> listFiles(const fs::path& dir, bool recursive) {
+/// Regular files under dir (sorted), DICOMDIR excluded. Listing a huge folder takes a while and
+/// cannot say how far it is: a busy stage with the count so far; canceled within 256 entries.
+std::vector<std::string> listFiles(const fs::path& dir, bool recursive,
+                                   const Progress::Range& progress) {
   std::vector<std::string> files;
   std::error_code ec;
+  std::size_t entries = 0;
   auto add = [&](const fs::directory_entry& entry) {
+    if ((++entries & 255) == 0) {
+      progress.throwIfCanceled();
+      if ((entries & 4095) == 0)
+        progress.setBusy("Listing the files of " + dir.string() + " (" +
+                         std::to_string(files.size()) + " so far)");
+    }
     std::error_code e2;
     if (entry.is_regular_file(e2) && !isDicomdirName(entry.path()))
       files.push_back(entry.path().string());
@@ -873,19 +907,25 @@ int DicomSeriesReader::canRead(const std::string& path) const {
   try {
     std::error_code ec;
     if (fs::is_directory(path, ec)) {
-      // Stop at the first DICOM file; look at a bounded number of entries.
-      int examined = 0;
+      // A quick look only: canRead has no progress or cancel and may run before any progress
+      // bar is shown. Up to kQuickLookFiles files (kQuickLookEntries entries) are sniffed: a
+      // DICOM file among them is a sure answer; a folder seen to its end without one is not
+      // DICOM; a larger folder may be, and read() searches all of it (progress and cancel).
+      constexpr int kQuickLookFiles = 256, kQuickLookEntries = 2048;
+      int files = 0, entries = 0;
       fs::recursive_directory_iterator it(path, fs::directory_options::skip_permission_denied, ec),
           end;
-      for (; !ec && it != end && examined < 2000; it.increment(ec)) {
+      for (; !ec && it != end; it.increment(ec)) {
+        if (++entries > kQuickLookEntries || files >= kQuickLookFiles) return 1;
         std::error_code e2;
         if (!it->is_regular_file(e2) || isDicomdirName(it->path())) continue;
-        ++examined;
-        if (isDicomFile(it->path().string())) return 2;
+        ++files;
+        const std::string file = it->path().string();
+        if (mayBeDicom(file) && isDicomFile(file)) return 2;
       }
       return 0;
     }
-    return isDicomFile(path) ? 2 : 0;
+    return mayBeDicom(path) && isDicomFile(path) ? 2 : 0;
   } catch (...) {
     return 0;
   }
@@ -900,16 +940,22 @@ std::vector<DicomSeriesInfo> DicomSeriesReader::scan(const std::string& dir, boo
                                                      const Progress::Range& progress) const {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw IoError("not a folder: " + dir);
-  progress.setMessage("Looking for DICOM files in " + dir);
-  const std::vector<std::string> files = listFiles(dir, recursive);
+  progress.setBusy("Listing the files of " + dir);
+  const std::vector<std::string> files = listFiles(dir, recursive, progress);
 
+  // Every file is looked at, to the end of the folder (a series may come after any number of
+  // other files); a file that cannot be DICOM costs one read of 132 bytes.
   std::vector<DicomSeriesInfo> series;
   std::map<std::string, std::size_t> index;
   int unreadable = 0;
+  std::size_t dicomFiles = 0;
+  progress.setFraction(0.0);
   for (std::size_t f = 0; f < files.size(); ++f) {
     progress.throwIfCanceled();
     ProbedFile probe;
-    ProbeStatus st = probeFile(files[f], probe);
+    const ProbeStatus st =
+        mayBeDicom(files[f]) ? probeFile(files[f], probe) : ProbeStatus::NotDicom;
+    dicomFiles += st == ProbeStatus::Image;
     if (st == ProbeStatus::Unreadable) ++unreadable;
     if (st == ProbeStatus::Image) {
       bool synthesized = false;
@@ -937,17 +983,19 @@ std::vector<DicomSeriesInfo> DicomSeriesReader::scan(const std::string& dir, boo
       s.slices.push_back(std::move(probe.slice));
       s.dimensions[2] = static_cast<std::int64_t>(s.slices.size());
     }
+    if ((f & 15) == 0 || f + 1 == files.size())
+      progress.setMessage("DICOM search: " + std::to_string(f + 1) + " of " +
+                          std::to_string(files.size()) + " files looked at, " +
+                          std::to_string(dicomFiles) + " images");
     progress.setFraction(static_cast<double>(f + 1) / static_cast<double>(files.size()));
-    if ((f & 15) == 0)
-      progress.setMessage("Scanning DICOM files " + std::to_string(f + 1) + "/" +
-                          std::to_string(files.size()));
   }
   if (series.empty()) {
-    std::string msg = "no DICOM files found in " + dir;
+    std::string msg = "no DICOM files found in " + dir + " (" + std::to_string(files.size()) +
+                      (files.size() == 1 ? " file" : " files") + " looked at";
     if (unreadable > 0)
-      msg += " (" + std::to_string(unreadable) + " truncated or corrupt DICOM file" +
-             (unreadable == 1 ? "" : "s") + " skipped)";
-    throw IoError(msg);
+      msg += ", " + std::to_string(unreadable) + " truncated or corrupt DICOM file" +
+             (unreadable == 1 ? "" : "s") + " skipped";
+    throw IoError(msg + ")");
   }
   for (auto& s : series) s.skippedFiles = unreadable;
   std::stable_sort(series.begin(), series.end(),
@@ -962,13 +1010,16 @@ Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& p
   std::error_code ec;
   std::vector<DicomSeriesInfo> series;
   std::size_t chosen = 0;
+  // The scan's share of the bar: parsing the headers costs about a third of reading a series,
+  // and a folder with many other files is all scan.
+  constexpr double kScan = 0.3;
   if (fs::is_directory(path, ec)) {
-    series = scan(path, true, progress.sub(0.0, 0.1));
+    series = scan(path, true, progress.sub(0.0, kScan));
   } else if (fs::is_regular_file(path, ec)) {
     if (!isDicomFile(path)) throw IoError("not a DICOM file (or truncated): " + path);
     fs::path parent = fs::path(path).parent_path();
     if (parent.empty()) parent = ".";
-    series = scan(parent.string(), false, progress.sub(0.0, 0.1));
+    series = scan(parent.string(), false, progress.sub(0.0, kScan));
     const fs::path self = fs::weakly_canonical(path, ec);
     bool found = false;
     for (std::size_t s = 0; s < series.size() && !found; ++s)
@@ -983,7 +1034,7 @@ Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& p
     throw IoError("no such file or folder: " + path);
   }
 
-  Volume v = readSeries(series[chosen], progress.sub(0.1, 1.0));
+  Volume v = readSeries(series[chosen], progress.sub(kScan, 1.0));
   std::string others;
   for (std::size_t s = 0; s < series.size(); ++s) {
     if (s == chosen) continue;

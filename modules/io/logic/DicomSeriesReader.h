@@ -94,16 +94,21 @@ class DicomSeriesReader : public VolumeReader {
 
   std::string formatName() const override { return "DICOM series"; }
   std::vector<std::string> fileFilters() const override { return {}; }
-  /// 2 for a folder holding at least one DICOM file (found by content, sub-folders included) or
-  /// for a DICOM file; 0 otherwise. Never throws.
+  /// For a DICOM file 2, for another file 0. A folder gets a quick, bounded look (the first 256
+  /// files, 2,048 entries, sub-folders included, each sniffed by its first 132 bytes): 2 when a
+  /// DICOM file is among them, 0 when the whole folder was seen without one, 1 ("may be") for
+  /// a larger folder: read() then searches all of it, with progress and cancel. Never throws.
   int canRead(const std::string& path) const override;
   /// Reads a folder or the series of one file; throws IoError or Canceled.
   Volume read(const std::string& path, const Progress::Range& progress,
               const ReadOptions& options = {}) const override;
 
   /// Lists the series of a folder and its sub-folders (DICOMDIR itself and non-DICOM files are
-  /// skipped), largest first. Throws IoError when the folder does not exist or holds no DICOM
-  /// image file ("no DICOM files found in <dir>"), Canceled when canceled.
+  /// skipped), largest first. Every file is looked at, to the end of the folder (one read of
+  /// 132 bytes for a file that is not DICOM); progress is the files looked at of all, listing
+  /// the folder is a busy stage; cancel is honoured within a file. Throws IoError when the
+  /// folder does not exist or holds no DICOM image file ("no DICOM files found in <dir> (N
+  /// files looked at)"), Canceled when canceled.
   std::vector<DicomSeriesInfo> scanFolder(const std::string& dir,
                                           const Progress::Range& progress) const;
   /// Reads one series returned by scanFolder(). Throws IoError (inconsistent or corrupt series)
