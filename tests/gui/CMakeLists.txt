@@ -1,7 +1,7 @@
 # Rendering and GUI tests (run under Xvfb by packaging/run-tests.sh; Qt's offscreen platform
 # works too). Screenshots are compared with tests/baselines within a tolerance.
 add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp
-  test_enhancement.cpp test_segmentation.cpp test_save_guard.cpp)
+  test_enhancement.cpp test_segmentation.cpp test_progress_cancel.cpp test_save_guard.cpp)
 if(TARGET viren_plugin_pathfinding)
   target_sources(viren_gui_tests PRIVATE test_pathfinding.cpp)
 endif()
@@ -15,7 +15,7 @@ endif()
 target_include_directories(viren_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
-  Qt5::Test)
+  Qt5::Test gdcmMSFF gdcmDSED gdcmCommon)  # GDCM: test_progress_cancel writes a DICOM series
 get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
 add_dependencies(viren_gui_tests ${plugins})
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
