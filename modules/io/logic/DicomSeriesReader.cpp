@@ -1251,6 +1251,9 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
   md.studyDate = series.studyDate;
   md.sourceFormat = "DICOM";
   md.sourcePath = series.folder;
+  // Every slice file, so that no output replaces one of them (checkOutputsAgainstInputs).
+  md.sourceFiles.reserve(series.slices.size());
+  for (const auto& sl : series.slices) md.sourceFiles.push_back(sl.path);
   auto put = [&](const char* key, const std::string& value) {
     if (!value.empty()) md.extra[key] = value;
   };

@@ -18,6 +18,7 @@
 #include "DicomSeriesWriter.h"
 #include "TestData.h"
 #include "logic/DicomSeriesReader.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
@@ -193,4 +194,16 @@ TEST(DicomFolderScan, SmallFoldersStillGetASureAnswer) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(DicomFolderScan, TheSeriesListsItsSliceFilesSoNoOutputReplacesOne) {
+  const fs::path dir = viren::test::scratchDir("dicom_sources");
+  for (int k = 0; k < kSlices; ++k) writeSlice(k, dir / ("IM" + std::to_string(k)));
+  std::ofstream(dir / "notes.txt") << "not part of the series";
+  const viren::Volume v = DicomSeriesReader().read(dir.string(), viren::nullProgress().range());
+  const auto& files = v.metadata().sourceFiles;
+  ASSERT_EQ(files.size(), static_cast<std::size_t>(kSlices));
+  EXPECT_THROW(viren::checkOutputsAgainstInputs({(dir / "IM2").string()}, files), viren::IoError);
+  EXPECT_NO_THROW(viren::checkOutputsAgainstInputs({(dir / "notes.txt").string()}, files));
+  EXPECT_NO_THROW(viren::checkOutputsAgainstInputs({(dir / "mask.nrrd").string()}, files));
 }
