@@ -21,5 +21,6 @@ add_library(viren_core SHARED
   include/viren/core/BackgroundJob.h
 )
 target_include_directories(viren_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(viren_core PUBLIC Qt5::Core VTK::CommonCore VTK::CommonDataModel)
+target_link_libraries(viren_core PUBLIC Qt5::Core VTK::CommonCore VTK::CommonDataModel
+  PRIVATE Threads::Threads)
 install(TARGETS viren_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

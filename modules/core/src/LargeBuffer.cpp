@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <thread>
 #include <new>
 
 namespace viren {
@@ -22,7 +23,18 @@ void* allocateZeroedLarge(std::size_t bytes) {
 #ifdef MADV_HUGEPAGE
   madvise(mem, rounded, MADV_HUGEPAGE);
 #endif
-  std::memset(mem, 0, bytes);
+  // First touch of the pages (the kernel zeroes each huge page on its fault) costs about a
+  // quarter of reading a gzip CT: large buffers are touched on two threads.
+  if (bytes >= (std::size_t(64) << 20) && std::thread::hardware_concurrency() > 1) {
+    const std::size_t half = bytes / 2 / kHuge * kHuge;
+    std::thread second([mem, half, bytes] {
+      std::memset(static_cast<char*>(mem) + half, 0, bytes - half);
+    });
+    std::memset(mem, 0, half);
+    second.join();
+  } else {
+    std::memset(mem, 0, bytes);
+  }
   return mem;
 }
 
