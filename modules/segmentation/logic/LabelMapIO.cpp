@@ -193,16 +193,17 @@ void saveLabelMap(const Volume& labels, const std::vector<LabelInfo>& infos,
 }
 
 std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(const std::string& path,
-                                                       const Progress::Range& progress) {
+                                                       const Progress::Range& progress,
+                                                       const ReadOptions& options) {
   Volume raw;
   if (isNifti(path)) {
-    raw = io::NiftiReader().read(path, progress);
+    raw = io::NiftiReader().read(path, progress, options);
   } else {
     const io::NrrdReader nrrd;
     if (isNrrdName(path) || nrrd.canRead(path) == 2) {
-      raw = nrrd.read(path, progress);
+      raw = nrrd.read(path, progress, options);
     } else if (io::NiftiReader().canRead(path) == 2) {
-      raw = io::NiftiReader().read(path, progress);
+      raw = io::NiftiReader().read(path, progress, options);
     } else {
       throw IoError("cannot tell the label map format of '" + path +
                     "': expected NRRD (.seg.nrrd, .nrrd, .nhdr) or NIfTI (.nii, .nii.gz)");

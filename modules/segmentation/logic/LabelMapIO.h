@@ -14,6 +14,7 @@
 
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/core/VolumeIO.h"
 
 namespace viren::seg {
 
@@ -54,7 +55,10 @@ void saveLabelMap(const Volume& labels, const std::vector<LabelInfo>& infos,
 /// others are refused (IoError). Segment names and colours come from the seg.nrrd keys; without
 /// them every distinct nonzero value becomes a segment with a default name and colour. The
 /// seg.nrrd keys are removed from the volume's metadata().extra (saveLabelMap writes them anew).
+/// A detached data file outside the header's folder throws ExternalDataRefused unless
+/// `options` allow it.
 std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(
-    const std::string& path, const Progress::Range& progress = nullProgress().range());
+    const std::string& path, const Progress::Range& progress = nullProgress().range(),
+    const ReadOptions& options = {});
 
 }  // namespace viren::seg

@@ -359,7 +359,24 @@ void SegmentationPane::loadLabelMap() {
                                                     tr("Label maps (*.nrrd *.nii *.nii.gz)"));
   if (path.isEmpty()) return;
   try {
-    auto [labels, infos] = seg::loadLabelMap(path.toStdString());
+    ReadOptions options;
+    std::pair<Volume, std::vector<seg::LabelInfo>> loaded;
+    try {
+      loaded = seg::loadLabelMap(path.toStdString(), nullProgress().range(), options);
+    } catch (const ExternalDataRefused& e) {
+      // The header names a data file outside its folder: read it only if the user says so.
+      if (QMessageBox::warning(this, tr("Data file outside the folder"),
+                               tr("%1 reads its voxels from\n\n%2\n\nwhich lies outside the "
+                                  "header's folder. Read it?")
+                                   .arg(QFileInfo(path).fileName(),
+                                        QString::fromStdString(e.dataFile())),
+                               QMessageBox::Yes | QMessageBox::No,
+                               QMessageBox::No) != QMessageBox::Yes)
+        return;
+      options.allowExternalData = true;
+      loaded = seg::loadLabelMap(path.toStdString(), nullProgress().range(), options);
+    }
+    auto& [labels, infos] = loaded;
     if (!labels.geometry().approxEquals(vol->volume()->geometry(), 1e-4))
       throw Error(
           "the label map's grid differs from the volume's (dimensions, origin, spacing or "

@@ -213,3 +213,19 @@ TEST(LabelMapIO, ReadsASlicerStyleHeader) {
     EXPECT_NE(std::string(e.what()).find("layer"), std::string::npos) << e.what();
   }
 }
+
+TEST(LabelMapIO, ADataFileOutsideTheHeadersFolderIsReadOnlyWhenAllowed) {
+  const auto dir = viren::test::scratchDir("labelmap_external");
+  std::filesystem::create_directories(dir / "maps");
+  std::ofstream(dir / "labels.raw", std::ios::binary) << std::string(4 * 4 * 4, '\x01');
+  std::ofstream(dir / "maps" / "ext.nhdr")
+      << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: "
+         "../labels.raw\n";
+  const std::string header = (dir / "maps" / "ext.nhdr").string();
+  EXPECT_THROW(viren::seg::loadLabelMap(header), viren::ExternalDataRefused);
+  viren::ReadOptions allow;
+  allow.allowExternalData = true;
+  const auto [labels, infos] = viren::seg::loadLabelMap(header, viren::nullProgress().range(), allow);
+  EXPECT_EQ(labels.geometry().voxelCount(), 64);
+  EXPECT_EQ(labels.dataAs<std::uint8_t>()[0], 1);
+}
