@@ -8,7 +8,6 @@
 // second of voxels delivered (SetBytesProcessed) and slices per second (SetItemsProcessed).
 
 #include <benchmark/benchmark.h>
-#include <zlib.h>
 #include <gdcmDataSet.h>
 #include <gdcmFile.h>
 #include <gdcmImageWriter.h>
@@ -27,6 +26,7 @@
 
 #include "DicomSeriesWriter.h"
 #include "TestData.h"
+#include "ZlibStream.h"
 #include "logic/DicomSeriesReader.h"
 #include "logic/NrrdFormat.h"
 #include "viren/core/Progress.h"
@@ -83,16 +83,7 @@ std::string ensureForeignGzipNrrd() {
   if (fs::exists(done) && fs::exists(file)) return file.string();
   std::cerr << "generating " << file << " (once)\n";
   const viren::Volume v = makeCt();
-  z_stream zs{};
-  deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&zs, v.byteSize()) + 64, '\0');
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<void*>(v.data()));
-  zs.avail_in = static_cast<uInt>(v.byteSize());
-  zs.next_out = reinterpret_cast<Bytef*>(out.data());
-  zs.avail_out = static_cast<uInt>(out.size());
-  deflate(&zs, Z_FINISH);
-  out.resize(zs.total_out);
-  deflateEnd(&zs);
+  const std::string out = viren::test::zlibDeflate(v.data(), v.byteSize(), true, 6);
   std::ofstream(file, std::ios::binary) << viren::io::NrrdWriter::header(v, true, "") << out;
   std::ofstream(done) << "ok\n";
   return file.string();

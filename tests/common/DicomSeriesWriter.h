@@ -8,6 +8,7 @@
 #include <gdcmDataElement.h>
 #include <gdcmDataSet.h>
 #include <gdcmImage.h>
+#include <gdcmImageWriter.h>
 #include <gdcmPhotometricInterpretation.h>
 #include <gdcmPixelFormat.h>
 #include <gdcmTag.h>
@@ -19,6 +20,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace viren::test {
 
@@ -70,6 +72,34 @@ inline void setDicomImage(gdcm::Image& img, const DicomSlice& s) {
   pixels.SetByteValue(s.pixels.data(), static_cast<std::uint32_t>(s.pixels.size()));
   img.SetDataElement(pixels);
   img.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+}
+
+/// Writes slice k of a small axial CT series: `cols` x `rows` int16 voxels of value
+/// i + 10 j + 100 k, Image Position Patient (-10, -20, 2 k) mm, 2 mm slice spacing, the given
+/// Series Description and Series Instance UID, Instance Number k + 1. Returns false when GDCM
+/// cannot write the file.
+inline bool writeSmallCtSlice(const std::string& file, int k, int cols, int rows,
+                              const std::string& description, const std::string& seriesUid) {
+  std::vector<std::int16_t> pixels(static_cast<std::size_t>(cols) * rows);
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      pixels[static_cast<std::size_t>(i + cols * j)] = static_cast<std::int16_t>(i + 10 * j + 100 * k);
+  DicomSlice s;
+  s.cols = cols;
+  s.rows = rows;
+  s.position = {-10, -20, 2.0 * k};
+  s.sliceSpacing = 2.0;
+  s.pixels = {reinterpret_cast<const char*>(pixels.data()), pixels.size() * 2};
+  gdcm::ImageWriter writer;
+  setDicomImage(writer.GetImage(), s);
+  gdcm::DataSet& ds = writer.GetFile().GetDataSet();
+  setDicomString(ds, 0x0008, 0x0016, gdcm::VR::UI, kCtImageStorage);
+  setDicomString(ds, 0x0008, 0x0060, gdcm::VR::CS, "CT");
+  setDicomString(ds, 0x0008, 0x103E, gdcm::VR::LO, description);
+  setDicomString(ds, 0x0020, 0x000E, gdcm::VR::UI, seriesUid);
+  setDicomString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
+  writer.SetFileName(file.c_str());
+  return writer.Write();
 }
 
 }  // namespace viren::test

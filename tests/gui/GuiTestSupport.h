@@ -2,14 +2,20 @@
 // Shared steps of the workstation GUI tests: load the module plugins, open a file and wait.
 #include <gtest/gtest.h>
 
+#include <QSettings>
 #include <QString>
 #include <QTest>
+#include <filesystem>
+#include <string>
 #include <utility>
 
 #include "MainWindow.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
+#include "viren/core/VolumeIO.h"
+#include "TestData.h"
+#include "logic/Phantoms.h"
 
 namespace viren::test {
 
@@ -40,5 +46,36 @@ inline void waitIdle(MainWindow& w, int ms = 60000) {
   for (int i = 0; i < ms / 20 && (w.isBusy() || BackgroundJob::runningCount() > 0); ++i)
     QTest::qWait(20);
 }
+
+/// A test suite with the build tree's plugins loaded once and a 64 x 64 x 40 head phantom
+/// (2.2 x 2.2 x 3.5 mm) written to a scratch folder; QSettings are cleared before each test.
+/// A derived suite calls setUpSuite("its_scratch_name") from its SetUpTestSuite.
+class WorkstationSuite : public ::testing::Test {
+ protected:
+  static void setUpSuite(const std::string& scratchName) {
+    plugins = new PluginManager;
+    modules = new ModuleContext;
+    loadPlugins(*plugins, *modules);
+    dir = scratchDir(scratchName);
+    PhantomOptions o;
+    o.dimensions = {64, 64, 40};
+    o.spacing = {2.2, 2.2, 3.5};
+    phantomPath = (dir / "head.nrrd").string();
+    writeVolume(modules->writers, makePhantom(o), phantomPath, nullProgress().range());
+  }
+  static void TearDownTestSuite() {
+    plugins->shutdown(*modules);
+    delete plugins;
+    delete modules;
+    plugins = nullptr;
+    modules = nullptr;
+  }
+  void SetUp() override { QSettings().clear(); }
+
+  static inline PluginManager* plugins = nullptr;
+  static inline ModuleContext* modules = nullptr;
+  static inline std::filesystem::path dir;
+  static inline std::string phantomPath;
+};
 
 }  // namespace viren::test

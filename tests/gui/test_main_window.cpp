@@ -30,31 +30,9 @@
 using namespace viren;
 
 namespace {
-class Workstation : public ::testing::Test {
+class Workstation : public test::WorkstationSuite {
  protected:
-  static void SetUpTestSuite() {
-    plugins = new PluginManager;
-    modules = new ModuleContext;
-    test::loadPlugins(*plugins, *modules);
-    dir = test::scratchDir("gui_workstation");
-    PhantomOptions o;
-    o.dimensions = {64, 64, 40};
-    o.spacing = {2.2, 2.2, 3.5};
-    phantomPath = (dir / "head.nrrd").string();
-    writeVolume(modules->writers, makePhantom(o), phantomPath, nullProgress().range());
-  }
-  static void TearDownTestSuite() {
-    plugins->shutdown(*modules);
-    delete plugins;
-    delete modules;
-  }
-  void SetUp() override { QSettings().clear(); }
-
-
-  static inline PluginManager* plugins = nullptr;
-  static inline ModuleContext* modules = nullptr;
-  static inline std::filesystem::path dir;
-  static inline std::string phantomPath;
+  static void SetUpTestSuite() { setUpSuite("gui_workstation"); }
 };
 }  // namespace
 

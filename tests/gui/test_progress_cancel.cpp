@@ -48,30 +48,9 @@ using namespace viren;
 
 namespace {
 
-class ProgressAndCancel : public ::testing::Test {
+class ProgressAndCancel : public test::WorkstationSuite {
  protected:
-  static void SetUpTestSuite() {
-    plugins = new PluginManager;
-    modules = new ModuleContext;
-    test::loadPlugins(*plugins, *modules);
-    dir = test::scratchDir("gui_progress_cancel");
-    PhantomOptions o;
-    o.dimensions = {64, 64, 40};
-    o.spacing = {2.2, 2.2, 3.5};
-    phantomPath = (dir / "head.nrrd").string();
-    writeVolume(modules->writers, makePhantom(o), phantomPath, nullProgress().range());
-  }
-  static void TearDownTestSuite() {
-    plugins->shutdown(*modules);
-    delete plugins;
-    delete modules;
-  }
-  void SetUp() override { QSettings().clear(); }
-
-  static inline PluginManager* plugins = nullptr;
-  static inline ModuleContext* modules = nullptr;
-  static inline std::filesystem::path dir;
-  static inline std::string phantomPath;
+  static void SetUpTestSuite() { setUpSuite("gui_progress_cancel"); }
 };
 
 /// A job that runs until canceled (at most 20 s), reporting `fraction`.
@@ -126,26 +105,9 @@ void wheel(SliceView* v, QPoint pos, int notches) {
 
 /// Writes slice k of a small axial CT series (IPP z = 2 k mm).
 void writeSlice(int k, const std::filesystem::path& file) {
-  constexpr int kCols = 24, kRows = 20;
-  std::vector<std::int16_t> pixels(kCols * kRows);
-  for (int j = 0; j < kRows; ++j)
-    for (int i = 0; i < kCols; ++i) pixels[i + kCols * j] = static_cast<std::int16_t>(i + 10 * j + 100 * k);
-  test::DicomSlice s;
-  s.cols = kCols;
-  s.rows = kRows;
-  s.position = {-10, -20, 2.0 * k};
-  s.sliceSpacing = 2.0;
-  s.pixels = {reinterpret_cast<const char*>(pixels.data()), pixels.size() * 2};
-  gdcm::ImageWriter writer;
-  test::setDicomImage(writer.GetImage(), s);
-  gdcm::DataSet& ds = writer.GetFile().GetDataSet();
-  test::setDicomString(ds, 0x0008, 0x0016, gdcm::VR::UI, test::kCtImageStorage);
-  test::setDicomString(ds, 0x0008, 0x0060, gdcm::VR::CS, "CT");
-  test::setDicomString(ds, 0x0008, 0x103E, gdcm::VR::LO, "series after the junk");
-  test::setDicomString(ds, 0x0020, 0x000E, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.3.1");
-  test::setDicomString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
-  writer.SetFileName(file.string().c_str());
-  ASSERT_TRUE(writer.Write()) << file;
+  ASSERT_TRUE(test::writeSmallCtSlice(file.string(), k, 24, 20, "series after the junk",
+                                      "1.2.826.0.1.3680043.9.7777.3.1"))
+      << file;
 }
 
 /// `junk` files that are not DICOM, then (last in directory order) a series of `slices` files.

@@ -55,21 +55,9 @@ class DialogAnswerer : public QObject {
   QTimer timer_;
 };
 
-class SaveGuardGui : public ::testing::Test {
+class SaveGuardGui : public test::WorkstationSuite {
  protected:
-  static void SetUpTestSuite() {
-    modules = new ModuleContext;
-    plugins = new PluginManager;
-    test::loadPlugins(*plugins, *modules);
-  }
-  static void TearDownTestSuite() {
-    plugins->shutdown(*modules);
-    delete plugins;
-    delete modules;
-  }
-  void SetUp() override { QSettings().clear(); }
-  static inline PluginManager* plugins = nullptr;
-  static inline ModuleContext* modules = nullptr;
+  static void SetUpTestSuite() { setUpSuite("gui_saveguard_suite"); }
 };
 
 /// study/ext.nhdr whose raw data is ../elsewhere/voxels.raw.

@@ -18,6 +18,7 @@
 #include "RawNrrd.h"
 #include "SmallDisk.h"
 #include "TestData.h"
+#include "ZlibStream.h"
 #include "logic/GzipStream.h"
 #include "logic/NrrdFormat.h"
 #include "viren/core/Volume.h"
@@ -71,19 +72,7 @@ Measured runMeasured(const std::string& args) {
   return m;
 }
 
-std::string gzipZlib(const std::string& data) {
-  z_stream zs{};
-  deflateInit2(&zs, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&zs, data.size()) + 64, '\0');
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  zs.avail_in = static_cast<uInt>(data.size());
-  zs.next_out = reinterpret_cast<Bytef*>(out.data());
-  zs.avail_out = static_cast<uInt>(out.size());
-  deflate(&zs, Z_FINISH);
-  out.resize(zs.total_out);
-  deflateEnd(&zs);
-  return out;
-}
+std::string gzipZlib(const std::string& data) { return viren::test::zlibDeflate(data, true, 1); }
 
 }  // namespace
 

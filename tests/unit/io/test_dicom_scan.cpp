@@ -32,28 +32,11 @@ namespace {
 constexpr int kJunkFiles = 2500;
 constexpr int kSlices = 4, kCols = 16, kRows = 12;
 
-/// Writes slice k of a small axial CT series (IPP z = 2 k mm, stored value i + 10 j + 100 k).
+/// Writes slice k of the small axial CT series the tests look for.
 void writeSlice(int k, const fs::path& file) {
-  std::vector<std::int16_t> pixels(static_cast<std::size_t>(kCols * kRows));
-  for (int j = 0; j < kRows; ++j)
-    for (int i = 0; i < kCols; ++i) pixels[static_cast<std::size_t>(i + kCols * j)] =
-        static_cast<std::int16_t>(i + 10 * j + 100 * k);
-  viren::test::DicomSlice s;
-  s.cols = kCols;
-  s.rows = kRows;
-  s.position = {-10, -20, 2.0 * k};
-  s.sliceSpacing = 2.0;
-  s.pixels = {reinterpret_cast<const char*>(pixels.data()), pixels.size() * 2};
-  gdcm::ImageWriter writer;
-  viren::test::setDicomImage(writer.GetImage(), s);
-  gdcm::DataSet& ds = writer.GetFile().GetDataSet();
-  viren::test::setDicomString(ds, 0x0008, 0x0016, gdcm::VR::UI, viren::test::kCtImageStorage);
-  viren::test::setDicomString(ds, 0x0008, 0x0060, gdcm::VR::CS, "CT");
-  viren::test::setDicomString(ds, 0x0008, 0x103E, gdcm::VR::LO, "after the junk");
-  viren::test::setDicomString(ds, 0x0020, 0x000E, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.2.1");
-  viren::test::setDicomString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
-  writer.SetFileName(file.string().c_str());
-  ASSERT_TRUE(writer.Write()) << file;
+  ASSERT_TRUE(viren::test::writeSmallCtSlice(file.string(), k, kCols, kRows, "after the junk",
+                                             "1.2.826.0.1.3680043.9.7777.2.1"))
+      << file;
 }
 
 /// A folder of kJunkFiles + kSlices files f0000, f0001, ...: the files that come last in

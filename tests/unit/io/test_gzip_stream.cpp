@@ -9,6 +9,7 @@
 
 #include "SmallDisk.h"
 #include "TestData.h"
+#include "ZlibStream.h"
 #include "logic/GzipStream.h"
 #include "logic/IoUtil.h"
 #include "logic/MetaImageFormat.h"
@@ -34,17 +35,7 @@ std::string sampleData(std::size_t n, unsigned seed = 1) {
 
 /// A single-member gzip (or zlib) stream as other tools write it: zlib's deflate.
 std::string zlibStream(const std::string& data, bool gzip, int level = 6) {
-  z_stream zs{};
-  deflateInit2(&zs, level, Z_DEFLATED, gzip ? 15 + 16 : 15, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&zs, data.size()) + 64, '\0');
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  zs.avail_in = static_cast<uInt>(data.size());
-  zs.next_out = reinterpret_cast<Bytef*>(out.data());
-  zs.avail_out = static_cast<uInt>(out.size());
-  deflate(&zs, Z_FINISH);
-  out.resize(zs.total_out);
-  deflateEnd(&zs);
-  return out;
+  return test::zlibDeflate(data, gzip, level);
 }
 
 std::string inflateAll(const std::string& compressed, std::uint64_t n, std::size_t piece,
