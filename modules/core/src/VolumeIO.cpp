@@ -37,14 +37,17 @@ std::string resolveDataFile(const std::string& headerPath, const std::string& na
   bool inside = !given.is_absolute();
   for (const auto& part : given)
     if (part == "..") inside = false;
+  fs::path realData;
   if (inside) {
     const fs::path realFolder = fs::weakly_canonical(folder, ec);
-    const fs::path realData = fs::weakly_canonical(joined, ec);
-    const std::string f = realFolder.string() + "/";
-    inside = realData.string().compare(0, f.size(), f) == 0;
+    realData = fs::weakly_canonical(joined, ec);
+    // Component by component (a prefix of the string would fail for the folder "/").
+    const fs::path rel = realData.lexically_relative(realFolder);
+    inside = !ec && !rel.empty() && rel != "." && *rel.begin() != "..";
   }
   if (!inside) throw ExternalDataRefused(headerPath, name);
-  return joined.string();
+  // The resolved file, so that a link changed after this check is not followed out.
+  return realData.string();
 }
 
 const VolumeReader* findReader(const ReaderRegistry& readers, const std::string& path) {

@@ -259,13 +259,26 @@ std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress
         break;
       }
       if (gzipMagic) {
+        // A member of VirEn's carries its size: decoded and checked whole by libdeflate. One
+        // whose size field or ISIZE cannot be right is corrupt (it must not fall back to zlib,
+        // which checks the CRC only at a trailer it may never reach).
         const std::size_t member = virenMemberSize(p, s.avail());
-        if (member > s.avail() && member <= kMaxFastMember) s.refill(member);
-        if (const std::uint64_t got = s.fastBatch(dst + produced, n - produced)) {
-          produced += got;
+        if (member != 0) {
+          if (member < kMemberHeader + 8 || member > kMaxFastMember)
+            s.corrupt("a member's size field is wrong");
+          if (s.refill(member) < member) {  // the file ends inside the member: truncated
+            s.mode = State::Mode::Ended;
+            break;
+          }
+          if (le32(s.in.data() + s.inStart + member - 4) > kMaxFastMember)
+            s.corrupt("a member's size field is wrong");
+          if (const std::uint64_t got = s.fastBatch(dst + produced, n - produced)) {
+            produced += got;
+            continue;
+          }
+          if (!s.fastIntoPending()) s.corrupt("a member cannot be decoded");
           continue;
         }
-        if (s.fastIntoPending()) continue;
       }
       s.startZlib();
     }
@@ -316,23 +329,32 @@ void InflateStream::checkTrailer() {
   State& s = *s_;
   if (s.mode != State::Mode::Zlib) return;  // libdeflate members were checked whole
   // zlib checks a member's CRC (or a zlib stream's Adler-32) only when it reads the trailer:
-  // feed it what follows the last byte asked for.
-  unsigned char scratch[64];
-  for (int guard = 0; guard < 1000; ++guard) {
-    if (s.avail() == 0 && s.refill(kInputBuffer) == 0) return;  // truncated trailer: data was all there
+  // inflate what follows the last byte asked for (data beyond what the header declares is
+  // dropped, at most kMaxCompressedSkipBytes of it) up to the end of the stream.
+  std::vector<unsigned char> scratch(64 << 10);
+  std::uint64_t extra = 0;
+  while (extra <= kMaxCompressedSkipBytes) {
+    if (s.avail() == 0 && s.refill(kInputBuffer) == 0)
+      throw IoError(s.what + ": the compressed data ends before its end-of-stream check "
+                             "(file truncated)");
     s.zs.next_in = s.in.data() + s.inStart;
     s.zs.avail_in = static_cast<uInt>(s.avail());
-    s.zs.next_out = scratch;
-    s.zs.avail_out = sizeof scratch;
+    s.zs.next_out = scratch.data();
+    s.zs.avail_out = static_cast<uInt>(scratch.size());
     const int rc = inflate(&s.zs, Z_NO_FLUSH);
     s.inStart += s.avail() - s.zs.avail_in;
+    extra += scratch.size() - s.zs.avail_out;
     if (rc == Z_STREAM_END) {
       s.mode = State::Mode::Boundary;
       return;
     }
-    if (rc == Z_DATA_ERROR) s.corrupt(s.zs.msg ? s.zs.msg : "check value mismatch");
-    if (rc != Z_OK || s.zs.avail_out == 0) return;  // more data than declared: not our concern
+    if (rc == Z_MEM_ERROR) throw IoError(s.what + ": not enough memory to decompress");
+    if (rc != Z_OK && rc != Z_BUF_ERROR)
+      s.corrupt(s.zs.msg ? s.zs.msg : "error " + std::to_string(rc));
   }
+  throw IoError(s.what + ": the compressed data holds more than " +
+                humanBytes(static_cast<double>(kMaxCompressedSkipBytes)) +
+                " beyond what the header declares (corrupt or crafted)");
 }
 
 Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::uint64_t length,

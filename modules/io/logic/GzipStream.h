@@ -63,8 +63,10 @@ class InflateStream {
   /// Reads exactly `n` bytes or throws "compressed data ends after N of M bytes".
   void readExactly(void* dst, std::uint64_t n, const Progress::Range* progress = nullptr);
 
-  /// After the last byte wanted: lets zlib read the current member's trailer, so that a
-  /// corrupt stream fails its CRC check (IoError). Members decoded by libdeflate were checked.
+  /// After the last byte wanted: inflates (and drops) the rest of the current zlib stream to
+  /// its trailer, so that a corrupt stream fails its CRC check and a truncated one is an
+  /// IoError; more than kMaxCompressedSkipBytes beyond the declared size is refused too.
+  /// Members decoded by libdeflate were checked whole.
   void checkTrailer();
 
   /// Members decoded by libdeflate so far (VirEn's own files), for tests and benchmarks.

@@ -486,7 +486,7 @@ int NiftiReader::canRead(const std::string& path) const {
 }
 
 Volume NiftiReader::read(const std::string& path, const Progress::Range& progress,
-                         const ReadOptions& /*options*/) const {
+                         const ReadOptions& options) const {
   return guardReader("NIfTI " + path, [&] {
     const std::string head = readFilePrefix(path, kNifti2HeaderSize);
     Volume v;
@@ -496,8 +496,11 @@ Volume NiftiReader::read(const std::string& path, const Progress::Range& progres
       const std::string header = inflateHeader(z);
       const Layout L = interpret(header);
       if (L.header.pair) {
-        v = readPairImage(L, pairedImageOf(path), progress);
-        v.metadata().sourceFiles = {path, pairedImageOf(path)};
+        // The image beside the header, refused when a link leads it out of the folder.
+        const std::string image = resolveDataFile(
+            path, std::filesystem::path(pairedImageOf(path)).filename().string(), options);
+        v = readPairImage(L, image, progress);
+        v.metadata().sourceFiles = {path, image};
       } else {
         v = readGzipVoxels(*src, z, header.size(), L, progress);
         v.metadata().sourceFiles = {path};
@@ -506,8 +509,11 @@ Volume NiftiReader::read(const std::string& path, const Progress::Range& progres
       if (head.empty()) throw IoError("NIfTI: " + path + " is empty or cannot be read");
       const Layout L = interpret(head);
       if (L.header.pair) {
-        v = readPairImage(L, pairedImageOf(path), progress);
-        v.metadata().sourceFiles = {path, pairedImageOf(path)};
+        // The image beside the header, refused when a link leads it out of the folder.
+        const std::string image = resolveDataFile(
+            path, std::filesystem::path(pairedImageOf(path)).filename().string(), options);
+        v = readPairImage(L, image, progress);
+        v.metadata().sourceFiles = {path, image};
       } else {
         auto src = ByteSource::fromFile(path);
         v = readVoxels(*src, L, progress);

@@ -271,3 +271,36 @@ TEST(GzipWriters, FullDiskLeavesExistingFilesAndNoPartialOnes) {
   EXPECT_EQ(test::slurp(disk.path("a.nhdr")), "old header");
   EXPECT_EQ(disk.fileCount(), 1u);
 }
+
+TEST(GzipStream, ACorruptOrTruncatedTrailerIsAnErrorEvenPastTheDeclaredSize) {
+  // 64 voxels declared; the stream holds 64 + 5000 bytes (more than declared) and its CRC is
+  // broken, or its trailer is cut off: both used to read with success.
+  std::string payload(64 + 5000, '\0');
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<char>(i * 7);
+  const std::string header = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: gzip\n\n";
+  std::string good = test::zlibDeflate(payload, true);
+  EXPECT_NO_THROW(NrrdReader::readFromBuffer(header + good, ""));
+  std::string badCrc = good;
+  badCrc[badCrc.size() - 6] ^= 0x40;
+  EXPECT_THROW(NrrdReader::readFromBuffer(header + badCrc, ""), IoError);
+  const std::string cut = good.substr(0, good.size() - 5);
+  try {
+    NrrdReader::readFromBuffer(header + cut, "");
+    FAIL() << "a stream without its trailer was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GzipStream, AVirenMemberWithAWrongSizeFieldIsCorrupt) {
+  const std::string data = sampleData(300'000, 9);
+  const std::string gz = gzipMembers(data);
+  for (std::uint32_t wrong : {10u, 5000u, 0xfffffff0u}) {
+    std::string bad = gz;
+    std::memcpy(bad.data() + 16, &wrong, 4);  // the 'VZ' subfield's member size
+    auto src = ByteSource::fromMemory(std::make_shared<std::string>(bad));
+    InflateStream z(*src, 0, src->size(), "bad size");
+    std::string out(data.size(), '\0');
+    EXPECT_THROW(z.readExactly(out.data(), out.size()), IoError) << wrong;
+  }
+}
