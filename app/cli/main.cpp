@@ -1,5 +1,7 @@
 // viren-cli: runs VirEn's pipeline without a display. Sub-commands come from the module plugins.
 #include <QCoreApplication>
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <map>
 
@@ -13,6 +15,16 @@
 using namespace viren;
 
 namespace {
+std::atomic<Progress*> g_progress{nullptr};
+volatile std::sig_atomic_t g_signal = 0;
+
+/// Async-signal-safe: sets the cancel flag (a lock-free atomic); a second signal kills at once.
+extern "C" void onSignal(int sig) {
+  g_signal = sig;
+  if (Progress* p = g_progress.load()) p->cancel();
+  std::signal(sig, SIG_DFL);
+}
+
 void printHelp(const ModuleContext& ctx) {
   std::cout << "usage: viren-cli [--allow-external-data] COMMAND [ARGS...]\n"
                "       viren-cli COMMAND --help\n\ncommands:\n";
@@ -84,13 +96,18 @@ int main(int argc, char** argv) {
         std::cout << cmd->usage();
       } else {
         Progress progress;
+        // Ctrl-C and SIGTERM cancel the command like a Cancel button: the work stops at its
+        // next check and unwinds, so no temporary file of an output is left behind.
+        g_progress.store(&progress);
+        std::signal(SIGINT, onSignal);
+        std::signal(SIGTERM, onSignal);
         CliContext ctx{std::cout, std::cerr, context, progress, args[0], allowExternalData};
         try {
           ProgressPrinter printer(progress);
           rc = cmd->run(rest, ctx);
         } catch (const Error& e) {
           std::cerr << "viren-cli " << args[0] << ": error: " << e.what() << "\n";
-          rc = kExitBadInput;
+          rc = g_signal ? 128 + g_signal : kExitBadInput;
         } catch (const std::bad_alloc&) {
           std::cerr << "viren-cli " << args[0] << ": error: out of memory\n";
           rc = kExitBadInput;
@@ -98,6 +115,7 @@ int main(int argc, char** argv) {
           std::cerr << "viren-cli " << args[0] << ": internal error: " << e.what() << "\n";
           rc = kExitInternal;
         }
+        g_progress.store(nullptr);
       }
     }
   }

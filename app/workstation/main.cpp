@@ -153,7 +153,11 @@ int main(int argc, char** argv) {
           QBuffer buffer(&png);
           std::string why = "the window could not be grabbed";
           bool written = false;
-          if (!img.isNull() && buffer.open(QIODevice::WriteOnly) && img.save(&buffer, "PNG")) {
+          // The format from the extension, as QImage::save(file) picks it (PNG without one).
+          const QString suffix = QFileInfo(out).suffix();
+          const QByteArray format = suffix.isEmpty() ? QByteArray("PNG") : suffix.toLatin1();
+          if (!img.isNull() && buffer.open(QIODevice::WriteOnly) &&
+              img.save(&buffer, format.constData())) {
             try {
               writeFileAtomically(out.toStdString(), std::string_view(png.constData(), png.size()));
               written = true;

@@ -8,6 +8,7 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QTimer>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -112,7 +113,10 @@ TEST_F(SaveGuardGui, SavingOverAFileTheStudyWasReadFromAsksFirst) {
   auto [ok, error] = test::openAndWait(w, QString::fromStdString(scan));
   ASSERT_TRUE(ok) << error.toStdString();
   const auto sources = studySourceFiles(w.study());
-  ASSERT_EQ(sources.size(), 2u);  // the header and its data file
+  // The header and its data file (the header twice: the volume's files and its provenance).
+  EXPECT_NE(std::find(sources.begin(), sources.end(), (dir / "scan.raw.gz").string()),
+            sources.end());
+  EXPECT_NE(std::find(sources.begin(), sources.end(), scan), sources.end());
   // Another name: no question.
   {
     DialogAnswerer none({});

@@ -1,6 +1,7 @@
 #include "viren/ui/SaveGuard.h"
 
 #include <QMessageBox>
+#include <filesystem>
 #include <QString>
 #include <QStringList>
 
@@ -20,6 +21,14 @@ std::vector<std::string> studySourceFiles(const Study& study) {
   };
   for (const auto& item : study.itemsOf<VolumeItem>()) add(item->volume());
   for (const auto& item : study.itemsOf<LabelMapItem>()) add(item->volume());
+  // Items read from a file record it in their provenance ("read PATH.json", "read label map").
+  for (const auto& item : study.items()) {
+    const Provenance& p = item->provenance();
+    std::error_code ec;
+    if (p.operation.rfind("read", 0) == 0 && !p.parameters.empty() &&
+        std::filesystem::is_regular_file(p.parameters, ec))
+      files.push_back(p.parameters);
+  }
   return files;
 }
 

@@ -28,6 +28,7 @@ std::string folderOf(const std::string& target) {
 
 /// Creates "<folder>/.viren-XXXXXX.<name>": hidden, in the target's folder (so the rename is
 /// atomic), ending like the target (writers that pick a container by extension still work).
+/// A long name keeps only its extensions, so the temporary name stays within NAME_MAX.
 int makeTemporary(const std::string& target, std::string& tempOut) {
   const fs::path p(target);
   const std::string name = p.filename().string();
@@ -39,7 +40,12 @@ int makeTemporary(const std::string& target, std::string& tempOut) {
   const std::string folder = folderOf(target);
   if (!fs::is_directory(folder, ec))
     throw IoError("cannot write '" + target + "': the folder " + folder + " does not exist");
-  const std::string suffix = "." + name;
+  std::string suffix = "." + name;
+  if (suffix.size() > 200) {
+    const std::string tail = name.substr(name.size() - 24);
+    const auto dot = tail.find('.');
+    suffix = dot == std::string::npos ? std::string() : tail.substr(dot);
+  }
   std::string tmpl = folder + "/.viren-XXXXXX" + suffix;
   int fd = mkstemps(tmpl.data(), static_cast<int>(suffix.size()));
   if (fd < 0) {
@@ -76,10 +82,38 @@ void renameOver(const std::string& temp, const std::string& target) {
   }
 }
 
+/// The file a write to `target` should replace: a symbolic link's target (the link stays a
+/// link), else the target itself.
+std::string realTarget(const std::string& target) {
+  std::error_code ec;
+  if (!fs::is_symlink(target, ec)) return target;
+  const fs::path link = fs::read_symlink(target, ec);
+  if (ec) return target;
+  return (link.is_absolute() ? link : fs::path(target).parent_path() / link).string();
+}
+
+/// True for an existing target that is not a regular file (a device such as /dev/null, a FIFO):
+/// written in place, since it cannot be replaced by renaming.
+bool isSpecialFile(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
-  fd_ = makeTemporary(target_, temp_);
+  const std::string real = realTarget(target_);
+  if (isSpecialFile(real)) {
+    fd_ = ::open(real.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd_ < 0) {
+      const int err = errno;
+      throw IoError("cannot write '" + target_ + "': " + reason(err));
+    }
+    direct_ = true;
+    return;
+  }
+  real_ = real;
+  fd_ = makeTemporary(real_, temp_);
 }
 
 AtomicFile::~AtomicFile() {
@@ -110,24 +144,30 @@ void AtomicFile::write(const void* data, std::size_t n) {
   }
 }
 
-void AtomicFile::commit() {
+void AtomicFile::finish() {
+  if (finished_) return;
   if (fd_ < 0) throw IoError("cannot write '" + target_ + "': the file is already closed");
   if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail("flushing to disk", errno);
-  struct stat st {};
-  if (::fstat(fd_, &st) != 0) fail("checking the written file", errno);
-  if (static_cast<std::uint64_t>(st.st_size) != written_) fail("writing", ENOSPC);
+  if (!direct_) {
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) fail("checking the written file", errno);
+    if (static_cast<std::uint64_t>(st.st_size) != written_) fail("writing", ENOSPC);
+  }
   const int fd = fd_;
   fd_ = -1;
-  if (::close(fd) != 0) {
-    const int err = errno;
-    fd_ = -1;
-    fail("closing", err);
-  }
-  try {
-    renameOver(temp_, target_);
-  } catch (...) {
-    discard();
-    throw;
+  if (::close(fd) != 0) fail("closing", errno);
+  finished_ = true;
+}
+
+void AtomicFile::commit() {
+  finish();
+  if (!direct_) {
+    try {
+      renameOver(temp_, real_);
+    } catch (...) {
+      discard();
+      throw;
+    }
   }
   committed_ = true;
 }
@@ -137,7 +177,7 @@ void AtomicFile::discard() noexcept {
     ::close(fd_);
     fd_ = -1;
   }
-  if (!temp_.empty() && !committed_) ::unlink(temp_.c_str());
+  if (!temp_.empty() && !committed_ && !direct_) ::unlink(temp_.c_str());
 }
 
 void writeFileAtomically(const std::string& path, std::string_view bytes) {
@@ -149,8 +189,11 @@ void writeFileAtomically(const std::string& path, std::string_view bytes) {
 void writeThroughTemporary(const std::string& target, const std::string& what,
                            const std::function<bool(const std::string& tempPath)>& writeTo,
                            std::uint64_t minBytes) {
+  const std::string real = realTarget(target);
+  if (isSpecialFile(real))
+    throw IoError("cannot write the " + what + " '" + target + "': not a regular file");
   std::string temp;
-  const int fd = makeTemporary(target, temp);
+  const int fd = makeTemporary(real, temp);
   ::close(fd);
   struct Cleanup {
     std::string path;
@@ -190,7 +233,7 @@ void writeThroughTemporary(const std::string& target, const std::string& what,
   if (static_cast<std::uint64_t>(st.st_size) < minBytes)
     failWith("the written file is too short (" + std::to_string(st.st_size) +
              " bytes; the disk may be full)");
-  renameOver(temp, target);
+  renameOver(temp, real);
   cleanup.keep = true;
 }
 

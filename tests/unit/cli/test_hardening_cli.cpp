@@ -3,6 +3,7 @@
 // (a small tmpfs, where the machine lets the test mount one), and decompression bombs with the
 // peak memory of the process measured.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -284,4 +285,43 @@ TEST(HardeningCli, GzipReadsPeakAtTheVolumePlusAFixedBuffer) {
               << " MB: (peak - baseline) / volume = " << ratio << "\n";
     EXPECT_LE(ratio, 1.1) << name;
   }
+}
+
+TEST(HardeningCli, InterruptedWritesLeaveNoTemporaryFiles) {
+  // SIGTERM (or Ctrl-C) cancels the command like a Cancel button: the write unwinds, its
+  // temporary file is removed, the exit code is 128 + the signal.
+  const auto dir = viren::test::scratchDir("hard_signal");
+  {
+    viren::ImageGeometry g;
+    g.dimensions = {512, 512, 256};
+    viren::Volume v(g, viren::ScalarType::Int16);
+    auto* p = v.dataAs<std::int16_t>();
+    for (std::int64_t i = 0; i < g.voxelCount(); ++i)
+      p[i] = static_cast<std::int16_t>((i * 2654435761u) >> 20);
+    viren::io::NrrdWriter(false).write(v, (dir / "big.nhdr").string(),
+                                       viren::nullProgress().range());
+  }
+  int interrupted = 0;
+  for (int delayMs : {150, 300, 450}) {
+    const std::string out = (dir / "out.nii.gz").string();
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execl(viren::test::cliPath().c_str(), "viren-cli", "convert", (dir / "big.nhdr").c_str(),
+            out.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    usleep(delayMs * 1000);
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of unwinding";
+    const int code = WEXITSTATUS(status);
+    EXPECT_TRUE(code == 0 || code == 128 + SIGTERM) << code;
+    interrupted += code == 128 + SIGTERM;
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_NE(e.path().filename().string().rfind(".viren-", 0), 0u) << e.path();
+    fs::remove(out);
+  }
+  std::cout << "[ signal ] " << interrupted << " of 3 conversions interrupted, none left a "
+            << "temporary file\n";
 }

@@ -163,3 +163,35 @@ TEST(AtomicFile, OutputsThatAreInputsAreRefused) {
   EXPECT_EQ(inputsReplacedBy({(dir / "link.raw").string()}, inputs).size(), 1u);
   EXPECT_TRUE(inputsReplacedBy({(dir / "new.raw").string()}, inputs).empty());
 }
+
+TEST(AtomicFile, ALinkIsKeptAndItsFileReplaced) {
+  const auto dir = test::scratchDir("atomic_link");
+  fs::create_directories(dir / "real");
+  std::ofstream(dir / "real" / "data.nrrd") << "old";
+  fs::create_symlink(dir / "real" / "data.nrrd", dir / "link.nrrd");
+  writeFileAtomically((dir / "link.nrrd").string(), "new");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.nrrd"));
+  EXPECT_EQ(slurp(dir / "real" / "data.nrrd"), "new");
+  EXPECT_EQ(entries(dir / "real"), 1u);
+}
+
+TEST(AtomicFile, DevicesAreWrittenInPlace) {
+  // /dev/null cannot be replaced by a rename (and must not be: as root that would turn it into
+  // a regular file).
+  writeFileAtomically("/dev/null", "discarded");
+  struct stat st {};
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+TEST(AtomicFile, LongFileNamesKeepTheirExtension) {
+  const auto dir = test::scratchDir("atomic_long");
+  const std::string name = std::string(240, 'n') + ".nii.gz";  // 247 characters: NAME_MAX 255
+  AtomicFile f((dir / name).string());
+  const std::string temp = fs::path(f.tempPath()).filename().string();
+  EXPECT_EQ(temp.substr(temp.size() - 7), ".nii.gz");
+  EXPECT_LE(temp.size(), 255u);
+  f.write("x");
+  f.commit();
+  EXPECT_EQ(slurp(dir / name), "x");
+}

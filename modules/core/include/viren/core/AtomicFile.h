@@ -18,6 +18,8 @@
 namespace viren {
 
 /// A file being written atomically. Destroyed without commit(), it removes its temporary file.
+/// A symbolic link is kept: the file it points to is replaced. An existing target that is not a
+/// regular file (/dev/null, a FIFO) cannot be replaced by a rename and is written in place.
 class AtomicFile {
  public:
   /// Creates the temporary file beside `target` (".<name>.tmp-XXXXXX"); throws IoError when
@@ -32,8 +34,12 @@ class AtomicFile {
   void write(std::string_view bytes) { write(bytes.data(), bytes.size()); }
   std::uint64_t bytesWritten() const { return written_; }
 
-  /// Flushes, syncs and closes the temporary file, checks that it holds what was written, and
-  /// renames it over the target. Throws IoError (the target is untouched) on any failure.
+  /// Flushes, syncs and closes the temporary file and checks that it holds what was written
+  /// (IoError otherwise, the temporary file removed). A writer of two files finishes both
+  /// before committing either, so that a failure leaves both old files.
+  void finish();
+  /// finish(), then renames the temporary file over the target. Throws IoError (the target is
+  /// untouched) on any failure.
   void commit();
   /// Removes the temporary file (also done by the destructor when not committed).
   void discard() noexcept;
@@ -43,10 +49,13 @@ class AtomicFile {
 
  private:
   void fail(const std::string& what, int err);
-  std::string target_;
+  std::string target_;  // as the caller named it (messages)
+  std::string real_;    // the file replaced (a link's target)
   std::string temp_;
   int fd_ = -1;
   std::uint64_t written_ = 0;
+  bool direct_ = false;  // a device or FIFO written in place
+  bool finished_ = false;
   bool committed_ = false;
 };
 
