@@ -266,10 +266,9 @@ std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress
         if (member != 0) {
           if (member < kMemberHeader + 8 || member > kMaxFastMember)
             s.corrupt("a member's size field is wrong");
-          if (s.refill(member) < member) {  // the file ends inside the member: truncated
-            s.mode = State::Mode::Ended;
-            break;
-          }
+          if (s.refill(member) < member)
+            throw IoError(s.what + ": the file is truncated (its last compressed member ends " +
+                          std::to_string(member - s.avail()) + " bytes past the end)");
           if (le32(s.in.data() + s.inStart + member - 4) > kMaxFastMember)
             s.corrupt("a member's size field is wrong");
           if (const std::uint64_t got = s.fastBatch(dst + produced, n - produced)) {

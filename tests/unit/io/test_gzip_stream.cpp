@@ -106,7 +106,10 @@ TEST(GzipStream, TruncatedAndCorruptDataAreErrors) {
       z.readExactly(out.data(), out.size());
       FAIL() << "truncated stream read fully";
     } catch (const IoError& e) {
-      EXPECT_NE(std::string(e.what()).find("ends after"), std::string::npos) << e.what();
+      const std::string m = e.what();
+      EXPECT_TRUE(m.find("ends after") != std::string::npos ||
+                  m.find("truncated") != std::string::npos)
+          << m;
     }
     std::string bad = gz;
     bad[bad.size() / 2] ^= 0x55;
