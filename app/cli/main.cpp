@@ -18,7 +18,8 @@ namespace {
 std::atomic<Progress*> g_progress{nullptr};
 volatile std::sig_atomic_t g_signal = 0;
 
-/// Async-signal-safe: sets the cancel flag (a lock-free atomic); a second signal kills at once.
+/// Async-signal-safe: sets the cancel flag (a lock-free atomic) of the running command, or
+/// remembers the signal while none runs yet; a second signal kills at once.
 extern "C" void onSignal(int sig) {
   g_signal = sig;
   if (Progress* p = g_progress.load()) p->cancel();
@@ -49,6 +50,9 @@ int listModules(const PluginManager& pm) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // From the start: a signal during start-up is remembered and the command is not run.
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName("viren-cli");
   QCoreApplication::setApplicationVersion(VIREN_VERSION);
@@ -99,8 +103,7 @@ int main(int argc, char** argv) {
         // Ctrl-C and SIGTERM cancel the command like a Cancel button: the work stops at its
         // next check and unwinds, so no temporary file of an output is left behind.
         g_progress.store(&progress);
-        std::signal(SIGINT, onSignal);
-        std::signal(SIGTERM, onSignal);
+        if (g_signal) progress.cancel();  // interrupted while starting
         CliContext ctx{std::cout, std::cerr, context, progress, args[0], allowExternalData};
         try {
           ProgressPrinter printer(progress);
