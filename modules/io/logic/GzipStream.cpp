@@ -364,8 +364,40 @@ Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::ui
       static_cast<std::uint64_t>(g.voxelCount()) * static_cast<std::uint64_t>(storedTypeSize(stored));
   const std::uint64_t avail = offset < src.size() ? std::min(length, src.size() - offset) : 0;
   if (skip <= kMaxCompressedSkipBytes) checkCompressedSize(avail, skip + total, what);
-  InflateStream z(src, offset, avail, what);
-  return readCompressedVolume(z, skip, g, stored, bigEndian, slope, intercept, progress, what);
+  auto z = std::make_unique<InflateStream>(src, offset, avail, what);
+  if (storedIsVolumeType(stored, slope, intercept))
+    return readCompressedVolume(*z, skip, g, stored, bigEndian, slope, intercept, progress, what);
+  // A conversion: inflated through a fixed buffer, twice when the type depends on the range
+  // (rescaled integers), so that memory stays at the converted volume plus the buffer.
+  struct Stream : VoxelStream {
+    const ByteSource& src;
+    std::uint64_t offset, avail, skip;
+    std::string what;
+    std::unique_ptr<InflateStream> z;
+    Stream(const ByteSource& s, std::uint64_t o, std::uint64_t a, std::uint64_t k, std::string w,
+           std::unique_ptr<InflateStream> first)
+        : src(s), offset(o), avail(a), skip(k), what(std::move(w)), z(std::move(first)) {}
+    void start() {
+      if (skip > kMaxCompressedSkipBytes)
+        throw IoError(what + ": the header asks to skip " + humanBytes(static_cast<double>(skip)) +
+                      " of decompressed data before the voxels (at most " +
+                      humanBytes(static_cast<double>(kMaxCompressedSkipBytes)) +
+                      " is accepted: crafted or corrupt header)");
+      if (skip > 0 && z->skip(skip, nullptr) < skip)
+        throw IoError(what + ": compressed data ends before the " + std::to_string(skip) +
+                      " bytes the header says to skip (file truncated or corrupt)");
+    }
+    void read(void* dst, std::size_t n) override { z->readExactly(dst, n); }
+    void restart() override {
+      z.reset();  // the first stream's buffers go before the second's come
+      z = std::make_unique<InflateStream>(src, offset, avail, what);
+      start();
+    }
+  } in(src, offset, avail, skip, what, std::move(z));
+  in.start();
+  Volume v = convertVolume(in, g, stored, bigEndian, slope, intercept, progress);
+  in.z->checkTrailer();
+  return v;
 }
 
 Volume readCompressedVolume(InflateStream& z, std::uint64_t skip, const ImageGeometry& g,
@@ -381,9 +413,8 @@ Volume readCompressedVolume(InflateStream& z, std::uint64_t skip, const ImageGeo
   if (skip > 0 && z.skip(skip, nullptr) < skip)
     throw IoError(what + ": compressed data ends before the " + std::to_string(skip) +
                   " bytes the header says to skip (file truncated or corrupt)");
-  const bool identity = !(std::isfinite(slope) && slope != 0) || (slope == 1 && intercept == 0);
-  const auto same = toScalarIfExact(stored);
-  if (identity && same) {
+  if (storedIsVolumeType(stored, slope, intercept)) {
+    const auto same = toScalarIfExact(stored);
     checkMemoryFor(total, what);
     Volume v(g, *same);
     if (v.byteSize() != total)

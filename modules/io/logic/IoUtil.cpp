@@ -684,6 +684,77 @@ ImageGeometry geometryFromAffine(const std::array<double, 12>& m,
   return g;
 }
 
+namespace {
+
+/// How stored values become a volume's: the normalised slope/intercept and, when the target type
+/// depends on the data (integral stored types that are rescaled or 64 bits wide), that the
+/// minimum and maximum are needed to choose it.
+struct Conversion {
+  bool identity = true;
+  double slope = 1, intercept = 0;
+  std::optional<ScalarType> same;  // the ScalarType of the stored type
+  bool needsRange = false;
+  ScalarType target = ScalarType::Float32;  // final when !needsRange
+};
+
+Conversion planConversion(StoredType stored, double slope, double intercept) {
+  Conversion c;
+  if (std::isfinite(slope) && slope != 0) {
+    if (!std::isfinite(intercept)) intercept = 0;
+    c.identity = slope == 1 && intercept == 0;
+  }
+  if (!c.identity) {
+    c.slope = slope;
+    c.intercept = intercept;
+  }
+  c.same = asScalar(stored);
+  const bool floatStored = stored == StoredType::Float32 || stored == StoredType::Float64;
+  if (floatStored || (c.identity && c.same)) {
+    c.target = *c.same;
+  } else if (!isIntegral(c.slope) || !isIntegral(c.intercept)) {
+    // A fractional rescale always gives floats: no need to look at the values first.
+    c.target = stored == StoredType::Int64 || stored == StoredType::UInt64 ? ScalarType::Float64
+                                                                           : ScalarType::Float32;
+  } else {
+    c.needsRange = true;
+  }
+  return c;
+}
+
+/// The target of a data-dependent conversion for stored values in [mm.lo, mm.hi]: the stored
+/// type when it holds every result, then the smallest signed integer type, else float (float64
+/// for 64-bit integers).
+ScalarType chooseTarget(StoredType stored, const Conversion& c, const MinMax& mm) {
+  const bool wide = stored == StoredType::Int64 || stored == StoredType::UInt64;
+  const bool integralScale = isIntegral(c.slope) && isIntegral(c.intercept);
+  const double a = c.slope * mm.lo + c.intercept, b = c.slope * mm.hi + c.intercept;
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  auto fits = [&](ScalarType t) {
+    const auto [tl, th] = scalarLimits(t);
+    return lo >= tl && hi <= th;
+  };
+  // Prefer the stored type, then the smallest signed type; 64-bit integers go to 32 bits.
+  const std::vector<ScalarType> candidates =
+      c.same ? std::vector<ScalarType>{*c.same, ScalarType::Int16, ScalarType::Int32}
+             : std::vector<ScalarType>{ScalarType::Int32, ScalarType::UInt32};
+  if (integralScale)
+    for (auto t : candidates)
+      if (fits(t)) return t;
+  return wide ? ScalarType::Float64 : ScalarType::Float32;
+}
+
+/// Converts `n` stored values (host order) into `dst` of the target type.
+void convertStored(StoredType stored, const void* src, ScalarType target, void* dst,
+                   std::size_t n, const Conversion& c) {
+  dispatchStored(stored, src, [&](const auto* s) {
+    dispatchScalar(target, dst, [&](auto* d) {
+      convertInto(s, d, n, c.slope, c.intercept, c.identity);
+    });
+  });
+}
+
+}  // namespace
+
 Volume makeVolume(const ImageGeometry& g, StoredType stored, bool bigEndian, std::string& bytes,
                   double slope, double intercept) {
   const std::uint64_t n = static_cast<std::uint64_t>(g.voxelCount());
@@ -691,61 +762,19 @@ Volume makeVolume(const ImageGeometry& g, StoredType stored, bool bigEndian, std
   if (bytes.size() < n * static_cast<std::uint64_t>(size))
     throw IoError("internal: voxel buffer smaller than the volume");
   if (bigEndian == hostIsLittleEndian()) swapBytes(bytes.data(), n, size);
-
-  bool identity = true;
-  if (std::isfinite(slope) && slope != 0) {
-    if (!std::isfinite(intercept)) intercept = 0;
-    identity = slope == 1 && intercept == 0;
-  }
-  if (identity) {
-    slope = 1;
-    intercept = 0;
-  }
-  const bool floatStored = stored == StoredType::Float32 || stored == StoredType::Float64;
-  const bool wide = stored == StoredType::Int64 || stored == StoredType::UInt64;
-
-  ScalarType target;
-  const auto same = asScalar(stored);
-  if (floatStored) {
-    target = *same;
-  } else if (identity && same) {
-    target = *same;
-  } else {
-    const bool integralScale = isIntegral(slope) && isIntegral(intercept);
-    const MinMax mm =
-        dispatchStored(stored, bytes.data(), [&](const auto* p) { return minMaxOf(p, n); });
-    const double a = slope * mm.lo + intercept, b = slope * mm.hi + intercept;
-    const double lo = std::min(a, b), hi = std::max(a, b);
-    auto fits = [&](ScalarType t) {
-      const auto [tl, th] = scalarLimits(t);
-      return lo >= tl && hi <= th;
-    };
-    // Prefer the stored type, then the smallest signed type; 64-bit integers go to 32 bits.
-    const std::vector<ScalarType> candidates =
-        same ? std::vector<ScalarType>{*same, ScalarType::Int16, ScalarType::Int32}
-             : std::vector<ScalarType>{ScalarType::Int32, ScalarType::UInt32};
-    target = wide ? ScalarType::Float64 : ScalarType::Float32;
-    if (integralScale) {
-      for (auto t : candidates)
-        if (fits(t)) {
-          target = t;
-          break;
-        }
-    }
-  }
-
-  Volume v(g, target);
-  if (v.byteSize() != n * static_cast<std::uint64_t>(scalarTypeSize(target)))
+  Conversion c = planConversion(stored, slope, intercept);
+  if (c.needsRange)
+    c.target = chooseTarget(
+        stored, c,
+        dispatchStored(stored, bytes.data(), [&](const auto* p) { return minMaxOf(p, n); }));
+  Volume v(g, c.target);
+  if (v.byteSize() != n * static_cast<std::uint64_t>(scalarTypeSize(c.target)))
     throw IoError("not enough memory for a volume of " +
-                  humanBytes(static_cast<double>(n) * scalarTypeSize(target)));
-  if (same && target == *same && identity) {
+                  humanBytes(static_cast<double>(n) * scalarTypeSize(c.target)));
+  if (c.same && c.target == *c.same && c.identity) {
     std::memcpy(v.data(), bytes.data(), static_cast<std::size_t>(v.byteSize()));
   } else {
-    dispatchStored(stored, bytes.data(), [&](const auto* src) {
-      dispatchScalar(target, v.data(), [&](auto* dst) {
-        convertInto(src, dst, static_cast<std::size_t>(n), slope, intercept, identity);
-      });
-    });
+    convertStored(stored, bytes.data(), c.target, v.data(), static_cast<std::size_t>(n), c);
   }
   v.invalidateRange();
   return v;
@@ -755,13 +784,22 @@ Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeo
                      StoredType stored, bool bigEndian, double slope, double intercept,
                      const Progress::Range& progress) {
   const std::uint64_t n = static_cast<std::uint64_t>(g.voxelCount());
-  const std::uint64_t total = n * static_cast<std::uint64_t>(storedTypeSize(stored));
+  const int size = storedTypeSize(stored);
+  const std::uint64_t total = n * static_cast<std::uint64_t>(size);
   if (offset > src.size() || src.size() - offset < total)
     throw IoError("file is truncated: header declares " + std::to_string(total) +
                   " bytes of voxel data, file holds " +
                   std::to_string(offset > src.size() ? 0 : src.size() - offset));
-  constexpr std::size_t kChunk = 32u << 20;
-  auto readInto = [&](char* dst) {
+  const bool swap = bigEndian == hostIsLittleEndian();
+  Conversion c = planConversion(stored, slope, intercept);
+  if (!c.needsRange && c.same && c.target == *c.same && c.identity) {
+    // Straight into the volume.
+    checkMemoryFor(total, "the volume (" + src.name() + ")");
+    Volume v(g, *c.same);
+    if (v.byteSize() != total)
+      throw IoError("not enough memory for a volume of " + humanBytes(static_cast<double>(total)));
+    constexpr std::size_t kChunk = 32u << 20;
+    auto* dst = static_cast<char*>(v.data());
     for (std::uint64_t pos = 0; pos < total;) {
       progress.throwIfCanceled();
       const std::size_t len =
@@ -770,22 +808,76 @@ Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeo
       pos += len;
       progress.setFraction(static_cast<double>(pos) / static_cast<double>(total));
     }
-  };
-  const bool identity = !(std::isfinite(slope) && slope != 0) || (slope == 1 && intercept == 0);
-  const auto same = asScalar(stored);
-  checkMemoryFor(total, "the volume (" + src.name() + ")");
-  if (identity && same) {
-    Volume v(g, *same);
-    if (v.byteSize() != total)
-      throw IoError("not enough memory for a volume of " + humanBytes(static_cast<double>(total)));
-    readInto(static_cast<char*>(v.data()));
-    if (bigEndian == hostIsLittleEndian()) swapBytes(v.data(), n, storedTypeSize(stored));
+    if (swap) swapBytes(v.data(), n, size);
     v.invalidateRange();
     return v;
   }
-  std::string bytes(static_cast<std::size_t>(total), '\0');
-  readInto(bytes.data());
-  return makeVolume(g, stored, bigEndian, bytes, slope, intercept);
+  // A conversion: through a fixed buffer, the file read twice when the type depends on the
+  // range (from the page cache the second time).
+  struct RawStream : VoxelStream {
+    const ByteSource& src;
+    std::uint64_t start, pos;
+    RawStream(const ByteSource& s, std::uint64_t o) : src(s), start(o), pos(o) {}
+    void read(void* dst, std::size_t n) override {
+      src.read(pos, dst, n);
+      pos += n;
+    }
+    void restart() override { pos = start; }
+  } in(src, offset);
+  return convertVolume(in, g, stored, bigEndian, slope, intercept, progress);
+}
+
+bool storedIsVolumeType(StoredType stored, double slope, double intercept) {
+  const Conversion c = planConversion(stored, slope, intercept);
+  return !c.needsRange && c.same && c.target == *c.same && c.identity;
+}
+
+Volume convertVolume(VoxelStream& in, const ImageGeometry& g, StoredType stored, bool bigEndian,
+                     double slope, double intercept, const Progress::Range& progress) {
+  const std::uint64_t n = static_cast<std::uint64_t>(g.voxelCount());
+  const int size = storedTypeSize(stored);
+  const bool swap = bigEndian == hostIsLittleEndian();
+  Conversion c = planConversion(stored, slope, intercept);
+  const std::size_t chunkVoxels = (8u << 20) / static_cast<std::size_t>(size);
+  std::vector<char> buffer(chunkVoxels * static_cast<std::size_t>(size));
+  auto forEachChunk = [&](double from, double to, auto&& f) {
+    for (std::uint64_t i = 0; i < n;) {
+      progress.throwIfCanceled();
+      const std::size_t k = static_cast<std::size_t>(std::min<std::uint64_t>(chunkVoxels, n - i));
+      in.read(buffer.data(), k * static_cast<std::size_t>(size));
+      if (swap) swapBytes(buffer.data(), k, size);
+      f(i, k);
+      i += k;
+      progress.setFraction(from + (to - from) * static_cast<double>(i) / static_cast<double>(n));
+    }
+  };
+  if (c.needsRange) {
+    MinMax mm;
+    bool first = true;
+    forEachChunk(0.0, 0.45, [&](std::uint64_t, std::size_t k) {
+      const MinMax m =
+          dispatchStored(stored, buffer.data(), [&](const auto* p) { return minMaxOf(p, k); });
+      mm.lo = first ? m.lo : std::min(mm.lo, m.lo);
+      mm.hi = first ? m.hi : std::max(mm.hi, m.hi);
+      first = false;
+    });
+    c.target = chooseTarget(stored, c, mm);
+    in.restart();
+  }
+  const int tsize = scalarTypeSize(c.target);
+  const std::uint64_t targetBytes = n * static_cast<std::uint64_t>(tsize);
+  checkMemoryFor(targetBytes, "the volume");
+  Volume v(g, c.target);
+  if (v.byteSize() != targetBytes)
+    throw IoError("not enough memory for a volume of " +
+                  humanBytes(static_cast<double>(targetBytes)));
+  auto* out = static_cast<char*>(v.data());
+  forEachChunk(c.needsRange ? 0.45 : 0.0, 1.0, [&](std::uint64_t i, std::size_t k) {
+    convertStored(stored, buffer.data(), c.target, out + i * static_cast<std::uint64_t>(tsize), k,
+                  c);
+  });
+  v.invalidateRange();
+  return v;
 }
 
 namespace {

@@ -220,6 +220,25 @@ Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeo
                      StoredType stored, bool bigEndian, double slope, double intercept,
                      const Progress::Range& progress);
 
+/// Stored voxel bytes read in order, for convertVolume: read() fills exactly `n` bytes (throws
+/// IoError when the data ends), restart() goes back to the first voxel for a second pass.
+class VoxelStream {
+ public:
+  virtual ~VoxelStream() = default;
+  virtual void read(void* dst, std::size_t n) = 0;
+  virtual void restart() = 0;
+};
+
+/// True when stored voxels need no conversion: the volume keeps the stored type and values.
+bool storedIsVolumeType(StoredType stored, double slope, double intercept);
+
+/// Builds the volume of a conversion (rescale, byte order, a type change) from `in`, through an
+/// 8 MB buffer: when the target type depends on the values' range (rescaled integers, 64-bit
+/// types) a first pass finds the range and a second converts, so the read peaks at the
+/// converted volume plus the buffer. Chooses the type as makeVolume does.
+Volume convertVolume(VoxelStream& in, const ImageGeometry& g, StoredType stored, bool bigEndian,
+                     double slope, double intercept, const Progress::Range& progress);
+
 /// Parses `count` numbers of ASCII voxel data (white space or commas between them) into stored
 /// bytes in host order. Throws IoError when there are fewer numbers or a token is not a number.
 std::string parseAsciiVoxels(std::string_view text, std::uint64_t count, StoredType stored,

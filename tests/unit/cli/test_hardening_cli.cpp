@@ -21,6 +21,7 @@
 #include "TestData.h"
 #include "ZlibStream.h"
 #include "logic/GzipStream.h"
+#include "logic/NiftiFormat.h"
 #include "logic/NrrdFormat.h"
 #include "viren/core/Volume.h"
 
@@ -324,4 +325,50 @@ TEST(HardeningCli, InterruptedWritesLeaveNoTemporaryFiles) {
   }
   std::cout << "[ signal ] " << interrupted << " of 3 conversions interrupted, none left a "
             << "temporary file\n";
+}
+
+TEST(HardeningCli, RescaledReadsPeakAtTheConvertedVolumePlusAFixedBuffer) {
+  // NIfTI with a rescale: uint16 with intercept -1024 becomes int16 (the type depends on the
+  // values: a range pass, then the conversion), int16 with slope 0.5 becomes float32. Raw and
+  // gzip (one zlib member, as other tools write .nii.gz).
+  const auto dir = viren::test::scratchDir("hard_rescale");
+  struct Case {
+    std::string name;
+    viren::ScalarType stored;
+    float slope, intercept;
+    int targetBytes;
+  };
+  const std::vector<Case> cases = {{"u16_minus1024", viren::ScalarType::UInt16, 1.0f, -1024.0f, 2},
+                                   {"i16_half", viren::ScalarType::Int16, 0.5f, 0.0f, 4}};
+  long voxels = 0;
+  for (const Case& c : cases) {
+    viren::ImageGeometry g;
+    g.dimensions = {512, 512, 192};
+    viren::Volume v(g, c.stored);
+    voxels = static_cast<long>(g.voxelCount());
+    auto* p = static_cast<std::uint16_t*>(v.data());
+    for (std::int64_t i = 0; i < g.voxelCount(); ++i)
+      p[i] = static_cast<std::uint16_t>(1000 + (i % 512) * 4 + (i * 2654435761u) % 7);
+    std::string bytes = viren::io::NiftiWriter::encode(v);
+    std::memcpy(bytes.data() + 112, &c.slope, 4);
+    std::memcpy(bytes.data() + 116, &c.intercept, 4);
+    std::ofstream(dir / (c.name + ".nii"), std::ios::binary) << bytes;
+    std::ofstream(dir / (c.name + ".nii.gz"), std::ios::binary)
+        << viren::test::zlibDeflate(bytes, true, 1);
+  }
+  writeTube(dir / "tiny.nrrd");
+  const long base = runMeasured("info " + q(dir / "tiny.nrrd")).maxRssKb;
+  for (const Case& c : cases)
+    for (const char* ext : {".nii", ".nii.gz"}) {
+      const std::string f = c.name + ext;
+      const Measured m = runMeasured("info " + q(dir / f));
+      ASSERT_EQ(m.code, 0) << f << "\n" << m.err;
+      const double volumeKb = static_cast<double>(voxels) * c.targetBytes / 1024.0;
+      const double ratio = (m.maxRssKb - base) / volumeKb;
+      std::cout << "[ memory ] " << f << ": peak " << m.maxRssKb / 1024 << " MB, converted volume "
+                << static_cast<long>(volumeKb / 1024) << " MB: (peak - baseline) / volume = "
+                << ratio << "\n";
+      // 1.1 x the volume plus the fixed buffers (8 MB of conversion, 4 MB of input, zlib's).
+      EXPECT_LE(m.maxRssKb - base, 1.1 * volumeKb + 16 * 1024) << f;
+    }
 }
