@@ -356,6 +356,22 @@ void InflateStream::checkTrailer() {
                 " beyond what the header declares (corrupt or crafted)");
 }
 
+namespace {
+
+/// Inflates and drops the `skip` bytes before the voxels (at most kMaxCompressedSkipBytes).
+void skipToVoxels(InflateStream& z, std::uint64_t skip, const std::string& what) {
+  if (skip > kMaxCompressedSkipBytes)
+    throw IoError(what + ": the header asks to skip " + humanBytes(static_cast<double>(skip)) +
+                  " of decompressed data before the voxels (at most " +
+                  humanBytes(static_cast<double>(kMaxCompressedSkipBytes)) +
+                  " is accepted: crafted or corrupt header)");
+  if (skip > 0 && z.skip(skip, nullptr) < skip)
+    throw IoError(what + ": compressed data ends before the " + std::to_string(skip) +
+                  " bytes the header says to skip (file truncated or corrupt)");
+}
+
+}  // namespace
+
 Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::uint64_t length,
                             std::uint64_t skip, const ImageGeometry& g, StoredType stored,
                             bool bigEndian, double slope, double intercept,
@@ -378,14 +394,7 @@ Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::ui
            std::unique_ptr<InflateStream> first)
         : src(s), offset(o), avail(a), skip(k), what(std::move(w)), z(std::move(first)) {}
     void start() {
-      if (skip > kMaxCompressedSkipBytes)
-        throw IoError(what + ": the header asks to skip " + humanBytes(static_cast<double>(skip)) +
-                      " of decompressed data before the voxels (at most " +
-                      humanBytes(static_cast<double>(kMaxCompressedSkipBytes)) +
-                      " is accepted: crafted or corrupt header)");
-      if (skip > 0 && z->skip(skip, nullptr) < skip)
-        throw IoError(what + ": compressed data ends before the " + std::to_string(skip) +
-                      " bytes the header says to skip (file truncated or corrupt)");
+      skipToVoxels(*z, skip, what);
     }
     void read(void* dst, std::size_t n) override { z->readExactly(dst, n); }
     void restart() override {
@@ -405,14 +414,7 @@ Volume readCompressedVolume(InflateStream& z, std::uint64_t skip, const ImageGeo
                             const Progress::Range& progress, const std::string& what) {
   const std::uint64_t n = static_cast<std::uint64_t>(g.voxelCount());
   const std::uint64_t total = n * static_cast<std::uint64_t>(storedTypeSize(stored));
-  if (skip > kMaxCompressedSkipBytes)
-    throw IoError(what + ": the header asks to skip " + humanBytes(static_cast<double>(skip)) +
-                  " of decompressed data before the voxels (at most " +
-                  humanBytes(static_cast<double>(kMaxCompressedSkipBytes)) +
-                  " is accepted: crafted or corrupt header)");
-  if (skip > 0 && z.skip(skip, nullptr) < skip)
-    throw IoError(what + ": compressed data ends before the " + std::to_string(skip) +
-                  " bytes the header says to skip (file truncated or corrupt)");
+  skipToVoxels(z, skip, what);
   if (storedIsVolumeType(stored, slope, intercept)) {
     const auto same = toScalarIfExact(stored);
     checkMemoryFor(total, what);
@@ -483,7 +485,7 @@ void GzipMemberWriter::write(const void* data, std::size_t n, const Progress::Ra
     if (current_.size() == blockBytes_) {
       pending_.push_back(std::move(current_));
       current_.clear();
-      if (pending_.size() >= 2 * kMaxBatch) flushBatch(false, progress);
+      if (pending_.size() >= 2 * kMaxBatch) flushBatch(progress);
     }
   }
 }
@@ -493,11 +495,10 @@ void GzipMemberWriter::finish(const Progress::Range* progress) {
     pending_.push_back(std::move(current_));
     current_.clear();
   }
-  flushBatch(true, progress);
+  flushBatch(progress);
 }
 
-void GzipMemberWriter::flushBatch(bool all, const Progress::Range* progress) {
-  (void)all;
+void GzipMemberWriter::flushBatch(const Progress::Range* progress) {
   if (pending_.empty()) return;
   if (progress) progress->throwIfCanceled();
   std::vector<std::string> done(pending_.size());

@@ -109,7 +109,7 @@ class GzipMemberWriter {
   std::uint64_t compressedBytes() const { return compressed_; }
 
  private:
-  void flushBatch(bool all, const Progress::Range* progress);
+  void flushBatch(const Progress::Range* progress);
   AtomicFile& out_;
   int level_;
   std::size_t blockBytes_;

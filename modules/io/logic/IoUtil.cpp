@@ -527,8 +527,6 @@ std::optional<ScalarType> toScalarIfExact(StoredType t) {
 
 namespace {
 
-std::optional<ScalarType> asScalar(StoredType t) { return toScalarIfExact(t); }
-
 template <typename F>
 decltype(auto) dispatchStored(StoredType t, const void* data, F&& f) {
   switch (t) {
@@ -707,7 +705,7 @@ Conversion planConversion(StoredType stored, double slope, double intercept) {
     c.slope = slope;
     c.intercept = intercept;
   }
-  c.same = asScalar(stored);
+  c.same = toScalarIfExact(stored);
   const bool floatStored = stored == StoredType::Float32 || stored == StoredType::Float64;
   if (floatStored || (c.identity && c.same)) {
     c.target = *c.same;
@@ -791,11 +789,10 @@ Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeo
                   " bytes of voxel data, file holds " +
                   std::to_string(offset > src.size() ? 0 : src.size() - offset));
   const bool swap = bigEndian == hostIsLittleEndian();
-  Conversion c = planConversion(stored, slope, intercept);
-  if (!c.needsRange && c.same && c.target == *c.same && c.identity) {
+  if (storedIsVolumeType(stored, slope, intercept)) {
     // Straight into the volume.
     checkMemoryFor(total, "the volume (" + src.name() + ")");
-    Volume v(g, *c.same);
+    Volume v(g, *toScalarIfExact(stored));
     if (v.byteSize() != total)
       throw IoError("not enough memory for a volume of " + humanBytes(static_cast<double>(total)));
     constexpr std::size_t kChunk = 32u << 20;

@@ -440,7 +440,11 @@ void MetaImageWriter::write(const Volume& volume, const std::string& path,
       detached ? std::filesystem::path(files.back()).filename().string() : "LOCAL";
   if (compress) {
     // CompressedDataSize precedes the data: one zlib stream (libdeflate) in memory first.
-    const std::string voxels = zlibCompress(volumeBytesLittleEndian(volume));
+    const std::string voxels =
+        hostIsLittleEndian()
+            ? zlibCompress(std::string_view(static_cast<const char*>(volume.data()),
+                                            static_cast<std::size_t>(volume.byteSize())))
+            : zlibCompress(volumeBytesLittleEndian(volume));  // no copy on little-endian hosts
     progress.throwIfCanceled();
     const std::string h = header(volume, dataName, static_cast<long long>(voxels.size()));
     (head ? *head : data).write(h);

@@ -493,24 +493,20 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
     }
     volume = readRawVolume(*data, start, g, *stored, bigEndian, 1.0, 0.0, progress);
   } else {
-    checkDeclaredSize(dims, typeSize, -1, "NRRD header: 'sizes'");
+    const std::uint64_t bytes = checkDeclaredSize(dims, typeSize, -1, "NRRD header: 'sizes'");
     if (byteSkip == -1)
       throw IoError("NRRD header: 'byte skip: -1' is only allowed with raw encoding");
     if (encoding == Enc::Gzip) {
       // Streamed from the file straight into the volume; the byte skip is inflated and dropped.
       volume = readCompressedVolume(*data, start, available, static_cast<std::uint64_t>(byteSkip),
                                     g, *stored, bigEndian, 1.0, 0.0, progress, "NRRD gzip data");
-    }
-  }
-  if (encoding == Enc::Ascii || encoding == Enc::Hex) {
-    const std::uint64_t bytes = checkDeclaredSize(dims, typeSize, -1, "NRRD header: 'sizes'");
-    checkMemoryFor(available + bytes, "the NRRD text data");
-    const std::string region = data->readString(start, static_cast<std::size_t>(available));
-    std::string voxels;
-    {
+    } else {  // ascii or hex text, held while it is parsed
+      checkMemoryFor(available + bytes, "the NRRD text data");
+      const std::string region = data->readString(start, static_cast<std::size_t>(available));
       if (static_cast<std::uint64_t>(byteSkip) > region.size())
         throw IoError("NRRD: 'byte skip' goes past the end of the data");
       const std::string_view text = std::string_view(region).substr(byteSkip);
+      std::string voxels;
       if (encoding == Enc::Hex) {
         voxels = decodeHex(text, bytes);
       } else {
@@ -518,8 +514,8 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
                                   "NRRD ASCII data");
         bigEndian = !hostIsLittleEndian();  // parsed into host order
       }
+      volume = makeVolume(g, *stored, bigEndian, voxels);
     }
-    volume = makeVolume(g, *stored, bigEndian, voxels);
   }
 
   // --- metadata -----------------------------------------------------------------------------
