@@ -34,8 +34,7 @@ void printHelp(const ModuleContext& ctx) {
   sorted.emplace("modules", nullptr);
   for (const auto& [name, c] : sorted)
     std::cout << "  " << name << std::string(name.size() < 12 ? 12 - name.size() : 1, ' ')
-              << (c ? c->summary() : "list the module plugins with their state and errors")
-              << "\n";
+              << (c ? c->summary() : "list the module plugins with their state and errors") << "\n";
 }
 
 int listModules(const PluginManager& pm) {
@@ -66,8 +65,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   // A global option, accepted anywhere on the line: detached data files outside the header's
   // folder may be read.
-  const bool allowExternalData =
-      std::erase(args, std::string("--allow-external-data")) > 0;
+  const bool allowExternalData = std::erase(args, std::string("--allow-external-data")) > 0;
   // A command a plugin declares in its metadata needs only that plugin and its dependencies
   // (starting costs: the rendering plugin alone pulls in OpenGL, VTK rendering and FFmpeg).
   const PluginSpec* owner =

@@ -4,10 +4,9 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
-#include <algorithm>
-#include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
@@ -19,6 +18,7 @@
 #include <QStatusBar>
 #include <QTimer>
 #include <QToolButton>
+#include <algorithm>
 #include <iostream>
 
 #include "ModulesDialog.h"
@@ -28,11 +28,11 @@
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/core/Study.h"
-#include "viren/ui/SaveGuard.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
 #include "viren/ui/JobProgressBar.h"
 #include "viren/ui/LayoutManager.h"
+#include "viren/ui/SaveGuard.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/StudyPane.h"
@@ -103,11 +103,11 @@ void MainWindow::createPanes() {
                      return v;
                    }}));
   }
-  panes_.add("workstation", std::make_unique<PaneFactory>(PaneFactory{
-                                kStudyPaneId, tr("Study"), Qt::LeftDockWidgetArea,
-                                [this](UiContext&, QWidget* parent) -> QWidget* {
-                                  return new StudyPane(*study_, parent);
-                                }}));
+  panes_.add("workstation", std::make_unique<PaneFactory>(
+                                PaneFactory{kStudyPaneId, tr("Study"), Qt::LeftDockWidgetArea,
+                                            [this](UiContext&, QWidget* parent) -> QWidget* {
+                                              return new StudyPane(*study_, parent);
+                                            }}));
 }
 
 void MainWindow::loadUiModules() {
@@ -133,8 +133,12 @@ void MainWindow::registerPresets() {
   auto toolPanes = [this](LayoutManager& lm) {
     // The 3D endoscopy panes have a layout of their own (Endoscopy); the slice layouts leave
     // them closed (View > Panes opens them anywhere).
-    const QStringList own{kStudyPaneId, kPaneIds[0], kPaneIds[1], kPaneIds[2],
-                          "viren.rendering.endoscopic", "viren.rendering.overview"};
+    const QStringList own{kStudyPaneId,
+                          kPaneIds[0],
+                          kPaneIds[1],
+                          kPaneIds[2],
+                          "viren.rendering.endoscopic",
+                          "viren.rendering.overview"};
     QStringList ids;
     for (const QString& id : lm.paneIds())
       if (!own.contains(id)) ids << id;
@@ -157,11 +161,10 @@ void MainWindow::registerPresets() {
   // Study pane on the left, axial view, then coronal beside it and sagittal beside (Horizontal)
   // or below (Vertical) the coronal view; module panes in a tabbed column next to `toolsBeside`.
   // Returns the first module pane (or null).
-  auto arrangeSlices = [this, toolPanes, placeToolPanes](LayoutManager& lm,
-                                                         Qt::Orientation sagittalSplit,
-                                                         int toolsBeside) {
-    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
-                *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
+  auto arrangeSlices = [this, toolPanes, placeToolPanes](
+                           LayoutManager& lm, Qt::Orientation sagittalSplit, int toolsBeside) {
+    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]),
+                *st = lm.dock(kStudyPaneId);
     addDockWidget(Qt::LeftDockWidgetArea, st);
     addDockWidget(Qt::RightDockWidgetArea, ax);
     splitDockWidget(ax, co, Qt::Horizontal);
@@ -174,8 +177,8 @@ void MainWindow::registerPresets() {
   // Three slice views side by side, the study pane on the left, module panes on the right.
   layouts_->addPreset("Slices", [this, arrangeSlices](LayoutManager& lm) {
     QDockWidget* first = arrangeSlices(lm, Qt::Horizontal, 2);
-    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]),
-                *sa = lm.dock(kPaneIds[2]), *st = lm.dock(kStudyPaneId);
+    QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]),
+                *st = lm.dock(kStudyPaneId);
     if (first)
       resizeDocks({st, ax, co, sa, first}, {220, 360, 360, 360, 320}, Qt::Horizontal);
     else
@@ -194,27 +197,28 @@ void MainWindow::registerPresets() {
   // the rendering module's panes are there.
   const QString endo = "viren.rendering.endoscopic", overview = "viren.rendering.overview";
   if (layouts_->dock(endo) && layouts_->dock(overview))
-    layouts_->addPreset("Endoscopy", [this, toolPanes, placeToolPanes, endo, overview](LayoutManager& lm) {
-      QDockWidget *en = lm.dock(endo), *ov = lm.dock(overview), *ax = lm.dock(kPaneIds[0]),
-                  *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]);
-      addDockWidget(Qt::RightDockWidgetArea, en);
-      // The tool column first, so that it spans the window's height beside the middle column.
-      const QStringList tools = toolPanes(lm);
-      QDockWidget* first = placeToolPanes(lm, tools, en);
-      splitDockWidget(en, ov, Qt::Horizontal);
-      splitDockWidget(ov, ax, Qt::Vertical);
-      splitDockWidget(ax, co, Qt::Horizontal);
-      splitDockWidget(co, sa, Qt::Horizontal);
-      lm.showOnly(QStringList{endo, overview, kPaneIds[0], kPaneIds[1], kPaneIds[2]} + tools);
-      if (first) {
-        resizeDocks({en, ov, first}, {640, 600, 300}, Qt::Horizontal);
-        // The Centerline pane first: the path comes from there.
-        if (QDockWidget* c = lm.dock("viren.pathfinding")) c->raise();
-      } else {
-        resizeDocks({en, ov}, {700, 600}, Qt::Horizontal);
-      }
-      resizeDocks({ov, ax}, {420, 280}, Qt::Vertical);
-    });
+    layouts_->addPreset(
+        "Endoscopy", [this, toolPanes, placeToolPanes, endo, overview](LayoutManager& lm) {
+          QDockWidget *en = lm.dock(endo), *ov = lm.dock(overview), *ax = lm.dock(kPaneIds[0]),
+                      *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]);
+          addDockWidget(Qt::RightDockWidgetArea, en);
+          // The tool column first, so that it spans the window's height beside the middle column.
+          const QStringList tools = toolPanes(lm);
+          QDockWidget* first = placeToolPanes(lm, tools, en);
+          splitDockWidget(en, ov, Qt::Horizontal);
+          splitDockWidget(ov, ax, Qt::Vertical);
+          splitDockWidget(ax, co, Qt::Horizontal);
+          splitDockWidget(co, sa, Qt::Horizontal);
+          lm.showOnly(QStringList{endo, overview, kPaneIds[0], kPaneIds[1], kPaneIds[2]} + tools);
+          if (first) {
+            resizeDocks({en, ov, first}, {640, 600, 300}, Qt::Horizontal);
+            // The Centerline pane first: the path comes from there.
+            if (QDockWidget* c = lm.dock("viren.pathfinding")) c->raise();
+          } else {
+            resizeDocks({en, ov}, {700, 600}, Qt::Horizontal);
+          }
+          resizeDocks({ov, ax}, {420, 280}, Qt::Vertical);
+        });
 }
 
 void MainWindow::createStatusBar() {
@@ -259,26 +263,33 @@ void MainWindow::createStatusBar() {
 
 void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&Open File..."), this, [this] {
-    QStringList filters;
-    QStringList all;
-    for (auto* r : modules_.readers.all()) {
-      QStringList pats;
-      for (const auto& f : r->fileFilters()) pats << QString::fromStdString(f);
-      if (pats.isEmpty()) continue;
-      all << pats;
-      filters << QString("%1 (%2)").arg(QString::fromStdString(r->formatName()), pats.join(' '));
-    }
-    filters.prepend(tr("All volumes (%1)").arg(all.join(' ')));
-    filters << tr("DICOM files (*)");
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open volume"), QString(),
-                                                      filters.join(";;"));
-    if (!path.isEmpty()) openPath(path);
-  }, QKeySequence::Open);
-  file->addAction(tr("Open &DICOM Folder..."), this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
-    if (!dir.isEmpty()) openPath(dir);
-  }, QKeySequence(tr("Ctrl+Shift+O")));
+  file->addAction(
+      tr("&Open File..."), this,
+      [this] {
+        QStringList filters;
+        QStringList all;
+        for (auto* r : modules_.readers.all()) {
+          QStringList pats;
+          for (const auto& f : r->fileFilters()) pats << QString::fromStdString(f);
+          if (pats.isEmpty()) continue;
+          all << pats;
+          filters << QString("%1 (%2)").arg(QString::fromStdString(r->formatName()),
+                                            pats.join(' '));
+        }
+        filters.prepend(tr("All volumes (%1)").arg(all.join(' ')));
+        filters << tr("DICOM files (*)");
+        const QString path =
+            QFileDialog::getOpenFileName(this, tr("Open volume"), QString(), filters.join(";;"));
+        if (!path.isEmpty()) openPath(path);
+      },
+      QKeySequence::Open);
+  file->addAction(
+      tr("Open &DICOM Folder..."), this,
+      [this] {
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
+        if (!dir.isEmpty()) openPath(dir);
+      },
+      QKeySequence(tr("Ctrl+Shift+O")));
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   rebuildRecentMenu();
   file->addSeparator();
@@ -287,16 +298,18 @@ void MainWindow::createMenus() {
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
 
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-  QAction* undo = edit->addAction(tr("&Undo"), this, [this] { study_->undoStack().undo(); },
-                                  QKeySequence::Undo);
-  QAction* redo = edit->addAction(tr("&Redo"), this, [this] { study_->undoStack().redo(); },
-                                  QKeySequence::Redo);
+  QAction* undo = edit->addAction(
+      tr("&Undo"), this, [this] { study_->undoStack().undo(); }, QKeySequence::Undo);
+  QAction* redo = edit->addAction(
+      tr("&Redo"), this, [this] { study_->undoStack().redo(); }, QKeySequence::Redo);
   auto refreshUndo = [this, undo, redo] {
     const UndoStack& u = study_->undoStack();
     undo->setEnabled(u.canUndo());
     redo->setEnabled(u.canRedo());
-    undo->setText(u.canUndo() ? tr("&Undo %1").arg(QString::fromStdString(u.undoText())) : tr("&Undo"));
-    redo->setText(u.canRedo() ? tr("&Redo %1").arg(QString::fromStdString(u.redoText())) : tr("&Redo"));
+    undo->setText(u.canUndo() ? tr("&Undo %1").arg(QString::fromStdString(u.undoText()))
+                              : tr("&Undo"));
+    redo->setText(u.canRedo() ? tr("&Redo %1").arg(QString::fromStdString(u.redoText()))
+                              : tr("&Redo"));
   };
   connect(&study_->undoStack(), &UndoStack::changed, this, refreshUndo);
   refreshUndo();
@@ -305,8 +318,9 @@ void MainWindow::createMenus() {
   layouts_->populateViewMenu(view);
   QMenu* wl = view->addMenu(tr("&Window/Level"));
   for (const auto& p : ctWindowPresets()) {
-    QAction* a = wl->addAction(QString("%1  (W %2, L %3)").arg(p.name).arg(p.wl.window).arg(p.wl.level),
-                               this, [this, w = p.wl] { viewer_->setWindowLevel(w); });
+    QAction* a =
+        wl->addAction(QString("%1  (W %2, L %3)").arg(p.name).arg(p.wl.window).arg(p.wl.level),
+                      this, [this, w = p.wl] { viewer_->setWindowLevel(w); });
     a->setShortcut(QKeySequence(p.shortcut));
   }
   wl->addAction(tr("Automatic"), this, [this] {
@@ -316,10 +330,13 @@ void MainWindow::createMenus() {
   interp->setCheckable(true);
   interp->setChecked(viewer_->linearInterpolation());
   connect(interp, &QAction::toggled, viewer_.get(), &SliceViewerModel::setLinearInterpolation);
-  view->addAction(tr("Reset Zoom and Pan"), this, [this] {
-    for (auto* v : views_)
-      if (v) v->resetCamera();
-  }, QKeySequence(tr("Ctrl+0")));
+  view->addAction(
+      tr("Reset Zoom and Pan"), this,
+      [this] {
+        for (auto* v : views_)
+          if (v) v->resetCamera();
+      },
+      QKeySequence(tr("Ctrl+0")));
   view->addAction(tr("Centre Crosshair"), this, [this] {
     if (viewer_->volume()) viewer_->setCrosshair(viewer_->volume()->geometry().worldCenter());
   });
@@ -345,7 +362,8 @@ void MainWindow::createMenus() {
       if (a->menu() && a->text().remove('&') == parts.value(0)) menu = a->menu();
     if (!menu) menu = menuBar()->addMenu(parts.value(0, tr("Tools")));
     for (int i = 1; i < parts.size(); ++i) menu = menu->addMenu(parts[i]);
-    menu->addAction(entry->text, this, [this, entry] { entry->trigger(*ui_); }, entry->shortcut);
+    menu->addAction(
+        entry->text, this, [this, entry] { entry->trigger(*ui_); }, entry->shortcut);
   }
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -437,39 +455,39 @@ void MainWindow::readInBackground(
                                   ReadOptions options;
                                   options.allowExternalData = allowExternal;
                                   try {
-                                    *result = std::make_shared<Volume>(readVolume(
-                                        modules_.readers, p, progress.range(), options));
+                                    *result = std::make_shared<Volume>(
+                                        readVolume(modules_.readers, p, progress.range(), options));
                                   } catch (const ExternalDataRefused& e) {
                                     *refused = e.dataFile();
                                     throw;
                                   }
                                 });
-  connect(job, &BackgroundJob::finished, this,
-          [this, path, result, refused, handle, done](bool ok, bool canceled,
-                                                      const QString& error) {
-            if (!ok && !refused->empty() && options_.interactive) {
-              // Ask once the job slot is free, then read again with the answer.
-              QTimer::singleShot(0, this, [this, path, refused, handle, done, error] {
-                const auto answer = QMessageBox::warning(
-                    this, tr("Data file outside the folder"),
-                    tr("%1 reads its voxels from\n\n%2\n\nwhich lies outside the header's "
-                       "folder. A header can name any file this way; read it only if you "
-                       "trust where the study came from. Read it?")
-                        .arg(QFileInfo(path).fileName(), QString::fromStdString(*refused)),
-                    QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
-                if (answer == QMessageBox::Yes) {
-                  readInBackground(path, handle, done, true);
-                } else {
-                  const QString why = handle(nullptr, false, error);
-                  if (done) done(false, why);
-                }
-              });
-              return;
+  connect(
+      job, &BackgroundJob::finished, this,
+      [this, path, result, refused, handle, done](bool ok, bool canceled, const QString& error) {
+        if (!ok && !refused->empty() && options_.interactive) {
+          // Ask once the job slot is free, then read again with the answer.
+          QTimer::singleShot(0, this, [this, path, refused, handle, done, error] {
+            const auto answer = QMessageBox::warning(
+                this, tr("Data file outside the folder"),
+                tr("%1 reads its voxels from\n\n%2\n\nwhich lies outside the header's "
+                   "folder. A header can name any file this way; read it only if you "
+                   "trust where the study came from. Read it?")
+                    .arg(QFileInfo(path).fileName(), QString::fromStdString(*refused)),
+                QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
+            if (answer == QMessageBox::Yes) {
+              readInBackground(path, handle, done, true);
+            } else {
+              const QString why = handle(nullptr, false, error);
+              if (done) done(false, why);
             }
-            const QString why = handle(ok ? *result : nullptr, canceled, error);
-            // After runJob's own handler has freed the job slot, so `done` may start another.
-            if (done) QTimer::singleShot(0, this, [done, why] { done(why.isEmpty(), why); });
           });
+          return;
+        }
+        const QString why = handle(ok ? *result : nullptr, canceled, error);
+        // After runJob's own handler has freed the job slot, so `done` may start another.
+        if (done) QTimer::singleShot(0, this, [done, why] { done(why.isEmpty(), why); });
+      });
   runJob(job);
 }
 
@@ -498,8 +516,7 @@ void MainWindow::openPath(const QString& path, std::function<void(bool, const QS
       std::move(done));
 }
 
-void MainWindow::openLabelMap(const QString& path,
-                              std::function<void(bool, const QString&)> done) {
+void MainWindow::openLabelMap(const QString& path, std::function<void(bool, const QString&)> done) {
   readInBackground(
       path,
       [this, path](std::shared_ptr<Volume> v, bool canceled, const QString& error) -> QString {
@@ -624,17 +641,17 @@ void MainWindow::saveVolumeAs() {
   if (!confirmOutputsAgainstStudy(this, *study_, volumeOutputFiles(modules_.writers, p),
                                   tr("Save volume")))
     return;
-  auto* job = new BackgroundJob(tr("Saving %1").arg(QFileInfo(path).fileName()),
-                                [this, v, p](Progress& progress) {
-                                  writeVolume(modules_.writers, *v, p, progress.range());
-                                });
-  connect(job, &BackgroundJob::finished, this, [this, path](bool ok, bool canceled,
-                                                            const QString& err) {
-    if (ok)
-      statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
-    else if (!canceled)  // canceled, or refused while another job runs (the status bar says so)
-      showError(tr("Cannot save %1").arg(path), err);
-  });
+  auto* job = new BackgroundJob(
+      tr("Saving %1").arg(QFileInfo(path).fileName()),
+      [this, v, p](Progress& progress) { writeVolume(modules_.writers, *v, p, progress.range()); });
+  connect(
+      job, &BackgroundJob::finished, this,
+      [this, path](bool ok, bool canceled, const QString& err) {
+        if (ok)
+          statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
+        else if (!canceled)  // canceled, or refused while another job runs (the status bar says so)
+          showError(tr("Cannot save %1").arg(path), err);
+      });
   runJob(job);
 }
 
@@ -648,8 +665,10 @@ void MainWindow::updateTitle() {
 
 void MainWindow::closeEvent(QCloseEvent* e) {
   if (job_ && options_.interactive) {
-    if (QMessageBox::question(this, tr("Quit"), tr("\"%1\" is still running. Cancel it and quit?")
-                                                    .arg(job_->title())) != QMessageBox::Yes) {
+    if (QMessageBox::question(
+            this, tr("Quit"),
+            tr("\"%1\" is still running. Cancel it and quit?").arg(job_->title())) !=
+        QMessageBox::Yes) {
       e->ignore();
       return;
     }

@@ -46,8 +46,9 @@ ModulesDialog::ModulesDialog(const PluginManager& plugins, const ModuleContext& 
     add(countOwned(ui.panes, owner), tr("panes"));
     add(countOwned(ui.actions, owner), tr("actions"));
     add(countOwned(ui.tools, owner), tr("tools"));
-    const QStringList cells = {s->name, s->version, pluginStateName(s->state),
-                               provides.join(", "), s->errorString, s->libraryPath};
+    const QStringList cells = {
+        s->name,        s->version,    pluginStateName(s->state), provides.join(", "),
+        s->errorString, s->libraryPath};
     for (int c = 0; c < cells.size(); ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
       item->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);

@@ -44,8 +44,8 @@ int main(int argc, char** argv) {
   parser.addHelpOption();
   parser.addVersionOption();
   parser.addPositionalArgument("path", "Volume file or DICOM folder to open");
-  QCommandLineOption shot("screenshot", "Open PATH, render the default layout, write OUT.png, exit.",
-                          "OUT.png");
+  QCommandLineOption shot("screenshot",
+                          "Open PATH, render the default layout, write OUT.png, exit.", "OUT.png");
   QCommandLineOption size("size", "Window size for --screenshot (default 1400x900).", "WxH",
                           "1400x900");
   QCommandLineOption layout("layout", "Layout preset to apply (default: Slices).", "NAME");
@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
   QCommandLineOption labelMap("labelmap", "Label map (uint8, same grid) to show over the volume.",
                               "MASK");
   QCommandLineOption crosshair("crosshair", "Crosshair position in world LPS mm.", "X,Y,Z");
-  QCommandLineOption pathFile("path", "Centerline (PATH.json of viren-cli centerline) to fly along.",
-                              "PATH.json");
+  QCommandLineOption pathFile(
+      "path", "Centerline (PATH.json of viren-cli centerline) to fly along.", "PATH.json");
   parser.addOptions({shot, size, layout, noSettings, labelMap, crosshair, pathFile});
   parser.process(app);
   const QStringList pos = parser.positionalArguments();
@@ -75,15 +75,15 @@ int main(int argc, char** argv) {
   {
     MainWindow w(modules, plugins, opt);
     if (parser.isSet(layout) && !w.layouts().applyPreset(parser.value(layout))) {
-      std::cerr << "viren: unknown layout '" << parser.value(layout).toStdString() << "' (have: "
-                << w.layouts().presetNames().join(", ").toStdString() << ")\n";
+      std::cerr << "viren: unknown layout '" << parser.value(layout).toStdString()
+                << "' (have: " << w.layouts().presetNames().join(", ").toStdString() << ")\n";
       return 2;
     }
     QSize screenshotSize;
     if (screenshot) {
       try {  // the one strict size parser of viren-cli: "1400x900junk" is refused
-        const auto wh = CliArgs::parseSize(parser.value(size).toStdString(), "--size", 2, 'x',
-                                           200, 8000);
+        const auto wh =
+            CliArgs::parseSize(parser.value(size).toStdString(), "--size", 2, 'x', 200, 8000);
         screenshotSize = QSize(static_cast<int>(wh[0]), static_cast<int>(wh[1]));
       } catch (const std::exception& e) {
         std::cerr << "viren: " << e.what() << "\n";
@@ -98,7 +98,8 @@ int main(int argc, char** argv) {
       w.resize(screenshotSize);
     } else if (QScreen* sc = w.screen()) {
       const QSize avail = sc->availableGeometry().size();
-      if (w.width() > avail.width() || w.height() > avail.height()) w.resize(w.size().boundedTo(avail));
+      if (w.width() > avail.width() || w.height() > avail.height())
+        w.resize(w.size().boundedTo(avail));
     }
     // --crosshair X,Y,Z once the volume is shown; false (and exit 2) when it does not parse.
     auto applyCrosshair = [&]() -> bool {
@@ -126,7 +127,8 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         std::cerr << "viren: " << e.what() << "\n";
         if (!screenshot) {  // the user goes on with the study; the path is not there
-          QMessageBox::warning(&w, QObject::tr("Cannot open the path"), QString::fromUtf8(e.what()));
+          QMessageBox::warning(&w, QObject::tr("Cannot open the path"),
+                               QString::fromUtf8(e.what()));
           return false;
         }
         rc = 2;
@@ -170,8 +172,8 @@ int main(int argc, char** argv) {
                       << "\n";
             rc = 1;
           } else {
-            std::cout << "wrote " << out.toStdString() << " (" << img.width() << "x"
-                      << img.height() << ")\n";
+            std::cout << "wrote " << out.toStdString() << " (" << img.width() << "x" << img.height()
+                      << ")\n";
           }
           QApplication::exit(rc);
         });

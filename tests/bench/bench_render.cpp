@@ -6,8 +6,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
@@ -51,16 +51,26 @@ void BM_EndoscopicFrame(benchmark::State& state) {
   o.sampleDistanceMm = state.range(0) == 0 ? 0.35 : 1.4;
   o.imageSampleDistance = state.range(0) == 0 ? 1 : 2;
   double z = 20;
-  r.render(nav::Camera::looking({20 * std::sin(z / 30), 0, z}, {0, 0, 1}, {0, 1, 0}), o);  // shaders
+  r.render(nav::Camera::looking({20 * std::sin(z / 30), 0, z}, {0, 0, 1}, {0, 1, 0}),
+           o);  // shaders
   for (auto _ : state) {
     z = 20 + std::fmod(z + 1.0, 120.0);
-    r.render(nav::Camera::looking({20 * std::sin(z / 30), 0, z}, {0.66 * std::cos(z / 30), 0, 1}, {0, 1, 0}), o);
+    r.render(nav::Camera::looking({20 * std::sin(z / 30), 0, z}, {0.66 * std::cos(z / 30), 0, 1},
+                                  {0, 1, 0}),
+             o);
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(state.range(0) == 0 ? "512x512 fov 100, full quality (step 0.35 mm)"
-                                     : "512x512 fov 100, moving (step 1.4 mm, half-resolution rays)");
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(state.range(0) == 0
+                     ? "512x512 fov 100, full quality (step 0.35 mm)"
+                     : "512x512 fov 100, moving (step 1.4 mm, half-resolution rays)");
 }
-BENCHMARK(BM_EndoscopicFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_EndoscopicFrame)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 /// A study-sized CT (512 x 512 x 320 voxels of 0.7 mm, 168 MB) with the same tube along z.
 const Volume& bigCt() {
@@ -97,7 +107,8 @@ void BM_EndoscopicSubvolume(benchmark::State& state) {
   o.subvolumeMm = state.range(0) == 0 ? 0 : 120;
   double z = 20;
   auto cam = [&z] {
-    return nav::Camera::looking({20 * std::sin(z / 30), 0, z}, {0.66 * std::cos(z / 30), 0, 1}, {0, 1, 0});
+    return nav::Camera::looking({20 * std::sin(z / 30), 0, z}, {0.66 * std::cos(z / 30), 0, 1},
+                                {0, 1, 0});
   };
   r.render(cam(), o);  // shaders and the first upload
   double seconds = 0;
@@ -106,11 +117,17 @@ void BM_EndoscopicSubvolume(benchmark::State& state) {
     r.render(cam(), o);
     seconds += r.lastSeconds();
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["frame_ms"] = 1000 * seconds / std::max<double>(1, state.iterations());
   state.SetLabel(state.range(0) == 0 ? "512x512x320 CT, whole volume on the GPU"
                                      : "512x512x320 CT, 120 mm subvolume around the camera");
 }
-BENCHMARK(BM_EndoscopicSubvolume)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_EndoscopicSubvolume)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
 
 }  // namespace

@@ -59,8 +59,8 @@ TubeMask makeTubeMask(const std::array<std::int64_t, 3>& n, double radius) {
     std::int64_t lo[3], hi[3];
     for (int c = 0; c < 3; ++c) {
       lo[c] = std::max<std::int64_t>(0, std::int64_t(std::floor(std::min(a[c], b[c]) - radius)));
-      hi[c] = std::min<std::int64_t>(n[c] - 1,
-                                     std::int64_t(std::ceil(std::max(a[c], b[c]) + radius)));
+      hi[c] =
+          std::min<std::int64_t>(n[c] - 1, std::int64_t(std::ceil(std::max(a[c], b[c]) + radius)));
     }
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)

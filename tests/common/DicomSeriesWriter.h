@@ -83,7 +83,8 @@ inline bool writeSmallCtSlice(const std::string& file, int k, int cols, int rows
   std::vector<std::int16_t> pixels(static_cast<std::size_t>(cols) * rows);
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < cols; ++i)
-      pixels[static_cast<std::size_t>(i + cols * j)] = static_cast<std::int16_t>(i + 10 * j + 100 * k);
+      pixels[static_cast<std::size_t>(i + cols * j)] =
+          static_cast<std::int16_t>(i + 10 * j + 100 * k);
   DicomSlice s;
   s.cols = cols;
   s.rows = rows;

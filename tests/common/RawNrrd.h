@@ -26,15 +26,16 @@ struct TestGrid {
 };
 
 /// Writes `v` (nx * ny * nz voxels, i fastest) as a raw uint8 NRRD with the grid's geometry.
-inline void writeRawNrrdU8(const std::string& path, const TestGrid& g, const std::vector<unsigned char>& v) {
+inline void writeRawNrrdU8(const std::string& path, const TestGrid& g,
+                           const std::vector<unsigned char>& v) {
   std::ofstream f(path, std::ios::binary);
   char dirs[256];
   std::snprintf(dirs, sizeof dirs, "(%.10f,%.10f,%.10f) (%.10f,%.10f,%.10f) (%.10f,%.10f,%.10f)",
                 g.dir[0] * g.spacing[0], g.dir[3] * g.spacing[0], g.dir[6] * g.spacing[0],
                 g.dir[1] * g.spacing[1], g.dir[4] * g.spacing[1], g.dir[7] * g.spacing[1],
                 g.dir[2] * g.spacing[2], g.dir[5] * g.spacing[2], g.dir[8] * g.spacing[2]);
-  f << "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\nsizes: " << g.nx
-    << " " << g.ny << " " << g.nz << "\nspace directions: " << dirs
+  f << "NRRD0004\ntype: uint8\ndimension: 3\nspace: left-posterior-superior\nsizes: " << g.nx << " "
+    << g.ny << " " << g.nz << "\nspace directions: " << dirs
     << "\nkinds: domain domain domain\nendian: little\nencoding: raw\nspace origin: ("
     << g.origin[0] << "," << g.origin[1] << "," << g.origin[2] << ")\n\n";
   f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size()));

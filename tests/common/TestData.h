@@ -37,7 +37,8 @@ inline std::filesystem::path scratchDir(const std::string& name) {
 }  // namespace viren::test
 
 /// Skips the current test with a message when a shared-data path is missing.
-#define VIREN_REQUIRE_SHARED_DATA(var, relative)                                         \
-  auto var = ::viren::test::sharedData(relative);                                        \
-  if (var.empty()) GTEST_SKIP() << "shared data '" << (relative)                         \
-                                << "' not found (../shared/data); skipping real-data test"
+#define VIREN_REQUIRE_SHARED_DATA(var, relative)  \
+  auto var = ::viren::test::sharedData(relative); \
+  if (var.empty())                                \
+  GTEST_SKIP() << "shared data '" << (relative)   \
+               << "' not found (../shared/data); skipping real-data test"

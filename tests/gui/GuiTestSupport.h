@@ -10,12 +10,12 @@
 #include <utility>
 
 #include "MainWindow.h"
+#include "TestData.h"
+#include "logic/Phantoms.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/core/VolumeIO.h"
-#include "TestData.h"
-#include "logic/Phantoms.h"
 
 namespace viren::test {
 

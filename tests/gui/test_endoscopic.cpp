@@ -10,13 +10,13 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QMessageBox>
 #include <QOpenGLWidget>
+#include <QPushButton>
 #include <QSpinBox>
 #include <QTest>
 #include <QTimer>
-#include <QPushButton>
-#include <QDoubleSpinBox>
 #include <QVector3D>
 #include <cmath>
 #include <fstream>
@@ -125,7 +125,8 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   // No path yet: the view says what to do.
   ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(f.ctPath)).first);
   QTest::qWait(100);
-  EXPECT_TRUE(view->property("hint").toString().startsWith("No path yet")) << view->property("hint").toString().toStdString();
+  EXPECT_TRUE(view->property("hint").toString().startsWith("No path yet"))
+      << view->property("hint").toString().toStdString();
 
   // The path (as the Centerline pane publishes it) with the lumen mask; the session prepares
   // the collision field and the surface in its own background job.
@@ -155,7 +156,8 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   EXPECT_NEAR(s->property("pathPosition").toDouble(), 5.0, 0.05);
   QTest::qWait(30);
   EXPECT_TRUE(view->property("lastFrameCoarse").toBool());
-  EXPECT_TRUE(view->property("frameTimeText").toString().contains("ms")) << view->property("frameTimeText").toString().toStdString();
+  EXPECT_TRUE(view->property("frameTimeText").toString().contains("ms"))
+      << view->property("frameTimeText").toString().toStdString();
   QTest::qWait(500);
   EXPECT_FALSE(view->property("lastFrameCoarse").toBool());
   EXPECT_TRUE(view->property("frameTimeText").toString().startsWith("full quality"));
@@ -181,7 +183,11 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   const QVector3D pos = s->property("cameraPosition").value<QVector3D>();
   const QVector3D f0 = s->property("cameraForward").value<QVector3D>();
   for (int i = 0; i < 5; ++i) QTest::keyClick(view, Qt::Key_Left);
-  EXPECT_NEAR(std::acos(std::clamp(QVector3D::dotProduct(f0, s->property("cameraForward").value<QVector3D>()), -1.f, 1.f)) * 180 / M_PI, 15.0, 0.1);
+  EXPECT_NEAR(
+      std::acos(std::clamp(
+          QVector3D::dotProduct(f0, s->property("cameraForward").value<QVector3D>()), -1.f, 1.f)) *
+          180 / M_PI,
+      15.0, 0.1);
   EXPECT_LT((pos - s->property("cameraPosition").value<QVector3D>()).length(), 1e-4);
   QTest::keyClick(view, Qt::Key_Home);
 
@@ -189,9 +195,10 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   // take the camera out of the lumen. Manual without collision does leave it.
   auto* mode = w.findChild<QComboBox*>("EndoMode");
   ASSERT_NE(mode, nullptr);
-  const std::vector<int> keys = {Qt::Key_W, Qt::Key_S, Qt::Key_A, Qt::Key_D, Qt::Key_Q, Qt::Key_E,
-                                 Qt::Key_Up, Qt::Key_Down, Qt::Key_Left, Qt::Key_Right,
-                                 Qt::Key_PageUp, Qt::Key_PageDown, Qt::Key_Z, Qt::Key_X, Qt::Key_R};
+  const std::vector<int> keys = {Qt::Key_W,    Qt::Key_S,     Qt::Key_A,      Qt::Key_D,
+                                 Qt::Key_Q,    Qt::Key_E,     Qt::Key_Up,     Qt::Key_Down,
+                                 Qt::Key_Left, Qt::Key_Right, Qt::Key_PageUp, Qt::Key_PageDown,
+                                 Qt::Key_Z,    Qt::Key_X,     Qt::Key_R};
   std::mt19937 rng(11);
   for (int m : {1, 2, 3}) {
     mode->setCurrentIndex(m);
@@ -237,7 +244,8 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   overview->setFixedSize(320, 320);
   QTest::mouseClick(w.findChild<QPushButton*>("OverviewResetView"), Qt::LeftButton);
   QTest::qWait(300);
-  const std::string omsg = test::checkBaseline(overview->grabFramebuffer(), "overview_pane_tube", 30, 0.03);
+  const std::string omsg =
+      test::checkBaseline(overview->grabFramebuffer(), "overview_pane_tube", 30, 0.03);
   EXPECT_TRUE(omsg.empty()) << omsg;
   overview->setMinimumSize(0, 0);
   overview->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);
@@ -315,7 +323,8 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   QMetaObject::invokeMethod(s, "jumpTo", Q_ARG(double, 60.0));
   QTest::mouseClick(w.findChild<QPushButton*>("EndoPlayKeys"), Qt::LeftButton);
   for (int i = 0; i < 200 && s->property("autopilot").toBool() == false &&
-                  w.findChild<QPushButton*>("EndoPlayKeys")->text() == "Stop"; ++i)
+                  w.findChild<QPushButton*>("EndoPlayKeys")->text() == "Stop";
+       ++i)
     QTest::qWait(20);
   EXPECT_LT((s->property("cameraPosition").value<QVector3D>() - second).length(), 0.01);
   // Clear during a playback stops it (the poses are gone); a key during one takes over.
@@ -343,7 +352,8 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   for (QMessageBox* b : w.findChildren<QMessageBox*>("EndoErrorBox"))
     EXPECT_FALSE(b->isVisible()) << b->text().toStdString();
   // Through the session (the button's file dialog is the user's): the error box opens.
-  QMetaObject::invokeMethod(s, "openPathFile", Q_ARG(QString, QString::fromStdString(bad.string())));
+  QMetaObject::invokeMethod(s, "openPathFile",
+                            Q_ARG(QString, QString::fromStdString(bad.string())));
   QTest::qWait(100);
   QMessageBox* box = nullptr;
   for (QMessageBox* b : w.findChildren<QMessageBox*>("EndoErrorBox"))

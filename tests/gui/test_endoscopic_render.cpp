@@ -9,11 +9,11 @@
 #include <cstring>
 
 #include "ImageCompare.h"
+#include "TestData.h"
 #include "logic/EndoscopicRenderer.h"
 #include "logic/FlyThrough.h"
 #include "logic/PathFrames.h"
 #include "logic/Phantoms.h"
-#include "TestData.h"
 
 #include <opencv2/videoio.hpp>
 #include "viren/core/Error.h"

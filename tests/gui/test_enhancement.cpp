@@ -57,7 +57,8 @@ TEST(EnhancementGui, PreviewApplyUndo) {
     const ItemId derived = w.study().activeVolume();
     EXPECT_NE(derived, original);
     EXPECT_EQ(w.study().item(derived)->provenance().sources, std::vector<ItemId>{original});
-    EXPECT_NE(w.study().item(derived)->provenance().operation.find("gaussian3d"), std::string::npos);
+    EXPECT_NE(w.study().item(derived)->provenance().operation.find("gaussian3d"),
+              std::string::npos);
     EXPECT_EQ(w.study().derivedFrom(original), std::vector<ItemId>{derived});
     w.study().undoStack().undo();
     EXPECT_EQ(w.study().itemsOf<VolumeItem>().size(), 1u);

@@ -38,7 +38,8 @@ class Workstation : public test::WorkstationSuite {
 
 TEST_F(Workstation, IoModuleIsRunning) {
   const PluginSpec* io = plugins->plugin("io");
-  ASSERT_NE(io, nullptr) << "io plugin not found in " << plugins->searchPaths().join(":").toStdString();
+  ASSERT_NE(io, nullptr) << "io plugin not found in "
+                         << plugins->searchPaths().join(":").toStdString();
   EXPECT_EQ(io->state, PluginState::Running) << io->errorString.toStdString();
   EXPECT_GE(modules->readers.size(), 5u);
 }
@@ -110,8 +111,8 @@ TEST_F(Workstation, LayoutPresetsAndRestore) {
     EXPECT_FALSE(w.layouts().dock("viren.slice.coronal")->isVisible());  // restored
     ASSERT_TRUE(w.layouts().applyPreset("Slices"));
     QTest::qWait(20);
-    for (const char* id : {"viren.slice.axial", "viren.slice.coronal", "viren.slice.sagittal",
-                           "viren.study"})
+    for (const char* id :
+         {"viren.slice.axial", "viren.slice.coronal", "viren.slice.sagittal", "viren.study"})
       EXPECT_TRUE(w.layouts().dock(id)->isVisible()) << id;
   }
 }

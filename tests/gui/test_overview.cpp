@@ -50,9 +50,7 @@ Vec3 helixAt(double t) {  // t in [0, 1]; the helix has constant speed, so s = t
   return {kHelixRadius * std::cos(a), kHelixRadius * std::sin(a), kZ0 + (kZ1 - kZ0) * t};
 }
 
-double helixLength() {
-  return std::hypot(2 * M_PI * kTurns * kHelixRadius, kZ1 - kZ0);
-}
+double helixLength() { return std::hypot(2 * M_PI * kTurns * kHelixRadius, kZ1 - kZ0); }
 
 /// Points along the helix about `stepMm` apart, both ends included.
 std::vector<Vec3> helixPoints(double stepMm) {
@@ -121,7 +119,8 @@ int differingPixels(const QImage& a0, const QImage& b0) {
     for (int x = 0; x < a.width(); ++x) {
       const QRgb p = a.pixel(x, y), q = b.pixel(x, y);
       n += std::abs(qRed(p) - qRed(q)) + std::abs(qGreen(p) - qGreen(q)) +
-               std::abs(qBlue(p) - qBlue(q)) > 24;
+               std::abs(qBlue(p) - qBlue(q)) >
+           24;
     }
   return n;
 }
@@ -182,7 +181,8 @@ class OverviewGui : public ::testing::Test {
     d.lumenMask = helixMask();
     path = d.pointsMm;
     arc.assign(1, 0.0);
-    for (std::size_t k = 1; k < path.size(); ++k) arc.push_back(arc.back() + dist(path[k - 1], path[k]));
+    for (std::size_t k = 1; k < path.size(); ++k)
+      arc.push_back(arc.back() + dist(path[k - 1], path[k]));
     auto item = std::make_shared<PathItem>(std::move(d));
     item->setName("helix");
     return study.addItem(item);
@@ -197,7 +197,7 @@ class OverviewGui : public ::testing::Test {
   QObject jobOwner;
   UiContext ui;
   std::unique_ptr<NavigationSession> session;
-  std::vector<Vec3> path;  ///< the path's points
+  std::vector<Vec3> path;   ///< the path's points
   std::vector<double> arc;  ///< their arc lengths, mm
 };
 
@@ -286,7 +286,8 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
     // The image plane lies max(5 mm, 1.2 x the lumen radius at the camera) ahead: about 5 mm.
     EXPECT_NEAR(f.distanceMm, std::max(5.0, 1.2 * session->radiusAtCamera()), 1e-9);
     EXPECT_GE(f.distanceMm, 5.0);
-    const double height = dist(f.corners[1], f.corners[2]), width = dist(f.corners[0], f.corners[1]);
+    const double height = dist(f.corners[1], f.corners[2]),
+                 width = dist(f.corners[0], f.corners[1]);
     EXPECT_NEAR(width / height, 1.5, 1e-9);
     EXPECT_NEAR(height, 2 * f.distanceMm * std::tan(session->fieldOfView() * M_PI / 360), 1e-9);
     EXPECT_GT(glm::dot(glm::normalize(glmOf(f.upTip) - c.position), c.up()), 0.9999);

@@ -94,9 +94,7 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     w.show();
     ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
     bool loaded = false;
-    w.openLabelMap(QString::fromStdString(maskPath), [&](bool ok, const QString&) {
-      loaded = ok;
-    });
+    w.openLabelMap(QString::fromStdString(maskPath), [&](bool ok, const QString&) { loaded = ok; });
     test::waitIdle(w);
     ASSERT_TRUE(loaded);
     ASSERT_EQ(w.study().itemsOf<LabelMapItem>().size(), 1u);
@@ -252,8 +250,9 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     }
     ASSERT_NE(same, nullptr);
     EXPECT_TRUE(same->isVisible());
-    EXPECT_TRUE(same->text().contains("start and target are the same point (after snapping to "
-                                      "the centerline"))
+    EXPECT_TRUE(
+        same->text().contains("start and target are the same point (after snapping to "
+                              "the centerline"))
         << same->text().toStdString();
     same->accept();
     EXPECT_EQ(child<QLabel>(pane, "PathLengthValue")->text(), lengthText);
@@ -308,7 +307,7 @@ TEST(WorldOverlay, SlabFullFadedOmittedAndReplacedById) {
   auto at = [&](const Vec3& w) { return QColor(img.pixel(f.worldToScreen(w).toPoint())); };
   EXPECT_EQ(at({-10, -10, z}), QColor(0, 0, 255));  // in the slab: full colour
   EXPECT_EQ(at({10, -10, z}), QColor(0, 0, 0));     // two slices away, no fade: omitted
-  const QColor dim = at({10, 10, z});                // two slices away, within fadeMm: faded
+  const QColor dim = at({10, 10, z});               // two slices away, within fadeMm: faded
   EXPECT_EQ(dim.red(), 0);
   EXPECT_NEAR(dim.blue(), 0.35 * 255, 12);
   EXPECT_EQ(at({-15, 10, z}), QColor(255, 0, 255));  // the line inside the slab

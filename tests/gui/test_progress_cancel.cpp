@@ -10,8 +10,8 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QKeyEvent>
-#include <QLayout>
 #include <QLabel>
+#include <QLayout>
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QProgressBar>
@@ -167,15 +167,18 @@ TEST_F(ProgressAndCancel, SecondJobIsRefusedWithoutBlockingCancel) {
   ASSERT_NE(notice, nullptr);
   EXPECT_TRUE(notice->isVisible());
   EXPECT_EQ(notice->text(), "Busy: not started");
-  EXPECT_TRUE(notice->toolTip().contains("\"Long work\" is still running")) << notice->toolTip().toStdString();
+  EXPECT_TRUE(notice->toolTip().contains("\"Long work\" is still running"))
+      << notice->toolTip().toStdString();
   EXPECT_TRUE(notice->toolTip().contains("Cancel"));
   const QString message = w.statusBar()->currentMessage();
-  EXPECT_TRUE(message.contains("was not started: \"Long work\" is still running")) << message.toStdString();
+  EXPECT_TRUE(message.contains("was not started: \"Long work\" is still running"))
+      << message.toStdString();
   auto* cancel = child<QToolButton>(&w, "CancelJobButton");
   ASSERT_NE(cancel, nullptr);
   EXPECT_TRUE(cancel->isVisible());
   EXPECT_TRUE(cancel->isEnabled());
-  EXPECT_EQ(modal.seen, 0) << "a modal box over the running job: " << modal.texts.join(" | ").toStdString();
+  EXPECT_EQ(modal.seen, 0) << "a modal box over the running job: "
+                           << modal.texts.join(" | ").toStdString();
   EXPECT_EQ(QApplication::activeModalWidget(), nullptr);
   w.grab().save(QString(VIREN_BINARY_DIR) + "/tests/output/busy_notice.png");
 
@@ -197,7 +200,8 @@ TEST_F(ProgressAndCancel, BusyStagesShowAnIndeterminateBarWithTheirMessage) {
   auto* job = new BackgroundJob("Staged work", [&step](Progress& p) {
     auto wait = [&](int s) {
       step = s;
-      for (int i = 0; i < 200 && step == s; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      for (int i = 0; i < 200 && step == s; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
     };
     p.setMessage("counting");
     p.setFraction(0.25);

@@ -65,7 +65,8 @@ class SaveGuardGui : public test::WorkstationSuite {
 fs::path writeExternalHeader(const fs::path& dir) {
   fs::create_directories(dir / "study");
   fs::create_directories(dir / "elsewhere");
-  std::ofstream(dir / "elsewhere" / "voxels.raw", std::ios::binary) << std::string(8 * 8 * 8, '\x05');
+  std::ofstream(dir / "elsewhere" / "voxels.raw", std::ios::binary)
+      << std::string(8 * 8 * 8, '\x05');
   std::ofstream(dir / "study" / "ext.nhdr")
       << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: "
          "../elsewhere/voxels.raw\n";
@@ -120,8 +121,8 @@ TEST_F(SaveGuardGui, SavingOverAFileTheStudyWasReadFromAsksFirst) {
   // Another name: no question.
   {
     DialogAnswerer none({});
-    EXPECT_TRUE(confirmOutputsAgainstStudy(&w, w.study(), {(dir / "copy.nrrd").string()},
-                                           "Save volume"));
+    EXPECT_TRUE(
+        confirmOutputsAgainstStudy(&w, w.study(), {(dir / "copy.nrrd").string()}, "Save volume"));
     EXPECT_TRUE(none.texts().empty());
   }
   // Saving as scan.nhdr again writes the header and scan.raw.gz, both sources of the study.

@@ -7,8 +7,8 @@
 #include <QPushButton>
 #include <QTest>
 
-#include "ImageCompare.h"
 #include "GuiTestSupport.h"
+#include "ImageCompare.h"
 #include "MainWindow.h"
 #include "TestData.h"
 #include "logic/Phantoms.h"

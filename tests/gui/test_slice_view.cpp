@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <QTest>
-#include <cmath>
 #include <QWheelEvent>
+#include <cmath>
 
 #include "ImageCompare.h"
 #include "logic/Phantoms.h"

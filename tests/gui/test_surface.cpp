@@ -203,8 +203,8 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
     EXPECT_NEAR(direct.areaMm2, area, 1e-6 * area);
     EXPECT_NEAR(direct.volumeMl, ml, 1e-6 * ml);
     EXPECT_NEAR(ml, lumenMl, 0.03 * lumenMl);
-    std::printf("GUI export: %lld triangles, %.0f mm2, %.2f ml (lumen voxels %.2f ml)\n",
-                triangles, area, ml, lumenMl);
+    std::printf("GUI export: %lld triangles, %.0f mm2, %.2f ml (lumen voxels %.2f ml)\n", triangles,
+                area, ml, lumenMl);
     box->accept();
 
     // The dialog remembers the settings; a folder that does not exist keeps it open; then STL
@@ -248,9 +248,11 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
       EXPECT_EQ(mask->count(), 2);
       mask->setCurrentIndex(mask->findData(QVariant::fromValue<qulonglong>(emptyId)));
       EXPECT_EQ(mask->currentText(), "empty");
-      child<QLineEdit>(d, "SurfaceFileEdit")->setText(QString::fromStdString((dir / "e.stl").string()));
-      QTest::mouseClick(child<QDialogButtonBox>(d, "SurfaceDialogButtons")->button(QDialogButtonBox::Ok),
-                        Qt::LeftButton);
+      child<QLineEdit>(d, "SurfaceFileEdit")
+          ->setText(QString::fromStdString((dir / "e.stl").string()));
+      QTest::mouseClick(
+          child<QDialogButtonBox>(d, "SurfaceDialogButtons")->button(QDialogButtonBox::Ok),
+          Qt::LeftButton);
     });
     test::waitIdle(w);
     QMessageBox* error = waitForBox(w, "SurfaceErrorBox");

@@ -42,7 +42,8 @@ bool LayoutManager::applyPreset(const QString& name) {
 }
 
 void LayoutManager::showOnly(const QStringList& ids) {
-  for (auto it = docks_.begin(); it != docks_.end(); ++it) it.value()->setVisible(ids.contains(it.key()));
+  for (auto it = docks_.begin(); it != docks_.end(); ++it)
+    it.value()->setVisible(ids.contains(it.key()));
 }
 
 void LayoutManager::saveUserLayout(const QString& key) const {

@@ -1,9 +1,9 @@
 #include "viren/ui/SaveGuard.h"
 
 #include <QMessageBox>
-#include <filesystem>
 #include <QString>
 #include <QStringList>
+#include <filesystem>
 
 #include "viren/core/AtomicFile.h"
 #include "viren/core/LabelMap.h"

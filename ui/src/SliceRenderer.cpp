@@ -17,18 +17,24 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 
 QString orientationName(SliceOrientation o) {
   switch (o) {
-    case SliceOrientation::Axial: return QStringLiteral("Axial");
-    case SliceOrientation::Coronal: return QStringLiteral("Coronal");
-    case SliceOrientation::Sagittal: return QStringLiteral("Sagittal");
+    case SliceOrientation::Axial:
+      return QStringLiteral("Axial");
+    case SliceOrientation::Coronal:
+      return QStringLiteral("Coronal");
+    case SliceOrientation::Sagittal:
+      return QStringLiteral("Sagittal");
   }
   return {};
 }
 
 QColor SliceRenderer::orientationColor(SliceOrientation o) {
   switch (o) {
-    case SliceOrientation::Axial: return QColor(240, 80, 80);
-    case SliceOrientation::Coronal: return QColor(80, 200, 80);
-    case SliceOrientation::Sagittal: return QColor(230, 210, 60);
+    case SliceOrientation::Axial:
+      return QColor(240, 80, 80);
+    case SliceOrientation::Coronal:
+      return QColor(80, 200, 80);
+    case SliceOrientation::Sagittal:
+      return QColor(230, 210, 60);
   }
   return Qt::white;
 }
@@ -352,15 +358,15 @@ void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceVi
   const auto [k, count] = sliceNumber(*m.volume(), o, m.crosshair());
   // Slice and window text in the bottom-left corner, clear of the orientation labels.
   p.setPen(orientationColor(o));
-  p.drawText(QPointF(6, H - 8 - fm2.height()),
-             QString("%1  %2/%3  %4 mm")
-                 .arg(orientationName(o))
-                 .arg(k)
-                 .arg(count)
-                 .arg(f.slice, 0, 'f', 1));
+  p.drawText(QPointF(6, H - 8 - fm2.height()), QString("%1  %2/%3  %4 mm")
+                                                   .arg(orientationName(o))
+                                                   .arg(k)
+                                                   .arg(count)
+                                                   .arg(f.slice, 0, 'f', 1));
   p.setPen(QColor(200, 200, 200));
   const WindowLevel& wl = m.windowLevel();
-  p.drawText(QPointF(6, H - 6), QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
+  p.drawText(QPointF(6, H - 6),
+             QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
 }
 
 }  // namespace viren

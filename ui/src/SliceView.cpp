@@ -159,7 +159,8 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
       invalidate();
       break;
     }
-    case Drag::None: break;
+    case Drag::None:
+      break;
   }
   if (model_.volume()) reportCursor();
 }
@@ -176,15 +177,31 @@ void SliceView::leaveEvent(QEvent*) {
 
 void SliceView::keyPressEvent(QKeyEvent* e) {
   switch (e->key()) {
-    case Qt::Key_Up: stepSlices(1); break;
-    case Qt::Key_Down: stepSlices(-1); break;
-    case Qt::Key_PageUp: stepSlices(10); break;
-    case Qt::Key_PageDown: stepSlices(-10); break;
+    case Qt::Key_Up:
+      stepSlices(1);
+      break;
+    case Qt::Key_Down:
+      stepSlices(-1);
+      break;
+    case Qt::Key_PageUp:
+      stepSlices(10);
+      break;
+    case Qt::Key_PageDown:
+      stepSlices(-10);
+      break;
     case Qt::Key_Plus:
-    case Qt::Key_Equal: setCamera({camera_.zoomFactor * 1.25, camera_.panU, camera_.panV}); break;
-    case Qt::Key_Minus: setCamera({camera_.zoomFactor / 1.25, camera_.panU, camera_.panV}); break;
-    case Qt::Key_Home: resetCamera(); break;
-    default: QWidget::keyPressEvent(e); return;
+    case Qt::Key_Equal:
+      setCamera({camera_.zoomFactor * 1.25, camera_.panU, camera_.panV});
+      break;
+    case Qt::Key_Minus:
+      setCamera({camera_.zoomFactor / 1.25, camera_.panU, camera_.panV});
+      break;
+    case Qt::Key_Home:
+      resetCamera();
+      break;
+    default:
+      QWidget::keyPressEvent(e);
+      return;
   }
   e->accept();
 }

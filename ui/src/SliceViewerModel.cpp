@@ -78,8 +78,8 @@ void SliceViewerModel::setThresholdPreview(bool on, double lower, double upper) 
 
 void SliceViewerModel::setWorldOverlay(WorldOverlay overlay) {
   auto& w = overlays_.world;
-  auto it = std::find_if(w.begin(), w.end(),
-                         [&](const WorldOverlay& o) { return o.id == overlay.id; });
+  auto it =
+      std::find_if(w.begin(), w.end(), [&](const WorldOverlay& o) { return o.id == overlay.id; });
   if (it != w.end())
     *it = std::move(overlay);
   else

@@ -82,7 +82,8 @@ void StudyPane::showContextMenu(const QPoint& pos) {
     bool ok = false;
     const QString name = QInputDialog::getText(this, tr("Rename"), tr("Name:"), QLineEdit::Normal,
                                                QString::fromStdString(item->name()), &ok);
-    if (ok && !name.trimmed().isEmpty()) study_.renameItemUndoable(id, name.trimmed().toStdString());
+    if (ok && !name.trimmed().isEmpty())
+      study_.renameItemUndoable(id, name.trimmed().toStdString());
   });
   menu.addAction(tr("Delete"), this, [this, id] { study_.removeItemUndoable(id); });
   menu.exec(tree_->viewport()->mapToGlobal(pos));

@@ -10,10 +10,8 @@ namespace viren {
 
 const std::vector<WindowLevelPreset>& ctWindowPresets() {
   static const std::vector<WindowLevelPreset> presets = {
-      {"Soft tissue", {400, 40}, "F1"},
-      {"Lung", {1500, -600}, "F2"},
-      {"Bone", {2000, 400}, "F3"},
-      {"Air / lumen", {1000, -500}, "F4"},
+      {"Soft tissue", {400, 40}, "F1"}, {"Lung", {1500, -600}, "F2"},
+      {"Bone", {2000, 400}, "F3"},      {"Air / lumen", {1000, -500}, "F4"},
       {"Brain", {80, 40}, "F5"},
   };
   return presets;

@@ -35,8 +35,7 @@ int makeTemporary(const std::string& target, std::string& tempOut) {
   if (name.empty() || name == "." || name == "..")
     throw IoError("cannot write '" + target + "': not a file name");
   std::error_code ec;
-  if (fs::is_directory(target, ec))
-    throw IoError("cannot write '" + target + "': it is a folder");
+  if (fs::is_directory(target, ec)) throw IoError("cannot write '" + target + "': it is a folder");
   const std::string folder = folderOf(target);
   if (!fs::is_directory(folder, ec))
     throw IoError("cannot write '" + target + "': the folder " + folder + " does not exist");

@@ -7,12 +7,12 @@
 #include <limits>
 #include <sstream>
 
+#include <ostream>
 #include "viren/core/AtomicFile.h"
 #include "viren/core/CliCommand.h"
 #include "viren/core/Error.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/VolumeIO.h"
-#include <ostream>
 
 namespace viren {
 
@@ -173,8 +173,8 @@ void printReadWarnings(CliContext& ctx, const Volume& volume) {
   }
 }
 
-Volume readInputVolume(CliContext& ctx, const std::string& path,
-                       const Progress::Range& progress, const std::vector<std::string>& outputs,
+Volume readInputVolume(CliContext& ctx, const std::string& path, const Progress::Range& progress,
+                       const std::vector<std::string>& outputs,
                        const std::vector<std::string>& otherInputs) {
   std::vector<std::string> inputs{path};
   inputs.insert(inputs.end(), otherInputs.begin(), otherInputs.end());

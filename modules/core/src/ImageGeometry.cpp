@@ -78,8 +78,8 @@ std::array<Vec3, 8> ImageGeometry::worldCorners() const {
 }
 
 Vec3 ImageGeometry::worldCenter() const {
-  return indexToWorld({(dimensions[0] - 1) / 2.0, (dimensions[1] - 1) / 2.0,
-                       (dimensions[2] - 1) / 2.0});
+  return indexToWorld(
+      {(dimensions[0] - 1) / 2.0, (dimensions[1] - 1) / 2.0, (dimensions[2] - 1) / 2.0});
 }
 
 std::string ImageGeometry::validate() const {

@@ -4,8 +4,8 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <thread>
 #include <new>
+#include <thread>
 
 namespace viren {
 
@@ -27,9 +27,8 @@ void* allocateZeroedLarge(std::size_t bytes) {
   // quarter of reading a gzip CT: large buffers are touched on two threads.
   if (bytes >= (std::size_t(64) << 20) && std::thread::hardware_concurrency() > 1) {
     const std::size_t half = bytes / 2 / kHuge * kHuge;
-    std::thread second([mem, half, bytes] {
-      std::memset(static_cast<char*>(mem) + half, 0, bytes - half);
-    });
+    std::thread second(
+        [mem, half, bytes] { std::memset(static_cast<char*>(mem) + half, 0, bytes - half); });
     std::memset(mem, 0, half);
     second.join();
   } else {

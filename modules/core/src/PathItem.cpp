@@ -57,10 +57,12 @@ PathData readPathJson(const std::string& file) {
   const QJsonObject prep = o.value("preparation").toObject();
   d.fillCavities = prep.value("fill_cavities").toBool(true);
   d.closeMm = prep.value("close_mm").toDouble(0.0);
-  if (!(d.closeMm >= 0 && d.closeMm <= 50)) throw IoError(file + ": preparation.close_mm must be 0 to 50 mm");
+  if (!(d.closeMm >= 0 && d.closeMm <= 50))
+    throw IoError(file + ": preparation.close_mm must be 0 to 50 mm");
   const QJsonArray branches = o.value("skeleton").toObject().value("branches").toArray();
   for (const auto& b : branches) {
-    auto pts = readPoints(b.toObject().value("points_mm").toArray(), file, "skeleton branch points_mm");
+    auto pts =
+        readPoints(b.toObject().value("points_mm").toArray(), file, "skeleton branch points_mm");
     if (pts.size() >= 2) d.skeletonMm.push_back(std::move(pts));
   }
   return d;

@@ -2,11 +2,11 @@
 
 #include <QCoreApplication>
 #include <QDir>
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonParseError>
 #include <QLibrary>
-#include <QFileInfo>
 #include <QPluginLoader>
 #include <QRegularExpression>
 #include <QSet>
@@ -18,12 +18,18 @@ namespace viren {
 
 QString pluginStateName(PluginState s) {
   switch (s) {
-    case PluginState::Discovered: return "discovered";
-    case PluginState::Resolved: return "resolved";
-    case PluginState::Loaded: return "loaded";
-    case PluginState::Running: return "running";
-    case PluginState::Stopped: return "stopped";
-    case PluginState::Error: return "error";
+    case PluginState::Discovered:
+      return "discovered";
+    case PluginState::Resolved:
+      return "resolved";
+    case PluginState::Loaded:
+      return "loaded";
+    case PluginState::Running:
+      return "running";
+    case PluginState::Stopped:
+      return "stopped";
+    case PluginState::Error:
+      return "error";
   }
   return "unknown";
 }
@@ -60,8 +66,8 @@ void parseMetaData(PluginSpec& spec, const QJsonObject& md) {
   if (!validVersion(spec.version))
     return fail(QString("metadata \"Version\" '%1' is not a dotted version").arg(spec.version));
   if (!validVersion(spec.compatVersion))
-    return fail(QString("metadata \"CompatVersion\" '%1' is not a dotted version")
-                    .arg(spec.compatVersion));
+    return fail(
+        QString("metadata \"CompatVersion\" '%1' is not a dotted version").arg(spec.compatVersion));
   const QJsonValue deps = md.value("Dependencies");
   if (!deps.isUndefined() && !deps.isArray()) return fail("\"Dependencies\" must be an array");
   for (const QJsonValue& d : deps.toArray()) {
@@ -188,8 +194,9 @@ void PluginManager::resolve() {
       if (!dep) {
         const PluginSpec* broken = plugin(d.name);
         s->state = PluginState::Error;
-        s->errorString = broken ? QString("dependency %1 failed: %2").arg(d.name, broken->errorString)
-                                : QString("missing dependency: %1 %2").arg(d.name, d.version);
+        s->errorString = broken
+                             ? QString("dependency %1 failed: %2").arg(d.name, broken->errorString)
+                             : QString("missing dependency: %1 %2").arg(d.name, d.version);
         break;
       }
       if (!d.version.isEmpty() && (compareVersions(dep->version, d.version) < 0 ||

@@ -34,8 +34,8 @@ class StudyRemoveCommand : public UndoCommand {
   std::string text() const override { return "Delete " + name_; }
   void redo() override {
     const auto& items = study_.items();
-    auto it = std::find_if(items.begin(), items.end(),
-                           [&](const auto& p) { return p->id() == id_; });
+    auto it =
+        std::find_if(items.begin(), items.end(), [&](const auto& p) { return p->id() == id_; });
     if (it == items.end()) throw Error("no item with id " + std::to_string(id_));
     position_ = static_cast<std::size_t>(it - items.begin());
     name_ = (*it)->name();
@@ -95,7 +95,8 @@ void Study::reinsert(std::shared_ptr<StudyItem> item, std::size_t position) {
 }
 
 std::shared_ptr<StudyItem> Study::removeItem(ItemId id) {
-  auto it = std::find_if(items_.begin(), items_.end(), [&](const auto& p) { return p->id() == id; });
+  auto it =
+      std::find_if(items_.begin(), items_.end(), [&](const auto& p) { return p->id() == id; });
   if (it == items_.end()) return nullptr;
   auto item = *it;
   items_.erase(it);
@@ -108,7 +109,8 @@ std::shared_ptr<StudyItem> Study::removeItem(ItemId id) {
 }
 
 ItemId Study::addItemUndoable(std::shared_ptr<StudyItem> item, const std::string& text) {
-  auto cmd = std::make_unique<StudyAddCommand>(*this, item, text.empty() ? "Add " + item->name() : text);
+  auto cmd =
+      std::make_unique<StudyAddCommand>(*this, item, text.empty() ? "Add " + item->name() : text);
   auto* raw = cmd.get();
   undo_.push(std::move(cmd));
   return raw->id();

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <new>
 #include <type_traits>
-#include <limits>
 
+#include <sys/mman.h>
 #include <vtkImageData.h>
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
-#include <sys/mman.h>
 
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
@@ -26,14 +26,22 @@ namespace viren {
 
 std::string scalarTypeName(ScalarType t) {
   switch (t) {
-    case ScalarType::UInt8: return "uint8";
-    case ScalarType::Int8: return "int8";
-    case ScalarType::UInt16: return "uint16";
-    case ScalarType::Int16: return "int16";
-    case ScalarType::UInt32: return "uint32";
-    case ScalarType::Int32: return "int32";
-    case ScalarType::Float32: return "float32";
-    case ScalarType::Float64: return "float64";
+    case ScalarType::UInt8:
+      return "uint8";
+    case ScalarType::Int8:
+      return "int8";
+    case ScalarType::UInt16:
+      return "uint16";
+    case ScalarType::Int16:
+      return "int16";
+    case ScalarType::UInt32:
+      return "uint32";
+    case ScalarType::Int32:
+      return "int32";
+    case ScalarType::Float32:
+      return "float32";
+    case ScalarType::Float64:
+      return "float64";
   }
   return "unknown";
 }
@@ -41,43 +49,64 @@ std::string scalarTypeName(ScalarType t) {
 int scalarTypeSize(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
-    case ScalarType::Int8: return 1;
+    case ScalarType::Int8:
+      return 1;
     case ScalarType::UInt16:
-    case ScalarType::Int16: return 2;
+    case ScalarType::Int16:
+      return 2;
     case ScalarType::UInt32:
     case ScalarType::Int32:
-    case ScalarType::Float32: return 4;
-    case ScalarType::Float64: return 8;
+    case ScalarType::Float32:
+      return 4;
+    case ScalarType::Float64:
+      return 8;
   }
   return 1;
 }
 
 int toVtkScalarType(ScalarType t) {
   switch (t) {
-    case ScalarType::UInt8: return VTK_UNSIGNED_CHAR;
-    case ScalarType::Int8: return VTK_SIGNED_CHAR;
-    case ScalarType::UInt16: return VTK_UNSIGNED_SHORT;
-    case ScalarType::Int16: return VTK_SHORT;
-    case ScalarType::UInt32: return VTK_UNSIGNED_INT;
-    case ScalarType::Int32: return VTK_INT;
-    case ScalarType::Float32: return VTK_FLOAT;
-    case ScalarType::Float64: return VTK_DOUBLE;
+    case ScalarType::UInt8:
+      return VTK_UNSIGNED_CHAR;
+    case ScalarType::Int8:
+      return VTK_SIGNED_CHAR;
+    case ScalarType::UInt16:
+      return VTK_UNSIGNED_SHORT;
+    case ScalarType::Int16:
+      return VTK_SHORT;
+    case ScalarType::UInt32:
+      return VTK_UNSIGNED_INT;
+    case ScalarType::Int32:
+      return VTK_INT;
+    case ScalarType::Float32:
+      return VTK_FLOAT;
+    case ScalarType::Float64:
+      return VTK_DOUBLE;
   }
   return VTK_SHORT;
 }
 
 ScalarType fromVtkScalarType(int vtkType) {
   switch (vtkType) {
-    case VTK_UNSIGNED_CHAR: return ScalarType::UInt8;
+    case VTK_UNSIGNED_CHAR:
+      return ScalarType::UInt8;
     case VTK_CHAR:
-    case VTK_SIGNED_CHAR: return ScalarType::Int8;
-    case VTK_UNSIGNED_SHORT: return ScalarType::UInt16;
-    case VTK_SHORT: return ScalarType::Int16;
-    case VTK_UNSIGNED_INT: return ScalarType::UInt32;
-    case VTK_INT: return ScalarType::Int32;
-    case VTK_FLOAT: return ScalarType::Float32;
-    case VTK_DOUBLE: return ScalarType::Float64;
-    default: break;
+    case VTK_SIGNED_CHAR:
+      return ScalarType::Int8;
+    case VTK_UNSIGNED_SHORT:
+      return ScalarType::UInt16;
+    case VTK_SHORT:
+      return ScalarType::Int16;
+    case VTK_UNSIGNED_INT:
+      return ScalarType::UInt32;
+    case VTK_INT:
+      return ScalarType::Int32;
+    case VTK_FLOAT:
+      return ScalarType::Float32;
+    case VTK_DOUBLE:
+      return ScalarType::Float64;
+    default:
+      break;
   }
   throw Error("unsupported voxel type (VTK type " + std::to_string(vtkType) + ")");
 }
@@ -228,8 +257,7 @@ std::pair<double, double> Volume::range() const {
 
 std::int64_t Volume::nonFiniteCount() const {
   const std::int64_t n = geometry_.voxelCount();
-  if (n <= 0 || !data() || (type_ != ScalarType::Float32 && type_ != ScalarType::Float64))
-    return 0;
+  if (n <= 0 || !data() || (type_ != ScalarType::Float32 && type_ != ScalarType::Float64)) return 0;
   return dispatchScalar(type_, const_cast<void*>(data()), [n](auto* p) -> std::int64_t {
     std::int64_t c = 0;
     for (std::int64_t i = 0; i < n; ++i) c += !std::isfinite(static_cast<double>(p[i]));

@@ -105,8 +105,7 @@ Volume readVolume(const ReaderRegistry& readers, const std::string& path,
   if (!reader) {
     std::string formats;
     for (auto* r : readers.all()) formats += (formats.empty() ? "" : ", ") + r->formatName();
-    throw IoError("unknown format: no reader recognises " + path + " (supported: " + formats +
-                  ")");
+    throw IoError("unknown format: no reader recognises " + path + " (supported: " + formats + ")");
   }
   Volume v = reader->read(path, progress, options);
   const std::string why = v.geometry().validate();

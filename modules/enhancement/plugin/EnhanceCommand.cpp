@@ -70,8 +70,8 @@ class EnhanceCommand : public CliCommand {
       throw IoError("cannot tell the output format from " + out);
 
     ctx.progress.setMessage("reading " + a.positional()[0]);
-    const Volume in =
-        readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.2), volumeOutputs(ctx, out));
+    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.2),
+                                      volumeOutputs(ctx, out));
     std::string description;
     for (const auto& s : steps)
       description += (description.empty() ? "" : "; ") + enhance::describeStep(s);

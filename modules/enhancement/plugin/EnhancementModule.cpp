@@ -9,11 +9,11 @@ void EnhancementModule::initialize(ModuleContext& c, const std::string& name) {
 }
 
 void EnhancementModule::initializeUi(UiContext& ui, const std::string& name) {
-  ui.panes.add(name, std::make_unique<PaneFactory>(PaneFactory{
-                         "viren.enhancement", tr("Enhance"), Qt::RightDockWidgetArea,
-                         [](UiContext& c, QWidget* parent) -> QWidget* {
-                           return new EnhancementPane(c, parent);
-                         }}));
+  ui.panes.add(name, std::make_unique<PaneFactory>(
+                         PaneFactory{"viren.enhancement", tr("Enhance"), Qt::RightDockWidgetArea,
+                                     [](UiContext& c, QWidget* parent) -> QWidget* {
+                                       return new EnhancementPane(c, parent);
+                                     }}));
 }
 
 }  // namespace viren

@@ -106,7 +106,8 @@ void EnhancementPane::rebuildParameters() {
       box->setValue(p.value);
       if (!p.unit.empty()) box->setSuffix(QString::fromStdString(" " + p.unit));
       box->setToolTip(QString::fromStdString(p.help));
-      connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { debounce_.start(); });
+      connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+              [this] { debounce_.start(); });
       paramsForm_->addRow(QString::fromStdString(p.name), box);
       params_[p.name] = box;
     }
@@ -145,8 +146,10 @@ void EnhancementPane::updatePreview() {
     const qint64 ms = t.elapsed();
     // Show both at the filtered slice's own position so they line up exactly.
     const Vec3 sliceCentre = filtered.geometry().worldCenter();
-    before_->setPixmap(QPixmap::fromImage(axialImage(*vol, sliceCentre, ui_.viewer.windowLevel(), size)));
-    after_->setPixmap(QPixmap::fromImage(axialImage(filtered, sliceCentre, ui_.viewer.windowLevel(), size)));
+    before_->setPixmap(
+        QPixmap::fromImage(axialImage(*vol, sliceCentre, ui_.viewer.windowLevel(), size)));
+    after_->setPixmap(
+        QPixmap::fromImage(axialImage(filtered, sliceCentre, ui_.viewer.windowLevel(), size)));
     previewInfo_->setText(tr("Slice %1: before (left), after (right), %2 ms").arg(k + 1).arg(ms));
   } catch (const std::exception& e) {
     after_->clear();
@@ -165,16 +168,15 @@ void EnhancementPane::apply() {
   const std::string paramText = enhance::describeStep({name, params});
   std::shared_ptr<const Volume> input = item->volume();
   auto result = std::make_shared<std::shared_ptr<Volume>>();
-  auto* job = new BackgroundJob(tr("Filtering (%1)").arg(filter_->currentText()),
-                                [input, name, params, result](Progress& p) {
-                                  *result = std::make_shared<Volume>(
-                                      enhance::applyFilter(*input, name, params, p.range()));
-                                });
+  auto* job = new BackgroundJob(
+      tr("Filtering (%1)").arg(filter_->currentText()), [input, name, params, result](Progress& p) {
+        *result = std::make_shared<Volume>(enhance::applyFilter(*input, name, params, p.range()));
+      });
   const ItemId sourceId = item->id();
   const std::string sourceName = item->name();
   connect(job, &BackgroundJob::finished, this,
           [this, result, sourceId, sourceName, name, paramText](bool ok, bool canceled,
-                                                                 const QString& error) {
+                                                                const QString& error) {
             if (ok) {
               auto derived = std::make_shared<VolumeItem>(*result);
               derived->setName(sourceName + " (" + name + ")");

@@ -497,9 +497,9 @@ bool mayBeDicom(const std::string& path) {
   if (group != 0x0002 && group != 0x0008) return false;
   if (isValidVr(static_cast<char>(b[4]), static_cast<char>(b[5]))) return true;  // explicit VR
   // Implicit VR: the 32-bit length after the tag must fit the file.
-  const std::uint64_t length = static_cast<std::uint64_t>(b[4]) | (static_cast<std::uint64_t>(b[5]) << 8) |
-                               (static_cast<std::uint64_t>(b[6]) << 16) |
-                               (static_cast<std::uint64_t>(b[7]) << 24);
+  const std::uint64_t length =
+      static_cast<std::uint64_t>(b[4]) | (static_cast<std::uint64_t>(b[5]) << 8) |
+      (static_cast<std::uint64_t>(b[6]) << 16) | (static_cast<std::uint64_t>(b[7]) << 24);
   std::error_code ec;
   const std::uintmax_t size = n < sizeof b ? n : fs::file_size(path, ec);
   return !ec && length + 8 <= size;
@@ -1006,7 +1006,7 @@ std::vector<DicomSeriesInfo> DicomSeriesReader::scan(const std::string& dir, boo
 }
 
 Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& progress,
-                         const ReadOptions& /*options*/) const {
+                               const ReadOptions& /*options*/) const {
   std::error_code ec;
   std::vector<DicomSeriesInfo> series;
   std::size_t chosen = 0;

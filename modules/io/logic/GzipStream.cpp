@@ -15,10 +15,10 @@ namespace viren::io {
 
 namespace {
 
-constexpr std::size_t kInputBuffer = 4u << 20;       // compressed bytes held at once
-constexpr std::size_t kMaxFastMember = 16u << 20;    // larger 'VZ' members go through zlib
-constexpr std::size_t kMemberHeader = 20;            // gzip header with our extra field
-constexpr std::size_t kMaxBatch = 16;                // members decoded per batch
+constexpr std::size_t kInputBuffer = 4u << 20;     // compressed bytes held at once
+constexpr std::size_t kMaxFastMember = 16u << 20;  // larger 'VZ' members go through zlib
+constexpr std::size_t kMemberHeader = 20;          // gzip header with our extra field
+constexpr std::size_t kMaxBatch = 16;              // members decoded per batch
 
 std::uint32_t le32(const unsigned char* p) {
   return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
@@ -70,8 +70,8 @@ void checkMemoryFor(std::uint64_t bytes, const std::string& what) {
   }
   if (known && bytes > avail + swap)
     throw IoError(what + " needs " + humanBytes(static_cast<double>(bytes)) +
-                  " of memory; this computer has " +
-                  humanBytes(static_cast<double>(avail + swap)) + " available");
+                  " of memory; this computer has " + humanBytes(static_cast<double>(avail + swap)) +
+                  " available");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -218,7 +218,8 @@ struct InflateStream::State {
 
 InflateStream::InflateStream(const ByteSource& src, std::uint64_t offset, std::uint64_t length,
                              std::string what)
-    : s_(std::make_unique<State>(src, offset, std::min(length, src.size() - std::min(offset, src.size())),
+    : s_(std::make_unique<State>(src, offset,
+                                 std::min(length, src.size() - std::min(offset, src.size())),
                                  std::move(what))) {}
 
 InflateStream::~InflateStream() = default;
@@ -306,11 +307,12 @@ std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress
 }
 
 std::uint64_t InflateStream::skip(std::uint64_t n, const Progress::Range* progress) {
-  std::vector<unsigned char> scratch(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1u << 20)));
+  std::vector<unsigned char> scratch(
+      static_cast<std::size_t>(std::min<std::uint64_t>(n, 1u << 20)));
   std::uint64_t done = 0;
   while (done < n) {
-    const std::uint64_t k = read(scratch.data(), std::min<std::uint64_t>(n - done, scratch.size()),
-                                 progress);
+    const std::uint64_t k =
+        read(scratch.data(), std::min<std::uint64_t>(n - done, scratch.size()), progress);
     if (k == 0) break;
     done += k;
   }
@@ -334,8 +336,9 @@ void InflateStream::checkTrailer() {
   std::uint64_t extra = 0;
   while (extra <= kMaxCompressedSkipBytes) {
     if (s.avail() == 0 && s.refill(kInputBuffer) == 0)
-      throw IoError(s.what + ": the compressed data ends before its end-of-stream check "
-                             "(file truncated)");
+      throw IoError(s.what +
+                    ": the compressed data ends before its end-of-stream check "
+                    "(file truncated)");
     s.zs.next_in = s.in.data() + s.inStart;
     s.zs.avail_in = static_cast<uInt>(s.avail());
     s.zs.next_out = scratch.data();
@@ -376,8 +379,8 @@ Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::ui
                             std::uint64_t skip, const ImageGeometry& g, StoredType stored,
                             bool bigEndian, double slope, double intercept,
                             const Progress::Range& progress, const std::string& what) {
-  const std::uint64_t total =
-      static_cast<std::uint64_t>(g.voxelCount()) * static_cast<std::uint64_t>(storedTypeSize(stored));
+  const std::uint64_t total = static_cast<std::uint64_t>(g.voxelCount()) *
+                              static_cast<std::uint64_t>(storedTypeSize(stored));
   const std::uint64_t avail = offset < src.size() ? std::min(length, src.size() - offset) : 0;
   if (skip <= kMaxCompressedSkipBytes) checkCompressedSize(avail, skip + total, what);
   auto z = std::make_unique<InflateStream>(src, offset, avail, what);
@@ -393,9 +396,7 @@ Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::ui
     Stream(const ByteSource& s, std::uint64_t o, std::uint64_t a, std::uint64_t k, std::string w,
            std::unique_ptr<InflateStream> first)
         : src(s), offset(o), avail(a), skip(k), what(std::move(w)), z(std::move(first)) {}
-    void start() {
-      skipToVoxels(*z, skip, what);
-    }
+    void start() { skipToVoxels(*z, skip, what); }
     void read(void* dst, std::size_t n) override { z->readExactly(dst, n); }
     void restart() override {
       z.reset();  // the first stream's buffers go before the second's come
@@ -460,8 +461,7 @@ std::string compressMember(libdeflate_compressor* c, std::string_view data) {
   if (deflated == 0) throw IoError("compression failed");
   const std::size_t total = kMemberHeader + deflated + 8;
   putLe32(p + 16, static_cast<std::uint32_t>(total));
-  putLe32(p + kMemberHeader + deflated,
-          libdeflate_crc32(0, data.data(), data.size()));
+  putLe32(p + kMemberHeader + deflated, libdeflate_crc32(0, data.data(), data.size()));
   putLe32(p + kMemberHeader + deflated + 4, static_cast<std::uint32_t>(data.size()));
   out.resize(total);
   return out;
@@ -506,7 +506,8 @@ void GzipMemberWriter::flushBatch(const Progress::Range* progress) {
   auto run = [&](std::size_t t) {
     try {
       Compressor c(level_);
-      for (std::size_t i = t; i < pending_.size(); i += 2) done[i] = compressMember(c.c, pending_[i]);
+      for (std::size_t i = t; i < pending_.size(); i += 2)
+        done[i] = compressMember(c.c, pending_[i]);
     } catch (...) {
       error = std::current_exception();
     }

@@ -230,9 +230,7 @@ std::string inflateExactly(std::string_view compressed, std::uint64_t expectedBy
 
 std::string gzipCompress(std::string_view data, int level) { return gzipMembers(data, level); }
 
-std::string zlibCompress(std::string_view data, int level) {
-  return zlibCompressFast(data, level);
-}
+std::string zlibCompress(std::string_view data, int level) { return zlibCompressFast(data, level); }
 
 // ---------------------------------------------------------------------------------------------
 // Byte order
@@ -742,12 +740,11 @@ ScalarType chooseTarget(StoredType stored, const Conversion& c, const MinMax& mm
 }
 
 /// Converts `n` stored values (host order) into `dst` of the target type.
-void convertStored(StoredType stored, const void* src, ScalarType target, void* dst,
-                   std::size_t n, const Conversion& c) {
+void convertStored(StoredType stored, const void* src, ScalarType target, void* dst, std::size_t n,
+                   const Conversion& c) {
   dispatchStored(stored, src, [&](const auto* s) {
-    dispatchScalar(target, dst, [&](auto* d) {
-      convertInto(s, d, n, c.slope, c.intercept, c.identity);
-    });
+    dispatchScalar(target, dst,
+                   [&](auto* d) { convertInto(s, d, n, c.slope, c.intercept, c.identity); });
   });
 }
 
@@ -762,9 +759,9 @@ Volume makeVolume(const ImageGeometry& g, StoredType stored, bool bigEndian, std
   if (bigEndian == hostIsLittleEndian()) swapBytes(bytes.data(), n, size);
   Conversion c = planConversion(stored, slope, intercept);
   if (c.needsRange)
-    c.target = chooseTarget(
-        stored, c,
-        dispatchStored(stored, bytes.data(), [&](const auto* p) { return minMaxOf(p, n); }));
+    c.target = chooseTarget(stored, c, dispatchStored(stored, bytes.data(), [&](const auto* p) {
+                              return minMaxOf(p, n);
+                            }));
   Volume v(g, c.target);
   if (v.byteSize() != n * static_cast<std::uint64_t>(scalarTypeSize(c.target)))
     throw IoError("not enough memory for a volume of " +

@@ -282,8 +282,8 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
       len = std::min<std::uint64_t>(len, static_cast<std::uint64_t>(compressedSize));
     if (compressed) {
       // Streamed from the file straight into the volume.
-      volume = readCompressedVolume(*data, start, len, 0, g, *stored, bigEndian, 1.0, 0.0,
-                                    progress, "MetaImage compressed data");
+      volume = readCompressedVolume(*data, start, len, 0, g, *stored, bigEndian, 1.0, 0.0, progress,
+                                    "MetaImage compressed data");
     } else {
       checkMemoryFor(len + bytes, "the MetaImage text data");
       const std::string region = data->readString(start, static_cast<std::size_t>(len));
@@ -367,7 +367,7 @@ int MetaImageReader::canRead(const std::string& path) const {
 }
 
 Volume MetaImageReader::read(const std::string& path, const Progress::Range& progress,
-                         const ReadOptions& options) const {
+                             const ReadOptions& options) const {
   return guardReader("MetaImage " + path, [&] {
     auto src = ByteSource::fromFile(path);
     Volume v = readMeta(*src, path, true, options, progress);

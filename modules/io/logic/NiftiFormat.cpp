@@ -408,18 +408,17 @@ std::string inflateHeader(InflateStream& z) {
 /// into the volume.
 Volume readGzipVoxels(const ByteSource& src, InflateStream& z, std::uint64_t consumed,
                       const Layout& L, const Progress::Range& progress) {
-  if (L.dataOffset < consumed)
-    throw IoError("NIfTI header: vox_offset lies inside the header");
+  if (L.dataOffset < consumed) throw IoError("NIfTI header: vox_offset lies inside the header");
   checkCompressedSize(src.size(), L.dataOffset + L.dataBytes, "NIfTI gzip data");
   // Rescaled voxels may need a second pass (see readCompressedVolume): from the file's start,
   // skipping the header again.
   Volume v = storedIsVolumeType(L.stored, L.header.slope, L.header.inter)
                  ? readCompressedVolume(z, L.dataOffset - consumed, L.geometry, L.stored,
-                                        fileIsBigEndian(L.header), L.header.slope,
-                                        L.header.inter, progress, "NIfTI gzip data")
+                                        fileIsBigEndian(L.header), L.header.slope, L.header.inter,
+                                        progress, "NIfTI gzip data")
                  : readCompressedVolume(src, 0, src.size(), L.dataOffset, L.geometry, L.stored,
-                                        fileIsBigEndian(L.header), L.header.slope,
-                                        L.header.inter, progress, "NIfTI gzip data");
+                                        fileIsBigEndian(L.header), L.header.slope, L.header.inter,
+                                        progress, "NIfTI gzip data");
   fillMetadata(v, L);
   return v;
 }

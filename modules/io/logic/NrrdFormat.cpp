@@ -575,7 +575,7 @@ int NrrdReader::canRead(const std::string& path) const {
 }
 
 Volume NrrdReader::read(const std::string& path, const Progress::Range& progress,
-                         const ReadOptions& options) const {
+                        const ReadOptions& options) const {
   return guardReader("NRRD " + path, [&] {
     auto src = ByteSource::fromFile(path);
     Volume v = readNrrd(*src, path, true, options, progress);
@@ -629,8 +629,8 @@ std::string NrrdWriter::header(const Volume& volume, bool compress, const std::s
   if (!md.modality.empty()) h += "modality:=" + oneLine(md.modality) + "\n";
   // Other key/value pairs (3D Slicer's seg.nrrd segment descriptions, keys read from a NRRD).
   // Keys the readers synthesise to describe the file they read are not written back.
-  static const char* const kSynthesised[] = {"warning",       "modality",  "qform_code",
-                                             "sform_code",    "scl_slope", "scl_inter",
+  static const char* const kSynthesised[] = {"warning",       "modality",     "qform_code",
+                                             "sform_code",    "scl_slope",    "scl_inter",
                                              "skipped_files", "other_series", "ElementDataFile"};
   for (const auto& [key, value] : md.extra) {
     if (key.empty() || key.size() > 200 || key[0] == '#') continue;
@@ -651,7 +651,8 @@ std::string NrrdWriter::header(const Volume& volume, bool compress, const std::s
 std::vector<std::string> NrrdWriter::filesWritten(const std::string& path) const {
   if (!hasExtension(path, ".nhdr")) return {path};
   const std::filesystem::path p(path);
-  return {path, (p.parent_path() / (p.stem().string() + (compress_ ? ".raw.gz" : ".raw"))).string()};
+  return {path,
+          (p.parent_path() / (p.stem().string() + (compress_ ? ".raw.gz" : ".raw"))).string()};
 }
 
 void NrrdWriter::write(const Volume& volume, const std::string& path,

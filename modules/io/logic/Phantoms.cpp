@@ -22,8 +22,10 @@ double headValue(const Vec3& p) {
   if (outer > 1) return -1000;
   const double inner = sq(x / 64) + sq(y / 79) + sq(z / 54);
   double v = 40;  // scalp / face soft tissue
-  if (inner > 1) v = 1000;  // skull
-  else if (z > -5) v = 30;  // brain above the skull base
+  if (inner > 1)
+    v = 1000;  // skull
+  else if (z > -5)
+    v = 30;  // brain above the skull base
   // Two maxillary sinuses (anterior, inferior, either side of the midline).
   for (double side : {-1.0, 1.0})
     if (sq((x - side * 22) / 13) + sq((y + 45) / 15) + sq((z + 25) / 14) <= 1) v = -1000;
@@ -144,8 +146,8 @@ void drawColon(const PhantomOptions& o, const ImageGeometry& g, std::vector<floa
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
         // Offset (world mm) of voxel (lo[0], j, k) from the curve point.
-        Vec3 rel = add(add(mul(step[0], lo[0] - ci[0]), mul(step[1], j - ci[1])),
-                       mul(step[2], k - ci[2]));
+        Vec3 rel =
+            add(add(mul(step[0], lo[0] - ci[0]), mul(step[1], j - ci[1])), mul(step[2], k - ci[2]));
         std::int64_t v = lo[0] + d[0] * (j + d[1] * k);
         for (std::int64_t i = lo[0]; i <= hi[0]; ++i, ++v, rel = add(rel, step[0])) {
           const float d2 = static_cast<float>(dot(rel, rel));
@@ -241,8 +243,9 @@ ColonLayout colonLayout(const PhantomOptions& o) {
     c.foldAngleRad.push_back(std::remainder(0.5 + k * 2 * M_PI / 3, 2 * M_PI));
   }
   // Two polyps halfway between folds 2 and 3 and between folds 5 and 6.
-  const struct { double arc, radius, angle; } polyps[] = {{s * (14 + 22 * 2.5), 5 * s, 3.5},
-                                                          {s * (14 + 22 * 5.5), 4 * s, 1.0}};
+  const struct {
+    double arc, radius, angle;
+  } polyps[] = {{s * (14 + 22 * 2.5), 5 * s, 3.5}, {s * (14 + 22 * 5.5), 4 * s, 1.0}};
   for (const auto& pp : polyps) {
     std::size_t q = 0;
     while (q + 1 < m && c.arcMm[q] < pp.arc) ++q;
@@ -250,9 +253,8 @@ ColonLayout colonLayout(const PhantomOptions& o) {
     polyp.radiusMm = pp.radius;
     polyp.arcMm = c.arcMm[q];
     polyp.direction = unit(add(mul(c.frameNormal[q], std::cos(pp.angle)),
-                                 mul(c.frameBinormal[q], std::sin(pp.angle))));
-    polyp.centreMm =
-        add(c.curveMm[q], mul(polyp.direction, c.radiusMm[q] - 0.3 * pp.radius));
+                               mul(c.frameBinormal[q], std::sin(pp.angle))));
+    polyp.centreMm = add(c.curveMm[q], mul(polyp.direction, c.radiusMm[q] - 0.3 * pp.radius));
     c.polyps.push_back(polyp);
   }
   return c;
@@ -311,4 +313,3 @@ Volume makePhantom(const PhantomOptions& o) {
 }
 
 }  // namespace viren
-

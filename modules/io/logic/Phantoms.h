@@ -42,7 +42,7 @@ ImageGeometry phantomGrid(const PhantomOptions& options);
 struct ColonPolyp {
   Vec3 centreMm{0, 0, 0};  ///< world LPS mm
   double radiusMm = 0;
-  double arcMm = 0;        ///< arc length of the centre curve point it sits beside
+  double arcMm = 0;         ///< arc length of the centre curve point it sits beside
   Vec3 direction{0, 0, 0};  ///< unit vector from that curve point towards the polyp
 };
 
@@ -67,18 +67,18 @@ struct ColonPolyp {
 /// spacing) across them. The shape depends on the grid's extent and origin only, not on its
 /// direction: on an oblique grid the colon is at the same world place as on a straight one.
 struct ColonLayout {
-  std::vector<Vec3> curveMm;       ///< centre curve, world mm, end to end, about 0.5 mm apart
-  std::vector<double> arcMm;       ///< arc length (mm) of each curve point from the first
-  std::vector<double> radiusMm;    ///< lumen radius without folds at each curve point
-  std::vector<double> foldArcMm;   ///< arc lengths of the folds' crests
+  std::vector<Vec3> curveMm;         ///< centre curve, world mm, end to end, about 0.5 mm apart
+  std::vector<double> arcMm;         ///< arc length (mm) of each curve point from the first
+  std::vector<double> radiusMm;      ///< lumen radius without folds at each curve point
+  std::vector<double> foldArcMm;     ///< arc lengths of the folds' crests
   std::vector<double> foldAngleRad;  ///< angle of each fold's deepest point (see frameNormal)
   /// Rotation-minimising frame at each curve point: tangent, normal and binormal (world). A
   /// direction at angle a around the curve is cos(a) normal + sin(a) binormal.
   std::vector<Vec3> tangent, frameNormal, frameBinormal;
-  double scale = 1;          ///< s above
-  double foldDepthMm = 0;    ///< 5 s
-  double foldWidthMm = 0;    ///< full width at half depth, 3 s
-  double wallMm = 0;         ///< 3 s
+  double scale = 1;        ///< s above
+  double foldDepthMm = 0;  ///< 5 s
+  double foldWidthMm = 0;  ///< full width at half depth, 3 s
+  double wallMm = 0;       ///< 3 s
   std::vector<ColonPolyp> polyps;
 };
 

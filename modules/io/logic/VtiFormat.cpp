@@ -93,7 +93,7 @@ int VtiReader::canRead(const std::string& path) const {
 }
 
 Volume VtiReader::read(const std::string& path, const Progress::Range& progress,
-                         const ReadOptions& /*options*/) const {
+                       const ReadOptions& /*options*/) const {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw IoError("no such file: " + path);
   progress.throwIfCanceled();

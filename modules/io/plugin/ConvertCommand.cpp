@@ -27,7 +27,8 @@ class ConvertCommand : public CliCommand {
     // Check the output format before spending time on reading.
     if (!findWriter(ctx.modules.writers, args[1]))
       writeVolume(ctx.modules.writers, Volume(), args[1], ctx.progress.range());  // throws why
-    const Volume v = readInputVolume(ctx, args[0], ctx.progress.range(0, 0.6), volumeOutputs(ctx, args[1]));
+    const Volume v =
+        readInputVolume(ctx, args[0], ctx.progress.range(0, 0.6), volumeOutputs(ctx, args[1]));
     writeVolume(ctx.modules.writers, v, args[1], ctx.progress.range(0.6, 1.0));
     ctx.err << "wrote " << args[1] << "\n";
     return kExitOk;

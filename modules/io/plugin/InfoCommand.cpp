@@ -39,7 +39,8 @@ std::string volumeInfoJson(const Volume& v) {
   if (!m.studyDate.empty()) o["study_date"] = QString::fromStdString(m.studyDate);
   if (!m.extra.empty()) {
     QJsonObject extra;
-    for (const auto& [k, val] : m.extra) extra[QString::fromStdString(k)] = QString::fromStdString(val);
+    for (const auto& [k, val] : m.extra)
+      extra[QString::fromStdString(k)] = QString::fromStdString(val);
     o["metadata"] = extra;
   }
   return QJsonDocument(o).toJson(QJsonDocument::Indented).toStdString();
@@ -49,17 +50,17 @@ namespace {
 class InfoCommand : public CliCommand {
  public:
   std::string name() const override { return "info"; }
-  std::string summary() const override {
-    return "print a volume's geometry and metadata as JSON";
-  }
+  std::string summary() const override { return "print a volume's geometry and metadata as JSON"; }
   std::string usage() const override {
     return "usage: viren-cli info FILE_OR_DICOM_DIR\n"
-           "Reads the volume (DICOM folder, .nii/.nii.gz, .nrrd/.nhdr, .mha/.mhd, .vti) and prints\n"
+           "Reads the volume (DICOM folder, .nii/.nii.gz, .nrrd/.nhdr, .mha/.mhd, .vti) and "
+           "prints\n"
            "JSON: dimensions, spacing (mm), origin (world LPS mm of voxel 0,0,0), direction\n"
            "(row-major 3x3, columns are the i, j, k axes), scalar_type, range (of the finite\n"
            "values), non_finite_voxels (float volumes: NaN or infinite voxels), modality,\n"
            "series_description. Reader warnings (e.g. a spacing of nan taken as 1 mm) are in\n"
-           "metadata.warning and on stderr. Exit 0, or 2 with the reason on stderr for bad input.\n";
+           "metadata.warning and on stderr. Exit 0, or 2 with the reason on stderr for bad "
+           "input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     if (args.size() != 1) {

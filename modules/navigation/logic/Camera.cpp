@@ -35,9 +35,15 @@ void Camera::toLookAt(dvec3& eye, dvec3& target, dvec3& upOut) const {
   upOut = up();
 }
 
-void Camera::yaw(double a) { orientation = glm::normalize(orientation * glm::angleAxis(a, dvec3(0, 1, 0))); }
-void Camera::pitch(double a) { orientation = glm::normalize(orientation * glm::angleAxis(a, dvec3(1, 0, 0))); }
-void Camera::roll(double a) { orientation = glm::normalize(orientation * glm::angleAxis(-a, dvec3(0, 0, -1))); }
+void Camera::yaw(double a) {
+  orientation = glm::normalize(orientation * glm::angleAxis(a, dvec3(0, 1, 0)));
+}
+void Camera::pitch(double a) {
+  orientation = glm::normalize(orientation * glm::angleAxis(a, dvec3(1, 0, 0)));
+}
+void Camera::roll(double a) {
+  orientation = glm::normalize(orientation * glm::angleAxis(-a, dvec3(0, 0, -1)));
+}
 
 void Camera::moveLocal(const dvec3& d) { position += d.x * right() + d.y * up() + d.z * forward(); }
 

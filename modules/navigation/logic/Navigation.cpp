@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "viren/core/Error.h"
 #include "logic/Morphology.h"  // seg::squaredDistanceTransform
+#include "viren/core/Error.h"
 
 namespace viren::nav {
 
@@ -53,7 +53,8 @@ double MaskClearance::at(const dvec3& p) const {
   double f[3];
   for (int a = 0; a < 3; ++a) {
     const double c = std::clamp(ci[a], 0.0, static_cast<double>(d[a] - 1));
-    i0[a] = std::min<std::int64_t>(static_cast<std::int64_t>(std::floor(c)), std::max<std::int64_t>(d[a] - 2, 0));
+    i0[a] = std::min<std::int64_t>(static_cast<std::int64_t>(std::floor(c)),
+                                   std::max<std::int64_t>(d[a] - 2, 0));
     f[a] = d[a] > 1 ? c - static_cast<double>(i0[a]) : 0.0;
   }
   double v = 0;
@@ -65,7 +66,8 @@ double MaskClearance::at(const dvec3& p) const {
       idx[a] = std::min(i0[a] + bit, d[a] - 1);
       w *= bit ? f[a] : 1 - f[a];
     }
-    if (w > 0) v += w * distance_[static_cast<std::size_t>(idx[0] + d[0] * (idx[1] + d[1] * idx[2]))];
+    if (w > 0)
+      v += w * distance_[static_cast<std::size_t>(idx[0] + d[0] * (idx[1] + d[1] * idx[2]))];
   }
   return v;
 }
@@ -103,9 +105,7 @@ void Autopilot::setPosition(double s) { s_ = std::clamp(s, 0.0, path_->length())
 
 void Autopilot::step(double mm) { setPosition(s_ + direction_ * mm); }
 
-bool Autopilot::atEnd() const {
-  return direction_ > 0 ? s_ >= path_->length() : s_ <= 0.0;
-}
+bool Autopilot::atEnd() const { return direction_ > 0 ? s_ >= path_->length() : s_ <= 0.0; }
 
 void Autopilot::advance(double seconds) {
   if (!playing_ || !(seconds > 0)) return;
@@ -182,7 +182,8 @@ void GuidedNavigator::alongPath(double mm) {
 }
 
 void GuidedNavigator::move(const dvec3& local) {
-  const dvec3 world = local.x * camera_.right() + local.y * camera_.up() + local.z * camera_.forward();
+  const dvec3 world =
+      local.x * camera_.right() + local.y * camera_.up() + local.z * camera_.forward();
   if (options_.mode == Mode::OnPath) {
     alongPath(glm::dot(world, path_->at(s_).tangent));
     return;
@@ -231,10 +232,12 @@ void GuidedNavigator::recentre() { recentre(path_->nearestS(camera_.position)); 
 
 void GuidedNavigator::recentre(double s) {
   relative_ = dquat(1, 0, 0, 0);
-  // The nearest path point keeps the clearance (the guided start did); if not, the closest that does.
+  // The nearest path point keeps the clearance (the guided start did); if not, the closest that
+  // does.
   if (lumen_->at(path_->at(s).position) < options_.minClearanceMm) {
     for (double d = 0.5; d < path_->length(); d += 0.5) {
-      if (s + d <= path_->length() && lumen_->at(path_->at(s + d).position) >= options_.minClearanceMm) {
+      if (s + d <= path_->length() &&
+          lumen_->at(path_->at(s + d).position) >= options_.minClearanceMm) {
         s += d;
         break;
       }
@@ -253,7 +256,10 @@ void GuidedNavigator::recentre(double s) {
 
 ManualNavigator::ManualNavigator(const Camera& start, std::shared_ptr<const Clearance> lumen,
                                  double minClearanceMm, bool collision)
-    : camera_(start), lumen_(std::move(lumen)), minClearance_(minClearanceMm), collision_(collision) {
+    : camera_(start),
+      lumen_(std::move(lumen)),
+      minClearance_(minClearanceMm),
+      collision_(collision) {
   if (collision_ && (!lumen_ || lumen_->at(start.position) < minClearance_))
     throw Error("manual navigation: the start is not inside the lumen with the minimum clearance");
 }
@@ -261,7 +267,8 @@ ManualNavigator::ManualNavigator(const Camera& start, std::shared_ptr<const Clea
 void ManualNavigator::move(const dvec3& local) {
   const dvec3 to = camera_.position + local.x * camera_.right() + local.y * camera_.up() +
                    local.z * camera_.forward();
-  camera_.position = collision_ && lumen_ ? constrainMove(*lumen_, camera_.position, to, minClearance_) : to;
+  camera_.position =
+      collision_ && lumen_ ? constrainMove(*lumen_, camera_.position, to, minClearance_) : to;
 }
 
 void ManualNavigator::turn(double yaw, double pitch, double roll) {

@@ -16,9 +16,9 @@
 #include <memory>
 #include <vector>
 
-#include "viren/core/Volume.h"
 #include "logic/Camera.h"
 #include "logic/PathFrames.h"
+#include "viren/core/Volume.h"
 
 namespace viren::nav {
 
@@ -54,16 +54,16 @@ dvec3 constrainMove(const Clearance& c, const dvec3& from, const dvec3& to, doub
 class Autopilot {
  public:
   explicit Autopilot(std::shared_ptr<const PathFrames> path);
-  void setSpeed(double mmPerSecond);       ///< >= 0
+  void setSpeed(double mmPerSecond);  ///< >= 0
   double speed() const { return speed_; }
-  void setDirection(int direction);         ///< +1 forward, -1 backward
+  void setDirection(int direction);  ///< +1 forward, -1 backward
   int direction() const { return direction_; }
   void reverse() { direction_ = -direction_; }
   void play() { playing_ = true; }
   void pause() { playing_ = false; }
   void toggle() { playing_ = !playing_; }
   bool playing() const { return playing_; }
-  double position() const { return s_; }   ///< arc length, mm
+  double position() const { return s_; }  ///< arc length, mm
   void setPosition(double s);
   /// Moves `mm` along the path in the current direction (a manual step; works while paused).
   void step(double mm);
@@ -93,10 +93,10 @@ class GuidedNavigator {
   enum class Mode { OnPath, Soft };
   struct Options {
     Mode mode = Mode::OnPath;
-    double minClearanceMm = 1.0;   ///< never closer to the wall than this
-    double pull = 0.3;             ///< Soft: fraction of the distance to the path undone per move
-    double comfortMm = 3.0;        ///< Soft: walls push when the clearance is below this
-    double push = 0.5;             ///< Soft: push strength (mm per mm of missing comfort)
+    double minClearanceMm = 1.0;  ///< never closer to the wall than this
+    double pull = 0.3;            ///< Soft: fraction of the distance to the path undone per move
+    double comfortMm = 3.0;       ///< Soft: walls push when the clearance is below this
+    double push = 0.5;            ///< Soft: push strength (mm per mm of missing comfort)
   };
   GuidedNavigator(std::shared_ptr<const PathFrames> path, std::shared_ptr<const Clearance> lumen,
                   const Options& options);

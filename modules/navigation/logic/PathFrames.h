@@ -13,10 +13,10 @@
 namespace viren::nav {
 
 struct PathFrame {
-  double s = 0;           ///< arc length from the first point, mm
-  dvec3 position{0.0};    ///< world mm
-  dvec3 tangent{0.0};     ///< unit, towards increasing s
-  dvec3 normal{0.0};      ///< unit, orthogonal to the tangent: the camera's up
+  double s = 0;         ///< arc length from the first point, mm
+  dvec3 position{0.0};  ///< world mm
+  dvec3 tangent{0.0};   ///< unit, towards increasing s
+  dvec3 normal{0.0};    ///< unit, orthogonal to the tangent: the camera's up
 };
 
 class PathFrames {

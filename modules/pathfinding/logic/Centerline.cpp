@@ -7,15 +7,15 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <limits>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
+#include "logic/Morphology.h"
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
-#include "logic/Morphology.h"
 
 namespace viren::path {
 
@@ -215,9 +215,10 @@ Margins cutFaceReach(const Volume& mask) {
               lo[1] = std::min(lo[1], idx[w]), hi[1] = std::max(hi[1], idx[w]);
             }
         if (hi[0] < 0) continue;  // the object does not touch this face
-        const double radiusMm =
-            0.5 * std::max(static_cast<double>(hi[0] - lo[0] + 1) * g.spacing[static_cast<std::size_t>(u)],
-                           static_cast<double>(hi[1] - lo[1] + 1) * g.spacing[static_cast<std::size_t>(w)]);
+        const double radiusMm = 0.5 * std::max(static_cast<double>(hi[0] - lo[0] + 1) *
+                                                   g.spacing[static_cast<std::size_t>(u)],
+                                               static_cast<double>(hi[1] - lo[1] + 1) *
+                                                   g.spacing[static_cast<std::size_t>(w)]);
         // The thinning peels one voxel per pass in index space, so a flat end retreats as many
         // voxels as the cross-section has in its finest direction; capped so that an organ
         // cut over a wide area (the lungs at the field of view's edge) cannot blow up the box.
@@ -230,19 +231,17 @@ Margins cutFaceReach(const Volume& mask) {
   return reach;
 }
 
-
 /// Extrudes the object through the original grid's faces by `reach` voxels (see cutFaceReach),
 /// axis by axis, so edges and corners extend too.
-void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid,
-                     const Margins& reach) {
+void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid, const Margins& reach) {
   const std::int64_t stride[3] = {1, d[0], d[0] * d[1]};
   for (int a = 2; a >= 0; --a) {
     const int u = (a + 1) % 3, w = (a + 2) % 3;
     for (int side : {-1, 1}) {
       const std::int64_t length = (side < 0 ? reach.lo : reach.hi)[static_cast<std::size_t>(a)];
       if (length <= 0) continue;
-      const std::int64_t f = side < 0 ? grid.lo[static_cast<std::size_t>(a)]
-                                      : grid.hi[static_cast<std::size_t>(a)];
+      const std::int64_t f =
+          side < 0 ? grid.lo[static_cast<std::size_t>(a)] : grid.hi[static_cast<std::size_t>(a)];
       if (f < 0 || f >= d[static_cast<std::size_t>(a)]) continue;
       // The face's object region with its holes filled (background not 4-connected to the
       // face's border), so the extruded prism has no tunnels a noisy mask's holes would make.
@@ -251,8 +250,10 @@ void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid,
       std::vector<std::int64_t> stack;
       for (std::int64_t y = 0; y < nw; ++y)
         for (std::int64_t x = 0; x < nu; ++x) {
-          face[static_cast<std::size_t>(x + nu * y)] = m[x * stride[u] + y * stride[w] + f * stride[a]] != 0;
-          if ((x == 0 || y == 0 || x == nu - 1 || y == nw - 1) && !face[static_cast<std::size_t>(x + nu * y)]) {
+          face[static_cast<std::size_t>(x + nu * y)] =
+              m[x * stride[u] + y * stride[w] + f * stride[a]] != 0;
+          if ((x == 0 || y == 0 || x == nu - 1 || y == nw - 1) &&
+              !face[static_cast<std::size_t>(x + nu * y)]) {
             face[static_cast<std::size_t>(x + nu * y)] = 2;
             stack.push_back(x + nu * y);
           }
@@ -292,7 +293,8 @@ std::int64_t clearOutsideGrid(std::uint8_t* m, const Dims3& d, const GridRange& 
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j) {
       std::uint8_t* row = m + d[0] * (j + d[1] * k);
-      const bool rowInside = j >= grid.lo[1] && j <= grid.hi[1] && k >= grid.lo[2] && k <= grid.hi[2];
+      const bool rowInside =
+          j >= grid.lo[1] && j <= grid.hi[1] && k >= grid.lo[2] && k <= grid.hi[2];
       for (std::int64_t i = 0; i < d[0]; ++i) {
         if (rowInside && i >= grid.lo[0] && i <= grid.hi[0])
           left += row[i] != 0;
@@ -307,7 +309,8 @@ std::int64_t clearOutsideGrid(std::uint8_t* m, const Dims3& d, const GridRange& 
 Margins cropMargin(const ImageGeometry& g, const MaskPreparation& p, const Margins& reach = {}) {
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   const std::int64_t closing =
-      p.closeHandlesMm > 0 ? static_cast<std::int64_t>(std::ceil(p.closeHandlesMm / minSpacing)) + 1 : 0;
+      p.closeHandlesMm > 0 ? static_cast<std::int64_t>(std::ceil(p.closeHandlesMm / minSpacing)) + 1
+                           : 0;
   Margins m;
   for (std::size_t a = 0; a < 3; ++a) {
     m.lo[a] = 1 + std::max(closing, reach.lo[a]);
@@ -340,7 +343,8 @@ Box prepareBox(const Volume& mask, const MaskPreparation& p, bool forThinning,
   std::uint8_t* m = box.mask.dataAs<std::uint8_t>();
   const Dims3 d = dimsOf(box.mask.geometry());
   if (forThinning) {
-    box.extruded = LargeBuffer<std::uint8_t>(static_cast<std::size_t>(box.mask.geometry().voxelCount()));
+    box.extruded =
+        LargeBuffer<std::uint8_t>(static_cast<std::size_t>(box.mask.geometry().voxelCount()));
     std::memcpy(box.extruded.data(), m, box.extruded.size());
   }
   clearOutsideGrid(m, d, box.grid);

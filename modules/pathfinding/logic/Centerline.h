@@ -13,21 +13,21 @@
 #include <utility>
 #include <vector>
 
+#include "logic/ParallelThinning.h"
+#include "logic/SkeletonGraph.h"
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
-#include "logic/ParallelThinning.h"
-#include "logic/SkeletonGraph.h"
 
 namespace viren::path {
 
 enum class CenterlineMethod { Thinning, Distance };
-const char* centerlineMethodName(CenterlineMethod m);            ///< "thinning" / "distance"
+const char* centerlineMethodName(CenterlineMethod m);             ///< "thinning" / "distance"
 CenterlineMethod parseCenterlineMethod(const std::string& name);  ///< throws viren::Error
 
 struct MaskPreparation {
-  bool fillCavities = true;     ///< fill enclosed background before thinning
-  double closeHandlesMm = 0;    ///< morphological closing radius in mm (0 = off)
+  bool fillCavities = true;   ///< fill enclosed background before thinning
+  double closeHandlesMm = 0;  ///< morphological closing radius in mm (0 = off)
 };
 
 /// Cost of the distance method: a step of length l mm between voxels u and v costs
@@ -47,7 +47,7 @@ struct CenterlineOptions {
   /// Break the loops of the pruned skeleton (breakLoops) so it is a tree per component.
   bool breakLoops = true;
   DistanceCostOptions distance;  ///< method distance only
-  double stepMm = 1.0;          ///< resampling step of the output path
+  double stepMm = 1.0;           ///< resampling step of the output path
   /// Length of the moving-average window of the path smoothing, in units of the local lumen
   /// radius (the window spans window/2 x radius on each side); 0 = no smoothing.
   double smoothingWindow = 1.0;
@@ -64,9 +64,9 @@ struct CenterlinePath {
 struct CenterlineResult {
   CenterlineMethod method = CenterlineMethod::Thinning;
   ThinningVariant variant = ThinningVariant::Viren;
-  MaskPreparation preparation;       ///< how the mask was prepared (the lumen the path lies in)
+  MaskPreparation preparation;  ///< how the mask was prepared (the lumen the path lies in)
   CenterlinePath path;
-  SkeletonGraph skeleton;            ///< pruned graph (thinning method; empty for distance)
+  SkeletonGraph skeleton;  ///< pruned graph (thinning method; empty for distance)
   ParallelThinningStats thinningStats;
   /// Seconds per stage, in order: "prepare", "distance_map", "thinning", "graph", "prune", "path".
   /// The distance method has "prepare", "distance_map", "thinning" (0: it does not thin), "path".

@@ -289,7 +289,8 @@ CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint
     const Vec3 raw = fine[nearest];
     Vec3 moved = raw;
     for (double t : {0.25, 0.5, 0.75}) {  // keep as much of the smoothing as stays inside
-      const Vec3 x{p[0] + t * (raw[0] - p[0]), p[1] + t * (raw[1] - p[1]), p[2] + t * (raw[2] - p[2])};
+      const Vec3 x{p[0] + t * (raw[0] - p[0]), p[1] + t * (raw[1] - p[1]),
+                   p[2] + t * (raw[2] - p[2])};
       if (insideObject(mask, g, x)) {
         moved = x;
         break;

@@ -62,9 +62,10 @@ struct LumenRadius::Sparse {
     if (std::isinf(best2)) {  // no wall at all: the distance to the edge of the wall region
       best2 = std::numeric_limits<double>::infinity();
       for (int a = 0; a < 3; ++a) {
-        const double e = static_cast<double>(std::min(p[a] - wallLo[static_cast<std::size_t>(a)] + 1,
-                                                      wallHi[static_cast<std::size_t>(a)] - p[a] + 1)) *
-                         spacing[static_cast<std::size_t>(a)];
+        const double e =
+            static_cast<double>(std::min(p[a] - wallLo[static_cast<std::size_t>(a)] + 1,
+                                         wallHi[static_cast<std::size_t>(a)] - p[a] + 1)) *
+            spacing[static_cast<std::size_t>(a)];
         best2 = std::min(best2, e * e);
       }
     }
@@ -90,7 +91,8 @@ LumenRadius LumenRadius::onDemand(const std::uint8_t* mask, const ImageGeometry&
   const std::int64_t nx = s->dims[0], ny = s->dims[1], nz = s->dims[2];
   // Boundary background voxels: 6-neighbours of object voxels that are background or outside.
   std::vector<std::array<std::int32_t, 3>> found;
-  const std::int64_t off[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const std::int64_t off[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   for (std::int64_t k = 0; k < nz; ++k)
     for (std::int64_t j = 0; j < ny; ++j) {
       const std::uint8_t* row = mask + nx * (j + ny * k);
@@ -109,9 +111,11 @@ LumenRadius LumenRadius::onDemand(const std::uint8_t* mask, const ImageGeometry&
       }
     }
   for (int a = 0; a < 3; ++a)
-    s->cells[static_cast<std::size_t>(a)] = (s->dims[static_cast<std::size_t>(a)] + 2) / Sparse::kCell + 1;
+    s->cells[static_cast<std::size_t>(a)] =
+        (s->dims[static_cast<std::size_t>(a)] + 2) / Sparse::kCell + 1;
   auto cellIndex = [&](const std::array<std::int32_t, 3>& b) {
-    return s->cellOf(b[0], 0) + s->cells[0] * (s->cellOf(b[1], 1) + s->cells[1] * s->cellOf(b[2], 2));
+    return s->cellOf(b[0], 0) +
+           s->cells[0] * (s->cellOf(b[1], 1) + s->cells[1] * s->cellOf(b[2], 2));
   };
   std::sort(found.begin(), found.end());
   found.erase(std::unique(found.begin(), found.end()), found.end());
@@ -122,7 +126,8 @@ LumenRadius LumenRadius::onDemand(const std::uint8_t* mask, const ImageGeometry&
     s->cellStart[static_cast<std::size_t>(c) + 1] += s->cellStart[static_cast<std::size_t>(c)];
   s->points.resize(found.size());
   std::vector<std::int64_t> fill(s->cellStart.begin(), s->cellStart.end() - 1);
-  for (const auto& b : found) s->points[static_cast<std::size_t>(fill[static_cast<std::size_t>(cellIndex(b))]++)] = b;
+  for (const auto& b : found)
+    s->points[static_cast<std::size_t>(fill[static_cast<std::size_t>(cellIndex(b))]++)] = b;
   LumenRadius r;
   r.sparse_ = std::move(s);
   return r;

@@ -32,8 +32,7 @@ struct Tables {
         const int d0 = std::abs(oa[0] - ob[0]), d1 = std::abs(oa[1] - ob[1]),
                   d2 = std::abs(oa[2] - ob[2]);
         if (d0 <= 1 && d1 <= 1 && d2 <= 1) adj26[a] |= Mask27{1} << b;
-        if (d0 + d1 + d2 == 1 && ((n18 >> a) & 1u) && ((n18 >> b) & 1u))
-          adj6[a] |= Mask27{1} << b;
+        if (d0 + d1 + d2 == 1 && ((n18 >> a) & 1u) && ((n18 >> b) & 1u)) adj6[a] |= Mask27{1} << b;
       }
     }
   }
@@ -66,12 +65,18 @@ const char* borderDirectionName(BorderDirection d) {
 
 int borderNeighbourBit(BorderDirection d) {
   switch (d) {
-    case BorderDirection::Up: return neighbourBit(0, 0, 1);
-    case BorderDirection::Down: return neighbourBit(0, 0, -1);
-    case BorderDirection::North: return neighbourBit(0, -1, 0);
-    case BorderDirection::South: return neighbourBit(0, 1, 0);
-    case BorderDirection::East: return neighbourBit(1, 0, 0);
-    case BorderDirection::West: break;
+    case BorderDirection::Up:
+      return neighbourBit(0, 0, 1);
+    case BorderDirection::Down:
+      return neighbourBit(0, 0, -1);
+    case BorderDirection::North:
+      return neighbourBit(0, -1, 0);
+    case BorderDirection::South:
+      return neighbourBit(0, 1, 0);
+    case BorderDirection::East:
+      return neighbourBit(1, 0, 0);
+    case BorderDirection::West:
+      break;
   }
   return neighbourBit(-1, 0, 0);
 }

@@ -23,19 +23,24 @@ using Dims3 = seg::Dims3;
 /// 27-bit neighbourhood mask (see the file comment for the bit order).
 using Mask27 = std::uint32_t;
 
-constexpr int neighbourBit(int dx, int dy, int dz) { return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
+constexpr int neighbourBit(int dx, int dy, int dz) {
+  return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
+}
 constexpr int kCentreBit = 13;
 constexpr Mask27 kCentreMask = Mask27{1} << kCentreBit;
 constexpr Mask27 kAll27 = (Mask27{1} << 27) - 1;
 /// Offset of a bit: dx = bit % 3 - 1, dy = bit / 3 % 3 - 1, dz = bit / 9 - 1.
-constexpr std::array<int, 3> bitOffset(int bit) { return {bit % 3 - 1, bit / 3 % 3 - 1, bit / 9 - 1}; }
+constexpr std::array<int, 3> bitOffset(int bit) {
+  return {bit % 3 - 1, bit / 3 % 3 - 1, bit / 9 - 1};
+}
 
 /// Bits whose offset has L1 norm |dx| + |dy| + |dz| in [minL1, maxL1].
 constexpr Mask27 maskByL1(int minL1, int maxL1) {
   Mask27 m = 0;
   for (int b = 0; b < 27; ++b) {
     const auto o = bitOffset(b);
-    const int l1 = (o[0] < 0 ? -o[0] : o[0]) + (o[1] < 0 ? -o[1] : o[1]) + (o[2] < 0 ? -o[2] : o[2]);
+    const int l1 =
+        (o[0] < 0 ? -o[0] : o[0]) + (o[1] < 0 ? -o[1] : o[1]) + (o[2] < 0 ? -o[2] : o[2]);
     if (l1 >= minL1 && l1 <= maxL1) m |= Mask27{1} << b;
   }
   return m;
@@ -47,7 +52,7 @@ constexpr Mask27 kN26Mask = maskByL1(1, 3);
 
 enum class BorderDirection : int { Up = 0, Down, North, South, East, West };
 constexpr std::array<BorderDirection, 6> kBorderDirections{
-    BorderDirection::Up,   BorderDirection::Down, BorderDirection::North,
+    BorderDirection::Up,    BorderDirection::Down, BorderDirection::North,
     BorderDirection::South, BorderDirection::East, BorderDirection::West};
 /// "U", "D", "N", "S", "E", "W".
 const char* borderDirectionName(BorderDirection d);
@@ -84,7 +89,8 @@ Mask27 packNeighbourhood(const std::uint8_t* grid, const Dims3& dims, std::int64
 std::array<std::int64_t, 27> neighbourOffsets(const Dims3& dims);
 /// Neighbourhood of the voxel at `p`, whose 26 neighbours must all be addressable (a grid with
 /// a background border one voxel wide). Nonzero = object.
-inline Mask27 packNeighbourhood(const std::uint8_t* p, const std::array<std::int64_t, 27>& offsets) {
+inline Mask27 packNeighbourhood(const std::uint8_t* p,
+                                const std::array<std::int64_t, 27>& offsets) {
   Mask27 m = 0;
   for (int b = 0; b < 27; ++b) m |= Mask27{p[offsets[b]] != 0} << b;
   return m;

@@ -6,10 +6,10 @@
 #include <cstring>
 #include <thread>
 
+#include "logic/ThinningTemplates.h"
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
-#include "logic/ThinningTemplates.h"
 
 namespace viren::path {
 
@@ -48,8 +48,9 @@ class Thinner {
     for (int axis = 0; axis < 3; ++axis) axisOff_[axis] = off_[faceBit(axis, 1)];
     for (const ThinningTemplate& t : thinningTemplates())
       byClass_[static_cast<std::size_t>(t.cls)].push_back(&t);
-    threads_ = options.threads > 0 ? options.threads
-                                   : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    threads_ = options.threads > 0
+                   ? options.threads
+                   : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   }
 
   /// Template match of the point at p with the orientation `orient`, restricted to the classes
@@ -115,7 +116,8 @@ class Thinner {
     std::vector<std::int64_t> blockedCount(static_cast<std::size_t>(threads), 0);
     auto work = [&](int t) {
       const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-      const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+      const std::size_t end =
+          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
       auto& part = parts[static_cast<std::size_t>(t)];
       std::int64_t blockedHere = 0;
       for (std::size_t i = begin; i < end; ++i) {
@@ -168,11 +170,11 @@ class Thinner {
           break;
         }
       }
-      if (order > 0) return kNo;                   // q's layer goes in every pass that thins
-      if (orient == kSymmetric) return kHeld;      // the intrinsic or an oriented pass decides
+      if (order > 0) return kNo;               // q's layer goes in every pass that thins
+      if (orient == kSymmetric) return kHeld;  // the intrinsic or an oriented pass decides
       if (order < 0) return kGo;
-      if (orient == kIntrinsic) return kHeld;      // a tie: an oriented pass decides
-      return preferred ? kGo : kHeld;              // another orientation would take it
+      if (orient == kIntrinsic) return kHeld;  // a tie: an oriented pass decides
+      return preferred ? kGo : kHeld;          // another orientation would take it
     };
     Extended result = kGo;
     auto combine = [&](Extended e) { result = std::max(result, e); };
@@ -197,8 +199,6 @@ class Thinner {
     combine(mayGo(p - diag, a1, t.open[0][1]));
     return result;
   }
-
-
 
   /// Length (1..3, 3 meaning "3 or more") of the run of object voxels through q along `axis`.
   int run(std::int64_t q, int axis) const {
@@ -344,8 +344,10 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
         Mask27 rest = 0;
         const std::uint8_t* q = pad.data() + c.p;
         for (int b = 0; b < 27; ++b)
-          rest |= Mask27{(q[off[static_cast<std::size_t>(b)]] & (kObject | kCandidate)) == kObject} << b;
-        c.robust = isSimplePoint(rest) && !(options.keepEndPoints && objectNeighbourCount(rest) <= 1);
+          rest |= Mask27{(q[off[static_cast<std::size_t>(b)]] & (kObject | kCandidate)) == kObject}
+                  << b;
+        c.robust =
+            isSimplePoint(rest) && !(options.keepEndPoints && objectNeighbourCount(rest) <= 1);
       }
       for (const Candidate& c : candidates)
         pad[static_cast<std::size_t>(c.p)] &= static_cast<std::uint8_t>(~kCandidate);
@@ -387,9 +389,10 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
         }
       }
     }
-    border.erase(std::remove_if(border.begin(), border.end(),
-                                [&](std::int64_t p) { return pad[static_cast<std::size_t>(p)] == 0; }),
-                 border.end());
+    border.erase(
+        std::remove_if(border.begin(), border.end(),
+                       [&](std::int64_t p) { return pad[static_cast<std::size_t>(p)] == 0; }),
+        border.end());
     deletedTotal += static_cast<std::int64_t>(deleted.size());
     return static_cast<std::int64_t>(deleted.size());
   };

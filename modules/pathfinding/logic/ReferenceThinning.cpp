@@ -54,7 +54,7 @@ ThinningStats referenceThinning(std::vector<std::uint8_t>& grid, const Dims3& di
       progress.throwIfCanceled();
       const std::int64_t dirOff = off[borderNeighbourBit(d)];
       auto isCandidate = [&](std::int64_t p) {
-        if (pad[p + dirOff]) return false;            // not a border point of direction d
+        if (pad[p + dirOff]) return false;             // not a border point of direction d
         if (strict && !pad[p - dirOff]) return false;  // one voxel thick along d
         return deletable(p);
       };

@@ -11,14 +11,15 @@
 /// deletes nothing. While the object is thick, a candidate of direction d must also have its
 /// opposite (-d) 6-neighbour in the object (see ReferenceThinning.cpp: otherwise a sub-iteration
 /// eats two-voxel ribbons along their length); once that is stable, relaxed iterations without
-/// the condition finish the job, so the result has no simple non-end point left. End points (exactly one object 26-neighbour) are kept, so curve ends stay.
+/// the condition finish the job, so the result has no simple non-end point left. End points
+/// (exactly one object 26-neighbour) are kept, so curve ends stay.
 
 #include <cstdint>
 #include <vector>
 
+#include "logic/Neighbourhood.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
-#include "logic/Neighbourhood.h"
 
 namespace viren::path {
 

@@ -4,10 +4,10 @@
 #include "logic/SkeletonGraph.h"
 
 #include <algorithm>
-#include <map>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <set>
 #include <unordered_map>
@@ -235,7 +235,8 @@ std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& 
           const double hi = static_cast<double>(d[a] - idx[a]) * s[a];
           if (wallLo[a] < 0) bound2 = std::min(bound2, lo * lo);
           if (wallHi[a] >= d[a]) bound2 = std::min(bound2, hi * hi);
-          const double e = static_cast<double>(std::min(idx[a] - wallLo[a] + 1, wallHi[a] - idx[a] + 1)) * s[a];
+          const double e =
+              static_cast<double>(std::min(idx[a] - wallLo[a] + 1, wallHi[a] - idx[a] + 1)) * s[a];
           edge2 = std::min(edge2, e * e);
         }
         float& r = out[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))];
@@ -469,7 +470,8 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
     std::map<int, std::vector<std::pair<double, int>>> byJunction;
     for (const auto& [length, b] : candidates) {
       const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
-      const int j = graph.nodes[static_cast<std::size_t>(br.nodeA)].degree() == 1 ? br.nodeB : br.nodeA;
+      const int j =
+          graph.nodes[static_cast<std::size_t>(br.nodeA)].degree() == 1 ? br.nodeB : br.nodeA;
       byJunction[j].push_back({length, b});
     }
     int removedNow = 0;

@@ -12,38 +12,46 @@
 #include <functional>
 #include <vector>
 
-#include "viren/core/ImageGeometry.h"
-#include "viren/core/Progress.h"
 #include "logic/LumenRadius.h"
 #include "logic/Neighbourhood.h"
+#include "viren/core/ImageGeometry.h"
+#include "viren/core/Progress.h"
 
 namespace viren::path {
 
-enum class SkeletonVoxelKind : std::uint8_t { None = 0, End = 1, Branch = 2, Junction = 3, Isolated = 4 };
+enum class SkeletonVoxelKind : std::uint8_t {
+  None = 0,
+  End = 1,
+  Branch = 2,
+  Junction = 3,
+  Isolated = 4
+};
 
 struct SkeletonNode {
   /// Loop: a voxel chosen on a closed loop without junction, so that the loop has a node.
   enum class Kind { End, Junction, Isolated, Loop };
   Kind kind = Kind::End;
-  std::vector<std::int64_t> voxels;  ///< linear grid indices (one for an end, a cluster for a junction)
-  Vec3 positionMm{0, 0, 0};          ///< world LPS mm (the voxel nearest the voxels' mean)
-  double radiusMm = 0;               ///< lumen radius at the node
-  std::vector<int> branches;         ///< incident live branch indices (a loop's twice)
-  bool removed = false;              ///< left without branches by pruning, or merged into a branch
+  std::vector<std::int64_t>
+      voxels;                 ///< linear grid indices (one for an end, a cluster for a junction)
+  Vec3 positionMm{0, 0, 0};   ///< world LPS mm (the voxel nearest the voxels' mean)
+  double radiusMm = 0;        ///< lumen radius at the node
+  std::vector<int> branches;  ///< incident live branch indices (a loop's twice)
+  bool removed = false;       ///< left without branches by pruning, or merged into a branch
   /// Degree in the live graph (a loop at the node counts twice).
   int degree() const { return static_cast<int>(branches.size()); }
 };
 
 struct SkeletonBranch {
-  int nodeA = -1, nodeB = -1;          ///< node indices (equal for a closed loop without junction)
-  std::vector<std::int64_t> voxels;    ///< chain from nodeA to nodeB, linear grid indices, nodes' voxels excluded
-  std::vector<Vec3> pointsMm;          ///< world positions of nodeA, the chain, nodeB
+  int nodeA = -1, nodeB = -1;  ///< node indices (equal for a closed loop without junction)
+  std::vector<std::int64_t>
+      voxels;  ///< chain from nodeA to nodeB, linear grid indices, nodes' voxels excluded
+  std::vector<Vec3> pointsMm;  ///< world positions of nodeA, the chain, nodeB
   /// For each voxel, the index of its point in pointsMm: q + 1 for chain voxel q as built; the
   /// voxels of a node merged into the branch (mergeDegreeTwoNodes) share the node's one point.
   std::vector<int> voxelPoints;
-  std::vector<double> radiusMm;        ///< lumen radius at each point
-  double lengthMm = 0;                 ///< polyline length of pointsMm
-  bool removed = false;                ///< pruned or cut to make a tree, or merged
+  std::vector<double> radiusMm;  ///< lumen radius at each point
+  double lengthMm = 0;           ///< polyline length of pointsMm
+  bool removed = false;          ///< pruned or cut to make a tree, or merged
   /// When removed by merging two branches at a node of degree 2: the branch that now holds its
   /// points (otherwise -1).
   int mergedInto = -1;
@@ -52,17 +60,17 @@ struct SkeletonBranch {
   /// junction passed, as bronchi are counted from the trachea).
   int parent = -1;
   int generation = 0;
-  double meanRadiusMm() const;         ///< mean of radiusMm (0 when empty)
+  double meanRadiusMm() const;  ///< mean of radiusMm (0 when empty)
 };
 
 struct SkeletonGraph {
   ImageGeometry geometry;
   std::vector<SkeletonNode> nodes;
   std::vector<SkeletonBranch> branches;
-  int rootNode = -1;                   ///< set by orientFromRoot
-  std::int64_t voxelCount() const;     ///< skeleton voxels of the branches and nodes not removed
-  int endPointCount() const;           ///< end nodes of the live graph
-  int junctionCount() const;           ///< junction nodes of degree >= 3 in the live graph
+  int rootNode = -1;                ///< set by orientFromRoot
+  std::int64_t voxelCount() const;  ///< skeleton voxels of the branches and nodes not removed
+  int endPointCount() const;        ///< end nodes of the live graph
+  int junctionCount() const;        ///< junction nodes of degree >= 3 in the live graph
 };
 
 /// Lumen radius map: for every voxel the Euclidean distance in mm from its centre to the nearest
@@ -79,14 +87,16 @@ std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& 
                                  const Progress::Range& progress = nullProgress().range());
 
 /// Builds the graph of a 0/1 skeleton grid (dimensions from geometry). `radiusMm` is the mask's
-/// lumen radius (LumenRadius.h: lumenRadiusMm's dense map, the on-demand field, or null = 0). Junction clusters left with
-/// two branches (a clump on a curve) are merged away, so every node of the result has degree 0
-/// (isolated), 1 (end) or >= 3 (junction), except the node of a closed loop without junction.
+/// lumen radius (LumenRadius.h: lumenRadiusMm's dense map, the on-demand field, or null = 0).
+/// Junction clusters left with two branches (a clump on a curve) are merged away, so every node of
+/// the result has degree 0 (isolated), 1 (end) or >= 3 (junction), except the node of a closed loop
+/// without junction.
 SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeometry& geometry,
                                  const LumenRadius& radiusMm);
 
 /// Per-voxel classification of a skeleton grid.
-std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skeleton, const Dims3& dims);
+std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skeleton,
+                                                      const Dims3& dims);
 
 struct PruneOptions {
   /// A terminal branch shorter than factor x the lumen radius at its junction ...

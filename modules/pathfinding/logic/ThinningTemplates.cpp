@@ -61,8 +61,8 @@ std::vector<ThinningTemplate> makeTemplates() {
           edge[a2] = s2;
           ThinningTemplate t;
           t.cls = TemplateClass::D;
-          t.background =
-              bit(faceBit(a1, s1)) | bit(faceBit(a2, s2)) | bit(neighbourBit(edge[0], edge[1], edge[2]));
+          t.background = bit(faceBit(a1, s1)) | bit(faceBit(a2, s2)) |
+                         bit(neighbourBit(edge[0], edge[1], edge[2]));
           t.object = kCentreMask;
           t.anyOf = bit(faceBit(a1, -s1)) | bit(faceBit(a2, -s2)) |
                     bit(neighbourBit(-edge[0], -edge[1], -edge[2]));

@@ -59,8 +59,9 @@ const std::vector<ThinningTemplate>& thinningTemplates();
 
 /// Bit of the face neighbour in direction (axis, sign).
 constexpr int faceBit(int axis, int sign) {
-  return axis == 0 ? neighbourBit(sign, 0, 0) : axis == 1 ? neighbourBit(0, sign, 0)
-                                                           : neighbourBit(0, 0, sign);
+  return axis == 0   ? neighbourBit(sign, 0, 0)
+         : axis == 1 ? neighbourBit(0, sign, 0)
+                     : neighbourBit(0, 0, sign);
 }
 
 }  // namespace viren::path

@@ -123,8 +123,8 @@ class CenterlineCommand : public CliCommand {
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     const CliArgs a(args,
-                    {"start", "end", "method", "variant", "prune-factor", "prune-min-mm",
-                     "step-mm", "skeleton", "close-mm", "out"},
+                    {"start", "end", "method", "variant", "prune-factor", "prune-min-mm", "step-mm",
+                     "skeleton", "close-mm", "out"},
                     {"fill-cavities", "no-fill-cavities"}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
@@ -146,7 +146,8 @@ class CenterlineCommand : public CliCommand {
     requireFolder(out);
 
     ctx.progress.setMessage("reading " + in);
-    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15), centerlineOutputs(ctx, out, skeletonOut));
+    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15),
+                                        centerlineOutputs(ctx, out, skeletonOut));
     ctx.progress.setMessage("computing the centerline");
     const path::CenterlineResult r =
         path::computeCenterline(mask, start, end, o, ctx.progress.range(0.15, 0.95));
@@ -184,7 +185,8 @@ class SkeletonCommand : public CliCommand {
                "                         [--prune-factor F] [--prune-min-mm L]\n"
                "                         [--no-fill-cavities] [--close-mm R] -o SKEL.nrrd\n"
                "The curve skeleton of the object of MASK (nonzero voxels) by parallel\n"
-               "thinning, loops broken and pruned of short side branches unless --no-prune (then the\n"
+               "thinning, loops broken and pruned of short side branches unless --no-prune (then "
+               "the\n"
                "thinning's skeleton as it is).\n") +
            kCommonUsage +
            "SKEL: 0/1 uint8 volume with the mask's sizes and geometry (the output extension\n"
@@ -210,7 +212,8 @@ class SkeletonCommand : public CliCommand {
     requireFolder(out);
 
     ctx.progress.setMessage("reading " + in);
-    const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.15), volumeOutputs(ctx, out));
+    const Volume mask =
+        readInputVolume(ctx, in, ctx.progress.range(0, 0.15), volumeOutputs(ctx, out));
     ctx.progress.setMessage("thinning");
     const auto t0 = std::chrono::steady_clock::now();
     path::ParallelThinningStats stats;
@@ -218,8 +221,7 @@ class SkeletonCommand : public CliCommand {
         path::computeSkeleton(mask, o, ctx.progress.range(0.15, 0.9), &stats);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    writeVolume(ctx.modules.writers, skeletonVolume(g, mask, in), out,
-                ctx.progress.range(0.9, 1));
+    writeVolume(ctx.modules.writers, skeletonVolume(g, mask, in), out, ctx.progress.range(0.9, 1));
 
     int branches = 0;
     for (const auto& b : g.branches) branches += !b.removed;

@@ -93,8 +93,9 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   inForm->addRow(tr("Target"), targetRow);
   auto* fromSeeds = new QPushButton(tr("From seeds"));
   fromSeeds->setObjectName("PathFromSeedsButton");
-  fromSeeds->setToolTip(tr("Start at the first seed of the seed list (Tools > Seeds), target at "
-                           "the last one when there are two or more"));
+  fromSeeds->setToolTip(
+      tr("Start at the first seed of the seed list (Tools > Seeds), target at "
+         "the last one when there are two or more"));
   auto* swap = new QPushButton(tr("Swap"));
   swap->setObjectName("SwapStartTargetButton");
   auto* seedRow = new QHBoxLayout;
@@ -124,8 +125,9 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   optForm->addRow(prune_);
   pruneFactor_ = doubleSpinBox(0, 20, defaults.prune.factor, 0.5, tr(" x radius"), 1);
   pruneFactor_->setObjectName("PathPruneFactor");
-  pruneFactor_->setToolTip(tr("A side branch shorter than this many lumen radii (at its "
-                              "junction) and shorter than the minimum length is removed"));
+  pruneFactor_->setToolTip(
+      tr("A side branch shorter than this many lumen radii (at its "
+         "junction) and shorter than the minimum length is removed"));
   pruneMin_ = doubleSpinBox(0, 500, defaults.prune.minLengthMm, 1, tr(" mm"), 1);
   pruneMin_->setObjectName("PathPruneMinMm");
   optForm->addRow(tr("Prune factor"), pruneFactor_);
@@ -141,11 +143,12 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   closeMm_ = doubleSpinBox(0, 20, defaults.preparation.closeHandlesMm, 0.5, tr(" mm"), 1);
   closeMm_->setObjectName("PathCloseMm");
   closeMm_->setSpecialValueText(tr("off"));
-  closeMm_->setToolTip(tr("Close small handles (tunnels) with a morphological closing of this "
-                          "radius before thinning. A region grown on noisy CT is full of them; "
-                          "each leaves a loop and an off-centre skeleton. About one voxel "
-                          "(e.g. 1.5 mm) cleans such masks: on the chest CT airway it closes 43 "
-                          "of 44 handles and centres the path in the trachea."));
+  closeMm_->setToolTip(
+      tr("Close small handles (tunnels) with a morphological closing of this "
+         "radius before thinning. A region grown on noisy CT is full of them; "
+         "each leaves a loop and an off-centre skeleton. About one voxel "
+         "(e.g. 1.5 mm) cleans such masks: on the chest CT airway it closes 43 "
+         "of 44 handles and centres the path in the trachea."));
   optForm->addRow(tr("Close handles"), closeMm_);
   layout->addWidget(optBox);
 
@@ -219,9 +222,8 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
     lastError_ = why;
     updateStatus();
   });
-  connect(mask_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
-    s_.setMaskItem(mask_->itemData(i).toULongLong());
-  });
+  connect(mask_, qOverload<int>(&QComboBox::activated), this,
+          [this](int i) { s_.setMaskItem(mask_->itemData(i).toULongLong()); });
   connect(label_, qOverload<int>(&QComboBox::activated), this,
           [this](int i) { s_.setMaskLabel(label_->itemData(i).toInt()); });
   connect(setStart, &QPushButton::clicked, &s_, &PathSession::setStartAtCrosshair);
@@ -252,8 +254,7 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
     s_.setTarget(a);
   });
   connect(method_, qOverload<int>(&QComboBox::currentIndexChanged), this, &PathPane::syncOptions);
-  connect(variant_, qOverload<int>(&QComboBox::currentIndexChanged), this,
-          &PathPane::syncOptions);
+  connect(variant_, qOverload<int>(&QComboBox::currentIndexChanged), this, &PathPane::syncOptions);
   for (QCheckBox* c : {prune_, fillCavities_})
     connect(c, &QCheckBox::toggled, this, &PathPane::syncOptions);
   for (QDoubleSpinBox* b : {pruneFactor_, pruneMin_, step_, closeMm_})
@@ -274,8 +275,7 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
 }
 
 std::optional<Vec3> PathPane::parsePoint(const QString& text) {
-  const QStringList parts =
-      text.split(QRegularExpression("[,;\\s]+"), Qt::SkipEmptyParts);
+  const QStringList parts = text.split(QRegularExpression("[,;\\s]+"), Qt::SkipEmptyParts);
   if (parts.size() != 3) return std::nullopt;
   Vec3 p{};
   for (int a = 0; a < 3; ++a) {
@@ -288,8 +288,10 @@ std::optional<Vec3> PathPane::parsePoint(const QString& text) {
 
 QString PathPane::formatPoint(const std::optional<Vec3>& p) {
   if (!p) return {};
-  return QString("%1, %2, %3").arg((*p)[0], 0, 'f', 1).arg((*p)[1], 0, 'f', 1).arg((*p)[2], 0,
-                                                                                   'f', 1);
+  return QString("%1, %2, %3")
+      .arg((*p)[0], 0, 'f', 1)
+      .arg((*p)[1], 0, 'f', 1)
+      .arg((*p)[2], 0, 'f', 1);
 }
 
 void PathPane::syncOptions() {
@@ -375,8 +377,9 @@ void PathPane::updateStatus() {
   } else if (mask_->count() == 0) {
     text = tr("No mask yet: segment the organ (Segmentation pane) or load a label map.");
   } else if (!s_.start() || !s_.target()) {
-    text = tr("Move the crosshair into the object and press \"Set start here\" and \"Set target "
-              "here\" (or take the seeds), then Compute.");
+    text =
+        tr("Move the crosshair into the object and press \"Set start here\" and \"Set target "
+           "here\" (or take the seeds), then Compute.");
   } else if (const auto& r = s_.result()) {
     text = tr("Centerline through %1: %2 mm, %3 points (%4).")
                .arg(r->maskName)
@@ -384,8 +387,9 @@ void PathPane::updateStatus() {
                .arg(r->result.path.pointsMm.size())
                .arg(QString::fromLatin1(path::centerlineMethodName(r->result.method)));
   } else {
-    text = tr("Ready: Compute finds the centerline from S to T. The 3D view then shows the mask "
-              "surface, the skeleton and the path.");
+    text =
+        tr("Ready: Compute finds the centerline from S to T. The 3D view then shows the mask "
+           "surface, the skeleton and the path.");
   }
   status_->setText(text);
   status_->setStyleSheet(color.isEmpty() ? QString() : QString("color: %1").arg(color));
@@ -396,8 +400,8 @@ void PathPane::showError(const QString& message) {
   updateStatus();
   // Not modal for the event loop (open(), not exec()): the job's callbacks carry on.
   if (errorBox_) errorBox_->deleteLater();
-  errorBox_ = new QMessageBox(QMessageBox::Warning, tr("Centerline"), message, QMessageBox::Ok,
-                              this);
+  errorBox_ =
+      new QMessageBox(QMessageBox::Warning, tr("Centerline"), message, QMessageBox::Ok, this);
   errorBox_->setObjectName("PathErrorBox");
   errorBox_->setAttribute(Qt::WA_DeleteOnClose);
   connect(errorBox_, &QObject::destroyed, this, [this](QObject* o) {
@@ -408,11 +412,10 @@ void PathPane::showError(const QString& message) {
 
 void PathPane::savePath() {
   if (!s_.result()) return;
-  const QString file = QFileDialog::getSaveFileName(this, tr("Save path"), "path.json",
-                                                    tr("Path JSON (*.json)"));
+  const QString file =
+      QFileDialog::getSaveFileName(this, tr("Save path"), "path.json", tr("Path JSON (*.json)"));
   if (file.isEmpty()) return;
-  if (!confirmOutputsAgainstStudy(this, s_.study(), {file.toStdString()}, tr("Save path")))
-    return;
+  if (!confirmOutputsAgainstStudy(this, s_.study(), {file.toStdString()}, tr("Save path"))) return;
   try {
     s_.savePath(file.toStdString());
   } catch (const std::exception& e) {

@@ -85,8 +85,9 @@ std::shared_ptr<const Volume> PathSession::maskSnapshot() const {
   // pane then shows.
   const int label = ui_.study.itemAs<LabelMapItem>(id) && labelFor_ == id ? label_ : 0;
   if (!src || src->scalarType() != ScalarType::UInt8)
-    throw Error("There is no mask: segment the organ first (Segmentation pane) or load a label "
-                "map or a uint8 mask volume.");
+    throw Error(
+        "There is no mask: segment the organ first (Segmentation pane) or load a label "
+        "map or a uint8 mask volume.");
   auto mask = std::make_shared<Volume>(src->geometry(), ScalarType::UInt8);
   const std::uint8_t* in = src->dataAs<std::uint8_t>();
   std::uint8_t* out = mask->dataAs<std::uint8_t>();
@@ -127,13 +128,15 @@ bool PathSession::takeSeeds() {
 
 void PathSession::compute() {
   if (computing_) {
-    emit notStarted(tr("A centerline is being computed already: wait for it or press Cancel in "
-                       "the status bar."));
+    emit notStarted(
+        tr("A centerline is being computed already: wait for it or press Cancel in "
+           "the status bar."));
     return;
   }
   if (!start_ || !target_) {
-    emit failed(tr("Set a start and a target inside the object first (move the crosshair there "
-                   "and press \"Set start here\" / \"Set target here\")."));
+    emit failed(
+        tr("Set a start and a target inside the object first (move the crosshair there "
+           "and press \"Set start here\" / \"Set target here\")."));
     return;
   }
   auto job = std::make_shared<PathComputation>();
@@ -148,8 +151,8 @@ void PathSession::compute() {
   job->target = *target_;
   const path::CenterlineOptions options = options_;
   auto* bg = new BackgroundJob(tr("Centerline"), [job, options](Progress& p) {
-    job->result = path::computeCenterline(*job->mask, job->start, job->target, options,
-                                          p.range(0, 0.9));
+    job->result =
+        path::computeCenterline(*job->mask, job->start, job->target, options, p.range(0, 0.9));
     for (const auto& [stage, s] : job->result.seconds) job->totalSeconds += s;
     p.throwIfCanceled();
     p.setMessage("mask surface for the 3D view");
@@ -190,8 +193,12 @@ void PathSession::publishPath() {
   prov.sources = {maskItem()};
   prov.operation = "centerline";
   prov.parameters = QString("start %1,%2,%3 target %4,%5,%6")
-                        .arg(result_->start[0]).arg(result_->start[1]).arg(result_->start[2])
-                        .arg(result_->target[0]).arg(result_->target[1]).arg(result_->target[2])
+                        .arg(result_->start[0])
+                        .arg(result_->start[1])
+                        .arg(result_->start[2])
+                        .arg(result_->target[0])
+                        .arg(result_->target[1])
+                        .arg(result_->target[2])
                         .toStdString();
   Study& st = ui_.study;
   const std::string name = ("Centerline of " + result_->maskName).toStdString();

@@ -29,11 +29,11 @@ struct UiContext;
 /// One computed centerline with what it was computed from.
 struct PathComputation {
   path::CenterlineResult result;
-  std::shared_ptr<const Volume> mask;     ///< the 0/1 uint8 snapshot the job used
-  vtkSmartPointer<vtkPolyData> surface;   ///< mask surface in grid index coordinates
+  std::shared_ptr<const Volume> mask;    ///< the 0/1 uint8 snapshot the job used
+  vtkSmartPointer<vtkPolyData> surface;  ///< mask surface in grid index coordinates
   QString maskName;
-  Vec3 start{0, 0, 0}, target{0, 0, 0};   ///< as requested (world LPS mm)
-  double totalSeconds = 0;                ///< sum of result.seconds
+  Vec3 start{0, 0, 0}, target{0, 0, 0};  ///< as requested (world LPS mm)
+  double totalSeconds = 0;               ///< sum of result.seconds
 };
 
 /// Colour of a PathSession overlay (by its id), shared by the slice overlays and the 3D view.

@@ -7,8 +7,8 @@
 /// Left drag rotates, right drag or wheel zooms, middle drag pans (VTK trackball camera). The
 /// camera starts looking from anterior with superior up (patient's left on screen right).
 
-#include <QStringList>
 #include <QVTKOpenGLNativeWidget.h>
+#include <QStringList>
 #include <memory>
 #include <optional>
 

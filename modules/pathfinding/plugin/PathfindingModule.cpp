@@ -16,20 +16,20 @@ void PathfindingModule::initialize(ModuleContext& c, const std::string& name) {
 void PathfindingModule::initializeUi(UiContext& ui, const std::string& name) {
   session_ = std::make_unique<PathSession>(ui);
   PathSession* s = session_.get();
-  ui.panes.add(name, std::make_unique<PaneFactory>(PaneFactory{
-                         "viren.pathfinding", tr("Centerline"), Qt::RightDockWidgetArea,
-                         [s](UiContext&, QWidget* parent) -> QWidget* {
-                           return new PathPane(*s, parent);
-                         }}));
+  ui.panes.add(
+      name,
+      std::make_unique<PaneFactory>(PaneFactory{
+          "viren.pathfinding", tr("Centerline"), Qt::RightDockWidgetArea,
+          [s](UiContext&, QWidget* parent) -> QWidget* { return new PathPane(*s, parent); }}));
   ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{
                            "Tools/Centerline", tr("Set start at crosshair"), QKeySequence(),
                            [s](UiContext&) { s->setStartAtCrosshair(); }}));
   ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{
                            "Tools/Centerline", tr("Set target at crosshair"), QKeySequence(),
                            [s](UiContext&) { s->setTargetAtCrosshair(); }}));
-  ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{
-                           "Tools/Centerline", tr("Compute centerline"), QKeySequence(),
-                           [s](UiContext&) { s->compute(); }}));
+  ui.actions.add(name, std::make_unique<ActionEntry>(
+                           ActionEntry{"Tools/Centerline", tr("Compute centerline"), QKeySequence(),
+                                       [s](UiContext&) { s->compute(); }}));
 }
 
 void PathfindingModule::aboutToShutdown() { session_.reset(); }

@@ -1,14 +1,14 @@
 #include "logic/EndoscopicRenderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <cstring>
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
-#include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkExtractVOI.h>
+#include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPNGWriter.h>
@@ -22,8 +22,8 @@
 #include <vtkVolumeProperty.h>
 #include <vtkWindowToImageFilter.h>
 
-#include "viren/core/AtomicFile.h"
 #include <vtkUnsignedCharArray.h>
+#include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 
 namespace viren::render {
@@ -173,7 +173,8 @@ std::int64_t EndoscopicVolume::voxelsSent() const {
 }
 
 void placeCamera(vtkCamera* c, const nav::Camera& camera, double fov) {
-  const nav::dvec3 p = camera.position, f = camera.position + 20.0 * camera.forward(), u = camera.up();
+  const nav::dvec3 p = camera.position, f = camera.position + 20.0 * camera.forward(),
+                   u = camera.up();
   c->SetPosition(p.x, p.y, p.z);
   c->SetFocalPoint(f.x, f.y, f.z);
   c->SetViewUp(u.x, u.y, u.z);
@@ -200,7 +201,8 @@ Frame EndoscopicRenderer::render(const nav::Camera& camera, const FrameOptions& 
     throw Error("endoscopic view: the field of view must be 30 to 140 degrees");
   impl_->volume->setPreset(o.preset);
   impl_->volume->setSampleDistance(o.sampleDistanceMm);
-  impl_->volume->mapper()->SetImageSampleDistance(static_cast<float>(std::max(1.0, o.imageSampleDistance)));
+  impl_->volume->mapper()->SetImageSampleDistance(
+      static_cast<float>(std::max(1.0, o.imageSampleDistance)));
   impl_->volume->setSubvolumeSize(o.subvolumeMm);
   placeCamera(impl_->renderer->GetActiveCamera(), camera, o.fieldOfViewDeg);
   impl_->window->SetSize(o.width, o.height);

@@ -15,8 +15,8 @@
 
 #include <vtkSmartPointer.h>
 
-#include "viren/core/Volume.h"
 #include "logic/Camera.h"
+#include "viren/core/Volume.h"
 
 class vtkCamera;
 class vtkGPUVolumeRayCastMapper;
@@ -34,10 +34,10 @@ struct FrameOptions {
   int width = 512, height = 512;
   double fieldOfViewDeg = 100;  ///< vertical, 30 .. 140
   LumenPreset preset = LumenPreset::Air;
-  double sampleDistanceMm = 0;  ///< ray step; 0 = half the smallest spacing
+  double sampleDistanceMm = 0;     ///< ray step; 0 = half the smallest spacing
   double imageSampleDistance = 1;  ///< rays every n pixels (1 = full resolution; the pane's
                                    ///< coarse frames while moving use 2)
-  double subvolumeMm = 0;       ///< edge of the cube around the camera sent to the GPU (0: all)
+  double subvolumeMm = 0;          ///< edge of the cube around the camera sent to the GPU (0: all)
 };
 
 /// The endoscopic view's volume prop, shared by the offscreen renderer and the workstation's

@@ -44,11 +44,15 @@ int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
   if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000))
     throw Error("fly-through: the speed must be above 0 and at most 1000 mm/s");
   std::string ext = outPath.substr(outPath.find_last_of('.') + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   int fourcc = 0;
-  if (ext == "mp4") fourcc = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-  else if (ext == "avi") fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  else throw Error("fly-through: write .mp4 or .avi, not '" + outPath + "'");
+  if (ext == "mp4")
+    fourcc = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+  else if (ext == "avi")
+    fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  else
+    throw Error("fly-through: write .mp4 or .avi, not '" + outPath + "'");
   const int frames = flyThroughFrameCount(path.length(), o);
   // OpenCV's writer reports no write errors (a full disk gave "364 frames" in 64 KB): the video
   // goes to a temporary file, is opened again and must hold every frame, and only then is

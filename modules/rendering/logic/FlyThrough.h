@@ -6,9 +6,9 @@
 
 #include <string>
 
-#include "viren/core/Progress.h"
 #include "logic/EndoscopicRenderer.h"
 #include "logic/PathFrames.h"
+#include "viren/core/Progress.h"
 
 namespace viren::render {
 

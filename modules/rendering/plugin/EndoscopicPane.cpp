@@ -45,9 +45,10 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   mode_->setObjectName("EndoMode");
   for (int m = 0; m < 4; ++m)
     mode_->addItem(NavigationSession::modeName(static_cast<NavigationSession::Mode>(m)), m);
-  mode_->setToolTip(tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it "
-                       "while the walls push (the camera never leaves the lumen). Manual: free "
-                       "flight, collision optional."));
+  mode_->setToolTip(
+      tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it "
+         "while the walls push (the camera never leaves the lumen). Manual: free "
+         "flight, collision optional."));
   collision_ = new QCheckBox(tr("Collision"));
   collision_->setObjectName("EndoCollision");
   collision_->setToolTip(tr("Manual flight: stop at the wall instead of passing through it"));
@@ -83,9 +84,9 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   positionLabel_ = new QLabel;
   positionLabel_->setObjectName("EndoPositionLabel");
   positionLabel_->setMinimumWidth(120);
-  for (QWidget* w : {static_cast<QWidget*>(back), static_cast<QWidget*>(play_),
-                     static_cast<QWidget*>(fwd), static_cast<QWidget*>(reverse_),
-                     static_cast<QWidget*>(speed_)})
+  for (QWidget* w :
+       {static_cast<QWidget*>(back), static_cast<QWidget*>(play_), static_cast<QWidget*>(fwd),
+        static_cast<QWidget*>(reverse_), static_cast<QWidget*>(speed_)})
     row2->addWidget(w);
   top->addLayout(row2);
   auto* rowPos = new QHBoxLayout;
@@ -132,8 +133,9 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   preset_ = new QComboBox;
   preset_->setObjectName("EndoPreset");
   preset_->addItems({tr("Air-filled lumen"), tr("Contrast-filled lumen")});
-  preset_->setToolTip(tr("Transfer function: air-filled lumen (colon, airway: air transparent) or "
-                         "contrast-filled lumen (aorta: bright blood transparent)"));
+  preset_->setToolTip(
+      tr("Transfer function: air-filled lumen (colon, airway: air transparent) or "
+         "contrast-filled lumen (aorta: bright blood transparent)"));
   fov_ = new QSpinBox;
   fov_->setObjectName("EndoFov");
   fov_->setRange(30, 140);
@@ -146,13 +148,15 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   subvolume_ = doubleSpinBox(0, 1000, 0, 20, tr(" mm"));
   subvolume_->setObjectName("EndoSubvolume");
   subvolume_->setSpecialValueText(tr("whole volume"));
-  subvolume_->setToolTip(tr("Send only a cube of this edge around the camera to the GPU (0: the "
-                            "whole volume); it follows the camera"));
+  subvolume_->setToolTip(
+      tr("Send only a cube of this edge around the camera to the GPU (0: the "
+         "whole volume); it follows the camera"));
   adaptive_ = new QCheckBox(tr("Coarse while moving"));
   adaptive_->setObjectName("EndoAdaptive");
   adaptive_->setChecked(true);
-  adaptive_->setToolTip(tr("Adaptive refinement: coarse rays while the camera moves, full "
-                           "quality once it rests"));
+  adaptive_->setToolTip(
+      tr("Adaptive refinement: coarse rays while the camera moves, full "
+         "quality once it rests"));
   frameTime_ = new QCheckBox(tr("Frame time"));
   frameTime_->setObjectName("EndoFrameTime");
   frameTime_->setChecked(true);
@@ -193,9 +197,8 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   row4->addWidget(keyLabel_, 1);
   top->addLayout(row4);
 
-  connect(path_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
-    s_.setPathItem(path_->itemData(i).toULongLong());
-  });
+  connect(path_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int i) { s_.setPathItem(path_->itemData(i).toULongLong()); });
   connect(open, &QPushButton::clicked, this, &EndoscopicPane::openPath);
   connect(mode_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
     s_.setMode(static_cast<NavigationSession::Mode>(mode_->itemData(i).toInt()));
@@ -214,21 +217,18 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   connect(speed_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
     if (!syncing_) s_.setSpeed(v);
   });
-  connect(position_, &QSlider::sliderMoved, this, [this](int v) {
-    s_.jumpToPath(static_cast<double>(v) / kSliderStepsPerMm);
-  });
-  connect(display_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
-    view_->setDisplay(static_cast<EndoscopicView::Display>(i));
-  });
+  connect(position_, &QSlider::sliderMoved, this,
+          [this](int v) { s_.jumpToPath(static_cast<double>(v) / kSliderStepsPerMm); });
+  connect(display_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int i) { view_->setDisplay(static_cast<EndoscopicView::Display>(i)); });
   connect(preset_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
     view_->setPreset(i == 0 ? render::LumenPreset::Air : render::LumenPreset::Contrast);
   });
   connect(fov_, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int v) {
     if (!syncing_) s_.setFieldOfView(v);
   });
-  connect(stereo_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
-    view_->setStereo(static_cast<EndoscopicView::Stereo>(i));
-  });
+  connect(stereo_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int i) { view_->setStereo(static_cast<EndoscopicView::Stereo>(i)); });
   connect(subvolume_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
           [this](double v) { view_->setSubvolumeSize(v); });
   connect(adaptive_, &QCheckBox::toggled, view_, &EndoscopicView::setAdaptive);
@@ -254,7 +254,8 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
 void EndoscopicPane::syncFromSession() {
   syncing_ = true;
   path_->clear();
-  for (const auto& c : s_.pathChoices()) path_->addItem(c.name, QVariant::fromValue<qulonglong>(c.id));
+  for (const auto& c : s_.pathChoices())
+    path_->addItem(c.name, QVariant::fromValue<qulonglong>(c.id));
   if (path_->count() == 0) path_->addItem(tr("(no path)"), QVariant::fromValue<qulonglong>(0));
   const int pi = path_->findData(QVariant::fromValue<qulonglong>(s_.pathItem()));
   path_->setCurrentIndex(pi < 0 ? 0 : pi);
@@ -269,14 +270,18 @@ void EndoscopicPane::syncFromSession() {
   speed_->setValue(s_.speed());
   fov_->setValue(static_cast<int>(std::lround(s_.fieldOfView())));
   follow_->setChecked(s_.followSlices());
-  if (has) position_->setRange(0, static_cast<int>(std::lround(s_.frames()->length() * kSliderStepsPerMm)));
+  if (has)
+    position_->setRange(0,
+                        static_cast<int>(std::lround(s_.frames()->length() * kSliderStepsPerMm)));
   keyLabel_->setText(tr("%n stored", "", static_cast<int>(s_.keyframes().size())));
   playKeys_->setText(s_.playingKeyframes() ? tr("Stop") : tr("Play"));
-  QString tip = tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it while "
-                   "the walls push (the camera never leaves the lumen). Manual: free flight.");
+  QString tip =
+      tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it while "
+         "the walls push (the camera never leaves the lumen). Manual: free flight.");
   if (has && !field)
-    tip += s_.preparing() ? tr("\nThe collision field is being computed.") : s_.lumenMask() ? tr("\nThe navigation is not prepared.")
-                          : tr("\nGuided modes need a lumen mask (label map); there is none.");
+    tip += s_.preparing()   ? tr("\nThe collision field is being computed.")
+           : s_.lumenMask() ? tr("\nThe navigation is not prepared.")
+                            : tr("\nGuided modes need a lumen mask (label map); there is none.");
   mode_->setToolTip(tip);
   // The preparation row: progress while it runs, the retry button when it was canceled or failed.
   const bool unprepared = has && s_.lumenMask() && !field;
@@ -284,7 +289,8 @@ void EndoscopicPane::syncFromSession() {
   prepBar_->setVisible(s_.preparing());
   prepRow_->findChild<QPushButton*>("EndoPrepCancel")->setVisible(s_.preparing());
   retryPrep_->setVisible(!s_.preparing() && unprepared);
-  if (!s_.preparing() && unprepared) prepLabel_->setText(tr("Navigation not prepared (guided modes need it)"));
+  if (!s_.preparing() && unprepared)
+    prepLabel_->setText(tr("Navigation not prepared (guided modes need it)"));
   syncing_ = false;
   syncPosition();
 }
@@ -297,11 +303,12 @@ void EndoscopicPane::syncPosition() {
   if (!position_->isSliderDown())
     position_->setValue(static_cast<int>(std::lround(s_.pathPosition() * kSliderStepsPerMm)));
   const double r = s_.radiusAtCamera();
-  positionLabel_->setText(tr("%1 / %2 mm%3%4")
-                              .arg(s_.pathPosition(), 0, 'f', 1)
-                              .arg(s_.frames()->length(), 0, 'f', 1)
-                              .arg(s_.direction() > 0 ? QString::fromUtf8(" \u2192") : QString::fromUtf8(" \u2190"))
-                              .arg(r > 0 ? tr(", wall %1 mm").arg(r, 0, 'f', 1) : QString()));
+  positionLabel_->setText(
+      tr("%1 / %2 mm%3%4")
+          .arg(s_.pathPosition(), 0, 'f', 1)
+          .arg(s_.frames()->length(), 0, 'f', 1)
+          .arg(s_.direction() > 0 ? QString::fromUtf8(" \u2192") : QString::fromUtf8(" \u2190"))
+          .arg(r > 0 ? tr(", wall %1 mm").arg(r, 0, 'f', 1) : QString()));
   if (play_->text() != (s_.autopilotRunning() ? tr("Pause") : tr("Play")))
     play_->setText(s_.autopilotRunning() ? tr("Pause") : tr("Play"));
 }
@@ -314,8 +321,8 @@ void EndoscopicPane::openPath() {
 
 void EndoscopicPane::showError(const QString& message) {
   if (errorBox_) errorBox_->deleteLater();
-  errorBox_ = new QMessageBox(QMessageBox::Warning, tr("Endoscopic view"), message,
-                              QMessageBox::Ok, this);
+  errorBox_ =
+      new QMessageBox(QMessageBox::Warning, tr("Endoscopic view"), message, QMessageBox::Ok, this);
   errorBox_->setObjectName("EndoErrorBox");
   errorBox_->setAttribute(Qt::WA_DeleteOnClose);
   errorBox_->open();  // not exec(): the autopilot and jobs carry on

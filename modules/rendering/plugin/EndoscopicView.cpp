@@ -51,7 +51,8 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
   // (a VTK text actor would show the previous frame's: it is part of the image it measures).
   timeLabel_ = new QLabel(this);
   timeLabel_->setObjectName("EndoFrameTimeLabel");
-  timeLabel_->setStyleSheet("QLabel { color: #ffff99; background: rgba(0, 0, 0, 120); padding: 2px 5px; }");
+  timeLabel_->setStyleSheet(
+      "QLabel { color: #ffff99; background: rgba(0, 0, 0, 120); padding: 2px 5px; }");
   timeLabel_->setAttribute(Qt::WA_TransparentForMouseEvents);
   timeLabel_->hide();
   hint_ = vtkSmartPointer<vtkTextActor>::New();
@@ -63,10 +64,11 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
   hint_->GetPositionCoordinate()->SetValue(0.5, 0.5);
   volumeRenderer_->AddActor2D(hint_);
 
-  setToolTip(tr("Endoscopic view: click to give it the keyboard. W/S or Up/Down forward and back, "
-                "A/D or Left/Right turn, Q/E up and down, Shift+A/D sideways, Z/X roll, "
-                "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
-                "path; left drag turns, wheel moves."));
+  setToolTip(
+      tr("Endoscopic view: click to give it the keyboard. W/S or Up/Down forward and back, "
+         "A/D or Left/Right turn, Q/E up and down, Shift+A/D sideways, Z/X roll, "
+         "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
+         "path; left drag turns, wheel moves."));
 
   connect(&session_, &NavigationSession::cameraChanged, this, &EndoscopicView::scheduleRender);
   connect(&session_, &NavigationSession::pathChanged, this, &EndoscopicView::scheduleRender);
@@ -145,7 +147,8 @@ std::int64_t EndoscopicView::voxelsSent() const { return volume_ ? volume_->voxe
 QString EndoscopicView::frameTimeText() const { return timeLabel_->text(); }
 
 QString EndoscopicView::hintText() const {
-  return hint_->GetVisibility() && hint_->GetInput() ? QString::fromUtf8(hint_->GetInput()) : QString();
+  return hint_->GetVisibility() && hint_->GetInput() ? QString::fromUtf8(hint_->GetInput())
+                                                     : QString();
 }
 
 QObject* EndoscopicView::sessionObject() const { return &session_; }
@@ -226,11 +229,12 @@ void EndoscopicView::renderNow() {
   const bool hasPath = session_.frames() != nullptr;
   const char* hint = nullptr;
   if (!hasPath)
-    hint = "No path yet: compute a centerline (Centerline pane)\nor open a PATH.json (Navigate menu)";
+    hint =
+        "No path yet: compute a centerline (Centerline pane)\nor open a PATH.json (Navigate menu)";
   else if (display_ != Display::Surface && !volume_)
     hint = "No volume to render: open a study";
   else if (display_ != Display::Volume && !surfaceActor_)
-    hint = session_.preparing()     ? "Building the lumen surface..."
+    hint = session_.preparing()   ? "Building the lumen surface..."
            : session_.lumenMask() ? "The lumen surface is not prepared\n(Prepare navigation)"
                                   : "No lumen mask for the surface mode";
   hint_->SetInput(hint ? hint : "");
@@ -263,7 +267,8 @@ void EndoscopicView::renderNow() {
                     .arg(coarse ? "moving, coarse" : "full quality")
                     .arg(lastSeconds_ * 1000, 0, 'f', 1)
                     .arg(1.0 / std::max(lastSeconds_, 1e-6), 0, 'f', 1);
-    if (volume_ && subEdge_ > 0) t += QString("  subvolume %1 Mvoxels").arg(volume_->voxelsSent() / 1e6, 0, 'f', 1);
+    if (volume_ && subEdge_ > 0)
+      t += QString("  subvolume %1 Mvoxels").arg(volume_->voxelsSent() / 1e6, 0, 'f', 1);
     timeLabel_->setText(t);
     timeLabel_->adjustSize();
     timeLabel_->move(6, height() - timeLabel_->height() - 6);
@@ -283,29 +288,61 @@ void EndoscopicView::resizeEvent(QResizeEvent* e) {
 
 void EndoscopicView::keyPressEvent(QKeyEvent* e) {
   const bool shift = e->modifiers() & Qt::ShiftModifier;
-  const double move = shift ? 5.0 : 1.0;               // mm
+  const double move = shift ? 5.0 : 1.0;                  // mm
   const double turn = (shift ? 15.0 : 3.0) * M_PI / 180;  // radians
-  const double along = shift ? 25.0 : 5.0;             // mm
+  const double along = shift ? 25.0 : 5.0;                // mm
   NavigationSession& s = session_;
   switch (e->key()) {
     case Qt::Key_Up:
-    case Qt::Key_W: s.moveLocal({0, 0, move}); break;
+    case Qt::Key_W:
+      s.moveLocal({0, 0, move});
+      break;
     case Qt::Key_Down:
-    case Qt::Key_S: s.moveLocal({0, 0, -move}); break;
-    case Qt::Key_Left: s.turn(turn, 0); break;
-    case Qt::Key_Right: s.turn(-turn, 0); break;
-    case Qt::Key_A: shift ? s.moveLocal({-1, 0, 0}) : s.turn(turn, 0); break;
-    case Qt::Key_D: shift ? s.moveLocal({1, 0, 0}) : s.turn(-turn, 0); break;
-    case Qt::Key_Q: s.moveLocal({0, move, 0}); break;
-    case Qt::Key_E: s.moveLocal({0, -move, 0}); break;
-    case Qt::Key_Z: s.turn(0, 0, -turn); break;
-    case Qt::Key_X: s.turn(0, 0, turn); break;
-    case Qt::Key_PageUp: s.stepAlongPath(along); break;
-    case Qt::Key_PageDown: s.stepAlongPath(-along); break;
-    case Qt::Key_Space: s.toggleAutopilot(); break;
-    case Qt::Key_R: s.reverse(); break;
-    case Qt::Key_Home: s.lookAlongPath(); break;
-    default: QVTKOpenGLNativeWidget::keyPressEvent(e); return;
+    case Qt::Key_S:
+      s.moveLocal({0, 0, -move});
+      break;
+    case Qt::Key_Left:
+      s.turn(turn, 0);
+      break;
+    case Qt::Key_Right:
+      s.turn(-turn, 0);
+      break;
+    case Qt::Key_A:
+      shift ? s.moveLocal({-1, 0, 0}) : s.turn(turn, 0);
+      break;
+    case Qt::Key_D:
+      shift ? s.moveLocal({1, 0, 0}) : s.turn(-turn, 0);
+      break;
+    case Qt::Key_Q:
+      s.moveLocal({0, move, 0});
+      break;
+    case Qt::Key_E:
+      s.moveLocal({0, -move, 0});
+      break;
+    case Qt::Key_Z:
+      s.turn(0, 0, -turn);
+      break;
+    case Qt::Key_X:
+      s.turn(0, 0, turn);
+      break;
+    case Qt::Key_PageUp:
+      s.stepAlongPath(along);
+      break;
+    case Qt::Key_PageDown:
+      s.stepAlongPath(-along);
+      break;
+    case Qt::Key_Space:
+      s.toggleAutopilot();
+      break;
+    case Qt::Key_R:
+      s.reverse();
+      break;
+    case Qt::Key_Home:
+      s.lookAlongPath();
+      break;
+    default:
+      QVTKOpenGLNativeWidget::keyPressEvent(e);
+      return;
   }
   e->accept();
 }

@@ -16,10 +16,10 @@
 /// autopilot, R reverse, Home look along the path; Shift moves five times farther. Mouse: left
 /// drag turns the view, wheel moves forward and back.
 
+#include <QVTKOpenGLNativeWidget.h>
 #include <QElapsedTimer>
 #include <QPoint>
 #include <QTimer>
-#include <QVTKOpenGLNativeWidget.h>
 #include <memory>
 
 #include <vtkSmartPointer.h>

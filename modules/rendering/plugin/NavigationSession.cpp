@@ -36,8 +36,8 @@ Volume prepareLumen(const Volume& mask, bool fill, double closeMm, const Progres
   return out;
 }
 
-constexpr int kTickMs = 16;       ///< autopilot tick (the view renders as fast as it can)
-constexpr int kRestMs = 250;      ///< no move for this long: the camera rests
+constexpr int kTickMs = 16;   ///< autopilot tick (the view renders as fast as it can)
+constexpr int kRestMs = 250;  ///< no move for this long: the camera rests
 }  // namespace
 
 NavigationSession::NavigationSession(UiContext& ui) : ui_(ui) {
@@ -140,9 +140,10 @@ double NavigationSession::radiusAtCamera() const {
   double s = 0, best = 1e300;
   std::size_t bi = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (i) s += std::sqrt((pts[i][0] - pts[i - 1][0]) * (pts[i][0] - pts[i - 1][0]) +
-                          (pts[i][1] - pts[i - 1][1]) * (pts[i][1] - pts[i - 1][1]) +
-                          (pts[i][2] - pts[i - 1][2]) * (pts[i][2] - pts[i - 1][2]));
+    if (i)
+      s += std::sqrt((pts[i][0] - pts[i - 1][0]) * (pts[i][0] - pts[i - 1][0]) +
+                     (pts[i][1] - pts[i - 1][1]) * (pts[i][1] - pts[i - 1][1]) +
+                     (pts[i][2] - pts[i - 1][2]) * (pts[i][2] - pts[i - 1][2]));
     if (std::abs(s - s_) < best) {
       best = std::abs(s - s_);
       bi = i;
@@ -213,19 +214,20 @@ void NavigationSession::startBackgroundWork() {
   const unsigned gen = generation_;
   const bool fill = path_->data().fillCavities;
   const double closeMm = path_->data().closeMm;
-  auto* job = new BackgroundJob(tr("Navigation: collision field and surface"), [out, mask, fill, closeMm](Progress& p) {
-    // Enclosed cavities of a segmented lumen (noise, mucus) and handles the centerline closed
-    // are not walls: the path passes through them, so may the camera, and the surface has none.
-    p.setMessage("preparing the lumen as the path's");
-    const Volume filled = prepareLumen(*mask, fill, closeMm, p.range(0, 0.2));
-    p.throwIfCanceled();
-    p.setBusy("distance field of the lumen");  // no fraction: a busy bar with the message
-    out->clearance = std::make_shared<nav::MaskClearance>(filled);
-    p.setFraction(0.4);
-    p.throwIfCanceled();
-    p.setMessage("lumen surface");
-    out->surface = surface::extractSurface(filled, surface::SurfaceOptions{}, p.range(0.4, 1));
-  });
+  auto* job = new BackgroundJob(
+      tr("Navigation: collision field and surface"), [out, mask, fill, closeMm](Progress& p) {
+        // Enclosed cavities of a segmented lumen (noise, mucus) and handles the centerline closed
+        // are not walls: the path passes through them, so may the camera, and the surface has none.
+        p.setMessage("preparing the lumen as the path's");
+        const Volume filled = prepareLumen(*mask, fill, closeMm, p.range(0, 0.2));
+        p.throwIfCanceled();
+        p.setBusy("distance field of the lumen");  // no fraction: a busy bar with the message
+        out->clearance = std::make_shared<nav::MaskClearance>(filled);
+        p.setFraction(0.4);
+        p.throwIfCanceled();
+        p.setMessage("lumen surface");
+        out->surface = surface::extractSurface(filled, surface::SurfaceOptions{}, p.range(0.4, 1));
+      });
   connect(job, &BackgroundJob::progressChanged, this, [this, job](double f, const QString& m) {
     if (job == prepJob_) emit preparationProgress(f, m);
   });
@@ -286,29 +288,37 @@ void NavigationSession::setAspect(double a) {
 QString NavigationSession::fieldMissingMessage(const QString& what) const {
   if (preparing()) return tr("The collision field is still being computed; try again in a moment.");
   if (mask_)
-    return tr("The navigation is not prepared (it was canceled or failed): press \"Prepare "
-              "navigation\" in the Endoscopic view pane.");
+    return tr(
+        "The navigation is not prepared (it was canceled or failed): press \"Prepare "
+        "navigation\" in the Endoscopic view pane.");
   return tr("%1 needs the lumen mask (a label map of the organ) to keep the camera inside; the "
-            "study has none.").arg(what);
+            "study has none.")
+      .arg(what);
 }
 
 QString NavigationSession::modeName(Mode m) {
   switch (m) {
-    case Mode::Planned: return tr("Planned (autopilot)");
-    case Mode::GuidedOnPath: return tr("Guided: on the path");
-    case Mode::GuidedSoft: return tr("Guided: soft");
-    case Mode::Manual: return tr("Manual (free flight)");
+    case Mode::Planned:
+      return tr("Planned (autopilot)");
+    case Mode::GuidedOnPath:
+      return tr("Guided: on the path");
+    case Mode::GuidedSoft:
+      return tr("Guided: soft");
+    case Mode::Manual:
+      return tr("Manual (free flight)");
   }
   return {};
 }
 
 void NavigationSession::setMode(Mode m) {
   if (!frames_) {
-    emit failed(tr("There is no path to navigate along: compute a centerline or open a PATH.json."));
+    emit failed(
+        tr("There is no path to navigate along: compute a centerline or open a PATH.json."));
     emit stateChanged();
     return;
   }
-  const bool needsField = m == Mode::GuidedOnPath || m == Mode::GuidedSoft || (m == Mode::Manual && collision_);
+  const bool needsField =
+      m == Mode::GuidedOnPath || m == Mode::GuidedSoft || (m == Mode::Manual && collision_);
   if (needsField && !clearance_) {
     emit failed(fieldMissingMessage(modeName(m)));
     emit stateChanged();
@@ -357,7 +367,8 @@ void NavigationSession::rebuildNavigators(Mode m) {
       if (collision_ && clearance_->at(start.position) < minClearance_) {
         // Off the lumen (keyframes, a loaded pose): start from the nearest path point.
         start.position = frames_->at(s).position;
-        if (clearance_->at(start.position) < minClearance_) start.position = pathPointKeepingClearance(s);
+        if (clearance_->at(start.position) < minClearance_)
+          start.position = pathPointKeepingClearance(s);
       }
       manual = std::make_unique<nav::ManualNavigator>(start, clearance_, minClearance_, collision_);
       now = manual->camera();
@@ -400,7 +411,8 @@ void NavigationSession::setSpeed(double v) {
 void NavigationSession::setFollowSlices(bool on) {
   if (on == followSlices_) return;
   followSlices_ = on;
-  if (on && frames_) ui_.viewer.setCrosshair({camera_.position.x, camera_.position.y, camera_.position.z});
+  if (on && frames_)
+    ui_.viewer.setCrosshair({camera_.position.x, camera_.position.y, camera_.position.z});
   emit stateChanged();
 }
 
@@ -418,7 +430,8 @@ nav::dvec3 NavigationSession::pathPointKeepingClearance(double s) const {
 
 void NavigationSession::placeManual(const nav::Camera& c) {
   try {
-    manual_ = std::make_unique<nav::ManualNavigator>(c, clearance_, minClearance_, collision_ && clearance_);
+    manual_ = std::make_unique<nav::ManualNavigator>(c, clearance_, minClearance_,
+                                                     collision_ && clearance_);
   } catch (const std::exception& e) {
     emit failed(QString::fromUtf8(e.what()));
     return;  // the camera stays where it was
@@ -458,8 +471,8 @@ void NavigationSession::toggleAutopilot() {
     return;
   }
   // At the end it would run into: start again from the other end's direction.
-  if (mode_ != Mode::Manual && ((direction_ > 0 && s_ >= frames_->length() - 1e-6) ||
-                                (direction_ < 0 && s_ <= 1e-6)))
+  if (mode_ != Mode::Manual &&
+      ((direction_ > 0 && s_ >= frames_->length() - 1e-6) || (direction_ < 0 && s_ <= 1e-6)))
     reverse();
   playingKeys_ = false;
   clock_.start();
@@ -497,8 +510,9 @@ void NavigationSession::tick() {
     nav::Camera c = nav::interpolateKeyframes(keys_, keyTime_);
     // Where the mode keeps the camera in the lumen, so does the playback: the spline between
     // two poses may cut a bend.
-    const bool keepInside = clearance_ && (mode_ == Mode::GuidedOnPath || mode_ == Mode::GuidedSoft ||
-                                           (mode_ == Mode::Manual && collision_));
+    const bool keepInside =
+        clearance_ && (mode_ == Mode::GuidedOnPath || mode_ == Mode::GuidedSoft ||
+                       (mode_ == Mode::Manual && collision_));
     if (keepInside && clearance_->at(camera_.position) >= minClearance_)
       c.position = nav::constrainMove(*clearance_, camera_.position, c.position, minClearance_);
     setCamera(c);
@@ -516,7 +530,8 @@ void NavigationSession::tick() {
   }
   stepAlongPath(d);
   const bool atEnd = direction_ > 0 ? s_ >= frames_->length() - 1e-6 : s_ <= 1e-6;
-  if (atEnd || (std::abs(s_ - sBefore) < 1e-4 * d && glm::length(camera_.position - before) < 1e-4 * d))
+  if (atEnd ||
+      (std::abs(s_ - sBefore) < 1e-4 * d && glm::length(camera_.position - before) < 1e-4 * d))
     stopAutopilot();
 }
 
@@ -562,7 +577,9 @@ void NavigationSession::stepAlongPath(double mm) {
       const double s = std::clamp(s_ + direction_ * mm, 0.0, frames_->length());
       nav::Camera c = camera_;
       const nav::dvec3 to = frames_->at(s).position;
-      c.position = collision_ && clearance_ ? nav::constrainMove(*clearance_, camera_.position, to, minClearance_) : to;
+      c.position = collision_ && clearance_
+                       ? nav::constrainMove(*clearance_, camera_.position, to, minClearance_)
+                       : to;
       placeManual(c);
       break;
     }
@@ -575,7 +592,8 @@ void NavigationSession::moveLocal(const nav::dvec3& mm) {
   switch (mode_) {
     case Mode::Planned: {
       // On the path: only the part along the path's direction counts.
-      const nav::dvec3 world = mm.x * camera_.right() + mm.y * camera_.up() + mm.z * camera_.forward();
+      const nav::dvec3 world =
+          mm.x * camera_.right() + mm.y * camera_.up() + mm.z * camera_.forward();
       stepAlongPath(glm::dot(world, frames_->at(s_).tangent) * direction_);
       break;
     }
@@ -672,7 +690,8 @@ void NavigationSession::clearKeyframes() {
 bool NavigationSession::playKeyframes(double secondsPerKey) {
   if (keys_.size() < 2 || !(secondsPerKey > 0)) return false;
   stopAutopilot();
-  for (std::size_t i = 0; i < keys_.size(); ++i) keys_[i].time = static_cast<double>(i) * secondsPerKey;
+  for (std::size_t i = 0; i < keys_.size(); ++i)
+    keys_[i].time = static_cast<double>(i) * secondsPerKey;
   keyTime_ = 0;
   playingKeys_ = true;
   clock_.start();

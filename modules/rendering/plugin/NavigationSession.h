@@ -235,9 +235,9 @@ class NavigationSession : public QObject {
   bool playingKeys_ = false;
   double keyTime_ = 0;
 
-  QTimer timer_;        ///< autopilot / keyframe playback ticks
+  QTimer timer_;  ///< autopilot / keyframe playback ticks
   QElapsedTimer clock_;
-  QTimer restTimer_;    ///< fires 250 ms after the last move
+  QTimer restTimer_;  ///< fires 250 ms after the last move
   bool moving_ = false;
   bool followSlices_ = true;
 };

@@ -145,8 +145,8 @@ void OverviewPane::resizeEvent(QResizeEvent* e) {
 void OverviewPane::updateState() {
   const bool hasPath = session_.path() != nullptr;
   stack_->setCurrentWidget(hasPath ? static_cast<QWidget*>(view_) : hint_);
-  for (QWidget* w : std::initializer_list<QWidget*>{showSurface_, showSkeleton_, showPath_,
-                                                    showCamera_, reset_})
+  for (QWidget* w :
+       std::initializer_list<QWidget*>{showSurface_, showSkeleton_, showPath_, showCamera_, reset_})
     w->setEnabled(hasPath);
   opacity_->setEnabled(hasPath && showSurface_->isChecked());
   updateInfo();
@@ -168,10 +168,10 @@ void OverviewPane::updateInfo() {
     surface = tr("Surface: not prepared");
   else
     surface = tr("No surface (no lumen mask)");
-  const double length = session_.frames() ? session_.frames()->length() : session_.path()->lengthMm();
-  const QString camera = tr("camera at %1 of %2 mm")
-                             .arg(session_.pathPosition(), 0, 'f', 1)
-                             .arg(length, 0, 'f', 1);
+  const double length =
+      session_.frames() ? session_.frames()->length() : session_.path()->lengthMm();
+  const QString camera =
+      tr("camera at %1 of %2 mm").arg(session_.pathPosition(), 0, 'f', 1).arg(length, 0, 'f', 1);
   info_->setText(surface + QStringLiteral(" \u00b7 ") + camera);
 }
 

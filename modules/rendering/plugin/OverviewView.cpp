@@ -90,8 +90,9 @@ OverviewView::OverviewView(NavigationSession& session, QWidget* parent)
     : QVTKOpenGLNativeWidget(parent), session_(session) {
   setObjectName("OverviewView");
   renderer_ = setUpTrackballScene(this, window_);
-  setToolTip(tr("Overview: left drag rotates, right drag or wheel zooms, middle drag pans; "
-                "click the path (or double-click the surface) to move the endoscope there"));
+  setToolTip(
+      tr("Overview: left drag rotates, right drag or wheel zooms, middle drag pans; "
+         "click the path (or double-click the surface) to move the endoscope there"));
 
   // The camera glyph. Its point sets are filled by updateCamera.
   frustumPoints_ = vtkSmartPointer<vtkPoints>::New();
@@ -257,7 +258,8 @@ void OverviewView::updateCamera() {
   const Vec3 shaftEnd = toVec3(p + u * (0.6 * d)), coneCentre = toVec3(p + u * (0.7 * d));
   upPoints_->SetPoint(0, frustum_.apex.data());
   upPoints_->SetPoint(1, shaftEnd.data());
-  for (vtkPoints* pts : {frustumPoints_.Get(), planePoints_.Get(), upPoints_.Get()}) pts->Modified();
+  for (vtkPoints* pts : {frustumPoints_.Get(), planePoints_.Get(), upPoints_.Get()})
+    pts->Modified();
   frustumData_->Modified();
   planeData_->Modified();
   upData_->Modified();

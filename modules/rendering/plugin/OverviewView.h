@@ -16,11 +16,11 @@
 /// anterior with superior up (patient's left on screen right) and fits the scene again when the
 /// path changes.
 
+#include <QVTKOpenGLNativeWidget.h>
 #include <QColor>
 #include <QPoint>
 #include <QStringList>
 #include <QTimer>
-#include <QVTKOpenGLNativeWidget.h>
 #include <array>
 #include <optional>
 

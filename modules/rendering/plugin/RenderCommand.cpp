@@ -36,8 +36,7 @@ class RenderCommand : public CliCommand {
            "Exit 0, or 2 with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
-    CliArgs a(args, {"path", "at", "fov", "size", "preset", "out"}, {"backward"},
-              {{"-o", "out"}});
+    CliArgs a(args, {"path", "at", "fov", "size", "preset", "out"}, {"backward"}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one input volume; see --help");
     render::FrameOptions o;
     parseFrameOptions(a, o);
@@ -49,7 +48,8 @@ class RenderCommand : public CliCommand {
       throw Error("--at " + std::to_string(at) + " mm is outside the path (0 to " +
                   std::to_string(frames.length()) + " mm)");
     ctx.progress.setMessage("reading " + a.positional()[0]);
-    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.5), {out}, {a.required("path")});
+    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.5), {out},
+                                      {a.required("path")});
     render::EndoscopicRenderer renderer(in);
     const render::Frame f = renderer.render(frames.cameraAt(at, a.flag("backward") ? -1 : 1), o);
     render::writePng(f, out);
@@ -103,13 +103,15 @@ class FlyThroughCommand : public CliCommand {
     o.speedMmPerS = a.number("speed", o.speedMmPerS);
     o.direction = a.flag("backward") ? -1 : 1;
     if (!(o.fps >= 1 && o.fps <= 120)) throw Error("--fps must be 1 to 120");
-    if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000)) throw Error("--speed must be in (0, 1000] mm/s");
+    if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000))
+      throw Error("--speed must be in (0, 1000] mm/s");
     const std::string out = a.required("out");
     const nav::PathFrames frames(readPathJson(a.required("path")).pointsMm);
     // The frame count before anything is read or written: a tiny --speed asks for billions.
     const int count = render::flyThroughFrameCount(frames.length(), o);
     ctx.progress.setMessage("reading " + a.positional()[0]);
-    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.1), {out}, {a.required("path")});
+    const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.1), {out},
+                                      {a.required("path")});
     render::EndoscopicRenderer renderer(in);
     ctx.progress.setMessage("rendering " + std::to_string(count) + " frames");
     const int n = render::writeFlyThrough(renderer, frames, o, out, ctx.progress.range(0.1, 1.0));
@@ -126,6 +128,8 @@ class FlyThroughCommand : public CliCommand {
 }  // namespace
 
 std::unique_ptr<CliCommand> makeRenderCommand() { return std::make_unique<RenderCommand>(); }
-std::unique_ptr<CliCommand> makeFlyThroughCommand() { return std::make_unique<FlyThroughCommand>(); }
+std::unique_ptr<CliCommand> makeFlyThroughCommand() {
+  return std::make_unique<FlyThroughCommand>();
+}
 
 }  // namespace viren

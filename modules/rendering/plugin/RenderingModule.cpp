@@ -20,17 +20,18 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   session_ = std::make_unique<NavigationSession>(ui);
   NavigationSession* s = session_.get();
   ui.panes.add(name, std::make_unique<PaneFactory>(PaneFactory{
-                         "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,
-                         [s](UiContext&, QWidget* parent) -> QWidget* {
+                         "viren.rendering.endoscopic", tr("Endoscopic view"),
+                         Qt::RightDockWidgetArea, [s](UiContext&, QWidget* parent) -> QWidget* {
                            return new EndoscopicPane(*s, parent);
                          }}));
-  ui.panes.add(name, std::make_unique<PaneFactory>(PaneFactory{
-                         "viren.rendering.overview", tr("Overview"), Qt::RightDockWidgetArea,
-                         [s](UiContext&, QWidget* parent) -> QWidget* {
-                           return new OverviewPane(*s, parent);
-                         }}));
+  ui.panes.add(
+      name,
+      std::make_unique<PaneFactory>(PaneFactory{
+          "viren.rendering.overview", tr("Overview"), Qt::RightDockWidgetArea,
+          [s](UiContext&, QWidget* parent) -> QWidget* { return new OverviewPane(*s, parent); }}));
   auto action = [&](const QString& text, std::function<void(UiContext&)> f) {
-    ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{"Navigate", text, QKeySequence(), std::move(f)}));
+    ui.actions.add(name, std::make_unique<ActionEntry>(
+                             ActionEntry{"Navigate", text, QKeySequence(), std::move(f)}));
   };
   action(tr("Open path..."), [s](UiContext& c) {
     const QString file = QFileDialog::getOpenFileName(c.mainWindow, tr("Open path"), QString(),

@@ -71,7 +71,8 @@ std::vector<SeedVoxel> locateSeeds(const Volume& image, const std::vector<Vec3>&
     s.linear = ijk[0] + g.dimensions[0] * (ijk[1] + g.dimensions[1] * ijk[2]);
     s.value = image.valueAt(ijk[0], ijk[1], ijk[2]);
     if (!std::isfinite(s.value))
-      throw Error(s.describe() + " lies on a voxel that is not a finite number: region growing "
+      throw Error(s.describe() +
+                  " lies on a voxel that is not a finite number: region growing "
                   "starts from finite voxels only (NaN and infinite voxels never join a region)");
     out.push_back(s);
   }

@@ -96,7 +96,8 @@ class SegmentCommand : public CliCommand {
     if (iterations < 0 || iterations > 1000) throw Error("--iterations must be 0 to 1000");
     if (radius < 0 || radius > 50) throw Error("--radius must be 0 to 50 voxels");
 
-    const Volume image = readInputVolume(ctx, in, ctx.progress.range(0, 0.3), volumeOutputs(ctx, out));
+    const Volume image =
+        readInputVolume(ctx, in, ctx.progress.range(0, 0.3), volumeOutputs(ctx, out));
     Volume mask;
     if (automatic) {
       seg::ConfidenceResult r = seg::growConfidenceConnected(

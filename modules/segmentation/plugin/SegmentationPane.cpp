@@ -25,9 +25,9 @@
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/Study.h"
-#include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/FormWidgets.h"
 #include "viren/ui/SaveGuard.h"
+#include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
@@ -365,13 +365,12 @@ void SegmentationPane::loadLabelMap() {
       loaded = seg::loadLabelMap(path.toStdString(), nullProgress().range(), options);
     } catch (const ExternalDataRefused& e) {
       // The header names a data file outside its folder: read it only if the user says so.
-      if (QMessageBox::warning(this, tr("Data file outside the folder"),
-                               tr("%1 reads its voxels from\n\n%2\n\nwhich lies outside the "
-                                  "header's folder. Read it?")
-                                   .arg(QFileInfo(path).fileName(),
-                                        QString::fromStdString(e.dataFile())),
-                               QMessageBox::Yes | QMessageBox::No,
-                               QMessageBox::No) != QMessageBox::Yes)
+      if (QMessageBox::warning(
+              this, tr("Data file outside the folder"),
+              tr("%1 reads its voxels from\n\n%2\n\nwhich lies outside the "
+                 "header's folder. Read it?")
+                  .arg(QFileInfo(path).fileName(), QString::fromStdString(e.dataFile())),
+              QMessageBox::Yes | QMessageBox::No, QMessageBox::No) != QMessageBox::Yes)
         return;
       options.allowExternalData = true;
       loaded = seg::loadLabelMap(path.toStdString(), nullProgress().range(), options);

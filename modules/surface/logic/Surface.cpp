@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include <vtkFlyingEdges3D.h>
 #include <vtkCellArray.h>
+#include <vtkFlyingEdges3D.h>
 #include <vtkImageData.h>
 #include <vtkImageShrink3D.h>
 #include <vtkMassProperties.h>
@@ -250,9 +250,10 @@ std::string encodePly(vtkPolyData* mesh) {
   vtkSmartPointer<vtkPolyData> t = triangles(mesh);
   vtkDataArray* normals = t->GetPointData()->GetNormals();
   const vtkIdType np = t->GetNumberOfPoints(), nf = t->GetNumberOfPolys();
-  std::string out = "ply\nformat binary_little_endian 1.0\ncomment VirEn Workstation surface "
-                    "(world LPS mm)\nelement vertex " +
-                    std::to_string(np) + "\nproperty float x\nproperty float y\nproperty float z\n";
+  std::string out =
+      "ply\nformat binary_little_endian 1.0\ncomment VirEn Workstation surface "
+      "(world LPS mm)\nelement vertex " +
+      std::to_string(np) + "\nproperty float x\nproperty float y\nproperty float z\n";
   if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
   out += "element face " + std::to_string(nf) +
          "\nproperty list uchar int vertex_indices\nend_header\n";
@@ -314,11 +315,16 @@ vtkSmartPointer<vtkPolyData> readSurface(const std::string& path) {
     reader->Update();
     out = reader->GetOutput();
   };
-  if (e == "stl") run(vtkSmartPointer<vtkSTLReader>::New());
-  else if (e == "obj") run(vtkSmartPointer<vtkOBJReader>::New());
-  else if (e == "ply") run(vtkSmartPointer<vtkPLYReader>::New());
-  else if (e == "vtp") run(vtkSmartPointer<vtkXMLPolyDataReader>::New());
-  else throw Error("surface: cannot read '" + path + "'");
+  if (e == "stl")
+    run(vtkSmartPointer<vtkSTLReader>::New());
+  else if (e == "obj")
+    run(vtkSmartPointer<vtkOBJReader>::New());
+  else if (e == "ply")
+    run(vtkSmartPointer<vtkPLYReader>::New());
+  else if (e == "vtp")
+    run(vtkSmartPointer<vtkXMLPolyDataReader>::New());
+  else
+    throw Error("surface: cannot read '" + path + "'");
   if (!out || out->GetNumberOfPoints() == 0) throw Error("surface: '" + path + "' holds no mesh");
   return out;
 }

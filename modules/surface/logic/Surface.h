@@ -28,8 +28,8 @@ struct SurfaceOptions {
 
 struct SurfaceResult {
   vtkSmartPointer<vtkPolyData> mesh;
-  double areaMm2 = 0;    ///< surface area (world mm^2, also for indexSpace meshes)
-  double volumeMl = 0;   ///< enclosed volume (ml) of the closed surface
+  double areaMm2 = 0;   ///< surface area (world mm^2, also for indexSpace meshes)
+  double volumeMl = 0;  ///< enclosed volume (ml) of the closed surface
   std::int64_t triangles = 0;
 };
 

@@ -36,11 +36,10 @@ QSpinBox* intSpinBox(int lo, int hi, int value, const QString& suffix) {
 }
 
 /// The mesh file filters of the file dialog and the extension each stands for.
-const std::pair<const char*, const char*> kFilters[] = {
-    {"STL (*.stl)", ".stl"},
-    {"Wavefront OBJ (*.obj)", ".obj"},
-    {"PLY (*.ply)", ".ply"},
-    {"VTK polygon data (*.vtp)", ".vtp"}};
+const std::pair<const char*, const char*> kFilters[] = {{"STL (*.stl)", ".stl"},
+                                                        {"Wavefront OBJ (*.obj)", ".obj"},
+                                                        {"PLY (*.ply)", ".ply"},
+                                                        {"VTK polygon data (*.vtp)", ".vtp"}};
 
 }  // namespace
 
@@ -72,20 +71,23 @@ SurfaceDialog::SurfaceDialog(SurfaceExporter& exporter, QWidget* parent)
   reduction_ = intSpinBox(1, 16, s.options.reduction, tr(" x"));
   reduction_->setObjectName("SurfaceReduction");
   reduction_->setSpecialValueText(tr("full resolution"));
-  reduction_->setToolTip(tr("Average n x n x n voxels before the iso-surface: fewer, larger "
-                            "triangles for a large organ"));
+  reduction_->setToolTip(
+      tr("Average n x n x n voxels before the iso-surface: fewer, larger "
+         "triangles for a large organ"));
   smoothing_ = intSpinBox(0, 500, s.options.smoothingIterations, tr(" iterations"));
   smoothing_->setObjectName("SurfaceSmoothing");
   smoothing_->setSpecialValueText(tr("off"));
-  smoothing_->setToolTip(tr("Windowed-sinc smoothing: takes the voxel steps off without "
-                            "shrinking the organ"));
+  smoothing_->setToolTip(
+      tr("Windowed-sinc smoothing: takes the voxel steps off without "
+         "shrinking the organ"));
   passBand_ = doubleSpinBox(0.001, 2, s.options.passBand, 0.01, QString(), 3);
   passBand_->setObjectName("SurfacePassBand");
   passBand_->setToolTip(tr("Pass band of the smoothing: smaller is smoother (0.1 is typical)"));
   decimation_ = doubleSpinBox(0, 95, s.options.decimation * 100, 5, tr(" %"), 0);
   decimation_->setObjectName("SurfaceDecimation");
-  decimation_->setToolTip(tr("Share of the triangles removed by quadric decimation (the shape "
-                             "and volume are kept)"));
+  decimation_->setToolTip(
+      tr("Share of the triangles removed by quadric decimation (the shape "
+         "and volume are kept)"));
   meshForm->addRow(tr("Reduction"), reduction_);
   meshForm->addRow(tr("Smoothing"), smoothing_);
   meshForm->addRow(tr("Pass band"), passBand_);
@@ -153,8 +155,8 @@ void SurfaceDialog::browse() {
   for (int i = 0; i < filters.size(); ++i)
     if (current.endsWith(kFilters[i].second, Qt::CaseInsensitive)) selected = filters[i];
   const QString start = current.isEmpty() ? QDir::home().filePath("surface.stl") : current;
-  QString file = QFileDialog::getSaveFileName(this, tr("Export surface"), start,
-                                              filters.join(";;"), &selected);
+  QString file = QFileDialog::getSaveFileName(this, tr("Export surface"), start, filters.join(";;"),
+                                              &selected);
   if (file.isEmpty()) return;
   bool known = false;
   for (const auto& [filter, ext] : kFilters) known |= file.endsWith(ext, Qt::CaseInsensitive);

@@ -47,8 +47,9 @@ void SurfaceExporter::openDialog() {
     return;
   }
   if (maskChoices().empty()) {
-    fail(tr("There is no mask to make a surface from: segment the organ first (Segmentation "
-            "pane) or load a label map or a uint8 mask volume."));
+    fail(
+        tr("There is no mask to make a surface from: segment the organ first (Segmentation "
+           "pane) or load a label map or a uint8 mask volume."));
     return;
   }
   SurfaceDialog dialog(*this, ui_.mainWindow);
@@ -80,7 +81,7 @@ void SurfaceExporter::start(const SurfaceExportSettings& settings) {
   const surface::SurfaceOptions options = settings.options;
   const std::string file = result->file.toStdString();
   auto* job = new BackgroundJob(tr("Surface of %1").arg(maskName), [mask, options, file,
-                                                                      result](Progress& p) {
+                                                                    result](Progress& p) {
     const auto t0 = std::chrono::steady_clock::now();
     p.setMessage("extracting the surface");
     const surface::SurfaceResult r = surface::extractSurface(*mask, options, p.range(0, 0.9));
@@ -122,8 +123,7 @@ void SurfaceExporter::showBox(bool error, const QString& text, const SurfaceExpo
   if (box_) box_->deleteLater();
   QString body = text;
   if (r) {
-    const QString label =
-        r->label ? tr("label %1").arg(r->label) : tr("every nonzero voxel");
+    const QString label = r->label ? tr("label %1").arg(r->label) : tr("every nonzero voxel");
     body = tr("Wrote %1\n\nMask: %2 (%3)\nTriangles: %4\nPoints: %5\nArea: %6 mm²\n"
               "Volume: %7 ml\nTime: %8 s")
                .arg(r->file, r->maskName, label)

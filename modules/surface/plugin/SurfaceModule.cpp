@@ -14,9 +14,9 @@ void SurfaceModule::initialize(ModuleContext& c, const std::string& name) {
 void SurfaceModule::initializeUi(UiContext& ui, const std::string& name) {
   exporter_ = std::make_unique<SurfaceExporter>(ui);
   SurfaceExporter* e = exporter_.get();
-  ui.actions.add(name, std::make_unique<ActionEntry>(ActionEntry{
-                           "Tools/Surface", tr("Export surface..."), QKeySequence(),
-                           [e](UiContext&) { e->openDialog(); }}));
+  ui.actions.add(name, std::make_unique<ActionEntry>(
+                           ActionEntry{"Tools/Surface", tr("Export surface..."), QKeySequence(),
+                                       [e](UiContext&) { e->openDialog(); }}));
 }
 
 void SurfaceModule::aboutToShutdown() { exporter_.reset(); }

@@ -119,8 +119,8 @@ TEST_F(CenterlineCli, PathFromStartToEndThroughTheTube) {
     EXPECT_TRUE(summary.contains(key)) << key << " missing in " << r.out;
 
   const QJsonObject j = json(readFile(out));
-  for (const char* key :
-       {"points_mm", "radius_mm", "length_mm", "method", "variant", "preparation", "skeleton", "seconds"})
+  for (const char* key : {"points_mm", "radius_mm", "length_mm", "method", "variant", "preparation",
+                          "skeleton", "seconds"})
     EXPECT_TRUE(j.contains(key)) << key << " missing in PATH.json";
   for (const char* key : {"voxels", "end_points", "junctions", "branches"})
     EXPECT_TRUE(j["skeleton"].toObject().contains(key)) << "skeleton." << key;
@@ -156,16 +156,16 @@ TEST_F(CenterlineCli, PathFromStartToEndThroughTheTube) {
   EXPECT_EQ(skelInfo["range"].toArray(), (QJsonArray{0, 1}));
 
   // The distance method and the published variant honour the same contract.
-  const auto d = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " +
-                        xyz(end_) + " --method distance --step-mm 2 -o " + file("d.json"));
+  const auto d = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " + xyz(end_) +
+                        " --method distance --step-mm 2 -o " + file("d.json"));
   ASSERT_EQ(d.code, 0) << d.err;
   const QJsonObject jd = json(readFile(file("d.json")));
   EXPECT_EQ(jd["method"].toString(), "distance");
   EXPECT_GT(jd["length_mm"].toDouble(), 42.0);
   EXPECT_LT(jd["length_mm"].toDouble(), 60.0);
   EXPECT_NEAR(jd["length_mm"].toDouble() / (jd["points_mm"].toArray().size() - 1), 2.0, 0.5);
-  const auto m = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " +
-                        xyz(end_) + " --variant ma-sonka --prune-factor 3 --prune-min-mm 4" +
+  const auto m = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " + xyz(end_) +
+                        " --variant ma-sonka --prune-factor 3 --prune-min-mm 4" +
                         " --no-fill-cavities --close-mm 1 -o " + file("m.json"));
   ASSERT_EQ(m.code, 0) << m.err;
   EXPECT_EQ(json(readFile(file("m.json")))["variant"].toString(), "ma-sonka");
@@ -250,8 +250,8 @@ TEST_F(CenterlineCli, StartAndEndOnTheSamePointExitTwo) {
       EXPECT_FALSE(std::filesystem::exists(out));
     }
   // Non-finite coordinates name the option.
-  const auto r = runCli("centerline " + mask_ + " --start nan,0,0 --end " + xyz(end_) + " -o " +
-                        out);
+  const auto r =
+      runCli("centerline " + mask_ + " --start nan,0,0 --end " + xyz(end_) + " -o " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--start: 'nan' is not a number"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));

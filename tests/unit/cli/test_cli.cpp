@@ -22,7 +22,8 @@ TEST(Cli, PhantomInfoConvertRoundTrip) {
   const auto dir = viren::test::scratchDir("cli_convert");
   const std::string nrrd = (dir / "p.nrrd").string(), nii = (dir / "p.nii.gz").string(),
                     mha = (dir / "p.mha").string();
-  ASSERT_EQ(runCli("phantom tube --size 30,20,16 --spacing 0.7,0.8,1.25 --oblique -o " + nrrd).code, 0);
+  ASSERT_EQ(runCli("phantom tube --size 30,20,16 --spacing 0.7,0.8,1.25 --oblique -o " + nrrd).code,
+            0);
   const viren::test::CliResult a = runCli("info " + nrrd);
   ASSERT_EQ(a.code, 0) << a.err;
   const QJsonObject ja = json(a.out);
@@ -35,7 +36,8 @@ TEST(Cli, PhantomInfoConvertRoundTrip) {
   for (const std::string& out : {nii, mha}) {
     ASSERT_EQ(runCli("convert " + nrrd + " " + out).code, 0);
     const QJsonObject jb = json(runCli("info " + out).out);
-    for (const char* key : {"dimensions", "range"}) EXPECT_EQ(jb[key], ja[key]) << out << " " << key;
+    for (const char* key : {"dimensions", "range"})
+      EXPECT_EQ(jb[key], ja[key]) << out << " " << key;
     for (const char* key : {"spacing", "origin", "direction"})
       for (int i = 0; i < ja[key].toArray().size(); ++i)
         EXPECT_NEAR(jb[key].toArray()[i].toDouble(), ja[key].toArray()[i].toDouble(), 1e-4)

@@ -58,7 +58,8 @@ Measured runMeasured(const std::string& args) {
   Measured m;
   const auto dir = viren::test::scratchDir("cli_measured");
   const std::string errFile = (dir / "err.txt").string();
-  const std::string cmd = "exec " + viren::test::cliPath() + " " + args + " >/dev/null 2>" + errFile;
+  const std::string cmd =
+      "exec " + viren::test::cliPath() + " " + args + " >/dev/null 2>" + errFile;
   const pid_t pid = fork();
   if (pid == 0) {
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
@@ -231,7 +232,8 @@ TEST(HardeningCli, BombsAreRefusedInLittleMemory) {
   // 2. gzip NRRD declaring 8 GB (int64 voxels, so under the voxel-count limit) that a few KB of
   //    gzip cannot hold.
   std::ofstream(dir / "big.nrrd", std::ios::binary)
-      << "NRRD0004\ntype: int64\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n" << gz;
+      << "NRRD0004\ntype: int64\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n"
+      << gz;
   // 3. .nii.gz whose vox_offset is 1.5 GB.
   {
     std::string hdr(352, '\0');
@@ -252,9 +254,9 @@ TEST(HardeningCli, BombsAreRefusedInLittleMemory) {
     const Measured m = runMeasured("info " + q(dir / name));
     EXPECT_EQ(m.code, 2) << name << "\n" << m.err;
     EXPECT_LT(m.maxRssKb, 150 * 1024) << name;
-    std::cout << "[ bomb ] " << name << " (" << fs::file_size(dir / name) / 1024
-              << " KB): exit " << m.code << ", peak " << m.maxRssKb / 1024 << " MB: "
-              << m.err.substr(0, m.err.find('\n')) << "\n";
+    std::cout << "[ bomb ] " << name << " (" << fs::file_size(dir / name) / 1024 << " KB): exit "
+              << m.code << ", peak " << m.maxRssKb / 1024
+              << " MB: " << m.err.substr(0, m.err.find('\n')) << "\n";
   }
 }
 
@@ -366,8 +368,8 @@ TEST(HardeningCli, RescaledReadsPeakAtTheConvertedVolumePlusAFixedBuffer) {
       const double volumeKb = static_cast<double>(voxels) * c.targetBytes / 1024.0;
       const double ratio = (m.maxRssKb - base) / volumeKb;
       std::cout << "[ memory ] " << f << ": peak " << m.maxRssKb / 1024 << " MB, converted volume "
-                << static_cast<long>(volumeKb / 1024) << " MB: (peak - baseline) / volume = "
-                << ratio << "\n";
+                << static_cast<long>(volumeKb / 1024)
+                << " MB: (peak - baseline) / volume = " << ratio << "\n";
       // 1.1 x the volume plus the fixed buffers (8 MB of conversion, 4 MB of input, zlib's).
       EXPECT_LE(m.maxRssKb - base, 1.1 * volumeKb + 16 * 1024) << f;
     }

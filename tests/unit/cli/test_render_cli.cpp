@@ -38,7 +38,8 @@ TEST(RenderCli, BadInputExitsTwoWithReason) {
       {"render " + ct + " --path " + path + " --at 70 -o " + png, "outside the path"},
       {"render " + ct + " --path " + path + " --at 5 --fov 10 -o " + png, "--fov"},
       {"flythrough " + ct + " --path " + path + " --fps 0 -o " + (dir / "f.mp4").string(), "--fps"},
-      {"flythrough " + ct + " --path " + path + " --speed -3 -o " + (dir / "f.mp4").string(), "--speed"},
+      {"flythrough " + ct + " --path " + path + " --speed -3 -o " + (dir / "f.mp4").string(),
+       "--speed"},
       {"render " + ct + " --path " + path + " --at 5 --preset bone -o " + png, "preset"},
       {"render " + ct + " --path " + (dir / "none.json").string() + " --at 5 -o " + png,
        "cannot open"},
@@ -80,8 +81,8 @@ TEST(RenderCli, WritesAFrameOfTheRequestedSize) {
   ASSERT_EQ(runCli("phantom tube -o " + ct).code, 0);
   // A quote in the file name: the JSON line must escape it (it was written by hand).
   const std::string png = (dir / "f\"q.png").string();
-  const auto r =
-      runCli("render " + ct + " --path " + writePath(dir) + " --at 20 --size 96x64 -o '" + png + "'");
+  const auto r = runCli("render " + ct + " --path " + writePath(dir) +
+                        " --at 20 --size 96x64 -o '" + png + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const QImage img(QString::fromStdString(png));
   EXPECT_EQ(img.width(), 96);
@@ -136,7 +137,8 @@ TEST(RenderCli, FullDiskFailsTheFrameAndTheVideoWithoutPartialFiles) {
     EXPECT_EQ(r.code, 2) << c << "\n" << r.out << r.err;
     EXPECT_TRUE(r.err.find("No space left") != std::string::npos ||
                 r.err.find("disk") != std::string::npos)
-        << c << "\n" << r.err;
+        << c << "\n"
+        << r.err;
   }
   EXPECT_EQ(viren::test::slurp(disk.path("old.avi")), "old video");
   EXPECT_EQ(disk.fileCount(), 1u);

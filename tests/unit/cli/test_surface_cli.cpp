@@ -82,7 +82,7 @@ class SurfaceCli : public ::testing::Test {
   std::string ball_;
 };
 
-constexpr double kBallArea = 4 * M_PI * 100;            // mm2, r = 10 mm
+constexpr double kBallArea = 4 * M_PI * 100;                // mm2, r = 10 mm
 constexpr double kBallMl = 4.0 / 3.0 * M_PI * 1000 / 1000;  // ml
 
 }  // namespace
@@ -96,10 +96,11 @@ TEST_F(SurfaceCli, BallOnAnObliqueMirroredAnisotropicGridHasTheAnalyticAreaAndVo
     EXPECT_TRUE(j.contains(key)) << key << " missing in " << r.out;
   EXPECT_EQ(j["output"].toString().toStdString(), stl);
   const double area = j["area_mm2"].toDouble(), ml = j["volume_ml"].toDouble();
-  std::printf("ball r = 10 mm: area %.1f mm2 (analytic %.1f, %+.2f %%), volume %.4f ml "
-              "(analytic %.4f, %+.2f %%), %d triangles, %.3f s\n",
-              area, kBallArea, 100 * (area / kBallArea - 1), ml, kBallMl,
-              100 * (ml / kBallMl - 1), j["triangles"].toInt(), j["seconds"].toDouble());
+  std::printf(
+      "ball r = 10 mm: area %.1f mm2 (analytic %.1f, %+.2f %%), volume %.4f ml "
+      "(analytic %.4f, %+.2f %%), %d triangles, %.3f s\n",
+      area, kBallArea, 100 * (area / kBallArea - 1), ml, kBallMl, 100 * (ml / kBallMl - 1),
+      j["triangles"].toInt(), j["seconds"].toDouble());
   EXPECT_NEAR(area, kBallArea, 0.03 * kBallArea);
   EXPECT_NEAR(ml, kBallMl, 0.02 * kBallMl);
   EXPECT_GT(j["seconds"].toDouble(), 0);
@@ -125,7 +126,8 @@ TEST_F(SurfaceCli, BallOnAnObliqueMirroredAnisotropicGridHasTheAnalyticAreaAndVo
   // Every format by its extension; the re-read mesh has the printed triangles.
   for (const char* ext : {".obj", ".ply", ".vtp", ".STL"}) {
     const std::string out = file(std::string("ball") + ext);
-    const viren::test::CliResult e = runCli("surface " + ball_ + " --smooth 10 --pass-band 0.05 -o " + out);
+    const viren::test::CliResult e =
+        runCli("surface " + ball_ + " --smooth 10 --pass-band 0.05 -o " + out);
     ASSERT_EQ(e.code, 0) << ext << ": " << e.err;
     EXPECT_EQ(viren::surface::readSurface(out)->GetNumberOfPolys(),
               json(e.out)["triangles"].toInt())
@@ -134,14 +136,16 @@ TEST_F(SurfaceCli, BallOnAnObliqueMirroredAnisotropicGridHasTheAnalyticAreaAndVo
   }
 
   // Decimation halves the triangles and keeps the shape; a reduction makes a coarser mesh.
-  const viren::test::CliResult d = runCli("surface " + ball_ + " --decimate 0.5 -o " + file("d.stl"));
+  const viren::test::CliResult d =
+      runCli("surface " + ball_ + " --decimate 0.5 -o " + file("d.stl"));
   ASSERT_EQ(d.code, 0) << d.err;
   const double ratio = json(d.out)["triangles"].toDouble() / j["triangles"].toDouble();
   EXPECT_GT(ratio, 0.4);
   EXPECT_LT(ratio, 0.6);
   EXPECT_NEAR(json(d.out)["area_mm2"].toDouble(), kBallArea, 0.04 * kBallArea);
   EXPECT_NEAR(json(d.out)["volume_ml"].toDouble(), kBallMl, 0.03 * kBallMl);
-  const viren::test::CliResult c = runCli("surface " + ball_ + " --reduction 2 -o " + file("c.ply"));
+  const viren::test::CliResult c =
+      runCli("surface " + ball_ + " --reduction 2 -o " + file("c.ply"));
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_LT(json(c.out)["triangles"].toDouble(), 0.4 * j["triangles"].toDouble());
   EXPECT_NEAR(json(c.out)["volume_ml"].toDouble(), kBallMl, 0.06 * kBallMl);
@@ -158,21 +162,24 @@ TEST_F(SurfaceCli, LabelPicksTheOrganOfALabelMap) {
   ASSERT_GT(dist(small, centre_), 16);  // 1.9 mm apart
   const double smallMl = 4.0 / 3.0 * M_PI * 125 / 1000;
   auto run = [&](const std::string& opts) {
-    const viren::test::CliResult r = runCli("surface " + labels + " " + opts + " -o " + file("l.stl"));
+    const viren::test::CliResult r =
+        runCli("surface " + labels + " " + opts + " -o " + file("l.stl"));
     EXPECT_EQ(r.code, 0) << opts << ": " << r.err;
     return json(r.out);
   };
   const QJsonObject one = run("--label 1"), two = run("--label 2"), all = run("");
-  std::printf("label 1 (r = 10 mm): %.4f ml (analytic %.4f); label 2 (r = 5 mm): %.4f ml "
-              "(analytic %.4f)\n",
-              one["volume_ml"].toDouble(), kBallMl, two["volume_ml"].toDouble(), smallMl);
+  std::printf(
+      "label 1 (r = 10 mm): %.4f ml (analytic %.4f); label 2 (r = 5 mm): %.4f ml "
+      "(analytic %.4f)\n",
+      one["volume_ml"].toDouble(), kBallMl, two["volume_ml"].toDouble(), smallMl);
   EXPECT_NEAR(one["volume_ml"].toDouble(), kBallMl, 0.02 * kBallMl);
   EXPECT_NEAR(two["volume_ml"].toDouble(), smallMl, 0.05 * smallMl);
   EXPECT_NEAR(all["volume_ml"].toDouble(),
               one["volume_ml"].toDouble() + two["volume_ml"].toDouble(), 0.01 * kBallMl);
   EXPECT_NEAR(all["triangles"].toDouble(),
               one["triangles"].toDouble() + two["triangles"].toDouble(), 2);
-  const viren::test::CliResult absent = runCli("surface " + labels + " --label 3 -o " + file("x.stl"));
+  const viren::test::CliResult absent =
+      runCli("surface " + labels + " --label 3 -o " + file("x.stl"));
   EXPECT_EQ(absent.code, 2);
   EXPECT_NE(absent.err.find("label 3 is not in the mask"), std::string::npos) << absent.err;
 }
@@ -196,10 +203,11 @@ TEST_F(SurfaceCli, ColonPhantomThroughPhantomSegmentSurface) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(r.code, 0) << r.err;
   const QJsonObject j = json(r.out);
-  std::printf("colon lumen surface (128 x 128 x 96): %d triangles, %.0f mm2, %.2f ml "
-              "(segmented %.2f ml), %.3f s in the command, %.3f s wall\n",
-              j["triangles"].toInt(), j["area_mm2"].toDouble(), j["volume_ml"].toDouble(),
-              segmentedMl, j["seconds"].toDouble(), wall);
+  std::printf(
+      "colon lumen surface (128 x 128 x 96): %d triangles, %.0f mm2, %.2f ml "
+      "(segmented %.2f ml), %.3f s in the command, %.3f s wall\n",
+      j["triangles"].toInt(), j["area_mm2"].toDouble(), j["volume_ml"].toDouble(), segmentedMl,
+      j["seconds"].toDouble(), wall);
   // A closed lumen: the surface encloses what was segmented.
   EXPECT_NEAR(j["volume_ml"].toDouble(), segmentedMl, 0.02 * segmentedMl);
   EXPECT_GT(j["triangles"].toInt(), 20000);

@@ -105,10 +105,9 @@ TEST(AtomicFile, WriteThroughTemporaryChecksTheThirdPartyWriter) {
   const auto target = dir / "fly.mp4";
   std::ofstream(target) << "old video";
   // A writer that reports failure, one that leaves a short file, one that throws.
-  EXPECT_THROW(writeThroughTemporary(target.string(), "video", [](const std::string&) {
-                 return false;
-               }),
-               IoError);
+  EXPECT_THROW(
+      writeThroughTemporary(target.string(), "video", [](const std::string&) { return false; }),
+      IoError);
   EXPECT_THROW(writeThroughTemporary(
                    target.string(), "video",
                    [](const std::string& p) {
@@ -117,10 +116,9 @@ TEST(AtomicFile, WriteThroughTemporaryChecksTheThirdPartyWriter) {
                    },
                    100),
                IoError);
-  EXPECT_THROW(writeThroughTemporary(target.string(), "video",
-                                     [](const std::string&) -> bool {
-                                       throw std::runtime_error("encoder died");
-                                     }),
+  EXPECT_THROW(writeThroughTemporary(
+                   target.string(), "video",
+                   [](const std::string&) -> bool { throw std::runtime_error("encoder died"); }),
                IoError);
   EXPECT_EQ(slurp(target), "old video");
   EXPECT_EQ(entries(dir), 1u);

@@ -89,12 +89,13 @@ TEST(CliArgs, SizesAreStrict) {
   };
   EXPECT_EQ(message("64x64junk"),
             "--size: '64x64junk' is not 2 whole numbers joined by 'x', e.g. 256x256");
-  for (const char* bad : {"64x", "x64", "64", "64x64x64", "64.0x64", "+64x64", "-64x64",
-                          " 64x64", "64x64 ", "64X64", "1e2x64", "", "x", "64xx64"})
+  for (const char* bad : {"64x", "x64", "64", "64x64x64", "64.0x64", "+64x64", "-64x64", " 64x64",
+                          "64x64 ", "64X64", "1e2x64", "", "x", "64xx64"})
     EXPECT_NE(message(bad).find("is not 2 whole numbers"), std::string::npos) << bad;
   EXPECT_EQ(message("8x64"), "--size: 8 (in '8x64') is outside 16..8192");
-  EXPECT_EQ(message("64x99999999999999999999999"),
-            "--size: 99999999999999999999999 (in '64x99999999999999999999999') is outside 16..8192");
+  EXPECT_EQ(
+      message("64x99999999999999999999999"),
+      "--size: 99999999999999999999999 (in '64x99999999999999999999999') is outside 16..8192");
 }
 
 TEST(CliArgs, ReadWarningsArePrintedOnePerLineWithTheCommand) {

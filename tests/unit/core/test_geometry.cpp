@@ -104,7 +104,8 @@ TEST(Volume, AllocatesAndSamples) {
   auto* p = v.dataAs<std::int16_t>();
   for (std::int64_t k = 0; k < 30; ++k)
     for (std::int64_t j = 0; j < 20; ++j)
-      for (std::int64_t i = 0; i < 10; ++i) p[i + 10 * (j + 20 * k)] = std::int16_t(i + 2 * j + 3 * k);
+      for (std::int64_t i = 0; i < 10; ++i)
+        p[i + 10 * (j + 20 * k)] = std::int16_t(i + 2 * j + 3 * k);
   EXPECT_EQ(v.byteSize(), 10u * 20 * 30 * 2);
   EXPECT_DOUBLE_EQ(v.valueAt(2, 3, 4), 2 + 6 + 12);
   EXPECT_NEAR(v.sampleLinear({2.5, 3, 4}, -1), 20.5, 1e-12);
@@ -137,16 +138,20 @@ TEST(Volume, RangeIsOfTheFiniteValuesAndNonFiniteVoxelsAreCounted) {
     const double nan = std::nan(""), inf = INFINITY;
     const double values[8] = {nan, 3, -inf, 7, inf, -2, nan, 5};
     for (int i = 0; i < 8; ++i) {
-      if (t == ScalarType::Float32) v.dataAs<float>()[i] = static_cast<float>(values[i]);
-      else v.dataAs<double>()[i] = values[i];
+      if (t == ScalarType::Float32)
+        v.dataAs<float>()[i] = static_cast<float>(values[i]);
+      else
+        v.dataAs<double>()[i] = values[i];
     }
     EXPECT_EQ(v.range(), (std::pair<double, double>(-2, 7)));  // NaN first: no poisoned minmax
     EXPECT_EQ(v.nonFiniteCount(), 4);
     // No finite voxel at all: {0, 0}.
     Volume all(g, t);
     for (int i = 0; i < 8; ++i) {
-      if (t == ScalarType::Float32) all.dataAs<float>()[i] = NAN;
-      else all.dataAs<double>()[i] = NAN;
+      if (t == ScalarType::Float32)
+        all.dataAs<float>()[i] = NAN;
+      else
+        all.dataAs<double>()[i] = NAN;
     }
     EXPECT_EQ(all.range(), (std::pair<double, double>(0, 0)));
     EXPECT_EQ(all.nonFiniteCount(), 8);

@@ -31,8 +31,10 @@ TEST(LabelMap, SeedsEditUndo) {
   Study s;
   auto seeds = std::make_shared<SeedsItem>();
   const ItemId id = s.addItem(seeds);
-  s.undoStack().push(std::make_unique<SeedsEditCommand>(s, id, std::vector<Vec3>{{1, 2, 3}}, "Add seed"));
-  s.undoStack().push(std::make_unique<SeedsEditCommand>(s, id, std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}, "Add seed"));
+  s.undoStack().push(
+      std::make_unique<SeedsEditCommand>(s, id, std::vector<Vec3>{{1, 2, 3}}, "Add seed"));
+  s.undoStack().push(std::make_unique<SeedsEditCommand>(
+      s, id, std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}, "Add seed"));
   EXPECT_EQ(seeds->points().size(), 2u);
   s.undoStack().undo();
   ASSERT_EQ(seeds->points().size(), 1u);

@@ -54,10 +54,20 @@ TEST(PathItem, BadFilesGiveClearErrors) {
     return std::string("no error");
   };
   EXPECT_NE(message("/nonexistent/p.json").find("cannot open"), std::string::npos);
-  EXPECT_NE(message(write("trunc.json", R"({"points_mm": [[0, 0, 0], [1)")).find("not JSON"), std::string::npos);
-  EXPECT_NE(message(write("nopts.json", R"({"length_mm": 3})")).find("no points_mm"), std::string::npos);
-  EXPECT_NE(message(write("one.json", R"({"points_mm": [[0, 0, 0]]})")).find("at least two"), std::string::npos);
-  EXPECT_NE(message(write("pair.json", R"({"points_mm": [[0, 0], [1, 1]]})")).find("triples"), std::string::npos);
-  EXPECT_NE(message(write("close.json", R"({"points_mm": [[0, 0, 0], [1, 1, 1]], "preparation": {"close_mm": -2}})")).find("close_mm"), std::string::npos);
-  EXPECT_NE(message(write("text.json", R"({"points_mm": [["a", 0, 0], [1, 1, 1]]})")).find("triples"), std::string::npos);
+  EXPECT_NE(message(write("trunc.json", R"({"points_mm": [[0, 0, 0], [1)")).find("not JSON"),
+            std::string::npos);
+  EXPECT_NE(message(write("nopts.json", R"({"length_mm": 3})")).find("no points_mm"),
+            std::string::npos);
+  EXPECT_NE(message(write("one.json", R"({"points_mm": [[0, 0, 0]]})")).find("at least two"),
+            std::string::npos);
+  EXPECT_NE(message(write("pair.json", R"({"points_mm": [[0, 0], [1, 1]]})")).find("triples"),
+            std::string::npos);
+  EXPECT_NE(
+      message(write("close.json",
+                    R"({"points_mm": [[0, 0, 0], [1, 1, 1]], "preparation": {"close_mm": -2}})"))
+          .find("close_mm"),
+      std::string::npos);
+  EXPECT_NE(
+      message(write("text.json", R"({"points_mm": [["a", 0, 0], [1, 1, 1]]})")).find("triples"),
+      std::string::npos);
 }

@@ -58,7 +58,8 @@ TEST_F(FakePlugins, LoadsInDependencyOrder) {
 TEST_F(FakePlugins, MissingDependency) {
   const PluginSpec& s = spec(manager, "needs_missing");
   EXPECT_EQ(s.state, PluginState::Error);
-  EXPECT_TRUE(s.errorString.contains("missing dependency: nonexistent")) << s.errorString.toStdString();
+  EXPECT_TRUE(s.errorString.contains("missing dependency: nonexistent"))
+      << s.errorString.toStdString();
   EXPECT_FALSE(hasCommand(context, "fake-needs_missing"));
 }
 
@@ -73,7 +74,8 @@ TEST_F(FakePlugins, CircularDependency) {
 TEST_F(FakePlugins, InterfaceVersionMismatch) {
   const PluginSpec& s = spec(manager, "old_iid");
   EXPECT_EQ(s.state, PluginState::Error);
-  EXPECT_TRUE(s.errorString.contains("built for module interface 0")) << s.errorString.toStdString();
+  EXPECT_TRUE(s.errorString.contains("built for module interface 0"))
+      << s.errorString.toStdString();
   EXPECT_EQ(s.instance, nullptr);  // refused from its metadata, never loaded
 }
 
@@ -128,7 +130,8 @@ TEST(PluginManagerJson, BrokenAndInvalidMetadata) {
 TEST(PluginManagerJson, DuplicateNamesFirstWins) {
   PluginManager m;
   m.addSpecFromJson("{ \"Name\": \"dup\", \"Version\": \"1\" }", "/a/libdup.so");
-  const PluginSpec& second = m.addSpecFromJson("{ \"Name\": \"dup\", \"Version\": \"2\" }", "/b/libdup.so");
+  const PluginSpec& second =
+      m.addSpecFromJson("{ \"Name\": \"dup\", \"Version\": \"2\" }", "/b/libdup.so");
   EXPECT_EQ(second.state, PluginState::Error);
   EXPECT_TRUE(second.errorString.contains("found first"));
 }

@@ -91,7 +91,8 @@ TEST(Progress, BusyStagesAndTheObserver) {
   // until the next fraction; the fraction stays where it was meanwhile.
   Progress p;
   std::vector<std::tuple<double, bool, std::string>> reports;
-  p.setObserver([&](const Progress& q) { reports.emplace_back(q.fraction(), q.isBusy(), q.message()); });
+  p.setObserver(
+      [&](const Progress& q) { reports.emplace_back(q.fraction(), q.isBusy(), q.message()); });
   auto r = p.range(0.2, 0.6);
   r.setFraction(0.5);
   EXPECT_FALSE(p.isBusy());

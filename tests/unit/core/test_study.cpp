@@ -82,7 +82,7 @@ TEST(Study, UndoableAddRemoveRename) {
   s.undoStack().undo();  // remove
   ASSERT_NE(s.item(a), nullptr);
   EXPECT_EQ(s.items()[0]->id(), a);  // back at its old position
-  s.undoStack().undo();  // rename
+  s.undoStack().undo();              // rename
   EXPECT_EQ(s.item(a)->name(), "CT");
   EXPECT_EQ(s.undoStack().undoText(), "Add second");
   EXPECT_THROW(s.removeItemUndoable(999), std::exception);

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "EnhanceTestUtil.h"
 #include "CliRunner.h"
+#include "EnhanceTestUtil.h"
 #include "TestData.h"
 #include "logic/Filters.h"
 #include "logic/NrrdFormat.h"
@@ -41,10 +41,11 @@ class EnhanceCli : public ::testing::Test {
 
 TEST_F(EnhanceCli, AppliesTheChainInOrderAndWritesTheSameVoxelsAsTheLibrary) {
   const std::string out = (dir_ / "out.nrrd").string();
-  const viren::test::CliResult r = runCli("enhance " + in_ +
-                          " --filter median:radius=1 --filter gaussian3d:sigma_mm=4 "
-                          "--filter=diffusion3d:iterations=2,kappa_hu=30 -o " +
-                          out);
+  const viren::test::CliResult r =
+      runCli("enhance " + in_ +
+             " --filter median:radius=1 --filter gaussian3d:sigma_mm=4 "
+             "--filter=diffusion3d:iterations=2,kappa_hu=30 -o " +
+             out);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("median radius=1; gaussian3d sigma_mm=4; diffusion3d iterations=2"),
             std::string::npos)

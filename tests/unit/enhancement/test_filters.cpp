@@ -507,7 +507,7 @@ TEST(EnhanceNonFinite, VolumesWithNanOrInfinityAreRefusedWithTheirCount) {
     Volume v(g, t);
     dispatchScalar(t, v.data(), [](auto* p) {
       for (int n = 0; n < 12 * 12 * 6; ++n) p[n] = 10;
-      p[5] = NAN;  // slice 0
+      p[5] = NAN;                     // slice 0
       p[12 * 12 * 5 + 7] = INFINITY;  // slice 5
     });
     for (const std::string& name : allFilterNames()) {

@@ -214,8 +214,7 @@ TEST(ColonPhantom, AirAlongTheCurveWallAroundItFatOutside) {
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j)
       for (std::int64_t i = 0; i < d[0]; ++i) {
-        if (i != 0 && j != 0 && k != 0 && i != d[0] - 1 && j != d[1] - 1 && k != d[2] - 1)
-          continue;
+        if (i != 0 && j != 0 && k != 0 && i != d[0] - 1 && j != d[1] - 1 && k != d[2] - 1) continue;
         ASSERT_EQ(v.valueAt(i, j, k), -100) << i << " " << j << " " << k;
       }
 }
@@ -257,8 +256,8 @@ TEST(ColonPhantom, LumenIsOneClosedObjectFromEndToEnd) {
     const Index3 x = g.worldToNearestIndex(c.curveMm[q]);
     ASSERT_TRUE(reached[x[0] + d[0] * (x[1] + d[1] * x[2])]) << "curve point " << q;
   }
-  EXPECT_FALSE(touchesFace);     // closed at both ends
-  EXPECT_EQ(count, airVoxels);   // one object: every air voxel is in the lumen
+  EXPECT_FALSE(touchesFace);    // closed at both ends
+  EXPECT_EQ(count, airVoxels);  // one object: every air voxel is in the lumen
   const double ml = count * g.spacing[0] * g.spacing[1] * g.spacing[2] / 1000;
   // The tube without folds (about 240 ml); the folds take some 6 ml, the polyps under 1 ml.
   const double tube = tubeMl(c);
@@ -358,7 +357,8 @@ TEST(ColonPhantom, ObliqueAnisotropicGridsSampleTheSameWorldColon) {
     for (std::size_t q = 0; q < ca.curveMm.size(); q += 17)
       for (int k = 0; k < 6; ++k)
         for (double r : {0.5, 0.85, 1.05, 1.3}) {
-          const Vec3 p = add(ca.curveMm[q], mul(around(ca, q, k * 1.1 + q * 0.01), r * ca.radiusMm[q]));
+          const Vec3 p =
+              add(ca.curveMm[q], mul(around(ca, q, k * 1.1 + q * 0.01), r * ca.radiusMm[q]));
           const int expected = expectedClass(ca, p, 2.2);  // > one voxel diagonal + blend
           if (expected == 0) continue;
           EXPECT_EQ(classOf(hu(*v, p)), expected) << q << " " << k << " " << r;
@@ -369,7 +369,8 @@ TEST(ColonPhantom, ObliqueAnisotropicGridsSampleTheSameWorldColon) {
   // The lumen's volume in ml does not depend on the grid's orientation.
   auto airMl = [](const Volume& v) {
     std::int64_t n = 0;
-    for (std::int64_t i = 0; i < v.geometry().voxelCount(); ++i) n += v.dataAs<std::int16_t>()[i] < -500;
+    for (std::int64_t i = 0; i < v.geometry().voxelCount(); ++i)
+      n += v.dataAs<std::int16_t>()[i] < -500;
     const Vec3& s = v.geometry().spacing;
     return n * s[0] * s[1] * s[2] / 1000;
   };

@@ -51,8 +51,12 @@ fs::path junkThenSeries(const std::string& name, const std::string& last) {
     names.push_back(buf);
     std::ofstream out(dir / buf, std::ios::binary);
     switch (n % 3) {
-      case 0: out << "not DICOM, file " << n << "\n"; break;
-      case 1: out << std::string(300, '\0'); break;
+      case 0:
+        out << "not DICOM, file " << n << "\n";
+        break;
+      case 1:
+        out << std::string(300, '\0');
+        break;
       default:
         for (int b = 0; b < 200; ++b) out.put(static_cast<char>((n * 131 + b * 17) & 0xff));
     }
@@ -65,7 +69,8 @@ fs::path junkThenSeries(const std::string& name, const std::string& last) {
     std::sort(order.begin(), order.end());
   }
   // Overwriting keeps each name's place in the directory.
-  for (int k = 0; k < kSlices; ++k) writeSlice(k, dir / order[order.size() - 1 - static_cast<std::size_t>(k)]);
+  for (int k = 0; k < kSlices; ++k)
+    writeSlice(k, dir / order[order.size() - 1 - static_cast<std::size_t>(k)]);
   return dir;
 }
 

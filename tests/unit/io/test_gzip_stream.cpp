@@ -206,7 +206,8 @@ TEST(GzipWriters, EveryFormatRoundTripsAndListsItsFiles) {
   g.origin = {-10, 20, 30};
   Volume v(g, ScalarType::Int16);
   auto* p = v.dataAs<std::int16_t>();
-  for (std::int64_t i = 0; i < g.voxelCount(); ++i) p[i] = static_cast<std::int16_t>(i % 3001 - 1000);
+  for (std::int64_t i = 0; i < g.voxelCount(); ++i)
+    p[i] = static_cast<std::int16_t>(i % 3001 - 1000);
   struct Case {
     std::string name;
     std::size_t files;
@@ -280,7 +281,8 @@ TEST(GzipStream, ACorruptOrTruncatedTrailerIsAnErrorEvenPastTheDeclaredSize) {
   // broken, or its trailer is cut off: both used to read with success.
   std::string payload(64 + 5000, '\0');
   for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<char>(i * 7);
-  const std::string header = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: gzip\n\n";
+  const std::string header =
+      "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: gzip\n\n";
   std::string good = test::zlibDeflate(payload, true);
   EXPECT_NO_THROW(NrrdReader::readFromBuffer(header + good, ""));
   std::string badCrc = good;

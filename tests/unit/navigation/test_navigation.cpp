@@ -153,7 +153,8 @@ TEST(PathFrames, PathsParallelToEachAxisNeverFlip) {
     }
     x = toGlm(p.back());
     for (int i = 1; i < 40; ++i) p.push_back(fromGlm(x + double(i) * b));
-    for (int i = 1; i < 40; ++i) p.push_back(fromGlm(x + 39.0 * b + double(i) * a));  // parallel to a again
+    for (int i = 1; i < 40; ++i)
+      p.push_back(fromGlm(x + 39.0 * b + double(i) * a));  // parallel to a again
     const PathFrames f(p);
     // The last corner is a sharp 90 degree kink: the frame turns with the tangent over the two
     // 1 mm segments beside it (about 9 degrees per 0.2 mm), never more, never back.
@@ -274,13 +275,15 @@ TEST(Clearance, CropToTheLumenGivesTheDistancesOfTheWholeGrid) {
   const ImageGeometry& g = tube.mask.geometry();
   ImageGeometry big = g;
   big.dimensions = {3 * g.dimensions[0], 3 * g.dimensions[1], g.dimensions[2] + 10};
-  big.origin = {g.origin[0] - g.dimensions[0] * g.spacing[0], g.origin[1] - g.dimensions[1] * g.spacing[1],
-                g.origin[2] - 5 * g.spacing[2]};
+  big.origin = {g.origin[0] - g.dimensions[0] * g.spacing[0],
+                g.origin[1] - g.dimensions[1] * g.spacing[1], g.origin[2] - 5 * g.spacing[2]};
   Volume wide(big, ScalarType::UInt8);
   for (std::int64_t k = 0; k < g.dimensions[2]; ++k)
     for (std::int64_t j = 0; j < g.dimensions[1]; ++j)
       for (std::int64_t i = 0; i < g.dimensions[0]; ++i)
-        wide.dataAs<std::uint8_t>()[(i + g.dimensions[0]) + big.dimensions[0] * ((j + g.dimensions[1]) + big.dimensions[1] * (k + 5))] =
+        wide.dataAs<std::uint8_t>()[(i + g.dimensions[0]) +
+                                    big.dimensions[0] *
+                                        ((j + g.dimensions[1]) + big.dimensions[1] * (k + 5))] =
             tube.mask.dataAs<std::uint8_t>()[i + g.dimensions[0] * (j + g.dimensions[1] * k)];
   const MaskClearance tight(tube.mask), cropped(wide);
   std::mt19937 rng(7);
@@ -307,7 +310,8 @@ TEST(GuidedNavigation, JumpToKeepsTheViewRelativeToThePath) {
   g.jumpTo(0.6 * path->length());
   EXPECT_NEAR(g.pathPosition(), 0.6 * path->length(), 1e-6);
   const Camera frame = path->cameraAt(g.pathPosition());
-  EXPECT_NEAR(std::acos(std::clamp(glm::dot(g.camera().forward(), frame.forward()), -1.0, 1.0)), 0.4, 1e-6);
+  EXPECT_NEAR(std::acos(std::clamp(glm::dot(g.camera().forward(), frame.forward()), -1.0, 1.0)),
+              0.4, 1e-6);
   // setOrientation: the view turns, the position stays.
   const dvec3 before = g.camera().position;
   g.setOrientation(frame.orientation);

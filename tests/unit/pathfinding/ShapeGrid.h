@@ -71,10 +71,11 @@ inline CurveShape curveShape(const Grid& s) {
         c.maxNeighbours = std::max(c.maxNeighbours, n);
         if (n == 1) ++c.endPoints;
         if (n != 1 && isSimplePoint(m)) ++c.deletable;
-        const Mask27 block = (Mask27{1} << neighbourBit(0, 0, 0)) | (Mask27{1} << neighbourBit(1, 0, 0)) |
-                             (Mask27{1} << neighbourBit(0, 1, 0)) | (Mask27{1} << neighbourBit(1, 1, 0)) |
-                             (Mask27{1} << neighbourBit(0, 0, 1)) | (Mask27{1} << neighbourBit(1, 0, 1)) |
-                             (Mask27{1} << neighbourBit(0, 1, 1)) | (Mask27{1} << neighbourBit(1, 1, 1));
+        const Mask27 block =
+            (Mask27{1} << neighbourBit(0, 0, 0)) | (Mask27{1} << neighbourBit(1, 0, 0)) |
+            (Mask27{1} << neighbourBit(0, 1, 0)) | (Mask27{1} << neighbourBit(1, 1, 0)) |
+            (Mask27{1} << neighbourBit(0, 0, 1)) | (Mask27{1} << neighbourBit(1, 0, 1)) |
+            (Mask27{1} << neighbourBit(0, 1, 1)) | (Mask27{1} << neighbourBit(1, 1, 1));
         if ((m & block) == block) ++c.blocks2x2x2;
       }
   return c;

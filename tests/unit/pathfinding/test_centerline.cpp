@@ -18,8 +18,8 @@
 
 #include "TubePhantom.h"
 #include "logic/Centerline.h"
-#include "logic/Topology.h"
 #include "logic/ReferenceThinning.h"
+#include "logic/Topology.h"
 #include "viren/core/Error.h"
 
 using namespace viren;
@@ -290,24 +290,25 @@ TEST(Centerline, TubeCutByTheVolumeReachesBothFacesOnTheAxis) {
       }
   const double zTop = 35 * 1.5;
   const CenterlineResult res = computeCenterline(mask, axis(0), axis(zTop));
-  std::printf("cut tube: %d ends, %d junctions, path %.1f mm, ends at z %.2f and %.2f, off axis "
-              "%.2f and %.2f mm, radius %.2f and %.2f mm\n",
-              res.skeleton.endPointCount(), res.skeleton.junctionCount(), res.path.lengthMm,
-              res.path.pointsMm.front()[2], res.path.pointsMm.back()[2],
-              std::hypot(res.path.pointsMm.front()[0] - axis(res.path.pointsMm.front()[2])[0],
-                         res.path.pointsMm.front()[1]),
-              std::hypot(res.path.pointsMm.back()[0] - axis(res.path.pointsMm.back()[2])[0],
-                         res.path.pointsMm.back()[1]),
-              res.path.radiusMm.front(), res.path.radiusMm.back());
+  std::printf(
+      "cut tube: %d ends, %d junctions, path %.1f mm, ends at z %.2f and %.2f, off axis "
+      "%.2f and %.2f mm, radius %.2f and %.2f mm\n",
+      res.skeleton.endPointCount(), res.skeleton.junctionCount(), res.path.lengthMm,
+      res.path.pointsMm.front()[2], res.path.pointsMm.back()[2],
+      std::hypot(res.path.pointsMm.front()[0] - axis(res.path.pointsMm.front()[2])[0],
+                 res.path.pointsMm.front()[1]),
+      std::hypot(res.path.pointsMm.back()[0] - axis(res.path.pointsMm.back()[2])[0],
+                 res.path.pointsMm.back()[1]),
+      res.path.radiusMm.front(), res.path.radiusMm.back());
   EXPECT_EQ(res.skeleton.endPointCount(), 2);
   EXPECT_EQ(res.skeleton.junctionCount(), 0);
   for (const Vec3& p : {res.path.pointsMm.front(), res.path.pointsMm.back()}) {
     const Vec3 c = axis(p[2]);
     EXPECT_LT(std::hypot(p[0] - c[0], p[1] - c[1]), 1.0);  // on the axis
   }
-  EXPECT_LT(res.path.pointsMm.front()[2], 1.6);            // at the bottom face
-  EXPECT_GT(res.path.pointsMm.back()[2], zTop - 1.6);      // at the top face
-  EXPECT_GT(res.path.radiusMm.front(), 0.8 * r);           // the face is not a wall
+  EXPECT_LT(res.path.pointsMm.front()[2], 1.6);        // at the bottom face
+  EXPECT_GT(res.path.pointsMm.back()[2], zTop - 1.6);  // at the top face
+  EXPECT_GT(res.path.radiusMm.front(), 0.8 * r);       // the face is not a wall
   EXPECT_GT(res.path.radiusMm.back(), 0.8 * r);
 }
 
@@ -331,8 +332,8 @@ TEST(Centerline, ClosingThatSealsAHoleIsFollowedByCavityFilling) {
   EXPECT_EQ(t.cavities, 0);
   EXPECT_EQ(t.components, 1);
   const SkeletonGraph sk = computeSkeleton(mask, o);
-  std::printf("sealed shell: skeleton %lld voxels, %d ends\n", static_cast<long long>(sk.voxelCount()),
-              sk.endPointCount());
+  std::printf("sealed shell: skeleton %lld voxels, %d ends\n",
+              static_cast<long long>(sk.voxelCount()), sk.endPointCount());
   EXPECT_LT(sk.voxelCount(), 60);  // a point or short curve, not the 500-voxel closed surface
 }
 
@@ -393,8 +394,10 @@ TEST(Centerline, StartAndTargetOnTheSamePointAreRejected) {
       centerlineFromSkeleton(c.m(), c.radius.data(), c.skeleton.data(), c.g(), p, target);
     });
     std::printf("same point (thinning): %s\n", e1.c_str());
-    EXPECT_TRUE(contains(e1, "start and target are the same point (after snapping to the "
-                             "centerline")) << e1;
+    EXPECT_TRUE(contains(e1,
+                         "start and target are the same point (after snapping to the "
+                         "centerline"))
+        << e1;
     EXPECT_TRUE(contains(e1, "no path to compute")) << e1;
     const std::string e2 =
         errorOf([&] { distanceTransformPath(c.m(), c.radius.data(), c.g(), p, p); });

@@ -140,7 +140,8 @@ bool sawBusy(const std::vector<Report>& reports, const std::string& message) {
 TEST(CenterlineProgress, FullOnlyAtTheEndAndBusyWhereNoFractionIsKnown) {
   // VIREN_BIG_PROGRESS=1: a 320 x 320 x 240 grid (a few seconds), to watch the stages.
   const bool big = std::getenv("VIREN_BIG_PROGRESS") != nullptr;
-  const ColonCase c = big ? colon({320, 320, 240}, {0.4, 0.4, 0.6}) : colon({128, 128, 96}, {1, 1, 1.5});
+  const ColonCase c =
+      big ? colon({320, 320, 240}, {0.4, 0.4, 0.6}) : colon({128, 128, 96}, {1, 1, 1.5});
   for (auto method : {CenterlineMethod::Thinning, CenterlineMethod::Distance}) {
     SCOPED_TRACE(centerlineMethodName(method));
     CenterlineOptions o;
@@ -172,7 +173,8 @@ TEST(CenterlineProgress, SkeletonCommandStagesToo) {
   const ColonCase c = colon({128, 128, 96}, {1, 1, 1.5});
   Progress p;
   double seconds = 0;
-  const auto reports = trace(p, [&] { computeSkeleton(c.mask, CenterlineOptions{}, p.range()); }, seconds);
+  const auto reports = trace(
+      p, [&] { computeSkeleton(c.mask, CenterlineOptions{}, p.range()); }, seconds);
   expectFullOnlyAtTheEnd(reports, seconds);
   EXPECT_TRUE(sawBusy(reports, "Skeleton graph"));
 }

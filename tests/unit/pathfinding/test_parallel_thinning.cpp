@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <numbers>
 
+#include "ShapeGrid.h"
 #include "logic/ParallelThinning.h"
 #include "logic/ThinningTemplates.h"
-#include "ShapeGrid.h"
 #include "viren/core/Error.h"
 
 using namespace viren;
@@ -33,22 +33,25 @@ void report(const char* name, ThinningVariant v, const Grid& g, const Grid& s,
             const ParallelThinningStats& st) {
   const auto o = topo(g), k = topo(s);
   const CurveShape c = curveShape(s);
-  std::printf("[ %s / %s ] object %lld vox b0=%lld b2=%lld chi=%lld | skeleton %lld vox b0=%lld "
-              "b2=%lld chi=%lld | ends %d maxnb %d simple-left %d blocks %d | it %d A%lld B%lld "
-              "C%lld D%lld guard %lld\n",
-              name, thinningVariantName(v), (long long)o.voxels, (long long)o.components,
-              (long long)o.cavities, (long long)o.euler, (long long)k.voxels,
-              (long long)k.components, (long long)k.cavities, (long long)k.euler, c.endPoints,
-              c.maxNeighbours, c.deletable, c.blocks2x2x2, st.iterations,
-              (long long)st.deletedByClass[0], (long long)st.deletedByClass[1],
-              (long long)st.deletedByClass[2], (long long)st.deletedByClass[3],
-              (long long)st.keptByTopologyGuard);
+  std::printf(
+      "[ %s / %s ] object %lld vox b0=%lld b2=%lld chi=%lld | skeleton %lld vox b0=%lld "
+      "b2=%lld chi=%lld | ends %d maxnb %d simple-left %d blocks %d | it %d A%lld B%lld "
+      "C%lld D%lld guard %lld\n",
+      name, thinningVariantName(v), (long long)o.voxels, (long long)o.components,
+      (long long)o.cavities, (long long)o.euler, (long long)k.voxels, (long long)k.components,
+      (long long)k.cavities, (long long)k.euler, c.endPoints, c.maxNeighbours, c.deletable,
+      c.blocks2x2x2, st.iterations, (long long)st.deletedByClass[0],
+      (long long)st.deletedByClass[1], (long long)st.deletedByClass[2],
+      (long long)st.deletedByClass[3], (long long)st.keptByTopologyGuard);
 }
 
 Grid obliqueTube() {
   Grid g({44, 34, 24});
-  g.stampTube([](double t) { return std::array<double, 3>{6 + 30 * t, 6 + 20 * t, 6 + 10 * t}; }, 0, 1,
-              400, 3.5);
+  g.stampTube(
+      [](double t) {
+        return std::array<double, 3>{6 + 30 * t, 6 + 20 * t, 6 + 10 * t};
+      },
+      0, 1, 400, 3.5);
   return g;
 }
 
@@ -56,7 +59,8 @@ Grid helixTube() {
   Grid g({40, 40, 56});
   g.stampTube(
       [](double t) {
-        return std::array<double, 3>{19.5 + 11 * std::cos(t), 19.5 + 11 * std::sin(t), 6 + 44 * t / (5 * std::numbers::pi)};
+        return std::array<double, 3>{19.5 + 11 * std::cos(t), 19.5 + 11 * std::sin(t),
+                                     6 + 44 * t / (5 * std::numbers::pi)};
       },
       0, 5 * std::numbers::pi, 2000, 3.6);
   return g;
@@ -109,7 +113,8 @@ TEST(ThinningTemplates, ClassesABCMatchOnlySimplePoints) {
       ++checked;
     }
   }
-  std::printf("checked %lld matched neighbourhoods of classes A-C: all simple\n", (long long)checked);
+  std::printf("checked %lld matched neighbourhoods of classes A-C: all simple\n",
+              (long long)checked);
   EXPECT_GT(checked, 6 * 65536);
 }
 

@@ -12,8 +12,8 @@
 
 #include "TestData.h"
 #include "logic/Centerline.h"
-#include "logic/NiftiFormat.h"
 #include "logic/Morphology.h"
+#include "logic/NiftiFormat.h"
 #include "logic/RegionGrower.h"
 
 using namespace viren;
@@ -79,7 +79,8 @@ TEST(RealAirwayCenterline, PrunedTreeAndPathFromTracheaIntoASmallBronchus) {
   }
   ASSERT_GE(startNode, 0);
   std::map<int, double> far{{startNode, 0.0}};
-  std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> q;
+  std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>>
+      q;
   q.push({0.0, startNode});
   while (!q.empty()) {
     const auto [d, n] = q.top();
@@ -98,8 +99,7 @@ TEST(RealAirwayCenterline, PrunedTreeAndPathFromTracheaIntoASmallBronchus) {
   }
   int target = -1;
   for (const auto& [n, d] : far)
-    if (tree.nodes[static_cast<std::size_t>(n)].degree() == 1 &&
-        (target < 0 || d > far[target]))
+    if (tree.nodes[static_cast<std::size_t>(n)].degree() == 1 && (target < 0 || d > far[target]))
       target = n;
   ASSERT_GE(target, 0);
   const Vec3 end = tree.nodes[static_cast<std::size_t>(target)].positionMm;
@@ -110,7 +110,7 @@ TEST(RealAirwayCenterline, PrunedTreeAndPathFromTracheaIntoASmallBronchus) {
             << end[0] << ", " << end[1] << ", " << end[2] << ") mm: " << r.path.lengthMm
             << " mm, radius " << r.path.radiusMm.front() << " mm at the start, "
             << r.path.radiusMm.back() << " mm at the end\n";
-  EXPECT_GT(r.path.lengthMm, 80.0);   // trachea, main and lobar bronchus, segmental branches
+  EXPECT_GT(r.path.lengthMm, 80.0);  // trachea, main and lobar bronchus, segmental branches
   EXPECT_LT(r.path.lengthMm, 300.0);
   EXPECT_LT(dist(r.path.pointsMm.front(), seed), 8.0);
   EXPECT_LT(dist(r.path.pointsMm.back(), end), 3.0);
@@ -129,5 +129,4 @@ TEST(RealAirwayCenterline, PrunedTreeAndPathFromTracheaIntoASmallBronchus) {
     }
   }
   EXPECT_EQ(outside, 0);
-
 }

@@ -14,10 +14,10 @@
 #include <random>
 #include <vector>
 
+#include "ShapeGrid.h"
 #include "logic/Neighbourhood.h"
 #include "logic/ReferenceThinning.h"
 #include "logic/Topology.h"
-#include "ShapeGrid.h"
 #include "viren/core/Error.h"
 
 using namespace viren;
@@ -66,7 +66,8 @@ int components(const std::function<bool(int, int, int)>& in, int conn, int label
           for (int bz = 0; bz < 3; ++bz)
             for (int by = 0; by < 3; ++by)
               for (int bx = 0; bx < 3; ++bx)
-                if (in(bx, by, bz) && label[bz][by][bx] < 0 && adjacent(cx, cy, cz, bx, by, bz, conn)) {
+                if (in(bx, by, bz) && label[bz][by][bx] < 0 &&
+                    adjacent(cx, cy, cz, bx, by, bz, conn)) {
                   label[bz][by][bx] = n;
                   q.push_back({bx, by, bz});
                 }
@@ -79,8 +80,9 @@ int components(const std::function<bool(int, int, int)>& in, int conn, int label
 int bruteT26(Mask27 m) {
   const Cube c = toCube(m);
   int label[3][3][3];
-  return components([&](int x, int y, int z) { return !(x == 1 && y == 1 && z == 1) && c.v[z][y][x]; },
-                    26, label);
+  return components(
+      [&](int x, int y, int z) { return !(x == 1 && y == 1 && z == 1) && c.v[z][y][x]; }, 26,
+      label);
 }
 
 int bruteT6Bar(Mask27 m) {
@@ -90,13 +92,14 @@ int bruteT6Bar(Mask27 m) {
     return l1 >= 1 && l1 <= 2;
   };
   int label[3][3][3];
-  const int n = components([&](int x, int y, int z) { return inN18(x, y, z) && !c.v[z][y][x]; }, 6,
-                           label);
+  const int n =
+      components([&](int x, int y, int z) { return inN18(x, y, z) && !c.v[z][y][x]; }, 6, label);
   // Count the components that contain a face neighbour of the centre.
   std::vector<bool> touches(static_cast<std::size_t>(n), false);
   const int faces[6][3] = {{0, 1, 1}, {2, 1, 1}, {1, 0, 1}, {1, 2, 1}, {1, 1, 0}, {1, 1, 2}};
   for (auto& f : faces)
-    if (label[f[2]][f[1]][f[0]] >= 0) touches[static_cast<std::size_t>(label[f[2]][f[1]][f[0]])] = true;
+    if (label[f[2]][f[1]][f[0]] >= 0)
+      touches[static_cast<std::size_t>(label[f[2]][f[1]][f[0]])] = true;
   return static_cast<int>(std::count(touches.begin(), touches.end(), true));
 }
 
@@ -111,11 +114,12 @@ Grid thin(const Grid& g, ThinningStats* stats = nullptr) {
 
 void printSummary(const char* name, const TopologySummary& o, const TopologySummary& s,
                   const ThinningStats& st) {
-  std::printf("[ %s ] object: %lld voxels, b0=%lld b2=%lld chi=%lld; skeleton: %lld voxels, b0=%lld "
-              "b2=%lld chi=%lld b1=%lld; %d iterations\n",
-              name, (long long)o.voxels, (long long)o.components, (long long)o.cavities,
-              (long long)o.euler, (long long)s.voxels, (long long)s.components,
-              (long long)s.cavities, (long long)s.euler, (long long)s.tunnels(), st.iterations);
+  std::printf(
+      "[ %s ] object: %lld voxels, b0=%lld b2=%lld chi=%lld; skeleton: %lld voxels, b0=%lld "
+      "b2=%lld chi=%lld b1=%lld; %d iterations\n",
+      name, (long long)o.voxels, (long long)o.components, (long long)o.cavities, (long long)o.euler,
+      (long long)s.voxels, (long long)s.components, (long long)s.cavities, (long long)s.euler,
+      (long long)s.tunnels(), st.iterations);
 }
 
 }  // namespace
@@ -167,12 +171,12 @@ TEST(Neighbourhood, BorderDirections) {
 
 TEST(SimplePoint, KnownCases) {
   const Mask27 c = kCentreMask;
-  EXPECT_FALSE(isSimplePoint(c));              // isolated point: T26 = 0
-  EXPECT_FALSE(isSimplePoint(kAll27));         // interior point: T6bar = 0
+  EXPECT_FALSE(isSimplePoint(c));       // isolated point: T26 = 0
+  EXPECT_FALSE(isSimplePoint(kAll27));  // interior point: T6bar = 0
   const Mask27 e = Mask27{1} << neighbourBit(1, 0, 0), w = Mask27{1} << neighbourBit(-1, 0, 0);
-  EXPECT_TRUE(isSimplePoint(c | e));           // end of a line
+  EXPECT_TRUE(isSimplePoint(c | e));  // end of a line
   EXPECT_TRUE(isEndPoint(c | e));
-  EXPECT_FALSE(isSimplePoint(c | e | w));      // middle of a line: T26 = 2
+  EXPECT_FALSE(isSimplePoint(c | e | w));  // middle of a line: T26 = 2
   EXPECT_EQ(topologicalNumber26(c | e | w), 2);
   // Middle of a plane z = 0: two background sides, T6bar = 2.
   Mask27 plane = 0;
@@ -200,15 +204,19 @@ TEST(SimplePoint, MatchesBruteForceOnRandomNeighbourhoods) {
     std::uniform_real_distribution<double> u(0, 1);
     for (int b = 0; b < 27; ++b)
       if (u(rng) < p) m |= Mask27{1} << b;
-    if (n & 1) m |= kCentreMask; else m &= ~kCentreMask;  // the centre must not matter
+    if (n & 1)
+      m |= kCentreMask;
+    else
+      m &= ~kCentreMask;  // the centre must not matter
     const bool s = isSimplePoint(m);
     if (s != bruteSimple(m)) ++mismatches;
     if (topologicalNumber26(m) != bruteT26(m)) ++t26Mismatch;
     if (topologicalNumber6Bar(m) != bruteT6Bar(m)) ++t6Mismatch;
     simple += s;
   }
-  std::printf("[ simple ] %d random neighbourhoods, %d simple, mismatches: simple %d, T26 %d, T6bar %d\n",
-              kCases, simple, mismatches, t26Mismatch, t6Mismatch);
+  std::printf(
+      "[ simple ] %d random neighbourhoods, %d simple, mismatches: simple %d, T26 %d, T6bar %d\n",
+      kCases, simple, mismatches, t26Mismatch, t6Mismatch);
   EXPECT_EQ(mismatches, 0);
   EXPECT_EQ(t26Mismatch, 0);
   EXPECT_EQ(t6Mismatch, 0);
@@ -220,7 +228,9 @@ TEST(SimplePoint, MatchesBruteForceOnRandomNeighbourhoods) {
 
 TEST(Topology, KnownShapes) {
   Grid cube({6, 6, 6});
-  cube.fill([](double x, double y, double z) { return x >= 1 && x <= 4 && y >= 1 && y <= 4 && z >= 1 && z <= 4; });
+  cube.fill([](double x, double y, double z) {
+    return x >= 1 && x <= 4 && y >= 1 && y <= 4 && z >= 1 && z <= 4;
+  });
   auto t = topo(cube);
   EXPECT_EQ(t.components, 1);
   EXPECT_EQ(t.cavities, 0);
@@ -231,7 +241,9 @@ TEST(Topology, KnownShapes) {
   EXPECT_EQ(t.cavities, 1);
   EXPECT_EQ(t.euler, 2);
   Grid ring({5, 5, 3});
-  ring.fill([](double x, double y, double z) { return z == 1 && x >= 1 && x <= 3 && y >= 1 && y <= 3 && !(x == 2 && y == 2); });
+  ring.fill([](double x, double y, double z) {
+    return z == 1 && x >= 1 && x <= 3 && y >= 1 && y <= 3 && !(x == 2 && y == 2);
+  });
   t = topo(ring);
   EXPECT_EQ(t.components, 1);
   EXPECT_EQ(t.euler, 0);
@@ -242,15 +254,18 @@ TEST(Topology, KnownShapes) {
 
 TEST(ReferenceThinning, ObliqueTubeGivesThinCurve) {
   Grid g({44, 34, 24});
-  g.stampTube([](double t) { return std::array<double, 3>{6 + 30 * t, 6 + 20 * t, 6 + 10 * t}; }, 0, 1,
-              400, 3.5);
+  g.stampTube(
+      [](double t) {
+        return std::array<double, 3>{6 + 30 * t, 6 + 20 * t, 6 + 10 * t};
+      },
+      0, 1, 400, 3.5);
   ThinningStats st;
   const Grid s = thin(g, &st);
   const auto o = topo(g), k = topo(s);
   printSummary("oblique tube", o, k, st);
   const CurveShape c = curveShape(s);
-  std::printf("[ oblique tube ] max neighbours %d, end points %d, 2x2x2 blocks %d\n", c.maxNeighbours,
-              c.endPoints, c.blocks2x2x2);
+  std::printf("[ oblique tube ] max neighbours %d, end points %d, 2x2x2 blocks %d\n",
+              c.maxNeighbours, c.endPoints, c.blocks2x2x2);
   EXPECT_EQ(k.components, 1);
   EXPECT_EQ(k.tunnels(), 0);
   EXPECT_EQ(k.cavities, 0);
@@ -279,8 +294,11 @@ TEST(ReferenceThinning, StraightCylinderKeepsItsLength) {
       for (std::int64_t x = 0; x < g.dims[0]; ++x)
         if (s.v[x + 16 * (y + 16 * z)]) zmin = std::min(zmin, z), zmax = std::max(zmax, z);
   const CurveShape c = curveShape(s);
-  std::printf("[ cylinder ] length %d, skeleton spans z %lld..%lld (%lld voxels), end points %d, max nb %d\n",
-              L, (long long)zmin, (long long)zmax, (long long)(zmax - zmin + 1), c.endPoints, c.maxNeighbours);
+  std::printf(
+      "[ cylinder ] length %d, skeleton spans z %lld..%lld (%lld voxels), end points %d, max nb "
+      "%d\n",
+      L, (long long)zmin, (long long)zmax, (long long)(zmax - zmin + 1), c.endPoints,
+      c.maxNeighbours);
   EXPECT_EQ(k.components, 1);
   EXPECT_EQ(k.tunnels(), 0);
   EXPECT_EQ(c.endPoints, 2);
@@ -311,9 +329,11 @@ TEST(ReferenceThinning, TorusKeepsOneLoop) {
 TEST(ReferenceThinning, HelicalTubeStaysOnePiece) {
   Grid g({40, 40, 50});
   const double kPi = 3.14159265358979;
-  g.stampTube([&](double t) {
-    return std::array<double, 3>{19.5 + 11 * std::cos(t), 19.5 + 11 * std::sin(t), 6 + 1.9 * t};
-  }, 0, 2.5 * 2 * kPi, 3000, 3.2);
+  g.stampTube(
+      [&](double t) {
+        return std::array<double, 3>{19.5 + 11 * std::cos(t), 19.5 + 11 * std::sin(t), 6 + 1.9 * t};
+      },
+      0, 2.5 * 2 * kPi, 3000, 3.2);
   ThinningStats st;
   const Grid s = thin(g, &st);
   const auto o = topo(g), k = topo(s);

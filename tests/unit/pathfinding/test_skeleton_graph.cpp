@@ -213,7 +213,8 @@ TEST(SkeletonGraph, OrientFromRootGivesParentsAndGenerations) {
   ASSERT_EQ(g.junctionCount(), 2);
   orientFromRoot(g, d.world(30, 10, 4));
   ASSERT_GE(g.rootNode, 0);
-  EXPECT_NEAR(g.nodes[static_cast<std::size_t>(g.rootNode)].positionMm[0], d.world(30, 10, 4)[0], 1e-9);
+  EXPECT_NEAR(g.nodes[static_cast<std::size_t>(g.rootNode)].positionMm[0], d.world(30, 10, 4)[0],
+              1e-9);
   int gen[3] = {0, 0, 0};
   for (const auto& b : g.branches) {
     if (b.removed) continue;

@@ -71,8 +71,8 @@ struct VoxelGrid {
     std::int64_t lo[3], hi[3];
     for (int c = 0; c < 3; ++c) {
       lo[c] = std::max<std::int64_t>(0, std::int64_t(std::floor(std::min(a[c], b[c]) - r)));
-      hi[c] = std::min<std::int64_t>(dims[c] - 1,
-                                     std::int64_t(std::ceil(std::max(a[c], b[c]) + r)));
+      hi[c] =
+          std::min<std::int64_t>(dims[c] - 1, std::int64_t(std::ceil(std::max(a[c], b[c]) + r)));
     }
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
@@ -93,7 +93,9 @@ struct VoxelGrid {
       prev = c;
     }
   }
-  std::int64_t count() const { return std::count_if(v.begin(), v.end(), [](auto x) { return x; }); }
+  std::int64_t count() const {
+    return std::count_if(v.begin(), v.end(), [](auto x) { return x; });
+  }
 };
 
 /// The object topology a shape is built to have (checks the shape itself); -1 = not fixed.
@@ -106,9 +108,9 @@ struct Shape {
   std::string name;
   VoxelGrid grid;
   ExpectedTopology expected;
-  std::vector<P3> tips;       ///< free tube ends: a skeleton end point is expected near each
-  double tipTolerance = 0;    ///< voxels from a tip to the nearest end point
-  int exactEndPoints = -1;    ///< viren must give exactly this many end points (-1 = no check)
+  std::vector<P3> tips;     ///< free tube ends: a skeleton end point is expected near each
+  double tipTolerance = 0;  ///< voxels from a tip to the nearest end point
+  int exactEndPoints = -1;  ///< viren must give exactly this many end points (-1 = no check)
 };
 
 /// Centre of a grid axis plus a small offset, so no shape is symmetric about a voxel plane.
@@ -138,9 +140,7 @@ Shape obliqueTube() {
   return s;
 }
 
-P3 helixPoint(double t) {
-  return {27.8 + 16 * std::cos(t), 27.3 + 16 * std::sin(t), 6 + 3.2 * t};
-}
+P3 helixPoint(double t) { return {27.8 + 16 * std::cos(t), 27.3 + 16 * std::sin(t), 6 + 3.2 * t}; }
 
 Shape helixTube() {
   Shape s("helix-tube", {56, 56, 64});
@@ -374,9 +374,9 @@ VoxelGrid thin(const VoxelGrid& g, Method m) {
 
 struct SkeletonShape {
   std::vector<P3> endPoints;
-  int blocks2x2x2 = 0;          ///< 2x2x2 cubes of object voxels (must be 0: thin)
-  std::int64_t outside = 0;     ///< skeleton voxels that are not object voxels (must be 0)
-  int simpleLeft = 0;           ///< simple non-end points left (reported)
+  int blocks2x2x2 = 0;       ///< 2x2x2 cubes of object voxels (must be 0: thin)
+  std::int64_t outside = 0;  ///< skeleton voxels that are not object voxels (must be 0)
+  int simpleLeft = 0;        ///< simple non-end points left (reported)
 };
 
 SkeletonShape measure(const VoxelGrid& object, const VoxelGrid& s) {
@@ -387,8 +387,10 @@ SkeletonShape measure(const VoxelGrid& object, const VoxelGrid& s) {
         if (!s.get(i, j, k)) continue;
         if (!object.get(i, j, k)) ++r.outside;
         const Mask27 m = packNeighbourhood(s.v.data(), s.dims, i, j, k);
-        if (isEndPoint(m)) r.endPoints.push_back({double(i), double(j), double(k)});
-        else if (isSimplePoint(m)) ++r.simpleLeft;
+        if (isEndPoint(m))
+          r.endPoints.push_back({double(i), double(j), double(k)});
+        else if (isSimplePoint(m))
+          ++r.simpleLeft;
         if (s.get(i + 1, j, k) && s.get(i, j + 1, k) && s.get(i + 1, j + 1, k) &&
             s.get(i, j, k + 1) && s.get(i + 1, j, k + 1) && s.get(i, j + 1, k + 1) &&
             s.get(i + 1, j + 1, k + 1))
@@ -457,8 +459,8 @@ TEST_P(ThinningBattery, TopologyThinnessEndPoints) {
       std::cout << "ma-sonka " << shape.name << ": object " << topologyText(o) << " skeleton "
                 << topologyText(k) << "\n";
   } else {
-    EXPECT_TRUE(o == k) << methodName(method) << " " << shape.name << ": object "
-                        << topologyText(o) << " skeleton " << topologyText(k);
+    EXPECT_TRUE(o == k) << methodName(method) << " " << shape.name << ": object " << topologyText(o)
+                        << " skeleton " << topologyText(k);
   }
 
   // Inside the object and thin, for every thinning.
@@ -492,17 +494,18 @@ TEST_P(ThinningBattery, TopologyThinnessEndPoints) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Shapes, ThinningBattery,
-    ::testing::Combine(::testing::ValuesIn([] {
-                         std::vector<std::string> names;
-                         for (const Shape& s : batteryShapes()) names.push_back(s.name);
-                         return names;
-                       }()),
-                       ::testing::ValuesIn(kMethods)),
-    [](const auto& info) {
-      return testName(std::get<0>(info.param) + "_" + methodName(std::get<1>(info.param)));
-    });
+INSTANTIATE_TEST_SUITE_P(Shapes, ThinningBattery,
+                         ::testing::Combine(::testing::ValuesIn([] {
+                                              std::vector<std::string> names;
+                                              for (const Shape& s : batteryShapes())
+                                                names.push_back(s.name);
+                                              return names;
+                                            }()),
+                                            ::testing::ValuesIn(kMethods)),
+                         [](const auto& info) {
+                           return testName(std::get<0>(info.param) + "_" +
+                                           methodName(std::get<1>(info.param)));
+                         });
 
 // ----- Orientation --------------------------------------------------------------------------
 
@@ -512,15 +515,13 @@ namespace {
 /// goes to t[perm[c]] = (mirror[c] ? n[c] - 1 - x[c] : x[c]) of the transformed grid, c = 0..2.
 struct Transform {
   std::string name;
-  std::array<int, 3> perm;      ///< original axis c becomes axis perm[c]
-  std::array<bool, 3> mirror;   ///< original axis c is mirrored
+  std::array<int, 3> perm;     ///< original axis c becomes axis perm[c]
+  std::array<bool, 3> mirror;  ///< original axis c is mirrored
 };
 
 const std::vector<Transform> kTransforms{
-    {"mirror-x", {0, 1, 2}, {true, false, false}},
-    {"mirror-z", {0, 1, 2}, {false, false, true}},
-    {"swap-xy", {1, 0, 2}, {false, false, false}},
-    {"swap-yz", {0, 2, 1}, {false, false, false}},
+    {"mirror-x", {0, 1, 2}, {true, false, false}},   {"mirror-z", {0, 1, 2}, {false, false, true}},
+    {"swap-xy", {1, 0, 2}, {false, false, false}},   {"swap-yz", {0, 2, 1}, {false, false, false}},
     {"cycle-xyz", {1, 2, 0}, {false, false, false}},
 };
 

@@ -225,7 +225,8 @@ TEST(LabelMapIO, ADataFileOutsideTheHeadersFolderIsReadOnlyWhenAllowed) {
   EXPECT_THROW(viren::seg::loadLabelMap(header), viren::ExternalDataRefused);
   viren::ReadOptions allow;
   allow.allowExternalData = true;
-  const auto [labels, infos] = viren::seg::loadLabelMap(header, viren::nullProgress().range(), allow);
+  const auto [labels, infos] =
+      viren::seg::loadLabelMap(header, viren::nullProgress().range(), allow);
   EXPECT_EQ(labels.geometry().voxelCount(), 64);
   EXPECT_EQ(labels.dataAs<std::uint8_t>()[0], 1);
 }

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "SegTestHelpers.h"
 #include "CliRunner.h"
+#include "SegTestHelpers.h"
 #include "TestData.h"
 #include "logic/LabelMapIO.h"
 #include "logic/Morphology.h"
@@ -54,7 +54,7 @@ TEST(SegmentCli, GrowsPhantomWritesSegNrrdAndJson) {
   const CliPhantom cp = writePhantom("seg_cli_nrrd");
   const std::string out = (cp.dir / "mask.seg.nrrd").string();
   const viren::test::CliResult r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
-                          " --lower -1100 --upper -480 --name trachea -o " + out);
+                                          " --lower -1100 --upper -480 --name trachea -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const QJsonObject j = json(r.out);
   ASSERT_TRUE(j.contains("voxels")) << r.out;
@@ -76,10 +76,11 @@ TEST(SegmentCli, GrowsPhantomWritesSegNrrdAndJson) {
 TEST(SegmentCli, NiftiOutputAutoModeAndOptions) {
   const CliPhantom cp = writePhantom("seg_cli_nii");
   const std::string nii = (cp.dir / "mask.nii.gz").string();
-  viren::test::CliResult r = runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
-                    " --lower=-1100 --upper=-480 --connectivity 26 --fill-holes --max-distance 30 "
-                    "-o " +
-                    nii);
+  viren::test::CliResult r =
+      runCli("segment " + cp.input + " --seed " + vec(cp.p.seed) +
+             " --lower=-1100 --upper=-480 --connectivity 26 --fill-holes --max-distance 30 "
+             "-o " +
+             nii);
   ASSERT_EQ(r.code, 0) << r.err;
   const Volume m = io::NiftiReader().read(nii, nullProgress().range());
   EXPECT_TRUE(m.geometry().approxEquals(cp.p.image.geometry(), 1e-5));
@@ -117,7 +118,8 @@ TEST(SegmentCli, BadSeedsAndArgumentsExitTwo) {
   const std::string out = (cp.dir / "m.nrrd").string();
   const std::string in = cp.input;
   // Seed outside the volume.
-  viren::test::CliResult r = runCli("segment " + in + " --seed 500,0,0 --lower -1100 --upper -480 -o " + out);
+  viren::test::CliResult r =
+      runCli("segment " + in + " --seed 500,0,0 --lower -1100 --upper -480 -o " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("outside the volume"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("seed 1"), std::string::npos) << r.err;

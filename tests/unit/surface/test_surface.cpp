@@ -64,9 +64,10 @@ TEST(Surface, BallAreaVolumeAndWorldPlacement) {
   o.label = 1;
   const SurfaceResult s = extractSurface(m, o);
   const double area = 4 * kPi * r * r, volume = 4.0 / 3.0 * kPi * r * r * r / 1000.0;
-  std::printf("ball r 10 mm: %lld triangles, area %.1f mm2 (analytic %.1f), volume %.3f ml "
-              "(analytic %.3f)\n",
-              static_cast<long long>(s.triangles), s.areaMm2, area, s.volumeMl, volume);
+  std::printf(
+      "ball r 10 mm: %lld triangles, area %.1f mm2 (analytic %.1f), volume %.3f ml "
+      "(analytic %.3f)\n",
+      static_cast<long long>(s.triangles), s.areaMm2, area, s.volumeMl, volume);
   EXPECT_NEAR(s.areaMm2, area, 0.04 * area);
   EXPECT_NEAR(s.volumeMl, volume, 0.04 * volume);
   const Vec3 c = centroid(s.mesh);
@@ -97,10 +98,11 @@ TEST(Surface, ReductionSmoothingAndDecimationKeepTheShape) {
   o.decimation = 0;
   o.smoothingIterations = 0;
   const SurfaceResult raw = extractSurface(m, o);
-  std::printf("triangles: full %lld, reduction 2 %lld, decimated 80 %% %lld; area raw %.1f vs "
-              "smoothed %.1f mm2\n",
-              static_cast<long long>(full.triangles), static_cast<long long>(half.triangles),
-              static_cast<long long>(dec.triangles), raw.areaMm2, full.areaMm2);
+  std::printf(
+      "triangles: full %lld, reduction 2 %lld, decimated 80 %% %lld; area raw %.1f vs "
+      "smoothed %.1f mm2\n",
+      static_cast<long long>(full.triangles), static_cast<long long>(half.triangles),
+      static_cast<long long>(dec.triangles), raw.areaMm2, full.areaMm2);
   EXPECT_LT(half.triangles, full.triangles / 2);
   EXPECT_LT(dec.triangles, full.triangles / 3);
   EXPECT_NEAR(half.volumeMl, full.volumeMl, 0.06 * full.volumeMl);
@@ -115,7 +117,7 @@ TEST(Surface, LabelsAndBadInput) {
   const SurfaceResult cube = extractSurface(m, o);
   EXPECT_GT(cube.volumeMl, 0.0);
   EXPECT_LT(cube.volumeMl, 0.15);  // 4 x 4 x 4 voxels of 0.73 mm^3 = 0.047 ml, rounded corners
-  o.label = 0;  // everything
+  o.label = 0;                     // everything
   EXPECT_GT(extractSurface(m, o).volumeMl, extractSurface(m, {3}).volumeMl);
   o.label = 7;
   EXPECT_THROW(extractSurface(m, o), Error);

@@ -25,7 +25,7 @@ QString orientationName(SliceOrientation o);
 
 /// Per-view camera: zoom relative to "fit the volume" and pan in mm.
 struct SliceCamera {
-  double zoomFactor = 1.0;  ///< 1 = the volume fits the view
+  double zoomFactor = 1.0;    ///< 1 = the volume fits the view
   double panU = 0, panV = 0;  ///< offset of the view centre from the volume centre (mm)
 };
 

@@ -24,14 +24,14 @@ class LabelMapItem;
 /// is drawn at 35 % opacity (polylines thinner); the rest is omitted. A polyline segment that
 /// crosses the slab is drawn fully over the part inside it.
 struct WorldOverlay {
-  QString id;                 ///< owner's key: setting an overlay with the same id replaces it
-  std::vector<Vec3> points;   ///< world LPS mm
-  bool polyline = false;      ///< false: a filled dot at each point; true: a line through them
+  QString id;                ///< owner's key: setting an overlay with the same id replaces it
+  std::vector<Vec3> points;  ///< world LPS mm
+  bool polyline = false;     ///< false: a filled dot at each point; true: a line through them
   QColor color = Qt::yellow;
-  double pointSize = 3;       ///< dot diameter in screen pixels (point sets; label offset)
-  double lineWidth = 2;       ///< line width in screen pixels (polylines)
-  double fadeMm = 0;          ///< distance from the plane (mm) up to which faded parts show
-  QString label;              ///< text drawn beside the first point (e.g. "S"), may be empty
+  double pointSize = 3;  ///< dot diameter in screen pixels (point sets; label offset)
+  double lineWidth = 2;  ///< line width in screen pixels (polylines)
+  double fadeMm = 0;     ///< distance from the plane (mm) up to which faded parts show
+  QString label;         ///< text drawn beside the first point (e.g. "S"), may be empty
 };
 
 /// What is drawn over the grey levels: label maps, a live threshold range, seed markers, and
@@ -40,7 +40,7 @@ struct SliceOverlays {
   std::vector<std::shared_ptr<const LabelMapItem>> labelMaps;
   bool thresholdPreview = false;  ///< colour voxels whose value lies in [lower, upper]
   double lower = 0, upper = 0;
-  std::vector<Vec3> seeds;  ///< world mm
+  std::vector<Vec3> seeds;          ///< world mm
   std::vector<WorldOverlay> world;  ///< drawn in order, after the seeds
 };
 

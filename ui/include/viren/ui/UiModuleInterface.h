@@ -27,8 +27,8 @@ struct UiContext;
 /// A dockable pane a module offers. The main window creates it once, puts it in a dock, lists it
 /// in the View menu and saves its place in the layout.
 struct PaneFactory {
-  QString id;     ///< stable object name used in saved layouts ("viren.io.study")
-  QString title;  ///< dock title
+  QString id;             ///< stable object name used in saved layouts ("viren.io.study")
+  QString title;          ///< dock title
   int defaultArea = 0x2;  ///< Qt::DockWidgetArea (default: right)
   std::function<QWidget*(UiContext&, QWidget* parent)> create;
 };

@@ -32,8 +32,8 @@ namespace viren::vtkscene {
 /// (its surface format set too, for hosts that do not set the default), one renderer with the
 /// dark gradient background, trackball camera interaction. Returns the renderer; `window` gets
 /// the window.
-inline vtkSmartPointer<vtkRenderer> setUpTrackballScene(QVTKOpenGLNativeWidget* view,
-                                                        vtkSmartPointer<vtkGenericOpenGLRenderWindow>& window) {
+inline vtkSmartPointer<vtkRenderer> setUpTrackballScene(
+    QVTKOpenGLNativeWidget* view, vtkSmartPointer<vtkGenericOpenGLRenderWindow>& window) {
   view->setFormat(QVTKOpenGLNativeWidget::defaultFormat());
   window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   view->setRenderWindow(window);

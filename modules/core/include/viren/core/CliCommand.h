@@ -18,7 +18,7 @@ struct CliContext {
   std::ostream& out;
   std::ostream& err;
   ModuleContext& modules;
-  Progress& progress;  ///< commands report here; viren-cli prints it on stderr
+  Progress& progress;        ///< commands report here; viren-cli prints it on stderr
   std::string command = {};  ///< the command's name, for messages ("viren-cli info: ...")
   /// `viren-cli --allow-external-data`: detached data files outside the header's folder may be
   /// read (ReadOptions::allowExternalData).
@@ -51,8 +51,7 @@ class Volume;
 /// from (a .nhdr's data file, a slice of a DICOM series), or one of `otherInputs` (a PATH.json
 /// read too), is refused with IoError (exit 2) - checked on the names before reading and on
 /// the files actually read after.
-Volume readInputVolume(CliContext& ctx, const std::string& path,
-                       const Progress::Range& progress,
+Volume readInputVolume(CliContext& ctx, const std::string& path, const Progress::Range& progress,
                        const std::vector<std::string>& outputs = {},
                        const std::vector<std::string>& otherInputs = {});
 /// Every file writing the volume `path` creates or replaces (for readInputVolume's outputs).

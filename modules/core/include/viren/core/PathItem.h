@@ -16,16 +16,16 @@
 namespace viren {
 
 struct PathData {
-  std::vector<Vec3> pointsMm;                    ///< the path, first point = the start
-  std::vector<double> radiusMm;                  ///< lumen radius per point (may be empty)
-  std::vector<std::vector<Vec3>> skeletonMm;     ///< live skeleton branches as polylines
-  std::shared_ptr<const Volume> lumenMask;       ///< 0/1 mask of the lumen, or null
+  std::vector<Vec3> pointsMm;                 ///< the path, first point = the start
+  std::vector<double> radiusMm;               ///< lumen radius per point (may be empty)
+  std::vector<std::vector<Vec3>> skeletonMm;  ///< live skeleton branches as polylines
+  std::shared_ptr<const Volume> lumenMask;    ///< 0/1 mask of the lumen, or null
   /// How the path's lumen was prepared from the mask (PATH.json "preparation"): enclosed
   /// cavities filled, handles closed with this radius (mm). The navigation prepares the mask
   /// the same way, so the collision field agrees with the path.
   bool fillCavities = true;
   double closeMm = 0;
-  double lengthMm() const;                       ///< polyline length of pointsMm
+  double lengthMm() const;  ///< polyline length of pointsMm
 };
 
 class PathItem : public StudyItem {
@@ -41,8 +41,8 @@ class PathItem : public StudyItem {
 };
 
 /// Reads a PATH.json written by `viren-cli centerline` (points_mm, radius_mm when present,
-/// skeleton.branches[].points_mm and preparation {fill_cavities, close_mm} when present). Throws viren::IoError with the reason for an
-/// unreadable file, bad JSON or fewer than two points.
+/// skeleton.branches[].points_mm and preparation {fill_cavities, close_mm} when present). Throws
+/// viren::IoError with the reason for an unreadable file, bad JSON or fewer than two points.
 PathData readPathJson(const std::string& file);
 
 }  // namespace viren

@@ -21,12 +21,12 @@ struct PluginDependency {
 };
 
 enum class PluginState {
-  Discovered,   ///< metadata read
-  Resolved,     ///< dependencies found and ordered
-  Loaded,       ///< library loaded, instance created
-  Running,      ///< initialize() succeeded
-  Stopped,      ///< aboutToShutdown() done
-  Error         ///< see errorString
+  Discovered,  ///< metadata read
+  Resolved,    ///< dependencies found and ordered
+  Loaded,      ///< library loaded, instance created
+  Running,     ///< initialize() succeeded
+  Stopped,     ///< aboutToShutdown() done
+  Error        ///< see errorString
 };
 QString pluginStateName(PluginState s);
 

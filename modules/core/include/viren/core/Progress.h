@@ -39,7 +39,9 @@ class Progress {
   /// wants each report rather than a poll (tests that check a pipeline's reports in order, or
   /// cancel at a given point). Set it before the work starts; it must be cheap, must not throw,
   /// and must be thread-safe where the work reports from several threads.
-  void setObserver(std::function<void(const Progress&)> observer) { observer_ = std::move(observer); }
+  void setObserver(std::function<void(const Progress&)> observer) {
+    observer_ = std::move(observer);
+  }
 
   void cancel() { canceled_.store(true); }
   bool isCanceled() const { return canceled_.load(); }

@@ -13,7 +13,6 @@
 
 #include "viren/core/ImageGeometry.h"
 
-
 namespace viren {
 
 /// Voxel scalar types VirEn reads and writes.
@@ -30,13 +29,13 @@ ScalarType fromVtkScalarType(int vtkType);
 
 /// Descriptive metadata of a volume (from the file header or DICOM tags).
 struct VolumeMetadata {
-  std::string modality;            ///< "CT", "MR", ... (empty when unknown)
-  std::string seriesDescription;   ///< DICOM Series Description or file description
+  std::string modality;           ///< "CT", "MR", ... (empty when unknown)
+  std::string seriesDescription;  ///< DICOM Series Description or file description
   std::string patientName;
   std::string studyDate;
-  std::string sourcePath;          ///< file or folder it was read from
-  std::vector<std::string> sourceFiles;  ///< every file read (header, data file, slices)
-  std::string sourceFormat;        ///< "DICOM", "NIfTI", "NRRD", "MetaImage", "VTI"
+  std::string sourcePath;                    ///< file or folder it was read from
+  std::vector<std::string> sourceFiles;      ///< every file read (header, data file, slices)
+  std::string sourceFormat;                  ///< "DICOM", "NIfTI", "NRRD", "MetaImage", "VTI"
   std::map<std::string, std::string> extra;  ///< other key/value pairs worth showing
 };
 
@@ -112,14 +111,22 @@ constexpr bool isObjectValue(T v) {
 template <typename F>
 decltype(auto) dispatchScalar(ScalarType t, void* data, F&& f) {
   switch (t) {
-    case ScalarType::UInt8: return f(static_cast<std::uint8_t*>(data));
-    case ScalarType::Int8: return f(static_cast<std::int8_t*>(data));
-    case ScalarType::UInt16: return f(static_cast<std::uint16_t*>(data));
-    case ScalarType::Int16: return f(static_cast<std::int16_t*>(data));
-    case ScalarType::UInt32: return f(static_cast<std::uint32_t*>(data));
-    case ScalarType::Int32: return f(static_cast<std::int32_t*>(data));
-    case ScalarType::Float32: return f(static_cast<float*>(data));
-    case ScalarType::Float64: break;
+    case ScalarType::UInt8:
+      return f(static_cast<std::uint8_t*>(data));
+    case ScalarType::Int8:
+      return f(static_cast<std::int8_t*>(data));
+    case ScalarType::UInt16:
+      return f(static_cast<std::uint16_t*>(data));
+    case ScalarType::Int16:
+      return f(static_cast<std::int16_t*>(data));
+    case ScalarType::UInt32:
+      return f(static_cast<std::uint32_t*>(data));
+    case ScalarType::Int32:
+      return f(static_cast<std::int32_t*>(data));
+    case ScalarType::Float32:
+      return f(static_cast<float*>(data));
+    case ScalarType::Float64:
+      break;
   }
   return f(static_cast<double*>(data));
 }
