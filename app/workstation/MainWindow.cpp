@@ -58,7 +58,8 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   setWindowIcon(QIcon(":/viren/icons/viren.svg"));
   setAcceptDrops(true);
   ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
-                                              this, [this](BackgroundJob* j) { runJob(j); }});
+                                              this, [this](BackgroundJob* j) { runJob(j); },
+                                              &itemLoaders_, &layoutPresets_});
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
   // Label maps and seeds of the study are drawn in every slice view.
   connect(study_.get(), &Study::itemAdded, this, &MainWindow::syncOverlays);

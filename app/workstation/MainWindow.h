@@ -95,6 +95,8 @@ class MainWindow : public QMainWindow {
   PaneRegistry panes_;
   ActionRegistry actions_;
   ToolRegistry tools_;
+  ItemLoaderRegistry itemLoaders_;
+  LayoutPresetRegistry layoutPresets_;
   std::unique_ptr<UiContext> ui_;
   LayoutManager* layouts_ = nullptr;
   SliceView* views_[3] = {nullptr, nullptr, nullptr};

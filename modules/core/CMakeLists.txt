@@ -14,6 +14,7 @@ add_library(viren_core SHARED
   src/CliArgs.cpp
   src/LabelMap.cpp
   src/PathItem.cpp
+  src/DerivedItems.cpp
   src/MaskChoices.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h

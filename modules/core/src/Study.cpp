@@ -147,10 +147,47 @@ void Study::setActiveVolume(ItemId id) {
   emit activeVolumeChanged(id);
 }
 
+std::vector<ItemId> Study::descendantsOf(ItemId id) const {
+  std::vector<ItemId> out;
+  std::vector<ItemId> todo = derivedFrom(id);
+  while (!todo.empty()) {
+    const ItemId d = todo.back();
+    todo.pop_back();
+    if (d == id || std::find(out.begin(), out.end(), d) != out.end()) continue;
+    out.push_back(d);
+    for (ItemId e : derivedFrom(d)) todo.push_back(e);
+  }
+  return out;
+}
+
+ItemId Study::sourceVolumeOf(ItemId id) const {
+  // Follows first sources; a provenance cycle (impossible through the API, but a file could
+  // describe one) ends after as many steps as there are items.
+  ItemId cur = id;
+  for (std::size_t steps = 0; steps <= items_.size(); ++steps) {
+    const auto it = item(cur);
+    if (!it) return 0;
+    if (std::dynamic_pointer_cast<VolumeItem>(it) && it->provenance().sources.empty()) return cur;
+    if (it->provenance().sources.empty())
+      return std::dynamic_pointer_cast<VolumeItem>(it) ? cur : 0;
+    cur = it->provenance().sources.front();
+  }
+  return 0;
+}
+
+bool Study::belongsToActiveVolume(ItemId id) const {
+  return activeVolume_ != 0 &&
+         (id == activeVolume_ || sourceVolumeOf(id) == sourceVolumeOf(activeVolume_));
+}
+
 void Study::clear() {
-  undo_.clear();
+  emit aboutToClear();
+  // Derived items first (they were added after their sources), so that no observer sees an item
+  // whose source is already gone.
   while (!items_.empty()) removeItem(items_.back()->id());
+  undo_.clear();
   activeVolume_ = 0;
+  emit cleared();
 }
 
 }  // namespace viren

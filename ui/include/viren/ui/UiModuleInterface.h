@@ -6,6 +6,7 @@
 
 #include <QKeySequence>
 #include <QString>
+#include <QStringList>
 #include <QtPlugin>
 #include <functional>
 
@@ -18,6 +19,7 @@ class QWidget;
 namespace viren {
 
 class BackgroundJob;
+class LayoutManager;
 class ModuleContext;
 class SliceView;
 class SliceViewerModel;
@@ -57,9 +59,37 @@ class SliceTool {
   virtual void paint(SliceView&, QPainter&) {}
 };
 
+/// A reader of study items other than volumes (a label map, a PATH.json, later a session) that
+/// a plugin contributes. The workstation knows none of them itself: it offers each as a command
+/// line option (`viren --<option> FILE`, applied in `order` once the volume is open) and lists
+/// them in File > Open Item. `load` reads in the background (UiContext::runJob), publishes what it
+/// read through the undo stack on the GUI thread, then calls `done`.
+struct ItemLoader {
+  QString id;           ///< "viren.segmentation.labelmap"
+  QString option;       ///< command line option without dashes ("labelmap")
+  QString valueName;    ///< "MASK"
+  QString description;  ///< help text of the option and the menu entry
+  QString fileFilter;   ///< Qt file dialog filter
+  int order = 0;        ///< command line options load in ascending order (label maps first)
+  std::function<void(UiContext&, const QString& path,
+                     std::function<void(bool ok, const QString& error)> done)>
+      load;
+};
+
+/// A layout preset a plugin contributes (the rendering plugin's "Endoscopy"). `apply` arranges
+/// the docks of `layouts` (LayoutManager::window() is the main window); it is offered only when
+/// every pane of `requiredPanes` exists.
+struct LayoutPresetEntry {
+  QString name;
+  QStringList requiredPanes;
+  std::function<void(LayoutManager& layouts)> apply;
+};
+
 using PaneRegistry = Registry<PaneFactory>;
 using ActionRegistry = Registry<ActionEntry>;
 using ToolRegistry = Registry<SliceTool>;
+using ItemLoaderRegistry = Registry<ItemLoader>;
+using LayoutPresetRegistry = Registry<LayoutPresetEntry>;
 
 /// What UI modules get: the study, the slice viewer state, the logic registries, the UI
 /// registries to fill, and a way to run long work with the status bar's progress and cancel.
@@ -74,6 +104,8 @@ struct UiContext {
   /// Starts the job (the main window shows its progress and a cancel button and takes
   /// ownership).
   std::function<void(BackgroundJob*)> runJob;
+  ItemLoaderRegistry* itemLoaders = nullptr;      ///< filled by plugins (may be null in tests)
+  LayoutPresetRegistry* layoutPresets = nullptr;  ///< filled by plugins (may be null in tests)
 };
 
 class UiModuleInterface {

@@ -20,6 +20,10 @@ struct PathData {
   std::vector<double> radiusMm;               ///< lumen radius per point (may be empty)
   std::vector<std::vector<Vec3>> skeletonMm;  ///< live skeleton branches as polylines
   std::shared_ptr<const Volume> lumenMask;    ///< 0/1 mask of the lumen, or null
+  /// The study items the path was computed in and flown through (DerivedItems.h), 0 = none (a
+  /// path read from a file before its lumen was prepared).
+  ItemId lumenId = 0;
+  ItemId surfaceId = 0;
   /// How the path's lumen was prepared from the mask (PATH.json "preparation"): enclosed
   /// cavities filled, handles closed with this radius (mm). The navigation prepares the mask
   /// the same way, so the collision field agrees with the path.

@@ -49,6 +49,14 @@ class Study : public QObject {
   }
   /// Items whose provenance lists `id` as a source.
   std::vector<ItemId> derivedFrom(ItemId id) const;
+  /// Every item derived from `id`, directly or through others (depth first, each once).
+  std::vector<ItemId> descendantsOf(ItemId id) const;
+  /// The volume an item derives from: itself for a VolumeItem without sources, else the first
+  /// VolumeItem found by following the first source of each provenance; 0 when there is none.
+  /// Panes use it to act on the active volume's items only.
+  ItemId sourceVolumeOf(ItemId id) const;
+  /// Whether `id` is the active volume or derives from it.
+  bool belongsToActiveVolume(ItemId id) const;
 
   /// The item views show by default (the first volume, or what the user selected).
   ItemId activeVolume() const { return activeVolume_; }
@@ -58,7 +66,8 @@ class Study : public QObject {
   /// True when nothing changed since the last save / load.
   bool isModified() const { return !undo_.isClean(); }
 
-  /// Removes every item and clears the undo history.
+  /// Closes the study: aboutToClear(), every item removed (itemRemoved each), the undo history
+  /// cleared, then cleared(). Panes reset their state (points, markers, results, jobs) on these.
   void clear();
 
  signals:
@@ -66,6 +75,10 @@ class Study : public QObject {
   void itemRemoved(viren::ItemId id);
   void itemChanged(viren::ItemId id);
   void activeVolumeChanged(viren::ItemId id);
+  /// Before clear() removes the items: background work on them should stop.
+  void aboutToClear();
+  /// After clear(): the study is empty.
+  void cleared();
 
  private:
   /// Re-inserts an item with its old id at its old position (used by undo of remove).

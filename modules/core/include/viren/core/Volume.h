@@ -31,8 +31,16 @@ ScalarType fromVtkScalarType(int vtkType);
 struct VolumeMetadata {
   std::string modality;           ///< "CT", "MR", ... (empty when unknown)
   std::string seriesDescription;  ///< DICOM Series Description or file description
-  std::string patientName;
-  std::string studyDate;
+  // Patient and study identity (DICOM where present; empty otherwise), shown in the views'
+  // corner overlays and the window title unless the display is anonymized.
+  std::string patientName;                   ///< (0010,0010), as stored ("DOE^JANE")
+  std::string patientId;                     ///< (0010,0020)
+  std::string patientBirthDate;              ///< (0010,0030), YYYYMMDD
+  std::string patientSex;                    ///< (0010,0040), M / F / O
+  std::string studyDate;                     ///< (0008,0020), YYYYMMDD
+  std::string studyDescription;              ///< (0008,1030)
+  std::string seriesNumber;                  ///< (0020,0011)
+  std::string institutionName;               ///< (0008,0080)
   std::string sourcePath;                    ///< file or folder it was read from
   std::vector<std::string> sourceFiles;      ///< every file read (header, data file, slices)
   std::string sourceFormat;                  ///< "DICOM", "NIfTI", "NRRD", "MetaImage", "VTI"
