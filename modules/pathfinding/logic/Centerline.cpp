@@ -330,10 +330,11 @@ struct Box {
 
 /// Crop, extrude through the cut faces (so that holes of a noisy mask on a cut face are cavities,
 /// filled like anywhere else, and the thinning sees the organ go on), fill and close; keep the
-/// extruded copy for the thinning when asked, then clear everything outside the grid.
+/// extruded copy for the thinning when asked, then clear everything outside the grid. `extrude`
+/// is on whenever the thinning method runs (and for prepareLumen, which gives its lumen).
 Box prepareBox(const Volume& mask, const MaskPreparation& p, bool forThinning,
-               const Progress::Range& progress) {
-  const Margins reach = forThinning ? cutFaceReach(mask) : Margins{};
+               const Progress::Range& progress, bool extrude) {
+  const Margins reach = extrude ? cutFaceReach(mask) : Margins{};
   Cropped crop = cropToObject(mask, cropMargin(mask.geometry(), p, reach));
   Box box;
   box.offset = crop.offset;
@@ -394,7 +395,8 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   progress.setBusy("Preparing the mask");
   auto t0 = Clock::now();
   // Crop first (cheap, and every later stage then costs the object's box, not the CT's grid).
-  Box box = prepareBox(mask, options.preparation, !distance, progress.sub(0.0, pPrepare));
+  Box box =
+      prepareBox(mask, options.preparation, !distance, progress.sub(0.0, pPrepare), !distance);
   const ImageGeometry& g = box.mask.geometry();
   const std::uint8_t* m = box.mask.dataAs<std::uint8_t>();
   // Points outside the object are the user's most likely mistake: say so before the slow work.
@@ -427,6 +429,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
     result.seconds.push_back({"path", secondsSince(t0)});
     // The contract's "seconds" always names the thinning: this method spends no time on it.
     result.seconds.insert(result.seconds.begin() + 2, {"thinning", 0.0});
+    result.lumen = std::make_shared<const Volume>(std::move(box.mask));
     progress.setFraction(1.0);
     return result;
   }
@@ -446,14 +449,23 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   result.skeleton = std::move(rest.skeleton);
   moveGraphToGrid(result.skeleton, box.offset, mask.geometry());
   result.seconds.insert(result.seconds.end(), rest.seconds.begin(), rest.seconds.end());
+  result.lumen = std::make_shared<const Volume>(std::move(box.mask));
   progress.setFraction(1.0);
   return result;
+}
+
+Volume prepareLumen(const Volume& mask, const MaskPreparation& preparation,
+                    const Progress::Range& progress) {
+  progress.setBusy("Preparing the lumen");
+  // As computeCenterline's thinning method prepares it (extruded through the cut faces while
+  // filling), so that a lumen prepared again for a path read from a file is the path's.
+  return prepareBox(mask, preparation, false, progress, true).mask;
 }
 
 SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& options,
                               const Progress::Range& progress, ParallelThinningStats* stats) {
   progress.setBusy("Preparing the mask");
-  Box box = prepareBox(mask, options.preparation, true, progress.sub(0.0, 0.05));
+  Box box = prepareBox(mask, options.preparation, true, progress.sub(0.0, 0.05), true);
   const ImageGeometry& g = box.mask.geometry();
   progress.setMessage("Distance map");
   const LumenRadius radius = radiusField(box.mask.dataAs<std::uint8_t>(), g, box.grid);

@@ -9,6 +9,7 @@
 /// a cost that falls with the distance to the wall (penalised distance), same output.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -68,6 +69,10 @@ struct CenterlineResult {
   CenterlinePath path;
   SkeletonGraph skeleton;  ///< pruned graph (thinning method; empty for distance)
   ParallelThinningStats thinningStats;
+  /// The lumen the path was computed in (prepareLumen's result for this mask and preparation;
+  /// the distance method does not extrude through the grid's cut faces); published as the
+  /// study's LumenItem.
+  std::shared_ptr<const Volume> lumen;
   /// Seconds per stage, in order: "prepare", "distance_map", "thinning", "graph", "prune", "path".
   /// The distance method has "prepare", "distance_map", "thinning" (0: it does not thin), "path".
   std::vector<std::pair<std::string, double>> seconds;
@@ -95,6 +100,14 @@ std::string centerlineToJson(const CenterlineResult& result);
 // ---------------------------------------------------------------------------------------------
 // Stages of the pipeline (computeCenterline runs them in this order; public for tests and tools)
 // ---------------------------------------------------------------------------------------------
+
+/// The lumen a path lies in, as a study's LumenItem holds it: the mask's object (any scalar type,
+/// nonzero = object) cropped to its box plus the closing's reach, enclosed cavities filled and
+/// handles closed as `preparation` says, 0/1 uint8 with the box's geometry (world positions
+/// unchanged). The one implementation: the centerline, the navigation's collision field, the
+/// surface and the measurements all use it. Throws viren::Error for a mask without object voxels.
+Volume prepareLumen(const Volume& mask, const MaskPreparation& preparation = {},
+                    const Progress::Range& progress = nullProgress().range());
 
 /// 0/1 uint8 copy of a mask of any scalar type (nonzero = object; NaN = background) with the same
 /// geometry, cavities filled and small handles closed as `preparation` says. Throws viren::Error
