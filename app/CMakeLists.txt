@@ -5,7 +5,8 @@ install(TARGETS viren-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The workstation window as a library, so GUI tests drive the same code the program runs.
 add_library(viren_workstation STATIC
-  workstation/MainWindow.cpp workstation/MainWindow.h
+  workstation/MainWindow.cpp workstation/MainWindow.h workstation/MainWindowStudy.cpp
+  workstation/Launcher.cpp workstation/Launcher.h
   workstation/ModulesDialog.cpp workstation/ModulesDialog.h
   ${PROJECT_SOURCE_DIR}/resources/viren.qrc)
 target_include_directories(viren_workstation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/workstation)

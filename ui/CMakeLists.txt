@@ -3,6 +3,7 @@
 add_library(viren_ui SHARED
   src/SliceViewerModel.cpp include/viren/ui/SliceViewerModel.h
   src/SliceRenderer.cpp include/viren/ui/SliceRenderer.h
+  src/PatientOverlay.cpp include/viren/ui/PatientOverlay.h
   src/SliceView.cpp include/viren/ui/SliceView.h
   src/WindowLevel.cpp include/viren/ui/WindowLevel.h
   src/LayoutManager.cpp include/viren/ui/LayoutManager.h

@@ -32,6 +32,7 @@
 #include "viren/core/VolumeIO.h"
 #include "viren/ui/JobProgressBar.h"
 #include "viren/ui/LayoutManager.h"
+#include "viren/ui/PatientOverlay.h"
 #include "viren/ui/SaveGuard.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
@@ -41,8 +42,8 @@
 namespace viren {
 
 namespace {
-const char* kPaneIds[3] = {"viren.slice.axial", "viren.slice.coronal", "viren.slice.sagittal"};
-constexpr const char* kStudyPaneId = "viren.study";
+const char* kPaneIds[3] = {pane::kAxial, pane::kCoronal, pane::kSagittal};
+constexpr const char* kStudyPaneId = pane::kStudy;
 constexpr int kMaxRecent = 10;
 }  // namespace
 
@@ -59,7 +60,7 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   setAcceptDrops(true);
   ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
                                               this, [this](BackgroundJob* j) { runJob(j); },
-                                              &itemLoaders_, &layoutPresets_});
+                                              &itemLoaders_, &itemSavers_, &layoutPresets_});
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
   // Label maps and seeds of the study are drawn in every slice view.
   connect(study_.get(), &Study::itemAdded, this, &MainWindow::syncOverlays);
@@ -74,12 +75,30 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   createMenus();
   resize(1400, 900);
   layouts_->applyPreset("Slices");
+  setOptions(options_);
+  updateTitle();
+}
+
+void MainWindow::setOptions(Options options) {
+  options_ = options;
   if (options_.useSettings) {
     layouts_->restoreUserLayout();
     recent_ = QSettings().value("recentFiles").toStringList();
     rebuildRecentMenu();
   }
-  updateTitle();
+}
+
+void MainWindow::loadItem(const ItemLoader& loader, const QString& file,
+                          std::function<void(bool, const QString&)> done) {
+  if (!loader.load) {
+    if (done) done(false, tr("the loader %1 cannot load").arg(loader.id));
+    return;
+  }
+  loader.load(*ui_, file, [this, file, done](bool ok, const QString& error) {
+    if (!ok && error != tr("canceled"))
+      showError(tr("Cannot open %1").arg(QFileInfo(file).fileName()), error);
+    if (done) done(ok, error);
+  });
 }
 
 MainWindow::~MainWindow() {
@@ -102,13 +121,15 @@ void MainWindow::createPanes() {
                      connect(v, &SliceView::cursorMoved, this, &MainWindow::updateCursorReadout);
                      connect(v, &SliceView::cursorLeft, this, [this] { cursorLabel_->clear(); });
                      return v;
-                   }}));
+                   },
+                   PaneRole::View}));
   }
   panes_.add("workstation", std::make_unique<PaneFactory>(
                                 PaneFactory{kStudyPaneId, tr("Study"), Qt::LeftDockWidgetArea,
                                             [this](UiContext&, QWidget* parent) -> QWidget* {
                                               return new StudyPane(*study_, parent);
-                                            }}));
+                                            },
+                                            PaneRole::View}));
 }
 
 void MainWindow::loadUiModules() {
@@ -124,102 +145,63 @@ void MainWindow::loadUiModules() {
   }
   for (const auto& e : panes_.entries()) {
     QWidget* w = e.object->create(*ui_, this);
-    layouts_->addPane(e.object->id, e.object->title, w, Qt::DockWidgetArea(e.object->defaultArea));
+    layouts_->addPane(e.object->id, e.object->title, w, Qt::DockWidgetArea(e.object->defaultArea),
+                      e.object->role == PaneRole::Tool);
   }
 }
 
 void MainWindow::registerPresets() {
-  // Panes the modules added (segmentation editor, enhancement...) share one tabbed column on
-  // the right in the slice layouts.
-  auto toolPanes = [this](LayoutManager& lm) {
-    // The 3D endoscopy panes have a layout of their own (Endoscopy); the slice layouts leave
-    // them closed (View > Panes opens them anywhere).
-    const QStringList own{kStudyPaneId,
-                          kPaneIds[0],
-                          kPaneIds[1],
-                          kPaneIds[2],
-                          "viren.rendering.endoscopic",
-                          "viren.rendering.overview"};
-    QStringList ids;
-    for (const QString& id : lm.paneIds())
-      if (!own.contains(id)) ids << id;
-    return ids;
-  };
-  auto placeToolPanes = [this](LayoutManager& lm, const QStringList& ids, QDockWidget* beside) {
-    QDockWidget* first = nullptr;
-    for (const QString& id : ids) {
-      QDockWidget* d = lm.dock(id);
-      if (!first) {
-        splitDockWidget(beside, d, Qt::Horizontal);
-        first = d;
-      } else {
-        tabifyDockWidget(first, d);
-      }
-    }
-    if (first) first->raise();
-    return first;
-  };
   // Study pane on the left, axial view, then coronal beside it and sagittal beside (Horizontal)
-  // or below (Vertical) the coronal view; module panes in a tabbed column next to `toolsBeside`.
-  // Returns the first module pane (or null).
-  auto arrangeSlices = [this, toolPanes, placeToolPanes](
-                           LayoutManager& lm, Qt::Orientation sagittalSplit, int toolsBeside) {
+  // or below (Vertical) the coronal view; the tool panes (segmentation, centerline, ...) in a
+  // tabbed column next to `toolsBeside`. Views of the plugins (endoscopic, overview) have
+  // layouts of their own and stay closed here (View > Panes opens them anywhere). Returns the
+  // first tool pane (or null).
+  auto arrangeSlices = [this](LayoutManager& lm, Qt::Orientation sagittalSplit, int toolsBeside) {
     QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]),
                 *st = lm.dock(kStudyPaneId);
     addDockWidget(Qt::LeftDockWidgetArea, st);
     addDockWidget(Qt::RightDockWidgetArea, ax);
     splitDockWidget(ax, co, Qt::Horizontal);
     splitDockWidget(co, sa, sagittalSplit);
-    const QStringList tools = toolPanes(lm);
-    QDockWidget* first = placeToolPanes(lm, tools, lm.dock(kPaneIds[toolsBeside]));
+    const QStringList tools = lm.toolPaneIds();
+    QDockWidget* first = lm.tabColumn(tools, lm.dock(kPaneIds[toolsBeside]));
     lm.showOnly(QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId} + tools);
     return first;
   };
-  // Three slice views side by side, the study pane on the left, module panes on the right.
-  layouts_->addPreset("Slices", [this, arrangeSlices](LayoutManager& lm) {
+  // Proportions, not pixels: the same preset on 1366 and on 1920 pixels. The study pane gets
+  // about a seventh of the width (it was a quarter), the views share most of it.
+  auto widths = [this](std::initializer_list<double> parts) {
+    QList<int> out;
+    for (double f : parts) out << std::max(80, static_cast<int>(f * width()));
+    return out;
+  };
+  // Three slice views side by side, the study pane on the left, tool panes on the right.
+  layouts_->addPreset("Slices", [this, arrangeSlices, widths](LayoutManager& lm) {
     QDockWidget* first = arrangeSlices(lm, Qt::Horizontal, 2);
     QDockWidget *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]),
                 *st = lm.dock(kStudyPaneId);
     if (first)
-      resizeDocks({st, ax, co, sa, first}, {220, 360, 360, 360, 320}, Qt::Horizontal);
+      resizeDocks({st, ax, co, sa, first}, widths({0.14, 0.22, 0.22, 0.22, 0.2}), Qt::Horizontal);
     else
-      resizeDocks({st, ax, co, sa}, {260, 400, 400, 400}, Qt::Horizontal);
+      resizeDocks({st, ax, co, sa}, widths({0.16, 0.28, 0.28, 0.28}), Qt::Horizontal);
   });
   // A large axial view with coronal and sagittal stacked beside it.
-  layouts_->addPreset("Axial focus", [this, arrangeSlices](LayoutManager& lm) {
-    arrangeSlices(lm, Qt::Vertical, 1);
-    resizeDocks({lm.dock(kStudyPaneId), lm.dock(kPaneIds[0]), lm.dock(kPaneIds[1])},
-                {220, 800, 380}, Qt::Horizontal);
+  layouts_->addPreset("Axial focus", [this, arrangeSlices, widths](LayoutManager& lm) {
+    QDockWidget* first = arrangeSlices(lm, Qt::Vertical, 1);
+    QDockWidget *st = lm.dock(kStudyPaneId), *ax = lm.dock(kPaneIds[0]), *co = lm.dock(kPaneIds[1]);
+    if (first)
+      resizeDocks({st, ax, co, first}, widths({0.14, 0.46, 0.2, 0.2}), Qt::Horizontal);
+    else
+      resizeDocks({st, ax, co}, widths({0.16, 0.56, 0.28}), Qt::Horizontal);
   });
   // One axial view over the whole window.
   layouts_->addPreset("Axial only", [](LayoutManager& lm) { lm.showOnly({kPaneIds[0]}); });
-  // Virtual endoscopy: the endoscopic view large on the left, the overview above the three
-  // linked slice views in the middle, the other module panes tabbed on the right. Offered when
-  // the rendering module's panes are there.
-  const QString endo = "viren.rendering.endoscopic", overview = "viren.rendering.overview";
-  if (layouts_->dock(endo) && layouts_->dock(overview))
-    layouts_->addPreset(
-        "Endoscopy", [this, toolPanes, placeToolPanes, endo, overview](LayoutManager& lm) {
-          QDockWidget *en = lm.dock(endo), *ov = lm.dock(overview), *ax = lm.dock(kPaneIds[0]),
-                      *co = lm.dock(kPaneIds[1]), *sa = lm.dock(kPaneIds[2]);
-          addDockWidget(Qt::RightDockWidgetArea, en);
-          // The tool column first, so that it spans the window's height beside the middle column.
-          const QStringList tools = toolPanes(lm);
-          QDockWidget* first = placeToolPanes(lm, tools, en);
-          splitDockWidget(en, ov, Qt::Horizontal);
-          splitDockWidget(ov, ax, Qt::Vertical);
-          splitDockWidget(ax, co, Qt::Horizontal);
-          splitDockWidget(co, sa, Qt::Horizontal);
-          lm.showOnly(QStringList{endo, overview, kPaneIds[0], kPaneIds[1], kPaneIds[2]} + tools);
-          if (first) {
-            resizeDocks({en, ov, first}, {640, 600, 300}, Qt::Horizontal);
-            // The Centerline pane first: the path comes from there.
-            if (QDockWidget* c = lm.dock("viren.pathfinding")) c->raise();
-          } else {
-            resizeDocks({en, ov}, {700, 600}, Qt::Horizontal);
-          }
-          resizeDocks({ov, ax}, {420, 280}, Qt::Vertical);
-        });
+  // The plugins' presets (the rendering plugin's Endoscopy), where their panes are there.
+  for (auto* p : layoutPresets_.all()) {
+    const bool havePanes = std::all_of(p->requiredPanes.begin(), p->requiredPanes.end(),
+                                       [this](const QString& id) { return layouts_->dock(id); });
+    if (havePanes) layouts_->addPreset(p->name, p->apply);
+  }
 }
 
 void MainWindow::createStatusBar() {
@@ -293,7 +275,21 @@ void MainWindow::createMenus() {
       QKeySequence(tr("Ctrl+Shift+O")));
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   rebuildRecentMenu();
+  // The plugins' item loaders (label map, path): the workstation knows none of the formats.
+  for (auto* loader : itemLoaders_.all())
+    file->addAction(tr("Open %1...").arg(loader->description), this, [this, loader] {
+      const QString path = QFileDialog::getOpenFileName(
+          this, tr("Open %1").arg(loader->description), QString(), loader->fileFilter);
+      if (!path.isEmpty()) loadItem(*loader, path);
+    });
+  file->addAction(tr("&Add Volume to Study..."), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Add a volume of this patient"));
+    if (!path.isEmpty()) addVolumeToStudy(path);
+  });
+  file->addAction(tr("&Close Study"), this, &MainWindow::closeStudy, QKeySequence::Close);
   file->addSeparator();
+  file->addAction(
+      tr("Save Study &Work..."), this, [this] { saveStudyWork([](bool) {}); }, QKeySequence::Save);
   file->addAction(tr("&Save Volume As..."), this, &MainWindow::saveVolumeAs, QKeySequence::SaveAs);
   file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
@@ -327,6 +323,14 @@ void MainWindow::createMenus() {
   wl->addAction(tr("Automatic"), this, [this] {
     if (viewer_->volume()) viewer_->setWindowLevel(defaultWindowLevel(*viewer_->volume()));
   });
+  QAction* anonymize = view->addAction(tr("&Anonymize Display"));
+  anonymize->setObjectName("AnonymizeDisplay");
+  anonymize->setCheckable(true);
+  anonymize->setToolTip(
+      tr("Hide the patient's name, ID, birth date and the institution in the "
+         "views and the window title (for screenshots and teaching)."));
+  connect(anonymize, &QAction::toggled, viewer_.get(), &SliceViewerModel::setAnonymized);
+  connect(viewer_.get(), &SliceViewerModel::displayChanged, this, &MainWindow::updateTitle);
   QAction* interp = view->addAction(tr("Smooth (linear) interpolation"));
   interp->setCheckable(true);
   interp->setChecked(viewer_->linearInterpolation());
@@ -356,13 +360,22 @@ void MainWindow::createMenus() {
     a->setStatusTip(t->statusTip());
     group->addAction(a);
   }
+  // Module actions by menu path ("Tools/Centerline"): each menu and submenu once, however many
+  // actions a module puts in it.
+  auto childMenu = [](const QList<QAction*>& actions, const QString& title) -> QMenu* {
+    for (QAction* a : actions)
+      if (a->menu() && a->text().remove('&') == title) return a->menu();
+    return nullptr;
+  };
   for (auto* entry : actions_.all()) {
     const QStringList parts = entry->menuPath.split('/', Qt::SkipEmptyParts);
-    QMenu* menu = nullptr;
-    for (QAction* a : menuBar()->actions())
-      if (a->menu() && a->text().remove('&') == parts.value(0)) menu = a->menu();
-    if (!menu) menu = menuBar()->addMenu(parts.value(0, tr("Tools")));
-    for (int i = 1; i < parts.size(); ++i) menu = menu->addMenu(parts[i]);
+    const QString top = parts.value(0, tr("Tools"));
+    QMenu* menu = childMenu(menuBar()->actions(), top);
+    if (!menu) menu = menuBar()->addMenu(top);
+    for (int i = 1; i < parts.size(); ++i) {
+      QMenu* sub = childMenu(menu->actions(), parts[i]);
+      menu = sub ? sub : menu->addMenu(parts[i]);
+    }
     menu->addAction(
         entry->text, this, [this, entry] { entry->trigger(*ui_); }, entry->shortcut);
   }
@@ -443,104 +456,6 @@ void MainWindow::showBusyNotice(const QString& why) {
   if (!options_.interactive) std::cerr << "viren: busy: " << why.toStdString() << "\n";
 }
 
-void MainWindow::readInBackground(
-    const QString& path,
-    std::function<QString(std::shared_ptr<Volume> volume, bool canceled, const QString& error)>
-        handle,
-    std::function<void(bool, const QString&)> done, bool allowExternal) {
-  auto result = std::make_shared<std::shared_ptr<Volume>>();
-  auto refused = std::make_shared<std::string>();  // a data file outside the header's folder
-  const std::string p = QFileInfo(path).absoluteFilePath().toStdString();
-  auto* job = new BackgroundJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
-                                [this, result, refused, p, allowExternal](Progress& progress) {
-                                  ReadOptions options;
-                                  options.allowExternalData = allowExternal;
-                                  try {
-                                    *result = std::make_shared<Volume>(
-                                        readVolume(modules_.readers, p, progress.range(), options));
-                                  } catch (const ExternalDataRefused& e) {
-                                    *refused = e.dataFile();
-                                    throw;
-                                  }
-                                });
-  connect(
-      job, &BackgroundJob::finished, this,
-      [this, path, result, refused, handle, done](bool ok, bool canceled, const QString& error) {
-        if (!ok && !refused->empty() && options_.interactive) {
-          // Ask once the job slot is free, then read again with the answer.
-          QTimer::singleShot(0, this, [this, path, refused, handle, done, error] {
-            const auto answer = QMessageBox::warning(
-                this, tr("Data file outside the folder"),
-                tr("%1 reads its voxels from\n\n%2\n\nwhich lies outside the header's "
-                   "folder. A header can name any file this way; read it only if you "
-                   "trust where the study came from. Read it?")
-                    .arg(QFileInfo(path).fileName(), QString::fromStdString(*refused)),
-                QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
-            if (answer == QMessageBox::Yes) {
-              readInBackground(path, handle, done, true);
-            } else {
-              const QString why = handle(nullptr, false, error);
-              if (done) done(false, why);
-            }
-          });
-          return;
-        }
-        const QString why = handle(ok ? *result : nullptr, canceled, error);
-        // After runJob's own handler has freed the job slot, so `done` may start another.
-        if (done) QTimer::singleShot(0, this, [done, why] { done(why.isEmpty(), why); });
-      });
-  runJob(job);
-}
-
-void MainWindow::openPath(const QString& path, std::function<void(bool, const QString&)> done) {
-  readInBackground(
-      path,
-      [this, path](std::shared_ptr<Volume> v, bool canceled, const QString& error) -> QString {
-        if (!v) {
-          if (canceled) {
-            statusBar()->showMessage(tr("Loading canceled"), 5000);
-            return tr("canceled");
-          }
-          showError(tr("Cannot open %1").arg(QFileInfo(path).fileName()), error);
-          return error;
-        }
-        const VolumeMetadata& md = v->metadata();
-        auto item = std::make_shared<VolumeItem>(v);
-        item->setName(md.seriesDescription.empty() ? QFileInfo(path).fileName().toStdString()
-                                                   : md.seriesDescription);
-        item->setProvenance({{}, "read " + md.sourceFormat, md.sourcePath});
-        study_->setActiveVolume(study_->addItem(item));
-        addRecent(path);
-        statusBar()->showMessage(tr("Loaded %1").arg(path), 5000);
-        return {};
-      },
-      std::move(done));
-}
-
-void MainWindow::openLabelMap(const QString& path, std::function<void(bool, const QString&)> done) {
-  readInBackground(
-      path,
-      [this, path](std::shared_ptr<Volume> v, bool canceled, const QString& error) -> QString {
-        if (canceled) return tr("canceled");
-        QString why = error;
-        auto vol = study_->itemAs<VolumeItem>(study_->activeVolume());
-        if (v && (!vol || v->scalarType() != ScalarType::UInt8 ||
-                  !v->geometry().approxEquals(vol->volume()->geometry(), 1e-4)))
-          why = tr("%1 is not a uint8 label map on the grid of the open volume").arg(path);
-        if (!why.isEmpty() || !v) {
-          showError(tr("Cannot open label map %1").arg(QFileInfo(path).fileName()), why);
-          return why.isEmpty() ? tr("cannot read %1").arg(path) : why;
-        }
-        v->setGeometry(vol->volume()->geometry());
-        auto item = std::make_shared<LabelMapItem>(v);
-        item->setName(QFileInfo(path).fileName().toStdString());
-        item->setProvenance({{vol->id()}, "read label map", path.toStdString()});
-        study_->addItem(item);
-        return {};
-      },
-      std::move(done));
-}
-
 void MainWindow::onActiveVolumeChanged(ItemId id) {
   auto item = study_->itemAs<VolumeItem>(id);
   viewer_->setVolume(item ? item->volume() : nullptr);
@@ -617,68 +532,44 @@ void MainWindow::showError(const QString& title, const QString& text) {
     std::cerr << "viren: " << title.toStdString() << ": " << text.toStdString() << "\n";
 }
 
-void MainWindow::saveVolumeAs() {
-  auto item = study_->itemAs<VolumeItem>(study_->activeVolume());
-  if (!item) {
-    showError(tr("Save volume"), tr("There is no volume to save."));
-    return;
-  }
-  QStringList filters;
-  for (auto* w : modules_.writers.all()) {
-    QStringList pats;
-    for (const auto& e : w->extensions()) pats << "*" + QString::fromStdString(e);
-    filters << QString("%1 (%2)").arg(QString::fromStdString(w->formatName()), pats.join(' '));
-  }
-  const QString path = QFileDialog::getSaveFileName(this, tr("Save volume as"),
-                                                    QString::fromStdString(item->name()) + ".nrrd",
-                                                    filters.join(";;"));
-  if (path.isEmpty()) return;
-  const std::string p = path.toStdString();
-  std::shared_ptr<const Volume> v = item->volume();
-  if (!findWriter(modules_.writers, p)) {
-    showError(tr("Save volume"), tr("Unknown extension: %1").arg(path));
-    return;
-  }
-  if (!confirmOutputsAgainstStudy(this, *study_, volumeOutputFiles(modules_.writers, p),
-                                  tr("Save volume")))
-    return;
-  auto* job = new BackgroundJob(
-      tr("Saving %1").arg(QFileInfo(path).fileName()),
-      [this, v, p](Progress& progress) { writeVolume(modules_.writers, *v, p, progress.range()); });
-  connect(
-      job, &BackgroundJob::finished, this,
-      [this, path](bool ok, bool canceled, const QString& err) {
-        if (ok)
-          statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
-        else if (!canceled)  // canceled, or refused while another job runs (the status bar says so)
-          showError(tr("Cannot save %1").arg(path), err);
-      });
-  runJob(job);
-}
-
 void MainWindow::updateTitle() {
+  // Whose study this is, first: several windows or a screenshot must not leave it in doubt.
   QString title = "VirEn Workstation";
-  if (auto item = study_->item(study_->activeVolume()))
+  if (auto item = study_->itemAs<VolumeItem>(study_->activeVolume())) {
     title = QString::fromStdString(item->name()) + " - " + title;
+    const QString who = patientTitle(item->volume()->metadata(), viewer_->anonymized());
+    if (!who.isEmpty()) title = who + " - " + title;
+  }
   if (study_->isModified()) title.prepend("* ");
   setWindowTitle(title);
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
-  if (job_ && options_.interactive) {
-    if (QMessageBox::question(
-            this, tr("Quit"),
-            tr("\"%1\" is still running. Cancel it and quit?").arg(job_->title())) !=
-        QMessageBox::Yes) {
+  if (!closeAfterSave_ && options_.interactive) {
+    if (job_ && QMessageBox::question(
+                    this, tr("Quit"),
+                    tr("\"%1\" is still running. Cancel it and quit?").arg(job_->title())) !=
+                    QMessageBox::Yes) {
       e->ignore();
       return;
     }
-  }
-  if (study_->isModified() && options_.interactive) {
-    if (QMessageBox::question(this, tr("Quit"),
-                              tr("The study has unsaved changes. Quit and discard them?")) !=
-        QMessageBox::Yes) {
+    if (study_->isModified()) {
+      // Save / Discard / Cancel, as for closing the study; Save writes in a job, so the window
+      // closes itself once the files are written.
       e->ignore();
+      if (job_) {  // the user agreed to cancel it; ask about the study once it has stopped
+        connect(job_, &BackgroundJob::finished, this,
+                [this] { QTimer::singleShot(0, this, &QWidget::close); });
+        job_->cancel();
+        return;
+      }
+      whenStudyMayClose(
+          tr("Quit"),
+          [this] {
+            closeAfterSave_ = true;
+            QTimer::singleShot(0, this, &QWidget::close);
+          },
+          [] {});
       return;
     }
   }

@@ -38,15 +38,36 @@ class MainWindow : public QMainWindow {
              QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// Loads a file or DICOM folder off the GUI thread; `done(ok)` runs when it has finished.
+  /// Opens a file or DICOM folder as a new study: asks what to do with the open study's unsaved
+  /// work (save / discard / cancel), reads off the GUI thread, and once read closes the open
+  /// study with all its items, markers, views and jobs. `done(ok)` runs when it has finished.
   void openPath(const QString& path, std::function<void(bool ok, const QString& error)> done = {});
+  /// Adds a volume to the open study (another series of the same patient); refused for a
+  /// volume whose patient ID differs from the study's.
+  void addVolumeToStudy(const QString& path,
+                        std::function<void(bool ok, const QString& error)> done = {});
+  /// File > Close Study: asks about unsaved work, then closes the study.
+  void closeStudy();
+  /// Saves the study's work (derived volumes, and every item a plugin's ItemSaver writes) into
+  /// a folder the user chooses (the last one when not interactive); `done(ok)` afterwards.
+  void saveStudyWork(std::function<void(bool ok)> done);
+  /// Where saveStudyWork writes when not interactive (and where its dialog starts).
+  void setSaveFolder(const QString& folder) { saveFolder_ = folder; }
   /// Loads a uint8 volume on the active volume's grid as a label map (for --labelmap).
   void openLabelMap(const QString& path, std::function<void(bool ok, const QString& error)> done);
+  /// Applies options after construction (the launcher knows them only once the plugins' item
+  /// options are parsed): restores the user's layout and recent files when useSettings.
+  void setOptions(Options options);
+  /// Loads an item (label map, path...) with a plugin's loader into the open study; a failure
+  /// is shown in a dialog when interactive, then `done(ok, error)`.
+  void loadItem(const ItemLoader& loader, const QString& file,
+                std::function<void(bool ok, const QString& error)> done = {});
   /// Runs a job with the status bar's progress bar and cancel button (takes ownership).
   void runJob(BackgroundJob* job);
   bool isBusy() const { return job_ != nullptr; }
 
   Study& study() { return *study_; }
+  const ItemLoaderRegistry& itemLoaders() const { return itemLoaders_; }
   SliceViewerModel& viewer() { return *viewer_; }
   LayoutManager& layouts() { return *layouts_; }
   SliceView* sliceView(int orientation) const { return views_[orientation]; }
@@ -67,6 +88,17 @@ class MainWindow : public QMainWindow {
       const QString& path,
       std::function<QString(std::shared_ptr<Volume>, bool canceled, const QString& error)> handle,
       std::function<void(bool, const QString&)> done, bool allowExternal = false);
+  void loadVolume(const QString& path, bool newStudy,
+                  std::function<void(bool, const QString&)> done);
+  /// Runs `proceed` when the open study may close: nothing unsaved, not interactive, the user
+  /// chose Discard, or chose Save and the save succeeded; `cancel` otherwise.
+  void whenStudyMayClose(const QString& title, std::function<void()> proceed,
+                         std::function<void()> cancel);
+  /// Closes the study now: every item, the views' volume and overlays, the panes' state.
+  void clearStudy();
+  /// The items Save would write ("name (type)").
+  QStringList unsavedWork() const;
+  const ItemSaver* saverFor(const StudyItem& item) const;
   void createPanes();
   void createMenus();
   void createStatusBar();
@@ -96,7 +128,10 @@ class MainWindow : public QMainWindow {
   ActionRegistry actions_;
   ToolRegistry tools_;
   ItemLoaderRegistry itemLoaders_;
+  ItemSaverRegistry itemSavers_;
   LayoutPresetRegistry layoutPresets_;
+  QString saveFolder_;
+  bool closeAfterSave_ = false;  ///< Quit chose Save: close without asking again once saved
   std::unique_ptr<UiContext> ui_;
   LayoutManager* layouts_ = nullptr;
   SliceView* views_[3] = {nullptr, nullptr, nullptr};

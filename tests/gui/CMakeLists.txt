@@ -1,7 +1,8 @@
 # Rendering and GUI tests (run under Xvfb by packaging/run-tests.sh; Qt's offscreen platform
 # works too). Screenshots are compared with tests/baselines within a tolerance.
 add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp
-  test_enhancement.cpp test_segmentation.cpp test_progress_cancel.cpp test_save_guard.cpp)
+  test_enhancement.cpp test_segmentation.cpp test_progress_cancel.cpp test_save_guard.cpp
+  test_study_lifecycle.cpp)
 if(TARGET viren_plugin_pathfinding)
   target_sources(viren_gui_tests PRIVATE test_pathfinding.cpp)
 endif()
@@ -59,3 +60,22 @@ if(TARGET viren_rendering_logic)
     opencv_videoio GTest::gtest GTest::gtest_main)
   gtest_discover_tests(viren_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
 endif()
+
+# Every layout preset fits 1366 x 768 and 1920 x 1080, with a window manager (openbox) and
+# without: each run gets its own virtual screen of that size.
+add_executable(viren_layout_fit_tests gui_main.cpp test_layout_fit.cpp)
+target_include_directories(viren_layout_fit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_layout_fit_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_layout_fit_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
+  Qt5::Test)
+add_dependencies(viren_layout_fit_tests ${plugins})
+foreach(screen 1366x768 1920x1080)
+  foreach(wm none openbox)
+    add_test(NAME gui.layout_fit.${screen}.${wm}
+      COMMAND xvfb-run -a -s "-screen 0 ${screen}x24 -noreset"
+        sh ${CMAKE_CURRENT_SOURCE_DIR}/with_window_manager.sh ${wm}
+        $<TARGET_FILE:viren_layout_fit_tests>)
+    set_tests_properties(gui.layout_fit.${screen}.${wm} PROPERTIES LABELS gui TIMEOUT 180
+      ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+  endforeach()
+endforeach()

@@ -3,7 +3,10 @@
 #include <QAction>
 #include <QDockWidget>
 #include <QMenu>
+#include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
+#include <algorithm>
 
 namespace viren {
 
@@ -16,10 +19,24 @@ LayoutManager::LayoutManager(QMainWindow* window) : QObject(window), window_(win
 }
 
 QDockWidget* LayoutManager::addPane(const QString& id, const QString& title, QWidget* widget,
-                                    Qt::DockWidgetArea area) {
+                                    Qt::DockWidgetArea area, bool tool) {
   auto* d = new QDockWidget(title, window_);
   d->setObjectName(id);
-  d->setWidget(widget);
+  if (tool) {
+    // Without the scroll area a dock's minimum height is its controls' (the Centerline pane's
+    // are 700 px and more), and a column of such docks beside the views pushed the window past
+    // the screen with the status bar below it.
+    auto* scroll = new QScrollArea(d);
+    scroll->setObjectName(id + ".scroll");
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+    scroll->setWidget(widget);
+    d->setWidget(scroll);
+    tools_ << id;
+  } else {
+    d->setWidget(widget);
+  }
   d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
                  QDockWidget::DockWidgetClosable);
   window_->addDockWidget(area, d);
@@ -38,7 +55,43 @@ bool LayoutManager::applyPreset(const QString& name) {
   if (it == presets_.end()) return false;
   for (QDockWidget* d : docks_) d->setFloating(false);
   (*it)(*this);
+  fitToScreen();
   return true;
+}
+
+QDockWidget* LayoutManager::tabColumn(const QStringList& ids, QDockWidget* beside) {
+  QDockWidget* first = nullptr;
+  for (const QString& id : ids) {
+    QDockWidget* d = dock(id);
+    if (!d) continue;
+    if (!first) {
+      window_->splitDockWidget(beside, d, Qt::Horizontal);
+      first = d;
+    } else {
+      window_->tabifyDockWidget(first, d);
+    }
+  }
+  if (first) first->raise();
+  return first;
+}
+
+void LayoutManager::fitToScreen() {
+  QScreen* screen = window_->screen();
+  if (!screen || window_->isMaximized() || window_->isFullScreen()) return;
+  const QRect avail = screen->availableGeometry();
+  // The frame a window manager adds (title bar, borders) counts against the screen too.
+  const QSize frameExtra = window_->frameGeometry().size() - window_->geometry().size();
+  const QSize room = avail.size() - frameExtra.expandedTo(QSize(0, 0));
+  if (window_->width() > room.width() || window_->height() > room.height())
+    window_->resize(window_->size().boundedTo(room));
+  QRect frame = window_->frameGeometry();
+  if (!avail.contains(frame)) {
+    frame.moveLeft(std::clamp(frame.left(), avail.left(),
+                              std::max(avail.left(), avail.right() - frame.width())));
+    frame.moveTop(std::clamp(frame.top(), avail.top(),
+                             std::max(avail.top(), avail.bottom() - frame.height())));
+    window_->move(frame.topLeft());
+  }
 }
 
 void LayoutManager::showOnly(const QStringList& ids) {
@@ -60,7 +113,9 @@ bool LayoutManager::restoreUserLayout(const QString& key) {
   const QByteArray state = s.value(key + "/state").toByteArray();
   if (state.isEmpty()) return false;
   if (!geometry.isEmpty()) window_->restoreGeometry(geometry);
-  return window_->restoreState(state, kLayoutVersion);
+  const bool ok = window_->restoreState(state, kLayoutVersion);
+  fitToScreen();  // saved on a larger screen
+  return ok;
 }
 
 void LayoutManager::populateViewMenu(QMenu* viewMenu) {

@@ -1,5 +1,7 @@
 #include "viren/ui/SliceRenderer.h"
 
+#include "viren/ui/PatientOverlay.h"
+
 #include <QFont>
 #include <QPainter>
 #include <algorithm>
@@ -367,6 +369,8 @@ void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceVi
   const WindowLevel& wl = m.windowLevel();
   p.drawText(QPointF(6, H - 6),
              QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
+  // Whose images these are, in the top corners (hidden when the display is anonymized).
+  drawCornerText(p, f.size, patientCornerText(m.volume()->metadata(), m.anonymized()));
 }
 
 }  // namespace viren

@@ -10,6 +10,13 @@ SliceViewerModel::SliceViewerModel(QObject* parent) : QObject(parent) {
   qRegisterMetaType<viren::Vec3>("viren::Vec3");
 }
 
+WindowLevel* SliceViewerModel::storedWindowLevel(const Volume* v) {
+  std::erase_if(wlPerVolume_, [](const auto& e) { return e.first.expired(); });
+  for (auto& [weak, wl] : wlPerVolume_)
+    if (weak.lock().get() == v) return &wl;
+  return nullptr;
+}
+
 void SliceViewerModel::setVolume(std::shared_ptr<const Volume> v, bool keepView) {
   const bool sameGrid = volume_ && v && volume_->geometry() == v->geometry();
   volume_ = std::move(v);
@@ -18,7 +25,15 @@ void SliceViewerModel::setVolume(std::shared_ptr<const Volume> v, bool keepView)
     const auto& d = volume_->geometry().dimensions;
     crosshair_ = volume_->geometry().indexToWorld(
         {double((d[0] - 1) / 2), double((d[1] - 1) / 2), double((d[2] - 1) / 2)});
-    wl_ = defaultWindowLevel(*volume_);
+  }
+  if (volume_) {
+    // The window a volume was read with stays with it: switching between a CT and its MR, or
+    // between a CT and its enhanced copy, does not carry one's window over to the other.
+    if (const WindowLevel* stored = storedWindowLevel(volume_.get()))
+      wl_ = *stored;
+    else if (!(keepView && sameGrid))
+      wl_ = defaultWindowLevel(*volume_);
+    if (!storedWindowLevel(volume_.get())) wlPerVolume_.push_back({volume_, wl_});
   }
   emit volumeChanged();
   emit crosshairChanged(crosshair_);
@@ -47,6 +62,12 @@ void SliceViewerModel::setWindowLevel(const WindowLevel& wl) {
   w.window = std::max(w.window, 1e-3);
   if (w == wl_) return;
   wl_ = w;
+  if (volume_) {
+    if (WindowLevel* stored = storedWindowLevel(volume_.get()))
+      *stored = w;
+    else
+      wlPerVolume_.push_back({volume_, w});
+  }
   emit windowLevelChanged();
 }
 
@@ -98,6 +119,20 @@ void SliceViewerModel::removeWorldOverlay(const QString& id) {
 void SliceViewerModel::setLinearInterpolation(bool on) {
   if (on == linear_) return;
   linear_ = on;
+  emit displayChanged();
+}
+
+void SliceViewerModel::setAnonymized(bool on) {
+  if (on == anonymized_) return;
+  anonymized_ = on;
+  emit displayChanged();
+}
+
+void SliceViewerModel::reset() {
+  overlays_ = SliceOverlays{};
+  wlPerVolume_.clear();
+  setActiveTool(nullptr);
+  setVolume(nullptr);
   emit displayChanged();
 }
 

@@ -7,6 +7,11 @@
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
+#include <map>
+
+#include "viren/core/DerivedItems.h"
+#include "viren/core/LabelMap.h"
+#include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 
@@ -14,11 +19,13 @@ namespace viren {
 
 StudyPane::StudyPane(Study& study, QWidget* parent) : QWidget(parent), study_(study) {
   setObjectName("StudyPane");
+  // Room for an item's name at any window width; the presets give it a seventh of the width.
+  setMinimumWidth(150);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   tree_ = new QTreeWidget(this);
   tree_->setHeaderLabels({tr("Item"), tr("Type"), tr("Details")});
-  tree_->setRootIsDecorated(false);
+  tree_->setRootIsDecorated(true);
   tree_->setContextMenuPolicy(Qt::CustomContextMenu);
   tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(tree_);
@@ -38,26 +45,66 @@ ItemId StudyPane::idOf(QTreeWidgetItem* item) const {
   return item ? item->data(0, Qt::UserRole).toULongLong() : 0;
 }
 
+namespace {
+
+/// What the Details column says about an item: the grid of a volume, what a derived item holds,
+/// each number with its unit and what it measures (the same wording as the panes use).
+QString detailsOf(const StudyItem& item) {
+  if (auto* v = dynamic_cast<const VolumeItem*>(&item)) {
+    const ImageGeometry& g = v->volume()->geometry();
+    return QString("%1 x %2 x %3, %4 x %5 x %6 mm, %7")
+        .arg(g.dimensions[0])
+        .arg(g.dimensions[1])
+        .arg(g.dimensions[2])
+        .arg(g.spacing[0], 0, 'g', 4)
+        .arg(g.spacing[1], 0, 'g', 4)
+        .arg(g.spacing[2], 0, 'g', 4)
+        .arg(QString::fromStdString(scalarTypeName(v->volume()->scalarType())));
+  }
+  if (auto* l = dynamic_cast<const LabelMapItem*>(&item))
+    return StudyPane::tr("%n label(s)", nullptr, static_cast<int>(l->labels().size()));
+  if (auto* s = dynamic_cast<const SeedsItem*>(&item))
+    return StudyPane::tr("%n point(s)", nullptr, static_cast<int>(s->points().size()));
+  if (auto* lu = dynamic_cast<const LumenItem*>(&item)) {
+    const LumenParameters& p = lu->parameters();
+    QString how = p.fillCavities ? StudyPane::tr("cavities filled") : StudyPane::tr("not filled");
+    if (p.closeMm > 0) how += StudyPane::tr(", handles closed %1 mm").arg(p.closeMm, 0, 'g', 3);
+    return StudyPane::tr("lumen %1 ml (%2)").arg(lu->volumeMl(), 0, 'f', 1).arg(how);
+  }
+  if (auto* su = dynamic_cast<const SurfaceItem*>(&item)) {
+    const vtkIdType tris = su->mesh() ? su->mesh()->GetNumberOfPolys() : 0;
+    return StudyPane::tr("%1 triangles, %2 cm\u00b2, mesh encloses %3 ml")
+        .arg(tris)
+        .arg(su->areaMm2() / 100.0, 0, 'f', 1)
+        .arg(su->enclosedVolumeMl(), 0, 'f', 1);
+  }
+  if (auto* pa = dynamic_cast<const PathItem*>(&item))
+    return StudyPane::tr("%1 mm, %2 points")
+        .arg(pa->data().lengthMm(), 0, 'f', 1)
+        .arg(pa->data().pointsMm.size());
+  return {};
+}
+
+}  // namespace
+
 void StudyPane::rebuild() {
   tree_->clear();
+  // The derivation tree: an item sits under the first item it was derived from (volume ->
+  // label map -> lumen -> path, surface), or at the top when that is not in the study.
+  std::map<ItemId, QTreeWidgetItem*> rows;
   for (const auto& item : study_.items()) {
-    auto* row = new QTreeWidgetItem(tree_);
+    const auto& sources = item->provenance().sources;
+    QTreeWidgetItem* parent = nullptr;
+    if (!sources.empty()) {
+      const auto it = rows.find(sources.front());
+      if (it != rows.end()) parent = it->second;
+    }
+    auto* row = parent ? new QTreeWidgetItem(parent) : new QTreeWidgetItem(tree_);
+    rows[item->id()] = row;
     row->setData(0, Qt::UserRole, QVariant::fromValue<qulonglong>(item->id()));
     row->setText(0, QString::fromStdString(item->name()));
     row->setText(1, QString::fromStdString(item->typeName()));
-    QString details;
-    if (auto v = std::dynamic_pointer_cast<VolumeItem>(item)) {
-      const ImageGeometry& g = v->volume()->geometry();
-      details = QString("%1 x %2 x %3, %4 x %5 x %6 mm, %7")
-                    .arg(g.dimensions[0])
-                    .arg(g.dimensions[1])
-                    .arg(g.dimensions[2])
-                    .arg(g.spacing[0], 0, 'g', 4)
-                    .arg(g.spacing[1], 0, 'g', 4)
-                    .arg(g.spacing[2], 0, 'g', 4)
-                    .arg(QString::fromStdString(scalarTypeName(v->volume()->scalarType())));
-    }
-    row->setText(2, details);
+    row->setText(2, detailsOf(*item));
     const Provenance& p = item->provenance();
     QString tip = QString::fromStdString(p.operation);
     for (ItemId src : p.sources)
@@ -71,6 +118,7 @@ void StudyPane::rebuild() {
       tree_->setCurrentItem(row);
     }
   }
+  tree_->expandAll();
 }
 
 void StudyPane::showContextMenu(const QPoint& pos) {
@@ -85,7 +133,12 @@ void StudyPane::showContextMenu(const QPoint& pos) {
     if (ok && !name.trimmed().isEmpty())
       study_.renameItemUndoable(id, name.trimmed().toStdString());
   });
-  menu.addAction(tr("Delete"), this, [this, id] { study_.removeItemUndoable(id); });
+  // Deleting an item deletes what was derived from it (a path without its lumen cannot be flown
+  // through), in one undoable step; the menu says how many.
+  const std::size_t derived = study_.descendantsOf(id).size();
+  menu.addAction(derived ? tr("Delete with %n derived item(s)", nullptr, static_cast<int>(derived))
+                         : tr("Delete"),
+                 this, [this, id] { study_.removeItemWithDerivedUndoable(id); });
   menu.exec(tree_->viewport()->mapToGlobal(pos));
 }
 

@@ -1,7 +1,9 @@
 #include "viren/core/Study.h"
 
 #include <algorithm>
+#include <functional>
 
+#include "viren/core/CompoundCommand.h"
 #include "viren/core/Error.h"
 
 namespace viren {
@@ -118,6 +120,23 @@ ItemId Study::addItemUndoable(std::shared_ptr<StudyItem> item, const std::string
 
 void Study::removeItemUndoable(ItemId id) {
   undo_.push(std::make_unique<StudyRemoveCommand>(*this, id));
+}
+
+void Study::removeItemWithDerivedUndoable(ItemId id) {
+  auto root = item(id);
+  if (!root) throw Error("no item with id " + std::to_string(id));
+  std::vector<ItemId> ids = descendantsOf(id);
+  if (ids.empty()) {
+    removeItemUndoable(id);
+    return;
+  }
+  // Derived items first (latest first), so that undo restores the source before its derivations.
+  std::sort(ids.begin(), ids.end(), std::greater<>());
+  ids.push_back(id);
+  auto group = std::make_unique<CompoundCommand>("Delete " + root->name() + " and " +
+                                                 std::to_string(ids.size() - 1) + " derived");
+  for (ItemId d : ids) group->add(std::make_unique<StudyRemoveCommand>(*this, d));
+  undo_.push(std::move(group));
 }
 
 void Study::renameItemUndoable(ItemId id, const std::string& newName) {

@@ -1,12 +1,48 @@
 #include "RenderingModule.h"
 
+#include <QDockWidget>
 #include <QFileDialog>
+#include <QMainWindow>
 
 #include "EndoscopicPane.h"
 #include "NavigationSession.h"
 #include "OverviewPane.h"
+#include "viren/ui/LayoutManager.h"
 
 namespace viren {
+
+namespace {
+
+/// Virtual endoscopy: the endoscopic view large on the left, the overview above the three linked
+/// slice views in the middle, the tool panes tabbed on the right (the Centerline pane in front:
+/// the path comes from there). Widths are shares of the window, so it fits 1366 as 1920 pixels.
+void arrangeEndoscopy(LayoutManager& lm) {
+  const char* kSlices[3] = {pane::kAxial, pane::kCoronal, pane::kSagittal};
+  QMainWindow* w = lm.window();
+  QDockWidget *en = lm.dock("viren.rendering.endoscopic"),
+              *ov = lm.dock("viren.rendering.overview"), *ax = lm.dock(kSlices[0]),
+              *co = lm.dock(kSlices[1]), *sa = lm.dock(kSlices[2]);
+  w->addDockWidget(Qt::RightDockWidgetArea, en);
+  // The tool column first, so that it spans the window's height beside the middle column.
+  const QStringList tools = lm.toolPaneIds();
+  QDockWidget* first = lm.tabColumn(tools, en);
+  w->splitDockWidget(en, ov, Qt::Horizontal);
+  w->splitDockWidget(ov, ax, Qt::Vertical);
+  w->splitDockWidget(ax, co, Qt::Horizontal);
+  w->splitDockWidget(co, sa, Qt::Horizontal);
+  lm.showOnly(QStringList{en->objectName(), ov->objectName(), kSlices[0], kSlices[1], kSlices[2]} +
+              tools);
+  const int W = w->width(), H = w->height();
+  if (first) {
+    w->resizeDocks({en, ov, first}, {W * 42 / 100, W * 38 / 100, W * 20 / 100}, Qt::Horizontal);
+    if (QDockWidget* c = lm.dock("viren.pathfinding")) c->raise();
+  } else {
+    w->resizeDocks({en, ov}, {W * 54 / 100, W * 46 / 100}, Qt::Horizontal);
+  }
+  w->resizeDocks({ov, ax}, {H * 58 / 100, H * 42 / 100}, Qt::Vertical);
+}
+
+}  // namespace
 
 RenderingModule::RenderingModule() = default;
 RenderingModule::~RenderingModule() = default;
@@ -19,16 +55,18 @@ void RenderingModule::initialize(ModuleContext& c, const std::string& name) {
 void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   session_ = std::make_unique<NavigationSession>(ui);
   NavigationSession* s = session_.get();
-  ui.panes.add(name, std::make_unique<PaneFactory>(PaneFactory{
-                         "viren.rendering.endoscopic", tr("Endoscopic view"),
-                         Qt::RightDockWidgetArea, [s](UiContext&, QWidget* parent) -> QWidget* {
-                           return new EndoscopicPane(*s, parent);
-                         }}));
+  ui.panes.add(
+      name,
+      std::make_unique<PaneFactory>(PaneFactory{
+          "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,
+          [s](UiContext&, QWidget* parent) -> QWidget* { return new EndoscopicPane(*s, parent); },
+          PaneRole::View}));
   ui.panes.add(
       name,
       std::make_unique<PaneFactory>(PaneFactory{
           "viren.rendering.overview", tr("Overview"), Qt::RightDockWidgetArea,
-          [s](UiContext&, QWidget* parent) -> QWidget* { return new OverviewPane(*s, parent); }}));
+          [s](UiContext&, QWidget* parent) -> QWidget* { return new OverviewPane(*s, parent); },
+          PaneRole::View}));
   auto action = [&](const QString& text, std::function<void(UiContext&)> f) {
     ui.actions.add(name, std::make_unique<ActionEntry>(
                              ActionEntry{"Navigate", text, QKeySequence(), std::move(f)}));
@@ -43,7 +81,14 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   action(tr("Look along the path"), [s](UiContext&) { s->lookAlongPath(); });
   action(tr("Store camera pose"), [s](UiContext&) { s->storeKeyframe(); });
   action(tr("Play keyframes"), [s](UiContext&) { s->playKeyframes(); });
+  if (ui.layoutPresets)
+    ui.layoutPresets->add(name, std::make_unique<LayoutPresetEntry>(LayoutPresetEntry{
+                                    "Endoscopy",
+                                    {"viren.rendering.endoscopic", "viren.rendering.overview",
+                                     pane::kAxial, pane::kCoronal, pane::kSagittal},
+                                    arrangeEndoscopy}));
 }
+
 
 void RenderingModule::aboutToShutdown() { session_.reset(); }
 

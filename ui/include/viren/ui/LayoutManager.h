@@ -18,11 +18,21 @@ class LayoutManager : public QObject {
  public:
   explicit LayoutManager(QMainWindow* window);
 
-  /// Puts `widget` in a new dock (object name `id`) in `area`; returns the dock.
+  /// Puts `widget` in a new dock (object name `id`) in `area`; returns the dock. A tool pane's
+  /// controls sit in a scroll area, so that the dock, and with it the window, can be lower than
+  /// all its controls: every preset then fits a 1366 x 768 screen.
   QDockWidget* addPane(const QString& id, const QString& title, QWidget* widget,
-                       Qt::DockWidgetArea area);
+                       Qt::DockWidgetArea area, bool tool = false);
   QDockWidget* dock(const QString& id) const { return docks_.value(id, nullptr); }
   QStringList paneIds() const { return order_; }
+  /// The tool panes, in the order they were added.
+  QStringList toolPaneIds() const { return tools_; }
+  /// Tabs the docks `ids` together in one column split off beside `beside` (to its right);
+  /// returns the first of them (null when `ids` is empty). The presets' tool column.
+  QDockWidget* tabColumn(const QStringList& ids, QDockWidget* beside);
+  /// Shrinks the window to the screen's available area when a preset or a restored layout made
+  /// it larger (the docks' minimum sizes add up), and moves it back onto the screen.
+  void fitToScreen();
 
   /// A preset arranges docks; it receives this manager.
   using Preset = std::function<void(LayoutManager&)>;
@@ -48,6 +58,7 @@ class LayoutManager : public QObject {
   QMainWindow* window_;
   QMap<QString, QDockWidget*> docks_;
   QStringList order_;
+  QStringList tools_;
   QMap<QString, Preset> presets_;
   QStringList presetOrder_;
 };

@@ -49,8 +49,10 @@ class SliceViewerModel : public QObject {
  public:
   explicit SliceViewerModel(QObject* parent = nullptr);
 
-  /// Shows `v` (may be null); resets the crosshair to its centre and window/level to its default
-  /// unless `keepView` and the geometry is the same.
+  /// Shows `v` (may be null); resets the crosshair to its centre unless `keepView` and the
+  /// geometry is the same. Window/level is kept per volume: a volume shown before gets the one
+  /// it had; a new one its default, or the current one when `keepView` on the same grid (an
+  /// enhanced copy of the volume shown).
   void setVolume(std::shared_ptr<const Volume> v, bool keepView = false);
   const std::shared_ptr<const Volume>& volume() const { return volume_; }
 
@@ -80,6 +82,13 @@ class SliceViewerModel : public QObject {
   bool linearInterpolation() const { return linear_; }
   void setLinearInterpolation(bool on);
 
+  /// Anonymized display: the views hide the patient's identity (PatientOverlay.h).
+  bool anonymized() const { return anonymized_; }
+  void setAnonymized(bool on);
+
+  /// Closing a study: no volume, no overlays, no remembered window/level.
+  void reset();
+
  signals:
   void volumeChanged();
   void crosshairChanged(const viren::Vec3& world);
@@ -92,8 +101,12 @@ class SliceViewerModel : public QObject {
   Vec3 crosshair_{0, 0, 0};
   WindowLevel wl_;
   bool linear_ = true;
+  bool anonymized_ = false;
   SliceTool* tool_ = nullptr;
   SliceOverlays overlays_;
+  /// Window/level per volume shown (weak: a volume closed is forgotten with it).
+  std::vector<std::pair<std::weak_ptr<const Volume>, WindowLevel>> wlPerVolume_;
+  WindowLevel* storedWindowLevel(const Volume* v);
 };
 
 }  // namespace viren

@@ -1,7 +1,9 @@
 #pragma once
 /// \file StudyPane.h
-/// Lists the study's items (name, type, geometry, provenance). Selecting a volume shows it in the
-/// slice views; rename and delete go through the undo stack.
+/// Shows the study as its derivation tree (volume -> label map -> lumen -> path, surface: each
+/// item under the item it was derived from) with type, what it holds and, as a tooltip, the
+/// provenance. Selecting a volume shows it in the slice views; rename and delete (with what was
+/// derived from the item) go through the undo stack.
 
 #include <QWidget>
 

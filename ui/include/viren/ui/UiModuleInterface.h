@@ -10,6 +10,7 @@
 #include <QtPlugin>
 #include <functional>
 
+#include "viren/core/Progress.h"
 #include "viren/core/Registry.h"
 
 class QMouseEvent;
@@ -24,15 +25,30 @@ class ModuleContext;
 class SliceView;
 class SliceViewerModel;
 class Study;
+class StudyItem;
 struct UiContext;
 
 /// A dockable pane a module offers. The main window creates it once, puts it in a dock, lists it
 /// in the View menu and saves its place in the layout.
+/// The workstation's own panes (what plugins' layout presets arrange around).
+namespace pane {
+inline constexpr const char* kAxial = "viren.slice.axial";
+inline constexpr const char* kCoronal = "viren.slice.coronal";
+inline constexpr const char* kSagittal = "viren.slice.sagittal";
+inline constexpr const char* kStudy = "viren.study";
+}  // namespace pane
+
+/// What a pane is to the layouts: a view (images: slice views, the endoscopic view, the
+/// overview) gets the room a preset gives it; a tool (controls: segmentation, centerline,
+/// enhancement) shares a tabbed column and scrolls when its controls do not fit the height.
+enum class PaneRole { Tool, View };
+
 struct PaneFactory {
   QString id;             ///< stable object name used in saved layouts ("viren.io.study")
   QString title;          ///< dock title
   int defaultArea = 0x2;  ///< Qt::DockWidgetArea (default: right)
   std::function<QWidget*(UiContext&, QWidget* parent)> create;
+  PaneRole role = PaneRole::Tool;
 };
 
 /// A menu action a module offers ("Tools/Enhance/Median...").
@@ -76,6 +92,20 @@ struct ItemLoader {
       load;
 };
 
+/// How a plugin saves one kind of study item (label maps, paths) when the user closes a study
+/// with unsaved work and chooses Save: the workstation asks for a folder once and calls `prepare`
+/// on the GUI thread for each item of `typeName`, with the file it chose (`<item name><suffix>`,
+/// checked against the study's source files); the returned work runs off the GUI thread and
+/// writes the file through AtomicFile, throwing viren::Error on failure. `prepare` copies or
+/// shares what the work needs, so the item may go away meanwhile.
+struct ItemSaver {
+  QString typeName;  ///< StudyItem::typeName() it saves ("labelmap", "path")
+  QString suffix;    ///< file name ending (".seg.nrrd", ".path.json")
+  std::function<std::function<void(const Progress::Range&)>(UiContext&, const StudyItem& item,
+                                                            const std::string& file)>
+      prepare;
+};
+
 /// A layout preset a plugin contributes (the rendering plugin's "Endoscopy"). `apply` arranges
 /// the docks of `layouts` (LayoutManager::window() is the main window); it is offered only when
 /// every pane of `requiredPanes` exists.
@@ -89,6 +119,7 @@ using PaneRegistry = Registry<PaneFactory>;
 using ActionRegistry = Registry<ActionEntry>;
 using ToolRegistry = Registry<SliceTool>;
 using ItemLoaderRegistry = Registry<ItemLoader>;
+using ItemSaverRegistry = Registry<ItemSaver>;
 using LayoutPresetRegistry = Registry<LayoutPresetEntry>;
 
 /// What UI modules get: the study, the slice viewer state, the logic registries, the UI
@@ -105,6 +136,7 @@ struct UiContext {
   /// ownership).
   std::function<void(BackgroundJob*)> runJob;
   ItemLoaderRegistry* itemLoaders = nullptr;      ///< filled by plugins (may be null in tests)
+  ItemSaverRegistry* itemSavers = nullptr;        ///< filled by plugins (may be null in tests)
   LayoutPresetRegistry* layoutPresets = nullptr;  ///< filled by plugins (may be null in tests)
 };
 

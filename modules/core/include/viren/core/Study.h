@@ -28,6 +28,8 @@ class Study : public QObject {
   /// Undoable add/remove/rename through the undo stack.
   ItemId addItemUndoable(std::shared_ptr<StudyItem> item, const std::string& text = {});
   void removeItemUndoable(ItemId id);
+  /// Removes `id` and every item derived from it (descendantsOf) as one undoable step.
+  void removeItemWithDerivedUndoable(ItemId id);
   void renameItemUndoable(ItemId id, const std::string& newName);
 
   /// Tell observers an item's content changed (edits call this after modifying data).
