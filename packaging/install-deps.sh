@@ -17,6 +17,8 @@ PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # headless rendering and GUI tests
   xvfb xauth x11-apps xdotool imagemagick mesa-utils libgl1-mesa-dri
+  # a window manager for the layout tests (title bar and borders count against the screen)
+  openbox
   # the bundled sample study (InVesalius "Cranium" head CT) and its converter
   invesalius-examples python3 python3-numpy
   # fuzzing (libFuzzer ships with clang)
