@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(grid)
 add_subdirectory(io)
 add_subdirectory(enhancement)
 add_subdirectory(segmentation)

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "logic/Morphology.h"  // seg::squaredDistanceTransform
 #include "viren/core/Error.h"
+#include "viren/grid/DistanceTransform.h"
 
 namespace viren::nav {
 
@@ -26,8 +26,8 @@ MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
   std::vector<std::uint8_t> background(mask_.size());
   for (std::size_t v = 0; v < mask_.size(); ++v) background[v] = !mask_[v];
   distance_.resize(mask_.size());
-  seg::squaredDistanceTransform(background.data(), {d[0], d[1], d[2]}, geometry_.spacing,
-                                distance_.data());
+  grid::squaredDistanceTransform(background.data(), {d[0], d[1], d[2]}, geometry_.spacing,
+                                 distance_.data());
   // Outside the grid is wall too: bound by the distance to the grid's edge (the crop's edges lie
   // beyond its wall margin, so the bound changes nothing there).
   const Vec3& s = geometry_.spacing;

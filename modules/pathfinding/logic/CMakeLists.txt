@@ -7,5 +7,5 @@ endif()
 add_library(viren_pathfinding_logic SHARED ${PATH_SOURCES})
 target_include_directories(viren_pathfinding_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # viren_segmentation_logic: squaredDistanceTransform (lumen radius), floodFill, requireMask.
-target_link_libraries(viren_pathfinding_logic PUBLIC viren_core viren_segmentation_logic)
+target_link_libraries(viren_pathfinding_logic PUBLIC viren_core viren_grid)
 install(TARGETS viren_pathfinding_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

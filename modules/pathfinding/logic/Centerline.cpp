@@ -12,10 +12,11 @@
 #include <limits>
 #include <type_traits>
 
-#include "logic/Morphology.h"
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
+#include "viren/grid/BinaryMorphology.h"
+#include "viren/grid/FloodFill.h"
 
 namespace viren::path {
 
@@ -92,7 +93,7 @@ Cropped cropToObject(const Volume& mask, const Margins& margin) {
   return out;
 }
 
-/// seg::fillHoles done in the box's own buffer (no second and third grid): background 6-connected
+/// grid::fillHoles done in the box's own buffer (no second and third grid): background 6-connected
 /// to the box's faces is outside; the rest of the background (cavities) becomes object.
 void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
   const auto& d = box.geometry().dimensions;
@@ -112,7 +113,7 @@ void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
         if (v[idx] == 2) seeds.push_back(idx);
       }
     }
-  seg::floodFill(v, {nx, ny, nz}, seeds, 2, 1, 6, progress.sub(0.0, 0.9), background);
+  grid::floodFill(v, {nx, ny, nz}, seeds, 2, 1, 6, progress.sub(0.0, 0.9), background);
   for (std::int64_t i = 0; i < n; ++i) v[i] = v[i] != 1;  // outside (1) -> 0, the rest -> 1
   progress.setFraction(1.0);
 }
@@ -121,7 +122,7 @@ void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
 Volume fillAndClose(Volume box, const MaskPreparation& p, const Progress::Range& progress) {
   if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.0, 0.3));
   if (p.closeHandlesMm > 0) {
-    box = seg::close(box, p.closeHandlesMm, progress.sub(0.3, 0.8));
+    box = grid::close(box, p.closeHandlesMm, progress.sub(0.3, 0.8));
     // Closing can seal a hole of the wall into a new cavity: fill again.
     if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.8, 1.0));
   }

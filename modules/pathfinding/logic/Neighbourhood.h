@@ -15,11 +15,11 @@
 #include <array>
 #include <cstdint>
 
-#include "logic/Morphology.h"  // viren::seg::Dims3 (segmentation include dir)
+#include "viren/grid/Grid.h"
 
 namespace viren::path {
 
-using Dims3 = seg::Dims3;
+using Dims3 = grid::Dims3;
 /// 27-bit neighbourhood mask (see the file comment for the bit order).
 using Mask27 = std::uint32_t;
 

@@ -10,6 +10,7 @@
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
+#include "viren/grid/BinaryMorphology.h"
 
 namespace viren::path {
 
@@ -467,7 +468,7 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
 
 Volume parallelThinning(const Volume& mask, const ParallelThinningOptions& options,
                         const Progress::Range& progress, ParallelThinningStats* stats) {
-  seg::requireMask(mask, "mask");
+  grid::requireMask(mask, "mask");
   const auto& g = mask.geometry();
   const Dims3 dims{g.dimensions[0], g.dimensions[1], g.dimensions[2]};
   const std::uint8_t* src = mask.dataAs<std::uint8_t>();

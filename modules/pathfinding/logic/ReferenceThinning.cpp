@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "viren/core/Error.h"
+#include "viren/grid/BinaryMorphology.h"
 
 namespace viren::path {
 
@@ -104,7 +105,7 @@ ThinningStats referenceThinning(std::vector<std::uint8_t>& grid, const Dims3& di
 
 Volume referenceThinning(const Volume& mask, const ThinningOptions& options,
                          const Progress::Range& progress, ThinningStats* stats) {
-  seg::requireMask(mask, "mask");
+  grid::requireMask(mask, "mask");
   const auto& g = mask.geometry();
   const Dims3 dims{g.dimensions[0], g.dimensions[1], g.dimensions[2]};
   const std::uint8_t* src = mask.dataAs<std::uint8_t>();

@@ -14,9 +14,9 @@
 #include <unordered_set>
 #include <utility>
 
-#include "logic/Morphology.h"
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
+#include "viren/grid/DistanceTransform.h"
 
 namespace viren::path {
 
@@ -216,8 +216,8 @@ std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& 
           walls[static_cast<std::size_t>(v)] =
               mask[v] == 0 && inRange(i, 0) && inRange(j, 1) && inRange(k, 2);
         }
-    seg::squaredDistanceTransform(walls.data(), d, geometry.spacing, out.data(),
-                                  progress.sub(0.0, 0.9));
+    grid::squaredDistanceTransform(walls.data(), d, geometry.spacing, out.data(),
+                                   progress.sub(0.0, 0.9));
   }
   // The grid's outside is background: where the wall region reaches beyond the grid on a side,
   // the virtual voxel just outside bounds the distance (the axes are orthogonal in mm). A voxel
@@ -241,7 +241,7 @@ std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& 
         }
         float& r = out[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))];
         double r2 = std::min(static_cast<double>(r), bound2);
-        if (r2 >= seg::kFarSquared) r2 = edge2;
+        if (r2 >= grid::kFarSquared) r2 = edge2;
         r = static_cast<float>(std::sqrt(r2));
       }
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "viren/grid/FloodFill.h"
+
 namespace viren::path {
 
 TopologySummary analyseTopology(const std::uint8_t* grid, const Dims3& dims) {
@@ -56,10 +58,10 @@ TopologySummary analyseTopology(const std::uint8_t* grid, const Dims3& dims) {
   std::int64_t objectComponents = 0, backgroundComponents = 0;
   for (std::size_t p = 0; p < work.size(); ++p) {
     if (work[p] == 1) {
-      seg::floodFill(work.data(), bd, {static_cast<std::int64_t>(p)}, 1, 2, 26);
+      grid::floodFill(work.data(), bd, {static_cast<std::int64_t>(p)}, 1, 2, 26);
       ++objectComponents;
     } else if (work[p] == 0) {
-      seg::floodFill(work.data(), bd, {static_cast<std::int64_t>(p)}, 0, 3, 6);
+      grid::floodFill(work.data(), bd, {static_cast<std::int64_t>(p)}, 0, 3, 6);
       ++backgroundComponents;
     }
   }

@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "logic/Morphology.h"
 #include "logic/Surface.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
+#include "viren/grid/BinaryMorphology.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"
 
@@ -28,10 +28,10 @@ Volume prepareLumen(const Volume& mask, bool fill, double closeMm, const Progres
   if (!box) throw Error("the lumen mask has no object voxels");
   Volume out = cropObjectMask(mask, *box);
   p.throwIfCanceled();
-  if (fill) out = seg::fillHoles(out, 6, p.sub(0, 0.3));
+  if (fill) out = grid::fillHoles(out, 6, p.sub(0, 0.3));
   if (closeMm > 0) {
-    out = seg::close(out, closeMm, p.sub(0.3, 0.8));
-    if (fill) out = seg::fillHoles(out, 6, p.sub(0.8, 1));
+    out = grid::close(out, closeMm, p.sub(0.3, 0.8));
+    if (fill) out = grid::fillHoles(out, 6, p.sub(0.8, 1));
   }
   return out;
 }

@@ -6,7 +6,7 @@ endif()
 add_library(viren_segmentation_logic SHARED ${SEG_SOURCES})
 target_include_directories(viren_segmentation_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # viren_io_logic: NRRD (seg.nrrd key/values) and NIfTI label map files.
-target_link_libraries(viren_segmentation_logic PUBLIC viren_core PRIVATE viren_io_logic)
+target_link_libraries(viren_segmentation_logic PUBLIC viren_core viren_grid PRIVATE viren_io_logic)
 install(TARGETS viren_segmentation_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # The threshold pass of the region grower is a simple loop over each row, but GCC's -O2 cost
 # model ("very cheap") does not vectorize loops whose trip count is unknown: allow it there

@@ -105,7 +105,7 @@ Volume makeImage(const ImageGeometry& g, F&& f) {
   return v;
 }
 
-inline ImageGeometry grid(std::int64_t nx, std::int64_t ny, std::int64_t nz,
+inline ImageGeometry testGrid(std::int64_t nx, std::int64_t ny, std::int64_t nz,
                           Vec3 spacing = {1, 1, 1}, Vec3 origin = {0, 0, 0}) {
   ImageGeometry g;
   g.dimensions = {nx, ny, nz};

@@ -20,7 +20,7 @@ std::vector<std::uint8_t> bytes(const Volume& v) {
 }  // namespace
 
 TEST(Contour, SquareTriangleAndSelfIntersectingPolygon) {
-  Volume m(grid(20, 16, 6), ScalarType::UInt8);
+  Volume m(testGrid(20, 16, 6), ScalarType::UInt8);
   // A square with corners on voxel centres covers its area: 4 x 4 voxels (half-open edges).
   EXPECT_EQ(fillPolygon(m, 2, 3, {{2, 2}, {6, 2}, {6, 6}, {2, 6}}, 1, nullptr), 16);
   EXPECT_TRUE(at(m, 2, 2, 3));
@@ -32,10 +32,10 @@ TEST(Contour, SquareTriangleAndSelfIntersectingPolygon) {
   EXPECT_EQ(fillPolygon(m, 2, 3, {{6, 2}, {10, 2}, {10, 6}, {6, 6}}, 2, nullptr), 16);
   EXPECT_EQ(countVoxels(m, 1), 16);
   // Orientation does not matter.
-  Volume m2(grid(20, 16, 6), ScalarType::UInt8);
+  Volume m2(testGrid(20, 16, 6), ScalarType::UInt8);
   EXPECT_EQ(fillPolygon(m2, 2, 3, {{2, 6}, {6, 6}, {6, 2}, {2, 2}}, 1, nullptr), 16);
   // A pentagram: even-odd leaves the central pentagon empty.
-  Volume star(grid(41, 41, 1), ScalarType::UInt8);
+  Volume star(testGrid(41, 41, 1), ScalarType::UInt8);
   std::vector<std::array<double, 2>> pts;
   for (int n = 0; n < 5; ++n) {
     const double a = M_PI / 2 + n * 4 * M_PI / 5;
@@ -45,7 +45,7 @@ TEST(Contour, SquareTriangleAndSelfIntersectingPolygon) {
   EXPECT_FALSE(at(star, 20, 20, 0));
   EXPECT_TRUE(at(star, 20, 34, 0));  // inside the tip at the top (+v)
   // Other axes: (u, v) = (i, k) for axis 1, (j, k) for axis 0.
-  Volume m3(grid(10, 12, 14), ScalarType::UInt8);
+  Volume m3(testGrid(10, 12, 14), ScalarType::UInt8);
   fillPolygon(m3, 1, 7, {{1, 2}, {4, 2}, {4, 5}, {1, 5}}, 5, nullptr);
   EXPECT_EQ(at(m3, 1, 7, 2), 5);
   EXPECT_EQ(countVoxels(m3, 5), 9);
@@ -59,7 +59,7 @@ TEST(Contour, SquareTriangleAndSelfIntersectingPolygon) {
 
 TEST(Contour, ChangeListsUndoAndRedoExactly) {
   Volume m =
-      makeMask(grid(30, 30, 5), [](auto i, auto j, auto) { return (i + j) % 3 == 0 ? 2 : 0; });
+      makeMask(testGrid(30, 30, 5), [](auto i, auto j, auto) { return (i + j) % 3 == 0 ? 2 : 0; });
   const auto original = bytes(m);
   std::vector<ChangedVoxel> changes;
   const std::int64_t n = fillPolygon(m, 2, 2, {{3, 3}, {20, 5}, {12, 25}}, 2, &changes);
@@ -83,12 +83,12 @@ TEST(Contour, ChangeListsUndoAndRedoExactly) {
   EXPECT_EQ(fillPolygon(m, 2, 2, {{3, 3}, {20, 5}, {12, 25}}, 2, &again), 0);
   EXPECT_TRUE(again.empty());
   // A list from a bigger mask is refused.
-  Volume small(grid(2, 2, 2), ScalarType::UInt8);
+  Volume small(testGrid(2, 2, 2), ScalarType::UInt8);
   EXPECT_THROW(undoChanges(small, changes), Error);
 }
 
 TEST(Contour, BrushIsADiscInMillimetresOnTheSliceThroughTheCentre) {
-  ImageGeometry g = grid(60, 40, 10, {0.5, 1.0, 3.0}, {-10, 5, 20});
+  ImageGeometry g = testGrid(60, 40, 10, {0.5, 1.0, 3.0}, {-10, 5, 20});
   g.direction = obliqueDirection(20);
   Volume m(g, ScalarType::UInt8);
   const Vec3 centreIndex{30.2, 19.6, 4.3};

@@ -35,7 +35,7 @@ SliceStats sliceStats(const Volume& m, std::int64_t k, std::uint8_t label) {
 }  // namespace
 
 TEST(Interpolation, DiscsBetweenTwoDrawnDiscs) {
-  const ImageGeometry g = grid(80, 80, 30, {0.5, 0.5, 2.0});
+  const ImageGeometry g = testGrid(80, 80, 30, {0.5, 0.5, 2.0});
   // Slice 5: disc of radius 5 mm at (10, 10) mm; slice 15: radius 10 mm at (13, 12) mm.
   Volume m = makeMask(g, [](auto i, auto j, auto k) {
     const double x = i * 0.5, y = j * 0.5;
@@ -67,7 +67,7 @@ TEST(Interpolation, DiscsBetweenTwoDrawnDiscs) {
 }
 
 TEST(Interpolation, SeveralDrawnSlicesAndOtherAxes) {
-  const ImageGeometry g = grid(20, 30, 40);
+  const ImageGeometry g = testGrid(20, 30, 40);
   // Squares drawn in slices j = 2, 10, 20 across axis 1 (coronal-like): sizes 4, 8, 4.
   Volume m = makeMask(g, [](auto i, auto j, auto k) {
     auto sq = [&](int half) {

@@ -18,7 +18,7 @@ using namespace viren::segtest;
 
 namespace {
 ImageGeometry obliqueGrid() {
-  ImageGeometry g = grid(17, 13, 9, {0.7, 0.9, 2.5}, {-120.5, 33.25, -402.75});
+  ImageGeometry g = testGrid(17, 13, 9, {0.7, 0.9, 2.5}, {-120.5, 33.25, -402.75});
   g.direction = obliqueDirection(20);
   return g;
 }
@@ -37,7 +37,7 @@ std::string headerOf(const std::string& path) {
 }  // namespace
 
 TEST(NrrdKeyValues, WriterWritesExtraKeysReaderReadsThemBack) {
-  Volume v = makeMask(grid(4, 3, 2), [](auto i, auto, auto) { return i; });
+  Volume v = makeMask(testGrid(4, 3, 2), [](auto i, auto, auto) { return i; });
   auto& extra = v.metadata().extra;
   extra["Segment0_Name"] = "left main bronchus";
   extra["Custom_Key"] = "a:b := c";

@@ -17,7 +17,7 @@ double sq(double x) { return x * x; }
 }  // namespace
 
 TEST(Morphology, CountsVolumeDiceThreshold) {
-  const ImageGeometry g = grid(10, 10, 10, {0.5, 2, 3});
+  const ImageGeometry g = testGrid(10, 10, 10, {0.5, 2, 3});
   Volume a = makeMask(g, [](auto i, auto, auto) { return i < 4 ? 1 : 0; });
   Volume b = makeMask(g, [](auto i, auto, auto) { return i >= 2 && i < 6 ? 7 : 0; });
   EXPECT_EQ(countVoxels(a), 400);
@@ -36,11 +36,11 @@ TEST(Morphology, CountsVolumeDiceThreshold) {
   EXPECT_EQ(t.geometry(), g);
   // Not a uint8 mask.
   EXPECT_THROW(countVoxels(img), Error);
-  EXPECT_THROW(dice(a, Volume(grid(5, 5, 5), ScalarType::UInt8)), Error);
+  EXPECT_THROW(dice(a, Volume(testGrid(5, 5, 5), ScalarType::UInt8)), Error);
 }
 
 TEST(Morphology, FillHoles3DAndPerSlice) {
-  const ImageGeometry g = grid(30, 30, 30, {1, 1, 2});
+  const ImageGeometry g = testGrid(30, 30, 30, {1, 1, 2});
   // A closed spherical shell: the inside is a hole.
   Volume shell = makeMask(g, [](auto i, auto j, auto k) {
     const double r = std::sqrt(sq(i - 15.0) + sq(j - 15.0) + sq(2 * (k - 15.0)));
@@ -68,7 +68,7 @@ TEST(Morphology, FillHoles3DAndPerSlice) {
   EXPECT_EQ(countVoxels(fillHolesPerSlice(tube, 0)), countVoxels(tube));
   // A cavity connected to the outside only through a diagonal gap is a hole for 6-connected
   // background, not for 26.
-  Volume box = makeMask(grid(7, 7, 7), [](auto i, auto j, auto k) {
+  Volume box = makeMask(testGrid(7, 7, 7), [](auto i, auto j, auto k) {
     const bool wall = i >= 1 && i <= 5 && j >= 1 && j <= 5 && k >= 1 && k <= 5 &&
                       !(i >= 2 && i <= 4 && j >= 2 && j <= 4 && k >= 2 && k <= 4);
     const bool cornerGap = (i == 5 && j == 5 && k == 5);
@@ -81,7 +81,7 @@ TEST(Morphology, FillHoles3DAndPerSlice) {
 
 TEST(Morphology, DilatePointIsEllipsoidInVoxels) {
   const Vec3 sp{0.5, 1.0, 1.5};
-  const ImageGeometry g = grid(31, 21, 15, sp);
+  const ImageGeometry g = testGrid(31, 21, 15, sp);
   Volume point = makeMask(g, [](auto i, auto j, auto k) { return i == 15 && j == 10 && k == 7; });
   const double r = 3.0;
   const Volume d = dilate(point, r);
@@ -109,7 +109,7 @@ TEST(Morphology, DilatePointIsEllipsoidInVoxels) {
 
 TEST(Morphology, OpenRemovesThinPlateKeepsBallOnAnisotropicGrid) {
   const Vec3 sp{0.6, 0.6, 2.0};
-  const ImageGeometry g = grid(60, 60, 24, sp);
+  const ImageGeometry g = testGrid(60, 60, 24, sp);
   auto world = [&](double i, double j, double k) { return Vec3{i * sp[0], j * sp[1], k * sp[2]}; };
   // A ball of radius 10 mm and a plate 1.2 mm thick (2 voxels) attached to it.
   Volume m = makeMask(g, [&](auto i, auto j, auto k) {
@@ -137,7 +137,7 @@ TEST(Morphology, OpenRemovesThinPlateKeepsBallOnAnisotropicGrid) {
 
 TEST(Morphology, CloseFillsNarrowGapNotWideOne) {
   const Vec3 sp{0.5, 0.5, 2.5};
-  const ImageGeometry g = grid(80, 20, 10, sp);
+  const ImageGeometry g = testGrid(80, 20, 10, sp);
   // Two blocks separated by a 1.5 mm gap (3 voxels) and a third one 6 mm further (12 voxels).
   Volume m = makeMask(g, [](auto i, auto j, auto k) {
     const bool inside = j >= 4 && j < 16 && k >= 2 && k < 8;
@@ -158,7 +158,7 @@ TEST(Morphology, CloseFillsNarrowGapNotWideOne) {
 }
 
 TEST(Morphology, LargestComponentAndIslandsByVolume) {
-  const ImageGeometry g = grid(40, 20, 20, {0.5, 0.5, 2.0});  // 0.5 mm^3 voxels
+  const ImageGeometry g = testGrid(40, 20, 20, {0.5, 0.5, 2.0});  // 0.5 mm^3 voxels
   Volume m = makeMask(g, [](auto i, auto j, auto k) {
     const bool big = i < 10 && j < 10 && k < 10;                                 // 1000 voxels
     const bool mid = i >= 20 && i < 23 && j >= 2 && j < 5 && k >= 2 && k < 5;    // 27
@@ -204,7 +204,7 @@ TEST(Morphology, DilateErodeMatchBruteForceForSmallAndLargeBalls) {
   // Small balls widen runs row by row, large ones go through the distance transform: both must
   // give the exact ball (voxel centres within the radius, 1e-5 relative slack).
   const Vec3 sp{0.5, 0.6, 0.7};
-  const ImageGeometry g = grid(24, 20, 16, sp);
+  const ImageGeometry g = testGrid(24, 20, 16, sp);
   std::mt19937 rng(5);
   Volume sparse = makeMask(g, [&](auto, auto, auto) { return rng() % 97 == 0; });
   Volume dense = makeMask(g, [&](auto, auto, auto) { return rng() % 13 != 0; });

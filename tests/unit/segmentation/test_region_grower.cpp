@@ -38,7 +38,7 @@ TEST(RegionGrower, NoisyAirwayPhantomDiceAboveNinetyFive) {
 }
 
 TEST(RegionGrower, NoisyAirwayPhantomOnObliqueAnisotropicGrid) {
-  ImageGeometry g = grid(70, 64, 80, {0.9, 0.75, 1.4}, {10, -20, -52});
+  ImageGeometry g = testGrid(70, 64, 80, {0.9, 0.75, 1.4}, {10, -20, -52});
   g.direction = obliqueDirection(25);
   // Put the centre of the grid on the world origin, where the phantom is.
   const Vec3 c = g.worldCenter();
@@ -81,7 +81,7 @@ TEST(RegionGrower, ConfidenceConnectedOnAirwayPhantom) {
 TEST(RegionGrower, ConfidenceConnectedFollowsItkInitialStatistics) {
   // Seed neighbourhood 3x3x3 of values 0..26 (plus a constant elsewhere): ITK's initial range is
   // mean +- m * sd of those 27 samples.
-  const ImageGeometry g = grid(9, 9, 9);
+  const ImageGeometry g = testGrid(9, 9, 9);
   Volume img = makeImage(g, [](auto i, auto j, auto k) {
     if (i >= 3 && i <= 5 && j >= 3 && j <= 5 && k >= 3 && k <= 5)
       return static_cast<int>((i - 3) + 3 * (j - 3) + 9 * (k - 3));
@@ -101,7 +101,7 @@ TEST(RegionGrower, ConfidenceConnectedFollowsItkInitialStatistics) {
 }
 
 TEST(RegionGrower, ConfidenceConnectedConstantRegionStopsEarly) {
-  const ImageGeometry g = grid(20, 20, 20);
+  const ImageGeometry g = testGrid(20, 20, 20);
   Volume img = makeImage(g, [](auto i, auto, auto) { return i < 10 ? -1000 : 50; });
   const ConfidenceResult r = growConfidenceConnected(img, {{3, 10, 10}}, 2.5, 4, 1, 6);
   EXPECT_EQ(countVoxels(r.mask), 10 * 20 * 20);
@@ -111,7 +111,7 @@ TEST(RegionGrower, ConfidenceConnectedConstantRegionStopsEarly) {
 
 TEST(RegionGrower, SixVersusTwentySixOnDiagonalOnlyConnection) {
   // Two 3x3x3 air cubes touching only at one corner.
-  const ImageGeometry g = grid(12, 12, 12);
+  const ImageGeometry g = testGrid(12, 12, 12);
   Volume img = makeImage(g, [](auto i, auto j, auto k) {
     const bool a = i >= 2 && i <= 4 && j >= 2 && j <= 4 && k >= 2 && k <= 4;
     const bool b = i >= 5 && i <= 7 && j >= 5 && j <= 7 && k >= 5 && k <= 7;
@@ -139,7 +139,7 @@ TEST(RegionGrower, SixVersusTwentySixOnDiagonalOnlyConnection) {
 TEST(RegionGrower, LeakGuardStopsLeakThroughSmallHole) {
   // A spherical cavity (radius 10 mm) with a one-voxel channel through its wall to a large outer
   // air region that starts 17 mm from the centre.
-  const ImageGeometry g = grid(64, 40, 40, {1, 1, 1}, {-20, -20, -20});
+  const ImageGeometry g = testGrid(64, 40, 40, {1, 1, 1}, {-20, -20, -20});
   auto world = [&](auto i, auto j, auto k) {
     return g.indexToWorld({double(i), double(j), double(k)});
   };
@@ -179,7 +179,7 @@ TEST(RegionGrower, LeakGuardStopsLeakThroughSmallHole) {
 }
 
 TEST(RegionGrower, LeakGuardIsEuclideanMillimetresOnAnisotropicObliqueGrid) {
-  ImageGeometry g = grid(41, 31, 21, {0.5, 1.0, 2.5}, {3, -7, 11});
+  ImageGeometry g = testGrid(41, 31, 21, {0.5, 1.0, 2.5}, {3, -7, 11});
   g.direction = obliqueDirection(30);
   Volume img = makeImage(g, [](auto, auto, auto) { return -1000; });
   const Vec3 seedWorld = g.indexToWorld({20, 15, 10});
@@ -212,7 +212,7 @@ TEST(RegionGrower, LeakGuardIsEuclideanMillimetresOnAnisotropicObliqueGrid) {
 }
 
 TEST(RegionGrower, SeveralSeedsGrowSeveralRegions) {
-  const ImageGeometry g = grid(30, 10, 10);
+  const ImageGeometry g = testGrid(30, 10, 10);
   Volume img = makeImage(g, [](auto i, auto, auto) { return (i < 10 || i >= 20) ? -1000 : 0; });
   GrowOptions o;
   o.lower = -1100;
@@ -226,7 +226,7 @@ TEST(RegionGrower, SeveralSeedsGrowSeveralRegions) {
 }
 
 TEST(RegionGrower, BoundingBoxInWorldAndIndexUnits) {
-  const ImageGeometry g = grid(20, 20, 20, {0.5, 0.5, 2}, {-5, -5, -20});
+  const ImageGeometry g = testGrid(20, 20, 20, {0.5, 0.5, 2}, {-5, -5, -20});
   Volume img = makeImage(g, [](auto, auto, auto) { return -1000; });
   GrowOptions o;
   o.lower = -1100;
@@ -253,7 +253,7 @@ TEST(RegionGrower, BoundingBoxInWorldAndIndexUnits) {
 
 TEST(RegionGrower, FillHolesOption) {
   // An air ball with a soft-tissue nodule inside: fillHoles takes the nodule into the region.
-  const ImageGeometry g = grid(30, 30, 30);
+  const ImageGeometry g = testGrid(30, 30, 30);
   Volume img = makeImage(g, [](auto i, auto j, auto k) {
     const double r =
         std::sqrt(double((i - 15) * (i - 15) + (j - 15) * (j - 15) + (k - 15) * (k - 15)));
@@ -279,7 +279,7 @@ TEST(RegionGrower, FillHolesOption) {
 }
 
 TEST(RegionGrower, SeedOutsideVolumeOrRangeIsAnErrorNamingTheSeed) {
-  const ImageGeometry g = grid(10, 10, 10, {1, 1, 1}, {0, 0, 0});
+  const ImageGeometry g = testGrid(10, 10, 10, {1, 1, 1}, {0, 0, 0});
   Volume img = makeImage(g, [](auto i, auto, auto) { return i < 5 ? -1000 : 40; });
   GrowOptions o;
   o.lower = -1100;
@@ -314,7 +314,7 @@ TEST(RegionGrower, SeedOutsideVolumeOrRangeIsAnErrorNamingTheSeed) {
 }
 
 TEST(RegionGrower, FloatAndUnsignedImages) {
-  const ImageGeometry g = grid(10, 10, 10);
+  const ImageGeometry g = testGrid(10, 10, 10);
   Volume f(g, ScalarType::Float32);
   auto* p = f.dataAs<float>();
   for (std::int64_t i = 0; i < 1000; ++i) p[i] = (i % 10) < 5 ? 0.25f : 0.75f;

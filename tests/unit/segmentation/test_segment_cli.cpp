@@ -39,7 +39,7 @@ struct CliPhantom {
   Phantom p;
 };
 CliPhantom writePhantom(const std::string& name) {
-  ImageGeometry g = grid(70, 64, 80, {0.9, 0.75, 1.4}, {0, 0, 0});
+  ImageGeometry g = testGrid(70, 64, 80, {0.9, 0.75, 1.4}, {0, 0, 0});
   g.direction = obliqueDirection(25);
   const Vec3 c = g.worldCenter();
   for (int r = 0; r < 3; ++r) g.origin[r] -= c[r];
