@@ -459,16 +459,25 @@ void MainWindow::showBusyNotice(const QString& why) {
 void MainWindow::onActiveVolumeChanged(ItemId id) {
   auto item = study_->itemAs<VolumeItem>(id);
   viewer_->setVolume(item ? item->volume() : nullptr);
+  syncOverlays();  // the active volume's label maps and seeds
   updateTitle();
 }
 
 void MainWindow::syncOverlays() {
+  // With several volumes of the patient open, the views draw the active volume's label maps
+  // and seeds only (an item that names no source volume is drawn with any).
+  const ItemId active = study_->sourceVolumeOf(study_->activeVolume());
+  auto shown = [this, active](ItemId id) {
+    const ItemId source = study_->sourceVolumeOf(id);
+    return source == 0 || source == active;
+  };
   std::vector<std::shared_ptr<const LabelMapItem>> maps;
-  for (const auto& lm : study_->itemsOf<LabelMapItem>()) maps.push_back(lm);
+  for (const auto& lm : study_->itemsOf<LabelMapItem>())
+    if (shown(lm->id())) maps.push_back(lm);
   viewer_->setLabelMaps(std::move(maps));
   std::vector<Vec3> seeds;
   for (const auto& s : study_->itemsOf<SeedsItem>())
-    seeds.insert(seeds.end(), s->points().begin(), s->points().end());
+    if (shown(s->id())) seeds.insert(seeds.end(), s->points().begin(), s->points().end());
   viewer_->setSeeds(std::move(seeds));
 }
 

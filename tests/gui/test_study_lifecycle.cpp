@@ -344,3 +344,21 @@ TEST(PatientOverlay, CornerLinesFromTheTagsAndNoneOfThePatientsWhenAnonymized) {
   EXPECT_EQ(patientTitle(md, true), "Anonymized - CT COLONOGRAPHY 2026-12-19");
   EXPECT_EQ(patientTitle(VolumeMetadata{}, false), "");
 }
+
+TEST_F(StudyLifecycle, TheViewsDrawTheActiveVolumesLabelMapsOnly) {
+  MainWindow w(*modules, *plugins, {false, false});
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  const ItemId a = w.study().activeVolume();
+  addWork(w);  // a label map and seeds on a
+  bool done = false;
+  w.addVolumeToStudy(QString::fromStdString(phantomPath),
+                     [&](bool, const QString&) { done = true; });
+  for (int i = 0; i < 500 && !done; ++i) QTest::qWait(20);
+  const ItemId b = w.study().activeVolume();
+  ASSERT_NE(a, b);
+  EXPECT_TRUE(w.viewer().overlays().labelMaps.empty()) << "a's label map is drawn on b";
+  EXPECT_TRUE(w.viewer().overlays().seeds.empty()) << "a's seeds are drawn on b";
+  w.study().setActiveVolume(a);
+  EXPECT_EQ(w.viewer().overlays().labelMaps.size(), 1u);
+  EXPECT_EQ(w.viewer().overlays().seeds.size(), 1u);
+}
