@@ -9,6 +9,7 @@
 #include <fstream>
 #include <thread>
 
+#include "logic/HeaderText.h"
 #include "viren/core/Error.h"
 
 namespace viren::io {

@@ -21,7 +21,8 @@
 #include <string_view>
 #include <vector>
 
-#include "logic/IoUtil.h"
+#include "logic/ByteSource.h"
+#include "logic/RawVoxels.h"
 #include "viren/core/AtomicFile.h"
 
 namespace viren::io {

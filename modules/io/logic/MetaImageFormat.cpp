@@ -6,8 +6,12 @@
 #include <map>
 #include <memory>
 
+#include "logic/ByteSource.h"
 #include "logic/GzipStream.h"
-#include "logic/IoUtil.h"
+#include "logic/HeaderGeometry.h"
+#include "logic/HeaderText.h"
+#include "logic/Inflate.h"
+#include "logic/RawVoxels.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 

@@ -2,7 +2,7 @@
 #include <ostream>
 
 #include "IoCommands.h"
-#include "logic/IoUtil.h"
+#include "logic/HeaderGeometry.h"
 #include "logic/Phantoms.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
@@ -15,7 +15,7 @@ namespace {
 
 /// Largest phantom (voxels): 1 GiB of int16, plus the colon's float work grid.
 constexpr double kMaxVoxels = 512.0 * 1024 * 1024;
-/// The largest |origin| per axis the readers accept (checkAndCleanGeometry in IoUtil.cpp).
+/// The largest |origin| per axis the readers accept (checkAndCleanGeometry in HeaderGeometry.cpp).
 constexpr double kReaderOriginLimitMm = 1e12;
 
 class PhantomCommand : public CliCommand {

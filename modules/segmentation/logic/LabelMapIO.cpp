@@ -10,7 +10,8 @@
 #include <cstdio>
 #include <set>
 
-#include "logic/IoUtil.h"
+#include "logic/ByteSource.h"
+#include "logic/HeaderText.h"
 #include "logic/Morphology.h"
 #include "logic/NiftiFormat.h"
 #include "logic/NrrdFormat.h"

@@ -7,7 +7,11 @@
 
 #include "IoTestHelpers.h"
 #include "TestData.h"
-#include "logic/IoUtil.h"
+#include "logic/ByteSource.h"
+#include "logic/HeaderGeometry.h"
+#include "logic/HeaderText.h"
+#include "logic/Inflate.h"
+#include "logic/RawVoxels.h"
 #include "viren/core/Error.h"
 
 using namespace viren;

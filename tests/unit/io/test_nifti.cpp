@@ -4,8 +4,11 @@
 
 #include "IoTestHelpers.h"
 #include "TestData.h"
-#include "logic/IoUtil.h"
+#include "logic/ByteSource.h"
+#include "logic/HeaderText.h"
+#include "logic/Inflate.h"
 #include "logic/NiftiFormat.h"
+#include "logic/RawVoxels.h"
 #include "viren/core/Error.h"
 
 using namespace viren;

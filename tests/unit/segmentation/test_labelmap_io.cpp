@@ -6,7 +6,7 @@
 
 #include "SegTestHelpers.h"
 #include "TestData.h"
-#include "logic/IoUtil.h"
+#include "logic/ByteSource.h"
 #include "logic/LabelMapIO.h"
 #include "logic/Morphology.h"
 #include "logic/NrrdFormat.h"
