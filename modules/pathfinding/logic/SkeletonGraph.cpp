@@ -1,5 +1,7 @@
 /// \file SkeletonGraph.cpp
-/// Lumen radius map, skeleton voxel classification, graph extraction, pruning and loop breaking.
+/// Skeleton voxel classification, graph extraction, rasterizing and rooting, and the graph edits
+/// that pruning shares (SkeletonGraphEdit.h). The dense lumen radius map is in
+/// SkeletonGraphRadius.cpp, pruning and loop breaking in SkeletonGraphPruning.cpp.
 
 #include "logic/SkeletonGraph.h"
 
@@ -14,41 +16,13 @@
 #include <unordered_set>
 #include <utility>
 
+#include "logic/SkeletonGraphEdit.h"
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
-#include "viren/grid/DistanceTransform.h"
 
 namespace viren::path {
 
-namespace {
-
-std::int64_t voxelCountOf(const Dims3& d) { return d[0] * d[1] * d[2]; }
-
-/// Calls f(neighbour linear index) for the in-grid 26-neighbours of voxel `v`.
-template <typename F>
-void forEachNeighbour26(std::int64_t v, const Dims3& d, F&& f) {
-  const std::int64_t nx = d[0], ny = d[1], nz = d[2];
-  const std::int64_t i = v % nx, j = (v / nx) % ny, k = v / (nx * ny);
-  for (int dz = -1; dz <= 1; ++dz) {
-    const std::int64_t kk = k + dz;
-    if (kk < 0 || kk >= nz) continue;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const std::int64_t jj = j + dy;
-      if (jj < 0 || jj >= ny) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        const std::int64_t ii = i + dx;
-        if (ii < 0 || ii >= nx || (dx == 0 && dy == 0 && dz == 0)) continue;
-        f(ii + nx * (jj + ny * kk));
-      }
-    }
-  }
-}
-
-Vec3 voxelWorld(const ImageGeometry& g, std::int64_t v) {
-  const std::int64_t nx = g.dimensions[0], ny = g.dimensions[1];
-  return g.indexToWorld({static_cast<double>(v % nx), static_cast<double>((v / nx) % ny),
-                         static_cast<double>(v / (nx * ny))});
-}
+namespace detail {
 
 double distance(const Vec3& a, const Vec3& b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
@@ -71,14 +45,11 @@ void reverseBranch(SkeletonBranch& b) {
   for (int& p : b.voxelPoints) p = last - p;
 }
 
-/// Removes one occurrence of branch `b` from the incident list of node `n`.
 void detach(SkeletonNode& n, int b) {
   auto it = std::find(n.branches.begin(), n.branches.end(), b);
   if (it != n.branches.end()) n.branches.erase(it);
 }
 
-/// Marks branch `b` removed and detaches it from its nodes; nodes left without branches are
-/// removed too.
 void removeBranch(SkeletonGraph& g, int b) {
   SkeletonBranch& br = g.branches[static_cast<std::size_t>(b)];
   if (br.removed) return;
@@ -90,7 +61,6 @@ void removeBranch(SkeletonGraph& g, int b) {
   }
 }
 
-/// Appends a branch and registers it with its nodes (twice at one node for a loop).
 int addBranch(SkeletonGraph& g, SkeletonBranch b) {
   b.lengthMm = polylineLength(b.pointsMm);
   const int id = static_cast<int>(g.branches.size());
@@ -100,8 +70,6 @@ int addBranch(SkeletonGraph& g, SkeletonBranch b) {
   return id;
 }
 
-/// Joins the two different branches at node `n` (degree 2). Returns false when `n` does not
-/// qualify (degree other than 2, or both ends of one loop branch).
 bool mergeNode(SkeletonGraph& g, int n) {
   SkeletonNode& node = g.nodes[static_cast<std::size_t>(n)];
   if (node.removed || node.degree() != 2 || node.branches[0] == node.branches[1]) return false;
@@ -138,6 +106,40 @@ bool mergeNode(SkeletonGraph& g, int n) {
   node.removed = true;
   node.branches.clear();
   return true;
+}
+
+}  // namespace detail
+
+using namespace detail;
+
+namespace {
+
+std::int64_t voxelCountOf(const Dims3& d) { return d[0] * d[1] * d[2]; }
+
+/// Calls f(neighbour linear index) for the in-grid 26-neighbours of voxel `v`.
+template <typename F>
+void forEachNeighbour26(std::int64_t v, const Dims3& d, F&& f) {
+  const std::int64_t nx = d[0], ny = d[1], nz = d[2];
+  const std::int64_t i = v % nx, j = (v / nx) % ny, k = v / (nx * ny);
+  for (int dz = -1; dz <= 1; ++dz) {
+    const std::int64_t kk = k + dz;
+    if (kk < 0 || kk >= nz) continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const std::int64_t jj = j + dy;
+      if (jj < 0 || jj >= ny) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::int64_t ii = i + dx;
+        if (ii < 0 || ii >= nx || (dx == 0 && dy == 0 && dz == 0)) continue;
+        f(ii + nx * (jj + ny * kk));
+      }
+    }
+  }
+}
+
+Vec3 voxelWorld(const ImageGeometry& g, std::int64_t v) {
+  const std::int64_t nx = g.dimensions[0], ny = g.dimensions[1];
+  return g.indexToWorld({static_cast<double>(v % nx), static_cast<double>((v / nx) % ny),
+                         static_cast<double>(v / (nx * ny))});
 }
 
 /// Drops removed nodes and branches and renumbers (used once, right after building).
@@ -190,63 +192,6 @@ int SkeletonGraph::junctionCount() const {
   int n = 0;
   for (const auto& node : nodes) n += !node.removed && node.degree() >= 3;
   return n;
-}
-
-std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
-                                 const Progress::Range& progress) {
-  const auto& d = geometry.dimensions;
-  return lumenRadiusMm(mask, geometry, {-1, -1, -1}, {d[0], d[1], d[2]}, progress);
-}
-
-std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
-                                 const std::array<std::int64_t, 3>& wallLo,
-                                 const std::array<std::int64_t, 3>& wallHi,
-                                 const Progress::Range& progress) {
-  const Dims3 d{geometry.dimensions[0], geometry.dimensions[1], geometry.dimensions[2]};
-  const std::int64_t n = voxelCountOf(d);
-  if (n <= 0) throw Error("lumenRadiusMm: the grid is empty");
-  auto inRange = [&](std::int64_t i, std::size_t a) { return i >= wallLo[a] && i <= wallHi[a]; };
-  std::vector<float> out(static_cast<std::size_t>(n));
-  {
-    std::vector<std::uint8_t> walls(static_cast<std::size_t>(n));
-    for (std::int64_t k = 0; k < d[2]; ++k)
-      for (std::int64_t j = 0; j < d[1]; ++j)
-        for (std::int64_t i = 0; i < d[0]; ++i) {
-          const std::int64_t v = i + d[0] * (j + d[1] * k);
-          walls[static_cast<std::size_t>(v)] =
-              mask[v] == 0 && inRange(i, 0) && inRange(j, 1) && inRange(k, 2);
-        }
-    grid::squaredDistanceTransform(walls.data(), d, geometry.spacing, out.data(),
-                                   progress.sub(0.0, 0.9));
-  }
-  // The grid's outside is background: where the wall region reaches beyond the grid on a side,
-  // the virtual voxel just outside bounds the distance (the axes are orthogonal in mm). A voxel
-  // with no wall at all gets the distance to the wall region's edge (as LumenRadius::onDemand).
-  const Vec3& s = geometry.spacing;
-  for (std::int64_t k = 0; k < d[2]; ++k) {
-    progress.throwIfCanceled();
-    for (std::int64_t j = 0; j < d[1]; ++j)
-      for (std::int64_t i = 0; i < d[0]; ++i) {
-        const std::int64_t idx[3] = {i, j, k};
-        double bound2 = std::numeric_limits<double>::infinity();
-        double edge2 = std::numeric_limits<double>::infinity();
-        for (std::size_t a = 0; a < 3; ++a) {
-          const double lo = static_cast<double>(idx[a] + 1) * s[a];
-          const double hi = static_cast<double>(d[a] - idx[a]) * s[a];
-          if (wallLo[a] < 0) bound2 = std::min(bound2, lo * lo);
-          if (wallHi[a] >= d[a]) bound2 = std::min(bound2, hi * hi);
-          const double e =
-              static_cast<double>(std::min(idx[a] - wallLo[a] + 1, wallHi[a] - idx[a] + 1)) * s[a];
-          edge2 = std::min(edge2, e * e);
-        }
-        float& r = out[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))];
-        double r2 = std::min(static_cast<double>(r), bound2);
-        if (r2 >= grid::kFarSquared) r2 = edge2;
-        r = static_cast<float>(std::sqrt(r2));
-      }
-  }
-  progress.setFraction(1.0);
-  return out;
 }
 
 std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skeleton,
@@ -428,157 +373,6 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
   mergeDegreeTwoNodes(g);
   compact(g);
   return g;
-}
-
-int mergeDegreeTwoNodes(SkeletonGraph& graph) {
-  int merged = 0;
-  for (std::size_t n = 0; n < graph.nodes.size(); ++n)
-    merged += mergeNode(graph, static_cast<int>(n));
-  return merged;
-}
-
-int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
-  int removed = 0;
-  mergeDegreeTwoNodes(graph);
-  while (true) {
-    // Candidates: terminal branches (one end of degree 1, the other of degree >= 3) shorter than
-    // both limits.
-    std::vector<std::pair<double, int>> candidates;
-    for (std::size_t b = 0; b < graph.branches.size(); ++b) {
-      const SkeletonBranch& br = graph.branches[b];
-      if (br.removed || br.nodeA == br.nodeB) continue;
-      const SkeletonNode& a = graph.nodes[static_cast<std::size_t>(br.nodeA)];
-      const SkeletonNode& c = graph.nodes[static_cast<std::size_t>(br.nodeB)];
-      const SkeletonNode* junction = nullptr;
-      if (a.degree() == 1 && c.degree() >= 3) junction = &c;
-      if (c.degree() == 1 && a.degree() >= 3) junction = &a;
-      if (!junction) continue;
-      const SkeletonNode& tip = junction == &c ? a : c;
-      bool cut = false;
-      if (options.onCutFace)
-        for (std::int64_t v : tip.voxels) cut = cut || options.onCutFace(v);
-      if (!cut && br.lengthMm < options.factor * junction->radiusMm &&
-          br.lengthMm < options.minLengthMm)
-        candidates.push_back({br.lengthMm, static_cast<int>(b)});
-    }
-    if (candidates.empty()) break;
-    // Judge the spurs of a junction together: all of them go, so a fork whose arms are all spurs
-    // but one (the two short arms a cut face leaves at a tube's end) becomes an end point on the
-    // axis instead of keeping its longest spur as the tube's end; where every branch of the
-    // junction is a spur (the whole component is a small star) the two longest stay, as one
-    // branch through it.
-    std::map<int, std::vector<std::pair<double, int>>> byJunction;
-    for (const auto& [length, b] : candidates) {
-      const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
-      const int j =
-          graph.nodes[static_cast<std::size_t>(br.nodeA)].degree() == 1 ? br.nodeB : br.nodeA;
-      byJunction[j].push_back({length, b});
-    }
-    int removedNow = 0;
-    for (auto& [j, spurs] : byJunction) {
-      std::sort(spurs.begin(), spurs.end());
-      const int degree = graph.nodes[static_cast<std::size_t>(j)].degree();
-      std::size_t count = spurs.size();
-      if (static_cast<int>(count) >= degree) count = count >= 2 ? count - 2 : 0;  // keep two
-      for (std::size_t i = 0; i < count; ++i) {
-        removeBranch(graph, spurs[i].second);
-        ++removedNow;
-      }
-    }
-    removed += removedNow;
-    mergeDegreeTwoNodes(graph);
-    if (removedNow == 0) break;
-  }
-  return removed;
-}
-
-int breakLoops(SkeletonGraph& graph) {
-  mergeDegreeTwoNodes(graph);
-  std::vector<int> parent(graph.nodes.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] =
-          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  };
-  // Maximum spanning forest by mean radius: a branch closing a cycle is the thinnest of it.
-  std::vector<int> order;
-  for (std::size_t b = 0; b < graph.branches.size(); ++b)
-    if (!graph.branches[b].removed) order.push_back(static_cast<int>(b));
-  std::vector<double> meanRadius(graph.branches.size(), 0.0);
-  for (int b : order)
-    meanRadius[static_cast<std::size_t>(b)] =
-        graph.branches[static_cast<std::size_t>(b)].meanRadiusMm();
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
-    return meanRadius[static_cast<std::size_t>(x)] > meanRadius[static_cast<std::size_t>(y)];
-  });
-  std::vector<int> cut, selfLoops;
-  for (int b : order) {
-    const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
-    if (br.nodeA == br.nodeB) {
-      selfLoops.push_back(b);
-      continue;
-    }
-    const int ra = find(br.nodeA), rb = find(br.nodeB);
-    if (ra == rb)
-      cut.push_back(b);
-    else
-      parent[static_cast<std::size_t>(ra)] = rb;
-  }
-  for (int b : cut) removeBranch(graph, b);
-
-  // Single-branch loops: open at the thinnest point that stands for one chain voxel, which is
-  // dropped; the points on either side become end nodes.
-  for (int b : selfLoops) {
-    const SkeletonBranch loop = graph.branches[static_cast<std::size_t>(b)];
-    const int points = static_cast<int>(loop.pointsMm.size());
-    std::vector<int> voxelsAt(static_cast<std::size_t>(points), 0);
-    for (int p : loop.voxelPoints) ++voxelsAt[static_cast<std::size_t>(p)];
-    int cutPoint = -1;
-    for (int p = 2; p + 2 < points; ++p)
-      if (voxelsAt[static_cast<std::size_t>(p)] == 1 &&
-          (cutPoint < 0 || loop.radiusMm[static_cast<std::size_t>(p)] <
-                               loop.radiusMm[static_cast<std::size_t>(cutPoint)]))
-        cutPoint = p;
-    const int node = loop.nodeA;
-    removeBranch(graph, b);
-    // The loop was perhaps the node's only branch: the node stays (inside the opened curve, or
-    // alone where a loop of a few voxels is dropped).
-    graph.nodes[static_cast<std::size_t>(node)].removed = false;
-    if (cutPoint < 0) continue;
-    auto endNode = [&](int p) {
-      SkeletonNode e;
-      e.kind = SkeletonNode::Kind::End;
-      for (std::size_t q = 0; q < loop.voxels.size(); ++q)
-        if (loop.voxelPoints[q] == p) e.voxels.push_back(loop.voxels[q]);
-      e.positionMm = loop.pointsMm[static_cast<std::size_t>(p)];
-      e.radiusMm = loop.radiusMm[static_cast<std::size_t>(p)];
-      graph.nodes.push_back(std::move(e));
-      return static_cast<int>(graph.nodes.size()) - 1;
-    };
-    // Points [p0, p1] of the loop as a branch from node a to node c.
-    auto half = [&](int a, int c, int p0, int p1) {
-      SkeletonBranch h;
-      h.nodeA = a;
-      h.nodeB = c;
-      for (std::size_t q = 0; q < loop.voxels.size(); ++q)
-        if (loop.voxelPoints[q] > p0 && loop.voxelPoints[q] < p1) {
-          h.voxels.push_back(loop.voxels[q]);
-          h.voxelPoints.push_back(loop.voxelPoints[q] - p0);
-        }
-      h.pointsMm.assign(loop.pointsMm.begin() + p0, loop.pointsMm.begin() + p1 + 1);
-      h.radiusMm.assign(loop.radiusMm.begin() + p0, loop.radiusMm.begin() + p1 + 1);
-      addBranch(graph, std::move(h));
-    };
-    const int e1 = endNode(cutPoint - 1), e2 = endNode(cutPoint + 1);
-    half(node, e1, 0, cutPoint - 1);
-    half(e2, node, cutPoint + 1, points - 1);
-  }
-  mergeDegreeTwoNodes(graph);
-  return static_cast<int>(cut.size() + selfLoops.size());
 }
 
 std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph) {

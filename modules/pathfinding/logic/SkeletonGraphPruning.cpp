@@ -1,0 +1,173 @@
+/// \file SkeletonGraphPruning.cpp
+/// Pruning of short terminal branches (spurs), loop breaking and the merging of nodes left with
+/// two branches: the edits that make a thinning's raw skeleton graph a tree of the organ's real
+/// branches (see docs/ARCHITECTURE.md, "Pathfinding module: skeleton graph and path").
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "logic/SkeletonGraph.h"
+#include "logic/SkeletonGraphEdit.h"
+
+namespace viren::path {
+
+using namespace detail;
+
+int mergeDegreeTwoNodes(SkeletonGraph& graph) {
+  int merged = 0;
+  for (std::size_t n = 0; n < graph.nodes.size(); ++n)
+    merged += mergeNode(graph, static_cast<int>(n));
+  return merged;
+}
+
+int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
+  int removed = 0;
+  mergeDegreeTwoNodes(graph);
+  while (true) {
+    // Candidates: terminal branches (one end of degree 1, the other of degree >= 3) shorter than
+    // both limits.
+    std::vector<std::pair<double, int>> candidates;
+    for (std::size_t b = 0; b < graph.branches.size(); ++b) {
+      const SkeletonBranch& br = graph.branches[b];
+      if (br.removed || br.nodeA == br.nodeB) continue;
+      const SkeletonNode& a = graph.nodes[static_cast<std::size_t>(br.nodeA)];
+      const SkeletonNode& c = graph.nodes[static_cast<std::size_t>(br.nodeB)];
+      const SkeletonNode* junction = nullptr;
+      if (a.degree() == 1 && c.degree() >= 3) junction = &c;
+      if (c.degree() == 1 && a.degree() >= 3) junction = &a;
+      if (!junction) continue;
+      const SkeletonNode& tip = junction == &c ? a : c;
+      bool cut = false;
+      if (options.onCutFace)
+        for (std::int64_t v : tip.voxels) cut = cut || options.onCutFace(v);
+      if (!cut && br.lengthMm < options.factor * junction->radiusMm &&
+          br.lengthMm < options.minLengthMm)
+        candidates.push_back({br.lengthMm, static_cast<int>(b)});
+    }
+    if (candidates.empty()) break;
+    // Judge the spurs of a junction together: all of them go, so a fork whose arms are all spurs
+    // but one (the two short arms a cut face leaves at a tube's end) becomes an end point on the
+    // axis instead of keeping its longest spur as the tube's end; where every branch of the
+    // junction is a spur (the whole component is a small star) the two longest stay, as one
+    // branch through it.
+    std::map<int, std::vector<std::pair<double, int>>> byJunction;
+    for (const auto& [length, b] : candidates) {
+      const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
+      const int j =
+          graph.nodes[static_cast<std::size_t>(br.nodeA)].degree() == 1 ? br.nodeB : br.nodeA;
+      byJunction[j].push_back({length, b});
+    }
+    int removedNow = 0;
+    for (auto& [j, spurs] : byJunction) {
+      std::sort(spurs.begin(), spurs.end());
+      const int degree = graph.nodes[static_cast<std::size_t>(j)].degree();
+      std::size_t count = spurs.size();
+      if (static_cast<int>(count) >= degree) count = count >= 2 ? count - 2 : 0;  // keep two
+      for (std::size_t i = 0; i < count; ++i) {
+        removeBranch(graph, spurs[i].second);
+        ++removedNow;
+      }
+    }
+    removed += removedNow;
+    mergeDegreeTwoNodes(graph);
+    if (removedNow == 0) break;
+  }
+  return removed;
+}
+
+int breakLoops(SkeletonGraph& graph) {
+  mergeDegreeTwoNodes(graph);
+  std::vector<int> parent(graph.nodes.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  };
+  // Maximum spanning forest by mean radius: a branch closing a cycle is the thinnest of it.
+  std::vector<int> order;
+  for (std::size_t b = 0; b < graph.branches.size(); ++b)
+    if (!graph.branches[b].removed) order.push_back(static_cast<int>(b));
+  std::vector<double> meanRadius(graph.branches.size(), 0.0);
+  for (int b : order)
+    meanRadius[static_cast<std::size_t>(b)] =
+        graph.branches[static_cast<std::size_t>(b)].meanRadiusMm();
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+    return meanRadius[static_cast<std::size_t>(x)] > meanRadius[static_cast<std::size_t>(y)];
+  });
+  std::vector<int> cut, selfLoops;
+  for (int b : order) {
+    const SkeletonBranch& br = graph.branches[static_cast<std::size_t>(b)];
+    if (br.nodeA == br.nodeB) {
+      selfLoops.push_back(b);
+      continue;
+    }
+    const int ra = find(br.nodeA), rb = find(br.nodeB);
+    if (ra == rb)
+      cut.push_back(b);
+    else
+      parent[static_cast<std::size_t>(ra)] = rb;
+  }
+  for (int b : cut) removeBranch(graph, b);
+
+  // Single-branch loops: open at the thinnest point that stands for one chain voxel, which is
+  // dropped; the points on either side become end nodes.
+  for (int b : selfLoops) {
+    const SkeletonBranch loop = graph.branches[static_cast<std::size_t>(b)];
+    const int points = static_cast<int>(loop.pointsMm.size());
+    std::vector<int> voxelsAt(static_cast<std::size_t>(points), 0);
+    for (int p : loop.voxelPoints) ++voxelsAt[static_cast<std::size_t>(p)];
+    int cutPoint = -1;
+    for (int p = 2; p + 2 < points; ++p)
+      if (voxelsAt[static_cast<std::size_t>(p)] == 1 &&
+          (cutPoint < 0 || loop.radiusMm[static_cast<std::size_t>(p)] <
+                               loop.radiusMm[static_cast<std::size_t>(cutPoint)]))
+        cutPoint = p;
+    const int node = loop.nodeA;
+    removeBranch(graph, b);
+    // The loop was perhaps the node's only branch: the node stays (inside the opened curve, or
+    // alone where a loop of a few voxels is dropped).
+    graph.nodes[static_cast<std::size_t>(node)].removed = false;
+    if (cutPoint < 0) continue;
+    auto endNode = [&](int p) {
+      SkeletonNode e;
+      e.kind = SkeletonNode::Kind::End;
+      for (std::size_t q = 0; q < loop.voxels.size(); ++q)
+        if (loop.voxelPoints[q] == p) e.voxels.push_back(loop.voxels[q]);
+      e.positionMm = loop.pointsMm[static_cast<std::size_t>(p)];
+      e.radiusMm = loop.radiusMm[static_cast<std::size_t>(p)];
+      graph.nodes.push_back(std::move(e));
+      return static_cast<int>(graph.nodes.size()) - 1;
+    };
+    // Points [p0, p1] of the loop as a branch from node a to node c.
+    auto half = [&](int a, int c, int p0, int p1) {
+      SkeletonBranch h;
+      h.nodeA = a;
+      h.nodeB = c;
+      for (std::size_t q = 0; q < loop.voxels.size(); ++q)
+        if (loop.voxelPoints[q] > p0 && loop.voxelPoints[q] < p1) {
+          h.voxels.push_back(loop.voxels[q]);
+          h.voxelPoints.push_back(loop.voxelPoints[q] - p0);
+        }
+      h.pointsMm.assign(loop.pointsMm.begin() + p0, loop.pointsMm.begin() + p1 + 1);
+      h.radiusMm.assign(loop.radiusMm.begin() + p0, loop.radiusMm.begin() + p1 + 1);
+      addBranch(graph, std::move(h));
+    };
+    const int e1 = endNode(cutPoint - 1), e2 = endNode(cutPoint + 1);
+    half(node, e1, 0, cutPoint - 1);
+    half(e2, node, cutPoint + 1, points - 1);
+  }
+  mergeDegreeTwoNodes(graph);
+  return static_cast<int>(cut.size() + selfLoops.size());
+}
+
+}  // namespace viren::path
