@@ -47,8 +47,9 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
 # takes the colon phantom's centre curve (colonCentreCurve).
+# GDCM: the info test writes a DICOM series with tests/common/DicomSeriesWriter.h.
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic
-  ZLIB::ZLIB)
+  ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_cli_tests viren-cli)
 
 # Benchmarks (reported, never asserted as timings).

@@ -37,6 +37,40 @@ inline void setDicomString(gdcm::DataSet& ds, std::uint16_t group, std::uint16_t
   ds.Replace(de);
 }
 
+/// Patient and study identity of a slice (what the views' corner overlays show). Empty values
+/// are not written. Values are written as given (padded to an even length by setDicomString),
+/// so odd lengths test that the reader trims the padding.
+struct DicomIdentity {
+  std::string characterSet;      ///< (0008,0005) Specific Character Set, e.g. "ISO_IR 100"
+  std::string patientName;       ///< (0010,0010), e.g. "DOE^JANE"
+  std::string patientId;         ///< (0010,0020)
+  std::string patientBirthDate;  ///< (0010,0030), YYYYMMDD
+  std::string patientSex;        ///< (0010,0040)
+  std::string studyDate;         ///< (0008,0020), YYYYMMDD
+  std::string studyDescription;  ///< (0008,1030)
+  std::string seriesNumber;      ///< (0020,0011)
+  std::string institutionName;   ///< (0008,0080)
+};
+
+/// Writes the non-empty values of `id` into the data set.
+inline void setDicomIdentity(gdcm::DataSet& ds, const DicomIdentity& id) {
+  const struct {
+    std::uint16_t group, element;
+    gdcm::VR::VRType vr;
+    const std::string& value;
+  } tags[] = {{0x0008, 0x0005, gdcm::VR::CS, id.characterSet},
+              {0x0010, 0x0010, gdcm::VR::PN, id.patientName},
+              {0x0010, 0x0020, gdcm::VR::LO, id.patientId},
+              {0x0010, 0x0030, gdcm::VR::DA, id.patientBirthDate},
+              {0x0010, 0x0040, gdcm::VR::CS, id.patientSex},
+              {0x0008, 0x0020, gdcm::VR::DA, id.studyDate},
+              {0x0008, 0x1030, gdcm::VR::LO, id.studyDescription},
+              {0x0020, 0x0011, gdcm::VR::IS, id.seriesNumber},
+              {0x0008, 0x0080, gdcm::VR::LO, id.institutionName}};
+  for (const auto& t : tags)
+    if (!t.value.empty()) setDicomString(ds, t.group, t.element, t.vr, t.value);
+}
+
 /// One 2-D slice.
 struct DicomSlice {
   unsigned cols = 0, rows = 0;
@@ -76,10 +110,11 @@ inline void setDicomImage(gdcm::Image& img, const DicomSlice& s) {
 
 /// Writes slice k of a small axial CT series: `cols` x `rows` int16 voxels of value
 /// i + 10 j + 100 k, Image Position Patient (-10, -20, 2 k) mm, 2 mm slice spacing, the given
-/// Series Description and Series Instance UID, Instance Number k + 1. Returns false when GDCM
-/// cannot write the file.
+/// Series Description and Series Instance UID, Instance Number k + 1, and the identity's
+/// non-empty values. Returns false when GDCM cannot write the file.
 inline bool writeSmallCtSlice(const std::string& file, int k, int cols, int rows,
-                              const std::string& description, const std::string& seriesUid) {
+                              const std::string& description, const std::string& seriesUid,
+                              const DicomIdentity& identity = {}) {
   std::vector<std::int16_t> pixels(static_cast<std::size_t>(cols) * rows);
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < cols; ++i)
@@ -99,6 +134,7 @@ inline bool writeSmallCtSlice(const std::string& file, int k, int cols, int rows
   setDicomString(ds, 0x0008, 0x103E, gdcm::VR::LO, description);
   setDicomString(ds, 0x0020, 0x000E, gdcm::VR::UI, seriesUid);
   setDicomString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
+  setDicomIdentity(ds, identity);
   writer.SetFileName(file.c_str());
   return writer.Write();
 }

@@ -10,6 +10,10 @@
 /// normal (row x column) along which the slices are sorted, k increasing. The origin is the IPP of
 /// the first sorted slice; pixel rows go to j in file order (no flip).
 ///
+/// Metadata: modality, series description and the patient and study identity of VolumeMetadata
+/// (name as stored with its '^', ID, birth date, sex, study date and description, series number,
+/// institution), trimmed of padding and in UTF-8 (ISO_IR 100 converted from Latin-1).
+///
 /// Robustness: every file passes a structural check (element lengths against the file size)
 /// before GDCM parses it, because Debian's GDCM aborts (assert) on truncated files; GDCM then
 /// parses only the checked bytes before the pixel data while scanning.
@@ -63,16 +67,19 @@ struct DicomSliceInfo {
 
 /// One series found in a folder.
 struct DicomSeriesInfo {
-  std::string uid;              ///< Series Instance UID, or a synthesized key when it is empty
-  bool uidSynthesized = false;  ///< true when `uid` was built from other attributes
-  std::string description;      ///< Series Description
-  std::string modality;         ///< Modality ("CT", "MR", ...)
-  std::string seriesNumber;     ///< Series Number (text, may be empty)
-  std::string patientName;      ///< Patient's Name ('^' replaced by spaces)
-  std::string patientId;
-  std::string studyDate;  ///< YYYYMMDD
+  std::string uid;               ///< Series Instance UID, or a synthesized key when it is empty
+  bool uidSynthesized = false;   ///< true when `uid` was built from other attributes
+  std::string description;       ///< Series Description
+  std::string modality;          ///< Modality ("CT", "MR", ...)
+  std::string seriesNumber;      ///< Series Number (text, may be empty)
+  std::string patientName;       ///< Patient's Name as stored ("DOE^JANE"), in UTF-8
+  std::string patientId;         ///< Patient ID
+  std::string patientBirthDate;  ///< Patient's Birth Date, YYYYMMDD
+  std::string patientSex;        ///< Patient's Sex: M, F or O
+  std::string studyDate;         ///< YYYYMMDD
   std::string studyDescription;
   std::string studyInstanceUid;
+  std::string institutionName;  ///< Institution Name
   std::string manufacturer;
   std::string folder;                               ///< the folder that was scanned
   std::array<std::int64_t, 3> dimensions{0, 0, 0};  ///< columns, rows, number of files
@@ -126,8 +133,6 @@ class DicomSeriesReader : public VolumeReader {
   static bool isDicomFile(const std::string& path);
 
  private:
-  std::vector<DicomSeriesInfo> scan(const std::string& dir, bool recursive,
-                                    const Progress::Range& progress) const;
   unsigned maxThreads_;
 };
 

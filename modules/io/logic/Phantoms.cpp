@@ -6,6 +6,7 @@
 #include <random>
 
 #include "viren/core/Error.h"
+#include "viren/core/Vec3.h"
 
 namespace viren {
 
@@ -71,17 +72,10 @@ ImageGeometry phantomGeometry(const PhantomOptions& o) {
 
 // --- colon --------------------------------------------------------------------------------------
 
-Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 mul(const Vec3& a, double f) { return {a[0] * f, a[1] * f, a[2] * f}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+/// The unit vector along `a`; +z for a zero vector (a degenerate tangent of the centre curve).
 Vec3 unit(const Vec3& a) {
   const double n = norm(a);
-  return n > 0 ? mul(a, 1 / n) : Vec3{0, 0, 1};
-}
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  return n > 0 ? scale(a, 1 / n) : Vec3{0, 0, 1};
 }
 
 constexpr double kColonAir = -1000, kColonTissue = 40, kColonFat = -100;
@@ -146,8 +140,8 @@ void drawColon(const PhantomOptions& o, const ImageGeometry& g, std::vector<floa
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
         // Offset (world mm) of voxel (lo[0], j, k) from the curve point.
-        Vec3 rel =
-            add(add(mul(step[0], lo[0] - ci[0]), mul(step[1], j - ci[1])), mul(step[2], k - ci[2]));
+        Vec3 rel = add(add(scale(step[0], lo[0] - ci[0]), scale(step[1], j - ci[1])),
+                       scale(step[2], k - ci[2]));
         std::int64_t v = lo[0] + d[0] * (j + d[1] * k);
         for (std::int64_t i = lo[0]; i <= hi[0]; ++i, ++v, rel = add(rel, step[0])) {
           const float d2 = static_cast<float>(dot(rel, rel));
@@ -218,19 +212,19 @@ ColonLayout colonLayout(const PhantomOptions& o) {
   for (std::size_t q = 0; q < m; ++q)
     c.tangent.push_back(unit(sub(c.curveMm[std::min(q + 1, m - 1)], c.curveMm[q ? q - 1 : 0])));
   const Vec3 z{0, 0, 1};
-  Vec3 r = unit(sub(z, mul(c.tangent[0], dot(z, c.tangent[0]))));
+  Vec3 r = unit(sub(z, scale(c.tangent[0], dot(z, c.tangent[0]))));
   for (std::size_t q = 0; q < m; ++q) {
     if (q > 0) {
       const Vec3 v1 = sub(c.curveMm[q], c.curveMm[q - 1]);
       const double c1 = dot(v1, v1);
       if (c1 > 0) {
-        const Vec3 rL = sub(r, mul(v1, 2 / c1 * dot(v1, r)));
-        const Vec3 tL = sub(c.tangent[q - 1], mul(v1, 2 / c1 * dot(v1, c.tangent[q - 1])));
+        const Vec3 rL = sub(r, scale(v1, 2 / c1 * dot(v1, r)));
+        const Vec3 tL = sub(c.tangent[q - 1], scale(v1, 2 / c1 * dot(v1, c.tangent[q - 1])));
         const Vec3 v2 = sub(c.tangent[q], tL);
         const double c2 = dot(v2, v2);
-        r = c2 > 1e-20 ? sub(rL, mul(v2, 2 / c2 * dot(v2, rL))) : rL;
+        r = c2 > 1e-20 ? sub(rL, scale(v2, 2 / c2 * dot(v2, rL))) : rL;
       }
-      r = unit(sub(r, mul(c.tangent[q], dot(r, c.tangent[q]))));  // against drift
+      r = unit(sub(r, scale(c.tangent[q], dot(r, c.tangent[q]))));  // against drift
     }
     c.frameNormal.push_back(r);
     c.frameBinormal.push_back(cross(c.tangent[q], r));
@@ -252,9 +246,9 @@ ColonLayout colonLayout(const PhantomOptions& o) {
     ColonPolyp polyp;
     polyp.radiusMm = pp.radius;
     polyp.arcMm = c.arcMm[q];
-    polyp.direction = unit(add(mul(c.frameNormal[q], std::cos(pp.angle)),
-                               mul(c.frameBinormal[q], std::sin(pp.angle))));
-    polyp.centreMm = add(c.curveMm[q], mul(polyp.direction, c.radiusMm[q] - 0.3 * pp.radius));
+    polyp.direction = unit(add(scale(c.frameNormal[q], std::cos(pp.angle)),
+                               scale(c.frameBinormal[q], std::sin(pp.angle))));
+    polyp.centreMm = add(c.curveMm[q], scale(polyp.direction, c.radiusMm[q] - 0.3 * pp.radius));
     c.polyps.push_back(polyp);
   }
   return c;

@@ -2,6 +2,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <ostream>
+#include <utility>
 
 #include "IoCommands.h"
 #include "viren/core/Error.h"
@@ -37,6 +38,17 @@ std::string volumeInfoJson(const Volume& v) {
   if (!m.seriesDescription.empty())
     o["series_description"] = QString::fromStdString(m.seriesDescription);
   if (!m.studyDate.empty()) o["study_date"] = QString::fromStdString(m.studyDate);
+  // Patient and study identity (DICOM), each only when the file has it, like the keys above.
+  const std::pair<const char*, const std::string*> identity[] = {
+      {"patient_name", &m.patientName},
+      {"patient_id", &m.patientId},
+      {"patient_birth_date", &m.patientBirthDate},
+      {"patient_sex", &m.patientSex},
+      {"study_description", &m.studyDescription},
+      {"series_number", &m.seriesNumber},
+      {"institution_name", &m.institutionName}};
+  for (const auto& [key, value] : identity)
+    if (!value->empty()) o[key] = QString::fromStdString(*value);
   if (!m.extra.empty()) {
     QJsonObject extra;
     for (const auto& [k, val] : m.extra)
@@ -58,9 +70,11 @@ class InfoCommand : public CliCommand {
            "JSON: dimensions, spacing (mm), origin (world LPS mm of voxel 0,0,0), direction\n"
            "(row-major 3x3, columns are the i, j, k axes), scalar_type, range (of the finite\n"
            "values), non_finite_voxels (float volumes: NaN or infinite voxels), modality,\n"
-           "series_description. Reader warnings (e.g. a spacing of nan taken as 1 mm) are in\n"
-           "metadata.warning and on stderr. Exit 0, or 2 with the reason on stderr for bad "
-           "input.\n";
+           "series_description, study_date and, where the file has them (DICOM), patient_name\n"
+           "(as stored, e.g. DOE^JANE), patient_id, patient_birth_date, patient_sex,\n"
+           "study_description, series_number, institution_name. Reader warnings (e.g. a\n"
+           "spacing of nan taken as 1 mm) are in metadata.warning and on stderr. Exit 0, or 2\n"
+           "with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     if (args.size() != 1) {

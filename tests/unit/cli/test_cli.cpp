@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "CliRunner.h"
+#include "DicomSeriesWriter.h"
 #include "TestData.h"
 
 namespace {
@@ -55,6 +56,44 @@ TEST(Cli, DicomSeriesInfo) {
   EXPECT_NEAR(j["origin"].toArray()[1].toDouble(), -437.51, 0.01);
   EXPECT_EQ(j["range"].toArray(), (QJsonArray{-1024, 1839}));
   EXPECT_EQ(j["modality"].toString(), "CT");
+}
+
+// info prints the patient and study identity of a DICOM series beside the existing keys, and
+// none of those keys for a format without them.
+TEST(Cli, InfoPrintsDicomIdentity) {
+  const auto dir = viren::test::scratchDir("cli_identity");
+  viren::test::DicomIdentity id;
+  id.patientName = "DOE^JANE";
+  id.patientId = "ID-0042";
+  id.patientBirthDate = "19800229";
+  id.patientSex = "O";
+  id.studyDate = "20260102";
+  id.studyDescription = "Virtual bronchoscopy";
+  id.seriesNumber = "12";
+  id.institutionName = "Clinic";
+  for (int k = 0; k < 3; ++k)
+    ASSERT_TRUE(viren::test::writeSmallCtSlice((dir / ("s" + std::to_string(k))).string(), k, 8, 6,
+                                               "identity", "1.2.3.4.8", id));
+  const viren::test::CliResult r = runCli("info " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const QJsonObject j = json(r.out);
+  EXPECT_EQ(j["modality"].toString(), "CT");
+  EXPECT_EQ(j["series_description"].toString(), "identity");
+  EXPECT_EQ(j["study_date"].toString(), "20260102");
+  EXPECT_EQ(j["patient_name"].toString(), "DOE^JANE");
+  EXPECT_EQ(j["patient_id"].toString(), "ID-0042");
+  EXPECT_EQ(j["patient_birth_date"].toString(), "19800229");
+  EXPECT_EQ(j["patient_sex"].toString(), "O");
+  EXPECT_EQ(j["study_description"].toString(), "Virtual bronchoscopy");
+  EXPECT_EQ(j["series_number"].toString(), "12");
+  EXPECT_EQ(j["institution_name"].toString(), "Clinic");
+
+  const std::string nrrd = (dir / "p.nrrd").string();
+  ASSERT_EQ(runCli("phantom tube --size 10,10,8 -o " + nrrd).code, 0);
+  const QJsonObject p = json(runCli("info " + nrrd).out);
+  for (const char* key : {"patient_name", "patient_id", "patient_birth_date", "patient_sex",
+                          "study_date", "study_description", "series_number", "institution_name"})
+    EXPECT_FALSE(p.contains(key)) << key;
 }
 
 TEST(Cli, BadInputExitsTwoWithReason) {

@@ -250,7 +250,7 @@ TEST(DicomSeriesReader, SyntheticObliqueSeriesShuffledWithGarbage) {
   const auto& md = v.metadata();
   EXPECT_EQ(md.modality, "CT");
   EXPECT_EQ(md.seriesDescription, "synthetic CT");
-  EXPECT_EQ(md.patientName, "Test Patient");
+  EXPECT_EQ(md.patientName, "Test^Patient");  // as stored: the overlays format its parts
   EXPECT_EQ(md.studyDate, "20240102");
   EXPECT_EQ(md.sourceFormat, "DICOM");
   EXPECT_EQ(md.sourcePath, dir.string());
@@ -272,6 +272,74 @@ TEST(DicomSeriesReader, SingleThreadGivesTheSameVolume) {
   ASSERT_EQ(a.byteSize(), b.byteSize());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.byteSize()), 0);
   EXPECT_TRUE(a.geometry().approxEquals(b.geometry()));
+}
+
+// Patient and study identity for the corner overlays: every tag, trimmed of its padding (odd
+// lengths are padded with a space by the writer), the name as stored with its '^'.
+TEST(DicomSeriesReader, PatientAndStudyIdentityFromTheTags) {
+  const fs::path dir = viren::test::scratchDir("dicom_identity");
+  viren::test::DicomIdentity id;
+  id.patientName = "DOE^JAN";  // 7 characters: stored as "DOE^JAN "
+  id.patientId = "P123456";
+  id.patientBirthDate = "19700131";
+  id.patientSex = "F";
+  id.studyDate = "20250317";
+  id.studyDescription = "CT colonography";
+  id.seriesNumber = "7";
+  id.institutionName = "St Elsewhere Hospital";
+  for (int k = 0; k < 3; ++k)
+    ASSERT_TRUE(viren::test::writeSmallCtSlice((dir / ("s" + std::to_string(k))).string(), k, 8, 6,
+                                               "identity", "1.2.3.4.5", id));
+  const viren::Volume v = DicomSeriesReader().read(dir.string(), viren::nullProgress().range());
+  const auto& md = v.metadata();
+  EXPECT_EQ(md.patientName, "DOE^JAN");
+  EXPECT_EQ(md.patientId, "P123456");
+  EXPECT_EQ(md.patientBirthDate, "19700131");
+  EXPECT_EQ(md.patientSex, "F");
+  EXPECT_EQ(md.studyDate, "20250317");
+  EXPECT_EQ(md.studyDescription, "CT colonography");
+  EXPECT_EQ(md.seriesNumber, "7");
+  EXPECT_EQ(md.institutionName, "St Elsewhere Hospital");
+  EXPECT_EQ(md.modality, "CT");
+  EXPECT_EQ(md.seriesDescription, "identity");
+
+  // The scan lists the same identity per series.
+  const auto series = DicomSeriesReader().scanFolder(dir.string(), viren::nullProgress().range());
+  ASSERT_EQ(series.size(), 1u);
+  EXPECT_EQ(series[0].patientName, "DOE^JAN");
+  EXPECT_EQ(series[0].patientSex, "F");
+  EXPECT_EQ(series[0].institutionName, "St Elsewhere Hospital");
+}
+
+// Latin-1 names (ISO_IR 100) come out in UTF-8; a series without identity tags leaves the
+// fields empty.
+TEST(DicomSeriesReader, IdentityTextInUtf8AndEmptyWhenAbsent) {
+  const fs::path dir = viren::test::scratchDir("dicom_identity_latin1");
+  viren::test::DicomIdentity id;
+  id.characterSet = "ISO_IR 100";
+  id.patientName = "M\xfcller^J\xfcrg";  // Müller^Jürg in Latin-1
+  id.institutionName = "H\xf4pital";     // Hôpital
+  for (int k = 0; k < 2; ++k)
+    ASSERT_TRUE(viren::test::writeSmallCtSlice((dir / ("s" + std::to_string(k))).string(), k, 8, 6,
+                                               "latin1", "1.2.3.4.6", id));
+  const viren::Volume v = DicomSeriesReader().read(dir.string(), viren::nullProgress().range());
+  EXPECT_EQ(v.metadata().patientName, "M\xc3\xbcller^J\xc3\xbcrg");
+  EXPECT_EQ(v.metadata().institutionName, "H\xc3\xb4pital");
+
+  const fs::path bare = viren::test::scratchDir("dicom_identity_none");
+  for (int k = 0; k < 2; ++k)
+    ASSERT_TRUE(viren::test::writeSmallCtSlice((bare / ("s" + std::to_string(k))).string(), k, 8, 6,
+                                               "bare", "1.2.3.4.7"));
+  const viren::Volume b = DicomSeriesReader().read(bare.string(), viren::nullProgress().range());
+  const auto& md = b.metadata();
+  EXPECT_EQ(md.patientName, "");
+  EXPECT_EQ(md.patientId, "");
+  EXPECT_EQ(md.patientBirthDate, "");
+  EXPECT_EQ(md.patientSex, "");
+  // (No check of the Study Date: GDCM's writer puts today's date there when it is missing.)
+  EXPECT_EQ(md.studyDescription, "");
+  EXPECT_EQ(md.seriesNumber, "");
+  EXPECT_EQ(md.institutionName, "");
 }
 
 // (2) Two series in one folder: both listed, the larger one read, the other named.
