@@ -13,6 +13,8 @@ PACKAGES=(
   libgdcm-dev libvtkgdcm-dev libgdcm-tools
   # enhancement filters and video, camera maths, 6-DOF devices, compression
   libopencv-dev libglm-dev libhidapi-dev zlib1g-dev libdeflate-dev
+  # NIfTI's reference quaternion conversion (nifticlib)
+  libnifti2-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # headless rendering and GUI tests

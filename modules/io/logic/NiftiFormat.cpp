@@ -7,7 +7,9 @@
 #include <memory>
 #include <optional>
 
+#include <nifti2_io.h>
 #include "logic/ByteSource.h"
+
 #include "logic/GzipStream.h"
 #include "logic/HeaderGeometry.h"
 #include "logic/HeaderText.h"
@@ -215,38 +217,22 @@ int niftiDatatype(ScalarType t) {
   return 4;
 }
 
-/// 3x4 RAS affine of the qform (NIfTI method 2).
+/// 3x4 RAS affine of the qform (NIfTI method 2), by nifticlib's reference conversion of the
+/// quaternion (a from b, c, d; a 180 degree rotation renormalised; qfac = pixdim[0] < 0 mirrors
+/// the third axis). The steps are sanitised first: a pixdim that is not a finite positive number
+/// is taken as 1 mm, as for the sform-less fallback (nifticlib alone would keep an infinite one).
 std::array<double, 12> qformAffine(const NiftiHeader& h) {
-  double b = h.qb, c = h.qc, d = h.qd;
-  double a2 = 1.0 - (b * b + c * c + d * d);
-  double a;
-  if (a2 < 1e-7) {  // 180 degree rotation: renormalise b, c, d
-    const double n = std::sqrt(b * b + c * c + d * d);
-    if (!(n > 0)) throw IoError("NIfTI qform quaternion is invalid");
-    b /= n;
-    c /= n;
-    d /= n;
-    a = 0;
-  } else {
-    a = std::sqrt(a2);
-  }
-  const double r[9] = {
-      a * a + b * b - c * c - d * d, 2 * (b * c - a * d),           2 * (b * d + a * c),
-      2 * (b * c + a * d),           a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
-      2 * (b * d - a * c),           2 * (c * d + a * b),           a * a + d * d - c * c - b * b};
-  const double qfac = h.pixdim[0] < 0 ? -1.0 : 1.0;
   double step[3];
   for (int i = 0; i < 3; ++i) {
     const double p = h.pixdim[i + 1];
     step[i] = (std::isfinite(p) && p > 0) ? p : 1.0;
   }
-  step[2] *= qfac;
+  const double qfac = h.pixdim[0] < 0 ? -1.0 : 1.0;
+  const nifti_dmat44 q =
+      nifti_quatern_to_dmat44(h.qb, h.qc, h.qd, h.qx, h.qy, h.qz, step[0], step[1], step[2], qfac);
   std::array<double, 12> m{};
   for (int row = 0; row < 3; ++row)
-    for (int col = 0; col < 3; ++col) m[row * 4 + col] = r[row * 3 + col] * step[col];
-  m[3] = h.qx;
-  m[7] = h.qy;
-  m[11] = h.qz;
+    for (int col = 0; col < 4; ++col) m[row * 4 + col] = q.m[row][col];
   return m;
 }
 

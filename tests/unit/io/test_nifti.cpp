@@ -2,6 +2,8 @@
 // pixdim), byte order, NIfTI-2, scaling, the real CT data, and bad input.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "IoTestHelpers.h"
 #include "TestData.h"
 #include "logic/ByteSource.h"
@@ -144,6 +146,26 @@ TEST(Nifti, QformOnlyHeaderWithKnownAffine) {
   // RAS (10 - 3*2, 20 + 2*1, 30 - 4*3) = (4, 22, 18) -> LPS (-4, -22, 18).
   test::expectWorld(g, {1, 2, 3}, {-4, -22, 18});
   EXPECT_EQ(v.valueAt(1, 2, 3), 1 + 2 * (2 + 3 * 3));
+}
+
+TEST(Nifti, QformHalfTurnAndInfinitePixdim) {
+  // b = 1, c = d = 0: a 180-degree rotation about x, where a = sqrt(1 - b^2 - c^2 - d^2) is 0 and
+  // the quaternion is renormalised (float rounding may make b^2 slightly above 1). RAS columns
+  // (1,0,0), (0,-1,0), (0,0,-1) times pixdim; LPS flips x and y. An infinite pixdim is taken as
+  // 1 mm, as a NaN one is.
+  Nifti1 h;
+  h.qform = 1;
+  h.quat = {1, 0, 0};
+  h.pixdim = {1, 2, std::numeric_limits<float>::infinity(), 4, 0, 0, 0, 0};
+  h.qoff = {10, 20, 30};
+  const Volume v = readBytes(h.bytes() + int16Ramp(24, false));
+  const ImageGeometry& g = v.geometry();
+  EXPECT_EQ(v.metadata().extra.at("geometry from"), "qform");
+  EXPECT_NEAR(g.spacing[0], 2, 1e-6);
+  EXPECT_NEAR(g.spacing[1], 1, 1e-6);
+  EXPECT_NEAR(g.spacing[2], 4, 1e-6);
+  // RAS (10 + 2*1, 20 - 1*2, 30 - 4*3) = (12, 18, 18) -> LPS (-12, -18, 18).
+  test::expectWorld(g, {1, 2, 3}, {-12, -18, 18});
 }
 
 TEST(Nifti, SformWinsOverQform) {
