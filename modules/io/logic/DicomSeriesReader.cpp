@@ -53,8 +53,13 @@ void silenceGdcm() {
 // Decoding
 // ---------------------------------------------------------------------------------------------
 
+/// The voxel type of a series: int16 (HU of CT fit it) unless a slice's values do not, then the
+/// whole series is decoded again as float32.
 enum class Target { Int16, Float32 };
 
+/// Stored pixels to HU: MONOCHROME1 inverted within the pixel format's range first (its black is
+/// the high value), then slope and intercept. In integer arithmetic for int16, so that a value
+/// just outside int16 is caught exactly and reported (false) rather than rounded into range.
 template <typename S>
 bool convertSlice(const S* src, std::size_t n, Target target, void* dst, double slope,
                   double intercept, bool invert, std::int64_t minv, std::int64_t maxv) {
