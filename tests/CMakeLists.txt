@@ -43,7 +43,7 @@ endif()
 viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logic
   viren_segmentation_logic viren_io_logic viren_core)
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
-viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic
+viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
 # takes the colon phantom's centre curve (colonCentreCurve).

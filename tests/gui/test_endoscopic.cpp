@@ -28,6 +28,7 @@
 #include "TestData.h"
 #include "logic/Phantoms.h"
 #include "viren/core/BackgroundJob.h"
+#include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
@@ -97,7 +98,6 @@ struct Fixture {
     PathData d;
     for (double z = -34; z <= 34.001; z += 0.5) d.pointsMm.push_back(tubeCentre(z, halfZ));
     d.radiusMm.assign(d.pointsMm.size(), 6.0);
-    d.lumenMask = lumen;
     return d;
   }
 };
@@ -119,7 +119,7 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   ASSERT_NE(w.layouts().dock("viren.rendering.overview"), nullptr);
   auto* view = w.findChild<QOpenGLWidget*>("EndoscopicView");
   ASSERT_NE(view, nullptr);
-  QObject* s = view->property("session").value<QObject*>();
+  QObject* s = view->property("navigation").value<QObject*>();
   ASSERT_NE(s, nullptr);
 
   // No path yet: the view says what to do.
@@ -128,14 +128,27 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   EXPECT_TRUE(view->property("hint").toString().startsWith("No path yet"))
       << view->property("hint").toString().toStdString();
 
-  // The path (as the Centerline pane publishes it) with the lumen mask; the session prepares
-  // the collision field and the surface in its own background job.
+  // The path as the Centerline pane publishes it, naming its lumen (a study item); the
+  // navigation builds the collision field from that lumen and, as the path names no surface,
+  // extracts the surface and publishes it (derived from the lumen), in its own background job.
   const Vec3 crosshairBefore = w.viewer().crosshair();
-  auto item = std::make_shared<PathItem>(f.path());
+  auto lumenItem = std::make_shared<LumenItem>(f.lumen, LumenParameters{});
+  lumenItem->setName("tube lumen");
+  PathData pd = f.path();
+  pd.lumenId = w.study().addItem(lumenItem);
+  auto item = std::make_shared<PathItem>(std::move(pd));
   item->setName("tube centre");
   w.study().addItem(item);
   test::waitIdle(w);
   ASSERT_TRUE(s->property("prepared").toBool());
+  EXPECT_EQ(w.study().itemsOf<LumenItem>().size(), 1u);  // the lumen taken as it is
+  ASSERT_EQ(w.study().itemsOf<SurfaceItem>().size(), 1u);
+  const auto surfaceItem = w.study().itemsOf<SurfaceItem>().front();
+  EXPECT_EQ(item->data().surfaceId, surfaceItem->id());
+  EXPECT_EQ(item->data().lumenId, lumenItem->id());
+  EXPECT_EQ(surfaceItem->provenance().sources, std::vector<ItemId>{lumenItem->id()});
+  EXPECT_FALSE(surfaceItem->provenance().operation.empty());
+  EXPECT_GT(surfaceItem->areaMm2(), 0);
   QTest::qWait(400);  // rest: a full-quality frame
   EXPECT_TRUE(view->property("hint").toString().isEmpty());
   EXPECT_GT(view->property("framesRendered").toInt(), 0);

@@ -1,10 +1,13 @@
 // The Overview pane on its own (no main window): a helical lumen (a tube mask built here on an
-// anisotropic grid) with its centre line as the study's path, the navigation session's
-// background job for the collision field and the surface, and then what a user sees and does:
-// the hint without a path; surface, skeleton, path and camera in the view; the frustum glued to
-// the endoscope camera as it moves; the path drawn in its colour and the picture changing with
-// the surface opacity; a click on the path (and a double click on the wall) moving the
-// endoscope there, a drag turning only the overview; the hint again once the path is removed.
+// anisotropic grid, the study's label map) with its centre line as the study's path, and the
+// navigation presenter's background job, which prepares the lumen and its surface from the label
+// map and publishes them as study items; then what a user sees and does: the hint without a
+// path; surface, skeleton, path and camera in the view; the frustum glued to the endoscope camera
+// as it moves; the path drawn in its colour and the picture changing with the surface opacity; a
+// click on the path (and a double click on the wall) moving the endoscope there, a drag turning
+// only the overview; the hint again once the path is removed. Also: closing the study while and
+// after the lumen is prepared, a path that names its lumen and surface, several volumes, and the
+// overview's VTK pipeline (OverviewScene) rendered offscreen without its widget.
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -26,16 +29,26 @@
 #include <vector>
 
 #include "ImageCompare.h"
-#include "NavigationSession.h"
+#include "NavigationPresenter.h"
 #include "OverviewPane.h"
+#include "OverviewScene.h"
 #include "OverviewView.h"
+#include "UiNavigationHost.h"
+#include "logic/PathFrames.h"
+#include "logic/Surface.h"
 #include "viren/core/BackgroundJob.h"
+#include "viren/core/DerivedItems.h"
+#include "viren/core/LabelMap.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"
+
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
 
 using namespace viren;
 
@@ -151,7 +164,7 @@ void leftDrag(QWidget* w, QPoint from, QPoint to) {
 }
 
 /// What the pane needs around it: the study, the slice viewer state, the registries and a
-/// runJob that starts the job as the main window does (without its status bar). The session
+/// runJob that starts the job as the main window does (without its status bar). The navigation
 /// prepares the collision field and the surface in a background job.
 class OverviewGui : public ::testing::Test {
  protected:
@@ -161,16 +174,21 @@ class OverviewGui : public ::testing::Test {
              QObject::connect(job, &BackgroundJob::finished, job, &QObject::deleteLater);
              job->start();
            }} {
-    session = std::make_unique<NavigationSession>(ui);
+    navigation = std::make_unique<NavigationPresenter>(host);
   }
   ~OverviewGui() override {
-    // A job still running (a failed test) ends before the session it reports to.
+    // A job still running (a failed test) ends before the navigation it reports to.
     for (BackgroundJob* j : jobOwner.findChildren<BackgroundJob*>()) j->wait();
-    session.reset();
+    navigation.reset();
   }
 
-  /// Adds the helical path with its lumen mask and skeleton to the study; returns its id.
+  /// Adds the helical lumen as a label map and the path through it (derived from the label map,
+  /// naming no lumen or surface item, as a PATH.json read from disk) with its skeleton to the
+  /// study; returns the path's id.
   ItemId addHelixPath() {
+    auto labels = std::make_shared<LabelMapItem>(helixMask());
+    labels->setName("helix lumen");
+    labelMap = study.addItem(labels);
     PathData d;
     d.pointsMm = helixPoints(1.0);
     d.radiusMm.assign(d.pointsMm.size(), kLumenRadius);
@@ -178,13 +196,16 @@ class OverviewGui : public ::testing::Test {
     const std::size_t mid = d.pointsMm.size() / 2;
     d.skeletonMm.emplace_back(d.pointsMm.begin(), d.pointsMm.begin() + mid + 1);
     d.skeletonMm.emplace_back(d.pointsMm.begin() + mid, d.pointsMm.end());
-    d.lumenMask = helixMask();
     path = d.pointsMm;
     arc.assign(1, 0.0);
     for (std::size_t k = 1; k < path.size(); ++k)
       arc.push_back(arc.back() + dist(path[k - 1], path[k]));
     auto item = std::make_shared<PathItem>(std::move(d));
     item->setName("helix");
+    Provenance prov;
+    prov.sources = {labelMap};
+    prov.operation = "read PATH.json";
+    item->setProvenance(prov);
     return study.addItem(item);
   }
 
@@ -196,7 +217,9 @@ class OverviewGui : public ::testing::Test {
   ToolRegistry tools;
   QObject jobOwner;
   UiContext ui;
-  std::unique_ptr<NavigationSession> session;
+  UiNavigationHost host{ui};
+  std::unique_ptr<NavigationPresenter> navigation;
+  ItemId labelMap = 0;
   std::vector<Vec3> path;   ///< the path's points
   std::vector<double> arc;  ///< their arc lengths, mm
 };
@@ -226,7 +249,7 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   const QString outDir = QString(VIREN_BINARY_DIR) + "/tests/output";
   QDir().mkpath(outDir);
 
-  OverviewPane pane(*session, nullptr);
+  OverviewPane pane(*navigation, nullptr);
   pane.resize(600, 500);
   pane.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&pane));
@@ -247,7 +270,28 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   addHelixPath();
   EXPECT_FALSE(hint->isVisible());
   EXPECT_TRUE(view->isVisible());
-  ASSERT_TRUE(waitFor([&] { return session->surface() && session->clearance(); }, 60000));
+  ASSERT_TRUE(waitFor([&] { return navigation->surface() && navigation->clearance(); }, 60000));
+  // The path named no lumen: the navigation prepared it from the path's label map and published
+  // it and its surface as study items (label map -> lumen -> surface), named in the path.
+  {
+    const auto lumens = study.itemsOf<LumenItem>();
+    const auto surfaces = study.itemsOf<SurfaceItem>();
+    ASSERT_EQ(lumens.size(), 1u);
+    ASSERT_EQ(surfaces.size(), 1u);
+    EXPECT_EQ(lumens[0]->provenance().sources, std::vector<ItemId>{labelMap});
+    EXPECT_EQ(lumens[0]->provenance().operation, "prepare lumen");
+    EXPECT_TRUE(lumens[0]->parameters().fillCavities);
+    EXPECT_EQ(surfaces[0]->provenance().sources, std::vector<ItemId>{lumens[0]->id()});
+    EXPECT_EQ(navigation->lumen(), lumens[0]);
+    EXPECT_EQ(navigation->surface().Get(), surfaces[0]->mesh());
+    const PathData& d = study.itemsOf<PathItem>().front()->data();
+    EXPECT_EQ(d.lumenId, lumens[0]->id());
+    EXPECT_EQ(d.surfaceId, surfaces[0]->id());
+    // The lumen is cropped to the object's box (with a margin), in the label map's world frame.
+    const ImageGeometry& lg = lumens[0]->lumen()->geometry();
+    EXPECT_LT(lg.voxelCount(), helixMask()->geometry().voxelCount());
+    EXPECT_TRUE(study.undoStack().canUndo());  // published undoably
+  }
   QTest::qWait(100);
   EXPECT_TRUE(view->isValid());  // the view has its OpenGL context
   const QStringList parts = view->parts();
@@ -257,7 +301,7 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
 
   // The read-out: the surface's area and volume (a tube of radius 4 mm, 121 mm long: about
   // 3200 mm2 and 6.3 ml) and the camera's place on the path.
-  const double area = session->surfaceAreaMm2(), volume = session->surfaceVolumeMl();
+  const double area = navigation->surfaceAreaMm2(), volume = navigation->surfaceEnclosedVolumeMl();
   EXPECT_GT(area, 2400);
   EXPECT_LT(area, 4200);
   EXPECT_GT(volume, 4.5);
@@ -266,16 +310,24 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   ASSERT_NE(info, nullptr);
   EXPECT_TRUE(info->text().contains(QString::number(area, 'f', 0) + QString::fromUtf8(" mm\u00b2")))
       << info->text().toStdString();
-  EXPECT_TRUE(info->text().contains(QString::number(volume, 'f', 2) + " ml"));
+  EXPECT_TRUE(info->text().contains("encloses " + QString::number(volume, 'f', 2) + " ml"))
+      << info->text().toStdString();
+  // The lumen's own volume (voxels, cavities filled), said as such: pi 4^2 x 121 mm = 6.1 ml.
+  const double lumenMl = navigation->lumenVolumeMl();
+  EXPECT_GT(lumenMl, 5.0);
+  EXPECT_LT(lumenMl, 7.5);
+  EXPECT_TRUE(info->text().contains("lumen volume (cavities filled) " +
+                                    QString::number(lumenMl, 'f', 1) + " ml"))
+      << info->text().toStdString();
   EXPECT_TRUE(info->text().contains("camera at 0.0 of")) << info->text().toStdString();
 
   // The frustum follows the endoscope camera.
   const Vec3 apexAtStart = view->frustum().apex;
-  session->setAspect(1.5);
-  session->jumpToPath(40);
+  navigation->setAspect(1.5);
+  navigation->jumpToPath(40);
   EXPECT_TRUE(info->text().contains("camera at 40.0 of")) << info->text().toStdString();
   {
-    const nav::Camera& c = session->camera();
+    const nav::Camera& c = navigation->camera();
     const Frustum& f = view->frustum();
     EXPECT_NEAR(dist(f.apex, c.position), 0, 1e-9);
     EXPECT_GT(dist(f.apex, apexAtStart), 20);
@@ -284,17 +336,17 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
     EXPECT_GT(glm::dot(glm::normalize(centre - c.position), c.forward()), 0.9999);
     EXPECT_NEAR(glm::length(centre - c.position), f.distanceMm, 1e-9);
     // The image plane lies max(5 mm, 1.2 x the lumen radius at the camera) ahead: about 5 mm.
-    EXPECT_NEAR(f.distanceMm, std::max(5.0, 1.2 * session->radiusAtCamera()), 1e-9);
+    EXPECT_NEAR(f.distanceMm, std::max(5.0, 1.2 * navigation->radiusAtCamera()), 1e-9);
     EXPECT_GE(f.distanceMm, 5.0);
     const double height = dist(f.corners[1], f.corners[2]),
                  width = dist(f.corners[0], f.corners[1]);
     EXPECT_NEAR(width / height, 1.5, 1e-9);
-    EXPECT_NEAR(height, 2 * f.distanceMm * std::tan(session->fieldOfView() * M_PI / 360), 1e-9);
+    EXPECT_NEAR(height, 2 * f.distanceMm * std::tan(navigation->fieldOfView() * M_PI / 360), 1e-9);
     EXPECT_GT(glm::dot(glm::normalize(glmOf(f.upTip) - c.position), c.up()), 0.9999);
   }
-  session->turn(0.4, 0.2);  // a turned view: the frustum turns with it
+  navigation->turn(0.4, 0.2);  // a turned view: the frustum turns with it
   {
-    const nav::Camera& c = session->camera();
+    const nav::Camera& c = navigation->camera();
     const Frustum& f = view->frustum();
     nav::dvec3 centre(0.0);
     for (const Vec3& k : f.corners) centre += glmOf(k) / 4.0;
@@ -304,7 +356,7 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
 
   // The picture: the path in its colour through the translucent wall, the camera glyph in its
   // own; an opaque wall hides the path and changes the picture.
-  session->jumpToPath(20);
+  navigation->jumpToPath(20);
   view->renderNow();
   QTest::qWait(50);
   const QImage translucent = view->grabFramebuffer();
@@ -340,7 +392,7 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   // A click on the path far from the camera moves the camera there. The overview looks from
   // anterior (along +y): take a path point whose tangent lies nearly in the screen plane, well
   // inside the view, with no other part of the helix projected near it.
-  session->jumpToPath(10);
+  navigation->jumpToPath(10);
   auto target = [&](double minS) -> std::optional<std::size_t> {
     for (std::size_t i = 1; i + 1 < path.size(); ++i) {
       const double s = arc[i];
@@ -360,34 +412,34 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   const auto clickAt = target(60);
   ASSERT_TRUE(clickAt.has_value());
   const Vec3 goal = path[*clickAt];
-  EXPECT_GT(dist(goal, session->camera().position), 30);
+  EXPECT_GT(dist(goal, navigation->camera().position), 30);
   QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, view->projectToWidget(goal));
-  EXPECT_LT(dist(goal, session->camera().position), 1.0)
-      << "camera at s = " << session->pathPosition() << ", clicked s = " << arc[*clickAt];
-  EXPECT_NEAR(dist(view->frustum().apex, session->camera().position), 0, 1e-9);
+  EXPECT_LT(dist(goal, navigation->camera().position), 1.0)
+      << "camera at s = " << navigation->pathPosition() << ", clicked s = " << arc[*clickAt];
+  EXPECT_NEAR(dist(view->frustum().apex, navigation->camera().position), 0, 1e-9);
 
   // Beside the path (on the wall, 0.6 lumen radii off the centre line across the screen) a
   // click does nothing; a double click moves the camera to the path point next to it.
-  session->jumpToPath(10);
+  navigation->jumpToPath(10);
   const auto wallAt = target(50);
   ASSERT_TRUE(wallAt.has_value());
   const nav::dvec3 t = glm::normalize(glmOf(path[*wallAt + 1]) - glmOf(path[*wallAt - 1]));
   const nav::dvec3 across = glm::normalize(glm::cross(t, nav::dvec3(0, 1, 0)));
   const nav::dvec3 wallPoint = glmOf(path[*wallAt]) + 0.6 * kLumenRadius * across;
   const QPoint wallPixel = view->projectToWidget({wallPoint.x, wallPoint.y, wallPoint.z});
-  const nav::dvec3 before = session->camera().position;
+  const nav::dvec3 before = navigation->camera().position;
   EXPECT_FALSE(view->pickPathAt(wallPixel));
   QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, wallPixel);
-  EXPECT_LT(glm::length(session->camera().position - before), 1e-9);
+  EXPECT_LT(glm::length(navigation->camera().position - before), 1e-9);
   QTest::mouseDClick(view, Qt::LeftButton, Qt::NoModifier, wallPixel);
-  EXPECT_LT(dist(path[*wallAt], session->camera().position), 3.0)
-      << "camera at s = " << session->pathPosition() << ", wall at s = " << arc[*wallAt];
+  EXPECT_LT(dist(path[*wallAt], navigation->camera().position), 3.0)
+      << "camera at s = " << navigation->pathPosition() << ", wall at s = " << arc[*wallAt];
 
   // A drag turns the overview, not the endoscope.
-  const nav::dvec3 beforeDrag = session->camera().position;
+  const nav::dvec3 beforeDrag = navigation->camera().position;
   const QPoint goalBefore = view->projectToWidget(goal);
   leftDrag(view, QPoint(300, 240), QPoint(380, 270));
-  EXPECT_LT(glm::length(session->camera().position - beforeDrag), 1e-9);
+  EXPECT_LT(glm::length(navigation->camera().position - beforeDrag), 1e-9);
   EXPECT_NE(view->projectToWidget(goal), goalBefore);
   // Reset view looks from anterior again.
   auto* reset = child<QPushButton>(&pane, "OverviewResetView");
@@ -414,4 +466,197 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   EXPECT_FALSE(view->parts().contains("camera"));
   EXPECT_FALSE(view->parts().contains("path"));
   EXPECT_TRUE(info->text().isEmpty());
+}
+
+// The study closes while the lumen is being prepared, and again once it is: the presenter stops
+// its job and forgets the path, camera, field and surface; the job's result is dropped (no items
+// appear in the closed study).
+TEST_F(OverviewGui, ClosingTheStudyForgetsThePathAndStopsThePreparation) {
+  addHelixPath();
+  EXPECT_TRUE(navigation->preparing());
+  study.clear();
+  EXPECT_FALSE(navigation->preparing());
+  EXPECT_EQ(navigation->path(), nullptr);
+  EXPECT_EQ(navigation->pathItem(), 0u);
+  EXPECT_EQ(navigation->frames(), nullptr);
+  QTest::qWait(50);
+  for (BackgroundJob* j : jobOwner.findChildren<BackgroundJob*>()) j->wait();
+  for (BackgroundJob* j : navigation->findChildren<BackgroundJob*>()) j->wait();
+  QTest::qWait(50);
+  EXPECT_TRUE(study.items().empty());
+  EXPECT_EQ(navigation->clearance(), nullptr);
+
+  addHelixPath();
+  ASSERT_TRUE(waitFor([&] { return navigation->surface() && navigation->clearance(); }, 60000));
+  navigation->jumpToPath(30);
+  EXPECT_GT(navigation->pathPosition(), 0);
+  study.clear();
+  EXPECT_EQ(navigation->path(), nullptr);
+  EXPECT_EQ(navigation->clearance(), nullptr);
+  EXPECT_EQ(navigation->surface(), nullptr);
+  EXPECT_EQ(navigation->lumen(), nullptr);
+  EXPECT_EQ(navigation->pathPosition(), 0.0);
+  EXPECT_EQ(navigation->camera().position, nav::dvec3(0.0));
+  EXPECT_FALSE(navigation->autopilotRunning());
+}
+
+// A path that names its lumen and surface (as the Centerline pane publishes it) is flown through
+// them: nothing is prepared again, nothing new is published.
+TEST_F(OverviewGui, APathWithItsLumenAndSurfaceUsesThem) {
+  auto lumen = std::make_shared<LumenItem>(helixMask(), LumenParameters{});
+  const ItemId lumenId = study.addItem(lumen);
+  auto mesh = vtkSmartPointer<vtkPolyData>::New();
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  for (const Vec3& p : helixPoints(5.0)) points->InsertNextPoint(p.data());
+  mesh->SetPoints(points);
+  auto surface = std::make_shared<SurfaceItem>(mesh, 123.0, 4.5);
+  const ItemId surfaceId = study.addItem(surface);
+  PathData d;
+  d.pointsMm = helixPoints(1.0);
+  d.lumenId = lumenId;
+  d.surfaceId = surfaceId;
+  study.addItem(std::make_shared<PathItem>(std::move(d)));
+  EXPECT_EQ(navigation->surface().Get(), mesh.Get());  // at once: nothing to extract
+  EXPECT_EQ(navigation->lumen(), lumen);
+  EXPECT_DOUBLE_EQ(navigation->surfaceAreaMm2(), 123.0);
+  EXPECT_DOUBLE_EQ(navigation->surfaceEnclosedVolumeMl(), 4.5);
+  ASSERT_TRUE(waitFor([&] { return navigation->clearance() != nullptr; }, 60000));
+  EXPECT_EQ(study.itemsOf<LumenItem>().size(), 1u);
+  EXPECT_EQ(study.itemsOf<SurfaceItem>().size(), 1u);
+  // The field is the lumen's: the helix's centre keeps about its radius.
+  EXPECT_NEAR(navigation->clearance()->at(glmOf(helixAt(0.5))), kLumenRadius, 1.0);
+}
+
+// With two volumes open, the presenter flies the active volume's newest path only.
+TEST_F(OverviewGui, FliesTheActiveVolumesPathOnly) {
+  ImageGeometry g;
+  g.dimensions = {4, 4, 4};
+  auto a = std::make_shared<VolumeItem>(std::make_shared<Volume>(g, ScalarType::Int16));
+  auto b = std::make_shared<VolumeItem>(std::make_shared<Volume>(g, ScalarType::Int16));
+  const ItemId va = study.addItem(a), vb = study.addItem(b);
+  study.setActiveVolume(va);
+  auto pathOf = [&](ItemId volume, const char* name) {
+    PathData d;
+    d.pointsMm = helixPoints(2.0);
+    auto item = std::make_shared<PathItem>(std::move(d));
+    item->setName(name);
+    Provenance prov;
+    prov.sources = {volume};
+    item->setProvenance(prov);
+    return study.addItem(item);
+  };
+  const ItemId pa = pathOf(va, "of a");
+  const ItemId pb = pathOf(vb, "of b");  // not the active volume's: not taken
+  EXPECT_EQ(navigation->pathItem(), pa);
+  ASSERT_EQ(navigation->pathChoices().size(), 1u);
+  EXPECT_EQ(navigation->pathChoices()[0].id, pa);
+  study.setActiveVolume(vb);
+  EXPECT_EQ(navigation->pathItem(), pb);
+  ASSERT_EQ(navigation->pathChoices().size(), 1u);
+  EXPECT_EQ(navigation->pathChoices()[0].id, pb);
+}
+
+namespace {
+/// The window's pixels as a QImage (top row first).
+QImage grabWindow(vtkRenderWindow* w) {
+  const int width = w->GetSize()[0], height = w->GetSize()[1];
+  unsigned char* px = w->GetPixelData(0, 0, width - 1, height - 1, 1);
+  QImage img(width, height, QImage::Format_RGB888);
+  for (int y = 0; y < height; ++y)  // VTK's first row is the bottom one
+    std::copy(px + 3 * width * (height - 1 - y), px + 3 * width * (height - y), img.scanLine(y));
+  delete[] px;
+  return img;
+}
+
+/// Where `world` appears in the window's image (origin top left).
+QPoint projected(vtkRenderer* r, const Vec3& world, int height) {
+  r->SetWorldPoint(world[0], world[1], world[2], 1.0);
+  r->WorldToDisplay();
+  double d[3];
+  r->GetDisplayPoint(d);
+  return {static_cast<int>(std::lround(d[0])), static_cast<int>(std::lround(height - 1 - d[1]))};
+}
+
+/// Whether a pixel of the 5 x 5 block around `p` satisfies `test`.
+bool near(const QImage& img, QPoint p, const std::function<bool(QRgb)>& test) {
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const QPoint q = p + QPoint(dx, dy);
+      if (img.rect().contains(q) && test(img.pixel(q))) return true;
+    }
+  return false;
+}
+}  // namespace
+
+// The overview's VTK pipeline without its widget, rendered offscreen: the helix surface
+// (translucent) with the path tube inside it where the projection of the path says, the camera
+// glyph in its colour, the background elsewhere; hidden surface and opaque surface change what
+// the same pixels show.
+TEST(OverviewScene, RendersTheSurfaceAndThePathOffscreen) {
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  window->SetOffScreenRendering(1);
+  window->SetSize(400, 300);
+  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  renderer->SetBackground(0, 0, 0);
+  window->AddRenderer(renderer);
+  OverviewScene scene(renderer);
+
+  PathData d;
+  d.pointsMm = helixPoints(1.0);
+  d.radiusMm.assign(d.pointsMm.size(), kLumenRadius);
+  scene.setPath(&d);
+  const surface::SurfaceResult mesh = surface::extractSurface(*helixMask());
+  scene.setSurface(mesh.mesh);
+  const nav::PathFrames frames(d.pointsMm);
+  const nav::Camera camera = frames.cameraAt(20, 1);
+  scene.setCamera(&camera, 100, 1.0, 5.0);
+  scene.resetCamera();
+  EXPECT_EQ(scene.parts(), QStringList({"surface", "path", "camera"}));  // no skeleton here
+  window->Render();
+  const QImage img = grabWindow(window);
+  img.save(QString(VIREN_BINARY_DIR) + "/tests/output/overview_scene_offscreen.png");
+
+  auto isPath = [](QRgb p) { return qRed(p) < 110 && qGreen(p) > 120 && qBlue(p) > 140; };
+  // The wall: the surface's warm tint (red > green > blue), lit.
+  auto isWall = [](QRgb p) {
+    return qRed(p) > 25 && qRed(p) > qGreen(p) && qGreen(p) > qBlue(p) && qBlue(p) < 110;
+  };
+  auto isBackground = [](QRgb p) { return qRed(p) + qGreen(p) + qBlue(p) < 10; };
+  const int h = img.height();
+  // Samples along the path: the tube where the path projects, the wall a lumen radius beside it
+  // across the screen (the view looks along +y: across is the path's tangent turned about y).
+  int pathHits = 0, wallHits = 0, samples = 0;
+  std::vector<QPoint> wallPixels;
+  for (std::size_t i = 5; i + 5 < d.pointsMm.size(); i += 6) {
+    const Vec3& c = d.pointsMm[i];
+    const nav::dvec3 t = glm::normalize(glmOf(d.pointsMm[i + 1]) - glmOf(d.pointsMm[i - 1]));
+    if (std::abs(t.y) > 0.5) continue;  // seen end-on: wall and tube overlap on screen
+    const nav::dvec3 across = glm::normalize(glm::cross(t, nav::dvec3(0, 1, 0)));
+    const nav::dvec3 w = glmOf(c) + 0.75 * kLumenRadius * across;
+    ++samples;
+    pathHits += near(img, projected(renderer, c, h), isPath);
+    const QPoint wp = projected(renderer, {w.x, w.y, w.z}, h);
+    wallHits += near(img, wp, isWall);
+    wallPixels.push_back(wp);
+  }
+  ASSERT_GT(samples, 10);
+  EXPECT_GE(pathHits, samples * 8 / 10) << pathHits << " of " << samples;
+  EXPECT_GE(wallHits, samples * 8 / 10) << wallHits << " of " << samples;
+  EXPECT_TRUE(isBackground(img.pixel(3, 3)));
+  EXPECT_TRUE(isBackground(img.pixel(img.width() - 4, h - 4)));
+  EXPECT_GT(test::countColourPixels(img, OverviewScene::cameraColor(), 40), 10);
+
+  // The surface hidden: the wall's pixels show the background; the path stays.
+  scene.setPartVisible(OverviewScene::kSurface, false);
+  window->Render();
+  const QImage bare = grabWindow(window);
+  int wallLeft = 0;
+  for (const QPoint& p : wallPixels) wallLeft += near(bare, p, isWall);
+  EXPECT_LE(wallLeft, samples / 10);
+  EXPECT_GE(pathPixels(bare), pathPixels(img));
+  // Opaque: the wall hides the tube inside it.
+  scene.setPartVisible(OverviewScene::kSurface, true);
+  scene.setSurfaceOpacity(1.0);
+  window->Render();
+  EXPECT_LT(pathPixels(grabWindow(window)), pathPixels(img) / 4);
 }

@@ -16,7 +16,7 @@
 #include <cmath>
 
 #include "EndoscopicView.h"
-#include "NavigationSession.h"
+#include "NavigationPresenter.h"
 #include "viren/ui/FormWidgets.h"
 #include "viren/ui/JobProgressBar.h"
 
@@ -26,13 +26,32 @@ namespace {
 constexpr int kSliderStepsPerMm = 10;
 }
 
-EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
-    : QWidget(parent), s_(session) {
+EndoscopicPane::EndoscopicPane(NavigationPresenter& navigation, QWidget* parent)
+    : QWidget(parent), s_(navigation) {
   setObjectName("EndoscopicPane");
   auto* top = new QVBoxLayout(this);
   top->setContentsMargins(4, 4, 4, 4);
   top->setSpacing(4);
 
+  addPathRows(top);
+  addAutopilotRows(top);
+  addPreparationRow(top);
+  view_ = new EndoscopicView(s_, this);
+  top->addWidget(view_, 1);
+
+  addViewOptions(top);
+  addKeyframeRow(top);
+
+  connect(&s_, &NavigationPresenter::stateChanged, this, &EndoscopicPane::syncFromNavigation);
+  connect(&s_, &NavigationPresenter::pathChanged, this, &EndoscopicPane::syncFromNavigation);
+  connect(&s_, &NavigationPresenter::clearanceChanged, this, &EndoscopicPane::syncFromNavigation);
+  connect(&s_, &NavigationPresenter::cameraChanged, this, &EndoscopicPane::syncPosition);
+  connect(&s_, &NavigationPresenter::failed, this, &EndoscopicPane::showError);
+  syncFromNavigation();
+}
+
+/// The path chooser, Open... and the navigation mode with collision.
+void EndoscopicPane::addPathRows(QVBoxLayout* top) {
   // Path and navigation mode.
   auto* row1 = new QHBoxLayout;
   path_ = new QComboBox;
@@ -44,7 +63,7 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   mode_ = new QComboBox;
   mode_->setObjectName("EndoMode");
   for (int m = 0; m < 4; ++m)
-    mode_->addItem(NavigationSession::modeName(static_cast<NavigationSession::Mode>(m)), m);
+    mode_->addItem(NavigationPresenter::modeName(static_cast<NavigationPresenter::Mode>(m)), m);
   mode_->setToolTip(
       tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it "
          "while the walls push (the camera never leaves the lumen). Manual: free "
@@ -61,6 +80,20 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   rowMode->addWidget(collision_);
   top->addLayout(rowMode);
 
+  connect(path_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int i) { s_.setPathItem(path_->itemData(i).toULongLong()); });
+  connect(open, &QPushButton::clicked, this, &EndoscopicPane::openPath);
+  connect(mode_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    s_.setMode(static_cast<NavigationPresenter::Mode>(mode_->itemData(i).toInt()));
+    view_->setFocus();
+  });
+  connect(collision_, &QCheckBox::toggled, this, [this](bool on) {
+    if (!syncing_) s_.setCollision(on);
+  });
+}
+
+/// Steps, play / pause, reverse, speed and the position along the path.
+void EndoscopicPane::addAutopilotRows(QVBoxLayout* top) {
   // Autopilot and position.
   auto* row2 = new QHBoxLayout;
   auto* back = new QPushButton(tr("<<"));
@@ -94,6 +127,22 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   rowPos->addWidget(positionLabel_);
   top->addLayout(rowPos);
 
+  connect(play_, &QPushButton::clicked, this, [this] {
+    s_.toggleAutopilot();
+    view_->setFocus();
+  });
+  connect(back, &QPushButton::clicked, this, [this] { s_.stepAlongPath(-5); });
+  connect(fwd, &QPushButton::clicked, this, [this] { s_.stepAlongPath(5); });
+  connect(reverse_, &QPushButton::clicked, this, [this] { s_.reverse(); });
+  connect(speed_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
+    if (!syncing_) s_.setSpeed(v);
+  });
+  connect(position_, &QSlider::sliderMoved, this,
+          [this](int v) { s_.jumpToPath(static_cast<double>(v) / kSliderStepsPerMm); });
+}
+
+/// The navigation's preparation (collision field, surface) with its progress and cancel.
+void EndoscopicPane::addPreparationRow(QVBoxLayout* top) {
   // The navigation's preparation (collision field, surface) with its progress and cancel.
   prepRow_ = new QWidget;
   auto* prep = new QHBoxLayout(prepRow_);
@@ -114,15 +163,15 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   top->addWidget(prepRow_);
   connect(cancelPrep, &QPushButton::clicked, this, [this] { s_.cancelPreparation(); });
   connect(retryPrep_, &QPushButton::clicked, this, [this] { s_.prepare(); });
-  connect(&s_, &NavigationSession::preparingChanged, this, &EndoscopicPane::syncFromSession);
-  connect(&s_, &NavigationSession::preparationProgress, this, [this](double f, const QString& m) {
+  connect(&s_, &NavigationPresenter::preparingChanged, this, &EndoscopicPane::syncFromNavigation);
+  connect(&s_, &NavigationPresenter::preparationProgress, this, [this](double f, const QString& m) {
     showJobFraction(prepBar_, f, s_.preparationBusy());  // busy: a stage without a fraction
     prepLabel_->setText(m.isEmpty() ? tr("Preparing navigation") : m);
   });
+}
 
-  view_ = new EndoscopicView(s_, this);
-  top->addWidget(view_, 1);
-
+/// Display, preset, field of view, stereo, subvolume, refinement, frame time, slices follow.
+void EndoscopicPane::addViewOptions(QVBoxLayout* top) {
   // View options.
   auto* opts = new QGridLayout;
   display_ = new QComboBox;
@@ -178,6 +227,25 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   opts->setColumnStretch(3, 1);
   top->addLayout(opts);
 
+  connect(display_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int i) { view_->setDisplay(static_cast<EndoscopicView::Display>(i)); });
+  connect(preset_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    view_->setPreset(i == 0 ? render::LumenPreset::Air : render::LumenPreset::Contrast);
+  });
+  connect(fov_, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int v) {
+    if (!syncing_) s_.setFieldOfView(v);
+  });
+  connect(stereo_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int i) { view_->setStereo(static_cast<EndoscopicView::Stereo>(i)); });
+  connect(subvolume_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+          [this](double v) { view_->setSubvolumeSize(v); });
+  connect(adaptive_, &QCheckBox::toggled, view_, &EndoscopicView::setAdaptive);
+  connect(frameTime_, &QCheckBox::toggled, view_, &EndoscopicView::setFrameTimeShown);
+  connect(follow_, &QCheckBox::toggled, this, [this](bool on) { s_.setFollowSlices(on); });
+}
+
+/// Store pose, play and clear the keyframes.
+void EndoscopicPane::addKeyframeRow(QVBoxLayout* top) {
   // Keyframes.
   auto* row4 = new QHBoxLayout;
   auto* store = new QPushButton(tr("Store pose"));
@@ -197,43 +265,6 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
   row4->addWidget(keyLabel_, 1);
   top->addLayout(row4);
 
-  connect(path_, QOverload<int>::of(&QComboBox::activated), this,
-          [this](int i) { s_.setPathItem(path_->itemData(i).toULongLong()); });
-  connect(open, &QPushButton::clicked, this, &EndoscopicPane::openPath);
-  connect(mode_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
-    s_.setMode(static_cast<NavigationSession::Mode>(mode_->itemData(i).toInt()));
-    view_->setFocus();
-  });
-  connect(collision_, &QCheckBox::toggled, this, [this](bool on) {
-    if (!syncing_) s_.setCollision(on);
-  });
-  connect(play_, &QPushButton::clicked, this, [this] {
-    s_.toggleAutopilot();
-    view_->setFocus();
-  });
-  connect(back, &QPushButton::clicked, this, [this] { s_.stepAlongPath(-5); });
-  connect(fwd, &QPushButton::clicked, this, [this] { s_.stepAlongPath(5); });
-  connect(reverse_, &QPushButton::clicked, this, [this] { s_.reverse(); });
-  connect(speed_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
-    if (!syncing_) s_.setSpeed(v);
-  });
-  connect(position_, &QSlider::sliderMoved, this,
-          [this](int v) { s_.jumpToPath(static_cast<double>(v) / kSliderStepsPerMm); });
-  connect(display_, QOverload<int>::of(&QComboBox::activated), this,
-          [this](int i) { view_->setDisplay(static_cast<EndoscopicView::Display>(i)); });
-  connect(preset_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
-    view_->setPreset(i == 0 ? render::LumenPreset::Air : render::LumenPreset::Contrast);
-  });
-  connect(fov_, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int v) {
-    if (!syncing_) s_.setFieldOfView(v);
-  });
-  connect(stereo_, QOverload<int>::of(&QComboBox::activated), this,
-          [this](int i) { view_->setStereo(static_cast<EndoscopicView::Stereo>(i)); });
-  connect(subvolume_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
-          [this](double v) { view_->setSubvolumeSize(v); });
-  connect(adaptive_, &QCheckBox::toggled, view_, &EndoscopicView::setAdaptive);
-  connect(frameTime_, &QCheckBox::toggled, view_, &EndoscopicView::setFrameTimeShown);
-  connect(follow_, &QCheckBox::toggled, this, [this](bool on) { s_.setFollowSlices(on); });
   connect(store, &QPushButton::clicked, this, [this] { s_.storeKeyframe(); });
   connect(playKeys_, &QPushButton::clicked, this, [this] {
     if (s_.playingKeyframes())
@@ -242,16 +273,9 @@ EndoscopicPane::EndoscopicPane(NavigationSession& session, QWidget* parent)
       showError(tr("Store at least two poses first (Store pose)."));
   });
   connect(clear, &QPushButton::clicked, this, [this] { s_.clearKeyframes(); });
-
-  connect(&s_, &NavigationSession::stateChanged, this, &EndoscopicPane::syncFromSession);
-  connect(&s_, &NavigationSession::pathChanged, this, &EndoscopicPane::syncFromSession);
-  connect(&s_, &NavigationSession::clearanceChanged, this, &EndoscopicPane::syncFromSession);
-  connect(&s_, &NavigationSession::cameraChanged, this, &EndoscopicPane::syncPosition);
-  connect(&s_, &NavigationSession::failed, this, &EndoscopicPane::showError);
-  syncFromSession();
 }
 
-void EndoscopicPane::syncFromSession() {
+void EndoscopicPane::syncFromNavigation() {
   syncing_ = true;
   path_->clear();
   for (const auto& c : s_.pathChoices())
@@ -279,12 +303,12 @@ void EndoscopicPane::syncFromSession() {
       tr("Planned: on the path, autopilot. Guided: on the path, or pulled to it while "
          "the walls push (the camera never leaves the lumen). Manual: free flight.");
   if (has && !field)
-    tip += s_.preparing()   ? tr("\nThe collision field is being computed.")
-           : s_.lumenMask() ? tr("\nThe navigation is not prepared.")
-                            : tr("\nGuided modes need a lumen mask (label map); there is none.");
+    tip += s_.preparing()    ? tr("\nThe collision field is being computed.")
+           : s_.canPrepare() ? tr("\nThe navigation is not prepared.")
+                             : tr("\nGuided modes need a lumen mask (label map); there is none.");
   mode_->setToolTip(tip);
   // The preparation row: progress while it runs, the retry button when it was canceled or failed.
-  const bool unprepared = has && s_.lumenMask() && !field;
+  const bool unprepared = has && s_.canPrepare() && !field;
   prepRow_->setVisible(s_.preparing() || unprepared);
   prepBar_->setVisible(s_.preparing());
   prepRow_->findChild<QPushButton*>("EndoPrepCancel")->setVisible(s_.preparing());

@@ -4,7 +4,7 @@
 /// collision, autopilot play/pause, reverse, steps, speed, position along the path, keyframes)
 /// and the view options (volume / surface / side by side, lumen preset, field of view 30..140
 /// degrees, stereo, subvolume, adaptive refinement, frame-time readout, slice views following
-/// the camera). Everything it does goes through the NavigationSession, so the overview and the
+/// the camera). Everything it does goes through the NavigationPresenter, so the overview and the
 /// slice views follow. Problems are shown in a (non-blocking) message box.
 
 #include <QPointer>
@@ -19,25 +19,32 @@ class QProgressBar;
 class QPushButton;
 class QSlider;
 class QSpinBox;
+class QVBoxLayout;
 
 namespace viren {
 
 class EndoscopicView;
-class NavigationSession;
+class NavigationPresenter;
 
 class EndoscopicPane : public QWidget {
   Q_OBJECT
  public:
-  EndoscopicPane(NavigationSession& session, QWidget* parent = nullptr);
+  EndoscopicPane(NavigationPresenter& navigation, QWidget* parent = nullptr);
   EndoscopicView* view() const { return view_; }
 
  private:
-  void syncFromSession();
+  // The pane's rows, top to bottom (the view between the preparation row and the options).
+  void addPathRows(QVBoxLayout* top);
+  void addAutopilotRows(QVBoxLayout* top);
+  void addPreparationRow(QVBoxLayout* top);
+  void addViewOptions(QVBoxLayout* top);
+  void addKeyframeRow(QVBoxLayout* top);
+  void syncFromNavigation();
   void syncPosition();
   void showError(const QString& message);
   void openPath();
 
-  NavigationSession& s_;
+  NavigationPresenter& s_;
   EndoscopicView* view_ = nullptr;
   QComboBox* path_ = nullptr;
   QComboBox* mode_ = nullptr;

@@ -19,7 +19,7 @@
 #include <vtkTextProperty.h>
 #include <vtkVolume.h>
 
-#include "NavigationSession.h"
+#include "NavigationPresenter.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/ui/UiModuleInterface.h"
@@ -31,8 +31,8 @@ constexpr double kCoarseStepFactor = 4.0;   ///< ray step while moving, in fine 
 constexpr double kCoarseImageSample = 2.0;  ///< rays every 2 pixels while moving
 }  // namespace
 
-EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
-    : QVTKOpenGLNativeWidget(parent), session_(session) {
+EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
+    : QVTKOpenGLNativeWidget(parent), nav_(navigation) {
   setObjectName("EndoscopicView");
   setFormat(QVTKOpenGLNativeWidget::defaultFormat());
   setFocusPolicy(Qt::StrongFocus);
@@ -70,14 +70,14 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
          "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
          "path; left drag turns, wheel moves."));
 
-  connect(&session_, &NavigationSession::cameraChanged, this, &EndoscopicView::scheduleRender);
-  connect(&session_, &NavigationSession::pathChanged, this, &EndoscopicView::scheduleRender);
-  connect(&session_, &NavigationSession::preparingChanged, this, &EndoscopicView::scheduleRender);
-  connect(&session_, &NavigationSession::surfaceChanged, this, [this] {
+  connect(&nav_, &NavigationPresenter::cameraChanged, this, &EndoscopicView::scheduleRender);
+  connect(&nav_, &NavigationPresenter::pathChanged, this, &EndoscopicView::scheduleRender);
+  connect(&nav_, &NavigationPresenter::preparingChanged, this, &EndoscopicView::scheduleRender);
+  connect(&nav_, &NavigationPresenter::surfaceChanged, this, [this] {
     rebuildSurface();
     scheduleRender();
   });
-  connect(&session_, &NavigationSession::movingChanged, this, [this](bool moving) {
+  connect(&nav_, &NavigationPresenter::movingChanged, this, [this](bool moving) {
     if (!moving && adaptive_ && lastCoarse_) scheduleRender();  // the full-quality frame
   });
   // And a check after every coarse frame, so the refinement never depends on the order in which
@@ -86,12 +86,12 @@ EndoscopicView::EndoscopicView(NavigationSession& session, QWidget* parent)
   refineTimer_.setInterval(300);
   connect(&refineTimer_, &QTimer::timeout, this, [this] {
     if (!lastCoarse_) return;
-    if (session_.moving())
+    if (nav_.moving())
       refineTimer_.start();
     else
       scheduleRender();
   });
-  connect(&session_.ui().study, &Study::activeVolumeChanged, this, &EndoscopicView::scheduleRender);
+  connect(&nav_.study(), &Study::activeVolumeChanged, this, &EndoscopicView::scheduleRender);
 }
 
 EndoscopicView::~EndoscopicView() = default;
@@ -151,12 +151,12 @@ QString EndoscopicView::hintText() const {
                                                      : QString();
 }
 
-QObject* EndoscopicView::sessionObject() const { return &session_; }
+QObject* EndoscopicView::navigationObject() const { return &nav_; }
 
 void EndoscopicView::rebuildVolume() {
   if (volume_) volumeRenderer_->RemoveVolume(volume_->prop());
   volume_.reset();
-  volumeSource_ = session_.volume();
+  volumeSource_ = nav_.volume();
   if (!volumeSource_) return;
   try {
     volume_ = std::make_unique<render::EndoscopicVolume>(*volumeSource_);
@@ -172,7 +172,7 @@ void EndoscopicView::rebuildVolume() {
 void EndoscopicView::rebuildSurface() {
   if (surfaceActor_) surfaceRenderer_->RemoveActor(surfaceActor_);
   surfaceActor_ = nullptr;
-  vtkSmartPointer<vtkPolyData> mesh = session_.surface();
+  vtkSmartPointer<vtkPolyData> mesh = nav_.surface();
   if (!mesh) return;
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(mesh);
@@ -225,8 +225,8 @@ void EndoscopicView::scheduleRender() {
 }
 
 void EndoscopicView::renderNow() {
-  if (session_.volume() != volumeSource_) rebuildVolume();
-  const bool hasPath = session_.frames() != nullptr;
+  if (nav_.volume() != volumeSource_) rebuildVolume();
+  const bool hasPath = nav_.frames() != nullptr;
   const char* hint = nullptr;
   if (!hasPath)
     hint =
@@ -234,25 +234,25 @@ void EndoscopicView::renderNow() {
   else if (display_ != Display::Surface && !volume_)
     hint = "No volume to render: open a study";
   else if (display_ != Display::Volume && !surfaceActor_)
-    hint = session_.preparing()   ? "Building the lumen surface..."
-           : session_.lumenMask() ? "The lumen surface is not prepared\n(Prepare navigation)"
-                                  : "No lumen mask for the surface mode";
+    hint = nav_.preparing()    ? "Building the lumen surface..."
+           : nav_.canPrepare() ? "The lumen surface is not prepared\n(Prepare navigation)"
+                               : "No lumen mask for the surface mode";
   hint_->SetInput(hint ? hint : "");
   hint_->SetVisibility(hint != nullptr);
   if (volume_) volume_->prop()->SetVisibility(hasPath);
   if (surfaceActor_) surfaceActor_->SetVisibility(hasPath);
 
-  const bool coarse = adaptive_ && session_.moving();
+  const bool coarse = adaptive_ && nav_.moving();
   if (volume_) {
     volume_->setSampleDistance(coarse ? kCoarseStepFactor * volume_->fineSampleDistance() : 0);
     volume_->mapper()->SetImageSampleDistance(coarse ? kCoarseImageSample : 1.0);
-    if (hasPath) volume_->followCamera(session_.camera().position);
+    if (hasPath) volume_->followCamera(nav_.camera().position);
   }
   const int w = std::max(1, static_cast<int>(width() * devicePixelRatioF()));
   const int h = std::max(1, static_cast<int>(height() * devicePixelRatioF()));
-  session_.setAspect(display_ == Display::SideBySide ? 0.5 * w / h : static_cast<double>(w) / h);
+  nav_.setAspect(display_ == Display::SideBySide ? 0.5 * w / h : static_cast<double>(w) / h);
   vtkCamera* cam = volumeRenderer_->GetActiveCamera();
-  render::placeCamera(cam, session_.camera(), session_.fieldOfView());
+  render::placeCamera(cam, nav_.camera(), nav_.fieldOfView());
   cam->SetEyeAngle(3.0);  // with the focal point 20 mm ahead: about 1 mm between the eyes
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -291,7 +291,7 @@ void EndoscopicView::keyPressEvent(QKeyEvent* e) {
   const double move = shift ? 5.0 : 1.0;                  // mm
   const double turn = (shift ? 15.0 : 3.0) * M_PI / 180;  // radians
   const double along = shift ? 25.0 : 5.0;                // mm
-  NavigationSession& s = session_;
+  NavigationPresenter& s = nav_;
   switch (e->key()) {
     case Qt::Key_Up:
     case Qt::Key_W:
@@ -361,8 +361,8 @@ void EndoscopicView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = e->pos() - dragFrom_;
   dragFrom_ = e->pos();
   // Degrees per pixel so that the image follows the mouse (vertical field over the height).
-  const double radPerPixel = session_.fieldOfView() * M_PI / 180 / std::max(1, height());
-  session_.turn(d.x() * radPerPixel, d.y() * radPerPixel);
+  const double radPerPixel = nav_.fieldOfView() * M_PI / 180 / std::max(1, height());
+  nav_.turn(d.x() * radPerPixel, d.y() * radPerPixel);
   e->accept();
 }
 
@@ -373,7 +373,7 @@ void EndoscopicView::mouseReleaseEvent(QMouseEvent* e) {
 
 void EndoscopicView::wheelEvent(QWheelEvent* e) {
   const double steps = e->angleDelta().y() / 120.0;
-  session_.moveLocal({0, 0, 2.0 * steps});
+  nav_.moveLocal({0, 0, 2.0 * steps});
   e->accept();
 }
 

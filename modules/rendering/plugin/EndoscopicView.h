@@ -1,7 +1,7 @@
 #pragma once
 /// \file EndoscopicView.h
 /// The endoscopic view (VTK in a QVTKOpenGLNativeWidget): perspective direct volume rendering of
-/// the study's volume from the NavigationSession's camera (render::EndoscopicVolume: GPU ray
+/// the study's volume from the NavigationPresenter's camera (render::EndoscopicVolume: GPU ray
 /// casting, air / contrast presets, shading), or the lumen's surface mesh from the same camera,
 /// or both side by side for comparison.
 ///
@@ -34,13 +34,13 @@ class QLabel;
 
 namespace viren {
 
-class NavigationSession;
+class NavigationPresenter;
 class Volume;
 
 class EndoscopicView : public QVTKOpenGLNativeWidget {
   Q_OBJECT
   // For tests, through Qt's meta-object system.
-  Q_PROPERTY(QObject* session READ sessionObject)
+  Q_PROPERTY(QObject* navigation READ navigationObject)
   Q_PROPERTY(int framesRendered READ framesRendered)
   Q_PROPERTY(bool lastFrameCoarse READ lastFrameCoarse)
   Q_PROPERTY(double lastFrameSeconds READ lastFrameSeconds)
@@ -52,7 +52,7 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   enum class Display { Volume = 0, Surface = 1, SideBySide = 2 };
   enum class Stereo { Off = 0, Anaglyph = 1, SideBySide = 2 };
 
-  explicit EndoscopicView(NavigationSession& session, QWidget* parent = nullptr);
+  explicit EndoscopicView(NavigationPresenter& navigation, QWidget* parent = nullptr);
   ~EndoscopicView() override;
 
   void setDisplay(Display d);
@@ -80,7 +80,7 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   QString frameTimeText() const;
   /// The hint shown instead of a scene ("No path yet..."), empty when there is none.
   QString hintText() const;
-  QObject* sessionObject() const;
+  QObject* navigationObject() const;
   qlonglong voxelsSentQt() const { return voxelsSent(); }
   /// Renders now (the pane and tests; normally renders are scheduled).
   Q_INVOKABLE void renderNow();
@@ -104,7 +104,7 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   void rebuildSurface();
   void updateViewports();
 
-  NavigationSession& session_;
+  NavigationPresenter& nav_;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> volumeRenderer_, surfaceRenderer_;
   vtkSmartPointer<vtkActor> surfaceActor_;

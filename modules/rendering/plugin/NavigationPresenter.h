@@ -1,21 +1,28 @@
 #pragma once
-/// \file NavigationSession.h
-/// What the endoscopic view and the overview share: the path being flown (a PathItem of the
-/// study), the intensity volume rendered, the lumen's collision field and surface mesh, and the
-/// endoscope camera with the four ways to move it (the paper's planned, guided and manual
-/// navigation):
-/// - Planned: the camera sits on the path looking along it (forward or backward); the autopilot
-///   (Space) runs it at a speed in mm/s, Page Up/Down step, R reverses; the view may be turned
-///   away from the path direction and the turn is kept as the camera moves on.
-/// - Guided on path: the position stays on the path, the view turns freely (nav::GuidedNavigator
-///   OnPath); moves along the view count by their component along the path.
-/// - Guided soft: the camera may leave the path but is pulled back to it while the walls push it
-///   away; it never gets closer to the wall than the minimum clearance.
-/// - Manual: free flight with six degrees of freedom, collision with the wall optional.
-/// Guided modes and manual flight with collision need the lumen mask (the path's, else the
-/// study's first label map); its distance field is computed in a background job when a path is
-/// chosen. The slice views' crosshair follows the camera (optional). Keyframes store camera
-/// poses and play them back smoothly (Catmull-Rom positions, slerp orientations).
+/// \file NavigationPresenter.h
+/// What the endoscopic view and the overview share, between the study and the widgets: the path
+/// being flown (a PathItem of the study), the intensity volume rendered, the path's lumen and
+/// surface (the study's LumenItem and SurfaceItem), and the endoscope camera, which
+/// nav::NavigationController owns and moves (the paper's planned, guided and manual navigation;
+/// modes, collision, autopilot and keyframes are its, see NavigationController.h and
+/// Navigator.h).
+///
+/// The presenter is the thin Qt side of it: a 16 ms QTimer ticks the controller while the
+/// autopilot or a keyframe playback runs, the controller's changes become Qt signals, the views'
+/// keys and buttons become controller commands, and a moving / resting state drives the
+/// endoscopic view's adaptive refinement. It needs no widget: what it needs from the workstation
+/// (the study, the slice views' crosshair) comes through NavigationHost, so it runs under a
+/// QCoreApplication in a test.
+///
+/// Derived data: a path computed by the Centerline pane names its LumenItem and SurfaceItem
+/// (PathData::lumenId / surfaceId); the presenter only builds the collision field
+/// (nav::MaskClearance) from the lumen, in a background job of its own. A path without them (a
+/// PATH.json read from a file) gets them here: the lumen prepared from the path's mask (its
+/// provenance's source, else the study's first label map) by path::prepareLumen with the path's
+/// preparation, the surface by surface::extractSurface, both published as study items (undoable)
+/// and named in the path. The study's aboutToClear() stops the job and the timers and forgets the
+/// path and all that goes with it; with several volumes open, only the active volume's paths
+/// are flown.
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -28,7 +35,8 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
-#include "logic/Navigation.h"
+#include "logic/NavigationController.h"
+#include "viren/core/DerivedItems.h"
 #include "viren/core/PathItem.h"
 
 namespace viren {
@@ -36,9 +44,18 @@ namespace viren {
 class BackgroundJob;
 class Study;
 class Volume;
-struct UiContext;
 
-class NavigationSession : public QObject {
+/// What the presenter needs from the workstation around it (no widgets): the study, and the
+/// slice views' crosshair that follows the camera.
+class NavigationHost {
+ public:
+  virtual ~NavigationHost() = default;
+  virtual Study& study() = 0;
+  /// Moves the slice views' crosshair to `worldMm` (LPS mm).
+  virtual void setCrosshair(const Vec3& worldMm) = 0;
+};
+
+class NavigationPresenter : public QObject {
   Q_OBJECT
   // For tests and scripting, through Qt's meta-object system (the plugin's classes are not
   // linked into other binaries).
@@ -55,41 +72,46 @@ class NavigationSession : public QObject {
   Q_PROPERTY(QVector3D cameraForward READ cameraForward)
   Q_PROPERTY(QVector3D cameraUp READ cameraUp)
  public:
-  enum class Mode { Planned = 0, GuidedOnPath = 1, GuidedSoft = 2, Manual = 3 };
+  using Mode = nav::NavigationMode;
 
-  explicit NavigationSession(UiContext& ui);
-  ~NavigationSession() override;
-  UiContext& ui() { return ui_; }
+  /// `host` must outlive the presenter.
+  explicit NavigationPresenter(NavigationHost& host);
+  ~NavigationPresenter() override;
+  Study& study() { return host_.study(); }
 
   // --- the path and what goes with it --------------------------------------------------------
   struct PathChoice {
     ItemId id = 0;
     QString name;
   };
-  /// The study's path items, in study order.
+  /// The path items of the active volume (and those of no volume), in study order.
   std::vector<PathChoice> pathChoices() const;
-  /// The path flown (0: none). By default the newest path item of the study.
+  /// The path flown (0: none). By default the newest path item of the active volume.
   ItemId pathItem() const { return pathId_; }
   void setPathItem(ItemId id);
-  /// Reads a PATH.json (viren-cli centerline) into the study and flies along it; a message via
-  /// failed() when it cannot be read.
+  /// Reads a PATH.json (viren-cli centerline) into the study (a path of the active volume) and
+  /// flies along it; a message via failed() when it cannot be read.
   Q_INVOKABLE void openPathFile(const QString& file);
   /// The path's content (null without a path).
   const PathData* path() const { return path_ ? &path_->data() : nullptr; }
-  std::shared_ptr<const nav::PathFrames> frames() const { return frames_; }
+  std::shared_ptr<const nav::PathFrames> frames() const { return controller_.path(); }
   /// The intensity volume rendered in the endoscopic view: the study's active volume.
   std::shared_ptr<const Volume> volume() const;
-  /// The lumen mask used for collision and the surface (the path's, else the study's first label
-  /// map), null when there is none.
-  std::shared_ptr<const Volume> lumenMask() const { return mask_; }
-  /// The collision field, null until its background job has finished (or without a mask).
-  std::shared_ptr<const nav::Clearance> clearance() const { return clearance_; }
-  /// The lumen surface (world mm), null until built.
-  vtkSmartPointer<vtkPolyData> surface() const { return surface_; }
-  double surfaceAreaMm2() const { return surfaceArea_; }
-  double surfaceVolumeMl() const { return surfaceVolume_; }
-  /// True while the collision field and surface are computed (a background job of the session's
-  /// own, with progress and cancel in the pane).
+  /// The path's lumen (null until it is known or prepared).
+  std::shared_ptr<const LumenItem> lumen() const { return lumen_; }
+  /// Whether the navigation can be prepared: the path has a lumen, or a mask to prepare it from.
+  bool canPrepare() const { return lumen_ || mask_; }
+  /// The collision field, null until its background job has finished (or without a lumen).
+  std::shared_ptr<const nav::Clearance> clearance() const { return controller_.clearance(); }
+  /// The lumen surface (world mm), null until known or built.
+  vtkSmartPointer<vtkPolyData> surface() const;
+  double surfaceAreaMm2() const { return surface_ ? surface_->areaMm2() : 0.0; }
+  /// The volume the surface mesh encloses, ml.
+  double surfaceEnclosedVolumeMl() const { return surface_ ? surface_->enclosedVolumeMl() : 0.0; }
+  /// The lumen's voxel volume with its cavities filled, ml (0 without a lumen).
+  double lumenVolumeMl() const { return lumen_ ? lumen_->volumeMl() : 0.0; }
+  /// True while the collision field (and what the path lacks of its lumen and surface) is
+  /// computed (a background job of the presenter's own, with progress and cancel in the pane).
   bool preparing() const { return prepJob_ != nullptr; }
   /// True while the preparation is in a stage that cannot report a fraction (the distance
   /// field): the pane shows a busy bar then.
@@ -100,12 +122,10 @@ class NavigationSession : public QObject {
   /// Lumen radius along the path at the camera (mm), or 0 when unknown.
   double radiusAtCamera() const;
 
-  // --- the camera -------------------------------------------------------------------------------
-  const nav::Camera& camera() const { return camera_; }
-  /// Arc length of the path point nearest to the camera, mm (0 without a path).
-  double pathPosition() const { return s_; }
-  /// +1 forward along the path, -1 backward (autopilot and Page Up/Down).
-  int direction() const { return direction_; }
+  // --- the camera (nav::NavigationController's) -----------------------------------------------
+  const nav::Camera& camera() const { return controller_.camera(); }
+  double pathPosition() const { return controller_.pathPosition(); }
+  int direction() const { return controller_.direction(); }
   /// Vertical field of view of the endoscopic view, degrees (30 .. 140), and its aspect ratio
   /// (width / height); the overview draws the frustum with them.
   double fieldOfView() const { return fov_; }
@@ -113,42 +133,43 @@ class NavigationSession : public QObject {
   double aspect() const { return aspect_; }
   void setAspect(double widthOverHeight);
 
-  Mode mode() const { return mode_; }
-  /// Switches the navigation mode, keeping the camera where it can (guided modes start at the
-  /// nearest path point). A mode that needs the collision field before it is ready, or without a
-  /// mask, is refused with a message via failed().
+  Mode mode() const { return controller_.mode(); }
+  /// Switches the navigation mode; a mode that needs the collision field before it is ready, or
+  /// without a lumen, is refused with a message via failed().
   void setMode(Mode m);
   static QString modeName(Mode m);
-  bool collision() const { return collision_; }
+  bool collision() const { return controller_.collision(); }
   void setCollision(bool on);  ///< manual flight only
-  double minClearanceMm() const { return minClearance_; }
+  double minClearanceMm() const { return controller_.minClearanceMm(); }
 
-  double speed() const { return speed_; }  ///< autopilot, mm/s
-  void setSpeed(double mmPerSecond);
-  bool autopilotRunning() const { return timer_.isActive() && !playingKeys_; }
+  double speed() const { return controller_.speed(); }  ///< autopilot, mm/s
+  void setSpeed(double mmPerSecond) { controller_.setSpeed(mmPerSecond); }
+  bool autopilotRunning() const { return controller_.autopilotRunning(); }
   /// Space: starts or stops the autopilot (along the path; in manual flight: along the view).
-  void toggleAutopilot();
-  void stopAutopilot();
+  void toggleAutopilot() { controller_.toggleAutopilot(); }
+  void stopAutopilot() { controller_.stopAutopilot(); }
   /// R: reverses the direction along the path (the view turns around).
-  void reverse();
+  void reverse() { controller_.reverse(); }
   /// Page Up / Page Down: along the path by `mm` in the current direction (negative: back).
-  void stepAlongPath(double mm);
+  void stepAlongPath(double mm) { controller_.stepAlongPath(mm); }
   /// Arrows / WASD: a move in camera axes (x right, y up, z forward), mm.
-  void moveLocal(const nav::dvec3& mm);
+  void moveLocal(const nav::dvec3& mm) { controller_.move(mm); }
   /// Turns the view (radians, camera axes; positive yaw left, positive pitch up).
-  void turn(double yaw, double pitch, double roll = 0);
+  void turn(double yaw, double pitch, double roll = 0) { controller_.turn(yaw, pitch, roll); }
   /// To arc length s on the path (clamped), looking along the path in the current direction.
-  void jumpToPath(double s);
+  void jumpToPath(double s) { controller_.jumpTo(s); }
   /// To the path point nearest to `world` (overview clicks).
-  void jumpToNearest(const Vec3& world);
+  void jumpToNearest(const Vec3& world) {
+    controller_.jumpToNearest({world[0], world[1], world[2]});
+  }
   /// Looks along the path again, the turn undone (keeps the position on the path).
-  void lookAlongPath();
+  void lookAlongPath() { controller_.lookAlongPath(); }
 
   // The same, as the properties above give them.
-  double pathLength() const { return frames_ ? frames_->length() : 0.0; }
-  int modeIndex() const { return static_cast<int>(mode_); }
-  bool prepared() const { return clearance_ != nullptr; }
-  int keyframeCount() const { return static_cast<int>(keys_.size()); }
+  double pathLength() const { return frames() ? frames()->length() : 0.0; }
+  int modeIndex() const { return static_cast<int>(mode()); }
+  bool prepared() const { return clearance() != nullptr; }
+  int keyframeCount() const { return static_cast<int>(keyframes().size()); }
   QVector3D cameraPosition() const;
   QVector3D cameraForward() const;
   QVector3D cameraUp() const;
@@ -157,12 +178,14 @@ class NavigationSession : public QObject {
   Q_INVOKABLE void setModeIndex(int m) { setMode(static_cast<Mode>(m)); }
 
   // --- keyframes --------------------------------------------------------------------------------
-  const std::vector<nav::Keyframe>& keyframes() const { return keys_; }
-  void storeKeyframe();
-  void clearKeyframes();
+  const std::vector<nav::Keyframe>& keyframes() const { return controller_.keyframes().keys(); }
+  void storeKeyframe() { controller_.storeKeyframe(); }
+  void clearKeyframes() { controller_.clearKeyframes(); }
   /// Plays the stored poses, `secondsPerKey` from one to the next; false with fewer than two.
-  bool playKeyframes(double secondsPerKey = 2.0);
-  bool playingKeyframes() const { return playingKeys_; }
+  bool playKeyframes(double secondsPerKey = 2.0) {
+    return controller_.playKeyframes(secondsPerKey);
+  }
+  bool playingKeyframes() const { return controller_.playingKeyframes(); }
 
   /// True while the camera moves (the autopilot or keyframes run, or a move in the last 250 ms):
   /// the endoscopic view renders coarse then and refines once it rests.
@@ -187,54 +210,48 @@ class NavigationSession : public QObject {
   void failed(const QString& message);
 
  private:
+  void connectStudy();
+  /// Whether the presenter flies `id` (a path of the active volume, or of no volume).
+  bool flies(ItemId id) const;
+  /// The newest path it flies, 0 when none.
+  ItemId newestPath() const;
   void rebuildFromPath();
+  /// Drops a running preparation (its result would be for another path).
+  void dropPreparation();
+  /// Forgets the path and all that goes with it (the study is being closed).
+  void forget();
+  /// The path's lumen and surface items, when it names them and they are in the study.
+  void resolveDerivedItems();
   void startBackgroundWork();
-  /// The camera moved; `s` its path position when known (else the nearest path point's).
-  void setCamera(const nav::Camera& c, double s = -1);
+  struct Prepared;
+  /// Takes a finished preparation: the field, and the lumen and surface it made, published.
+  void adopt(const Prepared& out);
+  /// The camera moved: the crosshair follows, the view knows it moves.
+  void onCameraChanged();
   void markMoved();
-  /// Stops a keyframe playback (navigation input takes over from the pose reached).
-  void interruptKeyframes();
-  /// The nearest position on the path to arc length s that keeps the minimum clearance (throws
-  /// viren::Error when none does).
-  nav::dvec3 pathPointKeepingClearance(double s) const;
-  /// Manual flight from `c`; a message (and the camera kept) when `c` is not allowed.
-  void placeManual(const nav::Camera& c);
-  /// Why the collision field is not there for `what` (being computed, not prepared, no mask).
-  QString fieldMissingMessage(const QString& what) const;
-  /// Planned mode: the path frame at s_ in the current direction, turned by the view offset.
-  nav::Camera plannedCamera() const;
+  /// The timer runs exactly while the controller wants ticks.
+  void syncTimer();
   void tick();
-  void rebuildNavigators(Mode m);
-  std::shared_ptr<const Volume> studyMask() const;
+  /// Why the collision field is not there for `what` (being computed, not prepared, no lumen).
+  QString fieldMissingMessage(const QString& what) const;
+  /// The mask a lumen is prepared from: the path's source mask, else the study's first label
+  /// map (a snapshot: the label map may be edited while the job reads it); its item in `id`.
+  std::shared_ptr<const Volume> maskForLumen(ItemId& id) const;
 
-  UiContext& ui_;
+  NavigationHost& host_;
+  nav::NavigationController controller_;
   ItemId pathId_ = 0;
   bool pathChosen_ = false;  ///< the user picked a path (else the newest one is followed)
+  bool publishing_ = false;  ///< the presenter itself updates the path's item ids
   std::shared_ptr<const PathItem> path_;
-  std::shared_ptr<const nav::PathFrames> frames_;
-  std::shared_ptr<const Volume> mask_;
-  std::shared_ptr<const nav::Clearance> clearance_;
-  vtkSmartPointer<vtkPolyData> surface_;
-  double surfaceArea_ = 0, surfaceVolume_ = 0;
+  std::shared_ptr<const LumenItem> lumen_;
+  std::shared_ptr<const SurfaceItem> surface_;
+  std::shared_ptr<const Volume> mask_;  ///< to prepare the lumen from, when the path has none
+  ItemId maskId_ = 0;
   unsigned generation_ = 0;  ///< invalidates background results for an older path
   BackgroundJob* prepJob_ = nullptr;
 
-  nav::Camera camera_;
-  nav::dquat viewOffset_{1, 0, 0, 0};  ///< planned mode: the turn relative to the path frame
-  double s_ = 0;
-  int direction_ = 1;
   double fov_ = 100, aspect_ = 1;
-  Mode mode_ = Mode::Planned;
-  bool collision_ = true;
-  double minClearance_ = 0.5;
-  double speed_ = 10;
-  std::unique_ptr<nav::GuidedNavigator> guided_;
-  std::unique_ptr<nav::ManualNavigator> manual_;
-
-  std::vector<nav::Keyframe> keys_;
-  bool playingKeys_ = false;
-  double keyTime_ = 0;
-
   QTimer timer_;  ///< autopilot / keyframe playback ticks
   QElapsedTimer clock_;
   QTimer restTimer_;  ///< fires 250 ms after the last move

@@ -14,7 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "NavigationSession.h"
+#include "NavigationPresenter.h"
 #include "OverviewView.h"
 
 namespace viren {
@@ -23,8 +23,8 @@ QString OverviewPane::noPathHint() {
   return tr("No path yet: compute a centerline (Centerline pane) or open a PATH.json");
 }
 
-OverviewPane::OverviewPane(NavigationSession& session, QWidget* parent)
-    : QWidget(parent), session_(session) {
+OverviewPane::OverviewPane(NavigationPresenter& navigation, QWidget* parent)
+    : QWidget(parent), nav_(navigation) {
   setObjectName("OverviewPane");
 
   stack_ = new QStackedWidget;
@@ -33,7 +33,7 @@ OverviewPane::OverviewPane(NavigationSession& session, QWidget* parent)
   hint_->setAlignment(Qt::AlignCenter);
   hint_->setWordWrap(true);
   hint_->setMargin(12);
-  view_ = new OverviewView(session_);
+  view_ = new OverviewView(nav_);
   stack_->addWidget(hint_);
   stack_->addWidget(view_);
 
@@ -121,11 +121,11 @@ OverviewPane::OverviewPane(NavigationSession& session, QWidget* parent)
   layout->addWidget(controlsBox_);
   layout->addWidget(info_);
 
-  connect(&session_, &NavigationSession::pathChanged, this, &OverviewPane::updateState);
-  connect(&session_, &NavigationSession::surfaceChanged, this, &OverviewPane::updateInfo);
-  connect(&session_, &NavigationSession::cameraChanged, this, &OverviewPane::updateInfo);
-  connect(&session_, &NavigationSession::stateChanged, this, &OverviewPane::updateInfo);
-  connect(&session_, &NavigationSession::preparingChanged, this, &OverviewPane::updateInfo);
+  connect(&nav_, &NavigationPresenter::pathChanged, this, &OverviewPane::updateState);
+  connect(&nav_, &NavigationPresenter::surfaceChanged, this, &OverviewPane::updateInfo);
+  connect(&nav_, &NavigationPresenter::cameraChanged, this, &OverviewPane::updateInfo);
+  connect(&nav_, &NavigationPresenter::stateChanged, this, &OverviewPane::updateInfo);
+  connect(&nav_, &NavigationPresenter::preparingChanged, this, &OverviewPane::updateInfo);
   updateState();
 }
 
@@ -143,7 +143,7 @@ void OverviewPane::resizeEvent(QResizeEvent* e) {
 }
 
 void OverviewPane::updateState() {
-  const bool hasPath = session_.path() != nullptr;
+  const bool hasPath = nav_.path() != nullptr;
   stack_->setCurrentWidget(hasPath ? static_cast<QWidget*>(view_) : hint_);
   for (QWidget* w :
        std::initializer_list<QWidget*>{showSurface_, showSkeleton_, showPath_, showCamera_, reset_})
@@ -153,25 +153,29 @@ void OverviewPane::updateState() {
 }
 
 void OverviewPane::updateInfo() {
-  if (!session_.path()) {
+  if (!nav_.path()) {
     info_->clear();
     return;
   }
+  // Two volumes, each named for what it measures: the voxels of the lumen (cavities filled, as
+  // the path was computed in) and what the smoothed mesh encloses (a little less).
   QString surface;
-  if (session_.surface())
-    surface = tr("Surface %1 mm\u00b2, %2 ml")
-                  .arg(session_.surfaceAreaMm2(), 0, 'f', 0)
-                  .arg(session_.surfaceVolumeMl(), 0, 'f', 2);
-  else if (session_.preparing())
+  if (nav_.surface())
+    surface = tr("Surface %1 mm\u00b2, encloses %2 ml")
+                  .arg(nav_.surfaceAreaMm2(), 0, 'f', 0)
+                  .arg(nav_.surfaceEnclosedVolumeMl(), 0, 'f', 2);
+  else if (nav_.preparing())
     surface = tr("Surface: being computed");
-  else if (session_.lumenMask())
+  else if (nav_.canPrepare())
     surface = tr("Surface: not prepared");
   else
     surface = tr("No surface (no lumen mask)");
-  const double length =
-      session_.frames() ? session_.frames()->length() : session_.path()->lengthMm();
+  if (nav_.lumen())
+    surface += QStringLiteral(" \u00b7 ") +
+               tr("lumen volume (cavities filled) %1 ml").arg(nav_.lumenVolumeMl(), 0, 'f', 1);
+  const double length = nav_.frames() ? nav_.frames()->length() : nav_.path()->lengthMm();
   const QString camera =
-      tr("camera at %1 of %2 mm").arg(session_.pathPosition(), 0, 'f', 1).arg(length, 0, 'f', 1);
+      tr("camera at %1 of %2 mm").arg(nav_.pathPosition(), 0, 'f', 1).arg(length, 0, 'f', 1);
   info_->setText(surface + QStringLiteral(" \u00b7 ") + camera);
 }
 

@@ -18,17 +18,17 @@ class QStackedWidget;
 
 namespace viren {
 
-class NavigationSession;
+class NavigationPresenter;
 class OverviewView;
 
 class OverviewPane : public QWidget {
   Q_OBJECT
  public:
-  /// The text shown instead of the view while the session has no path.
+  /// The text shown instead of the view while the navigation has no path.
   static QString noPathHint();
 
-  /// `session` must outlive the pane.
-  OverviewPane(NavigationSession& session, QWidget* parent = nullptr);
+  /// `navigation` must outlive the pane.
+  OverviewPane(NavigationPresenter& navigation, QWidget* parent = nullptr);
   ~OverviewPane() override;
 
   OverviewView* view() const { return view_; }
@@ -38,12 +38,12 @@ class OverviewPane : public QWidget {
   void resizeEvent(QResizeEvent* e) override;
 
  private:
-  /// The hint or the view, and the controls' enabled state, from the session's path.
+  /// The hint or the view, and the controls' enabled state, from the navigation's path.
   void updateState();
   /// The area / volume / path position line.
   void updateInfo();
 
-  NavigationSession& session_;
+  NavigationPresenter& nav_;
   QStackedWidget* stack_ = nullptr;
   QLabel* hint_ = nullptr;
   OverviewView* view_ = nullptr;

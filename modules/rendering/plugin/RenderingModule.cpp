@@ -5,8 +5,9 @@
 #include <QMainWindow>
 
 #include "EndoscopicPane.h"
-#include "NavigationSession.h"
+#include "NavigationPresenter.h"
 #include "OverviewPane.h"
+#include "UiNavigationHost.h"
 #include "viren/ui/LayoutManager.h"
 
 namespace viren {
@@ -53,8 +54,9 @@ void RenderingModule::initialize(ModuleContext& c, const std::string& name) {
 }
 
 void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
-  session_ = std::make_unique<NavigationSession>(ui);
-  NavigationSession* s = session_.get();
+  host_ = std::make_unique<UiNavigationHost>(ui);
+  navigation_ = std::make_unique<NavigationPresenter>(*host_);
+  NavigationPresenter* s = navigation_.get();
   ui.panes.add(
       name,
       std::make_unique<PaneFactory>(PaneFactory{
@@ -89,7 +91,9 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
                                     arrangeEndoscopy}));
 }
 
-
-void RenderingModule::aboutToShutdown() { session_.reset(); }
+void RenderingModule::aboutToShutdown() {
+  navigation_.reset();
+  host_.reset();
+}
 
 }  // namespace viren

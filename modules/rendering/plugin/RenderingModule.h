@@ -3,7 +3,7 @@
 /// The rendering module (issue 5): `viren-cli render` and `flythrough`, and in the workstation
 /// the Endoscopic view pane (perspective GPU ray casting or the lumen surface from inside, with
 /// planned, guided and manual navigation) and the Overview pane (surface, skeleton, path and
-/// the endoscope camera), sharing one NavigationSession, with the Navigate menu.
+/// the endoscope camera), sharing one NavigationPresenter, with the Navigate menu.
 
 #include <QObject>
 #include <memory>
@@ -13,7 +13,8 @@
 
 namespace viren {
 
-class NavigationSession;
+class NavigationHost;
+class NavigationPresenter;
 
 class RenderingModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
@@ -27,7 +28,8 @@ class RenderingModule : public QObject, public ModuleInterface, public UiModuleI
   void aboutToShutdown() override;
 
  private:
-  std::unique_ptr<NavigationSession> session_;
+  std::unique_ptr<NavigationHost> host_;
+  std::unique_ptr<NavigationPresenter> navigation_;
 };
 
 /// `viren-cli render IN --path PATH.json --at S_MM [--fov DEG] [--size WxH]
