@@ -79,8 +79,9 @@ TEST(RenderCli, WritesAFrameOfTheRequestedSize) {
   const auto dir = viren::test::scratchDir("render_cli_ok");
   const std::string ct = (dir / "tube.nrrd").string();
   ASSERT_EQ(runCli("phantom tube -o " + ct).code, 0);
-  // A quote in the file name: the JSON line must escape it (it was written by hand).
-  const std::string png = (dir / "f\"q.png").string();
+  // A quote and a backslash in the file name: the JSON line (QJsonDocument) escapes both, and
+  // the name read back from it is the file's.
+  const std::string png = (dir / "f\"q\\b.png").string();
   const auto r = runCli("render " + ct + " --path " + writePath(dir) +
                         " --at 20 --size 96x64 -o '" + png + "'");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -91,6 +92,7 @@ TEST(RenderCli, WritesAFrameOfTheRequestedSize) {
   const QJsonObject j = QJsonDocument::fromJson(QByteArray::fromStdString(r.out), &error).object();
   ASSERT_EQ(error.error, QJsonParseError::NoError) << r.out;
   EXPECT_EQ(j["output"].toString().toStdString(), png);
+  EXPECT_NE(r.out.find(R"(f\"q\\b.png")"), std::string::npos) << r.out;  // escaped as JSON
   EXPECT_EQ(j["width"].toInt(), 96);
   EXPECT_DOUBLE_EQ(j["at_mm"].toDouble(), 20);
   EXPECT_GT(j["frame_seconds"].toDouble(), 0);
