@@ -627,7 +627,7 @@ TEST(OverviewScene, RendersTheSurfaceAndThePathOffscreen) {
   // across the screen (the view looks along +y: across is the path's tangent turned about y).
   int pathHits = 0, wallHits = 0, samples = 0;
   std::vector<QPoint> wallPixels;
-  for (std::size_t i = 5; i + 5 < d.pointsMm.size(); i += 6) {
+  for (std::size_t i = 5; i + 5 < d.pointsMm.size(); i += 2) {
     const Vec3& c = d.pointsMm[i];
     const nav::dvec3 t = glm::normalize(glmOf(d.pointsMm[i + 1]) - glmOf(d.pointsMm[i - 1]));
     if (std::abs(t.y) > 0.5) continue;  // seen end-on: wall and tube overlap on screen
