@@ -57,8 +57,9 @@ PathData readPathJson(const std::string& file) {
   const QJsonObject prep = o.value("preparation").toObject();
   d.fillCavities = prep.value("fill_cavities").toBool(true);
   d.closeMm = prep.value("close_mm").toDouble(0.0);
-  if (!(d.closeMm >= 0 && d.closeMm <= 50))
-    throw IoError(file + ": preparation.close_mm must be 0 to 50 mm");
+  // Only what makes it a radius: the parameter's range is the pathfinding module's
+  // (path::kCloseMm, checked by path::readPathJson), which core does not know.
+  if (!(d.closeMm >= 0)) throw IoError(file + ": preparation.close_mm must not be negative");
   const QJsonArray branches = o.value("skeleton").toObject().value("branches").toArray();
   for (const auto& b : branches) {
     auto pts =

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "viren/core/Error.h"
+#include "viren/core/StudyCommands.h"
 
 namespace viren {
 
@@ -71,6 +72,34 @@ class StudyRenameCommand : public UndoCommand {
   ItemId id_;
   std::string newName_, oldName_;
 };
+
+std::unique_ptr<UndoCommand> makeAddItemCommand(Study& study, std::shared_ptr<StudyItem> item,
+                                                std::string text) {
+  if (!item) throw Error("cannot add an empty item");
+  return std::make_unique<StudyAddCommand>(study, std::move(item), std::move(text));
+}
+
+std::unique_ptr<UndoCommand> makeRemoveItemCommand(Study& study, ItemId id) {
+  return std::make_unique<StudyRemoveCommand>(study, id);
+}
+
+void CompoundCommand::redo() {
+  std::size_t done = 0;
+  try {
+    for (; done < steps_.size(); ++done) {
+      steps_[done]->redo();
+      if (!redoneOnce_) afterFirstRedo(done);
+    }
+  } catch (...) {
+    while (done > 0) steps_[--done]->undo();
+    throw;
+  }
+  redoneOnce_ = true;
+}
+
+void CompoundCommand::undo() {
+  for (std::size_t i = steps_.size(); i > 0; --i) steps_[i - 1]->undo();
+}
 
 Study::Study(QObject* parent) : QObject(parent) {
   qRegisterMetaType<viren::ItemId>("viren::ItemId");

@@ -46,7 +46,9 @@ class PathItem : public StudyItem {
 
 /// Reads a PATH.json written by `viren-cli centerline` (points_mm, radius_mm when present,
 /// skeleton.branches[].points_mm and preparation {fill_cavities, close_mm} when present). Throws
-/// viren::IoError with the reason for an unreadable file, bad JSON or fewer than two points.
+/// viren::IoError with the reason for an unreadable file, bad JSON, fewer than two points or a
+/// negative close_mm. The range of close_mm is checked by path::readPathJson (pathfinding logic,
+/// CenterlineParameters.h), which the workstation's "path" item loader uses.
 PathData readPathJson(const std::string& file);
 
 }  // namespace viren
