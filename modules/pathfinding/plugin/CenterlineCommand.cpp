@@ -5,6 +5,8 @@
 
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QString>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 
 #include "PathfindingModule.h"
 #include "logic/Centerline.h"
+#include "logic/CenterlineParameters.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
@@ -30,31 +33,56 @@ std::vector<std::string> centerlineOutputs(const CliContext& ctx, const std::str
   return files;
 }
 
+/// The usage lines of a parameter of the table, wrapped at 80 columns:
+/// "  --close-mm      HELP (0 to 50 mm, default 0)".
+std::string parameterUsage(const path::NumericParameter& p) {
+  const std::string indent(18, ' ');
+  std::string out = std::string("  --") + p.name;
+  out.resize(std::max<std::size_t>(out.size() + 1, indent.size()), ' ');
+  const std::string text = std::string(p.help) + " (" + p.rangeText() + ", default " +
+                           QString::number(p.defaultValue).toStdString() + ")";
+  std::size_t column = out.size();
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find(' ', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(pos, end - pos);
+    if (column + word.size() > 80 && column > indent.size()) {
+      out += "\n" + indent;
+      column = indent.size();
+    } else if (column > indent.size() && out.back() != ' ') {
+      out += ' ';
+      ++column;
+    }
+    out += word;
+    column += word.size();
+    pos = end + 1;
+  }
+  return out + "\n";
+}
+
 /// Value options and flags both commands share (mask preparation, thinning, pruning).
-const char* kCommonUsage =
-    "  --variant       viren (default: topology-preserving VirEn variant) or ma-sonka (the\n"
-    "                  published fully parallel algorithm)\n"
-    "  --prune-factor  a terminal branch shorter than F x the lumen radius at its junction\n"
-    "                  (default 3) ...\n"
-    "  --prune-min-mm  ... and shorter than L mm (default 20) is pruned, repeatedly\n"
-    "  --no-fill-cavities  keep enclosed background (cavities are filled by default;\n"
-    "                  --fill-cavities says so explicitly)\n"
-    "  --close-mm      close handles narrower than about 2 R mm (morphological closing with\n"
-    "                  radius R mm) before thinning (default 0 = off)\n";
+std::string commonUsage() {
+  return "  --variant       viren (default: topology-preserving VirEn variant) or ma-sonka (the\n"
+         "                  published fully parallel algorithm)\n" +
+         parameterUsage(path::kPruneFactor) + parameterUsage(path::kPruneMinMm) +
+         "  --no-fill-cavities  keep enclosed background (cavities are filled by default;\n"
+         "                  --fill-cavities says so explicitly)\n" +
+         parameterUsage(path::kCloseMm);
+}
 
 /// Reads the options both commands share into `o`; throws viren::Error for bad values.
 void readCommonOptions(const CliArgs& a, path::CenterlineOptions& o) {
   o.thinning.variant = path::parseThinningVariant(a.value("variant", "viren"));
   o.prune.factor = a.number("prune-factor", o.prune.factor);
-  if (o.prune.factor < 0) throw Error("--prune-factor must not be negative");
+  path::kPruneFactor.check(o.prune.factor, "--prune-factor");
   o.prune.minLengthMm = a.number("prune-min-mm", o.prune.minLengthMm);
-  if (o.prune.minLengthMm < 0) throw Error("--prune-min-mm must not be negative");
+  path::kPruneMinMm.check(o.prune.minLengthMm, "--prune-min-mm");
   if (a.flag("fill-cavities") && a.flag("no-fill-cavities"))
     throw Error("give either --fill-cavities or --no-fill-cavities, not both");
   o.preparation.fillCavities = !a.flag("no-fill-cavities");
-  o.preparation.closeHandlesMm = a.number("close-mm", 0);
-  if (o.preparation.closeHandlesMm < 0 || o.preparation.closeHandlesMm > 100)
-    throw Error("--close-mm must be 0 to 100 mm");
+  o.preparation.closeHandlesMm = a.number("close-mm", path::kCloseMm.defaultValue);
+  path::kCloseMm.check(o.preparation.closeHandlesMm, "--close-mm");
 }
 
 /// Throws unless `path` can be written by a volume writer (checked before the work starts).
@@ -109,10 +137,9 @@ class CenterlineCommand : public CliCommand {
                "  --method        thinning (default: thin, skeleton graph, prune, route on the\n"
                "                  graph, smooth) or distance (minimum-cost route with a cost\n"
                "                  falling with the distance to the wall)\n"
-               "  --step-mm       spacing of the output points (default 1 mm)\n"
                "  --skeleton      also write the pruned skeleton (0/1 uint8, the mask's grid);\n"
                "                  thinning method only\n") +
-           kCommonUsage +
+           parameterUsage(path::kStepMm) + commonUsage() +
            "PATH.json: points_mm, radius_mm, length_mm, method, variant, skeleton {voxels,\n"
            "end_points, junctions, branches}, seconds {per stage}.\n"
            "Prints one JSON line: {\"length_mm\", \"points\", \"skeleton_voxels\",\n"
@@ -135,7 +162,7 @@ class CenterlineCommand : public CliCommand {
     o.method = path::parseCenterlineMethod(a.value("method", "thinning"));
     readCommonOptions(a, o);
     o.stepMm = a.number("step-mm", o.stepMm);
-    if (!(o.stepMm >= 0.01 && o.stepMm <= 100)) throw Error("--step-mm must be 0.01 to 100 mm");
+    path::kStepMm.check(o.stepMm, "--step-mm");
     const std::string skeletonOut = a.value("skeleton", "");
     if (!skeletonOut.empty()) {
       if (o.method != path::CenterlineMethod::Thinning)
@@ -188,7 +215,7 @@ class SkeletonCommand : public CliCommand {
                "thinning, loops broken and pruned of short side branches unless --no-prune (then "
                "the\n"
                "thinning's skeleton as it is).\n") +
-           kCommonUsage +
+           commonUsage() +
            "SKEL: 0/1 uint8 volume with the mask's sizes and geometry (the output extension\n"
            "picks the writer).\n"
            "Prints one JSON line: {\"skeleton_voxels\", \"end_points\", \"junctions\", "
