@@ -7,6 +7,7 @@
 /// The points are in world LPS mm (origin, spacing, direction matrix) unless indexSpace is asked
 /// for (then a renderer places them with the geometry's matrix, which keeps the image shared).
 
+#include <optional>
 #include <string>
 
 #include <vtkPolyData.h>
@@ -32,6 +33,15 @@ struct SurfaceResult {
   double volumeMl = 0;  ///< enclosed volume (ml) of the closed surface
   std::int64_t triangles = 0;
 };
+
+/// Whether two option sets make the same mesh of the same 0/1 image (reduction, smoothing, pass
+/// band, decimation; not the label, which picks the image, nor indexSpace, which only places it).
+bool sameMeshOptions(const SurfaceOptions& a, const SurfaceOptions& b);
+/// The options as the provenance parameters of a SurfaceItem: JSON {"label", "reduction",
+/// "smoothing_iterations", "pass_band", "decimation"}.
+std::string surfaceOptionsJson(const SurfaceOptions& options);
+/// Reads what surfaceOptionsJson wrote; nullopt for other text (a surface of other origin).
+std::optional<SurfaceOptions> parseSurfaceOptionsJson(const std::string& json);
 
 /// Throws viren::Error for an empty mask, a label absent from it, or bad options.
 SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& options = {},

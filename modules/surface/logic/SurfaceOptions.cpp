@@ -1,0 +1,43 @@
+/// \file SurfaceOptions.cpp
+/// SurfaceOptions as the provenance of a SurfaceItem, so that the surface export can tell whether
+/// the study's mesh is the one its settings would make (then it writes that mesh, and the volume
+/// it reports is the one the other panes show).
+
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include "logic/Surface.h"
+
+namespace viren::surface {
+
+bool sameMeshOptions(const SurfaceOptions& a, const SurfaceOptions& b) {
+  return a.reduction == b.reduction && a.smoothingIterations == b.smoothingIterations &&
+         (a.smoothingIterations == 0 || a.passBand == b.passBand) && a.decimation == b.decimation;
+}
+
+std::string surfaceOptionsJson(const SurfaceOptions& o) {
+  const QJsonObject j{{"label", o.label},
+                      {"reduction", o.reduction},
+                      {"smoothing_iterations", o.smoothingIterations},
+                      {"pass_band", o.passBand},
+                      {"decimation", o.decimation}};
+  return QJsonDocument(j).toJson(QJsonDocument::Compact).toStdString();
+}
+
+std::optional<SurfaceOptions> parseSurfaceOptionsJson(const std::string& json) {
+  QJsonParseError err;
+  const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(json), &err);
+  if (err.error != QJsonParseError::NoError || !doc.isObject()) return std::nullopt;
+  const QJsonObject j = doc.object();
+  for (const char* key : {"label", "reduction", "smoothing_iterations", "pass_band", "decimation"})
+    if (!j.value(key).isDouble()) return std::nullopt;
+  SurfaceOptions o;
+  o.label = j.value("label").toInt();
+  o.reduction = j.value("reduction").toInt();
+  o.smoothingIterations = j.value("smoothing_iterations").toInt();
+  o.passBand = j.value("pass_band").toDouble();
+  o.decimation = j.value("decimation").toDouble();
+  return o;
+}
+
+}  // namespace viren::surface
