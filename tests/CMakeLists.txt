@@ -43,6 +43,10 @@ endif()
 viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logic
   viren_segmentation_logic viren_io_logic viren_core)
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
+# The Segmentation pane's presenter and the item loader its plugin registers, without a display
+# or a main window (a fake view model).
+viren_unit_tests(viren_segmentation_plugin_tests unit/segmentation_plugin viren_segmentation_ui
+  viren_core)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and

@@ -7,6 +7,7 @@
 #include "logic/LabelMapIO.h"
 #include "logic/Morphology.h"
 #include "logic/RegionGrower.h"
+#include "logic/SegmentParameters.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
@@ -78,8 +79,8 @@ class SegmentCommand : public CliCommand {
     const auto connectivity = a.integer("connectivity", 6);
     if (connectivity != 6 && connectivity != 26)
       throw Error("--connectivity must be 6 or 26, not " + a.required("connectivity"));
-    const double maxDistance = a.number("max-distance", 0);
-    if (maxDistance < 0) throw Error("--max-distance must not be negative");
+    const double maxDistance = a.number("max-distance", seg::kMaxDistanceMm.defaultValue);
+    seg::kMaxDistanceMm.check(maxDistance, "--max-distance");
     const bool automatic = a.flag("auto");
     if (automatic && (a.has("lower") || a.has("upper")))
       throw Error("--auto computes the range itself: leave out --lower and --upper");
@@ -88,13 +89,18 @@ class SegmentCommand : public CliCommand {
     double lower = 0, upper = 0;
     if (!automatic) {
       lower = a.requiredNumber("lower");
+      seg::kLower.check(lower, "--lower");
       upper = a.requiredNumber("upper");
+      seg::kUpper.check(upper, "--upper");
     }
-    const double multiplier = a.number("multiplier", 2.5);
-    const auto iterations = a.integer("iterations", 4);
-    const auto radius = a.integer("radius", 1);
-    if (iterations < 0 || iterations > 1000) throw Error("--iterations must be 0 to 1000");
-    if (radius < 0 || radius > 50) throw Error("--radius must be 0 to 50 voxels");
+    const double multiplier = a.number("multiplier", seg::kMultiplier.defaultValue);
+    seg::kMultiplier.check(multiplier, "--multiplier");
+    const auto iterations =
+        a.integer("iterations", static_cast<std::int64_t>(seg::kIterations.defaultValue));
+    const auto radius =
+        a.integer("radius", static_cast<std::int64_t>(seg::kSeedRadius.defaultValue));
+    seg::kIterations.check(static_cast<double>(iterations), "--iterations");
+    seg::kSeedRadius.check(static_cast<double>(radius), "--radius");
 
     const Volume image =
         readInputVolume(ctx, in, ctx.progress.range(0, 0.3), volumeOutputs(ctx, out));

@@ -1,8 +1,10 @@
 #include "SegmentationModule.h"
 
+#include "LabelMapLoader.h"
 #include "SegmentationPane.h"
-#include "SegmentationSession.h"
+#include "SegmentationPresenter.h"
 #include "SegmentationTools.h"
+#include "SliceViewerSegmentationModel.h"
 
 namespace viren {
 
@@ -14,8 +16,9 @@ void SegmentationModule::initialize(ModuleContext& c, const std::string& name) {
 }
 
 void SegmentationModule::initializeUi(UiContext& ui, const std::string& name) {
-  session_ = std::make_unique<SegmentationSession>(ui);
-  SegmentationSession* s = session_.get();
+  viewModel_ = std::make_unique<SliceViewerSegmentationModel>(ui);
+  presenter_ = std::make_unique<SegmentationPresenter>(ui.study, *viewModel_);
+  SegmentationPresenter* s = presenter_.get();
   ui.panes.add(name, std::make_unique<PaneFactory>(PaneFactory{
                          "viren.segmentation", tr("Segmentation"), Qt::RightDockWidgetArea,
                          [s](UiContext&, QWidget* parent) -> QWidget* {
@@ -28,8 +31,12 @@ void SegmentationModule::initializeUi(UiContext& ui, const std::string& name) {
   ui.tools.add(name, std::make_unique<ContourTool>(*s, false, true));
   ui.tools.add(name, std::make_unique<ContourTool>(*s, true, false));
   ui.tools.add(name, std::make_unique<ContourTool>(*s, true, true));
+  if (ui.itemLoaders) ui.itemLoaders->add(name, makeLabelMapLoader());
 }
 
-void SegmentationModule::aboutToShutdown() { session_.reset(); }
+void SegmentationModule::aboutToShutdown() {
+  presenter_.reset();
+  viewModel_.reset();
+}
 
 }  // namespace viren

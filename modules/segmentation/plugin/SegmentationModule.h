@@ -7,11 +7,12 @@
 
 namespace viren {
 
-/// The segmentation module: registers the `segment` command (the GUI panes come later).
-class SegmentationSession;
+class SegmentationPresenter;
+class SliceViewerSegmentationModel;
 
 /// The segmentation module: the `segment` command and, in the workstation, the segmentation
-/// editor pane with its slice tools (seeds, brush, eraser, polygon and freehand contours).
+/// editor pane with its slice tools (seeds, brush, eraser, polygon and freehand contours) and
+/// the label map item loader (`viren --labelmap FILE`).
 class SegmentationModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "segmentation.json")
@@ -24,7 +25,8 @@ class SegmentationModule : public QObject, public ModuleInterface, public UiModu
   void aboutToShutdown() override;
 
  private:
-  std::unique_ptr<SegmentationSession> session_;
+  std::unique_ptr<SliceViewerSegmentationModel> viewModel_;
+  std::unique_ptr<SegmentationPresenter> presenter_;
 };
 
 /// `viren-cli segment IN --seed X,Y,Z ... -o MASK`: region growing from world seeds.

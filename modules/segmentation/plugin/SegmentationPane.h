@@ -2,11 +2,12 @@
 /// \file SegmentationPane.h
 /// The segmentation editor pane: label, seeds, region growing (threshold or automatic range,
 /// connectivity, leak guard), live threshold overlay, morphology, manual-edit tools,
-/// interpolation, and saving/loading label maps. Long operations run as background jobs; every
-/// result is one undoable edit.
+/// interpolation, and saving/loading label maps. Long operations run as background jobs of the
+/// SegmentationPresenter; every result is one undoable edit. The label's volume reads "mask N ml"
+/// (its voxels), one decimal as in every pane, so it is not mistaken for the lumen the
+/// centerline prepared (cavities filled) or what a mesh encloses.
 
 #include <QWidget>
-#include <functional>
 
 class QCheckBox;
 class QComboBox;
@@ -19,28 +20,34 @@ class QSpinBox;
 
 namespace viren {
 
-class SegmentationSession;
-class Volume;
+class SegmentationPresenter;
+struct NumericParameter;
 
 class SegmentationPane : public QWidget {
   Q_OBJECT
  public:
-  SegmentationPane(SegmentationSession& session, QWidget* parent = nullptr);
+  SegmentationPane(SegmentationPresenter& presenter, QWidget* parent = nullptr);
 
   /// Starts region growing with the pane's settings (what the Grow button does).
   void grow();
 
  private:
+  QWidget* buildLabelBox();
+  QWidget* buildGrowBox();
+  QWidget* buildCleanUpBox();
+  QWidget* buildEditBox();
+  void connectLabelEditing();
+  void connectOperations();
   void refresh();
   void updatePreview();
-  /// Runs `op` on the current label's mask in a background job and commits the result.
-  void runMaskJob(
-      const QString& title,
-      std::function<Volume(const Volume& image, const Volume& mask, class Progress&)> op);
   void saveLabelMap();
   void loadLabelMap();
+  /// Reads `path` in the background; asks before reading a data file outside its folder.
+  void loadLabelMapFrom(const QString& path, bool allowExternalData);
+  /// Adds or updates the current label's entry (name, colour) in the label map's table.
+  void updateLabelEntry(const QString& name, const QColor* color);
 
-  SegmentationSession& s_;
+  SegmentationPresenter& s_;
   QLabel* status_;
   QLineEdit* labelName_;
   QPushButton* colorButton_;
@@ -50,6 +57,9 @@ class SegmentationPane : public QWidget {
   QDoubleSpinBox *lower_, *upper_, *maxDistance_, *multiplier_, *brush_, *radius_, *islands_;
   QCheckBox *autoRange_, *preview_, *fillHoles_;
   QComboBox* connectivity_;
+  QPushButton *clearSeeds_, *growButton_, *thresholdButton_;
+  QPushButton *fill_, *open_, *close_, *largest_, *islandsButton_, *interpolate_;
+  QPushButton *save_, *load_;
 };
 
 }  // namespace viren

@@ -4,7 +4,7 @@
 #include <QPainter>
 #include <cmath>
 
-#include "SegmentationSession.h"
+#include "SegmentationPresenter.h"
 #include "logic/Contour.h"
 #include "viren/core/Study.h"
 #include "viren/ui/SliceView.h"

@@ -12,11 +12,11 @@
 
 namespace viren {
 
-class SegmentationSession;
+class SegmentationPresenter;
 
 class SeedTool : public SliceTool {
  public:
-  explicit SeedTool(SegmentationSession& s) : s_(s) {}
+  explicit SeedTool(SegmentationPresenter& s) : s_(s) {}
   QString id() const override { return "segmentation.seed"; }
   QString name() const override { return QObject::tr("Seeds"); }
   QString statusTip() const override {
@@ -27,14 +27,14 @@ class SeedTool : public SliceTool {
   bool mouseRelease(SliceView& view, QMouseEvent* e) override;
 
  private:
-  SegmentationSession& s_;
+  SegmentationPresenter& s_;
   int dragging_ = -1;
   std::vector<Vec3> before_;
 };
 
 class BrushTool : public SliceTool {
  public:
-  BrushTool(SegmentationSession& s, bool erase) : s_(s), erase_(erase) {}
+  BrushTool(SegmentationPresenter& s, bool erase) : s_(s), erase_(erase) {}
   QString id() const override { return erase_ ? "segmentation.eraser" : "segmentation.brush"; }
   QString name() const override {
     return erase_ ? QObject::tr("Eraser") : QObject::tr("Paint brush");
@@ -49,7 +49,7 @@ class BrushTool : public SliceTool {
 
  private:
   void dab(SliceView& view, const QPointF& pos);
-  SegmentationSession& s_;
+  SegmentationPresenter& s_;
   bool erase_;
   bool active_ = false;
   QPointF last_{-1, -1};
@@ -60,7 +60,7 @@ class ContourTool : public SliceTool {
  public:
   /// `freehand`: press-drag-release draws the outline; else click vertices and click the first
   /// vertex again (or press with Ctrl) to close. `erase` clears the inside instead of filling.
-  ContourTool(SegmentationSession& s, bool freehand, bool erase)
+  ContourTool(SegmentationPresenter& s, bool freehand, bool erase)
       : s_(s), freehand_(freehand), erase_(erase) {}
   QString id() const override;
   QString name() const override;
@@ -72,7 +72,7 @@ class ContourTool : public SliceTool {
 
  private:
   void close(SliceView& view);
-  SegmentationSession& s_;
+  SegmentationPresenter& s_;
   bool freehand_, erase_;
   QVector<Vec3> points_;  ///< world mm on the slice
   SliceView* view_ = nullptr;

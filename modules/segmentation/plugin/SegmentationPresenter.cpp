@@ -1,0 +1,218 @@
+#include "SegmentationPresenter.h"
+
+#include "SegmentationViewModel.h"
+#include "logic/Morphology.h"
+#include "logic/RegionGrower.h"
+#include "viren/core/BackgroundJob.h"
+#include "viren/core/Error.h"
+#include "viren/core/Study.h"
+
+namespace viren {
+
+SegmentationPresenter::SegmentationPresenter(Study& study, SegmentationViewModel& view)
+    : study_(study), view_(view) {
+  connect(&study_, &Study::itemRemoved, this, [this](ItemId id) {
+    if (id == labelMap_) labelMap_ = 0;
+    if (id == seeds_) seeds_ = 0;
+    emit changed();
+  });
+  connect(&study_, &Study::itemChanged, this, [this](ItemId) { emit changed(); });
+  connect(&study_, &Study::itemAdded, this, [this](ItemId) { emit changed(); });
+  connect(&study_, &Study::activeVolumeChanged, this, [this] {
+    labelMap_ = 0;
+    seeds_ = 0;
+    emit changed();
+  });
+  // A job's result belongs to the study it was started for.
+  connect(&study_, &Study::aboutToClear, this, [this] {
+    ++generation_;
+    if (job_) job_->cancel();
+    job_ = nullptr;
+    labelMap_ = 0;
+    seeds_ = 0;
+  });
+  connect(&study_, &Study::cleared, this, &SegmentationPresenter::changed);
+}
+
+std::shared_ptr<VolumeItem> SegmentationPresenter::activeVolume() const {
+  return study_.itemAs<VolumeItem>(study_.activeVolume());
+}
+
+std::shared_ptr<LabelMapItem> SegmentationPresenter::labelMap(bool create) {
+  if (auto lm = study_.itemAs<LabelMapItem>(labelMap_)) return lm;
+  auto vol = activeVolume();
+  if (!vol) return nullptr;
+  // Reuse a label map derived from the active volume with the same grid.
+  for (const auto& lm : study_.itemsOf<LabelMapItem>()) {
+    const auto& src = lm->provenance().sources;
+    if (!src.empty() && src[0] == vol->id() &&
+        lm->volume()->geometry() == vol->volume()->geometry()) {
+      labelMap_ = lm->id();
+      return lm;
+    }
+  }
+  if (!create) return nullptr;
+  auto lm = LabelMapItem::emptyLike(*vol->volume());
+  lm->setName("Segmentation of " + vol->name());
+  lm->setProvenance({{vol->id()}, "new label map", ""});
+  labelMap_ = study_.addItemUndoable(lm, "New label map");
+  emit changed();
+  return lm;
+}
+
+std::shared_ptr<SeedsItem> SegmentationPresenter::seeds(bool create) {
+  if (auto s = study_.itemAs<SeedsItem>(seeds_)) return s;
+  auto vol = activeVolume();
+  if (!vol) return nullptr;
+  for (const auto& s : study_.itemsOf<SeedsItem>()) {
+    const auto& src = s->provenance().sources;
+    if (!src.empty() && src[0] == vol->id()) {
+      seeds_ = s->id();
+      return s;
+    }
+  }
+  if (!create) return nullptr;
+  auto s = std::make_shared<SeedsItem>();
+  s->setName("Seeds");
+  s->setProvenance({{vol->id()}, "seeds", ""});
+  seeds_ = study_.addItemUndoable(s, "New seed list");
+  return s;
+}
+
+void SegmentationPresenter::commitChanges(std::vector<LabelChange> changes,
+                                          const std::string& text) {
+  auto lm = labelMap(true);
+  if (!lm || changes.empty()) return;
+  study_.undoStack().push(
+      std::make_unique<LabelEditCommand>(study_, lm->id(), std::move(changes), text));
+}
+
+void SegmentationPresenter::commitMask(const Volume& mask, const std::string& text,
+                                       bool overwriteOthers) {
+  auto lm = labelMap(true);
+  if (!lm) return;
+  if (!(mask.geometry().dimensions == lm->volume()->geometry().dimensions) ||
+      mask.scalarType() != ScalarType::UInt8)
+    throw Error("the mask does not match the label map's grid");
+  const std::uint8_t* m = mask.dataAs<std::uint8_t>();
+  const std::uint8_t* l = lm->voxels();
+  const std::int64_t n = mask.geometry().voxelCount();
+  std::vector<LabelChange> changes;
+  for (std::int64_t i = 0; i < n; ++i) {
+    const std::uint8_t before = l[i];
+    std::uint8_t after = before;
+    if (m[i]) {
+      if (before == 0 || before == label_ || overwriteOthers) after = label_;
+    } else if (before == label_) {
+      after = 0;
+    }
+    if (after != before) changes.push_back({i, before, after});
+  }
+  commitChanges(std::move(changes), text);
+}
+
+Volume SegmentationPresenter::currentMask() {
+  auto lm = labelMap(false);
+  auto vol = activeVolume();
+  if (!vol) throw Error("no volume is open");
+  Volume mask(vol->volume()->geometry(), ScalarType::UInt8);
+  if (lm) {
+    const std::uint8_t* l = lm->voxels();
+    std::uint8_t* m = mask.dataAs<std::uint8_t>();
+    const std::int64_t n = mask.geometry().voxelCount();
+    for (std::int64_t i = 0; i < n; ++i) m[i] = l[i] == label_;
+  }
+  return mask;
+}
+
+std::int64_t SegmentationPresenter::currentLabelVoxels() {
+  auto lm = labelMap(false);
+  if (!lm) return 0;
+  const std::uint8_t* p = lm->voxels();
+  const std::int64_t total = lm->volume()->geometry().voxelCount();
+  std::int64_t count = 0;
+  for (std::int64_t i = 0; i < total; ++i) count += p[i] == label_;
+  return count;
+}
+
+double SegmentationPresenter::currentLabelMl() {
+  auto lm = labelMap(false);
+  if (!lm) return 0;
+  const auto& sp = lm->volume()->geometry().spacing;
+  return static_cast<double>(currentLabelVoxels()) * sp[0] * sp[1] * sp[2] / 1000.0;
+}
+
+void SegmentationPresenter::setSeedPoints(std::vector<Vec3> points, const std::string& text) {
+  auto s = seeds(true);
+  if (!s) return;
+  study_.undoStack().push(
+      std::make_unique<SeedsEditCommand>(study_, s->id(), std::move(points), text));
+}
+
+void SegmentationPresenter::grow(const GrowSettings& settings) {
+  auto vol = activeVolume();
+  auto s = seeds(false);
+  if (!vol || !s || s->points().empty()) {
+    emit failed(tr("Grow"), tr("Place at least one seed first (Tools > Seeds)."));
+    return;
+  }
+  const std::vector<Vec3> pts = s->points();
+  seg::GrowOptions o;
+  o.lower = settings.lower;
+  o.upper = settings.upper;
+  o.connectivity = settings.connectivity;
+  o.maxDistanceMm = settings.maxDistanceMm;
+  o.fillHoles = settings.fillHoles;
+  const bool automatic = settings.automatic;
+  const double mult = settings.multiplier;
+  runMaskJob(tr("Region growing"), [=](const Volume& image, const Volume&, Progress& p) {
+    if (automatic) {
+      // The hole filling after the growing has its own share of the bar (it ran at 100 %).
+      auto r = seg::growConfidenceConnected(image, pts, mult, 4, 1, o.connectivity, o.maxDistanceMm,
+                                            o.fillHoles ? p.range(0, 0.8) : p.range());
+      if (o.fillHoles) {
+        p.setMessage("filling holes");
+        r.mask = seg::fillHoles(r.mask, 6, p.range(0.8, 1));
+      }
+      return std::move(r.mask);
+    }
+    return seg::growConnectedThreshold(image, pts, o, p.range());
+  });
+}
+
+void SegmentationPresenter::runMaskJob(
+    const QString& title, std::function<Volume(const Volume&, const Volume&, Progress&)> op) {
+  auto vol = activeVolume();
+  if (!vol) {
+    emit failed(title, tr("Open a volume to segment it."));
+    return;
+  }
+  std::shared_ptr<const Volume> image = vol->volume();
+  // Copies: the label map may be edited while the job runs; the job sees it as it was.
+  auto mask = std::make_shared<Volume>(currentMask());
+  auto result = std::make_shared<Volume>();
+  auto* job = new BackgroundJob(
+      title, [image, mask, result, op](Progress& p) { *result = op(*image, *mask, p); });
+  const int generation = generation_;
+  job_ = job;
+  connect(job, &BackgroundJob::finished, this,
+          [this, title, result, job, generation](bool ok, bool canceled, const QString& error) {
+            if (generation != generation_) return;  // the study was closed meanwhile
+            if (job_ == job) job_ = nullptr;
+            if (ok) {
+              try {
+                commitMask(*result, title.toStdString());
+                emit committed(title);
+              } catch (const std::exception& e) {
+                emit failed(title, QString::fromUtf8(e.what()));
+              }
+            } else if (!canceled) {
+              // Canceled or refused (the main window's status bar says why): no message box,
+              // which would block the running job's Cancel button.
+              emit failed(title, error);
+            }
+          });
+  view_.runJob(job);
+}
+
+}  // namespace viren
