@@ -43,8 +43,10 @@ endif()
 viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logic
   viren_segmentation_logic viren_io_logic viren_core)
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
-# The Segmentation pane's presenter and the item loader its plugin registers, without a display
-# or a main window (a fake view model).
+# The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
+# without a display or a main window (fake view models).
+viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui
+  viren_core)
 viren_unit_tests(viren_segmentation_plugin_tests unit/segmentation_plugin viren_segmentation_ui
   viren_core)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic

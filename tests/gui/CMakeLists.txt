@@ -34,6 +34,21 @@ if(TARGET viren_rendering_ui)
   gtest_discover_tests(viren_overview_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
 endif()
 
+# The panes' parts on their own, without the main window and its plugins: the Centerline 3D
+# view's VTK pipeline (PathScene3D) rendered offscreen, and the panes' spin boxes against the
+# parameter tables the CLI checks.
+if(TARGET viren_pathfinding_ui AND TARGET viren_segmentation_ui)
+  add_executable(viren_pane_tests gui_main.cpp test_path_scene.cpp test_pane_parameters.cpp)
+  target_include_directories(viren_pane_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+  target_compile_definitions(viren_pane_tests PRIVATE ${VIREN_TEST_DEFS})
+  target_link_libraries(viren_pane_tests PRIVATE viren_pathfinding_ui viren_segmentation_ui
+    viren_workstation GTest::gtest Qt5::Test)
+  vtk_module_autoinit(TARGETS viren_pane_tests
+    MODULES VTK::FiltersCore VTK::InteractionStyle VTK::RenderingCore VTK::RenderingOpenGL2
+            VTK::GUISupportQt)
+  gtest_discover_tests(viren_pane_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
+endif()
+
 # The program's own --screenshot path, end to end: phantom -> viren --screenshot -> baseline.
 add_executable(viren_image_compare image_compare_main.cpp)
 target_include_directories(viren_image_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)

@@ -31,6 +31,7 @@
 #include "MainWindow.h"
 #include "TestData.h"
 #include "logic/Phantoms.h"
+#include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
@@ -149,6 +150,14 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     EXPECT_EQ(paths[0]->name(), "Centerline of lumen.nrrd");
     EXPECT_EQ(paths[0]->data().pointsMm.size(), static_cast<std::size_t>(points));
     EXPECT_NE(paths[0]->data().lumenMask, nullptr);
+    // With its lumen and that lumen's surface, whose volumes the result tab shows.
+    ASSERT_EQ(w.study().itemsOf<LumenItem>().size(), 1u);
+    ASSERT_EQ(w.study().itemsOf<SurfaceItem>().size(), 1u);
+    EXPECT_EQ(paths[0]->data().lumenId, w.study().itemsOf<LumenItem>()[0]->id());
+    EXPECT_EQ(child<QLabel>(pane, "PathLumenVolumeValue")->text(),
+              QString("lumen (cavities filled) %1 ml")
+                  .arg(w.study().itemsOf<LumenItem>()[0]->volumeMl(), 0, 'f', 1));
+    EXPECT_TRUE(child<QLabel>(pane, "PathMeshVolumeValue")->text().startsWith("mesh encloses "));
 
     // Overlays in the slice views: skeleton, path, start and target markers.
     QStringList ids;
@@ -258,6 +267,9 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     EXPECT_EQ(child<QLabel>(pane, "PathLengthValue")->text(), lengthText);
     EXPECT_EQ(w.study().itemsOf<PathItem>().size(), 1u);
     EXPECT_GE(w.study().itemsOf<PathItem>()[0]->data().pointsMm.size(), 2u);
+    // The recomputation replaced the first result's items (one undo step), it added none.
+    EXPECT_EQ(w.study().itemsOf<LumenItem>().size(), 1u);
+    EXPECT_EQ(w.study().itemsOf<SurfaceItem>().size(), 1u);
   }
   plugins.shutdown(modules);
 }

@@ -17,9 +17,12 @@
 #include <QTabWidget>
 #include <QVBoxLayout>
 #include <cmath>
+#include <iterator>
 
-#include "PathSession.h"
+#include "PathPresenter.h"
 #include "PathView3D.h"
+#include "logic/CenterlineParameters.h"
+#include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
@@ -36,9 +39,19 @@ QLabel* valueLabel(const char* objectName) {
   l->setTextInteractionFlags(Qt::TextSelectableByMouse);
   return l;
 }
+
+/// A spin box with the limits, default, step, decimals, unit and help of a parameter of the
+/// centerline table (the CLI and the PATH.json reader check the same range).
+QDoubleSpinBox* parameterSpinBox(const path::NumericParameter& p, const char* objectName) {
+  auto* b =
+      doubleSpinBox(p.min, p.max, p.defaultValue, p.step, QStringLiteral(" ") + p.unit, p.decimals);
+  b->setObjectName(objectName);
+  b->setToolTip(QString::fromUtf8(p.help));
+  return b;
+}
 }  // namespace
 
-PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(session) {
+PathPane::PathPane(PathPresenter& presenter, QWidget* parent) : QWidget(parent), s_(presenter) {
   setObjectName("CenterlinePane");
   auto* outer = new QVBoxLayout(this);
   outer->setContentsMargins(4, 4, 4, 4);
@@ -50,16 +63,35 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   tabs_ = new QTabWidget;
   tabs_->setObjectName("PathTabs");
   outer->addWidget(tabs_, 1);
+  tabs_->addTab(buildSetupTab(), tr("Setup"));
+  tabs_->addTab(buildResultTab(), tr("Result and 3D"));
+  compute_ = new QPushButton(tr("Compute centerline"));
+  compute_->setObjectName("ComputePathButton");
+  outer->addWidget(compute_);
+
+  connectPresenter();
+  connectWidgets();
+  syncOptions();
+  refreshInputs();
+  showResult();
+}
+
+QWidget* PathPane::buildSetupTab() {
+  // The options are taller than a docked pane often is: they scroll.
   auto* scroll = new QScrollArea;
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
   auto* controls = new QWidget;
   auto* layout = new QVBoxLayout(controls);
   layout->setContentsMargins(2, 4, 2, 4);
+  layout->addWidget(buildObjectBox());
+  layout->addWidget(buildMethodBox());
+  layout->addStretch(1);
   scroll->setWidget(controls);
-  tabs_->addTab(scroll, tr("Setup"));
+  return scroll;
+}
 
-  // Mask, start and target.
+QWidget* PathPane::buildObjectBox() {
   auto* inBox = new QGroupBox(tr("Object and end points"));
   auto* inForm = new QFormLayout(inBox);
   mask_ = new QComboBox;
@@ -77,35 +109,36 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
     e->setPlaceholderText(tr("x, y, z (mm, LPS)"));
     e->setToolTip(tr("World position in mm (LPS, as the status bar shows it)"));
   }
-  auto* setStart = new QPushButton(tr("Set start here"));
-  setStart->setObjectName("SetStartButton");
-  setStart->setToolTip(tr("Start at the crosshair position"));
-  auto* setTarget = new QPushButton(tr("Set target here"));
-  setTarget->setObjectName("SetTargetButton");
-  setTarget->setToolTip(tr("Target at the crosshair position"));
+  setStart_ = new QPushButton(tr("Set start here"));
+  setStart_->setObjectName("SetStartButton");
+  setStart_->setToolTip(tr("Start at the crosshair position"));
+  setTarget_ = new QPushButton(tr("Set target here"));
+  setTarget_->setObjectName("SetTargetButton");
+  setTarget_->setToolTip(tr("Target at the crosshair position"));
   auto* startRow = new QHBoxLayout;
   startRow->addWidget(start_, 1);
-  startRow->addWidget(setStart);
+  startRow->addWidget(setStart_);
   auto* targetRow = new QHBoxLayout;
   targetRow->addWidget(target_, 1);
-  targetRow->addWidget(setTarget);
+  targetRow->addWidget(setTarget_);
   inForm->addRow(tr("Start"), startRow);
   inForm->addRow(tr("Target"), targetRow);
-  auto* fromSeeds = new QPushButton(tr("From seeds"));
-  fromSeeds->setObjectName("PathFromSeedsButton");
-  fromSeeds->setToolTip(
+  fromSeeds_ = new QPushButton(tr("From seeds"));
+  fromSeeds_->setObjectName("PathFromSeedsButton");
+  fromSeeds_->setToolTip(
       tr("Start at the first seed of the seed list (Tools > Seeds), target at "
          "the last one when there are two or more"));
-  auto* swap = new QPushButton(tr("Swap"));
-  swap->setObjectName("SwapStartTargetButton");
+  swap_ = new QPushButton(tr("Swap"));
+  swap_->setObjectName("SwapStartTargetButton");
   auto* seedRow = new QHBoxLayout;
-  seedRow->addWidget(fromSeeds);
-  seedRow->addWidget(swap);
+  seedRow->addWidget(fromSeeds_);
+  seedRow->addWidget(swap_);
   seedRow->addStretch(1);
   inForm->addRow(seedRow);
-  layout->addWidget(inBox);
+  return inBox;
+}
 
-  // Method and options.
+QWidget* PathPane::buildMethodBox() {
   auto* optBox = new QGroupBox(tr("Method"));
   auto* optForm = new QFormLayout(optBox);
   method_ = new QComboBox;
@@ -123,38 +156,30 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   prune_->setObjectName("PathPruneCheck");
   prune_->setChecked(defaults.pruneEnabled);
   optForm->addRow(prune_);
-  pruneFactor_ = doubleSpinBox(0, 20, defaults.prune.factor, 0.5, tr(" x radius"), 1);
-  pruneFactor_->setObjectName("PathPruneFactor");
-  pruneFactor_->setToolTip(
-      tr("A side branch shorter than this many lumen radii (at its "
-         "junction) and shorter than the minimum length is removed"));
-  pruneMin_ = doubleSpinBox(0, 500, defaults.prune.minLengthMm, 1, tr(" mm"), 1);
-  pruneMin_->setObjectName("PathPruneMinMm");
+  // Limits, defaults and help of the numbers come from the one table the CLI and the PATH.json
+  // reader use (CenterlineParameters.h).
+  pruneFactor_ = parameterSpinBox(path::kPruneFactor, "PathPruneFactor");
+  pruneMin_ = parameterSpinBox(path::kPruneMinMm, "PathPruneMinMm");
   optForm->addRow(tr("Prune factor"), pruneFactor_);
   optForm->addRow(tr("Min length"), pruneMin_);
-  step_ = doubleSpinBox(0.1, 20, defaults.stepMm, 0.1, tr(" mm"), 2);
-  step_->setObjectName("PathStepMm");
-  step_->setToolTip(tr("Spacing of the points of the output path"));
+  step_ = parameterSpinBox(path::kStepMm, "PathStepMm");
   optForm->addRow(tr("Step"), step_);
   fillCavities_ = new QCheckBox(tr("Fill enclosed cavities first"));
   fillCavities_->setObjectName("PathFillCavities");
   fillCavities_->setChecked(defaults.preparation.fillCavities);
   optForm->addRow(fillCavities_);
-  closeMm_ = doubleSpinBox(0, 20, defaults.preparation.closeHandlesMm, 0.5, tr(" mm"), 1);
-  closeMm_->setObjectName("PathCloseMm");
+  closeMm_ = parameterSpinBox(path::kCloseMm, "PathCloseMm");
   closeMm_->setSpecialValueText(tr("off"));
   closeMm_->setToolTip(
-      tr("Close small handles (tunnels) with a morphological closing of this "
-         "radius before thinning. A region grown on noisy CT is full of them; "
-         "each leaves a loop and an off-centre skeleton. About one voxel "
-         "(e.g. 1.5 mm) cleans such masks: on the chest CT airway it closes 43 "
-         "of 44 handles and centres the path in the trachea."));
+      closeMm_->toolTip() +
+      tr(". A region grown on noisy CT is full of handles; each leaves a loop and an off-centre "
+         "skeleton. About one voxel (e.g. 1.5 mm) cleans such masks: on the chest CT airway it "
+         "closes 43 of 44 handles and centres the path in the trachea."));
   optForm->addRow(tr("Close handles"), closeMm_);
-  layout->addWidget(optBox);
+  return optBox;
+}
 
-  layout->addStretch(1);
-
-  // Results and the 3D view.
+QWidget* PathPane::buildResultTab() {
   auto* resultPage = new QWidget;
   auto* resultLayout = new QVBoxLayout(resultPage);
   resultLayout->setContentsMargins(2, 4, 2, 2);
@@ -165,14 +190,24 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   endPoints_ = valueLabel("PathEndPointsValue");
   junctions_ = valueLabel("PathJunctionsValue");
   seconds_ = valueLabel("PathSecondsValue");
+  lumenVolume_ = valueLabel("PathLumenVolumeValue");
+  lumenVolume_->setToolTip(
+      tr("Volume of the lumen the path was computed in: the mask's voxels with enclosed "
+         "cavities filled (and handles closed), as the overview reports it"));
+  meshVolume_ = valueLabel("PathMeshVolumeValue");
+  meshVolume_->setToolTip(
+      tr("Volume the lumen's surface mesh encloses (smoothed, so slightly less than the voxels)"));
   const std::pair<QString, QLabel*> cells[] = {
       {tr("Length"), length_},           {tr("Points"), points_},
       {tr("Skeleton"), skeletonVoxels_}, {tr("End points"), endPoints_},
-      {tr("Junctions"), junctions_},     {tr("Time"), seconds_}};
-  for (int i = 0; i < 6; ++i) {
+      {tr("Junctions"), junctions_},     {tr("Time"), seconds_},
+      {tr("Lumen"), lumenVolume_},       {tr("Mesh"), meshVolume_}};
+  const int cellCount = static_cast<int>(std::size(cells));
+  for (int i = 0; i < cellCount; ++i) {
     grid->addWidget(new QLabel(cells[i].first), i / 2, (i % 2) * 2);
     grid->addWidget(cells[i].second, i / 2, (i % 2) * 2 + 1);
   }
+  const int row = cellCount / 2;
   grid->setColumnStretch(1, 1);
   grid->setColumnStretch(3, 1);
   showSkeleton_ = new QCheckBox(tr("Show skeleton"));
@@ -181,53 +216,55 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
   showPath_ = new QCheckBox(tr("Show path"));
   showPath_->setObjectName("PathShowPath");
   showPath_->setChecked(s_.showPath());
-  grid->addWidget(showSkeleton_, 3, 0, 1, 2);
-  grid->addWidget(showPath_, 3, 2, 1, 2);
+  grid->addWidget(showSkeleton_, row, 0, 1, 2);
+  grid->addWidget(showPath_, row, 2, 1, 2);
   savePath_ = new QPushButton(tr("Save path..."));
   savePath_->setObjectName("SavePathButton");
   saveSkeleton_ = new QPushButton(tr("Save skeleton..."));
   saveSkeleton_->setObjectName("SaveSkeletonButton");
-  grid->addWidget(savePath_, 4, 0, 1, 2);
-  grid->addWidget(saveSkeleton_, 4, 2, 1, 2);
+  grid->addWidget(savePath_, row + 1, 0, 1, 2);
+  grid->addWidget(saveSkeleton_, row + 1, 2, 1, 2);
   resultLayout->addLayout(grid);
   view3d_ = new PathView3D;
   view3d_->setMinimumHeight(200);
   resultLayout->addWidget(view3d_, 1);
-  auto* resetView = new QPushButton(tr("Reset 3D view"));
-  resetView->setObjectName("PathReset3DButton");
-  resultLayout->addWidget(resetView);
-  tabs_->addTab(resultPage, tr("Result and 3D"));
+  resetView_ = new QPushButton(tr("Reset 3D view"));
+  resetView_->setObjectName("PathReset3DButton");
+  resultLayout->addWidget(resetView_);
+  return resultPage;
+}
 
-  compute_ = new QPushButton(tr("Compute centerline"));
-  compute_->setObjectName("ComputePathButton");
-  outer->addWidget(compute_);
-
-  connect(&s_, &PathSession::inputsChanged, this, &PathPane::refreshInputs);
-  connect(&s_, &PathSession::resultChanged, this, [this] {
+void PathPane::connectPresenter() {
+  connect(&s_, &PathPresenter::inputsChanged, this, &PathPane::refreshInputs);
+  connect(&s_, &PathPresenter::resultChanged, this, [this] {
     if (s_.result() && s_.result() != shown_) tabs_->setCurrentIndex(1);  // a new result
     shown_ = s_.result();
     showResult();
   });
-  connect(&s_, &PathSession::computingChanged, this, [this](bool) {
+  connect(&s_, &PathPresenter::computingChanged, this, [this](bool) {
     if (s_.isComputing()) lastError_.clear();
     updateStatus();
   });
-  connect(&s_, &PathSession::failed, this, &PathPane::showError);
-  connect(&s_, &PathSession::canceled, this, [this] {
+  connect(&s_, &PathPresenter::failed, this, &PathPane::showError);
+  connect(&s_, &PathPresenter::canceled, this, [this] {
     lastError_ = tr("Canceled.");
     updateStatus();
   });
   // Not started because other work runs: said in the pane, without a box over that work.
-  connect(&s_, &PathSession::notStarted, this, [this](const QString& why) {
+  connect(&s_, &PathPresenter::notStarted, this, [this](const QString& why) {
     lastError_ = why;
     updateStatus();
   });
+}
+
+void PathPane::connectWidgets() {
   connect(mask_, qOverload<int>(&QComboBox::activated), this,
           [this](int i) { s_.setMaskItem(mask_->itemData(i).toULongLong()); });
   connect(label_, qOverload<int>(&QComboBox::activated), this,
           [this](int i) { s_.setMaskLabel(label_->itemData(i).toInt()); });
-  connect(setStart, &QPushButton::clicked, &s_, &PathSession::setStartAtCrosshair);
-  connect(setTarget, &QPushButton::clicked, &s_, &PathSession::setTargetAtCrosshair);
+  connect(setStart_, &QPushButton::clicked, &s_, &PathPresenter::setStartAtCrosshair);
+  connect(setTarget_, &QPushButton::clicked, &s_, &PathPresenter::setTargetAtCrosshair);
+  // A typed point that does not parse is put back to the presenter's (nothing is half set).
   connect(start_, &QLineEdit::editingFinished, this, [this] {
     if (auto p = parsePoint(start_->text()))
       s_.setStart(p);
@@ -244,11 +281,11 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
     else
       target_->setText(formatPoint(s_.target()));
   });
-  connect(fromSeeds, &QPushButton::clicked, this, [this] {
+  connect(fromSeeds_, &QPushButton::clicked, this, [this] {
     if (!s_.takeSeeds())
       showError(tr("There are no seeds: place them with Tools > Seeds (Segmentation)."));
   });
-  connect(swap, &QPushButton::clicked, this, [this] {
+  connect(swap_, &QPushButton::clicked, this, [this] {
     const auto a = s_.start(), b = s_.target();
     s_.setStart(b);
     s_.setTarget(a);
@@ -263,15 +300,11 @@ PathPane::PathPane(PathSession& session, QWidget* parent) : QWidget(parent), s_(
     syncOptions();
     s_.compute();
   });
-  connect(showSkeleton_, &QCheckBox::toggled, &s_, &PathSession::setShowSkeleton);
-  connect(showPath_, &QCheckBox::toggled, &s_, &PathSession::setShowPath);
+  connect(showSkeleton_, &QCheckBox::toggled, &s_, &PathPresenter::setShowSkeleton);
+  connect(showPath_, &QCheckBox::toggled, &s_, &PathPresenter::setShowPath);
   connect(savePath_, &QPushButton::clicked, this, &PathPane::savePath);
-  connect(resetView, &QPushButton::clicked, view3d_, &PathView3D::resetCamera);
+  connect(resetView_, &QPushButton::clicked, view3d_, &PathView3D::resetCamera);
   connect(saveSkeleton_, &QPushButton::clicked, this, &PathPane::saveSkeleton);
-
-  syncOptions();
-  refreshInputs();
-  showResult();
 }
 
 std::optional<Vec3> PathPane::parsePoint(const QString& text) {
@@ -322,6 +355,7 @@ void PathPane::refreshInputs() {
   mask_->setCurrentIndex(index);
   mask_->setEnabled(mask_->count() > 0);
   refreshLabels();
+  showVolumes();  // the items may have come or gone (undo, redo)
   if (!start_->hasFocus()) start_->setText(formatPoint(s_.start()));
   if (!target_->hasFocus()) target_->setText(formatPoint(s_.target()));
   if (s_.start() != shownStart_ || s_.target() != shownTarget_) {  // the spheres moved
@@ -334,6 +368,20 @@ void PathPane::refreshInputs() {
 
 void PathPane::refreshLabels() {
   fillLabelCombo(label_, s_.study(), s_.maskItem(), s_.maskLabel());
+}
+
+void PathPane::showVolumes() {
+  // The numbers the study's items hold (LumenItem, SurfaceItem), so the overview and the export,
+  // which read the same items, show the same values; "-" once an undo took the items away.
+  const PublishedCenterline pub = s_.published();
+  const auto lumen = s_.study().itemAs<LumenItem>(pub.lumen);
+  const auto mesh = s_.study().itemAs<SurfaceItem>(pub.surface);
+  const QString what =
+      lumen && lumen->parameters().fillCavities ? tr("lumen (cavities filled)") : tr("lumen");
+  lumenVolume_->setText(lumen ? tr("%1 %2 ml").arg(what).arg(lumen->volumeMl(), 0, 'f', 1)
+                              : QStringLiteral("-"));
+  meshVolume_->setText(mesh ? tr("mesh encloses %1 ml").arg(mesh->enclosedVolumeMl(), 0, 'f', 1)
+                            : QStringLiteral("-"));
 }
 
 void PathPane::showResult() {
@@ -359,6 +407,7 @@ void PathPane::showResult() {
       stages << QString("%1: %2 s").arg(QString::fromStdString(stage)).arg(s, 0, 'f', 3);
     seconds_->setToolTip(stages.join('\n'));
   }
+  showVolumes();
   view3d_->setScene(r, s_.showSkeleton(), s_.showPath(), s_.start(), s_.target());
   shownStart_ = s_.start();
   shownTarget_ = s_.target();
@@ -388,7 +437,7 @@ void PathPane::updateStatus() {
                .arg(QString::fromLatin1(path::centerlineMethodName(r->result.method)));
   } else {
     text =
-        tr("Ready: Compute finds the centerline from S to T. The 3D view then shows the mask "
+        tr("Ready: Compute finds the centerline from S to T. The 3D view then shows the lumen's "
            "surface, the skeleton and the path.");
   }
   status_->setText(text);

@@ -1,7 +1,9 @@
 #include "PathfindingModule.h"
 
+#include "PathLoader.h"
 #include "PathPane.h"
-#include "PathSession.h"
+#include "PathPresenter.h"
+#include "SliceViewerPathModel.h"
 
 namespace viren {
 
@@ -14,8 +16,9 @@ void PathfindingModule::initialize(ModuleContext& c, const std::string& name) {
 }
 
 void PathfindingModule::initializeUi(UiContext& ui, const std::string& name) {
-  session_ = std::make_unique<PathSession>(ui);
-  PathSession* s = session_.get();
+  viewModel_ = std::make_unique<SliceViewerPathModel>(ui);
+  presenter_ = std::make_unique<PathPresenter>(ui.study, ui.modules, *viewModel_);
+  PathPresenter* s = presenter_.get();
   ui.panes.add(
       name,
       std::make_unique<PaneFactory>(PaneFactory{
@@ -30,8 +33,12 @@ void PathfindingModule::initializeUi(UiContext& ui, const std::string& name) {
   ui.actions.add(name, std::make_unique<ActionEntry>(
                            ActionEntry{"Tools/Centerline", tr("Compute centerline"), QKeySequence(),
                                        [s](UiContext&) { s->compute(); }}));
+  if (ui.itemLoaders) ui.itemLoaders->add(name, makePathLoader());
 }
 
-void PathfindingModule::aboutToShutdown() { session_.reset(); }
+void PathfindingModule::aboutToShutdown() {
+  presenter_.reset();
+  viewModel_.reset();
+}
 
 }  // namespace viren

@@ -2,7 +2,8 @@
 /// \file PathfindingModule.h
 /// The pathfinding module (issue 4, "optimal path"): the `centerline` and `skeleton` commands
 /// and, in the workstation, the Centerline pane (start/target, options, background computation,
-/// skeleton and path over the slices, 3D view) with its menu actions.
+/// skeleton and path over the slices, 3D view) with its menu actions, and the PATH.json item
+/// loader (`viren --path FILE`).
 
 #include <QObject>
 #include <memory>
@@ -12,7 +13,8 @@
 
 namespace viren {
 
-class PathSession;
+class PathPresenter;
+class SliceViewerPathModel;
 
 class PathfindingModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
@@ -26,7 +28,8 @@ class PathfindingModule : public QObject, public ModuleInterface, public UiModul
   void aboutToShutdown() override;
 
  private:
-  std::unique_ptr<PathSession> session_;
+  std::unique_ptr<SliceViewerPathModel> viewModel_;
+  std::unique_ptr<PathPresenter> presenter_;
 };
 
 /// `viren-cli centerline MASK --start X,Y,Z --end X,Y,Z [...] -o PATH.json`.

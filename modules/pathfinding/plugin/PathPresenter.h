@@ -1,67 +1,89 @@
 #pragma once
-/// \file PathSession.h
-/// State the Centerline pane and the module's menu actions share: the mask (a label map, one of
-/// its labels or all, or a uint8 volume of the study), start and target (world LPS mm), the
-/// options, and the last result with the mask snapshot it was computed from. Computing runs as
-/// a background job (UiContext::runJob). The session draws start, target, skeleton and path over
-/// the slice views as world overlays (SliceViewerModel::setWorldOverlay).
+/// \file PathPresenter.h
+/// The Centerline pane's presenter, shared with the module's menu actions: the mask (a label map
+/// of the active volume, one of its labels or all, or a uint8 volume on its grid), start and
+/// target (world LPS mm), the options, the computation as a background job, and the last result
+/// with the mask snapshot it was computed from. It knows the study and a PathViewModel (the
+/// crosshair, the slice markers, the job slot), not QWidget or the slice viewer, so tests run it
+/// without a display.
+///
+/// A result is published into the study as one undoable step (PublishCenterlineCommand): the
+/// lumen it was computed in (LumenItem), that lumen's surface (SurfaceItem, also what the 3D view
+/// shows) and the path (PathItem) referring to both; a new result replaces the one published
+/// before for the same volume in the same step, so Undo brings the earlier path back. When the
+/// study is closed (Study::aboutToClear) the presenter stops its job and forgets its points,
+/// result and markers.
 
 #include <QColor>
 #include <QObject>
+#include <QPointer>
 #include <QString>
 #include <memory>
 #include <optional>
 #include <vector>
 
-#include <vtkPolyData.h>
-#include <vtkSmartPointer.h>
-
 #include "logic/Centerline.h"
+#include "logic/Surface.h"
+#include "viren/core/BackgroundJob.h"
 #include "viren/core/MaskChoices.h"
 #include "viren/core/StudyItem.h"
 
 namespace viren {
 
+class ModuleContext;
+class PathViewModel;
 class Study;
 class Volume;
-struct UiContext;
 
 /// One computed centerline with what it was computed from.
 struct PathComputation {
   path::CenterlineResult result;
-  std::shared_ptr<const Volume> mask;    ///< the 0/1 uint8 snapshot the job used
-  vtkSmartPointer<vtkPolyData> surface;  ///< mask surface in grid index coordinates
+  std::shared_ptr<const Volume> mask;  ///< the 0/1 uint8 snapshot the job used
+  /// The surface of result.lumen (world LPS mm), published as the SurfaceItem.
+  surface::SurfaceResult surface;
+  ItemId maskItem = 0;  ///< the study item the snapshot was taken from
+  int maskLabel = 0;    ///< its label (0 = every nonzero voxel)
   QString maskName;
   Vec3 start{0, 0, 0}, target{0, 0, 0};  ///< as requested (world LPS mm)
   double totalSeconds = 0;               ///< sum of result.seconds
 };
 
-/// Colour of a PathSession overlay (by its id), shared by the slice overlays and the 3D view.
+/// The items a published result put into the study (0 = none).
+struct PublishedCenterline {
+  ItemId lumen = 0, surface = 0, path = 0;
+};
+
+/// Colour of a PathPresenter marker (by its id), shared by the slice markers and the 3D view.
 QColor pathOverlayColor(const char* overlayId);
 
-class PathSession : public QObject {
+/// The surface options of the SurfaceItem a centerline publishes (extractSurface's defaults); the
+/// surface export uses that item when its own settings are these.
+surface::SurfaceOptions publishedSurfaceOptions();
+
+class PathPresenter : public QObject {
   Q_OBJECT
  public:
-  /// Ids of the world overlays the session sets.
+  /// Ids of the markers the presenter sets.
   static constexpr const char* kSkeletonOverlay = "pathfinding.skeleton";
   static constexpr const char* kPathOverlay = "pathfinding.path";
   static constexpr const char* kStartOverlay = "pathfinding.start";
   static constexpr const char* kTargetOverlay = "pathfinding.target";
 
-  explicit PathSession(UiContext& ui);
-  ~PathSession() override;
+  PathPresenter(Study& study, ModuleContext& modules, PathViewModel& view);
+  ~PathPresenter() override;
 
-  UiContext& ui() { return ui_; }
-  Study& study();
+  Study& study() { return study_; }
   /// Every file saveSkeleton(file) creates or replaces.
   std::vector<std::string> skeletonOutputFiles(const std::string& file) const;
 
   /// A study item that can serve as the mask: a label map, or a uint8 volume.
   using MaskChoice = viren::MaskChoice;
-  /// Label maps first, then uint8 volumes, in study order.
+  /// The active volume's label maps, then uint8 volumes on its grid (or the active volume itself
+  /// when it is uint8), in study order: with several volumes open, only what belongs to the one
+  /// shown.
   std::vector<MaskChoice> maskChoices() const;
   /// The chosen mask item; when none was chosen (or it is gone), the label map derived from the
-  /// active volume, else the first choice; 0 when the study has none.
+  /// active volume, else the first choice; 0 when there is none.
   ItemId maskItem() const;
   void setMaskItem(ItemId id);
   /// Label value of a label map that is the object; 0 = every nonzero label.
@@ -78,21 +100,22 @@ class PathSession : public QObject {
   /// Start at the slice views' crosshair.
   void setStartAtCrosshair();
   void setTargetAtCrosshair();
-  /// Start at the first seed of the study's seed list (the active volume's, else any); target at
-  /// the last seed when there are two or more. False when there are no seeds.
+  /// Start at the first seed of the active volume's seed list; target at the last seed when
+  /// there are two or more. False when it has no seeds.
   bool takeSeeds();
 
   path::CenterlineOptions& options() { return options_; }
 
   /// Starts the computation in a background job. Problems found before starting (no mask, no
   /// start or target, a job running) and failures of the job arrive as failed(); a result as
-  /// resultChanged().
+  /// resultChanged() after it was published.
   void compute();
   bool isComputing() const { return computing_; }
 
-  /// The last successful computation (null before the first). It is also in the study as a
-  /// PathItem ("Centerline of <mask>"), updated by each new result.
+  /// The last successful computation (null before the first).
   const std::shared_ptr<const PathComputation>& result() const { return result_; }
+  /// The study items of the last result, while they are in the study (all 0 after its undo).
+  PublishedCenterline published() const;
   void clearResult();
 
   bool showSkeleton() const { return showSkeleton_; }
@@ -121,11 +144,15 @@ class PathSession : public QObject {
 
  private:
   void updateOverlays();
-  /// Puts the result into the study as a PathItem (the one published before is updated), so the
-  /// endoscopic and overview panes can fly along it.
-  void publishPath();
+  /// Puts the result into the study (lumen, surface, path) as one undoable step that replaces
+  /// what the last result of the same volume published.
+  void publish();
+  /// Study::aboutToClear: stop the job, forget points, result and markers.
+  void forgetStudy();
 
-  UiContext& ui_;
+  Study& study_;
+  ModuleContext& modules_;
+  PathViewModel& view_;
   ItemId mask_ = 0;
   int label_ = 0;
   ItemId labelFor_ = 0;  ///< the mask item label_ was chosen for (another item: all labels)
@@ -134,7 +161,11 @@ class PathSession : public QObject {
   std::shared_ptr<const PathComputation> result_;
   bool computing_ = false;
   bool showSkeleton_ = true, showPath_ = true;
-  ItemId published_ = 0;  ///< the PathItem holding the last result
+  /// What each result put into the study, newest last (one per computation still published).
+  std::vector<PublishedCenterline> publishedSets_;
+  QPointer<BackgroundJob> job_;  ///< the running computation (null when none)
+  /// Counts study closes: a job started before the last one finishes into nothing.
+  int generation_ = 0;
 };
 
 }  // namespace viren
