@@ -1,6 +1,8 @@
 #include "SurfaceExporter.h"
 
 #include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QMainWindow>
 #include <QMessageBox>
 #include <QStatusBar>
@@ -10,6 +12,7 @@
 
 #include "SurfaceDialog.h"
 #include "viren/core/BackgroundJob.h"
+#include "viren/core/DerivedItems.h"
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
@@ -19,6 +22,30 @@
 namespace viren {
 
 SurfaceExporter::SurfaceExporter(UiContext& ui) : ui_(ui) {}
+
+std::shared_ptr<SurfaceItem> SurfaceExporter::studySurface(
+    const SurfaceExportSettings& settings) const {
+  const Study& study = ui_.study;
+  // Newest first: a recomputed centerline's surface replaces the one before.
+  const auto surfaces = study.itemsOf<SurfaceItem>();
+  for (auto it = surfaces.rbegin(); it != surfaces.rend(); ++it) {
+    const auto& s = *it;
+    if (!study.belongsToActiveVolume(s->id()) || s->provenance().sources.empty()) continue;
+    const auto lumen = study.itemAs<LumenItem>(s->provenance().sources.front());
+    if (!lumen || lumen->provenance().sources.empty() ||
+        lumen->provenance().sources.front() != settings.mask)
+      continue;
+    // The lumen was prepared from one label (or all) of the mask, the mesh made with options:
+    // both must be what the dialog asks for.
+    const QJsonObject lp =
+        QJsonDocument::fromJson(QByteArray::fromStdString(lumen->provenance().parameters)).object();
+    const auto options = surface::parseSurfaceOptionsJson(s->provenance().parameters);
+    if (lp.value("label").toInt(-1) == settings.options.label && options &&
+        surface::sameMeshOptions(*options, settings.options) && s->mesh())
+      return s;
+  }
+  return nullptr;
+}
 
 SurfaceExporter::~SurfaceExporter() {
   if (box_) delete box_.data();
@@ -63,38 +90,61 @@ void SurfaceExporter::start(const SurfaceExportSettings& settings) {
     return;
   }
   last_ = settings;
-  // Copy the voxels now (on the GUI thread, a memcpy): the label map may be edited while the
-  // job runs.
   QString maskName;
   const std::shared_ptr<Volume> src = maskVoxels(ui_.study, settings.mask, &maskName);
   if (!src) {
     fail(tr("The mask is not in the study any more: choose a label map or a uint8 volume."));
     return;
   }
-  auto mask = std::make_shared<Volume>(src->geometry(), ScalarType::UInt8);
-  std::memcpy(mask->data(), src->data(), src->byteSize());
-
   auto result = std::make_shared<SurfaceExportResult>();
   result->file = QFileInfo(settings.file).absoluteFilePath();
   result->maskName = maskName;
   result->label = settings.options.label;
   const surface::SurfaceOptions options = settings.options;
   const std::string file = result->file.toStdString();
-  auto* job = new BackgroundJob(tr("Surface of %1").arg(maskName), [mask, options, file,
-                                                                    result](Progress& p) {
-    const auto t0 = std::chrono::steady_clock::now();
-    p.setMessage("extracting the surface");
-    const surface::SurfaceResult r = surface::extractSurface(*mask, options, p.range(0, 0.9));
-    p.throwIfCanceled();
-    p.setMessage("writing " + file);
-    surface::writeSurface(r.mesh, file);
-    p.setFraction(1);
-    result->triangles = r.triangles;
-    result->points = r.mesh->GetNumberOfPoints();
-    result->areaMm2 = r.areaMm2;
-    result->volumeMl = r.volumeMl;
-    result->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  });
+
+  BackgroundJob* job = nullptr;
+  if (const auto item = studySurface(settings)) {
+    // The study has this mask's mesh (the Centerline published it with its lumen): write that
+    // one, so the volume reported is the one the Centerline pane and the overview show. A copy:
+    // the views may read the shared mesh (and build its cell links) while the job writes.
+    auto mesh = vtkSmartPointer<vtkPolyData>::New();
+    mesh->DeepCopy(item->mesh());
+    result->studyItem = QString::fromStdString(item->name());
+    result->triangles = mesh->GetNumberOfPolys();
+    result->points = mesh->GetNumberOfPoints();
+    result->areaMm2 = item->areaMm2();
+    result->volumeMl = item->enclosedVolumeMl();
+    job = new BackgroundJob(tr("Surface of %1").arg(maskName), [mesh, file, result](Progress& p) {
+      const auto t0 = std::chrono::steady_clock::now();
+      p.setMessage("writing " + file);
+      surface::writeSurface(mesh, file);
+      p.setFraction(1);
+      result->seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    });
+  } else {
+    // Copy the voxels now (on the GUI thread, a memcpy): the label map may be edited while the
+    // job runs.
+    auto mask = std::make_shared<Volume>(src->geometry(), ScalarType::UInt8);
+    std::memcpy(mask->data(), src->data(), src->byteSize());
+    job = new BackgroundJob(
+        tr("Surface of %1").arg(maskName), [mask, options, file, result](Progress& p) {
+          const auto t0 = std::chrono::steady_clock::now();
+          p.setMessage("extracting the surface");
+          const surface::SurfaceResult r = surface::extractSurface(*mask, options, p.range(0, 0.9));
+          p.throwIfCanceled();
+          p.setMessage("writing " + file);
+          surface::writeSurface(r.mesh, file);
+          p.setFraction(1);
+          result->triangles = r.triangles;
+          result->points = r.mesh->GetNumberOfPoints();
+          result->areaMm2 = r.areaMm2;
+          result->volumeMl = r.volumeMl;
+          result->seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        });
+  }
   running_ = true;
   connect(job, &BackgroundJob::finished, this,
           [this, result](bool ok, bool wasCanceled, const QString& error) {
@@ -124,13 +174,18 @@ void SurfaceExporter::showBox(bool error, const QString& text, const SurfaceExpo
   QString body = text;
   if (r) {
     const QString label = r->label ? tr("label %1").arg(r->label) : tr("every nonzero voxel");
-    body = tr("Wrote %1\n\nMask: %2 (%3)\nTriangles: %4\nPoints: %5\nArea: %6 mm²\n"
-              "Volume: %7 ml\nTime: %8 s")
-               .arg(r->file, r->maskName, label)
+    const QString mesh =
+        r->studyItem.isEmpty()
+            ? QString()
+            : tr("Mesh: %1 (the lumen the centerline prepared)\n").arg(r->studyItem);
+    // One decimal for ml, as the Segmentation and Centerline panes show volumes.
+    body = tr("Wrote %1\n\nMask: %2 (%3)\n%4Triangles: %5\nPoints: %6\nArea: %7 mm²\n"
+              "Mesh encloses %8 ml\nTime: %9 s")
+               .arg(r->file, r->maskName, label, mesh)
                .arg(r->triangles)
                .arg(r->points)
                .arg(r->areaMm2, 0, 'f', 1)
-               .arg(r->volumeMl, 0, 'f', 3)
+               .arg(r->volumeMl, 0, 'f', 1)
                .arg(r->seconds, 0, 'f', 2);
   }
   // Not modal for the event loop (open(), not exec()): job callbacks and tests carry on.

@@ -4,12 +4,16 @@
 /// volumes), keeps the dialog's last settings, copies the chosen mask (so later edits do not
 /// reach a running job) and runs extractSurface and writeSurface as a background job
 /// (UiContext::runJob: the status bar's progress and Cancel), then shows the result (triangles,
-/// area, volume, the file written) or the error in a message box.
+/// area, volume, the file written) or the error in a message box. When the study already holds
+/// the mesh these settings would make (the SurfaceItem the Centerline published for this mask and
+/// label, made with the same options), that mesh is written instead of a new one: one mesh, one
+/// enclosed volume, in every pane.
 
 #include <QObject>
 #include <QPointer>
 #include <QString>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -21,6 +25,7 @@ class QMessageBox;
 
 namespace viren {
 
+class SurfaceItem;
 struct UiContext;
 
 /// A study item that can give the surface: a label map, or a uint8 volume.
@@ -41,8 +46,10 @@ struct SurfaceExportResult {
   std::int64_t triangles = 0;
   std::int64_t points = 0;
   double areaMm2 = 0;
-  double volumeMl = 0;
-  double seconds = 0;  ///< extraction and writing
+  double volumeMl = 0;  ///< what the mesh encloses
+  double seconds = 0;   ///< extraction and writing
+  /// The study's SurfaceItem that was written (empty: the mesh was extracted for the export).
+  QString studyItem;
 };
 
 class SurfaceExporter : public QObject {
@@ -71,6 +78,9 @@ class SurfaceExporter : public QObject {
   /// the job arrive as failed() and an error box; a result as exported() and the result box.
   void start(const SurfaceExportSettings& settings);
   bool isRunning() const { return running_; }
+  /// The study's SurfaceItem of the active volume that `settings` would make again (derived
+  /// from a lumen prepared from settings.mask with settings' label, same mesh options), or null.
+  std::shared_ptr<SurfaceItem> studySurface(const SurfaceExportSettings& settings) const;
   /// The last successful export.
   const std::optional<SurfaceExportResult>& lastResult() const { return result_; }
 
