@@ -175,6 +175,7 @@ void PathPresenter::compute() {
   job->target = *target_;
   const path::CenterlineOptions options = options_;
   auto* bg = new BackgroundJob(tr("Centerline"), [job, options](Progress& p) {
+    job->maskFingerprint = surface::maskFingerprint(*job->mask);
     job->result =
         path::computeCenterline(*job->mask, job->start, job->target, options, p.range(0, 0.9));
     for (const auto& [stage, s] : job->result.seconds) job->totalSeconds += s;
@@ -236,7 +237,9 @@ void PathPresenter::publish() {
   pub.lumenParameters =
       QJsonDocument(QJsonObject{{"label", c.maskLabel},
                                 {"fill_cavities", c.result.preparation.fillCavities},
-                                {"close_mm", c.result.preparation.closeHandlesMm}})
+                                {"close_mm", c.result.preparation.closeHandlesMm},
+                                // A string: JSON numbers are doubles, which lose 64-bit values.
+                                {"mask_fingerprint", QString::number(c.maskFingerprint)}})
           .toJson(QJsonDocument::Compact)
           .toStdString();
   pub.surface =

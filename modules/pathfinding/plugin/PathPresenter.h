@@ -43,6 +43,8 @@ struct PathComputation {
   surface::SurfaceResult surface;
   ItemId maskItem = 0;  ///< the study item the snapshot was taken from
   int maskLabel = 0;    ///< its label (0 = every nonzero voxel)
+  /// surface::maskFingerprint of the snapshot (the export compares the mask as it is now).
+  std::uint64_t maskFingerprint = 0;
   QString maskName;
   Vec3 start{0, 0, 0}, target{0, 0, 0};  ///< as requested (world LPS mm)
   double totalSeconds = 0;               ///< sum of result.seconds

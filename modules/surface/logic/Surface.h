@@ -7,6 +7,7 @@
 /// The points are in world LPS mm (origin, spacing, direction matrix) unless indexSpace is asked
 /// for (then a renderer places them with the geometry's matrix, which keeps the image shared).
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -42,6 +43,11 @@ bool sameMeshOptions(const SurfaceOptions& a, const SurfaceOptions& b);
 std::string surfaceOptionsJson(const SurfaceOptions& options);
 /// Reads what surfaceOptionsJson wrote; nullopt for other text (a surface of other origin).
 std::optional<SurfaceOptions> parseSurfaceOptionsJson(const std::string& json);
+
+/// A fingerprint of a mask's object (`label`, or every nonzero voxel when 0) as 0/1 voxels with
+/// its dimensions (FNV-1a, 64 bits): a SurfaceItem's provenance records the one of the mask it was
+/// made from, so that a mask edited since is not taken for the same.
+std::uint64_t maskFingerprint(const Volume& mask, int label = 0);
 
 /// Throws viren::Error for an empty mask, a label absent from it, or bad options.
 SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& options = {},

@@ -10,6 +10,21 @@
 
 namespace viren::surface {
 
+std::uint64_t maskFingerprint(const Volume& mask, int label) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
+  auto mix = [&h](std::uint64_t byte) {
+    h ^= byte;
+    h *= 1099511628211ull;  // FNV prime
+  };
+  for (std::int64_t d : mask.geometry().dimensions)
+    for (int b = 0; b < 8; ++b) mix(static_cast<std::uint64_t>(d >> (8 * b)) & 0xff);
+  if (mask.scalarType() != ScalarType::UInt8 || !mask.data()) return h;
+  const auto* v = mask.dataAs<std::uint8_t>();
+  const std::int64_t n = mask.geometry().voxelCount();
+  for (std::int64_t i = 0; i < n; ++i) mix(label ? v[i] == label : v[i] != 0);
+  return h;
+}
+
 bool sameMeshOptions(const SurfaceOptions& a, const SurfaceOptions& b) {
   return a.reduction == b.reduction && a.smoothingIterations == b.smoothingIterations &&
          (a.smoothingIterations == 0 || a.passBand == b.passBand) && a.decimation == b.decimation;

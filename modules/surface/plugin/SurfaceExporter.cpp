@@ -40,8 +40,13 @@ std::shared_ptr<SurfaceItem> SurfaceExporter::studySurface(
     const QJsonObject lp =
         QJsonDocument::fromJson(QByteArray::fromStdString(lumen->provenance().parameters)).object();
     const auto options = surface::parseSurfaceOptionsJson(s->provenance().parameters);
-    if (lp.value("label").toInt(-1) == settings.options.label && options &&
-        surface::sameMeshOptions(*options, settings.options) && s->mesh())
+    if (lp.value("label").toInt(-1) != settings.options.label || !options ||
+        !surface::sameMeshOptions(*options, settings.options) || !s->mesh())
+      continue;
+    // And the mask must be as it was then: an edit since makes the study's mesh stale.
+    const std::shared_ptr<Volume> mask = maskVoxels(study, settings.mask);
+    if (mask && lp.value("mask_fingerprint").toString() ==
+                    QString::number(surface::maskFingerprint(*mask, settings.options.label)))
       return s;
   }
   return nullptr;

@@ -151,6 +151,13 @@ TEST(PathPresenter, StartTargetComputePublishUndoRedo) {
   const auto path = f.study.itemAs<PathItem>(pub.path);
   ASSERT_TRUE(lumen && mesh && path);
   EXPECT_EQ(lumen->provenance().sources, (std::vector<ItemId>{f.labels}));
+  // The mask as it was, so that the surface export can tell an edit since.
+  const auto labelMap = f.study.itemAs<LabelMapItem>(f.labels);
+  EXPECT_NE(lumen->provenance().parameters.find(
+                "\"mask_fingerprint\":\"" +
+                std::to_string(surface::maskFingerprint(*labelMap->volume())) + "\""),
+            std::string::npos)
+      << lumen->provenance().parameters;
   EXPECT_EQ(mesh->provenance().sources, (std::vector<ItemId>{pub.lumen}));
   EXPECT_EQ(path->provenance().sources, (std::vector<ItemId>{pub.lumen}));
   EXPECT_EQ(path->data().lumenId, pub.lumen);
