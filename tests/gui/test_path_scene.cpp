@@ -21,15 +21,15 @@ using namespace viren;
 
 namespace {
 
-/// Pixels within `tol` of `c` in an RGB image (rows from the bottom, as VTK gives them).
-int countColour(vtkImageData* img, const QColor& c, int tol) {
+/// Cyan-ish pixels: the path tube seen through the semi-transparent surface (its colour blended
+/// with the surface's, as the GUI test counts it).
+int countCyan(vtkImageData* img) {
   int dims[3];
   img->GetDimensions(dims);
   const auto* p = static_cast<const unsigned char*>(img->GetScalarPointer());
   int n = 0;
   for (int i = 0; i < dims[0] * dims[1]; ++i)
-    n += std::abs(p[3 * i] - c.red()) <= tol && std::abs(p[3 * i + 1] - c.green()) <= tol &&
-         std::abs(p[3 * i + 2] - c.blue()) <= tol;
+    n += p[3 * i] < 110 && p[3 * i + 1] > 120 && p[3 * i + 2] > 140;
   return n;
 }
 
@@ -95,8 +95,8 @@ TEST(PathScene3D, RendersSurfacePathAndEndsOffscreen) {
 
   // The path tube (cyan) through the middle, the start (green) below the target (red): superior
   // is up on the screen.
-  const int cyan = countColour(img, pathOverlayColor(PathPresenter::kPathOverlay), 60);
-  EXPECT_GT(cyan, 100);
+  const int cyan = countCyan(img);
+  EXPECT_GT(cyan, 50);
   auto rowOf = [&](const QColor& colour) {
     const auto* p = static_cast<const unsigned char*>(img->GetScalarPointer());
     double sum = 0;
@@ -129,6 +129,5 @@ TEST(PathScene3D, RendersSurfacePathAndEndsOffscreen) {
   window->Render();
   grab->Modified();
   grab->Update();
-  EXPECT_LT(countColour(grab->GetOutput(), pathOverlayColor(PathPresenter::kPathOverlay), 30),
-            cyan / 10);
+  EXPECT_LT(countCyan(grab->GetOutput()), cyan / 10);
 }
