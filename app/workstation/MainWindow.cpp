@@ -88,6 +88,17 @@ void MainWindow::setOptions(Options options) {
   }
 }
 
+bool MainWindow::loadItem(const QString& option, const QString& file,
+                          std::function<void(bool, const QString&)> done) {
+  for (auto* l : itemLoaders_.all())
+    if (l->option == option) {
+      loadItem(*l, file, std::move(done));
+      return true;
+    }
+  if (done) done(false, tr("no module loads --%1 items").arg(option));
+  return false;
+}
+
 void MainWindow::loadItem(const ItemLoader& loader, const QString& file,
                           std::function<void(bool, const QString&)> done) {
   if (!loader.load) {

@@ -53,14 +53,16 @@ class MainWindow : public QMainWindow {
   void saveStudyWork(std::function<void(bool ok)> done);
   /// Where saveStudyWork writes when not interactive (and where its dialog starts).
   void setSaveFolder(const QString& folder) { saveFolder_ = folder; }
-  /// Loads a uint8 volume on the active volume's grid as a label map (for --labelmap).
-  void openLabelMap(const QString& path, std::function<void(bool ok, const QString& error)> done);
   /// Applies options after construction (the launcher knows them only once the plugins' item
   /// options are parsed): restores the user's layout and recent files when useSettings.
   void setOptions(Options options);
   /// Loads an item (label map, path...) with a plugin's loader into the open study; a failure
   /// is shown in a dialog when interactive, then `done(ok, error)`.
   void loadItem(const ItemLoader& loader, const QString& file,
+                std::function<void(bool ok, const QString& error)> done = {});
+  /// The same with the loader of command line option `option` ("labelmap", "path"); false
+  /// (and `done(false, why)`) when no plugin registered one.
+  bool loadItem(const QString& option, const QString& file,
                 std::function<void(bool ok, const QString& error)> done = {});
   /// Runs a job with the status bar's progress bar and cancel button (takes ownership).
   void runJob(BackgroundJob* job);

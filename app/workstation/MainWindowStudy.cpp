@@ -160,30 +160,6 @@ void MainWindow::loadVolume(const QString& path, bool newStudy,
       std::move(done));
 }
 
-void MainWindow::openLabelMap(const QString& path, std::function<void(bool, const QString&)> done) {
-  readInBackground(
-      path,
-      [this, path](std::shared_ptr<Volume> v, bool canceled, const QString& error) -> QString {
-        if (canceled) return tr("canceled");
-        QString why = error;
-        auto vol = study_->itemAs<VolumeItem>(study_->activeVolume());
-        if (v && (!vol || v->scalarType() != ScalarType::UInt8 ||
-                  !v->geometry().approxEquals(vol->volume()->geometry(), 1e-4)))
-          why = tr("%1 is not a uint8 label map on the grid of the open volume").arg(path);
-        if (!why.isEmpty() || !v) {
-          showError(tr("Cannot open label map %1").arg(QFileInfo(path).fileName()), why);
-          return why.isEmpty() ? tr("cannot read %1").arg(path) : why;
-        }
-        v->setGeometry(vol->volume()->geometry());
-        auto item = std::make_shared<LabelMapItem>(v);
-        item->setName(QFileInfo(path).fileName().toStdString());
-        item->setProvenance({{vol->id()}, "read label map", path.toStdString()});
-        study_->addItem(item);
-        return {};
-      },
-      std::move(done));
-}
-
 void MainWindow::saveVolumeAs() {
   auto item = study_->itemAs<VolumeItem>(study_->activeVolume());
   if (!item) {

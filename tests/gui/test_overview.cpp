@@ -652,7 +652,9 @@ TEST(OverviewScene, RendersTheSurfaceAndThePathOffscreen) {
   const QImage bare = grabWindow(window);
   int wallLeft = 0;
   for (const QPoint& p : wallPixels) wallLeft += near(bare, p, isWall);
-  EXPECT_LE(wallLeft, samples / 10);
+  // Most wall samples turn to background (a sample's neighbourhood may still touch the tube's
+  // own shading, which can read as warm at its rim).
+  EXPECT_LE(wallLeft, wallHits / 4) << wallLeft << " of " << wallHits << " wall samples left";
   EXPECT_GT(pathPixels(bare), 50);
   // Opaque: the wall hides the tube inside it.
   scene.setPartVisible(OverviewScene::kSurface, true);

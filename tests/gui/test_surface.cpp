@@ -122,7 +122,7 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
     w.show();
     ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
     bool loaded = false, done = false;
-    w.openLabelMap(QString::fromStdString(maskPath), [&](bool ok, const QString&) {
+    w.loadItem("labelmap", QString::fromStdString(maskPath), [&](bool ok, const QString&) {
       loaded = ok;
       done = true;
     });

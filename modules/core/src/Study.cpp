@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <functional>
 
-#include "viren/core/CompoundCommand.h"
 #include "viren/core/Error.h"
+#include "viren/core/StudyCommands.h"
 
 namespace viren {
 
@@ -74,6 +74,34 @@ class StudyRenameCommand : public UndoCommand {
   std::string newName_, oldName_;
 };
 
+std::unique_ptr<UndoCommand> makeAddItemCommand(Study& study, std::shared_ptr<StudyItem> item,
+                                                std::string text) {
+  if (!item) throw Error("cannot add an empty item");
+  return std::make_unique<StudyAddCommand>(study, std::move(item), std::move(text));
+}
+
+std::unique_ptr<UndoCommand> makeRemoveItemCommand(Study& study, ItemId id) {
+  return std::make_unique<StudyRemoveCommand>(study, id);
+}
+
+void CompoundCommand::redo() {
+  std::size_t done = 0;
+  try {
+    for (; done < steps_.size(); ++done) {
+      steps_[done]->redo();
+      if (!redoneOnce_) afterFirstRedo(done);
+    }
+  } catch (...) {
+    while (done > 0) steps_[--done]->undo();
+    throw;
+  }
+  redoneOnce_ = true;
+}
+
+void CompoundCommand::undo() {
+  for (std::size_t i = steps_.size(); i > 0; --i) steps_[i - 1]->undo();
+}
+
 Study::Study(QObject* parent) : QObject(parent) {
   qRegisterMetaType<viren::ItemId>("viren::ItemId");
 }
@@ -135,7 +163,7 @@ void Study::removeItemWithDerivedUndoable(ItemId id) {
   ids.push_back(id);
   auto group = std::make_unique<CompoundCommand>("Delete " + root->name() + " and " +
                                                  std::to_string(ids.size() - 1) + " derived");
-  for (ItemId d : ids) group->add(std::make_unique<StudyRemoveCommand>(*this, d));
+  for (ItemId d : ids) group->append(std::make_unique<StudyRemoveCommand>(*this, d));
   undo_.push(std::move(group));
 }
 
@@ -195,8 +223,11 @@ ItemId Study::sourceVolumeOf(ItemId id) const {
 }
 
 bool Study::belongsToActiveVolume(ItemId id) const {
-  return activeVolume_ != 0 &&
-         (id == activeVolume_ || sourceVolumeOf(id) == sourceVolumeOf(activeVolume_));
+  if (activeVolume_ == 0 || !item(id)) return false;
+  // An item that names no source volume (added without provenance: a test, an old file) is
+  // not another volume's: it goes with whichever volume is active.
+  const ItemId source = sourceVolumeOf(id);
+  return id == activeVolume_ || source == 0 || source == sourceVolumeOf(activeVolume_);
 }
 
 void Study::clear() {

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "logic/Centerline.h"
+#include "logic/CenterlineParameters.h"
 #include "logic/Surface.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
@@ -138,7 +139,8 @@ void NavigationPresenter::setPathItem(ItemId id) {
 
 void NavigationPresenter::openPathFile(const QString& file) {
   try {
-    PathData d = readPathJson(file.toStdString());
+    // The pathfinding module's reader: the parameter ranges the CLI writes are the ones it accepts.
+    PathData d = path::readPathJson(file.toStdString());
     auto item = std::make_shared<PathItem>(std::move(d));
     item->setName(QFileInfo(file).fileName().toStdString());
     Provenance prov;

@@ -3,6 +3,7 @@
 #include <ostream>
 
 #include "RenderingModule.h"
+#include "logic/CenterlineParameters.h"
 #include "logic/EndoscopicRenderer.h"
 #include "logic/FlyThrough.h"
 #include "logic/PathFrames.h"
@@ -43,7 +44,7 @@ class RenderCommand : public CliCommand {
     const double at = a.number("at", 0);
     if (!a.has("at")) throw Error("--at S_MM is required (arc length along the path)");
     const std::string out = a.required("out");
-    const nav::PathFrames frames(readPathJson(a.required("path")).pointsMm);
+    const nav::PathFrames frames(path::readPathJson(a.required("path")).pointsMm);
     if (at < 0 || at > frames.length() + 1e-6)
       throw Error("--at " + std::to_string(at) + " mm is outside the path (0 to " +
                   std::to_string(frames.length()) + " mm)");
@@ -106,7 +107,7 @@ class FlyThroughCommand : public CliCommand {
     if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000))
       throw Error("--speed must be in (0, 1000] mm/s");
     const std::string out = a.required("out");
-    const nav::PathFrames frames(readPathJson(a.required("path")).pointsMm);
+    const nav::PathFrames frames(path::readPathJson(a.required("path")).pointsMm);
     // The frame count before anything is read or written: a tiny --speed asks for billions.
     const int count = render::flyThroughFrameCount(frames.length(), o);
     ctx.progress.setMessage("reading " + a.positional()[0]);

@@ -7,6 +7,8 @@
 /// The points are in world LPS mm (origin, spacing, direction matrix) unless indexSpace is asked
 /// for (then a renderer places them with the geometry's matrix, which keeps the image shared).
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include <vtkPolyData.h>
@@ -32,6 +34,20 @@ struct SurfaceResult {
   double volumeMl = 0;  ///< enclosed volume (ml) of the closed surface
   std::int64_t triangles = 0;
 };
+
+/// Whether two option sets make the same mesh of the same 0/1 image (reduction, smoothing, pass
+/// band, decimation; not the label, which picks the image, nor indexSpace, which only places it).
+bool sameMeshOptions(const SurfaceOptions& a, const SurfaceOptions& b);
+/// The options as the provenance parameters of a SurfaceItem: JSON {"label", "reduction",
+/// "smoothing_iterations", "pass_band", "decimation"}.
+std::string surfaceOptionsJson(const SurfaceOptions& options);
+/// Reads what surfaceOptionsJson wrote; nullopt for other text (a surface of other origin).
+std::optional<SurfaceOptions> parseSurfaceOptionsJson(const std::string& json);
+
+/// A fingerprint of a mask's object (`label`, or every nonzero voxel when 0) as 0/1 voxels with
+/// its dimensions (FNV-1a, 64 bits): a SurfaceItem's provenance records the one of the mask it was
+/// made from, so that a mask edited since is not taken for the same.
+std::uint64_t maskFingerprint(const Volume& mask, int label = 0);
 
 /// Throws viren::Error for an empty mask, a label absent from it, or bad options.
 SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& options = {},

@@ -57,7 +57,7 @@ class Study : public QObject {
   /// VolumeItem found by following the first source of each provenance; 0 when there is none.
   /// Panes use it to act on the active volume's items only.
   ItemId sourceVolumeOf(ItemId id) const;
-  /// Whether `id` is the active volume or derives from it.
+  /// Whether `id` is the active volume, derives from it, or names no source volume at all.
   bool belongsToActiveVolume(ItemId id) const;
 
   /// The item views show by default (the first volume, or what the user selected).
