@@ -12,6 +12,10 @@ endif()
 
 option(VIREN_BUILD_TESTS "Build tests and benchmarks" ON)
 option(VIREN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+# Off for users (a newer compiler's new warning must not break their build); on in CI and in the
+# dev preset, so that no warning lands on main.
+option(VIREN_WERROR "Treat compiler warnings as errors in VirEn's own targets" OFF)
+option(VIREN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (asan preset)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -33,8 +37,9 @@ set(CMAKE_AUTORCC ON)
 set(CMAKE_AUTOUIC ON)
 
 find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
-# Debian's VTK 9.1 CMake config refers to MPI::MPI_C.
-find_package(MPI COMPONENTS C)
+# Debian's VTK 9.1 CMake config refers to MPI::MPI_C: without it the generate step fails far from
+# the cause, so a missing MPI is a configure error here.
+find_package(MPI REQUIRED COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
              CommonTransforms FiltersCore FiltersGeneral IOXML IOImage IOGeometry IOPLY
              ImagingCore GUISupportQt RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2)
@@ -49,11 +54,22 @@ set_target_properties(libdeflate::libdeflate PROPERTIES IMPORTED_LOCATION "${LIB
   INTERFACE_INCLUDE_DIRECTORIES "${LIBDEFLATE_INCLUDE_DIR}")
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo videoio)
 
+# Directory-scoped, so they reach only the targets VirEn builds (never the imported libraries).
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(VIREN_WERROR)
+  add_compile_options(-Werror)
+endif()
 add_compile_definitions(VIREN_VERSION="${PROJECT_VERSION}")
 if(VIREN_BUILD_FUZZERS)
   # Instrument everything for coverage and sanitizers; only fuzz targets link libFuzzer's main.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VIREN_SANITIZE)
+  # Frame pointers for readable stacks; undefined behaviour aborts (a test fails) instead of
+  # printing and going on.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

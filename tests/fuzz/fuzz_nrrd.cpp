@@ -1,6 +1,6 @@
 // libFuzzer target: the nrrd reader on arbitrary bytes held in memory. Any input must end
 // in a Volume or a viren::Error; crashes, leaks, hangs and huge allocations are bugs.
-// Run: fuzz_nrrd -max_total_time=180 -rss_limit_mb=2048 -max_len=65536 \
+// Run: fuzz_nrrd -max_total_time=180 -rss_limit_mb=2048 -max_len=65536
 //        -dict=tests/fuzz/nrrd.dict CORPUS_DIR tests/fuzz/corpus/nrrd
 #include <cstddef>
 #include <cstdint>

@@ -240,7 +240,7 @@ TEST_F(CenterlineCli, StartAndEndOnTheSamePointExitTwo) {
   // Issue 10: a one-point path was written with exit 0 (render and the workstation refuse it).
   const std::string out = file("same.json");
   const P3 nearStart = grid_.world(grid_.tubeI(5) + 0.2, 18.1, 5);  // snaps to the same voxel
-  for (const std::string& method : {"thinning", "distance"})
+  for (const char* method : {"thinning", "distance"})
     for (const P3& target : {start_, nearStart}) {
       const auto r = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " +
                             xyz(target) + " --method " + method + " -o " + out);

@@ -160,8 +160,8 @@ TEST(NonFiniteCli, PhantomRefusesGeometryTheReadersWouldRefuse) {
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
   // Far away but within the readers' range: written, and `info` reads it back.
-  for (const std::string& ext : {".nrrd", ".nii.gz", ".mha"}) {
-    const std::string far = (dir / ("far" + ext)).string();
+  for (const char* ext : {".nrrd", ".nii.gz", ".mha"}) {
+    const std::string far = (dir / (std::string("far") + ext)).string();
     const auto w = runCli("phantom tube --size 8,8,8 --origin 9e11,-9e11,0 -o " + far);
     ASSERT_EQ(w.code, 0) << w.err;
     const auto r = runCli("info " + far);

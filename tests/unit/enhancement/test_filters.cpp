@@ -5,8 +5,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <thread>
+#include <type_traits>
 
 #include "EnhanceTestUtil.h"
 #include "logic/Filters.h"
@@ -506,9 +508,11 @@ TEST(EnhanceNonFinite, VolumesWithNanOrInfinityAreRefusedWithTheirCount) {
   for (ScalarType t : {ScalarType::Float32, ScalarType::Float64}) {
     Volume v(g, t);
     dispatchScalar(t, v.data(), [](auto* p) {
+      // Instantiated for every voxel type, called for the float ones only.
+      using T = std::remove_pointer_t<decltype(p)>;
       for (int n = 0; n < 12 * 12 * 6; ++n) p[n] = 10;
-      p[5] = NAN;                     // slice 0
-      p[12 * 12 * 5 + 7] = INFINITY;  // slice 5
+      p[5] = std::numeric_limits<T>::quiet_NaN();               // slice 0
+      p[12 * 12 * 5 + 7] = std::numeric_limits<T>::infinity();  // slice 5
     });
     for (const std::string& name : allFilterNames()) {
       try {

@@ -295,7 +295,9 @@ TEST(Clearance, CropToTheLumenGivesTheDistancesOfTheWholeGrid) {
     inside += a > 0;
     // Equal, except that the tight grid's edge is a wall the wide grid does not have (the helix
     // touches z = 0 and the top of the tight grid).
-    if (p.z > 2 && p.z < 36) EXPECT_NEAR(a, b, 1e-4) << p.x << "," << p.y << "," << p.z;
+    if (p.z > 2 && p.z < 36) {
+      EXPECT_NEAR(a, b, 1e-4) << p.x << "," << p.y << "," << p.z;
+    }
   }
   EXPECT_GT(inside, 100);
   EXPECT_EQ(cropped.at({100, 100, 100}), 0.0);  // far outside the box

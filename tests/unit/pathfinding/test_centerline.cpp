@@ -52,7 +52,7 @@ struct Case {
   /// Pruning for the reference thinning's spurs (see test_skeleton_graph.cpp, kReferencePrune).
   static CenterlineOptions options(double stepMm = 1.0) {
     CenterlineOptions o;
-    o.prune = {3.0, 10.0};
+    o.prune = {3.0, 10.0, {}};
     o.stepMm = stepMm;
     return o;
   }

@@ -74,6 +74,7 @@ TEST(LumenRadius, VolumeEdgeIsNotAWallWhenWallsAreLimitedToTheGrid) {
   // The dense map with the same wall region gives the same values everywhere.
   const std::vector<float> dense = lumenRadiusMm(mask.data(), g, {0, 0, 0}, {20, 20, 29});
   for (std::int64_t v = 0; v < g.voxelCount(); ++v)
-    if (mask[static_cast<std::size_t>(v)])
+    if (mask[static_cast<std::size_t>(v)]) {
       ASSERT_NEAR(dense[static_cast<std::size_t>(v)], open(v), 1e-4) << v;
+    }
 }

@@ -58,7 +58,7 @@ struct Drawing {
 /// Pruning for skeletons of the reference thinning: on these oblique anisotropic grids it leaves
 /// spurs from the axis to near the wall up to about 7 mm long; real branches here are 12 mm and
 /// more.
-const PruneOptions kReferencePrune{3.0, 10.0};
+const PruneOptions kReferencePrune{3.0, 10.0, {}};
 
 int liveBranches(const SkeletonGraph& g) {
   int n = 0;
@@ -268,7 +268,7 @@ TEST(SkeletonGraph, PruneRemovesShortSpursRepeatedlyAndMerges) {
               g.junctionCount(), liveBranches(g));
   ASSERT_EQ(g.endPointCount(), 4);
   ASSERT_EQ(g.junctionCount(), 2);
-  const int removed = pruneSkeleton(g, {3.0, 6.0});
+  const int removed = pruneSkeleton(g, {3.0, 6.0, {}});
   EXPECT_EQ(removed, 3);
   EXPECT_EQ(g.endPointCount(), 2);
   EXPECT_EQ(g.junctionCount(), 0);
@@ -290,7 +290,7 @@ TEST(SkeletonGraph, PruneKeepsLongBranchesAndRespectsBothLimits) {
   d.line({2, 10, 3}, {34, 10, 3});
   d.line({18, 11, 3}, {18, 24, 3});  // about 14 x 0.9 mm: a real branch
   SkeletonGraph g = d.graph();
-  EXPECT_EQ(pruneSkeleton(g, {2.0, 5.0}), 0);
+  EXPECT_EQ(pruneSkeleton(g, {2.0, 5.0, {}}), 0);
   EXPECT_EQ(g.endPointCount(), 3);
   EXPECT_EQ(g.junctionCount(), 1);
   // Shorter than minLengthMm but not than factor x radius (radius 3 mm, factor 1): kept.
@@ -298,9 +298,9 @@ TEST(SkeletonGraph, PruneKeepsLongBranchesAndRespectsBothLimits) {
   s.line({2, 10, 3}, {34, 10, 3});
   s.line({18, 11, 3}, {18, 14, 3});
   SkeletonGraph gs = s.graph();
-  EXPECT_EQ(pruneSkeleton(gs, {1.0, 50.0}), 0);
-  EXPECT_EQ(pruneSkeleton(gs, {2.0, 1.0}), 0);  // and the other way round
-  EXPECT_EQ(pruneSkeleton(gs, {2.0, 5.0}), 1);
+  EXPECT_EQ(pruneSkeleton(gs, {1.0, 50.0, {}}), 0);
+  EXPECT_EQ(pruneSkeleton(gs, {2.0, 1.0, {}}), 0);  // and the other way round
+  EXPECT_EQ(pruneSkeleton(gs, {2.0, 5.0, {}}), 1);
   EXPECT_EQ(liveBranches(gs), 1);
 }
 
@@ -312,7 +312,7 @@ TEST(SkeletonGraph, PruneNeverRemovesTheLastBranchOfAComponent) {
   d.line({9, 9, 3}, {8, 8, 3});
   SkeletonGraph g = d.graph();
   ASSERT_EQ(g.junctionCount(), 1);
-  EXPECT_EQ(pruneSkeleton(g, {2.0, 50.0}), 1);
+  EXPECT_EQ(pruneSkeleton(g, {2.0, 50.0, {}}), 1);
   EXPECT_EQ(g.endPointCount(), 2);
   ASSERT_EQ(liveBranches(g), 1);
   const auto r = rasterizeSkeleton(g);
@@ -323,7 +323,7 @@ TEST(SkeletonGraph, PruneNeverRemovesTheLastBranchOfAComponent) {
   Drawing one({20, 8, 8}, 10.0f);
   one.line({3, 3, 3}, {6, 3, 3});
   SkeletonGraph g1 = one.graph();
-  EXPECT_EQ(pruneSkeleton(g1, {2.0, 50.0}), 0);
+  EXPECT_EQ(pruneSkeleton(g1, {2.0, 50.0, {}}), 0);
   EXPECT_EQ(liveBranches(g1), 1);
 }
 
