@@ -23,6 +23,8 @@ PACKAGES=(
   invesalius-examples python3 python3-numpy
   # fuzzing (libFuzzer ships with clang)
   clang libclang-rt-14-dev
+  # the format check and static analysis (packaging/check-format.sh, run-clang-tidy.sh)
+  clang-format clang-tidy
 )
 
 exec "$(dirname "${BASH_SOURCE[0]}")/apt-install.sh" install-deps "${PACKAGES[@]}"
