@@ -4,21 +4,22 @@ include(GoogleTest)
 
 set(VIREN_TEST_DEFS VIREN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VIREN_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-# Logic unit tests, no display. One executable per area; files are picked up by glob.
+# The GoogleTest main of every test executable without a QApplication: VTK errors and warnings
+# fail the test that caused them (common/VtkMessageCheck.h).
+add_library(viren_test_main STATIC common/unit_main.cpp)
+target_link_libraries(viren_test_main PUBLIC GTest::gtest VTK::CommonCore)
+
+# Logic unit tests, no display. One executable per area; files are picked up by glob. An area
+# without tests is a configure error, never a silently missing executable.
 function(viren_unit_tests name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT srcs)
-    return()
+    message(FATAL_ERROR "${name}: no tests in tests/${dir}")
   endif()
-  foreach(lib ${ARGN})
-    if(lib MATCHES "^viren_" AND NOT TARGET ${lib})
-      return()  # the module under test is not built yet
-    endif()
-  endforeach()
   add_executable(${name} ${srcs})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(${name} PRIVATE ${VIREN_TEST_DEFS})
-  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE viren_test_main ${ARGN})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
@@ -32,14 +33,10 @@ viren_unit_tests(viren_io_tests unit/io viren_io_logic viren_core gdcmMSFF gdcmD
 
 viren_unit_tests(viren_enhancement_tests unit/enhancement viren_enhancement_logic viren_io_logic
   viren_core)
-if(TARGET viren_enhancement_tests)
-  add_dependencies(viren_enhancement_tests viren-cli)
-endif()
+add_dependencies(viren_enhancement_tests viren-cli)
 viren_unit_tests(viren_segmentation_tests unit/segmentation viren_segmentation_logic
   viren_io_logic viren_core)
-if(TARGET viren_segmentation_tests)
-  add_dependencies(viren_segmentation_tests viren-cli)
-endif()
+add_dependencies(viren_segmentation_tests viren-cli)
 viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logic
   viren_segmentation_logic viren_io_logic viren_core)
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
@@ -53,40 +50,45 @@ add_dependencies(viren_cli_tests viren-cli)
 
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
-if(bench_srcs)
-  add_executable(viren_benchmarks ${bench_srcs})
-  target_include_directories(viren_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  target_compile_definitions(viren_benchmarks PRIVATE ${VIREN_TEST_DEFS})
-  target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_logic viren_core
-    ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
-endif()
+add_executable(viren_benchmarks ${bench_srcs})
+target_include_directories(viren_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(viren_benchmarks PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_logic viren_core
+  viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic viren_rendering_logic
+  viren_navigation_logic ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 
-# libFuzzer targets: one per reader we parse ourselves (configure with clang and
-# -DVIREN_BUILD_FUZZERS=ON).
-if(VIREN_BUILD_FUZZERS)
-  file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
-  foreach(src ${fuzz_srcs})
-    get_filename_component(fname ${src} NAME_WE)
+# A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
+# absent): proves the benchmark binary works; its figures are printed, never asserted.
+add_test(NAME bench.smoke COMMAND viren_benchmarks --benchmark_filter=Jpeg2000Real/0
+         --benchmark_min_time=0.01)
+set_tests_properties(bench.smoke PROPERTIES LABELS bench TIMEOUT 300)
+
+# The fuzzers' corpora as regression tests: each fuzz target's LLVMFuzzerTestOneInput with a
+# replay main (fuzz/replay_main.cpp, no libFuzzer, so gcc builds it in every build) runs every
+# corpus file, one test per file; under the asan preset with the sanitizers.
+file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+foreach(src ${fuzz_srcs})
+  get_filename_component(fname ${src} NAME_WE)
+  string(REGEX REPLACE "^fuzz_" "" format ${fname})
+  file(GLOB corpus CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${format}/*)
+  if(NOT corpus)
+    message(FATAL_ERROR "${fname}: no corpus in tests/fuzz/corpus/${format}")
+  endif()
+  add_executable(${fname}_replay ${src} fuzz/replay_main.cpp)
+  target_link_libraries(${fname}_replay PRIVATE viren_io_logic viren_core)
+  foreach(input ${corpus})
+    get_filename_component(iname ${input} NAME)
+    add_test(NAME fuzz.replay.${format}.${iname} COMMAND ${fname}_replay ${input})
+    set_tests_properties(fuzz.replay.${format}.${iname} PROPERTIES LABELS fuzz TIMEOUT 60)
+  endforeach()
+  # libFuzzer targets: one per reader we parse ourselves (configure with clang and
+  # -DVIREN_BUILD_FUZZERS=ON).
+  if(VIREN_BUILD_FUZZERS)
     add_executable(${fname} ${src})
     target_compile_options(${fname} PRIVATE -fsanitize=fuzzer)
     target_link_options(${fname} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${fname} PRIVATE viren_io_logic viren_core)
-  endforeach()
-endif()
-
-add_subdirectory(gui)
-
-foreach(lib viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic
-    viren_rendering_logic viren_navigation_logic)
-  if(TARGET viren_benchmarks AND TARGET ${lib})
-    target_link_libraries(viren_benchmarks PRIVATE ${lib})
   endif()
 endforeach()
 
-# A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
-# absent): proves the benchmark binary works; its figures are printed, never asserted.
-if(TARGET viren_benchmarks)
-  add_test(NAME bench.smoke COMMAND viren_benchmarks --benchmark_filter=Jpeg2000Real/0
-           --benchmark_min_time=0.01)
-  set_tests_properties(bench.smoke PROPERTIES LABELS bench TIMEOUT 300)
-endif()
+add_subdirectory(gui)

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <map>
 
-#include <vtkObject.h>
+#include <vtkOutputWindow.h>
 
 #include "ProgressPrinter.h"
 #include "viren/core/Error.h"
@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName("viren-cli");
   QCoreApplication::setApplicationVersion(VIREN_VERSION);
-  // VTK's own warnings go to stderr as text; readers turn real errors into messages.
-  vtkObject::GlobalWarningDisplayOff();
+  // VTK's errors and warnings go to stderr (never to stdout, which carries the CLI's JSON), so a
+  // problem in a VTK filter or reader is seen instead of silenced.
+  vtkOutputWindow::GetInstance()->SetDisplayModeToAlwaysStdErr();
 
   ModuleContext context;
   PluginManager plugins;

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include <QVTKOpenGLNativeWidget.h>
-#include <vtkObject.h>
+#include <vtkOutputWindow.h>
 
 #include "Launcher.h"
 #include "MainWindow.h"
@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName("VirEn");
   QApplication::setApplicationName("Workstation");
   QApplication::setApplicationVersion(VIREN_VERSION);
-  vtkObject::GlobalWarningDisplayOff();
+  // VTK's errors and warnings go to stderr (in a console or the session's log), so a problem in a
+  // VTK filter, reader or the OpenGL context is seen instead of silenced.
+  vtkOutputWindow::GetInstance()->SetDisplayModeToAlwaysStdErr();
 
   ModuleContext modules;
   PluginManager plugins;

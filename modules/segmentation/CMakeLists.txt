@@ -1,5 +1,2 @@
-set(VIREN_MODULE_NAME segmentation)
 add_subdirectory(logic)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugin/${VIREN_MODULE_NAME}.json)
-  add_subdirectory(plugin)
-endif()
+add_subdirectory(plugin)

@@ -2,38 +2,27 @@
 # works too). Screenshots are compared with tests/baselines within a tolerance.
 add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp
   test_enhancement.cpp test_segmentation.cpp test_progress_cancel.cpp test_save_guard.cpp
-  test_study_lifecycle.cpp)
-if(TARGET viren_plugin_pathfinding)
-  target_sources(viren_gui_tests PRIVATE test_pathfinding.cpp)
-endif()
-if(TARGET viren_plugin_surface)
-  target_sources(viren_gui_tests PRIVATE test_surface.cpp)
-  target_link_libraries(viren_gui_tests PRIVATE viren_surface_logic)
-endif()
-if(TARGET viren_plugin_rendering)
-  target_sources(viren_gui_tests PRIVATE test_endoscopic.cpp)
-endif()
+  test_study_lifecycle.cpp test_pathfinding.cpp test_surface.cpp test_endoscopic.cpp)
 target_include_directories(viren_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_gui_tests PRIVATE ${VIREN_TEST_DEFS})
-target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
-  Qt5::Test gdcmMSFF gdcmDSED gdcmCommon)  # GDCM: test_progress_cancel writes a DICOM series
+# GDCM: test_progress_cancel writes a DICOM series; surface logic: test_surface reads the mesh.
+target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic viren_surface_logic
+  GTest::gtest Qt5::Test gdcmMSFF gdcmDSED gdcmCommon)
 get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
 add_dependencies(viren_gui_tests ${plugins})
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
 
 # The Overview pane on its own (the rendering panes' library, no main window).
-if(TARGET viren_rendering_ui)
-  add_executable(viren_overview_tests gui_main.cpp test_overview.cpp)
-  target_include_directories(viren_overview_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-  target_compile_definitions(viren_overview_tests PRIVATE ${VIREN_TEST_DEFS})
-  target_link_libraries(viren_overview_tests PRIVATE viren_rendering_ui viren_workstation
-    GTest::gtest Qt5::Test)
-  vtk_module_autoinit(TARGETS viren_overview_tests
-    MODULES VTK::FiltersCore VTK::InteractionStyle VTK::RenderingCore VTK::RenderingFreeType
-            VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::GUISupportQt)
-  gtest_discover_tests(viren_overview_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
-endif()
+add_executable(viren_overview_tests gui_main.cpp test_overview.cpp)
+target_include_directories(viren_overview_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_overview_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_overview_tests PRIVATE viren_rendering_ui viren_workstation
+  GTest::gtest Qt5::Test)
+vtk_module_autoinit(TARGETS viren_overview_tests
+  MODULES VTK::FiltersCore VTK::InteractionStyle VTK::RenderingCore VTK::RenderingFreeType
+          VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::GUISupportQt)
+gtest_discover_tests(viren_overview_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
 
 # The program's own --screenshot path, end to end: phantom -> viren --screenshot -> baseline.
 add_executable(viren_image_compare image_compare_main.cpp)
@@ -52,14 +41,12 @@ add_test(NAME gui.workstation.bad_arguments
 set_tests_properties(gui.workstation.bad_arguments PROPERTIES LABELS gui TIMEOUT 120)
 
 # The endoscopic view rendered offscreen (VTK GPU ray casting on the display's OpenGL).
-if(TARGET viren_rendering_logic)
-  add_executable(viren_render_tests test_endoscopic_render.cpp)
-  target_include_directories(viren_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-  target_compile_definitions(viren_render_tests PRIVATE ${VIREN_TEST_DEFS})
-  target_link_libraries(viren_render_tests PRIVATE viren_rendering_logic viren_io_logic Qt5::Gui opencv_core
-    opencv_videoio GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(viren_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
-endif()
+add_executable(viren_render_tests test_endoscopic_render.cpp)
+target_include_directories(viren_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_render_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_render_tests PRIVATE viren_test_main viren_rendering_logic
+  viren_io_logic Qt5::Gui opencv_core opencv_videoio)
+gtest_discover_tests(viren_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
 
 # Every layout preset fits 1366 x 768 and 1920 x 1080, with a window manager (openbox) and
 # without: each run gets its own virtual screen of that size.

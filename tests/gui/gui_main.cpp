@@ -1,9 +1,12 @@
-// GoogleTest main with a QApplication for widget tests.
+// GoogleTest main with a QApplication for widget tests; a VTK error or warning fails the test that
+// caused it.
 #include <gtest/gtest.h>
 
 #include <QApplication>
 #include <QStandardPaths>
 #include <string>
+
+#include "VtkMessageCheck.h"
 
 int main(int argc, char** argv) {
   // Listing tests (gtest_discover_tests at build time) needs no display.
@@ -16,5 +19,6 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName("VirEnTest");
   QApplication::setApplicationName("GuiTests");
   ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
+  auto* vtkMessages = viren::test::installVtkMessageCheck();
+  return viren::test::checkVtkMessagesAfterTests(vtkMessages, RUN_ALL_TESTS());
 }

@@ -1,11 +1,5 @@
 # viren_plugin_pathfinding: `viren-cli centerline` / `skeleton`, the Centerline pane and its 3D
-# view. Skipped while the logic library it calls is incomplete.
-set(logic ${CMAKE_CURRENT_SOURCE_DIR}/../logic)
-if(NOT TARGET viren_pathfinding_logic OR NOT TARGET viren_surface_logic OR NOT EXISTS ${logic}/Centerline.cpp
-   OR NOT EXISTS ${logic}/ParallelThinning.cpp)
-  message(STATUS "pathfinding plugin: logic not complete yet, not built")
-  return()
-endif()
+# view.
 # The 3D view's VTK modules beyond what the top level finds.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMath FiltersCore
              FiltersSources GUISupportQt InteractionStyle RenderingCore RenderingOpenGL2)

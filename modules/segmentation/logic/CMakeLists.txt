@@ -1,8 +1,5 @@
 # viren_segmentation_logic: region growing, thresholds, morphology, label maps. No QtWidgets.
 file(GLOB SEG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT SEG_SOURCES)
-  return()  # module not written yet
-endif()
 add_library(viren_segmentation_logic SHARED ${SEG_SOURCES})
 target_include_directories(viren_segmentation_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # viren_io_logic: NRRD (seg.nrrd key/values) and NIfTI label map files.

@@ -16,6 +16,7 @@
 
 #include "IoTestHelpers.h"
 #include "TestData.h"
+#include "VtkMessageCheck.h"
 #include "logic/VtiFormat.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
@@ -171,6 +172,9 @@ TEST(VtiFormat, BrokenFilesGiveIoError) {
     const auto data = noisy.find('_', start) + 1;
     for (std::size_t q = data + 40; q < noisy.size() - 40; ++q) noisy[q] = char(q * 7919);
     writeAll(dir / "noise.vti", noisy);
+    // VTK's zlib decompressor, which the reader creates inside Update() and VtiFormat cannot
+    // observe, reports it too; the reader's error is the IoError checked here.
+    const viren::test::ExpectVtkMessage zlibError("Zlib error while uncompressing data");
     std::string msg = ioErrorOf(
         [&] { reader.read((dir / "noise.vti").string(), viren::nullProgress().range()); });
     EXPECT_FALSE(msg.empty());
