@@ -77,6 +77,14 @@ Measured runMeasured(const std::string& args) {
 
 std::string gzipZlib(const std::string& data) { return viren::test::zlibDeflate(data, true, 1); }
 
+// Under AddressSanitizer (the asan preset) a process's resident memory includes the shadow
+// memory and the quarantine of freed blocks: a peak would measure ASan, not the readers.
+#ifdef __SANITIZE_ADDRESS__
+constexpr bool kPeakMemoryMeaningful = false;
+#else
+constexpr bool kPeakMemoryMeaningful = true;
+#endif
+
 }  // namespace
 
 // ---- outputs that are inputs -----------------------------------------------------------------
@@ -253,7 +261,9 @@ TEST(HardeningCli, BombsAreRefusedInLittleMemory) {
   for (const char* name : {"skip.nrrd", "big.nrrd", "offset.nii.gz"}) {
     const Measured m = runMeasured("info " + q(dir / name));
     EXPECT_EQ(m.code, 2) << name << "\n" << m.err;
-    EXPECT_LT(m.maxRssKb, 150 * 1024) << name;
+    if (kPeakMemoryMeaningful) {
+      EXPECT_LT(m.maxRssKb, 150 * 1024) << name;
+    }
     std::cout << "[ bomb ] " << name << " (" << fs::file_size(dir / name) / 1024 << " KB): exit "
               << m.code << ", peak " << m.maxRssKb / 1024
               << " MB: " << m.err.substr(0, m.err.find('\n')) << "\n";
@@ -261,6 +271,7 @@ TEST(HardeningCli, BombsAreRefusedInLittleMemory) {
 }
 
 TEST(HardeningCli, GzipReadsPeakAtTheVolumePlusAFixedBuffer) {
+  if (!kPeakMemoryMeaningful) GTEST_SKIP() << "peak memory is not the readers' under ASan";
   const auto dir = viren::test::scratchDir("hard_memory");
   long volumeKb = 0;
   {  // freed before measuring: a forked child starts with the test's resident memory
@@ -330,6 +341,7 @@ TEST(HardeningCli, InterruptedWritesLeaveNoTemporaryFiles) {
 }
 
 TEST(HardeningCli, RescaledReadsPeakAtTheConvertedVolumePlusAFixedBuffer) {
+  if (!kPeakMemoryMeaningful) GTEST_SKIP() << "peak memory is not the readers' under ASan";
   // NIfTI with a rescale: uint16 with intercept -1024 becomes int16 (the type depends on the
   // values: a range pass, then the conversion), int16 with slope 0.5 becomes float32. Raw and
   // gzip (one zlib member, as other tools write .nii.gz).
