@@ -27,7 +27,12 @@ start=$(date +%s)
 # The compile commands are GCC's: clang ignores the GCC-only optimisation flags (a warning that
 # is not a finding), and -Wno-error keeps VIREN_WERROR's -Werror from turning clang's own
 # warnings into anonymous errors (they still fail the run, each under its clang-diagnostic name).
-"$runner" -clang-tidy-binary "$tidy" -p "$build" -j "$jobs" -quiet \
+# GCC-only flags clang rejects outright (an "unknown argument" error) are taken out of a copy of
+# the compile commands: -fvect-cost-model (RegionGrower.cpp, modules/segmentation/logic).
+db="$(mktemp -d)"
+trap 'rm -rf "$db"' EXIT
+sed -e 's/ -fvect-cost-model=[a-z]*//g' "$build/compile_commands.json" >"$db/compile_commands.json"
+"$runner" -clang-tidy-binary "$tidy" -p "$db" -j "$jobs" -quiet \
   -header-filter="^$root/(app|modules|ui|tests)/" \
   -extra-arg=-Wno-ignored-optimization-argument -extra-arg=-Wno-unknown-warning-option \
   -extra-arg=-Wno-error \

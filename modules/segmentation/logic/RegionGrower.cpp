@@ -397,7 +397,10 @@ ConfidenceResult growConfidenceConnected(const Volume& image, const std::vector<
     lowestSeed = std::min(lowestSeed, s.value);
     highestSeed = std::max(highestSeed, s.value);
   }
-  const auto [typeMin, typeMax] = typeRange(image.scalarType());
+  // Named values, not a structured binding: clang 14 (clang-tidy) cannot capture a binding in
+  // a lambda yet (C++20 allows it; GCC does).
+  const std::pair<double, double> typeLimits = typeRange(image.scalarType());
+  const double typeMin = typeLimits.first, typeMax = typeLimits.second;
   auto rangeFrom = [&](double m, double var, double& lower, double& upper) {
     const double sd = std::sqrt(var);
     lower = std::max(std::min(m - multiplier * sd, lowestSeed), typeMin);
