@@ -89,7 +89,6 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
                                     arrangeEndoscopy}));
 }
 
-
 void RenderingModule::aboutToShutdown() { session_.reset(); }
 
 }  // namespace viren

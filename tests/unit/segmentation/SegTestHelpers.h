@@ -106,7 +106,7 @@ Volume makeImage(const ImageGeometry& g, F&& f) {
 }
 
 inline ImageGeometry testGrid(std::int64_t nx, std::int64_t ny, std::int64_t nz,
-                          Vec3 spacing = {1, 1, 1}, Vec3 origin = {0, 0, 0}) {
+                              Vec3 spacing = {1, 1, 1}, Vec3 origin = {0, 0, 0}) {
   ImageGeometry g;
   g.dimensions = {nx, ny, nz};
   g.spacing = spacing;
