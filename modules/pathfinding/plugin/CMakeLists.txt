@@ -5,13 +5,6 @@
 # - viren_pathfinding_ui: the pane, the 3D view (its VTK pipeline in PathScene3D, rendered
 #   offscreen by a test), the slice viewer's PathViewModel, the PATH.json item loader;
 # - viren_plugin_pathfinding: the module entry point and `viren-cli centerline` / `skeleton`.
-# Skipped while the logic library it calls is incomplete.
-set(logic ${CMAKE_CURRENT_SOURCE_DIR}/../logic)
-if(NOT TARGET viren_pathfinding_logic OR NOT TARGET viren_surface_logic OR NOT EXISTS ${logic}/Centerline.cpp
-   OR NOT EXISTS ${logic}/ParallelThinning.cpp)
-  message(STATUS "pathfinding plugin: logic not complete yet, not built")
-  return()
-endif()
 # The 3D view's VTK modules beyond what the top level finds.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMath FiltersCore
              FiltersSources GUISupportQt InteractionStyle RenderingCore RenderingOpenGL2)
