@@ -20,6 +20,7 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "viren/core/LabelMap.h"
+#include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/ui/PatientOverlay.h"
 #include "viren/ui/SliceView.h"
@@ -65,6 +66,18 @@ class StudyLifecycle : public test::WorkstationSuite {
       timer->deleteLater();
     });
     timer->start();
+  }
+
+  /// Saves the study's work (not interactive: into the save folder) and waits; true when saved.
+  static bool saveAndWait(MainWindow& w) {
+    bool finished = false, saved = false;
+    w.saveStudyWork([&](bool ok) {
+      finished = true;
+      saved = ok;
+    });
+    for (int i = 0; i < 500 && !finished; ++i) QTest::qWait(20);
+    EXPECT_TRUE(finished);
+    return saved;
   }
 
   static std::pair<bool, QString> openAndWaitAnswered(MainWindow& w, const QString& path) {
@@ -165,20 +178,61 @@ TEST_F(StudyLifecycle, SaveStudyWorkWritesTheDerivedItemsAndMarksTheStudySaved) 
   w.study().addItemUndoable(derived);
   ASSERT_TRUE(w.study().isModified());
   w.setSaveFolder(QString::fromStdString(out.string()));
-  bool finished = false, saved = false;
-  w.saveStudyWork([&](bool ok) {
-    finished = true;
-    saved = ok;
-  });
-  for (int i = 0; i < 500 && !finished; ++i) QTest::qWait(20);
-  ASSERT_TRUE(finished);
-  EXPECT_TRUE(saved);
+  EXPECT_TRUE(saveAndWait(w));
   EXPECT_TRUE(fs::exists(out / "head_smoothed___median.nrrd"));
   EXPECT_FALSE(w.study().isModified());
   // The source volume (read from a file) is not written again.
   int files = 0;
   for (const auto& e : fs::directory_iterator(out)) files += e.path().extension() == ".nrrd";
   EXPECT_EQ(files, 1);
+}
+
+TEST_F(StudyLifecycle, SaveStudyWorkWritesLabelMapsAndPathsThatLoadBack) {
+  const fs::path out = dir / "saved_items";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  MainWindow w(*modules, *plugins, {false, false});
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  addWork(w);  // "colon mask"
+  const ItemId vol = w.study().activeVolume();
+  PathData d;
+  d.pointsMm = {{1.5, 2.25, 3}, {10, 12.5, -4.125}, {20, 20, -8}};
+  d.radiusMm = {3, 4, 5};
+  d.closeMm = 2;
+  auto path = std::make_shared<PathItem>(d);
+  path->setName("colon path");
+  path->setProvenance({{vol}, "centerline", ""});
+  w.study().addItemUndoable(path);
+  w.setSaveFolder(QString::fromStdString(out.string()));
+  ASSERT_TRUE(saveAndWait(w));
+  ASSERT_TRUE(fs::exists(out / "colon_mask.seg.nrrd"));
+  ASSERT_TRUE(fs::exists(out / "colon_path.path.json"));
+  // Both load back through the plugins' loaders.
+  w.closeStudy();
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  for (const char* option : {"labelmap", "path"}) {
+    const fs::path file =
+        out / (std::string(option) == "path" ? "colon_path.path.json" : "colon_mask.seg.nrrd");
+    bool done = false, ok = false;
+    QString why;
+    ASSERT_TRUE(
+        w.loadItem(option, QString::fromStdString(file.string()), [&](bool o, const QString& e) {
+          done = true;
+          ok = o;
+          why = e;
+        }));
+    for (int i = 0; i < 500 && !done; ++i) QTest::qWait(20);
+    EXPECT_TRUE(ok) << option << ": " << why.toStdString();
+  }
+  test::waitIdle(w);
+  ASSERT_EQ(w.study().itemsOf<LabelMapItem>().size(), 1u);
+  EXPECT_EQ(w.study().itemsOf<LabelMapItem>().front()->voxels()[0], 1);
+  ASSERT_EQ(w.study().itemsOf<PathItem>().size(), 1u);
+  const PathData back = w.study().itemsOf<PathItem>().front()->data();
+  ASSERT_EQ(back.pointsMm.size(), 3u);
+  EXPECT_DOUBLE_EQ(back.pointsMm[1][2], -4.125);
+  EXPECT_EQ(back.radiusMm, d.radiusMm);
+  EXPECT_DOUBLE_EQ(back.closeMm, 2);
 }
 
 TEST_F(StudyLifecycle, TheTitleAndTheViewsNameThePatientUnlessAnonymized) {
@@ -253,25 +307,12 @@ TEST_F(StudyLifecycle, AVolumeOfAnotherPatientIsNotAddedToTheStudy) {
   const fs::path series = dir / "other_patient";
   fs::remove_all(series);
   fs::create_directories(series);
-  for (int k = 0; k < 4; ++k) {
-    std::vector<std::int16_t> pixels(16 * 16, static_cast<std::int16_t>(k));
-    DicomSlice s;
-    s.cols = s.rows = 16;
-    s.position = {0, 0, 2.0 * k};
-    s.sliceSpacing = 2.0;
-    s.pixels = {reinterpret_cast<const char*>(pixels.data()), pixels.size() * 2};
-    gdcm::ImageWriter writer;
-    setDicomImage(writer.GetImage(), s);
-    gdcm::DataSet& ds = writer.GetFile().GetDataSet();
-    setDicomString(ds, 0x0008, 0x0016, gdcm::VR::UI, kCtImageStorage);
-    setDicomString(ds, 0x0008, 0x0060, gdcm::VR::CS, "CT");
-    setDicomString(ds, 0x0010, 0x0010, gdcm::VR::PN, "ROE^RICHARD");
-    setDicomString(ds, 0x0010, 0x0020, gdcm::VR::LO, "P-2");
-    setDicomString(ds, 0x0020, 0x000E, gdcm::VR::UI, "1.2.826.0.1.3680043.2.1125.77.1");
-    setDicomString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
-    writer.SetFileName((series / ("s" + std::to_string(k) + ".dcm")).string().c_str());
-    ASSERT_TRUE(writer.Write());
-  }
+  DicomIdentity patient;
+  patient.patientName = "ROE^RICHARD";
+  patient.patientId = "P-2";
+  for (int k = 0; k < 4; ++k)
+    ASSERT_TRUE(writeSmallCtSlice((series / ("s" + std::to_string(k) + ".dcm")).string(), k, 16, 16,
+                                  "other patient", "1.2.826.0.1.3680043.2.1125.77.1", patient));
   MainWindow w(*modules, *plugins, {false, false});
   ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
   w.study().itemAs<VolumeItem>(w.study().activeVolume())->volume()->metadata().patientId = "P-1";

@@ -1,9 +1,14 @@
 #include "PathLoader.h"
 
 #include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QObject>
+#include <cmath>
 
 #include "logic/CenterlineParameters.h"
+#include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
@@ -65,6 +70,43 @@ std::unique_ptr<ItemLoader> makePathLoader() {
     loadPathFile(ui.study, ui.runJob, file, std::move(done));
   };
   return l;
+}
+
+namespace {
+
+/// mm with 4 decimals, as centerlineToJson writes them (a rounded double prints short).
+double mm4(double v) { return std::round(v * 1e4) / 1e4; }
+
+QJsonArray pointsJson(const std::vector<Vec3>& pts) {
+  QJsonArray a;
+  for (const Vec3& p : pts) a.append(QJsonArray{mm4(p[0]), mm4(p[1]), mm4(p[2])});
+  return a;
+}
+
+}  // namespace
+
+std::unique_ptr<ItemSaver> makePathSaver() {
+  auto saver = std::make_unique<ItemSaver>();
+  saver->typeName = "path";
+  saver->suffix = ".path.json";
+  saver->prepare = [](UiContext&, const StudyItem& item, const std::string& file) {
+    const PathData d = dynamic_cast<const PathItem&>(item).data();  // a copy: small
+    return std::function<void(const Progress::Range&)>([d, file](const Progress::Range&) {
+      QJsonObject o;
+      o["points_mm"] = pointsJson(d.pointsMm);
+      QJsonArray radius;
+      for (double r : d.radiusMm) radius.append(mm4(r));
+      if (!radius.isEmpty()) o["radius_mm"] = radius;
+      o["length_mm"] = mm4(d.lengthMm());
+      o["preparation"] = QJsonObject{{"fill_cavities", d.fillCavities}, {"close_mm", d.closeMm}};
+      QJsonArray branches;
+      for (const auto& b : d.skeletonMm) branches.append(QJsonObject{{"points_mm", pointsJson(b)}});
+      o["skeleton"] = QJsonObject{{"branches", branches}};
+      const QByteArray text = QJsonDocument(o).toJson(QJsonDocument::Compact) + "\n";
+      writeFileAtomically(file, std::string_view(text.constData(), text.size()));
+    });
+  };
+  return saver;
 }
 
 }  // namespace viren

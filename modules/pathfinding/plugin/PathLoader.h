@@ -14,6 +14,7 @@ namespace viren {
 class BackgroundJob;
 class Study;
 struct ItemLoader;
+struct ItemSaver;
 
 /// Reads `file` with `runJob` (which starts the job and owns it) and adds the path to `study`
 /// undoably; `done(ok, error)` runs on the calling thread when it is over (error: why not).
@@ -22,5 +23,9 @@ void loadPathFile(Study& study, const std::function<void(BackgroundJob*)>& runJo
 
 /// The loader entry (option "path") for the UI's ItemLoaderRegistry.
 std::unique_ptr<ItemLoader> makePathLoader();
+/// The saver entry for the workstation's Save Study Work: a PathItem as PATH.json with what the
+/// item holds (points_mm, radius_mm, length_mm, preparation, skeleton branches), which the loader
+/// reads back; the timings and graph counts of a fresh centerline are the pane's Save path.
+std::unique_ptr<ItemSaver> makePathSaver();
 
 }  // namespace viren

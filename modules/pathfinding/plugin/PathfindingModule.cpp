@@ -34,6 +34,7 @@ void PathfindingModule::initializeUi(UiContext& ui, const std::string& name) {
                            ActionEntry{"Tools/Centerline", tr("Compute centerline"), QKeySequence(),
                                        [s](UiContext&) { s->compute(); }}));
   if (ui.itemLoaders) ui.itemLoaders->add(name, makePathLoader());
+  if (ui.itemSavers) ui.itemSavers->add(name, makePathSaver());
 }
 
 void PathfindingModule::aboutToShutdown() {

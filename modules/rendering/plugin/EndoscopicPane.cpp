@@ -352,4 +352,8 @@ void EndoscopicPane::showError(const QString& message) {
   errorBox_->open();  // not exec(): the autopilot and jobs carry on
 }
 
+void EndoscopicPane::setIdentitySource(const SliceViewerModel* viewer) {
+  view_->setIdentitySource(viewer);
+}
+
 }  // namespace viren

@@ -23,6 +23,8 @@ class QVBoxLayout;
 
 namespace viren {
 
+class SliceViewerModel;
+
 class EndoscopicView;
 class NavigationPresenter;
 
@@ -30,6 +32,8 @@ class EndoscopicPane : public QWidget {
   Q_OBJECT
  public:
   EndoscopicPane(NavigationPresenter& navigation, QWidget* parent = nullptr);
+  /// Where the view's corner overlay learns whether the display is anonymized.
+  void setIdentitySource(const SliceViewerModel* viewer);
   EndoscopicView* view() const { return view_; }
 
  private:

@@ -1,5 +1,8 @@
 #include "EndoscopicView.h"
 
+#include "viren/ui/PatientOverlay.h"
+#include "viren/ui/SliceViewerModel.h"
+
 #include <QKeyEvent>
 #include <QLabel>
 #include <QMouseEvent>
@@ -55,6 +58,17 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
       "QLabel { color: #ffff99; background: rgba(0, 0, 0, 120); padding: 2px 5px; }");
   timeLabel_->setAttribute(Qt::WA_TransparentForMouseEvents);
   timeLabel_->hide();
+  // Whose images these are, in the top corners as in the slice views.
+  for (QLabel** l : {&patientLabel_, &studyLabel_}) {
+    *l = new QLabel(this);
+    (*l)->setStyleSheet(
+        "QLabel { color: #dddddd; background: rgba(0, 0, 0, 90); padding: 2px 4px; }");
+    (*l)->setAttribute(Qt::WA_TransparentForMouseEvents);
+    (*l)->hide();
+  }
+  patientLabel_->setObjectName("EndoPatientLabel");
+  studyLabel_->setObjectName("EndoStudyLabel");
+  studyLabel_->setAlignment(Qt::AlignRight | Qt::AlignTop);
   hint_ = vtkSmartPointer<vtkTextActor>::New();
   hint_->GetTextProperty()->SetFontSize(15);
   hint_->GetTextProperty()->SetColor(0.85, 0.85, 0.85);
@@ -225,6 +239,7 @@ void EndoscopicView::scheduleRender() {
 }
 
 void EndoscopicView::renderNow() {
+  if (nav_.volume() != volumeSource_) updateIdentity();  // another volume: another patient
   if (nav_.volume() != volumeSource_) rebuildVolume();
   const bool hasPath = nav_.frames() != nullptr;
   const char* hint = nullptr;
@@ -280,9 +295,35 @@ void EndoscopicView::renderNow() {
   emit frameRendered(lastSeconds_, coarse);
 }
 
+void EndoscopicView::setIdentitySource(const SliceViewerModel* viewer) {
+  identity_ = viewer;
+  if (viewer)
+    connect(viewer, &SliceViewerModel::displayChanged, this, &EndoscopicView::updateIdentity);
+  updateIdentity();
+}
+
+void EndoscopicView::updateIdentity() {
+  const std::shared_ptr<const Volume> v = nav_.volume();
+  const CornerText t =
+      v ? patientCornerText(v->metadata(), identity_ && identity_->anonymized()) : CornerText{};
+  patientLabel_->setText(t.topLeft.join('\n'));
+  studyLabel_->setText(t.topRight.join('\n'));
+  patientLabel_->setVisible(!t.topLeft.isEmpty());
+  studyLabel_->setVisible(!t.topRight.isEmpty());
+  placeIdentity();
+}
+
+void EndoscopicView::placeIdentity() {
+  patientLabel_->adjustSize();
+  studyLabel_->adjustSize();
+  patientLabel_->move(6, 6);
+  studyLabel_->move(width() - studyLabel_->width() - 6, 6);
+}
+
 void EndoscopicView::resizeEvent(QResizeEvent* e) {
   QVTKOpenGLNativeWidget::resizeEvent(e);
   timeLabel_->move(6, height() - timeLabel_->height() - 6);
+  placeIdentity();
   scheduleRender();
 }
 

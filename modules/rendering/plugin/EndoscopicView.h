@@ -35,6 +35,7 @@ class QLabel;
 namespace viren {
 
 class NavigationPresenter;
+class SliceViewerModel;
 class Volume;
 
 class EndoscopicView : public QVTKOpenGLNativeWidget {
@@ -53,6 +54,8 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   enum class Stereo { Off = 0, Anaglyph = 1, SideBySide = 2 };
 
   explicit EndoscopicView(NavigationPresenter& navigation, QWidget* parent = nullptr);
+  /// The slice viewer's state, for View > Anonymize Display (the corner overlay follows it).
+  void setIdentitySource(const SliceViewerModel* viewer);
   ~EndoscopicView() override;
 
   void setDisplay(Display d);
@@ -110,6 +113,12 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkActor> surfaceActor_;
   vtkSmartPointer<vtkTextActor> hint_;
   QLabel* timeLabel_ = nullptr;
+  /// The patient and study corner overlay (PatientOverlay.h), Qt labels over the GL widget as
+  /// the time readout; `identity_` says whether the display is anonymized.
+  QLabel *patientLabel_ = nullptr, *studyLabel_ = nullptr;
+  const SliceViewerModel* identity_ = nullptr;
+  void updateIdentity();
+  void placeIdentity();
   std::unique_ptr<render::EndoscopicVolume> volume_;
   std::shared_ptr<const Volume> volumeSource_;
   Display display_ = Display::Volume;

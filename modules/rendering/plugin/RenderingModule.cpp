@@ -57,12 +57,15 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   host_ = std::make_unique<UiNavigationHost>(ui);
   navigation_ = std::make_unique<NavigationPresenter>(*host_);
   NavigationPresenter* s = navigation_.get();
-  ui.panes.add(
-      name,
-      std::make_unique<PaneFactory>(PaneFactory{
-          "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,
-          [s](UiContext&, QWidget* parent) -> QWidget* { return new EndoscopicPane(*s, parent); },
-          PaneRole::View}));
+  ui.panes.add(name,
+               std::make_unique<PaneFactory>(PaneFactory{
+                   "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,
+                   [s](UiContext& c, QWidget* parent) -> QWidget* {
+                     auto* pane = new EndoscopicPane(*s, parent);
+                     pane->setIdentitySource(&c.viewer);
+                     return pane;
+                   },
+                   PaneRole::View}));
   ui.panes.add(
       name,
       std::make_unique<PaneFactory>(PaneFactory{

@@ -120,4 +120,25 @@ std::unique_ptr<ItemLoader> makeLabelMapLoader() {
   return l;
 }
 
+std::unique_ptr<ItemSaver> makeLabelMapSaver() {
+  auto saver = std::make_unique<ItemSaver>();
+  saver->typeName = "labelmap";
+  saver->suffix = ".seg.nrrd";
+  saver->prepare = [](UiContext&, const StudyItem& item, const std::string& file) {
+    const auto& lm = dynamic_cast<const LabelMapItem&>(item);
+    std::vector<seg::LabelInfo> infos;
+    for (const Label& l : lm.labels())
+      infos.push_back(
+          {l.value, l.name, {l.color[0] / 255.0, l.color[1] / 255.0, l.color[2] / 255.0}});
+    // The voxels are shared, not copied: the save runs while the user waits for it (the main
+    // window's job), so no edit changes them meanwhile.
+    std::shared_ptr<const Volume> labels = lm.volume();
+    return std::function<void(const Progress::Range&)>(
+        [labels, infos, file](const Progress::Range& r) {
+          seg::saveLabelMap(*labels, infos, file, r);
+        });
+  };
+  return saver;
+}
+
 }  // namespace viren

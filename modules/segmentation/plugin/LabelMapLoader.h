@@ -17,6 +17,7 @@ namespace viren {
 class BackgroundJob;
 class Study;
 struct ItemLoader;
+struct ItemSaver;
 
 /// What a load came to, on the calling thread.
 struct LabelMapLoadResult {
@@ -35,5 +36,8 @@ void loadLabelMapFile(Study& study, const std::function<void(BackgroundJob*)>& r
 
 /// The loader entry (option "labelmap") for the UI's ItemLoaderRegistry.
 std::unique_ptr<ItemLoader> makeLabelMapLoader();
+/// The saver entry for the workstation's Save Study Work: a label map as .seg.nrrd with its
+/// segment names and colours (seg::saveLabelMap), as the pane's Save button writes it.
+std::unique_ptr<ItemSaver> makeLabelMapSaver();
 
 }  // namespace viren

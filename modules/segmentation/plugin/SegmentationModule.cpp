@@ -32,6 +32,7 @@ void SegmentationModule::initializeUi(UiContext& ui, const std::string& name) {
   ui.tools.add(name, std::make_unique<ContourTool>(*s, true, false));
   ui.tools.add(name, std::make_unique<ContourTool>(*s, true, true));
   if (ui.itemLoaders) ui.itemLoaders->add(name, makeLabelMapLoader());
+  if (ui.itemSavers) ui.itemSavers->add(name, makeLabelMapSaver());
 }
 
 void SegmentationModule::aboutToShutdown() {
