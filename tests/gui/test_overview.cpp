@@ -310,7 +310,7 @@ TEST_F(OverviewGui, HelixSceneFrustumOpacityAndPicking) {
   ASSERT_NE(info, nullptr);
   EXPECT_TRUE(info->text().contains(QString::number(area, 'f', 0) + QString::fromUtf8(" mm\u00b2")))
       << info->text().toStdString();
-  EXPECT_TRUE(info->text().contains("encloses " + QString::number(volume, 'f', 2) + " ml"))
+  EXPECT_TRUE(info->text().contains("encloses " + QString::number(volume, 'f', 1) + " ml"))
       << info->text().toStdString();
   // The lumen's own volume (voxels, cavities filled), said as such: pi 4^2 x 121 mm = 6.1 ml.
   const double lumenMl = navigation->lumenVolumeMl();

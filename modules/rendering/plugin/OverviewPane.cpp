@@ -161,9 +161,9 @@ void OverviewPane::updateInfo() {
   // the path was computed in) and what the smoothed mesh encloses (a little less).
   QString surface;
   if (nav_.surface())
-    surface = tr("Surface %1 mm\u00b2, encloses %2 ml")
+    surface = tr("Surface %1 mm\u00b2, mesh encloses %2 ml")
                   .arg(nav_.surfaceAreaMm2(), 0, 'f', 0)
-                  .arg(nav_.surfaceEnclosedVolumeMl(), 0, 'f', 2);
+                  .arg(nav_.surfaceEnclosedVolumeMl(), 0, 'f', 1);
   else if (nav_.preparing())
     surface = tr("Surface: being computed");
   else if (nav_.canPrepare())
