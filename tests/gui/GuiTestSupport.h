@@ -27,7 +27,10 @@ inline void loadPlugins(PluginManager& plugins, ModuleContext& modules) {
 }
 
 /// Opens a path in the window and waits for the background load; returns (ok, error).
-inline std::pair<bool, QString> openAndWait(MainWindow& w, const QString& path) {
+/// `expectBusy`: the load must have started as a job when openPath returns (false where a
+/// question comes first, e.g. about the open study's unsaved work).
+inline std::pair<bool, QString> openAndWait(MainWindow& w, const QString& path,
+                                            bool expectBusy = true) {
   bool finished = false, ok = false;
   QString error;
   w.openPath(path, [&](bool o, const QString& e) {
@@ -35,8 +38,10 @@ inline std::pair<bool, QString> openAndWait(MainWindow& w, const QString& path) 
     ok = o;
     error = e;
   });
-  EXPECT_TRUE(w.isBusy());  // loading runs as a job, not on the GUI thread
-  for (int i = 0; i < 300 && !finished; ++i) QTest::qWait(20);
+  if (expectBusy) {
+    EXPECT_TRUE(w.isBusy());  // loading runs as a job, not on the GUI thread
+  }
+  for (int i = 0; i < 500 && !finished; ++i) QTest::qWait(20);
   EXPECT_TRUE(finished);
   return {ok, error};
 }

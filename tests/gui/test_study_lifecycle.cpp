@@ -19,6 +19,7 @@
 #include "DicomSeriesWriter.h"
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
+#include "SmallDisk.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
@@ -79,19 +80,6 @@ class StudyLifecycle : public test::WorkstationSuite {
     EXPECT_TRUE(finished);
     return saved;
   }
-
-  static std::pair<bool, QString> openAndWaitAnswered(MainWindow& w, const QString& path) {
-    bool finished = false, ok = false;
-    QString error;
-    w.openPath(path, [&](bool o, const QString& e) {
-      finished = true;
-      ok = o;
-      error = e;
-    });
-    for (int i = 0; i < 500 && !finished; ++i) QTest::qWait(20);
-    EXPECT_TRUE(finished);
-    return {ok, error};
-  }
 };
 
 }  // namespace
@@ -121,7 +109,7 @@ TEST_F(StudyLifecycle, CancelKeepsTheStudyDiscardClosesIt) {
   const std::size_t before = w.study().items().size();
   bool asked = false;
   answerUnsavedQuestion(QMessageBox::Cancel, &asked);
-  auto [ok, error] = openAndWaitAnswered(w, QString::fromStdString(phantomPath));
+  auto [ok, error] = test::openAndWait(w, QString::fromStdString(phantomPath), false);
   EXPECT_TRUE(asked);
   EXPECT_FALSE(ok);
   EXPECT_EQ(w.study().items().size(), before) << "Cancel must leave the open study as it was";
@@ -129,7 +117,7 @@ TEST_F(StudyLifecycle, CancelKeepsTheStudyDiscardClosesIt) {
 
   asked = false;
   answerUnsavedQuestion(QMessageBox::Discard, &asked);
-  std::tie(ok, error) = openAndWaitAnswered(w, QString::fromStdString(phantomPath));
+  std::tie(ok, error) = test::openAndWait(w, QString::fromStdString(phantomPath), false);
   EXPECT_TRUE(asked);
   EXPECT_TRUE(ok) << error.toStdString();
   EXPECT_EQ(w.study().items().size(), 1u);
@@ -402,4 +390,29 @@ TEST_F(StudyLifecycle, TheViewsDrawTheActiveVolumesLabelMapsOnly) {
   w.study().setActiveVolume(a);
   EXPECT_EQ(w.viewer().overlays().labelMaps.size(), 1u);
   EXPECT_EQ(w.viewer().overlays().seeds.size(), 1u);
+}
+
+TEST_F(StudyLifecycle, SaveStudyWorkOnAFullOrReadOnlyDiskFailsAndKeepsEverything) {
+  for (bool readOnly : {false, true}) {
+    SCOPED_TRACE(readOnly ? "read-only" : "full");
+    // 16 KB: the label map of the 64 x 64 x 40 phantom, random labels (160 KB raw, about 20 KB
+    // compressed), does not fit.
+    SmallDisk disk(readOnly ? "save_study_ro" : "save_study_full", 16 * 1024, readOnly,
+                   "colon_mask.seg.nrrd", "the user's older file");
+    VIREN_REQUIRE_DISK(disk);
+    MainWindow w(*modules, *plugins, {false, false});
+    ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+    addWork(w);
+    auto lm = w.study().itemsOf<LabelMapItem>().front();
+    std::uint32_t x = 12345;
+    for (std::int64_t i = 0; i < lm->volume()->geometry().voxelCount(); ++i) {
+      x = x * 1664525u + 1013904223u;  // a linear congruential generator: incompressible bits
+      lm->voxels()[i] = static_cast<std::uint8_t>((x >> 24) & 1);
+    }
+    w.setSaveFolder(QString::fromStdString(disk.dir().string()));
+    EXPECT_FALSE(saveAndWait(w)) << "a failed write claimed success";
+    EXPECT_TRUE(w.study().isModified()) << "the work would count as saved";
+    EXPECT_EQ(slurp(disk.path("colon_mask.seg.nrrd")), "the user's older file");
+    EXPECT_EQ(disk.fileCount(), 1u) << "a temporary or partial file was left";
+  }
 }
