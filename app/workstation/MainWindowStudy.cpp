@@ -34,6 +34,12 @@ QString fileStem(const std::string& name) {
   return s.isEmpty() ? QString("item") : s;
 }
 
+/// A volume computed in the session (an enhanced copy): Save writes it; one read from a file
+/// is not written again.
+bool isDerivedVolume(const StudyItem& item) {
+  return dynamic_cast<const VolumeItem*>(&item) && !item.provenance().sources.empty();
+}
+
 /// Whether two volumes can be of one patient: equal patient IDs, or either unknown (files
 /// without DICOM identity); two different known IDs cannot.
 bool samePatient(const VolumeMetadata& a, const VolumeMetadata& b) {
@@ -219,9 +225,7 @@ void MainWindow::closeStudy() {
 QStringList MainWindow::unsavedWork() const {
   QStringList names;
   for (const auto& item : study_->items()) {
-    const bool derivedVolume =
-        std::dynamic_pointer_cast<VolumeItem>(item) && !item->provenance().sources.empty();
-    if (derivedVolume || saverFor(*item))
+    if (isDerivedVolume(*item) || saverFor(*item))
       names << QString("%1 (%2)").arg(QString::fromStdString(item->name()),
                                       QString::fromStdString(item->typeName()));
   }
@@ -293,8 +297,7 @@ void MainWindow::saveStudyWork(std::function<void(bool ok)> done) {
   };
   try {
     for (const auto& item : study_->items()) {
-      if (auto v = std::dynamic_pointer_cast<VolumeItem>(item);
-          v && !item->provenance().sources.empty()) {
+      if (auto v = std::dynamic_pointer_cast<VolumeItem>(item); v && isDerivedVolume(*v)) {
         const QString file = fileFor(*item, ".nrrd");
         std::shared_ptr<const Volume> vol = v->volume();
         const std::string f = file.toStdString();

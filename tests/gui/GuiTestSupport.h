@@ -41,7 +41,7 @@ inline std::pair<bool, QString> openAndWait(MainWindow& w, const QString& path,
   if (expectBusy) {
     EXPECT_TRUE(w.isBusy());  // loading runs as a job, not on the GUI thread
   }
-  for (int i = 0; i < 500 && !finished; ++i) QTest::qWait(20);
+  for (int i = 0; i < 300 && !finished; ++i) QTest::qWait(20);
   EXPECT_TRUE(finished);
   return {ok, error};
 }
