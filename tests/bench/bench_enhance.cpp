@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <random>
 
-#include "logic/Filters.h"
 #include "viren/core/Volume.h"
+#include "viren/enhance/Filters.h"
 
 namespace {
 

@@ -27,11 +27,11 @@
 #include "DicomSeriesWriter.h"
 #include "TestData.h"
 #include "ZlibStream.h"
-#include "logic/DicomSeriesReader.h"
-#include "logic/NrrdFormat.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/DicomSeriesReader.h"
+#include "viren/io/NrrdFormat.h"
 
 namespace fs = std::filesystem;
 using viren::test::setDicomString;

@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <memory>
 
-#include "logic/EndoscopicRenderer.h"
+#include "viren/render/EndoscopicRenderer.h"
 
 using namespace viren;
 

@@ -13,9 +13,9 @@
 #include <random>
 #include <vector>
 
-#include "logic/Morphology.h"
-#include "logic/RegionGrower.h"
 #include "viren/core/Volume.h"
+#include "viren/seg/Morphology.h"
+#include "viren/seg/RegionGrower.h"
 
 namespace {
 

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "logic/Centerline.h"
-#include "logic/ParallelThinning.h"
 #include "viren/core/Volume.h"
+#include "viren/path/Centerline.h"
+#include "viren/path/ParallelThinning.h"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "logic/NiftiFormat.h"
 #include "viren/core/Error.h"
+#include "viren/io/NiftiFormat.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);

@@ -11,11 +11,11 @@
 
 #include "MainWindow.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
 
 namespace viren::test {
 

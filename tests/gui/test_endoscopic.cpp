@@ -26,7 +26,6 @@
 #include "ImageCompare.h"
 #include "MainWindow.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
@@ -34,6 +33,7 @@
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
 #include "viren/ui/LayoutManager.h"
 #include "viren/ui/SliceViewerModel.h"
 

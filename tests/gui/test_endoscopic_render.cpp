@@ -10,10 +10,10 @@
 
 #include "ImageCompare.h"
 #include "TestData.h"
-#include "logic/EndoscopicRenderer.h"
-#include "logic/FlyThrough.h"
-#include "logic/PathFrames.h"
-#include "logic/Phantoms.h"
+#include "viren/io/Phantoms.h"
+#include "viren/nav/PathFrames.h"
+#include "viren/render/EndoscopicRenderer.h"
+#include "viren/render/FlyThrough.h"
 
 #include <opencv2/videoio.hpp>
 #include "viren/core/Error.h"

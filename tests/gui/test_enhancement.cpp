@@ -10,12 +10,12 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
 
 using namespace viren;
 

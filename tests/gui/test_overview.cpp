@@ -34,8 +34,6 @@
 #include "OverviewScene.h"
 #include "OverviewView.h"
 #include "UiNavigationHost.h"
-#include "logic/PathFrames.h"
-#include "logic/Surface.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
@@ -43,6 +41,8 @@
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
+#include "viren/nav/PathFrames.h"
+#include "viren/surface/Surface.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"
 

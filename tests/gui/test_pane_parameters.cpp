@@ -11,11 +11,11 @@
 #include "SegmentationPane.h"
 #include "SegmentationPresenter.h"
 #include "SegmentationViewModel.h"
-#include "logic/CenterlineParameters.h"
-#include "logic/SegmentParameters.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/Study.h"
+#include "viren/path/CenterlineParameters.h"
+#include "viren/seg/SegmentParameters.h"
 
 using namespace viren;
 

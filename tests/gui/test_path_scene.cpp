@@ -14,8 +14,8 @@
 
 #include "PathPresenter.h"
 #include "PathScene3D.h"
-#include "logic/Surface.h"
 #include "viren/core/Volume.h"
+#include "viren/surface/Surface.h"
 
 using namespace viren;
 

@@ -30,13 +30,13 @@
 #include "ImageCompare.h"
 #include "MainWindow.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
 #include "viren/ui/LayoutManager.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
@@ -150,7 +150,6 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
     ASSERT_EQ(paths.size(), 1u);
     EXPECT_EQ(paths[0]->name(), "Centerline of lumen.nrrd");
     EXPECT_EQ(paths[0]->data().pointsMm.size(), static_cast<std::size_t>(points));
-    EXPECT_NE(paths[0]->data().lumenMask, nullptr);
     // With its lumen and that lumen's surface, whose volumes the result tab shows.
     ASSERT_EQ(w.study().itemsOf<LumenItem>().size(), 1u);
     ASSERT_EQ(w.study().itemsOf<SurfaceItem>().size(), 1u);

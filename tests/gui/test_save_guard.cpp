@@ -16,10 +16,10 @@
 #include "MainWindow.h"
 #include "SmallDisk.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
 #include "viren/core/Study.h"
 #include "viren/core/StudyItem.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
 #include "viren/ui/SaveGuard.h"
 
 using namespace viren;

@@ -11,12 +11,12 @@
 #include "ImageCompare.h"
 #include "MainWindow.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PluginManager.h"
 #include "viren/core/Study.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
 

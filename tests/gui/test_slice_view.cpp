@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "ImageCompare.h"
-#include "logic/Phantoms.h"
 #include "viren/core/Volume.h"
+#include "viren/io/Phantoms.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
 

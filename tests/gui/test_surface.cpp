@@ -29,12 +29,12 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
-#include "logic/Surface.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
+#include "viren/surface/Surface.h"
 
 using namespace viren;
 

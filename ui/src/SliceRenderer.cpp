@@ -8,14 +8,11 @@
 #include <cmath>
 
 #include "viren/core/LabelMap.h"
+#include "viren/core/Vec3.h"
 #include "viren/core/Volume.h"
 #include "viren/ui/SliceViewerModel.h"
 
 namespace viren {
-
-namespace {
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-}  // namespace
 
 QString orientationName(SliceOrientation o) {
   switch (o) {

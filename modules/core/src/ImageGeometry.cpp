@@ -1,5 +1,7 @@
 #include "viren/core/ImageGeometry.h"
 
+#include "viren/core/Vec3.h"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -108,7 +110,6 @@ std::string ImageGeometry::validate() const {
 void ImageGeometry::orthonormalizeDirection() {
   Vec3 cols[3];
   for (int c = 0; c < 3; ++c) cols[c] = axisDirection(c);
-  auto dot = [](const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
   for (int c = 0; c < 3; ++c) {
     for (int p = 0; p < c; ++p) {
       const double d = dot(cols[c], cols[p]);

@@ -11,7 +11,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "Filters.h"
+#include "viren/enhance/Filters.h"
 
 namespace cv {
 class Mat;

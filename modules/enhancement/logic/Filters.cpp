@@ -1,4 +1,4 @@
-#include "Filters.h"
+#include "viren/enhance/Filters.h"
 
 #include <opencv2/core.hpp>
 

@@ -3,12 +3,12 @@
 #include <sstream>
 
 #include "EnhancementModule.h"
-#include "logic/Filters.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/Progress.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/enhance/Filters.h"
 
 namespace viren {
 namespace {

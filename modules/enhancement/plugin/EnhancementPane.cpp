@@ -15,10 +15,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "logic/Filters.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
+#include "viren/enhance/Filters.h"
 #include "viren/ui/SliceRenderer.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"

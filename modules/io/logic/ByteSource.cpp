@@ -1,4 +1,4 @@
-#include "logic/ByteSource.h"
+#include "viren/io/ByteSource.h"
 
 #include <algorithm>
 #include <bit>
@@ -8,8 +8,8 @@
 #include <system_error>
 #include <utility>
 
-#include "logic/HeaderText.h"
 #include "viren/core/AtomicFile.h"
+#include "viren/io/HeaderText.h"
 
 namespace viren::io {
 

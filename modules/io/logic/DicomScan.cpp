@@ -1,4 +1,4 @@
-#include "logic/DicomScan.h"
+#include "DicomScan.h"
 
 #include <gdcmDataElement.h>
 #include <gdcmDataSet.h>
@@ -14,9 +14,9 @@
 #include <sstream>
 #include <system_error>
 
-#include "logic/DicomStructure.h"
-#include "logic/HeaderText.h"
+#include "DicomStructure.h"
 #include "viren/core/Error.h"
+#include "viren/io/HeaderText.h"
 
 namespace fs = std::filesystem;
 

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "logic/DicomSeriesReader.h"
 #include "viren/core/Progress.h"
+#include "viren/io/DicomSeriesReader.h"
 
 namespace gdcm {
 class DataSet;

@@ -1,4 +1,4 @@
-#include "logic/DicomSeriesReader.h"
+#include "viren/io/DicomSeriesReader.h"
 
 #include <gdcmDataSet.h>
 #include <gdcmImage.h>
@@ -18,11 +18,11 @@
 #include <sstream>
 #include <thread>
 
-#include "logic/DicomScan.h"
-#include "logic/DicomStructure.h"
-#include "logic/HeaderText.h"
+#include "DicomScan.h"
+#include "DicomStructure.h"
 #include "viren/core/Error.h"
 #include "viren/core/Vec3.h"
+#include "viren/io/HeaderText.h"
 
 namespace fs = std::filesystem;
 

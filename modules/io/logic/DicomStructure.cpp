@@ -1,4 +1,4 @@
-#include "logic/DicomStructure.h"
+#include "DicomStructure.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include <system_error>
 #include <vector>
 
-#include "logic/HeaderText.h"
+#include "viren/io/HeaderText.h"
 
 namespace fs = std::filesystem;
 

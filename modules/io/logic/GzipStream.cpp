@@ -1,4 +1,4 @@
-#include "logic/GzipStream.h"
+#include "viren/io/GzipStream.h"
 
 #include <libdeflate.h>
 #include <zlib.h>
@@ -9,8 +9,8 @@
 #include <fstream>
 #include <thread>
 
-#include "logic/HeaderText.h"
 #include "viren/core/Error.h"
+#include "viren/io/HeaderText.h"
 
 namespace viren::io {
 

@@ -1,10 +1,10 @@
-#include "logic/HeaderGeometry.h"
+#include "viren/io/HeaderGeometry.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "logic/HeaderText.h"
 #include "viren/core/Error.h"
+#include "viren/io/HeaderText.h"
 
 namespace viren::io {
 

@@ -1,4 +1,4 @@
-#include "logic/HeaderText.h"
+#include "viren/io/HeaderText.h"
 
 #include <charconv>
 #include <cmath>

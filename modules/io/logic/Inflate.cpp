@@ -1,11 +1,11 @@
-#include "logic/Inflate.h"
+#include "viren/io/Inflate.h"
 
 #include <zlib.h>
 
 #include <algorithm>
 
-#include "logic/GzipStream.h"
 #include "viren/core/Error.h"
+#include "viren/io/GzipStream.h"
 
 namespace viren::io {
 

@@ -1,4 +1,4 @@
-#include "logic/MetaImageFormat.h"
+#include "viren/io/MetaImageFormat.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,14 +6,14 @@
 #include <map>
 #include <memory>
 
-#include "logic/ByteSource.h"
-#include "logic/GzipStream.h"
-#include "logic/HeaderGeometry.h"
-#include "logic/HeaderText.h"
-#include "logic/Inflate.h"
-#include "logic/RawVoxels.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
+#include "viren/io/ByteSource.h"
+#include "viren/io/GzipStream.h"
+#include "viren/io/HeaderGeometry.h"
+#include "viren/io/HeaderText.h"
+#include "viren/io/Inflate.h"
+#include "viren/io/RawVoxels.h"
 
 namespace viren::io {
 

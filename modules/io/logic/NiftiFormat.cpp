@@ -1,4 +1,4 @@
-#include "logic/NiftiFormat.h"
+#include "viren/io/NiftiFormat.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,15 +8,15 @@
 #include <optional>
 
 #include <nifti2_io.h>
-#include "logic/ByteSource.h"
+#include "viren/io/ByteSource.h"
 
-#include "logic/GzipStream.h"
-#include "logic/HeaderGeometry.h"
-#include "logic/HeaderText.h"
-#include "logic/Inflate.h"
-#include "logic/RawVoxels.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
+#include "viren/io/GzipStream.h"
+#include "viren/io/HeaderGeometry.h"
+#include "viren/io/HeaderText.h"
+#include "viren/io/Inflate.h"
+#include "viren/io/RawVoxels.h"
 
 namespace viren::io {
 

@@ -1,4 +1,4 @@
-#include "Phantoms.h"
+#include "viren/io/Phantoms.h"
 
 #include <algorithm>
 #include <cmath>

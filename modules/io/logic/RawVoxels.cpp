@@ -1,4 +1,4 @@
-#include "logic/RawVoxels.h"
+#include "viren/io/RawVoxels.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "logic/GzipStream.h"
-#include "logic/HeaderText.h"
+#include "viren/io/GzipStream.h"
+#include "viren/io/HeaderText.h"
 
 namespace viren::io {
 

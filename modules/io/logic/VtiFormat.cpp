@@ -1,4 +1,4 @@
-#include "logic/VtiFormat.h"
+#include "viren/io/VtiFormat.h"
 
 #include "viren/core/AtomicFile.h"
 

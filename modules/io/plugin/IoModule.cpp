@@ -1,11 +1,11 @@
 #include "IoModule.h"
 
 #include "IoCommands.h"
-#include "logic/DicomSeriesReader.h"
-#include "logic/MetaImageFormat.h"
-#include "logic/NiftiFormat.h"
-#include "logic/NrrdFormat.h"
-#include "logic/VtiFormat.h"
+#include "viren/io/DicomSeriesReader.h"
+#include "viren/io/MetaImageFormat.h"
+#include "viren/io/NiftiFormat.h"
+#include "viren/io/NrrdFormat.h"
+#include "viren/io/VtiFormat.h"
 
 namespace viren {
 

@@ -2,13 +2,13 @@
 #include <ostream>
 
 #include "IoCommands.h"
-#include "logic/HeaderGeometry.h"
-#include "logic/Phantoms.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/Progress.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/HeaderGeometry.h"
+#include "viren/io/Phantoms.h"
 
 namespace viren {
 namespace {

@@ -1,4 +1,4 @@
-#include "logic/Camera.h"
+#include "viren/nav/Camera.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "logic/KeyframePlayer.h"
+#include "viren/nav/KeyframePlayer.h"
 
 #include "viren/core/Error.h"
 

@@ -1,4 +1,4 @@
-#include "logic/Navigation.h"
+#include "viren/nav/Navigation.h"
 
 #include <algorithm>
 #include <cmath>

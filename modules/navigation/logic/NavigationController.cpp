@@ -1,7 +1,7 @@
 /// \file NavigationController.cpp
 /// Mode switching, the autopilot and keyframe ticks, and the commands routed to the current
 /// Navigator; the listener hears of every camera and state change.
-#include "logic/NavigationController.h"
+#include "viren/nav/NavigationController.h"
 
 #include <algorithm>
 #include <cmath>

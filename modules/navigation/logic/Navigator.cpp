@@ -1,7 +1,7 @@
 /// \file Navigator.cpp
 /// The four navigation modes on top of the tested primitives (Autopilot, GuidedNavigator,
 /// ManualNavigator, constrainMove).
-#include "logic/Navigator.h"
+#include "viren/nav/Navigator.h"
 
 #include <algorithm>
 #include <cmath>

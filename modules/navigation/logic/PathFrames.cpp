@@ -1,4 +1,4 @@
-#include "logic/PathFrames.h"
+#include "viren/nav/PathFrames.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,7 @@ dquat frameQuat(const dvec3& t, const dvec3& n) {
 
 }  // namespace
 
-PathFrames::PathFrames(const std::vector<std::array<double, 3>>& pointsMm,
+PathFrames::PathFrames(const std::vector<Vec3>& pointsMm,
                        const dvec3& preferredUp) {
   std::vector<dvec3> p;
   for (const auto& q : pointsMm) {

@@ -2,7 +2,7 @@
 /// The whole pipeline behind `viren-cli centerline` and `viren-cli skeleton`: preparation,
 /// distance map, parallel thinning, then the stages of CenterlinePath.cpp / DistancePath.cpp.
 
-#include "logic/Centerline.h"
+#include "viren/path/Centerline.h"
 
 #include <algorithm>
 #include <array>

@@ -12,7 +12,7 @@
 #include <cmath>
 #include <string>
 
-#include "logic/Centerline.h"
+#include "viren/path/Centerline.h"
 
 namespace viren::path {
 

@@ -1,4 +1,4 @@
-#include "logic/CenterlineParameters.h"
+#include "viren/path/CenterlineParameters.h"
 
 #include "viren/core/Error.h"
 

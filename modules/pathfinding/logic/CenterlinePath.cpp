@@ -12,8 +12,9 @@
 #include <queue>
 #include <unordered_map>
 
-#include "logic/Centerline.h"
 #include "viren/core/Error.h"
+#include "viren/core/Vec3.h"
+#include "viren/path/Centerline.h"
 
 namespace viren::path {
 
@@ -22,11 +23,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double distance(const Vec3& a, const Vec3& b) {
-  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
 std::string formatMm(const Vec3& p) {

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "logic/Centerline.h"
 #include "viren/core/Error.h"
+#include "viren/path/Centerline.h"
 
 namespace viren::path {
 

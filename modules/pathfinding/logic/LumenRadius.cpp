@@ -1,4 +1,4 @@
-#include "logic/LumenRadius.h"
+#include "viren/path/LumenRadius.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "logic/Neighbourhood.h"
+#include "viren/path/Neighbourhood.h"
 
 #include <bit>
 #include <cstdlib>

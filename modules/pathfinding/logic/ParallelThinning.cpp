@@ -1,4 +1,4 @@
-#include "logic/ParallelThinning.h"
+#include "viren/path/ParallelThinning.h"
 
 #include <algorithm>
 #include <atomic>
@@ -6,11 +6,11 @@
 #include <cstring>
 #include <thread>
 
-#include "logic/ThinningTemplates.h"
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 #include "viren/core/LargeBuffer.h"
 #include "viren/grid/BinaryMorphology.h"
+#include "viren/path/ThinningTemplates.h"
 
 namespace viren::path {
 

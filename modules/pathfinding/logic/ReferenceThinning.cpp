@@ -1,4 +1,4 @@
-#include "logic/ReferenceThinning.h"
+#include "viren/path/ReferenceThinning.h"
 
 #include <algorithm>
 #include <cstring>

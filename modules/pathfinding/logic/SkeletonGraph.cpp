@@ -3,7 +3,7 @@
 /// that pruning shares (SkeletonGraphEdit.h). The dense lumen radius map is in
 /// SkeletonGraphRadius.cpp, pruning and loop breaking in SkeletonGraphPruning.cpp.
 
-#include "logic/SkeletonGraph.h"
+#include "viren/path/SkeletonGraph.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,18 +16,13 @@
 #include <unordered_set>
 #include <utility>
 
-#include "logic/SkeletonGraphEdit.h"
+#include "SkeletonGraphEdit.h"
 #include "viren/core/ByteScan.h"
 #include "viren/core/Error.h"
 
 namespace viren::path {
 
 namespace detail {
-
-double distance(const Vec3& a, const Vec3& b) {
-  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
-}
 
 double polylineLength(const std::vector<Vec3>& p) {
   double l = 0;

@@ -7,12 +7,12 @@
 
 #include <vector>
 
-#include "logic/SkeletonGraph.h"
+#include "viren/core/Vec3.h"
+#include "viren/path/SkeletonGraph.h"
 
 namespace viren::path::detail {
 
-/// Euclidean distance of two world positions (mm).
-double distance(const Vec3& a, const Vec3& b);
+using viren::distance;  ///< Euclidean distance of two world positions (mm), from core's Vec3.h.
 /// Length of a polyline (mm).
 double polylineLength(const std::vector<Vec3>& p);
 /// Reverses a branch in place: its nodes, voxels, points, radii and voxel-to-point map.

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "logic/SkeletonGraph.h"
-#include "logic/SkeletonGraphEdit.h"
+#include "SkeletonGraphEdit.h"
+#include "viren/path/SkeletonGraph.h"
 
 namespace viren::path {
 

@@ -8,9 +8,9 @@
 #include <limits>
 #include <vector>
 
-#include "logic/SkeletonGraph.h"
 #include "viren/core/Error.h"
 #include "viren/grid/DistanceTransform.h"
+#include "viren/path/SkeletonGraph.h"
 
 namespace viren::path {
 

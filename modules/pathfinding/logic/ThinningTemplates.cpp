@@ -1,4 +1,4 @@
-#include "logic/ThinningTemplates.h"
+#include "viren/path/ThinningTemplates.h"
 
 namespace viren::path {
 

@@ -1,4 +1,4 @@
-#include "logic/Topology.h"
+#include "viren/path/Topology.h"
 
 #include <algorithm>
 #include <vector>

@@ -13,13 +13,13 @@
 #include <ostream>
 
 #include "PathfindingModule.h"
-#include "logic/Centerline.h"
-#include "logic/CenterlineParameters.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/path/Centerline.h"
+#include "viren/path/CenterlineParameters.h"
 
 namespace viren {
 namespace {

@@ -7,11 +7,11 @@
 #include <QObject>
 #include <cmath>
 
-#include "logic/CenterlineParameters.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
+#include "viren/path/CenterlineParameters.h"
 #include "viren/ui/UiModuleInterface.h"
 
 namespace viren {

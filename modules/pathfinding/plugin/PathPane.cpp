@@ -21,11 +21,11 @@
 
 #include "PathPresenter.h"
 #include "PathView3D.h"
-#include "logic/CenterlineParameters.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
+#include "viren/path/CenterlineParameters.h"
 #include "viren/ui/FormWidgets.h"
 #include "viren/ui/SaveGuard.h"
 

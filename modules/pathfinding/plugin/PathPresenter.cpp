@@ -250,7 +250,6 @@ void PathPresenter::publish() {
   d.radiusMm = c.result.path.radiusMm;
   for (const auto& b : c.result.skeleton.branches)
     if (!b.removed && b.pointsMm.size() >= 2) d.skeletonMm.push_back(b.pointsMm);
-  d.lumenMask = c.mask;
   d.fillCavities = c.result.preparation.fillCavities;
   d.closeMm = c.result.preparation.closeHandlesMm;
   pub.path = std::make_shared<PathItem>(std::move(d));

@@ -22,11 +22,11 @@
 #include <optional>
 #include <vector>
 
-#include "logic/Centerline.h"
-#include "logic/Surface.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/MaskChoices.h"
 #include "viren/core/StudyItem.h"
+#include "viren/path/Centerline.h"
+#include "viren/surface/Surface.h"
 
 namespace viren {
 

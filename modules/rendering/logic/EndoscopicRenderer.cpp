@@ -1,4 +1,4 @@
-#include "logic/EndoscopicRenderer.h"
+#include "viren/render/EndoscopicRenderer.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "logic/FlyThrough.h"
+#include "viren/render/FlyThrough.h"
 
 #include <algorithm>
 #include <cctype>

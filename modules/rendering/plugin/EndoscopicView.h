@@ -24,7 +24,7 @@
 
 #include <vtkSmartPointer.h>
 
-#include "logic/EndoscopicRenderer.h"
+#include "viren/render/EndoscopicRenderer.h"
 
 class vtkActor;
 class vtkGenericOpenGLRenderWindow;

@@ -8,14 +8,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "logic/Centerline.h"
-#include "logic/CenterlineParameters.h"
-#include "logic/Surface.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
+#include "viren/path/Centerline.h"
+#include "viren/path/CenterlineParameters.h"
+#include "viren/surface/Surface.h"
 
 namespace viren {
 

@@ -35,9 +35,9 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
-#include "logic/NavigationController.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/PathItem.h"
+#include "viren/nav/NavigationController.h"
 
 namespace viren {
 

@@ -25,8 +25,8 @@
 #include <vtkSmartPointer.h>
 
 #include "OverviewScene.h"
-#include "logic/Camera.h"
 #include "viren/core/ImageGeometry.h"
+#include "viren/nav/Camera.h"
 
 class vtkGenericOpenGLRenderWindow;
 class vtkProp;

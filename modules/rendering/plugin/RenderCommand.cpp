@@ -3,15 +3,15 @@
 #include <ostream>
 
 #include "RenderingModule.h"
-#include "logic/CenterlineParameters.h"
-#include "logic/EndoscopicRenderer.h"
-#include "logic/FlyThrough.h"
-#include "logic/PathFrames.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/nav/PathFrames.h"
+#include "viren/path/CenterlineParameters.h"
+#include "viren/render/EndoscopicRenderer.h"
+#include "viren/render/FlyThrough.h"
 
 namespace viren {
 namespace {

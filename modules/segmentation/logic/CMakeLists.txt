@@ -1,7 +1,7 @@
 # viren_segmentation_logic: region growing, thresholds, morphology, label maps. No QtWidgets.
 file(GLOB SEG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(viren_segmentation_logic SHARED ${SEG_SOURCES})
-target_include_directories(viren_segmentation_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(viren_segmentation_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # viren_io_logic: NRRD (seg.nrrd key/values) and NIfTI label map files.
 target_link_libraries(viren_segmentation_logic PUBLIC viren_core viren_grid PRIVATE viren_io_logic)
 install(TARGETS viren_segmentation_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,10 +1,10 @@
-#include "logic/Contour.h"
+#include "viren/seg/Contour.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "logic/Morphology.h"
 #include "viren/core/Error.h"
+#include "viren/seg/Morphology.h"
 
 namespace viren::seg {
 

@@ -1,10 +1,10 @@
-#include "logic/Interpolation.h"
+#include "viren/seg/Interpolation.h"
 
 #include <cmath>
 #include <vector>
 
-#include "logic/Morphology.h"
 #include "viren/core/Error.h"
+#include "viren/seg/Morphology.h"
 
 namespace viren::seg {
 

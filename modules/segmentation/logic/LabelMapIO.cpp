@@ -1,4 +1,4 @@
-#include "logic/LabelMapIO.h"
+#include "viren/seg/LabelMapIO.h"
 
 #include <cstring>
 
@@ -10,12 +10,12 @@
 #include <cstdio>
 #include <set>
 
-#include "logic/ByteSource.h"
-#include "logic/HeaderText.h"
-#include "logic/Morphology.h"
-#include "logic/NiftiFormat.h"
-#include "logic/NrrdFormat.h"
 #include "viren/core/Error.h"
+#include "viren/io/ByteSource.h"
+#include "viren/io/HeaderText.h"
+#include "viren/io/NiftiFormat.h"
+#include "viren/io/NrrdFormat.h"
+#include "viren/seg/Morphology.h"
 
 namespace viren::seg {
 

@@ -1,4 +1,4 @@
-#include "logic/Morphology.h"
+#include "viren/seg/Morphology.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "logic/RegionGrower.h"
+#include "viren/seg/RegionGrower.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <string>
 #include <type_traits>
 
-#include "logic/Morphology.h"
 #include "viren/core/Error.h"
+#include "viren/seg/Morphology.h"
 
 namespace viren::seg {
 

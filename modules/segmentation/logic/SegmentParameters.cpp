@@ -1,4 +1,4 @@
-#include "logic/SegmentParameters.h"
+#include "viren/seg/SegmentParameters.h"
 
 namespace viren::seg {
 

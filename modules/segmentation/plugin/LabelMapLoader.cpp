@@ -3,11 +3,11 @@
 #include <QFileInfo>
 #include <QObject>
 
-#include "logic/LabelMapIO.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
+#include "viren/seg/LabelMapIO.h"
 #include "viren/ui/UiModuleInterface.h"
 
 namespace viren {

@@ -4,14 +4,14 @@
 #include <ostream>
 
 #include "SegmentationModule.h"
-#include "logic/LabelMapIO.h"
-#include "logic/Morphology.h"
-#include "logic/RegionGrower.h"
-#include "logic/SegmentParameters.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/seg/LabelMapIO.h"
+#include "viren/seg/Morphology.h"
+#include "viren/seg/RegionGrower.h"
+#include "viren/seg/SegmentParameters.h"
 
 namespace viren {
 namespace {

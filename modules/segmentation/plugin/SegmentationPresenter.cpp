@@ -1,11 +1,11 @@
 #include "SegmentationPresenter.h"
 
 #include "SegmentationViewModel.h"
-#include "logic/Morphology.h"
-#include "logic/RegionGrower.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/Study.h"
+#include "viren/seg/Morphology.h"
+#include "viren/seg/RegionGrower.h"
 
 namespace viren {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "SegmentationPresenter.h"
-#include "logic/Contour.h"
 #include "viren/core/Study.h"
+#include "viren/seg/Contour.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
 

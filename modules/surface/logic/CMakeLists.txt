@@ -4,7 +4,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransf
              FiltersGeneral ImagingCore IOGeometry IOPLY IOXML)
 file(GLOB SURFACE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(viren_surface_logic SHARED ${SURFACE_SOURCES})
-target_include_directories(viren_surface_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(viren_surface_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(viren_surface_logic PUBLIC viren_core VTK::CommonCore VTK::CommonDataModel
   PRIVATE VTK::CommonTransforms VTK::FiltersCore VTK::FiltersGeneral VTK::ImagingCore
           VTK::IOGeometry VTK::IOPLY VTK::IOXML)

@@ -1,4 +1,4 @@
-#include "logic/Surface.h"
+#include "viren/surface/Surface.h"
 
 #include <algorithm>
 #include <cctype>

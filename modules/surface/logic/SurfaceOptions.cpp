@@ -6,7 +6,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 
-#include "logic/Surface.h"
+#include "viren/surface/Surface.h"
 
 namespace viren::surface {
 

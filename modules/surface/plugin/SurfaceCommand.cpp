@@ -12,11 +12,11 @@
 #include <ostream>
 
 #include "SurfaceModule.h"
-#include "logic/Surface.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/surface/Surface.h"
 
 namespace viren {
 

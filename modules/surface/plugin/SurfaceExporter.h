@@ -17,9 +17,9 @@
 #include <optional>
 #include <vector>
 
-#include "logic/Surface.h"
 #include "viren/core/MaskChoices.h"
 #include "viren/core/StudyItem.h"
+#include "viren/surface/Surface.h"
 
 class QMessageBox;
 

@@ -20,10 +20,10 @@
 #include "SmallDisk.h"
 #include "TestData.h"
 #include "ZlibStream.h"
-#include "logic/GzipStream.h"
-#include "logic/NiftiFormat.h"
-#include "logic/NrrdFormat.h"
 #include "viren/core/Volume.h"
+#include "viren/io/GzipStream.h"
+#include "viren/io/NiftiFormat.h"
+#include "viren/io/NrrdFormat.h"
 
 namespace fs = std::filesystem;
 using viren::test::runCli;

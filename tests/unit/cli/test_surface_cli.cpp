@@ -21,8 +21,8 @@
 #include "CliRunner.h"
 #include "RawNrrd.h"
 #include "TestData.h"
-#include "logic/Phantoms.h"
-#include "logic/Surface.h"
+#include "viren/io/Phantoms.h"
+#include "viren/surface/Surface.h"
 
 namespace {
 using viren::test::runCli;

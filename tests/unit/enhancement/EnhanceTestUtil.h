@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "logic/Phantoms.h"
 #include "viren/core/Volume.h"
+#include "viren/io/Phantoms.h"
 
 namespace viren::test {
 

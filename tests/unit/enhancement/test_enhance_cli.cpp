@@ -11,8 +11,8 @@
 #include "CliRunner.h"
 #include "EnhanceTestUtil.h"
 #include "TestData.h"
-#include "logic/Filters.h"
-#include "logic/NrrdFormat.h"
+#include "viren/enhance/Filters.h"
+#include "viren/io/NrrdFormat.h"
 
 using namespace viren;
 

@@ -11,8 +11,8 @@
 #include <type_traits>
 
 #include "EnhanceTestUtil.h"
-#include "logic/Filters.h"
 #include "viren/core/Error.h"
+#include "viren/enhance/Filters.h"
 
 using namespace viren;
 using namespace viren::test;

@@ -10,9 +10,9 @@
 #include <deque>
 #include <vector>
 
-#include "logic/Phantoms.h"
 #include "viren/core/Error.h"
 #include "viren/core/Volume.h"
+#include "viren/io/Phantoms.h"
 
 using namespace viren;
 

@@ -31,10 +31,10 @@
 #include "DicomSeriesWriter.h"
 #include "IoTestHelpers.h"
 #include "TestData.h"
-#include "logic/DicomSeriesReader.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/io/DicomSeriesReader.h"
 
 namespace fs = std::filesystem;
 using viren::Vec3;

@@ -17,12 +17,12 @@
 
 #include "DicomSeriesWriter.h"
 #include "TestData.h"
-#include "logic/DicomSeriesReader.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/DicomSeriesReader.h"
 
 namespace fs = std::filesystem;
 using viren::io::DicomSeriesReader;

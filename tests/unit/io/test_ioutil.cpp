@@ -7,12 +7,12 @@
 
 #include "IoTestHelpers.h"
 #include "TestData.h"
-#include "logic/ByteSource.h"
-#include "logic/HeaderGeometry.h"
-#include "logic/HeaderText.h"
-#include "logic/Inflate.h"
-#include "logic/RawVoxels.h"
 #include "viren/core/Error.h"
+#include "viren/io/ByteSource.h"
+#include "viren/io/HeaderGeometry.h"
+#include "viren/io/HeaderText.h"
+#include "viren/io/Inflate.h"
+#include "viren/io/RawVoxels.h"
 
 using namespace viren;
 using namespace viren::io;

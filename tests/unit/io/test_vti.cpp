@@ -17,10 +17,10 @@
 #include "IoTestHelpers.h"
 #include "TestData.h"
 #include "VtkMessageCheck.h"
-#include "logic/VtiFormat.h"
 #include "viren/core/Error.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/io/VtiFormat.h"
 
 namespace fs = std::filesystem;
 using viren::ImageGeometry;

@@ -8,10 +8,10 @@
 #include <numbers>
 #include <random>
 
-#include "logic/Camera.h"
-#include "logic/Navigation.h"
-#include "logic/PathFrames.h"
 #include "viren/core/Error.h"
+#include "viren/nav/Camera.h"
+#include "viren/nav/Navigation.h"
+#include "viren/nav/PathFrames.h"
 
 using namespace viren;
 using namespace viren::nav;

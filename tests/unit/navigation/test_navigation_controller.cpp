@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "logic/NavigationController.h"
 #include "viren/core/Volume.h"
+#include "viren/nav/NavigationController.h"
 
 using namespace viren;
 using namespace viren::nav;

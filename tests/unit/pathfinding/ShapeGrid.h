@@ -9,8 +9,8 @@
 #include <functional>
 #include <vector>
 
-#include "logic/Neighbourhood.h"
-#include "logic/Topology.h"
+#include "viren/path/Neighbourhood.h"
+#include "viren/path/Topology.h"
 
 namespace viren::path::test {
 

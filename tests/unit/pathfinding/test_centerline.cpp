@@ -17,10 +17,10 @@
 #include <string>
 
 #include "TubePhantom.h"
-#include "logic/Centerline.h"
-#include "logic/ReferenceThinning.h"
-#include "logic/Topology.h"
 #include "viren/core/Error.h"
+#include "viren/path/Centerline.h"
+#include "viren/path/ReferenceThinning.h"
+#include "viren/path/Topology.h"
 
 using namespace viren;
 using namespace viren::path;

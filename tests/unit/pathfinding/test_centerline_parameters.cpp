@@ -13,10 +13,10 @@
 #include <string>
 
 #include "TestData.h"
-#include "logic/Centerline.h"
-#include "logic/CenterlineParameters.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
+#include "viren/path/Centerline.h"
+#include "viren/path/CenterlineParameters.h"
 
 using namespace viren;
 using namespace viren::path;

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "logic/Centerline.h"
-#include "logic/Phantoms.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/io/Phantoms.h"
+#include "viren/path/Centerline.h"
 
 using namespace viren;
 using namespace viren::path;

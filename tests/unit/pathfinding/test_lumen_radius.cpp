@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include "logic/LumenRadius.h"
-#include "logic/SkeletonGraph.h"
+#include "viren/path/LumenRadius.h"
+#include "viren/path/SkeletonGraph.h"
 
 using namespace viren;
 using namespace viren::path;

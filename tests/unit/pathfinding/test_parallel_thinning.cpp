@@ -10,9 +10,9 @@
 #include <numbers>
 
 #include "ShapeGrid.h"
-#include "logic/ParallelThinning.h"
-#include "logic/ThinningTemplates.h"
 #include "viren/core/Error.h"
+#include "viren/path/ParallelThinning.h"
+#include "viren/path/ThinningTemplates.h"
 
 using namespace viren;
 using namespace viren::path;

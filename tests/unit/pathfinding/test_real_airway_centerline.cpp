@@ -11,10 +11,10 @@
 #include <queue>
 
 #include "TestData.h"
-#include "logic/Centerline.h"
-#include "logic/Morphology.h"
-#include "logic/NiftiFormat.h"
-#include "logic/RegionGrower.h"
+#include "viren/io/NiftiFormat.h"
+#include "viren/path/Centerline.h"
+#include "viren/seg/Morphology.h"
+#include "viren/seg/RegionGrower.h"
 
 using namespace viren;
 using namespace viren::path;

@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "ShapeGrid.h"
-#include "logic/Neighbourhood.h"
-#include "logic/ReferenceThinning.h"
-#include "logic/Topology.h"
 #include "viren/core/Error.h"
+#include "viren/path/Neighbourhood.h"
+#include "viren/path/ReferenceThinning.h"
+#include "viren/path/Topology.h"
 
 using namespace viren;
 using namespace viren::path;

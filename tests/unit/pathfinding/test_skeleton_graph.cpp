@@ -13,8 +13,8 @@
 #include <set>
 
 #include "TubePhantom.h"
-#include "logic/ReferenceThinning.h"
-#include "logic/SkeletonGraph.h"
+#include "viren/path/ReferenceThinning.h"
+#include "viren/path/SkeletonGraph.h"
 
 using namespace viren;
 using namespace viren::path;

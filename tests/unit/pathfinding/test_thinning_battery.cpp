@@ -29,10 +29,10 @@
 #include <string>
 #include <vector>
 
-#include "logic/Neighbourhood.h"
-#include "logic/ParallelThinning.h"
-#include "logic/ReferenceThinning.h"
-#include "logic/Topology.h"
+#include "viren/path/Neighbourhood.h"
+#include "viren/path/ParallelThinning.h"
+#include "viren/path/ReferenceThinning.h"
+#include "viren/path/Topology.h"
 
 using namespace viren;
 using namespace viren::path;

@@ -9,14 +9,14 @@
 
 #include "PathLoader.h"
 #include "TestData.h"
-#include "logic/Centerline.h"
-#include "logic/CenterlineParameters.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
+#include "viren/path/Centerline.h"
+#include "viren/path/CenterlineParameters.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"
 

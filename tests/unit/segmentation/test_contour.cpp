@@ -4,9 +4,9 @@
 #include <cstring>
 
 #include "SegTestHelpers.h"
-#include "logic/Contour.h"
-#include "logic/Morphology.h"
 #include "viren/core/Error.h"
+#include "viren/seg/Contour.h"
+#include "viren/seg/Morphology.h"
 
 using namespace viren;
 using namespace viren::seg;

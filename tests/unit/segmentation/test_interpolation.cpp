@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "SegTestHelpers.h"
-#include "logic/Interpolation.h"
-#include "logic/Morphology.h"
 #include "viren/core/Error.h"
+#include "viren/seg/Interpolation.h"
+#include "viren/seg/Morphology.h"
 
 using namespace viren;
 using namespace viren::seg;

@@ -6,11 +6,11 @@
 
 #include "SegTestHelpers.h"
 #include "TestData.h"
-#include "logic/ByteSource.h"
-#include "logic/LabelMapIO.h"
-#include "logic/Morphology.h"
-#include "logic/NrrdFormat.h"
 #include "viren/core/Error.h"
+#include "viren/io/ByteSource.h"
+#include "viren/io/NrrdFormat.h"
+#include "viren/seg/LabelMapIO.h"
+#include "viren/seg/Morphology.h"
 
 using namespace viren;
 using namespace viren::seg;

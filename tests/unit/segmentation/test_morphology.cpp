@@ -5,8 +5,8 @@
 #include <random>
 
 #include "SegTestHelpers.h"
-#include "logic/Morphology.h"
 #include "viren/core/Error.h"
+#include "viren/seg/Morphology.h"
 
 using namespace viren;
 using namespace viren::seg;

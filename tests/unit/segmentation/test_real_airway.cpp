@@ -6,9 +6,9 @@
 
 #include "SegTestHelpers.h"
 #include "TestData.h"
-#include "logic/Morphology.h"
-#include "logic/NiftiFormat.h"
-#include "logic/RegionGrower.h"
+#include "viren/io/NiftiFormat.h"
+#include "viren/seg/Morphology.h"
+#include "viren/seg/RegionGrower.h"
 
 using namespace viren;
 using namespace viren::seg;

@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "SegTestHelpers.h"
-#include "logic/Morphology.h"
-#include "logic/RegionGrower.h"
 #include "viren/core/Error.h"
+#include "viren/seg/Morphology.h"
+#include "viren/seg/RegionGrower.h"
 
 using namespace viren;
 using namespace viren::seg;

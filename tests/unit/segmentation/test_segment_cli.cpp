@@ -11,10 +11,10 @@
 #include "CliRunner.h"
 #include "SegTestHelpers.h"
 #include "TestData.h"
-#include "logic/LabelMapIO.h"
-#include "logic/Morphology.h"
-#include "logic/NiftiFormat.h"
-#include "logic/NrrdFormat.h"
+#include "viren/io/NiftiFormat.h"
+#include "viren/io/NrrdFormat.h"
+#include "viren/seg/LabelMapIO.h"
+#include "viren/seg/Morphology.h"
 
 using namespace viren;
 using namespace viren::segtest;

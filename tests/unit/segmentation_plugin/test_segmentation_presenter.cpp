@@ -11,10 +11,10 @@
 #include "SegmentationPresenter.h"
 #include "SegmentationViewModel.h"
 #include "TestData.h"
-#include "logic/LabelMapIO.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/Study.h"
+#include "viren/seg/LabelMapIO.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"
 

@@ -11,8 +11,8 @@
 #include <vtkPolyData.h>
 
 #include "TestData.h"
-#include "logic/Surface.h"
 #include "viren/core/Error.h"
+#include "viren/surface/Surface.h"
 
 using namespace viren;
 using namespace viren::surface;

@@ -19,7 +19,6 @@ struct PathData {
   std::vector<Vec3> pointsMm;                 ///< the path, first point = the start
   std::vector<double> radiusMm;               ///< lumen radius per point (may be empty)
   std::vector<std::vector<Vec3>> skeletonMm;  ///< live skeleton branches as polylines
-  std::shared_ptr<const Volume> lumenMask;    ///< 0/1 mask of the lumen, or null
   /// The study items the path was computed in and flown through (DerivedItems.h), 0 = none (a
   /// path read from a file before its lumen was prepared).
   ItemId lumenId = 0;

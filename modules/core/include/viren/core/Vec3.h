@@ -17,5 +17,7 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+/// Euclidean distance of two world positions (mm).
+inline double distance(const Vec3& a, const Vec3& b) { return norm(sub(a, b)); }
 
 }  // namespace viren

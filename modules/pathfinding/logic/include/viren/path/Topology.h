@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-#include "logic/Neighbourhood.h"
+#include "viren/path/Neighbourhood.h"
 
 namespace viren::path {
 

@@ -17,11 +17,11 @@
 #include <string>
 #include <string_view>
 
-#include "logic/ByteSource.h"
 #include "viren/core/Error.h"
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/io/ByteSource.h"
 
 namespace viren::io {
 

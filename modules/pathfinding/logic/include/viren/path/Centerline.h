@@ -14,11 +14,11 @@
 #include <utility>
 #include <vector>
 
-#include "logic/ParallelThinning.h"
-#include "logic/SkeletonGraph.h"
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/path/ParallelThinning.h"
+#include "viren/path/SkeletonGraph.h"
 
 namespace viren::path {
 

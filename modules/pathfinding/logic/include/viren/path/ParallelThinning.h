@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "logic/Neighbourhood.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/path/Neighbourhood.h"
 
 namespace viren::path {
 

@@ -16,11 +16,11 @@
 #include <memory>
 #include <string>
 
-#include "logic/Camera.h"
-#include "logic/KeyframePlayer.h"
-#include "logic/Navigation.h"
-#include "logic/Navigator.h"
-#include "logic/PathFrames.h"
+#include "viren/nav/Camera.h"
+#include "viren/nav/KeyframePlayer.h"
+#include "viren/nav/Navigation.h"
+#include "viren/nav/Navigator.h"
+#include "viren/nav/PathFrames.h"
 
 namespace viren::nav {
 

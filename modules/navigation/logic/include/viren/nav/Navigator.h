@@ -16,9 +16,9 @@
 
 #include <memory>
 
-#include "logic/Camera.h"
-#include "logic/Navigation.h"
-#include "logic/PathFrames.h"
+#include "viren/nav/Camera.h"
+#include "viren/nav/Navigation.h"
+#include "viren/nav/PathFrames.h"
 
 namespace viren::nav {
 

@@ -17,9 +17,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "logic/Neighbourhood.h"
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
+#include "viren/path/Neighbourhood.h"
 
 namespace viren::path {
 

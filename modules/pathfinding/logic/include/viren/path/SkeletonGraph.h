@@ -12,10 +12,10 @@
 #include <functional>
 #include <vector>
 
-#include "logic/LumenRadius.h"
-#include "logic/Neighbourhood.h"
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/Progress.h"
+#include "viren/path/LumenRadius.h"
+#include "viren/path/Neighbourhood.h"
 
 namespace viren::path {
 

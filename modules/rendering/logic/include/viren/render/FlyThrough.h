@@ -6,9 +6,9 @@
 
 #include <string>
 
-#include "logic/EndoscopicRenderer.h"
-#include "logic/PathFrames.h"
 #include "viren/core/Progress.h"
+#include "viren/nav/PathFrames.h"
+#include "viren/render/EndoscopicRenderer.h"
 
 namespace viren::render {
 

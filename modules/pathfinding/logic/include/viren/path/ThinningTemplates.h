@@ -35,7 +35,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "logic/Neighbourhood.h"
+#include "viren/path/Neighbourhood.h"
 
 namespace viren::path {
 

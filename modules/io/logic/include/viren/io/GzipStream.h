@@ -21,9 +21,9 @@
 #include <string_view>
 #include <vector>
 
-#include "logic/ByteSource.h"
-#include "logic/RawVoxels.h"
 #include "viren/core/AtomicFile.h"
+#include "viren/io/ByteSource.h"
+#include "viren/io/RawVoxels.h"
 
 namespace viren::io {
 

@@ -15,8 +15,8 @@
 
 #include <vtkSmartPointer.h>
 
-#include "logic/Camera.h"
 #include "viren/core/Volume.h"
+#include "viren/nav/Camera.h"
 
 class vtkCamera;
 class vtkGPUVolumeRayCastMapper;

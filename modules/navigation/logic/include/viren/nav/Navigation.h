@@ -16,9 +16,9 @@
 #include <memory>
 #include <vector>
 
-#include "logic/Camera.h"
-#include "logic/PathFrames.h"
 #include "viren/core/Volume.h"
+#include "viren/nav/Camera.h"
+#include "viren/nav/PathFrames.h"
 
 namespace viren::nav {
 

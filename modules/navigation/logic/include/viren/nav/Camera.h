@@ -4,18 +4,20 @@
 /// the rotation from camera space to world space. Camera space follows VTK/OpenGL: the camera
 /// looks along -z, +y is up, +x is right.
 
-#include <array>
-
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
+
+#include "viren/core/ImageGeometry.h"
 
 namespace viren::nav {
 
 using dvec3 = glm::dvec3;
 using dquat = glm::dquat;
 
-inline dvec3 toGlm(const std::array<double, 3>& v) { return {v[0], v[1], v[2]}; }
-inline std::array<double, 3> fromGlm(const dvec3& v) { return {v.x, v.y, v.z}; }
+// One vector type per layer: module APIs and the study speak viren::Vec3 (world LPS mm); the
+// camera maths inside navigation and rendering is GLM's, converted only at that boundary.
+inline dvec3 toGlm(const Vec3& v) { return {v[0], v[1], v[2]}; }
+inline Vec3 fromGlm(const dvec3& v) { return {v.x, v.y, v.z}; }
 
 /// Yaw (about the reference up), pitch (about the reference right), roll (about the reference
 /// forward), radians, applied in that order.

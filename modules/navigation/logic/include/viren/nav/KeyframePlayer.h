@@ -6,8 +6,8 @@
 
 #include <vector>
 
-#include "logic/Camera.h"
-#include "logic/Navigation.h"
+#include "viren/nav/Camera.h"
+#include "viren/nav/Navigation.h"
 
 namespace viren::nav {
 
