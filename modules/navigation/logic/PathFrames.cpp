@@ -18,8 +18,7 @@ dquat frameQuat(const dvec3& t, const dvec3& n) {
 
 }  // namespace
 
-PathFrames::PathFrames(const std::vector<Vec3>& pointsMm,
-                       const dvec3& preferredUp) {
+PathFrames::PathFrames(const std::vector<Vec3>& pointsMm, const dvec3& preferredUp) {
   std::vector<dvec3> p;
   for (const auto& q : pointsMm) {
     const dvec3 v = toGlm(q);

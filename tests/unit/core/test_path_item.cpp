@@ -29,8 +29,8 @@ TEST(PathItem, ReadsPointsRadiiAndSkeleton) {
   EXPECT_EQ(d.radiusMm, (std::vector<double>{2, 2.5, 3}));
   EXPECT_DOUBLE_EQ(d.lengthMm(), 17.0);
   ASSERT_EQ(d.skeletonMm.size(), 1u);  // the one-point branch is not a polyline
-  EXPECT_EQ(d.lumenId, 0u);  // read from a file: no lumen item yet
-  EXPECT_TRUE(d.fillCavities);  // no "preparation": the defaults
+  EXPECT_EQ(d.lumenId, 0u);            // read from a file: no lumen item yet
+  EXPECT_TRUE(d.fillCavities);         // no "preparation": the defaults
   EXPECT_EQ(d.closeMm, 0.0);
   const PathData p = readPathJson(write("prep.json", R"({"points_mm": [[0, 0, 0], [1, 0, 0]],
     "preparation": {"fill_cavities": false, "close_mm": 1.5}})"));

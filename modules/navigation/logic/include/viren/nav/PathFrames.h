@@ -24,8 +24,7 @@ class PathFrames {
   /// Frames at the path's points (consecutive duplicates dropped). The first normal is
   /// `preferredUp` (default +z, superior in LPS) made orthogonal to the first tangent, or another
   /// axis where it is parallel. Throws viren::Error for fewer than two distinct points.
-  explicit PathFrames(const std::vector<Vec3>& pointsMm,
-                      const dvec3& preferredUp = dvec3(0, 0, 1));
+  explicit PathFrames(const std::vector<Vec3>& pointsMm, const dvec3& preferredUp = dvec3(0, 0, 1));
 
   double length() const { return frames_.back().s; }
   const std::vector<PathFrame>& frames() const { return frames_; }
