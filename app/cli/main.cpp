@@ -15,6 +15,8 @@
 using namespace viren;
 
 namespace {
+// The running command's Progress, for the signal handler; an atomic pointer because a
+// handler may read nothing but lock-free atomics and volatile sig_atomic_t.
 std::atomic<Progress*> g_progress{nullptr};
 volatile std::sig_atomic_t g_signal = 0;
 
@@ -23,20 +25,25 @@ volatile std::sig_atomic_t g_signal = 0;
 extern "C" void onSignal(int sig) {
   g_signal = sig;
   if (Progress* p = g_progress.load()) p->cancel();
+  // Restoring the default disposition makes a second Ctrl-C terminate at once, for a command
+  // that does not reach its next cancel check.
   std::signal(sig, SIG_DFL);
 }
 
 void printHelp(const ModuleContext& ctx) {
   std::cout << "usage: viren-cli [--allow-external-data] COMMAND [ARGS...]\n"
                "       viren-cli COMMAND --help\n\ncommands:\n";
+  // Sorted by name for the listing; "modules" is built in, not a plugin's command.
   std::map<std::string, const CliCommand*> sorted;
   for (auto* c : ctx.commands.all()) sorted[c->name()] = c;
   sorted.emplace("modules", nullptr);
+  // Names padded to a 12-column field; a longer name still gets one space.
   for (const auto& [name, c] : sorted)
     std::cout << "  " << name << std::string(name.size() < 12 ? 12 - name.size() : 1, ' ')
               << (c ? c->summary() : "list the module plugins with their state and errors") << "\n";
 }
 
+// Every plugin found, failed ones included, so a user can see why a command is missing.
 int listModules(const PluginManager& pm) {
   for (const auto& s : pm.plugins()) {
     std::cout << s->name.toStdString() << " " << s->version.toStdString() << "  "
@@ -52,6 +59,8 @@ int main(int argc, char** argv) {
   // From the start: a signal during start-up is remembered and the command is not run.
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  // A QCoreApplication, not a QApplication: no display is needed, and the plugins' Qt code
+  // (metadata, JSON, files) still works.
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName("viren-cli");
   QCoreApplication::setApplicationVersion(VIREN_VERSION);
@@ -62,6 +71,7 @@ int main(int argc, char** argv) {
   ModuleContext context;
   PluginManager plugins;
   plugins.setSearchPaths(PluginManager::defaultSearchPaths());
+  // Only metadata is read here; which libraries are actually loaded depends on the command.
   plugins.discover();
   std::vector<std::string> args(argv + 1, argv + argc);
   // A global option, accepted anywhere on the line: detached data files outside the header's
@@ -79,6 +89,7 @@ int main(int argc, char** argv) {
     std::cerr << "viren-cli: warning: module " << e.toStdString() << "\n";
 
   int rc = kExitOk;
+  // No command at all is a usage error (exit code for bad input); asking for help is not.
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     printHelp(context);
     rc = args.empty() ? kExitBadInput : kExitOk;
@@ -88,6 +99,7 @@ int main(int argc, char** argv) {
     rc = listModules(plugins);
   } else {
     const CliCommand* cmd = nullptr;
+    // The last command registered under a name wins.
     for (auto* c : context.commands.all())
       if (c->name() == args[0]) cmd = c;
     if (!cmd) {
@@ -105,12 +117,16 @@ int main(int argc, char** argv) {
         if (g_signal) progress.cancel();  // interrupted while starting
         CliContext ctx{std::cout, std::cerr, context, progress, args[0], allowExternalData};
         try {
+          // Prints the command's progress on stderr while it runs (stdout carries its output), and
+          // stops when it goes out of scope.
           ProgressPrinter printer(progress);
           rc = cmd->run(rest, ctx);
         } catch (const Error& e) {
           std::cerr << "viren-cli " << args[0] << ": error: " << e.what() << "\n";
+          // 128 + signal number is the shell's convention for a process ended by a signal.
           rc = g_signal ? 128 + g_signal : kExitBadInput;
         } catch (const std::bad_alloc&) {
+          // An input too large for memory: a problem of the input, not a bug of the program.
           std::cerr << "viren-cli " << args[0] << ": error: out of memory\n";
           rc = kExitBadInput;
         } catch (const std::exception& e) {
@@ -121,6 +137,8 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // Before the libraries' code goes away: plugins stop in reverse order and their registered
+  // objects are dropped while their code is still loaded.
   plugins.shutdown(context);
   return rc;
 }

@@ -27,6 +27,8 @@ Launcher::Launcher(MainWindow& window) : w_(window) {
   parser_.addOptions({screenshot_, size_, layout_, noSettings_, crosshair_});
   // The workstation knows no item format itself: each loader a plugin registered is an option.
   std::vector<ItemLoader*> loaders = w_.itemLoaders().all();
+  // By the loaders' declared order (a path refers to its label map, so the label map loads
+  // first); stable so equal orders keep registration order.
   std::stable_sort(loaders.begin(), loaders.end(),
                    [](const ItemLoader* a, const ItemLoader* b) { return a->order < b->order; });
   for (const ItemLoader* l : loaders) {
@@ -56,6 +58,8 @@ int Launcher::start() {
               << "' (have: " << w_.layouts().presetNames().join(", ").toStdString() << ")\n";
     return 2;
   }
+  // Screenshots use a fixed size so they are reproducible whatever the screen; an interactive
+  // start fits the window to the screen instead.
   if (screenshot()) w_.resize(screenshotSize_);
   w_.show();
   // Again once shown: showing lays the docks out first, which can grow the window. The preset
@@ -67,10 +71,13 @@ int Launcher::start() {
   } else {
     w_.layouts().fitToScreen();
   }
+  // Loading starts from the event loop, once the window is on screen, so its progress and any
+  // dialog appear over a visible window.
   QTimer::singleShot(0, &w_, [this] { openStudy(); });
   return -1;
 }
 
+// Remembers the code for exitCode() and ends the event loop; callers return right after.
 void Launcher::fail(int code) {
   rc_ = code;
   QApplication::exit(code);
@@ -86,10 +93,14 @@ bool Launcher::applyCrosshair() {
     fail(2);
     return false;
   }
+  // The model clamps the point to the volume, so an X,Y,Z outside it is not an error.
   w_.viewer().setCrosshair(c);
   return true;
 }
 
+// The chain: open the positional path (if any), apply --crosshair, load the item options
+// one after another, and for --screenshot grab once all of it has finished. Each step runs
+// in the completion callback of the one before, since all of them load in background jobs.
 void Launcher::openStudy() {
   auto then = [this] {
     loadItems(0, [this] {
@@ -110,6 +121,8 @@ void Launcher::openStudy() {
   });
 }
 
+// Recursive through the callbacks rather than a loop: each item loads in a job, and the
+// next may only start when the window's one job slot is free again.
 void Launcher::loadItems(std::size_t next, std::function<void()> finished) {
   while (next < items_.size() && !parser_.isSet(items_[next].second)) ++next;
   if (next == items_.size()) {
@@ -135,11 +148,14 @@ void Launcher::loadItems(std::size_t next, std::function<void()> finished) {
 void Launcher::grabAndQuit() {
   // Wait for background work the load started (a path's collision field and surface).
   if (w_.isBusy() || BackgroundJob::runningCount() > 0) {
+    // Polled: jobs started by other jobs' completion (not through the launcher) have no single
+    // signal to wait for.
     QTimer::singleShot(100, &w_, [this] { grabAndQuit(); });
     return;
   }
   // Let the layout settle, then grab the window as the user sees it.
   QTimer::singleShot(500, &w_, [this] {
+    // Deliver pending paint and layout events so the grab shows the final state.
     QApplication::processEvents();
     const QString out = parser_.value(screenshot_);
     const QImage img = w_.grab().toImage();
@@ -167,6 +183,7 @@ void Launcher::grabAndQuit() {
     }
     std::cout << "wrote " << out.toStdString() << " (" << img.width() << "x" << img.height()
               << ")\n";
+    // The exit code so far: 0 when every step on the way succeeded.
     QApplication::exit(rc_);
   });
 }

@@ -42,8 +42,11 @@
 namespace viren {
 
 namespace {
+// Pane ids in SliceOrientation order (axial, coronal, sagittal): views_[o] and kPaneIds[o]
+// are indexed by the same orientation value, so the order must match the enum.
 const char* kPaneIds[3] = {pane::kAxial, pane::kCoronal, pane::kSagittal};
 constexpr const char* kStudyPaneId = pane::kStudy;
+// Length of File > Open Recent; older entries drop off the end.
 constexpr int kMaxRecent = 10;
 }  // namespace
 
@@ -58,16 +61,23 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   setObjectName("VirEnMainWindow");
   setWindowIcon(QIcon(":/viren/icons/viren.svg"));
   setAcceptDrops(true);
+  // The context handed to every UI module. It holds references into this window (registries,
+  // study, viewer), so it is built after them and must not outlive the window; plugins start
+  // their background work through the runJob callback, never on their own threads.
   ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
                                               this, [this](BackgroundJob* j) { runJob(j); },
                                               &itemLoaders_, &itemSavers_, &layoutPresets_});
+  // Switching the active volume re-points the slice views and the title at the new volume.
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
   // Label maps and seeds of the study are drawn in every slice view.
   connect(study_.get(), &Study::itemAdded, this, &MainWindow::syncOverlays);
   connect(study_.get(), &Study::itemRemoved, this, &MainWindow::syncOverlays);
   connect(study_.get(), &Study::itemChanged, this, &MainWindow::syncOverlays);
+  // The undo stack's clean state is the study's saved state: it drives the "* " in the title.
   connect(&study_->undoStack(), &UndoStack::cleanChanged, this, &MainWindow::updateTitle);
 
+  // Order matters: panes before the UI modules (they add their own panes and look up ours),
+  // presets once every pane exists, menus last so they list every registered action and tool.
   createPanes();
   loadUiModules();
   registerPresets();
@@ -79,6 +89,8 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   updateTitle();
 }
 
+// Settings are read only when allowed: tests and --screenshot runs must neither depend on
+// nor overwrite the user's saved layout and recent files.
 void MainWindow::setOptions(Options options) {
   options_ = options;
   if (options_.useSettings) {
@@ -90,6 +102,8 @@ void MainWindow::setOptions(Options options) {
 
 bool MainWindow::loadItem(const QString& option, const QString& file,
                           std::function<void(bool, const QString&)> done) {
+  // Loaders are looked up by their command line option name; the first plugin that registered
+  // the option wins.
   for (auto* l : itemLoaders_.all())
     if (l->option == option) {
       loadItem(*l, file, std::move(done));
@@ -105,6 +119,8 @@ void MainWindow::loadItem(const ItemLoader& loader, const QString& file,
     if (done) done(false, tr("the loader %1 cannot load").arg(loader.id));
     return;
   }
+  // The loader reports asynchronously (it usually reads in a job). A cancellation by the user
+  // is not an error worth a dialog; every other failure is shown before `done` hears it.
   loader.load(*ui_, file, [this, file, done](bool ok, const QString& error) {
     if (!ok && error != tr("canceled"))
       showError(tr("Cannot open %1").arg(QFileInfo(file).fileName()), error);
@@ -112,6 +128,8 @@ void MainWindow::loadItem(const ItemLoader& loader, const QString& file,
   });
 }
 
+// A running job may still touch the study and the viewer from its worker thread; stop it and
+// wait before the members it refers to are destroyed.
 MainWindow::~MainWindow() {
   if (job_) {
     job_->cancel();
@@ -120,6 +138,7 @@ MainWindow::~MainWindow() {
 }
 
 void MainWindow::createPanes() {
+  // Owned by the window through Qt's parent, like the docks it creates.
   layouts_ = new LayoutManager(this);
   // The workstation's own panes go through the same registry as the plugins' panes.
   for (int o = 0; o < 3; ++o) {
@@ -127,6 +146,9 @@ void MainWindow::createPanes() {
                std::make_unique<PaneFactory>(PaneFactory{
                    kPaneIds[o], orientationName(SliceOrientation(o)), Qt::TopDockWidgetArea,
                    [this, o](UiContext&, QWidget* parent) -> QWidget* {
+                     // The views share one SliceViewerModel, which links their crosshair,
+                     // window/level and overlays; the window keeps raw pointers only to reset their
+                     // cameras and read the cursor.
                      auto* v = new SliceView(*viewer_, SliceOrientation(o), parent);
                      views_[o] = v;
                      connect(v, &SliceView::cursorMoved, this, &MainWindow::updateCursorReadout);
@@ -143,17 +165,22 @@ void MainWindow::createPanes() {
                                             PaneRole::View}));
 }
 
+// Plugins are initialised in the plugin manager's dependency order, so a module may use what
+// a module it depends on registered.
 void MainWindow::loadUiModules() {
   for (const QString& name : plugins_.loadOrder()) {
     const PluginSpec* s = plugins_.plugin(name);
+    // Plugins without a user interface (pure logic modules) are skipped here.
     auto* uiModule = s ? qobject_cast<UiModuleInterface*>(s->instanceObject) : nullptr;
     if (!uiModule) continue;
     try {
+      // A failing plugin must not take the workstation down: report it and go on with the others.
       uiModule->initializeUi(*ui_, name.toStdString());
     } catch (const std::exception& e) {
       std::cerr << "viren: module " << name.toStdString() << " UI failed: " << e.what() << "\n";
     }
   }
+  // Only now, with every module's panes registered, are the pane widgets created and docked.
   for (const auto& e : panes_.entries()) {
     QWidget* w = e.object->create(*ui_, this);
     layouts_->addPane(e.object->id, e.object->title, w, Qt::DockWidgetArea(e.object->defaultArea),
@@ -175,6 +202,7 @@ void MainWindow::registerPresets() {
     splitDockWidget(ax, co, Qt::Horizontal);
     splitDockWidget(co, sa, sagittalSplit);
     const QStringList tools = lm.toolPaneIds();
+    // The tool panes share one tabbed column instead of each taking a strip of the views' width.
     QDockWidget* first = lm.tabColumn(tools, lm.dock(kPaneIds[toolsBeside]));
     lm.showOnly(QStringList{kPaneIds[0], kPaneIds[1], kPaneIds[2], kStudyPaneId} + tools);
     return first;
@@ -183,6 +211,7 @@ void MainWindow::registerPresets() {
   // about a seventh of the width (it was a quarter), the views share most of it.
   auto widths = [this](std::initializer_list<double> parts) {
     QList<int> out;
+    // A floor of 80 px keeps a narrow pane usable on a small window.
     for (double f : parts) out << std::max(80, static_cast<int>(f * width()));
     return out;
   };
@@ -208,6 +237,8 @@ void MainWindow::registerPresets() {
   // One axial view over the whole window.
   layouts_->addPreset("Axial only", [](LayoutManager& lm) { lm.showOnly({kPaneIds[0]}); });
   // The plugins' presets (the rendering plugin's Endoscopy), where their panes are there.
+  // A preset whose plugin panes are missing (plugin disabled or failed) is not offered at all,
+  // instead of offering a layout that would apply half-way.
   for (auto* p : layoutPresets_.all()) {
     const bool havePanes = std::all_of(p->requiredPanes.begin(), p->requiredPanes.end(),
                                        [this](const QString& id) { return layouts_->dock(id); });
@@ -218,6 +249,8 @@ void MainWindow::registerPresets() {
 void MainWindow::createStatusBar() {
   cursorLabel_ = new QLabel(this);
   cursorLabel_->setObjectName("CursorReadout");
+  // Wide enough for the world position, voxel index and value, so the status bar does not
+  // jump as the readout's length changes while the mouse moves.
   cursorLabel_->setMinimumWidth(520);
   statusBar()->addWidget(cursorLabel_, 1);
   // Says why a job was not started while another runs; a label, not a box, so the running
@@ -227,6 +260,7 @@ void MainWindow::createStatusBar() {
   busyNotice_->setStyleSheet("QLabel { color: #b06000; font-weight: bold; }");
   busyNoticeTimer_ = new QTimer(this);
   busyNoticeTimer_->setSingleShot(true);
+  // 10 s, the same time the status bar message shows (see showBusyNotice).
   busyNoticeTimer_->setInterval(10000);
   connect(busyNoticeTimer_, &QTimer::timeout, busyNotice_, &QWidget::hide);
   jobLabel_ = new QLabel(this);
@@ -247,6 +281,8 @@ void MainWindow::createStatusBar() {
   jobLabel_->hide();
   progressBar_->hide();
   cancelButton_->hide();
+  // Cancellation is cooperative: the job only sees a flag, so the bar switches to "canceling"
+  // until the job's finished signal hides it.
   connect(cancelButton_, &QToolButton::clicked, this, [this] {
     if (!job_) return;
     job_->cancel();
@@ -262,6 +298,8 @@ void MainWindow::createMenus() {
       [this] {
         QStringList filters;
         QStringList all;
+        // The filter list is built from the registered readers, so a format plugin's extensions
+        // appear without the workstation knowing them.
         for (auto* r : modules_.readers.all()) {
           QStringList pats;
           for (const auto& f : r->fileFilters()) pats << QString::fromStdString(f);
@@ -271,6 +309,7 @@ void MainWindow::createMenus() {
                                             pats.join(' '));
         }
         filters.prepend(tr("All volumes (%1)").arg(all.join(' ')));
+        // DICOM files often have no extension at all, hence the catch-all filter.
         filters << tr("DICOM files (*)");
         const QString path =
             QFileDialog::getOpenFileName(this, tr("Open volume"), QString(), filters.join(";;"));
@@ -299,6 +338,7 @@ void MainWindow::createMenus() {
   });
   file->addAction(tr("&Close Study"), this, &MainWindow::closeStudy, QKeySequence::Close);
   file->addSeparator();
+  // The menu item has nobody waiting for the result; the save reports its own errors.
   file->addAction(
       tr("Save Study &Work..."), this, [this] { saveStudyWork([](bool) {}); }, QKeySequence::Save);
   file->addAction(tr("&Save Volume As..."), this, &MainWindow::saveVolumeAs, QKeySequence::SaveAs);
@@ -310,6 +350,7 @@ void MainWindow::createMenus() {
       tr("&Undo"), this, [this] { study_->undoStack().undo(); }, QKeySequence::Undo);
   QAction* redo = edit->addAction(
       tr("&Redo"), this, [this] { study_->undoStack().redo(); }, QKeySequence::Redo);
+  // The menu texts name the command that would be undone or redone ("Undo Paint").
   auto refreshUndo = [this, undo, redo] {
     const UndoStack& u = study_->undoStack();
     undo->setEnabled(u.canUndo());
@@ -325,12 +366,15 @@ void MainWindow::createMenus() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   layouts_->populateViewMenu(view);
   QMenu* wl = view->addMenu(tr("&Window/Level"));
+  // CT window presets (W/L in HU) with their shortcuts.
   for (const auto& p : ctWindowPresets()) {
     QAction* a =
         wl->addAction(QString("%1  (W %2, L %3)").arg(p.name).arg(p.wl.window).arg(p.wl.level),
                       this, [this, w = p.wl] { viewer_->setWindowLevel(w); });
     a->setShortcut(QKeySequence(p.shortcut));
   }
+  // Back to the window/level derived from the volume itself: a CT preset for CT-like data,
+  // else the 1st to 99th percentile of its values.
   wl->addAction(tr("Automatic"), this, [this] {
     if (viewer_->volume()) viewer_->setWindowLevel(defaultWindowLevel(*viewer_->volume()));
   });
@@ -341,6 +385,7 @@ void MainWindow::createMenus() {
       tr("Hide the patient's name, ID, birth date and the institution in the "
          "views and the window title (for screenshots and teaching)."));
   connect(anonymize, &QAction::toggled, viewer_.get(), &SliceViewerModel::setAnonymized);
+  // The title also shows the patient's name, so it follows the anonymize switch.
   connect(viewer_.get(), &SliceViewerModel::displayChanged, this, &MainWindow::updateTitle);
   QAction* interp = view->addAction(tr("Smooth (linear) interpolation"));
   interp->setCheckable(true);
@@ -365,6 +410,7 @@ void MainWindow::createMenus() {
   nav->setCheckable(true);
   nav->setChecked(true);
   group->addAction(nav);
+  // The tools are exclusive: one QActionGroup, and the viewer holds one active tool at a time.
   for (auto* t : tools_.all()) {
     QAction* a = tools->addAction(t->name(), this, [this, t] { viewer_->setActiveTool(t); });
     a->setCheckable(true);
@@ -373,11 +419,14 @@ void MainWindow::createMenus() {
   }
   // Module actions by menu path ("Tools/Centerline"): each menu and submenu once, however many
   // actions a module puts in it.
+  // Compares titles without the '&' mnemonic marker, so "&Tools" matches "Tools".
   auto childMenu = [](const QList<QAction*>& actions, const QString& title) -> QMenu* {
     for (QAction* a : actions)
       if (a->menu() && a->text().remove('&') == title) return a->menu();
     return nullptr;
   };
+  // An empty menu path puts the action in Tools; an unknown top menu is appended in
+  // registration order (Help is added after all of them, so it stays last).
   for (auto* entry : actions_.all()) {
     const QStringList parts = entry->menuPath.split('/', Qt::SkipEmptyParts);
     const QString top = parts.value(0, tr("Tools"));
@@ -406,6 +455,9 @@ void MainWindow::createMenus() {
   });
 }
 
+// The single place where background work starts. The window owns the job (Qt parent) from
+// here on; the job lives on the GUI thread and emits its signals there (it polls the worker's
+// progress with a timer), so the lambdas below may touch widgets.
 void MainWindow::runJob(BackgroundJob* job) {
   if (job_) {
     // One job at a time. The refusal is a notice in the status bar, never a box: a modal box
@@ -427,9 +479,11 @@ void MainWindow::runJob(BackgroundJob* job) {
   progressBar_->show();
   cancelButton_->show();
   cancelButton_->setEnabled(true);
+  // The `job == job_` check ignores a report from a job that is no longer the running one.
   connect(job, &BackgroundJob::progressChanged, this, [this, job](double f, const QString& msg) {
     if (job == job_) showJobProgress(f, job->progress().isBusy(), msg);
   });
+  // deleteLater, not delete: we are inside one of the job's own signal emissions.
   connect(job, &BackgroundJob::finished, this, [this, job] {
     jobLabel_->hide();
     progressBar_->hide();
@@ -438,6 +492,7 @@ void MainWindow::runJob(BackgroundJob* job) {
     job_ = nullptr;
     job->deleteLater();
   });
+  // Connected before start, so no early progress or a fast finish is missed.
   job->start();
 }
 
@@ -451,6 +506,8 @@ void MainWindow::showJobProgress(double fraction, bool busy, QString message) {
   // fraction otherwise, truncated, so the bar reads 100 % only when the work reported its end.
   showJobFraction(progressBar_, fraction, busy);
   const QString text = message.isEmpty() ? job_->title() : tr("%1: %2").arg(job_->title(), message);
+  // Elided in the middle so both the job's title and the end of the message stay readable; the
+  // tooltip has the full text.
   jobLabel_->setText(jobLabel_->fontMetrics().elidedText(text, Qt::ElideMiddle, 560));
   jobLabel_->setToolTip(text);
   progressBar_->setToolTip(text);
@@ -464,9 +521,12 @@ void MainWindow::showBusyNotice(const QString& why) {
   busyNotice_->setToolTip(why);
   busyNotice_->show();
   busyNoticeTimer_->start();
+  // Without a user (scripts, screenshots) the refusal would go unseen in the status bar.
   if (!options_.interactive) std::cerr << "viren: busy: " << why.toStdString() << "\n";
 }
 
+// The viewer holds a shared pointer to the volume, so removing the item elsewhere cannot
+// free the voxels under a view that still draws them.
 void MainWindow::onActiveVolumeChanged(ItemId id) {
   auto item = study_->itemAs<VolumeItem>(id);
   viewer_->setVolume(item ? item->volume() : nullptr);
@@ -477,6 +537,8 @@ void MainWindow::onActiveVolumeChanged(ItemId id) {
 void MainWindow::syncOverlays() {
   // With several volumes of the patient open, the views draw the active volume's label maps
   // and seeds only (an item that names no source volume is drawn with any).
+  // Derived volumes (e.g. an enhanced copy) count as their source, so a label map made on the
+  // source stays visible while a derived volume is shown.
   const ItemId active = study_->sourceVolumeOf(study_->activeVolume());
   auto shown = [this, active](ItemId id) {
     const ItemId source = study_->sourceVolumeOf(id);
@@ -492,6 +554,8 @@ void MainWindow::syncOverlays() {
   viewer_->setSeeds(std::move(seeds));
 }
 
+// Status bar readout for the mouse position: world coordinates in LPS millimetres, plus the
+// nearest voxel's index and value when the point lies inside the volume.
 void MainWindow::updateCursorReadout(const Vec3& w, bool inside) {
   const auto& v = viewer_->volume();
   if (!v) {
@@ -504,11 +568,15 @@ void MainWindow::updateCursorReadout(const Vec3& w, bool inside) {
                      .arg(w[2], 0, 'f', 1);
   if (inside) {
     const Index3 i = v->geometry().worldToNearestIndex(w);
+    // Rounding a point on the volume's outer half-voxel border can give an index one past the
+    // edge; clamp so valueAt is never asked for a voxel that does not exist.
     const Index3 c{std::clamp<std::int64_t>(i[0], 0, v->geometry().dimensions[0] - 1),
                    std::clamp<std::int64_t>(i[1], 0, v->geometry().dimensions[1] - 1),
                    std::clamp<std::int64_t>(i[2], 0, v->geometry().dimensions[2] - 1)};
     const double value = v->valueAt(c[0], c[1], c[2]);
+    // Volumes without a modality (raw, NRRD, MetaImage files) are taken for CT: they get HU too.
     const bool ct = v->metadata().modality == "CT" || v->metadata().modality.empty();
+    // Integer voxels print without decimals; float volumes (filtered results) with one.
     text += QString("   voxel (%1, %2, %3)   %4 %5")
                 .arg(c[0])
                 .arg(c[1])
@@ -522,6 +590,7 @@ void MainWindow::updateCursorReadout(const Vec3& w, bool inside) {
 }
 
 void MainWindow::addRecent(const QString& path) {
+  // Absolute paths, so the same file opened from two working directories is one entry.
   const QString abs = QFileInfo(path).absoluteFilePath();
   recent_.removeAll(abs);
   recent_.prepend(abs);
@@ -545,6 +614,7 @@ void MainWindow::rebuildRecentMenu() {
   recentMenu_->setEnabled(!recent_.isEmpty());
 }
 
+// Non-interactive runs must never block on a dialog nobody will click.
 void MainWindow::showError(const QString& title, const QString& text) {
   if (options_.interactive)
     QMessageBox::critical(this, title, text);
@@ -564,6 +634,10 @@ void MainWindow::updateTitle() {
   setWindowTitle(title);
 }
 
+// Quit asks, in order: cancel the running job? save the unsaved work? Both outcomes may
+// arrive later (a job that stops, a save that runs in a job), so the event is ignored and the
+// window calls close() again once they are in; after Save or Discard, closeAfterSave_ skips
+// the questions.
 void MainWindow::closeEvent(QCloseEvent* e) {
   if (!closeAfterSave_ && options_.interactive) {
     if (job_ && QMessageBox::question(
@@ -578,6 +652,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
       // closes itself once the files are written.
       e->ignore();
       if (job_) {  // the user agreed to cancel it; ask about the study once it has stopped
+        // Close from the event loop, not from inside the finished handler of the job being
+        // deleted.
         connect(job_, &BackgroundJob::finished, this,
                 [this] { QTimer::singleShot(0, this, &QWidget::close); });
         job_->cancel();
@@ -597,10 +673,12 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     job_->cancel();
     job_->wait();
   }
+  // The layout is saved only on a close that really happens.
   if (options_.useSettings) layouts_->saveUserLayout();
   e->accept();
 }
 
+// Files and folders dropped from a file manager arrive as URLs; anything else is refused.
 void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
   if (e->mimeData()->hasUrls()) e->acceptProposedAction();
 }

@@ -30,6 +30,8 @@ QString fileStem(const std::string& name) {
   QString s = QString::fromStdString(name).trimmed();
   for (QChar& c : s)
     if (!(c.isLetterOrNumber() || c == '.' || c == '-' || c == '_')) c = '_';
+  // Trailing dots are dropped: Windows strips them silently, and "name." + ".nrrd" would read
+  // oddly anyway.
   while (s.endsWith('.')) s.chop(1);
   return s.isEmpty() ? QString("item") : s;
 }
@@ -55,8 +57,12 @@ void MainWindow::readInBackground(
     std::function<QString(std::shared_ptr<Volume> volume, bool canceled, const QString& error)>
         handle,
     std::function<void(bool, const QString&)> done, bool allowExternal) {
+  // Shared between the worker (which fills them) and the finished handler (which reads them
+  // on the GUI thread); the job's finished signal orders the two, so no lock is needed.
   auto result = std::make_shared<std::shared_ptr<Volume>>();
   auto refused = std::make_shared<std::string>();  // a data file outside the header's folder
+  // Absolute, so the volume's recorded source path (provenance, Save's checks) does not depend
+  // on the current directory.
   const std::string p = QFileInfo(path).absoluteFilePath().toStdString();
   auto* job = new BackgroundJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
                                 [this, result, refused, p, allowExternal](Progress& progress) {
@@ -66,6 +72,9 @@ void MainWindow::readInBackground(
                                     *result = std::make_shared<Volume>(
                                         readVolume(modules_.readers, p, progress.range(), options));
                                   } catch (const ExternalDataRefused& e) {
+                                    // Remember which data file the header pointed at, then let the
+                                    // job fail as usual; the finished handler decides whether to
+                                    // ask the user.
                                     *refused = e.dataFile();
                                     throw;
                                   }
@@ -84,6 +93,8 @@ void MainWindow::readInBackground(
                     .arg(QFileInfo(path).fileName(), QString::fromStdString(*refused)),
                 QMessageBox::Yes | QMessageBox::No, QMessageBox::No);
             if (answer == QMessageBox::Yes) {
+              // A second, complete read with permission, rather than resuming the first one: the
+              // reader refused before reading any voxels.
               readInBackground(path, handle, done, true);
             } else {
               const QString why = handle(nullptr, false, error);
@@ -92,6 +103,8 @@ void MainWindow::readInBackground(
           });
           return;
         }
+        // `handle` turns the outcome into an error text (empty on success); it runs on the GUI
+        // thread, so it may add the volume to the study.
         const QString why = handle(ok ? *result : nullptr, canceled, error);
         // After runJob's own handler has freed the job slot, so `done` may start another.
         if (done) QTimer::singleShot(0, this, [done, why] { done(why.isEmpty(), why); });
@@ -110,6 +123,7 @@ void MainWindow::openPath(const QString& path, std::function<void(bool, const QS
   // Opening a file opens a new study. The question about the open study's unsaved work comes
   // first; the open study is closed only once the new volume has been read, so a failed or
   // canceled read leaves it as it was.
+  // The loaded volume replaces the open study (newStudy = true).
   whenStudyMayClose(
       tr("Open %1").arg(QFileInfo(path).fileName()),
       [this, path, done] { loadVolume(path, true, done); },
@@ -118,6 +132,8 @@ void MainWindow::openPath(const QString& path, std::function<void(bool, const QS
       });
 }
 
+// Same read path as openPath, but the volume joins the open study (after a patient check)
+// instead of replacing it, and no question about unsaved work is needed.
 void MainWindow::addVolumeToStudy(const QString& path,
                                   std::function<void(bool, const QString&)> done) {
   loadVolume(path, false, std::move(done));
@@ -152,12 +168,18 @@ void MainWindow::loadVolume(const QString& path, bool newStudy,
               return why;
             }
         } else {
+          // Only now, with the new volume in hand, is the old study closed (see openPath).
           clearStudy();
         }
         auto item = std::make_shared<VolumeItem>(v);
+        // The series description names a DICOM series better than its folder; files without one
+        // are named after the file.
         item->setName(md.seriesDescription.empty() ? QFileInfo(path).fileName().toStdString()
                                                    : md.seriesDescription);
+        // No source items: a volume read from disk is an original, which is what keeps Save from
+        // writing it again (isDerivedVolume).
         item->setProvenance({{}, "read " + md.sourceFormat, md.sourcePath});
+        // The new volume becomes the one shown, also when it was added to an existing study.
         study_->setActiveVolume(study_->addItem(item));
         addRecent(path);
         statusBar()->showMessage(tr("Loaded %1").arg(path), 5000);
@@ -173,6 +195,8 @@ void MainWindow::saveVolumeAs() {
     return;
   }
   QStringList filters;
+  // One filter per registered writer, so the dialog offers exactly the formats that can be
+  // written.
   for (auto* w : modules_.writers.all()) {
     QStringList pats;
     for (const auto& e : w->extensions()) pats << "*" + QString::fromStdString(e);
@@ -183,11 +207,16 @@ void MainWindow::saveVolumeAs() {
                                                     filters.join(";;"));
   if (path.isEmpty()) return;
   const std::string p = path.toStdString();
+  // The job keeps its own reference: the item may be removed (study closed) while it writes.
   std::shared_ptr<const Volume> v = item->volume();
+  // Checked before the job starts, so a typo in the extension is reported at once rather
+  // than as a failed job.
   if (!findWriter(modules_.writers, p)) {
     showError(tr("Save volume"), tr("Unknown extension: %1").arg(path));
     return;
   }
+  // Asks before replacing a file the open study was read from (the original would be gone);
+  // the writer names every file it writes, so a header/data pair is checked as two outputs.
   if (!confirmOutputsAgainstStudy(this, *study_, volumeOutputFiles(modules_.writers, p),
                                   tr("Save volume")))
     return;
@@ -222,6 +251,7 @@ void MainWindow::closeStudy() {
       tr("Close study"), [this] { clearStudy(); }, [] {});
 }
 
+// Must list the same items saveStudyWork writes; isDerivedVolume is shared for that reason.
 QStringList MainWindow::unsavedWork() const {
   QStringList names;
   for (const auto& item : study_->items()) {
@@ -232,6 +262,8 @@ QStringList MainWindow::unsavedWork() const {
   return names;
 }
 
+// Savers are matched by the item's type name, which plugins register with their saver;
+// items without one (seeds, lumens, surfaces) are not written.
 const ItemSaver* MainWindow::saverFor(const StudyItem& item) const {
   for (auto* s : itemSavers_.all())
     if (s->typeName.toStdString() == item.typeName()) return s;
@@ -240,6 +272,7 @@ const ItemSaver* MainWindow::saverFor(const StudyItem& item) const {
 
 void MainWindow::whenStudyMayClose(const QString& title, std::function<void()> proceed,
                                    std::function<void()> cancel) {
+  // Without a user there is nobody to ask; scripted runs proceed and discard.
   if (!study_->isModified() || !options_.interactive) {
     proceed();
     return;
@@ -256,12 +289,16 @@ void MainWindow::whenStudyMayClose(const QString& title, std::function<void()> p
           : tr("Save writes into a folder you choose: %1. Lumens and surfaces are computed "
                "again from their label map.")
                 .arg(work.join(", ")));
+  // A study can be modified yet have nothing Save could write; offering Save would only
+  // pretend to keep the work.
   if (work.isEmpty()) box.button(QMessageBox::Save)->setEnabled(false);
   switch (box.exec()) {
     case QMessageBox::Discard:
       proceed();
       return;
     case QMessageBox::Save:
+      // The save runs in a job; closing (or opening the next study) waits for its outcome, and a
+      // failed save keeps the study open.
       saveStudyWork([proceed, cancel](bool ok) { ok ? proceed() : cancel(); });
       return;
     default:
@@ -269,6 +306,9 @@ void MainWindow::whenStudyMayClose(const QString& title, std::function<void()> p
   }
 }
 
+// Two phases: on the GUI thread, choose files and let each saver snapshot its item (prepare);
+// then one job does all the writing, so the study may change meanwhile without tearing a
+// file. The undo stack is marked clean only if every write succeeded.
 void MainWindow::saveStudyWork(std::function<void(bool ok)> done) {
   struct Write {
     QString file;
@@ -288,6 +328,7 @@ void MainWindow::saveStudyWork(std::function<void(bool ok)> done) {
   auto fileFor = [&](const StudyItem& item, const QString& suffix) {
     // Two items of one name get "name_2", "name_3": one save never writes a file twice.
     QString stem = fileStem(item.name());
+    // An item already named "x.nrrd" is not written as "x.nrrd.nrrd".
     if (stem.endsWith(suffix, Qt::CaseInsensitive)) stem.chop(suffix.size());
     QString file = QDir(folder).filePath(stem + suffix);
     for (int n = 2; taken.contains(file); ++n)
@@ -305,6 +346,7 @@ void MainWindow::saveStudyWork(std::function<void(bool ok)> done) {
                              writeVolume(modules_.writers, *vol, f, r);
                            }});
       } else if (const ItemSaver* s = saverFor(*item)) {
+        // prepare() may throw (an item it cannot write); then nothing at all is written.
         const QString file = fileFor(*item, s->suffix);
         writes->push_back({file, s->prepare(*ui_, *item, file.toStdString())});
       }
@@ -320,6 +362,7 @@ void MainWindow::saveStudyWork(std::function<void(bool ok)> done) {
     outputs.push_back(w.file.toStdString());
     if (QFileInfo::exists(w.file)) existing << QFileInfo(w.file).fileName();
   }
+  // Overwriting files of an earlier save is the usual case, but it should be a choice.
   if (!existing.isEmpty() && options_.interactive &&
       QMessageBox::question(
           this, tr("Save the study"),
@@ -334,6 +377,7 @@ void MainWindow::saveStudyWork(std::function<void(bool ok)> done) {
     return;
   }
   auto* job = new BackgroundJob(tr("Saving the study"), [writes](Progress& p) {
+    // Each file gets an equal share of the job's progress bar.
     const double n = static_cast<double>(writes->size());
     for (std::size_t i = 0; i < writes->size(); ++i) {
       p.setMessage(QFileInfo((*writes)[i].file).fileName().toStdString());

@@ -13,6 +13,7 @@
 namespace viren {
 
 namespace {
+// How many of a registry's entries a plugin registered (entries carry their owner's name).
 template <typename R>
 int countOwned(const R& registry, const std::string& owner) {
   int n = 0;
@@ -29,6 +30,8 @@ ModulesDialog::ModulesDialog(const PluginManager& plugins, const ModuleContext& 
   auto* layout = new QVBoxLayout(this);
   QStringList paths = plugins.searchPaths();
   layout->addWidget(new QLabel(tr("Plugin folders: %1").arg(paths.join(", ")), this));
+  // One row per plugin found, failed ones included: the dialog is where a user learns why a
+  // plugin did not load.
   auto* table = new QTableWidget(static_cast<int>(plugins.plugins().size()), 6, this);
   table->setObjectName("ModulesTable");
   table->setHorizontalHeaderLabels(
@@ -40,6 +43,8 @@ ModulesDialog::ModulesDialog(const PluginManager& plugins, const ModuleContext& 
     auto add = [&](int n, const QString& what) {
       if (n) provides << QString("%1 %2").arg(n).arg(what);
     };
+    // What each plugin contributed: logic registries (ModuleContext) and UI registries
+    // (UiContext).
     add(countOwned(modules.readers, owner), tr("readers"));
     add(countOwned(modules.writers, owner), tr("writers"));
     add(countOwned(modules.commands, owner), tr("commands"));
@@ -51,7 +56,9 @@ ModulesDialog::ModulesDialog(const PluginManager& plugins, const ModuleContext& 
         s->errorString, s->libraryPath};
     for (int c = 0; c < cells.size(); ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
+      // Read-only cells: the dialog only reports.
       item->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+      // Failed plugins in red.
       if (s->state == PluginState::Error) item->setForeground(QColor(200, 40, 40));
       item->setToolTip(s->description);
       table->setItem(row, c, item);
@@ -59,6 +66,7 @@ ModulesDialog::ModulesDialog(const PluginManager& plugins, const ModuleContext& 
     ++row;
   }
   table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  // The library path, the longest cell, takes the remaining width.
   table->horizontalHeader()->setStretchLastSection(true);
   layout->addWidget(table);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);

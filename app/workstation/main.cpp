@@ -16,6 +16,7 @@ using namespace viren;
 int main(int argc, char** argv) {
   // VTK's OpenGL widgets need their surface format before the application exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  // Settings (layout, recent files) are stored under organisation and application name.
   QApplication app(argc, argv);
   Q_INIT_RESOURCE(viren);  // resources live in the viren_workstation static library
   QApplication::setOrganizationName("VirEn");
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   PluginManager plugins;
   plugins.setSearchPaths(PluginManager::defaultSearchPaths());
   plugins.discover();
+  // The logic side of every plugin loads before the window exists; the window then calls each
+  // UI module's initializeUi in the same order.
   plugins.loadAll(modules);
   for (const QString& e : plugins.errors())
     std::cerr << "viren: warning: module " << e.toStdString() << "\n";
@@ -37,15 +40,22 @@ int main(int argc, char** argv) {
   {
     // The window first (its plugins' item loaders are command-line options), settings after
     // the arguments said whether to use them.
+    // Settings off until parsed: a --no-settings run must not read (or later write) the user's
+    // layout even once.
     MainWindow w(modules, plugins, {false, true});
     Launcher launcher(w);
     if (!launcher.parse(app.arguments())) return 2;
     w.setOptions({launcher.useSettings(), !launcher.screenshot()});
+    // start() returns a code only when it fails before the event loop (unknown layout).
     const int early = launcher.start();
     if (early >= 0) return early;
     const int code = app.exec();
+    // A failure the launcher recorded (a screenshot that could not be written) wins over the
+    // event loop's own code.
     rc = launcher.exitCode() != 0 ? launcher.exitCode() : code;
   }
+  // After the window (and every pane a plugin made) is gone, but while the plugins' code is
+  // still loaded.
   plugins.shutdown(modules);
   return rc;
 }

@@ -15,12 +15,18 @@ constexpr int kLayoutVersion = 1;  // bump when pane ids change so old layouts a
 }
 
 LayoutManager::LayoutManager(QMainWindow* window) : QObject(window), window_(window) {
+  // Nesting lets docks be split within one dock area (three views side by side over another
+  // row), which the presets rely on; without it each area holds one row or column only.
   window_->setDockNestingEnabled(true);
 }
 
 QDockWidget* LayoutManager::addPane(const QString& id, const QString& title, QWidget* widget,
                                     Qt::DockWidgetArea area, bool tool) {
+  // Every pane is a dock, the views included; the main window has no central widget, so any
+  // pane can take any place.
   auto* d = new QDockWidget(title, window_);
+  // The object name is what saveState/restoreState use to find the dock again, so pane ids
+  // must be stable between versions (see kLayoutVersion).
   d->setObjectName(id);
   if (tool) {
     // Without the scroll area a dock's minimum height is its controls' (the Centerline pane's
@@ -46,6 +52,7 @@ QDockWidget* LayoutManager::addPane(const QString& id, const QString& title, QWi
 }
 
 void LayoutManager::addPreset(const QString& name, Preset preset) {
+  // Re-adding a preset replaces it but keeps its place (and shortcut) in the menu.
   if (!presets_.contains(name)) presetOrder_ << name;
   presets_[name] = std::move(preset);
 }
@@ -53,12 +60,15 @@ void LayoutManager::addPreset(const QString& name, Preset preset) {
 bool LayoutManager::applyPreset(const QString& name) {
   auto it = presets_.find(name);
   if (it == presets_.end()) return false;
+  // A preset arranges docked panes; a floating one would stay where the user left it.
   for (QDockWidget* d : docks_) d->setFloating(false);
   (*it)(*this);
   fitToScreen();
   return true;
 }
 
+// The first existing pane is split off beside `beside`, the rest are tabbed onto it; the
+// first tab is raised so the column does not open on whichever tab was added last.
 QDockWidget* LayoutManager::tabColumn(const QStringList& ids, QDockWidget* beside) {
   QDockWidget* first = nullptr;
   for (const QString& id : ids) {
@@ -75,6 +85,8 @@ QDockWidget* LayoutManager::tabColumn(const QStringList& ids, QDockWidget* besid
   return first;
 }
 
+// Shrinks and moves the window so it lies within the screen's available area (without the
+// task bar); a maximised or full-screen window is the window manager's business.
 void LayoutManager::fitToScreen() {
   QScreen* screen = window_->screen();
   if (!screen || window_->isMaximized() || window_->isFullScreen()) return;
@@ -94,6 +106,7 @@ void LayoutManager::fitToScreen() {
   }
 }
 
+// Hidden docks keep their place, so View > Panes can bring one back where it was.
 void LayoutManager::showOnly(const QStringList& ids) {
   for (auto it = docks_.begin(); it != docks_.end(); ++it)
     it.value()->setVisible(ids.contains(it.key()));
@@ -103,9 +116,12 @@ void LayoutManager::saveUserLayout(const QString& key) const {
   QSettings s;
   s.setValue(key + "/version", kLayoutVersion);
   s.setValue(key + "/geometry", window_->saveGeometry());
+  // The version is also passed to Qt, which refuses a state saved with another version.
   s.setValue(key + "/state", window_->saveState(kLayoutVersion));
 }
 
+// False (and the preset already applied stays) when there is no saved layout or it is of
+// another layout version.
 bool LayoutManager::restoreUserLayout(const QString& key) {
   QSettings s;
   if (s.value(key + "/version").toInt() != kLayoutVersion) return false;
@@ -126,6 +142,7 @@ void LayoutManager::populateViewMenu(QMenu* viewMenu) {
   for (const QString& name : presetOrder_) {
     QAction* a = layouts->addAction(name, this, [this, name] { applyPreset(name); });
     a->setObjectName("layout:" + name);
+    // Ctrl+1 .. Ctrl+9 for the first nine presets, in the order they were added.
     if (n <= 9) a->setShortcut(QKeySequence(QString("Ctrl+%1").arg(n++)));
   }
 }

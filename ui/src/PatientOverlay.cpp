@@ -8,6 +8,8 @@
 
 namespace viren {
 
+// DICOM DA values are YYYYMMDD; shown as ISO YYYY-MM-DD. Anything else (a partial or
+// already formatted date) is shown as it is rather than guessed at.
 QString formatDicomDate(const std::string& d) {
   const QString s = QString::fromStdString(d).trimmed();
   if (s.size() == 8 && std::all_of(s.begin(), s.end(), [](QChar c) { return c.isDigit(); }))
@@ -15,6 +17,7 @@ QString formatDicomDate(const std::string& d) {
   return s;
 }
 
+// DICOM PN value to "Family, Given Middle".
 QString formatPersonName(const std::string& name) {
   // Components family^given^middle^prefix^suffix; empty trailing ones are dropped.
   QStringList parts = QString::fromStdString(name).trimmed().split('^');
@@ -22,14 +25,20 @@ QString formatPersonName(const std::string& name) {
   while (!parts.isEmpty() && parts.back().isEmpty()) parts.removeLast();
   if (parts.size() <= 1) return parts.value(0);
   const QString family = parts.takeFirst();
+  // Empty inner components (e.g. "Doe^^Jr") leave no double spaces.
   parts.removeAll(QString());
   return family + ", " + parts.join(' ');
 }
 
 namespace {
+// DICOM pads values with spaces to an even length; trimmed so a padded empty value counts as
+// empty.
 QString str(const std::string& s) { return QString::fromStdString(s).trimmed(); }
 }  // namespace
 
+// The text in the view corners, as on a PACS viewer: who (top left) and what study and
+// series (top right). Anonymizing removes exactly the identifying fields: name, ID, birth
+// date, sex and institution.
 CornerText patientCornerText(const VolumeMetadata& m, bool anonymized) {
   CornerText t;
   if (anonymized) {
@@ -56,6 +65,8 @@ CornerText patientCornerText(const VolumeMetadata& m, bool anonymized) {
   return t;
 }
 
+// The window title's part about the patient and the study, e.g. "Doe, John (ID 123) -
+// Colonography 2024-01-31"; empty when the volume has no such metadata (raw files).
 QString patientTitle(const VolumeMetadata& m, bool anonymized) {
   QString who;
   if (anonymized) {
@@ -86,6 +97,7 @@ void drawCornerText(QPainter& p, const QSize& size, const CornerText& t) {
   auto draw = [&](const QStringList& lines, bool right) {
     double y = 4 + fm.ascent();
     for (const QString& line : lines) {
+      // Each corner gets at most half the width, so left and right texts never overlap.
       const QString text = fm.elidedText(line, Qt::ElideRight, size.width() / 2 - 30);
       const double x = right ? size.width() - 6 - fm.horizontalAdvance(text) : 6;
       p.setPen(QColor(0, 0, 0, 160));  // shadow: readable on bright bone and on black air

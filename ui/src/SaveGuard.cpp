@@ -13,6 +13,9 @@
 
 namespace viren {
 
+// Every file the open study was read from: volumes and label maps (all their source files,
+// e.g. each DICOM slice or a header and its data file) and the files other items were
+// loaded from. Save must not silently overwrite any of them.
 std::vector<std::string> studySourceFiles(const Study& study) {
   std::vector<std::string> files;
   auto add = [&](const std::shared_ptr<Volume>& v) {
@@ -25,6 +28,8 @@ std::vector<std::string> studySourceFiles(const Study& study) {
   for (const auto& item : study.items()) {
     const Provenance& p = item->provenance();
     std::error_code ec;
+    // Only when the parameters really name an existing file; other "read" operations may keep
+    // other text there.
     if (p.operation.rfind("read", 0) == 0 && !p.parameters.empty() &&
         std::filesystem::is_regular_file(p.parameters, ec))
       files.push_back(p.parameters);
@@ -32,6 +37,8 @@ std::vector<std::string> studySourceFiles(const Study& study) {
   return files;
 }
 
+// Unlike the CLI, which refuses outright, the workstation asks: replacing an original can be
+// what the user wants (re-saving an edited label map over itself). No is the default.
 bool confirmOutputsAgainstStudy(QWidget* parent, const Study& study,
                                 const std::vector<std::string>& outputs, const QString& what) {
   const std::vector<std::string> hit = inputsReplacedBy(outputs, studySourceFiles(study));

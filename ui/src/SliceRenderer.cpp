@@ -26,6 +26,8 @@ QString orientationName(SliceOrientation o) {
   return {};
 }
 
+// One colour per orientation, used both for a view's own caption and for the crosshair line
+// that marks that view's plane in the other two views, so the user can tell which is which.
 QColor SliceRenderer::orientationColor(SliceOrientation o) {
   switch (o) {
     case SliceOrientation::Axial:
@@ -38,6 +40,8 @@ QColor SliceRenderer::orientationColor(SliceOrientation o) {
   return Qt::white;
 }
 
+// Screen pixels to world LPS mm: (u, v) are the in-plane coordinates along `right` and
+// `down`, measured from the view centre; `slice` is the plane's offset along `normal`.
 Vec3 SliceFrame::screenToWorld(const QPointF& p) const {
   const double u = centerU + (p.x() - size.width() / 2.0) / pixelsPerMm;
   const double v = centerV + (p.y() - size.height() / 2.0) / pixelsPerMm;
@@ -46,11 +50,15 @@ Vec3 SliceFrame::screenToWorld(const QPointF& p) const {
   return w;
 }
 
+// The inverse projection; the component along `normal` is dropped (orthogonal projection
+// onto the slice plane), which is what overlays slightly off the plane rely on.
 QPointF SliceFrame::worldToScreen(const Vec3& w) const {
   return {size.width() / 2.0 + (dot(w, right) - centerU) * pixelsPerMm,
           size.height() / 2.0 + (dot(w, down) - centerV) * pixelsPerMm};
 }
 
+// Fixed world axes, not the volume's axes: the views are patient-aligned (radiological
+// convention), so an oblique acquisition is resampled rather than shown in its own tilt.
 void SliceRenderer::basis(SliceOrientation o, Vec3& right, Vec3& down, Vec3& normal) {
   switch (o) {
     case SliceOrientation::Axial:  // looking from the feet: L on screen right, P at the bottom
@@ -71,11 +79,14 @@ void SliceRenderer::basis(SliceOrientation o, Vec3& right, Vec3& down, Vec3& nor
   }
 }
 
+// Fits the volume's projected bounding box (all eight world corners, so oblique volumes fit
+// too) into the view, then applies the camera's zoom factor and pan (both in mm).
 SliceFrame SliceRenderer::frame(const SliceViewerModel& m, SliceOrientation o,
                                 const SliceCamera& cam, QSize size) {
   SliceFrame f;
   basis(o, f.right, f.down, f.normal);
   f.size = size;
+  // The slice shown always passes through the crosshair: that is what links the three views.
   f.slice = dot(m.crosshair(), f.normal);
   if (!m.volume()) return f;
   const ImageGeometry& g = m.volume()->geometry();
@@ -90,12 +101,16 @@ SliceFrame SliceRenderer::frame(const SliceViewerModel& m, SliceOrientation o,
   const double margin = 0.5 * std::max({g.spacing[0], g.spacing[1], g.spacing[2]});
   const double extU = hiU - loU + 2 * margin, extV = hiV - loV + 2 * margin;
   const double fit = std::min(size.width() / extU, size.height() / extV);
+  // Floor against a zero-sized widget, which would make every later division infinite.
   f.pixelsPerMm = std::max(1e-6, fit * cam.zoomFactor);
   f.centerU = (loU + hiU) / 2 + cam.panU;
   f.centerV = (loV + hiV) / 2 + cam.panV;
   return f;
 }
 
+// Resamples the volume on the view's pixel grid. Because world-to-index is affine, the
+// continuous index of each pixel is an incremental sum (i0 + x*dx + y*dy) instead of a full
+// matrix product per pixel.
 QImage SliceRenderer::renderSlice(const Volume& v, const SliceFrame& f, const WindowLevel& wl,
                                   bool linear) {
   const int W = f.size.width(), H = f.size.height();
@@ -109,11 +124,14 @@ QImage SliceRenderer::renderSlice(const Volume& v, const SliceFrame& f, const Wi
   const Vec3 iy = g.worldToIndex(f.screenToWorld({0.5, 1.5}));
   const Vec3 dx{ix[0] - i0[0], ix[1] - i0[1], ix[2] - i0[2]};
   const Vec3 dy{iy[0] - i0[0], iy[1] - i0[1], iy[2] - i0[2]};
+  // Window/level in the volume's units (HU for CT): values below level - window/2 are black,
+  // above level + window/2 white.
   const double lo = wl.level - wl.window / 2, scale = 255.0 / wl.window;
   for (int y = 0; y < H; ++y) {
     auto* line = reinterpret_cast<QRgb*>(img.scanLine(y));
     Vec3 idx{i0[0] + y * dy[0], i0[1] + y * dy[1], i0[2] + y * dy[2]};
     for (int x = 0; x < W; ++x, idx[0] += dx[0], idx[1] += dx[1], idx[2] += dx[2]) {
+      // Pixels outside the volume stay black (the image was filled with black above).
       if (!g.containsContinuous(idx)) continue;
       const double val = linear ? v.sampleLinear(idx, 0) : v.sampleNearest(idx, 0);
       const int grey = static_cast<int>(std::clamp((val - lo) * scale, 0.0, 255.0));
@@ -123,6 +141,9 @@ QImage SliceRenderer::renderSlice(const Volume& v, const SliceFrame& f, const Wi
   return img;
 }
 
+// Label maps and the threshold preview, blended over the grey image. Each label map has its
+// own geometry (it need not share the volume's grid), so each gets its own incremental index
+// walk and a 256-entry colour table built once per frame rather than per pixel.
 void SliceRenderer::blendOverlays(QImage& img, const Volume& v, const SliceFrame& f,
                                   const SliceOverlays& ov) {
   if (ov.labelMaps.empty() && !ov.thresholdPreview) return;
@@ -146,8 +167,10 @@ void SliceRenderer::blendOverlays(QImage& img, const Volume& v, const SliceFrame
     m.shown.fill(false);
     for (int val = 1; val < 256; ++val) {
       const Label* l = lm->label(static_cast<std::uint8_t>(val));
+      // A value the map has no label for is still drawn: hiding it would hide painted voxels.
       m.shown[val] = !l || l->visible;
-      // Unnamed values get a colour from a fixed palette.
+      // Unnamed values get a colour from a fixed palette; hue steps of 47 degrees keep
+      // neighbouring values well apart.
       const QColor c = l ? QColor(l->color[0], l->color[1], l->color[2])
                          : QColor::fromHsv((val * 47) % 360, 200, 230);
       m.lut[val] = c.rgb();
@@ -173,6 +196,8 @@ void SliceRenderer::blendOverlays(QImage& img, const Volume& v, const SliceFrame
                        v0[2] + x * (vx[2] - v0[2]) + y * (vy[2] - v0[2])};
         if (g.containsContinuous(idx)) {
           const double val = v.sampleNearest(idx, 0);
+          // The preview shows which voxels a threshold segmentation would take (inclusive bounds,
+          // as the segmentation uses them), nearest-neighbour so it matches voxel by voxel.
           if (val >= ov.lower && val <= ov.upper) line[x] = blend(line[x], tc, 0.45);
         }
       }
@@ -181,6 +206,7 @@ void SliceRenderer::blendOverlays(QImage& img, const Volume& v, const SliceFrame
                        m.i0[2] + x * m.dx[2] + y * m.dy[2]};
         const ImageGeometry& lg = m.item->volume()->geometry();
         if (!lg.containsContinuous(idx)) continue;
+        // Nearest, never linear: interpolating label values would invent labels between two others.
         const std::uint8_t val = static_cast<std::uint8_t>(m.item->volume()->sampleNearest(idx, 0));
         if (val && m.shown[val]) line[x] = blend(line[x], m.lut[val], m.item->opacity());
       }
@@ -188,6 +214,9 @@ void SliceRenderer::blendOverlays(QImage& img, const Volume& v, const SliceFrame
   }
 }
 
+// The world distance between two slices of this view: the spacing of the volume axis most
+// parallel to the view's normal, shortened by the cosine for a tilted volume. The floor keeps
+// the step non-zero for an axis that is (nearly) in-plane.
 double SliceRenderer::sliceStep(const Volume& v, SliceOrientation o) {
   Vec3 r, d, n;
   basis(o, r, d, n);
@@ -204,6 +233,8 @@ double SliceRenderer::sliceStep(const Volume& v, SliceOrientation o) {
   return g.spacing[best] * std::max(bestDot, 1e-3);
 }
 
+// "Slice k of n" for the caption (1-based), counted along the volume axis closest to the
+// view's normal, clamped so a crosshair just outside the volume reads as the edge slice.
 std::pair<int, int> SliceRenderer::sliceNumber(const Volume& v, SliceOrientation o,
                                                const Vec3& world) {
   Vec3 r, d, n;
@@ -224,6 +255,9 @@ std::pair<int, int> SliceRenderer::sliceNumber(const Volume& v, SliceOrientation
   return {k + 1, count};
 }
 
+// Draws a module's world-space overlay (a path, markers) on a slice: what lies within the slab
+// of +-halfSlabMm around the plane is drawn in full, what lies within fadeMm is drawn faded,
+// so a 3D path can be followed across slices without cluttering distant ones.
 void SliceRenderer::drawWorldOverlay(QPainter& p, const SliceFrame& f, const WorldOverlay& ov,
                                      double halfSlabMm) {
   if (ov.points.empty()) return;
@@ -232,6 +266,7 @@ void SliceRenderer::drawWorldOverlay(QPainter& p, const SliceFrame& f, const Wor
   faded.setAlphaF(0.35 * ov.color.alphaF());
   p.save();
   p.setRenderHint(QPainter::Antialiasing, true);
+  // Signed distance in mm from the slice plane.
   auto distance = [&](const Vec3& w) { return dot(w, f.normal) - f.slice; };
   if (ov.polyline && ov.points.size() > 1) {
     const QPen fullPen(ov.color, ov.lineWidth, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
@@ -241,6 +276,8 @@ void SliceRenderer::drawWorldOverlay(QPainter& p, const SliceFrame& f, const Wor
       const double da = distance(a), db = distance(b);
       // Parameter interval of the segment inside the slab |d| <= halfSlabMm.
       double t0 = 0, t1 = 1;
+      // A segment parallel to the plane is either wholly inside the slab or wholly outside
+      // (t0 > t1 marks an empty interval); this also avoids dividing by zero below.
       if (da == db) {
         if (std::abs(da) > halfSlabMm) {
           t0 = 1;
@@ -254,6 +291,8 @@ void SliceRenderer::drawWorldOverlay(QPainter& p, const SliceFrame& f, const Wor
       }
       const QPointF sa = f.worldToScreen(a), sb = f.worldToScreen(b);
       if (t0 > 0 || t1 < 1) {  // part of the segment lies outside the slab
+        // A segment that passes through the plane between two far-away points is still drawn
+        // faded, otherwise a steep path would show gaps where it pierces the slice.
         const bool crosses = (da > 0) != (db > 0);
         if (std::min(std::abs(da), std::abs(db)) <= fade || crosses) {
           p.setPen(fadedPen);
@@ -286,11 +325,15 @@ void SliceRenderer::drawWorldOverlay(QPainter& p, const SliceFrame& f, const Wor
   p.restore();
 }
 
+// Vector overlays painted over the rendered image: crosshair, seeds, module overlays,
+// orientation letters and the caption text.
 void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceViewerModel& m,
                                  SliceOrientation o) {
   if (!m.volume()) return;
   const QPointF c = f.worldToScreen(m.crosshair());
   const int W = f.size.width(), H = f.size.height();
+  // The crosshair lines leave a gap of 8 px around the centre, so the voxel under the
+  // crosshair stays visible.
   const double gap = 8;
   p.setRenderHint(QPainter::Antialiasing, false);
   // The vertical line is the plane whose normal is `right`, the horizontal one the plane whose
@@ -325,6 +368,8 @@ void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceVi
   for (const WorldOverlay& ov : m.overlays().world) drawWorldOverlay(p, f, ov, halfStep);
 
   // Orientation labels at the edge midpoints.
+  // LPS: the positive end of world x, y, z is Left, Posterior, Superior; the label of a screen
+  // edge is the world direction (dominant axis) that points towards it.
   static const char* posLabel[3] = {"L", "P", "S"};
   static const char* negLabel[3] = {"R", "A", "I"};
   auto label = [&](const Vec3& dir, bool positive) {
@@ -367,6 +412,7 @@ void SliceRenderer::drawOverlays(QPainter& p, const SliceFrame& f, const SliceVi
   p.drawText(QPointF(6, H - 6),
              QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
   // Whose images these are, in the top corners (hidden when the display is anonymized).
+  // Drawn last so the patient text sits above every overlay.
   drawCornerText(p, f.size, patientCornerText(m.volume()->metadata(), m.anonymized()));
 }
 

@@ -15,9 +15,14 @@ namespace viren {
 SliceView::SliceView(SliceViewerModel& model, SliceOrientation o, QWidget* parent)
     : QWidget(parent), model_(model), orientation_(o) {
   setObjectName(orientationName(o) + "View");
+  // Mouse moves without a button pressed drive the status bar's cursor readout.
   setMouseTracking(true);
+  // Keyboard slice stepping goes to the view that was clicked (or tabbed to).
   setFocusPolicy(Qt::StrongFocus);
+  // paintEvent covers every pixel, so Qt need not clear the background first.
   setAttribute(Qt::WA_OpaquePaintEvent);
+  // A new volume has other bounds: zoom and pan start over. Everything else that changes the
+  // picture only invalidates the cached slice image.
   connect(&model_, &SliceViewerModel::volumeChanged, this, [this] {
     camera_ = {};
     invalidate();
@@ -29,12 +34,15 @@ SliceView::SliceView(SliceViewerModel& model, SliceOrientation o, QWidget* paren
 
 void SliceView::setCamera(const SliceCamera& c) {
   camera_ = c;
+  // Limits keep the view usable: far enough out to find the volume, far enough in to see a
+  // voxel, and a zoom of 0 would make pixelsPerMm zero.
   camera_.zoomFactor = std::clamp(camera_.zoomFactor, 0.05, 50.0);
   invalidate();
 }
 
 void SliceView::resetCamera() { setCamera({}); }
 
+// Computed on demand from model, camera and widget size; cheap, so it is never stored.
 SliceFrame SliceView::frame() const {
   return SliceRenderer::frame(model_, orientation_, camera_, size());
 }
@@ -47,6 +55,8 @@ void SliceView::invalidate() {
   reportCursor();
 }
 
+// Re-emits the readout for the last mouse position; `inside` uses the continuous index so
+// the outer half-voxel border of the volume still counts as inside.
 void SliceView::reportCursor() {
   if (!hovering_) return;
   if (!model_.volume()) {
@@ -60,6 +70,10 @@ void SliceView::reportCursor() {
 
 void SliceView::resizeEvent(QResizeEvent*) { invalidate(); }
 
+// Two layers: the resampled slice with its label overlays is cached as an image and redone
+// only when invalidated (slice, window, volume, overlays, size); the vector overlays and the
+// active tool's cursor are cheap and repainted on every update, so moving the mouse does not
+// resample the volume.
 void SliceView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   if (!model_.volume()) {
@@ -79,13 +93,17 @@ void SliceView::paintEvent(QPaintEvent*) {
   }
   p.drawImage(0, 0, cache_);
   SliceRenderer::drawOverlays(p, f, model_, orientation_);
+  // The tool draws last, above the overlays (e.g. the paint brush outline).
   if (model_.activeTool()) model_.activeTool()->paint(*this, p);
+  // A frame in the orientation's colour shows which view receives the keyboard.
   if (hasFocus()) {
     p.setPen(QPen(SliceRenderer::orientationColor(orientation_), 2));
     p.drawRect(rect().adjusted(1, 1, -1, -1));
   }
 }
 
+// Moves the crosshair along this view's normal by whole slice steps, so a view aligned with
+// the volume's axes stays on voxel centres (where it started) instead of between slices.
 void SliceView::stepSlices(int steps) {
   if (!model_.volume() || steps == 0) return;
   const SliceFrame f = frame();
@@ -98,10 +116,13 @@ void SliceView::stepSlices(int steps) {
 void SliceView::wheelEvent(QWheelEvent* e) {
   hovering_ = true;  // the wheel turns over this view: the readout is about this position
   hoverPos_ = e->position().toPoint();
+  // 120 units are one notch of a standard wheel; touchpads send smaller deltas, so the
+  // fractional part is carried over to the next event instead of being lost.
   const double notches = e->angleDelta().y() / 120.0 + wheelRemainder_;
   const int whole = static_cast<int>(notches);
   wheelRemainder_ = notches - whole;
   if (e->modifiers() & Qt::ControlModifier) {
+    // Zoom is continuous (fractions of a notch count), about 15 % per notch.
     camera_.zoomFactor = std::clamp(camera_.zoomFactor * std::pow(1.15, notches), 0.05, 50.0);
     wheelRemainder_ = 0;
     invalidate();
@@ -116,6 +137,8 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
   hovering_ = true;
   hoverPos_ = e->pos();
   setFocus();
+  // The active tool (paint, seed, ...) gets the left button first; if it declines the press,
+  // the left button moves the crosshair as usual. Shift+left always pans.
   if (e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier) &&
       model_.activeTool() && model_.activeTool()->mousePress(*this, e)) {
     drag_ = Drag::Tool;
@@ -152,6 +175,7 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
       model_.setWindowLevel(wl);
       break;
     }
+    // Pixels to mm at the current zoom, so the image follows the mouse exactly.
     case Drag::Pan: {
       const double ppm = frame().pixelsPerMm;
       camera_.panU -= d.x() / ppm;
@@ -165,11 +189,13 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
   if (model_.volume()) reportCursor();
 }
 
+// Only a drag the tool accepted ends in the tool, so it never sees a release without a press.
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   if (drag_ == Drag::Tool && model_.activeTool()) model_.activeTool()->mouseRelease(*this, e);
   drag_ = Drag::None;
 }
 
+// The readout is cleared, not frozen, when the mouse leaves.
 void SliceView::leaveEvent(QEvent*) {
   hovering_ = false;
   emit cursorLeft();
@@ -190,6 +216,7 @@ void SliceView::keyPressEvent(QKeyEvent* e) {
       stepSlices(-10);
       break;
     case Qt::Key_Plus:
+    // '=' shares the key with '+' on US layouts: zoom in without Shift.
     case Qt::Key_Equal:
       setCamera({camera_.zoomFactor * 1.25, camera_.panU, camera_.panV});
       break;

@@ -7,9 +7,13 @@
 namespace viren {
 
 SliceViewerModel::SliceViewerModel(QObject* parent) : QObject(parent) {
+  // crosshairChanged carries a Vec3; queued connections need the type registered.
   qRegisterMetaType<viren::Vec3>("viren::Vec3");
 }
 
+// Window/level per volume, keyed by weak pointers so the list keeps no volume alive; entries
+// of freed volumes are dropped first, so a new volume allocated at a freed one's address
+// cannot inherit its window.
 WindowLevel* SliceViewerModel::storedWindowLevel(const Volume* v) {
   std::erase_if(wlPerVolume_, [](const auto& e) { return e.first.expired(); });
   for (auto& [weak, wl] : wlPerVolume_)
@@ -18,6 +22,8 @@ WindowLevel* SliceViewerModel::storedWindowLevel(const Volume* v) {
 }
 
 void SliceViewerModel::setVolume(std::shared_ptr<const Volume> v, bool keepView) {
+  // Same grid: the new volume is a derivation of the one shown (an enhanced copy), and
+  // keepView keeps the user's place in it.
   const bool sameGrid = volume_ && v && volume_->geometry() == v->geometry();
   volume_ = std::move(v);
   if (volume_ && !(keepView && sameGrid)) {
@@ -33,13 +39,17 @@ void SliceViewerModel::setVolume(std::shared_ptr<const Volume> v, bool keepView)
       wl_ = *stored;
     else if (!(keepView && sameGrid))
       wl_ = defaultWindowLevel(*volume_);
+    // Record the window now, so switching back to this volume restores it.
     if (!storedWindowLevel(volume_.get())) wlPerVolume_.push_back({volume_, wl_});
   }
+  // Every signal fires: the views re-fit, re-centre and repaint on a new volume.
   emit volumeChanged();
   emit crosshairChanged(crosshair_);
   emit windowLevelChanged();
 }
 
+// World LPS mm. The crosshair never leaves the volume, so the three views always show a
+// slice through it.
 void SliceViewerModel::setCrosshair(const Vec3& world) {
   Vec3 p = world;
   if (volume_) {
@@ -52,6 +62,7 @@ void SliceViewerModel::setCrosshair(const Vec3& world) {
       }
     for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], lo[a], hi[a]);
   }
+  // No signal when nothing moved: dragging along an edge would otherwise repaint all views.
   if (p == crosshair_) return;
   crosshair_ = p;
   emit crosshairChanged(crosshair_);
@@ -59,6 +70,7 @@ void SliceViewerModel::setCrosshair(const Vec3& world) {
 
 void SliceViewerModel::setWindowLevel(const WindowLevel& wl) {
   WindowLevel w = wl;
+  // A zero window would divide by zero when mapping values to grey.
   w.window = std::max(w.window, 1e-3);
   if (w == wl_) return;
   wl_ = w;
@@ -97,6 +109,7 @@ void SliceViewerModel::setThresholdPreview(bool on, double lower, double upper) 
   emit displayChanged();
 }
 
+// Overlays are keyed by id: a module updates its overlay by setting it again.
 void SliceViewerModel::setWorldOverlay(WorldOverlay overlay) {
   auto& w = overlays_.world;
   auto it =
@@ -128,6 +141,7 @@ void SliceViewerModel::setAnonymized(bool on) {
   emit displayChanged();
 }
 
+// Study closed: no volume, overlays, tool or remembered windows survive into the next study.
 void SliceViewerModel::reset() {
   overlays_ = SliceOverlays{};
   wlPerVolume_.clear();

@@ -24,15 +24,19 @@ StudyPane::StudyPane(Study& study, QWidget* parent) : QWidget(parent), study_(st
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   tree_ = new QTreeWidget(this);
+  // Column 0 carries the item's id (Qt::UserRole), which is how a row finds its item again.
   tree_->setHeaderLabels({tr("Item"), tr("Type"), tr("Details")});
   tree_->setRootIsDecorated(true);
   tree_->setContextMenuPolicy(Qt::CustomContextMenu);
   tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(tree_);
+  // Any change rebuilds the whole tree: a study holds a handful of items, and a full rebuild
+  // cannot get out of step with the study the way incremental edits could.
   connect(&study_, &Study::itemAdded, this, &StudyPane::rebuild);
   connect(&study_, &Study::itemRemoved, this, &StudyPane::rebuild);
   connect(&study_, &Study::itemChanged, this, &StudyPane::rebuild);
   connect(&study_, &Study::activeVolumeChanged, this, &StudyPane::rebuild);
+  // Clicking a volume shows it in the views; clicking another item only selects its row.
   connect(tree_, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* it) {
     const ItemId id = idOf(it);
     if (study_.itemAs<VolumeItem>(id)) study_.setActiveVolume(id);
@@ -41,6 +45,7 @@ StudyPane::StudyPane(Study& study, QWidget* parent) : QWidget(parent), study_(st
   rebuild();
 }
 
+// 0 (no item) for a click on empty space.
 ItemId StudyPane::idOf(QTreeWidgetItem* item) const {
   return item ? item->data(0, Qt::UserRole).toULongLong() : 0;
 }
@@ -72,7 +77,9 @@ QString detailsOf(const StudyItem& item) {
     return StudyPane::tr("lumen %1 ml (%2)").arg(lu->volumeMl(), 0, 'f', 1).arg(how);
   }
   if (auto* su = dynamic_cast<const SurfaceItem*>(&item)) {
+    // The mesh may not be there yet (a surface still being computed).
     const vtkIdType tris = su->mesh() ? su->mesh()->GetNumberOfPolys() : 0;
+    // The area is kept in mm^2 and shown in cm^2.
     return StudyPane::tr("%1 triangles, %2 cm\u00b2, mesh encloses %3 ml")
         .arg(tris)
         .arg(su->areaMm2() / 100.0, 0, 'f', 1)
@@ -97,6 +104,8 @@ void StudyPane::rebuild() {
     QTreeWidgetItem* parent = nullptr;
     if (!sources.empty()) {
       const auto it = rows.find(sources.front());
+      // Items are in insertion order and sources are added before what derives from them, so the
+      // parent's row normally exists already.
       if (it != rows.end()) parent = it->second;
     }
     auto* row = parent ? new QTreeWidgetItem(parent) : new QTreeWidgetItem(tree_);
@@ -106,6 +115,7 @@ void StudyPane::rebuild() {
     row->setText(1, QString::fromStdString(item->typeName()));
     row->setText(2, detailsOf(*item));
     const Provenance& p = item->provenance();
+    // The tooltip tells how the item came about: the operation, its sources and its parameters.
     QString tip = QString::fromStdString(p.operation);
     for (ItemId src : p.sources)
       if (auto s = study_.item(src)) tip += "\nfrom: " + QString::fromStdString(s->name());
@@ -115,6 +125,7 @@ void StudyPane::rebuild() {
       QFont f = row->font(0);
       f.setBold(true);
       row->setFont(0, f);
+      // Keeps the active volume's row selected across rebuilds.
       tree_->setCurrentItem(row);
     }
   }
@@ -130,6 +141,7 @@ void StudyPane::showContextMenu(const QPoint& pos) {
     bool ok = false;
     const QString name = QInputDialog::getText(this, tr("Rename"), tr("Name:"), QLineEdit::Normal,
                                                QString::fromStdString(item->name()), &ok);
+    // An empty name is refused silently: the item would have no visible row text.
     if (ok && !name.trimmed().isEmpty())
       study_.renameItemUndoable(id, name.trimmed().toStdString());
   });

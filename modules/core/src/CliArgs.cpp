@@ -16,12 +16,16 @@
 
 namespace viren {
 
+// A small getopt-like parser: options must be declared (as a flag or as taking a value), so
+// a typo is an error instead of being silently ignored. "--name value" and "--name=value"
+// are both accepted; "--" ends the options.
 CliArgs::CliArgs(const std::vector<std::string>& args, const std::set<std::string>& valueOptions,
                  const std::set<std::string>& flags,
                  const std::map<std::string, std::string>& aliases) {
   bool onlyPositional = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string a = args[i];
+    // A lone "-" is positional too (the usual name for standard input/output).
     if (onlyPositional || a.size() < 2 || a[0] != '-' ||
         (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.')) {
       positional_.push_back(a);  // negative numbers are values, not options
@@ -33,6 +37,7 @@ CliArgs::CliArgs(const std::vector<std::string>& args, const std::set<std::strin
     }
     std::string name, value;
     bool hasValue = false;
+    // Short forms ("-o") exist only as declared aliases of long options.
     if (auto al = aliases.find(a); al != aliases.end()) {
       name = al->second;
     } else if (a.rfind("--", 0) == 0) {
@@ -53,6 +58,8 @@ CliArgs::CliArgs(const std::vector<std::string>& args, const std::set<std::strin
         if (i + 1 >= args.size()) throw Error("option --" + name + " needs a value");
         value = args[++i];
       }
+      // Repeated options are kept in order: value() takes the last one (a later option overrides
+      // an earlier one), values() gets them all (for options meant to repeat).
       values_[name].push_back(value);
     } else {
       throw Error("unknown option '" + a + "'");
@@ -64,6 +71,7 @@ void CliArgs::requirePositional(std::size_t min, std::size_t max, const std::str
   if (positional_.size() < min || positional_.size() > max) throw Error("expected " + what);
 }
 
+// The last occurrence wins, as in value().
 std::string CliArgs::required(const std::string& name) const {
   auto it = values_.find(name);
   if (it == values_.end()) throw Error("missing required option --" + name);
@@ -80,6 +88,9 @@ std::vector<std::string> CliArgs::values(const std::string& name) const {
   return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
+// Stricter than strtod alone: the whole text must be the number (no trailing unit or
+// garbage, no leading space), and NaN, infinity and out-of-range values are refused with a
+// message that says which, since each would otherwise flow silently into a computation.
 double CliArgs::parseNumber(const std::string& text, const std::string& what) {
   errno = 0;
   char* end = nullptr;
@@ -88,6 +99,8 @@ double CliArgs::parseNumber(const std::string& text, const std::string& what) {
       end != text.c_str() + text.size())
     throw Error(what + ": '" + text + "' is not a number");
   if (std::isnan(v)) throw Error(what + ": '" + text + "' is not a number (NaN is not accepted)");
+  // On overflow strtod returns +-HUGE_VAL with ERANGE; on underflow a tiny value with ERANGE.
+  // The magnitude tells the two apart.
   if (errno == ERANGE && std::fabs(v) > 1)
     throw Error(what + ": '" + text + "' is too large to represent (above about 1.8e308)");
   if (std::isinf(v))
@@ -97,6 +110,9 @@ double CliArgs::parseNumber(const std::string& text, const std::string& what) {
   return v;
 }
 
+// Parses "256x256x128"-style sizes: exactly `count` unsigned decimal integers joined by
+// `separator`, each within [min, max]. No signs, spaces or exponents, so "1e3" or "-1" are
+// refused rather than misread.
 std::vector<std::int64_t> CliArgs::parseSize(const std::string& text, const std::string& what,
                                              std::size_t count, char separator, std::int64_t min,
                                              std::int64_t max) {
@@ -112,6 +128,9 @@ std::vector<std::int64_t> CliArgs::parseSize(const std::string& text, const std:
     const std::string part = text.substr(pos, stop - pos);
     if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos)
       throw Error(what + ": '" + text + "' is not " + form);
+    // Leading zeros are skipped so the digit count measures the magnitude; more than 18
+    // significant digits could overflow stoll, and such a value is above any sensible max
+    // anyway, so it is clamped to int64 max and reported as out of range below.
     const std::size_t digits = part.find_first_not_of('0');
     const std::int64_t v = digits == std::string::npos ? 0
                            : part.size() - digits > 18 ? std::numeric_limits<std::int64_t>::max()
@@ -137,11 +156,14 @@ double CliArgs::requiredNumber(const std::string& name) const {
 std::int64_t CliArgs::integer(const std::string& name, std::int64_t fallback) const {
   if (!has(name)) return fallback;
   const double v = parseNumber(required(name), "--" + name);
+  // Parsed as a double so "1e3" works; above about 2^53 (9.007e15) doubles no longer hold every
+  // integer exactly.
   if (v != std::floor(v) || std::abs(v) > 9e15)
     throw Error("--" + name + ": '" + required(name) + "' is not an integer");
   return static_cast<std::int64_t>(v);
 }
 
+// "X,Y,Z" (world LPS mm for points): each component goes through parseNumber's checks.
 Vec3 CliArgs::parseVec3(const std::string& text, const std::string& what) {
   std::vector<std::string> parts;
   std::stringstream ss(text);
@@ -157,6 +179,8 @@ Vec3 CliArgs::parseVec3(const std::string& text, const std::string& what) {
 
 namespace viren {
 
+// Readers put non-fatal problems (e.g. a tolerated oddity of the file) into the metadata's
+// "warning" entry; the CLI prints each on its own line on stderr, prefixed like its errors.
 void printReadWarnings(CliContext& ctx, const Volume& volume) {
   const auto it = volume.metadata().extra.find("warning");
   if (it == volume.metadata().extra.end() || it->second.empty()) return;
@@ -169,10 +193,14 @@ void printReadWarnings(CliContext& ctx, const Volume& volume) {
     std::size_t stop = w.find("; ", pos);
     if (stop == std::string::npos) stop = w.size();
     if (stop > pos) ctx.err << prefix << w.substr(pos, stop - pos) << "\n";
+    // Past the "; " separator; ends the loop after the last part.
     pos = stop + 2;
   }
 }
 
+// The outputs are checked against the inputs twice: before reading (the named input, so a
+// mistake fails fast) and after, when the reader has said which files it really read
+// (a DICOM series' slices, a header's data file), since any of those may be overwritten too.
 Volume readInputVolume(CliContext& ctx, const std::string& path, const Progress::Range& progress,
                        const std::vector<std::string>& outputs,
                        const std::vector<std::string>& otherInputs) {

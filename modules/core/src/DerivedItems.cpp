@@ -4,6 +4,7 @@
 
 namespace viren {
 
+// Voxel count times the voxel volume in mm^3; 1 ml = 1000 mm^3.
 double LumenItem::volumeMl() const {
   if (!lumen_ || lumen_->scalarType() != ScalarType::UInt8) return 0;
   const auto& g = lumen_->geometry();

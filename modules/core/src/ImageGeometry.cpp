@@ -9,12 +9,15 @@
 
 namespace viren {
 
+// 0 for any non-positive dimension, so callers can use "voxelCount() <= 0" as "empty grid".
 std::int64_t ImageGeometry::voxelCount() const {
   for (auto d : dimensions)
     if (d <= 0) return 0;
   return dimensions[0] * dimensions[1] * dimensions[2];
 }
 
+// world = origin + D * diag(spacing) * index, in LPS mm; D's columns are the directions of
+// the grid axes (ITK/DICOM convention), so spacing scales columns, not rows.
 Vec3 ImageGeometry::indexToWorld(const Vec3& index) const {
   Vec3 w = origin;
   for (int r = 0; r < 3; ++r)
@@ -33,6 +36,7 @@ Vec3 ImageGeometry::worldToIndex(const Vec3& world) const {
   return matVec(inv, d);
 }
 
+// The voxel whose centre is nearest; may lie outside the grid (check with contains()).
 Index3 ImageGeometry::worldToNearestIndex(const Vec3& world) const {
   const Vec3 ci = worldToIndex(world);
   return {static_cast<std::int64_t>(std::llround(ci[0])),
@@ -46,6 +50,8 @@ bool ImageGeometry::contains(const Index3& index) const {
   return true;
 }
 
+// Voxels are cells of width 1 around their centres, so the grid covers [-0.5, n - 0.5] on
+// each axis. The negated test also rejects NaN.
 bool ImageGeometry::containsContinuous(const Vec3& index) const {
   for (int a = 0; a < 3; ++a)
     if (!(index[a] >= -0.5 && index[a] <= dimensions[a] - 0.5)) return false;
@@ -56,6 +62,8 @@ Vec3 ImageGeometry::axisDirection(int axis) const {
   return {direction[0 * 3 + axis], direction[1 * 3 + axis], direction[2 * 3 + axis]};
 }
 
+// The grid axis whose direction has the largest component along world axis `worldAxis`
+// (row `worldAxis` of D): e.g. which voxel axis runs head to foot in an oblique scan.
 int ImageGeometry::gridAxisClosestTo(int worldAxis) const {
   int best = 0;
   double bestAbs = -1;
@@ -69,6 +77,8 @@ int ImageGeometry::gridAxisClosestTo(int worldAxis) const {
   return best;
 }
 
+// The eight corner voxel centres (not the outer cell faces), bit n of the index picking the
+// low or high end on each axis.
 std::array<Vec3, 8> ImageGeometry::worldCorners() const {
   std::array<Vec3, 8> out;
   for (int n = 0; n < 8; ++n) {
@@ -84,6 +94,9 @@ Vec3 ImageGeometry::worldCenter() const {
       {(dimensions[0] - 1) / 2.0, (dimensions[1] - 1) / 2.0, (dimensions[2] - 1) / 2.0});
 }
 
+// A readable reason, or "" when valid. Readers call it on what a header says, so a
+// malformed file is rejected with a message before anything divides by its spacing or
+// inverts its direction matrix.
 std::string ImageGeometry::validate() const {
   std::ostringstream why;
   for (int a = 0; a < 3; ++a) {
@@ -99,6 +112,8 @@ std::string ImageGeometry::validate() const {
   }
   for (double d : direction)
     if (!std::isfinite(d)) return "direction matrix is not finite";
+  // D^T D = I within 1e-3: loose enough for the rounding in real scanner headers (oblique
+  // directions written with six decimals), strict enough to catch a shear or a scaled axis.
   const Mat3 dtd = matMul(transpose(direction), direction);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
@@ -107,6 +122,8 @@ std::string ImageGeometry::validate() const {
   return {};
 }
 
+// Gram-Schmidt on the columns, in axis order: the first axis keeps its direction, the
+// others are made orthogonal to it. Repairs headers that are only slightly off.
 void ImageGeometry::orthonormalizeDirection() {
   Vec3 cols[3];
   for (int c = 0; c < 3; ++c) cols[c] = axisDirection(c);
@@ -123,6 +140,8 @@ void ImageGeometry::orthonormalizeDirection() {
     for (int c = 0; c < 3; ++c) direction[r * 3 + c] = cols[c][r];
 }
 
+// Relative tolerance for origin and spacing (absolute below 1 mm), absolute for the unit
+// direction cosines; dimensions must match exactly.
 bool ImageGeometry::approxEquals(const ImageGeometry& o, double tol) const {
   if (dimensions != o.dimensions) return false;
   for (int a = 0; a < 3; ++a) {
@@ -134,6 +153,7 @@ bool ImageGeometry::approxEquals(const ImageGeometry& o, double tol) const {
   return true;
 }
 
+// Mat3 is row-major: element (r, c) at r * 3 + c.
 Mat3 matMul(const Mat3& a, const Mat3& b) {
   Mat3 m{};
   for (int r = 0; r < 3; ++r)
@@ -154,6 +174,8 @@ double determinant(const Mat3& a) {
          a[2] * (a[3] * a[7] - a[4] * a[6]);
 }
 
+// Adjugate over determinant: exact enough for 3x3 direction*spacing matrices, and no
+// dependency on a linear algebra library.
 Mat3 inverse(const Mat3& a) {
   const double det = determinant(a);
   if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
@@ -166,6 +188,8 @@ Mat3 inverse(const Mat3& a) {
           (a[0] * a[4] - a[1] * a[3]) * id};
 }
 
+// Three letters, one per grid axis, naming the patient direction the axis points towards
+// (e.g. "LPS" for a plain axial CT, "LPI" when the slices go from head to foot).
 std::string orientationCode(const ImageGeometry& g) {
   // LPS: +x = Left, +y = Posterior, +z = Superior.
   static const char pos[3] = {'L', 'P', 'S'};

@@ -6,6 +6,8 @@
 
 namespace viren {
 
+// What the panes offer as a mask: every label map, then every uint8 volume (a mask opened
+// as a plain file). The flag says which of the two kinds each choice is.
 std::vector<MaskChoice> maskChoices(const Study& study) {
   std::vector<MaskChoice> out;
   for (const auto& lm : study.itemsOf<LabelMapItem>())
@@ -16,6 +18,7 @@ std::vector<MaskChoice> maskChoices(const Study& study) {
   return out;
 }
 
+// Preferably a label map made on the volume being shown; else the first choice; 0 if none.
 ItemId defaultMaskChoice(const Study& study) {
   const ItemId active = study.activeVolume();
   for (const auto& lm : study.itemsOf<LabelMapItem>()) {
@@ -26,6 +29,9 @@ ItemId defaultMaskChoice(const Study& study) {
   return choices.empty() ? 0 : choices.front().id;
 }
 
+// Shares the item's voxels (no copy): callers that hand them to a background job keep the
+// shared pointer, so the item may be removed meanwhile. Null for an item that is not a
+// uint8 mask (or no longer in the study).
 std::shared_ptr<Volume> maskVoxels(const Study& study, ItemId id, QString* name) {
   std::shared_ptr<Volume> src;
   std::string n;

@@ -10,6 +10,7 @@
 
 namespace viren {
 
+// The polyline's length in world mm (sum of segment lengths).
 double PathData::lengthMm() const {
   double len = 0;
   for (std::size_t i = 1; i < pointsMm.size(); ++i)
@@ -21,6 +22,9 @@ double PathData::lengthMm() const {
 
 namespace {
 
+// Reads an array of [x, y, z] world LPS mm triples, strictly: a wrong shape or a non-finite
+// coordinate fails the whole file, since a path with a made-up point would steer the
+// virtual camera somewhere wrong.
 std::vector<Vec3> readPoints(const QJsonArray& pts, const std::string& file, const char* what) {
   std::vector<Vec3> out;
   out.reserve(static_cast<std::size_t>(pts.size()));
@@ -41,6 +45,7 @@ std::vector<Vec3> readPoints(const QJsonArray& pts, const std::string& file, con
 PathData readPathJson(const std::string& file) {
   QFile f(QString::fromStdString(file));
   if (!f.open(QIODevice::ReadOnly)) throw IoError("cannot open " + file);
+  // Checked before readAll: a mistaken or hostile file must not be pulled into memory whole.
   if (f.size() > (std::int64_t(1) << 30)) throw IoError(file + " is larger than 1 GB: not a path");
   QJsonParseError pe;
   const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &pe);
@@ -52,9 +57,12 @@ PathData readPathJson(const std::string& file) {
   d.pointsMm = readPoints(o.value("points_mm").toArray(), file, "points_mm");
   if (d.pointsMm.size() < 2) throw IoError(file + ": points_mm needs at least two points");
   const QJsonArray r = o.value("radius_mm").toArray();
+  // Radii are optional; a list that does not match the points one for one is ignored rather
+  // than paired with the wrong points.
   if (r.size() == static_cast<int>(d.pointsMm.size()))
     for (const auto& v : r) d.radiusMm.push_back(v.toDouble());
   const QJsonObject prep = o.value("preparation").toObject();
+  // Defaults for files written before the preparation was recorded.
   d.fillCavities = prep.value("fill_cavities").toBool(true);
   d.closeMm = prep.value("close_mm").toDouble(0.0);
   // Only what makes it a radius: the parameter's range is the pathfinding module's
@@ -64,6 +72,7 @@ PathData readPathJson(const std::string& file) {
   for (const auto& b : branches) {
     auto pts =
         readPoints(b.toObject().value("points_mm").toArray(), file, "skeleton branch points_mm");
+    // The skeleton is only for display; a branch of fewer than two points draws nothing.
     if (pts.size() >= 2) d.skeletonMm.push_back(std::move(pts));
   }
   return d;

@@ -34,6 +34,8 @@ QString pluginStateName(PluginState s) {
   return "unknown";
 }
 
+// Numeric, component by component ("1.10" > "1.9", which a string compare gets wrong);
+// missing components count as 0, so "1.2" == "1.2.0".
 int compareVersions(const QString& a, const QString& b) {
   const QStringList pa = a.split('.'), pb = b.split('.');
   for (int i = 0; i < std::max(pa.size(), pb.size()); ++i) {
@@ -45,6 +47,8 @@ int compareVersions(const QString& a, const QString& b) {
 }
 
 namespace {
+// Up to four dotted numeric components; anything else (suffixes like "-beta") is rejected
+// up front, because compareVersions would silently read it as 0.
 bool validVersion(const QString& v) {
   static const QRegularExpression re(QStringLiteral("^\\d+(\\.\\d+){0,3}$"));
   return re.match(v).hasMatch();
@@ -58,10 +62,15 @@ void parseMetaData(PluginSpec& spec, const QJsonObject& md) {
   };
   spec.name = md.value("Name").toString();
   spec.version = md.value("Version").toString();
+  // Without a CompatVersion a plugin is compatible only with its own version.
   spec.compatVersion = md.value("CompatVersion").toString(spec.version);
   spec.description = md.value("Description").toString();
   spec.vendor = md.value("Vendor").toString();
+  // Command line subcommands the plugin provides (see pluginForCommand): known from the
+  // metadata alone, so the CLI can find the plugin without loading every library.
   for (const auto& c : md.value("Commands").toArray()) spec.commands << c.toString();
+  // The first problem found is the one reported; the spec keeps what was parsed so far, so the
+  // Modules dialog can still show it.
   if (spec.name.isEmpty()) return fail("metadata has no \"Name\"");
   if (!validVersion(spec.version))
     return fail(QString("metadata \"Version\" '%1' is not a dotted version").arg(spec.version));
@@ -72,6 +81,7 @@ void parseMetaData(PluginSpec& spec, const QJsonObject& md) {
   if (!deps.isUndefined() && !deps.isArray()) return fail("\"Dependencies\" must be an array");
   for (const QJsonValue& d : deps.toArray()) {
     PluginDependency dep;
+    // A dependency is either "Name" or {"Name": ..., "Version": ...} (a minimum version).
     if (d.isString()) {
       dep.name = d.toString();
     } else if (d.isObject()) {
@@ -89,6 +99,9 @@ void parseMetaData(PluginSpec& spec, const QJsonObject& md) {
 PluginManager::PluginManager(QObject* parent) : QObject(parent) {}
 PluginManager::~PluginManager() = default;
 
+// VIREN_PLUGIN_PATH first (colon-separated, for development and tests), then the folders
+// relative to the executable for a build tree, a /usr/local and a Debian multiarch install.
+// Relative to the binary, not to the current directory, so the install is relocatable.
 QStringList PluginManager::defaultSearchPaths() {
   QStringList paths;
   const QByteArray env = qgetenv("VIREN_PLUGIN_PATH");
@@ -103,9 +116,12 @@ QStringList PluginManager::defaultSearchPaths() {
   return paths;
 }
 
+// Only reads each library's embedded metadata; no plugin code runs until loadOnly, so a
+// broken or incompatible plugin can be listed with its error instead of crashing the start.
 void PluginManager::discover() {
   for (const QString& dirPath : searchPaths_) {
     QDir dir(dirPath);
+    // Sorted by name, so which of two same-named plugins wins is reproducible.
     const QStringList files = dir.entryList(QDir::Files, QDir::Name);
     for (const QString& f : files) {
       const QString path = dir.absoluteFilePath(f);
@@ -118,6 +134,8 @@ void PluginManager::discover() {
   }
 }
 
+// Every library found is kept as a spec, valid or not; an invalid one gets state Error and a
+// reason, which is what errors() and the Modules dialog report.
 PluginSpec& PluginManager::addSpec(const QJsonObject& pluginMetaData, const QString& libraryPath) {
   auto spec = std::make_unique<PluginSpec>();
   spec->libraryPath = libraryPath;
@@ -125,6 +143,9 @@ PluginSpec& PluginManager::addSpec(const QJsonObject& pluginMetaData, const QStr
   const QString base = QStringLiteral(VIREN_MODULE_IID_BASE);
   parseMetaData(*spec, pluginMetaData.value("MetaData").toObject());
   if (spec->state != PluginState::Error) {
+    // The IID carries the module interface version after the base: a plugin built against
+    // another interface version would call virtual functions that do not match, so it is
+    // refused with both versions named rather than loaded.
     if (!spec->iid.startsWith(base + "/")) {
       spec->state = PluginState::Error;
       spec->errorString = QString("not a VirEn module (interface '%1')").arg(spec->iid);
@@ -135,7 +156,9 @@ PluginSpec& PluginManager::addSpec(const QJsonObject& pluginMetaData, const QStr
                                    QStringLiteral(VIREN_MODULE_IID).mid(base.size() + 1));
     }
   }
+  // An unnamed (broken) plugin still needs a name to be listed under.
   if (spec->name.isEmpty()) spec->name = QFileInfo(libraryPath).baseName();
+  // First found wins; search path order is the precedence (VIREN_PLUGIN_PATH first).
   for (const auto& s : specs_)
     if (s->name == spec->name && s->state != PluginState::Error) {
       spec->state = PluginState::Error;
@@ -146,6 +169,8 @@ PluginSpec& PluginManager::addSpec(const QJsonObject& pluginMetaData, const QStr
   return *specs_.back();
 }
 
+// For metadata that does not come from a library (tests, static registration): wraps it as
+// QPluginLoader would present it, with this build's IID.
 PluginSpec& PluginManager::addSpecFromJson(const QByteArray& json, const QString& libraryPath) {
   QJsonParseError err;
   const QJsonDocument doc = QJsonDocument::fromJson(json, &err);
@@ -181,8 +206,12 @@ QStringList PluginManager::errors() const {
   return out;
 }
 
+// Two passes: first every direct dependency must exist (and not be in error) with a
+// compatible version; then a depth-first walk orders the survivors so that each plugin comes
+// after its dependencies, marking cycles and plugins whose dependencies failed.
 void PluginManager::resolve() {
   QHash<QString, PluginSpec*> byName;
+  // Only plugins without an error can satisfy a dependency.
   for (const auto& s : specs_)
     if (s->state != PluginState::Error && !byName.contains(s->name)) byName[s->name] = s.get();
 
@@ -199,6 +228,8 @@ void PluginManager::resolve() {
                              : QString("missing dependency: %1 %2").arg(d.name, d.version);
         break;
       }
+      // Compatible when the required version lies within [compatVersion, version] of the
+      // dependency, the Qt Creator convention.
       if (!d.version.isEmpty() && (compareVersions(dep->version, d.version) < 0 ||
                                    compareVersions(dep->compatVersion, d.version) > 0)) {
         s->state = PluginState::Error;
@@ -217,6 +248,8 @@ void PluginManager::resolve() {
   std::function<bool(PluginSpec*)> visit = [&](PluginSpec* s) -> bool {
     if (s->state == PluginState::Error) return false;
     if (mark[s] == Done) return true;
+    // Back edge: everything on the stack from the first visit of `s` is part of the cycle, and
+    // each member gets the whole cycle in its error text.
     if (mark[s] == Visiting) {
       const int from = stack.indexOf(s->name);
       QStringList cycle = stack.mid(from);
@@ -250,17 +283,22 @@ void PluginManager::resolve() {
     }
     return ok && s->state != PluginState::Error;
   };
+  // Visited in discovery order, so the load order is stable between runs.
   for (const auto& s : specs_) visit(s.get());
 }
 
 void PluginManager::loadAll(ModuleContext& context) { loadOnly(context, {}); }
 
+// Lets the CLI load only the plugin that provides a subcommand (and its dependencies).
 const PluginSpec* PluginManager::pluginForCommand(const QString& command) const {
   for (const auto& s : specs_)
     if (s->state != PluginState::Error && s->commands.contains(command)) return s.get();
   return nullptr;
 }
 
+// Loads the resolved plugins in dependency order and calls initialize on each, then, once
+// all are in, extensionsInitialized (where a plugin may use what later plugins registered).
+// loadOrder_ is rebuilt to hold only the plugins that are really running.
 void PluginManager::loadOnly(ModuleContext& context, const QStringList& names) {
   resolve();
   // The closure of the names under dependencies (all plugins when no names are given).
@@ -294,6 +332,8 @@ void PluginManager::loadOnly(ModuleContext& context, const QStringList& names) {
       continue;
     }
     QPluginLoader loader(s->libraryPath);
+    // The QPluginLoader goes out of scope, but the library stays loaded: Qt keeps plugin
+    // instances alive until the application ends, and instanceObject points into it.
     QObject* obj = loader.instance();
     if (!obj) {
       s->state = PluginState::Error;
@@ -314,6 +354,8 @@ void PluginManager::loadOnly(ModuleContext& context, const QStringList& names) {
       s->state = PluginState::Running;
       loadOrder_ << s->name;
     } catch (const std::exception& e) {
+      // A plugin that threw half-way may have registered some readers or actions; remove them so
+      // no half-initialised plugin's code can be reached.
       context.removeOwnedBy(s->name.toStdString());
       s->state = PluginState::Error;
       s->errorString = QString("initialize failed: %1").arg(QString::fromUtf8(e.what()));
@@ -331,6 +373,7 @@ void PluginManager::loadOnly(ModuleContext& context, const QStringList& names) {
   }
 }
 
+// Reverse load order: a plugin stops before the plugins it depends on.
 void PluginManager::shutdown(ModuleContext& context) {
   for (auto it = loadOrder_.rbegin(); it != loadOrder_.rend(); ++it) {
     PluginSpec* s = const_cast<PluginSpec*>(plugin(*it));
@@ -339,6 +382,7 @@ void PluginManager::shutdown(ModuleContext& context) {
       try {
         s->instance->aboutToShutdown();
       } catch (...) {
+        // A plugin failing during shutdown must not stop the others from shutting down.
       }
       s->state = PluginState::Stopped;
     }

@@ -15,9 +15,12 @@ class StudyAddCommand : public UndoCommand {
       : study_(s), item_(std::move(item)), text_(std::move(text)) {}
   std::string text() const override { return text_; }
   void redo() override {
+    // The first redo (the push) assigns an id; later redos put the same item back with that id,
+    // so commands further up the stack that refer to it by id stay valid.
     if (item_->id() == 0)
       study_.addItem(item_);
     else
+      // Appended: the item was the newest when it was first added.
       study_.reinsert(item_, study_.items().size());
   }
   void undo() override { study_.removeItem(item_->id()); }
@@ -39,6 +42,7 @@ class StudyRemoveCommand : public UndoCommand {
     auto it =
         std::find_if(items.begin(), items.end(), [&](const auto& p) { return p->id() == id_; });
     if (it == items.end()) throw Error("no item with id " + std::to_string(id_));
+    // Looked up at redo time, not at construction: earlier commands may have moved the item.
     position_ = static_cast<std::size_t>(it - items.begin());
     name_ = (*it)->name();
     item_ = study_.removeItem(id_);
@@ -58,6 +62,7 @@ class StudyRenameCommand : public UndoCommand {
   StudyRenameCommand(Study& s, ItemId id, std::string name)
       : study_(s), id_(id), newName_(std::move(name)) {}
   std::string text() const override { return "Rename to " + newName_; }
+  // The old name is captured on each redo, so redo after undo restores exactly what was there.
   void redo() override { apply(newName_, &oldName_); }
   void undo() override { apply(oldName_, nullptr); }
 
@@ -67,6 +72,7 @@ class StudyRenameCommand : public UndoCommand {
     if (!item) throw Error("no item with id " + std::to_string(id_));
     if (previous) *previous = item->name();
     item->setName(name);
+    // Renaming changes no data, but the study pane and the window title show the name.
     study_.notifyItemChanged(id_);
   }
   Study& study_;
@@ -84,11 +90,14 @@ std::unique_ptr<UndoCommand> makeRemoveItemCommand(Study& study, ItemId id) {
   return std::make_unique<StudyRemoveCommand>(study, id);
 }
 
+// All or nothing: if a step throws, the steps already redone are undone in reverse order
+// before the exception propagates, so the study is never left half-changed.
 void CompoundCommand::redo() {
   std::size_t done = 0;
   try {
     for (; done < steps_.size(); ++done) {
       steps_[done]->redo();
+      // Lets a subclass pass the id an added item got on to later steps (first redo only).
       if (!redoneOnce_) afterFirstRedo(done);
     }
   } catch (...) {
@@ -98,25 +107,32 @@ void CompoundCommand::redo() {
   redoneOnce_ = true;
 }
 
+// Reverse order: later steps may depend on what earlier ones did.
 void CompoundCommand::undo() {
   for (std::size_t i = steps_.size(); i > 0; --i) steps_[i - 1]->undo();
 }
 
 Study::Study(QObject* parent) : QObject(parent) {
+  // Needed for queued connections (signals crossing threads) that carry an ItemId.
   qRegisterMetaType<viren::ItemId>("viren::ItemId");
 }
 Study::~Study() = default;
 
+// Ids are never reused within a study (nextId_ only grows), so a stale id can never name a
+// different item; 0 means "no item".
 ItemId Study::addItem(std::shared_ptr<StudyItem> item) {
   if (!item) throw Error("cannot add an empty item");
   if (item->id_ != 0 && this->item(item->id_)) throw Error("item is already in the study");
   item->id_ = nextId_++;
   items_.push_back(item);
   emit itemAdded(item->id_);
+  // The first volume of a study becomes the one shown.
   if (activeVolume_ == 0 && dynamic_cast<VolumeItem*>(item.get())) setActiveVolume(item->id_);
   return item->id_;
 }
 
+// Undo's counterpart of removeItem: the item keeps its id and goes back to its old place in
+// the list (the study pane's order).
 void Study::reinsert(std::shared_ptr<StudyItem> item, std::size_t position) {
   position = std::min(position, items_.size());
   items_.insert(items_.begin() + static_cast<std::ptrdiff_t>(position), item);
@@ -131,6 +147,7 @@ std::shared_ptr<StudyItem> Study::removeItem(ItemId id) {
   auto item = *it;
   items_.erase(it);
   emit itemRemoved(id);
+  // Removing the shown volume shows the first remaining one, or nothing.
   if (activeVolume_ == id) {
     auto vols = itemsOf<VolumeItem>();
     setActiveVolume(vols.empty() ? 0 : vols.front()->id());
@@ -138,6 +155,7 @@ std::shared_ptr<StudyItem> Study::removeItem(ItemId id) {
   return item;
 }
 
+// push() runs the command's redo, which adds the item and assigns its id.
 ItemId Study::addItemUndoable(std::shared_ptr<StudyItem> item, const std::string& text) {
   auto cmd =
       std::make_unique<StudyAddCommand>(*this, item, text.empty() ? "Add " + item->name() : text);
@@ -179,6 +197,7 @@ std::shared_ptr<StudyItem> Study::item(ItemId id) const {
   return nullptr;
 }
 
+// Direct derivations only (items naming `id` among their provenance sources).
 std::vector<ItemId> Study::derivedFrom(ItemId id) const {
   std::vector<ItemId> out;
   for (const auto& it : items_) {
@@ -188,12 +207,15 @@ std::vector<ItemId> Study::derivedFrom(ItemId id) const {
   return out;
 }
 
+// The signal fires only on a real change, so observers can reload without checking.
 void Study::setActiveVolume(ItemId id) {
   if (id == activeVolume_) return;
   activeVolume_ = id;
   emit activeVolumeChanged(id);
 }
 
+// Transitive closure over provenance, iterative; the `out` check makes it terminate on a
+// provenance graph with cycles or shared descendants.
 std::vector<ItemId> Study::descendantsOf(ItemId id) const {
   std::vector<ItemId> out;
   std::vector<ItemId> todo = derivedFrom(id);
@@ -230,6 +252,8 @@ bool Study::belongsToActiveVolume(ItemId id) const {
   return id == activeVolume_ || source == 0 || source == sourceVolumeOf(activeVolume_);
 }
 
+// aboutToClear lets panes stop their jobs and drop their references first. Clearing is not
+// undoable, so the undo stack (whose commands hold items) goes too.
 void Study::clear() {
   emit aboutToClear();
   // Derived items first (they were added after their sources), so that no observer sees an item

@@ -5,6 +5,8 @@ namespace viren {
 UndoStack::UndoStack(QObject* parent) : QObject(parent) {}
 UndoStack::~UndoStack() = default;
 
+// changed() refreshes the Undo/Redo menu texts; cleanChanged() only fires on a real
+// transition, which drives the "* " (unsaved) mark of the title.
 void UndoStack::emitChanged(bool wasClean) {
   emit changed();
   if (wasClean != isClean()) emit cleanChanged(isClean());
@@ -13,6 +15,7 @@ void UndoStack::emitChanged(bool wasClean) {
 void UndoStack::push(std::unique_ptr<UndoCommand> cmd) {
   const bool wasClean = isClean();
   cmd->redo();  // may throw: then nothing is recorded
+  // A new command discards the redo history beyond the current position, as in every editor.
   commands_.resize(index_);
   // A clean state that lay in the discarded redo history can never be reached again.
   if (cleanIndex_ > index_) cleanIndex_ = static_cast<std::size_t>(-1);
@@ -24,6 +27,8 @@ void UndoStack::push(std::unique_ptr<UndoCommand> cmd) {
 void UndoStack::undo() {
   if (!canUndo()) return;
   const bool wasClean = isClean();
+  // index_ is only moved after the command succeeded, so a throwing undo leaves the stack where
+  // it was.
   commands_[index_ - 1]->undo();
   --index_;
   emitChanged(wasClean);
@@ -40,6 +45,7 @@ void UndoStack::redo() {
 std::string UndoStack::undoText() const { return canUndo() ? commands_[index_ - 1]->text() : ""; }
 std::string UndoStack::redoText() const { return canRedo() ? commands_[index_]->text() : ""; }
 
+// Marks the current position as saved: undoing past it makes the study modified again.
 void UndoStack::setClean() {
   const bool wasClean = isClean();
   cleanIndex_ = index_;
@@ -50,6 +56,7 @@ void UndoStack::clear() {
   const bool wasClean = isClean();
   commands_.clear();
   index_ = 0;
+  // An emptied stack is clean: used when a study is closed, not as "saved".
   cleanIndex_ = 0;
   emitChanged(wasClean);
 }

@@ -24,6 +24,7 @@
 
 namespace viren {
 
+// The names used in file headers and messages (NRRD-style "int16", "float32").
 std::string scalarTypeName(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
@@ -64,6 +65,8 @@ int scalarTypeSize(ScalarType t) {
   return 1;
 }
 
+// The voxels live in a vtkImageData, so every ScalarType must map to exactly one VTK type;
+// the mapping back (fromVtkScalarType) accepts a few more VTK spellings.
 int toVtkScalarType(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
@@ -90,6 +93,7 @@ ScalarType fromVtkScalarType(int vtkType) {
   switch (vtkType) {
     case VTK_UNSIGNED_CHAR:
       return ScalarType::UInt8;
+    // VTK_CHAR is plain `char`, whose signedness depends on the platform; it is taken as Int8.
     case VTK_CHAR:
     case VTK_SIGNED_CHAR:
       return ScalarType::Int8;
@@ -108,6 +112,8 @@ ScalarType fromVtkScalarType(int vtkType) {
     default:
       break;
   }
+  // 64-bit integer and multi-component types have no ScalarType; refuse them with a message
+  // rather than reinterpret their bytes.
   throw Error("unsupported voxel type (VTK type " + std::to_string(vtkType) + ")");
 }
 
@@ -121,12 +127,15 @@ vtkSmartPointer<vtkDataArray> allocateScalars(ScalarType type, std::int64_t coun
   array->SetNumberOfComponents(1);
   const std::size_t bytes = static_cast<std::size_t>(count) * scalarTypeSize(type);
   constexpr std::size_t kHuge = std::size_t(2) << 20;
+  // Below 8 MiB huge pages do not pay off; VTK's own allocation is used.
   if (bytes < 4 * kHuge) {
     array->SetNumberOfTuples(count);
     std::memset(array->GetVoidPointer(0), 0, bytes);
     return array;
   }
   void* mem = allocateZeroedLarge(bytes);
+  // save = 0 hands ownership to VTK; VTK_DATA_ARRAY_FREE makes it release the block with
+  // free(), which matches posix_memalign/calloc in allocateZeroedLarge.
   array->SetVoidArray(mem, count, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
   return array;
 }
@@ -136,6 +145,7 @@ Volume::Volume() : image_(vtkSmartPointer<vtkImageData>::New()) {}
 
 Volume::Volume(const ImageGeometry& geometry, ScalarType type)
     : geometry_(geometry), type_(type), image_(vtkSmartPointer<vtkImageData>::New()) {
+  // A volume always has voxel memory; only the default constructor makes an empty one.
   if (geometry.voxelCount() <= 0) throw Error("cannot create a volume with an empty grid");
   image_->SetDimensions(static_cast<int>(geometry.dimensions[0]),
                         static_cast<int>(geometry.dimensions[1]),
@@ -144,6 +154,8 @@ Volume::Volume(const ImageGeometry& geometry, ScalarType type)
   syncImageGeometry();
 }
 
+// Re-places the voxel grid in the world (origin, spacing, direction) without touching the
+// voxels, so the grid's dimensions must stay the same.
 void Volume::setGeometry(const ImageGeometry& g) {
   if (g.dimensions != geometry_.dimensions)
     throw Error("setGeometry: dimensions differ from the voxel grid");
@@ -151,12 +163,15 @@ void Volume::setGeometry(const ImageGeometry& g) {
   syncImageGeometry();
 }
 
+// ImageGeometry is the truth; the vtkImageData copy is kept in step so VTK filters and
+// renderers that read the image directly see the same placement, direction matrix included.
 void Volume::syncImageGeometry() {
   image_->SetOrigin(geometry_.origin.data());
   image_->SetSpacing(geometry_.spacing.data());
   image_->SetDirectionMatrix(geometry_.direction.data());
 }
 
+// Null for an empty (default-constructed) volume; GetScalarPointer would be invalid there.
 void* Volume::data() { return image_->GetNumberOfPoints() ? image_->GetScalarPointer() : nullptr; }
 const void* Volume::data() const {
   return image_->GetNumberOfPoints() ? image_->GetScalarPointer() : nullptr;
@@ -166,6 +181,7 @@ std::size_t Volume::byteSize() const {
   return static_cast<std::size_t>(geometry_.voxelCount()) * scalarTypeSize(type_);
 }
 
+// Voxels are stored x fastest, then y, then z (VTK's order); the index is not checked.
 double Volume::valueAt(std::int64_t i, std::int64_t j, std::int64_t k) const {
   const auto& d = geometry_.dimensions;
   const std::int64_t off = i + d[0] * (j + d[1] * k);
@@ -175,6 +191,7 @@ double Volume::valueAt(std::int64_t i, std::int64_t j, std::int64_t k) const {
 
 double Volume::sampleNearest(const Vec3& index, double outside) const {
   const auto& d = geometry_.dimensions;
+  // Continuous index: integer values are voxel centres, so rounding picks the nearest voxel.
   const std::int64_t i = std::llround(index[0]), j = std::llround(index[1]),
                      k = std::llround(index[2]);
   if (i < 0 || j < 0 || k < 0 || i >= d[0] || j >= d[1] || k >= d[2]) return outside;
@@ -191,6 +208,8 @@ double Volume::sampleLinear(const Vec3& index, double outside) const {
   const std::int64_t i0 = static_cast<std::int64_t>(std::floor(x));
   const std::int64_t j0 = static_cast<std::int64_t>(std::floor(y));
   const std::int64_t k0 = static_cast<std::int64_t>(std::floor(z));
+  // On the last voxel (and for a single-voxel axis) the upper neighbour is the voxel itself,
+  // so no read goes past the end of the buffer.
   const std::int64_t i1 = std::min(i0 + 1, d[0] - 1), j1 = std::min(j0 + 1, d[1] - 1),
                      k1 = std::min(k0 + 1, d[2] - 1);
   const double fx = x - i0, fy = y - j0, fz = z - k0;
@@ -217,11 +236,14 @@ std::mutex& rangeMutex() {
 }
 }  // namespace
 
+// Called after voxel edits; the next range() call rescans the whole volume.
 void Volume::invalidateRange() {
   std::lock_guard<std::mutex> lock(rangeMutex());
   rangeValid_ = false;
 }
 
+// The lock is held during the scan, so concurrent callers wait for one computation instead
+// of each scanning the volume; the cache members are mutable.
 std::pair<double, double> Volume::range() const {
   std::lock_guard<std::mutex> lock(rangeMutex());
   if (rangeValid_) return range_;
@@ -255,6 +277,8 @@ std::pair<double, double> Volume::range() const {
   return range_;
 }
 
+// Integer voxels are always finite; only float volumes (filter results, float NRRDs) are
+// scanned, so the filters and `viren-cli info` can report NaN or infinite voxels.
 std::int64_t Volume::nonFiniteCount() const {
   const std::int64_t n = geometry_.voxelCount();
   if (n <= 0 || !data() || (type_ != ScalarType::Float32 && type_ != ScalarType::Float64)) return 0;
@@ -265,6 +289,8 @@ std::int64_t Volume::nonFiniteCount() const {
   });
 }
 
+// DeepCopy copies the voxels and VTK's geometry; the cached range is carried over, since the
+// voxels are the same.
 Volume Volume::clone() const {
   Volume v;
   v.geometry_ = geometry_;
@@ -276,8 +302,11 @@ Volume Volume::clone() const {
   return v;
 }
 
+// The bounding box in voxel indices of a mask's object; used to crop a mask before expensive
+// per-voxel work (the navigation's clearance distance transform) so it runs on that box only.
 std::optional<IndexBox> objectBox(const Volume& mask, std::int64_t margin) {
   const auto& d = mask.geometry().dimensions;
+  // Starts as an inverted (empty) box; hi[0] < 0 afterwards means no object voxel was found.
   IndexBox b{{d[0], d[1], d[2]}, {-1, -1, -1}};
   if (!mask.data()) return std::nullopt;
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* v) {
@@ -298,6 +327,9 @@ std::optional<IndexBox> objectBox(const Volume& mask, std::int64_t margin) {
   return b;
 }
 
+// Copies the box out as a 0/1 uint8 mask whatever the input's type, so later grid
+// algorithms need only one voxel type. Moving the origin to the box's first voxel (direction
+// and spacing kept) keeps every voxel at the same world position.
 Volume cropObjectMask(const Volume& mask, const IndexBox& b) {
   const ImageGeometry& g = mask.geometry();
   const auto& d = g.dimensions;

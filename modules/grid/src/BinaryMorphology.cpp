@@ -26,6 +26,8 @@ struct RowOffset {
   std::int64_t w;
 };
 std::vector<RowOffset> ballRowOffsets(const Vec3& sp, double radiusMm) {
+  // Spacing per axis in mm, so on an anisotropic grid the ball is an ellipsoid in voxels: fewer
+  // rows along a thick-slice z axis.
   const double r2 = radiusMm * radiusMm * kRadiusSlack;
   const int rj = static_cast<int>(std::floor(std::sqrt(r2) / sp[1]));
   const int rk = static_cast<int>(std::floor(std::sqrt(r2) / sp[2]));
@@ -39,6 +41,8 @@ std::vector<RowOffset> ballRowOffsets(const Vec3& sp, double radiusMm) {
   return out;
 }
 /// Above this many rows in the ball the distance transform is cheaper than widening runs.
+// Run widening costs (runs x rows of the ball); the distance transform costs a fixed few
+// passes per voxel of the box whatever the radius, so it wins for large balls.
 constexpr std::size_t kMaxRowOffsets = 200;
 
 /// First x' >= x in [x, n) where (q[x'] != 0) == nonzero, or n; skips 8 bytes at a time.
@@ -46,6 +50,8 @@ std::int64_t findByte(const std::uint8_t* q, std::int64_t x, std::int64_t n, boo
   while (x + 8 <= n) {
     std::uint64_t w;
     std::memcpy(&w, q + x, 8);
+    // The second test is the classic "word has a zero byte" trick: it has no false positives
+    // for whether some byte is zero, and the byte loop below then finds which one.
     const bool found =
         nonzero ? w != 0 : ((w - 0x0101010101010101ULL) & ~w & 0x8080808080808080ULL) != 0;
     if (found) break;
@@ -58,6 +64,8 @@ std::int64_t findByte(const std::uint8_t* q, std::int64_t x, std::int64_t n, boo
 /// Dilation by run widening: every run of foreground voxels of `src` (background when
 /// `invert`) is written, widened by w, into each row of the ball around its row. `dst` must be
 /// zero; rows whose `targetRows` flag is 0 are not written (when given).
+// Works on whole runs with memset instead of per voxel, so cost grows with the number of runs
+// (object boundaries), not with the volume of the ball.
 void widenRuns(const std::uint8_t* src, bool invert, const Dims3& d,
                const std::vector<RowOffset>& offsets, std::uint8_t* dst,
                const std::vector<std::uint8_t>* targetRows, const Progress::Range& progress) {
@@ -80,6 +88,7 @@ void widenRuns(const std::uint8_t* src, bool invert, const Dims3& d,
         x = findByte(q, end, nx, !invert);
       }
     }
+    // Per slice: often enough for the bar, rare enough to cost nothing.
     progress.setFraction(static_cast<double>(k + 1) / static_cast<double>(nz));
     progress.throwIfCanceled();
   }
@@ -87,6 +96,7 @@ void widenRuns(const std::uint8_t* src, bool invert, const Dims3& d,
 
 }  // namespace
 
+// Volume's constructor zeroes the voxels, which widenRuns relies on.
 Volume emptyMaskLike(const Volume& v) { return Volume(v.geometry(), ScalarType::UInt8); }
 
 /// A 0/1 copy of a mask.
@@ -99,6 +109,8 @@ Volume binaryCopy(const Volume& mask) {
   return out;
 }
 
+// The algorithms below read the voxels as bytes; a label volume of another type would be
+// read as garbage, so it is refused instead of converted silently.
 void requireMask(const Volume& mask, const char* what) {
   if (!mask.data() || mask.geometry().voxelCount() <= 0)
     throw Error(std::string(what) + " is empty");
@@ -120,6 +132,8 @@ Volume fillHoles(const Volume& mask, int backgroundConnectivity, const Progress:
   const std::uint8_t* m = mask.dataAs<std::uint8_t>();
   std::int64_t background = 0;
   for (std::size_t i = 0; i < state.size(); ++i) {
+    // States: 0 foreground, 2 background not (yet) reached from the border, 1 background
+    // reached. Counting the background gives the flood fill its progress total.
     state[i] = m[i] ? 0 : 2;
     background += !m[i];
   }
@@ -142,6 +156,7 @@ Volume fillHoles(const Volume& mask, int backgroundConnectivity, const Progress:
   floodFill(state.data(), d, seeds, 2, 1, backgroundConnectivity, progress.sub(0, 0.9), background);
   Volume out = emptyMaskLike(mask);
   std::uint8_t* o = out.dataAs<std::uint8_t>();
+  // Foreground plus every background voxel the border could not reach: the holes.
   for (std::size_t i = 0; i < state.size(); ++i) o[i] = state[i] != 1;
   progress.setFraction(1.0);
   return out;
@@ -149,6 +164,7 @@ Volume fillHoles(const Volume& mask, int backgroundConnectivity, const Progress:
 
 Volume dilate(const Volume& mask, double radiusMm, const Progress::Range& progress) {
   requireMask(mask);
+  // Also catches NaN: a radius that is not positive changes nothing.
   if (!(radiusMm > 0)) return binaryCopy(mask);
   const ImageGeometry& g = mask.geometry();
   const Dims3& d = g.dimensions;
@@ -160,6 +176,8 @@ Volume dilate(const Volume& mask, double radiusMm, const Progress::Range& progre
     widenRuns(m, false, d, offsets, o, nullptr, progress);
     return out;
   }
+  // Large ball: distance transform on the foreground's box grown by the radius (plus one
+  // voxel), since nothing farther out can be within the radius; the rest of `out` stays 0.
   const IndexBox fg = nonzeroBox(m, d);
   if (boxIsEmpty(fg)) return out;
   Dims3 margin;
@@ -198,6 +216,7 @@ Volume erode(const Volume& mask, double radiusMm, const Progress::Range& progres
     std::vector<std::uint8_t> hasForeground(static_cast<std::size_t>(rows));
     for (std::int64_t row = 0; row < rows; ++row)
       hasForeground[row] = findByte(m + row * d[0], 0, d[0], true) < d[0];
+    // Zero-initialised, as widenRuns requires.
     std::vector<std::uint8_t> covered(static_cast<std::size_t>(g.voxelCount()));
     widenRuns(m, true, d, offsets, covered.data(), &hasForeground, progress.sub(0, 0.95));
     for (std::int64_t row = 0; row < rows; ++row) {
@@ -230,6 +249,7 @@ Volume erode(const Volume& mask, double radiusMm, const Progress::Range& progres
   return out;
 }
 
+// Progress: each half of the bar for one of the two passes.
 Volume open(const Volume& mask, double radiusMm, const Progress::Range& progress) {
   const Volume e = erode(mask, radiusMm, progress.sub(0, 0.5));
   return dilate(e, radiusMm, progress.sub(0.5, 1));

@@ -11,6 +11,9 @@ namespace {
 
 /// 1D squared distance transform of `f` (kFarSquared = no feature) with sample spacing `s`,
 /// written to `d`. `v` and `z` are scratch buffers of n and n+1 elements.
+// The lower envelope of parabolas (Felzenszwalb & Huttenlocher, "Distance Transforms of
+// Sampled Functions"): v holds the positions of the parabolas in the envelope, z the
+// boundaries between them. Linear in n; positions are scaled by the spacing `s` (mm).
 void edt1d(const double* f, double* d, std::int64_t n, double s, std::int64_t* v, double* z) {
   std::int64_t k = -1;
   for (std::int64_t q = 0; q < n; ++q) {
@@ -26,6 +29,8 @@ void edt1d(const double* f, double* d, std::int64_t n, double s, std::int64_t* v
     double sIntersect;
     while (true) {  // z[0] = -inf stops the loop at k = 0
       const double xv = v[k] * s;
+      // Where the parabola from q meets the envelope's last one; if that lies left of where the
+      // last one starts, the last one is hidden and is dropped.
       sIntersect = ((f[q] + xq * xq) - (f[v[k]] + xv * xv)) / (2.0 * (xq - xv));
       if (sIntersect > z[k]) break;
       --k;
@@ -35,6 +40,7 @@ void edt1d(const double* f, double* d, std::int64_t n, double s, std::int64_t* v
     z[k] = sIntersect;
     z[k + 1] = std::numeric_limits<double>::infinity();
   }
+  // No feature in the line at all: everything stays "far".
   if (k < 0) {
     for (std::int64_t q = 0; q < n; ++q) d[q] = kFarSquared;
     return;
@@ -42,6 +48,7 @@ void edt1d(const double* f, double* d, std::int64_t n, double s, std::int64_t* v
   std::int64_t j = 0;
   for (std::int64_t q = 0; q < n; ++q) {
     const double xq = q * s;
+    // Second sweep: read each sample's value off the envelope segment it lies in.
     while (z[j + 1] < xq) ++j;
     const double dx = xq - v[j] * s;
     d[q] = dx * dx + f[v[j]];
@@ -50,6 +57,8 @@ void edt1d(const double* f, double* d, std::int64_t n, double s, std::int64_t* v
 
 }  // namespace
 
+// Separable: one exact 1D transform along x, then along y and z on the previous pass's
+// squared distances. Scratch buffers are sized for the longest axis and reused by every line.
 void squaredDistanceTransform(const std::uint8_t* feature, const Dims3& d, const Vec3& spacing,
                               float* out, const Progress::Range& progress) {
   const std::int64_t nx = d[0], ny = d[1], nz = d[2];
@@ -88,6 +97,8 @@ void squaredDistanceTransform(const std::uint8_t* feature, const Dims3& d, const
           double* line = fb.data() + b * n;
           double* res = rb.data() + b * n;
           bool any = false;
+          // A line whose samples are all far (no feature reached it in the earlier passes) stays
+          // far; skipping it saves the envelope construction on large empty regions.
           for (std::int64_t q = 0; q < n && !any; ++q) any = line[q] < 1e29;
           if (any) {
             edt1d(line, res, n, s, v.data(), z.data());

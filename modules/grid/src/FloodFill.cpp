@@ -8,6 +8,7 @@
 namespace viren::grid {
 
 namespace {
+// Progress and cancel are checked about every million filled voxels (see FloodFill.h).
 constexpr std::int64_t kProgressEvery = 1 << 20;
 }  // namespace
 
@@ -22,12 +23,15 @@ std::int64_t floodFill(std::uint8_t* g, const Dims3& d, const std::vector<std::i
   checkConnectivity(connectivity);
   const std::int64_t nx = d[0], ny = d[1], nz = d[2];
   if (nx <= 0 || ny <= 0 || nz <= 0) return 0;
+  // Spans store their coordinates as 32-bit integers to keep the stack small.
   if (nx > INT32_MAX || ny > INT32_MAX || nz > INT32_MAX)
     throw Error("floodFill: grid axis longer than 2^31 voxels");
   const std::int64_t n = nx * ny * nz;
   struct RowStep {
     int dj, dk;
   };
+  // Neighbour rows of a run: 6-connectivity reaches the four rows sharing a face; 26 reaches
+  // all eight around it, and widens the scanned x range by one (ext) for the diagonal voxels.
   static constexpr RowStep kSteps6[] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
   static constexpr RowStep kSteps26[] = {{-1, -1}, {0, -1}, {1, -1}, {-1, 0},
                                          {1, 0},   {-1, 1}, {0, 1},  {1, 1}};
@@ -40,9 +44,11 @@ std::int64_t floodFill(std::uint8_t* g, const Dims3& d, const std::vector<std::i
   struct Span {
     std::int32_t j, k, l, r;
   };
+  // An explicit stack instead of recursion: a long tube would overflow the call stack.
   std::vector<Span> stack;
   stack.reserve(4096);
   std::int64_t filled = 0, nextReport = kProgressEvery;
+  // `from` repeated in all eight bytes, to compare eight voxels at once.
   const std::uint64_t pattern = 0x0101010101010101ULL * from;
 
   // First index in [x, b] holding `from`, or b + 1; skips 8 bytes at a time.
@@ -81,6 +87,7 @@ std::int64_t floodFill(std::uint8_t* g, const Dims3& d, const std::vector<std::i
     return r;
   };
 
+  // Seeds outside the grid or not of value `from` (already filled, other tissue) are skipped.
   for (std::int64_t s : seeds) {
     if (s < 0 || s >= n || g[s] != from) continue;
     const std::int64_t row = s / nx;
