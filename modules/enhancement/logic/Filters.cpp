@@ -19,6 +19,10 @@ namespace viren::enhance {
 
 namespace {
 
+// The one table of filters: name, title, whether it runs per axial slice, and each parameter
+// with its default, range, help text, kind and unit. The GUI builds its controls and the CLI
+// its help from it, and resolveParams checks against it, so a parameter is declared once.
+// The ranges also bound run time and memory (window sizes, iterations).
 std::vector<FilterSpec> makeSpecs() {
   using K = ParamKind;
   return {
@@ -101,12 +105,15 @@ std::vector<FilterSpec> makeSpecs() {
   };
 }
 
+// "a, b, c" for messages that list the valid names.
 std::string joinNames(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s;
 }
 
+// 10 significant digits: enough to show a parameter as typed, without the noise of a full
+// round-trip representation.
 std::string formatNumber(double v) {
   std::ostringstream os;
   os.precision(10);
@@ -114,6 +121,7 @@ std::string formatNumber(double v) {
   return os.str();
 }
 
+// Only spaces and tabs: filter steps come from one command-line or settings line.
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return {};
@@ -121,14 +129,18 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+// Parameters are resolved before a step runs (resolveParams fills every one), so at() cannot
+// miss here.
 double paramValue(const FilterParams& p, const char* name) { return p.at(name); }
 
+// Lazy: the range costs a pass over the voxels and only one filter needs it.
 using RangeOf = std::function<std::pair<double, double>()>;
 
 /// Minimum and maximum voxel value, computed here rather than through Volume::range(), whose
 /// cache is not meant to be filled from worker threads while the GUI reads it.
 std::pair<double, double> valueRange(const Volume& v) {
   const std::int64_t n = v.geometry().voxelCount();
+  // dispatchScalar takes a mutable pointer; the lambda only reads.
   return dispatchScalar(v.scalarType(), const_cast<void*>(v.data()), [n](auto* p) {
     const auto [mn, mx] = std::minmax_element(p, p + n);
     return std::pair<double, double>(static_cast<double>(*mn), static_cast<double>(*mx));
@@ -143,6 +155,9 @@ Volume applyResolved(const Volume& in, const std::string& name, const FilterPara
   const FilterSpec& spec = filterSpec(name);
   progress.setMessage(spec.title);
   Volume out;
+  // Per-slice filters get a slice function built once with everything it needs about the input
+  // (spacing for mm parameters, type for the 16-bit mapping, value range for nlmeans), then
+  // applied to each axial slice in parallel.
   if (spec.perSlice) {
     detail::InputInfo info;
     info.spacing = in.geometry().spacing;
@@ -156,6 +171,9 @@ Volume applyResolved(const Volume& in, const std::string& name, const FilterPara
   } else if (name == "median3d") {
     out = detail::median3d(in, static_cast<int>(paramValue(p, "radius")), progress);
   } else if (name == "diffusion3d") {
+    // The explicit scheme diverges above the stability limit, so a larger step is refused rather
+    // than clamped: the user asked for a diffusion time the filter cannot deliver. The 1e-9
+    // tolerance lets the limit itself, printed and typed back, pass.
     const double limit = diffusionStableTimeStep(in.geometry());
     double dt = paramValue(p, "time_step");
     if (dt > limit * (1 + 1e-9))
@@ -168,12 +186,14 @@ Volume applyResolved(const Volume& in, const std::string& name, const FilterPara
   } else {
     throw Error("filter '" + name + "' is not implemented");
   }
+  // A filtered volume describes the same acquisition: keep patient, series and source fields.
   out.metadata() = in.metadata();
   progress.setFraction(1.0);
   return out;
 }
 
 /// Copies slices [k0, k1] of `in` into a new volume whose geometry places them where they lie.
+/// Slices are contiguous in memory (k is the slowest index), so a slab is one memcpy.
 Volume extractSlab(const Volume& in, std::int64_t k0, std::int64_t k1) {
   ImageGeometry g = in.geometry();
   g.origin = g.indexToWorld({0.0, 0.0, static_cast<double>(k0)});
@@ -189,6 +209,7 @@ Volume extractSlab(const Volume& in, std::int64_t k0, std::int64_t k1) {
 
 }  // namespace
 
+// Built on first use; thread-safe static initialisation (C++11).
 const std::vector<FilterSpec>& filterSpecs() {
   static const std::vector<FilterSpec> specs = makeSpecs();
   return specs;
@@ -214,6 +235,8 @@ void requireFiniteVoxels(const Volume& v, const std::string& what) {
 }
 }  // namespace
 
+// Unknown names are errors rather than ignored: a typo in a parameter name would otherwise
+// silently run the filter with its default.
 FilterParams resolveParams(const std::string& name, const FilterParams& given) {
   const FilterSpec& spec = filterSpec(name);
   std::vector<std::string> names;
@@ -239,6 +262,8 @@ FilterParams resolveParams(const std::string& name, const FilterParams& given) {
   return out;
 }
 
+// Parses "NAME[:PARAM=VALUE,...]", the syntax of the CLI's --filter. Numbers go through
+// CliArgs::parseNumber (locale-independent, whole string).
 FilterStep parseFilterStep(const std::string& text) {
   FilterStep step;
   const auto colon = text.find(':');
@@ -265,6 +290,8 @@ FilterStep parseFilterStep(const std::string& text) {
   return step;
 }
 
+// Every parameter, defaults included, so that a log or history entry reproduces the step
+// even if a default changes later.
 std::string describeStep(const FilterStep& step) {
   const FilterParams p = resolveParams(step.name, step.params);
   std::string s = step.name;
@@ -273,6 +300,9 @@ std::string describeStep(const FilterStep& step) {
   return s;
 }
 
+// Stability limit of the explicit 6-neighbour scheme for the heat equation with spacings in
+// mm: dt <= 1 / (2 * sum(1 / s_a^2)). The Perona-Malik conductance is at most 1, so the limit
+// of linear diffusion also holds for it.
 double diffusionStableTimeStep(const ImageGeometry& g) {
   double sum = 0;
   for (int a = 0; a < 3; ++a) sum += 1.0 / (g.spacing[a] * g.spacing[a]);
@@ -284,12 +314,16 @@ Volume applyFilter(const Volume& in, const std::string& name, const FilterParams
   return applyFilters(in, {{name, params}}, progress);
 }
 
+// All parameters are checked before any work starts, so a bad last step fails at once and not
+// after minutes of filtering. Each step gets an equal share of the progress bar. Runs on the
+// caller's thread (a worker thread in the GUI); `in` is only read.
 Volume applyFilters(const Volume& in, const std::vector<FilterStep>& steps,
                     const Progress::Range& progress) {
   std::vector<FilterParams> resolved;
   for (const auto& s : steps) resolved.push_back(resolveParams(s.name, s.params));
   if (steps.empty()) throw Error("no filter given");
   if (in.geometry().voxelCount() <= 0 || !in.data()) throw Error("the volume is empty");
+  // Checked once, on the input, before any step runs.
   requireFiniteVoxels(in, "the volume");
   progress.throwIfCanceled();
   const double n = static_cast<double>(steps.size());
@@ -303,6 +337,9 @@ Volume applyFilters(const Volume& in, const std::vector<FilterStep>& steps,
   return cur;
 }
 
+// How many slices above and below a slice affect its result after all steps: the z radius of
+// each 3D filter, summed because each step widens the reach of the next. Per-slice filters
+// add nothing. One diffusion iteration reaches one neighbour further.
 std::int64_t previewSlabRadius(const ImageGeometry& g, const std::vector<FilterStep>& steps) {
   std::int64_t r = 0;
   for (const auto& s : steps) {
@@ -323,6 +360,9 @@ Volume previewSlice(const Volume& in, std::int64_t k, const std::string& name,
   return previewSlice(in, k, std::vector<FilterStep>{{name, params}}, progress);
 }
 
+// Filters just the slab that can influence slice k and returns slice k alone: the preview is
+// then the same as that slice of the full result (at the volume's ends the slab is clipped, as
+// the full filter clamps there too), at a fraction of the cost.
 Volume previewSlice(const Volume& in, std::int64_t k, const std::vector<FilterStep>& steps,
                     const Progress::Range& progress) {
   std::vector<FilterParams> resolved;
@@ -353,11 +393,13 @@ Volume previewSlice(const Volume& in, std::int64_t k, const std::vector<FilterSt
 
 namespace detail {
 
+// The types whose values map onto OpenCV's 16-bit filters by a constant shift alone.
 bool isSmallIntegerType(ScalarType t) {
   return t == ScalarType::UInt8 || t == ScalarType::Int8 || t == ScalarType::UInt16 ||
          t == ScalarType::Int16;
 }
 
+// Adding it maps the signed 8/16-bit ranges onto the unsigned ones (Int16 -32768 -> 0).
 int smallIntegerOffset(ScalarType t) {
   switch (t) {
     case ScalarType::Int8:
@@ -379,6 +421,9 @@ void parallelFor(std::int64_t n, const std::function<void(std::int64_t)>& body,
     progress.setFraction(1.0);
     return;
   }
+  // Exceptions are not left to cv::parallel_for_ (how they propagate depends on OpenCV's
+  // threading backend): the first one is kept under the mutex and rethrown on the caller's thread,
+  // and `stop` makes the other workers skip their remaining items.
   std::atomic<std::int64_t> done{0};
   std::atomic<bool> stop{false};
   std::mutex mutex;
@@ -406,6 +451,7 @@ void parallelFor(std::int64_t n, const std::function<void(std::int64_t)>& body,
 
 namespace {
 /// OpenCV depth of a scalar type, or -1 where OpenCV has none (uint32).
+/// uint32 has no OpenCV depth, so it is converted by a plain loop in the functions below.
 int cvDepth(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
@@ -430,6 +476,8 @@ int cvDepth(ScalarType t) {
 constexpr std::int64_t kChunk = std::int64_t(1) << 24;  // cv::Mat sizes are int
 }  // namespace
 
+// The filters compute in float; the result goes back into the input's type, rounded and
+// saturated. Chunks of 2^24 values keep the cv::Mat column count within int.
 void storeConverted(const float* src, ScalarType type, void* dst, std::int64_t count) {
   const int depth = cvDepth(type);
   if (depth < 0) {
@@ -446,6 +494,8 @@ void storeConverted(const float* src, ScalarType type, void* dst, std::int64_t c
   }
 }
 
+// The inverse, into float for filtering. int32 values beyond 2^24 are rounded to float
+// precision here.
 void loadConverted(ScalarType type, const void* src, float* dst, std::int64_t count) {
   const int depth = cvDepth(type);
   if (depth < 0) {

@@ -14,8 +14,10 @@ namespace viren::enhance::detail {
 
 namespace {
 
+// Replicate border, as the OpenCV calls below use (BORDER_REPLICATE).
 int clampIndex(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
 
+// A 1 x n kernel that owns its data (clone): the slice function outlives the vector.
 cv::Mat kernelMat(const std::vector<float>& k) {
   return cv::Mat(1, static_cast<int>(k.size()), CV_32F, const_cast<float*>(k.data())).clone();
 }
@@ -23,6 +25,8 @@ cv::Mat kernelMat(const std::vector<float>& k) {
 /// Median in the slice: OpenCV's medianBlur for 3x3 and 5x5 (exact on float32), the sliding
 /// histogram / selection of medianRows for larger windows (medianBlur only takes 8-bit images
 /// there, which would lose HU values).
+/// The returned function captures everything by value: it is called from several threads at
+/// once and must not share mutable state; its scratch buffers are local to each call.
 SliceFunction makeMedian(int radius, const InputInfo& info) {
   const ScalarType type = info.type;
   return [=](const cv::Mat& src, cv::Mat& dst) {
@@ -46,6 +50,8 @@ SliceFunction makeMedian(int radius, const InputInfo& info) {
   };
 }
 
+// The sigma in mm becomes a sigma in pixels per in-plane axis, so non-square pixels are
+// smoothed over the same physical distance along x and y.
 SliceFunction makeGaussian(double sigmaMm, const InputInfo& info) {
   const cv::Mat kx = kernelMat(gaussianKernel(sigmaMm / info.spacing[0]));
   const cv::Mat ky = kernelMat(gaussianKernel(sigmaMm / info.spacing[1]));
@@ -54,6 +60,9 @@ SliceFunction makeGaussian(double sigmaMm, const InputInfo& info) {
   };
 }
 
+// bilateralFilter takes one spatial sigma, so pixels are taken as square with the geometric
+// mean of the spacings. A diameter of 2 * ceil(2 sigma) + 1 covers +-2 sigma, where the
+// spatial weight has fallen to e^-2; wider would cost time quadratically for little change.
 SliceFunction makeBilateral(double sigmaMm, double sigmaHu, const InputInfo& info) {
   const double sigmaPx = sigmaMm / std::sqrt(info.spacing[0] * info.spacing[1]);
   const int diameter = 2 * static_cast<int>(std::ceil(2 * sigmaPx)) + 1;
@@ -76,6 +85,9 @@ Map16 map16For(const InputInfo& info) {
   return {info.lo, 65535.0 / (info.hi - info.lo)};
 }
 
+// OpenCV's NLM takes 8 or 16-bit input only, hence the map onto 16 bits; h is scaled with the
+// map, so for 8/16-bit volumes (scale 1) it stays exactly in HU. NORM_L1 is the norm OpenCV
+// supports for 16-bit input.
 SliceFunction makeNlMeans(double h, int templateSize, int searchSize, const InputInfo& info) {
   const Map16 m = map16For(info);
   const std::vector<float> hs{static_cast<float>(h * m.scale)};
@@ -83,6 +95,7 @@ SliceFunction makeNlMeans(double h, int templateSize, int searchSize, const Inpu
     cv::Mat u, d;
     src.convertTo(u, CV_16U, m.scale, -m.lo * m.scale);  // rounds and saturates
     cv::fastNlMeansDenoising(u, d, hs, templateSize, searchSize, cv::NORM_L1);
+    // The inverse map back to physical values.
     d.convertTo(dst, CV_32F, 1.0 / m.scale, m.lo);
   };
 }
@@ -94,6 +107,8 @@ SliceFunction makeNlMeans(double h, int templateSize, int searchSize, const Inpu
 /// L-level histogram, as for 8-bit images. The output maps 0..65535 back onto [lo, hi].
 SliceFunction makeClahe(double clipLimit, int tiles, double center, double width,
                         const InputInfo& info) {
+  // Integer windows start at a whole value and hold a whole number of values, so every HU in the
+  // window gets its own level and nothing is merged before equalisation.
   const bool integer = info.type != ScalarType::Float32 && info.type != ScalarType::Float64;
   double lo = center - width / 2, hi = center + width / 2;
   double levels = 4096;
@@ -116,6 +131,7 @@ SliceFunction makeClahe(double clipLimit, int tiles, double center, double width
         o[i] = static_cast<std::uint16_t>(std::lround(std::round((v - lo) * toLevel) * levelTo16));
       }
     }
+    // No more tiles than pixels per axis: OpenCV refuses tiles smaller than one pixel.
     const int t = std::max(1, std::min({tiles, nx, ny}));
     cv::createCLAHE(clip, cv::Size(t, t))->apply(u, d);
     dst.create(src.size(), CV_32F);
@@ -125,6 +141,7 @@ SliceFunction makeClahe(double clipLimit, int tiles, double center, double width
       const auto* e = d.ptr<std::uint16_t>(j);
       float* o = dst.ptr<float>(j);
       for (int i = 0; i < nx; ++i)
+        // Outside the window the input value is kept: the clamp above only served the equalisation.
         o[i] = (s[i] >= lo && s[i] <= hi) ? static_cast<float>(lo + e[i] * back) : s[i];
     }
   };
@@ -132,6 +149,8 @@ SliceFunction makeClahe(double clipLimit, int tiles, double center, double width
 
 }  // namespace
 
+// Maps a per-slice filter's name to its slice function; the names match makeSpecs in
+// Filters.cpp.
 SliceFunction makeSliceFunction(const std::string& name, const FilterParams& p,
                                 const InputInfo& info) {
   if (name == "median") return makeMedian(static_cast<int>(p.at("radius")), info);
@@ -146,6 +165,9 @@ SliceFunction makeSliceFunction(const std::string& name, const FilterParams& p,
   throw Error("'" + name + "' is not a per-slice filter");
 }
 
+// Slices are independent, so they run in parallel on OpenCV's pool (parallelFor); each worker
+// converts its slice to float, filters it and writes its own slice of `out`, so no locks are
+// needed.
 Volume applyPerSlice(const Volume& in, const SliceFunction& f, const Progress::Range& progress) {
   const auto& d = in.geometry().dimensions;
   const int nx = static_cast<int>(d[0]), ny = static_cast<int>(d[1]);
@@ -160,6 +182,8 @@ Volume applyPerSlice(const Volume& in, const SliceFunction& f, const Progress::R
         cv::Mat a(ny, nx, CV_32F), b;
         loadConverted(in.scalarType(), src + sliceBytes * k, a.ptr<float>(), nxy);
         f(a, b);
+        // storeConverted reads the result as one contiguous float array: guard against a slice
+        // function that returned another type, size or a strided view.
         CV_Assert(b.type() == CV_32F && b.size() == a.size() && b.isContinuous());
         storeConverted(b.ptr<float>(), in.scalarType(), dst + sliceBytes * k, nxy);
       },
@@ -167,11 +191,16 @@ Volume applyPerSlice(const Volume& in, const SliceFunction& f, const Progress::R
   return out;
 }
 
+// Only 8/16-bit integers: their span is at most 65536 bins. Wider or float values would need
+// a histogram too large (or bins that merge values), so they use selection.
 int medianHistogramBins(ScalarType t, double lo, double hi) {
   if (!isSmallIntegerType(t) || !(hi >= lo)) return 0;
   return static_cast<int>(hi - lo) + 1;
 }
 
+// Two exact methods: nth_element on the window for wide or float values (O(window) per
+// voxel), or a sliding histogram for small integers (O(nRows) per voxel once the window has
+// moved). The window is nRows x (2r+1) values; the median is the value of rank n/2 (n odd).
 void medianRows(const float* const* rows, int nRows, int nx, int radius, int lowest,
                 int histogramBins, std::vector<int>& histogram, std::vector<float>& scratch,
                 float* out) {
@@ -220,10 +249,13 @@ void medianRows(const float* const* rows, int nRows, int nx, int radius, int low
         add(xi);
       }
     }
+    // Moves `med` down or up until the bin holding rank `rank` is found: lt <= rank < lt +
+    // hist[med]. The median moves little from one x to the next, so these loops are short.
     while (lt > rank) lt -= hist[--med];
     while (lt + hist[med] <= rank) lt += hist[med++];
     out[i] = static_cast<float>(med + lowest);
   }
+  // Remove the last window so the histogram is all zero again for the caller's next row.
   for (int x = nx - 1 - radius; x <= nx - 1 + radius; ++x) remove(clampIndex(x, nx));
 }
 

@@ -19,8 +19,12 @@ namespace viren::enhance::detail {
 
 namespace {
 
+// Replicate border: a neighbour index outside [0, n) reads the nearest edge voxel, the same
+// border rule as BORDER_REPLICATE in the in-plane OpenCV passes.
 std::int64_t clampIndex(std::int64_t i, std::int64_t n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
 
+// The buffers come from malloc/posix_memalign, so they must go back through free(), not
+// delete[].
 struct FreeDeleter {
   void operator()(float* p) const { std::free(p); }
 };
@@ -33,6 +37,8 @@ FloatBuffer floatBuffer(std::int64_t n) {
   const std::size_t bytes = static_cast<std::size_t>(n) * sizeof(float);
   constexpr std::size_t kHuge = std::size_t(2) << 20;
   void* mem = nullptr;
+  // Small buffers (previews, thin slabs) gain nothing from huge pages; plain malloc avoids
+  // rounding them up to 2 MiB.
   if (bytes < 4 * kHuge) {
     mem = std::malloc(std::max<std::size_t>(bytes, 1));
     if (!mem) throw std::bad_alloc();
@@ -53,6 +59,8 @@ void storeRow(const float* src, Volume& out, std::int64_t offset, std::int64_t n
 }
 
 /// acc[i] = sum_d w[d] * rows[d][i] for i in [0, n).
+/// Four lanes at a time with OpenCV's universal intrinsics where the build has them (SSE2 or
+/// NEON), then a scalar tail; both sum the taps in the same order.
 void weightedRowSum(const float* const* rows, const float* w, int taps, float* acc, int n) {
   int i = 0;
 #if CV_SIMD128
@@ -71,6 +79,9 @@ void weightedRowSum(const float* const* rows, const float* w, int taps, float* a
 
 }  // namespace
 
+// Radius 3 sigma covers 99.7 % of the weight; at least 1 so that a tiny sigma still gives a
+// valid 3-tap kernel. Summed in double and normalised so the weights add to 1 and a constant
+// region keeps its value.
 std::vector<float> gaussianKernel(double sigma) {
   const int r = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
   std::vector<double> w(2 * r + 1);
@@ -81,6 +92,9 @@ std::vector<float> gaussianKernel(double sigma) {
   return k;
 }
 
+// Separable: a 2D in-plane pass per slice into one float copy of the volume, then a 1D pass
+// along z per row j written straight into the typed result. The sigma in mm becomes a sigma
+// in voxels per axis, so anisotropic spacing still smooths the same physical distance.
 Volume gaussian3d(const Volume& in, double sigmaMm, const Progress::Range& progress) {
   const ImageGeometry& g = in.geometry();
   const auto& d = g.dimensions;
@@ -104,12 +118,16 @@ Volume gaussian3d(const Volume& in, double sigmaMm, const Progress::Range& progr
         loadConverted(in.scalarType(), src + sliceBytes * k, a.ptr<float>(), nxy);
         cv::Mat out(ny, nx, CV_32F, f + nxy * k);
         cv::sepFilter2D(a, out, CV_32F, kxm, kym, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+        // sepFilter2D would silently reallocate `out` if its size or type did not match; the assert
+        // guarantees the result landed in our buffer.
         CV_Assert(out.data == reinterpret_cast<uchar*>(f + nxy * k));
       },
       progress.sub(0, 0.5));
 
   // Pass along z per row j, written straight into the typed result.
   Volume result(g, in.scalarType());
+  // The z pass is parallel over rows j: each worker reads all slices but writes only its own
+  // row j of every slice, so no two workers write the same memory.
   parallelFor(
       ny,
       [&](std::int64_t j) {
@@ -126,6 +144,8 @@ Volume gaussian3d(const Volume& in, double sigmaMm, const Progress::Range& progr
   return result;
 }
 
+// Exact median of the (2r+1)^3 cube: for each output row the window is the n * n input rows
+// of the neighbouring slices and rows, and medianRows slides along x over them.
 Volume median3d(const Volume& in, int radius, const Progress::Range& progress) {
   const ImageGeometry& g = in.geometry();
   const auto& d = g.dimensions;
@@ -146,6 +166,8 @@ Volume median3d(const Volume& in, int radius, const Progress::Range& progress) {
         const float* first = f + nxy * clampIndex(k - radius, nz);
         const float* last = f + nxy * (clampIndex(k + radius, nz) + 1);
         const auto [lo, hi] = std::minmax_element(first, last);
+        // A histogram over the local range rather than the full type range keeps it small (a slab
+        // of CT in HU spans far less than 65536 values), which makes the sliding median cheaper.
         const int bins = medianHistogramBins(in.scalarType(), *lo, *hi);
         for (std::int64_t j = 0; j < ny; ++j) {
           std::size_t m = 0;
@@ -168,6 +190,9 @@ inline float flux(float d, float invKappa2) { return d / (1.0f + d * d * invKapp
 
 /// One explicit diffusion step for row j of slice k: `c` the row, `ym`/`yp` its neighbours in y,
 /// `zm`/`zp` in z (the row itself at the borders: no flux across them).
+/// The SIMD loop covers the interior columns 1 .. nx-2, whose x neighbours exist; columns 0
+/// and nx-1 (and every column of rows of at most 2 voxels) take the scalar path with its
+/// clamped indices. Both compute the same expression.
 void diffuseRow(const float* c, const float* ym, const float* yp, const float* zm, const float* zp,
                 float* out, int nx, float cx, float cy, float cz, float invKappa2) {
   auto scalar = [&](int i) {
@@ -201,6 +226,10 @@ void diffuseRow(const float* c, const float* ym, const float* yp, const float* z
 
 }  // namespace
 
+// Perona & Malik (1990) with conductance g(d) = 1 / (1 + (d/kappa)^2), explicit Euler in time.
+// Two float buffers are ping-ponged: each iteration reads only `a` and writes only `b`, so the
+// slices can be updated in parallel without a copy. Memory peaks at twice the volume in float
+// plus the result.
 Volume diffusion3d(const Volume& in, int iterations, double kappa, double timeStep,
                    const Progress::Range& progress) {
   const ImageGeometry& g = in.geometry();

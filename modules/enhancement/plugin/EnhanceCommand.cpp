@@ -13,6 +13,7 @@
 namespace viren {
 namespace {
 
+// Default stream formatting: "1", "0.5", "1000", as a user would type the values.
 std::string number(double v) {
   std::ostringstream os;
   os << v;
@@ -20,6 +21,8 @@ std::string number(double v) {
 }
 
 /// The text of `viren-cli enhance --list`: every filter with its parameters, defaults and ranges.
+/// Generated from filterSpecs(), the same table the GUI builds its controls from, so the CLI
+/// help cannot fall out of step with the filters.
 std::string filterList() {
   std::ostringstream os;
   for (const auto& f : enhance::filterSpecs()) {
@@ -70,6 +73,8 @@ class EnhanceCommand : public CliCommand {
       throw IoError("cannot tell the output format from " + out);
 
     ctx.progress.setMessage("reading " + a.positional()[0]);
+    // volumeOutputs: a .nhdr output also writes its data file; neither may be a file the input
+    // is read from.
     const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.2),
                                       volumeOutputs(ctx, out));
     std::string description;
@@ -77,6 +82,8 @@ class EnhanceCommand : public CliCommand {
       description += (description.empty() ? "" : "; ") + enhance::describeStep(s);
     ctx.err << "enhance: " << description << "\n";
     Volume result = enhance::applyFilters(in, steps, ctx.progress.range(0.2, 0.9));
+    // Recorded in the output's metadata (NRRD writes it as a key/value pair), so the file says how
+    // it was made.
     result.metadata().extra["enhancement"] = description;
     ctx.progress.setMessage("writing " + out);
     writeVolume(ctx.modules.writers, result, out, ctx.progress.range(0.9, 1.0));

@@ -25,6 +25,9 @@
 
 namespace viren {
 
+// The pane offers the filters of enhance::filterSpecs(), a live before/after preview of one
+// axial slice (computed on the GUI thread: previewSlice filters only the slab that slice
+// needs) and "Apply", which filters the whole volume in a BackgroundJob.
 EnhancementPane::EnhancementPane(UiContext& ui, QWidget* parent) : QWidget(parent), ui_(ui) {
   setObjectName("EnhancementPane");
   auto* layout = new QVBoxLayout(this);
@@ -61,6 +64,9 @@ EnhancementPane::EnhancementPane(UiContext& ui, QWidget* parent) : QWidget(paren
   layout->addWidget(applyButton);
   layout->addStretch(1);
 
+  // Every change (filter, parameter, slice, window) restarts a 250 ms single-shot timer, so a
+  // spin box held down or a dragged crosshair triggers one preview after the user pauses, not
+  // one per step.
   debounce_.setSingleShot(true);
   debounce_.setInterval(250);
   connect(&debounce_, &QTimer::timeout, this, &EnhancementPane::updatePreview);
@@ -69,6 +75,7 @@ EnhancementPane::EnhancementPane(UiContext& ui, QWidget* parent) : QWidget(paren
     debounce_.start();
   });
   connect(preview_, &QCheckBox::toggled, this, [this] { debounce_.start(); });
+  // Slice changes only matter while the preview is shown; a hidden pane does no work for them.
   connect(&ui_.viewer, &SliceViewerModel::crosshairChanged, this, [this] {
     if (preview_->isChecked() && isVisible()) debounce_.start();
   });
@@ -82,12 +89,17 @@ std::string EnhancementPane::filterName() const {
   return filter_->currentData().toString().toStdString();
 }
 
+// Values as shown; range, oddness and whole-number checks happen in resolveParams, whose
+// message then appears under the preview.
 std::map<std::string, double> EnhancementPane::parameters() const {
   std::map<std::string, double> out;
   for (const auto& [name, box] : params_) out[name] = box->value();
   return out;
 }
 
+// One spin box per parameter of the chosen filter, built from its FilterSpec: range, unit,
+// help and step (2 for odd sizes, so stepping keeps them odd). removeRow deletes the old
+// widgets, so `params_` must be cleared with them.
 void EnhancementPane::rebuildParameters() {
   while (paramsForm_->rowCount() > 0) paramsForm_->removeRow(0);
   params_.clear();
@@ -116,6 +128,9 @@ void EnhancementPane::rebuildParameters() {
 
 namespace {
 /// The axial slice of `v` through world z of `centre`, windowed, as an image of about `size`.
+/// A private SliceViewerModel renders through the same code as the viewers (same window and
+/// frame), without touching the application's model. The no-op deleter: the model only borrows
+/// `v` for this call.
 QImage axialImage(const Volume& v, const Vec3& centre, const WindowLevel& wl, int size) {
   SliceViewerModel m;
   m.setVolume(std::shared_ptr<const Volume>(&v, [](const Volume*) {}));
@@ -126,6 +141,8 @@ QImage axialImage(const Volume& v, const Vec3& centre, const WindowLevel& wl, in
 }
 }  // namespace
 
+// The slice index comes from the crosshair's world position, rounded to the nearest slice and
+// clamped into the volume.
 void EnhancementPane::updatePreview() {
   const auto& vol = ui_.viewer.volume();
   if (!preview_->isChecked() || !vol) {
@@ -152,11 +169,16 @@ void EnhancementPane::updatePreview() {
         QPixmap::fromImage(axialImage(filtered, sliceCentre, ui_.viewer.windowLevel(), size)));
     previewInfo_->setText(tr("Slice %1: before (left), after (right), %2 ms").arg(k + 1).arg(ms));
   } catch (const std::exception& e) {
+    // A bad parameter (or a refused volume) shows its message instead of a preview; it is not
+    // worth a dialog while the user is still typing.
     after_->clear();
     previewInfo_->setText(QString::fromUtf8(e.what()));
   }
 }
 
+// The job holds a shared_ptr to the input volume, so it stays alive (and unchanged) even if
+// the study drops it meanwhile. The result is handed over through a shared slot that the
+// worker fills and the GUI thread reads in the finished handler.
 void EnhancementPane::apply() {
   auto item = ui_.study.itemAs<VolumeItem>(ui_.study.activeVolume());
   if (!item) {
@@ -174,6 +196,9 @@ void EnhancementPane::apply() {
       });
   const ItemId sourceId = item->id();
   const std::string sourceName = item->name();
+  // On the GUI thread: the filtered volume becomes an undoable study item derived from its
+  // source (provenance records the full parameter set) and the active volume. A cancel is
+  // silent; failures get a box.
   connect(job, &BackgroundJob::finished, this,
           [this, result, sourceId, sourceName, name, paramText](bool ok, bool canceled,
                                                                 const QString& error) {

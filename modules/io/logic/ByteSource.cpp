@@ -19,6 +19,7 @@ namespace fs = std::filesystem;
 // Files
 // ---------------------------------------------------------------------------------------------
 
+// Distinguishes "not found" from "not a regular file" (a folder, a device) in the message.
 std::uint64_t fileSize(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError("file not found: " + path);
@@ -28,6 +29,7 @@ std::uint64_t fileSize(const std::string& path) {
   return size;
 }
 
+// The size limit is checked before allocating, so a huge file gives a message, not bad_alloc.
 std::string readFile(const std::string& path, std::uint64_t maxBytes) {
   const std::uint64_t size = fileSize(path);
   if (size > maxBytes)
@@ -41,6 +43,8 @@ std::string readFile(const std::string& path, std::uint64_t maxBytes) {
   return bytes;
 }
 
+// For canRead sniffing: never throws, and an unreadable file just yields fewer (or no) bytes,
+// which then match no format.
 std::string readFilePrefix(const std::string& path, std::size_t maxBytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return {};
@@ -54,6 +58,8 @@ void writeFile(const std::string& path, std::string_view bytes) {
   writeFileAtomically(path, bytes);
 }
 
+// A plain suffix test, so compound extensions (".nii.gz") work where fs::path::extension would
+// only see ".gz".
 bool hasExtension(const std::string& path, std::string_view extension) {
   if (path.size() < extension.size()) return false;
   return toLower(std::string_view(path).substr(path.size() - extension.size())) ==
@@ -70,6 +76,8 @@ std::string resolveRelative(const std::string& baseDir, const std::string& name)
   return (fs::path(baseDir) / p).string();
 }
 
+// Clipped to the end instead of throwing: the header scanners read fixed chunks and stop at
+// a short one.
 std::string ByteSource::readString(std::uint64_t offset, std::size_t n) const {
   const std::uint64_t total = size();
   if (offset >= total) return {};
@@ -88,6 +96,7 @@ class MemorySource : public ByteSource {
       : bytes_(std::move(bytes)), name_(std::move(name)) {}
   std::uint64_t size() const override { return bytes_->size(); }
   void read(std::uint64_t offset, void* dst, std::size_t n) const override {
+    // Written as a subtraction so that offset + n cannot wrap for a crafted offset.
     if (offset > bytes_->size() || bytes_->size() - offset < n)
       throw IoError(name_ + ": read beyond the end of the data");
     if (n > 0) std::memcpy(dst, bytes_->data() + offset, n);
@@ -103,6 +112,8 @@ class MemorySource : public ByteSource {
 /// call straight into the caller's memory (the volume), without iostream's extra copy.
 class FileSource : public ByteSource {
  public:
+  // The size is taken once at open: reads are bounds-checked against it, and a file that shrinks
+  // afterwards fails in fread with a message rather than returning short data.
   explicit FileSource(const std::string& path) : path_(path) {
     size_ = fileSize(path);
     file_ = std::fopen(path.c_str(), "rb");
@@ -112,6 +123,8 @@ class FileSource : public ByteSource {
     if (file_) std::fclose(file_);
   }
   std::uint64_t size() const override { return size_; }
+  // Seek and read share the FILE's position, so one FileSource must not be read from two threads
+  // at once; the readers use each source from one thread only.
   void read(std::uint64_t offset, void* dst, std::size_t n) const override {
     if (offset > size_ || size_ - offset < n) throw IoError(path_ + ": read beyond the end");
     if (n == 0) return;
@@ -144,6 +157,8 @@ std::unique_ptr<ByteSource> ByteSource::fromFile(const std::string& path) {
 
 bool hostIsLittleEndian() { return std::endian::native == std::endian::little; }
 
+// memcpy around the bswap builtins: the data need not be aligned for the element type, and
+// the compiler turns the copies into plain loads and stores.
 void swapBytes(void* data, std::size_t count, int elementSize) {
   auto* p = static_cast<unsigned char*>(data);
   switch (elementSize) {

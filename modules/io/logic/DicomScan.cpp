@@ -38,6 +38,8 @@ std::optional<std::vector<double>> parseDoubles(const std::string& text) {
 
 }  // namespace
 
+// The value's raw bytes with the padding trimmed: for the string VRs read through it, the
+// text.
 std::string getString(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e) {
   const gdcm::Tag tag(g, e);
   if (!ds.FindDataElement(tag)) return {};
@@ -47,6 +49,8 @@ std::string getString(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e)
   return trimPadding(std::string_view(bv->GetPointer(), bv->GetLength()));
 }
 
+// Decoded from the value bytes in the byte order the structure check found (big endian only
+// for the retired Explicit VR Big Endian syntax).
 std::optional<int> getUS(const gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e,
                          bool bigEndian) {
   const gdcm::Tag tag(g, e);
@@ -74,6 +78,8 @@ std::optional<std::vector<double>> getDSs(const gdcm::DataSet& ds, std::uint16_t
   return v;
 }
 
+// A slope of 0 would map every pixel to the intercept: such a header is broken, and the
+// identity rescale is the only sensible reading of it.
 std::pair<double, double> rescaleOf(const gdcm::DataSet& ds) {
   double slope = getDS(ds, 0x0028, 0x1053).value_or(1.0);
   double intercept = getDS(ds, 0x0028, 0x1052).value_or(0.0);
@@ -89,6 +95,8 @@ namespace {
 
 /// ISO_IR 100 (Latin-1), the default character repertoire of most scanners' non-ASCII names, to
 /// UTF-8: each byte is the code point of the same value.
+/// Latin-1 bytes 0x80..0xFF are the code points U+0080..U+00FF, each two bytes in UTF-8:
+/// 110000xx 10xxxxxx.
 std::string latin1ToUtf8(const std::string& s) {
   std::string out;
   out.reserve(s.size());
@@ -114,6 +122,8 @@ struct ProbedFile {
 /// Text of a value in UTF-8 by the file's Specific Character Set (0008,0005): ASCII and UTF-8
 /// as they are, Latin-1 (ISO_IR 100, or no character set with 8-bit bytes) converted; other
 /// repertoires are kept as stored.
+/// Repertoires other than Latin-1 and UTF-8 (ISO 2022 escapes for Japanese, GB18030, ...) would
+/// need a real converter; keeping the bytes loses nothing.
 std::string decodeText(const std::string& s, const std::string& charset) {
   bool ascii = std::all_of(s.begin(), s.end(), [](char c) { return (c & 0x80) == 0; });
   if (ascii) return s;
@@ -131,6 +141,8 @@ enum class ProbeStatus { NotDicom, Unreadable, NotImage, Image };
 
 /// Checks the file's structure, then parses its header (everything before the pixel data) with
 /// GDCM and collects the slice facts and the grouping and identity attributes.
+/// Only the header is read: the pixel data are decoded later, by DicomSeriesReader, for the
+/// chosen series only.
 ProbeStatus probeFile(const std::string& path, ProbedFile& out) {
   StructureCheck sc = checkStructure(path);
   if (!sc.dicom) return ProbeStatus::NotDicom;
@@ -143,6 +155,8 @@ ProbeStatus probeFile(const std::string& path, ProbedFile& out) {
   gdcm::Reader reader;
   std::ifstream file;
   std::istringstream header;
+  // A deflated data set cannot be cut at a byte offset (the offsets are in inflated data), so
+  // GDCM reads that file itself, up to the pixel data tag.
   if (sc.deflated) {
     reader.SetFileName(path.c_str());
   } else {
@@ -169,6 +183,7 @@ ProbeStatus probeFile(const std::string& path, ProbedFile& out) {
   s.pixelDataBytes = sc.pixelDataBytes;
   s.rows = getUS(ds, 0x0028, 0x0010, be).value_or(0);
   s.columns = getUS(ds, 0x0028, 0x0011, be).value_or(0);
+  // Pixel data without Rows/Columns cannot be stacked: treated as a non-image object.
   if (s.rows <= 0 || s.columns <= 0) return ProbeStatus::NotImage;
   s.samplesPerPixel = getUS(ds, 0x0028, 0x0002, be).value_or(1);
   s.bitsAllocated = getUS(ds, 0x0028, 0x0100, be).value_or(16);
@@ -183,6 +198,8 @@ ProbeStatus probeFile(const std::string& path, ProbedFile& out) {
     s.hasOrientation = true;
     for (int i = 0; i < 6; ++i) s.orientation[i] = (*iop)[i];
   }
+  // Pixel Spacing is in the patient plane; projection radiographs may give only Imager Pixel
+  // Spacing (at the detector), which is still better than assuming 1 mm.
   auto ps = getDSs(ds, 0x0028, 0x0030, 2);
   if (!ps) ps = getDSs(ds, 0x0018, 0x1164, 2);  // Imager Pixel Spacing
   if (ps && (*ps)[0] > 0 && (*ps)[1] > 0) {
@@ -219,6 +236,10 @@ ProbeStatus probeFile(const std::string& path, ProbedFile& out) {
 }
 
 /// The grouping key of a file: its Series Instance UID, or what is present when that is empty.
+/// Files without a Series Instance UID are grouped by
+/// the attributes that must agree within one stackable series: study, series number and
+/// description, frame of reference, orientation, size and pixel spacing. Numbers are rounded
+/// so that decimal noise in the DS strings does not split a series.
 std::string groupingKey(const ProbedFile& f, bool& synthesized) {
   if (!f.seriesUid.empty()) {
     synthesized = false;
@@ -238,6 +259,8 @@ std::string groupingKey(const ProbedFile& f, bool& synthesized) {
 
 /// Regular files under dir (sorted), DICOMDIR excluded. Listing a huge folder takes a while and
 /// cannot say how far it is: a busy stage with the count so far; canceled within 256 entries.
+/// The list is sorted so that the scan does not depend on the file system's directory order.
+/// Unreadable sub-folders are skipped (skip_permission_denied) rather than failing the whole scan.
 std::vector<std::string> listFiles(const fs::path& dir, bool recursive,
                                    const Progress::Range& progress) {
   std::vector<std::string> files;
@@ -268,6 +291,9 @@ std::vector<std::string> listFiles(const fs::path& dir, bool recursive,
 
 }  // namespace
 
+// Groups the images of a folder into series by grouping key; the series with the most files
+// comes first (a stable sort keeps the folder order among equals), which is what read() opens
+// when the user picks a folder.
 std::vector<DicomSeriesInfo> scanFolder(const std::string& dir, bool recursive,
                                         const Progress::Range& progress) {
   std::error_code ec;
@@ -318,6 +344,7 @@ std::vector<DicomSeriesInfo> scanFolder(const std::string& dir, bool recursive,
       s.slices.push_back(std::move(probe.slice));
       s.dimensions[2] = static_cast<std::int64_t>(s.slices.size());
     }
+    // The message is rebuilt only every 16 files (and for the last); the fraction is set for each.
     if ((f & 15) == 0 || f + 1 == files.size())
       progress.setMessage("DICOM search: " + std::to_string(f + 1) + " of " +
                           std::to_string(files.size()) + " files looked at, " +
@@ -332,6 +359,8 @@ std::vector<DicomSeriesInfo> scanFolder(const std::string& dir, bool recursive,
              (unreadable == 1 ? "" : "s") + " skipped";
     throw IoError(msg + ")");
   }
+  // Skipped files cannot be attributed to a series (they could not be parsed), so every series
+  // reports the folder's count.
   for (auto& s : series) s.skippedFiles = unreadable;
   std::stable_sort(series.begin(), series.end(),
                    [](const DicomSeriesInfo& a, const DicomSeriesInfo& b) {

@@ -39,6 +39,8 @@ namespace {
 /// "-1024.0000001"): such a rescale keeps integer voxels integers.
 bool isIntegral(double v) { return std::fabs(v - std::round(v)) < 1e-9 && std::fabs(v) < 1e9; }
 
+// Once per process: GDCM's trace switches are global, and DicomSeriesReader objects may be
+// constructed on several threads.
 void silenceGdcm() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -63,6 +65,9 @@ enum class Target { Int16, Float32 };
 template <typename S>
 bool convertSlice(const S* src, std::size_t n, Target target, void* dst, double slope,
                   double intercept, bool invert, std::int64_t minv, std::int64_t maxv) {
+  // Integer path: slope and intercept are rounded to integers only after isIntegral confirmed
+  // they are, so the int64 products are exact (a 32-bit stored value times a slope below 1e9
+  // stays within int64).
   if (target == Target::Int16) {
     if constexpr (std::is_floating_point_v<S>) {
       return false;
@@ -81,6 +86,8 @@ bool convertSlice(const S* src, std::size_t n, Target target, void* dst, double 
       return true;
     }
   }
+  // Float path: float input is never inverted, since MONOCHROME1 is defined on stored integer
+  // values.
   auto* out = static_cast<float*>(dst);
   for (std::size_t q = 0; q < n; ++q) {
     double raw = static_cast<double>(src[q]);
@@ -96,6 +103,8 @@ bool convertSlice(const S* src, std::size_t n, Target target, void* dst, double 
 /// do not fit `target` == Int16 (the caller then reads the series again as float32).
 bool decodeSlice(const DicomSliceInfo& s, Target target, void* dst, std::vector<char>& buf) {
   const std::string& path = s.path;
+  // The structure is checked by our own parser (DicomStructure) first, so that a truncated or
+  // corrupt file gets a precise message (sc.error) rather than GDCM's bare failure.
   StructureCheck sc = checkStructure(path);
   if (!sc.ok) throw IoError("DICOM file '" + path + "' is truncated or corrupt (" + sc.error + ")");
   gdcm::ImageReader reader;
@@ -112,6 +121,7 @@ bool decodeSlice(const DicomSliceInfo& s, Target target, void* dst, std::vector<
                   " samples per pixel); colour images are not supported");
   const unsigned int* dims = img.GetDimensions();
   const unsigned frames = img.GetNumberOfDimensions() > 2 ? dims[2] : 1;
+  // Not what the scan saw (readSeries refused multi-frame files): the file changed since.
   if (static_cast<int>(dims[0]) != s.columns || static_cast<int>(dims[1]) != s.rows || frames != 1)
     throw IoError("DICOM file '" + path + "' changed or has an unexpected size");
   const std::size_t n = static_cast<std::size_t>(s.columns) * static_cast<std::size_t>(s.rows);
@@ -123,11 +133,15 @@ bool decodeSlice(const DicomSliceInfo& s, Target target, void* dst, std::vector<
   if (!img.GetBuffer(buf.data()))
     throw IoError("cannot decode the pixel data of DICOM file '" + path +
                   "' (truncated or corrupt)");
+  // Per slice: Rescale Slope/Intercept may differ from slice to slice (some PET and older CT
+  // series), so the value of each file is applied to that file's pixels.
   auto [slope, intercept] = dicom::rescaleOf(reader.GetFile().GetDataSet());
   const bool invert =
       img.GetPhotometricInterpretation() == gdcm::PhotometricInterpretation::MONOCHROME1;
   const std::int64_t minv = pf.GetMin(), maxv = pf.GetMax();
   const char* p = buf.data();
+  // GDCM counts 12-bit pixels as 2 bytes (GetPixelSize), so UINT12/INT12 are read as 16-bit
+  // words; the length check above holds the buffer to that size.
   switch (pf.GetScalarType()) {
     case gdcm::PixelFormat::UINT8:
       return convertSlice(reinterpret_cast<const std::uint8_t*>(p), n, target, dst, slope,
@@ -168,11 +182,15 @@ bool decodeSlice(const DicomSliceInfo& s, Target target, void* dst, std::vector<
 bool decodeAll(const std::vector<const DicomSliceInfo*>& order, Target target, char* base,
                std::size_t sliceBytes, const Progress::Range& progress, unsigned threads) {
   const std::size_t n = order.size();
+  // Work sharing: each thread takes the next slice index from `next`, so slow files (JPEG
+  // 2000) do not stall a fixed partition. Each slice has its own destination, so the threads
+  // write disjoint memory and need no lock; only the first error is kept (under `mutex`).
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<bool> stop{false}, doesNotFit{false};
   std::exception_ptr error;
   std::mutex mutex;
   auto work = [&] {
+    // Per thread: the decode buffer is reused from slice to slice (see decodeSlice).
     std::vector<char> scratch;
     while (!stop.load()) {
       const std::size_t k = next.fetch_add(1);
@@ -196,6 +214,8 @@ bool decodeAll(const std::vector<const DicomSliceInfo*>& order, Target target, c
           return;
         }
         const std::size_t d = done.fetch_add(1) + 1;
+        // Called from the worker threads: Progress keeps its fraction in an atomic, and an observer
+        // must be thread-safe (Progress.h).
         progress.setFraction(static_cast<double>(d) / static_cast<double>(n));
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -205,6 +225,7 @@ bool decodeAll(const std::vector<const DicomSliceInfo*>& order, Target target, c
       }
     }
   };
+  // No more threads than slices; a single thread runs on the caller's thread, without spawning.
   threads = static_cast<unsigned>(std::min<std::size_t>(std::max(1u, threads), n));
   if (threads <= 1) {
     work();
@@ -218,6 +239,7 @@ bool decodeAll(const std::vector<const DicomSliceInfo*>& order, Target target, c
   return !doesNotFit.load();
 }
 
+// How a series is named in messages: its description, else its number, else its folder.
 std::string seriesName(const DicomSeriesInfo& s) {
   if (!s.description.empty()) return "'" + s.description + "'";
   if (!s.seriesNumber.empty()) return "number " + s.seriesNumber;
@@ -230,6 +252,7 @@ std::string seriesName(const DicomSeriesInfo& s) {
 // DicomSeriesInfo / DicomSeriesReader
 // ---------------------------------------------------------------------------------------------
 
+// One line per series for the series chooser and the "other_series" note.
 std::string DicomSeriesInfo::label() const {
   std::ostringstream o;
   if (!seriesNumber.empty()) o << '#' << seriesNumber << ' ';
@@ -238,12 +261,16 @@ std::string DicomSeriesInfo::label() const {
   return o.str();
 }
 
+// Decoding threads: as many as the hardware has, at most 4 (each holds its own GDCM reader and
+// slice buffer while it decodes).
 DicomSeriesReader::DicomSeriesReader() {
   silenceGdcm();
   const unsigned hw = std::thread::hardware_concurrency();
   maxThreads_ = std::clamp(hw == 0 ? 1u : hw, 1u, 4u);
 }
 
+// A file we can read as a slice: DICOM, structurally complete, not a DICOMDIR, with pixel
+// data (structured reports and presentation states in a series folder are not slices).
 bool DicomSeriesReader::isDicomFile(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return false;
@@ -273,8 +300,10 @@ int DicomSeriesReader::canRead(const std::string& path) const {
       }
       return 0;
     }
+    // mayBeDicom, a cheap look at the first 132 bytes, spares parsing every non-DICOM file.
     return mayBeDicom(path) && isDicomFile(path) ? 2 : 0;
   } catch (...) {
+    // canRead must never throw: it is asked of every registered reader for every path.
     return 0;
   }
 }
@@ -284,6 +313,9 @@ std::vector<DicomSeriesInfo> DicomSeriesReader::scanFolder(const std::string& di
   return dicom::scanFolder(dir, true, progress);
 }
 
+// A folder is scanned and the first series of the scan read (the one with the most files, see
+// the header); a single file selects the series it belongs to among all series of its folder
+// (scanned without recursion), so that opening one slice opens the whole stack.
 Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& progress,
                                const ReadOptions& /*options*/) const {
   std::error_code ec;
@@ -299,6 +331,8 @@ Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& p
     fs::path parent = fs::path(path).parent_path();
     if (parent.empty()) parent = ".";
     series = dicom::scanFolder(parent.string(), false, progress.sub(0.0, kScan));
+    // Paths are compared canonically: the user's path and the scan's may differ by "./", a
+    // symbolic link or redundant separators.
     const fs::path self = fs::weakly_canonical(path, ec);
     bool found = false;
     for (std::size_t s = 0; s < series.size() && !found; ++s)
@@ -314,6 +348,8 @@ Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& p
   }
 
   Volume v = readSeries(series[chosen], progress.sub(kScan, 1.0));
+  // Other series of the folder are listed in the metadata (other_series), so the user can tell
+  // that the folder held more than the one read.
   std::string others;
   for (std::size_t s = 0; s < series.size(); ++s) {
     if (s == chosen) continue;
@@ -325,6 +361,9 @@ Volume DicomSeriesReader::read(const std::string& path, const Progress::Range& p
   return v;
 }
 
+// Builds one volume from the slices of a series: checks that they form a regular stack, orders
+// them along the slice normal, derives the geometry in world LPS mm (DICOM patient
+// coordinates are LPS already) and decodes the pixels to HU.
 Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
                                      const Progress::Range& progress) const {
   if (series.slices.empty()) throw IoError("DICOM series " + seriesName(series) + " has no files");
@@ -333,6 +372,9 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
   std::vector<std::string> warnings;
 
   // Consistency of the slices.
+  // A Volume has one geometry and one voxel type: slices that differ in size, orientation or
+  // pixel spacing cannot be stacked and are refused rather than resampled. The 1e-4 tolerances
+  // absorb the decimal rounding of the DS strings the values were written as.
   for (const auto& s : series.slices) {
     if (s.samplesPerPixel != 1)
       throw IoError("DICOM series " + name + " is a colour series (" +
@@ -369,6 +411,9 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
     if (!s.complete)
       throw IoError("DICOM file '" + s.path + "' of series " + name +
                     " is truncated (its pixel data is incomplete)");
+    // Bits Allocated, not Bits Stored, sets the size of native pixel data; +7 rounds up to whole
+    // bytes (1-bit data). pixelDataBytes < 0 means encapsulated (compressed) data, whose size
+    // says nothing about the pixel count.
     const std::int64_t expected =
         (static_cast<std::int64_t>(s.rows) * s.columns * s.bitsAllocated * s.samplesPerPixel + 7) /
         8;
@@ -380,6 +425,10 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
   }
 
   // Axes from Image Orientation (Patient).
+  // Image Orientation (Patient) holds the direction cosines of the first row (x, increasing
+  // column index) and the first column (y, increasing row index). Values written with few
+  // decimals are slightly non-orthogonal, so col is re-orthogonalised against row (Gram-Schmidt)
+  // once it is known to be close to perpendicular.
   Vec3 row{ref.orientation[0], ref.orientation[1], ref.orientation[2]};
   Vec3 col{ref.orientation[3], ref.orientation[4], ref.orientation[5]};
   if (norm(row) < 1e-6 || norm(col) < 1e-6)
@@ -394,6 +443,8 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
   const Vec3 normal = cross(row, col);
 
   // Order the slices.
+  // Slices are ordered by their position projected on the normal, not by Instance Number or
+  // file name: those are not reliable, and the projection also gives the spacing.
   const bool allPositions = std::all_of(series.slices.begin(), series.slices.end(),
                                         [](const DicomSliceInfo& s) { return s.hasPosition; });
   std::vector<const DicomSliceInfo*> order;
@@ -436,6 +487,9 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
         const Vec3 d = sub(s->position, p0);
         const double along = dot(d, normal);
         const double lateral = norm(sub(d, scale(normal, along)));
+        // A tolerance of 0.05 mm plus 0.2 % of the distance absorbs the rounding of positions
+        // written with few decimals without accepting a real gantry tilt, which would need a
+        // sheared geometry that ImageGeometry cannot express.
         if (lateral > 0.05 + 0.002 * std::fabs(along)) {
           tilted = true;
           worstAngle = std::max(worstAngle,
@@ -455,6 +509,8 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
       }
       const double mean =
           (proj(order.back()) - proj(order.front())) / static_cast<double>(order.size() - 1);
+      // Gaps may differ by 1 % plus 0.01 mm; more means missing slices or mixed acquisitions, which
+      // a constant slice spacing would misplace.
       if (gmax - gmin > 0.01 * mean + 0.01)
         throw IoError("inconsistent slice spacing in DICOM series " + name +
                       ": the gaps between consecutive slice positions range from " +
@@ -469,6 +525,9 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
           "the header");
     std::sort(order.begin(), order.end(), byInstanceThenPath);
   }
+  // Without positions (or for a single slice) the spacing comes from the header: Spacing Between
+  // Slices first, as Slice Thickness may differ from the spacing of overlapping slices; a single
+  // slice uses its thickness.
   if (order.size() == 1 || !allPositions) {
     const double th = ref.spacingBetweenSlices > 0 ? ref.spacingBetweenSlices
                       : ref.sliceThickness > 0     ? ref.sliceThickness
@@ -485,6 +544,9 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
     throw IoError("DICOM series " + name + " is too large (" + std::to_string(ref.columns) + " x " +
                   std::to_string(ref.rows) + " x " + std::to_string(order.size()) + ")");
 
+  // Index axes: i along the row direction (spacing = distance between columns), j along the
+  // column direction, k along the normal. The origin is the centre of the first voxel of the
+  // lowest slice along the normal.
   ImageGeometry g;
   g.dimensions = {ref.columns, ref.rows, static_cast<std::int64_t>(order.size())};
   g.origin = order.front()->hasPosition ? order.front()->position : Vec3{0, 0, 0};
@@ -494,6 +556,8 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
     throw IoError("DICOM series " + name + " has an invalid geometry: " + why);
 
   // Voxel type: int16 when every slice has an integral rescale and all values fit.
+  // int16 halves the memory of float32 and holds every CT value in HU; the decode still checks
+  // each value and falls back to float32 if one does not fit.
   const bool int16Candidate = std::all_of(order.begin(), order.end(), [](const DicomSliceInfo* s) {
     return isIntegral(s->slope) && isIntegral(s->intercept) && s->bitsAllocated <= 16;
   });
@@ -542,6 +606,8 @@ Volume DicomSeriesReader::readSeries(const DicomSeriesInfo& series,
   auto put = [&](const char* key, const std::string& value) {
     if (!value.empty()) md.extra[key] = value;
   };
+  // A UID the scan made up for files without one is not written out: it would look like a real
+  // DICOM identifier.
   put("series_instance_uid", series.uidSynthesized ? std::string() : series.uid);
   put("series_number", series.seriesNumber);
   put("study_instance_uid", series.studyInstanceUid);

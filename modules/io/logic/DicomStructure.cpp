@@ -45,6 +45,9 @@ class StructureWalker {
  public:
   explicit StructureWalker(const std::string& path) : path_(path) {}
 
+  // Order: the 128-byte preamble and "DICM" (optional: older files and some PACS exports lack
+  // it), the file meta group, then the data set in the encoding the transfer syntax declares
+  // (or the one the first element shows, see below).
   StructureCheck run() {
     std::error_code ec;
     auto size = fs::file_size(path_, ec);
@@ -74,6 +77,8 @@ class StructureWalker {
 
     const std::string& ts = result_.transferSyntax;
     bool explicitVr = true;
+    // Implicit VR Little Endian; Explicit VR Big Endian (retired, still found in old archives);
+    // every other syntax, compressed ones included, has an explicit little-endian data set.
     if (ts == "1.2.840.10008.1.2") {
       explicitVr = false;
     } else if (ts == "1.2.840.10008.1.2.2") {
@@ -102,6 +107,7 @@ class StructureWalker {
   }
 
  private:
+  // Keeps the first error: the innermost failure is the one that names the real cause.
   StructureCheck& fail(const std::string& why) {
     result_.ok = false;
     if (result_.error.empty()) result_.error = why;
@@ -109,6 +115,8 @@ class StructureWalker {
   }
 
   // Buffered random access: a window of the file around pos.
+  // Pointers from at() are valid only until the next ensure(), which may refill the buffer; the
+  // code re-fetches them after every ensure() call.
   bool ensure(std::uint64_t pos, std::size_t n) {
     if (pos + n > size_) return false;
     if (pos >= base_ && pos + n <= base_ + buf_.size()) return true;
@@ -133,6 +141,8 @@ class StructureWalker {
     return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
            (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
   }
+  // Data-set values in the declared byte order; the file meta group is always little endian
+  // (le16/le32), whatever the transfer syntax says.
   std::uint16_t u16(const unsigned char* p) const {
     return big_ ? static_cast<std::uint16_t>((p[0] << 8) | p[1]) : le16(p);
   }
@@ -143,6 +153,8 @@ class StructureWalker {
                 : le32(p);
   }
 
+  // Reads group 0002 only, keeping the transfer syntax (0002,0010) and whether the media
+  // storage SOP class (0002,0002) is a DICOMDIR; stops at the first element of another group.
   bool readMeta() {
     while (pos_ + 8 <= size_) {
       if (!ensure(pos_, 8)) return false;
@@ -166,6 +178,8 @@ class StructureWalker {
         header = 8;
       }
       if (len == 0xFFFFFFFFu || pos_ + header + len > size_) return failMeta();
+      // UIDs are at most 64 characters: a longer value is not a UID, and the bound keeps a crafted
+      // length from making us copy a large value.
       if ((e == 0x0010 || e == 0x0002) && len <= 256) {
         if (!ensure(pos_ + header, static_cast<std::size_t>(len))) return failMeta();
         std::string v(reinterpret_cast<const char*>(at(pos_ + header)),
@@ -178,6 +192,8 @@ class StructureWalker {
     }
     return true;
   }
+  // A broken meta group still looks like DICOM (dicom = true), so the caller reports it as a
+  // corrupt DICOM file rather than as "not DICOM".
   bool failMeta() {
     result_.dicom = true;
     fail("truncated file meta information");
@@ -253,6 +269,8 @@ class StructureWalker {
         return false;
       }
       if (g == 0xFFFE) {
+        // Some writers leave a sequence delimiter at the top level after a sequence of defined
+        // length.
         if (e == 0xE00D && undefinedLength) return true;  // end of item
         if (e == 0xE0DD && depth == 0) continue;          // stray delimiter: tolerated
         return false;
@@ -268,6 +286,8 @@ class StructureWalker {
         result_.hasPixelData = true;
         result_.pixelDataStart = elementStart;
       }
+      // Undefined length: only pixel data (fragments), sequences and UN elements (which hold an
+      // implicit-VR sequence, PS3.5 6.2.2) may have one; anything else is malformed.
       if (len == 0xFFFFFFFFu) {
         if (pixelData) {
           if (!walkFragments()) {
@@ -287,6 +307,8 @@ class StructureWalker {
         if (depth == 0 && pixelData) result_.pixelDataTruncated = true;
         return false;
       }
+      // The stored length of native pixel data, which DicomSeriesReader compares with rows x
+      // columns x bits allocated before decoding.
       if (depth == 0 && pixelData) result_.pixelDataBytes = len;
       bool sequence = explicitVr && vr[0] == 'S' && vr[1] == 'Q';
       if (!sequence && !explicitVr && !pixelData && len >= 8 && ensure(pos_, 4)) {
@@ -301,6 +323,8 @@ class StructureWalker {
     }
   }
 
+  // Items of a sequence until `end` or the sequence delimitation item. Each item is a nested
+  // data set walked by walkDataSet, with the same depth limit.
   bool walkSequence(int depth, std::uint64_t end, bool undefinedLength, bool explicitVr) {
     if (depth > 32) return false;
     while (true) {
@@ -354,6 +378,8 @@ class StructureWalker {
 
 }  // namespace
 
+// A fresh walker per file: it holds its own stream and buffer, so the checks that
+// DicomSeriesReader runs on several decoding threads at once never share state.
 StructureCheck checkStructure(const std::string& path) { return StructureWalker(path).run(); }
 
 // Implicit VR little endian files have no preamble and no VR: only the first tag's group and

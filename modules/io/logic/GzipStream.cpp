@@ -16,11 +16,14 @@ namespace viren::io {
 
 namespace {
 
+// Buffer sizes bound the memory of a read: a VirEn member (1 MiB of input, compressed) fits the
+// input buffer several times over, so a batch of them can be decoded from one fill.
 constexpr std::size_t kInputBuffer = 4u << 20;     // compressed bytes held at once
 constexpr std::size_t kMaxFastMember = 16u << 20;  // larger 'VZ' members go through zlib
 constexpr std::size_t kMemberHeader = 20;          // gzip header with our extra field
 constexpr std::size_t kMaxBatch = 16;              // members decoded per batch
 
+// gzip stores its sizes and CRC little-endian (RFC 1952), whatever the host.
 std::uint32_t le32(const unsigned char* p) {
   return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
          static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
@@ -32,6 +35,9 @@ void putLe32(unsigned char* p, std::uint32_t v) {
 
 /// Size of a VirEn member starting at `p` ('VZ' extra subfield), or 0 when it is another kind
 /// of gzip member (or not enough bytes are there to tell).
+/// Walks the FEXTRA subfields of a gzip header (RFC 1952 2.3.1.1: ID1 ID2, LEN, data). Any
+/// length that runs past the extra field makes the member "not ours" (0), so a crafted header
+/// can only ever send a member to zlib, never make us read out of bounds.
 std::size_t virenMemberSize(const unsigned char* p, std::size_t avail) {
   if (avail < 12 || p[0] != 0x1f || p[1] != 0x8b || p[2] != 8 || !(p[3] & 4)) return 0;
   const std::size_t xlen = p[10] | static_cast<std::size_t>(p[11]) << 8;
@@ -47,6 +53,8 @@ std::size_t virenMemberSize(const unsigned char* p, std::size_t avail) {
 
 }  // namespace
 
+// The +64 allows for gzip header and trailer bytes, which hold no data: without it a tiny but
+// valid stream (a few bytes of zeros) could be refused.
 void checkCompressedSize(std::uint64_t compressedBytes, std::uint64_t declaredBytes,
                          const std::string& what) {
   if (declaredBytes / kMaxDeflateRatio > compressedBytes + 64)
@@ -55,6 +63,10 @@ void checkCompressedSize(std::uint64_t compressedBytes, std::uint64_t declaredBy
                   " of compressed data cannot hold that much (file truncated or crafted)");
 }
 
+// Linux only (/proc/meminfo, values in kB). Where it cannot be read the check passes and the
+// allocation itself decides (bad_alloc becomes IoError in guardReader). MemAvailable is what
+// the kernel can hand out without swapping; free swap counts too, so only a request that
+// cannot be met at all is refused.
 void checkMemoryFor(std::uint64_t bytes, const std::string& what) {
   std::ifstream mi("/proc/meminfo");
   std::string key;
@@ -79,6 +91,10 @@ void checkMemoryFor(std::uint64_t bytes, const std::string& what) {
 // InflateStream
 // ---------------------------------------------------------------------------------------------
 
+// Decoder state. `mode`: Boundary = between members, where the next one's kind decides the
+// decoder; Zlib = inside a stream zlib is inflating; Ended = no more data. `first` is true
+// until a member has been decoded: junk before the first member is an error, junk after the
+// last ends the data (as gzip -d does with trailing garbage).
 struct InflateStream::State {
   const ByteSource& src;
   std::uint64_t begin, end, pos;
@@ -106,6 +122,8 @@ struct InflateStream::State {
   std::size_t avail() const { return inEnd - inStart; }
 
   /// Makes at least `want` bytes available when the source has them; returns avail().
+  /// Compacts the unread bytes to the front before reading more, so the buffer grows only when a
+  /// single member is larger than it (kMaxFastMember caps that).
   std::size_t refill(std::size_t want) {
     if (avail() >= want || pos >= end) return avail();
     if (inStart > 0) {
@@ -123,12 +141,16 @@ struct InflateStream::State {
     return avail();
   }
 
+  // One decompressor per decoding thread: libdeflate's objects are not thread-safe, and they are
+  // allocated lazily because files of other writers never need them.
   libdeflate_decompressor* decompressor(int i) {
     if (!ld[i]) ld[i] = libdeflate_alloc_decompressor();
     if (!ld[i]) throw IoError(what + ": not enough memory to decompress");
     return ld[i];
   }
 
+  // windowBits 15 + 32: zlib detects the gzip or zlib wrapper itself, so MetaImage's zlib data
+  // and a .nii.gz share one path. inflateReset2 reuses the state for the next member.
   void startZlib() {
     const int rc = zInit ? inflateReset2(&zs, 15 + 32) : inflateInit2(&zs, 15 + 32);
     if (rc != Z_OK) throw IoError(what + ": cannot initialise decompression");
@@ -140,6 +162,8 @@ struct InflateStream::State {
     throw IoError(what + ": compressed data is corrupt (" + why + ")");
   }
 
+  // Progress in compressed bytes consumed: the only measure known before inflating. Cancel is
+  // checked here, between decoding steps.
   void progressAt(const Progress::Range* progress) const {
     if (!progress) return;
     progress->throwIfCanceled();
@@ -156,6 +180,8 @@ struct InflateStream::State {
       libdeflate_result rc = LIBDEFLATE_SUCCESS;
       std::size_t actual = 0;
     };
+    // Collects consecutive VirEn members that are whole in the input buffer and whose ISIZE fits
+    // in the caller's room; each gets its own output slice, so the threads never share memory.
     std::vector<Job> jobs;
     std::size_t off = inStart;
     std::uint64_t out = 0;
@@ -169,6 +195,9 @@ struct InflateStream::State {
       out += isize;
     }
     if (jobs.empty()) return 0;
+    // Thread t decodes members t, t + 2, ...: even and odd members on two threads (the machines
+    // VirEn targets have two cores). actualIn must equal the member size, else trailing bytes
+    // inside a member would go unnoticed.
     auto run = [&](int t) {
       libdeflate_decompressor* d = ld[t];
       for (std::size_t i = static_cast<std::size_t>(t); i < jobs.size(); i += 2) {
@@ -188,6 +217,7 @@ struct InflateStream::State {
     } else {
       run(0);
     }
+    // Errors are checked after join(): throwing from the worker thread would terminate.
     for (const Job& j : jobs)
       if (j.rc != LIBDEFLATE_SUCCESS || j.actual != j.isize)
         corrupt(j.rc == LIBDEFLATE_SUCCESS ? "member size mismatch" : "bad deflate member");
@@ -198,6 +228,8 @@ struct InflateStream::State {
   }
 
   /// Decodes one VirEn member that does not fit in the caller's room into `pending`.
+  /// Used when the caller's room is smaller than the next member (small reads such as a header):
+  /// the member is decoded whole and handed out piecewise from `pending`.
   bool fastIntoPending() {
     const std::size_t s = virenMemberSize(in.data() + inStart, avail());
     if (s < kMemberHeader + 8 || s > kMaxFastMember || s > avail()) return false;
@@ -217,6 +249,8 @@ struct InflateStream::State {
   }
 };
 
+// The length is clipped to the source so that a header's declared size can never make the
+// stream read past the end of the file.
 InflateStream::InflateStream(const ByteSource& src, std::uint64_t offset, std::uint64_t length,
                              std::string what)
     : s_(std::make_unique<State>(src, offset,
@@ -228,6 +262,8 @@ InflateStream::~InflateStream() = default;
 std::uint64_t InflateStream::fastMembers() const { return s_->fast; }
 std::size_t InflateStream::peakBufferBytes() const { return s_->peak; }
 
+// Produces up to n bytes from, in order: a member decoded earlier into `pending`, a batch of
+// VirEn members (libdeflate, two threads), or zlib's streaming inflate for everything else.
 std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress::Range* progress) {
   State& s = *s_;
   auto* dst = static_cast<unsigned char*>(dstVoid);
@@ -241,6 +277,7 @@ std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress
       produced += k;
       if (s.pendingPos == s.pending.size()) {
         s.pending.clear();
+        // Release the member buffer: a volume read must not keep up to 16 MB of it alive.
         s.pending.shrink_to_fit();
         s.pendingPos = 0;
       }
@@ -287,6 +324,7 @@ std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress
     if (s.avail() == 0 && s.refill(kInputBuffer) == 0) break;  // data ends inside a stream
     s.zs.next_in = s.in.data() + s.inStart;
     s.zs.avail_in = static_cast<uInt>(s.avail());
+    // zlib's avail_out is a 32-bit uInt: feed it at most 1 GB per call.
     const std::size_t room =
         static_cast<std::size_t>(std::min<std::uint64_t>(n - produced, 1u << 30));
     s.zs.next_out = dst + produced;
@@ -300,6 +338,7 @@ std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress
     } else if (rc == Z_MEM_ERROR) {
       throw IoError(s.what + ": not enough memory to decompress");
     } else if (rc != Z_OK && rc != Z_BUF_ERROR) {
+      // Z_BUF_ERROR is not an error: no progress was possible this call, and the loop refills.
       s.corrupt(s.zs.msg ? s.zs.msg : "error " + std::to_string(rc));
     }
   }
@@ -307,6 +346,8 @@ std::uint64_t InflateStream::read(void* dstVoid, std::uint64_t n, const Progress
   return produced;
 }
 
+// Skipped bytes still have to be inflated; a scratch buffer of at most 1 MB bounds the memory
+// whatever `n` a header asks for.
 std::uint64_t InflateStream::skip(std::uint64_t n, const Progress::Range* progress) {
   std::vector<unsigned char> scratch(
       static_cast<std::size_t>(std::min<std::uint64_t>(n, 1u << 20)));
@@ -327,6 +368,8 @@ void InflateStream::readExactly(void* dst, std::uint64_t n, const Progress::Rang
                   std::to_string(n) + " bytes the header declares (file truncated or corrupt)");
 }
 
+// Called after the last voxel so that a corrupt stream is reported instead of showing a
+// volume whose tail is silently wrong.
 void InflateStream::checkTrailer() {
   State& s = *s_;
   if (s.mode != State::Mode::Zlib) return;  // libdeflate members were checked whole
@@ -363,6 +406,8 @@ void InflateStream::checkTrailer() {
 namespace {
 
 /// Inflates and drops the `skip` bytes before the voxels (at most kMaxCompressedSkipBytes).
+/// The limit guards against a header whose byte skip would inflate gigabytes only to drop them
+/// (a gzip bomb in the skip rather than in the voxels).
 void skipToVoxels(InflateStream& z, std::uint64_t skip, const std::string& what) {
   if (skip > kMaxCompressedSkipBytes)
     throw IoError(what + ": the header asks to skip " + humanBytes(static_cast<double>(skip)) +
@@ -376,6 +421,8 @@ void skipToVoxels(InflateStream& z, std::uint64_t skip, const std::string& what)
 
 }  // namespace
 
+// The ratio check runs before the stream is created: a declared size the compressed bytes
+// cannot possibly hold is refused without inflating anything.
 Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::uint64_t length,
                             std::uint64_t skip, const ImageGeometry& g, StoredType stored,
                             bool bigEndian, double slope, double intercept,
@@ -389,6 +436,8 @@ Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::ui
     return readCompressedVolume(*z, skip, g, stored, bigEndian, slope, intercept, progress, what);
   // A conversion: inflated through a fixed buffer, twice when the type depends on the range
   // (rescaled integers), so that memory stays at the converted volume plus the buffer.
+  // restart() re-creates the stream from the file offset: a DEFLATE stream cannot seek, so the
+  // second pass of convertVolume inflates the data again instead of keeping a copy.
   struct Stream : VoxelStream {
     const ByteSource& src;
     std::uint64_t offset, avail, skip;
@@ -411,6 +460,8 @@ Volume readCompressedVolume(const ByteSource& src, std::uint64_t offset, std::ui
   return v;
 }
 
+// The single-pass variant for a stream the caller already started (NIfTI, whose header is
+// inflated from the same stream).
 Volume readCompressedVolume(InflateStream& z, std::uint64_t skip, const ImageGeometry& g,
                             StoredType stored, bool bigEndian, double slope, double intercept,
                             const Progress::Range& progress, const std::string& what) {
@@ -420,15 +471,21 @@ Volume readCompressedVolume(InflateStream& z, std::uint64_t skip, const ImageGeo
   if (storedIsVolumeType(stored, slope, intercept)) {
     const auto same = toScalarIfExact(stored);
     checkMemoryFor(total, what);
+    // Defensive: storage that did not come out at the requested size is refused with a message
+    // rather than written into.
     Volume v(g, *same);
     if (v.byteSize() != total)
       throw IoError("not enough memory for a volume of " + humanBytes(static_cast<double>(total)));
     z.readExactly(v.data(), total, &progress);
     z.checkTrailer();
+    // Swapped in place after the read: the file's byte order differs from the host's.
     if (bigEndian == hostIsLittleEndian()) swapBytes(v.data(), n, storedTypeSize(stored));
+    // The voxels were written behind the Volume's back: its cached value range is stale.
     v.invalidateRange();
     return v;
   }
+  // A conversion: the stored bytes are held once and converted by makeVolume, so this path
+  // peaks at stored plus converted size.
   checkMemoryFor(total, what);
   std::string bytes(static_cast<std::size_t>(total), '\0');
   z.readExactly(bytes.data(), total, &progress);
@@ -442,6 +499,8 @@ Volume readCompressedVolume(InflateStream& z, std::uint64_t skip, const ImageGeo
 
 namespace {
 
+// Owns a libdeflate compressor (RAII): flushBatch creates one per thread, and an exception
+// must not leak it.
 struct Compressor {
   libdeflate_compressor* c = nullptr;
   explicit Compressor(int level) : c(libdeflate_alloc_compressor(level)) {
@@ -451,6 +510,9 @@ struct Compressor {
 };
 
 /// One gzip member holding `data`, with its total size in the 'VZ' extra subfield.
+/// Header bytes: ID1 ID2, CM 8 (deflate), FLG FEXTRA, MTIME 0, XFL 0, OS 3 (Unix), XLEN 8, then
+/// subfield 'V','Z' of 4 bytes holding the size of the whole member, filled in once the
+/// deflated size is known. Other readers ignore the unknown subfield (RFC 1952).
 std::string compressMember(libdeflate_compressor* c, std::string_view data) {
   const std::size_t bound = libdeflate_deflate_compress_bound(c, data.size());
   std::string out(kMemberHeader + bound + 8, '\0');
@@ -470,11 +532,14 @@ std::string compressMember(libdeflate_compressor* c, std::string_view data) {
 
 }  // namespace
 
+// Blocks below 4 KB would make the per-member header and trailer a significant overhead.
 GzipMemberWriter::GzipMemberWriter(AtomicFile& out, int level, std::size_t blockBytes)
     : out_(out), level_(level), blockBytes_(std::max<std::size_t>(blockBytes, 4096)) {}
 
 GzipMemberWriter::~GzipMemberWriter() = default;
 
+// Full blocks are queued and compressed in batches of 2 * kMaxBatch, so at most about 32 MB of
+// input waits in memory whatever the volume size.
 void GzipMemberWriter::write(const void* data, std::size_t n, const Progress::Range* progress) {
   const char* p = static_cast<const char*>(data);
   while (n > 0) {
@@ -491,6 +556,7 @@ void GzipMemberWriter::write(const void* data, std::size_t n, const Progress::Ra
   }
 }
 
+// An empty stream still gets one (empty) member: a file of zero bytes is not valid gzip.
 void GzipMemberWriter::finish(const Progress::Range* progress) {
   if (!current_.empty() || (pending_.empty() && compressed_ == 0)) {
     pending_.push_back(std::move(current_));
@@ -499,6 +565,8 @@ void GzipMemberWriter::finish(const Progress::Range* progress) {
   flushBatch(progress);
 }
 
+// Members are compressed on two threads (t = 0 and 1, alternating blocks) but written in their
+// original order, so the output is the same as a sequential compression.
 void GzipMemberWriter::flushBatch(const Progress::Range* progress) {
   if (pending_.empty()) return;
   if (progress) progress->throwIfCanceled();
@@ -520,6 +588,8 @@ void GzipMemberWriter::flushBatch(const Progress::Range* progress) {
   } else {
     run(0);
   }
+  // An exception cannot cross a thread: it is captured in the worker and rethrown here, after
+  // join(), on the calling thread.
   if (error) std::rethrow_exception(error);
   for (const std::string& m : done) {
     out_.write(m);
@@ -528,6 +598,9 @@ void GzipMemberWriter::flushBatch(const Progress::Range* progress) {
   pending_.clear();
 }
 
+// Written in 16 MB chunks; on a big-endian host each chunk is swapped in a copy, never in the
+// (const) volume. Progress stops at 95 %: the writers set 1.0 only after their commit (sync
+// and rename), which can take a while on slow disks.
 void writeVoxelsLittleEndian(const Volume& v, AtomicFile& out, bool gzip,
                              const Progress::Range& progress, GzipMemberWriter* gz) {
   std::unique_ptr<GzipMemberWriter> own;
@@ -560,6 +633,7 @@ void writeVoxelsLittleEndian(const Volume& v, AtomicFile& out, bool gzip,
   if (gz) gz->finish(&progress);
 }
 
+// The same 1 MiB 'VZ' members as GzipMemberWriter, in one thread, for data already in memory.
 std::string gzipMembers(std::string_view data, int level) {
   Compressor c(level);
   std::string out;

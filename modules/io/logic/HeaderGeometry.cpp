@@ -8,6 +8,9 @@
 
 namespace viren::io {
 
+// The bounds reject what no scanner writes: an origin beyond 1e12 mm or a spacing outside
+// (1e-9, 1e9) mm only comes from garbage or crafted headers, and would make the later
+// index/world arithmetic lose all precision.
 void checkAndCleanGeometry(ImageGeometry& g, const std::string& format, std::string* warning) {
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(g.origin[a]) || std::fabs(g.origin[a]) > 1e12)
@@ -26,6 +29,8 @@ void checkAndCleanGeometry(ImageGeometry& g, const std::string& format, std::str
       throw IoError(format + ": direction of axis " + std::to_string(c) + " is zero");
     for (int r = 0; r < 3; ++r) d[r * 3 + c] /= n;
   }
+  // With unit columns, |det| is the volume of the parallelepiped they span: near 0 means two
+  // axes (almost) coincide, which no orthogonalisation can repair.
   const double det = d[0] * (d[4] * d[8] - d[5] * d[7]) - d[1] * (d[3] * d[8] - d[5] * d[6]) +
                      d[2] * (d[3] * d[7] - d[4] * d[6]);
   if (!(std::fabs(det) > 1e-6))
@@ -34,6 +39,7 @@ void checkAndCleanGeometry(ImageGeometry& g, const std::string& format, std::str
   for (int a = 0; a < 3; ++a)
     for (int b = a + 1; b < 3; ++b)
       worst = std::max(worst, std::fabs(d[a] * d[b] + d[3 + a] * d[3 + b] + d[6 + a] * d[6 + b]));
+  // Orthonormal already (up to rounding): keep the header's values untouched.
   if (worst < 1e-12) return;
   // Nearest orthonormal matrix (polar decomposition by Newton iteration: X <- (X + X^-T) / 2).
   Mat3 x = d;
@@ -54,11 +60,14 @@ void checkAndCleanGeometry(ImageGeometry& g, const std::string& format, std::str
     if (change < 1e-15) break;
   }
   d = x;
+  // Cosines up to 1e-4 are decimal rounding of the header text and are fixed silently; larger
+  // ones mean a sheared grid, which VirEn cannot represent, so the user is told.
   if (worst > 1e-4 && warning)
     *warning = "the axis directions were not perpendicular (largest cosine " + formatDouble(worst) +
                "); replaced by the nearest orthonormal directions";
 }
 
+// The caller runs checkAndCleanGeometry on the result: this only splits the matrix.
 ImageGeometry geometryFromAffine(const std::array<double, 12>& m,
                                  const std::array<std::int64_t, 3>& dims,
                                  const std::string& format) {

@@ -51,6 +51,8 @@ std::vector<std::string> splitWhitespace(std::string_view s) {
   return parts;
 }
 
+// Empty parts are kept: the DICOM value 1\\2 holds an empty middle value, which the callers
+// must see to reject.
 std::vector<std::string> split(std::string_view s, char separator) {
   std::vector<std::string> parts;
   std::size_t b = 0;
@@ -63,6 +65,8 @@ std::vector<std::string> split(std::string_view s, char separator) {
   return parts;
 }
 
+// A leading '+' is allowed in header numbers but rejected by from_chars, so it is stripped
+// first. The whole trimmed string must be the number: "1.5mm" is not 1.5.
 std::optional<double> parseDouble(std::string_view s) {
   std::string t = trim(s);
   std::string_view v(t);
@@ -84,6 +88,8 @@ std::optional<double> parseDouble(std::string_view s) {
   return d;
 }
 
+// Out-of-range values fail (no saturation): a size of 99999999999999999999 is an error, not
+// INT64_MAX.
 std::optional<std::int64_t> parseInt(std::string_view s) {
   std::string t = trim(s);
   std::string_view v(t);
@@ -111,6 +117,8 @@ std::string formatFixed(double v, int decimals) {
   return ec == std::errc() ? std::string(buf, ptr) : formatDouble(v);
 }
 
+// Decimal units (1000, not 1024). The NaN/negative case guards callers that compute a size
+// from header fields.
 std::string humanBytes(double bytes) {
   static const char* units[] = {"bytes", "KB", "MB", "GB", "TB", "PB", "EB"};
   if (!(bytes >= 0) || !std::isfinite(bytes)) return "an impossible size";
@@ -137,6 +145,8 @@ std::string printable(std::string_view s, std::size_t maxChars) {
   return out;
 }
 
+// Used for vector fields (MetaImage's ElementSpacing, Offset, TransformMatrix) where a count
+// other than expected means a malformed header, not a value to pad or truncate.
 std::vector<double> parseNumbers(std::string_view s, std::size_t n, const std::string& field) {
   const auto parts = splitWhitespace(s);
   if (parts.size() != n)

@@ -13,6 +13,8 @@ namespace viren::io {
 // Compression
 // ---------------------------------------------------------------------------------------------
 
+// The gzip magic of RFC 1952; zlib streams (RFC 1950) have none, so they are told apart by
+// the first two bytes alone.
 bool isGzip(std::string_view bytes) {
   return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
          static_cast<unsigned char>(bytes[1]) == 0x8b;
@@ -36,8 +38,12 @@ Inflater::Inflater(std::string_view compressed, std::string what) : s_(std::make
     throw IoError(s_->what + ": cannot initialise decompression");
 }
 
+// inflateEnd releases zlib's window (32 KB) and state; safe after any error.
 Inflater::~Inflater() { inflateEnd(&s_->zs); }
 
+// The output grows with the data that really arrives, never by the size a header declares up
+// front: a crafted header claiming gigabytes over a few bytes of input costs at most one
+// chunk. Progress is the share of compressed input consumed.
 bool Inflater::inflateTo(std::string& out, std::uint64_t target, const Progress::Range* progress) {
   State& s = *s_;
   constexpr std::size_t kMinChunk = 256u << 10;
@@ -67,6 +73,8 @@ bool Inflater::inflateTo(std::string& out, std::uint64_t target, const Progress:
     out.resize(old + chunk);
     s.zs.next_out = reinterpret_cast<Bytef*>(out.data() + old);
     s.zs.avail_out = static_cast<uInt>(chunk);
+    // The string is trimmed back to what zlib wrote: the unused tail of the chunk must not appear
+    // as zero bytes in the output.
     const int rc = inflate(&s.zs, Z_NO_FLUSH);
     out.resize(old + (chunk - s.zs.avail_out));
     if (rc == Z_STREAM_END) {
@@ -89,6 +97,8 @@ bool Inflater::inflateTo(std::string& out, std::uint64_t target, const Progress:
   return out.size() >= target;
 }
 
+// Stops at `expectedBytes` even when the stream holds more, as the readers want exactly the
+// declared voxel data.
 std::string inflateExactly(std::string_view compressed, std::uint64_t expectedBytes,
                            const std::string& what, const Progress::Range* progress) {
   Inflater inf(compressed, what);
@@ -100,6 +110,8 @@ std::string inflateExactly(std::string_view compressed, std::uint64_t expectedBy
   return out;
 }
 
+// Both forward to GzipStream's libdeflate encoders, so in-memory and streamed output are the
+// same format (VirEn's 'VZ' members, which the fast reader recognises).
 std::string gzipCompress(std::string_view data, int level) { return gzipMembers(data, level); }
 
 std::string zlibCompress(std::string_view data, int level) { return zlibCompressFast(data, level); }

@@ -29,6 +29,10 @@ struct MetaHeader {
 
 /// Reads "Key = Value" lines up to and including ElementDataFile (MetaIO stops there).
 MetaHeader readHeader(const ByteSource& src) {
+  // Reads 4 KB at a time and splits lines itself rather than loading the file: the voxels of a
+  // .mha follow the header directly, so only the header's bytes should be read here. `lineEnd`
+  // is the file offset just after the current line, which for ElementDataFile is where local
+  // data start.
   MetaHeader h;
   std::uint64_t pos = 0;
   std::string pending;
@@ -43,6 +47,7 @@ MetaHeader readHeader(const ByteSource& src) {
         pending += '\n';  // last line without a newline
         continue;
       }
+      // A binary file without an ElementDataFile line would otherwise be scanned to its end.
       if (pos > kMaxHeaderBytes)
         throw IoError("MetaImage header: no ElementDataFile line within the first " +
                       humanBytes(static_cast<double>(kMaxHeaderBytes)));
@@ -67,6 +72,8 @@ MetaHeader readHeader(const ByteSource& src) {
     if (key.empty())
       throw IoError("MetaImage header line without a key: '" + printable(t, 60) + "'");
     const std::string lk = toLower(key);
+    // Keys are looked up case-insensitively; `ordered` keeps the spelling as written for the
+    // metadata, bounded like the NRRD key/value pairs.
     h.fields[lk] = value;
     if (h.ordered.size() < 500) h.ordered.emplace_back(key.substr(0, 200), value.substr(0, 2000));
     if (lk == "elementdatafile") {
@@ -82,11 +89,13 @@ const std::string* field(const MetaHeader& h, const std::string& lowerKey) {
   return it == h.fields.end() ? nullptr : &it->second;
 }
 
+// MetaIO writes "True"/"False"; T, 1 and yes are accepted too. Anything else reads as false.
 bool parseBool(const std::string& value) {
   const std::string v = toLower(value);
   return v == "true" || v == "t" || v == "1" || v == "yes";
 }
 
+// MET_LONG and MET_ULONG are 4-byte types in MetaIO's type table, not the platform's long.
 std::optional<StoredType> elementType(const std::string& value) {
   static const std::map<std::string, StoredType> types = {
       {"MET_UCHAR", StoredType::UInt8},     {"MET_CHAR", StoredType::Int8},
@@ -104,6 +113,8 @@ std::optional<StoredType> elementType(const std::string& value) {
   return it->second;
 }
 
+// The ElementType written for each ScalarType; the fall-back only silences the
+// missing-return warning.
 std::string metTypeName(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
@@ -127,6 +138,9 @@ std::string metTypeName(ScalarType t) {
 }
 
 /// The first of several keys that is present.
+/// MetaIO accepts several synonyms for some fields (ElementSpacing/ElementSize, Offset/Origin/
+/// Position, TransformMatrix/Rotation/Orientation); `which` receives the one found, for
+/// messages.
 const std::string* anyField(const MetaHeader& h, std::initializer_list<const char*> keys,
                             std::string* which = nullptr) {
   for (const char* k : keys)
@@ -137,6 +151,8 @@ const std::string* anyField(const MetaHeader& h, std::initializer_list<const cha
   return nullptr;
 }
 
+// Parses a MetaImage header and its data. `headerPath` locates a separate ElementDataFile;
+// `dataFilesAllowed` is false for headers held in memory.
 Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataFilesAllowed,
                 const ReadOptions& options, const Progress::Range& progress) {
   const MetaHeader h = readHeader(src);
@@ -150,6 +166,7 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
   const auto ndims = parseInt(*nd);
   if (!ndims || *ndims < 1 || *ndims > 16)
     throw IoError("MetaImage header: NDims is '" + printable(*nd, 20) + "'");
+  // A fourth axis is accepted only with size 1 (checked below): a Volume is one 3D scalar field.
   if (*ndims != 3 && *ndims != 4)
     throw IoError("MetaImage header: NDims " + std::to_string(*ndims) +
                   "; VirEn reads 3D volumes only");
@@ -193,6 +210,8 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
   ImageGeometry g;
   g.dimensions = dims;
   std::string which;
+  // World LPS mm: MetaIO (ITK) coordinates are LPS already, so no sign change is needed. A
+  // negative spacing is kept as a mirrored direction column with a positive spacing.
   if (const std::string* sp = anyField(h, {"elementspacing", "elementsize"}, &which)) {
     const auto v = parseNumbers(*sp, n, "MetaImage header: " + which);
     for (int c = 0; c < 3; ++c) {
@@ -221,15 +240,19 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
     g.direction = d;
   }
   std::string warning;
+  // Rejects unusable geometry and orthonormalises a sheared TransformMatrix (HeaderGeometry.h).
   checkAndCleanGeometry(g, "MetaImage header", &warning);
 
   // --- data ----------------------------------------------------------------------------------
+  // Defaults as MetaIO's: little-endian, binary, uncompressed.
   bool bigEndian = false;
   if (const std::string* msb = anyField(h, {"binarydatabyteordermsb", "elementbyteordermsb"}))
     bigEndian = parseBool(*msb);
   const bool binary = field(h, "binarydata") ? parseBool(*field(h, "binarydata")) : true;
   const bool compressed =
       field(h, "compresseddata") ? parseBool(*field(h, "compresseddata")) : false;
+  // HeaderSize: bytes to skip at the start of the data; -1 means the data are the last bytes
+  // of the file (raw data only, as for NRRD's byte skip -1).
   std::int64_t headerSize = 0;
   if (const std::string* hs = field(h, "headersize")) {
     auto v = parseInt(*hs);
@@ -245,6 +268,7 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
     compressedSize = *v;
   }
 
+  // readHeader returned only after finding ElementDataFile, so the field is present.
   const std::string& dataFile = *field(h, "elementdatafile");
   std::unique_ptr<ByteSource> separate;
   const ByteSource* data = &src;
@@ -259,6 +283,7 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
     if (!dataFilesAllowed || headerPath.empty())
       throw IoError("MetaImage: separate data file '" + printable(dataFile, 200) +
                     "' cannot be read here (header read from memory)");
+    // A data file outside the header's folder is refused unless ReadOptions allows it.
     dataPath = resolveDataFile(headerPath, dataFile, options);
     separate = ByteSource::fromFile(dataPath);
     data = separate.get();
@@ -268,6 +293,7 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
   const std::uint64_t available = data->size() > start ? data->size() - start : 0;
 
   Volume volume;
+  // Raw data: checked against the bytes the file holds before anything is allocated.
   if (!compressed && binary) {
     const std::uint64_t bytes =
         checkDeclaredSize(dims, typeSize,
@@ -282,6 +308,8 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
     if (headerSize == -1)
       throw IoError("MetaImage: HeaderSize = -1 is only allowed for uncompressed binary data");
     std::uint64_t len = available;
+    // CompressedDataSize, when present, bounds the zlib stream; the ratio check in
+    // readCompressedVolume refuses a stream too small for the declared volume.
     if (compressed && compressedSize >= 0)
       len = std::min<std::uint64_t>(len, static_cast<std::uint64_t>(compressedSize));
     if (compressed) {
@@ -289,6 +317,8 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
       volume = readCompressedVolume(*data, start, len, 0, g, *stored, bigEndian, 1.0, 0.0, progress,
                                     "MetaImage compressed data");
     } else {
+      // ASCII data are held whole while parsed: refuse before allocating when both the text and the
+      // voxels cannot fit.
       checkMemoryFor(len + bytes, "the MetaImage text data");
       const std::string region = data->readString(start, static_cast<std::size_t>(len));
       std::string voxels = parseAsciiVoxels(region, static_cast<std::uint64_t>(g.voxelCount()),
@@ -306,6 +336,8 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
     if (m.rfind("MET_MOD_", 0) == 0) m = m.substr(8);
     if (m != "UNKNOWN") md.modality = m;
   }
+  // Fields that describe the file layout are not copied to metadata: they would be stale as
+  // soon as the volume is written in another format or layout.
   static const char* structural[] = {"objecttype",
                                      "ndims",
                                      "dimsize",
@@ -334,6 +366,8 @@ Volume readMeta(const ByteSource& src, const std::string& headerPath, bool dataF
 
 /// MetaIO AnatomicalOrientation: for each grid axis the patient side it comes FROM (identity in
 /// LPS is "RAI"), as ITK writes it. Each world axis is used once.
+/// Greedy assignment: the largest remaining direction component picks its grid axis and world
+/// axis first, so an oblique matrix still gets a valid three-letter code.
 std::string anatomicalOrientation(const Mat3& d) {
   const char from[3][2] = {{'R', 'L'}, {'A', 'P'}, {'I', 'S'}};  // [world axis][positive?0:1]
   std::string code = "???";
@@ -357,6 +391,8 @@ std::string anatomicalOrientation(const Mat3& d) {
 
 }  // namespace
 
+// Content beats name: "ObjectType = Image" or an NDims line in the first 4 KB marks a
+// MetaImage header whatever the extension.
 int MetaImageReader::canRead(const std::string& path) const {
   const std::string head = readFilePrefix(path, 4096);
   for (const auto& raw : split(head, '\n')) {
@@ -380,6 +416,8 @@ Volume MetaImageReader::read(const std::string& path, const Progress::Range& pro
   });
 }
 
+// The fuzzing entry point. The no-op deleter gives a non-owning view of the caller's buffer;
+// a separate data file is looked up as if the header lay in `baseDirForDetachedData`.
 Volume MetaImageReader::readFromBuffer(const std::string& bytes,
                                        const std::string& baseDirForDetachedData,
                                        const Progress::Range& progress) {
@@ -392,6 +430,8 @@ Volume MetaImageReader::readFromBuffer(const std::string& bytes,
   });
 }
 
+// The header ITK and 3D Slicer read. ElementDataFile must be the last line: MetaIO stops
+// parsing there. `compressedSize` < 0 means uncompressed data.
 std::string MetaImageWriter::header(const Volume& volume, const std::string& dataFile,
                                     long long compressedSize) {
   const ImageGeometry& g = volume.geometry();
@@ -410,10 +450,14 @@ std::string MetaImageWriter::header(const Volume& volume, const std::string& dat
   h += "Offset = " + three(g.origin) + "\n";
   h += "CenterOfRotation = 0 0 0\n";
   h += "AnatomicalOrientation = " + anatomicalOrientation(g.direction) + "\n";
+  // Offset is the centre of the first voxel in world LPS mm; the spacing is always positive,
+  // any mirroring lives in TransformMatrix.
   h += "ElementSpacing = " + three(g.spacing) + "\n";
   h += "DimSize = " + std::to_string(g.dimensions[0]) + " " + std::to_string(g.dimensions[1]) +
        " " + std::to_string(g.dimensions[2]) + "\n";
   const std::string& mod = volume.metadata().modality;
+  // MetaIO knows only these MET_MOD_ values; other modalities are left out rather than
+  // written as an unknown enumerator.
   if (mod == "CT" || mod == "MR" || mod == "NM" || mod == "US")
     h += "Modality = MET_MOD_" + mod + "\n";
   h += "ElementType = " + metTypeName(volume.scalarType()) + "\n";
@@ -421,6 +465,8 @@ std::string MetaImageWriter::header(const Volume& volume, const std::string& dat
   return h;
 }
 
+// Without an explicit choice a .mha is compressed and a .mhd's data file is not (.raw).
+// Must name exactly the files write() creates: callers check them against the inputs.
 std::vector<std::string> MetaImageWriter::filesWritten(const std::string& path) const {
   const bool detached = hasExtension(path, ".mhd");
   if (!detached) return {path};
@@ -429,6 +475,7 @@ std::vector<std::string> MetaImageWriter::filesWritten(const std::string& path) 
   return {path, (p.parent_path() / (p.stem().string() + (compress ? ".zraw" : ".raw"))).string()};
 }
 
+// Written through AtomicFiles: a failed or canceled write leaves existing files intact.
 void MetaImageWriter::write(const Volume& volume, const std::string& path,
                             const Progress::Range& progress) const {
   if (!volume.data()) throw IoError("MetaImage: cannot write an empty volume");

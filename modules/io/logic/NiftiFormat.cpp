@@ -23,6 +23,8 @@ namespace viren::io {
 namespace {
 
 constexpr const char* kFormat = "NIfTI";
+// sizeof_hdr, the first field of both header versions: it is both the magic that tells the
+// versions apart and, read byte-swapped, the byte order of the file.
 constexpr int kNifti1HeaderSize = 348;
 constexpr int kNifti2HeaderSize = 540;
 
@@ -45,6 +47,8 @@ struct NiftiHeader {
   int intentCode = 0;
 };
 
+// A fixed-size char field of the header: up to the first NUL, control bytes blanked, trimmed.
+// Some writers leave bytes after the terminator, so nothing beyond it is kept.
 std::string cString(std::string_view bytes, std::size_t offset, std::size_t n) {
   std::string s(bytes.substr(offset, n));
   const auto nul = s.find('\0');
@@ -69,6 +73,9 @@ std::optional<std::pair<int, bool>> sniffVersion(std::string_view bytes) {
   return std::nullopt;
 }
 
+// Reads the fields at the byte offsets of nifti1.h / nifti2.h. NIfTI-2 is not NIfTI-1 with
+// wider fields: the order differs too (datatype comes before dim), hence two separate layouts.
+// readValue bounds-checks every field, so a short buffer throws rather than reads past the end.
 NiftiHeader parseHeader(std::string_view b) {
   const auto version = sniffVersion(b);
   if (!version)
@@ -81,6 +88,9 @@ NiftiHeader parseHeader(std::string_view b) {
     if (b.size() < kNifti1HeaderSize)
       throw IoError("NIfTI-1 header is truncated: " + std::to_string(b.size()) + " of 348 bytes");
     const std::string magic(b.substr(344, 4));
+    // "n+1": header and voxels in one .nii; "ni1": a .hdr whose voxels lie in a .img beside it.
+    // Without either magic the file is Analyze 7.5, whose orientation is undefined, so it is
+    // refused rather than guessed.
     if (magic == std::string("n+1\0", 4)) {
       h.pair = false;
     } else if (magic == std::string("ni1\0", 4)) {
@@ -97,6 +107,7 @@ NiftiHeader parseHeader(std::string_view b) {
     h.voxOffset = readValue<float>(b, 108, s);
     h.slope = readValue<float>(b, 112, s);
     h.inter = readValue<float>(b, 116, s);
+    // xyzt_units is a single char in NIfTI-1 (and an int32 in NIfTI-2).
     h.xyztUnits = static_cast<unsigned char>(b[123]);
     h.descrip = cString(b, 148, 80);
     h.auxFile = cString(b, 228, 24);
@@ -147,6 +158,7 @@ NiftiHeader parseHeader(std::string_view b) {
   return h;
 }
 
+// NIFTI_TYPE_* codes of the scalar types we read; complex, RGB and float128 are refused.
 std::optional<StoredType> storedTypeOf(int datatype) {
   switch (datatype) {
     case 2:
@@ -174,6 +186,7 @@ std::optional<StoredType> storedTypeOf(int datatype) {
   }
 }
 
+// Names of the codes we refuse, so the message tells the user what the file holds.
 std::string datatypeName(int datatype) {
   switch (datatype) {
     case 1:
@@ -195,6 +208,8 @@ std::string datatypeName(int datatype) {
   }
 }
 
+// The NIFTI_TYPE_* code written for each ScalarType; the fall-back after the switch only
+// silences the missing-return warning.
 int niftiDatatype(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
@@ -237,6 +252,8 @@ std::array<double, 12> qformAffine(const NiftiHeader& h) {
 }
 
 /// 3x4 RAS affine of pixdim alone (NIfTI method 1).
+/// Used only when neither sform nor qform is set (both codes 0): the spec then defines a
+/// scaling without rotation or origin. The sign of pixdim is ignored, as nifticlib does.
 std::array<double, 12> pixdimAffine(const NiftiHeader& h) {
   std::array<double, 12> m{};
   for (int i = 0; i < 3; ++i) {
@@ -249,16 +266,21 @@ std::array<double, 12> pixdimAffine(const NiftiHeader& h) {
 /// Geometry in LPS from a RAS affine; throws when the affine is unusable.
 ImageGeometry geometryFromRas(std::array<double, 12> m, const std::array<std::int64_t, 3>& dims,
                               double unitScale, std::string* warning) {
+  // NIfTI world coordinates are RAS; VirEn's are LPS: negating the x and y rows (including the
+  // translation column) converts the whole affine.
   for (int c = 0; c < 4; ++c) {
     m[c] = -m[c];          // x: R -> L
     m[4 + c] = -m[4 + c];  // y: A -> P
   }
+  // xyzt_units may declare metres or microns; VirEn works in mm.
   for (double& v : m) v *= unitScale;
   ImageGeometry g = geometryFromAffine(m, dims, "NIfTI header");
   checkAndCleanGeometry(g, "NIfTI header", warning);
   return g;
 }
 
+// A header interpreted and checked: where the voxels are, what they hold and where the
+// geometry came from, all known before a byte of voxel data is read.
 struct Layout {
   NiftiHeader header;
   ImageGeometry geometry;
@@ -281,6 +303,8 @@ Layout interpret(std::string_view headerBytes) {
                   " is not supported (VirEn reads scalar integer and float voxels)");
   L.stored = *stored;
 
+  // Dimensions 4 to 7 (time, components) are accepted only with size 1: a Volume is one 3D
+  // scalar field.
   const std::int64_t ndim = h.dim[0];
   if (ndim < 1 || ndim > 7)
     throw IoError("NIfTI header: dim[0] is " + std::to_string(ndim) + " (must be 1 to 7)");
@@ -297,8 +321,12 @@ Layout interpret(std::string_view headerBytes) {
                     "); VirEn reads single 3D volumes only");
     }
   }
+  // Absolute limits only (-1): whether the file holds that many bytes is checked where the
+  // source is known (raw, gzip or a paired .img).
   L.dataBytes = checkDeclaredSize(dims, storedTypeSize(L.stored), -1, "NIfTI header: 'dim'");
 
+  // A single-file NIfTI has its voxels after the header and the 4-byte extension flag (348 + 4,
+  // 540 + 4). vox_offset is a float in NIfTI-1, hence the finite/range check before converting.
   const double minOffset = h.pair ? 0.0 : (h.version == 1 ? 352.0 : 544.0);
   double off = h.voxOffset;
   if (!std::isfinite(off) || off < 0 || off > 1e12)
@@ -307,6 +335,7 @@ Layout interpret(std::string_view headerBytes) {
   L.dataOffset = static_cast<std::uint64_t>(std::floor(off));
 
   double unit = 1.0;
+  // The low 3 bits of xyzt_units are the spatial unit (NIFTI_UNITS_METER 1, MM 2, MICRON 3).
   switch (h.xyztUnits & 7) {
     case 1:
       unit = 1000.0;
@@ -319,6 +348,9 @@ Layout interpret(std::string_view headerBytes) {
   }
 
   std::string why;
+  // Precedence: the sform when its code is set, else the qform, else pixdim alone. A method that
+  // turns out unusable falls through to the next one and the reason is kept as a warning rather
+  // than failing the whole read.
   if (h.sformCode > 0) {
     try {
       L.geometry = geometryFromRas(h.srow, dims, unit, &L.warning);
@@ -343,6 +375,9 @@ Layout interpret(std::string_view headerBytes) {
   return L;
 }
 
+// What the metadata records about a NIfTI file (shown by `info`). The qform/sform codes and
+// scl_slope/scl_inter are recorded for display; the NRRD writer knows them as synthesised keys and
+// drops them.
 void fillMetadata(Volume& v, const Layout& L) {
   VolumeMetadata& md = v.metadata();
   const NiftiHeader& h = L.header;
@@ -355,6 +390,7 @@ void fillMetadata(Volume& v, const Layout& L) {
   if (!h.auxFile.empty()) md.extra["aux_file"] = h.auxFile;
   if (!h.intentName.empty()) md.extra["intent_name"] = h.intentName;
   if (h.intentCode != 0) md.extra["intent_code"] = std::to_string(h.intentCode);
+  // Only a rescale that was applied (scl_slope 0 means "none" in the spec) is worth showing.
   if (std::isfinite(h.slope) && h.slope != 0 && !(h.slope == 1 && h.inter == 0)) {
     md.extra["scl_slope"] = formatDouble(h.slope);
     md.extra["scl_inter"] = formatDouble(h.inter);
@@ -362,10 +398,13 @@ void fillMetadata(Volume& v, const Layout& L) {
   if (!L.warning.empty()) md.extra["warning"] = L.warning;
 }
 
+// The header's byte order, found by sniffVersion, is also the data's: NIfTI has no separate
+// endian field.
 bool fileIsBigEndian(const NiftiHeader& h) { return h.swap == hostIsLittleEndian(); }
 
 /// Reads the voxels of `L` from `src` and builds the volume.
 Volume readVoxels(const ByteSource& src, const Layout& L, const Progress::Range& progress) {
+  // Truncated files are refused before the volume is allocated.
   const std::uint64_t avail = src.size() > L.dataOffset ? src.size() - L.dataOffset : 0;
   if (avail < L.dataBytes)
     throw IoError("file is truncated: header declares " + std::to_string(L.dataBytes) +
@@ -379,6 +418,8 @@ Volume readVoxels(const ByteSource& src, const Layout& L, const Progress::Range&
 
 /// Inflates the header of a gzip stream: 348 bytes, or 540 when sizeof_hdr says NIfTI-2.
 std::string inflateHeader(InflateStream& z) {
+  // A gzip stream cannot be sniffed before it is inflated: read the NIfTI-1 size first and the
+  // remaining 192 bytes only when sizeof_hdr announces NIfTI-2 (in either byte order).
   std::string head(kNifti1HeaderSize, '\0');
   head.resize(static_cast<std::size_t>(z.read(head.data(), head.size())));
   if (head.size() == kNifti1HeaderSize) {
@@ -399,6 +440,8 @@ std::string inflateHeader(InflateStream& z) {
 Volume readGzipVoxels(const ByteSource& src, InflateStream& z, std::uint64_t consumed,
                       const Layout& L, const Progress::Range& progress) {
   if (L.dataOffset < consumed) throw IoError("NIfTI header: vox_offset lies inside the header");
+  // A gzip bomb guard: a header declaring more than DEFLATE can expand the file to is refused
+  // before anything is inflated.
   checkCompressedSize(src.size(), L.dataOffset + L.dataBytes, "NIfTI gzip data");
   // Rescaled voxels may need a second pass (see readCompressedVolume): from the file's start,
   // skipping the header again.
@@ -414,6 +457,7 @@ Volume readGzipVoxels(const ByteSource& src, InflateStream& z, std::uint64_t con
 }
 
 /// The image file of a .hdr header: .img or .img.gz beside it.
+/// Both cases are tried: on a case-sensitive file system a pair may be named .HDR/.IMG.
 std::string pairedImageOf(const std::string& headerPath) {
   std::string base = headerPath;
   if (hasExtension(base, ".gz")) base.resize(base.size() - 3);
@@ -425,6 +469,8 @@ std::string pairedImageOf(const std::string& headerPath) {
   throw IoError("NIfTI pair: no image file " + base + ".img beside the header");
 }
 
+// The .img of a pair may itself be gzipped; the header says nothing about that, so the first
+// two bytes decide.
 Volume readPairImage(const Layout& L, const std::string& imagePath,
                      const Progress::Range& progress) {
   const std::string head = readFilePrefix(imagePath, 2);
@@ -436,6 +482,8 @@ Volume readPairImage(const Layout& L, const std::string& imagePath,
   return readVoxels(*src, L, progress);
 }
 
+// The fuzzing entry point: the same paths as NiftiReader::read, over a buffer. The no-op
+// deleter makes a non-owning shared_ptr, since the caller keeps `bytes` alive for the call.
 Volume readFromMemory(const std::string& bytes, const std::string& pairedImagePath,
                       const Progress::Range& progress) {
   auto data = std::shared_ptr<const std::string>(&bytes, [](const std::string*) {});
@@ -463,6 +511,9 @@ Volume readFromMemory(const std::string& bytes, const std::string& pairedImagePa
 }  // namespace
 
 int NiftiReader::canRead(const std::string& path) const {
+  // Content first: a parsable header (inflated when gzipped) scores 2 whatever the name. Only
+  // 64 KB of the file and at most one header of inflated data are touched, so sniffing a large
+  // or hostile file costs little.
   const bool byName =
       hasExtension(path, ".nii") || hasExtension(path, ".nii.gz") || hasExtension(path, ".hdr");
   try {
@@ -483,6 +534,8 @@ int NiftiReader::canRead(const std::string& path) const {
 Volume NiftiReader::read(const std::string& path, const Progress::Range& progress,
                          const ReadOptions& options) const {
   return guardReader("NIfTI " + path, [&] {
+    // The larger header size is read, enough for either version; a gzipped file is then streamed
+    // from the start, so its header is inflated rather than taken from these bytes.
     const std::string head = readFilePrefix(path, kNifti2HeaderSize);
     Volume v;
     if (isGzip(head)) {
@@ -527,12 +580,16 @@ Volume NiftiReader::readFromBuffer(const std::string& bytes, const std::string& 
 namespace {
 
 template <typename T>
+// Stores a header field little-endian at a fixed byte offset, whatever the host order.
 void put(std::string& b, std::size_t offset, T v) {
   if (!hostIsLittleEndian()) swapBytes(&v, 1, static_cast<int>(sizeof(T)));
   std::memcpy(b.data() + offset, &v, sizeof(T));
 }
 
 /// Unit quaternion (b, c, d) of a proper rotation matrix (row-major), with a >= 0.
+/// Shepperd's method: divide by the largest of the four diagonal combinations, so the square
+/// root never approaches zero. NIfTI stores only b, c, d and recovers a = sqrt(1 - b^2 - c^2 -
+/// d^2), hence a is made non-negative.
 std::array<double, 3> quaternionOf(const double r[9]) {
   double a, b, c, d;
   const double trace = r[0] + r[4] + r[8];
@@ -571,10 +628,13 @@ std::array<double, 3> quaternionOf(const double r[9]) {
 
 }  // namespace
 
+// Header and voxels in one buffer (tests, small volumes); write() streams instead.
 std::string NiftiWriter::encode(const Volume& volume) {
   return encodeHeader(volume) + volumeBytesLittleEndian(volume);
 }
 
+// Always NIfTI-1 "n+1", the version every tool reads; dim is int16 there, hence the 32767
+// limit. The header is 352 bytes: 348 plus the zero extension flag.
 std::string NiftiWriter::encodeHeader(const Volume& volume) {
   const ImageGeometry& g = volume.geometry();
   for (int a = 0; a < 3; ++a)
@@ -616,8 +676,11 @@ std::string NiftiWriter::encodeHeader(const Volume& volume) {
   b[123] = 2;                  // xyzt_units: mm
   const std::string desc = volume.metadata().seriesDescription.substr(0, 79);
   std::memcpy(b.data() + 148, desc.data(), desc.size());
+  // Both qform and sform hold the same transform, so readers that prefer either agree.
   put<std::int16_t>(b, 252, 1);  // qform_code: scanner anatomical
   put<std::int16_t>(b, 254, 1);  // sform_code
+  // The quaternion encodes the proper rotation rq; the mirror of a left-handed volume is in
+  // qfac. The sform (srow) stores the full matrix r scaled by the spacing.
   const auto q = quaternionOf(rq);
   for (int i = 0; i < 3; ++i) put<float>(b, 256 + 4 * i, static_cast<float>(q[i]));
   for (int i = 0; i < 3; ++i) put<float>(b, 268 + 4 * i, static_cast<float>(ras[i]));
@@ -627,11 +690,15 @@ std::string NiftiWriter::encodeHeader(const Volume& volume) {
                  static_cast<float>(r[row * 3 + col] * g.spacing[col]));
     put<float>(b, 280 + 16 * row + 12, static_cast<float>(ras[row]));
   }
+  // The magic of a single-file NIfTI-1 (header and voxels in one .nii).
   std::memcpy(b.data() + 344, "n+1\0", 4);
   // Bytes 348..351: extension flag, all zero (no extensions).
   return b;
 }
 
+// Written through an AtomicFile: a failed or canceled write leaves an existing file intact.
+// For .nii.gz the header and voxels share one gzip member stream, which
+// writeVoxelsLittleEndian finishes; commit() syncs and renames.
 void NiftiWriter::write(const Volume& volume, const std::string& path,
                         const Progress::Range& progress) const {
   progress.setMessage("Writing " + path);

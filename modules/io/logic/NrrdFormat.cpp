@@ -20,11 +20,15 @@ namespace viren::io {
 
 namespace {
 
+// Recorded as VolumeMetadata::sourceFormat of every volume this reader returns.
 constexpr const char* kFormat = "NRRD";
 
 /// Finds the end of the text header: the first empty line. Returns the header text (without the
 /// blank line) and the offset where attached data starts (the file size when there is none).
 std::pair<std::string, std::uint64_t> readHeaderText(const ByteSource& src) {
+  // The header is read in growing chunks (4 KB doubling up to 1 MB) so that a small .nhdr costs
+  // one read, while a header that never ends stops at kMaxHeaderBytes instead of reading a
+  // multi-GB file into memory.
   std::string text;
   std::uint64_t pos = 0;
   std::size_t searchFrom = 0;
@@ -46,7 +50,9 @@ std::pair<std::string, std::uint64_t> readHeaderText(const ByteSource& src) {
       if (next + 1 < text.size() && text[next] == '\r' && text[next + 1] == '\n')
         return {text.substr(0, i + 1), next + 2};
     }
+    // Re-scan the last two bytes next round: a "\n\r\n" terminator may straddle two chunks.
     searchFrom = text.size() > 2 ? text.size() - 2 : 0;
+    // No blank line before the end of file: a header-only .nhdr (data in a detached file).
     if (pos >= total) return {text, total};
     if (text.size() >= kMaxHeaderBytes)
       throw IoError("NRRD header: no blank line within the first " +
@@ -56,12 +62,15 @@ std::pair<std::string, std::uint64_t> readHeaderText(const ByteSource& src) {
   }
 }
 
+// Maps every spelling of `type:` that the NRRD0005 spec lists (C names with or without
+// signed/int, and the <stdint.h> names) to a StoredType; nullopt for anything else.
 std::optional<StoredType> parseType(std::string t) {
   t = toLower(trim(t));
   // Collapse runs of spaces ("unsigned  short").
   std::string c;
   for (char ch : t)
     if (!(ch == ' ' && !c.empty() && c.back() == ' ')) c += ch;
+  // Function-local static: built once, on first use, thread-safe since C++11.
   static const std::map<std::string, StoredType> types = {
       {"signed char", StoredType::Int8},
       {"int8", StoredType::Int8},
@@ -117,6 +126,8 @@ struct OptVec {
 
 /// Parses "(1,0,0) none (0,1.5,0)" into entries. Throws on malformed vectors.
 std::vector<OptVec> parseVectors(const std::string& value, const std::string& field) {
+  // Entries are separated by white space; inside a vector, the numbers by commas (parseDouble
+  // trims each part, so "(1, 0, 0)" reads too).
   std::vector<OptVec> out;
   std::size_t i = 0;
   while (i < value.size()) {
@@ -146,6 +157,8 @@ std::vector<OptVec> parseVectors(const std::string& value, const std::string& fi
       out.push_back(OptVec{true, {}});
       i = e;
     }
+    // A header has at most `dimension` (<= 16) entries; the cap stops a crafted line from building
+    // a huge vector before the count is compared with the dimension.
     if (out.size() > 64) throw IoError("NRRD header: '" + field + "' holds too many vectors");
   }
   return out;
@@ -158,6 +171,9 @@ struct SpaceInfo {
   bool known = true;  // an anatomical space (false: scanner-xyz / 3D-*-handed / bare dimension)
 };
 
+// VirEn's world is LPS: a RAS file's x and y are negated (sign per row of every direction and
+// of the origin), LAS flips y only. Non-anatomical spaces are kept as they are and flagged, so
+// the caller can warn that the coordinates were taken as LPS.
 SpaceInfo parseSpace(const std::string& value) {
   const std::string s = toLower(trim(value));
   SpaceInfo info;
@@ -174,6 +190,7 @@ SpaceInfo parseSpace(const std::string& value) {
     info.known = false;
     return info;
   }
+  // Time-varying spaces imply a fourth, temporal world axis, which a Volume cannot carry.
   if (s == "right-anterior-superior-time" || s == "left-anterior-superior-time" ||
       s == "left-posterior-superior-time" || s == "rast" || s == "last" || s == "lpst" ||
       s == "scanner-xyz-time" || s == "3d-right-handed-time" || s == "3d-left-handed-time")
@@ -182,26 +199,36 @@ SpaceInfo parseSpace(const std::string& value) {
   throw IoError("NRRD header: unknown space '" + printable(trim(value), 60) + "'");
 }
 
+// Fields ("name: value") and key/value pairs ("key:=value") are distinct in NRRD; the spec
+// makes field names case-insensitive, key names case-sensitive.
 struct NrrdHeader {
   std::map<std::string, std::string> fields;  // lower-case field name -> value
   std::vector<std::pair<std::string, std::string>> keyValues;
 };
 
+// Splits the header text into fields and key/value pairs. Comment lines (#) are skipped; a
+// repeated field keeps its last value.
 NrrdHeader parseHeader(const std::string& text) {
   NrrdHeader h;
   const auto lines = split(text, '\n');
   if (lines.empty() || lines[0].rfind("NRRD000", 0) != 0)
     throw IoError("not a NRRD file: it does not start with the NRRD000X magic");
   const std::string magic = trim(lines[0]);
+  // The version digit is not checked against what we implement: files of every version the spec
+  // defines parse with the same fields, and older versions only lack some.
   if (magic.size() != 8 || magic[7] < '1' || magic[7] > '9')
     throw IoError("NRRD header: unknown magic '" + printable(magic, 20) + "'");
   for (std::size_t n = 1; n < lines.size(); ++n) {
     std::string line = lines[n];
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
+    // A line is a key/value pair only when ":=" is its first colon; "space origin: (1,2,3)" may not
+    // hold ":=" but a field value could, e.g. "content: a:=b".
     const auto kv = line.find(":=");
     const auto colon = line.find(':');
     if (kv != std::string::npos && kv == colon) {
+      // Bounded (count and length) because the pairs end up in VolumeMetadata::extra and in the
+      // files written from the volume; a crafted header must not grow them without limit.
       if (h.keyValues.size() < 500)
         h.keyValues.emplace_back(line.substr(0, kv).substr(0, 200),
                                  line.substr(kv + 2).substr(0, 2000));
@@ -221,11 +248,14 @@ NrrdHeader parseHeader(const std::string& text) {
   return h;
 }
 
+// The value of a field by its lower-case name, or nullptr when the header lacks it.
 const std::string* field(const NrrdHeader& h, const std::string& name) {
   auto it = h.fields.find(name);
   return it == h.fields.end() ? nullptr : &it->second;
 }
 
+// Reads a required integer field and checks it against [lo, hi], with a message naming the
+// field.
 std::int64_t requireInt(const NrrdHeader& h, const std::string& name, std::int64_t lo,
                         std::int64_t hi) {
   const std::string* v = field(h, name);
@@ -238,6 +268,8 @@ std::int64_t requireInt(const NrrdHeader& h, const std::string& name, std::int64
 }
 
 /// Skips `lines` newline-terminated lines from `pos`; returns the new position.
+/// `line skip` counts lines of the data file before the data (and before `byte skip`). Scanned
+/// in 64 KB reads so that a large skip never holds the file in memory.
 std::uint64_t skipLines(const ByteSource& src, std::uint64_t pos, std::int64_t lines) {
   constexpr std::size_t kChunk = 1u << 16;
   while (lines > 0) {
@@ -251,7 +283,11 @@ std::uint64_t skipLines(const ByteSource& src, std::uint64_t pos, std::int64_t l
   return pos;
 }
 
+// Decodes `encoding: hex`: two hex digits per byte, white space allowed anywhere between
+// digits, anything else is an error.
 std::string decodeHex(std::string_view text, std::uint64_t bytes) {
+  // Checked before the output is allocated: the declared size comes from the header and must
+  // not make us allocate more than the text can possibly fill.
   if (bytes > text.size() / 2)
     throw IoError("NRRD: hex data holds at most " + std::to_string(text.size() / 2) +
                   " bytes but the header declares " + std::to_string(bytes));
@@ -283,6 +319,9 @@ std::string decodeHex(std::string_view text, std::uint64_t bytes) {
   return out;
 }
 
+// Parses a NRRD header and its data into a Volume. `headerPath` is the file the header came
+// from (detached data files are resolved relative to it); `dataFilesAllowed` is false for
+// headers held in memory, which then may not name a data file.
 Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataFilesAllowed,
                 const ReadOptions& options, const Progress::Range& progress) {
   const auto [headerText, attachedOffset] = readHeaderText(src);
@@ -297,6 +336,7 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
   if (!stored) throw IoError("NRRD header: unknown type '" + printable(*typeText, 40) + "'");
   const int typeSize = storedTypeSize(*stored);
 
+  // 16 is teem's NRRD_DIM_MAX; the upper bound keeps the per-axis loops below bounded.
   const auto dimension = static_cast<int>(requireInt(h, "dimension", 1, 16));
   if (dimension < 3)
     throw IoError("NRRD header: dimension " + std::to_string(dimension) +
@@ -349,6 +389,9 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
 
   // --- which axes are spatial --------------------------------------------------------------
   std::vector<int> spatial;
+  // Which of the `dimension` axes are the three spatial ones: those with a direction vector, or,
+  // without `space directions`, a 3D file, or a 4D file whose extra axis has size 1 (first or
+  // last, as a one-component list axis or a single time point is written).
   if (!directions.empty()) {
     for (int a = 0; a < dimension; ++a)
       if (!directions[a].none) spatial.push_back(a);
@@ -365,6 +408,8 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
     throw IoError("NRRD header: dimension " + std::to_string(dimension) +
                   " without space directions; VirEn reads single-component 3D volumes");
   }
+  // Every non-spatial axis must have one sample: a Volume holds one scalar per voxel, and
+  // silently dropping components or time points would show the user a different image.
   for (int a = 0; a < dimension; ++a) {
     if (std::find(spatial.begin(), spatial.end(), a) != spatial.end()) continue;
     if (sizes[a] != 1)
@@ -377,6 +422,9 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
   // --- geometry ------------------------------------------------------------------------------
   ImageGeometry g;
   std::string unknownSpacing;  // 'spacings' of nan (the warning below)
+  // Geometry in world LPS mm. The direction vector of an axis holds both the step direction
+  // and the spacing: its length is the spacing and its unit vector a column of the direction
+  // matrix, with the space's sign applied per world row.
   g.dimensions = dims;
   if (!directions.empty()) {
     for (int c = 0; c < 3; ++c) {
@@ -389,6 +437,8 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
       for (int r = 0; r < 3; ++r) g.direction[r * 3 + c] = space.sign[r] * v[r] / len;
     }
   } else if (const std::string* sp = field(h, "spacings")) {
+    // Legacy files give only per-axis spacings: the axes are then taken as aligned with the world
+    // axes (identity direction).
     const auto parts = splitWhitespace(*sp);
     if (static_cast<int>(parts.size()) != dimension)
       throw IoError("NRRD header: 'spacings' lists " + std::to_string(parts.size()) +
@@ -419,6 +469,7 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
     for (int r = 0; r < 3; ++r) g.origin[r] = space.sign[r] * vs[0].v[r];
   }
   std::string warning;
+  // Rejects unusable geometry and orthonormalises sheared directions (HeaderGeometry.h).
   checkAndCleanGeometry(g, "NRRD header", &warning);
   if (!unknownSpacing.empty()) warning += (warning.empty() ? "" : "; ") + unknownSpacing;
 
@@ -443,6 +494,7 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
     throw IoError("NRRD header: unknown encoding '" + printable(*encText, 40) + "'");
   }
 
+  // The default only matters where byte order does not: single-byte types or ASCII text.
   bool bigEndian = !hostIsLittleEndian();
   if (const std::string* e = field(h, "endian")) {
     const std::string el = toLower(*e);
@@ -459,10 +511,14 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
   }
 
   std::int64_t byteSkip = 0, lineSkip = 0;
+  // `byte skip: -1` means "the data are the last bytes of the file" (raw encoding only); the
+  // upper bound (1 TB) keeps later offset arithmetic far from overflow.
   if (field(h, "byte skip")) byteSkip = requireInt(h, "byte skip", -1, 1LL << 40);
   if (field(h, "line skip")) lineSkip = requireInt(h, "line skip", 0, 1LL << 40);
 
   // --- where the data lives ----------------------------------------------------------------
+  // Attached data start after the blank line of the header; detached data (a .nhdr) at the start
+  // of the named file, which must outlive `data`: `detached` owns it.
   std::unique_ptr<ByteSource> detached;
   const ByteSource* data = &src;
   std::uint64_t start = attachedOffset;
@@ -477,6 +533,9 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
     if (!dataFilesAllowed || headerPath.empty())
       throw IoError("NRRD header: detached data file '" + printable(*df, 200) +
                     "' cannot be read here (header read from memory)");
+    // Resolved against the header's folder; a name leading outside it is refused
+    // (ExternalDataRefused) unless ReadOptions allows external data, so a downloaded header cannot
+    // make us read an arbitrary file.
     dataPath = resolveDataFile(headerPath, *df, options);
     detached = ByteSource::fromFile(dataPath);
     data = detached.get();
@@ -487,6 +546,8 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
 
   Volume volume;
   if (encoding == Enc::Raw) {
+    // Raw data are checked against the bytes the file really holds before anything is allocated,
+    // so a header declaring a huge volume over a small file fails with a message, not bad_alloc.
     std::int64_t avail = static_cast<std::int64_t>(available);
     if (byteSkip > 0) avail = std::max<std::int64_t>(avail - byteSkip, 0);
     const std::uint64_t bytes = checkDeclaredSize(dims, typeSize, avail, "NRRD header: 'sizes'");
@@ -497,6 +558,8 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
     }
     volume = readRawVolume(*data, start, g, *stored, bigEndian, 1.0, 0.0, progress);
   } else {
+    // Compressed or text data: their decoded size cannot be known from the file size, so only
+    // the absolute limits apply here; the gzip path checks the compression ratio itself.
     const std::uint64_t bytes = checkDeclaredSize(dims, typeSize, -1, "NRRD header: 'sizes'");
     if (byteSkip == -1)
       throw IoError("NRRD header: 'byte skip: -1' is only allowed with raw encoding");
@@ -505,6 +568,8 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
       volume = readCompressedVolume(*data, start, available, static_cast<std::uint64_t>(byteSkip),
                                     g, *stored, bigEndian, 1.0, 0.0, progress, "NRRD gzip data");
     } else {  // ascii or hex text, held while it is parsed
+      // Text data are held whole (the region plus the decoded voxels): refuse before allocating
+      // when the machine cannot hold both.
       checkMemoryFor(available + bytes, "the NRRD text data");
       const std::string region = data->readString(start, static_cast<std::size_t>(available));
       if (static_cast<std::uint64_t>(byteSkip) > region.size())
@@ -523,6 +588,9 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
   }
 
   // --- metadata -----------------------------------------------------------------------------
+  // Everything the header says beyond the geometry goes to metadata: `content` as the series
+  // description, the key/value pairs as extra (a `modality` key fills the modality too), and
+  // warnings collected above so the GUI can show them after the volume opens.
   VolumeMetadata& md = volume.metadata();
   md.sourceFormat = kFormat;
   if (const std::string* c = field(h, "content")) md.seriesDescription = *c;
@@ -541,6 +609,8 @@ Volume readNrrd(const ByteSource& src, const std::string& headerPath, bool dataF
   return volume;
 }
 
+// The NRRD `type:` spelling for each ScalarType, as teem writes it. The fall-back after the
+// switch only silences the compiler's missing-return warning.
 std::string nrrdTypeName(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
@@ -564,6 +634,8 @@ std::string nrrdTypeName(ScalarType t) {
 }
 
 /// Header-safe single-line text.
+/// A newline in a value would end the field and could even end the header early (blank line),
+/// so values written into the header are flattened to one line and bounded in length.
 std::string oneLine(const std::string& s) {
   std::string out;
   for (char c : s) out += (c == '\n' || c == '\r') ? ' ' : c;
@@ -572,12 +644,16 @@ std::string oneLine(const std::string& s) {
 
 }  // namespace
 
+// The magic wins over the extension (2 > 1) so that the format registry picks NRRD for a
+// misnamed file too.
 int NrrdReader::canRead(const std::string& path) const {
   const std::string head = readFilePrefix(path, 8);
   if (head.rfind("NRRD000", 0) == 0) return 2;
   return hasExtension(path, ".nrrd") || hasExtension(path, ".nhdr") ? 1 : 0;
 }
 
+// guardReader turns bad_alloc and std exceptions into IoError, so callers only see
+// viren::Error (IoError or Canceled).
 Volume NrrdReader::read(const std::string& path, const Progress::Range& progress,
                         const ReadOptions& options) const {
   return guardReader("NRRD " + path, [&] {
@@ -602,6 +678,9 @@ Volume NrrdReader::readFromBuffer(const std::string& bytes,
   });
 }
 
+// The space is always LPS, VirEn's world: no sign flips are needed and 3D Slicer reads it
+// as is. Each `space directions` vector is a direction column scaled by its spacing, the
+// inverse of what readNrrd does.
 std::string NrrdWriter::header(const Volume& volume, bool compress, const std::string& dataFile) {
   const ImageGeometry& g = volume.geometry();
   std::string h = "NRRD0004\n";
@@ -636,6 +715,9 @@ std::string NrrdWriter::header(const Volume& volume, bool compress, const std::s
   static const char* const kSynthesised[] = {"warning",       "modality",     "qform_code",
                                              "sform_code",    "scl_slope",    "scl_inter",
                                              "skipped_files", "other_series", "ElementDataFile"};
+  // Keys that cannot be written as a NRRD key (empty, too long, holding white space or ':', or
+  // starting with '#', which would make the line a comment) are skipped rather than escaped:
+  // NRRD has no escaping for keys.
   for (const auto& [key, value] : md.extra) {
     if (key.empty() || key.size() > 200 || key[0] == '#') continue;
     if (key.find_first_of(" \t\r\n:") != std::string::npos) continue;
@@ -648,10 +730,14 @@ std::string NrrdWriter::header(const Volume& volume, bool compress, const std::s
     for (char c : value) v += (c == '\n' || c == '\r') ? ' ' : c;
     h += key + ":=" + v.substr(0, 2000) + "\n";
   }
+  // The blank line ends the header of a .nrrd; the attached data follow it directly. A .nhdr
+  // ends at end of file instead.
   if (dataFile.empty()) h += "\n";
   return h;
 }
 
+// Callers (volumeOutputFiles, the label map writer) rely on this naming exactly the files
+// write() creates or replaces.
 std::vector<std::string> NrrdWriter::filesWritten(const std::string& path) const {
   if (!hasExtension(path, ".nhdr")) return {path};
   const std::filesystem::path p(path);

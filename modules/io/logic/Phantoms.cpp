@@ -10,9 +10,12 @@
 
 namespace viren {
 
+// The one list of kinds: makePhantom checks names against it and the CLI lists it.
 std::vector<std::string> phantomKinds() { return {"head", "tube", "colon"}; }
 
 namespace {
+// The HU values below are typical CT values: air -1000, fat -100, soft tissue 30..60, bone
+// about 1000.
 double sq(double x) { return x * x; }
 
 /// Tissue value at a point (mm, relative to the phantom centre, LPS axes).
@@ -45,6 +48,8 @@ double tubeValue(const Vec3& p, double halfZ) {
   return 40;
 }
 
+// Bounds keep a typo from allocating gigabytes (2048^3 int16 is already 16 GiB) and keep the
+// spacing in a range where mm-based parameters stay meaningful.
 void checkSizes(const PhantomOptions& o) {
   for (int a = 0; a < 3; ++a) {
     if (o.dimensions[a] < 2 || o.dimensions[a] > 2048)
@@ -59,11 +64,14 @@ ImageGeometry phantomGeometry(const PhantomOptions& o) {
   ImageGeometry g;
   g.dimensions = o.dimensions;
   g.spacing = o.spacing;
+  // Rotated 20 degrees about z and mirrored in x (determinant -1, see Phantoms.h): exercises both
+  // the oblique and the mirrored geometry paths of readers, writers and renderers at once.
   if (o.oblique) {
     const double a = 20.0 * M_PI / 180.0;
     g.direction = {-std::cos(a), -std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1};
   }
   // Centre the grid on `origin` (the phantom's centre).
+  // worldCenter depends on the origin: compute the centre for a zero origin first, then shift.
   g.origin = {0, 0, 0};
   const Vec3 c = g.worldCenter();
   g.origin = {o.origin[0] - c[0], o.origin[1] - c[1], o.origin[2] - c[2]};
@@ -115,10 +123,14 @@ void drawColon(const PhantomOptions& o, const ImageGeometry& g, std::vector<floa
   const ColonLayout c = colonLayout(o);
   const auto& d = g.dimensions;
   const std::int64_t n = g.voxelCount();
+  // Partial-volume transitions one voxel wide (the finest spacing), as a scanner's would be, so
+  // that iso-surfaces and thresholds see smooth boundaries rather than a staircase.
   const double blend = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   double maxRadius = 0;
   for (double r : c.radiusMm) maxRadius = std::max(maxRadius, r);
   const double reach = maxRadius + c.wallMm + blend + 1;
+  // Voxels beyond `reach` of every curve point keep nearest = -1 and become fat: they are too far
+  // from the colon for any of its layers to reach them.
   std::vector<float> best(static_cast<std::size_t>(n), static_cast<float>(reach * reach));
   std::vector<std::int32_t> nearest(static_cast<std::size_t>(n), -1);
   // World step of one index along each grid axis (the direction is orthonormal here, so a ball
@@ -126,6 +138,8 @@ void drawColon(const PhantomOptions& o, const ImageGeometry& g, std::vector<floa
   Vec3 step[3];
   for (int a = 0; a < 3; ++a)
     for (int r = 0; r < 3; ++r) step[a][r] = g.direction[r * 3 + a] * g.spacing[a];
+  // Scattering from curve points (a bounding box per point) instead of searching the curve for
+  // every voxel: the cost is points x box volume, far below voxels x points for a thin tube.
   for (std::size_t s = 0; s < c.curveMm.size(); ++s) {
     const Vec3 ci = g.worldToIndex(c.curveMm[s]);
     std::int64_t lo[3], hi[3];
@@ -152,6 +166,8 @@ void drawColon(const PhantomOptions& o, const ImageGeometry& g, std::vector<floa
         }
       }
   }
+  // Second pass: the value of each voxel from its nearest curve point, with the fold profile
+  // evaluated at the voxel's angle around the curve.
   hu.assign(static_cast<std::size_t>(n), static_cast<float>(kColonFat));
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j)
@@ -165,12 +181,16 @@ void drawColon(const PhantomOptions& o, const ImageGeometry& g, std::vector<floa
 }
 }  // namespace
 
+// Everything about the colon in world LPS mm, deterministic for given options (no random
+// numbers), so that tests can compare a segmentation or a path with the layout.
 ColonLayout colonLayout(const PhantomOptions& o) {
   checkSizes(o);
   const ImageGeometry g = phantomGeometry(o);
   Vec3 extent;
   for (int a = 0; a < 3; ++a) extent[a] = (g.dimensions[a] - 1) * g.spacing[a];
   ColonLayout c;
+  // Scale factor: the design sizes (mm) are for a grid of 127 x 127 x 142.5 mm extent; smaller or
+  // larger grids shrink or grow the whole colon so that it always fits.
   const double s = std::min({extent[0] / 127, extent[1] / 127, extent[2] / 142.5});
   c.scale = s;
   c.foldDepthMm = 5 * s;
@@ -198,6 +218,8 @@ ColonLayout colonLayout(const PhantomOptions& o) {
   const double h = std::min(0.5, 0.5 * std::min({g.spacing[0], g.spacing[1], g.spacing[2]}));
   const auto points = static_cast<std::size_t>(std::ceil(length / h)) + 1;
   int f = 0;
+  // Inverts the arc-length table by a forward scan (targets increase, so `f` only moves
+  // forward) and interpolates linearly within a fine step.
   for (std::size_t q = 0; q < points; ++q) {
     const double target = length * double(q) / double(points - 1);
     while (f < fine - 1 && arcT[f + 1] < target) ++f;
@@ -209,9 +231,11 @@ ColonLayout colonLayout(const PhantomOptions& o) {
   }
   // Tangents, and rotation-minimising frames by double reflection (Wang et al. 2008).
   const std::size_t m = c.curveMm.size();
+  // Central differences (one-sided at the ends).
   for (std::size_t q = 0; q < m; ++q)
     c.tangent.push_back(unit(sub(c.curveMm[std::min(q + 1, m - 1)], c.curveMm[q ? q - 1 : 0])));
   const Vec3 z{0, 0, 1};
+  // The first frame normal: +z projected onto the plane normal to the first tangent.
   Vec3 r = unit(sub(z, scale(c.tangent[0], dot(z, c.tangent[0]))));
   for (std::size_t q = 0; q < m; ++q) {
     if (q > 0) {
@@ -240,6 +264,8 @@ ColonLayout colonLayout(const PhantomOptions& o) {
   const struct {
     double arc, radius, angle;
   } polyps[] = {{s * (14 + 22 * 2.5), 5 * s, 3.5}, {s * (14 + 22 * 5.5), 4 * s, 1.0}};
+  // The polyp centre lies just inside the wall (radius - 0.3 polyp radius), so the polyp
+  // protrudes into the lumen as a sessile bump and stays attached to the wall.
   for (const auto& pp : polyps) {
     std::size_t q = 0;
     while (q + 1 < m && c.arcMm[q] < pp.arc) ++q;
@@ -256,6 +282,8 @@ ColonLayout colonLayout(const PhantomOptions& o) {
 
 std::vector<Vec3> colonCentreCurve(const PhantomOptions& o) { return colonLayout(o).curveMm; }
 
+// Folds narrow the lumen: the deepest fold profile among the folds near arc position i wins
+// (they do not add where two bands overlap).
 double colonLumenRadius(const ColonLayout& c, std::size_t i, double theta) {
   double fold = 0;
   for (std::size_t f = 0; f < c.foldArcMm.size(); ++f) {
@@ -270,6 +298,9 @@ ImageGeometry phantomGrid(const PhantomOptions& o) {
   return phantomGeometry(o);
 }
 
+// Noise is drawn in voxel order from a seeded mt19937, so a phantom is reproducible for a seed
+// on every platform (std::normal_distribution's algorithm is the library's, though). Values
+// are clamped to -1024..3071, the range a 12-bit CT stores, before rounding to int16.
 Volume makePhantom(const PhantomOptions& o) {
   checkSizes(o);
   bool known = false;

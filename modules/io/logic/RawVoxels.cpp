@@ -33,6 +33,7 @@ std::uint64_t checkDeclaredSize(const std::array<std::int64_t, 3>& dims, int byt
   if (voxels > static_cast<double>(kMaxVoxelCount) || bytes > static_cast<double>(kMaxVoxelBytes))
     throw IoError(field + " declares " + dimText + " voxels (" + humanBytes(bytes) +
                   "); refusing volumes above 2^31 voxels or 16 GiB");
+  // Now known to be below 2^31 voxels and 16 GiB, so the integer product cannot wrap.
   const std::uint64_t exact =
       static_cast<std::uint64_t>(dims[0]) * static_cast<std::uint64_t>(dims[1]) *
       static_cast<std::uint64_t>(dims[2]) * static_cast<std::uint64_t>(bytesPerVoxel);
@@ -47,6 +48,9 @@ std::uint64_t checkDeclaredSize(const std::array<std::int64_t, 3>& dims, int byt
 // Stored types
 // ---------------------------------------------------------------------------------------------
 
+// The returns after the switches below are unreachable for valid enumerators; they keep the
+// compiler's missing-return warning quiet without a default case, which would hide a new
+// enumerator from -Wswitch.
 int storedTypeSize(StoredType t) {
   switch (t) {
     case StoredType::UInt8:
@@ -144,6 +148,8 @@ std::optional<ScalarType> toScalarIfExact(StoredType t) {
 namespace {
 
 template <typename F>
+// Calls `f` with `data` as a pointer to the C++ type of a stored type, so that loops over
+// voxels are instantiated per type instead of switching per voxel.
 decltype(auto) dispatchStored(StoredType t, const void* data, F&& f) {
   switch (t) {
     case StoredType::UInt8:
@@ -171,6 +177,8 @@ decltype(auto) dispatchStored(StoredType t, const void* data, F&& f) {
 }
 
 /// Range of values a ScalarType holds exactly.
+/// In double: every 32-bit limit is exactly representable, so the comparisons in chooseTarget
+/// are exact.
 std::pair<double, double> scalarLimits(ScalarType t) {
   switch (t) {
     case ScalarType::UInt8:
@@ -192,6 +200,8 @@ std::pair<double, double> scalarLimits(ScalarType t) {
   return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
 }
 
+// Below 2^53 (about 9.007e15) every integer is exact in a double; beyond it "integral" says
+// nothing, so such slopes are treated as fractional.
 bool isIntegral(double v) { return std::isfinite(v) && std::floor(v) == v && std::fabs(v) < 9e15; }
 
 struct MinMax {
@@ -199,6 +209,8 @@ struct MinMax {
 };
 
 template <typename T>
+// Min and max in the stored type itself: comparing int64 values as doubles would merge
+// values beyond 2^53.
 MinMax minMaxOf(const T* p, std::size_t n) {
   MinMax m;
   if (n == 0) return m;
@@ -240,6 +252,8 @@ struct Conversion {
   ScalarType target = ScalarType::Float32;  // final when !needsRange
 };
 
+// Decides what can be decided from the header alone. A slope of 0 or a non-finite slope means
+// "no rescale" (the NIfTI convention); a non-finite intercept with a usable slope is dropped.
 Conversion planConversion(StoredType stored, double slope, double intercept) {
   Conversion c;
   if (std::isfinite(slope) && slope != 0) {
@@ -252,6 +266,8 @@ Conversion planConversion(StoredType stored, double slope, double intercept) {
   }
   c.same = toScalarIfExact(stored);
   const bool floatStored = stored == StoredType::Float32 || stored == StoredType::Float64;
+  // Float data keep their type (a rescale of float32 stays float32), and so does any type VirEn
+  // has when nothing is rescaled.
   if (floatStored || (c.identity && c.same)) {
     c.target = *c.same;
   } else if (!isIntegral(c.slope) || !isIntegral(c.intercept)) {
@@ -277,6 +293,8 @@ ScalarType chooseTarget(StoredType stored, const Conversion& c, const MinMax& mm
     return lo >= tl && hi <= th;
   };
   // Prefer the stored type, then the smallest signed type; 64-bit integers go to 32 bits.
+  // The stored type first (no change when the rescaled values still fit it), then int16 and
+  // int32; byte types are not tried.
   const std::vector<ScalarType> candidates =
       c.same ? std::vector<ScalarType>{*c.same, ScalarType::Int16, ScalarType::Int32}
              : std::vector<ScalarType>{ScalarType::Int32, ScalarType::UInt32};
@@ -287,6 +305,7 @@ ScalarType chooseTarget(StoredType stored, const Conversion& c, const MinMax& mm
 }
 
 /// Converts `n` stored values (host order) into `dst` of the target type.
+/// Two nested dispatches instantiate convertInto for every stored/target type pair.
 void convertStored(StoredType stored, const void* src, ScalarType target, void* dst, std::size_t n,
                    const Conversion& c) {
   dispatchStored(stored, src, [&](const auto* s) {
@@ -297,6 +316,8 @@ void convertStored(StoredType stored, const void* src, ScalarType target, void* 
 
 }  // namespace
 
+// The in-memory path (text encodings, compressed data that need a conversion): the caller's buffer
+// is swapped in place to spare a copy, which is why `bytes` is not const.
 Volume makeVolume(const ImageGeometry& g, StoredType stored, bool bigEndian, std::string& bytes,
                   double slope, double intercept) {
   const std::uint64_t n = static_cast<std::uint64_t>(g.voxelCount());
@@ -310,6 +331,7 @@ Volume makeVolume(const ImageGeometry& g, StoredType stored, bool bigEndian, std
                               return minMaxOf(p, n);
                             }));
   Volume v(g, c.target);
+  // Defensive: storage that did not come out at the requested size is refused, not written.
   if (v.byteSize() != n * static_cast<std::uint64_t>(scalarTypeSize(c.target)))
     throw IoError("not enough memory for a volume of " +
                   humanBytes(static_cast<double>(n) * scalarTypeSize(c.target)));
@@ -322,6 +344,8 @@ Volume makeVolume(const ImageGeometry& g, StoredType stored, bool bigEndian, std
   return v;
 }
 
+// The common case (stored type = volume type, no rescale) reads in 32 MB chunks straight into
+// the voxel buffer: no second copy of the data, and cancel is checked between chunks.
 Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeometry& g,
                      StoredType stored, bool bigEndian, double slope, double intercept,
                      const Progress::Range& progress) {
@@ -332,6 +356,7 @@ Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeo
     throw IoError("file is truncated: header declares " + std::to_string(total) +
                   " bytes of voxel data, file holds " +
                   std::to_string(offset > src.size() ? 0 : src.size() - offset));
+  // True when the file's byte order differs from the host's.
   const bool swap = bigEndian == hostIsLittleEndian();
   if (storedIsVolumeType(stored, slope, intercept)) {
     // Straight into the volume.
@@ -368,11 +393,14 @@ Volume readRawVolume(const ByteSource& src, std::uint64_t offset, const ImageGeo
   return convertVolume(in, g, stored, bigEndian, slope, intercept, progress);
 }
 
+// The test readRawVolume and readCompressedVolume use to pick the direct path.
 bool storedIsVolumeType(StoredType stored, double slope, double intercept) {
   const Conversion c = planConversion(stored, slope, intercept);
   return !c.needsRange && c.same && c.target == *c.same && c.identity;
 }
 
+// Progress: the range pass (when needed) takes the first 45 % of the bar, the conversion the
+// rest; both read the same bytes, but the conversion also writes the volume.
 Volume convertVolume(VoxelStream& in, const ImageGeometry& g, StoredType stored, bool bigEndian,
                      double slope, double intercept, const Progress::Range& progress) {
   const std::uint64_t n = static_cast<std::uint64_t>(g.voxelCount());
@@ -407,6 +435,7 @@ Volume convertVolume(VoxelStream& in, const ImageGeometry& g, StoredType stored,
   }
   const int tsize = scalarTypeSize(c.target);
   const std::uint64_t targetBytes = n * static_cast<std::uint64_t>(tsize);
+  // Allocated only after the range pass, when the target type (and so its size) is known.
   checkMemoryFor(targetBytes, "the volume");
   Volume v(g, c.target);
   if (v.byteSize() != targetBytes)
@@ -424,6 +453,8 @@ Volume convertVolume(VoxelStream& in, const ImageGeometry& g, StoredType stored,
 namespace {
 
 template <typename T>
+// Stores one ASCII value in the stored type. Integers saturate at the type's limits and NaN
+// becomes 0, since the plain cast of such a value would be undefined behaviour.
 void storeNumber(double d, char* dst) {
   T v;
   if constexpr (std::is_floating_point_v<T>) {
@@ -446,6 +477,7 @@ void storeNumber(double d, char* dst) {
 
 }  // namespace
 
+// Tokens are split by white space or commas; text after the last value needed is ignored.
 std::string parseAsciiVoxels(std::string_view text, std::uint64_t count, StoredType stored,
                              const std::string& format) {
   // Every value needs at least one character: refuse before allocating for a short text.
@@ -504,6 +536,8 @@ std::string parseAsciiVoxels(std::string_view text, std::uint64_t count, StoredT
   return out;
 }
 
+// A full copy of the voxels: for encoders that need the bytes in memory (NiftiWriter::encode,
+// tests); the writers stream through writeVoxelsLittleEndian instead.
 std::string volumeBytesLittleEndian(const Volume& v) {
   std::string bytes(static_cast<const char*>(v.data()), static_cast<std::size_t>(v.byteSize()));
   if (!hostIsLittleEndian())

@@ -33,6 +33,7 @@ namespace {
 /// become an IoError instead of text on stderr; forwards progress and cancel.
 class VtkObserver : public vtkCommand {
  public:
+  // VTK's reference-counted construction; vtkNew owns the instance.
   static VtkObserver* New() { return new VtkObserver; }
   void Execute(vtkObject* caller, unsigned long event, void* data) override {
     if (event == vtkCommand::ErrorEvent) {
@@ -44,6 +45,8 @@ class VtkObserver : public vtkCommand {
       if (data) progress->setFraction(*static_cast<double*>(data));
       if (progress->isCanceled()) {
         canceled = true;
+        // VTK has no exception to unwind with: the algorithm is asked to stop, and the caller turns
+        // `canceled` into viren::Canceled after Update() returns.
         if (auto* alg = vtkAlgorithm::SafeDownCast(caller)) alg->AbortExecuteOn();
       }
     }
@@ -64,6 +67,7 @@ std::string cleanVtkMessage(std::string m) {
   return m;
 }
 
+// ".VTI" and ".vti" alike.
 std::string lowerExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -73,6 +77,8 @@ std::string lowerExtension(const std::string& path) {
 
 }  // namespace
 
+// The first 1 KB holds the XML declaration and the <VTKFile> tag; its type attribute tells a
+// .vti from the other VTK XML formats (PolyData, UnstructuredGrid), whatever the file name.
 int VtiReader::canRead(const std::string& path) const {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return 0;
@@ -110,6 +116,8 @@ Volume VtiReader::read(const std::string& path, const Progress::Range& progress,
                     "': the file is truncated or not a VTK XML file (no closing </VTKFile>)");
   }
 
+  // Errors arrive from the reader, its executive, and its XML parser, each through its own
+  // observer hook; all go to one observer so the first message becomes the IoError.
   vtkNew<vtkXMLImageDataReader> reader;
   vtkNew<VtkObserver> observer;
   observer->progress = &progress;
@@ -142,6 +150,8 @@ Volume VtiReader::read(const std::string& path, const Progress::Range& progress,
     if (n <= 0) throw fail("empty extent");
     g.dimensions[a] = n;
   }
+  // A file without an active scalars attribute still gets read when it has any point array:
+  // the first one is taken.
   vtkDataArray* array = image->GetPointData()->GetScalars();
   if (!array && image->GetPointData()->GetNumberOfArrays() > 0)
     array = image->GetPointData()->GetArray(0);
@@ -159,6 +169,9 @@ Volume VtiReader::read(const std::string& path, const Progress::Range& progress,
     throw fail(e.what());
   }
 
+  // VTK 9 image data carry a direction matrix; VirEn's geometry is the same origin + D diag(s)
+  // index mapping, but with index 0 at the first stored point, positive spacing and the extent
+  // start folded into the origin.
   double origin[3], spacing[3];
   image->GetOrigin(origin);
   image->GetSpacing(spacing);
@@ -188,6 +201,8 @@ Volume VtiReader::read(const std::string& path, const Progress::Range& progress,
     g = fixed;
   }
 
+  // One copy from VTK's array into the Volume's own storage: the reader (and its array) is
+  // destroyed when this function returns.
   Volume volume(g, type);
   std::memcpy(volume.data(), array->GetVoidPointer(0), volume.byteSize());
   volume.invalidateRange();
@@ -199,6 +214,9 @@ Volume VtiReader::read(const std::string& path, const Progress::Range& progress,
   return volume;
 }
 
+// The Volume's own vtkImageData is not written directly: a new image with the geometry set
+// explicitly (direction matrix included) and a shallow copy of the scalars avoids renaming or
+// otherwise touching the array the rest of the application is using.
 void VtiWriter::write(const Volume& volume, const std::string& path,
                       const Progress::Range& progress) const {
   const ImageGeometry& g = volume.geometry();
@@ -230,6 +248,8 @@ void VtiWriter::write(const Volume& volume, const std::string& path,
   // Into memory first, then through AtomicFile: VTK's XML writers do not survive a full disk
   // (SIGSEGV in VTK 9.1) and would leave a partial file.
   writer->WriteToOutputStringOn();
+  // Appended raw binary with zlib compression: the smallest output VTK's XML writer produces,
+  // and no base64 pass over the voxels.
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
   writer->SetCompressorTypeToZLib();

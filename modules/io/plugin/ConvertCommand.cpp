@@ -25,8 +25,12 @@ class ConvertCommand : public CliCommand {
       return kExitBadInput;
     }
     // Check the output format before spending time on reading.
+    // writeVolume with an empty volume throws the registry's message listing the known
+    // extensions, so the user sees the same text as for a failed write.
     if (!findWriter(ctx.modules.writers, args[1]))
       writeVolume(ctx.modules.writers, Volume(), args[1], ctx.progress.range());  // throws why
+    // volumeOutputs: every file the output writes (a .nhdr and its data file) must differ from
+    // the input's files, or the conversion would overwrite what it reads.
     const Volume v =
         readInputVolume(ctx, args[0], ctx.progress.range(0, 0.6), volumeOutputs(ctx, args[1]));
     writeVolume(ctx.modules.writers, v, args[1], ctx.progress.range(0.6, 1.0));

@@ -12,6 +12,10 @@
 
 namespace viren {
 
+// The JSON of `viren-cli info`, a contract for scripts and tests: geometry in world LPS mm
+// (origin of voxel 0,0,0, direction row-major with the i, j, k axes as columns), the voxel type
+// and range, and the metadata the reader found. Optional keys appear only when present, so a
+// consumer can tell "absent" from "empty".
 std::string volumeInfoJson(const Volume& v) {
   const ImageGeometry& g = v.geometry();
   auto arr = [](auto begin, auto end) {
@@ -30,6 +34,7 @@ std::string volumeInfoJson(const Volume& v) {
   o["range"] = QJsonArray{mn, mx};  // of the finite values
   if (v.scalarType() == ScalarType::Float32 || v.scalarType() == ScalarType::Float64)
     o["non_finite_voxels"] = static_cast<double>(v.nonFiniteCount());  // NaN or infinite
+  // JSON numbers are doubles; every count VirEn accepts (at most 2^31 voxels) is exact in one.
   o["voxel_count"] = static_cast<double>(g.voxelCount());
   const VolumeMetadata& m = v.metadata();
   o["format"] = QString::fromStdString(m.sourceFormat);
@@ -49,6 +54,7 @@ std::string volumeInfoJson(const Volume& v) {
       {"institution_name", &m.institutionName}};
   for (const auto& [key, value] : identity)
     if (!value->empty()) o[key] = QString::fromStdString(*value);
+  // Reader-specific keys (NRRD key/value pairs, NIfTI codes, warnings) as strings, unparsed.
   if (!m.extra.empty()) {
     QJsonObject extra;
     for (const auto& [k, val] : m.extra)
@@ -76,6 +82,7 @@ class InfoCommand : public CliCommand {
            "spacing of nan taken as 1 mm) are in metadata.warning and on stderr. Exit 0, or 2\n"
            "with the reason on stderr for bad input.\n";
   }
+  // No options: the argument is the path, so it is checked by count, not parsed.
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     if (args.size() != 1) {
       ctx.err << usage();

@@ -9,6 +9,8 @@
 
 namespace viren {
 
+// Registers the volume formats VirEn reads and writes, and the CLI commands built on them.
+// Readers are chosen per file by their canRead score (content beats name), not by this order.
 void IoModule::initialize(ModuleContext& c, const std::string& name) {
   c.readers.add(name, std::make_unique<io::DicomSeriesReader>());
   c.readers.add(name, std::make_unique<io::NiftiReader>());

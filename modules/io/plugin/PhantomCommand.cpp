@@ -34,12 +34,16 @@ class PhantomCommand : public CliCommand {
            "--spacing 0.01 to 100 mm, --noise 0 to 1000 HU, --seed 0 to 4294967295, and an\n"
            "origin the readers accept (|x| <= 1e12 mm for the first voxel).\n";
   }
+  // Every option is checked before the phantom is generated: a large colon phantom takes a
+  // while, and a bad option should fail at once.
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     CliArgs a(args, {"out", "size", "spacing", "origin", "noise", "seed"}, {"oblique"},
               {{"-o", "out"}});
     a.requirePositional(1, 1, "one phantom kind (head, tube or colon)");
     PhantomOptions o;
     o.kind = a.positional()[0];
+    // The product is computed in double: three 2048s overflow nothing there, and the limit is
+    // checked before anything is allocated.
     if (a.has("size")) {
       const auto s = CliArgs::parseSize(a.required("size"), "--size", 3, ',', 2, 2048);
       for (int i = 0; i < 3; ++i) o.dimensions[i] = s[static_cast<std::size_t>(i)];
@@ -61,6 +65,7 @@ class PhantomCommand : public CliCommand {
     o.noiseHu = a.number("noise", o.noiseHu);
     if (!(o.noiseHu >= 0 && o.noiseHu <= 1000))
       throw Error("--noise " + a.required("noise") + ": the noise must be 0 to 1000 HU");
+    // PhantomOptions::seed is unsigned 32-bit (the mt19937 seed), hence the range.
     const std::int64_t seed = a.integer("seed", o.seed);
     if (seed < 0 || seed > 4294967295LL)
       throw Error("--seed " + a.required("seed") + ": the seed must be 0 to 4294967295");
@@ -80,9 +85,11 @@ class PhantomCommand : public CliCommand {
       throw Error(std::string(e.what()) + " (readers would refuse the file)");
     }
     const std::string out = a.required("out");
+    // The output format is checked before generating, not only when writing.
     if (!findWriter(ctx.modules.writers, out))
       throw IoError("cannot tell the output format from " + out);
     ctx.progress.setMessage("generating " + o.kind + " phantom");
+    // Generation reports no progress; writing takes the second half of the bar.
     Volume v = makePhantom(o);
     writeVolume(ctx.modules.writers, v, out, ctx.progress.range(0.5, 1));
     ctx.err << "wrote " << out << "\n";

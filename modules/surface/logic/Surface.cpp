@@ -35,6 +35,10 @@ namespace viren::surface {
 namespace {
 
 /// index -> world: origin + D diag(spacing) index.
+/// The full index-to-world affine, direction included. The mesh is built in index space and
+/// mapped with this afterwards rather than handing VTK the geometry: not every VTK image filter
+/// honours vtkImageData's direction matrix, and origin and spacing alone would put the mesh of
+/// an oblique or mirrored volume in the wrong place.
 vtkSmartPointer<vtkTransform> indexToWorld(const ImageGeometry& g) {
   auto m = vtkSmartPointer<vtkMatrix4x4>::New();
   for (int r = 0; r < 3; ++r) {
@@ -46,6 +50,7 @@ vtkSmartPointer<vtkTransform> indexToWorld(const ImageGeometry& g) {
   return t;
 }
 
+// A new mesh: the filter does not modify its input.
 vtkSmartPointer<vtkPolyData> transformed(vtkPolyData* in, vtkTransform* t) {
   auto f = vtkSmartPointer<vtkTransformPolyDataFilter>::New();
   f->SetInputData(in);
@@ -55,6 +60,7 @@ vtkSmartPointer<vtkPolyData> transformed(vtkPolyData* in, vtkTransform* t) {
   return out;
 }
 
+// Lower-case text after the last '.', "" when there is none.
 std::string extensionOf(const std::string& path) {
   const auto dot = path.find_last_of('.');
   std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
@@ -64,6 +70,11 @@ std::string extensionOf(const std::string& path) {
 
 }  // namespace
 
+// Mask -> binary image -> optional box-average reduction -> flying edges at the half level ->
+// world LPS mm -> windowed-sinc smoothing -> quadric decimation -> consistent normals. The
+// option checks bound the run time (iterations) and keep decimation from collapsing the mesh.
+// Runs on the caller's thread; the VTK objects are local, so separate calls share no
+// state.
 SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
                              const Progress::Range& progress) {
   const ImageGeometry& g = mask.geometry();
@@ -81,6 +92,8 @@ SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
   auto* dst = static_cast<std::uint8_t*>(image->GetScalarPointer());
   const std::int64_t n = g.voxelCount();
   std::int64_t voxels = 0;
+  // label 0 selects every object voxel (isObjectValue); another label selects only voxels of
+  // that value, for multi-label masks.
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
     for (std::int64_t v = 0; v < n; ++v) {
       // 0 / 255: a reduction's box average keeps the partial voxels (0..255), the level is 127.5.
@@ -106,6 +119,9 @@ SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
   }
   auto iso = vtkSmartPointer<vtkFlyingEdges3D>::New();
   iso->SetInputData(input);
+  // Half way between 0 and 255: the surface runs through the voxel boundary of the binary mask
+  // (and through partial voxels in proportion after a reduction). Normals, gradients and scalars
+  // are not needed: the normals are computed at the end, on the final mesh.
   iso->SetValue(0, 127.5);
   iso->ComputeNormalsOff();
   iso->ComputeGradientsOff();
@@ -121,6 +137,11 @@ SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
     auto smooth = vtkSmartPointer<vtkWindowedSincPolyDataFilter>::New();
     smooth->SetInputData(mesh);
     smooth->SetNumberOfIterations(o.smoothingIterations);
+    // Windowed sinc (Taubin) smoothing hardly shrinks the mesh, unlike Laplacian smoothing, so the
+    // volume measured below stays close to the mask's. NormalizeCoordinates keeps the filter
+    // numerically stable for coordinates of hundreds of mm. Boundary vertices stay fixed (a mask
+    // cut by the volume's edge keeps its rim); feature edges are not detected, so the staircase
+    // creases of the voxel surface are smoothed like the rest.
     smooth->SetPassBand(o.passBand);
     smooth->NonManifoldSmoothingOn();
     smooth->NormalizeCoordinatesOn();
@@ -135,18 +156,24 @@ SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
     auto dec = vtkSmartPointer<vtkQuadricDecimation>::New();
     dec->SetInputData(mesh);
     dec->SetTargetReduction(o.decimation);
+    // Keeps the enclosed volume while removing triangles, so decimation does not change the
+    // reported volume much.
     dec->VolumePreservationOn();
     dec->Update();
     mesh = dec->GetOutput();
   }
   auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
   normals->SetInputData(mesh);
+  // No splitting at sharp edges (one normal per point, for smooth shading); consistent ordering
+  // and outward orientation so that lighting and STL facet normals point out of the organ.
   normals->SplittingOff();
   normals->ConsistencyOn();
   normals->AutoOrientNormalsOn();
   normals->Update();
   SurfaceResult r;
   r.mesh = normals->GetOutput();
+  // vtkMassProperties needs triangles; area in mm^2 and volume in mm^3 (/ 1000 = ml) because the
+  // mesh is in world mm here.
   auto mass = vtkSmartPointer<vtkMassProperties>::New();
   auto tri = vtkSmartPointer<vtkTriangleFilter>::New();
   tri->SetInputData(r.mesh);
@@ -155,6 +182,8 @@ SurfaceResult extractSurface(const Volume& mask, const SurfaceOptions& o,
   r.areaMm2 = mass->GetSurfaceArea();
   r.volumeMl = mass->GetVolume() / 1000.0;
   r.triangles = r.mesh->GetNumberOfPolys();
+  // Measures above stay in mm; only the returned mesh goes back to voxel indices, for callers
+  // that want it there.
   if (o.indexSpace) {
     auto back = vtkSmartPointer<vtkTransform>::New();
     back->DeepCopy(toWorld);
@@ -179,6 +208,7 @@ vtkSmartPointer<vtkPolyData> triangles(vtkPolyData* mesh) {
 }
 
 template <typename T>
+// Appends the bytes of `v` in host order (the encoders assume a little-endian host).
 void append(std::string& out, T v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof v);
 }
@@ -190,6 +220,9 @@ std::string encodeStl(vtkPolyData* mesh) {
   std::string out(80, '\0');
   const char title[] = "VirEn Workstation surface (world LPS mm)";
   std::memcpy(out.data(), title, sizeof title - 1);
+  // Binary STL: an 80-byte header (which must not start with "solid", or readers take it for
+  // ASCII STL), a uint32 triangle count, then 50 bytes per triangle: normal, three vertices (12
+  // floats) and a 16-bit attribute count.
   out.reserve(84 + 50 * static_cast<std::size_t>(n));
   append<std::uint32_t>(out, static_cast<std::uint32_t>(n));
   vtkCellArray* polys = t->GetPolys();
@@ -203,6 +236,8 @@ std::string encodeStl(vtkPolyData* mesh) {
     double nrm[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
                      u[0] * w[1] - u[1] * w[0]};
     const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    // The facet normal from the winding (right-hand rule); degenerate triangles get a zero normal,
+    // which STL readers accept.
     for (double& c : nrm) c = len > 0 ? c / len : 0;
     for (double c : nrm) append<float>(out, static_cast<float>(c));
     for (auto& q : p)
@@ -223,6 +258,7 @@ std::string encodeObj(vtkPolyData* mesh) {
     std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", p[0], p[1], p[2]);
     out += line;
   }
+  // Point normals share the vertex indices, hence the "f v//vn" form below.
   vtkDataArray* normals = t->GetPointData()->GetNormals();
   if (normals)
     for (vtkIdType i = 0; i < normals->GetNumberOfTuples(); ++i) {
@@ -257,6 +293,8 @@ std::string encodePly(vtkPolyData* mesh) {
   if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
   out += "element face " + std::to_string(nf) +
          "\nproperty list uchar int vertex_indices\nend_header\n";
+  // 12 bytes per vertex (24 with normals) and 13 per face: a uchar count of 3 and three int32
+  // indices.
   out.reserve(out.size() + static_cast<std::size_t>(np) * (normals ? 24 : 12) +
               static_cast<std::size_t>(nf) * 13);
   for (vtkIdType i = 0; i < np; ++i) {
@@ -281,6 +319,8 @@ std::string encodePly(vtkPolyData* mesh) {
 
 }  // namespace
 
+// The format follows the extension. The whole file is held in memory once, which for a
+// surface mesh is small compared with the volume it came from.
 void writeSurface(vtkPolyData* mesh, const std::string& path) {
   // Every format is encoded in memory and written through AtomicFile: VTK's file writers do
   // not check their writes (a full disk gave a short .obj and .ply with success) and its XML
@@ -307,6 +347,8 @@ void writeSurface(vtkPolyData* mesh, const std::string& path) {
   writeFileAtomically(path, bytes);
 }
 
+// VTK's readers report failures through the error output rather than exceptions: an empty
+// result is the only reliable sign of an unreadable file, hence the check after Update().
 vtkSmartPointer<vtkPolyData> readSurface(const std::string& path) {
   const std::string e = extensionOf(path);
   vtkSmartPointer<vtkPolyData> out;

@@ -10,6 +10,10 @@
 
 namespace viren::surface {
 
+// 64-bit FNV-1a over the dimensions and one bit per voxel (inside the selected label or not):
+// cheap, and any edit of the selected object changes it with near certainty. Not a
+// cryptographic hash: it detects stale meshes, not tampering. Other voxel types hash the
+// dimensions only; surfaces are made from uint8 masks.
 std::uint64_t maskFingerprint(const Volume& mask, int label) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
   auto mix = [&h](std::uint64_t byte) {
@@ -25,11 +29,15 @@ std::uint64_t maskFingerprint(const Volume& mask, int label) {
   return h;
 }
 
+// The label is not compared here (the caller matches it against the lumen's provenance), and
+// the pass band only matters when smoothing runs. Exact double comparison is intended: the
+// values come from the same spin boxes or JSON round trips, not from arithmetic.
 bool sameMeshOptions(const SurfaceOptions& a, const SurfaceOptions& b) {
   return a.reduction == b.reduction && a.smoothingIterations == b.smoothingIterations &&
          (a.smoothingIterations == 0 || a.passBand == b.passBand) && a.decimation == b.decimation;
 }
 
+// Compact JSON for SurfaceItem provenance; parseSurfaceOptionsJson reads it back.
 std::string surfaceOptionsJson(const SurfaceOptions& o) {
   const QJsonObject j{{"label", o.label},
                       {"reduction", o.reduction},
@@ -39,6 +47,8 @@ std::string surfaceOptionsJson(const SurfaceOptions& o) {
   return QJsonDocument(j).toJson(QJsonDocument::Compact).toStdString();
 }
 
+// Every key must be present and numeric: provenance written by another version (or by hand)
+// that lacks one is treated as "unknown options", so the exporter makes a fresh mesh.
 std::optional<SurfaceOptions> parseSurfaceOptionsJson(const std::string& json) {
   QJsonParseError err;
   const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(json), &err);

@@ -20,6 +20,8 @@
 
 namespace viren {
 
+// Checked before any work, by both the CLI and the GUI dialog: a wrong extension or a missing
+// folder should fail at once, not after minutes of mesh extraction.
 void requireMeshOutput(const std::string& path) {
   const std::filesystem::path p(path);
   std::string ext = p.extension().string();
@@ -64,11 +66,14 @@ class SurfaceCommand : public CliCommand {
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     const auto t0 = std::chrono::steady_clock::now();
+    // The ranges below repeat extractSurface's own checks so that the message names the option
+    // the user typed (--smooth rather than "smoothing iterations").
     const CliArgs a(args, {"label", "reduction", "smooth", "pass-band", "decimate", "out"}, {},
                     {{"-o", "out"}});
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
     surface::SurfaceOptions o;
+    // Labels of a label map are at most 16-bit; 0 means every nonzero voxel.
     const std::int64_t label = a.integer("label", 0);
     if (label < 0 || label > 65535) throw Error("--label must be 0 to 65535");
     o.label = static_cast<int>(label);
@@ -88,6 +93,8 @@ class SurfaceCommand : public CliCommand {
     requireMeshOutput(out);
 
     ctx.progress.setMessage("reading " + in);
+    // `{out}`: an output that is the input, or a file the input was read from (a DICOM slice,
+    // a .nhdr's data file), is refused before it could be replaced.
     const Volume mask = readInputVolume(ctx, in, ctx.progress.range(0, 0.2), {out});
     ctx.progress.setMessage("extracting the surface");
     const surface::SurfaceResult r = surface::extractSurface(mask, o, ctx.progress.range(0.2, 0.9));
@@ -97,6 +104,8 @@ class SurfaceCommand : public CliCommand {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+    // One JSON line on stdout for scripts (the format is a contract, see the file comment);
+    // human messages go to stderr.
     QJsonObject j;
     j["output"] = QString::fromStdString(out);
     j["triangles"] = static_cast<double>(r.triangles);

@@ -27,6 +27,8 @@ namespace viren {
 
 namespace {
 
+// An integer spin box with range, value and unit suffix; the widgets are parented when the
+// layouts take them.
 QSpinBox* intSpinBox(int lo, int hi, int value, const QString& suffix) {
   auto* s = new QSpinBox;
   s->setRange(lo, hi);
@@ -43,6 +45,10 @@ const std::pair<const char*, const char*> kFilters[] = {{"STL (*.stl)", ".stl"},
 
 }  // namespace
 
+// Three groups: which organ (mask and label), how the mesh is made, and where it goes. The
+// controls start from the exporter's last settings; the ranges match what extractSurface
+// accepts, so a value the dialog allows never fails its checks. Object names are for the GUI
+// tests.
 SurfaceDialog::SurfaceDialog(SurfaceExporter& exporter, QWidget* parent)
     : QDialog(parent), exporter_(exporter) {
   setObjectName("SurfaceExportDialog");
@@ -120,8 +126,10 @@ SurfaceDialog::SurfaceDialog(SurfaceExporter& exporter, QWidget* parent)
   connect(buttons, &QDialogButtonBox::accepted, this, &SurfaceDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &SurfaceDialog::reject);
   connect(browse, &QPushButton::clicked, this, &SurfaceDialog::browse);
+  // Another mask has other labels: refill the label list (0 = every nonzero voxel).
   connect(mask_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this] { refreshLabels(0); });
+  // The pass band only matters when smoothing runs.
   connect(smoothing_, qOverload<int>(&QSpinBox::valueChanged), this,
           [this](int n) { passBand_->setEnabled(n > 0); });
   passBand_->setEnabled(s.options.smoothingIterations > 0);
@@ -131,10 +139,12 @@ SurfaceDialog::SurfaceDialog(SurfaceExporter& exporter, QWidget* parent)
             false);
 }
 
+// The labels present in the chosen mask, `label` selected when it is among them.
 void SurfaceDialog::refreshLabels(int label) {
   fillLabelCombo(label_, exporter_.ui().study, mask_->currentData().toULongLong(), label);
 }
 
+// The spin box shows decimation in percent; the options hold a fraction.
 SurfaceExportSettings SurfaceDialog::settings() const {
   SurfaceExportSettings s;
   s.mask = mask_->currentData().toULongLong();
@@ -147,6 +157,8 @@ SurfaceExportSettings SurfaceDialog::settings() const {
   return s;
 }
 
+// Preselects the filter that matches the typed file name, and appends the chosen filter's
+// extension when the user typed none: writeSurface picks the format by extension.
 void SurfaceDialog::browse() {
   QStringList filters;
   for (const auto& [filter, ext] : kFilters) filters << tr(filter);
@@ -167,6 +179,9 @@ void SurfaceDialog::browse() {
   setStatus({}, false);
 }
 
+// Checks that need no work run here, so the dialog stays open for a fix: a mask, a file name,
+// a mesh extension, and that the output would not overwrite a file the study was read from
+// (after the user's confirmation).
 void SurfaceDialog::accept() {
   const SurfaceExportSettings s = settings();
   if (mask_->count() == 0 || s.mask == 0) {

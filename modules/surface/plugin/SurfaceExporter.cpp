@@ -21,8 +21,14 @@
 
 namespace viren {
 
+// The exporter lives on the GUI thread: it reads the study, starts one BackgroundJob at a time
+// and shows the outcome. Only the job's lambda runs off the GUI thread, on copies of what it
+// needs.
 SurfaceExporter::SurfaceExporter(UiContext& ui) : ui_(ui) {}
 
+// The study's own mesh of this mask, when one exists and is still valid: the one the
+// Centerline pane published for the same mask, label and mesh options, whose mask has not been
+// edited since (same fingerprint). nullptr means: extract a new mesh.
 std::shared_ptr<SurfaceItem> SurfaceExporter::studySurface(
     const SurfaceExportSettings& settings) const {
   const Study& study = ui_.study;
@@ -52,6 +58,8 @@ std::shared_ptr<SurfaceItem> SurfaceExporter::studySurface(
   return nullptr;
 }
 
+// The box is parented to the main window, which may outlive the exporter; the QPointer is null
+// when the user already closed it (WA_DeleteOnClose).
 SurfaceExporter::~SurfaceExporter() {
   if (box_) delete box_.data();
 }
@@ -62,6 +70,8 @@ std::vector<SurfaceMaskChoice> SurfaceExporter::maskChoices() const {
 
 ItemId SurfaceExporter::defaultMask() const { return defaultMaskChoice(ui_.study); }
 
+// The last settings, unless their mask left the study: then the default mask with every
+// label, so the dialog never opens on an id it cannot show.
 SurfaceExportSettings SurfaceExporter::settings() const {
   SurfaceExportSettings s = last_;
   bool present = false;
@@ -73,6 +83,7 @@ SurfaceExportSettings SurfaceExporter::settings() const {
   return s;
 }
 
+// Modal dialog (exec): it only collects settings; the work starts after it closes.
 void SurfaceExporter::openDialog() {
   if (running_) {
     fail(tr("A surface is being exported already: wait for it or cancel it."));
@@ -89,6 +100,8 @@ void SurfaceExporter::openDialog() {
   start(dialog.settings());
 }
 
+// One export at a time: a second job would race the first for the same result fields and,
+// possibly, the same file.
 void SurfaceExporter::start(const SurfaceExportSettings& settings) {
   if (running_) {
     fail(tr("A surface is being exported already: wait for it or cancel it."));
@@ -101,6 +114,8 @@ void SurfaceExporter::start(const SurfaceExportSettings& settings) {
     fail(tr("The mask is not in the study any more: choose a label map or a uint8 volume."));
     return;
   }
+  // Shared between the job (which fills it on the worker thread) and the finished handler (which
+  // reads it on the GUI thread after the job ended): never accessed by both at once.
   auto result = std::make_shared<SurfaceExportResult>();
   result->file = QFileInfo(settings.file).absoluteFilePath();
   result->maskName = maskName;
@@ -150,6 +165,8 @@ void SurfaceExporter::start(const SurfaceExportSettings& settings) {
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         });
   }
+  // `finished` is delivered on the GUI thread (queued from the worker); the receiver `this`
+  // drops the connection if the exporter is destroyed first.
   running_ = true;
   connect(job, &BackgroundJob::finished, this,
           [this, result](bool ok, bool wasCanceled, const QString& error) {
@@ -169,11 +186,15 @@ void SurfaceExporter::start(const SurfaceExportSettings& settings) {
   ui_.runJob(job);
 }
 
+// Errors are shown in a box and emitted, so scripted callers and tests see them without
+// reading the box.
 void SurfaceExporter::fail(const QString& message) {
   showBox(true, message, nullptr);
   emit failed(message);
 }
 
+// One box at a time: the previous one is deleted later (it may be inside its own event
+// handler now). Object names and properties let GUI tests find the box and check its numbers.
 void SurfaceExporter::showBox(bool error, const QString& text, const SurfaceExportResult* r) {
   if (box_) box_->deleteLater();
   QString body = text;
