@@ -22,11 +22,13 @@ namespace viren::path {
 
 namespace {
 
+// Stage timings (CenterlineResult::seconds) on a monotonic clock.
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Voxel dimensions in the form the grid-level functions (thinning, flood fill) take.
 Dims3 dimsOf(const ImageGeometry& g) { return {g.dimensions[0], g.dimensions[1], g.dimensions[2]}; }
 
 /// The prepared mask cropped to the object's bounding box plus `margin` background voxels on
@@ -42,6 +44,9 @@ struct Margins {
   std::array<std::int64_t, 3> lo{0, 0, 0}, hi{0, 0, 0};
 };
 
+// Only reads the mask: the const_cast below is there because dispatchScalar takes a void*, and
+// the lambda never writes through p. The box origin is the world (LPS mm) position of box index
+// 0, so box indices map to the same world points as the full grid's.
 Cropped cropToObject(const Volume& mask, const Margins& margin) {
   const ImageGeometry& g = mask.geometry();
   if (!mask.data() || g.voxelCount() <= 0) throw Error("the mask is empty");
@@ -100,6 +105,8 @@ void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
   const std::int64_t nx = d[0], ny = d[1], nz = d[2], n = nx * ny * nz;
   std::uint8_t* v = box.dataAs<std::uint8_t>();
   std::int64_t background = 0;
+  // Labels: 0 object, 2 background not yet reached, 1 background reached from the faces (outside).
+  // `background` is passed to the flood fill only as the expected count for its progress.
   for (std::int64_t i = 0; i < n; ++i) {  // object -> 0, background -> 2
     v[i] = v[i] ? 0 : 2;
     background += v[i] != 0;
@@ -107,18 +114,25 @@ void fillCavitiesInPlace(Volume& box, const Progress::Range& progress) {
   std::vector<std::int64_t> seeds;
   for (std::int64_t k = 0; k < nz; ++k)
     for (std::int64_t j = 0; j < ny; ++j) {
+      // Seeds: every background voxel on the box's six faces. Inside rows only the first and the
+      // last voxel lie on a face, hence the jump of nx - 1. The box has a background margin around
+      // the object (cropMargin), so the outside is one connected region touching the faces.
       const bool faceRow = k == 0 || k == nz - 1 || j == 0 || j == ny - 1;
       for (std::int64_t i = 0; i < nx; i += (faceRow || i == nx - 1) ? 1 : nx - 1) {
         const std::int64_t idx = i + nx * (j + ny * k);
         if (v[idx] == 2) seeds.push_back(idx);
       }
     }
+  // 6-connected background, the complement of the 26-connected object the thinning assumes: a
+  // cavity sealed only diagonally is still a cavity.
   grid::floodFill(v, {nx, ny, nz}, seeds, 2, 1, 6, progress.sub(0.0, 0.9), background);
   for (std::int64_t i = 0; i < n; ++i) v[i] = v[i] != 1;  // outside (1) -> 0, the rest -> 1
   progress.setFraction(1.0);
 }
 
 /// Cavity filling and handle closing on the (already 0/1) box.
+// Cavities must go before thinning: an enclosed bubble of background makes the thinning keep a
+// closed surface around it instead of a curve (topology is preserved, cavities included).
 Volume fillAndClose(Volume box, const MaskPreparation& p, const Progress::Range& progress) {
   if (p.fillCavities) fillCavitiesInPlace(box, progress.sub(0.0, 0.3));
   if (p.closeHandlesMm > 0) {
@@ -137,6 +151,7 @@ struct GridRange {
     return i >= lo[0] && j >= lo[1] && k >= lo[2] && i <= hi[0] && j <= hi[1] && k <= hi[2];
   }
 };
+// The box may extend past the grid by the margins, so lo can be negative and hi beyond the box.
 GridRange gridRange(const std::array<std::int64_t, 3>& offset, const ImageGeometry& full) {
   GridRange r;
   for (std::size_t a = 0; a < 3; ++a) {
@@ -155,6 +170,8 @@ void moveGraphToGrid(SkeletonGraph& graph, const std::array<std::int64_t, 3>& of
     std::vector<std::int64_t> out;
     out.reserve(voxels.size());
     for (std::int64_t v : voxels) {
+      // Only voxel lists are re-indexed; positions and radii are already world mm and the same on
+      // either grid.
       const std::int64_t i = v % bd[0] + offset[0], j = (v / bd[0]) % bd[1] + offset[1],
                          k = v / (bd[0] * bd[1]) + offset[2];
       if (i < 0 || j < 0 || k < 0 || i >= fd[0] || j >= fd[1] || k >= fd[2]) continue;
@@ -168,6 +185,8 @@ void moveGraphToGrid(SkeletonGraph& graph, const std::array<std::int64_t, 3>& of
 }
 
 /// The on-demand lumen radius of the box with the walls limited to the original grid.
+// Walls are limited to the original grid so that the background of the margin beyond a cut face
+// does not count as a wall: where the organ leaves the scan its radius is not known to be small.
 LumenRadius radiusField(const std::uint8_t* m, const ImageGeometry& box, const GridRange& grid) {
   return LumenRadius::onDemand(m, box, grid.lo, grid.hi);
 }
@@ -176,6 +195,8 @@ LumenRadius radiusField(const std::uint8_t* m, const ImageGeometry& box, const G
 /// the grid; the prepared mask only touches them where the organ does).
 PruneOptions withCutFaces(PruneOptions prune, const ImageGeometry& box, const GridRange& grid) {
   const auto bd = box.dimensions;
+  // Captured by value: the PruneOptions outlive this call (they are copied into boxOptions and
+  // used while pruning), so the lambda must not refer to this function's parameters.
   prune.onCutFace = [bd, grid](std::int64_t v) {
     const std::int64_t idx[3] = {v % bd[0], (v / bd[0]) % bd[1], v / (bd[0] * bd[1])};
     for (std::size_t a = 0; a < 3; ++a)
@@ -201,6 +222,8 @@ Margins cutFaceReach(const Volume& mask) {
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   Margins reach;
   dispatchScalar(mask.scalarType(), const_cast<void*>(mask.data()), [&](auto* p) {
+    // For each of the six faces (axis a, side): the extent of the object's footprint on that face
+    // along the two other axes u and w.
     for (int a = 0; a < 3; ++a) {
       const int u = (a + 1) % 3, w = (a + 2) % 3;
       for (int side = 0; side < 2; ++side) {
@@ -236,6 +259,8 @@ Margins cutFaceReach(const Volume& mask) {
 /// axis by axis, so edges and corners extend too.
 void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid, const Margins& reach) {
   const std::int64_t stride[3] = {1, d[0], d[0] * d[1]};
+  // Each axis extrudes what the previous ones already extruded, which is what fills the edges and
+  // corners of the box beyond two faces at once.
   for (int a = 2; a >= 0; --a) {
     const int u = (a + 1) % 3, w = (a + 2) % 3;
     for (int side : {-1, 1}) {
@@ -243,6 +268,7 @@ void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid, con
       if (length <= 0) continue;
       const std::int64_t f =
           side < 0 ? grid.lo[static_cast<std::size_t>(a)] : grid.hi[static_cast<std::size_t>(a)];
+      // A grid face outside the box means the object does not reach it: nothing to extrude there.
       if (f < 0 || f >= d[static_cast<std::size_t>(a)]) continue;
       // The face's object region with its holes filled (background not 4-connected to the
       // face's border), so the extruded prism has no tunnels a noisy mask's holes would make.
@@ -259,6 +285,7 @@ void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid, con
             stack.push_back(x + nu * y);
           }
         }
+      // 4-connected flood from the face's border marks the outside (2); what remains 0 is a hole.
       while (!stack.empty()) {
         const std::int64_t q = stack.back();
         stack.pop_back();
@@ -276,6 +303,7 @@ void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid, con
       for (std::int64_t y = 0; y < nw; ++y)
         for (std::int64_t x = 0; x < nu; ++x) {
           const std::int64_t base = x * stride[u] + y * stride[w];
+          // Object and filled holes are copied straight out of the face, `length` voxels beyond it.
           if (face[static_cast<std::size_t>(x + nu * y)] == 2) continue;
           for (std::int64_t t = 1; t <= length; ++t) {
             const std::int64_t c = f + side * t;
@@ -289,6 +317,8 @@ void extrudeCutFaces(std::uint8_t* m, const Dims3& d, const GridRange& grid, con
 
 /// Clears every voxel outside the original grid (the extrusion, and anything closing grew there).
 /// Returns the nonzero voxels left.
+// Used twice: on the prepared mask (the lumen must not extend beyond the scan) and on the
+// skeleton after thinning (which cuts it back at the cut faces); the count is the skeleton's size.
 std::int64_t clearOutsideGrid(std::uint8_t* m, const Dims3& d, const GridRange& grid) {
   std::int64_t left = 0;
   for (std::int64_t k = 0; k < d[2]; ++k)
@@ -309,6 +339,8 @@ std::int64_t clearOutsideGrid(std::uint8_t* m, const Dims3& d, const GridRange& 
 /// Margin of the box: one background voxel, plus the reach of the handle-closing dilation.
 Margins cropMargin(const ImageGeometry& g, const MaskPreparation& p, const Margins& reach = {}) {
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  // The closing dilates by closeHandlesMm; in voxels that is largest along the finest spacing,
+  // plus one for rounding. Without this margin the dilation would be clipped at the box.
   const std::int64_t closing =
       p.closeHandlesMm > 0 ? static_cast<std::int64_t>(std::ceil(p.closeHandlesMm / minSpacing)) + 1
                            : 0;
@@ -333,6 +365,8 @@ struct Box {
 /// filled like anywhere else, and the thinning sees the organ go on), fill and close; keep the
 /// extruded copy for the thinning when asked, then clear everything outside the grid. `extrude`
 /// is on whenever the thinning method runs (and for prepareLumen, which gives its lumen).
+// Order matters: extruding before filling turns a hole of the mask on a cut face into an
+// enclosed cavity (filled) instead of a tunnel open to the outside (kept).
 Box prepareBox(const Volume& mask, const MaskPreparation& p, bool forThinning,
                const Progress::Range& progress, bool extrude) {
   const Margins reach = extrude ? cutFaceReach(mask) : Margins{};
@@ -347,6 +381,7 @@ Box prepareBox(const Volume& mask, const MaskPreparation& p, bool forThinning,
   if (forThinning) {
     box.extruded =
         LargeBuffer<std::uint8_t>(static_cast<std::size_t>(box.mask.geometry().voxelCount()));
+    // The thinning works on this copy; box.mask itself becomes the lumen after the clearing below.
     std::memcpy(box.extruded.data(), m, box.extruded.size());
   }
   clearOutsideGrid(m, d, box.grid);
@@ -358,12 +393,14 @@ ParallelThinningStats thinBox(Box& box, const ParallelThinningOptions& o,
                               const Progress::Range& progress) {
   const Dims3 d = dimsOf(box.mask.geometry());
   ParallelThinningStats s = parallelThinning(box.extruded.data(), d, o, progress);
+  // The count reported is the skeleton inside the grid, not including the extruded part.
   s.skeletonVoxels = clearOutsideGrid(box.extruded.data(), d, box.grid);
   return s;
 }
 
 }  // namespace
 
+// Full-size variant (no cropping, no extrusion): the mask as the tools and tests look at it.
 Volume prepareCenterlineMask(const Volume& mask, const MaskPreparation& preparation,
                              const Progress::Range& progress) {
   const ImageGeometry& g = mask.geometry();
@@ -390,6 +427,7 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   if (!(options.stepMm > 0)) throw Error("the path step must be positive");
   const bool distance = options.method == CenterlineMethod::Distance;
   // Progress shares per stage (distance: no thinning, the Dijkstra takes most of the time).
+  // These are cumulative end points of the stages on the progress bar, not their widths.
   const double pPrepare = 0.05, pMap = distance ? 0.2 : 0.12, pThin = distance ? 0.2 : 0.8;
 
   // Cropping scans the whole grid without a fraction: busy until the filling reports one.
@@ -417,6 +455,8 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   const std::vector<float> dense =
       distance ? lumenRadiusMm(m, g, box.grid.lo, box.grid.hi, progress.sub(pPrepare, pMap))
                : std::vector<float>{};
+  // The dense LumenRadius only points into `dense`, and the on-demand one into the box's mask;
+  // both live until the end of this function.
   const LumenRadius radius = distance ? LumenRadius(dense.data()) : radiusField(m, g, box.grid);
   result.seconds.push_back({"distance_map", secondsSince(t0)});
   progress.throwIfCanceled();
@@ -442,6 +482,8 @@ CenterlineResult computeCenterline(const Volume& mask, const Vec3& startMm, cons
   progress.throwIfCanceled();
 
   progress.setMessage("Skeleton graph and path");
+  // The skeleton and the mask are both in box indices here; the graph is moved back onto the full
+  // grid afterwards so that its voxel indices match the caller's mask.
   CenterlineOptions boxOptions = options;
   boxOptions.prune = withCutFaces(options.prune, g, box.grid);
   CenterlineResult rest = centerlineFromSkeleton(m, radius, box.extruded.data(), g, startMm, endMm,
@@ -463,6 +505,8 @@ Volume prepareLumen(const Volume& mask, const MaskPreparation& preparation,
   return prepareBox(mask, preparation, false, progress, true).mask;
 }
 
+// No start point here, so the graph is rooted at its widest end (the trachea of an airway tree,
+// the rectum of a colon) rather than at a user's seed.
 SkeletonGraph computeSkeleton(const Volume& mask, const CenterlineOptions& options,
                               const Progress::Range& progress, ParallelThinningStats* stats) {
   progress.setBusy("Preparing the mask");

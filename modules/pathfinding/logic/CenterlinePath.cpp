@@ -20,11 +20,14 @@ namespace viren::path {
 
 namespace {
 
+// Stage timings for CenterlineResult::seconds; steady_clock so a wall-clock change cannot make a
+// stage negative.
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// World LPS position in mm for error messages, one decimal: enough to find the point in a viewer.
 std::string formatMm(const Vec3& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.1f, %.1f, %.1f) mm", p[0], p[1], p[2]);
@@ -41,6 +44,8 @@ double radiusAtPoint(const LumenRadius& radiusMm, const ImageGeometry& g, const 
   const Vec3 ci = g.worldToIndex(pointMm);
   std::int64_t i0[3];
   for (int a = 0; a < 3; ++a)
+    // The lower corner of the 2x2x2 cell is clamped so that all eight corners are inside the grid,
+    // which also gives the "nearest voxels" behaviour outside it.
     i0[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(ci[a])), 0,
                                      std::max<std::int64_t>(d[a] - 2, 0));
   double best = std::numeric_limits<double>::infinity();
@@ -56,6 +61,8 @@ double radiusAtPoint(const LumenRadius& radiusMm, const ImageGeometry& g, const 
   return std::isinf(best) ? 0.0 : best;
 }
 
+// Whether a world point (mm) falls in an object voxel: nearest-voxel lookup, outside the grid is
+// background. Used to keep the smoothed path inside the lumen.
 bool insideObject(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& pointMm) {
   const Index3 n = g.worldToNearestIndex(pointMm);
   if (!g.contains(n)) return false;
@@ -69,6 +76,9 @@ std::vector<Vec3> resamplePolyline(const std::vector<Vec3>& p, double step) {
   std::vector<Vec3> out;
   if (p.empty()) return out;
   out.push_back(p.front());
+  // Only whole segments closer than `step` to the last sample are skipped; the sample itself is
+  // found on the first segment that reaches out to `step`, so one segment can yield several
+  // samples.
   Vec3 cur = p.front();  // last sample
   Vec3 a = p.front();    // where the search continues, on segment (i - 1, i)
   const double step2 = step * step;
@@ -86,6 +96,8 @@ std::vector<Vec3> resamplePolyline(const std::vector<Vec3>& p, double step) {
     const double qa = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
     const double qb = 2 * (f[0] * dv[0] + f[1] * dv[1] + f[2] * dv[2]);
     const double qc = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - step2;
+    // Larger root of qa u^2 + qb u + qc = 0; qc < 0 makes the roots straddle 0, so the larger one
+    // is the forward crossing. The clamp and the max(0, ...) only absorb rounding.
     const double u =
         std::clamp((-qb + std::sqrt(std::max(0.0, qb * qb - 4 * qa * qc))) / (2 * qa), 0.0, 1.0);
     cur = {a[0] + u * dv[0], a[1] + u * dv[1], a[2] + u * dv[2]};
@@ -106,6 +118,8 @@ struct SkeletonLocation {
   int point = -1;
 };
 
+// One of the 26 index steps with its length in mm, taken from the geometry so that anisotropic
+// spacing (thick CT slices) and a direction matrix are both respected.
 struct Neighbour26 {
   int dx, dy, dz;
   double mm;
@@ -131,6 +145,10 @@ SkeletonLocation snapToSkeleton(const std::uint8_t* mask, const ImageGeometry& g
   const auto& d = g.dimensions;
   const std::int64_t nx = d[0], ny = d[1], nz = d[2];
   const std::vector<Neighbour26> steps = neighbourSteps(g);
+  // A hash map rather than a grid-sized array: the search stops at the first skeleton voxel,
+  // normally close by, and allocating a distance per voxel of a CT volume for each snap would cost
+  // more than the search. Stale heap entries (a shorter distance was found later) are skipped when
+  // popped.
   std::unordered_map<std::int64_t, double> dist;
   using Item = std::pair<double, std::int64_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
@@ -141,6 +159,9 @@ SkeletonLocation snapToSkeleton(const std::uint8_t* mask, const ImageGeometry& g
     const auto [du, u] = heap.top();
     heap.pop();
     if (du > dist[u]) continue;
+    // The first skeleton voxel popped is the nearest one along a path inside the object, which is
+    // why this is a Dijkstra and not a nearest-in-space search: the nearest in space can be across
+    // a wall, in a neighbouring loop of the organ.
     auto it = located.find(u);
     if (it != located.end()) return it->second;
     if ((++pops & 0xffff) == 0) progress.throwIfCanceled();
@@ -165,6 +186,7 @@ SkeletonLocation snapToSkeleton(const std::uint8_t* mask, const ImageGeometry& g
 
 }  // namespace
 
+// The names used on the command line and in PATH.json's "method".
 const char* centerlineMethodName(CenterlineMethod m) {
   return m == CenterlineMethod::Distance ? "distance" : "thinning";
 }
@@ -181,6 +203,9 @@ std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& g, cons
   const Index3 n = g.worldToNearestIndex(pointMm);
   if (g.contains(n) && mask[n[0] + d[0] * (n[1] + d[1] * n[2])])
     return n[0] + d[0] * (n[1] + d[1] * n[2]);
+  // Not in the object: search the object voxel with the nearest centre within one voxel diagonal
+  // (mm). The box searched is that radius converted to voxels per axis, plus one voxel of margin.
+  // A point farther away is a user error (a seed clicked outside the organ), not something to snap.
   const double diagonal = std::sqrt(g.spacing[0] * g.spacing[0] + g.spacing[1] * g.spacing[1] +
                                     g.spacing[2] * g.spacing[2]);
   const Vec3 ci = g.worldToIndex(pointMm);
@@ -216,11 +241,15 @@ std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& g, cons
 CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint8_t* mask,
                                  const LumenRadius& radiusMm, const ImageGeometry& g, double stepMm,
                                  double window) {
+  // Written as !(x > 0) so that NaN is rejected too.
   if (!(stepMm > 0)) throw Error("the path step must be positive");
   CenterlinePath path;
   if (rawMm.empty()) return path;
   auto radiusAt = [&](const Vec3& p) { return radiusAtPoint(radiusMm, g, p); };
   const double minSpacing = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  // The raw route is a chain of voxel centres; resampling it first at a fine step h (well below a
+  // voxel and below the output step) makes the window below a number of samples proportional to a
+  // length in mm, and lets the lumen check work at sub-voxel resolution.
   const double h = std::min(0.25 * minSpacing, 0.5 * stepMm);
   const std::vector<Vec3> fine = resamplePolyline(rawMm, h);
   const std::size_t n = fine.size();
@@ -233,11 +262,14 @@ CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint
     std::vector<std::size_t> k(n);
     for (std::size_t i = 0; i < n; ++i) {
       r[i] = radiusAt(fine[i]);
+      // The radius is floored at one voxel so that a point next to the wall (radius near 0) still
+      // gets some smoothing of the staircase.
       k[i] = static_cast<std::size_t>(std::lround(0.5 * window * std::max(r[i], minSpacing) / h));
       k[i] = std::min({k[i], i, n - 1 - i});
     }
     // Two passes of the moving average (a triangular kernel): the voxel staircase is damped
     // much more than by one pass of twice the width, with less shrinking of real bends.
+    // Each pass uses prefix sums, so a window costs O(1) per point whatever its width.
     std::vector<Vec3> prefix(n + 1);
     for (int pass = 0; pass < 2; ++pass) {
       prefix[0] = {0, 0, 0};
@@ -254,6 +286,7 @@ CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint
       const Vec3& p = fine[i];
       const Vec3 q = smooth[i];
       smooth[i] = p;
+      // Falls back to the raw point (t = 0), which lies on the skeleton and so inside the object.
       for (double t : {1.0, 0.75, 0.5, 0.25}) {
         const Vec3 x{p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), p[2] + t * (q[2] - p[2])};
         if (insideObject(mask, g, x) && radiusAt(x) >= 0.5 * r[i]) {
@@ -294,6 +327,7 @@ CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint
     }
     p = moved;
   }
+  // Radii and length are taken from the final points, so they describe the path that is returned.
   path.radiusMm.reserve(path.pointsMm.size());
   for (const Vec3& p : path.pointsMm) path.radiusMm.push_back(radiusAt(p));
   for (std::size_t i = 1; i < path.pointsMm.size(); ++i)
@@ -308,6 +342,9 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
   const std::int64_t startVoxel = snapToObject(mask, g, startMm, "start point");
   const std::int64_t endVoxel = snapToObject(mask, g, endMm, "end point");
 
+  // Every skeleton voxel of the live graph, keyed by linear voxel index, with where it sits in the
+  // graph. Branch voxels map to a point of the branch's polyline (voxelPoints), since a junction
+  // cluster is one node but many voxels.
   std::unordered_map<std::int64_t, SkeletonLocation> located;
   for (std::size_t n = 0; n < graph.nodes.size(); ++n)
     if (!graph.nodes[n].removed)
@@ -320,10 +357,12 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
   if (located.empty()) throw Error("the skeleton is empty");
 
   const SkeletonLocation s =
+      // Start and end are snapped independently, each with its own share of the progress range.
       snapToSkeleton(mask, g, located, startVoxel, startMm, "start point", progress.sub(0.0, 0.2));
   const SkeletonLocation t =
       snapToSkeleton(mask, g, located, endVoxel, endMm, "end point", progress.sub(0.2, 0.4));
 
+  // Arc length (mm) from the branch's first point to each of its points.
   auto cumulative = [&](int b) {
     const auto& p = graph.branches[static_cast<std::size_t>(b)].pointsMm;
     std::vector<double> c(p.size(), 0.0);
@@ -338,10 +377,13 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
     else
       for (int q = q0; q >= q1; --q) out.push_back(p[static_cast<std::size_t>(q)]);
   };
+  // Index of the last point of branch b (the nodeB end).
   auto lastPoint = [&](int b) {
     return static_cast<int>(graph.branches[static_cast<std::size_t>(b)].pointsMm.size()) - 1;
   };
 
+  // Both snapped to the same node: the route is that single point; centerlineFromSkeleton rejects
+  // it.
   if (s.node >= 0 && s.node == t.node)
     return {graph.nodes[static_cast<std::size_t>(s.node)].positionMm};
 
@@ -373,6 +415,8 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
     heap.push({dist[static_cast<std::size_t>(b.nodeA)], b.nodeA});
     heap.push({dist[static_cast<std::size_t>(b.nodeB)], b.nodeB});
   }
+  // Edge weights are branch lengths in mm; self loops (nodeA == nodeB) never shorten a route and
+  // are skipped. Removed branches are ignored, so pruned spurs are not routed through.
   while (!heap.empty()) {
     const auto [du, u] = heap.top();
     heap.pop();
@@ -432,6 +476,8 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
     return route;
   }
   // Node sequence from the start side to the entry node.
+  // Walk the predecessors back to the node reached first from the start (fromNode -1), then put
+  // them in start-to-end order.
   std::vector<int> chain;
   for (int v = entryNode; v >= 0; v = pred[static_cast<std::size_t>(v)].fromNode)
     chain.push_back(v);
@@ -449,6 +495,8 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
       branchPoints(p.branch, 0, lastPoint(p.branch), pts);
     else
       branchPoints(p.branch, lastPoint(p.branch), 0, pts);
+    // The branch's first point is the node already at the end of the route; skip it so no point
+    // repeats at the joins.
     route.insert(route.end(), pts.begin() + 1, pts.end());
   }
   if (t.node < 0) {
@@ -469,6 +517,7 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
   result.method = CenterlineMethod::Thinning;
   result.variant = options.thinning.variant;
   // Fail early on points outside the object.
+  // This is before the graph is built, which can take a while on a large skeleton.
   snapToObject(mask, geometry, startMm, "start point");
   snapToObject(mask, geometry, endMm, "end point");
 
@@ -502,6 +551,7 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
                 formatMm(route.empty() ? startMm : route.front()) +
                 "): no path to compute; pick a target farther along the organ");
   progress.setBusy("Smoothing and resampling the path");
+  // The window is in units of the local radius (CenterlineOptions::smoothingWindow).
   result.path =
       smoothAndResample(route, mask, radiusMm, geometry, options.stepMm, options.smoothingWindow);
   if (result.path.pointsMm.size() < 2)

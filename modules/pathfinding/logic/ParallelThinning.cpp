@@ -14,6 +14,8 @@
 
 namespace viren::path {
 
+// The names are the ones the command line, the parameter files and the skeleton's series
+// description use; parseThinningVariant accepts them back (plus the "masonka" spelling).
 const char* thinningVariantName(ThinningVariant v) {
   return v == ThinningVariant::MaSonka ? "ma-sonka" : "viren";
 }
@@ -30,21 +32,30 @@ namespace {
 /// deleted where the object is two voxels thick. Encoded as 3 bits (bit a set = +).
 /// VirEn cycles through the eight octants, each followed by its opposite, so that neither side of
 /// any axis is favoured for more than one iteration in a row.
+// 0 = (-,-,-) and 7 = (+,+,+) are opposite octants, as are 1/6, 2/5 and 4/3.
 constexpr int kOrientationCycle[8] = {0, 7, 1, 6, 2, 5, 4, 3};
 /// Orientation values of the passes without a preferred side: symmetric (two-voxel-thick parts
 /// are left alone) and intrinsic (the layer with fewer object neighbours goes, ties stay).
 constexpr int kSymmetric = -1;
 constexpr int kIntrinsic = -2;
 
+// A point the template pass would delete, with the class of the template that matched (for the
+// per-class statistics) and, for the VirEn guard, whether its deletion is order independent.
 struct Candidate {
   std::int64_t p;
   int cls;
   bool robust = false;  ///< simple even with every other candidate around it deleted
 };
 
+// The read-only part of one pass: template matching on the padded byte box. The box itself is
+// owned by parallelThinning(); the Thinner only keeps a pointer and never writes through it, which
+// is what makes findCandidates safe to run on several threads at once.
 class Thinner {
  public:
   Thinner(std::uint8_t* pad, const Dims3& pd, const ParallelThinningOptions& options)
+      // Offsets of the 27 neighbourhood bits in the padded box; the face bit (axis, +1) gives the
+      // index step along each axis. Templates are grouped by class once so match() can test the
+      // classes one sub-iteration asks for without filtering the whole list each time.
       : pad_(pad), pd_(pd), options_(options), off_(neighbourOffsets(pd)) {
     for (int axis = 0; axis < 3; ++axis) axisOff_[axis] = off_[faceBit(axis, 1)];
     for (const ThinningTemplate& t : thinningTemplates())
@@ -55,12 +66,11 @@ class Thinner {
   }
 
   /// Template match of the point at p with the orientation `orient`, restricted to the classes
-  /// in `classMask` (bit c = class c). Returns the class matched, or -1.
-  /// Template match of the point at p with the orientation `orient`, restricted to the classes
   /// in `classMask` (bit c = class c). Returns the class matched, or -1. Sets `blocked` when a
   /// template matched but the point was kept only by the extended check or as a rod tip, i.e.
   /// when another kind of pass could delete it.
   int match(std::int64_t p, int orient, unsigned classMask, bool& blocked) const {
+    // The end-point and border tests are cheap and reject most points before any template is tried.
     const Mask27 m = packNeighbourhood(pad_ + p, off_);
     if (options_.keepEndPoints && isEndPoint(m)) return -1;
     if (!isBorderPoint(m)) return -1;
@@ -82,6 +92,8 @@ class Thinner {
       }
     }
     if (found < 0 && ((classMask >> 3) & 1u)) {
+      // Class D is the only class that needs the (expensive) simple-point test; it is computed
+      // lazily, once, and only when some D template matched the 26-neighbourhood.
       int simple = -1;  // unknown
       for (const ThinningTemplate* t : byClass_[3]) {
         if (!t->matches(m)) continue;
@@ -99,6 +111,7 @@ class Thinner {
       blocked = blocked || held;
       return -1;
     }
+    // The rod-tip test looks along all three axes, so it runs last, only for points that would go.
     if (orient < 0 && isRodTip(p)) {  // symmetric and intrinsic passes keep rod tips
       blocked = true;
       return -1;
@@ -110,6 +123,10 @@ class Thinner {
   /// number of points blocked (see match).
   std::int64_t findCandidates(const std::vector<std::int64_t>& border, int orient,
                               unsigned classMask, std::vector<Candidate>& out) const {
+    // The border list is split into contiguous slices, one per thread, each with its own output
+    // vector, so no locking is needed; the parts are concatenated in thread order, which keeps the
+    // candidate order (and hence the guard's deletion order) independent of the thread count.
+    // Below 20000 border points the thread start-up costs more than the matching itself.
     out.clear();
     const std::size_t n = border.size();
     const int threads = n < 20000 ? 1 : threads_;
@@ -137,6 +154,7 @@ class Thinner {
       work(0);
       for (auto& th : pool) th.join();
     }
+    // Joined above: every worker has finished writing its part before it is read here.
     for (auto& part : parts) out.insert(out.end(), part.begin(), part.end());
     std::int64_t blocked = 0;
     for (std::int64_t b : blockedCount) blocked += b;
@@ -146,12 +164,12 @@ class Thinner {
   const std::array<std::int64_t, 27>& offsets() const { return off_; }
 
  private:
-  /// Where the object is two voxels thick along an open direction d (p - d object, p - 2d
-  /// background), only the side the orientation prefers may be deleted.
   /// Result of the extended check: deletable in this pass, held (another kind of pass could
   /// delete it), or not deletable while the image stays as it is.
   enum Extended { kGo = 0, kHeld = 1, kNo = 2 };
 
+  /// Where the object is two voxels thick along an open direction d (p - d object, p - 2d
+  /// background), only one of the two layers may be deleted; which one is decided by mayGo below.
   Extended extendedOk(std::int64_t p, const ThinningTemplate& t, int orient) const {
     // Which of the two layers of a two-voxel-thick part (p and its partner q behind it) may go:
     // none in a symmetric pass; otherwise (VirEn) the one with fewer object neighbours in N26,
@@ -159,6 +177,9 @@ class Thinner {
     // intrinsic pass, and in an oriented pass the one on the side the orientation prefers along
     // `axis` (the sign of p's open direction on it). Ma-Sonka as published: always the preferred
     // side of its one orientation.
+    // Counting neighbours in N26, then N18, then N6 compares the two layers by how much object
+    // surrounds them, which is the same whichever way the volume is oriented; only a tie needs an
+    // orientation. Results are combined with std::max, so kNo beats kHeld beats kGo.
     auto mayGo = [&](std::int64_t q, int axis, int sign) {
       const bool preferred = orient >= 0 && sign == (((orient >> axis) & 1) ? 1 : -1);
       if (options_.variant != ThinningVariant::Viren) return preferred ? kGo : kNo;
@@ -179,6 +200,9 @@ class Thinner {
     };
     Extended result = kGo;
     auto combine = [&](Extended e) { result = std::max(result, e); };
+    // Each open direction of the template is checked: the point behind p along it is its support.
+    // If that support is itself the last object voxel before the background, the part is only two
+    // voxels thick there and deleting both layers in the same parallel pass would cut it.
     bool faceSupport = false;
     for (const auto& od : t.open) {
       const int axis = od[0];
@@ -202,6 +226,8 @@ class Thinner {
   }
 
   /// Length (1..3, 3 meaning "3 or more") of the run of object voxels through q along `axis`.
+  // Used only by isRodTip; it never reads more than two voxels from q, which the two voxels of
+  // padding around the box allow for every object voxel.
   int run(std::int64_t q, int axis) const {
     const std::int64_t a = axisOff_[axis];
     int n = 1;
@@ -236,6 +262,7 @@ class Thinner {
     return false;
   }
 
+  // Non-owning: the padded box belongs to parallelThinning() and outlives the Thinner.
   std::uint8_t* pad_;
   Dims3 pd_;
   ParallelThinningOptions options_;
@@ -247,6 +274,7 @@ class Thinner {
 
 }  // namespace
 
+// The vector overload checks the size the pointer overload cannot check, then delegates.
 ParallelThinningStats parallelThinning(std::vector<std::uint8_t>& grid, const Dims3& dims,
                                        const ParallelThinningOptions& options,
                                        const Progress::Range& progress) {
@@ -269,6 +297,8 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
   for (std::int64_t k = 0; k < nz; ++k) {
     if ((k & 15) == 0) progress.throwIfCanceled();
     for (std::int64_t j = 0; j < ny; ++j) {
+      // Grid index i + nx * (j + ny * k), x fastest. The last non-zero byte of a row is found by a
+      // plain backward scan: it stops at the first object voxel from the right, usually soon.
       const std::uint8_t* row = grid + nx * (j + ny * k);
       const std::int64_t first = firstNonZeroByte(row, nx);
       if (first < 0) continue;
@@ -290,10 +320,14 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
                  hi[2] - lo[2] + 1 + 2 * kPad};
   const std::int64_t boxX = hi[0] - lo[0] + 1;
   // Voxel states in the padded box: bit 0 = object, bit 1 = on the border list.
+  // Working on a padded copy of the bounding box rather than on the grid itself means no neighbour
+  // access needs a bounds check, and the box is usually far smaller than the CT-sized grid.
   LargeBuffer<std::uint8_t> pad(static_cast<std::size_t>(pd[0] * pd[1] * pd[2]));
   auto padIndex = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
     return (i - lo[0] + kPad) + pd[0] * ((j - lo[1] + kPad) + pd[1] * (k - lo[2] + kPad));
   };
+  // objectList holds padded-box indices of every object voxel; it is only needed to build the first
+  // border list and is released right after.
   std::vector<std::int64_t> objectList;
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
@@ -307,6 +341,7 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
     }
   stats.objectVoxels = static_cast<std::int64_t>(objectList.size());
 
+  // face[] holds the index offsets of the six face neighbours, in the bit order of kN6Mask.
   Thinner thinner(pad.data(), pd, options);
   const auto& off = thinner.offsets();
   std::array<std::int64_t, 6> face{};
@@ -324,6 +359,9 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
         break;
       }
   objectList = {};
+  // expected: the progress bar's estimate of how many voxels thinning removes. A tubular mask loses
+  // nearly all of its voxels, so most of the object is a fair guess; the bar switches to busy
+  // once the estimate is used up (see runIteration).
   const bool viren = options.variant == ThinningVariant::Viren;
   std::int64_t deletedTotal = 0;
   const double expected = std::max(1.0, 0.97 * static_cast<double>(stats.objectVoxels));
@@ -340,6 +378,9 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
     // other candidate of their neighbourhood is deleted, whose deletion does not depend on the
     // order; then the others. Within each group index order, forwards or backwards.
     if (guard) {
+      // The kCandidate bit marks every candidate of this pass so that `rest` below can be built as
+      // the neighbourhood with all other candidates already removed; the bit is cleared again right
+      // after so it never leaks into a later pass.
       for (const Candidate& c : candidates) pad[static_cast<std::size_t>(c.p)] |= kCandidate;
       for (Candidate& c : candidates) {
         Mask27 rest = 0;
@@ -357,6 +398,8 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
         return reverse ? a.p > b.p : a.p < b.p;
       });
     }
+    // Ma-Sonka: the templates alone are trusted to preserve topology, so every candidate is deleted
+    // against the image as it was at the start of the pass.
     if (!guard) {
       for (const Candidate& c : candidates) {
         deleted.push_back(c.p);
@@ -381,6 +424,8 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
     }
     // Update the border list: drop the deleted, add their object 6-neighbours.
     if (deleted.empty()) return std::int64_t{0};
+    // A neighbour that already has kListed is on the list (pad == kObject | kListed), so the
+    // equality test adds each newly exposed voxel once.
     for (std::int64_t p : deleted) {
       for (std::int64_t f : face) {
         std::uint8_t& q = pad[static_cast<std::size_t>(p + f)];
@@ -398,6 +443,10 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
     return static_cast<std::int64_t>(deleted.size());
   };
 
+  // Class masks for Thinner::match (bit c = class A, B, C, D). VirEn runs the D templates in a
+  // sub-iteration of their own, after A, B and C, as the VirEn paper proposes: a D point deleted in
+  // parallel with its neighbours cannot be shown to stay simple, which degrades the result of the
+  // fully parallel version (the paper's figure 8a against 8b).
   constexpr unsigned kABC = 0b0111, kD = 0b1000, kAll = 0b1111;
   // Ma-Sonka: one fixed orientation, stop at the first iteration without deletions.
   // VirEn: symmetric iterations (parts two voxels thick are left alone, so the result does not
@@ -410,6 +459,8 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
     progress.throwIfCanceled();
     std::int64_t removed = 0, blocked = 0;
     if (viren) {
+      // The guard's deletion order alternates between iterations so that neither end of the index
+      // range (one corner of the volume) is always served first.
       const bool reverse = (stats.iterations & 1) != 0;
       blocked += thinner.findCandidates(border, orient, kABC, candidates);
       removed += applyDeletions(true, reverse);
@@ -430,9 +481,12 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
       progress.setBusy("Thinning: last passes");
     return std::pair<std::int64_t, std::int64_t>{removed, blocked};
   };
+  // maxIterations <= 0 means "until stable"; a positive value is mainly for tests and for
+  // inspecting intermediate skeletons.
   auto mayIterate = [&] {
     return options.maxIterations <= 0 || stats.iterations < options.maxIterations;
   };
+  // Ma-Sonka as published: one fixed orientation, until an iteration removes nothing.
   if (!viren) {
     while (mayIterate() && runIteration(0).first > 0) {
     }
@@ -456,6 +510,8 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
   // Copy back (outside the box the grid is background already).
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
+      // Thinning only deletes, so a row that had no object voxel before still has none, and it is
+      // already all zero in the grid.
       std::uint8_t* dst = grid + lo[0] + nx * (j + ny * k);
       if (firstNonZeroByte(dst, boxX) < 0) continue;  // no object in this row to begin with
       const std::uint8_t* src = pad.data() + padIndex(lo[0], j, k);
@@ -466,6 +522,8 @@ ParallelThinningStats parallelThinning(std::uint8_t* grid, const Dims3& dims,
   return stats;
 }
 
+// The Volume overload thins a copy, so the caller's mask is kept; the result carries the mask's
+// geometry (world LPS placement) and metadata, with a description naming the variant.
 Volume parallelThinning(const Volume& mask, const ParallelThinningOptions& options,
                         const Progress::Range& progress, ParallelThinningStats* stats) {
   grid::requireMask(mask, "mask");

@@ -40,6 +40,7 @@ void reverseBranch(SkeletonBranch& b) {
   for (int& p : b.voxelPoints) p = last - p;
 }
 
+// One occurrence only: a loop branch is listed twice at its node and each end detaches once.
 void detach(SkeletonNode& n, int b) {
   auto it = std::find(n.branches.begin(), n.branches.end(), b);
   if (it != n.branches.end()) n.branches.erase(it);
@@ -52,10 +53,14 @@ void removeBranch(SkeletonGraph& g, int b) {
   for (int n : {br.nodeA, br.nodeB}) {
     SkeletonNode& node = g.nodes[static_cast<std::size_t>(n)];
     detach(node, b);
+    // A node left without branches would be a stray point of the graph; marking it removed keeps
+    // the end-point and junction counts about the live graph only.
     if (node.branches.empty()) node.removed = true;
   }
 }
 
+// For a loop (nodeA == nodeB) the id goes into the node's list twice, so degree() counts the loop
+// twice, as the graph's degree convention says.
 int addBranch(SkeletonGraph& g, SkeletonBranch b) {
   b.lengthMm = polylineLength(b.pointsMm);
   const int id = static_cast<int>(g.branches.size());
@@ -69,6 +74,8 @@ bool mergeNode(SkeletonGraph& g, int n) {
   SkeletonNode& node = g.nodes[static_cast<std::size_t>(n)];
   if (node.removed || node.degree() != 2 || node.branches[0] == node.branches[1]) return false;
   const int i1 = node.branches[0], i2 = node.branches[1];
+  // Copies, not references: reverseBranch must not touch the originals (they stay as removed
+  // branches with mergedInto), and addBranch below may reallocate g.branches.
   SkeletonBranch b1 = g.branches[static_cast<std::size_t>(i1)];
   SkeletonBranch b2 = g.branches[static_cast<std::size_t>(i2)];
   if (b1.nodeB != n) reverseBranch(b1);  // b1 ends at n
@@ -95,6 +102,8 @@ bool mergeNode(SkeletonGraph& g, int n) {
     old.removed = true;
     for (int e : {old.nodeA, old.nodeB}) detach(g.nodes[static_cast<std::size_t>(e)], b);
   }
+  // addBranch only appends to g.branches and to node lists; g.nodes is not resized, so the `node`
+  // reference is still valid here.
   const int id = addBranch(g, std::move(m));
   g.branches[static_cast<std::size_t>(i1)].mergedInto = id;
   g.branches[static_cast<std::size_t>(i2)].mergedInto = id;
@@ -109,6 +118,7 @@ using namespace detail;
 
 namespace {
 
+// Voxel indices throughout are linear, i + nx * (j + ny * k).
 std::int64_t voxelCountOf(const Dims3& d) { return d[0] * d[1] * d[2]; }
 
 /// Calls f(neighbour linear index) for the in-grid 26-neighbours of voxel `v`.
@@ -131,6 +141,7 @@ void forEachNeighbour26(std::int64_t v, const Dims3& d, F&& f) {
   }
 }
 
+// World LPS position (mm) of a voxel centre, through the geometry's direction and spacing.
 Vec3 voxelWorld(const ImageGeometry& g, std::int64_t v) {
   const std::int64_t nx = g.dimensions[0], ny = g.dimensions[1];
   return g.indexToWorld({static_cast<double>(v % nx), static_cast<double>((v / nx) % ny),
@@ -139,6 +150,9 @@ Vec3 voxelWorld(const ImageGeometry& g, std::int64_t v) {
 
 /// Drops removed nodes and branches and renumbers (used once, right after building).
 void compact(SkeletonGraph& g) {
+  // Node lists of live nodes only hold live branches (removed ones are detached), so every entry
+  // has a new index. mergedInto is set only on removed branches, which are dropped, and parent is
+  // set later by orientFromRoot, so neither needs remapping.
   std::vector<int> nodeMap(g.nodes.size(), -1), branchMap(g.branches.size(), -1);
   SkeletonGraph out;
   out.geometry = g.geometry;
@@ -198,6 +212,7 @@ std::vector<SkeletonVoxelKind> classifySkeletonVoxels(const std::uint8_t* skelet
     if (!skeleton[v]) continue;
     int count = 0;
     forEachNeighbour26(v, dims, [&](std::int64_t u) { count += skeleton[u] != 0; });
+    // The kind is the number of 26-neighbours on the skeleton: 0, 1, 2 or more.
     kind[static_cast<std::size_t>(v)] = count == 0   ? SkeletonVoxelKind::Isolated
                                         : count == 1 ? SkeletonVoxelKind::End
                                         : count == 2 ? SkeletonVoxelKind::Branch
@@ -221,6 +236,8 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
       voxelsInOrder.push_back(v);
     }
   }
+  // Kinds in a hash map rather than a grid-sized array: the skeleton is sparse, and a full
+  // per-voxel array would cost as much memory as the mask itself.
   std::unordered_map<std::int64_t, SkeletonVoxelKind> kind;
   kind.reserve(voxelsInOrder.size() * 2);
   for (std::int64_t v : voxelsInOrder) {
@@ -233,6 +250,8 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
   }
   SkeletonGraph g;
   g.geometry = geometry;
+  // For the on-demand field each call is an exact ring search (cached); it is asked only for
+  // skeleton voxels, which is the point of not computing a dense map for the thinning method.
   auto radiusAt = [&](std::int64_t v) { return static_cast<double>(radiusMm(v)); };
   auto kindAt = [&](std::int64_t v) {
     const auto it = kind.find(v);
@@ -249,6 +268,8 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
     for (std::int64_t v : node.voxels) {
       const Vec3 p = voxelWorld(geometry, v);
       for (int a = 0; a < 3; ++a) sum[a] += p[a];
+      // A junction's radius is the largest over its cluster: pruning compares a spur's length with
+      // factor x this radius, the lumen where the branches meet.
       node.radiusMm = std::max(node.radiusMm, radiusAt(v));
       nodeOf[v] = static_cast<int>(g.nodes.size());
     }
@@ -274,6 +295,8 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
       addNode(SkeletonNode::Kind::Isolated, {v});
     } else if (k == SkeletonVoxelKind::Junction && !nodeOf.count(v)) {
       std::vector<std::int64_t> cluster{v};
+      // Breadth-first over the 26-connected junction voxels; -1 marks a voxel as taken before its
+      // node index is known (addNode sets it).
       nodeOf[v] = -1;  // claimed
       for (std::size_t q = 0; q < cluster.size(); ++q)
         forEachNeighbour26(cluster[q], d, [&](std::int64_t u) {
@@ -290,8 +313,12 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
   // neighbours each) to the node where it ends; node voxels adjacent to another node's voxel give
   // a branch without chain voxels.
   std::unordered_set<std::int64_t> visited;  // branch voxels already in a chain
+  // directLinks: node pairs already joined by a chainless branch, so two adjacent clusters touching
+  // through several voxel pairs get one branch, not one per pair.
   std::set<std::pair<int, int>> directLinks;
   auto isNodeVoxel = [&](std::int64_t v) { return nodeOf.count(v) != 0; };
+  // Builds a branch a -> b through `chain`; its polyline starts and ends at the nodes' positions,
+  // so consecutive branches of a route share their junction point.
   auto pointBranch = [&](int a, int b, const std::vector<std::int64_t>& chain) {
     SkeletonBranch br;
     br.nodeA = a;
@@ -337,6 +364,7 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
       cur = next;
     }
   };
+  // Only the nodes built so far: the loop nodes are added (and traced) below.
   const int initialNodes = static_cast<int>(g.nodes.size());
   for (int a = 0; a < initialNodes; ++a) {
     const std::vector<std::int64_t> voxels = g.nodes[static_cast<std::size_t>(a)].voxels;
@@ -361,15 +389,21 @@ SkeletonGraph buildSkeletonGraph(const std::uint8_t* skeleton, const ImageGeomet
     forEachNeighbour26(v, d, [&](std::int64_t u) {
       if (first < 0 && skeleton[u]) first = u;
     });
+    // The trace goes round the loop and ends back at v, the loop node: one branch with
+    // nodeA == nodeB.
     if (first >= 0 && !isNodeVoxel(first) && !visited.count(first)) trace(loopNode, v, first);
   }
 
   // Clumps of junction voxels on a curve (degree 2) are not junctions of the graph.
+  // Merging and the graph edits only mark nodes and branches removed; compaction drops them once,
+  // so the graph returned has no removed entries.
   mergeDegreeTwoNodes(g);
   compact(g);
   return g;
 }
 
+// Out-of-range indices are ignored rather than trusted: a graph read from a file or moved onto a
+// different grid might hold some.
 std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph) {
   std::vector<std::uint8_t> grid(static_cast<std::size_t>(graph.geometry.voxelCount()), 0);
   auto set = [&](std::int64_t v) {
@@ -385,6 +419,7 @@ std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph) {
 }
 
 void orientFromRoot(SkeletonGraph& graph, const Vec3& rootMm) {
+  // Squared distances are enough to find the nearest live node.
   graph.rootNode = -1;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
@@ -408,6 +443,7 @@ void orientFromRoot(SkeletonGraph& graph, const Vec3& rootMm) {
       SkeletonBranch& b = graph.branches[static_cast<std::size_t>(bi)];
       if (b.removed || seen[static_cast<std::size_t>(bi)]) continue;
       seen[static_cast<std::size_t>(bi)] = 1;
+      // Same as detail::reverseBranch.
       if (b.nodeA != node) {  // make it run away from the root
         std::swap(b.nodeA, b.nodeB);
         std::reverse(b.pointsMm.begin(), b.pointsMm.end());
@@ -418,6 +454,8 @@ void orientFromRoot(SkeletonGraph& graph, const Vec3& rootMm) {
         for (int& vp : b.voxelPoints) vp = last - vp;
       }
       b.parent = via;
+      // Branches in a component without the root are not reached and keep parent -1 and generation
+      // 0.
       b.generation = via < 0 ? 0 : graph.branches[static_cast<std::size_t>(via)].generation + 1;
       const int other = b.nodeB;
       if (other >= 0 && !nodeSeen[static_cast<std::size_t>(other)]) {
@@ -428,6 +466,8 @@ void orientFromRoot(SkeletonGraph& graph, const Vec3& rootMm) {
   }
 }
 
+// Mean radius of the branch rather than the radius at the end node: a spur's tip can sit in a
+// wide lumen (see SkeletonGraph.h).
 Vec3 widestEndPosition(const SkeletonGraph& graph) {
   const SkeletonNode* best = nullptr;
   double bestRadius = -1;

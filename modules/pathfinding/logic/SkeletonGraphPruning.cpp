@@ -19,6 +19,8 @@ namespace viren::path {
 
 using namespace detail;
 
+// One pass is enough: a merge adds a branch, not a node, and leaves the degree of every other
+// node as it was.
 int mergeDegreeTwoNodes(SkeletonGraph& graph) {
   int merged = 0;
   for (std::size_t n = 0; n < graph.nodes.size(); ++n)
@@ -28,6 +30,8 @@ int mergeDegreeTwoNodes(SkeletonGraph& graph) {
 
 int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
   int removed = 0;
+  // Merge first so a chain broken by a clump of junction voxels counts as one branch, with its
+  // whole length, when it is compared with the limits.
   mergeDegreeTwoNodes(graph);
   while (true) {
     // Candidates: terminal branches (one end of degree 1, the other of degree >= 3) shorter than
@@ -35,6 +39,7 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
     std::vector<std::pair<double, int>> candidates;
     for (std::size_t b = 0; b < graph.branches.size(); ++b) {
       const SkeletonBranch& br = graph.branches[b];
+      // Loops are never spurs (they have no tip); breakLoops deals with them.
       if (br.removed || br.nodeA == br.nodeB) continue;
       const SkeletonNode& a = graph.nodes[static_cast<std::size_t>(br.nodeA)];
       const SkeletonNode& c = graph.nodes[static_cast<std::size_t>(br.nodeB)];
@@ -44,6 +49,7 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
       if (!junction) continue;
       const SkeletonNode& tip = junction == &c ? a : c;
       bool cut = false;
+      // The organ leaving the scan is not a spur: its tip on a cut face keeps the branch.
       if (options.onCutFace)
         for (std::int64_t v : tip.voxels) cut = cut || options.onCutFace(v);
       if (!cut && br.lengthMm < options.factor * junction->radiusMm &&
@@ -65,6 +71,7 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
     }
     int removedNow = 0;
     for (auto& [j, spurs] : byJunction) {
+      // Shortest first, so when two must stay it is the two longest.
       std::sort(spurs.begin(), spurs.end());
       const int degree = graph.nodes[static_cast<std::size_t>(j)].degree();
       std::size_t count = spurs.size();
@@ -76,6 +83,8 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
     }
     removed += removedNow;
     mergeDegreeTwoNodes(graph);
+    // Removing spurs lowers junction degrees, the merges join the branches left, and the longer
+    // branches so formed may expose new terminal branches: repeat until nothing changes.
     if (removedNow == 0) break;
   }
   return removed;
@@ -85,6 +94,7 @@ int breakLoops(SkeletonGraph& graph) {
   mergeDegreeTwoNodes(graph);
   std::vector<int> parent(graph.nodes.size());
   std::iota(parent.begin(), parent.end(), 0);
+  // Union-find over nodes with path halving (Kruskal's algorithm, heaviest first).
   auto find = [&](int x) {
     while (parent[static_cast<std::size_t>(x)] != x) {
       parent[static_cast<std::size_t>(x)] =
@@ -101,6 +111,7 @@ int breakLoops(SkeletonGraph& graph) {
   for (int b : order)
     meanRadius[static_cast<std::size_t>(b)] =
         graph.branches[static_cast<std::size_t>(b)].meanRadiusMm();
+  // Stable so that equal radii keep index order and the result does not depend on the sort.
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
     return meanRadius[static_cast<std::size_t>(x)] > meanRadius[static_cast<std::size_t>(y)];
   });
@@ -117,6 +128,8 @@ int breakLoops(SkeletonGraph& graph) {
     else
       parent[static_cast<std::size_t>(ra)] = rb;
   }
+  // The spanning forest keeps every component connected, so cutting the rest breaks the cycles
+  // without splitting an organ's tree.
   for (int b : cut) removeBranch(graph, b);
 
   // Single-branch loops: open at the thinnest point that stands for one chain voxel, which is
@@ -127,6 +140,8 @@ int breakLoops(SkeletonGraph& graph) {
     std::vector<int> voxelsAt(static_cast<std::size_t>(points), 0);
     for (int p : loop.voxelPoints) ++voxelsAt[static_cast<std::size_t>(p)];
     int cutPoint = -1;
+    // Only points that stand for exactly one chain voxel (not a merged junction cluster), and not
+    // next to the loop's node, so that both halves keep at least one point besides the node's.
     for (int p = 2; p + 2 < points; ++p)
       if (voxelsAt[static_cast<std::size_t>(p)] == 1 &&
           (cutPoint < 0 || loop.radiusMm[static_cast<std::size_t>(p)] <
@@ -162,6 +177,8 @@ int breakLoops(SkeletonGraph& graph) {
       h.radiusMm.assign(loop.radiusMm.begin() + p0, loop.radiusMm.begin() + p1 + 1);
       addBranch(graph, std::move(h));
     };
+    // The loop's node is at both ends of its polyline (points 0 and points - 1); the first half
+    // runs from it to the point before the cut, the second from the point after the cut back to it.
     const int e1 = endNode(cutPoint - 1), e2 = endNode(cutPoint + 1);
     half(node, e1, 0, cutPoint - 1);
     half(e2, node, cutPoint + 1, points - 1);

@@ -33,6 +33,8 @@ namespace viren {
 
 namespace {
 
+// A result value: selectable so numbers can be copied into a report; the object name is what
+// the GUI tests look the label up by.
 QLabel* valueLabel(const char* objectName) {
   auto* l = new QLabel(QStringLiteral("-"));
   l->setObjectName(objectName);
@@ -51,6 +53,9 @@ QDoubleSpinBox* parameterSpinBox(const path::NumericParameter& p, const char* ob
 }
 }  // namespace
 
+// The pane only shows and edits the presenter's state: every widget is created here with a Qt
+// parent (through its layout), so the pane owns them, while the presenter outlives the pane and
+// is shared with the module's menu actions.
 PathPane::PathPane(PathPresenter& presenter, QWidget* parent) : QWidget(parent), s_(presenter) {
   setObjectName("CenterlinePane");
   auto* outer = new QVBoxLayout(this);
@@ -69,6 +74,8 @@ PathPane::PathPane(PathPresenter& presenter, QWidget* parent) : QWidget(parent),
   compute_->setObjectName("ComputePathButton");
   outer->addWidget(compute_);
 
+  // Connections first, then one sync in each direction: the widgets' values become the options,
+  // and the presenter's inputs and result fill the widgets.
   connectPresenter();
   connectWidgets();
   syncOptions();
@@ -123,6 +130,8 @@ QWidget* PathPane::buildObjectBox() {
   targetRow->addWidget(setTarget_);
   inForm->addRow(tr("Start"), startRow);
   inForm->addRow(tr("Target"), targetRow);
+  // The seeds placed for region growing usually sit at the two ends of the organ, so they are a
+  // quick way to get start and target.
   fromSeeds_ = new QPushButton(tr("From seeds"));
   fromSeeds_->setObjectName("PathFromSeedsButton");
   fromSeeds_->setToolTip(
@@ -151,6 +160,7 @@ QWidget* PathPane::buildMethodBox() {
   variant_->addItem(tr("Ma-Sonka (as published)"), "ma-sonka");
   optForm->addRow(tr("Method"), method_);
   optForm->addRow(tr("Thinning"), variant_);
+  // The check boxes start at the pipeline's defaults so the pane computes what the CLI computes.
   const path::CenterlineOptions defaults;
   prune_ = new QCheckBox(tr("Prune short side branches"));
   prune_->setObjectName("PathPruneCheck");
@@ -169,6 +179,7 @@ QWidget* PathPane::buildMethodBox() {
   fillCavities_->setChecked(defaults.preparation.fillCavities);
   optForm->addRow(fillCavities_);
   closeMm_ = parameterSpinBox(path::kCloseMm, "PathCloseMm");
+  // The spin box minimum (0) means no closing: shown as "off".
   closeMm_->setSpecialValueText(tr("off"));
   closeMm_->setToolTip(
       closeMm_->toolTip() +
@@ -197,6 +208,7 @@ QWidget* PathPane::buildResultTab() {
   meshVolume_ = valueLabel("PathMeshVolumeValue");
   meshVolume_->setToolTip(
       tr("Volume the lumen's surface mesh encloses (smoothed, so slightly less than the voxels)"));
+  // Two label/value pairs per grid row; columns 1 and 3 hold the values and take the stretch.
   const std::pair<QString, QLabel*> cells[] = {
       {tr("Length"), length_},           {tr("Points"), points_},
       {tr("Skeleton"), skeletonVoxels_}, {tr("End points"), endPoints_},
@@ -225,6 +237,7 @@ QWidget* PathPane::buildResultTab() {
   grid->addWidget(savePath_, row + 1, 0, 1, 2);
   grid->addWidget(saveSkeleton_, row + 1, 2, 1, 2);
   resultLayout->addLayout(grid);
+  // The 3D view gets the tab's remaining height (stretch 1), with a floor so it stays usable.
   view3d_ = new PathView3D;
   view3d_->setMinimumHeight(200);
   resultLayout->addWidget(view3d_, 1);
@@ -236,15 +249,20 @@ QWidget* PathPane::buildResultTab() {
 
 void PathPane::connectPresenter() {
   connect(&s_, &PathPresenter::inputsChanged, this, &PathPane::refreshInputs);
+  // Switch to the result tab only for a new result; a re-emit for the same one (markers toggled,
+  // undo) leaves the user on the tab they chose. shown_ remembers which result that was.
   connect(&s_, &PathPresenter::resultChanged, this, [this] {
     if (s_.result() && s_.result() != shown_) tabs_->setCurrentIndex(1);  // a new result
     shown_ = s_.result();
     showResult();
   });
+  // A new run clears the previous error so the status line shows the progress hint instead.
   connect(&s_, &PathPresenter::computingChanged, this, [this](bool) {
     if (s_.isComputing()) lastError_.clear();
     updateStatus();
   });
+  // The presenter emits failed() on the GUI thread (BackgroundJob reports back on the thread that
+  // started it), so the slots below may touch widgets directly.
   connect(&s_, &PathPresenter::failed, this, &PathPane::showError);
   connect(&s_, &PathPresenter::canceled, this, [this] {
     lastError_ = tr("Canceled.");
@@ -258,10 +276,13 @@ void PathPane::connectPresenter() {
 }
 
 void PathPane::connectWidgets() {
+  // activated, not currentIndexChanged: only a choice the user made is sent to the presenter; the
+  // combo being refilled in refreshInputs must not write back.
   connect(mask_, qOverload<int>(&QComboBox::activated), this,
           [this](int i) { s_.setMaskItem(mask_->itemData(i).toULongLong()); });
   connect(label_, qOverload<int>(&QComboBox::activated), this,
           [this](int i) { s_.setMaskLabel(label_->itemData(i).toInt()); });
+  // The presenter asks the view model for the crosshair; the pane does not know the slice viewer.
   connect(setStart_, &QPushButton::clicked, &s_, &PathPresenter::setStartAtCrosshair);
   connect(setTarget_, &QPushButton::clicked, &s_, &PathPresenter::setTargetAtCrosshair);
   // A typed point that does not parse is put back to the presenter's (nothing is half set).
@@ -285,17 +306,21 @@ void PathPane::connectWidgets() {
     if (!s_.takeSeeds())
       showError(tr("There are no seeds: place them with Tools > Seeds (Segmentation)."));
   });
+  // Copies first: setStart emits inputsChanged, which refreshes the fields from the presenter.
   connect(swap_, &QPushButton::clicked, this, [this] {
     const auto a = s_.start(), b = s_.target();
     s_.setStart(b);
     s_.setTarget(a);
   });
+  // Every option widget writes the whole option set back (syncOptions), so the presenter's options
+  // always match what the pane shows, also for the menu actions that compute without the button.
   connect(method_, qOverload<int>(&QComboBox::currentIndexChanged), this, &PathPane::syncOptions);
   connect(variant_, qOverload<int>(&QComboBox::currentIndexChanged), this, &PathPane::syncOptions);
   for (QCheckBox* c : {prune_, fillCavities_})
     connect(c, &QCheckBox::toggled, this, &PathPane::syncOptions);
   for (QDoubleSpinBox* b : {pruneFactor_, pruneMin_, step_, closeMm_})
     connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &PathPane::syncOptions);
+  // A spin box being edited has not emitted its value yet: sync once more before computing.
   connect(compute_, &QPushButton::clicked, this, [this] {
     syncOptions();
     s_.compute();
@@ -307,6 +332,8 @@ void PathPane::connectWidgets() {
   connect(saveSkeleton_, &QPushButton::clicked, this, &PathPane::saveSkeleton);
 }
 
+// Accepts "x, y, z", "x; y; z" or "x y z" in world LPS mm, as the status bar and formatPoint write
+// them; anything else (or a non-finite number) is no point.
 std::optional<Vec3> PathPane::parsePoint(const QString& text) {
   const QStringList parts = text.split(QRegularExpression("[,;\\s]+"), Qt::SkipEmptyParts);
   if (parts.size() != 3) return std::nullopt;
@@ -319,6 +346,7 @@ std::optional<Vec3> PathPane::parsePoint(const QString& text) {
   return p;
 }
 
+// One decimal in mm: finer than the sub-millimetre voxel spacing matters for a seed.
 QString PathPane::formatPoint(const std::optional<Vec3>& p) {
   if (!p) return {};
   return QString("%1, %2, %3")
@@ -337,6 +365,8 @@ void PathPane::syncOptions() {
   o.stepMm = step_->value();
   o.preparation.fillCavities = fillCavities_->isChecked();
   o.preparation.closeHandlesMm = closeMm_->value();
+  // The variant and the pruning only apply to the thinning method; the distance method ignores
+  // them.
   const bool thinning = o.method == path::CenterlineMethod::Thinning;
   variant_->setEnabled(thinning);
   prune_->setEnabled(thinning);
@@ -347,6 +377,8 @@ void PathPane::syncOptions() {
 void PathPane::refreshInputs() {
   lastError_.clear();  // the inputs changed: the last error may no longer apply
   const ItemId current = s_.maskItem();
+  // Rebuilt from scratch because items come and go with undo and redo; the current choice is
+  // selected again by id (index -1 when it has gone).
   mask_->clear();
   for (const auto& c : s_.maskChoices())
     mask_->addItem(c.labelMap ? c.name : tr("%1 (uint8 volume)").arg(c.name),
@@ -356,6 +388,7 @@ void PathPane::refreshInputs() {
   mask_->setEnabled(mask_->count() > 0);
   refreshLabels();
   showVolumes();  // the items may have come or gone (undo, redo)
+  // A field being typed into is not overwritten under the user's cursor.
   if (!start_->hasFocus()) start_->setText(formatPoint(s_.start()));
   if (!target_->hasFocus()) target_->setText(formatPoint(s_.target()));
   if (s_.start() != shownStart_ || s_.target() != shownTarget_) {  // the spheres moved
@@ -385,6 +418,8 @@ void PathPane::showVolumes() {
 }
 
 void PathPane::showResult() {
+  // The last result, if any; shared with the presenter and immutable, so it can be held across
+  // events (shown_, the 3D scene) without copying.
   const auto& r = s_.result();
   const bool thinning = r && r->result.method == path::CenterlineMethod::Thinning;
   savePath_->setEnabled(r != nullptr);
@@ -403,6 +438,7 @@ void PathPane::showResult() {
     junctions_->setText(thinning ? QString::number(c.skeleton.junctionCount()) : "-");
     seconds_->setText(tr("%1 s").arg(r->totalSeconds, 0, 'f', 2));
     QStringList stages;
+    // Per-stage timings in the tooltip, in the pipeline's order; the label shows only the total.
     for (const auto& [stage, s] : c.seconds)
       stages << QString("%1: %2 s").arg(QString::fromStdString(stage)).arg(s, 0, 'f', 3);
     seconds_->setToolTip(stages.join('\n'));
@@ -417,6 +453,8 @@ void PathPane::showResult() {
 void PathPane::updateStatus() {
   QString text;
   QString color;
+  // The status line shows one message, by priority: a running job, the last error, then what is
+  // missing before a computation can start, then the last result.
   compute_->setEnabled(!s_.isComputing());
   if (s_.isComputing()) {
     text = tr("Computing the centerline (progress and Cancel in the status bar)...");
@@ -448,11 +486,14 @@ void PathPane::showError(const QString& message) {
   lastError_ = message;
   updateStatus();
   // Not modal for the event loop (open(), not exec()): the job's callbacks carry on.
+  // Only one error box at a time: a later error replaces the earlier one instead of stacking boxes.
   if (errorBox_) errorBox_->deleteLater();
   errorBox_ =
       new QMessageBox(QMessageBox::Warning, tr("Centerline"), message, QMessageBox::Ok, this);
   errorBox_->setObjectName("PathErrorBox");
   errorBox_->setAttribute(Qt::WA_DeleteOnClose);
+  // The box deletes itself when closed (WA_DeleteOnClose); forget the pointer then, unless a newer
+  // box has already replaced it.
   connect(errorBox_, &QObject::destroyed, this, [this](QObject* o) {
     if (o == errorBox_) errorBox_ = nullptr;
   });
@@ -464,6 +505,7 @@ void PathPane::savePath() {
   const QString file =
       QFileDialog::getSaveFileName(this, tr("Save path"), "path.json", tr("Path JSON (*.json)"));
   if (file.isEmpty()) return;
+  // Refuses (after asking) to overwrite a file the open study was loaded from or will save to.
   if (!confirmOutputsAgainstStudy(this, s_.study(), {file.toStdString()}, tr("Save path"))) return;
   try {
     s_.savePath(file.toStdString());
@@ -478,6 +520,8 @@ void PathPane::saveSkeleton() {
       this, tr("Save skeleton"), "skeleton.nrrd",
       tr("NRRD (*.nrrd *.nhdr);;NIfTI (*.nii.gz *.nii);;MetaImage (*.mha);;VTK image (*.vti)"));
   if (file.isEmpty()) return;
+  // A skeleton can be written as several files (a detached header and its data file), so all of
+  // them are checked.
   if (!confirmOutputsAgainstStudy(this, s_.study(), s_.skeletonOutputFiles(file.toStdString()),
                                   tr("Save skeleton")))
     return;

@@ -20,6 +20,7 @@ namespace viren {
 
 namespace {
 /// Colours of the markers (slice views and 3D view use the same).
+// Saturated colours, distinct from each other and from the grey of the images.
 const QColor kSkeletonColor(170, 110, 255);
 const QColor kPathColor(0, 230, 255);
 const QColor kStartColor(60, 230, 90);
@@ -38,6 +39,8 @@ surface::SurfaceOptions publishedSurfaceOptions() { return surface::SurfaceOptio
 
 PathPresenter::PathPresenter(Study& study, ModuleContext& modules, PathViewModel& view)
     : study_(study), modules_(modules), view_(view) {
+  // The mask choices are derived from the study's items, so any change to them refreshes the pane.
+  // The connections use `this` as context, so they end with the presenter.
   connect(&study_, &Study::itemAdded, this, [this](ItemId) { emit inputsChanged(); });
   connect(&study_, &Study::itemRemoved, this, [this](ItemId id) {
     if (id == mask_) mask_ = 0;
@@ -51,12 +54,16 @@ PathPresenter::PathPresenter(Study& study, ModuleContext& modules, PathViewModel
       clearResult();
     emit inputsChanged();
   });
+  // aboutToClear, not cleared: the job must be stopped and the results dropped while the items
+  // they refer to still exist.
   connect(&study_, &Study::aboutToClear, this, &PathPresenter::forgetStudy);
   connect(&study_, &Study::cleared, this, &PathPresenter::inputsChanged);
 }
 
 PathPresenter::~PathPresenter() = default;
 
+// Only masks on the active volume's grid: a path computed on another grid would be drawn over
+// the wrong images.
 std::vector<PathPresenter::MaskChoice> PathPresenter::maskChoices() const {
   const auto active = study_.itemAs<VolumeItem>(study_.activeVolume());
   std::vector<MaskChoice> out;
@@ -76,6 +83,8 @@ std::vector<PathPresenter::MaskChoice> PathPresenter::maskChoices() const {
 }
 
 ItemId PathPresenter::maskItem() const {
+  // The user's choice while it is still offered; else the study's default mask (the label map of
+  // the active volume) if it is a choice; else the first one.
   const std::vector<MaskChoice> choices = maskChoices();
   for (const MaskChoice& c : choices)
     if (c.id == mask_) return mask_;
@@ -88,6 +97,7 @@ ItemId PathPresenter::maskItem() const {
 void PathPresenter::setMaskItem(ItemId id) {
   if (id == mask_) return;
   mask_ = id;
+  // A label value chosen for the previous item means nothing for the new one.
   label_ = 0;
   emit inputsChanged();
 }
@@ -110,6 +120,8 @@ std::shared_ptr<const Volume> PathPresenter::maskSnapshot() const {
     throw Error(
         "There is no mask: segment the organ first (Segmentation pane) or load a label "
         "map or a uint8 mask volume.");
+  // A fresh copy, not the item's voxels: the job runs on a worker thread while the user may go on
+  // editing the label map on the GUI thread.
   auto mask = std::make_shared<Volume>(src->geometry(), ScalarType::UInt8);
   const std::uint8_t* in = src->dataAs<std::uint8_t>();
   std::uint8_t* out = mask->dataAs<std::uint8_t>();
@@ -133,6 +145,8 @@ void PathPresenter::setTarget(std::optional<Vec3> world) {
 void PathPresenter::setStartAtCrosshair() { setStart(view_.crosshair()); }
 void PathPresenter::setTargetAtCrosshair() { setTarget(view_.crosshair()); }
 
+// The first non-empty seed list of the active volume; with one seed only the start is set and the
+// target is left as it was.
 bool PathPresenter::takeSeeds() {
   std::shared_ptr<SeedsItem> seeds;
   for (const auto& s : study_.itemsOf<SeedsItem>())
@@ -149,6 +163,7 @@ bool PathPresenter::takeSeeds() {
 }
 
 void PathPresenter::compute() {
+  // One centerline job at a time: a second would race the first for publishing its result.
   if (computing_) {
     emit notStarted(
         tr("A centerline is being computed already: wait for it or press Cancel in "
@@ -173,8 +188,11 @@ void PathPresenter::compute() {
   if (auto item = study_.item(job->maskItem)) job->maskName = QString::fromStdString(item->name());
   job->start = *start_;
   job->target = *target_;
+  // Everything the worker needs is copied into the lambda (the options) or held by the shared job
+  // object (mask snapshot, points): the worker thread never touches the presenter or the study.
   const path::CenterlineOptions options = options_;
   auto* bg = new BackgroundJob(tr("Centerline"), [job, options](Progress& p) {
+    // On the worker thread, like everything in this lambda.
     job->maskFingerprint = surface::maskFingerprint(*job->mask);
     job->result =
         path::computeCenterline(*job->mask, job->start, job->target, options, p.range(0, 0.9));
@@ -188,8 +206,12 @@ void PathPresenter::compute() {
   });
   computing_ = true;
   job_ = bg;
+  // The generation detects a study closed while the job ran: forgetStudy() increments it, and the
+  // finished handler then ignores the stale result instead of publishing into the new study.
   const int generation = generation_;
   emit computingChanged(true);
+  // finished arrives on the GUI thread, so publishing into the study and emitting signals to the
+  // pane is safe here. The lambda holds `job` (shared) so the result outlives the BackgroundJob.
   connect(bg, &BackgroundJob::finished, this,
           [this, job, bg, generation](bool ok, bool wasCanceled, const QString& error) {
             if (generation != generation_) return;  // the study was closed meanwhile
@@ -214,6 +236,8 @@ void PathPresenter::compute() {
               emit failed(error);
             }
           });
+  // Ownership of bg passes to the view model (the main window's job slot), which may refuse it;
+  // a refusal also arrives through finished, handled above.
   view_.runJob(bg);
 }
 
@@ -222,6 +246,7 @@ void PathPresenter::publish() {
   // Items of the same volume that an earlier result published and that are still there: the new
   // ones replace them in the same undo step (Undo brings them back; nothing unsaved is lost).
   std::vector<ItemId> replaced;
+  // Only this volume's earlier items are replaced, so paths of other volumes in the study stay.
   const ItemId volume = study_.sourceVolumeOf(c.maskItem);
   for (const PublishedCenterline& p : publishedSets_)
     if (study_.item(p.path) && study_.sourceVolumeOf(p.path) == volume)
@@ -231,6 +256,7 @@ void PathPresenter::publish() {
   CenterlinePublication pub;
   pub.maskItem = c.maskItem;
   pub.name = c.maskName.toStdString();
+  // The lumen shared with the result (no copy): it is immutable once the job has finished.
   pub.lumen = std::make_shared<LumenItem>(
       c.result.lumen,
       LumenParameters{c.result.preparation.fillCavities, c.result.preparation.closeHandlesMm});
@@ -249,6 +275,8 @@ void PathPresenter::publish() {
   d.pointsMm = c.result.path.pointsMm;
   d.radiusMm = c.result.path.radiusMm;
   for (const auto& b : c.result.skeleton.branches)
+    // The published path keeps the pruned skeleton's branches for display; single points carry no
+    // line to draw.
     if (!b.removed && b.pointsMm.size() >= 2) d.skeletonMm.push_back(b.pointsMm);
   d.fillCavities = c.result.preparation.fillCavities;
   d.closeMm = c.result.preparation.closeHandlesMm;
@@ -263,11 +291,14 @@ void PathPresenter::publish() {
                            .arg(QString::fromLatin1(path::centerlineMethodName(c.result.method)))
                            .toStdString();
   auto cmd = std::make_unique<PublishCenterlineCommand>(study_, std::move(pub), replaced);
+  // The undo stack takes ownership; the raw pointer is only read right after push(), which runs
+  // the command's redo() and so gives the added items their ids.
   PublishCenterlineCommand* raw = cmd.get();
   study_.undoStack().push(std::move(cmd));
   publishedSets_.push_back(raw->published());
 }
 
+// The newest set whose path is still in the study: after an undo that is the earlier result.
 PublishedCenterline PathPresenter::published() const {
   for (auto it = publishedSets_.rbegin(); it != publishedSets_.rend(); ++it)
     if (study_.item(it->path)) return *it;
@@ -277,6 +308,8 @@ PublishedCenterline PathPresenter::published() const {
 void PathPresenter::forgetStudy() {
   // The job's items belong to the study being closed: stop it and drop what it would publish.
   ++generation_;
+  // Only asks the worker to stop: the job object belongs to the view model's job slot, not to the
+  // presenter. The generation bump above makes its finished handler a no-op.
   if (job_) job_->cancel();
   job_ = nullptr;
   const bool wasComputing = computing_;
@@ -326,6 +359,7 @@ void PathPresenter::updateOverlays() {
     o.points = {*p};
     o.color = pathOverlayColor(id);
     o.pointSize = 9;
+    // Start and target are always visible, so the user can find them from any slice.
     o.fadeMm = 1e9;  // always shown: faded away from its slice
     o.label = label;
     view_.setMarker(std::move(o));
@@ -338,6 +372,7 @@ void PathPresenter::updateOverlays() {
     o.id = kSkeletonOverlay;
     o.color = pathOverlayColor(kSkeletonOverlay);
     o.pointSize = 4;
+    // Isolated skeleton voxels belong to no branch, so they are added from the nodes.
     o.fadeMm = 0;  // only the skeleton voxels in the slice
     for (const auto& b : result_->result.skeleton.branches)
       if (!b.removed) o.points.insert(o.points.end(), b.pointsMm.begin(), b.pointsMm.end());
@@ -363,6 +398,8 @@ void PathPresenter::updateOverlays() {
 
 void PathPresenter::savePath(const std::string& file) const {
   if (!result_) throw Error("There is no centerline to save yet.");
+  // Atomic (write a temporary file, then rename): a failed save never leaves a half-written
+  // PATH.json over an earlier good one.
   writeFileAtomically(file, path::centerlineToJson(result_->result));
 }
 
@@ -372,6 +409,8 @@ std::vector<std::string> PathPresenter::skeletonOutputFiles(const std::string& f
 
 void PathPresenter::saveSkeleton(const std::string& file) const {
   if (!result_) throw Error("There is no skeleton to save yet.");
+  // The graph is in the full mask's grid (computeCenterline moves it back from its crop box), so it
+  // is written with the snapshot's geometry; the check guards against a mismatch anyway.
   const std::vector<std::uint8_t> grid = path::rasterizeSkeleton(result_->result.skeleton);
   Volume v(result_->mask->geometry(), ScalarType::UInt8);
   if (static_cast<std::int64_t>(grid.size()) != v.geometry().voxelCount())

@@ -8,6 +8,9 @@ namespace viren {
 
 PublishCenterlineCommand::PublishCenterlineCommand(Study& study, CenterlinePublication publication,
                                                    const std::vector<ItemId>& replaced)
+    // One undo step for the whole publication: undoing it removes the lumen, the surface and the
+    // path together and brings back what they replaced, so the study never holds a path without its
+    // lumen.
     : CompoundCommand(replaced.empty() ? "Centerline of " + publication.name
                                        : "Replace the centerline of " + publication.name),
       p_(std::move(publication)) {
@@ -22,6 +25,8 @@ PublishCenterlineCommand::PublishCenterlineCommand(Study& study, CenterlinePubli
   p_.lumen->setProvenance({{p_.maskItem}, "prepare lumen", p_.lumenParameters});
   p_.surface->setName("Surface of " + p_.name);
   p_.path->setName("Centerline of " + p_.name);
+  // The step indices of the lumen and the surface, so that afterFirstRedo knows when their ids
+  // exist.
   lumenStep_ = step++;
   append(makeAddItemCommand(study, p_.lumen, "Add lumen"));
   surfaceStep_ = step++;

@@ -46,6 +46,9 @@ QDoubleSpinBox* parameterSpinBox(const NumericParameter& p, const char* objectNa
 
 }  // namespace
 
+// The pane is a view of the presenter: the work (growing, the mask jobs, the undo steps) happens
+// in SegmentationPresenter, which outlives the pane; every widget here has the pane as its Qt
+// parent, directly or through a layout, and is deleted with it.
 SegmentationPane::SegmentationPane(SegmentationPresenter& presenter, QWidget* parent)
     : QWidget(parent), s_(presenter) {
   setObjectName("SegmentationPane");
@@ -68,6 +71,7 @@ SegmentationPane::SegmentationPane(SegmentationPresenter& presenter, QWidget* pa
   layout->addLayout(files);
   layout->addStretch(1);
 
+  // changed covers the study's items and the active volume: one refresh for all.
   connect(&s_, &SegmentationPresenter::changed, this, &SegmentationPane::refresh);
   // Not modal for the event loop would be better, but these follow a user's click and nothing
   // runs behind them (a refused job is said in the status bar, not here).
@@ -84,11 +88,13 @@ QWidget* SegmentationPane::buildLabelBox() {
   auto* labelBox = new QGroupBox(tr("Label"), this);
   auto* lf = new QFormLayout(labelBox);
   labelValue_ = new QSpinBox;
+  // Label values are the uint8 voxel values of the label map; 0 is the background.
   labelValue_->setRange(1, 255);
   labelName_ = new QLineEdit(tr("Lumen"));
   colorButton_ = new QPushButton(tr("Colour..."));
   opacity_ = new QSlider(Qt::Horizontal);
   opacity_->setRange(0, 100);
+  // Percent: enough to see the label and the anatomy under it at the same time.
   opacity_->setValue(45);
   lf->addRow(tr("Value"), labelValue_);
   lf->addRow(tr("Name"), labelName_);
@@ -113,6 +119,8 @@ QWidget* SegmentationPane::buildGrowBox() {
   gf->addRow(tr("Upper"), upper_);
   preview_ = new QCheckBox(tr("Show threshold range live"));
   gf->addRow(preview_);
+  // With the automatic range, Lower and Upper are ignored: the range comes from the statistics
+  // around the seeds, widened by the multiplier.
   autoRange_ = new QCheckBox(tr("Automatic range from the seeds (confidence connected)"));
   multiplier_ = parameterSpinBox(seg::kMultiplier, "SegmentMultiplier");
   gf->addRow(autoRange_);
@@ -121,6 +129,7 @@ QWidget* SegmentationPane::buildGrowBox() {
   connectivity_->addItems({tr("6 (faces)"), tr("26 (faces, edges, corners)")});
   gf->addRow(tr("Connectivity"), connectivity_);
   maxDistance_ = parameterSpinBox(seg::kMaxDistanceMm, "SegmentMaxDistance");
+  // 0 mm (the minimum) means no leak guard.
   maxDistance_->setSpecialValueText(tr("off"));
   gf->addRow(tr("Max distance"), maxDistance_);
   fillHoles_ = new QCheckBox(tr("Fill holes after growing"));
@@ -138,6 +147,8 @@ QWidget* SegmentationPane::buildGrowBox() {
 QWidget* SegmentationPane::buildCleanUpBox() {
   auto* morphBox = new QGroupBox(tr("Clean up"), this);
   auto* mf = new QFormLayout(morphBox);
+  // Radii and volumes in world units (mm, mm^3), not voxels, so a setting means the same on a fine
+  // and on a coarse scan.
   radius_ = doubleSpinBox(0.1, 50, 2, 0.5, " mm", 1);
   islands_ = doubleSpinBox(0, 1e6, 100, 10, " mm\u00b3");
   fill_ = new QPushButton(tr("Fill holes"));
@@ -171,6 +182,9 @@ QWidget* SegmentationPane::buildEditBox() {
   return editBox;
 }
 
+// Name and colour are label table entries of the label map, not voxels: edited in place and
+// announced with notifyItemChanged (so the slice views recolour), without an undo step.
+// labelMap(true) creates the label map for the active volume when there is none yet.
 void SegmentationPane::updateLabelEntry(const QString& name, const QColor* color) {
   auto lm = s_.labelMap(true);
   if (!lm) return;
@@ -194,6 +208,7 @@ void SegmentationPane::updateLabelEntry(const QString& name, const QColor* color
 }
 
 void SegmentationPane::connectLabelEditing() {
+  // The value decides which label the next grow or edit writes; refresh shows its name and colour.
   connect(labelValue_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int v) {
     s_.setCurrentLabel(static_cast<std::uint8_t>(v));
     refresh();
@@ -205,12 +220,14 @@ void SegmentationPane::connectLabelEditing() {
     const QColor c = QColorDialog::getColor(Qt::yellow, this, tr("Label colour"));
     if (c.isValid()) updateLabelEntry(labelName_->text(), &c);
   });
+  // Opacity is a display setting: labelMap(false) does not create a label map just for it.
   connect(opacity_, &QSlider::valueChanged, this, [this](int v) {
     if (auto lm = s_.labelMap(false)) {
       lm->setOpacity(v / 100.0);
       s_.view().labelsChanged();
     }
   });
+  // Setting an empty list (rather than removing the item) is one undoable step like any seed edit.
   connect(clearSeeds_, &QPushButton::clicked, this,
           [this] { s_.setSeedPoints({}, "Clear seeds"); });
   connect(brush_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
@@ -218,6 +235,8 @@ void SegmentationPane::connectLabelEditing() {
   for (QDoubleSpinBox* b : {lower_, upper_})
     connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             &SegmentationPane::updatePreview);
+  // The preview follows the spin boxes live, so the range can be tuned on the slices before
+  // growing.
   connect(preview_, &QCheckBox::toggled, this, &SegmentationPane::updatePreview);
   connect(save_, &QPushButton::clicked, this, &SegmentationPane::saveLabelMap);
   connect(load_, &QPushButton::clicked, this, &SegmentationPane::loadLabelMap);
@@ -233,11 +252,14 @@ void SegmentationPane::connectOperations() {
       return seg::threshold(image, lo, hi);
     });
   });
+  // 6-connected background: a cavity that touches the outside only diagonally is still filled.
   connect(fill_, &QPushButton::clicked, this, [this] {
     s_.runMaskJob(tr("Fill holes"), [](const Volume&, const Volume& m, Progress& p) {
       return seg::fillHoles(m, 6, p.range());
     });
   });
+  // Component operations use the connectivity chosen for growing, so they agree with what the grow
+  // considered connected.
   connect(largest_, &QPushButton::clicked, this, [this] {
     const int conn = connectivity_->currentIndex() == 0 ? 6 : 26;
     s_.runMaskJob(tr("Keep largest component"),
@@ -264,6 +286,7 @@ void SegmentationPane::connectOperations() {
       return seg::removeIslandsSmallerThan(m, mm3, conn, p.range());
     });
   });
+  // The mask job gets a const mask; the interpolation works in place, so on a clone.
   connect(interpolate_, &QPushButton::clicked, this, [this] {
     s_.runMaskJob(tr("Interpolate slices"), [](const Volume&, const Volume& m, Progress& p) {
       Volume out = m.clone();
@@ -274,6 +297,7 @@ void SegmentationPane::connectOperations() {
 }
 
 void SegmentationPane::refresh() {
+  // Lookups only (false: nothing is created), so refreshing never adds items to the study.
   auto vol = s_.activeVolume();
   auto seeds = s_.seeds(false);
   auto lm = s_.labelMap(false);
@@ -291,6 +315,7 @@ void SegmentationPane::refresh() {
                          .arg(s_.currentLabel())
                          .arg(s_.currentLabelVoxels())
                          .arg(s_.currentLabelMl(), 0, 'f', 1));
+    // A label value without a table entry keeps whatever name and colour the widgets show.
     if (const Label* l = lm->label(s_.currentLabel())) {
       labelName_->setText(QString::fromStdString(l->name));
       colorButton_->setStyleSheet(QString("background-color: rgb(%1,%2,%3)")
@@ -305,6 +330,8 @@ void SegmentationPane::updatePreview() {
   s_.view().setThresholdPreview(preview_->isChecked(), lower_->value(), upper_->value());
 }
 
+// The settings are read when Grow is clicked; the presenter copies them into its job, so
+// changing the widgets while it runs does not affect it.
 void SegmentationPane::grow() {
   GrowSettings g;
   g.lower = lower_->value();
@@ -323,6 +350,7 @@ void SegmentationPane::saveLabelMap() {
     QMessageBox::information(this, tr("Save label map"), tr("There is no label map yet."));
     return;
   }
+  // .seg.nrrd by default: the label names and colours travel in the header (LabelMapIO.h).
   const QString path = QFileDialog::getSaveFileName(
       this, tr("Save label map"), QString::fromStdString(lm->name()) + ".seg.nrrd",
       tr("Segmentation (*.seg.nrrd *.nrrd);;NIfTI (*.nii.gz *.nii)"));
@@ -333,6 +361,7 @@ void SegmentationPane::saveLabelMap() {
   try {
     std::vector<seg::LabelInfo> infos;
     for (const Label& l : lm->labels())
+      // LabelMapIO takes colours as 0..1 doubles; the label map stores 0..255 bytes.
       infos.push_back(
           {l.value, l.name, {l.color[0] / 255.0, l.color[1] / 255.0, l.color[2] / 255.0}});
     seg::saveLabelMap(*lm->volume(), infos, path.toStdString());
@@ -351,12 +380,16 @@ void SegmentationPane::loadLabelMap() {
 void SegmentationPane::loadLabelMapFrom(const QString& path, bool allowExternalData) {
   ReadOptions options;
   options.allowExternalData = allowExternalData;
+  // The load runs in the background and its callback may come after the pane has been closed:
+  // QPointer becomes null then, and the callback does nothing.
   QPointer<SegmentationPane> self(this);
   // The same loader as `viren --labelmap` (the module registers it): in the background,
   // undoable.
   loadLabelMapFile(
       s_.study(), [this](BackgroundJob* job) { s_.view().runJob(job); }, path, options,
       [self, path](const LabelMapLoadResult& r) {
+        // A successful load needs nothing from the pane: the loader adds the label map to the
+        // study.
         if (!self || r.ok || r.canceled) return;
         if (!r.externalDataFile.isEmpty()) {
           // The header names a data file outside its folder: read it only if the user says so.

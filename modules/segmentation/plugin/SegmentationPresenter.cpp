@@ -11,6 +11,8 @@ namespace viren {
 
 SegmentationPresenter::SegmentationPresenter(Study& study, SegmentationViewModel& view)
     : study_(study), view_(view) {
+  // labelMap_ and seeds_ are cached ids, found again (or recreated) on the next use; a removed item
+  // (undo of its creation) or another active volume invalidates them.
   connect(&study_, &Study::itemRemoved, this, [this](ItemId id) {
     if (id == labelMap_) labelMap_ = 0;
     if (id == seeds_) seeds_ = 0;
@@ -31,6 +33,7 @@ SegmentationPresenter::SegmentationPresenter(Study& study, SegmentationViewModel
     labelMap_ = 0;
     seeds_ = 0;
   });
+  // Signal to signal: the pane refreshes once the study is empty.
   connect(&study_, &Study::cleared, this, &SegmentationPresenter::changed);
 }
 
@@ -43,6 +46,8 @@ std::shared_ptr<LabelMapItem> SegmentationPresenter::labelMap(bool create) {
   auto vol = activeVolume();
   if (!vol) return nullptr;
   // Reuse a label map derived from the active volume with the same grid.
+  // Found by provenance (its first source is the volume) and by grid, so a label map loaded or
+  // created earlier for this volume is edited instead of a second one being made.
   for (const auto& lm : study_.itemsOf<LabelMapItem>()) {
     const auto& src = lm->provenance().sources;
     if (!src.empty() && src[0] == vol->id() &&
@@ -52,6 +57,7 @@ std::shared_ptr<LabelMapItem> SegmentationPresenter::labelMap(bool create) {
     }
   }
   if (!create) return nullptr;
+  // Created through the undo stack, so undoing the first edit's creation leaves no empty label map.
   auto lm = LabelMapItem::emptyLike(*vol->volume());
   lm->setName("Segmentation of " + vol->name());
   lm->setProvenance({{vol->id()}, "new label map", ""});
@@ -82,6 +88,8 @@ std::shared_ptr<SeedsItem> SegmentationPresenter::seeds(bool create) {
 void SegmentationPresenter::commitChanges(std::vector<LabelChange> changes,
                                           const std::string& text) {
   auto lm = labelMap(true);
+  // An edit that changes nothing is not pushed: it would only add an empty step to the undo
+  // history.
   if (!lm || changes.empty()) return;
   study_.undoStack().push(
       std::make_unique<LabelEditCommand>(study_, lm->id(), std::move(changes), text));
@@ -91,6 +99,8 @@ void SegmentationPresenter::commitMask(const Volume& mask, const std::string& te
                                        bool overwriteOthers) {
   auto lm = labelMap(true);
   if (!lm) return;
+  // Only the changed voxels are recorded (LabelEditCommand), which keeps the undo history small
+  // even for a CT-sized label map.
   if (!(mask.geometry().dimensions == lm->volume()->geometry().dimensions) ||
       mask.scalarType() != ScalarType::UInt8)
     throw Error("the mask does not match the label map's grid");
@@ -102,6 +112,8 @@ void SegmentationPresenter::commitMask(const Volume& mask, const std::string& te
     const std::uint8_t before = l[i];
     std::uint8_t after = before;
     if (m[i]) {
+      // Painting the label over background or itself; voxels of another label are kept unless
+      // asked, so growing one organ does not eat a neighbouring one.
       if (before == 0 || before == label_ || overwriteOthers) after = label_;
     } else if (before == label_) {
       after = 0;
@@ -120,6 +132,7 @@ Volume SegmentationPresenter::currentMask() {
     const std::uint8_t* l = lm->voxels();
     std::uint8_t* m = mask.dataAs<std::uint8_t>();
     const std::int64_t n = mask.geometry().voxelCount();
+    // Without a label map the mask is empty: the operations then start from nothing.
     for (std::int64_t i = 0; i < n; ++i) m[i] = l[i] == label_;
   }
   return mask;
@@ -139,6 +152,7 @@ double SegmentationPresenter::currentLabelMl() {
   auto lm = labelMap(false);
   if (!lm) return 0;
   const auto& sp = lm->volume()->geometry().spacing;
+  // mm^3 per voxel from the spacing; 1 ml = 1000 mm^3.
   return static_cast<double>(currentLabelVoxels()) * sp[0] * sp[1] * sp[2] / 1000.0;
 }
 
@@ -156,6 +170,8 @@ void SegmentationPresenter::grow(const GrowSettings& settings) {
     emit failed(tr("Grow"), tr("Place at least one seed first (Tools > Seeds)."));
     return;
   }
+  // Everything the worker needs is copied into the lambda (seed points in world LPS mm, options),
+  // so it never reads the study from the worker thread.
   const std::vector<Vec3> pts = s->points();
   seg::GrowOptions o;
   o.lower = settings.lower;
@@ -176,6 +192,7 @@ void SegmentationPresenter::grow(const GrowSettings& settings) {
       }
       return std::move(r.mask);
     }
+    // The grow functions return the whole region; commitMask turns it into the label's changes.
     return seg::growConnectedThreshold(image, pts, o, p.range());
   });
 }
@@ -187,14 +204,19 @@ void SegmentationPresenter::runMaskJob(
     emit failed(title, tr("Open a volume to segment it."));
     return;
   }
+  // The image is shared, not copied (it is the largest thing in the study); the job's reference
+  // keeps it alive even if its item is removed while the job runs.
   std::shared_ptr<const Volume> image = vol->volume();
   // Copies: the label map may be edited while the job runs; the job sees it as it was.
   auto mask = std::make_shared<Volume>(currentMask());
+  // Written by the worker, read in the finished handler on the GUI thread, after the worker ended.
   auto result = std::make_shared<Volume>();
   auto* job = new BackgroundJob(
       title, [image, mask, result, op](Progress& p) { *result = op(*image, *mask, p); });
   const int generation = generation_;
   job_ = job;
+  // finished is delivered on the GUI thread, so committing into the study is safe here. The label
+  // map and label are looked up at commit time (commitMask).
   connect(job, &BackgroundJob::finished, this,
           [this, title, result, job, generation](bool ok, bool canceled, const QString& error) {
             if (generation != generation_) return;  // the study was closed meanwhile
@@ -212,6 +234,7 @@ void SegmentationPresenter::runMaskJob(
               emit failed(title, error);
             }
           });
+  // The view model takes ownership of the job (the main window's job slot).
   view_.runJob(job);
 }
 
