@@ -14,12 +14,15 @@ namespace viren::path {
 
 namespace {
 
+// World LPS mm for error messages (same format as CenterlinePath.cpp's).
 std::string formatMm(const Vec3& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.1f, %.1f, %.1f) mm", p[0], p[1], p[2]);
   return buf;
 }
 
+// Eight bytes per heap entry: float costs and 32-bit ranks keep the heap small on a CT-sized
+// object, where a Dijkstra may hold millions of entries. Only the cost orders the heap.
 struct HeapItem {
   float cost;
   std::uint32_t rank;
@@ -37,6 +40,7 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
   const std::int64_t startVoxel = snapToObject(mask, g, startMm, "start point");
   const std::int64_t endVoxel = snapToObject(mask, g, endMm, "end point");
   const auto& d = g.dimensions;
+  // Same refusal as the thinning method's: a one-point path is useless to render and fly through.
   if (startVoxel == endVoxel) {
     const Vec3 at = g.indexToWorld({double(startVoxel % d[0]), double((startVoxel / d[0]) % d[1]),
                                     double(startVoxel / (d[0] * d[1]))});
@@ -58,6 +62,9 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
   const std::int64_t objectCount = rowStart.back();
   if (objectCount >= static_cast<std::int64_t>(std::numeric_limits<std::uint32_t>::max()))
     throw Error("distance path: too many object voxels");
+  // Per object voxel: its column i (sorted within each row, as the ranks are in memory order) and
+  // its cost per mm. The cost is normalised by dmax, the largest radius in the object, so epsilon
+  // and power mean the same for a narrow and a wide organ.
   std::vector<std::int32_t> column(static_cast<std::size_t>(objectCount));  // i of each rank
   std::vector<float> cost(static_cast<std::size_t>(objectCount));
   double dmax = 0;
@@ -69,6 +76,7 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
         dmax = std::max(dmax, static_cast<double>(radiusMm[r * nx + i]));
       }
   }
+  // Only a radius map of zeros (a degenerate object) gets here; any positive value avoids 0/0.
   if (!(dmax > 0)) dmax = 1;
   for (std::int64_t r = 0, q = 0; r < rows; ++r) {
     for (std::int64_t c = rowStart[static_cast<std::size_t>(r)];
@@ -81,6 +89,7 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
   progress.setFraction(0.05);
   progress.throwIfCanceled();
 
+  // Rank of voxel (i, row r), or -1 when it is not an object voxel.
   auto rankOf = [&](std::int64_t i, std::int64_t r) -> std::int64_t {
     const auto b = column.begin() + rowStart[static_cast<std::size_t>(r)];
     const auto e = column.begin() + rowStart[static_cast<std::size_t>(r + 1)];
@@ -94,6 +103,8 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
     float mm;
   };
   std::vector<Step> steps;
+  // Step lengths in mm from the geometry (anisotropic spacing, direction matrix), so that the cost
+  // of a route is its length weighted by the cost, not a count of voxel steps.
   const Vec3 o = g.indexToWorld({0, 0, 0});
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
@@ -109,6 +120,8 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
   const std::int64_t source = rankOfVoxel(startVoxel), target = rankOfVoxel(endVoxel);
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> dist(static_cast<std::size_t>(objectCount), inf);
+  // The predecessor is stored as the index of the step that reached a voxel (one byte) rather than
+  // as a rank (eight bytes).
   std::vector<std::uint8_t> via(static_cast<std::size_t>(objectCount), 255);  // step index
   std::vector<std::uint8_t> done(static_cast<std::size_t>(objectCount), 0);
   std::vector<HeapItem> heap;
@@ -122,6 +135,9 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
     const HeapItem top = heap.back();
     heap.pop_back();
     const std::size_t u = top.rank;
+    // Lazy deletion: a voxel may be pushed again with a lower cost; the stale entries are skipped.
+    // The search stops as soon as the target is settled, which usually is long before the whole
+    // object has been visited.
     if (done[u]) continue;
     done[u] = 1;
     if (static_cast<std::int64_t>(u) == target) {
@@ -148,6 +164,8 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
       if (!mask[ii + nx * rr]) continue;
       const std::int64_t v = rankOf(ii, rr);
       if (v < 0 || done[static_cast<std::size_t>(v)]) continue;
+      // Trapezoidal rule: the step's length times the mean cost of its two ends
+      // (DistanceCostOptions).
       const float dv = top.cost + st.mm * 0.5f * (cost[u] + cost[static_cast<std::size_t>(v)]);
       if (dv < dist[static_cast<std::size_t>(v)]) {
         dist[static_cast<std::size_t>(v)] = dv;
@@ -163,6 +181,7 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
 
   // Walk back from the end voxel along the recorded steps.
   std::vector<Vec3> raw;
+  // Linear grid indices here, not ranks: each step is undone in index space.
   std::int64_t v = endVoxel;
   while (true) {
     const std::int64_t i = v % nx, j = (v / nx) % ny, k = v / (nx * ny);
@@ -174,6 +193,8 @@ CenterlinePath distanceTransformPath(const std::uint8_t* mask, const float* radi
   }
   std::reverse(raw.begin(), raw.end());
   progress.setFraction(0.95);
+  // The same smoothing and resampling as the thinning method, so the two methods differ only in
+  // the route.
   CenterlinePath path = smoothAndResample(raw, mask, radiusMm, g, stepMm, smoothingWindow);
   if (path.pointsMm.size() < 2)
     throw Error("the path from " + formatMm(startMm) + " to " + formatMm(endMm) +

@@ -7,6 +7,9 @@ namespace viren::path {
 
 namespace {
 
+// Bit masks of the 3x3x3 neighbourhood (bit b = neighbour at bitOffset(b), centre excluded) and
+// the adjacency of its bits, built once; with them the topology tests below are a few bit
+// operations on a 27-bit word instead of loops over a 3x3x3 array.
 struct Tables {
   Mask27 n6 = 0, n18 = 0, n26 = 0;
   /// adj26[b]: the bits 26-adjacent to bit b (centre excluded).
@@ -32,18 +35,24 @@ struct Tables {
         const int d0 = std::abs(oa[0] - ob[0]), d1 = std::abs(oa[1] - ob[1]),
                   d2 = std::abs(oa[2] - ob[2]);
         if (d0 <= 1 && d1 <= 1 && d2 <= 1) adj26[a] |= Mask27{1} << b;
+        // 6-adjacency restricted to N18: the background part of the simple-point test (T6bar) is
+        // defined on the 18-neighbourhood, where the 8 corner neighbours take no part.
         if (d0 + d1 + d2 == 1 && ((n18 >> a) & 1u) && ((n18 >> b) & 1u)) adj6[a] |= Mask27{1} << b;
       }
     }
   }
 };
 
+// Built on first use; a function-local static is thread-safe to initialise, which matters because
+// the thinning matches templates on several threads.
 const Tables& tables() {
   static const Tables t;
   return t;
 }
 
 /// The bits of `allowed` connected to `seed` through `adj` (fixed-size BFS on a bitmask).
+// countr_zero picks the lowest pending bit; `frontier &= frontier - 1` drops it. At most 26
+// iterations, no allocation.
 inline Mask27 flood(Mask27 seed, Mask27 allowed, const std::array<Mask27, 27>& adj) {
   Mask27 visited = seed, frontier = seed;
   while (frontier) {
@@ -58,6 +67,8 @@ inline Mask27 flood(Mask27 seed, Mask27 allowed, const std::array<Mask27, 27>& a
 
 }  // namespace
 
+// One letter per direction, for the reference thinning's traces: Up/Down along +z/-z, North and
+// South along -y/+y, East and West along +x/-x (see borderNeighbourBit).
 const char* borderDirectionName(BorderDirection d) {
   static const char* names[] = {"U", "D", "N", "S", "E", "W"};
   return names[static_cast<int>(d)];
@@ -83,6 +94,8 @@ int borderNeighbourBit(BorderDirection d) {
 
 int objectNeighbourCount(Mask27 m) { return std::popcount(m & tables().n26); }
 
+// Number of 26-connected components of the object in N26 (`rest & (~rest + 1)` is its lowest set
+// bit, the seed of the next component).
 int topologicalNumber26(Mask27 m) {
   const Tables& t = tables();
   Mask27 rest = m & t.n26;
@@ -94,6 +107,8 @@ int topologicalNumber26(Mask27 m) {
   return count;
 }
 
+// Number of 6-connected background components in N18 that touch a face neighbour (components
+// not touching one do not count, as in the definition of T6bar).
 int topologicalNumber6Bar(Mask27 m) {
   const Tables& t = tables();
   const Mask27 background = ~m & t.n18;
@@ -106,6 +121,9 @@ int topologicalNumber6Bar(Mask27 m) {
   return count;
 }
 
+// The characterisation of simple points in 3D (26-connected object, 6-connected background):
+// T26 = 1 and T6bar = 1. Both are tested directly, without counting every component, so the
+// test returns at the first sign of a second component.
 bool isSimplePoint(Mask27 m) {
   const Tables& t = tables();
   // T26 = 1: the object neighbours form one 26-component (and there is at least one).
@@ -120,6 +138,8 @@ bool isSimplePoint(Mask27 m) {
   return (faces & ~first) == 0;
 }
 
+// The bounds-checked variant, for callers without a padded grid; outside the grid is background.
+// The thinning uses the offset variant on its padded box instead.
 Mask27 packNeighbourhood(const std::uint8_t* grid, const Dims3& dims, std::int64_t i,
                          std::int64_t j, std::int64_t k) {
   Mask27 m = 0;
@@ -132,6 +152,7 @@ Mask27 packNeighbourhood(const std::uint8_t* grid, const Dims3& dims, std::int64
   return m;
 }
 
+// Linear-index offsets of the 27 bits in a grid of these dimensions (x fastest).
 std::array<std::int64_t, 27> neighbourOffsets(const Dims3& dims) {
   std::array<std::int64_t, 27> off{};
   for (int b = 0; b < 27; ++b) {

@@ -8,6 +8,8 @@
 
 namespace viren::path {
 
+// The yardstick the parallel thinnings are tested against: it deletes one simple point at a time,
+// so topology preservation holds by construction and needs no proof; speed is not a goal.
 ThinningStats referenceThinning(std::vector<std::uint8_t>& grid, const Dims3& dims,
                                 const ThinningOptions& options, const Progress::Range& progress) {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
@@ -30,10 +32,13 @@ ThinningStats referenceThinning(std::vector<std::uint8_t>& grid, const Dims3& di
 
   ThinningStats stats;
   stats.objectVoxels = static_cast<std::int64_t>(object.size());
+  // Progress estimate only: most of a tubular object is removed; the fraction is capped at 1.
   const double expectedDeleted = std::max<double>(1.0, 0.95 * static_cast<double>(object.size()));
   std::int64_t deletedTotal = 0;
   std::int64_t tests = 0;
 
+  // The exact (26, 6) simple-point test on every candidate, unlike the templates of the parallel
+  // thinnings; end points are kept so that curve ends do not shrink.
   auto deletable = [&](std::int64_t p) {
     const Mask27 m = packNeighbourhood(pad.data() + p, off);
     if (options.keepEndPoints && isEndPoint(m)) return false;
@@ -60,6 +65,8 @@ ThinningStats referenceThinning(std::vector<std::uint8_t>& grid, const Dims3& di
         return deletable(p);
       };
       candidates.clear();
+      // The candidate list is collected against the image at the start of the sub-iteration, then
+      // each point is re-tested just before its deletion (below).
       for (std::int64_t p : object) {
         if ((++tests & 0xFFFF) == 0) progress.throwIfCanceled();
         if (isCandidate(p)) candidates.push_back(p);
@@ -87,12 +94,15 @@ ThinningStats referenceThinning(std::vector<std::uint8_t>& grid, const Dims3& di
   auto mayIterate = [&] {
     return options.maxIterations <= 0 || stats.iterations < options.maxIterations;
   };
+  // Strict iterations until stable, then one relaxed iteration; when the relaxed one deleted
+  // something the strict ones run again.
   while (mayIterate()) {
     while (mayIterate() && iterate(true)) {
     }
     if (!mayIterate() || !iterate(false)) break;
   }
 
+  // Copy the interior of the padded grid back row by row (the padding is always background).
   for (std::int64_t k = 0; k < nz; ++k)
     for (std::int64_t j = 0; j < ny; ++j)
       std::memcpy(grid.data() + nx * (j + ny * k),

@@ -17,6 +17,8 @@ namespace viren::path {
 std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& geometry,
                                  const Progress::Range& progress) {
   const auto& d = geometry.dimensions;
+  // The wall region [-1, n] along each axis: the whole grid and the one-voxel layer outside it,
+  // so every background voxel and the outside count as walls.
   return lumenRadiusMm(mask, geometry, {-1, -1, -1}, {d[0], d[1], d[2]}, progress);
 }
 
@@ -28,6 +30,8 @@ std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& 
   const std::int64_t n = d[0] * d[1] * d[2];
   if (n <= 0) throw Error("lumenRadiusMm: the grid is empty");
   auto inRange = [&](std::int64_t i, std::size_t a) { return i >= wallLo[a] && i <= wallHi[a]; };
+  // The wall grid lives only in this block: it is released before the second pass, so the peak
+  // memory is one float and one byte per voxel.
   std::vector<float> out(static_cast<std::size_t>(n));
   {
     std::vector<std::uint8_t> walls(static_cast<std::size_t>(n));
@@ -53,6 +57,8 @@ std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& 
         double bound2 = std::numeric_limits<double>::infinity();
         double edge2 = std::numeric_limits<double>::infinity();
         for (std::size_t a = 0; a < 3; ++a) {
+          // lo and hi: distances (mm) along axis a to the virtual outside voxels at index -1 and n.
+          // e: distance to the first index beyond the wall region on either side.
           const double lo = static_cast<double>(idx[a] + 1) * s[a];
           const double hi = static_cast<double>(d[a] - idx[a]) * s[a];
           if (wallLo[a] < 0) bound2 = std::min(bound2, lo * lo);
@@ -63,6 +69,8 @@ std::vector<float> lumenRadiusMm(const std::uint8_t* mask, const ImageGeometry& 
         }
         float& r = out[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))];
         double r2 = std::min(static_cast<double>(r), bound2);
+        // kFarSquared marks "no wall voxel inside the grid": the transform had no feature to
+        // measure to.
         if (r2 >= grid::kFarSquared) r2 = edge2;
         r = static_cast<float>(std::sqrt(r2));
       }

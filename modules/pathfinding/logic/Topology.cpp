@@ -7,6 +7,8 @@
 
 namespace viren::path {
 
+// Used by the tests to check that thinning preserved topology: the Euler characteristic and the
+// numbers of components and cavities of the skeleton must equal the object's.
 TopologySummary analyseTopology(const std::uint8_t* grid, const Dims3& dims) {
   TopologySummary s;
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
@@ -29,6 +31,8 @@ TopologySummary analyseTopology(const std::uint8_t* grid, const Dims3& dims) {
       for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
         if (grid[i + nx * (j + ny * k)])
           box[(i - lo[0] + 1) + bd[0] * ((j - lo[1] + 1) + bd[1] * (k - lo[2] + 1))] = 1;
+  // Out-of-box indices read as background, so the cell loop below needs no special cases at the
+  // edge of the padded box.
   auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) -> bool {
     if (i < 0 || j < 0 || k < 0 || i >= bd[0] || j >= bd[1] || k >= bd[2]) return false;
     return box[i + bd[0] * (j + bd[1] * k)] != 0;
@@ -48,12 +52,16 @@ TopologySummary analyseTopology(const std::uint8_t* grid, const Dims3& dims) {
           for (std::int64_t y = ib0; y <= ib1 && !present; ++y)
             for (std::int64_t x = ia0; x <= ia1 && !present; ++x) present = at(x, y, z);
         if (!present) continue;
+        // Euler characteristic = vertices - edges + faces - cubes of the cubical complex of the
+        // object (closed unit cubes around the voxels), which is the topology of 26-connected
+        // voxels.
         const int dim = static_cast<int>((a & 1) + (b & 1) + (c & 1));
         s.euler += (dim % 2 == 0) ? 1 : -1;
       }
 
   // Components: 26-connected object, then 6-connected background (the padding makes the outside
   // one component, so cavities = background components - 1).
+  // Labels: 1 object not yet visited, 2 object visited, 0 background not visited, 3 visited.
   std::vector<std::uint8_t> work(box);
   std::int64_t objectComponents = 0, backgroundComponents = 0;
   for (std::size_t p = 0; p < work.size(); ++p) {

@@ -25,6 +25,8 @@ namespace viren {
 namespace {
 
 /// PATH.json and, with --skeleton, the skeleton volume's files.
+// Every file the command writes, so that reading the input can refuse a mask that one of the
+// outputs would overwrite (an output never replaces its input).
 std::vector<std::string> centerlineOutputs(const CliContext& ctx, const std::string& out,
                                            const std::string& skeletonOut) {
   std::vector<std::string> files{out};
@@ -36,6 +38,8 @@ std::vector<std::string> centerlineOutputs(const CliContext& ctx, const std::str
 /// The usage lines of a parameter of the table, wrapped at 80 columns:
 /// "  --close-mm      HELP (0 to 50 mm, default 0)".
 std::string parameterUsage(const path::NumericParameter& p) {
+  // The help text comes from the parameter table, so it is wrapped here rather than typed wrapped;
+  // a word longer than a line goes on a line of its own rather than being split.
   const std::string indent(18, ' ');
   std::string out = std::string("  --") + p.name;
   out.resize(std::max<std::size_t>(out.size() + 1, indent.size()), ' ');
@@ -72,6 +76,9 @@ std::string commonUsage() {
 }
 
 /// Reads the options both commands share into `o`; throws viren::Error for bad values.
+// Every number is checked against the same table the pane's spin boxes use, so the CLI accepts
+// exactly what the GUI can set. Defaults come from CenterlineOptions, except the closing radius,
+// which is the table's.
 void readCommonOptions(const CliArgs& a, path::CenterlineOptions& o) {
   o.thinning.variant = path::parseThinningVariant(a.value("variant", "viren"));
   o.prune.factor = a.number("prune-factor", o.prune.factor);
@@ -80,12 +87,14 @@ void readCommonOptions(const CliArgs& a, path::CenterlineOptions& o) {
   path::kPruneMinMm.check(o.prune.minLengthMm, "--prune-min-mm");
   if (a.flag("fill-cavities") && a.flag("no-fill-cavities"))
     throw Error("give either --fill-cavities or --no-fill-cavities, not both");
+  // --fill-cavities is accepted only so that scripts can say the default explicitly.
   o.preparation.fillCavities = !a.flag("no-fill-cavities");
   o.preparation.closeHandlesMm = a.number("close-mm", path::kCloseMm.defaultValue);
   path::kCloseMm.check(o.preparation.closeHandlesMm, "--close-mm");
 }
 
 /// Throws unless `path` can be written by a volume writer (checked before the work starts).
+// A bad extension would otherwise only be found after the whole centerline was computed.
 void requireVolumeWriter(const ModuleContext& modules, const std::string& path,
                          const std::string& what) {
   if (!findWriter(modules.writers, path))
@@ -101,6 +110,9 @@ void requireFolder(const std::string& path) {
 }
 
 /// The live skeleton as a 0/1 uint8 volume in the mask's grid and geometry.
+// computeCenterline and computeSkeleton move the graph back onto the full mask's grid, so the
+// rasterized skeleton has the mask's size; the check catches a mismatch rather than writing
+// garbage.
 Volume skeletonVolume(const path::SkeletonGraph& graph, const Volume& mask,
                       const std::string& source) {
   const std::vector<std::uint8_t> grid = path::rasterizeSkeleton(graph);
@@ -149,6 +161,8 @@ class CenterlineCommand : public CliCommand {
   }
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
+    // Value options, then flags, then aliases; CliArgs rejects anything not listed, so a misspelt
+    // option is an error (exit 2) instead of being ignored.
     const CliArgs a(args,
                     {"start", "end", "method", "variant", "prune-factor", "prune-min-mm", "step-mm",
                      "skeleton", "close-mm", "out"},
@@ -156,6 +170,7 @@ class CenterlineCommand : public CliCommand {
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
     const std::string out = a.required("out");
+    // World LPS mm in the mask's own frame, the coordinates `info` and the workstation show.
     const Vec3 start = CliArgs::parseVec3(a.required("start"), "--start");
     const Vec3 end = CliArgs::parseVec3(a.required("end"), "--end");
     path::CenterlineOptions o;
@@ -170,6 +185,8 @@ class CenterlineCommand : public CliCommand {
       requireVolumeWriter(ctx.modules, skeletonOut, "--skeleton");
       requireFolder(skeletonOut);
     }
+    // All argument and output checks happen before the mask is read: a typo must not cost the
+    // minutes of a centerline.
     requireFolder(out);
 
     ctx.progress.setMessage("reading " + in);
@@ -179,11 +196,14 @@ class CenterlineCommand : public CliCommand {
     const path::CenterlineResult r =
         path::computeCenterline(mask, start, end, o, ctx.progress.range(0.15, 0.95));
 
+    // PATH.json first: it is the main result; the skeleton is an extra for inspection.
     writeFileAtomically(out, path::centerlineToJson(r));
     if (!skeletonOut.empty())
       writeVolume(ctx.modules.writers, skeletonVolume(r.skeleton, mask, in), skeletonOut,
                   ctx.progress.range(0.95, 1));
 
+    // The summary line on stdout is for scripts (one JSON object per run); human-readable notes go
+    // to stderr so they never mix with it. Counts are doubles because JSON numbers are.
     QJsonObject j;
     j["length_mm"] = r.path.lengthMm;
     j["points"] = static_cast<double>(r.path.pointsMm.size());
@@ -232,6 +252,7 @@ class SkeletonCommand : public CliCommand {
     path::CenterlineOptions o;
     readCommonOptions(a, o);
     o.pruneEnabled = !a.flag("no-prune");
+    // Options that would have no effect are refused rather than silently ignored.
     o.breakLoops = o.pruneEnabled;  // --no-prune: the thinning's skeleton as it is, loops kept
     if (!o.pruneEnabled && (a.has("prune-factor") || a.has("prune-min-mm")))
       throw Error("--prune-factor and --prune-min-mm have no effect with --no-prune");
@@ -242,6 +263,8 @@ class SkeletonCommand : public CliCommand {
     const Volume mask =
         readInputVolume(ctx, in, ctx.progress.range(0, 0.15), volumeOutputs(ctx, out));
     ctx.progress.setMessage("thinning");
+    // Timed here (thinning and graph, without reading and writing), since computeSkeleton returns
+    // no per-stage seconds.
     const auto t0 = std::chrono::steady_clock::now();
     path::ParallelThinningStats stats;
     const path::SkeletonGraph g =

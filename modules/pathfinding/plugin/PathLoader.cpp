@@ -16,8 +16,11 @@
 
 namespace viren {
 
+// Reading runs in a background job (readPathJson checks every number, which takes a moment on a
+// long path with its skeleton); the item is added on the GUI thread when the job finished.
 void loadPathFile(Study& study, const std::function<void(BackgroundJob*)>& runJob,
                   const QString& file, std::function<void(bool, const QString&)> done) {
+  // Filled by the worker, read by the finished handler after the worker ended.
   auto data = std::make_shared<PathData>();
   const std::string name = file.toStdString();
   auto* job = new BackgroundJob(QObject::tr("Open path %1").arg(QFileInfo(file).fileName()),
@@ -34,6 +37,8 @@ void loadPathFile(Study& study, const std::function<void(BackgroundJob*)>& runJo
   });
   QObject::connect(
       job, &BackgroundJob::finished, &study,
+      // The study is the connection's context and outlives the job, so capturing it by reference is
+      // safe; the handler runs on the GUI thread.
       [&study, data, file, done, closed](bool ok, bool canceled, const QString& error) {
         if (*closed) ok = false;
         if (!ok) {
@@ -51,6 +56,7 @@ void loadPathFile(Study& study, const std::function<void(BackgroundJob*)>& runJo
         prov.operation = "read PATH.json";
         prov.parameters = file.toStdString();
         item->setProvenance(prov);
+        // Undoable like every other item the user adds.
         study.addItemUndoable(item, "Open path");
         if (done) done(true, {});
       });
@@ -75,8 +81,10 @@ std::unique_ptr<ItemLoader> makePathLoader() {
 namespace {
 
 /// mm with 4 decimals, as centerlineToJson writes them (a rounded double prints short).
+// 0.1 micrometre is far below any voxel size, so the rounding loses nothing that matters.
 double mm4(double v) { return std::round(v * 1e4) / 1e4; }
 
+// Points as [x, y, z] arrays in world LPS mm, the PATH.json contract.
 QJsonArray pointsJson(const std::vector<Vec3>& pts) {
   QJsonArray a;
   for (const Vec3& p : pts) a.append(QJsonArray{mm4(p[0]), mm4(p[1]), mm4(p[2])});
@@ -90,6 +98,7 @@ std::unique_ptr<ItemSaver> makePathSaver() {
   saver->typeName = "path";
   saver->suffix = ".path.json";
   saver->prepare = [](UiContext&, const StudyItem& item, const std::string& file) {
+    // The copy lets the save run in the background while the item may be edited or removed.
     const PathData d = dynamic_cast<const PathItem&>(item).data();  // a copy: small
     return std::function<void(const Progress::Range&)>([d, file](const Progress::Range&) {
       QJsonObject o;
@@ -98,6 +107,8 @@ std::unique_ptr<ItemSaver> makePathSaver() {
       for (double r : d.radiusMm) radius.append(mm4(r));
       if (!radius.isEmpty()) o["radius_mm"] = radius;
       o["length_mm"] = mm4(d.lengthMm());
+      // The preparation is saved so that the lumen can be prepared again the same way when the path
+      // is read back (see prepareLumen).
       o["preparation"] = QJsonObject{{"fill_cavities", d.fillCavities}, {"close_mm", d.closeMm}};
       QJsonArray branches;
       for (const auto& b : d.skeletonMm) branches.append(QJsonObject{{"points_mm", pointsJson(b)}});

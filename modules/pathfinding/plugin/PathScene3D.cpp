@@ -25,6 +25,10 @@ PathScene3D::PathScene3D() : renderer_(vtkSmartPointer<vtkRenderer>::New()) {
   renderer_->GradientBackgroundOn();
 }
 
+// Rebuilt from scratch on every call: the scene has a handful of actors, and rebuilding is
+// simpler than tracking which of them changed. The camera is reset only for a new result, so
+// toggling the skeleton or moving a seed does not lose the user's view. parts_ lists what is
+// shown, for the tests.
 bool PathScene3D::setScene(std::shared_ptr<const PathComputation> c, bool showSkeleton,
                            bool showPath, std::optional<Vec3> start, std::optional<Vec3> target) {
   const bool newResult = c.get() != shown_.get();
@@ -32,17 +36,21 @@ bool PathScene3D::setScene(std::shared_ptr<const PathComputation> c, bool showSk
   renderer_->RemoveAllViewProps();
   parts_.clear();
   const PathComputation* pc = shown_.get();
+  // Tube and spheres are sized from the median lumen radius (mm), so they look the same relative
+  // to the organ whatever its size; 2 mm without a result.
   const double radius = pc ? medianRadius(pc->result.path.radiusMm) : 2.0;
 
   if (pc && pc->surface.mesh && pc->surface.mesh->GetNumberOfPoints() > 0) {
     auto a = actorFor(pc->surface.mesh);  // world mm already: no user matrix
     a->GetProperty()->SetColor(0.90, 0.72, 0.50);
+    // Translucent, so the path and skeleton inside the lumen stay visible through the wall.
     a->GetProperty()->SetOpacity(0.28);
     a->GetProperty()->SetSpecular(0.2);
     renderer_->AddActor(a);
     parts_ << "surface";
   }
   if (pc && showSkeleton && !pc->result.skeleton.branches.empty()) {
+    // All live branches in one poly data (one line cell per branch): one actor instead of hundreds.
     auto points = vtkSmartPointer<vtkPoints>::New();
     auto lines = vtkSmartPointer<vtkCellArray>::New();
     for (const auto& b : pc->result.skeleton.branches) {
@@ -57,6 +65,7 @@ bool PathScene3D::setScene(std::shared_ptr<const PathComputation> c, bool showSk
       auto a = actorFor(pd);
       setColor(a, pathOverlayColor(PathPresenter::kSkeletonOverlay));
       a->GetProperty()->SetLineWidth(2);
+      // Unlit lines keep the marker colour the slice views use.
       a->GetProperty()->LightingOff();
       renderer_->AddActor(a);
       parts_ << "skeleton";
@@ -79,6 +88,7 @@ bool PathScene3D::setScene(std::shared_ptr<const PathComputation> c, bool showSk
     if (!p) return;
     auto s = vtkSmartPointer<vtkSphereSource>::New();
     s->SetCenter((*p)[0], (*p)[1], (*p)[2]);
+    // Clamped in mm so a seed stays visible in a thin airway and does not fill a wide colon.
     s->SetRadius(std::clamp(0.5 * radius, 1.0, 6.0));
     s->SetThetaResolution(24);
     s->SetPhiResolution(16);
@@ -100,6 +110,7 @@ void PathScene3D::resetCamera() {
   cam->SetFocalPoint(0, 0, 0);
   cam->SetPosition(0, -1, 0);
   cam->SetViewUp(0, 0, 1);
+  // ResetCamera fits the bounds of everything shown along the direction set above.
   renderer_->ResetCamera();
   cam->Zoom(1.15);
   renderer_->ResetCameraClippingRange();

@@ -16,6 +16,8 @@ void checkAxis(int axis) {
 }
 
 /// Writes `value` to voxel `index`, recording the change.
+// Only real changes are recorded, so the undo step holds no voxel that kept its value and an
+// edit that changes nothing can be recognised (and dropped) by its empty list.
 inline bool setVoxel(std::uint8_t* m, std::int64_t index, std::uint8_t value,
                      std::vector<ChangedVoxel>* changes) {
   const std::uint8_t before = m[index];
@@ -25,6 +27,8 @@ inline bool setVoxel(std::uint8_t* m, std::int64_t index, std::uint8_t value,
   return true;
 }
 
+// A change list made for another mask (a different grid) must fail loudly instead of writing out
+// of bounds.
 void checkChanges(const Volume& mask, const std::vector<ChangedVoxel>& changes) {
   requireMask(mask);
   const std::int64_t n = mask.geometry().voxelCount();
@@ -36,6 +40,7 @@ void checkChanges(const Volume& mask, const std::vector<ChangedVoxel>& changes) 
 
 }  // namespace
 
+// The two grid axes spanning a slice across `axis`, in increasing order.
 std::array<int, 2> sliceAxes(int axis) {
   checkAxis(axis);
   return {axis == 0 ? 1 : 0, axis == 2 ? 1 : 2};
@@ -53,6 +58,10 @@ std::int64_t fillPolygon(Volume& mask, int axis, std::int64_t sliceIndex,
       throw Error("polygon vertex is not a finite point");
   const std::int64_t stride[3] = {1, d[0], d[0] * d[1]};
   std::uint8_t* m = mask.dataAs<std::uint8_t>();
+  // Scanline fill in continuous voxel indices of the slice: for each row of voxel centres (v = b)
+  // the crossings of the polygon's edges are sorted, and the centres between pairs of crossings
+  // (even-odd rule) are inside. Self-intersecting outlines therefore fill the way SVG's even-odd
+  // rule does.
   const std::int64_t base = sliceIndex * stride[axis];
 
   double vmin = poly[0][1], vmax = poly[0][1];
@@ -72,6 +81,7 @@ std::int64_t fillPolygon(Volume& mask, int axis, std::int64_t sliceIndex,
       const auto& p = poly[e];
       const auto& q = poly[(e + 1) % poly.size()];
       // Half-open in y: an edge covers y1 <= y < y2, so shared vertices count once.
+      // Horizontal edges never pass this test, so the division below is never by zero.
       if ((p[1] <= y) != (q[1] <= y))
         xs.push_back(p[0] + (y - p[1]) * (q[0] - p[0]) / (q[1] - p[1]));
     }
@@ -96,6 +106,9 @@ std::int64_t paintBrush(Volume& mask, const Vec3& centerWorld, double radiusMm, 
   const auto [u, v] = sliceAxes(axis);
   const ImageGeometry& g = mask.geometry();
   const Dims3& d = g.dimensions;
+  // The brush is a disc of radius radiusMm in world mm, in the grid slice nearest the centre; with
+  // anisotropic spacing it covers an ellipse of voxels. Rows are solved for their span instead of
+  // testing every voxel of the bounding square.
   const Vec3 c = g.worldToIndex(centerWorld);
   const std::int64_t t = std::llround(c[axis]);
   if (t < 0 || t >= d[axis]) return 0;
@@ -104,6 +117,7 @@ std::int64_t paintBrush(Volume& mask, const Vec3& centerWorld, double radiusMm, 
   const std::int64_t base = t * stride[axis];
   const double r = std::max(0.0, radiusMm);
   const double su = g.spacing[u], sv = g.spacing[v];
+  // A relative 1e-9 so that voxel centres exactly on the rim are painted despite rounding.
   const double r2 = r * r * (1 + 1e-9);
   std::int64_t changed = 0;
   const std::int64_t b0 =
@@ -122,6 +136,7 @@ std::int64_t paintBrush(Volume& mask, const Vec3& centerWorld, double radiusMm, 
     for (std::int64_t a = a0; a <= a1; ++a)
       changed += setVoxel(m, base + a * stride[u] + b * stride[v], value, changes);
   }
+  // The voxel under the centre is always painted, so a brush smaller than a voxel still paints.
   const std::int64_t nu = std::llround(c[u]), nv = std::llround(c[v]);
   if (nu >= 0 && nu < d[u] && nv >= 0 && nv < d[v])
     changed += setVoxel(m, base + nu * stride[u] + nv * stride[v], value, changes);
@@ -132,6 +147,7 @@ std::int64_t paintBrush(Volume& mask, const Vec3& centerWorld, double radiusMm, 
 void undoChanges(Volume& mask, const std::vector<ChangedVoxel>& changes) {
   checkChanges(mask, changes);
   std::uint8_t* m = mask.dataAs<std::uint8_t>();
+  // Backwards: if a voxel appears twice, its first "before" is the value it had before the edit.
   for (auto it = changes.rbegin(); it != changes.rend(); ++it) m[it->index] = it->before;
   mask.invalidateRange();
 }
@@ -139,6 +155,7 @@ void undoChanges(Volume& mask, const std::vector<ChangedVoxel>& changes) {
 void redoChanges(Volume& mask, const std::vector<ChangedVoxel>& changes) {
   checkChanges(mask, changes);
   std::uint8_t* m = mask.dataAs<std::uint8_t>();
+  // Forwards, for the same reason: the last "after" of a voxel wins.
   for (const auto& c : changes) m[c.index] = c.after;
   mask.invalidateRange();
 }

@@ -21,6 +21,8 @@ namespace viren::seg {
 
 namespace {
 
+// By name only: .hdr is the header of an Analyze/NIfTI pair, which saveLabelMap does not write
+// (it refuses it below) but loadLabelMap reads.
 bool isNifti(const std::string& path) {
   return io::hasExtension(path, ".nii") || io::hasExtension(path, ".nii.gz") ||
          io::hasExtension(path, ".hdr");
@@ -30,12 +32,16 @@ bool isNrrdName(const std::string& path) {
 }
 
 /// True for the keys saveLabelMap owns: SegmentN_* and Segmentation_*.
+// Any other key of the volume's metadata (the source's own NRRD fields) is kept across a save;
+// only these are replaced, so stale segments of an earlier save cannot survive in the header.
+// The digit test keeps keys that merely start with "Segment" but are not per-segment.
 bool isSegKey(const std::string& key) {
   if (key.rfind("Segmentation_", 0) == 0) return true;
   return key.size() > 7 && key.rfind("Segment", 0) == 0 &&
          std::isdigit(static_cast<unsigned char>(key[7]));
 }
 
+// Slicer's SegmentN_Color: three 0..1 components separated by spaces.
 std::string formatColor(const std::array<double, 3>& c) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%.6g %.6g %.6g", std::clamp(c[0], 0.0, 1.0),
@@ -68,6 +74,8 @@ std::array<bool, 256> presentValues(const Volume& labels) {
 }
 
 /// `infos` checked, plus defaults for values present without an info, ordered by value.
+// Slicer keys segments by their label value, so a duplicate or a segment for the background
+// would make an ambiguous file: refused before anything is written.
 std::vector<LabelInfo> completeInfos(const Volume& labels, const std::vector<LabelInfo>& infos) {
   std::set<int> seen;
   for (const auto& li : infos) {
@@ -86,6 +94,9 @@ std::vector<LabelInfo> completeInfos(const Volume& labels, const std::vector<Lab
   return out;
 }
 
+// One extent for all segments ("i0 i1 j0 j1 k0 k1", voxel indices inclusive): they share one
+// layer, and Slicer crops a layer to its first segment's extent (see LabelMapIO.h). An empty map
+// gets Slicer's empty extent.
 std::string extentString(const Volume& labels) {
   const Dims3& d = labels.geometry().dimensions;
   const std::uint8_t* m = labels.dataAs<std::uint8_t>();
@@ -111,6 +122,8 @@ std::string extentString(const Volume& labels) {
 }
 
 /// A uint8 copy of an integer label volume with values in 0..255.
+// Label maps from other tools are often int16 or float: accepted as long as every value is a
+// whole number 0..255, so no label is silently truncated or wrapped. NaN fails the test too.
 Volume toUInt8(const Volume& v, const std::string& path) {
   if (v.scalarType() == ScalarType::UInt8) return v;
   Volume out(v.geometry(), ScalarType::UInt8);
@@ -133,6 +146,8 @@ Volume toUInt8(const Volume& v, const std::string& path) {
 
 std::array<double, 3> defaultLabelColor(std::uint8_t value) {
   // 3D Slicer's GenericAnatomyColors, first entries (0..255 RGB).
+  // Value 0 (background) and value 1 share the first entry; only the 16 first colours are kept,
+  // so values beyond 16 cycle through them.
   static const int kPalette[][3] = {
       {128, 174, 128}, {241, 214, 145}, {177, 122, 101}, {111, 184, 210},
       {216, 101, 79},  {221, 130, 101}, {144, 238, 144}, {192, 104, 88},
@@ -148,6 +163,7 @@ std::map<std::string, std::string> segNrrdKeyValues(const Volume& labels,
   requireMask(labels, "label map");
   const std::vector<LabelInfo> all = completeInfos(labels, infos);
   std::map<std::string, std::string> kv;
+  // Fixed fields of a single-layer binary labelmap segmentation, as Slicer writes them.
   kv["Segmentation_MasterRepresentation"] = "Binary labelmap";
   kv["Segmentation_ContainedRepresentationNames"] = "Binary labelmap|";
   kv["Segmentation_ReferenceImageExtentOffset"] = "0 0 0";
@@ -156,6 +172,7 @@ std::map<std::string, std::string> segNrrdKeyValues(const Volume& labels,
     const LabelInfo& li = all[n];
     const std::string p = "Segment" + std::to_string(n) + "_";
     std::string name = li.name.empty() ? "Segment_" + std::to_string(li.value) : li.name;
+    // A line break in a name would end the NRRD header's key/value line and corrupt the header.
     std::replace(name.begin(), name.end(), '\n', ' ');
     std::replace(name.begin(), name.end(), '\r', ' ');
     kv[p + "ID"] = "Segment_" + std::to_string(li.value);
@@ -171,6 +188,7 @@ std::map<std::string, std::string> segNrrdKeyValues(const Volume& labels,
 }
 
 std::vector<std::string> labelMapOutputFiles(const std::string& path) {
+  // The same writer (true: compressed) as saveLabelMap, so the list matches what it writes.
   if (isNrrdName(path)) return io::NrrdWriter(true).filesWritten(path);
   return {path};
 }
@@ -186,6 +204,7 @@ void saveLabelMap(const Volume& labels, const std::vector<LabelInfo>& infos,
   if (!isNrrdName(path))
     throw IoError("cannot tell the label map format from '" + path +
                   "': use .seg.nrrd, .nrrd, .nhdr, .nii or .nii.gz");
+  // The caller's volume keeps its metadata; only the copy written gets the segmentation keys.
   Volume out = labels;  // shares the voxels; only the metadata differs
   std::map<std::string, std::string>& extra = out.metadata().extra;
   std::erase_if(extra, [](const auto& e) { return isSegKey(e.first); });
@@ -197,6 +216,8 @@ std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(const std::string& path,
                                                        const Progress::Range& progress,
                                                        const ReadOptions& options) {
   Volume raw;
+  // The extension decides when it is known; otherwise the content (canRead == 2 meaning "this is
+  // my format") picks the reader, so a label map with an unusual name still loads.
   if (isNifti(path)) {
     raw = io::NiftiReader().read(path, progress, options);
   } else {
@@ -214,6 +235,8 @@ std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(const std::string& path,
   std::map<std::string, std::string>& extra = labels.metadata().extra;
   std::vector<LabelInfo> infos;
   std::set<int> seen;
+  // Segments are numbered from 0 without gaps in Slicer's files; the first missing index ends the
+  // list. At most 255 segments can have distinct label values 1..255.
   for (int n = 0; n < 256; ++n) {
     const std::string p = "Segment" + std::to_string(n) + "_";
     auto get = [&](const char* key) -> const std::string* {
@@ -222,6 +245,7 @@ std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(const std::string& path,
     };
     if (!get("ID") && !get("LabelValue")) break;
     LabelInfo li;
+    // Older files without SegmentN_LabelValue number their segments' values from 1.
     int value = n + 1;
     if (const std::string* lv = get("LabelValue")) {
       const auto parsed = io::parseInt(io::trim(*lv));
@@ -230,6 +254,8 @@ std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(const std::string& path,
                       io::printable(*lv) + "'; VirEn reads label values 1 to 255");
       value = static_cast<int>(*parsed);
     }
+    // Segments in other layers would overlap voxels of this layer, which one uint8 volume cannot
+    // hold: refused rather than merged wrongly.
     if (const std::string* layer = get("Layer")) {
       const auto parsed = io::parseInt(io::trim(*layer));
       if (parsed && *parsed != 0)
@@ -247,6 +273,8 @@ std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(const std::string& path,
     } else {
       li.name = "Segment_" + std::to_string(value);
     }
+    // A missing or malformed colour falls back to the default instead of failing the load: the
+    // voxels are what matters.
     li.color = defaultLabelColor(li.value);
     if (const std::string* color = get("Color")) {
       const auto parts = io::splitWhitespace(*color);
@@ -263,6 +291,8 @@ std::pair<Volume, std::vector<LabelInfo>> loadLabelMap(const std::string& path,
     }
     infos.push_back(li);
   }
+  // The keys now live in `infos`; keeping them in the metadata too would let them go stale after
+  // the label map is edited.
   std::erase_if(extra, [](const auto& e) { return isSegKey(e.first); });
   if (infos.empty()) infos = completeInfos(labels, {});
   return {std::move(labels), std::move(infos)};

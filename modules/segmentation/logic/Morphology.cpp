@@ -18,6 +18,9 @@ using grid::voxelCount;
 namespace {
 
 /// Labels components of `state` (foreground = 2) by turning each into 1; returns (seed, size).
+// One pass over the grid: memchr jumps to the next voxel still marked 2 (not yet in a component),
+// and each fill relabels its whole component, so every voxel is visited by one fill only. The
+// seed of each component is kept so that keepComponents can refill exactly the chosen ones.
 std::vector<std::pair<std::int64_t, std::int64_t>> findComponents(std::vector<std::uint8_t>& state,
                                                                   const Dims3& d, int connectivity,
                                                                   const Progress::Range& progress) {
@@ -32,12 +35,14 @@ std::vector<std::pair<std::int64_t, std::int64_t>> findComponents(std::vector<st
     const std::int64_t size = floodFill(base, d, {idx}, 2, 1, connectivity);
     comps.emplace_back(idx, size);
     pos = idx + 1;
+    // The scan position is an honest fraction: components are found in index order.
     progress.setFraction(static_cast<double>(pos) / static_cast<double>(n));
     progress.throwIfCanceled();
   }
   return comps;
 }
 
+// Work labels: 0 background, 2 foreground not yet labelled (then 1 in a component, 3 kept).
 std::vector<std::uint8_t> maskState(const Volume& mask) {
   const std::int64_t n = mask.geometry().voxelCount();
   const std::uint8_t* m = mask.dataAs<std::uint8_t>();
@@ -49,6 +54,8 @@ std::vector<std::uint8_t> maskState(const Volume& mask) {
 Volume keepComponents(const Volume& mask, std::vector<std::uint8_t>& state,
                       const std::vector<std::int64_t>& seeds, int connectivity) {
   const Dims3& d = mask.geometry().dimensions;
+  // Refilling from the kept seeds (1 -> 3) rather than storing a label per voxel: the components
+  // only need to be told apart once, and a byte per voxel is all the state there is.
   floodFill(state.data(), d, seeds, 1, 3, connectivity);
   Volume out = emptyMaskLike(mask);
   std::uint8_t* o = out.dataAs<std::uint8_t>();
@@ -64,6 +71,8 @@ Volume threshold(const Volume& image, double lower, double upper) {
   Volume out = emptyMaskLike(image);
   std::uint8_t* o = out.dataAs<std::uint8_t>();
   const std::int64_t n = image.geometry().voxelCount();
+  // The bounds are compared in double so any voxel type works with HU thresholds given as doubles;
+  // NaN voxels fail both comparisons and stay 0. The bitwise & keeps the loop branch-free.
   dispatchScalar(image.scalarType(), const_cast<void*>(image.data()), [&](auto* p) {
     for (std::int64_t i = 0; i < n; ++i) {
       const double v = static_cast<double>(p[i]);
@@ -77,6 +86,7 @@ std::int64_t countVoxels(const Volume& mask) {
   requireMask(mask);
   const std::uint8_t* m = mask.dataAs<std::uint8_t>();
   const std::int64_t n = mask.geometry().voxelCount();
+  // Word-at-a-time count: label maps are mostly zero.
   return countNonZeroBytes(m, n);
 }
 
@@ -90,6 +100,8 @@ std::int64_t countVoxels(const Volume& mask, std::uint8_t label) {
 }
 
 double voxelVolumeMm3(const ImageGeometry& g) {
+  // The determinant is 1 for an orthonormal direction matrix; it only matters for a sheared grid,
+  // where the voxel is a parallelepiped.
   return g.spacing[0] * g.spacing[1] * g.spacing[2] * std::abs(determinant(g.direction));
 }
 
@@ -112,6 +124,7 @@ double dice(const Volume& a, const Volume& b) {
     nb += y;
     both += x && y;
   }
+  // Two empty masks agree completely; without this the ratio would be 0/0.
   if (na + nb == 0) return 1.0;
   return 2.0 * static_cast<double>(both) / static_cast<double>(na + nb);
 }
@@ -120,6 +133,9 @@ Volume fillHolesPerSlice(const Volume& mask, int axis, const Progress::Range& pr
   requireMask(mask);
   if (axis < 0 || axis > 2) throw Error("fillHolesPerSlice: axis must be 0, 1 or 2");
   const Dims3& d = mask.geometry().dimensions;
+  // u, v: the two in-slice grid axes. Each slice is copied into a small 2D buffer with inverted
+  // labels (background 2) so that the 3D flood fill can run on it as a grid of depth 1, where its
+  // 6-connectivity is 2D 4-connectivity.
   const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
   const Dims3 stride{1, d[0], d[0] * d[1]};
   const std::int64_t nu = d[u], nv = d[v];
@@ -132,6 +148,8 @@ Volume fillHolesPerSlice(const Volume& mask, int axis, const Progress::Range& pr
     for (std::int64_t b = 0; b < nv; ++b)
       for (std::int64_t a = 0; a < nu; ++a)
         slice[a + nu * b] = o[base + a * stride[u] + b * stride[v]] ? 0 : 2;
+    // Seeds: every voxel of the slice's border. Those that are foreground are not 2 and so start no
+    // fill; what the fill does not reach is a hole of the slice.
     seeds.clear();
     for (std::int64_t a = 0; a < nu; ++a) {
       seeds.push_back(a);
@@ -158,6 +176,7 @@ Volume keepLargestComponent(const Volume& mask, int connectivity, const Progress
   const auto comps =
       findComponents(state, mask.geometry().dimensions, connectivity, progress.sub(0, 0.9));
   if (comps.empty()) return emptyMaskLike(mask);
+  // Ties go to the first component in index order (max_element keeps the first maximum).
   const auto best = std::max_element(
       comps.begin(), comps.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
   Volume out = keepComponents(mask, state, {best->first}, connectivity);
@@ -175,6 +194,8 @@ Volume removeIslandsSmallerThan(const Volume& mask, double minVolumeMm3, int con
   const double vv = voxelVolumeMm3(mask.geometry());
   std::vector<std::int64_t> keep;
   for (const auto& [seed, size] : comps)
+    // Compared as a volume in mm^3, not a voxel count, so the same setting removes the same islands
+    // on a fine and on a coarse grid.
     if (static_cast<double>(size) * vv >= minVolumeMm3) keep.push_back(seed);
   Volume out = keepComponents(mask, state, keep, connectivity);
   progress.setFraction(1.0);

@@ -22,6 +22,9 @@ struct LoadedLabelMap {
 };
 
 /// The loaded map as a study item on `volume`'s grid, or the reason it does not fit.
+// A label map is only useful on its volume's grid: the slice views draw it over that volume
+// voxel for voxel. The small tolerance lets the rounding of origin and spacing in a header's
+// text pass.
 std::shared_ptr<LabelMapItem> toItem(LoadedLabelMap& r, const VolumeItem& volume,
                                      const QString& file) {
   if (!r.labels.geometry().approxEquals(volume.volume()->geometry(), 1e-4))
@@ -37,6 +40,8 @@ std::shared_ptr<LabelMapItem> toItem(LoadedLabelMap& r, const VolumeItem& volume
   auto v = std::make_shared<Volume>(std::move(r.labels));
   // Within the tolerance the volume's geometry is the truth (no drift between the two grids).
   v->setGeometry(volume.volume()->geometry());
+  // A file without any segment description still gets one default label so the label table is
+  // never empty.
   auto item =
       std::make_shared<LabelMapItem>(v, table.empty() ? std::vector<Label>{Label{}} : table);
   item->setName(QFileInfo(file).fileName().toStdString());
@@ -52,6 +57,8 @@ void loadLabelMapFile(Study& study, const std::function<void(BackgroundJob*)>& r
     if (done) done({false, false, QObject::tr("Open a volume before its label map."), {}});
     return;
   }
+  // Shared between the worker (which fills it) and the finished handler (which reads it on the GUI
+  // thread once the worker has ended); the job may outlive this function.
   auto loaded = std::make_shared<LoadedLabelMap>();
   const std::string name = file.toStdString();
   auto* job = new BackgroundJob(QObject::tr("Load label map %1").arg(QFileInfo(file).fileName()),
@@ -60,6 +67,9 @@ void loadLabelMapFile(Study& study, const std::function<void(BackgroundJob*)>& r
                                     auto r = seg::loadLabelMap(name, p.range(), options);
                                     loaded->labels = std::move(r.first);
                                     loaded->infos = std::move(r.second);
+                                    // Remembered so the caller can ask the user and load again with
+                                    // the data file allowed; the exception still ends the job as a
+                                    // failure.
                                   } catch (const ExternalDataRefused& e) {
                                     loaded->externalDataFile = QString::fromStdString(e.dataFile());
                                     throw;
@@ -67,12 +77,16 @@ void loadLabelMapFile(Study& study, const std::function<void(BackgroundJob*)>& r
                                 });
   // A label map read for a study that is closed meanwhile belongs to no study: stop, drop it.
   auto closed = std::make_shared<bool>(false);
+  // The job is the context object: the connection ends when the job is deleted.
   QObject::connect(&study, &Study::aboutToClear, job, [job, closed] {
     *closed = true;
     job->cancel();
   });
   QObject::connect(
       job, &BackgroundJob::finished, &study,
+      // The study is the context: it outlives every job, and the handler runs on the GUI thread,
+      // where adding the item is safe. The item is attached to the volume active now, which the
+      // grid check in toItem guards.
       [&study, loaded, file, done, closed](bool ok, bool canceled, const QString& error) {
         QString why = error;
         if (*closed)
@@ -105,6 +119,8 @@ std::unique_ptr<ItemLoader> makeLabelMapLoader() {
       QObject::tr("a label map (uint8, seg.nrrd segment names kept) on the volume's grid");
   l->fileFilter = QObject::tr("Label maps (*.nrrd *.nhdr *.nii *.nii.gz)");
   l->order = 10;  // before the paths (order 20), which may refer to the lumen it gives
+  // Loading from the command line has nobody to ask about an outside data file: it is refused with
+  // a hint, and the pane's Load button offers the confirmation.
   l->load = [](UiContext& ui, const QString& file, std::function<void(bool, const QString&)> done) {
     loadLabelMapFile(ui.study, ui.runJob, file, ReadOptions{}, [done](const LabelMapLoadResult& r) {
       if (!done) return;
@@ -124,6 +140,8 @@ std::unique_ptr<ItemSaver> makeLabelMapSaver() {
   auto saver = std::make_unique<ItemSaver>();
   saver->typeName = "labelmap";
   saver->suffix = ".seg.nrrd";
+  // prepare runs on the GUI thread and captures what the save needs; the returned function runs
+  // in the background.
   saver->prepare = [](UiContext&, const StudyItem& item, const std::string& file) {
     const auto& lm = dynamic_cast<const LabelMapItem&>(item);
     std::vector<seg::LabelInfo> infos;

@@ -16,6 +16,7 @@
 namespace viren {
 namespace {
 
+// Case-insensitive on the path only: `ext` is given in lower case.
 bool endsWith(const std::string& path, const std::string& ext) {
   if (path.size() < ext.size()) return false;
   for (std::size_t i = 0; i < ext.size(); ++i)
@@ -69,11 +70,14 @@ class SegmentCommand : public CliCommand {
     a.requirePositional(1, 1, "one input volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
     const std::string out = a.required("out");
+    // Checked before the input is read, so a wrong extension does not cost a read and a grow.
     if (!isLabelMapPath(out) && !findWriter(ctx.modules.writers, out))
       throw IoError("cannot tell the output format from '" + out +
                     "': use .seg.nrrd, .nrrd, .nii.gz, .nii, .mha or .vti");
 
     std::vector<Vec3> seeds;
+    // Seeds are world LPS mm, as `info` and the workstation's status bar report positions, so a
+    // point can be copied from either; the grower resolves each to its nearest voxel.
     for (const std::string& s : a.values("seed")) seeds.push_back(CliArgs::parseVec3(s, "--seed"));
     if (seeds.empty()) throw Error("at least one --seed X,Y,Z (world LPS mm) is needed");
     const auto connectivity = a.integer("connectivity", 6);
@@ -82,6 +86,8 @@ class SegmentCommand : public CliCommand {
     const double maxDistance = a.number("max-distance", seg::kMaxDistanceMm.defaultValue);
     seg::kMaxDistanceMm.check(maxDistance, "--max-distance");
     const bool automatic = a.flag("auto");
+    // Options of the other mode are refused rather than ignored, so a script cannot believe it set
+    // a range that was never used.
     if (automatic && (a.has("lower") || a.has("upper")))
       throw Error("--auto computes the range itself: leave out --lower and --upper");
     if (!automatic && (a.has("multiplier") || a.has("iterations") || a.has("radius")))
@@ -93,6 +99,7 @@ class SegmentCommand : public CliCommand {
       upper = a.requiredNumber("upper");
       seg::kUpper.check(upper, "--upper");
     }
+    // Limits and defaults from the same table the pane's spin boxes use (SegmentParameters.h).
     const double multiplier = a.number("multiplier", seg::kMultiplier.defaultValue);
     seg::kMultiplier.check(multiplier, "--multiplier");
     const auto iterations =
@@ -102,6 +109,7 @@ class SegmentCommand : public CliCommand {
     seg::kIterations.check(static_cast<double>(iterations), "--iterations");
     seg::kSeedRadius.check(static_cast<double>(radius), "--radius");
 
+    // volumeOutputs: reading refuses an input that the output would overwrite.
     const Volume image =
         readInputVolume(ctx, in, ctx.progress.range(0, 0.3), volumeOutputs(ctx, out));
     Volume mask;
@@ -112,6 +120,8 @@ class SegmentCommand : public CliCommand {
       mask = std::move(r.mask);
       lower = r.lower;
       upper = r.upper;
+      // The confidence grower has no fill option of its own; the default 6-connected background is
+      // the same filling the threshold grower does.
       if (a.flag("fill-holes")) mask = seg::fillHoles(mask);
     } else {
       seg::GrowOptions o;
@@ -122,10 +132,12 @@ class SegmentCommand : public CliCommand {
       o.fillHoles = a.flag("fill-holes");
       mask = seg::growConnectedThreshold(image, seeds, o, ctx.progress.range(0.3, 0.85));
     }
+    // The mask inherits the image's metadata; it is not a CT any more, so the modality goes.
     mask.metadata().modality.clear();
     mask.metadata().seriesDescription = "segmentation of " + in;
 
     if (isLabelMapPath(out)) {
+      // The grown region is label 1 of a one-segment label map.
       const seg::LabelInfo info{1, a.value("name", "Segment_1"), seg::defaultLabelColor(1)};
       seg::saveLabelMap(mask, {info}, out, ctx.progress.range(0.85, 1));
     } else {
@@ -133,6 +145,8 @@ class SegmentCommand : public CliCommand {
     }
 
     QJsonObject j;
+    // The range actually used is reported (for --auto the last pass's), so a script can reuse it
+    // with the threshold mode.
     j["voxels"] = static_cast<double>(seg::countVoxels(mask));
     j["volume_ml"] = seg::volumeMl(mask);
     j["lower"] = lower;
