@@ -14,8 +14,8 @@
 
 namespace viren::path {
 
-// The names are the ones the command line, the parameter files and the skeleton's series
-// description use; parseThinningVariant accepts them back (plus the "masonka" spelling).
+// The names are the ones the command line, PATH.json and the skeleton's series description
+// use; parseThinningVariant accepts them back (plus the "masonka" spelling).
 const char* thinningVariantName(ThinningVariant v) {
   return v == ThinningVariant::MaSonka ? "ma-sonka" : "viren";
 }
@@ -70,7 +70,7 @@ class Thinner {
   /// template matched but the point was kept only by the extended check or as a rod tip, i.e.
   /// when another kind of pass could delete it.
   int match(std::int64_t p, int orient, unsigned classMask, bool& blocked) const {
-    // The end-point and border tests are cheap and reject most points before any template is tried.
+    // The end-point and border tests are cheap: they reject a point before any template is tried.
     const Mask27 m = packNeighbourhood(pad_ + p, off_);
     if (options_.keepEndPoints && isEndPoint(m)) return -1;
     if (!isBorderPoint(m)) return -1;
