@@ -4,6 +4,8 @@
 
 namespace viren::nav {
 
+// Keys are stored one second apart as a placeholder: play() respaces them anyway, the spacing
+// only has to increase for interpolateKeyframes.
 void KeyframePlayer::store(const Camera& camera) {
   const double t = keys_.empty() ? 0.0 : keys_.back().time + 1.0;
   keys_.push_back({t, camera});
@@ -15,6 +17,8 @@ void KeyframePlayer::clear() {
   time_ = 0;
 }
 
+// Even spacing, not distance-based timing: a tour of poses the user placed by hand gives each
+// pose the same time, whatever the distance between them.
 bool KeyframePlayer::play(double secondsPerKey) {
   if (keys_.size() < 2 || !(secondsPerKey > 0)) return false;
   for (std::size_t i = 0; i < keys_.size(); ++i)
@@ -24,6 +28,8 @@ bool KeyframePlayer::play(double secondsPerKey) {
   return true;
 }
 
+// Negative or zero steps leave the clock where it is; interpolateKeyframes clamps past the last
+// key, so finished() holds from there on.
 Camera KeyframePlayer::advance(double seconds) {
   if (seconds > 0) time_ += seconds;
   return interpolateKeyframes(keys_, time_);

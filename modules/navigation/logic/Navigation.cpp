@@ -12,6 +12,8 @@ namespace viren::nav {
 // Clearance
 // ---------------------------------------------------------------------------------------------
 
+// The clearance field is computed once per lumen mask (it is the expensive part: one exact EDT),
+// and then queried many times per navigation command, so everything at() needs is precomputed.
 MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
   if (geometry_.voxelCount() <= 0 || !mask.data()) throw Error("clearance: the mask is empty");
   // The lumen's bounding box with two voxels of wall around it (clamped to the grid): the
@@ -23,6 +25,9 @@ MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
   const auto& d = geometry_.dimensions;
   const auto* c = cropped.dataAs<std::uint8_t>();
   mask_.assign(c, c + geometry_.voxelCount());
+  // The transform measures the distance to the nearest nonzero voxel, so the feature is the wall
+  // (the background), not the lumen. Spacing is enough: the direction matrix only rotates the grid
+  // and leaves distances unchanged.
   std::vector<std::uint8_t> background(mask_.size());
   for (std::size_t v = 0; v < mask_.size(); ++v) background[v] = !mask_[v];
   distance_.resize(mask_.size());
@@ -30,6 +35,8 @@ MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
                                  distance_.data());
   // Outside the grid is wall too: bound by the distance to the grid's edge (the crop's edges lie
   // beyond its wall margin, so the bound changes nothing there).
+  // Indices are voxel indices of the cropped grid; i + 1 is the distance in voxels from centre i to
+  // the virtual wall voxel just outside the grid at index -1 (likewise d - i at the far side).
   const Vec3& s = geometry_.spacing;
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j)
@@ -42,15 +49,21 @@ MaskClearance::MaskClearance(const Volume& mask) : geometry_(mask.geometry()) {
       }
 }
 
+// Trilinear interpolation of the distance (mm) at a world LPS point, so the clearance varies
+// smoothly between voxel centres and the Soft push's finite-difference gradient is usable.
 double MaskClearance::at(const dvec3& p) const {
   const auto& d = geometry_.dimensions;
   const Vec3 ci = geometry_.worldToIndex({p.x, p.y, p.z});
   const Index3 nearest = geometry_.worldToNearestIndex({p.x, p.y, p.z});
+  // A point whose nearest voxel is outside the crop or is wall is outside the lumen: 0, whatever
+  // the interpolation of the neighbours would give, so a move can never end inside the wall.
   if (!geometry_.contains(nearest)) return 0.0;
   if (!mask_[static_cast<std::size_t>(nearest[0] + d[0] * (nearest[1] + d[1] * nearest[2]))])
     return 0.0;
   std::int64_t i0[3];
   double f[3];
+  // The lower corner of the interpolation cell, kept one voxel below the last index so the upper
+  // corner exists; an axis with a single voxel has no second corner (f = 0).
   for (int a = 0; a < 3; ++a) {
     const double c = std::clamp(ci[a], 0.0, static_cast<double>(d[a] - 1));
     i0[a] = std::min<std::int64_t>(static_cast<std::int64_t>(std::floor(c)),
@@ -72,6 +85,8 @@ double MaskClearance::at(const dvec3& p) const {
   return v;
 }
 
+// Samples the segment at most every sampleMm (floored at 1 micrometre so a zero sample size cannot
+// loop forever): checking only `to` would let a long step jump across a wall thinner than the step.
 dvec3 constrainMove(const Clearance& c, const dvec3& from, const dvec3& to, double minClearance,
                     double sampleMm) {
   if (c.at(from) < minClearance) return from;
@@ -94,6 +109,7 @@ Autopilot::Autopilot(std::shared_ptr<const PathFrames> path) : path_(std::move(p
   if (!path_) throw Error("autopilot: no path");
 }
 
+// NaN fails the comparison too, so it is refused with the negative speeds.
 void Autopilot::setSpeed(double v) {
   if (!(v >= 0)) throw Error("autopilot: the speed must not be negative");
   speed_ = v;
@@ -107,17 +123,24 @@ void Autopilot::step(double mm) { setPosition(s_ + direction_ * mm); }
 
 bool Autopilot::atEnd() const { return direction_ > 0 ? s_ >= path_->length() : s_ <= 0.0; }
 
+// Stops at the end it runs into rather than wrapping or bouncing: the user decides whether to
+// reverse (NavigationController::toggleAutopilot reverses before starting again).
 void Autopilot::advance(double seconds) {
   if (!playing_ || !(seconds > 0)) return;
   step(speed_ * seconds);
   if (atEnd()) playing_ = false;
 }
 
+// Catmull-Rom rather than linear interpolation so the camera's velocity is continuous through the
+// keys; the missing neighbours at the two end segments are mirrored (p0 = 2 p1 - p2), which keeps
+// the spline passing through every key.
 Camera interpolateKeyframes(const std::vector<Keyframe>& keys, double time) {
   if (keys.empty()) throw Error("keyframes: none stored");
   if (keys.size() == 1 || time <= keys.front().time) return keys.front().camera;
   if (time >= keys.back().time) return keys.back().camera;
   std::size_t i = 0;
+  // Linear search for the segment: a stored tour has a handful of keys, a binary search buys
+  // nothing. i stops at the last segment so keys[i + 1] always exists.
   while (i + 2 < keys.size() && keys[i + 1].time <= time) ++i;
   const Keyframe& a = keys[i];
   const Keyframe& b = keys[i + 1];
@@ -130,6 +153,8 @@ Camera interpolateKeyframes(const std::vector<Keyframe>& keys, double time) {
   Camera c;
   c.position = 0.5 * ((2.0 * p1) + (-p0 + p2) * u + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u2 +
                       (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * u3);
+  // q and -q are the same rotation; without flipping one, slerp may take the long way round (a
+  // rotation by more than 180 degrees) between two poses that differ only a little.
   dquat qa = a.camera.orientation, qb = b.camera.orientation;
   if (glm::dot(qa, qb) < 0) qb = -qb;  // the shorter arc
   c.orientation = glm::normalize(glm::slerp(qa, qb, u));
@@ -144,6 +169,8 @@ GuidedNavigator::GuidedNavigator(std::shared_ptr<const PathFrames> path,
                                  std::shared_ptr<const Clearance> lumen, const Options& options)
     : path_(std::move(path)), lumen_(std::move(lumen)), options_(options) {
   if (!path_ || !lumen_) throw Error("guided navigation: a path and a lumen are needed");
+  // The path's ends may run closer to the wall than the minimum clearance; a half-millimetre
+  // search step is fine next to the minimum clearances in use (0.5 to 1 mm by default).
   // Start at the first path point that keeps the clearance.
   double s = 0;
   const double len = path_->length();
@@ -152,6 +179,8 @@ GuidedNavigator::GuidedNavigator(std::shared_ptr<const PathFrames> path,
   placeOnPath(s);
 }
 
+// The camera is the path frame at s turned by relative_, so a turn the user made is carried along
+// the path instead of being undone at the next step (OnPath keeps its view relative to the path).
 void GuidedNavigator::placeOnPath(double s) {
   s_ = s;
   const PathFrame f = path_->at(s);
@@ -164,6 +193,7 @@ void GuidedNavigator::alongPath(double mm) {
   if (options_.mode == Mode::OnPath) {
     // Walk in small steps, stopping before a path point that would break the clearance.
     const double target = std::clamp(s_ + mm, 0.0, path_->length());
+    // 0.25 mm matches constrainMove's default sampling: the same wall resolution in both modes.
     const double step = 0.25 * (target > s_ ? 1 : -1);
     double s = s_;
     while ((step > 0 && s < target) || (step < 0 && s > target)) {
@@ -174,6 +204,8 @@ void GuidedNavigator::alongPath(double mm) {
     placeOnPath(s);
     return;
   }
+  // Soft: the move follows the tangent at the nearest path point, from wherever the camera is; it
+  // may leave the path, so the wall check is done on the straight segment, not on path points.
   const PathFrame f = path_->at(path_->nearestS(camera_.position));
   const dvec3 to = constrainMove(*lumen_, camera_.position, camera_.position + mm * f.tangent,
                                  options_.minClearanceMm);
@@ -182,9 +214,13 @@ void GuidedNavigator::alongPath(double mm) {
 }
 
 void GuidedNavigator::move(const dvec3& local) {
+  // Camera axes to world: x right, y up, z forward (forward() is the camera's -z in VTK/OpenGL
+  // convention).
   const dvec3 world =
       local.x * camera_.right() + local.y * camera_.up() + local.z * camera_.forward();
   if (options_.mode == Mode::OnPath) {
+    // Only the component along the path's tangent counts: a sideways key press does nothing rather
+    // than moving the camera off the path.
     alongPath(glm::dot(world, path_->at(s_).tangent));
     return;
   }
@@ -195,6 +231,8 @@ void GuidedNavigator::move(const dvec3& local) {
   p += options_.pull * (f.position - p);
   const double c = lumen_->at(p);
   if (c > 0 && c < options_.comfortMm) {
+    // Central differences with a 0.25 mm step (a fraction of a typical CT voxel); the gradient of
+    // the distance field points away from the nearest wall.
     const double h = 0.25;
     const dvec3 g{lumen_->at(p + dvec3(h, 0, 0)) - lumen_->at(p - dvec3(h, 0, 0)),
                   lumen_->at(p + dvec3(0, h, 0)) - lumen_->at(p - dvec3(0, h, 0)),
@@ -205,6 +243,8 @@ void GuidedNavigator::move(const dvec3& local) {
   s_ = path_->nearestS(camera_.position);
 }
 
+// Yaw, pitch and roll are about the camera's own axes (Camera.h); the resulting turn is stored
+// relative to the path frame so that OnPath keeps it while the position moves on.
 void GuidedNavigator::turn(double yaw, double pitch, double roll) {
   camera_.yaw(yaw);
   camera_.pitch(pitch);
@@ -222,6 +262,8 @@ void GuidedNavigator::setOrientation(const dquat& orientation) {
 }
 
 void GuidedNavigator::jumpTo(double s) {
+  // The turn relative to the path frame survives the jump: recentre() clears it to find the
+  // position.
   const dquat keep = relative_;
   recentre(std::clamp(s, 0.0, path_->length()));
   relative_ = keep;
@@ -232,6 +274,8 @@ void GuidedNavigator::recentre() { recentre(path_->nearestS(camera_.position)); 
 
 void GuidedNavigator::recentre(double s) {
   relative_ = dquat(1, 0, 0, 0);
+  // Searching outwards in half-millimetre steps on both sides finds the closest admissible point;
+  // when none does, the camera stays at s.
   // The nearest path point keeps the clearance (the guided start did); if not, the closest that
   // does.
   if (lumen_->at(path_->at(s).position) < options_.minClearanceMm) {
@@ -260,10 +304,14 @@ ManualNavigator::ManualNavigator(const Camera& start, std::shared_ptr<const Clea
       lumen_(std::move(lumen)),
       minClearance_(minClearanceMm),
       collision_(collision) {
+  // Without collision the lumen may be null: free flight is allowed anywhere, even outside the
+  // body.
   if (collision_ && (!lumen_ || lumen_->at(start.position) < minClearance_))
     throw Error("manual navigation: the start is not inside the lumen with the minimum clearance");
 }
 
+// Free flight: the translation in camera axes; with collision the move is cut at the last sample
+// that keeps the minimum clearance instead of being refused outright.
 void ManualNavigator::move(const dvec3& local) {
   const dvec3 to = camera_.position + local.x * camera_.right() + local.y * camera_.up() +
                    local.z * camera_.forward();

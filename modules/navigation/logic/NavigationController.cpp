@@ -9,6 +9,7 @@
 
 namespace viren::nav {
 
+// The listener's slots are optional (a property test may listen to nothing), hence the checks.
 void NavigationController::cameraChanged() {
   if (listener_.cameraChanged) listener_.cameraChanged();
 }
@@ -19,6 +20,8 @@ void NavigationController::failed(const std::string& message) {
   if (listener_.failed) listener_.failed(message);
 }
 
+// A new path invalidates everything tied to the old one: the keyframes, the navigator and the
+// clearance (computed from the old lumen; the caller sets the new one when it is ready).
 void NavigationController::setPath(std::shared_ptr<const PathFrames> path) {
   running_ = false;
   keys_.clear();  // poses along another path
@@ -38,23 +41,32 @@ void NavigationController::setPath(std::shared_ptr<const PathFrames> path) {
   camera_ = navigator_->camera();
 }
 
+// makeNavigator throws before navigator_ is assigned, so a refused mode keeps the old navigator
+// and the camera untouched.
 void NavigationController::rebuild(NavigationMode m) {
   navigator_ = makeNavigator(m, context(), camera_, direction_);
   sync();
 }
 
+// The navigator is the authority on the camera; the controller keeps a copy so that camera() is
+// valid while there is no navigator (no path) and during keyframe playback.
 void NavigationController::sync() {
   camera_ = navigator_->camera();
   s_ = navigator_->pathPosition();
   cameraChanged();
 }
 
+// Keyframe playback poses the camera directly, outside any navigator; the navigator is rebuilt
+// from this pose when the playback stops.
 void NavigationController::setPose(const Camera& c) {
   camera_ = c;
   if (path_) s_ = path_->nearestS(c.position);
   cameraChanged();
 }
 
+// Navigators throw viren::Error for what they cannot do and leave themselves unchanged; the
+// controller's contract is that nothing throws out of a command, so the error becomes a failed()
+// message and no camera change is announced.
 template <typename F>
 void NavigationController::command(F&& f) {
   try {
@@ -67,6 +79,8 @@ void NavigationController::command(F&& f) {
 }
 
 void NavigationController::setMode(NavigationMode m) {
+  // stateChanged() also on refusal, so a view whose mode selector already shows the new mode is
+  // reset to the mode that is really in force.
   if (!path_) {
     failed("There is no path to navigate along: compute a centerline or open a PATH.json.");
     stateChanged();
@@ -88,6 +102,8 @@ void NavigationController::setMode(NavigationMode m) {
   stateChanged();
 }
 
+// Only manual flight uses the collision setting directly; the guided modes always keep the
+// clearance, so for them the flag matters only when the user switches to manual flight later.
 void NavigationController::setCollision(bool on) {
   if (on == collision_) return;
   if (on && !clearance_) {
@@ -98,6 +114,7 @@ void NavigationController::setCollision(bool on) {
   interruptKeyframes();
   const bool before = collision_;
   collision_ = on;
+  // The navigator copied the context when it was built, so a new setting needs a new navigator.
   if (mode_ == NavigationMode::Manual && path_) {
     try {
       rebuild(NavigationMode::Manual);
@@ -110,12 +127,15 @@ void NavigationController::setCollision(bool on) {
 }
 
 void NavigationController::setSpeed(double v) {
+  // Clamped, not refused: a value past the limits (a script, a typed number) becomes the limit.
   v = std::clamp(v, kMinSpeed, kMaxSpeed);
   if (v == speed_) return;
   speed_ = v;
   stateChanged();
 }
 
+// Any user command takes over from a keyframe playback (it would otherwise be overwritten by
+// the next tick), while the planned autopilot keeps running under a turn of the view.
 void NavigationController::interruptKeyframes() {
   if (keys_.playing()) stopAutopilot();
 }
@@ -133,6 +153,7 @@ void NavigationController::turn(double yaw, double pitch, double roll) {
 }
 
 void NavigationController::stepAlongPath(double mm) {
+  // No path, no navigator: the command is silently ignored.
   if (!navigator_) return;
   interruptKeyframes();
   command([&](Navigator& n) { n.step(mm); });
@@ -145,6 +166,7 @@ void NavigationController::reverse() {
   stateChanged();
 }
 
+// The clamp uses the path's length, so the navigators only ever see an arc length on the path.
 void NavigationController::jumpTo(double s) {
   interruptKeyframes();
   if (!navigator_) return;
@@ -164,6 +186,7 @@ void NavigationController::toggleAutopilot() {
     failed("There is no path to fly along: compute a centerline or open a PATH.json.");
     return;
   }
+  // In manual flight there is no end of the path to run into: the camera flies along its view.
   // At the end it would run into: start again from the other end's direction.
   if (mode_ != NavigationMode::Manual &&
       ((direction_ > 0 && s_ >= path_->length() - 1e-6) || (direction_ < 0 && s_ <= 1e-6)))
@@ -176,12 +199,15 @@ void NavigationController::toggleAutopilot() {
 void NavigationController::stopAutopilot() {
   if (!running_) return;
   running_ = false;
+  // Remember whether a keyframe playback (rather than the autopilot) was running before stop()
+  // forgets it: only then has the camera left the navigator and needs a new one.
   const bool keys = keys_.playing();
   keys_.stop();
   if (keys && path_) {
     try {
       rebuild(mode_);  // the mode takes over from the last key pose
     } catch (const std::exception& e) {
+      // Planned navigation needs no clearance, so this fallback cannot fail for the same reason.
       mode_ = NavigationMode::Planned;
       rebuild(mode_);
       failed(std::string("After the keyframes the camera went back to planned navigation: ") +
@@ -193,6 +219,8 @@ void NavigationController::stopAutopilot() {
 
 void NavigationController::tick(double seconds) {
   if (!running_) return;
+  // Clamped so that a stalled event loop (a long render, a modal dialog) does not make the camera
+  // leap along the path or through a wall in one tick.
   const double dt = std::clamp(seconds, 0.0, kMaxTickSeconds);  // a long stall does not jump
   if (keys_.playing()) {
     if (keys_.keys().size() < 2) {
@@ -212,15 +240,20 @@ void NavigationController::tick(double seconds) {
     stopAutopilot();
     return;
   }
+  // The autopilot's distance for this tick, mm; it is handed to the navigator, so the mode's own
+  // rules (on the path, pulled back, stopped at the wall) apply to the autopilot too.
   const double d = speed_ * dt;
   const dvec3 before = camera_.position;
   const double sBefore = s_;
   if (mode_ == NavigationMode::Manual) {
+    // Manual flight: forward along the view, z being forward in the navigators' move axes.
     command([&](Navigator& n) { n.move({0, 0, d}); });
     if (glm::length(camera_.position - before) < 1e-3 * d) stopAutopilot();  // blocked by a wall
     return;
   }
   command([&](Navigator& n) { n.step(d); });
+  // Stops at the path's end, or when a guided mode can move no further (a point on the path that
+  // breaks the clearance), instead of spinning in place on every tick.
   const bool atEnd = direction_ > 0 ? s_ >= path_->length() - 1e-6 : s_ <= 1e-6;
   if (atEnd ||
       (std::abs(s_ - sBefore) < 1e-4 * d && glm::length(camera_.position - before) < 1e-4 * d))
@@ -228,6 +261,7 @@ void NavigationController::tick(double seconds) {
 }
 
 void NavigationController::storeKeyframe() {
+  // Without a path there is no navigation to replay, and setPath() would forget the pose anyway.
   if (!path_) return;
   keys_.store(camera_);
   stateChanged();
@@ -240,6 +274,8 @@ void NavigationController::clearKeyframes() {
 }
 
 bool NavigationController::playKeyframes(double secondsPerKey) {
+  // Same preconditions as KeyframePlayer::play, checked first so a refused playback does not stop a
+  // running autopilot.
   if (keys_.keys().size() < 2 || !(secondsPerKey > 0)) return false;
   stopAutopilot();
   keys_.play(secondsPerKey);

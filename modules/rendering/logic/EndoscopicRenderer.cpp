@@ -28,12 +28,16 @@
 
 namespace viren::render {
 
+// The names are what the CLI and the pane's settings use; an unknown one is an error rather than
+// a silent default, so a typo in a script does not render with the wrong lumen.
 LumenPreset parseLumenPreset(const std::string& name) {
   if (name == "air") return LumenPreset::Air;
   if (name == "contrast") return LumenPreset::Contrast;
   throw Error("unknown lumen preset '" + name + "' (use air or contrast)");
 }
 
+// The renderer's VTK objects stay behind the pimpl so that the public header need not pull in
+// VTK's rendering headers.
 struct EndoscopicRenderer::Impl {
   std::unique_ptr<EndoscopicVolume> volume;
   vtkSmartPointer<vtkRenderer> renderer;
@@ -42,6 +46,9 @@ struct EndoscopicRenderer::Impl {
 
 namespace {
 
+// Transfer functions over CT values in HU. The lumen (air or contrast blood) must be
+// transparent and the wall opaque, the opposite of an overview rendering: the camera sits inside
+// the lumen.
 void applyPreset(vtkVolumeProperty* p, LumenPreset preset) {
   auto color = vtkSmartPointer<vtkColorTransferFunction>::New();
   auto opacity = vtkSmartPointer<vtkPiecewiseFunction>::New();
@@ -67,6 +74,8 @@ void applyPreset(vtkVolumeProperty* p, LumenPreset preset) {
     color->AddRGBPoint(40, 0.85, 0.45, 0.40);
     color->AddRGBPoint(150, 0.95, 0.75, 0.65);
   }
+  // Shading (lit by the scalar gradient) is what shows the wall's folds from inside; without it a
+  // wall of uniform density would render as a flat colour.
   p->SetColor(color);
   p->SetScalarOpacity(opacity);
   p->SetInterpolationTypeToLinear();
@@ -85,17 +94,25 @@ EndoscopicVolume::EndoscopicVolume(const Volume& ct) : geometry_(ct.geometry()) 
   // The voxels (shared, not copied) with the spacing; origin and direction go to the matrix.
   image_ = vtkSmartPointer<vtkImageData>::New();
   image_->ShallowCopy(ct.image());
+  // The prop's matrix carries origin and direction, so the image itself stays axis-aligned at 0
+  // with its spacing, a subvolume cut from it needs no transform of its own, and oblique or
+  // mirrored grids still land in world LPS mm.
   image_->SetOrigin(0, 0, 0);
   image_->SetSpacing(g.spacing.data());
   image_->SetDirectionMatrix(1, 0, 0, 0, 1, 0, 0, 0, 1);
+  // The fine ray step is half the smallest spacing (Nyquist along the finest axis).
   minSpacing_ = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   auto m = vtkSmartPointer<vtkMatrix4x4>::New();
+  // Row-major direction from ImageGeometry (column c is index axis c in world), then the origin as
+  // translation: index * spacing -> world LPS mm.
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) m->SetElement(r, c, g.direction[r * 3 + c]);
     m->SetElement(r, 3, g.origin[r]);
   }
   mapper_ = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
   mapper_->SetInputData(image_);
+  // The sample distance is chosen by the view (fine at rest, coarse while moving); VTK's automatic
+  // adjustment would change it behind the adaptive refinement's back.
   mapper_->AutoAdjustSampleDistancesOff();
   mapper_->SetSampleDistance(static_cast<float>(fineSampleDistance()));
   property_ = vtkSmartPointer<vtkVolumeProperty>::New();
@@ -117,6 +134,7 @@ void EndoscopicVolume::setPreset(LumenPreset p) {
 }
 
 void EndoscopicVolume::setSampleDistance(double mm) {
+  // 0 or a negative step means "the fine default", as in FrameOptions.
   mapper_->SetSampleDistance(static_cast<float>(mm > 0 ? mm : fineSampleDistance()));
 }
 
@@ -125,6 +143,7 @@ void EndoscopicVolume::setSubvolumeSize(double edgeMm) {
   if (edgeMm == subEdge_) return;
   subEdge_ = edgeMm;
   subValid_ = false;
+  // Back to the whole image; a later non-zero edge extracts a new box on the next followCamera.
   if (subEdge_ == 0) {
     sub_ = nullptr;
     mapper_->SetInputData(image_);
@@ -133,6 +152,8 @@ void EndoscopicVolume::setSubvolumeSize(double edgeMm) {
 
 bool EndoscopicVolume::followCamera(const nav::dvec3& p) {
   if (subEdge_ <= 0) return false;
+  // Hysteresis: the box is only moved once the camera has gone a quarter edge from its centre, so
+  // it still reaches at least a quarter edge ahead and the extraction does not run on every frame.
   if (subValid_) {
     const nav::dvec3 d = glm::abs(p - subCentre_);
     if (std::max({d.x, d.y, d.z}) < 0.25 * subEdge_) return false;
@@ -141,6 +162,8 @@ bool EndoscopicVolume::followCamera(const nav::dvec3& p) {
   const auto& dims = geometry_.dimensions;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   const double h = 0.5 * subEdge_;
+  // A world-axis cube maps to an oblique box in index space; the bounds of its eight corners give
+  // the index box that contains it.
   for (int c = 0; c < 8; ++c) {
     const Vec3 w{p.x + ((c & 1) ? h : -h), p.y + ((c & 2) ? h : -h), p.z + ((c & 4) ? h : -h)};
     const Vec3 ijk = geometry_.worldToIndex(w);
@@ -150,10 +173,13 @@ bool EndoscopicVolume::followCamera(const nav::dvec3& p) {
     }
   }
   int ext[6];
+  // Index extent, widened outwards to whole voxels and clamped to the grid.
   for (int a = 0; a < 3; ++a) {
     ext[2 * a] = static_cast<int>(std::clamp<double>(std::floor(lo[a]), 0, dims[a] - 1));
     ext[2 * a + 1] = static_cast<int>(std::clamp<double>(std::ceil(hi[a]), 0, dims[a] - 1));
   }
+  // vtkExtractVOI keeps the voxels' indices (the extent is not shifted to 0), so the subvolume sits
+  // in the same place under the prop's matrix as the whole image did.
   auto voi = vtkSmartPointer<vtkExtractVOI>::New();
   voi->SetInputData(image_);
   voi->SetVOI(ext);
@@ -173,6 +199,8 @@ std::int64_t EndoscopicVolume::voxelsSent() const {
 }
 
 void placeCamera(vtkCamera* c, const nav::Camera& camera, double fov) {
+  // The focal point's distance matters only for stereo (VTK derives the eye separation from it);
+  // 20 mm is about the scale of a lumen, not a measured value.
   const nav::dvec3 p = camera.position, f = camera.position + 20.0 * camera.forward(),
                    u = camera.up();
   c->SetPosition(p.x, p.y, p.z);
@@ -187,6 +215,7 @@ EndoscopicRenderer::EndoscopicRenderer(const Volume& ct) : impl_(std::make_uniqu
   impl_->renderer = vtkSmartPointer<vtkRenderer>::New();
   impl_->renderer->AddVolume(impl_->volume->prop());
   impl_->renderer->SetBackground(0, 0, 0);
+  // Offscreen: the CLI renders without a window on the screen (Xvfb or a headless GL context).
   impl_->window = vtkSmartPointer<vtkRenderWindow>::New();
   impl_->window->SetOffScreenRendering(1);
   impl_->window->AddRenderer(impl_->renderer);
@@ -195,20 +224,28 @@ EndoscopicRenderer::EndoscopicRenderer(const Volume& ct) : impl_(std::make_uniqu
 EndoscopicRenderer::~EndoscopicRenderer() = default;
 
 Frame EndoscopicRenderer::render(const nav::Camera& camera, const FrameOptions& o) {
+  // Limits on the options: below 16 pixels a frame is useless, above 8192 the offscreen buffer
+  // may exceed what the GL implementation allocates; past 140 degrees a perspective projection
+  // stretches the rim of the image too much to read.
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
     throw Error("endoscopic view: the size must be 16 to 8192 pixels per side");
   if (!(o.fieldOfViewDeg >= 30 && o.fieldOfViewDeg <= 140))
     throw Error("endoscopic view: the field of view must be 30 to 140 degrees");
   impl_->volume->setPreset(o.preset);
   impl_->volume->setSampleDistance(o.sampleDistanceMm);
+  // Rays every n pixels; below 1 would cast more rays than there are pixels.
   impl_->volume->mapper()->SetImageSampleDistance(
       static_cast<float>(std::max(1.0, o.imageSampleDistance)));
   impl_->volume->setSubvolumeSize(o.subvolumeMm);
   placeCamera(impl_->renderer->GetActiveCamera(), camera, o.fieldOfViewDeg);
   impl_->window->SetSize(o.width, o.height);
+  // The timing starts after the setup so it measures the subvolume extraction, the ray casting and
+  // the read-back.
   const auto t0 = std::chrono::steady_clock::now();
   impl_->volume->followCamera(camera.position);  // the subvolume's extraction counts too
   impl_->window->Render();
+  // Reading back the back buffer after Render() waits for the GPU to finish, so lastSeconds_ covers
+  // the GPU's work, not just its submission.
   auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
   grab->SetInput(impl_->window);
   grab->SetInputBufferTypeToRGB();
@@ -218,6 +255,8 @@ Frame EndoscopicRenderer::render(const nav::Camera& camera, const FrameOptions& 
   vtkImageData* img = grab->GetOutput();
   int dims[3];
   img->GetDimensions(dims);
+  // Without an OpenGL context VTK logs an error rather than throwing and the grab does not come
+  // back at the requested size; that mismatch is what is checked.
   if (dims[0] != o.width || dims[1] != o.height)
     throw Error("endoscopic view: no OpenGL context for offscreen rendering (is a display set?)");
   Frame out;
@@ -234,6 +273,7 @@ Frame EndoscopicRenderer::render(const nav::Camera& camera, const FrameOptions& 
 }
 
 void writePng(const Frame& frame, const std::string& path) {
+  // Frame rows run from the top; vtkImageData's from the bottom, so the copy flips them back.
   auto img = vtkSmartPointer<vtkImageData>::New();
   img->SetDimensions(frame.width, frame.height, 1);
   img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);

@@ -14,11 +14,15 @@
 
 namespace viren::render {
 
+// The count is computed in double and checked before the cast: a tiny speed would otherwise
+// overflow int (or be infinite) and the loop would run for hours instead of failing at once.
 int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o) {
   if (!(std::isfinite(o.speedMmPerS) && o.speedMmPerS > 0 && std::isfinite(o.fps) && o.fps > 0))
     throw Error("fly-through: the speed and the frame rate must be positive finite numbers");
   if (!std::isfinite(lengthMm)) throw Error("fly-through: the path's length is not finite");
   const double step = o.speedMmPerS / o.fps;
+  // The 1e-9 keeps a path whose length is an exact multiple of the step from losing its last frame
+  // to rounding; the first frame (at s = 0) is the "1 +".
   const double frames = 1 + std::floor(std::max(0.0, lengthMm) / step + 1e-9);  // inf if step = 0
   if (!(frames <= kMaxFlyThroughFrames)) {
     char buf[320];
@@ -31,6 +35,8 @@ int flyThroughFrameCount(double lengthMm, const FlyThroughOptions& o) {
   return static_cast<int>(frames);
 }
 
+// The container's count, read back through the same backend that wrote the file; the writer
+// itself cannot be asked.
 int videoFrameCount(const std::string& path) {
   cv::VideoCapture cap(path, cv::CAP_FFMPEG);
   if (!cap.isOpened()) return -1;
@@ -40,9 +46,13 @@ int videoFrameCount(const std::string& path) {
 int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
                     const FlyThroughOptions& o, const std::string& outPath,
                     const Progress::Range& progress) {
+  // Stricter than flyThroughFrameCount: these are the ranges a video player and the CLI accept,
+  // checked before any encoder is opened.
   if (!(o.fps >= 1 && o.fps <= 120)) throw Error("fly-through: fps must be 1 to 120");
   if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000))
     throw Error("fly-through: the speed must be above 0 and at most 1000 mm/s");
+  // The codec follows the extension, case-insensitively; MPEG-4 part 2 and Motion JPEG are
+  // FFmpeg's own encoders, whereas H.264 would need an FFmpeg built with libx264.
   std::string ext = outPath.substr(outPath.find_last_of('.') + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
@@ -61,15 +71,19 @@ int writeFlyThrough(EndoscopicRenderer& renderer, const nav::PathFrames& path,
     cv::VideoWriter writer(temp, cv::CAP_FFMPEG, fourcc, o.fps,
                            cv::Size(o.frame.width, o.frame.height), true);
     if (!writer.isOpened()) throw Error("the video encoder cannot open the file");
+    // Frame i at arc length i * speed / fps: the video's clock, not the render time, sets the pace,
+    // so the video plays at the requested speed however slow the rendering is.
     const double step = o.speedMmPerS / o.fps;
     cv::Mat bgr;
     for (int i = 0; i < frames; ++i) {
       progress.throwIfCanceled();
       const double s = o.direction >= 0 ? i * step : path.length() - i * step;
       const Frame f = renderer.render(path.cameraAt(s, o.direction >= 0 ? 1 : -1), o.frame);
+      // A view of the frame's bytes, no copy; OpenCV expects BGR, hence the conversion.
       const cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data()));
       cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
       writer.write(bgr);
+      // The last 2 % is left for the re-opening check and the rename.
       progress.setFraction(0.98 * static_cast<double>(i + 1) / frames);
     }
     writer.release();

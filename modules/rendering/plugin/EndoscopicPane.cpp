@@ -22,6 +22,8 @@
 
 namespace viren {
 
+// The position slider counts tenths of a millimetre: QSlider is integer-valued, and 0.1 mm is
+// finer than any step a user can drag.
 namespace {
 constexpr int kSliderStepsPerMm = 10;
 }
@@ -42,6 +44,8 @@ EndoscopicPane::EndoscopicPane(NavigationPresenter& navigation, QWidget* parent)
   addViewOptions(top);
   addKeyframeRow(top);
 
+  // The pane holds no navigation state of its own: every control is refreshed from the presenter
+  // on its signals, so changes made by keys, the overview or a script show here too.
   connect(&s_, &NavigationPresenter::stateChanged, this, &EndoscopicPane::syncFromNavigation);
   connect(&s_, &NavigationPresenter::pathChanged, this, &EndoscopicPane::syncFromNavigation);
   connect(&s_, &NavigationPresenter::clearanceChanged, this, &EndoscopicPane::syncFromNavigation);
@@ -62,6 +66,7 @@ void EndoscopicPane::addPathRows(QVBoxLayout* top) {
   open->setToolTip(tr("Open a PATH.json written by viren-cli centerline"));
   mode_ = new QComboBox;
   mode_->setObjectName("EndoMode");
+  // The combo's item data is the NavigationMode's integer value (Planned = 0 .. Manual = 3).
   for (int m = 0; m < 4; ++m)
     mode_->addItem(NavigationPresenter::modeName(static_cast<NavigationPresenter::Mode>(m)), m);
   mode_->setToolTip(
@@ -80,13 +85,17 @@ void EndoscopicPane::addPathRows(QVBoxLayout* top) {
   rowMode->addWidget(collision_);
   top->addLayout(rowMode);
 
+  // activated, not currentIndexChanged: only a user's choice reaches the presenter, never the
+  // combo's own repopulation in syncFromNavigation().
   connect(path_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int i) { s_.setPathItem(path_->itemData(i).toULongLong()); });
   connect(open, &QPushButton::clicked, this, &EndoscopicPane::openPath);
   connect(mode_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
     s_.setMode(static_cast<NavigationPresenter::Mode>(mode_->itemData(i).toInt()));
+    // Back to the view so the navigation keys work at once after choosing a mode.
     view_->setFocus();
   });
+  // syncing_ keeps the pane's own refresh from echoing a value back as a command.
   connect(collision_, &QCheckBox::toggled, this, [this](bool on) {
     if (!syncing_) s_.setCollision(on);
   });
@@ -108,6 +117,7 @@ void EndoscopicPane::addAutopilotRows(QVBoxLayout* top) {
   reverse_ = new QPushButton(tr("Reverse"));
   reverse_->setObjectName("EndoReverse");
   reverse_->setToolTip(tr("Reverse the direction along the path (R)"));
+  // The same limits as NavigationController::kMinSpeed / kMaxSpeed.
   speed_ = doubleSpinBox(0.5, 200, s_.speed(), 1, tr(" mm/s"), 1);
   speed_->setObjectName("EndoSpeed");
   speed_->setToolTip(tr("Autopilot speed"));
@@ -131,12 +141,15 @@ void EndoscopicPane::addAutopilotRows(QVBoxLayout* top) {
     s_.toggleAutopilot();
     view_->setFocus();
   });
+  // 5 mm, the view's Page Up / Page Down step without Shift, so the buttons and keys agree.
   connect(back, &QPushButton::clicked, this, [this] { s_.stepAlongPath(-5); });
   connect(fwd, &QPushButton::clicked, this, [this] { s_.stepAlongPath(5); });
   connect(reverse_, &QPushButton::clicked, this, [this] { s_.reverse(); });
   connect(speed_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
     if (!syncing_) s_.setSpeed(v);
   });
+  // sliderMoved (a drag), not valueChanged: syncPosition() setting the value as the camera moves
+  // must not turn into a jump back to where the slider was.
   connect(position_, &QSlider::sliderMoved, this,
           [this](int v) { s_.jumpToPath(static_cast<double>(v) / kSliderStepsPerMm); });
 }
@@ -163,6 +176,7 @@ void EndoscopicPane::addPreparationRow(QVBoxLayout* top) {
   top->addWidget(prepRow_);
   connect(cancelPrep, &QPushButton::clicked, this, [this] { s_.cancelPreparation(); });
   connect(retryPrep_, &QPushButton::clicked, this, [this] { s_.prepare(); });
+  // The row's visibility depends on the preparation state, so a start or an end refreshes it all.
   connect(&s_, &NavigationPresenter::preparingChanged, this, &EndoscopicPane::syncFromNavigation);
   connect(&s_, &NavigationPresenter::preparationProgress, this, [this](double f, const QString& m) {
     showJobFraction(prepBar_, f, s_.preparationBusy());  // busy: a stage without a fraction
@@ -227,6 +241,7 @@ void EndoscopicPane::addViewOptions(QVBoxLayout* top) {
   opts->setColumnStretch(3, 1);
   top->addLayout(opts);
 
+  // The combo indices follow the order of EndoscopicView::Display and Stereo, cast directly.
   connect(display_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int i) { view_->setDisplay(static_cast<EndoscopicView::Display>(i)); });
   connect(preset_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
@@ -239,6 +254,8 @@ void EndoscopicPane::addViewOptions(QVBoxLayout* top) {
           [this](int i) { view_->setStereo(static_cast<EndoscopicView::Stereo>(i)); });
   connect(subvolume_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
           [this](double v) { view_->setSubvolumeSize(v); });
+  // These two options are the view's alone (no other pane shares them), so they bypass the
+  // presenter.
   connect(adaptive_, &QCheckBox::toggled, view_, &EndoscopicView::setAdaptive);
   connect(frameTime_, &QCheckBox::toggled, view_, &EndoscopicView::setFrameTimeShown);
   connect(follow_, &QCheckBox::toggled, this, [this](bool on) { s_.setFollowSlices(on); });
@@ -267,6 +284,8 @@ void EndoscopicPane::addKeyframeRow(QVBoxLayout* top) {
 
   connect(store, &QPushButton::clicked, this, [this] { s_.storeKeyframe(); });
   connect(playKeys_, &QPushButton::clicked, this, [this] {
+    // One button toggles: a running playback is stopped like the autopilot (the mode takes over
+    // from the pose reached).
     if (s_.playingKeyframes())
       s_.stopAutopilot();
     else if (!s_.playKeyframes())
@@ -277,6 +296,8 @@ void EndoscopicPane::addKeyframeRow(QVBoxLayout* top) {
 
 void EndoscopicPane::syncFromNavigation() {
   syncing_ = true;
+  // Rebuilt every time: the path list changes with the active volume and the study's items, and a
+  // few entries cost nothing. The repopulation emits no activated().
   path_->clear();
   for (const auto& c : s_.pathChoices())
     path_->addItem(c.name, QVariant::fromValue<qulonglong>(c.id));
@@ -286,6 +307,8 @@ void EndoscopicPane::syncFromNavigation() {
   mode_->setCurrentIndex(mode_->findData(static_cast<int>(s_.mode())));
   const bool field = s_.clearance() != nullptr;
   collision_->setChecked(s_.collision());
+  // Collision may be switched off without a field; switching it on without one is refused by the
+  // presenter with a message, and this refresh then unchecks the box again.
   collision_->setEnabled(s_.frames() != nullptr);  // off works without a field; on asks for it
   const bool has = s_.frames() != nullptr;
   for (QWidget* w : std::initializer_list<QWidget*>{mode_, play_, reverse_, position_, speed_})
@@ -294,6 +317,7 @@ void EndoscopicPane::syncFromNavigation() {
   speed_->setValue(s_.speed());
   fov_->setValue(static_cast<int>(std::lround(s_.fieldOfView())));
   follow_->setChecked(s_.followSlices());
+  // The slider's range follows the path's length, in tenths of a millimetre.
   if (has)
     position_->setRange(0,
                         static_cast<int>(std::lround(s_.frames()->length() * kSliderStepsPerMm)));
@@ -324,8 +348,11 @@ void EndoscopicPane::syncPosition() {
     positionLabel_->setText(tr("no path"));
     return;
   }
+  // Not while the user drags: the camera follows the slider then, not the other way round.
   if (!position_->isSliderDown())
     position_->setValue(static_cast<int>(std::lround(s_.pathPosition() * kSliderStepsPerMm)));
+  // The wall distance is the clearance at the camera once the field exists, else the path's own
+  // radius at its nearest point; 0 means unknown and is left out.
   const double r = s_.radiusAtCamera();
   positionLabel_->setText(
       tr("%1 / %2 mm%3%4")
@@ -333,6 +360,7 @@ void EndoscopicPane::syncPosition() {
           .arg(s_.frames()->length(), 0, 'f', 1)
           .arg(s_.direction() > 0 ? QString::fromUtf8(" \u2192") : QString::fromUtf8(" \u2190"))
           .arg(r > 0 ? tr(", wall %1 mm").arg(r, 0, 'f', 1) : QString()));
+  // Only on a change: syncPosition runs on every camera move, and setText relayouts the button.
   if (play_->text() != (s_.autopilotRunning() ? tr("Pause") : tr("Play")))
     play_->setText(s_.autopilotRunning() ? tr("Pause") : tr("Play"));
 }
@@ -344,6 +372,7 @@ void EndoscopicPane::openPath() {
 }
 
 void EndoscopicPane::showError(const QString& message) {
+  // One box at a time: a new message replaces the previous one rather than stacking up dialogs.
   if (errorBox_) errorBox_->deleteLater();
   errorBox_ =
       new QMessageBox(QMessageBox::Warning, tr("Endoscopic view"), message, QMessageBox::Ok, this);

@@ -30,6 +30,8 @@
 namespace viren {
 
 namespace {
+// A coarse frame trades quality for latency while the user steers; the factors are the ones the
+// architecture notes describe (ray step x4, half-resolution rays), not tuned per GPU.
 constexpr double kCoarseStepFactor = 4.0;   ///< ray step while moving, in fine steps
 constexpr double kCoarseImageSample = 2.0;  ///< rays every 2 pixels while moving
 }  // namespace
@@ -37,6 +39,8 @@ constexpr double kCoarseImageSample = 2.0;  ///< rays every 2 pixels while movin
 EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
     : QVTKOpenGLNativeWidget(parent), nav_(navigation) {
   setObjectName("EndoscopicView");
+  // VTK's recommended OpenGL format; viren sets the same one as the default before it creates the
+  // QApplication.
   setFormat(QVTKOpenGLNativeWidget::defaultFormat());
   setFocusPolicy(Qt::StrongFocus);
   window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
@@ -45,6 +49,8 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
   volumeRenderer_->SetBackground(0, 0, 0);
   surfaceRenderer_ = vtkSmartPointer<vtkRenderer>::New();
   surfaceRenderer_->SetBackground(0, 0, 0);
+  // One camera object shared by both renderers: the surface mode and the side-by-side comparison
+  // show exactly the same view without copying the camera on every frame.
   surfaceRenderer_->SetActiveCamera(volumeRenderer_->GetActiveCamera());
   window_->AddRenderer(volumeRenderer_);
   // No VTK interactor style: the keys and the mouse drive the endoscope, not VTK's camera.
@@ -69,6 +75,8 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
   patientLabel_->setObjectName("EndoPatientLabel");
   studyLabel_->setObjectName("EndoStudyLabel");
   studyLabel_->setAlignment(Qt::AlignRight | Qt::AlignTop);
+  // The hint is a VTK text actor (not a Qt label): it takes the place of the scene and is drawn in
+  // whichever renderer is visible (updateViewports).
   hint_ = vtkSmartPointer<vtkTextActor>::New();
   hint_->GetTextProperty()->SetFontSize(15);
   hint_->GetTextProperty()->SetColor(0.85, 0.85, 0.85);
@@ -84,6 +92,8 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
          "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
          "path; left drag turns, wheel moves."));
 
+  // Every change that alters the image only schedules a render: several signals in one pass of the
+  // event loop (a move changes the camera and the state) cost one frame.
   connect(&nav_, &NavigationPresenter::cameraChanged, this, &EndoscopicView::scheduleRender);
   connect(&nav_, &NavigationPresenter::pathChanged, this, &EndoscopicView::scheduleRender);
   connect(&nav_, &NavigationPresenter::preparingChanged, this, &EndoscopicView::scheduleRender);
@@ -91,6 +101,7 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
     rebuildSurface();
     scheduleRender();
   });
+  // The end of a move: the one full-quality frame of the adaptive refinement.
   connect(&nav_, &NavigationPresenter::movingChanged, this, [this](bool moving) {
     if (!moving && adaptive_ && lastCoarse_) scheduleRender();  // the full-quality frame
   });
@@ -105,6 +116,7 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
     else
       scheduleRender();
   });
+  // The active volume decides what is rendered; renderNow() notices the change and rebuilds.
   connect(&nav_.study(), &Study::activeVolumeChanged, this, &EndoscopicView::scheduleRender);
 }
 
@@ -118,6 +130,7 @@ void EndoscopicView::setDisplay(Display d) {
 }
 
 void EndoscopicView::setPreset(render::LumenPreset p) {
+  // Stored even without a volume, so a volume built later gets the preset the user chose.
   preset_ = p;
   if (volume_) volume_->setPreset(p);
   scheduleRender();
@@ -128,6 +141,8 @@ render::LumenPreset EndoscopicView::preset() const { return preset_; }
 void EndoscopicView::setStereo(Stereo s) {
   if (s == stereo_) return;
   stereo_ = s;
+  // VTK's anaglyph and split-viewport stereo both derive the eye separation from the camera's eye
+  // angle and focal distance (set in renderNow), so no second camera is needed.
   if (s == Stereo::Off) {
     window_->StereoRenderOff();
   } else {
@@ -140,6 +155,7 @@ void EndoscopicView::setStereo(Stereo s) {
   scheduleRender();
 }
 
+// As with the preset, kept for the volume that a later rebuild creates.
 void EndoscopicView::setSubvolumeSize(double edgeMm) {
   subEdge_ = std::max(0.0, edgeMm);
   if (volume_) volume_->setSubvolumeSize(subEdge_);
@@ -167,6 +183,8 @@ QString EndoscopicView::hintText() const {
 
 QObject* EndoscopicView::navigationObject() const { return &nav_; }
 
+// A new EndoscopicVolume for another volume; the prop is removed first so the renderer never
+// holds a prop whose mapper refers to a dropped image.
 void EndoscopicView::rebuildVolume() {
   if (volume_) volumeRenderer_->RemoveVolume(volume_->prop());
   volume_.reset();
@@ -175,6 +193,7 @@ void EndoscopicView::rebuildVolume() {
   try {
     volume_ = std::make_unique<render::EndoscopicVolume>(*volumeSource_);
   } catch (const std::exception&) {
+    // An empty volume cannot be rendered: the view then shows its hint instead of failing.
     volumeSource_.reset();
     return;
   }
@@ -183,6 +202,7 @@ void EndoscopicView::rebuildVolume() {
   volumeRenderer_->AddVolume(volume_->prop());
 }
 
+// The presenter owns the mesh (a study item); only the mapper and actor are the view's.
 void EndoscopicView::rebuildSurface() {
   if (surfaceActor_) surfaceRenderer_->RemoveActor(surfaceActor_);
   surfaceActor_ = nullptr;
@@ -203,6 +223,8 @@ void EndoscopicView::rebuildSurface() {
 }
 
 void EndoscopicView::updateViewports() {
+  // Surface display keeps the volume renderer in the window, only not drawn (DrawOff): the shared
+  // camera and the volume prop stay set up, so switching back needs no rebuild.
   const bool hasSurface = window_->HasRenderer(surfaceRenderer_);
   switch (display_) {
     case Display::Volume:
@@ -230,6 +252,8 @@ void EndoscopicView::updateViewports() {
 }
 
 void EndoscopicView::scheduleRender() {
+  // Coalesced: a zero-time single shot runs after the current batch of events, and a pending one
+  // absorbs every further request. A hidden view (another layout) does not render at all.
   if (renderPending_) return;
   renderPending_ = true;
   QTimer::singleShot(0, this, [this] {
@@ -239,6 +263,8 @@ void EndoscopicView::scheduleRender() {
 }
 
 void EndoscopicView::renderNow() {
+  // The identity corner and the volume prop follow the active volume lazily, at render time,
+  // instead of on every activeVolumeChanged.
   if (nav_.volume() != volumeSource_) updateIdentity();  // another volume: another patient
   if (nav_.volume() != volumeSource_) rebuildVolume();
   const bool hasPath = nav_.frames() != nullptr;
@@ -254,15 +280,20 @@ void EndoscopicView::renderNow() {
                                : "No lumen mask for the surface mode";
   hint_->SetInput(hint ? hint : "");
   hint_->SetVisibility(hint != nullptr);
+  // Without a path the camera is meaningless (at the origin): the scene is hidden behind the hint.
   if (volume_) volume_->prop()->SetVisibility(hasPath);
   if (surfaceActor_) surfaceActor_->SetVisibility(hasPath);
 
+  // Coarse only while the presenter says the camera moves; the rest timer then asks for the fine
+  // frame. With adaptive refinement off every frame is fine.
   const bool coarse = adaptive_ && nav_.moving();
   if (volume_) {
     volume_->setSampleDistance(coarse ? kCoarseStepFactor * volume_->fineSampleDistance() : 0);
     volume_->mapper()->SetImageSampleDistance(coarse ? kCoarseImageSample : 1.0);
     if (hasPath) volume_->followCamera(nav_.camera().position);
   }
+  // In device pixels: on a high-DPI screen the GL framebuffer is that large, and the aspect ratio
+  // passed to the overview's frustum must be that of the image really drawn.
   const int w = std::max(1, static_cast<int>(width() * devicePixelRatioF()));
   const int h = std::max(1, static_cast<int>(height() * devicePixelRatioF()));
   nav_.setAspect(display_ == Display::SideBySide ? 0.5 * w / h : static_cast<double>(w) / h);
@@ -270,6 +301,8 @@ void EndoscopicView::renderNow() {
   render::placeCamera(cam, nav_.camera(), nav_.fieldOfView());
   cam->SetEyeAngle(3.0);  // with the focal point 20 mm ahead: about 1 mm between the eyes
 
+  // WaitForCompletion makes the time include the GPU's work (glFinish), not only the submission of
+  // the draw calls; the label shows the time of the frame it sits on.
   const auto t0 = std::chrono::steady_clock::now();
   window_->Render();
   window_->WaitForCompletion();
@@ -327,6 +360,8 @@ void EndoscopicView::resizeEvent(QResizeEvent* e) {
   scheduleRender();
 }
 
+// Key steps: 1 mm / 3 degrees per press, Shift five times as much; the step along the path is
+// coarser (5 / 25 mm) because it is for skipping ahead, not steering.
 void EndoscopicView::keyPressEvent(QKeyEvent* e) {
   const bool shift = e->modifiers() & Qt::ShiftModifier;
   const double move = shift ? 5.0 : 1.0;                  // mm
@@ -342,18 +377,22 @@ void EndoscopicView::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_S:
       s.moveLocal({0, 0, -move});
       break;
+    // A positive yaw turns left (Camera.h), so the left arrow passes a positive angle.
     case Qt::Key_Left:
       s.turn(turn, 0);
       break;
     case Qt::Key_Right:
       s.turn(-turn, 0);
       break;
+    // Shift+A/D moves sideways by 1 mm rather than turning: Shift is the sideways modifier for
+    // these two keys, not the "five times" one.
     case Qt::Key_A:
       shift ? s.moveLocal({-1, 0, 0}) : s.turn(turn, 0);
       break;
     case Qt::Key_D:
       shift ? s.moveLocal({1, 0, 0}) : s.turn(-turn, 0);
       break;
+    // Q / E: up and down in camera axes (+y is the camera's up).
     case Qt::Key_Q:
       s.moveLocal({0, move, 0});
       break;
@@ -382,6 +421,7 @@ void EndoscopicView::keyPressEvent(QKeyEvent* e) {
       s.lookAlongPath();
       break;
     default:
+      // Unhandled keys go to the base class so that shortcuts of the main window still work.
       QVTKOpenGLNativeWidget::keyPressEvent(e);
       return;
   }
@@ -389,6 +429,7 @@ void EndoscopicView::keyPressEvent(QKeyEvent* e) {
 }
 
 void EndoscopicView::mousePressEvent(QMouseEvent* e) {
+  // Clicking gives the view the keyboard, so the navigation keys work right after a click.
   setFocus(Qt::MouseFocusReason);
   if (e->button() == Qt::LeftButton) {
     dragging_ = true;
@@ -401,7 +442,7 @@ void EndoscopicView::mouseMoveEvent(QMouseEvent* e) {
   if (!dragging_) return;
   const QPoint d = e->pos() - dragFrom_;
   dragFrom_ = e->pos();
-  // Degrees per pixel so that the image follows the mouse (vertical field over the height).
+  // Radians per pixel so that the image follows the mouse (vertical field over the height).
   const double radPerPixel = nav_.fieldOfView() * M_PI / 180 / std::max(1, height());
   nav_.turn(d.x() * radPerPixel, d.y() * radPerPixel);
   e->accept();
@@ -413,6 +454,7 @@ void EndoscopicView::mouseReleaseEvent(QMouseEvent* e) {
 }
 
 void EndoscopicView::wheelEvent(QWheelEvent* e) {
+  // One wheel notch is 120 units of angleDelta; each notch moves 2 mm along the view.
   const double steps = e->angleDelta().y() / 120.0;
   nav_.moveLocal({0, 0, 2.0 * steps});
   e->accept();

@@ -23,6 +23,8 @@ namespace {
 constexpr int kTickMs = 16;   ///< autopilot tick (the view renders as fast as it can)
 constexpr int kRestMs = 250;  ///< no move for this long: the camera rests
 
+// Single precision is what QVector3D holds; the loss (about 1e-7 relative) is irrelevant for the
+// properties it serves (tests, scripting), the camera itself stays in double.
 QVector3D qt(const nav::dvec3& v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
 }
@@ -37,10 +39,14 @@ struct NavigationPresenter::Prepared {
 };
 
 NavigationPresenter::NavigationPresenter(NavigationHost& host) : host_(host) {
+  // Both timers live in the GUI thread and are members, so they stop with the presenter; the tick
+  // timer only runs while the controller wants ticks (syncTimer).
   timer_.setInterval(kTickMs);
   connect(&timer_, &QTimer::timeout, this, &NavigationPresenter::tick);
   restTimer_.setSingleShot(true);
   restTimer_.setInterval(kRestMs);
+  // The rest timer is restarted by every move; when it finally fires the camera has rested for
+  // kRestMs and the endoscopic view may render its full-quality frame.
   connect(&restTimer_, &QTimer::timeout, this, [this] {
     if (timer_.isActive()) {  // the autopilot still runs
       restTimer_.start();
@@ -49,6 +55,8 @@ NavigationPresenter::NavigationPresenter(NavigationHost& host) : host_(host) {
     moving_ = false;
     emit movingChanged(false);
   });
+  // The controller knows no Qt: its plain callbacks are turned into the presenter's signals here.
+  // A state change may start or stop the autopilot, hence syncTimer() before the signal.
   nav::NavigationController::Listener l;
   l.cameraChanged = [this] { onCameraChanged(); };
   l.stateChanged = [this] {
@@ -62,11 +70,14 @@ NavigationPresenter::NavigationPresenter(NavigationHost& host) : host_(host) {
 
 NavigationPresenter::~NavigationPresenter() = default;
 
+// The presenter follows the study rather than being told by the panes: a path published by the
+// Centerline pane, an undo, or a script all arrive through the same signals.
 void NavigationPresenter::connectStudy() {
   Study& st = study();
   connect(&st, &Study::itemAdded, this, [this](ItemId id) {
     Study& s = study();
     if (s.itemAs<PathItem>(id)) {
+      // Until the user picks a path explicitly, the newest path of the active volume is flown.
       if (!pathChosen_ && flies(id)) {
         pathId_ = id;
         rebuildFromPath();
@@ -80,6 +91,8 @@ void NavigationPresenter::connectStudy() {
       emit stateChanged();
     }
   });
+  // publishing_ marks the presenter's own update of the path's item ids (adopt()), which must not
+  // restart the preparation it just finished.
   connect(&st, &Study::itemChanged, this, [this](ItemId id) {
     if (id == pathId_ && !publishing_) rebuildFromPath();
   });
@@ -88,6 +101,7 @@ void NavigationPresenter::connectStudy() {
       emit stateChanged();
       return;
     }
+    // The path flown went away (delete or undo): fall back to the newest remaining one, or to none.
     pathChosen_ = false;
     pathId_ = newestPath();
     rebuildFromPath();
@@ -105,6 +119,8 @@ void NavigationPresenter::connectStudy() {
     }
     emit stateChanged();
   });
+  // Closing the study destroys its items; the presenter must let go of them (and stop the job that
+  // reads them) before that, not after.
   connect(&st, &Study::aboutToClear, this, &NavigationPresenter::forget);
 }
 
@@ -116,6 +132,7 @@ bool NavigationPresenter::flies(ItemId id) const {
 }
 
 ItemId NavigationPresenter::newestPath() const {
+  // itemsOf returns study order (oldest first), so the newest is searched from the back.
   const auto paths = host_.study().itemsOf<PathItem>();
   for (auto it = paths.rbegin(); it != paths.rend(); ++it)
     if (flies((*it)->id())) return (*it)->id();
@@ -130,6 +147,7 @@ std::vector<NavigationPresenter::PathChoice> NavigationPresenter::pathChoices() 
 }
 
 void NavigationPresenter::setPathItem(ItemId id) {
+  // An id that is not a path is ignored; 0 means "no path chosen": back to following the newest.
   if (id != 0 && !study().itemAs<PathItem>(id)) return;
   pathChosen_ = id != 0;
   if (id == pathId_) return;
@@ -150,6 +168,8 @@ void NavigationPresenter::openPathFile(const QString& file) {
     prov.parameters = file.toStdString();
     item->setProvenance(prov);
     pathChosen_ = true;
+    // pathId_ is 0 while the item is added so that the itemAdded handler (which sees pathChosen_)
+    // only refreshes the path list instead of rebuilding a second time.
     pathId_ = 0;
     const ItemId id = study().addItemUndoable(item, "Open path");
     pathId_ = id;
@@ -166,6 +186,7 @@ std::shared_ptr<const Volume> NavigationPresenter::volume() const {
 }
 
 vtkSmartPointer<vtkPolyData> NavigationPresenter::surface() const {
+  // The SurfaceItem owns the mesh; the smart pointer shares it with the VTK pipeline of the views.
   return surface_ ? vtkSmartPointer<vtkPolyData>(surface_->mesh()) : nullptr;
 }
 
@@ -185,6 +206,7 @@ std::shared_ptr<const Volume> NavigationPresenter::maskForLumen(ItemId& id) cons
       return std::make_shared<const Volume>(v->volume()->clone());
     }
   }
+  // Otherwise the first label map of the active volume (or of no volume) in study order.
   for (const auto& lm : st.itemsOf<LabelMapItem>()) {
     if (!lm->volume()) continue;
     if (st.sourceVolumeOf(lm->id()) != 0 && !st.belongsToActiveVolume(lm->id())) continue;
@@ -195,11 +217,15 @@ std::shared_ptr<const Volume> NavigationPresenter::maskForLumen(ItemId& id) cons
 }
 
 double NavigationPresenter::radiusAtCamera() const {
+  // With the field, the distance to the wall at the camera itself, which is what a free camera off
+  // the centreline has around it; the path's radii describe only its points.
   if (clearance()) return clearance()->at(camera().position);
   if (!path_ || path_->data().radiusMm.empty() || !frames()) return 0;
   // The path's own radii, at the nearest point (frames drop duplicate points, so look up by s).
   const auto& pts = path_->data().pointsMm;
   const double at = pathPosition();
+  // Arc length accumulated over the raw points, duplicates included, so bi indexes the raw point
+  // and its radius (PathFrames' s skips duplicates but measures the same distances).
   double s = 0, best = 1e300;
   std::size_t bi = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -220,6 +246,8 @@ QVector3D NavigationPresenter::cameraForward() const { return qt(camera().forwar
 QVector3D NavigationPresenter::cameraUp() const { return qt(camera().up()); }
 
 void NavigationPresenter::dropPreparation() {
+  // The generation counter is bumped whether or not a job runs: a job that already finished but
+  // whose queued finished() signal has not been delivered is dropped as well.
   ++generation_;
   if (prepJob_) {  // an older path's preparation: canceled, its result dropped
     prepJob_->cancel();
@@ -230,6 +258,8 @@ void NavigationPresenter::dropPreparation() {
 
 void NavigationPresenter::resolveDerivedItems() {
   const Study& st = host_.study();
+  // An id that no longer resolves (the item was deleted) or an item without data counts as missing,
+  // so it is prepared again.
   lumen_ = path_ ? st.itemAs<LumenItem>(path_->data().lumenId) : nullptr;
   surface_ = path_ ? st.itemAs<SurfaceItem>(path_->data().surfaceId) : nullptr;
   if (lumen_ && !lumen_->lumen()) lumen_.reset();
@@ -243,6 +273,8 @@ void NavigationPresenter::rebuildFromPath() {
   mask_.reset();
   maskId_ = 0;
   path_ = study().itemAs<PathItem>(pathId_);
+  // PathFrames throws for a path with fewer than two distinct points; such a path is shown as
+  // unflyable instead of breaking the rebuild.
   std::shared_ptr<const nav::PathFrames> frames;
   if (path_) {
     try {
@@ -258,6 +290,8 @@ void NavigationPresenter::rebuildFromPath() {
     resolveDerivedItems();
     if (!lumen_) mask_ = maskForLumen(maskId_);
   }
+  // Every view refreshes after a rebuild, whatever changed: the signals are cheap, and a partial
+  // set would leave a view showing the old path's surface or field.
   emit pathChanged();
   emit surfaceChanged();
   emit clearanceChanged();
@@ -290,9 +324,14 @@ void NavigationPresenter::forget() {
 }
 
 void NavigationPresenter::startBackgroundWork() {
+  // Nothing to do when the field is already there, or when there is neither a lumen nor a mask.
   if (!path_ || clearance() || !canPrepare()) return;
+  // Shared state between the worker thread and the GUI thread: the worker writes *out, the GUI
+  // thread reads it only in the finished handler, after the worker is done.
   auto out = std::make_shared<Prepared>();
   out->parameters = {path_->data().fillCavities, path_->data().closeMm};
+  // The worker lambda captures shared pointers to immutable volumes only, never `this` or the
+  // study, which may change while the worker runs.
   std::shared_ptr<const Volume> lumen = lumen_ ? lumen_->lumen() : nullptr;
   auto mask = mask_;
   const bool needSurface = !surface_;
@@ -314,6 +353,7 @@ void NavigationPresenter::startBackgroundWork() {
         }
         p.throwIfCanceled();
         p.setBusy("distance field of the lumen");  // no fraction: a busy bar with the message
+        // The exact EDT of the whole lumen box: the slow step, which reports no fraction.
         out->clearance = std::make_shared<nav::MaskClearance>(*l);
         p.setFraction(0.4);
         p.throwIfCanceled();
@@ -322,11 +362,13 @@ void NavigationPresenter::startBackgroundWork() {
           out->surface = surface::extractSurface(*l, surface::SurfaceOptions{}, p.range(0.4, 1));
         }
       });
+  // Progress of a job that was dropped for another path must not show in the pane.
   connect(job, &BackgroundJob::progressChanged, this, [this, job](double f, const QString& m) {
     if (job == prepJob_) emit preparationProgress(f, m);
   });
   connect(job, &BackgroundJob::finished, this,
           [this, out, gen, job](bool ok, bool canceled, const QString& error) {
+            // deleteLater, not delete: the job is emitting this signal right now.
             job->deleteLater();
             if (job == prepJob_) {
               prepJob_ = nullptr;
@@ -347,6 +389,8 @@ void NavigationPresenter::startBackgroundWork() {
   emit preparingChanged(true);
 }
 
+// Runs in the GUI thread (the finished handler). Each item is published undoably with its
+// provenance, so the study's history shows label map -> lumen -> surface.
 void NavigationPresenter::adopt(const Prepared& out) {
   controller_.setClearance(out.clearance);
   Study& st = study();
@@ -376,6 +420,7 @@ void NavigationPresenter::adopt(const Prepared& out) {
     if (lumen_ && lumen_->id()) prov.sources = {lumen_->id()};
     prov.operation = "extract surface";
     const surface::SurfaceOptions o;
+    // "0.5": the surface module contours the mask halfway between background and object.
     prov.parameters = QString("flying edges 0.5, windowed sinc %1 iterations pass band %2")
                           .arg(o.smoothingIterations)
                           .arg(o.passBand)
@@ -406,10 +451,12 @@ void NavigationPresenter::cancelPreparation() {
 }
 
 void NavigationPresenter::prepare() {
+  // Only when nothing runs and nothing is prepared: a second press must not start a second job.
   if (!prepJob_ && canPrepare() && !clearance()) startBackgroundWork();
 }
 
 void NavigationPresenter::setFieldOfView(double degrees) {
+  // The same range EndoscopicRenderer accepts; clamping keeps the spin box and the view in step.
   degrees = std::clamp(degrees, 30.0, 140.0);
   if (degrees == fov_) return;
   fov_ = degrees;
@@ -418,6 +465,7 @@ void NavigationPresenter::setFieldOfView(double degrees) {
 }
 
 void NavigationPresenter::setAspect(double a) {
+  // Ignores non-positive ratios (a widget of zero height during layout) and repeats.
   if (!(a > 0) || std::abs(a - aspect_) < 1e-9) return;
   aspect_ = a;
   emit cameraChanged();
@@ -467,6 +515,7 @@ void NavigationPresenter::setCollision(bool on) {
   controller_.setCollision(on);
 }
 
+// Switching it on moves the crosshair at once instead of waiting for the next camera move.
 void NavigationPresenter::setFollowSlices(bool on) {
   if (on == followSlices_) return;
   followSlices_ = on;
@@ -491,6 +540,8 @@ void NavigationPresenter::markMoved() {
 }
 
 void NavigationPresenter::syncTimer() {
+  // The clock is restarted when the timer starts, so the first tick does not count the idle time
+  // since the last playback.
   if (controller_.ticking() && !timer_.isActive()) {
     clock_.start();
     timer_.start();
@@ -501,6 +552,8 @@ void NavigationPresenter::syncTimer() {
 }
 
 void NavigationPresenter::tick() {
+  // Elapsed wall time, not the nominal 16 ms: a QTimer fires late under load, and the autopilot's
+  // speed must stay in mm per real second.
   controller_.tick(clock_.restart() / 1000.0);  // the controller caps a stall's step
   syncTimer();
 }

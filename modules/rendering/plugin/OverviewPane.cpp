@@ -27,6 +27,8 @@ OverviewPane::OverviewPane(NavigationPresenter& navigation, QWidget* parent)
     : QWidget(parent), nav_(navigation) {
   setObjectName("OverviewPane");
 
+  // Without a path there is nothing to orient by: a plain hint replaces the 3D view instead of an
+  // empty black scene.
   stack_ = new QStackedWidget;
   hint_ = new QLabel(noPathHint());
   hint_->setObjectName("OverviewHint");
@@ -37,6 +39,7 @@ OverviewPane::OverviewPane(NavigationPresenter& navigation, QWidget* parent)
   stack_->addWidget(hint_);
   stack_->addWidget(view_);
 
+  // Percent on an integer slider; the scene takes a fraction in [0, 1].
   opacity_ = new QSlider(Qt::Horizontal);
   opacity_->setObjectName("OverviewOpacity");
   opacity_->setRange(0, 100);
@@ -54,12 +57,15 @@ OverviewPane::OverviewPane(NavigationPresenter& navigation, QWidget* parent)
     view_->setSurfaceOpacity(v / 100.0);
   });
 
+  // One check box per scene part, named by the part's string (OverviewView::kSurface, ...), so the
+  // pane, the view and the tests agree on the names.
   auto check = [this](const QString& text, const char* name, const char* part) {
     auto* c = new QCheckBox(text);
     c->setObjectName(name);
     c->setChecked(view_->partVisible(part));
     connect(c, &QCheckBox::toggled, this, [this, part](bool on) {
       view_->setPartVisible(part, on);
+      // The opacity only means something while the surface is shown.
       if (QString(part) == OverviewView::kSurface) opacity_->setEnabled(on);
     });
     return c;
@@ -121,6 +127,8 @@ OverviewPane::OverviewPane(NavigationPresenter& navigation, QWidget* parent)
   layout->addWidget(controlsBox_);
   layout->addWidget(info_);
 
+  // The path decides the hint / view switch and the enabled controls; the other signals only
+  // change the read-out text.
   connect(&nav_, &NavigationPresenter::pathChanged, this, &OverviewPane::updateState);
   connect(&nav_, &NavigationPresenter::surfaceChanged, this, &OverviewPane::updateInfo);
   connect(&nav_, &NavigationPresenter::cameraChanged, this, &OverviewPane::updateInfo);
@@ -133,10 +141,13 @@ OverviewPane::~OverviewPane() = default;
 
 void OverviewPane::resizeEvent(QResizeEvent* e) {
   QWidget::resizeEvent(e);
+  // The width one row needs: both halves at their preferred widths plus the spacing and the
+  // margins; below it the halves go under each other.
   const QMargins m = layout()->contentsMargins();
   const int oneRow = opacityGroup_->minimumSizeHint().width() + controls_->spacing() +
                      toggleGroup_->sizeHint().width() + m.left() + m.right();
   const auto dir = width() >= oneRow ? QBoxLayout::LeftToRight : QBoxLayout::TopToBottom;
+  // Only on a change of direction, so a resize does not relayout the row on every pixel.
   if (controls_->direction() == dir) return;
   controls_->setDirection(dir);
   controlsBox_->updateGeometry();  // one line or two: the pane's layout gives it its new height
@@ -144,6 +155,7 @@ void OverviewPane::resizeEvent(QResizeEvent* e) {
 
 void OverviewPane::updateState() {
   const bool hasPath = nav_.path() != nullptr;
+  // static_cast to QWidget*: the conditional needs one type for the view and the label.
   stack_->setCurrentWidget(hasPath ? static_cast<QWidget*>(view_) : hint_);
   for (QWidget* w :
        std::initializer_list<QWidget*>{showSurface_, showSkeleton_, showPath_, showCamera_, reset_})
@@ -170,9 +182,12 @@ void OverviewPane::updateInfo() {
     surface = tr("Surface: not prepared");
   else
     surface = tr("No surface (no lumen mask)");
+  // The lumen's volume is added only once its item exists (it may still be prepared).
   if (nav_.lumen())
     surface += QStringLiteral(" \u00b7 ") +
                tr("lumen volume (cavities filled) %1 ml").arg(nav_.lumenVolumeMl(), 0, 'f', 1);
+  // The length of the frames actually flown when there are any, else the length the path item
+  // states.
   const double length = nav_.frames() ? nav_.frames()->length() : nav_.path()->lengthMm();
   const QString camera =
       tr("camera at %1 of %2 mm").arg(nav_.pathPosition(), 0, 'f', 1).arg(length, 0, 'f', 1);

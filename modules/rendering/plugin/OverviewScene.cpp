@@ -26,9 +26,13 @@ namespace {
 
 using namespace vtkscene;
 
+// The scene speaks viren::Vec3 (what VTK's double[3] calls take via data()); the camera's GLM
+// vectors are converted here, at the boundary.
 Vec3 toVec3(const nav::dvec3& v) { return {v.x, v.y, v.z}; }
 
 /// Grows `b` (xmin, xmax, ymin, ...) by the bounds of `a` when it has any.
+// Uninitialised bounds (an actor with empty data) are skipped rather than merged, so they cannot
+// drag the camera reset towards VTK's placeholder bounds.
 void addBounds(double b[6], bool& any, vtkActor* a) {
   if (!a) return;
   const double* ab = a->GetBounds();
@@ -55,6 +59,8 @@ vtkSmartPointer<vtkPolyData> skeletonLines(const std::vector<std::vector<Vec3>>&
   auto lines = vtkSmartPointer<vtkCellArray>::New();
   for (const auto& b : branches) {
     if (b.size() < 2) continue;
+    // vtkCellArray's legacy insertion: the cell size first, then its point ids; every branch gets
+    // its own points, shared junction points are simply duplicated.
     lines->InsertNextCell(static_cast<int>(b.size()));
     for (const Vec3& p : b) lines->InsertCellPoint(points->InsertNextPoint(p.data()));
   }
@@ -64,6 +70,9 @@ vtkSmartPointer<vtkPolyData> skeletonLines(const std::vector<std::vector<Vec3>>&
 
 }  // namespace
 
+// Image plane at distanceMm ahead, half height from the vertical field of view, half width from
+// the aspect ratio (width / height) that the endoscopic view reports; camera axes as in Camera.h
+// (forward is the camera's -z).
 Frustum frustumOf(const nav::Camera& camera, double fovDegrees, double aspect, double distanceMm) {
   const nav::dvec3 p = camera.position, f = camera.forward(), u = camera.up(), r = camera.right();
   const double hh = distanceMm * std::tan(vtkMath::RadiansFromDegrees(fovDegrees) / 2);
@@ -73,6 +82,8 @@ Frustum frustumOf(const nav::Camera& camera, double fovDegrees, double aspect, d
   out.apex = toVec3(p);
   out.corners = {toVec3(c - r * hw - u * hh), toVec3(c + r * hw - u * hh),
                  toVec3(c + r * hw + u * hh), toVec3(c - r * hw + u * hh)};
+  // The up arrow reaches 0.8 of the plane's distance: long enough to read the roll, short of the
+  // plane so it does not cross the quad.
   out.upTip = toVec3(p + u * (0.8 * distanceMm));
   out.distanceMm = distanceMm;
   return out;
@@ -91,6 +102,8 @@ const QColor& OverviewScene::cameraColor() {
   return c;
 }
 
+// The camera glyph exists from the start (hidden); the path and surface actors come and go with
+// the data.
 OverviewScene::OverviewScene(vtkSmartPointer<vtkRenderer> renderer)
     : renderer_(std::move(renderer)) {
   buildCameraGlyph();
@@ -108,6 +121,7 @@ void OverviewScene::buildCameraGlyph() {
   frustumPoints_ = vtkSmartPointer<vtkPoints>::New();
   frustumPoints_->SetNumberOfPoints(5);
   auto frustumLines = vtkSmartPointer<vtkCellArray>::New();
+  // Four edges from the apex to the corners, then the rim as one closed polyline.
   for (vtkIdType c = 1; c <= 4; ++c) {
     const vtkIdType ids[2] = {0, c};
     frustumLines->InsertNextCell(2, ids);
@@ -137,6 +151,7 @@ void OverviewScene::buildCameraGlyph() {
   marker_->SetThetaResolution(16);
   marker_->SetPhiResolution(12);
 
+  // A colour apart from the glyph's, so the up arrow (the roll of the view) stands out.
   const QColor upColor(255, 110, 60);
   cameraActors_[0] = actorFor(frustumData_);
   setColor(cameraActors_[0], cameraColor());
@@ -144,6 +159,7 @@ void OverviewScene::buildCameraGlyph() {
   cameraActors_[0]->GetProperty()->LightingOff();
   cameraActors_[1] = actorFor(planeData_);
   setColor(cameraActors_[1], cameraColor());
+  // Translucent, unlit: the plane shows the field of view without hiding what lies behind it.
   cameraActors_[1]->GetProperty()->SetOpacity(0.25);
   cameraActors_[1]->GetProperty()->LightingOff();
   cameraActors_[2] = actorFor(upData_);
@@ -162,10 +178,13 @@ void OverviewScene::buildCameraGlyph() {
 }
 
 void OverviewScene::setPath(const PathData* d) {
+  // Rebuilt from scratch: a path change is rare compared with camera moves, which never come here.
   if (skeleton_) renderer_->RemoveActor(skeleton_);
   if (path_) renderer_->RemoveActor(path_);
   skeleton_ = path_ = nullptr;
   if (!d) return;
+  // The skeleton is context (all branches the centerline search saw); it is not pickable, so a
+  // click lands on the path flown or the surface, never on a branch the camera cannot reach.
   if (vtkSmartPointer<vtkPolyData> lines = skeletonLines(d->skeletonMm)) {
     skeleton_ = actorFor(lines);
     setColor(skeleton_, skeletonColor());
@@ -179,6 +198,7 @@ void OverviewScene::setPath(const PathData* d) {
     // A tube about a fifth of the lumen wide: visible inside the translucent surface.
     auto tube = vtkSmartPointer<vtkTubeFilter>::New();
     tube->SetInputData(polyline(d->pointsMm));
+    // Clamped between 0.3 and 2 mm so a very thin or very wide lumen still gets a usable tube.
     tube->SetRadius(std::clamp(0.2 * medianRadius(d->radiusMm), 0.3, 2.0));
     tube->SetNumberOfSides(12);
     tube->CappingOn();
@@ -193,6 +213,7 @@ void OverviewScene::setPath(const PathData* d) {
 void OverviewScene::setSurface(vtkPolyData* mesh) {
   if (surface_) renderer_->RemoveActor(surface_);
   surface_ = nullptr;
+  // An empty mesh would make VTK's bounds uninitialised; no actor is better than an empty one.
   if (!mesh || mesh->GetNumberOfPoints() == 0) return;
   surface_ = actorFor(mesh);
   surface_->GetProperty()->SetColor(0.90, 0.72, 0.50);
@@ -210,12 +231,16 @@ void OverviewScene::setCamera(const nav::Camera* cam, double fovDegrees, double 
     frustum_ = Frustum{};
     return;
   }
+  // Moving points in place (and Modified()) is cheaper than rebuilding the glyph's poly data and
+  // actors on every camera change, which happens at the autopilot's tick rate.
   frustum_ = frustumOf(*cam, fovDegrees, aspect, d);
   frustumPoints_->SetPoint(0, frustum_.apex.data());
   for (int c = 0; c < 4; ++c) {
     frustumPoints_->SetPoint(c + 1, frustum_.corners[c].data());
     planePoints_->SetPoint(c, frustum_.corners[c].data());
   }
+  // The arrow is a shaft to 0.6 d and a cone centred at 0.7 d, height 0.2 d: its tip is at 0.8 d,
+  // Frustum::upTip.
   const nav::dvec3 p = cam->position, u = cam->up();
   const Vec3 shaftEnd = toVec3(p + u * (0.6 * d)), coneCentre = toVec3(p + u * (0.7 * d));
   upPoints_->SetPoint(0, frustum_.apex.data());
@@ -230,16 +255,21 @@ void OverviewScene::setCamera(const nav::Camera* cam, double fovDegrees, double 
   upCone_->SetHeight(0.2 * d);
   upCone_->SetRadius(0.07 * d);
   marker_->SetCenter(frustum_.apex[0], frustum_.apex[1], frustum_.apex[2]);
+  // Clamped so that the marker stays visible for a tiny glyph and does not swallow the lumen for a
+  // large one.
   marker_->SetRadius(std::clamp(0.08 * d, 0.3, 2.5));
   // The glyph may have left the depth range the overview camera clips to.
   renderer_->ResetCameraClippingRange();
 }
 
 void OverviewScene::setSurfaceOpacity(double opacity) {
+  // Out-of-range values are clamped rather than refused; the slider cannot produce them anyway.
   opacity_ = std::clamp(opacity, 0.0, 1.0);
   if (surface_) surface_->GetProperty()->SetOpacity(opacity_);
 }
 
+// The part names are the ones the pane's check boxes and the tests use; an unknown name is
+// reported so a caller's typo does not pass silently.
 bool OverviewScene::setPartVisible(const QString& part, bool visible) {
   if (part == kSurface) {
     showSurface_ = visible;
@@ -268,6 +298,7 @@ bool OverviewScene::partVisible(const QString& part) const {
 }
 
 QStringList OverviewScene::parts() const {
+  // Only what is present and shown, so a test can tell what the image contains.
   QStringList p;
   if (surface_ && showSurface_) p << kSurface;
   if (skeleton_ && showSkeleton_) p << kSkeleton;
@@ -282,6 +313,8 @@ void OverviewScene::resetCamera() {
   cam->SetFocalPoint(0, 0, 0);
   cam->SetPosition(0, -1, 0);
   cam->SetViewUp(0, 0, 1);
+  // Bounds of the data only, not of the camera glyph: the overview frames the organ, and the glyph
+  // moves with every camera change.
   double b[6] = {0, 0, 0, 0, 0, 0};
   bool any = false;
   addBounds(b, any, surface_);
@@ -291,6 +324,7 @@ void OverviewScene::resetCamera() {
     renderer_->ResetCamera(b);
   else
     renderer_->ResetCamera();
+  // A little zoom in after ResetCamera, which leaves a generous margin around the bounds.
   cam->Zoom(1.1);
   renderer_->ResetCameraClippingRange();
 }

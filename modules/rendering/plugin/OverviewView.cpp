@@ -23,8 +23,12 @@ namespace viren {
 
 namespace {
 
+// Hand jitter during a click moves the mouse a pixel or two; 4 px separates that from a drag
+// that turns the view.
 /// Below this many logical pixels between press and release a left press is a click.
 constexpr double kClickSlopPx = 4.0;
+// Relative to the window's diagonal, as vtkCellPicker measures it: the thin path tube stays
+// clickable at any window size without picking far off it.
 /// Pick tolerance, a fraction of the render window's diagonal.
 constexpr double kPickTolerance = 0.004;
 
@@ -33,12 +37,16 @@ constexpr double kPickTolerance = 0.004;
 OverviewView::OverviewView(NavigationPresenter& navigation, QWidget* parent)
     : QVTKOpenGLNativeWidget(parent), nav_(navigation) {
   setObjectName("OverviewView");
+  // The trackball style drives the overview's own VTK camera; the endoscope camera is only drawn
+  // as a glyph here, never moved by this interaction except through a pick.
   renderer_ = vtkscene::setUpTrackballScene(this, window_);
   scene_ = std::make_unique<OverviewScene>(renderer_);
   setToolTip(
       tr("Overview: left drag rotates, right drag or wheel zooms, middle drag pans; "
          "click the path (or double-click the surface) to move the endoscope there"));
 
+  // A zero-interval single shot coalesces the many change signals of one event-loop pass (a camera
+  // move, a state change) into one render.
   renderTimer_.setSingleShot(true);
   renderTimer_.setInterval(0);
   connect(&renderTimer_, &QTimer::timeout, this, &OverviewView::renderNow);
@@ -48,6 +56,8 @@ OverviewView::OverviewView(NavigationPresenter& navigation, QWidget* parent)
     rebuildSurface();
     if (autoFit_) resetCamera();
   });
+  // Only the glyph's points move on a camera change (OverviewScene::setCamera); the surface and the
+  // path actors stay.
   connect(&nav_, &NavigationPresenter::cameraChanged, this, &OverviewView::updateCamera);
   // The lumen radius at the camera (the frustum's depth) is known once the clearance is.
   connect(&nav_, &NavigationPresenter::clearanceChanged, this, &OverviewView::updateCamera);
@@ -57,6 +67,8 @@ OverviewView::OverviewView(NavigationPresenter& navigation, QWidget* parent)
 OverviewView::~OverviewView() = default;
 
 void OverviewView::rebuildPath() {
+  // A new path brings its own surface and camera, and the view fits it again even after the user
+  // turned or zoomed: the old framing belonged to the old organ.
   scene_->setPath(nav_.path());
   rebuildSurface();
   updateCamera();
@@ -72,6 +84,8 @@ void OverviewView::rebuildSurface() {
 
 void OverviewView::updateCamera() {
   if (nav_.frames()) {
+    // The glyph's depth follows the lumen's size so the frustum roughly spans the lumen, with a
+    // floor of 5 mm so it stays visible where the radius is unknown (0) or tiny.
     const double d = std::max(5.0, 1.2 * nav_.radiusAtCamera());  // about the lumen's width
     scene_->setCamera(&nav_.camera(), nav_.fieldOfView(), nav_.aspect(), d);
   } else {
@@ -82,6 +96,8 @@ void OverviewView::updateCamera() {
 }
 
 void OverviewView::updateParts() {
+  // "parts" is a dynamic property for tests (what the image shows), updated and announced only on
+  // a change.
   const QStringList p = scene_->parts();
   if (p == parts_) return;
   parts_ = p;
@@ -91,6 +107,7 @@ void OverviewView::updateParts() {
 
 void OverviewView::setSurfaceOpacity(double opacity) {
   opacity = std::clamp(opacity, 0.0, 1.0);
+  // Exact comparison is fine here: both sides were clamped the same way.
   if (opacity == scene_->surfaceOpacity()) return;
   scene_->setSurfaceOpacity(opacity);
   requestRender();
@@ -115,6 +132,8 @@ std::array<double, 2> OverviewView::toDisplay(const QPoint& widgetPos) const {
 }
 
 QPoint OverviewView::projectToWidget(const Vec3& world) const {
+  // The inverse of toDisplay(): world LPS mm through VTK's view and projection to display pixels,
+  // then back to logical widget pixels with y pointing down.
   renderer_->SetWorldPoint(world[0], world[1], world[2], 1.0);
   renderer_->WorldToDisplay();
   double d[3];
@@ -126,6 +145,8 @@ QPoint OverviewView::projectToWidget(const Vec3& world) const {
 }
 
 std::optional<Vec3> OverviewView::pickWorld(const QPoint& widgetPos, vtkProp* prop) const {
+  // A hidden prop cannot be clicked; the pick list restricts the picker to the one prop asked for,
+  // so the glyph or the skeleton in front does not take the click.
   if (!prop || !prop->GetVisibility()) return std::nullopt;
   const auto d = toDisplay(widgetPos);
   auto picker = vtkSmartPointer<vtkCellPicker>::New();
@@ -139,6 +160,8 @@ std::optional<Vec3> OverviewView::pickWorld(const QPoint& widgetPos, vtkProp* pr
 }
 
 bool OverviewView::pickPathAt(const QPoint& widgetPos) {
+  // The picked point lies on the tube's surface, not on the centreline; jumpToNearest projects it
+  // onto the path.
   const auto w = pickWorld(widgetPos, scene_->pathActor());
   if (!w) return false;
   nav_.jumpToNearest(*w);
@@ -183,6 +206,8 @@ void OverviewView::mouseDoubleClickEvent(QMouseEvent* e) {
   // interactor has seen it; QWidget's default would call mousePressEvent, so it is not called.
   pressButton_ = Qt::NoButton;
   e->accept();
+  // A double click tries the path first (it is inside the translucent surface, so the user may have
+  // aimed at it), then the surface.
   if (e->button() == Qt::LeftButton && !pickPathAt(e->pos())) pickSurfaceAt(e->pos());
 }
 
@@ -192,6 +217,7 @@ void OverviewView::wheelEvent(QWheelEvent* e) {
 }
 
 void OverviewView::requestRender() {
+  // An active timer already has a render queued for this pass of the event loop.
   if (!renderTimer_.isActive()) renderTimer_.start();
 }
 

@@ -16,8 +16,12 @@
 namespace viren {
 namespace {
 
+// Shared by both commands (declared here, defined below the first user) so --fov, --size and
+// --preset mean the same in render and flythrough.
 void parseFrameOptions(const CliArgs& a, render::FrameOptions& o);
 
+// One frame at one arc length: for scripted screenshots and for checking a GPU / Mesa setup
+// without the GUI.
 class RenderCommand : public CliCommand {
  public:
   std::string name() const override { return "render"; }
@@ -37,21 +41,30 @@ class RenderCommand : public CliCommand {
            "Exit 0, or 2 with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
+    // Value options, flags, then aliases: -o is the short form of --out.
     CliArgs a(args, {"path", "at", "fov", "size", "preset", "out"}, {"backward"}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one input volume; see --help");
     render::FrameOptions o;
     parseFrameOptions(a, o);
     const double at = a.number("at", 0);
+    // No default for --at: silently rendering at the path's start would hide a forgotten argument.
     if (!a.has("at")) throw Error("--at S_MM is required (arc length along the path)");
     const std::string out = a.required("out");
+    // The path is read and checked before the volume, which is the slow part: a bad --at fails at
+    // once instead of after reading a large study.
     const nav::PathFrames frames(path::readPathJson(a.required("path")).pointsMm);
+    // The tolerance lets a script pass the length it read from the path's JSON (printed rounded)
+    // without being refused by rounding.
     if (at < 0 || at > frames.length() + 1e-6)
       throw Error("--at " + std::to_string(at) + " mm is outside the path (0 to " +
                   std::to_string(frames.length()) + " mm)");
     ctx.progress.setMessage("reading " + a.positional()[0]);
+    // The output and the PATH.json are passed so that an output that would overwrite the input
+    // volume (or a file it was read from) or the path is refused, before reading and after.
     const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.5), {out},
                                       {a.required("path")});
     render::EndoscopicRenderer renderer(in);
+    // --backward looks from s back towards the path's start (cameraAt's direction -1).
     const render::Frame f = renderer.render(frames.cameraAt(at, a.flag("backward") ? -1 : 1), o);
     render::writePng(f, out);
     QJsonObject j;  // QJsonDocument: paths escaped, never a bare inf or nan
@@ -68,12 +81,15 @@ class RenderCommand : public CliCommand {
 
 void parseFrameOptions(const CliArgs& a, render::FrameOptions& o) {
   o.fieldOfViewDeg = a.number("fov", o.fieldOfViewDeg);
+  // parseSize enforces the same 16 .. 8192 limits as EndoscopicRenderer::render, with a message
+  // naming the option.
   if (a.has("size")) {  // WIDTHxHEIGHT, 16 to 8192 pixels per side
     const auto wh = CliArgs::parseSize(a.required("size"), "--size", 2, 'x', 16, 8192);
     o.width = static_cast<int>(wh[0]);
     o.height = static_cast<int>(wh[1]);
   }
   if (a.has("preset")) o.preset = render::parseLumenPreset(a.required("preset"));
+  // Checked here, not only in the renderer, so the error names the CLI option.
   if (!(o.fieldOfViewDeg >= 30 && o.fieldOfViewDeg <= 140))
     throw Error("--fov must be 30 to 140 degrees");
 }
@@ -103,6 +119,7 @@ class FlyThroughCommand : public CliCommand {
     o.fps = a.number("fps", o.fps);
     o.speedMmPerS = a.number("speed", o.speedMmPerS);
     o.direction = a.flag("backward") ? -1 : 1;
+    // The same limits as writeFlyThrough, reported with the option names before anything is read.
     if (!(o.fps >= 1 && o.fps <= 120)) throw Error("--fps must be 1 to 120");
     if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000))
       throw Error("--speed must be in (0, 1000] mm/s");
@@ -111,6 +128,7 @@ class FlyThroughCommand : public CliCommand {
     // The frame count before anything is read or written: a tiny --speed asks for billions.
     const int count = render::flyThroughFrameCount(frames.length(), o);
     ctx.progress.setMessage("reading " + a.positional()[0]);
+    // Only 10 % of the progress for the input: the rendering of the frames dominates.
     const Volume in = readInputVolume(ctx, a.positional()[0], ctx.progress.range(0, 0.1), {out},
                                       {a.required("path")});
     render::EndoscopicRenderer renderer(in);

@@ -18,11 +18,14 @@ namespace {
 /// slice views in the middle, the tool panes tabbed on the right (the Centerline pane in front:
 /// the path comes from there). Widths are shares of the window, so it fits 1366 as 1920 pixels.
 void arrangeEndoscopy(LayoutManager& lm) {
+  // The slice views are the core UI's panes (pane::k*); the layout only arranges them.
   const char* kSlices[3] = {pane::kAxial, pane::kCoronal, pane::kSagittal};
   QMainWindow* w = lm.window();
   QDockWidget *en = lm.dock("viren.rendering.endoscopic"),
               *ov = lm.dock("viren.rendering.overview"), *ax = lm.dock(kSlices[0]),
               *co = lm.dock(kSlices[1]), *sa = lm.dock(kSlices[2]);
+  // The endoscopic view is docked first and the others are split off it, which fixes the left to
+  // right order: endoscopic view, overview column, tools.
   w->addDockWidget(Qt::RightDockWidgetArea, en);
   // The tool column first, so that it spans the window's height beside the middle column.
   const QStringList tools = lm.toolPaneIds();
@@ -31,11 +34,14 @@ void arrangeEndoscopy(LayoutManager& lm) {
   w->splitDockWidget(ov, ax, Qt::Vertical);
   w->splitDockWidget(ax, co, Qt::Horizontal);
   w->splitDockWidget(co, sa, Qt::Horizontal);
+  // Everything else is hidden: the preset shows only what an endoscopy session needs.
   lm.showOnly(QStringList{en->objectName(), ov->objectName(), kSlices[0], kSlices[1], kSlices[2]} +
               tools);
+  // Integer percentages of the current window size: QMainWindow::resizeDocks takes pixels.
   const int W = w->width(), H = w->height();
   if (first) {
     w->resizeDocks({en, ov, first}, {W * 42 / 100, W * 38 / 100, W * 20 / 100}, Qt::Horizontal);
+    // The Centerline pane in front of the tabbed tools: the path comes from there.
     if (QDockWidget* c = lm.dock("viren.pathfinding")) c->raise();
   } else {
     w->resizeDocks({en, ov}, {W * 54 / 100, W * 46 / 100}, Qt::Horizontal);
@@ -48,14 +54,20 @@ void arrangeEndoscopy(LayoutManager& lm) {
 RenderingModule::RenderingModule() = default;
 RenderingModule::~RenderingModule() = default;
 
+// The CLI commands need no UI: registered in initialize(), so viren-cli has them without Qt
+// widgets.
 void RenderingModule::initialize(ModuleContext& c, const std::string& name) {
   c.commands.add(name, makeRenderCommand());
   c.commands.add(name, makeFlyThroughCommand());
 }
 
 void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
+  // One presenter for the whole workstation, owned by the module: both panes share it, so the
+  // overview, the endoscopic view and the slice crosshair show the same camera.
   host_ = std::make_unique<UiNavigationHost>(ui);
   navigation_ = std::make_unique<NavigationPresenter>(*host_);
+  // The pane factories capture the raw pointer: the module owns the presenter and only lets go of
+  // it in aboutToShutdown().
   NavigationPresenter* s = navigation_.get();
   ui.panes.add(name,
                std::make_unique<PaneFactory>(PaneFactory{
@@ -72,6 +84,8 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
           "viren.rendering.overview", tr("Overview"), Qt::RightDockWidgetArea,
           [s](UiContext&, QWidget* parent) -> QWidget* { return new OverviewPane(*s, parent); },
           PaneRole::View}));
+  // The Navigate menu's entries, without default shortcuts: the keys belong to the endoscopic view
+  // while it has the focus.
   auto action = [&](const QString& text, std::function<void(UiContext&)> f) {
     ui.actions.add(name, std::make_unique<ActionEntry>(
                              ActionEntry{"Navigate", text, QKeySequence(), std::move(f)}));
@@ -95,6 +109,7 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
 }
 
 void RenderingModule::aboutToShutdown() {
+  // The presenter refers to the host, so it goes first.
   navigation_.reset();
   host_.reset();
 }
