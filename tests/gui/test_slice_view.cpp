@@ -11,6 +11,7 @@
 #include "viren/io/Phantoms.h"
 #include "viren/ui/SliceView.h"
 #include "viren/ui/SliceViewerModel.h"
+#include "viren/ui/WindowLevel.h"
 
 using namespace viren;
 
@@ -158,6 +159,23 @@ TEST(SliceView, WindowLevelZoomAndPan) {
   EXPECT_NEAR(v->frame().centerU, cu - 30 / v->frame().pixelsPerMm, 1e-9);  // content follows
   QTest::keyClick(v, Qt::Key_Home);
   EXPECT_NEAR(v->frame().pixelsPerMm, ppm, 1e-12);
+}
+
+TEST(WindowLevelDefault, NonFiniteVoxelsDoNotMakeTheWindowNaN) {
+  // A float MR-like volume (0..1000) with a NaN slab and infinities: the percentiles of the
+  // finite values, as if those voxels were not there.
+  ImageGeometry g;
+  g.dimensions = {20, 20, 20};
+  Volume v(g, ScalarType::Float32);
+  float* p = v.dataAs<float>();
+  for (int n = 0; n < 8000; ++n) p[n] = static_cast<float>(n % 1001);
+  for (int n = 0; n < 2000; ++n) p[n] = NAN;
+  p[5000] = INFINITY;
+  p[5001] = -INFINITY;
+  const WindowLevel wl = defaultWindowLevel(v);
+  EXPECT_TRUE(std::isfinite(wl.window) && std::isfinite(wl.level));
+  EXPECT_GT(wl.window, 900);
+  EXPECT_NEAR(wl.level, 500, 20);
 }
 
 TEST(SliceView, CrosshairClampedToVolume) {

@@ -32,7 +32,12 @@ WindowLevel defaultWindowLevel(const Volume& v) {
   std::vector<double> s;
   s.reserve(static_cast<std::size_t>(n / stride + 1));
   dispatchScalar(v.scalarType(), const_cast<void*>(v.data()), [&](auto* p) {
-    for (std::int64_t i = 0; i < n; i += stride) s.push_back(static_cast<double>(p[i]));
+    // Non-finite voxels (NaN in a float volume) are skipped: NaN breaks the ordering std::sort
+    // needs, and the window would come out NaN.
+    for (std::int64_t i = 0; i < n; i += stride) {
+      const double x = static_cast<double>(p[i]);
+      if (std::isfinite(x)) s.push_back(x);
+    }
   });
   if (s.empty()) return {1, 0};
   std::sort(s.begin(), s.end());

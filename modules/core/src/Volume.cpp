@@ -297,6 +297,8 @@ Volume Volume::clone() const {
   v.type_ = type_;
   v.image_->DeepCopy(image_);
   v.metadata_ = metadata_;
+  // range() may be filling the cache on another thread at this moment.
+  std::lock_guard<std::mutex> lock(rangeMutex());
   v.rangeValid_ = rangeValid_;
   v.range_ = range_;
   return v;

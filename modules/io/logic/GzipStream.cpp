@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "viren/core/Error.h"
@@ -572,13 +573,15 @@ void GzipMemberWriter::flushBatch(const Progress::Range* progress) {
   if (progress) progress->throwIfCanceled();
   std::vector<std::string> done(pending_.size());
   std::exception_ptr error;
+  std::mutex errorMutex;  // both threads may fail (out of memory): the first error is kept
   auto run = [&](std::size_t t) {
     try {
       Compressor c(level_);
       for (std::size_t i = t; i < pending_.size(); i += 2)
         done[i] = compressMember(c.c, pending_[i]);
     } catch (...) {
-      error = std::current_exception();
+      std::lock_guard<std::mutex> lock(errorMutex);
+      if (!error) error = std::current_exception();
     }
   };
   if (pending_.size() > 1) {

@@ -79,7 +79,7 @@ std::optional<double> parseDouble(std::string_view s) {
     // from_chars reports over/underflow without a value; treat as infinity / zero.
     const bool negative = v[0] == '-';
     const bool tiny =
-        v.find_first_of("eE") != std::string_view::npos && v.find("e-") != std::string_view::npos;
+        v.find("e-") != std::string_view::npos || v.find("E-") != std::string_view::npos;
     if (tiny) return 0.0;
     return negative ? -std::numeric_limits<double>::infinity()
                     : std::numeric_limits<double>::infinity();

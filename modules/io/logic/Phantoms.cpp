@@ -315,7 +315,8 @@ Volume makePhantom(const PhantomOptions& o) {
   std::vector<float> colon;
   if (o.kind == "colon") drawColon(o, g, colon);
   std::mt19937 rng(o.seed);
-  std::normal_distribution<double> noise(0.0, o.noiseHu);
+  // A normal distribution needs a positive deviation; with --noise 0 it is never sampled.
+  std::normal_distribution<double> noise(0.0, o.noiseHu > 0 ? o.noiseHu : 1.0);
   for (std::int64_t k = 0; k < d[2]; ++k)
     for (std::int64_t j = 0; j < d[1]; ++j)
       for (std::int64_t i = 0; i < d[0]; ++i) {

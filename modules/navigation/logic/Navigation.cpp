@@ -174,8 +174,10 @@ GuidedNavigator::GuidedNavigator(std::shared_ptr<const PathFrames> path,
   // Start at the first path point that keeps the clearance.
   double s = 0;
   const double len = path_->length();
-  while (s < len && lumen_->at(path_->at(s).position) < options_.minClearanceMm) s += 0.5;
-  if (s >= len) throw Error("guided navigation: no point of the path keeps the minimum clearance");
+  while (s < len && lumen_->at(path_->at(s).position) < options_.minClearanceMm)
+    s = std::min(len, s + 0.5);  // the last step lands on the end point, which is tried too
+  if (lumen_->at(path_->at(s).position) < options_.minClearanceMm)
+    throw Error("guided navigation: no point of the path keeps the minimum clearance");
   placeOnPath(s);
 }
 

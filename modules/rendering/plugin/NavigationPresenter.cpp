@@ -220,7 +220,9 @@ double NavigationPresenter::radiusAtCamera() const {
   // With the field, the distance to the wall at the camera itself, which is what a free camera off
   // the centreline has around it; the path's radii describe only its points.
   if (clearance()) return clearance()->at(camera().position);
-  if (!path_ || path_->data().radiusMm.empty() || !frames()) return 0;
+  if (!path_ || !frames()) return 0;
+  // Radii pair with the points one for one (readPathJson drops a list that does not match).
+  if (path_->data().radiusMm.size() != path_->data().pointsMm.size()) return 0;
   // The path's own radii, at the nearest point (frames drop duplicate points, so look up by s).
   const auto& pts = path_->data().pointsMm;
   const double at = pathPosition();

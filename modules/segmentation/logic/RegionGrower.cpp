@@ -227,6 +227,10 @@ bool typedBounds(double lower, double upper, T& lo, T& hi) {
     hi = static_cast<T>(std::min(h, tmax));
     return true;
   } else {
+    // Infinite limits stop at T's finite range: infinite voxels never join the region
+    // (RegionGrower.h), even with an upper limit of +inf.
+    lower = std::max(lower, static_cast<double>(std::numeric_limits<T>::lowest()));
+    upper = std::min(upper, static_cast<double>(std::numeric_limits<T>::max()));
     if (lower > upper) return false;
     // Floats: the conversion to float may round a limit outwards; nextafter steps it back inside so
     // that no value outside [lower, upper] is selected.

@@ -2,6 +2,8 @@
 
 #include <QFileInfo>
 #include <QObject>
+#include <algorithm>
+#include <cmath>
 
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
@@ -21,6 +23,12 @@ struct LoadedLabelMap {
   QString externalDataFile;  ///< set when the header's data file lies outside its folder
 };
 
+/// A colour component in 0..1 as a byte, rounded: the saver writes value / 255, so a save and
+/// a load give the same byte back (truncation could lower it by one).
+std::uint8_t toByte(double c) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255));
+}
+
 /// The loaded map as a study item on `volume`'s grid, or the reason it does not fit.
 // A label map is only useful on its volume's grid: the slice views draw it over that volume
 // voxel for voxel. The small tolerance lets the rounding of origin and spacing in a header's
@@ -33,10 +41,8 @@ std::shared_ptr<LabelMapItem> toItem(LoadedLabelMap& r, const VolumeItem& volume
         "direction)");
   std::vector<Label> table;
   for (const auto& i : r.infos)
-    table.push_back({i.value,
-                     i.name,
-                     {std::uint8_t(i.color[0] * 255), std::uint8_t(i.color[1] * 255),
-                      std::uint8_t(i.color[2] * 255)}});
+    table.push_back(
+        {i.value, i.name, {toByte(i.color[0]), toByte(i.color[1]), toByte(i.color[2])}});
   auto v = std::make_shared<Volume>(std::move(r.labels));
   // Within the tolerance the volume's geometry is the truth (no drift between the two grids).
   v->setGeometry(volume.volume()->geometry());

@@ -56,6 +56,11 @@ TEST(IoUtilText, ParseNumbers) {
   EXPECT_TRUE(std::isnan(*parseDouble("nan")));
   EXPECT_FALSE(parseDouble("1.5x"));
   EXPECT_FALSE(parseDouble(""));
+  // Underflow reads as zero whichever case the exponent's e has; overflow stays infinite.
+  EXPECT_EQ(parseDouble("1e-400"), 0.0);
+  EXPECT_EQ(parseDouble("1E-400"), 0.0);
+  EXPECT_EQ(parseDouble("-1E-400"), 0.0);
+  EXPECT_TRUE(std::isinf(*parseDouble("1E+400")));
   EXPECT_EQ(parseInt("-42"), -42);
   EXPECT_FALSE(parseInt("4.2"));
   EXPECT_FALSE(parseInt("99999999999999999999999"));

@@ -232,6 +232,26 @@ TEST(GuidedNavigation, OnPathFollowsThePathAndTurnsFreely) {
   EXPECT_NEAR(glm::dot(nav.camera().forward(), path->at(nav.pathPosition()).tangent), 1.0, 1e-9);
 }
 
+// A clearance field that is wide only within `wideMm` of a point: a path whose only point that
+// keeps the minimum clearance is its last one.
+struct ClearanceNear : Clearance {
+  dvec3 at_;
+  double wideMm;
+  ClearanceNear(dvec3 p, double w) : at_(p), wideMm(w) {}
+  double at(const dvec3& p) const override { return glm::distance(p, at_) <= wideMm ? 5.0 : 0.1; }
+};
+
+TEST(GuidedNavigation, StartsAtTheLastPointWhenOnlyItKeepsTheClearance) {
+  // 10.3 mm long: the half-millimetre search steps (0, 0.5, ... 10.0) never land on the end.
+  auto path = std::make_shared<PathFrames>(std::vector<Vec3>{{0, 0, 0}, {10.3, 0, 0}});
+  auto nearEnd = std::make_shared<ClearanceNear>(dvec3(10.3, 0, 0), 0.1);
+  GuidedNavigator nav(path, nearEnd);
+  EXPECT_NEAR(nav.pathPosition(), path->length(), 1e-9);
+  // And where no point keeps it, the reason.
+  auto nowhere = std::make_shared<ClearanceNear>(dvec3(50, 0, 0), 0.1);
+  EXPECT_THROW(GuidedNavigator(path, nowhere), Error);
+}
+
 // Property test: no sequence of user inputs puts the camera outside the lumen, in any mode.
 TEST(GuidedNavigation, NoInputSequenceLeavesTheLumen) {
   const HelixTube tube;

@@ -359,6 +359,11 @@ TEST(RegionGrower, NonFiniteVoxelsNeverJoinAndASeedOnOneIsRefused) {
   o.connectivity = 26;
   const Volume m = growConnectedThreshold(v, {{1, 1, 1}}, o);
   EXPECT_EQ(countVoxels(m), 500 - 2);  // below the NaN plane, without the infinities
+  // Infinite limits too: an upper limit of +inf does not take the +inf voxel in.
+  GrowOptions inf = o;
+  inf.lower = -INFINITY;
+  inf.upper = INFINITY;
+  EXPECT_EQ(countVoxels(growConnectedThreshold(v, {{1, 1, 1}}, inf)), 500 - 2);
   // Confidence connected beside the NaN plane and the infinities: finite statistics.
   const ConfidenceResult c = growConfidenceConnected(v, {{2, 2, 4}}, 2.5, 3, 2, 6, 0);
   EXPECT_EQ(countVoxels(c.mask), 500 - 2);

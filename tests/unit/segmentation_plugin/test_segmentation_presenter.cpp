@@ -178,6 +178,8 @@ TEST(LabelMapLoader, LoadsSegNrrdInTheBackgroundUndoably) {
   ASSERT_EQ(maps.size(), 1u);
   ASSERT_NE(maps[0]->label(2), nullptr);
   EXPECT_EQ(maps[0]->label(2)->name, "Airway");  // the seg.nrrd segment name kept
+  // Colours rounded, not truncated: 0.1 * 255 = 25.5 is 26 (truncation gave 25).
+  EXPECT_EQ(maps[0]->label(2)->color, (std::array<std::uint8_t, 3>{26, 204, 51}));
   EXPECT_EQ(maps[0]->name(), "airway.seg.nrrd");
   EXPECT_EQ(maps[0]->provenance().sources, (std::vector<ItemId>{f.ct}));
   EXPECT_EQ(f.study.undoStack().undoText(), "Load label map");
