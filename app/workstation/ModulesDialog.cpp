@@ -28,7 +28,7 @@ ModulesDialog::ModulesDialog(const PluginManager& plugins, const ModuleContext& 
   setObjectName("ModulesDialog");
   setWindowTitle(tr("Modules"));
   auto* layout = new QVBoxLayout(this);
-  QStringList paths = plugins.searchPaths();
+  const QStringList& paths = plugins.searchPaths();
   layout->addWidget(new QLabel(tr("Plugin folders: %1").arg(paths.join(", ")), this));
   // One row per plugin found, failed ones included: the dialog is where a user learns why a
   // plugin did not load.
