@@ -44,15 +44,23 @@ int main(int argc, char** argv) {
     // layout even once.
     MainWindow w(modules, plugins, {false, true});
     Launcher launcher(w);
-    if (!launcher.parse(app.arguments())) return 2;
-    w.setOptions({launcher.useSettings(), !launcher.screenshot()});
-    // start() returns a code only when it fails before the event loop (unknown layout).
-    const int early = launcher.start();
-    if (early >= 0) return early;
-    const int code = app.exec();
-    // A failure the launcher recorded (a screenshot that could not be written) wins over the
-    // event loop's own code.
-    rc = launcher.exitCode() != 0 ? launcher.exitCode() : code;
+    // The early exits (bad arguments, an unknown layout) leave through the same shutdown as a
+    // normal run, so every plugin's aboutToShutdown runs and its objects go in order.
+    if (!launcher.parse(QCoreApplication::arguments())) {
+      rc = 2;
+    } else {
+      w.setOptions({launcher.useSettings(), !launcher.screenshot()});
+      // start() returns a code only when it fails before the event loop (unknown layout).
+      const int early = launcher.start();
+      if (early >= 0) {
+        rc = early;
+      } else {
+        const int code = QApplication::exec();
+        // A failure the launcher recorded (a screenshot that could not be written) wins over the
+        // event loop's own code.
+        rc = launcher.exitCode() != 0 ? launcher.exitCode() : code;
+      }
+    }
   }
   // After the window (and every pane a plugin made) is gone, but while the plugins' code is
   // still loaded.
