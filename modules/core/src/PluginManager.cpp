@@ -165,6 +165,12 @@ PluginSpec& PluginManager::addSpec(const QJsonObject& pluginMetaData, const QStr
       spec->errorString =
           QString("another plugin named %1 was found first (%2)").arg(spec->name, s->libraryPath);
     }
+  // A broken library found first must not hide a valid one of the same name found later:
+  // plugin(name) returns the first spec of a name, so the valid one goes before the broken one.
+  if (spec->state != PluginState::Error) {
+    for (auto it = specs_.begin(); it != specs_.end(); ++it)
+      if ((*it)->name == spec->name) return **specs_.insert(it, std::move(spec));
+  }
   specs_.push_back(std::move(spec));
   return *specs_.back();
 }
@@ -371,6 +377,24 @@ void PluginManager::loadOnly(ModuleContext& context, const QStringList& names) {
       s->errorString = QString("extensionsInitialized failed: %1").arg(e.what());
     }
   }
+  // A plugin whose extensionsInitialized failed leaves the load order (the workstation would
+  // otherwise call its initializeUi, its registrations already gone), and so does every plugin
+  // that depends on it; the order is topological, so one pass sees dependencies first.
+  QStringList running;
+  for (const QString& name : loadOrder_) {
+    PluginSpec* s = const_cast<PluginSpec*>(plugin(name));
+    for (const auto& d : s->dependencies) {
+      const PluginSpec* dep = plugin(d.name);
+      if (s->state == PluginState::Running && (!dep || dep->state != PluginState::Running)) {
+        context.removeOwnedBy(s->name.toStdString());
+        s->state = PluginState::Error;
+        s->errorString = QString("dependency %1 failed: %2")
+                             .arg(d.name, dep ? dep->errorString : QString("not loaded"));
+      }
+    }
+    if (s->state == PluginState::Running) running << name;
+  }
+  loadOrder_ = running;
 }
 
 // Reverse load order: a plugin stops before the plugins it depends on.

@@ -39,7 +39,7 @@ class FakePlugins : public ::testing::Test {
 };
 
 TEST_F(FakePlugins, DiscoversAllWithMetadata) {
-  EXPECT_EQ(manager.plugins().size(), 8u);
+  EXPECT_EQ(manager.plugins().size(), 10u);
   const PluginSpec& alpha = spec(manager, "alpha");
   EXPECT_EQ(alpha.version, "1.2.0");
   EXPECT_EQ(alpha.compatVersion, "1.0");
@@ -91,7 +91,25 @@ TEST_F(FakePlugins, InitializeThrows) {
   EXPECT_EQ(s.state, PluginState::Error);
   EXPECT_TRUE(s.errorString.contains("fake failure in initialize"));
   EXPECT_FALSE(hasCommand(context, "fake-throws_init"));
-  EXPECT_EQ(manager.errors().size(), 6);  // missing, 2 cycle, old iid, too old, throws
+  // missing, 2 cycle, old iid, too old, throws, throws in extensionsInitialized and its dependent
+  EXPECT_EQ(manager.errors().size(), 8);
+}
+
+TEST_F(FakePlugins, ExtensionsInitializedThrowsLeavesTheLoadOrderWithItsDependents) {
+  const PluginSpec& s = spec(manager, "throws_extensions");
+  EXPECT_EQ(s.state, PluginState::Error);
+  EXPECT_TRUE(s.errorString.contains("fake failure in extensionsInitialized"))
+      << s.errorString.toStdString();
+  EXPECT_FALSE(hasCommand(context, "fake-throws_extensions"));
+  const PluginSpec& d = spec(manager, "needs_throws_extensions");
+  EXPECT_EQ(d.state, PluginState::Error);
+  EXPECT_TRUE(d.errorString.contains("dependency throws_extensions failed"))
+      << d.errorString.toStdString();
+  EXPECT_FALSE(hasCommand(context, "fake-needs_throws_extensions"));
+  // The workstation calls initializeUi in loadOrder(): neither may be in it.
+  EXPECT_FALSE(manager.loadOrder().contains("throws_extensions"));
+  EXPECT_FALSE(manager.loadOrder().contains("needs_throws_extensions"));
+  EXPECT_TRUE(manager.loadOrder().contains("alpha"));
 }
 
 TEST_F(FakePlugins, ShutdownRemovesRegistrations) {
@@ -134,6 +152,21 @@ TEST(PluginManagerJson, DuplicateNamesFirstWins) {
       m.addSpecFromJson("{ \"Name\": \"dup\", \"Version\": \"2\" }", "/b/libdup.so");
   EXPECT_EQ(second.state, PluginState::Error);
   EXPECT_TRUE(second.errorString.contains("found first"));
+}
+
+TEST(PluginManagerJson, ABrokenLibraryFoundFirstDoesNotHideAValidOneOfTheSameName) {
+  PluginManager m;
+  m.addSpecFromJson("{ \"Name\": \"twin\", \"Version\": \"one\" }", "/a/libtwin.so");
+  const PluginSpec& valid =
+      m.addSpecFromJson("{ \"Name\": \"twin\", \"Version\": \"2\" }", "/b/libtwin.so");
+  EXPECT_NE(valid.state, PluginState::Error);
+  ASSERT_NE(m.plugin("twin"), nullptr);
+  EXPECT_EQ(m.plugin("twin")->libraryPath, "/b/libtwin.so");
+  // Loading goes by that spec (it fails only because /b/libtwin.so does not exist).
+  ModuleContext ctx;
+  m.loadOnly(ctx, {"twin"});
+  EXPECT_TRUE(m.plugin("twin")->errorString.contains("cannot load library"))
+      << m.plugin("twin")->errorString.toStdString();
 }
 
 // Metadata "Commands" name a plugin's CLI commands; loadOnly touches that plugin and its
