@@ -3,11 +3,11 @@
 // (a small tmpfs, where the machine lets the test mount one), and decompression bombs with the
 // peak memory of the process measured.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
+#include <csignal>
 
 #include <cmath>
 #include <filesystem>
@@ -187,7 +187,7 @@ TEST(HardeningCli, FullDiskFailsEveryWriterAndKeepsWhatWasThere) {
   writeTube(dir / "tube.nrrd");
   const std::string ct = q(dir / "ct.nrrd"), tube = q(dir / "tube.nrrd");
   auto out = [&](const std::string& name) { return q(disk.path(name)); };
-  std::ofstream(disk.path("ct.nii.gz"));  // cannot hold anything more: an empty old output
+  std::ofstream{disk.path("ct.nii.gz")}.close();  // cannot hold anything more: an empty old output
   const std::vector<std::string> cases = {
       "convert " + ct + " " + out("ct.nrrd"),
       "convert " + ct + " " + out("ct.nhdr"),
