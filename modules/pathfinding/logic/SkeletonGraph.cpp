@@ -176,6 +176,89 @@ void compact(SkeletonGraph& g) {
 
 }  // namespace
 
+namespace detail {
+
+std::unordered_set<std::int64_t> liveVoxels(const SkeletonGraph& g) {
+  std::unordered_set<std::int64_t> live;
+  for (const auto& node : g.nodes)
+    if (!node.removed) live.insert(node.voxels.begin(), node.voxels.end());
+  for (const auto& b : g.branches)
+    if (!b.removed) live.insert(b.voxels.begin(), b.voxels.end());
+  return live;
+}
+
+int liveNeighbourCount(const SkeletonGraph& g, const std::unordered_set<std::int64_t>& live,
+                       std::int64_t v) {
+  const Dims3 d{g.geometry.dimensions[0], g.geometry.dimensions[1], g.geometry.dimensions[2]};
+  int count = 0;
+  forEachNeighbour26(v, d, [&](std::int64_t u) { count += live.count(u) != 0; });
+  return count;
+}
+
+int trimNode(SkeletonGraph& g, int n, std::unordered_set<std::int64_t>& live) {
+  SkeletonNode& node = g.nodes[static_cast<std::size_t>(n)];
+  if (node.removed) return 0;
+  int dropped = 0;
+  // Peeling one voxel can leave its cluster neighbour with one neighbour (a stub two voxels
+  // long), hence the repetition; a cluster is a few voxels, so the rescans cost nothing.
+  for (bool changed = true; changed && node.voxels.size() > 1;) {
+    changed = false;
+    for (std::size_t q = 0; q < node.voxels.size() && node.voxels.size() > 1; ++q) {
+      const std::int64_t v = node.voxels[q];
+      if (liveNeighbourCount(g, live, v) != 1) continue;
+      live.erase(v);
+      node.voxels.erase(node.voxels.begin() + static_cast<std::ptrdiff_t>(q));
+      --q;
+      ++dropped;
+      changed = true;
+    }
+  }
+  // A node left with one branch is an end of the graph: a user finds an end as a voxel with one
+  // neighbour, which a clump (a triangle of cluster voxels, each with two neighbours) does not
+  // have. Only one voxel is needed, one that touches the branch; the rest connects nothing.
+  if (node.degree() == 1 && node.voxels.size() > 1) {
+    const std::unordered_set<std::int64_t> cluster(node.voxels.begin(), node.voxels.end());
+    const Dims3 d{g.geometry.dimensions[0], g.geometry.dimensions[1], g.geometry.dimensions[2]};
+    std::int64_t keep = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::int64_t v : node.voxels) {
+      bool touches = false;
+      forEachNeighbour26(
+          v, d, [&](std::int64_t u) { touches = touches || (live.count(u) && !cluster.count(u)); });
+      const double dist = distance(voxelWorld(g.geometry, v), node.positionMm);
+      if (touches && dist < best) best = dist, keep = v;
+    }
+    if (keep >= 0) {
+      for (std::int64_t v : node.voxels)
+        if (v != keep) live.erase(v), ++dropped;
+      node.voxels = {keep};
+    }
+  }
+  if (dropped == 0) return 0;
+  // The position is a voxel of the cluster (see addNode in buildSkeletonGraph): keep it one.
+  bool positionKept = false;
+  for (std::int64_t v : node.voxels)
+    positionKept = positionKept || voxelWorld(g.geometry, v) == node.positionMm;
+  if (!positionKept) {
+    const Vec3 old = node.positionMm;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::int64_t v : node.voxels) {
+      const Vec3 p = voxelWorld(g.geometry, v);
+      if (distance(p, old) < best) best = distance(p, old), node.positionMm = p;
+    }
+    // Branch polylines start and end at their nodes' positions.
+    for (int bi : node.branches) {
+      SkeletonBranch& b = g.branches[static_cast<std::size_t>(bi)];
+      if (b.nodeA == n) b.pointsMm.front() = node.positionMm;
+      if (b.nodeB == n) b.pointsMm.back() = node.positionMm;
+      b.lengthMm = polylineLength(b.pointsMm);
+    }
+  }
+  return dropped;
+}
+
+}  // namespace detail
+
 double SkeletonBranch::meanRadiusMm() const {
   if (radiusMm.empty()) return 0;
   return std::accumulate(radiusMm.begin(), radiusMm.end(), 0.0) /

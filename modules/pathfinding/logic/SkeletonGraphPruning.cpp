@@ -9,6 +9,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -70,6 +71,7 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
       byJunction[j].push_back({length, b});
     }
     int removedNow = 0;
+    std::vector<int> trimmed;  // junctions that lost spurs
     for (auto& [j, spurs] : byJunction) {
       // Shortest first, so when two must stay it is the two longest.
       std::sort(spurs.begin(), spurs.end());
@@ -80,6 +82,14 @@ int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options) {
         removeBranch(graph, spurs[i].second);
         ++removedNow;
       }
+      if (count > 0) trimmed.push_back(j);
+    }
+    // A junction cluster's voxels next to a removed spur served only the spur; left in the
+    // cluster they are written as one-voxel stubs (end points the graph does not have), and a
+    // merge below would make them chain voxels of the branch through the junction.
+    if (!trimmed.empty()) {
+      std::unordered_set<std::int64_t> live = liveVoxels(graph);
+      for (int j : trimmed) trimNode(graph, j, live);
     }
     removed += removedNow;
     mergeDegreeTwoNodes(graph);
@@ -131,6 +141,14 @@ int breakLoops(SkeletonGraph& graph) {
   // The spanning forest keeps every component connected, so cutting the rest breaks the cycles
   // without splitting an organ's tree.
   for (int b : cut) removeBranch(graph, b);
+  // As after pruning: cluster voxels that only joined a cut branch would be written as stubs.
+  if (!cut.empty()) {
+    std::unordered_set<std::int64_t> live = liveVoxels(graph);
+    for (int b : cut)
+      for (int n : {graph.branches[static_cast<std::size_t>(b)].nodeA,
+                    graph.branches[static_cast<std::size_t>(b)].nodeB})
+        trimNode(graph, n, live);
+  }
 
   // Single-branch loops: open at the thinnest point that stands for one chain voxel, which is
   // dropped; the points on either side become end nodes.
@@ -139,14 +157,39 @@ int breakLoops(SkeletonGraph& graph) {
     const int points = static_cast<int>(loop.pointsMm.size());
     std::vector<int> voxelsAt(static_cast<std::size_t>(points), 0);
     for (int p : loop.voxelPoints) ++voxelsAt[static_cast<std::size_t>(p)];
+    // The voxel of each point that stands for exactly one chain voxel (-1 for the others).
+    std::vector<std::int64_t> voxelOf(static_cast<std::size_t>(points), -1);
+    for (std::size_t q = 0; q < loop.voxels.size(); ++q)
+      if (voxelsAt[static_cast<std::size_t>(loop.voxelPoints[q])] == 1)
+        voxelOf[static_cast<std::size_t>(loop.voxelPoints[q])] = loop.voxels[q];
+    std::unordered_set<std::int64_t> live = liveVoxels(graph);
+    // Whether the voxels on either side of point p are end points of the grid once p's voxel is
+    // gone: where the digital curve turns a corner they can still be 26-neighbours of each other
+    // (or of the curve beyond), and the written skeleton would have fewer end points than the
+    // graph.
+    auto opensCleanly = [&](int p) {
+      const std::int64_t before = voxelOf[static_cast<std::size_t>(p - 1)],
+                         after = voxelOf[static_cast<std::size_t>(p + 1)];
+      if (before < 0 || after < 0) return false;
+      live.erase(voxelOf[static_cast<std::size_t>(p)]);
+      const bool clean = liveNeighbourCount(graph, live, before) == 1 &&
+                         liveNeighbourCount(graph, live, after) == 1;
+      live.insert(voxelOf[static_cast<std::size_t>(p)]);
+      return clean;
+    };
     int cutPoint = -1;
     // Only points that stand for exactly one chain voxel (not a merged junction cluster), and not
     // next to the loop's node, so that both halves keep at least one point besides the node's.
-    for (int p = 2; p + 2 < points; ++p)
-      if (voxelsAt[static_cast<std::size_t>(p)] == 1 &&
-          (cutPoint < 0 || loop.radiusMm[static_cast<std::size_t>(p)] <
-                               loop.radiusMm[static_cast<std::size_t>(cutPoint)]))
-        cutPoint = p;
+    // The thinnest point that opens the loop into two grid end points; failing that (a loop of a
+    // few voxels), the thinnest point.
+    for (bool clean : {true, false}) {
+      for (int p = 2; p + 2 < points; ++p)
+        if (voxelsAt[static_cast<std::size_t>(p)] == 1 && (!clean || opensCleanly(p)) &&
+            (cutPoint < 0 || loop.radiusMm[static_cast<std::size_t>(p)] <
+                                 loop.radiusMm[static_cast<std::size_t>(cutPoint)]))
+          cutPoint = p;
+      if (cutPoint >= 0) break;
+    }
     const int node = loop.nodeA;
     removeBranch(graph, b);
     // The loop was perhaps the node's only branch: the node stays (inside the opened curve, or
