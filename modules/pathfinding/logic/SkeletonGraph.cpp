@@ -501,6 +501,13 @@ std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph) {
   return grid;
 }
 
+int rasterEndPointCount(const SkeletonGraph& graph) {
+  const std::unordered_set<std::int64_t> live = liveVoxels(graph);
+  int n = 0;
+  for (std::int64_t v : live) n += liveNeighbourCount(graph, live, v) == 1;
+  return n;
+}
+
 void orientFromRoot(SkeletonGraph& graph, const Vec3& rootMm) {
   // Squared distances are enough to find the nearest live node.
   graph.rootNode = -1;

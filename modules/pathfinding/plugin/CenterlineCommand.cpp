@@ -208,7 +208,8 @@ class CenterlineCommand : public CliCommand {
     j["length_mm"] = r.path.lengthMm;
     j["points"] = static_cast<double>(r.path.pointsMm.size());
     j["skeleton_voxels"] = static_cast<double>(r.skeleton.voxelCount());
-    j["end_points"] = r.skeleton.endPointCount();
+    // As `skeleton` counts them: the end points of the --skeleton file.
+    j["end_points"] = path::rasterEndPointCount(r.skeleton);
     j["junctions"] = r.skeleton.junctionCount();
     j["seconds"] = totalSeconds(r.seconds);
     j["method"] = path::centerlineMethodName(r.method);
@@ -229,23 +230,27 @@ class SkeletonCommand : public CliCommand {
   std::string usage() const override {
     return std::string(
                "usage: viren-cli skeleton MASK [--variant viren|ma-sonka] [--no-prune]\n"
-               "                         [--prune-factor F] [--prune-min-mm L]\n"
+               "                         [--prune-factor F] [--prune-min-mm L] [--break-loops]\n"
                "                         [--no-fill-cavities] [--close-mm R] -o SKEL.nrrd\n"
                "The curve skeleton of the object of MASK (nonzero voxels) by parallel\n"
-               "thinning, loops broken and pruned of short side branches unless --no-prune (then "
-               "the\n"
-               "thinning's skeleton as it is).\n") +
+               "thinning, pruned of short side branches unless --no-prune (then the thinning's\n"
+               "skeleton as it is). Loops of the object stay closed (a torus gives a ring).\n"
+               "  --break-loops   open every loop at its thinnest branch (a tree per component,\n"
+               "                  as the centerline routes on); not with --no-prune\n") +
            commonUsage() +
            "SKEL: 0/1 uint8 volume with the mask's sizes and geometry (the output extension\n"
            "picks the writer).\n"
            "Prints one JSON line: {\"skeleton_voxels\", \"end_points\", \"junctions\", "
-           "\"branches\",\n\"iterations\", \"seconds\", ...}.\n"
+           "\"branches\",\n\"iterations\", \"seconds\", ...}; end_points counts the voxels of SKEL "
+           "with\n"
+           "exactly one 26-neighbour.\n"
            "Exit 2 with the reason on stderr for bad arguments or an unreadable or empty mask.\n";
   }
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     const CliArgs a(args, {"variant", "prune-factor", "prune-min-mm", "close-mm", "out"},
-                    {"no-prune", "fill-cavities", "no-fill-cavities"}, {{"-o", "out"}});
+                    {"no-prune", "break-loops", "fill-cavities", "no-fill-cavities"},
+                    {{"-o", "out"}});
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
     const std::string out = a.required("out");
@@ -253,9 +258,14 @@ class SkeletonCommand : public CliCommand {
     readCommonOptions(a, o);
     o.pruneEnabled = !a.flag("no-prune");
     // Options that would have no effect are refused rather than silently ignored.
-    o.breakLoops = o.pruneEnabled;  // --no-prune: the thinning's skeleton as it is, loops kept
+    // The written skeleton keeps the object's topology: a loop of the organ (a torus, a tunnel
+    // through a solid) is a loop of its skeleton. Breaking loops is what the centerline's route
+    // graph needs (a tree), so it is done here only when asked for.
+    o.breakLoops = a.flag("break-loops");
     if (!o.pruneEnabled && (a.has("prune-factor") || a.has("prune-min-mm")))
       throw Error("--prune-factor and --prune-min-mm have no effect with --no-prune");
+    if (!o.pruneEnabled && o.breakLoops)
+      throw Error("--break-loops has no effect with --no-prune (the thinning's skeleton as it is)");
     requireVolumeWriter(ctx.modules, out, "the output");
     requireFolder(out);
 
@@ -277,7 +287,9 @@ class SkeletonCommand : public CliCommand {
     for (const auto& b : g.branches) branches += !b.removed;
     QJsonObject j;
     j["skeleton_voxels"] = static_cast<double>(g.voxelCount());
-    j["end_points"] = g.endPointCount();
+    // Counted in the written grid as a user counts them (a voxel with one 26-neighbour), so the
+    // summary says what the file holds.
+    j["end_points"] = path::rasterEndPointCount(g);
     j["junctions"] = g.junctionCount();
     j["branches"] = branches;
     j["iterations"] = stats.iterations;

@@ -141,5 +141,9 @@ Vec3 widestEndPosition(const SkeletonGraph& graph);
 
 /// Writes the live graph's voxels (nodes and chains) into a 0/1 grid of the geometry's size.
 std::vector<std::uint8_t> rasterizeSkeleton(const SkeletonGraph& graph);
+/// End points as a user counts them in rasterizeSkeleton's grid: voxels of the live graph with
+/// exactly one 26-neighbour in it (computed on the live voxels, without the grid). Pruning and
+/// loop breaking keep this equal to endPointCount; the CLI reports this one, the written file's.
+int rasterEndPointCount(const SkeletonGraph& graph);
 
 }  // namespace viren::path
