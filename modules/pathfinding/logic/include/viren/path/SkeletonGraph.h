@@ -115,15 +115,19 @@ struct PruneOptions {
 /// Prunes in place (marks branches removed, merges degree-2 nodes). Returns branches removed.
 /// Only terminal branches whose other node has degree >= 3 are candidates, shortest first, so the
 /// last branch of a component is never removed (of a star of short arms the two longest stay,
-/// merged into one branch).
+/// merged into one branch). The junction voxels that only joined a removed branch go with it, so
+/// the rasterized skeleton has no one-voxel stubs: its voxels with one 26-neighbour are the
+/// graph's end points (rasterEndPointCount == endPointCount).
 int pruneSkeleton(SkeletonGraph& graph, const PruneOptions& options);
 
 /// Breaks every loop of the live graph at its thinnest branch (smallest mean radius) so the graph
 /// is a forest; returns the branches cut. The thinnest branches are found as those left out of a
 /// maximum spanning forest by mean radius. A loop made of a single branch (a closed curve, or a
 /// ring hanging at one junction) is opened at its thinnest voxel instead, which becomes a gap
-/// between two new end nodes, so the ring's points stay in the graph. Nodes reduced to degree 2
-/// are merged afterwards.
+/// between two new end nodes, so the ring's points stay in the graph (a voxel where both sides
+/// are left with one 26-neighbour, so the grid shows the two ends). Nodes reduced to degree 2
+/// are merged afterwards. `viren-cli skeleton` calls it only with --break-loops: the skeleton it
+/// writes keeps the object's loops; the centerline's route graph is always made a tree.
 int breakLoops(SkeletonGraph& graph);
 
 /// Merges every live node of degree 2 whose two branches differ (joins the branches, the node's
