@@ -33,9 +33,23 @@ const NumericParameter kCloseMm{
     "Close handles (tunnels) narrower than about twice this radius with a morphological closing "
     "before thinning (0 = off)"};
 
+// Centring converges in two or three rounds on the phantoms of tools/compare_paths.py (each round
+// only re-aims the cross-sections after the previous one straightened the path); 4 leaves a
+// margin, 20 is far beyond any use and bounds the cost (about 20 ms a round on a 1.3 m colon).
+const NumericParameter kCentringIterations{
+    "centring-iterations",
+    0,
+    20,
+    4,
+    "",
+    0,
+    1,
+    "Rounds of centring the path in the lumen's cross-sections after the route on the skeleton, "
+    "the path extended to the start and target beyond the skeleton's ends (0 = off)"};
+
 const std::vector<const NumericParameter*>& centerlineParameters() {
   static const std::vector<const NumericParameter*> all{&kPruneFactor, &kPruneMinMm, &kStepMm,
-                                                        &kCloseMm};
+                                                        &kCloseMm, &kCentringIterations};
   return all;
 }
 

@@ -15,6 +15,7 @@
 #include "viren/core/Error.h"
 #include "viren/core/Vec3.h"
 #include "viren/path/Centerline.h"
+#include "viren/path/PathCentring.h"
 
 namespace viren::path {
 
@@ -240,7 +241,7 @@ std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& g, cons
 
 CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint8_t* mask,
                                  const LumenRadius& radiusMm, const ImageGeometry& g, double stepMm,
-                                 double window) {
+                                 double window, const PathCentring& centring) {
   // Written as !(x > 0) so that NaN is rejected too.
   if (!(stepMm > 0)) throw Error("the path step must be positive");
   CenterlinePath path;
@@ -296,6 +297,9 @@ CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint
       }
     }
   }
+  // The moving average above only damps the staircase (and cuts bends); centring then puts each
+  // point in the middle of its cross-section (PathCentring.h).
+  if (centring.iterations > 0) smooth = centrePolyline(smooth, mask, radiusMm, g, centring);
   path.pointsMm = resamplePolyline(smooth, stepMm);
   // A resampled point lies on the straight segment between two smoothed samples, which can cut a
   // corner of the wall where neighbouring samples were pulled back by different amounts (and the
@@ -542,7 +546,7 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
 
   t0 = Clock::now();
   progress.setBusy("Route through the skeleton");
-  const std::vector<Vec3> route =
+  std::vector<Vec3> route =
       skeletonRoute(result.skeleton, mask, startMm, endMm, progress.sub(0.3, 0.9));
   // Start and target on the same skeleton voxel (the same point, or two points that snap to
   // one): a one-point "path" that render, flythrough and the workstation refuse.
@@ -551,9 +555,18 @@ CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRad
                 formatMm(route.empty() ? startMm : route.front()) +
                 "): no path to compute; pick a target farther along the organ");
   progress.setBusy("Smoothing and resampling the path");
+  PathCentring centring;
+  centring.iterations = options.centringIterations;
+  if (centring.iterations > 0) {
+    // The skeleton ends a radius or more short of a lumen's closed ends (several voxels on a
+    // coarse grid): reach the requested points when they lie beyond those ends, and keep them
+    // fixed while centring, since they are where the user asked the path to start and end.
+    centring.fixFirst = extendRouteToPoint(route, startMm, true, mask, geometry);
+    centring.fixLast = extendRouteToPoint(route, endMm, false, mask, geometry);
+  }
   // The window is in units of the local radius (CenterlineOptions::smoothingWindow).
-  result.path =
-      smoothAndResample(route, mask, radiusMm, geometry, options.stepMm, options.smoothingWindow);
+  result.path = smoothAndResample(route, mask, radiusMm, geometry, options.stepMm,
+                                  options.smoothingWindow, centring);
   if (result.path.pointsMm.size() < 2)
     throw Error("the path from " + formatMm(startMm) + " to " + formatMm(endMm) +
                 " has fewer than two points: no path to compute");

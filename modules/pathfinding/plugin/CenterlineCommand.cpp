@@ -8,6 +8,7 @@
 #include <QString>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -141,6 +142,7 @@ class CenterlineCommand : public CliCommand {
                "usage: viren-cli centerline MASK --start X,Y,Z --end X,Y,Z\n"
                "                         [--method thinning|distance] [--variant viren|ma-sonka]\n"
                "                         [--prune-factor F] [--prune-min-mm L] [--step-mm S]\n"
+               "                         [--centring-iterations N]\n"
                "                         [--no-fill-cavities] [--close-mm R]\n"
                "                         [--skeleton SKEL.nrrd] -o PATH.json\n"
                "The centerline of the object of MASK (any readable volume; nonzero voxels are\n"
@@ -151,7 +153,8 @@ class CenterlineCommand : public CliCommand {
                "                  falling with the distance to the wall)\n"
                "  --skeleton      also write the pruned skeleton (0/1 uint8, the mask's grid);\n"
                "                  thinning method only\n") +
-           parameterUsage(path::kStepMm) + commonUsage() +
+           parameterUsage(path::kStepMm) + parameterUsage(path::kCentringIterations) +
+           commonUsage() +
            "PATH.json: points_mm, radius_mm, length_mm, method, variant, skeleton {voxels,\n"
            "end_points, junctions, branches}, seconds {per stage}.\n"
            "Prints one JSON line: {\"length_mm\", \"points\", \"skeleton_voxels\",\n"
@@ -165,7 +168,7 @@ class CenterlineCommand : public CliCommand {
     // option is an error (exit 2) instead of being ignored.
     const CliArgs a(args,
                     {"start", "end", "method", "variant", "prune-factor", "prune-min-mm", "step-mm",
-                     "skeleton", "close-mm", "out"},
+                     "centring-iterations", "skeleton", "close-mm", "out"},
                     {"fill-cavities", "no-fill-cavities"}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
@@ -178,6 +181,12 @@ class CenterlineCommand : public CliCommand {
     readCommonOptions(a, o);
     o.stepMm = a.number("step-mm", o.stepMm);
     path::kStepMm.check(o.stepMm, "--step-mm");
+    const double centring = a.number("centring-iterations", o.centringIterations);
+    path::kCentringIterations.check(centring, "--centring-iterations");
+    // A count: a fraction would be silently truncated, so it is refused.
+    if (centring != std::floor(centring))
+      throw Error("--centring-iterations must be a whole number");
+    o.centringIterations = static_cast<int>(centring);
     const std::string skeletonOut = a.value("skeleton", "");
     if (!skeletonOut.empty()) {
       if (o.method != path::CenterlineMethod::Thinning)

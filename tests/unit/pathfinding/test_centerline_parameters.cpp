@@ -50,12 +50,13 @@ TEST(CenterlineParameters, DefaultsAreTheOptionsDefaults) {
   EXPECT_EQ(kPruneMinMm.defaultValue, o.prune.minLengthMm);
   EXPECT_EQ(kStepMm.defaultValue, o.stepMm);
   EXPECT_EQ(kCloseMm.defaultValue, o.preparation.closeHandlesMm);
+  EXPECT_EQ(kCentringIterations.defaultValue, o.centringIterations);
   for (const NumericParameter* p : centerlineParameters()) {
     EXPECT_LT(p->min, p->max) << p->name;
     EXPECT_TRUE(p->accepts(p->defaultValue)) << p->name;
     EXPECT_FALSE(p->accepts(std::nan(""))) << p->name;
   }
-  EXPECT_EQ(centerlineParameters().size(), 4u);
+  EXPECT_EQ(centerlineParameters().size(), 5u);
 }
 
 TEST(CenterlineParameters, EveryAcceptedCloseRadiusRoundTripsThroughPathJson) {

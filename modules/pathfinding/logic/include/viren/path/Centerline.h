@@ -18,6 +18,7 @@
 #include "viren/core/Progress.h"
 #include "viren/core/Volume.h"
 #include "viren/path/ParallelThinning.h"
+#include "viren/path/PathCentring.h"
 #include "viren/path/SkeletonGraph.h"
 
 namespace viren::path {
@@ -52,6 +53,11 @@ struct CenterlineOptions {
   /// Length of the moving-average window of the path smoothing, in units of the local lumen
   /// radius (the window spans window/2 x radius on each side); 0 = no smoothing.
   double smoothingWindow = 1.0;
+  /// Rounds of centring the path in the lumen's cross-sections after the graph search
+  /// (PathCentring.h; method thinning), with the route extended to the start and target points
+  /// where they lie beyond the skeleton's ends; 0 = off (the path follows the skeleton as before).
+  /// Range and default: kCentringIterations (CenterlineParameters.h).
+  int centringIterations = 4;
 };
 
 /// A path in world LPS mm with the lumen radius at each point. Points are stepMm apart along the
@@ -128,9 +134,12 @@ std::int64_t snapToObject(const std::uint8_t* mask, const ImageGeometry& geometr
 /// resampled every stepMm (straight-line distance between consecutive points), with the radius
 /// at each point taken from `radiusMm` as the smallest radius(v) + |p - v| over the 8 voxel
 /// centres v around it (no flattening of the map's ridge on the axis, as trilinear would do).
+/// With centring.iterations > 0 the smoothed polyline is centred (centrePolyline) before the
+/// resampling.
 CenterlinePath smoothAndResample(const std::vector<Vec3>& rawMm, const std::uint8_t* mask,
                                  const LumenRadius& radiusMm, const ImageGeometry& geometry,
-                                 double stepMm, double window = 1.0);
+                                 double stepMm, double window = 1.0,
+                                 const PathCentring& centring = {});
 
 /// Route through a skeleton graph: start and end are snapped to object voxels (snapToObject),
 /// then to the skeleton voxel of the live graph nearest along a path inside the object (Dijkstra
@@ -142,7 +151,8 @@ std::vector<Vec3> skeletonRoute(const SkeletonGraph& graph, const std::uint8_t* 
                                 const Progress::Range& progress = nullProgress().range());
 
 /// Method thinning after the thinning: graph, prune (options.pruneEnabled), breakLoops
-/// (options.breakLoops), skeletonRoute, smoothAndResample. `mask` is the prepared 0/1 mask,
+/// (options.breakLoops), skeletonRoute, extendRouteToPoint at both ends and smoothAndResample
+/// with centring (options.centringIterations > 0). `mask` is the prepared 0/1 mask,
 /// `radiusMm` its lumenRadiusMm, `skeleton` the 0/1 skeleton grid, all of `geometry`'s size.
 /// Fills path, skeleton and the seconds of "graph", "prune" and "path".
 CenterlineResult centerlineFromSkeleton(const std::uint8_t* mask, const LumenRadius& radiusMm,

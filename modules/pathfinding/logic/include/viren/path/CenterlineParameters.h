@@ -26,6 +26,8 @@ extern const NumericParameter kStepMm;
 /// --close-mm: radius of the morphological closing of the lumen (0 = off); PATH.json
 /// "preparation.close_mm".
 extern const NumericParameter kCloseMm;
+/// --centring-iterations: rounds of centring the path (CenterlineOptions::centringIterations).
+extern const NumericParameter kCentringIterations;
 
 /// Every numeric parameter above, in the CLI's usage order.
 const std::vector<const NumericParameter*>& centerlineParameters();
