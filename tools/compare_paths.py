@@ -251,6 +251,8 @@ def main():
     ap.add_argument("--phantoms", nargs="*", default=list(PHANTOMS), choices=list(PHANTOMS))
     ap.add_argument("--viren-runs", nargs="*", default=["before", "after"],
                     choices=["before", "after"])
+    ap.add_argument("--centring", type=int, help="--centring-iterations of the 'after' run "
+                    "(default: viren-cli's)")
     ap.add_argument("--no-skimage", action="store_true")
     ap.add_argument("--work", help="folder for masks and paths (kept)")
     ap.add_argument("--json", help="write the results as JSON here")
@@ -281,6 +283,8 @@ def main():
                        "--end", ",".join(f"{v:.4f}" for v in ph.world(end))]
                 if run == "before":
                     cmd += ["--centring-iterations", "0"]
+                elif a.centring is not None:
+                    cmd += ["--centring-iterations", str(a.centring)]
                 wall, info, err = run_cli(cmd)
                 if err:
                     res[run] = {"error": err}

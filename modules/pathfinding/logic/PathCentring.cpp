@@ -83,16 +83,17 @@ std::vector<Vec3> resampleArcLength(const std::vector<Vec3>& p, double step) {
 }
 
 /// Area centroid (world mm) of the cross-section of the lumen in the plane through `p` normal to
-/// `t` (unit): `kRays` rays from p to the wall (0.5 level of the trilinear mask, marched at half a
-/// voxel and refined by bisection), the star polygon of the hits, its centroid. Sets `regular` to
-/// false for a section that is not a tube's: a ray without wall within `reach` (a plane cutting
-/// along the lumen), or chords through p (opposite rays together) more than twice longer than
-/// others (the elongated section across a junction, whose centroid lies between the branches and
-/// would fold the path back on itself there); the caller then keeps the point where it is. Chords
-/// rather than rays: through a point half a radius off the axis of a round tube the rays differ
-/// threefold but the chords only by 15 %, and those are the points that most need centring.
+/// `t` (unit): `kRays` rays from p to the wall (0.5 level of the trilinear mask, marched a voxel
+/// at a time and refined by bisection to 1/64 voxel), the star polygon of the hits, its centroid.
+/// Sets `regular` to false for a section that is not a tube's: a ray without wall within `reach` (a
+/// plane cutting along the lumen), or chords through p (opposite rays together) more than twice
+/// longer than others (the elongated section across a junction, whose centroid lies between the
+/// branches and would fold the path back on itself there); the caller then keeps the point where it
+/// is. Chords rather than rays: through a point half a radius off the axis of a round tube the rays
+/// differ threefold but the chords only by 15 %, and those are the points that most need centring.
+/// `clear` is a distance from p within which the mask is certainly 1 (the march starts there).
 Vec3 sectionCentroid(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& p, const Vec3& t,
-                     double reach, double march, bool& regular) {
+                     double clear, double reach, double march, bool& regular) {
   constexpr int kRays = 32;
   // An orthonormal basis (e1, e2) of the normal plane.
   const Vec3 helper = std::abs(t[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
@@ -111,8 +112,8 @@ Vec3 sectionCentroid(const std::uint8_t* mask, const ImageGeometry& g, const Vec
     const double a = 2 * kPi * k / kRays, ca = std::cos(a), sa = std::sin(a);
     const Vec3 di = add(scale(i1, ca), scale(i2, sa));
     auto at = [&](double rho) { return occupancy(mask, g, add(c0, scale(di, rho))); };
-    double lo = 0, hi = reach;
-    for (double rho = march; rho < reach + march; rho += march) {
+    double lo = std::min(clear, reach), hi = reach;
+    for (double rho = lo + march; rho < reach + march; rho += march) {
       const double r = std::min(rho, reach);
       if (at(r) < 0.5) {
         hi = r;
@@ -178,6 +179,7 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
                                  const PathCentring& centring) {
   if (centring.iterations <= 0 || pointsMm.size() < 2) return pointsMm;
   const double voxel = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+  const double diagonal = norm(g.spacing);
   // About one point per voxel: finer gains nothing (the sections of neighbouring points overlap in
   // the same voxels), coarser would let the straight segments cut bends of small lumens.
   std::vector<Vec3> p = resampleArcLength(pointsMm, voxel);
@@ -205,8 +207,18 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
       double rmax = r[i];
       for (std::size_t j = i >= w ? i - w : 0; j <= std::min(p.size() - 1, i + w); ++j)
         rmax = std::max(rmax, r[j]);
+      // The march along the rays starts where the mask is certainly 1: closer to p than its
+      // distance to the nearest background voxel centre (at least the nearest voxel's radius less
+      // the way to that voxel's centre) less one cell diagonal (the trilinear value at x is 1
+      // when all eight voxels around x are object). This skips most of the lumen: the march
+      // was 90 % of the centring's time on the CT-sized tube.
+      const Index3 nv = g.worldToNearestIndex(p[i]);
+      const double clear =
+          nearestRadius(radiusMm, g, p[i]) -
+          distance(p[i], g.indexToWorld({double(nv[0]), double(nv[1]), double(nv[2])})) - diagonal;
       bool regular = true;
-      const Vec3 c = sectionCentroid(mask, g, p[i], t, 2 * rmax + voxel, 0.5 * voxel, regular);
+      const Vec3 c =
+          sectionCentroid(mask, g, p[i], t, std::max(0.0, clear), 2 * rmax + voxel, voxel, regular);
       // The inside guarantee: a centroid outside the object (a section that is not convex, e.g.
       // a crescent at a junction) is not taken. A move by more than the lumen's radius around the
       // point (its own radius is small when the skeleton put it next to the wall) means the

@@ -230,6 +230,15 @@ TEST_F(CenterlineCli, BadInputExitsTwoWithReason) {
   r = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " + xyz(end_) +
              " --fill-cavities --no-fill-cavities -o " + out);
   EXPECT_EQ(r.code, 2);
+  // The centring rounds: the table's range (kCentringIterations) and whole numbers only.
+  r = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " + xyz(end_) +
+             " --centring-iterations 21 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--centring-iterations must be 0 to 20"), std::string::npos) << r.err;
+  r = runCli("centerline " + mask_ + " --start " + xyz(start_) + " --end " + xyz(end_) +
+             " --centring-iterations 1.5 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("whole number"), std::string::npos) << r.err;
   r = runCli("centerline " + file("missing.nrrd") + " --start " + xyz(start_) + " --end " +
              xyz(end_) + " -o " + out);
   EXPECT_EQ(r.code, 2);
