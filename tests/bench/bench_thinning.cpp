@@ -132,11 +132,13 @@ BENCHMARK(BM_ThinTortuousTube)
     ->Iterations(1);
 
 /// The whole pipeline (prepare, distance map, thinning, graph, prune, path) from one tube end to
-/// the other, as `viren-cli centerline` runs it.
+/// the other, as `viren-cli centerline` runs it; argument "centring" is
+/// CenterlineOptions::centringIterations (0: the path before issue 12, for the cost of centring).
 void BM_CenterlineTortuousTube(benchmark::State& state) {
   const TubeMask& t = tubeMask(static_cast<int>(state.range(0)));
   viren::path::CenterlineOptions o;
   o.thinning.variant = variantOf(state.range(1));
+  o.centringIterations = static_cast<int>(state.range(2));
   viren::path::CenterlineResult r;
   for (auto _ : state) {
     try {
@@ -156,10 +158,11 @@ void BM_CenterlineTortuousTube(benchmark::State& state) {
                  viren::path::thinningVariantName(o.thinning.variant));
 }
 BENCHMARK(BM_CenterlineTortuousTube)
-    ->ArgNames({"case", "variant"})
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({1, 1})
+    ->ArgNames({"case", "variant", "centring"})
+    ->Args({0, 0, 4})
+    ->Args({1, 0, 4})
+    ->Args({1, 0, 0})
+    ->Args({1, 1, 4})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);

@@ -180,11 +180,19 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
   if (centring.iterations <= 0 || pointsMm.size() < 2) return pointsMm;
   const double voxel = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   const double diagonal = norm(g.spacing);
-  // About one point per voxel: finer gains nothing (the sections of neighbouring points overlap in
-  // the same voxels), coarser would let the straight segments cut bends of small lumens.
+  // A point every quarter of the typical radius, at least a voxel apart: finer gains nothing (the
+  // sections of neighbouring points overlap in the same voxels) and costs time (with one point
+  // per voxel, centring took 0.3 s of the CT-sized colon's 1.3 m path); a bend of the lumen has a
+  // radius of a few lumen radii, which chords of r/4 follow to within r/100.
   std::vector<Vec3> p = resampleArcLength(pointsMm, voxel);
-  const std::size_t n = p.size();
-  if (n < 3) return p;
+  // Every 8th point is enough for a median, and each radius is a ring search of the on-demand
+  // field.
+  std::vector<double> radii;
+  for (std::size_t i = 0; i < p.size(); i += 8) radii.push_back(nearestRadius(radiusMm, g, p[i]));
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  const double step = std::max(voxel, 0.25 * radii[radii.size() / 2]);
+  if (step > voxel) p = resampleArcLength(pointsMm, step);
+  if (p.size() < 3) return p;
   for (int it = 0; it < centring.iterations; ++it) {
     std::vector<double> r(p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -194,7 +202,7 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
       if ((i == 0 && centring.fixFirst) || (i + 1 == p.size() && centring.fixLast)) continue;
       // Tangent from a chord of about half a radius on each side: long enough to see through the
       // voxel staircase, short enough to follow the bends.
-      const auto span = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * r[i] / voxel)));
+      const auto span = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * r[i] / step)));
       const std::size_t a = i >= span ? i - span : 0, b = std::min(p.size() - 1, i + span);
       Vec3 t = sub(p[b], p[a]);
       const double tl = norm(t);
@@ -203,7 +211,7 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
       // The reach: twice the largest radius within two radii along the path. A point beside a
       // fold (a ring constriction) is close to the wall ahead of it but not in its section, so its
       // own radius would clip the section; the neighbours' radii see past the fold.
-      const auto w = static_cast<std::size_t>(std::ceil(2 * r[i] / voxel));
+      const auto w = static_cast<std::size_t>(std::ceil(2 * r[i] / step));
       double rmax = r[i];
       for (std::size_t j = i >= w ? i - w : 0; j <= std::min(p.size() - 1, i + w); ++j)
         rmax = std::max(rmax, r[j]);
@@ -230,7 +238,7 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
     // point goes back to its centroid (inside by the check above) or its position before.
     for (std::size_t i = 0; i < q.size(); ++i)
       if (!insideNearest(mask, g, q[i])) q[i] = p[i];
-    p = resampleArcLength(q, voxel);
+    p = resampleArcLength(q, step);
   }
   return p;
 }

@@ -28,9 +28,9 @@ struct PathCentring {
 
 /// Centres a polyline (world mm, inside the object of the 0/1 `mask` on `geometry`'s grid) in the
 /// lumen as described in the file comment, `centring.iterations` rounds. Returns the centred
-/// polyline, re-sampled at about one voxel (the smallest spacing). A point whose centroid would
-/// fall outside the object keeps its position, so the result stays inside the object wherever the
-/// input was (the straight segments between points are checked by the caller).
+/// polyline, re-sampled every quarter of its median lumen radius (at least one voxel). A point
+/// whose centroid would fall outside the object keeps its position, so the result stays inside the
+/// object wherever the input was (the straight segments between points are checked by the caller).
 std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::uint8_t* mask,
                                  const LumenRadius& radiusMm, const ImageGeometry& geometry,
                                  const PathCentring& centring);
