@@ -113,6 +113,9 @@ Vec3 sectionCentroid(const std::uint8_t* mask, const ImageGeometry& g, const Vec
     const Vec3 di = add(scale(i1, ca), scale(i2, sa));
     auto at = [&](double rho) { return occupancy(mask, g, add(c0, scale(di, rho))); };
     double lo = std::min(clear, reach), hi = reach;
+    // `clear` comes from the lumen radius, which does not count the grid's cut faces as walls
+    // (LumenRadius.h) while the mask ends there: a start outside the object restarts at p.
+    if (lo > 0 && at(lo) < 0.5) lo = 0;
     for (double rho = lo + march; rho < reach + march; rho += march) {
       const double r = std::min(rho, reach);
       if (at(r) < 0.5) {
