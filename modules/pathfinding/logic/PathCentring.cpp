@@ -94,7 +94,9 @@ std::vector<Vec3> resampleArcLength(const std::vector<Vec3>& p, double step) {
 /// `clear` is a distance from p within which the mask is certainly 1 (the march starts there).
 Vec3 sectionCentroid(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& p, const Vec3& t,
                      double clear, double reach, double march, bool& regular) {
-  constexpr int kRays = 32;
+  // 16 rays: with 32 the phantoms of tools/compare_paths.py are centred no better (mean 0.4-2.5 %
+  // of r against 0.6-2.6 %) for twice the time (0.11 s instead of 0.06 s on the CT-sized tube).
+  constexpr int kRays = 16;
   // An orthonormal basis (e1, e2) of the normal plane.
   const Vec3 helper = std::abs(t[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   Vec3 e1 = cross(t, helper);
