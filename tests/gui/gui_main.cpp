@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QFile>
+#include <QSettings>
 #include <QStandardPaths>
 #include <string>
 
@@ -17,8 +19,13 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   Q_INIT_RESOURCE(viren);
   QApplication::setOrganizationName("VirEnTest");
-  QApplication::setApplicationName("GuiTests");
+  // One settings file per process: ctest runs each test case as its own process, two at a time,
+  // and a case that saves the layout and reads it back (Workstation.LayoutPresetsAndRestore)
+  // failed when another case wrote the shared file between its two windows.
+  QApplication::setApplicationName(QString("GuiTests-%1").arg(QCoreApplication::applicationPid()));
   ::testing::InitGoogleTest(&argc, argv);
   auto* vtkMessages = viren::test::installVtkMessageCheck();
-  return viren::test::checkVtkMessagesAfterTests(vtkMessages, RUN_ALL_TESTS());
+  const int rc = viren::test::checkVtkMessagesAfterTests(vtkMessages, RUN_ALL_TESTS());
+  QFile::remove(QSettings().fileName());
+  return rc;
 }
