@@ -459,7 +459,10 @@ void MainWindow::createMenus() {
 // here on; the job lives on the GUI thread and emits its signals there (it polls the worker's
 // progress with a timer), so the lambdas below may touch widgets.
 void MainWindow::runJob(BackgroundJob* job) {
-  if (job_) {
+  // A job whose thread has ended is no longer running, even while its finished() handlers are
+  // still being called: a starter that chains the next job from its own handler (the command
+  // line's --labelmap then --path) must not be refused by the job that just ended.
+  if (job_ && job_->isRunning()) {
     // One job at a time. The refusal is a notice in the status bar, never a box: a modal box
     // would block the Cancel button of the running job that the notice points to.
     const QString why = tr("\"%1\" was not started: \"%2\" is still running. Wait for it to "
@@ -485,11 +488,15 @@ void MainWindow::runJob(BackgroundJob* job) {
   });
   // deleteLater, not delete: we are inside one of the job's own signal emissions.
   connect(job, &BackgroundJob::finished, this, [this, job] {
-    jobLabel_->hide();
-    progressBar_->hide();
-    cancelButton_->hide();
-    busyNotice_->hide();
-    job_ = nullptr;
+    // Only while it is still the window's job: a job chained from an earlier handler of this
+    // signal may already have taken the slot and shown its own progress.
+    if (job_ == job) {
+      jobLabel_->hide();
+      progressBar_->hide();
+      cancelButton_->hide();
+      busyNotice_->hide();
+      job_ = nullptr;
+    }
     job->deleteLater();
   });
   // Connected before start, so no early progress or a fast finish is missed.

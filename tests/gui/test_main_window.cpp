@@ -158,6 +158,32 @@ TEST_F(Workstation, CancelButtonStopsAJob) {
   EXPECT_FALSE(w.isBusy());
 }
 
+// A starter that chains the next job from the finished handler of its last one (the command
+// line's --labelmap then --path does) is not refused by the job that just ended, and the ended
+// job's clean-up does not hide the next one's progress.
+TEST_F(Workstation, AJobStartedWhenTheLastOneFinishesRuns) {
+  MainWindow w(*modules, *plugins, {false, false});
+  w.show();
+  auto* first = new BackgroundJob("first", [](Progress&) {});
+  auto* second = new BackgroundJob(
+      "second", [](Progress&) { std::this_thread::sleep_for(std::chrono::milliseconds(300)); });
+  QSignalSpy secondDone(second, &BackgroundJob::finished);
+  bool chained = false;
+  QObject::connect(first, &BackgroundJob::finished, &w, [&] {
+    chained = true;
+    w.runJob(second);
+  });
+  w.runJob(first);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return chained; }, 5000));
+  QTest::qWait(50);
+  EXPECT_TRUE(w.isBusy());  // the second one is the window's job now
+  EXPECT_TRUE(w.findChild<QToolButton*>("CancelJobButton")->isVisible());
+  ASSERT_TRUE(secondDone.wait(5000));
+  EXPECT_TRUE(secondDone.first()[0].toBool());   // ok
+  EXPECT_FALSE(secondDone.first()[1].toBool());  // not canceled (a refusal is a cancel)
+  EXPECT_FALSE(w.isBusy());
+}
+
 TEST_F(Workstation, UndoRenameThroughEditMenu) {
   MainWindow w(*modules, *plugins, {false, false});
   auto [ok, e] = test::openAndWait(w, QString::fromStdString(phantomPath));
