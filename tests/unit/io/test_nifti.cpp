@@ -436,7 +436,7 @@ TEST(NiftiBadInput, CorruptGzip) {
   std::string gz = gzipCompress(Nifti1().bytes() + test::randomBytes(48, 2));
   for (std::size_t i = 15; i < gz.size(); i += 4) gz[i] = static_cast<char>(~gz[i]);
   EXPECT_THROW(readBytes(gz), IoError);
-  EXPECT_THROW(readBytes("\x1f\x8b\x08\x00garbage"), IoError);
+  EXPECT_THROW(readBytes(std::string("\x1f\x8b\x08\x00garbage", 11)), IoError);
 }
 
 TEST(NiftiBadInput, AbsurdDimensionsFailFast) {
