@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "CliRunner.h"
+#include "GridCurve.h"
 #include "RawNrrd.h"
 #include "TestData.h"
 #include "viren/io/NrrdFormat.h"
@@ -50,53 +51,12 @@ struct Mask : viren::test::TestGrid {
   }
 };
 
-/// What the written skeleton shows: voxels, voxels with exactly one 26-neighbour, voxels without
-/// any, and 26-connected components.
-struct Written {
-  std::int64_t voxels = 0;
-  int oneNeighbour = 0;
-  int isolated = 0;
-  int components = 0;
-};
+/// The written skeleton as a user counts it (GridCurve.h).
+using Written = viren::test::GridCurveCounts;
 
 Written readSkeleton(const std::string& path) {
   const viren::Volume vol = viren::io::NrrdReader().read(path, viren::nullProgress().range());
-  const auto d = vol.geometry().dimensions;
-  const std::uint8_t* s = vol.dataAs<std::uint8_t>();
-  const std::int64_t n = d[0] * d[1] * d[2];
-  auto forNeighbours = [&](std::int64_t v, auto&& f) {
-    const std::int64_t i = v % d[0], j = (v / d[0]) % d[1], k = v / (d[0] * d[1]);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::int64_t ii = i + dx, jj = j + dy, kk = k + dz;
-          if ((dx || dy || dz) && ii >= 0 && jj >= 0 && kk >= 0 && ii < d[0] && jj < d[1] &&
-              kk < d[2])
-            f(ii + d[0] * (jj + d[1] * kk));
-        }
-  };
-  Written w;
-  std::vector<char> seen(static_cast<std::size_t>(n), 0);
-  for (std::int64_t v = 0; v < n; ++v) {
-    if (!s[v]) continue;
-    ++w.voxels;
-    int count = 0;
-    forNeighbours(v, [&](std::int64_t u) { count += s[u] != 0; });
-    w.oneNeighbour += count == 1;
-    w.isolated += count == 0;
-    if (seen[static_cast<std::size_t>(v)]) continue;
-    ++w.components;
-    std::vector<std::int64_t> queue{v};
-    seen[static_cast<std::size_t>(v)] = 1;
-    for (std::size_t q = 0; q < queue.size(); ++q)
-      forNeighbours(queue[q], [&](std::int64_t u) {
-        if (s[u] && !seen[static_cast<std::size_t>(u)]) {
-          seen[static_cast<std::size_t>(u)] = 1;
-          queue.push_back(u);
-        }
-      });
-  }
-  return w;
+  return viren::test::countGridCurve(vol.dataAs<std::uint8_t>(), vol.geometry().dimensions);
 }
 
 /// A helical tube (radius 16 mm, pitch 20 mm, 2.5 turns, tube radius 4 mm) with 40 balls of

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <vector>
 
+#include "GridCurve.h"
 #include "TubePhantom.h"
 #include "viren/path/Centerline.h"
 #include "viren/path/SkeletonGraph.h"
@@ -22,49 +23,14 @@ using namespace viren::path::test;
 
 namespace {
 
-/// What a user sees in the written 0/1 grid: voxels, voxels with exactly one 26-neighbour, voxels
-/// with exactly two, and 26-connected components.
-struct GridCurve {
-  std::int64_t voxels = 0;
-  int oneNeighbour = 0;
-  int twoNeighbours = 0;
-  int components = 0;
-  TopologySummary topology;  ///< tunnels: loops of the curve
+/// What a user sees in the written 0/1 grid (GridCurve.h), and its tunnels: loops of the curve.
+struct GridCurve : viren::test::GridCurveCounts {
+  TopologySummary topology;
 };
 
 GridCurve measureGrid(const std::vector<std::uint8_t>& s, const Dims3& d) {
   GridCurve c;
-  std::vector<char> seen(s.size(), 0);
-  auto forNeighbours = [&](std::int64_t v, auto&& f) {
-    const std::int64_t i = v % d[0], j = (v / d[0]) % d[1], k = v / (d[0] * d[1]);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::int64_t ii = i + dx, jj = j + dy, kk = k + dz;
-          if ((dx || dy || dz) && ii >= 0 && jj >= 0 && kk >= 0 && ii < d[0] && jj < d[1] &&
-              kk < d[2])
-            f(ii + d[0] * (jj + d[1] * kk));
-        }
-  };
-  for (std::int64_t v = 0; v < static_cast<std::int64_t>(s.size()); ++v) {
-    if (!s[static_cast<std::size_t>(v)]) continue;
-    ++c.voxels;
-    int n = 0;
-    forNeighbours(v, [&](std::int64_t u) { n += s[static_cast<std::size_t>(u)] != 0; });
-    c.oneNeighbour += n == 1;
-    c.twoNeighbours += n == 2;
-    if (seen[static_cast<std::size_t>(v)]) continue;
-    ++c.components;
-    std::vector<std::int64_t> queue{v};
-    seen[static_cast<std::size_t>(v)] = 1;
-    for (std::size_t q = 0; q < queue.size(); ++q)
-      forNeighbours(queue[q], [&](std::int64_t u) {
-        if (s[static_cast<std::size_t>(u)] && !seen[static_cast<std::size_t>(u)]) {
-          seen[static_cast<std::size_t>(u)] = 1;
-          queue.push_back(u);
-        }
-      });
-  }
+  static_cast<viren::test::GridCurveCounts&>(c) = viren::test::countGridCurve(s.data(), d);
   c.topology = analyseTopology(s.data(), d);
   return c;
 }
