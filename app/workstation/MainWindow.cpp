@@ -459,9 +459,8 @@ void MainWindow::createMenus() {
 // here on; the job lives on the GUI thread and emits its signals there (it polls the worker's
 // progress with a timer), so the lambdas below may touch widgets.
 void MainWindow::runJob(BackgroundJob* job) {
-  // A job whose thread has ended is no longer running, even while its finished() handlers are
-  // still being called: a starter that chains the next job from its own handler (the command
-  // line's --labelmap then --path) must not be refused by the job that just ended.
+  // An ended job (its finished() handlers still running) does not refuse the next one: the command
+  // line chains --labelmap then --path from those handlers.
   if (job_ && job_->isRunning()) {
     // One job at a time. The refusal is a notice in the status bar, never a box: a modal box
     // would block the Cancel button of the running job that the notice points to.
@@ -488,8 +487,7 @@ void MainWindow::runJob(BackgroundJob* job) {
   });
   // deleteLater, not delete: we are inside one of the job's own signal emissions.
   connect(job, &BackgroundJob::finished, this, [this, job] {
-    // Only while it is still the window's job: a job chained from an earlier handler of this
-    // signal may already have taken the slot and shown its own progress.
+    // Unless a job chained from an earlier handler of this signal has taken the slot already.
     if (job_ == job) {
       jobLabel_->hide();
       progressBar_->hide();
