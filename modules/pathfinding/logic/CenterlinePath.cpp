@@ -12,6 +12,7 @@
 #include <queue>
 #include <unordered_map>
 
+#include "MaskLookup.h"
 #include "viren/core/Error.h"
 #include "viren/core/Vec3.h"
 #include "viren/path/Centerline.h"
@@ -62,13 +63,7 @@ double radiusAtPoint(const LumenRadius& radiusMm, const ImageGeometry& g, const 
   return std::isinf(best) ? 0.0 : best;
 }
 
-// Whether a world point (mm) falls in an object voxel: nearest-voxel lookup, outside the grid is
-// background. Used to keep the smoothed path inside the lumen.
-bool insideObject(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& pointMm) {
-  const Index3 n = g.worldToNearestIndex(pointMm);
-  if (!g.contains(n)) return false;
-  return mask[n[0] + g.dimensions[0] * (n[1] + g.dimensions[1] * n[2])] != 0;
-}
+using detail::insideObject;  // MaskLookup.h: keeps the smoothed path inside the lumen
 
 /// Points along a polyline from its first point, each exactly `step` mm (straight-line distance)
 /// from the one before, so the spacing is uniform even where the polyline wiggles; the last point

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "MaskLookup.h"
 #include "viren/core/Vec3.h"
 
 namespace viren::path {
@@ -44,11 +45,7 @@ double occupancy(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& c
   return v;
 }
 
-bool insideNearest(const std::uint8_t* mask, const ImageGeometry& g, const Vec3& pointMm) {
-  const Index3 n = g.worldToNearestIndex(pointMm);
-  if (!g.contains(n)) return false;
-  return mask[n[0] + g.dimensions[0] * (n[1] + g.dimensions[1] * n[2])] != 0;
-}
+using detail::insideObject;  // MaskLookup.h, as the smoothing uses it
 
 /// Radius at the nearest voxel centre (0 outside the grid): a cheap bound for the rays' reach.
 double nearestRadius(const LumenRadius& radius, const ImageGeometry& g, const Vec3& pointMm) {
@@ -236,13 +233,13 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
       // a crescent at a junction) is not taken. A move by more than the lumen's radius around the
       // point (its own radius is small when the skeleton put it next to the wall) means the
       // section is not that of the lumen around the point either.
-      if (regular && distance(c, p[i]) <= rmax && insideNearest(mask, g, c)) q[i] = c;
+      if (regular && distance(c, p[i]) <= rmax && insideObject(mask, g, c)) q[i] = c;
     }
     taubin(q, centring.fixFirst, centring.fixLast);
     // Smoothing may move a point across the wall where the lumen is a voxel or two wide; such a
     // point goes back to its centroid (inside by the check above) or its position before.
     for (std::size_t i = 0; i < q.size(); ++i)
-      if (!insideNearest(mask, g, q[i])) q[i] = p[i];
+      if (!insideObject(mask, g, q[i])) q[i] = p[i];
     p = resampleArcLength(q, step);
   }
   return p;
@@ -250,7 +247,7 @@ std::vector<Vec3> centrePolyline(const std::vector<Vec3>& pointsMm, const std::u
 
 bool extendRouteToPoint(std::vector<Vec3>& route, const Vec3& pointMm, bool atFront,
                         const std::uint8_t* mask, const ImageGeometry& g) {
-  if (route.empty() || !insideNearest(mask, g, pointMm)) return false;
+  if (route.empty() || !insideObject(mask, g, pointMm)) return false;
   const double voxel = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   const Vec3 end = atFront ? route.front() : route.back();
   const Vec3 gap = sub(pointMm, end);
@@ -280,7 +277,7 @@ bool extendRouteToPoint(std::vector<Vec3>& route, const Vec3& pointMm, bool atFr
   if (outMm > 0 && dot(out, gap) < 0.26 * outMm * gapMm) return false;
   const int steps = static_cast<int>(std::ceil(gapMm / (0.25 * voxel)));
   for (int s = 1; s < steps; ++s)
-    if (!insideNearest(mask, g, add(end, scale(gap, double(s) / steps)))) return false;
+    if (!insideObject(mask, g, add(end, scale(gap, double(s) / steps)))) return false;
   if (atFront)
     route.insert(route.begin(), pointMm);
   else
