@@ -1,0 +1,37 @@
+#pragma once
+/// \file Sampling.h
+/// Trilinear sampling of a volume at world points (LPS mm), for cross-sections, curved planar
+/// reformation and ROI statistics. The world-to-index matrix is inverted once (direction and
+/// spacing, so oblique and mirrored grids sample correctly); voxels beyond the grid count as
+/// `outside`, so a mask's 0.5 level lies half a voxel beyond its last object voxel on every side,
+/// the grid edge included.
+
+#include <array>
+#include <cstdint>
+
+#include "viren/core/Vec3.h"
+#include "viren/core/Volume.h"
+
+namespace viren::measure {
+
+class LinearSampler {
+ public:
+  /// Samples `volume` (kept by reference: it must outlive the sampler), any scalar type.
+  explicit LinearSampler(const Volume& volume, double outside = 0);
+  /// The interpolated value at a world point: `outside` where every neighbour is beyond the grid,
+  /// blended with `outside` within one voxel of the grid's edge.
+  double at(const Vec3& worldMm) const;
+  /// The continuous index of a world point.
+  Vec3 index(const Vec3& worldMm) const;
+
+ private:
+  template <typename T>
+  double interpolate(const T* voxels, const Vec3& index) const;
+  const Volume& volume_;
+  double outside_;
+  std::array<std::int64_t, 3> dims_;
+  std::array<double, 9> m_{};  ///< world offset -> continuous index
+  Vec3 origin_{};
+};
+
+}  // namespace viren::measure

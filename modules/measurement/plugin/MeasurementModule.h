@@ -1,0 +1,29 @@
+#pragma once
+/// \file MeasurementModule.h
+/// The measurement module: quantitative analysis along the optimal path (`viren-cli profile`:
+/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation).
+
+#include <QObject>
+#include <memory>
+#include <string>
+
+#include "viren/core/ModuleInterface.h"
+
+namespace viren {
+
+class MeasurementModule : public QObject, public ModuleInterface {
+  Q_OBJECT
+  Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "measurement.json")
+  Q_INTERFACES(viren::ModuleInterface)
+ public:
+  void initialize(ModuleContext& context, const std::string& moduleName) override;
+};
+
+/// `viren-cli profile MASK --path PATH.json [--step-mm S] [--label N] [--min-stenosis PCT]
+/// -o OUT.json|.csv`.
+std::unique_ptr<CliCommand> makeProfileCommand();
+/// `viren-cli cpr VOLUME --path PATH.json [--mode straightened|stretched] [--angle DEG]
+/// [--width-mm W] [--spacing-mm S] -o OUT.nrrd|.png [--window W --level L]`.
+std::unique_ptr<CliCommand> makeCprCommand();
+
+}  // namespace viren
