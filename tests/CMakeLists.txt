@@ -51,6 +51,8 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic v
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
 # takes the colon phantom's centre curve (colonCentreCurve).
 # GDCM: the info test writes a DICOM series with tests/common/DicomSeriesWriter.h.
+viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logic viren_io_logic
+  viren_core)
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic
   ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_cli_tests viren-cli)

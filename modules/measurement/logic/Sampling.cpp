@@ -23,8 +23,9 @@ LinearSampler::LinearSampler(const Volume& volume, double outside)
   }
 }
 
-Vec3 LinearSampler::index(const Vec3& w) const {
-  const Vec3 d = sub(w, origin_);
+Vec3 LinearSampler::index(const Vec3& w) const { return indexOffset(sub(w, origin_)); }
+
+Vec3 LinearSampler::indexOffset(const Vec3& d) const {
   return {m_[0] * d[0] + m_[1] * d[1] + m_[2] * d[2], m_[3] * d[0] + m_[4] * d[1] + m_[5] * d[2],
           m_[6] * d[0] + m_[7] * d[1] + m_[8] * d[2]};
 }
@@ -50,8 +51,9 @@ double LinearSampler::interpolate(const T* v, const Vec3& x) const {
   return c0 + fz * (c1 - c0);
 }
 
-double LinearSampler::at(const Vec3& w) const {
-  const Vec3 x = index(w);
+double LinearSampler::at(const Vec3& w) const { return atIndex(index(w)); }
+
+double LinearSampler::atIndex(const Vec3& x) const {
   // Beyond one voxel outside the grid every neighbour is outside (NaN fails every test too).
   if (!(x[0] > -1 && x[1] > -1 && x[2] > -1 && x[0] < dims_[0] && x[1] < dims_[1] &&
         x[2] < dims_[2]))

@@ -5,8 +5,8 @@
 namespace viren {
 
 void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
-  (void)c;
-  (void)name;
+  c.commands.add(name, makeProfileCommand());
+  c.commands.add(name, makeCprCommand());
 }
 
 }  // namespace viren

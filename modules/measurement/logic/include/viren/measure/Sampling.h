@@ -23,6 +23,12 @@ class LinearSampler {
   double at(const Vec3& worldMm) const;
   /// The continuous index of a world point.
   Vec3 index(const Vec3& worldMm) const;
+  /// The index offset of a world displacement (mm): planes are sampled by stepping in index
+  /// space, index(p + a u + b v) = index(p) + a indexOffset(u) + b indexOffset(v).
+  Vec3 indexOffset(const Vec3& displacementMm) const;
+  const Volume& volume() const { return volume_; }
+  /// The interpolated value at a continuous index (as at()).
+  double atIndex(const Vec3& index) const;
 
  private:
   template <typename T>
