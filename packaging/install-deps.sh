@@ -7,7 +7,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config git
   # Qt 5.15 and VTK 9.1 (built on Qt5; its CMake config needs MPI's C bindings)
-  qtbase5-dev qtbase5-dev-tools libqt5opengl5-dev libqt5svg5-dev
+  qtbase5-dev qtbase5-dev-tools libqt5opengl5-dev libqt5svg5-dev libqt5charts5-dev
   libvtk9-dev libvtk9-qt-dev mpi-default-dev
   # DICOM through GDCM (with its VTK bridge)
   libgdcm-dev libvtkgdcm-dev libgdcm-tools
