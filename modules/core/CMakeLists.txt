@@ -16,6 +16,7 @@ add_library(viren_core SHARED
   src/PathItem.cpp
   src/DerivedItems.cpp
   src/MaskChoices.cpp
+  src/Measurement.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h
