@@ -7,5 +7,6 @@ add_library(viren_measurement_logic SHARED ${MEASURE_SOURCES})
 target_include_directories(viren_measurement_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(viren_measurement_logic PUBLIC viren_core viren_grid
-  viren_navigation_logic viren_pathfinding_logic)
+  viren_navigation_logic viren_pathfinding_logic
+  PRIVATE viren_surface_logic Qt5::Core)
 install(TARGETS viren_measurement_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
