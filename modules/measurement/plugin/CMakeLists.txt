@@ -1,6 +1,6 @@
-# viren_plugin_measurement: `viren-cli profile` (cross-sections and stenoses along a path) and
-# `viren-cli cpr` (curved planar reformation).
+# viren_plugin_measurement: `viren-cli profile` (cross-sections and stenoses along a path),
+# `viren-cli cpr` (curved planar reformation), `viren-cli markups` (Slicer markups to CSV).
 viren_add_plugin(NAME measurement
-  SOURCES MeasurementModule.cpp MeasurementModule.h
+  SOURCES MeasurementModule.cpp MeasurementModule.h MarkupsCommand.cpp
           measurement.json
   LIBS viren_measurement_logic viren_core)

@@ -5,8 +5,7 @@
 namespace viren {
 
 void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
-  (void)c;
-  (void)name;
+  c.commands.add(name, makeMarkupsCommand());
 }
 
 }  // namespace viren

@@ -1,7 +1,8 @@
 #pragma once
 /// \file MeasurementModule.h
 /// The measurement module: quantitative analysis along the optimal path (`viren-cli profile`:
-/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation).
+/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation) and the measurements'
+/// exchange with 3D Slicer (`viren-cli markups`).
 
 #include <QObject>
 #include <memory>
@@ -25,5 +26,8 @@ std::unique_ptr<CliCommand> makeProfileCommand();
 /// `viren-cli cpr VOLUME --path PATH.json [--mode straightened|stretched] [--angle DEG]
 /// [--width-mm W] [--spacing-mm S] -o OUT.nrrd|.png [--window W --level L]`.
 std::unique_ptr<CliCommand> makeCprCommand();
+/// `viren-cli markups IN.mrk.json -o OUT.csv|OUT.mrk.json`: the measurements of a Slicer markups
+/// file as a CSV table with their values, or re-exported as markups JSON (LPS).
+std::unique_ptr<CliCommand> makeMarkupsCommand();
 
 }  // namespace viren
