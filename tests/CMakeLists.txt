@@ -40,8 +40,7 @@ add_dependencies(viren_segmentation_tests viren-cli)
 viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logic
   viren_segmentation_logic viren_io_logic viren_core)
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
-viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logic viren_io_logic
-  viren_core)
+viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logic viren_io_logic viren_core)
 # The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
 # without a display or a main window (fake view models).
 viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui

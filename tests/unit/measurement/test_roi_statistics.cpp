@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 
@@ -118,6 +119,9 @@ TEST(RoiStatistics, EllipseCountMatchesItsArea) {
   EXPECT_DOUBLE_EQ(r.mean, 100.0);
   // One voxel centre per mm^2 of the slice: the count is the area to a few per cent.
   EXPECT_NEAR(static_cast<double>(r.voxelCount), 40 * kPi, 0.06 * 40 * kPi);
+  std::printf("ellipse a = 8, b = 5 mm: %lld voxels of 1 mm2 for %.2f mm2 (%+.2f %%)\n",
+              static_cast<long long>(r.voxelCount), 40 * kPi,
+              100 * (static_cast<double>(r.voxelCount) / (40 * kPi) - 1));
 }
 
 TEST(RoiStatistics, ObliqueCircleThroughABallOnARotatedAnisotropicGrid) {
@@ -145,6 +149,9 @@ TEST(RoiStatistics, ObliqueCircleThroughABallOnARotatedAnisotropicGrid) {
   for (int a = 0; a < 3; ++a) thickness += g.spacing[a] * std::abs(dot(g.axisDirection(a), n));
   const double expected = 64 * kPi * thickness / (0.8 * 0.9 * 1.6);
   EXPECT_NEAR(static_cast<double>(r.voxelCount), expected, 0.1 * expected);
+  std::printf("oblique circle r = 8 mm: %lld voxels, area x slab / voxel volume %.1f (%+.2f %%)\n",
+              static_cast<long long>(r.voxelCount), expected,
+              100 * (static_cast<double>(r.voxelCount) / expected - 1));
 }
 
 TEST(RoiStatistics, RefusesWhatIsNoRoi) {
