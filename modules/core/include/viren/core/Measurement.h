@@ -103,8 +103,8 @@ EllipseGeometry ellipseGeometry(const std::vector<Vec3>& points);
 /// pi a b (mm^2).
 double ellipseAreaMm2(double a, double b);
 /// Ramanujan's second approximation, pi (a + b) (1 + 3h / (10 + sqrt(4 - 3h))) with
-/// h = ((a - b) / (a + b))^2: exact for a circle, relative error below 1e-6 down to b/a = 0.2 and
-/// 4e-4 at worst (a flat ellipse), far below what the points are placed to.
+/// h = ((a - b) / (a + b))^2: exact for a circle, relative error below 1e-6 down to b/a = 0.2,
+/// 1.2e-5 at b/a = 0.1 and 4e-4 at worst (a flat ellipse): far below what points are placed to.
 double ellipsePerimeterMm(double a, double b);
 /// `segments` points on the ellipse (for an export as a closed curve and for drawing).
 std::vector<Vec3> ellipsePolygon(const EllipseGeometry& e, int segments);
