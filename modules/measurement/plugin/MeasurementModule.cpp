@@ -7,6 +7,7 @@ namespace viren {
 void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
   c.commands.add(name, makeProfileCommand());
   c.commands.add(name, makeCprCommand());
+  c.commands.add(name, makeMarkupsCommand());
 }
 
 }  // namespace viren
