@@ -81,3 +81,13 @@ foreach(screen 1366x768 1920x1080)
       ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
   endforeach()
 endforeach()
+
+# The measurement tools and the Measurements pane through the main window (issue 13).
+add_executable(viren_measurement_gui_tests gui_main.cpp test_measurement.cpp)
+target_include_directories(viren_measurement_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_measurement_gui_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_measurement_gui_tests PRIVATE viren_workstation viren_io_logic
+  GTest::gtest Qt5::Test)
+add_dependencies(viren_measurement_gui_tests ${plugins})
+gtest_discover_tests(viren_measurement_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
+  ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")

@@ -1,13 +1,25 @@
 #include "MeasurementModule.h"
 
+#include "MeasurementUi.h"
 #include "viren/core/CliCommand.h"
 
 namespace viren {
+
+MeasurementModule::MeasurementModule() = default;
+MeasurementModule::~MeasurementModule() = default;
 
 void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
   c.commands.add(name, makeProfileCommand());
   c.commands.add(name, makeCprCommand());
   c.commands.add(name, makeMarkupsCommand());
 }
+
+// The GUI parts exist only in the workstation (a headless run never calls initializeUi).
+void MeasurementModule::initializeUi(UiContext& ui, const std::string& name) {
+  measurementUi_ = registerMeasurementUi(ui, name);
+}
+
+// The panes and tools refer to the presenter, the presenter to the study: it goes first.
+void MeasurementModule::aboutToShutdown() { measurementUi_.reset(); }
 
 }  // namespace viren

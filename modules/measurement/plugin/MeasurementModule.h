@@ -2,22 +2,33 @@
 /// \file MeasurementModule.h
 /// The measurement module: quantitative analysis along the optimal path (`viren-cli profile`:
 /// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation) and the measurements'
-/// exchange with 3D Slicer (`viren-cli markups`).
+/// exchange with 3D Slicer (`viren-cli markups`); in the workstation, the measurement tools of
+/// the slice views and the Measurements pane (MeasurementUi.h).
 
 #include <QObject>
 #include <memory>
 #include <string>
 
 #include "viren/core/ModuleInterface.h"
+#include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
 
-class MeasurementModule : public QObject, public ModuleInterface {
+class MeasurementUi;
+
+class MeasurementModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "measurement.json")
-  Q_INTERFACES(viren::ModuleInterface)
+  Q_INTERFACES(viren::ModuleInterface viren::UiModuleInterface)
  public:
+  MeasurementModule();
+  ~MeasurementModule() override;
   void initialize(ModuleContext& context, const std::string& moduleName) override;
+  void initializeUi(UiContext& context, const std::string& moduleName) override;
+  void aboutToShutdown() override;
+
+ private:
+  std::unique_ptr<MeasurementUi> measurementUi_;  ///< tools, overlays, Measurements pane
 };
 
 /// `viren-cli profile MASK --path PATH.json [--step-mm S] [--label N] [--min-stenosis PCT]

@@ -23,6 +23,7 @@
 #include <vtkVolume.h>
 
 #include "NavigationPresenter.h"
+#include "WallMeasure.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/ui/UiModuleInterface.h"
@@ -90,7 +91,7 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
       tr("Endoscopic view: click to give it the keyboard. W/S or Up/Down forward and back, "
          "A/D or Left/Right turn, Q/E up and down, Shift+A/D sideways, Z/X roll, "
          "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
-         "path; left drag turns, wheel moves."));
+         "path; left drag turns, wheel moves; Ctrl+click two wall points to measure."));
 
   // Every change that alters the image only schedules a render: several signals in one pass of the
   // event loop (a move changes the camera and the state) cost one frame.
@@ -118,6 +119,8 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
   });
   // The active volume decides what is rendered; renderNow() notices the change and rebuilds.
   connect(&nav_.study(), &Study::activeVolumeChanged, this, &EndoscopicView::scheduleRender);
+  measureActors_ = new MeasurementActors(nav_.study(), {volumeRenderer_, surfaceRenderer_}, this);
+  connect(measureActors_, &MeasurementActors::changed, this, &EndoscopicView::scheduleRender);
 }
 
 EndoscopicView::~EndoscopicView() = default;
@@ -420,6 +423,14 @@ void EndoscopicView::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_Home:
       s.lookAlongPath();
       break;
+    case Qt::Key_Escape:
+      // Drops the first end of a wall ruler; otherwise Esc is the main window's.
+      if (!measureActors_->pending()) {
+        QVTKOpenGLNativeWidget::keyPressEvent(e);
+        return;
+      }
+      measureActors_->setPending(std::nullopt);
+      break;
     default:
       // Unhandled keys go to the base class so that shortcuts of the main window still work.
       QVTKOpenGLNativeWidget::keyPressEvent(e);
@@ -431,7 +442,9 @@ void EndoscopicView::keyPressEvent(QKeyEvent* e) {
 void EndoscopicView::mousePressEvent(QMouseEvent* e) {
   // Clicking gives the view the keyboard, so the navigation keys work right after a click.
   setFocus(Qt::MouseFocusReason);
-  if (e->button() == Qt::LeftButton) {
+  if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier)) {
+    measureClick(e->pos());
+  } else if (e->button() == Qt::LeftButton) {
     dragging_ = true;
     dragFrom_ = e->pos();
   }

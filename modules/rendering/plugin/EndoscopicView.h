@@ -14,16 +14,20 @@
 /// Keys (the view takes the keyboard focus on click): Up/W forward, Down/S back, Left/A and
 /// Right/D turn, Q/E up/down, Shift+A/D sideways, Z/X roll, Page Up/Down along the path, Space
 /// autopilot, R reverse, Home look along the path; Shift moves five times farther. Mouse: left
-/// drag turns the view, wheel moves forward and back.
+/// drag turns the view, wheel moves forward and back. Ctrl+click on the wall twice measures the
+/// 3D distance between the two wall points (a polyp's size): a Ruler measurement of the study,
+/// drawn here, in the overview and in the slice views (WallMeasure.h); Esc drops a first point.
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QElapsedTimer>
 #include <QPoint>
 #include <QTimer>
 #include <memory>
+#include <optional>
 
 #include <vtkSmartPointer.h>
 
+#include "viren/core/Vec3.h"
 #include "viren/render/EndoscopicRenderer.h"
 
 class vtkActor;
@@ -34,6 +38,7 @@ class QLabel;
 
 namespace viren {
 
+class MeasurementActors;
 class NavigationPresenter;
 class SliceViewerModel;
 class Volume;
@@ -87,6 +92,10 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   qlonglong voxelsSentQt() const { return voxelsSent(); }
   /// Renders now (the pane and tests; normally renders are scheduled).
   Q_INVOKABLE void renderNow();
+  /// The wall point under widget pixel `pos` (world mm): in the surface (or the side-by-side's
+  /// surface half) the surface pick, else the first opaque sample of the volume along the
+  /// view ray with the preset's opacity (firstOpaquePoint). nullopt: no wall there.
+  std::optional<Vec3> pickWall(const QPoint& pos);
 
   QSize sizeHint() const override { return {512, 512}; }
 
@@ -106,6 +115,9 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   void rebuildVolume();
   void rebuildSurface();
   void updateViewports();
+  /// Ctrl+click: the first wall point, or the second, which adds the ruler (one undo step).
+  void measureClick(const QPoint& pos);
+  MeasurementActors* measureActors_ = nullptr;  ///< the study's measurements in 3D
 
   NavigationPresenter& nav_;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;

@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "NavigationPresenter.h"
+#include "WallMeasure.h"
 #include "viren/ui/VtkScene.h"
 
 namespace viren {
@@ -61,6 +62,9 @@ OverviewView::OverviewView(NavigationPresenter& navigation, QWidget* parent)
   connect(&nav_, &NavigationPresenter::cameraChanged, this, &OverviewView::updateCamera);
   // The lumen radius at the camera (the frustum's depth) is known once the clearance is.
   connect(&nav_, &NavigationPresenter::clearanceChanged, this, &OverviewView::updateCamera);
+  // The study's measurements (a wall ruler, ROIs drawn in the slices) as lines in the scene.
+  auto* measurements = new MeasurementActors(nav_.study(), {renderer_.Get()}, this);
+  connect(measurements, &MeasurementActors::changed, this, &OverviewView::requestRender);
   rebuildPath();
 }
 

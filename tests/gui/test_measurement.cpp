@@ -1,0 +1,382 @@
+// The measurement tools and the Measurements pane through the workstation as a user drives them
+// (issue 13): a ruler placed in the axial view by two clicks, its handle dragged, undo and redo,
+// its value against the world distance; Esc cancels a ruler being placed, Delete removes the
+// selected one; an angle of a known 90 degrees; a square contour ROI of known area; the ruler
+// drawn in the coronal view that holds its ends (and not in one that does not); a Slicer markups
+// file written by hand read, exported and read back; a wall-to-wall ruler picked in the
+// endoscopic view across the tube phantom is its diameter.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QFile>
+#include <QTableWidget>
+#include <QTest>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "GuiTestSupport.h"
+#include "MainWindow.h"
+#include "viren/core/DerivedItems.h"
+#include "viren/core/Measurement.h"
+#include "viren/core/PathItem.h"
+#include "viren/core/Study.h"
+#include "viren/core/Volume.h"
+#include "viren/core/VolumeIO.h"
+#include "viren/io/Phantoms.h"
+#include "viren/ui/LayoutManager.h"
+#include "viren/ui/SliceView.h"
+#include "viren/ui/SliceViewerModel.h"
+
+using namespace viren;
+
+namespace {
+
+QAction* findAction(QWidget* w, const QString& text) {
+  for (QAction* a : w->findChildren<QAction*>())
+    if (a->text().remove('&') == text) return a;
+  return nullptr;
+}
+
+std::vector<std::shared_ptr<MeasurementItem>> measurements(MainWindow& w) {
+  return w.study().itemsOf<MeasurementItem>();
+}
+
+void click(SliceView* v, QPoint p) { QTest::mouseClick(v, Qt::LeftButton, Qt::NoModifier, p); }
+
+// A drag as a user makes it: press, moves in steps, release.
+void drag(SliceView* v, QPoint from, QPoint to) {
+  QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, from);
+  for (int i = 1; i <= 8; ++i) {
+    QMouseEvent move(QEvent::MouseMove, QPointF(from + (to - from) * i / 8.0), Qt::LeftButton,
+                     Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(v, &move);
+  }
+  QTest::mouseRelease(v, Qt::LeftButton, Qt::NoModifier, to);
+}
+
+// Whether the pixel at `p` (or one beside it) has the measurements' default colour (255, 215, 0).
+bool measurementColourAt(const QImage& img, QPoint p) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const QColor c = img.pixelColor(p + QPoint(dx, dy));
+      if (c.red() > 220 && c.green() > 180 && c.green() < 240 && c.blue() < 60) return true;
+    }
+  return false;
+}
+
+QObject* measurementPane(MainWindow& w) { return w.findChild<QObject*>("MeasurementPane"); }
+
+QString callPane(MainWindow& w, const char* method, const QString& path) {
+  QString error;
+  EXPECT_TRUE(QMetaObject::invokeMethod(measurementPane(w), method, Q_RETURN_ARG(QString, error),
+                                        Q_ARG(QString, path), Q_ARG(bool, false)));
+  return error;
+}
+
+class MeasurementGui : public test::WorkstationSuite {
+ protected:
+  static void SetUpTestSuite() { setUpSuite("gui_measurement"); }
+};
+
+}  // namespace
+
+TEST_F(MeasurementGui, RulerPlaceDragUndoRedoEscDelete) {
+  MainWindow w(*modules, *plugins, {false, false});
+  w.resize(1400, 900);
+  w.show();
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  QAction* ruler = findAction(&w, "Ruler");
+  ASSERT_NE(ruler, nullptr);
+  ruler->trigger();
+  SliceView* axial = w.sliceView(0);
+  QTest::qWait(50);
+  const SliceFrame f = axial->frame();
+  const double z = w.viewer().crosshair()[2];
+  const QPoint pa = f.worldToScreen({-20, 10, z}).toPoint();
+  const QPoint pb = f.worldToScreen({20, 10, z}).toPoint();
+  const std::size_t stepsBefore = w.study().undoStack().count();
+  click(axial, pa);
+  EXPECT_TRUE(measurements(w).empty());  // one end: still being placed, not in the study
+  click(axial, pb);
+  auto ms = measurements(w);
+  ASSERT_EQ(ms.size(), 1u);
+  EXPECT_EQ(ms[0]->data().kind, MeasurementKind::Ruler);
+  // One undo step for the whole placement.
+  EXPECT_EQ(w.study().undoStack().count(), stepsBefore + 1);
+  const Vec3 a = f.screenToWorld(pa), b = f.screenToWorld(pb);
+  const double placed = measurementValue(ms[0]->data())->value;
+  // The value is the world distance of the clicked points, and 40 mm within a pixel's rounding.
+  EXPECT_NEAR(placed, distance(a, b), 1e-9);
+  EXPECT_NEAR(placed, 40.0, 1.5 / f.pixelsPerMm);
+  std::printf("ruler: %.3f mm for 40 mm at %.2f px/mm\n", placed, f.pixelsPerMm);
+
+  // The table lists it with its value in mm.
+  QTest::qWait(30);
+  auto* table = w.findChild<QTableWidget*>("MeasurementTable");
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), 1);
+  EXPECT_EQ(table->item(0, 2)->text(), QString::number(placed, 'f', 2));
+  EXPECT_EQ(table->item(0, 3)->text(), "mm");
+
+  // Drag the second end 20 mm up (anterior, -y): one undo step, the value follows.
+  const QPoint pc = f.worldToScreen({20, -10, z}).toPoint();
+  drag(axial, pb, pc);
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 1u);
+  const Vec3 c = f.screenToWorld(pc);
+  const double moved = measurementValue(ms[0]->data())->value;
+  EXPECT_NEAR(moved, distance(a, c), 1e-9);
+  EXPECT_NEAR(moved, std::hypot(40.0, 20.0), 2.0 / f.pixelsPerMm);
+  EXPECT_EQ(w.study().undoStack().count(), stepsBefore + 2);
+  EXPECT_EQ(w.study().undoStack().undoText(), "Move Ruler 1");
+  w.study().undoStack().undo();
+  EXPECT_NEAR(measurementValue(measurements(w)[0]->data())->value, placed, 1e-9);
+  w.study().undoStack().redo();
+  EXPECT_NEAR(measurementValue(measurements(w)[0]->data())->value, moved, 1e-9);
+  w.study().undoStack().undo();
+  w.study().undoStack().undo();
+  EXPECT_TRUE(measurements(w).empty());
+  w.study().undoStack().redo();
+  ASSERT_EQ(measurements(w).size(), 1u);
+
+  // Esc cancels a ruler with one end placed; the next two clicks place a new one.
+  const QPoint pd = f.worldToScreen({-20, 30, z}).toPoint();
+  const QPoint pe = f.worldToScreen({0, 30, z}).toPoint();
+  click(axial, pd);
+  QTest::keyClick(axial, Qt::Key_Escape);
+  // Where Esc also ends the tool (back to navigation), pick the ruler again: choosing the tool
+  // that is active changes nothing, so this cannot hide a placement Esc did not cancel.
+  ruler->trigger();
+  click(axial, pe);
+  EXPECT_EQ(measurements(w).size(), 1u);  // pe started a new ruler, it is not the second end
+  click(axial, pd);
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 2u);
+  EXPECT_NEAR(measurementValue(ms[1]->data())->value,
+              distance(f.screenToWorld(pd), f.screenToWorld(pe)), 1e-9);
+  // Delete removes the selected one (the one just placed), undoably.
+  QTest::keyClick(axial, Qt::Key_Delete);
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 1u);
+  EXPECT_NEAR(measurementValue(ms[0]->data())->value, placed, 1e-9);
+  w.study().undoStack().undo();
+  EXPECT_EQ(measurements(w).size(), 2u);
+}
+
+TEST_F(MeasurementGui, AngleAndContourAreaAndCoronalView) {
+  MainWindow w(*modules, *plugins, {false, false});
+  w.resize(1400, 900);
+  w.show();
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  SliceView* axial = w.sliceView(0);
+  QTest::qWait(50);
+  const SliceFrame f = axial->frame();
+  const QPoint centre = f.worldToScreen(w.viewer().crosshair()).toPoint();
+
+  // An angle of 90 degrees: the screen's axes are world axes at one scale.
+  QAction* angle = findAction(&w, "Angle");
+  ASSERT_NE(angle, nullptr);
+  angle->trigger();
+  const QPoint v = centre + QPoint(-60, -40);
+  click(axial, v + QPoint(50, 0));
+  click(axial, v);
+  click(axial, v + QPoint(0, -50));
+  auto ms = measurements(w);
+  ASSERT_EQ(ms.size(), 1u);
+  EXPECT_EQ(ms[0]->data().kind, MeasurementKind::Angle);
+  EXPECT_NEAR(measurementValue(ms[0]->data())->value, 90.0, 1e-6);
+  EXPECT_EQ(measurementValue(ms[0]->data())->unit, "deg");
+
+  // A square contour ROI 30 mm on a side (clicked at whole pixels, so within their rounding),
+  // closed by clicking its first vertex: area 900 mm2.
+  QAction* contour = findAction(&w, "Contour ROI");
+  ASSERT_NE(contour, nullptr);
+  contour->trigger();
+  const double z = w.viewer().crosshair()[2];
+  std::vector<QPoint> corners;
+  for (Vec3 p : {Vec3{-15, -15, z}, Vec3{15, -15, z}, Vec3{15, 15, z}, Vec3{-15, 15, z}})
+    corners.push_back(f.worldToScreen(p).toPoint());
+  for (QPoint p : corners) click(axial, p);
+  EXPECT_EQ(measurements(w).size(), 1u);  // not closed yet
+  click(axial, corners.front());
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 2u);
+  EXPECT_EQ(ms[1]->data().kind, MeasurementKind::ClosedContour);
+  ASSERT_EQ(ms[1]->data().pointsMm.size(), 4u);
+  const auto area = measurementValue(ms[1]->data());
+  ASSERT_TRUE(area);
+  EXPECT_EQ(area->unit, "mm2");
+  const double side = 30, err = 1.0 / f.pixelsPerMm;  // half a pixel at each end of a side
+  EXPECT_NEAR(area->value, side * side, 2 * side * err + err * err);
+  // The area of the clicked points exactly: the width times the height in screen pixels.
+  const double w_mm = (corners[1].x() - corners[0].x()) / f.pixelsPerMm;
+  const double h_mm = (corners[2].y() - corners[1].y()) / f.pixelsPerMm;
+  EXPECT_NEAR(area->value, w_mm * h_mm, 1e-6);
+  std::printf("contour ROI: %.2f mm2 for 900 mm2 (%.2f x %.2f mm)\n", area->value, w_mm, h_mm);
+  // Its row shows the area and the HU mean of the voxels inside.
+  QTest::qWait(30);
+  auto* table = w.findChild<QTableWidget*>("MeasurementTable");
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), 2);
+  EXPECT_TRUE(table->item(1, 2)->text().startsWith(QString::number(area->value, 'f', 1)));
+  EXPECT_TRUE(table->item(1, 2)->text().contains("HU")) << table->item(1, 2)->text().toStdString();
+
+  // A ruler along x at the crosshair's y: a coronal view whose slice holds that y draws its
+  // ends; one 20 mm behind does not.
+  findAction(&w, "Ruler")->trigger();
+  const double y = 25;
+  const Vec3 e1{-25, y, z}, e2{25, y, z};
+  click(axial, f.worldToScreen(e1).toPoint());
+  click(axial, f.worldToScreen(e2).toPoint());
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 3u);
+  const auto ends = ms[2]->data().pointsMm;
+  // The coronal slice through the ruler; the crosshair's z moved away so its line does not
+  // run through the ends.
+  // x = 12: the crosshair's vertical line clear of the ends and of the midpoint (x = 0).
+  w.viewer().setCrosshair({12, ends[0][1], z + 20});
+  SliceView coronal(w.viewer(), SliceOrientation::Coronal);
+  coronal.resize(400, 400);
+  QImage img = coronal.grab().toImage();
+  const SliceFrame cf = coronal.frame();
+  for (const Vec3& e : ends)
+    EXPECT_TRUE(measurementColourAt(img, cf.worldToScreen(e).toPoint()))
+        << "end " << e[0] << " " << e[1] << " " << e[2];
+  // Halfway between the ends, the segment (within the slab) is drawn too.
+  EXPECT_TRUE(
+      measurementColourAt(img, cf.worldToScreen(scale(add(ends[0], ends[1]), 0.5)).toPoint()));
+  w.viewer().setCrosshair({12, ends[0][1] + 20, z + 20});
+  img = coronal.grab().toImage();
+  const SliceFrame cf2 = coronal.frame();
+  for (const Vec3& e : ends) EXPECT_FALSE(measurementColourAt(img, cf2.worldToScreen(e).toPoint()));
+}
+
+TEST_F(MeasurementGui, SlicerMarkupsRoundTrip) {
+  MainWindow w(*modules, *plugins, {false, false});
+  w.resize(1400, 900);
+  w.show();
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  ASSERT_NE(measurementPane(w), nullptr);
+  const QString slicerFile =
+      QString(VIREN_SOURCE_DIR) + "/tests/unit/measurement/data/slicer_markups_ras.mrk.json";
+  const std::size_t stepsBefore = w.study().undoStack().count();
+  EXPECT_EQ(callPane(w, "importMarkups", slicerFile), "");
+  auto ms = measurements(w);
+  ASSERT_GE(ms.size(), 3u);
+  EXPECT_EQ(w.study().undoStack().count(), stepsBefore + 1);  // the import is one undo step
+  // The first control point of the file, RAS (10.5, -20, 30), is LPS (-10.5, 20, 30).
+  EXPECT_EQ(ms[0]->data().kind, MeasurementKind::Point);
+  EXPECT_EQ(ms[0]->name(), "F-1");
+  EXPECT_NEAR(ms[0]->data().pointsMm[0][0], -10.5, 1e-9);
+  EXPECT_NEAR(ms[0]->data().pointsMm[0][1], 20.0, 1e-9);
+  EXPECT_NEAR(ms[0]->data().pointsMm[0][2], 30.0, 1e-9);
+  std::vector<NamedMeasurement> first;
+  for (const auto& m : ms) first.push_back({m->name(), m->data()});
+
+  const QString out = QString::fromStdString((dir / "round_trip.mrk.json").string());
+  EXPECT_EQ(callPane(w, "exportMarkups", out), "");
+  // Exporting over the file read is refused (an output never replaces an input).
+  EXPECT_NE(callPane(w, "exportMarkups", slicerFile), "");
+  w.study().undoStack().undo();
+  EXPECT_TRUE(measurements(w).empty());
+  EXPECT_EQ(callPane(w, "importMarkups", out), "");
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), first.size());
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    EXPECT_EQ(ms[i]->name(), first[i].name);
+    EXPECT_EQ(ms[i]->data().kind, first[i].data.kind);
+    ASSERT_EQ(ms[i]->data().pointsMm.size(), first[i].data.pointsMm.size());
+    for (std::size_t k = 0; k < ms[i]->data().pointsMm.size(); ++k)
+      EXPECT_LT(distance(ms[i]->data().pointsMm[k], first[i].data.pointsMm[k]), 1e-6);
+  }
+  // A file that is not markups gives an error, and adds nothing.
+  const QString bad = QString::fromStdString(phantomPath);
+  EXPECT_NE(callPane(w, "importMarkups", bad), "");
+  EXPECT_EQ(measurements(w).size(), first.size());
+  // CSV through the table logic: a header and one row per measurement.
+  const QString csv = QString::fromStdString((dir / "measurements.csv").string());
+  EXPECT_EQ(callPane(w, "exportCsv", csv), "");
+  QFile file(csv);
+  ASSERT_TRUE(file.open(QIODevice::ReadOnly));
+  const QStringList lines = QString::fromUtf8(file.readAll()).split('\n', Qt::SkipEmptyParts);
+  EXPECT_EQ(lines.size(), static_cast<int>(first.size()) + 1);
+  EXPECT_TRUE(lines.front().startsWith("name,kind,value,unit"));
+}
+
+// A straight tube of air, radius 6 mm, along z in soft tissue (1 mm voxels, the wall's HU ramp
+// one voxel wide and centred on r = 6 mm, so the half level of the rendering's opacity lies at
+// the radius), flown from inside along its axis: two Ctrl+clicks on opposite walls, left and
+// right of the view's centre at the same height, hit the wall at the same depth ahead of the
+// camera, so the ruler between them is the tube's diameter, 12 mm. (The tube phantom of
+// viren-cli is an S curve whose cross-section normal to its axis is narrower than its 6 mm
+// horizontal radius where it is steep, so its diameter is not one known number.)
+TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
+  ImageGeometry g;
+  g.dimensions = {48, 48, 80};
+  g.origin = {-23.5, -23.5, -39.5};
+  const double radius = 6;
+  Volume ct(g, ScalarType::Int16);
+  auto lumen = std::make_shared<Volume>(g, ScalarType::UInt8);
+  for (std::int64_t k = 0; k < g.dimensions[2]; ++k)
+    for (std::int64_t j = 0; j < g.dimensions[1]; ++j)
+      for (std::int64_t i = 0; i < g.dimensions[0]; ++i) {
+        const Vec3 p = g.indexToWorld({double(i), double(j), double(k)});
+        const double r = std::hypot(p[0], p[1]);
+        const double t = std::clamp(r - radius + 0.5, 0.0, 1.0);  // 0 in the air, 1 in tissue
+        const std::int64_t n = i + g.dimensions[0] * (j + g.dimensions[1] * k);
+        ct.dataAs<std::int16_t>()[n] = static_cast<std::int16_t>(std::lround(-1000 + 1040 * t));
+        lumen->dataAs<std::uint8_t>()[n] = r < radius;
+      }
+  const std::string ctPath = (dir / "straight_tube.nrrd").string();
+  writeVolume(modules->writers, ct, ctPath, nullProgress().range());
+
+  MainWindow w(*modules, *plugins, {false, false});
+  w.resize(1200, 800);
+  w.show();
+  ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
+  auto* view = w.findChild<QWidget*>("EndoscopicView");
+  ASSERT_NE(view, nullptr);
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
+  auto lumenItem = std::make_shared<LumenItem>(lumen, LumenParameters{});
+  PathData pd;
+  for (double z = -34; z <= 34.001; z += 0.5) pd.pointsMm.push_back({0, 0, z});
+  pd.radiusMm.assign(pd.pointsMm.size(), radius);
+  pd.lumenId = w.study().addItem(lumenItem);
+  w.study().addItem(std::make_shared<PathItem>(pd));
+  test::waitIdle(w);
+  // Into the middle of the tube (Page Up: 5 mm along the path), then a full-quality frame.
+  view->setFocus();
+  for (int i = 0; i < 6; ++i) QTest::keyClick(view, Qt::Key_PageUp);
+  QTest::qWait(700);
+
+  const int y = view->height() / 2;
+  const QPoint left(view->width() / 2 - view->width() * 2 / 5, y);
+  const QPoint right(view->width() / 2 + view->width() * 2 / 5, y);
+  const std::size_t stepsBefore = w.study().undoStack().count();
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, left);
+  EXPECT_TRUE(measurements(w).empty());  // the first end only
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, right);
+  auto ms = measurements(w);
+  ASSERT_EQ(ms.size(), 1u);
+  EXPECT_EQ(ms[0]->data().kind, MeasurementKind::Ruler);
+  EXPECT_EQ(w.study().undoStack().count(), stepsBefore + 1);
+  const auto& ends = ms[0]->data().pointsMm;
+  const double diameter = measurementValue(ms[0]->data())->value;
+  // Each end on the wall, 6 mm from the axis within a fifth of a voxel, at one depth.
+  for (const Vec3& e : ends) {
+    const double r = std::hypot(e[0], e[1]);
+    EXPECT_NEAR(r, radius, 0.2);
+    std::printf("wall point %.2f %.2f %.2f at %.3f mm from the axis\n", e[0], e[1], e[2], r);
+  }
+  EXPECT_NEAR(ends[0][2], ends[1][2], 0.3);
+  std::printf("wall-to-wall ruler: %.3f mm across a tube of 12 mm\n", diameter);
+  EXPECT_NEAR(diameter, 2 * radius, 0.4);
+  // The ruler is drawn in the slice views too (world overlays of the viewer).
+  bool inSlices = false;
+  for (const WorldOverlay& ov : w.viewer().overlays().world)
+    inSlices |= ov.id == QString("measurement.%1.line").arg(ms[0]->id());
+  EXPECT_TRUE(inSlices);
+  w.study().undoStack().undo();
+  EXPECT_TRUE(measurements(w).empty());
+}
