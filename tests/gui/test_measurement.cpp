@@ -9,6 +9,7 @@
 
 #include <QAction>
 #include <QFile>
+#include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "viren/core/DerivedItems.h"
+#include "viren/core/LabelMap.h"
 #include "viren/core/Measurement.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
@@ -379,4 +381,51 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   EXPECT_TRUE(inSlices);
   w.study().undoStack().undo();
   EXPECT_TRUE(measurements(w).empty());
+}
+
+// Segment statistics of the active label map from the pane's button, computed as a background
+// job: a box of 10 x 8 x 6 voxels of label 1 and 4 x 4 x 4 of label 2 on the 2.2 x 2.2 x 3.5 mm
+// phantom (16.94 mm3 a voxel): 480 voxels = 8.131 ml and 64 voxels = 1.084 ml.
+TEST_F(MeasurementGui, SegmentStatisticsOfTheActiveLabelMap) {
+  MainWindow w(*modules, *plugins, {false, false});
+  w.resize(1400, 900);
+  w.show();
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  auto ct = w.study().itemAs<VolumeItem>(w.study().activeVolume());
+  ASSERT_TRUE(ct);
+  auto labels = LabelMapItem::emptyLike(*ct->volume());
+  const auto& g = labels->volume()->geometry();
+  auto set = [&](std::int64_t i0, std::int64_t j0, std::int64_t k0, Index3 n, std::uint8_t v) {
+    for (std::int64_t k = k0; k < k0 + n[2]; ++k)
+      for (std::int64_t j = j0; j < j0 + n[1]; ++j)
+        for (std::int64_t i = i0; i < i0 + n[0]; ++i)
+          labels->voxels()[i + g.dimensions[0] * (j + g.dimensions[1] * k)] = v;
+  };
+  set(20, 20, 15, {10, 8, 6}, 1);
+  set(40, 40, 30, {4, 4, 4}, 2);
+  labels->labels().push_back(Label{2, "Polyp", {200, 80, 80}, true});
+  w.study().addItem(labels);
+  QObject* pane = measurementPane(w);
+  ASSERT_NE(pane, nullptr);
+  auto* button = w.findChild<QPushButton*>("SegmentStatisticsButton");
+  ASSERT_NE(button, nullptr);
+  QTest::mouseClick(button, Qt::LeftButton);
+  EXPECT_TRUE(w.isBusy());  // a background job, not the GUI thread
+  test::waitIdle(w);
+  QTest::qWait(30);
+  auto* table = w.findChild<QTableWidget*>("SegmentStatisticsTable");
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), 2);
+  const double voxelMl = 2.2 * 2.2 * 3.5 / 1000;
+  EXPECT_EQ(table->item(0, 0)->text(), "1");
+  EXPECT_EQ(table->item(0, 2)->text(), "480");
+  EXPECT_NEAR(table->item(0, 3)->text().toDouble(), 480 * voxelMl, 0.005);
+  EXPECT_EQ(table->item(1, 1)->text(), "Polyp");
+  EXPECT_EQ(table->item(1, 2)->text(), "64");
+  EXPECT_NEAR(table->item(1, 3)->text().toDouble(), 64 * voxelMl, 0.005);
+  // A surface area and the HU mean of the phantom's voxels under each label.
+  EXPECT_GT(table->item(0, 4)->text().toDouble(), 0);
+  EXPECT_FALSE(table->item(0, 5)->text().isEmpty());
+  std::printf("segment 1: %s ml, %s mm2, mean %s HU\n", qPrintable(table->item(0, 3)->text()),
+              qPrintable(table->item(0, 4)->text()), qPrintable(table->item(0, 5)->text()));
 }
