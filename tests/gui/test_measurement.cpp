@@ -2,13 +2,15 @@
 // (issue 13): a ruler placed in the axial view by two clicks, its handle dragged, undo and redo,
 // its value against the world distance; Esc cancels a ruler being placed, Delete removes the
 // selected one; an angle of a known 90 degrees; a square contour ROI of known area; the ruler
-// drawn in the coronal view that holds its ends (and not in one that does not); a Slicer markups
-// file written by hand read, exported and read back; a wall-to-wall ruler picked in the
-// endoscopic view across the tube phantom is its diameter.
+// drawn in the coronal view that holds its ends; an ellipse ROI, an open curve and a point (and not
+// in one that does not); a Slicer markups file written by hand read, exported and read back; a
+// wall-to-wall ruler picked in the endoscopic view across the tube phantom is its diameter.
 #include <gtest/gtest.h>
 
 #include <QAction>
 #include <QFile>
+#include <QLineF>
+#include <QOpenGLWidget>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
@@ -65,6 +67,21 @@ bool measurementColourAt(const QImage& img, QPoint p) {
       if (c.red() > 220 && c.green() > 180 && c.green() < 240 && c.blue() < 60) return true;
     }
   return false;
+}
+
+// Pixels of the measurements' default colour on row `y` between x0 and x1 (or one row beside).
+int yellowPixelsOnRow(const QImage& img0, int y, int x0, int x1) {
+  const QImage img = img0.convertToFormat(QImage::Format_RGB32);
+  int n = 0;
+  for (int x = x0; x <= x1; ++x) {
+    bool hit = false;
+    for (int dy = -2; dy <= 2 && !hit; ++dy) {
+      const QColor c = img.pixelColor(x, std::clamp(y + dy, 0, img.height() - 1));
+      hit = c.red() > 200 && c.green() > 160 && c.blue() < 80;
+    }
+    n += hit;
+  }
+  return n;
 }
 
 QObject* measurementPane(MainWindow& w) { return w.findChild<QObject*>("MeasurementPane"); }
@@ -224,6 +241,39 @@ TEST_F(MeasurementGui, AngleAndContourAreaAndCoronalView) {
   EXPECT_TRUE(table->item(1, 2)->text().startsWith(QString::number(area->value, 'f', 1)));
   EXPECT_TRUE(table->item(1, 2)->text().contains("HU")) << table->item(1, 2)->text().toStdString();
 
+  // An ellipse ROI: centre, the end of one axis 40 px to the right, the other axis 24 px up:
+  // pi a b with a and b in mm.
+  findAction(&w, "Ellipse ROI")->trigger();
+  const QPoint ec = centre + QPoint(60, -70);
+  click(axial, ec);
+  click(axial, ec + QPoint(40, 0));
+  click(axial, ec + QPoint(0, -24));
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 3u);
+  ASSERT_EQ(ms[2]->data().kind, MeasurementKind::Ellipse);
+  EXPECT_NEAR(measurementValue(ms[2]->data())->value,
+              M_PI * (40 / f.pixelsPerMm) * (24 / f.pixelsPerMm), 1e-6);
+  // An open curve of three points, ended by a second click on its last point.
+  findAction(&w, "Curve")->trigger();
+  const std::vector<QPoint> curve = {centre + QPoint(-100, 100), centre + QPoint(-70, 120),
+                                     centre + QPoint(-30, 110)};
+  for (QPoint p : curve) click(axial, p);
+  EXPECT_EQ(measurements(w).size(), 3u);  // not ended yet
+  click(axial, curve.back());
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 4u);
+  ASSERT_EQ(ms[3]->data().kind, MeasurementKind::Curve);
+  EXPECT_EQ(ms[3]->data().pointsMm.size(), 3u);
+  const double curvePx = QLineF(curve[0], curve[1]).length() + QLineF(curve[1], curve[2]).length();
+  EXPECT_NEAR(measurementValue(ms[3]->data())->value, curvePx / f.pixelsPerMm, 1e-6);
+  // A point: one click.
+  findAction(&w, "Measure point")->trigger();
+  click(axial, centre + QPoint(110, 100));
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 5u);
+  EXPECT_EQ(ms[4]->data().kind, MeasurementKind::Point);
+  EXPECT_LT(distance(ms[4]->data().pointsMm[0], f.screenToWorld(centre + QPoint(110, 100))), 1e-9);
+
   // A ruler along x at the crosshair's y: a coronal view whose slice holds that y draws its
   // ends; one 20 mm behind does not.
   findAction(&w, "Ruler")->trigger();
@@ -232,8 +282,8 @@ TEST_F(MeasurementGui, AngleAndContourAreaAndCoronalView) {
   click(axial, f.worldToScreen(e1).toPoint());
   click(axial, f.worldToScreen(e2).toPoint());
   ms = measurements(w);
-  ASSERT_EQ(ms.size(), 3u);
-  const auto ends = ms[2]->data().pointsMm;
+  ASSERT_EQ(ms.size(), 6u);
+  const auto ends = ms[5]->data().pointsMm;
   // The coronal slice through the ruler; the crosshair's z moved away so its line does not
   // run through the ends.
   // x = 12: the crosshair's vertical line clear of the ends and of the midpoint (x = 0).
@@ -337,7 +387,7 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   w.resize(1200, 800);
   w.show();
   ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
-  auto* view = w.findChild<QWidget*>("EndoscopicView");
+  auto* view = w.findChild<QOpenGLWidget*>("EndoscopicView");
   ASSERT_NE(view, nullptr);
   ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
   auto lumenItem = std::make_shared<LumenItem>(lumen, LumenParameters{});
@@ -356,6 +406,7 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   const QPoint left(view->width() / 2 - view->width() * 2 / 5, y);
   const QPoint right(view->width() / 2 + view->width() * 2 / 5, y);
   const std::size_t stepsBefore = w.study().undoStack().count();
+  const int yellowBefore = yellowPixelsOnRow(view->grabFramebuffer(), y, left.x(), right.x());
   QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, left);
   EXPECT_TRUE(measurements(w).empty());  // the first end only
   QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, right);
@@ -374,6 +425,16 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   EXPECT_NEAR(ends[0][2], ends[1][2], 0.3);
   std::printf("wall-to-wall ruler: %.3f mm across a tube of 12 mm\n", diameter);
   EXPECT_NEAR(diameter, 2 * radius, 0.4);
+  // Drawn in the endoscopic view: the segment between the wall points projects onto the row
+  // between the two clicks, in the measurement's colour (unlit), which the wall never has.
+  QTest::qWait(700);  // the full-quality frame after the change
+  const QImage frame = view->grabFramebuffer();
+  frame.save(QString::fromStdString((dir / "endoscopic_wall_ruler.png").string()));
+  const int yellowAfter = yellowPixelsOnRow(frame, y, left.x(), right.x());
+  std::printf("ruler colour on the row between the clicks: %d pixels before, %d after (of %d)\n",
+              yellowBefore, yellowAfter, right.x() - left.x());
+  EXPECT_EQ(yellowBefore, 0);
+  EXPECT_GT(yellowAfter, (right.x() - left.x()) / 2);
   // The ruler is drawn in the slice views too (world overlays of the viewer).
   bool inSlices = false;
   for (const WorldOverlay& ov : w.viewer().overlays().world)
