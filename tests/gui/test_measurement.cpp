@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <QAction>
+#include <QApplication>
+#include <QClipboard>
+#include <QComboBox>
 #include <QFile>
 #include <QLineF>
 #include <QOpenGLWidget>
@@ -137,6 +140,14 @@ TEST_F(MeasurementGui, RulerPlaceDragUndoRedoEscDelete) {
   ASSERT_EQ(table->rowCount(), 1);
   EXPECT_EQ(table->item(0, 2)->text(), QString::number(placed, 'f', 2));
   EXPECT_EQ(table->item(0, 3)->text(), "mm");
+  // Rename through the name cell: one undo step.
+  table->item(0, 0)->setText("polyp");
+  EXPECT_EQ(measurements(w)[0]->name(), "polyp");
+  EXPECT_EQ(w.study().undoStack().count(), stepsBefore + 2);
+  w.study().undoStack().undo();
+  EXPECT_EQ(measurements(w)[0]->name(), "Ruler 1");
+  QTest::qWait(30);
+  EXPECT_EQ(table->item(0, 0)->text(), "Ruler 1");
 
   // Drag the second end 20 mm up (anterior, -y): one undo step, the value follows.
   const QPoint pc = f.worldToScreen({20, -10, z}).toPoint();
@@ -181,6 +192,31 @@ TEST_F(MeasurementGui, RulerPlaceDragUndoRedoEscDelete) {
   EXPECT_NEAR(measurementValue(ms[0]->data())->value, placed, 1e-9);
   w.study().undoStack().undo();
   EXPECT_EQ(measurements(w).size(), 2u);
+
+  // Hide from the table: the slice views drop its overlay; undo shows it again.
+  QTest::qWait(30);
+  ASSERT_EQ(table->rowCount(), 2);
+  const QString overlayId = QString("measurement.%1.line").arg(measurements(w)[0]->id());
+  auto hasOverlay = [&] {
+    for (const WorldOverlay& ov : w.viewer().overlays().world)
+      if (ov.id == overlayId) return true;
+    return false;
+  };
+  EXPECT_TRUE(hasOverlay());
+  table->item(0, 7)->setCheckState(Qt::Unchecked);
+  EXPECT_FALSE(measurements(w)[0]->data().visible);
+  EXPECT_FALSE(hasOverlay());
+  w.study().undoStack().undo();
+  EXPECT_TRUE(hasOverlay());
+  // Copy as text: the CSV table (a header and a row per measurement) on the clipboard.
+  QTest::qWait(30);
+  auto* copy = w.findChild<QPushButton*>("CopyMeasurementsButton");
+  ASSERT_NE(copy, nullptr);
+  QApplication::clipboard()->clear();
+  copy->click();
+  const QString text = QApplication::clipboard()->text();
+  EXPECT_TRUE(text.startsWith("name,kind,value,unit")) << text.toStdString();
+  EXPECT_EQ(text.count('\n'), 3);
 }
 
 TEST_F(MeasurementGui, AngleAndContourAreaAndCoronalView) {
@@ -442,6 +478,23 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   EXPECT_TRUE(inSlices);
   w.study().undoStack().undo();
   EXPECT_TRUE(measurements(w).empty());
+
+  // Surface mode: the same two clicks pick the lumen's surface mesh (vtkCellPicker). The mesh is
+  // the lumen mask's half level (between the last voxel centre inside, r < 6, and the first
+  // outside), smoothed: within a voxel of the diameter.
+  auto* display = w.findChild<QComboBox*>("EndoDisplay");
+  ASSERT_NE(display, nullptr);
+  display->setCurrentIndex(1);
+  emit display->activated(1);
+  QTest::qWait(700);
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, left);
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, right);
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 1u);
+  const double onSurface = measurementValue(ms[0]->data())->value;
+  std::printf("wall-to-wall ruler on the surface: %.3f mm\n", onSurface);
+  EXPECT_NEAR(onSurface, 2 * radius, 1.0);
+  EXPECT_NEAR(ms[0]->data().pointsMm[0][2], ms[0]->data().pointsMm[1][2], 0.5);
 }
 
 // Segment statistics of the active label map from the pane's button, computed as a background
