@@ -38,7 +38,7 @@ class ProfileCommand : public CliCommand {
   std::string usage() const override {
     return "usage: viren-cli profile MASK --path PATH.json [--step-mm S] [--label N]\n"
            "                         [--min-stenosis PCT] [--reference-window-mm W]\n"
-           "                         [--reference-s A,B] -o OUT.json|OUT.csv\n"
+           "                         [--reference-s A,B] [--smoothing-mm S] -o OUT.json|OUT.csv\n"
            "Cuts the lumen (MASK's object, prepared as the path's PATH.json says: cavities\n"
            "filled, handles closed) with the planes normal to the path every S mm, keeps the\n"
            "region connected to the path point (0.5 level of the trilinearly interpolated\n"
@@ -55,6 +55,10 @@ class ProfileCommand : public CliCommand {
            "                  path's median diameter, at least 5 mm)\n"
            "  --reference-s   two arc lengths (mm) picked as references instead: the narrowest\n"
            "                  point between them is graded against their mean diameter\n"
+           "  --smoothing-mm  Gaussian smoothing (sigma, mm) of each sampled plane before its 0.5\n"
+           "                  level is taken (default: half the largest voxel spacing, which\n"
+           "                  follows the boundary the voxels sample rather than their\n"
+           "                  staircase; 0 = the bare interpolated level)\n"
            "  -o, --out       OUT.json (length_mm, samples, stenoses) or OUT.csv (one row per\n"
            "                  sample)\n"
            "Prints one JSON line: {\"output\", \"length_mm\", \"samples\", \"stenoses\",\n"
@@ -64,10 +68,10 @@ class ProfileCommand : public CliCommand {
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     const auto t0 = std::chrono::steady_clock::now();
-    const CliArgs a(
-        args,
-        {"path", "step-mm", "label", "min-stenosis", "reference-window-mm", "reference-s", "out"},
-        {}, {{"-o", "out"}});
+    const CliArgs a(args,
+                    {"path", "step-mm", "label", "min-stenosis", "reference-window-mm",
+                     "reference-s", "smoothing-mm", "out"},
+                    {}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
     const std::string pathFile = a.required("path");
@@ -87,6 +91,11 @@ class ProfileCommand : public CliCommand {
     if (a.has("reference-window-mm") &&
         !(o.stenosis.referenceWindowMm >= 1 && o.stenosis.referenceWindowMm <= 1000))
       throw Error("--reference-window-mm must be 1 to 1000 mm");
+    if (a.has("smoothing-mm")) {
+      o.section.smoothingMm = a.number("smoothing-mm", 0);
+      if (!(o.section.smoothingMm >= 0 && o.section.smoothingMm <= 10))
+        throw Error("--smoothing-mm must be 0 to 10 mm");
+    }
     if (a.has("reference-s")) {
       const std::vector<std::string> parts = splitPair(a.required("reference-s"));
       const double s0 = CliArgs::parseNumber(parts[0], "--reference-s");
