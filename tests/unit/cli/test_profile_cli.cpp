@@ -8,6 +8,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,8 @@
 #include "CliRunner.h"
 #include "RawNrrd.h"
 #include "TestData.h"
+#include "viren/core/Volume.h"
+#include "viren/io/NiftiFormat.h"
 
 namespace {
 using viren::test::runCli;
@@ -248,4 +251,61 @@ TEST_F(ProfileCli, CprWritesA2DNrrdAndAWindowedPng) {
     const auto b = runCli("cpr " + mask_ + " --path " + path_ + bad);
     EXPECT_EQ(b.code, 2) << bad << "\n" << b.err;
   }
+}
+
+// The abdominal aorta of ../shared/data (TotalSegmentator's example, 3 mm voxels): the profile
+// along its centerline against an independent measure, the axial slices' component area at each
+// sample (voxel count x 9 mm2) times the cosine of the path's tilt from the slice normal.
+TEST(ProfileRealData, AbdominalAortaAgreesWithTheAxialSliceAreas) {
+  VIREN_REQUIRE_SHARED_DATA(mask, "abdomen_ct/mask_aorta.nii.gz");
+  const auto dir = viren::test::scratchDir("cli_profile_aorta");
+  const std::string path = (dir / "aorta.path.json").string(), out = (dir / "aorta.json").string();
+  auto r = runCli("centerline " + mask.string() +
+                  " --start 16.6,-174.8,280.3 --end 15.3,-144.9,424.3 -o " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = runCli("profile " + mask.string() + " --path " + path + " -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const viren::Volume m =
+      viren::io::NiftiReader().read(mask.string(), viren::nullProgress().range());
+  const auto& g = m.geometry();
+  const auto nx = g.dimensions[0], ny = g.dimensions[1];
+  const QJsonArray samples = json(readFile(out))["samples"].toArray();
+  ASSERT_GT(samples.size(), 100);
+  std::vector<double> ratio, diameters;
+  for (const QJsonValue& sv : samples) {
+    const QJsonObject s = sv.toObject();
+    const QJsonArray p = s["point_mm"].toArray(), t = s["tangent"].toArray();
+    const viren::Index3 c =
+        g.worldToNearestIndex({p[0].toDouble(), p[1].toDouble(), p[2].toDouble()});
+    // The 4-connected component of the sample's voxel in its axial slice.
+    std::vector<char> seen(static_cast<std::size_t>(nx * ny), 0);
+    std::vector<std::pair<std::int64_t, std::int64_t>> stack{{c[0], c[1]}};
+    std::int64_t count = 0;
+    while (!stack.empty()) {
+      const auto [i, j] = stack.back();
+      stack.pop_back();
+      if (i < 0 || j < 0 || i >= nx || j >= ny || seen[i + nx * j] || m.valueAt(i, j, c[2]) == 0)
+        continue;
+      seen[i + nx * j] = 1;
+      ++count;
+      stack.insert(stack.end(), {{i + 1, j}, {i - 1, j}, {i, j + 1}, {i, j - 1}});
+    }
+    if (count == 0) continue;
+    const double axial = count * g.spacing[0] * g.spacing[1] * std::abs(t[2].toDouble());
+    ratio.push_back(s["area_mm2"].toDouble() / axial);
+    diameters.push_back(s["equivalent_diameter_mm"].toDouble());
+  }
+  ASSERT_GT(ratio.size(), 100u);
+  std::sort(ratio.begin(), ratio.end());
+  std::sort(diameters.begin(), diameters.end());
+  const double median = ratio[ratio.size() / 2];
+  std::printf(
+      "aorta: %zu sections, equivalent diameter %.1f to %.1f mm (median %.1f), profile / "
+      "axial-slice area median %.3f (p10 %.3f, p90 %.3f)\n",
+      ratio.size(), diameters.front(), diameters.back(), diameters[diameters.size() / 2], median,
+      ratio[ratio.size() / 10], ratio[ratio.size() * 9 / 10]);
+  EXPECT_NEAR(median, 1.0, 0.1);
+  // An adult abdominal and lower thoracic aorta: 15 to 30 mm.
+  EXPECT_GT(diameters[diameters.size() / 2], 15);
+  EXPECT_LT(diameters.back(), 30);
 }
