@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -113,6 +114,12 @@ double CliArgs::parseNumber(const std::string& text, const std::string& what) {
 // Parses "256x256x128"-style sizes: exactly `count` unsigned decimal integers joined by
 // `separator`, each within [min, max]. No signs, spaces or exponents, so "1e3" or "-1" are
 // refused rather than misread.
+std::string CliArgs::lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
 std::vector<std::int64_t> CliArgs::parseSize(const std::string& text, const std::string& what,
                                              std::size_t count, char separator, std::int64_t min,
                                              std::int64_t max) {

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <ostream>
 
 #include "MeasurementModule.h"
@@ -25,12 +24,6 @@
 namespace viren {
 
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return ext;
-}
 
 /// 8-bit grey image of the CPR through the window (width, level); rows top to bottom = the path
 /// from its start.
@@ -89,7 +82,7 @@ class CprCommand : public CliCommand {
     const std::string in = a.positional()[0];
     const std::string pathFile = a.required("path");
     const std::string out = a.required("out");
-    const std::string ext = lowerExtension(out);
+    const std::string ext = CliArgs::lowerExtension(out);
     if (ext != ".nrrd" && ext != ".png")
       throw Error("cannot tell the image format of '" + out + "': use .nrrd or .png");
     measure::CprOptions o;

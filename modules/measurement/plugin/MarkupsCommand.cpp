@@ -22,16 +22,6 @@ namespace viren {
 
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-bool endsWith(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 class MarkupsCommand : public CliCommand {
  public:
   std::string name() const override { return "markups"; }
@@ -59,9 +49,9 @@ class MarkupsCommand : public CliCommand {
     const std::string in = a.positional()[0];
     const std::string out = a.required("out");
     // Checked before any work: a wrong extension or a missing folder fails at once.
-    const std::string ext = lower(out);
-    const bool csv = endsWith(ext, ".csv");
-    if (!csv && !endsWith(ext, ".json"))
+    const std::string ext = CliArgs::lowerExtension(out);
+    const bool csv = ext == ".csv";
+    if (!csv && ext != ".json")
       throw Error("cannot tell the output format of '" + out +
                   "' from its extension: use .csv or .mrk.json");
     const std::filesystem::path parent = std::filesystem::path(out).parent_path();

@@ -6,7 +6,6 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <chrono>
-#include <filesystem>
 #include <ostream>
 
 #include "MeasurementModule.h"
@@ -22,12 +21,6 @@
 namespace viren {
 
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return ext;
-}
 
 class ProfileCommand : public CliCommand {
  public:
@@ -76,7 +69,7 @@ class ProfileCommand : public CliCommand {
     const std::string in = a.positional()[0];
     const std::string pathFile = a.required("path");
     const std::string out = a.required("out");
-    const std::string ext = lowerExtension(out);
+    const std::string ext = CliArgs::lowerExtension(out);
     if (ext != ".json" && ext != ".csv")
       throw Error("cannot tell the profile's format from '" + out + "': use .json or .csv");
     measure::ProfileOptions o;

@@ -24,9 +24,7 @@ namespace viren {
 // folder should fail at once, not after minutes of mesh extraction.
 void requireMeshOutput(const std::string& path) {
   const std::filesystem::path p(path);
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = CliArgs::lowerExtension(path);
   if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".vtp")
     throw Error("cannot tell the mesh format of '" + path +
                 "' from its extension: use .stl, .obj, .ply or .vtp");

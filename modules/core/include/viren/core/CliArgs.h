@@ -45,6 +45,9 @@ class CliArgs {
   /// Parses a size: exactly `count` whole numbers joined by `separator` ("512x512" with 'x',
   /// "128,128,96" with ','), digits only (no sign, spaces, decimals or trailing text), each in
   /// [min, max]. The one size parser of viren-cli and viren (--size); `what` names the option.
+  /// The file name's extension with its dot, lower case (".json", ".nrrd"; "" without one):
+  /// how a command picks its output's format.
+  static std::string lowerExtension(const std::string& path);
   static std::vector<std::int64_t> parseSize(const std::string& text, const std::string& what,
                                              std::size_t count, char separator, std::int64_t min,
                                              std::int64_t max);
