@@ -1,5 +1,6 @@
 #include "MeasurementModule.h"
 
+#include "MarkupsItems.h"
 #include "viren/core/CliCommand.h"
 
 namespace viren {
@@ -8,6 +9,11 @@ void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
   c.commands.add(name, makeProfileCommand());
   c.commands.add(name, makeCprCommand());
   c.commands.add(name, makeMarkupsCommand());
+}
+
+void MeasurementModule::initializeUi(UiContext& ui, const std::string& name) {
+  if (ui.itemLoaders) ui.itemLoaders->add(name, makeMarkupsLoader());
+  if (ui.itemSavers) ui.itemSavers->add(name, makeMeasurementSaver());
 }
 
 }  // namespace viren

@@ -9,15 +9,18 @@
 #include <string>
 
 #include "viren/core/ModuleInterface.h"
+#include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
 
-class MeasurementModule : public QObject, public ModuleInterface {
+class MeasurementModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "measurement.json")
-  Q_INTERFACES(viren::ModuleInterface)
+  Q_INTERFACES(viren::ModuleInterface viren::UiModuleInterface)
  public:
   void initialize(ModuleContext& context, const std::string& moduleName) override;
+  /// The markups item loader (`viren --markups FILE`) and the measurements' saver.
+  void initializeUi(UiContext& context, const std::string& moduleName) override;
 };
 
 /// `viren-cli profile MASK --path PATH.json [--step-mm S] [--label N] [--min-stenosis PCT]
