@@ -3,7 +3,7 @@
 #   them (MeasurementPresenter: what is drawn, the table's rows, placing and dragging as single
 #   undo steps); QtCore/QtGui and the logic only, no QtWidgets, tested without a display;
 # - viren_measurement_ui: the slice tools, the overlays drawing the measurements in every slice
-#   view, the Measurements pane (registerMeasurementUi);
+#   view, the Measurements pane (registerMeasurementUi), the markups item loader and saver;
 # - viren_plugin_measurement: the module entry point and `viren-cli profile` (cross-sections and
 #   stenoses along a path), `viren-cli cpr` (curved planar reformation), `viren-cli markups`
 #   (Slicer markups to CSV).
@@ -15,11 +15,12 @@ target_link_libraries(viren_measurement_presenter PUBLIC viren_measurement_logic
 
 add_library(viren_measurement_ui STATIC
   MeasurementTools.cpp MeasurementTools.h MeasurementOverlays.cpp MeasurementOverlays.h
-  MeasurementPane.cpp MeasurementPane.h MeasurementUi.cpp MeasurementUi.h)
+  MeasurementPane.cpp MeasurementPane.h MeasurementUi.cpp MeasurementUi.h MarkupsItems.cpp
+  MarkupsItems.h)
 set_target_properties(viren_measurement_ui PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(viren_measurement_ui PUBLIC viren_measurement_presenter viren_ui)
 
 viren_add_plugin(NAME measurement
   SOURCES MeasurementModule.cpp MeasurementModule.h ProfileCommand.cpp CprCommand.cpp
           MarkupsCommand.cpp measurement.json
-  LIBS viren_measurement_ui viren_measurement_logic viren_core Qt5::Gui)
+  LIBS viren_measurement_ui viren_measurement_logic viren_core viren_ui Qt5::Gui)

@@ -1,5 +1,6 @@
 #include "MeasurementModule.h"
 
+#include "MarkupsItems.h"
 #include "MeasurementUi.h"
 #include "viren/core/CliCommand.h"
 
@@ -16,6 +17,8 @@ void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
 
 // The GUI parts exist only in the workstation (a headless run never calls initializeUi).
 void MeasurementModule::initializeUi(UiContext& ui, const std::string& name) {
+  if (ui.itemLoaders) ui.itemLoaders->add(name, makeMarkupsLoader());
+  if (ui.itemSavers) ui.itemSavers->add(name, makeMeasurementSaver());
   measurementUi_ = registerMeasurementUi(ui, name);
 }
 

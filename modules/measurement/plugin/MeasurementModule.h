@@ -24,6 +24,8 @@ class MeasurementModule : public QObject, public ModuleInterface, public UiModul
   MeasurementModule();
   ~MeasurementModule() override;
   void initialize(ModuleContext& context, const std::string& moduleName) override;
+  /// The markups item loader (`viren --markups FILE`), the measurements' saver, and the
+  /// measurement tools with the Measurements pane (registerMeasurementUi).
   void initializeUi(UiContext& context, const std::string& moduleName) override;
   void aboutToShutdown() override;
 

@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "MarkupsItems.h"
 #include "MeasurementPresenter.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
@@ -271,7 +272,8 @@ QString MeasurementPane::importMarkups(const QString& path, bool showErrors) {
     const auto read = measure::readMarkups(path.toStdString());
     if (read.empty())
       return fail(tr("Import markups"), tr("%1 holds no measurement").arg(path), showErrors);
-    presenter_.addAll(read, tr("Import %1").arg(QFileInfo(path).fileName()));
+    // As File > Open Item reads one: one undo step, the file as the items' provenance.
+    addMeasurements(presenter_.study(), read, path.toStdString());
     importedFiles_ << QFileInfo(path).absoluteFilePath();
   } catch (const std::exception& e) {
     return fail(tr("Import markups"), QString::fromUtf8(e.what()), showErrors);

@@ -254,6 +254,8 @@ void MeasurementPresenter::commitPlacement() {
   auto m = std::make_shared<MeasurementItem>(std::move(d));
   const QString name = nextName(m->data().kind);
   m->setName(name.toStdString());
+  // Measured on the volume shown, as a loaded markups file's measurements are (MarkupsItems.h).
+  if (const ItemId v = study_.activeVolume()) m->setProvenance({{v}, "measure", {}});
   const ItemId id = study_.addItemUndoable(m, tr("Place %1").arg(name).toStdString());
   setSelected(id);
   emit changed();

@@ -82,6 +82,7 @@ void EndoscopicView::measureClick(const QPoint& pos) {
     if (m->name().rfind("Wall ruler", 0) == 0) ++n;
   auto item = std::make_shared<MeasurementItem>(std::move(d));
   item->setName(QObject::tr("Wall ruler %1").arg(n).toStdString());
+  if (const ItemId v = study.activeVolume()) item->setProvenance({{v}, "measure on the wall", {}});
   study.addItemUndoable(item, "Place " + item->name());
 }
 
