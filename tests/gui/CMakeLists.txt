@@ -84,8 +84,9 @@ foreach(screen 1366x768 1920x1080)
 endforeach()
 
 # The measurement tools and the Measurements pane through the main window (issue 13).
-add_executable(viren_measurement_gui_tests gui_main.cpp test_measurement.cpp)
-target_include_directories(viren_measurement_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+add_executable(viren_measurement_gui_tests gui_main.cpp test_measurement_tools.cpp)
+target_include_directories(viren_measurement_gui_tests PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_measurement_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_measurement_gui_tests PRIVATE viren_workstation viren_io_logic
   GTest::gtest Qt5::Test)

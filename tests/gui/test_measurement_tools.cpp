@@ -12,6 +12,7 @@
 #include <QClipboard>
 #include <QComboBox>
 #include <QFile>
+#include <QItemSelectionModel>
 #include <QLineF>
 #include <QOpenGLWidget>
 #include <QPushButton>
@@ -542,4 +543,53 @@ TEST_F(MeasurementGui, SegmentStatisticsOfTheActiveLabelMap) {
   EXPECT_FALSE(table->item(0, 5)->text().isEmpty());
   std::printf("segment 1: %s ml, %s mm2, mean %s HU\n", qPrintable(table->item(0, 3)->text()),
               qPrintable(table->item(0, 4)->text()), qPrintable(table->item(0, 5)->text()));
+}
+
+// Along the path: two points placed in the axial view near a straight path along x (from
+// x = -40 mm) are listed at their arc lengths, s = x + 40; "Length along path" with both rows
+// selected adds a curve following the path between them, as long as the difference.
+TEST_F(MeasurementGui, DistanceAlongThePathAndLengthBetweenTwoMarks) {
+  MainWindow w(*modules, *plugins, {false, false});
+  w.resize(1400, 900);
+  w.show();
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
+  const double z = w.viewer().crosshair()[2];
+  PathData pd;
+  pd.pointsMm = {{-40, 0, z}, {0, 0, z}, {40, 0, z}};
+  w.study().addItem(std::make_shared<PathItem>(pd));
+  findAction(&w, "Measure point")->trigger();
+  SliceView* axial = w.sliceView(0);
+  QTest::qWait(50);
+  const SliceFrame f = axial->frame();
+  click(axial, f.worldToScreen({-20, 5, z}).toPoint());
+  click(axial, f.worldToScreen({30, -5, z}).toPoint());
+  auto ms = measurements(w);
+  ASSERT_EQ(ms.size(), 2u);
+  const double s0 = ms[0]->data().pointsMm[0][0] + 40, s1 = ms[1]->data().pointsMm[0][0] + 40;
+  EXPECT_NEAR(s0, 20, 1 / f.pixelsPerMm);
+  EXPECT_NEAR(s1, 70, 1 / f.pixelsPerMm);
+  QTest::qWait(30);
+  auto* table = w.findChild<QTableWidget*>("MeasurementTable");
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), 2);
+  EXPECT_EQ(table->item(0, 5)->text(), QString::number(s0, 'f', 1));
+  EXPECT_EQ(table->item(1, 5)->text(), QString::number(s1, 'f', 1));
+  table->selectionModel()->select(table->model()->index(0, 0),
+                                  QItemSelectionModel::Select | QItemSelectionModel::Rows);
+  table->selectionModel()->select(table->model()->index(1, 0),
+                                  QItemSelectionModel::Select | QItemSelectionModel::Rows);
+  auto* along = w.findChild<QPushButton*>("PathLengthButton");
+  ASSERT_NE(along, nullptr);
+  along->click();
+  ms = measurements(w);
+  ASSERT_EQ(ms.size(), 3u);
+  EXPECT_EQ(ms[2]->data().kind, MeasurementKind::Curve);
+  EXPECT_NEAR(measurementValue(ms[2]->data())->value, s1 - s0, 1e-9);
+  // It follows the path: its ends on the path at s0 and s1, its corner the path's point.
+  ASSERT_EQ(ms[2]->data().pointsMm.size(), 3u);
+  EXPECT_LT(distance(ms[2]->data().pointsMm[1], {0, 0, z}), 1e-9);
+  std::printf("points at s = %.2f and %.2f mm; length along the path %.2f mm\n", s0, s1,
+              measurementValue(ms[2]->data())->value);
+  w.study().undoStack().undo();
+  EXPECT_EQ(measurements(w).size(), 2u);
 }
