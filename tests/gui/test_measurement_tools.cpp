@@ -496,6 +496,38 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   std::printf("wall-to-wall ruler on the surface: %.3f mm\n", onSurface);
   EXPECT_NEAR(onSurface, 2 * radius, 1.0);
   EXPECT_NEAR(ms[0]->data().pointsMm[0][2], ms[0]->data().pointsMm[1][2], 0.5);
+
+  // The overview (looking from anterior, along y) shows a ruler across the tube in x: one picked
+  // above and below the view's centre (the camera's up is across the tube), in its colour.
+  auto* overview = w.findChild<QOpenGLWidget*>("OverviewView");
+  ASSERT_NE(overview, nullptr);
+  auto yellowCount = [](const QImage& img0) {
+    const QImage img = img0.convertToFormat(QImage::Format_RGB32);
+    int n = 0;
+    for (int yy = 0; yy < img.height(); ++yy)
+      for (int xx = 0; xx < img.width(); ++xx) {
+        const QColor c = img.pixelColor(xx, yy);
+        n += c.red() > 200 && c.green() > 160 && c.blue() < 80;
+      }
+    return n;
+  };
+  QTest::qWait(200);
+  const int overviewBefore = yellowCount(overview->grabFramebuffer());
+  const int cx = view->width() / 2;
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, {cx, view->height() / 10});
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, {cx, view->height() * 9 / 10});
+  ASSERT_EQ(measurements(w).size(), 2u);
+  const auto across = measurements(w)[1]->data().pointsMm;
+  std::printf("second wall ruler from %.2f %.2f %.2f to %.2f %.2f %.2f: %.3f mm\n", across[0][0],
+              across[0][1], across[0][2], across[1][0], across[1][1], across[1][2],
+              distance(across[0], across[1]));
+  QTest::qWait(300);
+  const QImage overviewImage = overview->grabFramebuffer();
+  overviewImage.save(QString::fromStdString((dir / "overview_wall_ruler.png").string()));
+  const int overviewAfter = yellowCount(overviewImage);
+  std::printf("overview: %d pixels of the ruler colour before, %d after\n", overviewBefore,
+              overviewAfter);
+  EXPECT_GT(overviewAfter, overviewBefore + 10);
 }
 
 // Segment statistics of the active label map from the pane's button, computed as a background
