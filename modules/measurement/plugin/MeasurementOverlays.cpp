@@ -11,6 +11,7 @@ MeasurementOverlays::MeasurementOverlays(MeasurementPresenter& presenter, SliceV
                                          QObject* parent)
     : QObject(parent), presenter_(presenter), viewer_(viewer) {
   connect(&presenter_, &MeasurementPresenter::changed, this, &MeasurementOverlays::refresh);
+  connect(&presenter_, &MeasurementPresenter::previewChanged, this, &MeasurementOverlays::refresh);
   // A new volume resets nothing here, but closing a study clears the viewer's overlays.
   connect(&viewer_, &SliceViewerModel::volumeChanged, this, &MeasurementOverlays::refresh);
   refresh();

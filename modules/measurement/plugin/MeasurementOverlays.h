@@ -5,7 +5,8 @@
 /// value label), which every view paints projected on its plane: full where the measurement
 /// lies in the view's slab, nothing elsewhere. A ruler placed in the axial view thus shows its
 /// end points (and the part of the segment within the slab) in a coronal view whose slice holds
-/// them. Kept up to date from MeasurementPresenter::changed (edits, undo, drags, placement).
+/// them. Kept up to date from MeasurementPresenter::changed (edits, undo, selection) and
+/// previewChanged (a placement or drag in progress).
 
 #include <QObject>
 #include <QStringList>

@@ -213,7 +213,7 @@ void MeasurementPresenter::startPlacement(MeasurementKind kind, const Vec3& firs
     commitPlacement();
     return;
   }
-  emit changed();
+  emit previewChanged();
 }
 
 bool MeasurementPresenter::addPlacementPoint(const Vec3& p) {
@@ -223,7 +223,7 @@ bool MeasurementPresenter::addPlacementPoint(const Vec3& p) {
     commitPlacement();
     return true;
   }
-  emit changed();
+  emit previewChanged();
   return false;
 }
 
@@ -240,7 +240,7 @@ bool MeasurementPresenter::finishPlacement() {
 void MeasurementPresenter::cancelPlacement() {
   if (!placement_) return;
   placement_.reset();
-  emit changed();
+  emit previewChanged();
 }
 
 // The whole placement is one undo step: the item is added with all its points.
@@ -275,7 +275,7 @@ bool MeasurementPresenter::beginDrag(ItemId id, std::size_t handle) {
 void MeasurementPresenter::dragTo(const Vec3& p) {
   if (!dragId_) return;
   dragData_.pointsMm[dragHandle_] = p;
-  emit changed();
+  emit previewChanged();
 }
 
 void MeasurementPresenter::endDrag() {
@@ -291,7 +291,7 @@ void MeasurementPresenter::endDrag() {
 void MeasurementPresenter::cancelDrag() {
   if (!dragId_) return;
   dragId_ = 0;
-  emit changed();
+  emit previewChanged();
 }
 
 void MeasurementPresenter::edit(ItemId id, const MeasurementData& after, const QString& text) {

@@ -97,8 +97,12 @@ class MeasurementPresenter : public QObject {
   static QString kindTitle(MeasurementKind kind);
 
  signals:
-  /// What is drawn or listed changed (a measurement, the placement, a drag, the path).
+  /// What is listed changed (a measurement, the selection, the path, the volume): the table
+  /// and what is drawn follow.
   void changed();
+  /// Only what is drawn changed: the placement in progress or the handle being dragged (many
+  /// times a second; the table's rows stay as they are until the edit ends).
+  void previewChanged();
   void selectionChanged(viren::ItemId id);
 
  private:
