@@ -40,7 +40,7 @@ TEST_P(TubeGrids, CircularTubeDiametersAreSubVoxel) {
       [&](double) { return r; }, 18);
   const LumenProfile p = computeProfile(mask, {{0, 0, -12}, {0, 0, 12}}, {});
   ASSERT_EQ(p.samples.size(), 25u);
-  double worst = 0;
+  double worst = 0, each[4] = {0, 0, 0, 0};
   for (const ProfileSample& s : p.samples) {
     const CrossSection& c = s.section;
     expectDiameter(c.equivalentDiameterMm, 2 * r, voxelSize(mask), "equivalent");
@@ -48,14 +48,16 @@ TEST_P(TubeGrids, CircularTubeDiametersAreSubVoxel) {
     expectDiameter(c.maxDiameterMm, 2 * r, voxelSize(mask), "max Feret");
     expectDiameter(c.inscribedDiameterMm, 2 * r, voxelSize(mask), "inscribed");
     EXPECT_NEAR(c.perimeterMm, 2 * kPi * r, 0.08 * 2 * kPi * r);
-    for (double d :
-         {c.equivalentDiameterMm, c.minDiameterMm, c.maxDiameterMm, c.inscribedDiameterMm})
-      worst = std::max(worst, std::abs(d - 2 * r));
+    const double d[4] = {c.equivalentDiameterMm, c.minDiameterMm, c.maxDiameterMm,
+                         c.inscribedDiameterMm};
+    for (int k = 0; k < 4; ++k) each[k] = std::max(each[k], std::abs(d[k] - 2 * r));
+    worst = std::max({worst, each[0], each[1], each[2], each[3]});
   }
   std::printf(
-      "[ measure  ] circle r=%.1f mm, %s grid (voxel %.2f mm): worst diameter error %.3f mm "
-      "(%.2f voxel)\n",
-      r, test::gridName(GetParam()), voxelSize(mask), worst, worst / voxelSize(mask));
+      "[ measure  ] circle r=%.1f mm, %s grid (voxel %.2f mm): worst error equivalent %.3f, min "
+      "Feret %.3f, max Feret %.3f, inscribed %.3f mm (worst %.2f voxel, %.1f %%)\n",
+      r, test::gridName(GetParam()), voxelSize(mask), each[0], each[1], each[2], each[3],
+      worst / voxelSize(mask), 100 * worst / (2 * r));
 }
 
 TEST_P(TubeGrids, EllipticalTubeFeretAndInscribedDiameters) {
@@ -64,7 +66,7 @@ TEST_P(TubeGrids, EllipticalTubeFeretAndInscribedDiameters) {
       test::phantomGeometry(GetParam(), 30, 40), [&](double) { return a; },
       [&](double) { return b; }, 18);
   const LumenProfile p = computeProfile(mask, {{0, 0, -10}, {0, 0, 10}}, {});
-  double worst = 0;
+  double worst = 0, each[3] = {0, 0, 0};
   for (const ProfileSample& s : p.samples) {
     const CrossSection& c = s.section;
     expectDiameter(c.maxDiameterMm, 2 * a, voxelSize(mask), "max Feret");
@@ -77,13 +79,15 @@ TEST_P(TubeGrids, EllipticalTubeFeretAndInscribedDiameters) {
     EXPECT_NEAR(std::abs(m0[0] - m1[0]), 2 * a, voxelSize(mask));
     EXPECT_NEAR(distance(c.toWorld(c.feret.minCaliper[0]), c.toWorld(c.feret.minCaliper[1])),
                 c.minDiameterMm, 1e-9);
-    worst = std::max({worst, std::abs(c.maxDiameterMm - 2 * a), std::abs(c.minDiameterMm - 2 * b),
-                      std::abs(c.inscribedDiameterMm - 2 * b)});
+    each[0] = std::max(each[0], std::abs(c.maxDiameterMm - 2 * a));
+    each[1] = std::max(each[1], std::abs(c.minDiameterMm - 2 * b));
+    each[2] = std::max(each[2], std::abs(c.inscribedDiameterMm - 2 * b));
+    worst = std::max({worst, each[0], each[1], each[2]});
   }
   std::printf(
-      "[ measure  ] ellipse %.1f x %.1f mm, %s grid: worst Feret/inscribed error %.3f mm "
-      "(%.2f voxel)\n",
-      a, b, test::gridName(GetParam()), worst, worst / voxelSize(mask));
+      "[ measure  ] ellipse %.1f x %.1f mm, %s grid: worst error max Feret %.3f, min Feret %.3f, "
+      "inscribed %.3f mm (worst %.2f voxel)\n",
+      a, b, test::gridName(GetParam()), each[0], each[1], each[2], worst / voxelSize(mask));
 }
 
 TEST_P(TubeGrids, GaussianStenosisDegreeAndPosition) {
