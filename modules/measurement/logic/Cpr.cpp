@@ -28,10 +28,13 @@ Vec3 unit(const Vec3& v) {
 }
 
 void checkSize(double columns, double rows) {
-  if (!(columns * rows <= kMaxPixels))
-    throw Error("the reformatted image would have " + std::to_string(columns) + " x " +
-                std::to_string(rows) +
-                " pixels: use a larger --spacing-mm or a smaller --width-mm");
+  if (!(columns * rows <= kMaxPixels)) {
+    std::ostringstream s;
+    s.precision(0);
+    s << std::fixed << "the reformatted image would have " << columns << " x " << rows
+      << " pixels (at most 64 Mi): use a larger spacing or a smaller width";
+    throw Error(s.str());
+  }
 }
 
 void fillRows(const Volume& volume, CprImage& img, const Progress::Range& progress) {
@@ -75,6 +78,8 @@ CprImage curvedPlanarReformation(const Volume& volume, const std::vector<Vec3>& 
   const double h = o.spacingMm > 0 ? o.spacingMm : std::min({sp[0], sp[1], sp[2]});
   if (!std::isfinite(h)) throw Error("the CPR's spacing must be a positive number of mm");
   const nav::PathFrames frames(pathMm);
+  if (!std::isfinite(frames.length()))
+    throw Error("the path's length is not a finite number of mm: its points are not in one volume");
   const double angle = o.angleDeg * kPi / 180;
   CprImage img;
   img.spacingMm = h;

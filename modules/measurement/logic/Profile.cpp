@@ -51,6 +51,8 @@ LumenProfile computeProfile(const Volume& lumen, const std::vector<Vec3>& pathMm
   if (!(o.stepMm > 0) || !std::isfinite(o.stepMm))
     throw Error("the profile's step must be a positive number of mm");
   const nav::PathFrames frames(pathMm);  // throws for fewer than two distinct points
+  if (!std::isfinite(frames.length()))
+    throw Error("the path's length is not a finite number of mm: its points are not in one volume");
   LumenProfile profile;
   profile.lengthMm = frames.length();
   profile.stepMm = o.stepMm;
