@@ -27,6 +27,7 @@
 #include "viren/seg/LabelMapIO.h"
 #include "viren/seg/Morphology.h"
 #include "viren/seg/SegmentParameters.h"
+#include "viren/seg/SegmentPresets.h"
 #include "viren/ui/FormWidgets.h"
 #include "viren/ui/SaveGuard.h"
 
@@ -81,6 +82,7 @@ SegmentationPane::SegmentationPane(SegmentationPresenter& presenter, QWidget* pa
           });
   connectLabelEditing();
   connectOperations();
+  syncPreset();  // the table's default range is the lung airway preset
   refresh();
 }
 
@@ -115,6 +117,15 @@ QWidget* SegmentationPane::buildGrowBox() {
   // Limits, defaults and help from the table `viren-cli segment` checks (SegmentParameters.h).
   lower_ = parameterSpinBox(seg::kLower, "SegmentLower");
   upper_ = parameterSpinBox(seg::kUpper, "SegmentUpper");
+  // Ranges per task; editing Lower or Upper to another range shows Custom (syncPreset).
+  preset_ = new QComboBox;
+  preset_->setObjectName("SegmentPreset");
+  for (const seg::ThresholdPreset& p : seg::thresholdPresets()) {
+    preset_->addItem(tr("%1: %2..%3 HU").arg(tr(p.name)).arg(p.lower).arg(p.upper), QString(p.id));
+    preset_->setItemData(preset_->count() - 1, tr(p.help), Qt::ToolTipRole);
+  }
+  preset_->addItem(tr("Custom"), QString());
+  gf->addRow(tr("Preset"), preset_);
   gf->addRow(tr("Lower"), lower_);
   gf->addRow(tr("Upper"), upper_);
   preview_ = new QCheckBox(tr("Show threshold range live"));
@@ -122,9 +133,18 @@ QWidget* SegmentationPane::buildGrowBox() {
   // With the automatic range, Lower and Upper are ignored: the range comes from the statistics
   // around the seeds, widened by the multiplier.
   autoRange_ = new QCheckBox(tr("Automatic range from the seeds (confidence connected)"));
+  autoRange_->setObjectName("SegmentAutoRange");
   multiplier_ = parameterSpinBox(seg::kMultiplier, "SegmentMultiplier");
   gf->addRow(autoRange_);
   gf->addRow(tr("Multiplier"), multiplier_);
+  autoRangeUsed_ = new QLabel;
+  autoRangeUsed_->setObjectName("AutoRangeUsed");
+  autoRangeUsed_->setWordWrap(true);
+  autoRangeUsed_->setToolTip(
+      tr("The range the last automatic growing used: mean +- multiplier x "
+         "SD of the region, widened to the seeds' values"));
+  autoRangeUsed_->hide();  // until an automatic growing has run
+  gf->addRow(autoRangeUsed_);
   connectivity_ = new QComboBox;
   connectivity_->addItems({tr("6 (faces)"), tr("26 (faces, edges, corners)")});
   gf->addRow(tr("Connectivity"), connectivity_);
@@ -232,9 +252,24 @@ void SegmentationPane::connectLabelEditing() {
           [this] { s_.setSeedPoints({}, "Clear seeds"); });
   connect(brush_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
           [this](double r) { s_.setBrushRadiusMm(r); });
-  for (QDoubleSpinBox* b : {lower_, upper_})
+  for (QDoubleSpinBox* b : {lower_, upper_}) {
     connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             &SegmentationPane::updatePreview);
+    connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            &SegmentationPane::syncPreset);
+  }
+  // Custom keeps the range as it is; a preset sets it.
+  connect(preset_, qOverload<int>(&QComboBox::activated), this,
+          [this](int i) { selectPreset(preset_->itemData(i).toString()); });
+  connect(&s_, &SegmentationPresenter::automaticRangeUsed, this,
+          [this](double lo, double hi, double mean, double sd) {
+            autoRangeUsed_->setText(tr("Automatic range used: %1..%2 HU (mean %3, SD %4)")
+                                        .arg(lo, 0, 'f', 0)
+                                        .arg(hi, 0, 'f', 0)
+                                        .arg(mean, 0, 'f', 0)
+                                        .arg(sd, 0, 'f', 1));
+            autoRangeUsed_->show();
+          });
   // The preview follows the spin boxes live, so the range can be tuned on the slices before
   // growing.
   connect(preview_, &QCheckBox::toggled, this, &SegmentationPane::updatePreview);
@@ -324,6 +359,24 @@ void SegmentationPane::refresh() {
                                       .arg(l->color[2]));
     }
   }
+}
+
+void SegmentationPane::selectPreset(const QString& id) {
+  for (const seg::ThresholdPreset& p : seg::thresholdPresets())
+    if (id == p.id) {
+      lower_->setValue(p.lower);
+      upper_->setValue(p.upper);
+    }
+  syncPreset();
+  // Custom chosen by hand stays Custom, even on a preset's range, until the range is edited.
+  if (id.isEmpty()) preset_->setCurrentIndex(preset_->count() - 1);
+}
+
+void SegmentationPane::syncPreset() {
+  const seg::ThresholdPreset* p = seg::presetForRange(lower_->value(), upper_->value());
+  const int i = preset_->findData(p ? QString(p->id) : QString());
+  preset_->setCurrentIndex(i);
+  preset_->setToolTip(preset_->itemData(i, Qt::ToolTipRole).toString());
 }
 
 void SegmentationPane::updatePreview() {

@@ -1,11 +1,12 @@
 #pragma once
 /// \file SegmentationPane.h
-/// The segmentation editor pane: label, seeds, region growing (threshold or automatic range,
-/// connectivity, leak guard), live threshold overlay, morphology, manual-edit tools,
-/// interpolation, and saving/loading label maps. Long operations run as background jobs of the
-/// SegmentationPresenter; every result is one undoable edit. The label's volume reads "mask N ml"
-/// (its voxels), one decimal as in every pane, so it is not mistaken for the lumen the
-/// centerline prepared (cavities filled) or what a mesh encloses.
+/// The segmentation editor pane: label, seeds, region growing (a threshold range from a preset
+/// per task or custom, or the automatic range, which shows the range it used; connectivity, leak
+/// guard), live threshold overlay, morphology, manual-edit tools, interpolation, and saving/loading
+/// label maps. Long operations run as background jobs of the SegmentationPresenter; every result is
+/// one undoable edit. The label's volume reads "mask N ml" (its voxels), one decimal as in every
+/// pane, so it is not mistaken for the lumen the centerline prepared (cavities filled) or what a
+/// mesh encloses.
 
 #include <QWidget>
 
@@ -30,6 +31,8 @@ class SegmentationPane : public QWidget {
 
   /// Starts region growing with the pane's settings (what the Grow button does).
   void grow();
+  /// Selects the threshold preset `id` (SegmentPresets.h): sets Lower and Upper.
+  void selectPreset(const QString& id);
 
  private:
   QWidget* buildLabelBox();
@@ -40,6 +43,8 @@ class SegmentationPane : public QWidget {
   void connectOperations();
   void refresh();
   void updatePreview();
+  /// The preset combo follows the range: its preset, or Custom.
+  void syncPreset();
   void saveLabelMap();
   void loadLabelMap();
   /// Reads `path` in the background; asks before reading a data file outside its folder.
@@ -56,7 +61,8 @@ class SegmentationPane : public QWidget {
   QLabel* seedCount_;
   QDoubleSpinBox *lower_, *upper_, *maxDistance_, *multiplier_, *brush_, *radius_, *islands_;
   QCheckBox *autoRange_, *preview_, *fillHoles_;
-  QComboBox* connectivity_;
+  QComboBox *connectivity_, *preset_;
+  QLabel* autoRangeUsed_;  ///< the range the last automatic growing used
   QPushButton *clearSeeds_, *growButton_, *thresholdButton_;
   QPushButton *fill_, *open_, *close_, *largest_, *islandsButton_, *interpolate_;
   QPushButton *save_, *load_;

@@ -181,24 +181,39 @@ void SegmentationPresenter::grow(const GrowSettings& settings) {
   o.fillHoles = settings.fillHoles;
   const bool automatic = settings.automatic;
   const double mult = settings.multiplier;
-  runMaskJob(tr("Region growing"), [=](const Volume& image, const Volume&, Progress& p) {
-    if (automatic) {
-      // The hole filling after the growing has its own share of the bar (it ran at 100 %).
-      auto r = seg::growConfidenceConnected(image, pts, mult, 4, 1, o.connectivity, o.maxDistanceMm,
-                                            o.fillHoles ? p.range(0, 0.8) : p.range());
-      if (o.fillHoles) {
-        p.setMessage("filling holes");
-        r.mask = seg::fillHoles(r.mask, 6, p.range(0.8, 1));
-      }
-      return std::move(r.mask);
-    }
-    // The grow functions return the whole region; commitMask turns it into the label's changes.
-    return seg::growConnectedThreshold(image, pts, o, p.range());
-  });
+  // The range the automatic growing used: written by the worker, read on the GUI thread once the
+  // job has ended (the range, mean and SD; the mask goes to the commit).
+  auto used = std::make_shared<seg::ConfidenceResult>();
+  auto report = [this, used, automatic] {
+    if (automatic) emit automaticRangeUsed(used->lower, used->upper, used->mean, used->stddev);
+  };
+  runMaskJob(
+      tr("Region growing"),
+      [=](const Volume& image, const Volume&, Progress& p) {
+        if (automatic) {
+          // The hole filling after the growing has its own share of the bar (it ran at 100 %).
+          auto r =
+              seg::growConfidenceConnected(image, pts, mult, 4, 1, o.connectivity, o.maxDistanceMm,
+                                           o.fillHoles ? p.range(0, 0.8) : p.range());
+          if (o.fillHoles) {
+            p.setMessage("filling holes");
+            r.mask = seg::fillHoles(r.mask, 6, p.range(0.8, 1));
+          }
+          used->lower = r.lower;
+          used->upper = r.upper;
+          used->mean = r.mean;
+          used->stddev = r.stddev;
+          return std::move(r.mask);
+        }
+        // The grow functions return the whole region; commitMask turns it into the label's changes.
+        return seg::growConnectedThreshold(image, pts, o, p.range());
+      },
+      report);
 }
 
 void SegmentationPresenter::runMaskJob(
-    const QString& title, std::function<Volume(const Volume&, const Volume&, Progress&)> op) {
+    const QString& title, std::function<Volume(const Volume&, const Volume&, Progress&)> op,
+    std::function<void()> onCommitted) {
   auto vol = activeVolume();
   if (!vol) {
     emit failed(title, tr("Open a volume to segment it."));
@@ -218,12 +233,14 @@ void SegmentationPresenter::runMaskJob(
   // finished is delivered on the GUI thread, so committing into the study is safe here. The label
   // map and label are looked up at commit time (commitMask).
   connect(job, &BackgroundJob::finished, this,
-          [this, title, result, job, generation](bool ok, bool canceled, const QString& error) {
+          [this, title, result, job, generation, onCommitted](bool ok, bool canceled,
+                                                              const QString& error) {
             if (generation != generation_) return;  // the study was closed meanwhile
             if (job_ == job) job_ = nullptr;
             if (ok) {
               try {
                 commitMask(*result, title.toStdString());
+                if (onCommitted) onCommitted();
                 emit committed(title);
               } catch (const std::exception& e) {
                 emit failed(title, QString::fromUtf8(e.what()));

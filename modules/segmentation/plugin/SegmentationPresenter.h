@@ -74,8 +74,10 @@ class SegmentationPresenter : public QObject {
   void grow(const GrowSettings& settings);
   /// Runs `op` on the active volume and the current label's mask in a background job and commits
   /// its result as one undoable edit named `title`; failures arrive as failed(title, message).
+  /// `onCommitted` runs on the GUI thread after the commit (what the job found besides the mask).
   void runMaskJob(const QString& title,
-                  std::function<Volume(const Volume& image, const Volume& mask, Progress&)> op);
+                  std::function<Volume(const Volume& image, const Volume& mask, Progress&)> op,
+                  std::function<void()> onCommitted = {});
   bool isRunning() const { return job_ != nullptr; }
 
  signals:
@@ -84,6 +86,9 @@ class SegmentationPresenter : public QObject {
   void failed(const QString& title, const QString& message);
   /// An operation's result was committed.
   void committed(const QString& title);
+  /// The automatic range (confidence connected) grew with [lower, upper], from the region's
+  /// `mean` and standard deviation `sd` (image units); after its result was committed.
+  void automaticRangeUsed(double lower, double upper, double mean, double sd);
 
  private:
   Study& study_;
