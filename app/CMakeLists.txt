@@ -8,6 +8,8 @@ add_library(viren_workstation STATIC
   workstation/MainWindow.cpp workstation/MainWindow.h workstation/MainWindowStudy.cpp
   workstation/Launcher.cpp workstation/Launcher.h
   workstation/ModulesDialog.cpp workstation/ModulesDialog.h
+  workstation/ToolBar.cpp workstation/ToolBar.h workstation/Shortcuts.cpp workstation/Shortcuts.h
+  workstation/ShortcutsDialog.cpp workstation/ShortcutsDialog.h
   ${PROJECT_SOURCE_DIR}/resources/viren.qrc)
 target_include_directories(viren_workstation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/workstation)
 target_link_libraries(viren_workstation PUBLIC viren_ui viren_core Qt5::Widgets)

@@ -1,7 +1,6 @@
 #include "MainWindow.h"
 
 #include <QAction>
-#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
@@ -22,6 +21,9 @@
 #include <iostream>
 
 #include "ModulesDialog.h"
+#include "Shortcuts.h"
+#include "ShortcutsDialog.h"
+#include "ToolBar.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
@@ -401,22 +403,14 @@ void MainWindow::createMenus() {
   view->addAction(tr("Centre Crosshair"), this, [this] {
     if (viewer_->volume()) viewer_->setCrosshair(viewer_->volume()->geometry().worldCenter());
   });
+  new SliceNavigationKeys(*this, view, views_);
 
-  // Tools: crosshair navigation plus what modules registered; then module actions by menu.
+  // Tools: crosshair navigation plus what modules registered (menu, tool bar, status bar
+  // indicator, Esc), then module actions by menu.
   QMenu* tools = menuBar()->addMenu(tr("&Tools"));
-  auto* group = new QActionGroup(this);
-  QAction* nav = tools->addAction(tr("Navigate (crosshair)"), this,
-                                  [this] { viewer_->setActiveTool(nullptr); });
-  nav->setCheckable(true);
-  nav->setChecked(true);
-  group->addAction(nav);
-  // The tools are exclusive: one QActionGroup, and the viewer holds one active tool at a time.
-  for (auto* t : tools_.all()) {
-    QAction* a = tools->addAction(t->name(), this, [this, t] { viewer_->setActiveTool(t); });
-    a->setCheckable(true);
-    a->setStatusTip(t->statusTip());
-    group->addAction(a);
-  }
+  auto* toolActions = new ToolActions(*this, *viewer_, tools_, tools);
+  // First of the permanent widgets (index 0 is the cursor readout, which stretches).
+  statusBar()->insertPermanentWidget(1, toolActions->indicator());
   // Module actions by menu path ("Tools/Centerline"): each menu and submenu once, however many
   // actions a module puts in it.
   // Compares titles without the '&' mnemonic marker, so "&Tools" matches "Tools".
@@ -441,6 +435,10 @@ void MainWindow::createMenus() {
   }
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&Keyboard Shortcuts..."), this, [this] {
+    ShortcutsDialog d(menuBar(), this);
+    d.exec();
+  });
   help->addAction(tr("&Modules..."), this, [this] {
     ModulesDialog d(plugins_, modules_, *ui_, this);
     d.exec();
@@ -453,6 +451,7 @@ void MainWindow::createMenus() {
                           "Ctrl+wheel = zoom.")
                            .arg(VIREN_VERSION));
   });
+  makeShortcutsApplicationWide(menuBar());
 }
 
 // The single place where background work starts. The window owns the job (Qt parent) from

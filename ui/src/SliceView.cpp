@@ -1,5 +1,6 @@
 #include "viren/ui/SliceView.h"
 
+#include <QFocusEvent>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -136,7 +137,21 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
   lastPos_ = e->pos();
   hovering_ = true;
   hoverPos_ = e->pos();
-  setFocus();
+  // Qt gives the focus on a press before delivering it, so focusInEvent has marked a press that
+  // focused the view (a click into a window's view that already had the focus counts as an edit).
+  const bool hadFocus = !focusedByPress_;
+  focusedByPress_ = false;
+  setFocus(Qt::MouseFocusReason);
+  // With an edit tool on, the left click that gives the view the keyboard focus only focuses it:
+  // it used to place a stray seed (or paint) where the user only meant to pick the view. The
+  // focus frame shows that the view took the click; the next click edits. Navigation has nothing
+  // to undo, so there the first click moves the crosshair as always.
+  if (!hadFocus && e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier) &&
+      model_.activeTool()) {
+    drag_ = Drag::None;
+    update();
+    return;
+  }
   // The active tool (paint, seed, ...) gets the left button first; if it declines the press,
   // the left button moves the crosshair as usual. Shift+left always pans.
   if (e->button() == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier) &&
@@ -193,6 +208,11 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   if (drag_ == Drag::Tool && model_.activeTool()) model_.activeTool()->mouseRelease(*this, e);
   drag_ = Drag::None;
+}
+
+void SliceView::focusInEvent(QFocusEvent* e) {
+  focusedByPress_ = e->reason() == Qt::MouseFocusReason;
+  QWidget::focusInEvent(e);
 }
 
 // The readout is cleared, not frozen, when the mouse leaves.

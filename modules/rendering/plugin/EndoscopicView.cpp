@@ -43,6 +43,9 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
   // QApplication.
   setFormat(QVTKOpenGLNativeWidget::defaultFormat());
   setFocusPolicy(Qt::StrongFocus);
+  // Its flight keys (arrows, Page Up/Down, Home) stay its own while it has the focus, before the
+  // workstation's application-wide slice navigation shortcuts (app/workstation/Shortcuts.h).
+  setProperty("viren.ownsNavigationKeys", true);
   window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   setRenderWindow(window_);
   volumeRenderer_ = vtkSmartPointer<vtkRenderer>::New();

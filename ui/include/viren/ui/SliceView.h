@@ -3,7 +3,9 @@
 /// One linked slice view (axial, coronal or sagittal). Mouse: wheel moves through slices,
 /// left click/drag sets the shared crosshair, right-drag changes window (x) and level (y),
 /// middle-drag or Shift+left-drag pans, Ctrl+wheel zooms. Keys: Up/Down and Page Up/Down move
-/// through slices, +/- zoom, Home resets zoom and pan.
+/// through slices, +/- zoom, Home resets zoom and pan (the workstation also has them as
+/// application-wide shortcuts acting on the current view). With an edit tool active, the first
+/// left click into a view without the keyboard focus only focuses it (no stray seed or paint).
 ///
 /// While the mouse is over the view, cursorMoved is emitted whenever what lies under it changes
 /// (the mouse moved, or the slice, zoom, pan or volume changed by wheel, keys, another view or
@@ -52,6 +54,7 @@ class SliceView : public QWidget {
   void mouseReleaseEvent(QMouseEvent*) override;
   void keyPressEvent(QKeyEvent*) override;
   void leaveEvent(QEvent*) override;
+  void focusInEvent(QFocusEvent*) override;
 
  private:
   void invalidate();
@@ -67,8 +70,9 @@ class SliceView : public QWidget {
   Drag drag_ = Drag::None;
   QPoint lastPos_;
   double wheelRemainder_ = 0;
-  bool hovering_ = false;  ///< the mouse is over the view (moved or wheeled there, not left)
-  QPoint hoverPos_;        ///< its position, widget pixels
+  bool hovering_ = false;        ///< the mouse is over the view (moved or wheeled there, not left)
+  QPoint hoverPos_;              ///< its position, widget pixels
+  bool focusedByPress_ = false;  ///< the focus came with the mouse press being delivered
 };
 
 }  // namespace viren

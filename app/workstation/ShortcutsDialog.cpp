@@ -1,0 +1,69 @@
+#include "ShortcutsDialog.h"
+
+#include <QAction>
+#include <QDialogButtonBox>
+#include <QHeaderView>
+#include <QMenu>
+#include <QMenuBar>
+#include <QStringList>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+namespace viren {
+
+namespace {
+
+QString plain(QString text) {
+  // "&Undo Paint\tCtrl+Z": the mnemonic marker and a tab-separated accelerator text go.
+  text = text.section('\t', 0, 0);
+  return text.remove('&');
+}
+
+void collect(const QMenu* menu, const QString& path, QList<ShortcutEntry>& out) {
+  for (const QAction* a : menu->actions()) {
+    if (a->menu()) {
+      collect(a->menu(), path + " > " + plain(a->text()), out);
+      continue;
+    }
+    QStringList keys;
+    for (const QKeySequence& k : a->shortcuts())
+      if (!k.isEmpty()) keys << k.toString(QKeySequence::NativeText);
+    if (!keys.isEmpty()) out.push_back({keys.join(", "), plain(a->text()), path});
+  }
+}
+
+}  // namespace
+
+QList<ShortcutEntry> registeredShortcuts(const QMenuBar* bar) {
+  QList<ShortcutEntry> out;
+  for (const QAction* a : bar->actions())
+    if (a->menu()) collect(a->menu(), plain(a->text()), out);
+  return out;
+}
+
+ShortcutsDialog::ShortcutsDialog(const QMenuBar* bar, QWidget* parent) : QDialog(parent) {
+  setObjectName("ShortcutsDialog");
+  setWindowTitle(tr("Keyboard Shortcuts"));
+  const QList<ShortcutEntry> rows = registeredShortcuts(bar);
+  table_ = new QTableWidget(rows.size(), 3, this);
+  table_->setObjectName("ShortcutsTable");
+  table_->setHorizontalHeaderLabels({tr("Keys"), tr("Action"), tr("Menu")});
+  table_->verticalHeader()->hide();
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  for (int r = 0; r < rows.size(); ++r) {
+    table_->setItem(r, 0, new QTableWidgetItem(rows[r].keys));
+    table_->setItem(r, 1, new QTableWidgetItem(rows[r].action));
+    table_->setItem(r, 2, new QTableWidgetItem(rows[r].menu));
+  }
+  table_->resizeColumnsToContents();
+  table_->horizontalHeader()->setStretchLastSection(true);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(table_);
+  layout->addWidget(buttons);
+  resize(620, 520);
+}
+
+}  // namespace viren
