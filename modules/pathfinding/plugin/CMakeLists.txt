@@ -10,7 +10,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMath F
              FiltersSources GUISupportQt InteractionStyle RenderingCore RenderingOpenGL2)
 
 add_library(viren_pathfinding_presenter STATIC
-  PathPresenter.cpp PathPresenter.h PathViewModel.h PublishCenterlineCommand.cpp
+  PathPresenter.cpp PathPresenter.h PathEnds.cpp PathViewModel.h PublishCenterlineCommand.cpp
   PublishCenterlineCommand.h)
 set_target_properties(viren_pathfinding_presenter PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(viren_pathfinding_presenter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

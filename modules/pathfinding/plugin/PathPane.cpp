@@ -144,6 +144,27 @@ QWidget* PathPane::buildObjectBox() {
   seedRow->addWidget(swap_);
   seedRow->addStretch(1);
   inForm->addRow(seedRow);
+  // Ends proposed from the skeleton: shown (label and yellow markers) until the user accepts.
+  propose_ = new QPushButton(tr("Propose ends"));
+  propose_->setObjectName("ProposeEndsButton");
+  propose_->setToolTip(
+      tr("Compute the object's skeleton (in the background) and propose its two end points "
+         "farthest apart along it as start and target"));
+  acceptProposal_ = new QPushButton(tr("Accept"));
+  acceptProposal_->setObjectName("AcceptProposedEndsButton");
+  dismissProposal_ = new QPushButton(tr("Dismiss"));
+  dismissProposal_->setObjectName("DismissProposedEndsButton");
+  proposal_ = new QLabel;
+  proposal_->setObjectName("ProposedEndsLabel");
+  proposal_->setWordWrap(true);
+  auto* proposeRow = new QHBoxLayout;
+  proposeRow->addWidget(propose_);
+  proposeRow->addWidget(acceptProposal_);
+  proposeRow->addWidget(dismissProposal_);
+  proposeRow->addStretch(1);
+  inForm->addRow(proposeRow);
+  inForm->addRow(proposal_);
+  showProposal();
   return inBox;
 }
 
@@ -243,7 +264,21 @@ QWidget* PathPane::buildResultTab() {
   resultLayout->addWidget(view3d_, 1);
   resetView_ = new QPushButton(tr("Reset 3D view"));
   resetView_->setObjectName("PathReset3DButton");
-  resultLayout->addWidget(resetView_);
+  // Armed by one of these, the next click on the surface sets that end (snapped into the lumen).
+  pickStart3d_ = new QPushButton(tr("Pick start in 3D"));
+  pickStart3d_->setObjectName("PickStart3DButton");
+  pickTarget3d_ = new QPushButton(tr("Pick target in 3D"));
+  pickTarget3d_->setObjectName("PickTarget3DButton");
+  for (QPushButton* b : {pickStart3d_, pickTarget3d_}) {
+    b->setCheckable(true);
+    b->setToolTip(tr("Then click on the lumen's surface in the 3D view"));
+  }
+  auto* viewRow = new QHBoxLayout;
+  viewRow->addWidget(pickStart3d_);
+  viewRow->addWidget(pickTarget3d_);
+  viewRow->addStretch(1);
+  viewRow->addWidget(resetView_);
+  resultLayout->addLayout(viewRow);
   return resultPage;
 }
 
@@ -330,6 +365,43 @@ void PathPane::connectWidgets() {
   connect(savePath_, &QPushButton::clicked, this, &PathPane::savePath);
   connect(resetView_, &QPushButton::clicked, view3d_, &PathView3D::resetCamera);
   connect(saveSkeleton_, &QPushButton::clicked, this, &PathPane::saveSkeleton);
+  connect(propose_, &QPushButton::clicked, this, [this] {
+    syncOptions();  // the skeleton with the pruning the pane shows
+    s_.proposeEnds();
+  });
+  connect(acceptProposal_, &QPushButton::clicked, &s_, &PathPresenter::acceptProposedEnds);
+  connect(dismissProposal_, &QPushButton::clicked, &s_, &PathPresenter::dismissProposedEnds);
+  connect(&s_, &PathPresenter::proposalChanged, this, &PathPane::showProposal);
+  // One armed at a time; a pick disarms it.
+  connect(pickStart3d_, &QPushButton::toggled, this, [this](bool on) {
+    if (on) pickTarget3d_->setChecked(false);
+  });
+  connect(pickTarget3d_, &QPushButton::toggled, this, [this](bool on) {
+    if (on) pickStart3d_->setChecked(false);
+  });
+  connect(view3d_, &PathView3D::surfacePicked, this, [this](const Vec3& w) {
+    if (!pickStart3d_->isChecked() && !pickTarget3d_->isChecked()) return;
+    const bool start = pickStart3d_->isChecked();
+    pickStart3d_->setChecked(false);
+    pickTarget3d_->setChecked(false);
+    s_.setEndAtSurfacePoint(start, w);
+  });
+}
+
+void PathPane::showProposal() {
+  const auto& p = s_.proposedEnds();
+  propose_->setEnabled(!s_.isProposing());
+  acceptProposal_->setVisible(p.has_value());
+  dismissProposal_->setVisible(p.has_value());
+  if (s_.isProposing())
+    proposal_->setText(tr("Computing the skeleton to propose the ends..."));
+  else if (p)
+    proposal_->setText(tr("Proposed (yellow): start %1, target %2, %3 mm apart along the skeleton")
+                           .arg(formatPoint(p->startMm), formatPoint(p->targetMm))
+                           .arg(p->lengthMm, 0, 'f', 1));
+  else
+    proposal_->clear();
+  proposal_->setVisible(!proposal_->text().isEmpty());
 }
 
 // Accepts "x, y, z", "x; y; z" or "x y z" in world LPS mm, as the status bar and formatPoint write

@@ -1,7 +1,8 @@
 #pragma once
 /// \file PathPane.h
 /// The Centerline pane: the mask (label map and label, or a uint8 volume), start and target
-/// (typed as "x, y, z" world LPS mm, taken from the crosshair or from the seed list), method,
+/// (typed as "x, y, z" world LPS mm, taken from the crosshair or from the seed list, picked on the
+/// surface in the 3D view, or proposed from the skeleton and accepted with one click), method,
 /// thinning variant, pruning (factor x lumen radius, minimum length in mm), output step (mm),
 /// mask preparation (fill cavities, close handles of radius mm), Compute (a background job; the
 /// main window's status bar shows its progress and Cancel), the results (length, points,
@@ -55,6 +56,8 @@ class PathPane : public QWidget {
   void syncOptions();
   void updateStatus();
   void showError(const QString& message);
+  /// The proposed ends (label, Accept and Dismiss), or nothing.
+  void showProposal();
   void savePath();
   void saveSkeleton();
   /// Parses "x, y, z" (commas and/or spaces); nullopt when it is not three numbers.
@@ -70,6 +73,8 @@ class PathPane : public QWidget {
   QCheckBox *prune_, *fillCavities_, *showSkeleton_, *showPath_;
   QDoubleSpinBox *pruneFactor_, *pruneMin_, *step_, *closeMm_;
   QPushButton *compute_, *savePath_, *saveSkeleton_;
+  QPushButton *propose_, *acceptProposal_, *dismissProposal_, *pickStart3d_, *pickTarget3d_;
+  QLabel* proposal_;
   QLabel *length_, *points_, *skeletonVoxels_, *endPoints_, *junctions_, *seconds_;
   QLabel *lumenVolume_, *meshVolume_;
   PathView3D* view3d_;

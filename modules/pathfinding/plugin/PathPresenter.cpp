@@ -25,6 +25,8 @@ const QColor kSkeletonColor(170, 110, 255);
 const QColor kPathColor(0, 230, 255);
 const QColor kStartColor(60, 230, 90);
 const QColor kTargetColor(255, 70, 70);
+// Proposals are yellow: neither start nor target until accepted.
+const QColor kProposalColor(255, 220, 0);
 }  // namespace
 
 QColor pathOverlayColor(const char* which) {
@@ -32,6 +34,7 @@ QColor pathOverlayColor(const char* which) {
   if (w == PathPresenter::kSkeletonOverlay) return kSkeletonColor;
   if (w == PathPresenter::kStartOverlay) return kStartColor;
   if (w == PathPresenter::kTargetOverlay) return kTargetColor;
+  if (w == PathPresenter::kProposalOverlay) return kProposalColor;
   return kPathColor;
 }
 
@@ -312,6 +315,10 @@ void PathPresenter::forgetStudy() {
   // presenter. The generation bump above makes its finished handler a no-op.
   if (job_) job_->cancel();
   job_ = nullptr;
+  if (proposeJob_) proposeJob_->cancel();
+  proposeJob_ = nullptr;
+  proposing_ = false;
+  proposal_.reset();
   const bool wasComputing = computing_;
   computing_ = false;
   mask_ = 0;
@@ -366,6 +373,18 @@ void PathPresenter::updateOverlays() {
   };
   marker(kStartOverlay, start_, tr("S"));
   marker(kTargetOverlay, target_, tr("T"));
+  if (proposal_) {
+    PathMarker o;
+    o.id = kProposalOverlay;
+    o.points = {proposal_->startMm, proposal_->targetMm};
+    o.color = pathOverlayColor(kProposalOverlay);
+    o.pointSize = 9;
+    o.fadeMm = 1e9;
+    o.label = tr("proposed S, T");
+    view_.setMarker(std::move(o));
+  } else {
+    view_.removeMarker(kProposalOverlay);
+  }
 
   if (result_ && showSkeleton_ && !result_->result.skeleton.branches.empty()) {
     PathMarker o;

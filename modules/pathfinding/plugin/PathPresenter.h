@@ -26,6 +26,7 @@
 #include "viren/core/MaskChoices.h"
 #include "viren/core/StudyItem.h"
 #include "viren/path/Centerline.h"
+#include "viren/path/EndProposal.h"
 #include "viren/surface/Surface.h"
 
 namespace viren {
@@ -70,6 +71,8 @@ class PathPresenter : public QObject {
   static constexpr const char* kPathOverlay = "pathfinding.path";
   static constexpr const char* kStartOverlay = "pathfinding.start";
   static constexpr const char* kTargetOverlay = "pathfinding.target";
+  /// The proposed ends (proposeEnds), until accepted or dismissed.
+  static constexpr const char* kProposalOverlay = "pathfinding.proposal";
 
   PathPresenter(Study& study, ModuleContext& modules, PathViewModel& view);
   ~PathPresenter() override;
@@ -106,6 +109,23 @@ class PathPresenter : public QObject {
   /// there are two or more. False when it has no seeds.
   bool takeSeeds();
 
+  /// Start or target at a point picked on the lumen's surface in a 3D view (world LPS mm): the
+  /// object voxel the point lies in or touches (path::snapToObject on the last result's lumen,
+  /// else on the mask), at its centre, so the end lies inside the lumen and not on its wall.
+  /// False (and failed()) when the point is not at the object.
+  bool setEndAtSurfacePoint(bool start, const Vec3& world);
+
+  /// Proposes start and target in a background job: the mask's skeleton (computeSkeleton with
+  /// the pane's options) and its two end points farthest apart along it
+  /// (path::farthestEndPoints). The proposal arrives as endsProposed(); shown as markers until
+  /// acceptProposedEnds() or dismissProposedEnds().
+  void proposeEnds();
+  bool isProposing() const { return proposing_; }
+  const std::optional<path::ProposedEnds>& proposedEnds() const { return proposal_; }
+  /// Start and target become the proposal's (one click); the proposal goes.
+  void acceptProposedEnds();
+  void dismissProposedEnds();
+
   path::CenterlineOptions& options() { return options_; }
 
   /// Starts the computation in a background job. Problems found before starting (no mask, no
@@ -139,6 +159,8 @@ class PathPresenter : public QObject {
   void failed(const QString& message);
   /// The last computation was canceled by the user.
   void canceled();
+  /// proposeEnds() found ends (proposedEnds()), or the proposal was accepted or dismissed.
+  void proposalChanged();
   /// A computation was not started because other work is running (this one's, or another job
   /// in the main window's slot); `message` says why. Shown without a box, so the running
   /// work's Cancel button stays reachable.
@@ -165,7 +187,10 @@ class PathPresenter : public QObject {
   bool showSkeleton_ = true, showPath_ = true;
   /// What each result put into the study, newest last (one per computation still published).
   std::vector<PublishedCenterline> publishedSets_;
-  QPointer<BackgroundJob> job_;  ///< the running computation (null when none)
+  QPointer<BackgroundJob> job_;         ///< the running computation (null when none)
+  QPointer<BackgroundJob> proposeJob_;  ///< the running end proposal (null when none)
+  bool proposing_ = false;
+  std::optional<path::ProposedEnds> proposal_;
   /// Counts study closes: a job started before the last one finishes into nothing.
   int generation_ = 0;
 };

@@ -34,6 +34,7 @@ bool PathScene3D::setScene(std::shared_ptr<const PathComputation> c, bool showSk
   const bool newResult = c.get() != shown_.get();
   shown_ = std::move(c);
   renderer_->RemoveAllViewProps();
+  surface_ = nullptr;
   parts_.clear();
   const PathComputation* pc = shown_.get();
   // Tube and spheres are sized from the median lumen radius (mm), so they look the same relative
@@ -47,6 +48,7 @@ bool PathScene3D::setScene(std::shared_ptr<const PathComputation> c, bool showSk
     a->GetProperty()->SetOpacity(0.28);
     a->GetProperty()->SetSpecular(0.2);
     renderer_->AddActor(a);
+    surface_ = a;
     parts_ << "surface";
   }
   if (pc && showSkeleton && !pc->result.skeleton.branches.empty()) {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 
+#include <vtkProp.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
@@ -36,9 +37,12 @@ class PathScene3D {
   const QStringList& parts() const { return parts_; }
   /// Looks from anterior again, fitting the scene.
   void resetCamera();
+  /// The lumen surface's actor (null without a surface): what a click in 3D picks path ends on.
+  vtkProp* surfaceActor() const { return surface_; }
 
  private:
   vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkProp> surface_;
   std::shared_ptr<const PathComputation> shown_;
   QStringList parts_;
 };

@@ -2,9 +2,12 @@
 /// \file PathView3D.h
 /// The Centerline pane's 3D view: a QVTKOpenGLNativeWidget showing a PathScene3D (the VTK
 /// pipeline lives there, apart from the widget). Left drag rotates, right drag or wheel zooms,
-/// middle drag pans (VTK trackball camera).
+/// middle drag pans (VTK trackball camera). A single left click (press and release less than 4 px
+/// apart) on the lumen surface emits surfacePicked with the world point under the mouse (a
+/// vtkCellPicker restricted to the surface actor): the Centerline pane sets a path end there.
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <QPoint>
 #include <QStringList>
 #include <memory>
 #include <optional>
@@ -34,10 +37,25 @@ class PathView3D : public QVTKOpenGLNativeWidget {
   /// Looks from anterior again, fitting the scene.
   void resetCamera();
 
+  /// The world point (LPS mm) of the surface under `widgetPos` (logical pixels, origin top left).
+  std::optional<Vec3> pickSurface(const QPoint& widgetPos) const;
+  /// Where `world` (mm) appears in the widget (logical pixels, origin top left).
+  QPoint projectToWidget(const Vec3& world) const;
+
   QSize sizeHint() const override { return {320, 260}; }
+
+ signals:
+  /// A single left click hit the surface at `world` (LPS mm).
+  void surfacePicked(const viren::Vec3& world);
+
+ protected:
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
 
  private:
   void render();
+  QPoint pressPos_;
+  bool leftPressed_ = false;
 
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   PathScene3D scene_;
