@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <QAction>
+#include <QApplication>
 #include <QMenuBar>
 #include <QPushButton>
 #include <QTest>
@@ -67,6 +68,13 @@ TEST(SegmentationGui, SeedGrowUndoRedo) {
     SliceView* axial = w.sliceView(0);
     QTest::qWait(50);
     const QPointF p = axial->frame().worldToScreen({0, 0, w.viewer().crosshair()[2]});
+    // The first click into a view without the keyboard focus only focuses it: no stray seed.
+    // (The window active, as a user's click makes it; without a window manager nobody does.)
+    QApplication::setActiveWindow(&w);
+    w.sliceView(1)->setFocus();
+    QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, p.toPoint());
+    EXPECT_EQ(w.window()->focusWidget(), axial);
+    for (const auto& s : w.study().itemsOf<SeedsItem>()) EXPECT_TRUE(s->points().empty());
     QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, p.toPoint());
     auto seeds = w.study().itemsOf<SeedsItem>();
     ASSERT_EQ(seeds.size(), 1u);
@@ -102,6 +110,8 @@ TEST(SegmentationGui, SeedGrowUndoRedo) {
     const SliceFrame f = axial->frame();
     const QPoint a = f.worldToScreen({-20, 20, w.viewer().crosshair()[2]}).toPoint();
     const QPoint b = f.worldToScreen({20, 20, w.viewer().crosshair()[2]}).toPoint();
+    // Grow took the keyboard focus: the stroke's press would only focus the view (see above).
+    axial->setFocus();
     QTest::mousePress(axial, Qt::LeftButton, Qt::NoModifier, a);
     for (int i = 1; i <= 10; ++i) {
       QMouseEvent move(QEvent::MouseMove, QPointF(a + (b - a) * i / 10), Qt::LeftButton,
