@@ -10,6 +10,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -101,6 +102,13 @@ QWidget* dockedPane(MainWindow& w, const char* paneName) {
       d->raise();
     }
   return pane;
+}
+
+/// For a look at the pane as the user sees it: build/tests/output/NAME.
+void saveGrab(QWidget* w, const char* name) {
+  const QString dir = QString(VIREN_BINARY_DIR) + "/tests/output";
+  QDir().mkpath(dir);
+  w->grab().save(dir + "/" + name);
 }
 
 std::size_t seedCount(Study& s) {
@@ -197,6 +205,15 @@ TEST_F(ToolsAndShortcuts, ShortcutsWorkWithoutAClickIntoAView) {
   QTest::keyClick(grow, Qt::Key_F2);
   EXPECT_EQ(w.viewer().windowLevel().window, 1500);
   EXPECT_EQ(w.viewer().windowLevel().level, -600);
+  // Every menu shortcut is application-wide (other windows of the application than the main
+  // window and its docks, e.g. a tool window, get them too).
+  int withKeys = 0;
+  for (QAction* a : w.menuBar()->findChildren<QAction*>())
+    if (!a->shortcut().isEmpty()) {
+      ++withKeys;
+      EXPECT_EQ(a->shortcutContext(), Qt::ApplicationShortcut) << a->text().toStdString();
+    }
+  EXPECT_GT(withKeys, 0);
   // A spin box keeps Up for itself: its value steps, the slice does not.
   auto* lower = pane->findChild<QDoubleSpinBox*>("SegmentLower");
   lower->setFocus();
@@ -249,6 +266,8 @@ TEST_F(ToolsAndShortcuts, SegmentationPresetSetsTheRangeAndAutoShowsItsRange) {
   EXPECT_EQ(upper->value(), -700);
   lower->setValue(-1050);  // an edit of the range: Custom
   EXPECT_EQ(preset->currentText(), "Custom");
+  lower->setValue(-1100);  // back on a preset's range: the preset again
+  EXPECT_EQ(preset->currentData().toString(), "air");
 
   // The automatic range from a seed in the tube's air shows what it used.
   auto* autoRange = pane->findChild<QCheckBox*>("SegmentAutoRange");
@@ -273,6 +292,7 @@ TEST_F(ToolsAndShortcuts, SegmentationPresetSetsTheRangeAndAutoShowsItsRange) {
   EXPECT_LT(m.captured(1).toDouble(), -900);
   EXPECT_GT(m.captured(2).toDouble(), m.captured(1).toDouble());
   EXPECT_LT(m.captured(2).toDouble(), -600);
+  saveGrab(pane, "segmentation_pane_presets.png");
 }
 
 TEST_F(ToolsAndShortcuts, ProposeEndsFindsTheTubesEndsAndA3DClickSetsAnEnd) {
@@ -293,6 +313,7 @@ TEST_F(ToolsAndShortcuts, ProposeEndsFindsTheTubesEndsAndA3DClickSetsAnEnd) {
   EXPECT_TRUE(w.isBusy());  // the skeleton is computed in a job (progress and Cancel)
   test::waitIdle(w);
   ASSERT_TRUE(accept->isVisible()) << label->text().toStdString();
+  saveGrab(pane, "centerline_pane_proposed_ends.png");
   QTest::mouseClick(accept, Qt::LeftButton);
   const Vec3 s = parsePoint(pane->findChild<QLineEdit*>("PathStartEdit")->text());
   const Vec3 t = parsePoint(pane->findChild<QLineEdit*>("PathTargetEdit")->text());

@@ -195,7 +195,7 @@ QWidget* SegmentationPane::buildCleanUpBox() {
 }
 
 QWidget* SegmentationPane::buildEditBox() {
-  auto* editBox = new QGroupBox(tr("Manual editing (Tools menu)"), this);
+  auto* editBox = new QGroupBox(tr("Manual editing (Tools tool bar)"), this);
   auto* ef = new QFormLayout(editBox);
   brush_ = doubleSpinBox(0.2, 100, 3, 0.5, " mm", 1);
   ef->addRow(tr("Brush radius"), brush_);
