@@ -7,6 +7,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QCursor>
+#include <QDialog>
 #include <QKeyEvent>
 #include <QLineEdit>
 #include <QMainWindow>
@@ -109,6 +110,13 @@ bool SliceNavigationKeys::eventFilter(QObject* watched, QEvent* event) {
     auto* k = static_cast<QKeyEvent*>(event);
     // Accepting the override sends the key to the focused widget instead of the shortcut.
     if (isNavigationKey(k->key()) && ownsNavigationKeys(watched)) k->accept();
+    // Esc closes an open popup (a combo box's list, a menu) or a dialog that is not modal (a
+    // message box beside the panes) before it means "back to navigate".
+    if (k->key() == Qt::Key_Escape) {
+      auto* w = qobject_cast<QWidget*>(watched);
+      if (QApplication::activePopupWidget() || (w && qobject_cast<QDialog*>(w->window())))
+        k->accept();
+    }
   } else if (event->type() == QEvent::Enter) {
     if (auto* v = qobject_cast<SliceView*>(watched)) last_ = v;
   }

@@ -7,7 +7,8 @@
 /// one, else the one under the mouse, else the last one focused or hovered, else the axial view. A
 /// widget that uses those keys itself (a spin box, a combo box, a text field, a list, a slider, or
 /// a widget with the property "viren.ownsNavigationKeys", like the endoscopic view's flight keys)
-/// keeps them while it has the focus.
+/// keeps them while it has the focus; an open popup or a dialog keeps Esc (the application-wide
+/// "back to navigate", ToolBar.h).
 
 #include <QObject>
 #include <QPointer>

@@ -10,6 +10,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDialog>
 #include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -159,6 +160,17 @@ TEST_F(ToolsAndShortcuts, ToolBarSwitchesToolsAndEscReturnsToNavigate) {
   EXPECT_EQ(w.viewer().activeTool(), nullptr);
   EXPECT_TRUE(navigate->isChecked());
   EXPECT_TRUE(indicator->text().contains("Navigate")) << indicator->text().toStdString();
+
+  // In a dialog that is not modal Esc is the dialog's: the tool stays.
+  seeds->trigger();
+  QDialog box(&w);
+  auto* edit = new QLineEdit(&box);
+  box.show();
+  QApplication::setActiveWindow(&box);
+  edit->setFocus();
+  QTest::keyClick(edit, Qt::Key_Escape);
+  EXPECT_NE(w.viewer().activeTool(), nullptr);
+  EXPECT_FALSE(box.isVisible());  // QDialog closes on Esc
 }
 
 TEST_F(ToolsAndShortcuts, FocusClickPlacesNoSeed) {
