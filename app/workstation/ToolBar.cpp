@@ -2,10 +2,12 @@
 
 #include <QAction>
 #include <QActionGroup>
+#include <QFontMetrics>
 #include <QLabel>
 #include <QMainWindow>
 #include <QMenu>
 #include <QToolBar>
+#include <algorithm>
 
 #include "viren/ui/SliceViewerModel.h"
 
@@ -59,8 +61,21 @@ ToolActions::ToolActions(QMainWindow& window, SliceViewerModel& viewer, const To
 
   indicator_ = new QLabel(&window);
   indicator_->setObjectName("ActiveToolIndicator");
+  // As wide as its longest text (bold, as an edit tool shows it): the status bar neither cuts the
+  // name off nor jumps when the tool changes.
+  QFont bold = indicator_->font();
+  bold.setBold(true);
+  const QFontMetrics metrics(bold);
+  int width = 0;
+  for (QAction* a : group_->actions())
+    width = std::max(width, metrics.horizontalAdvance(indicatorText(a->text(), true)));
+  indicator_->setMinimumWidth(width + 16);  // the style's 6 px padding on each side, and a margin
   connect(&viewer_, &SliceViewerModel::activeToolChanged, this, &ToolActions::sync);
   sync();
+}
+
+QString ToolActions::indicatorText(const QString& name, bool editTool) {
+  return editTool ? tr("Tool: %1 (Esc: navigate)").arg(name) : tr("Tool: %1").arg(name);
 }
 
 QAction* ToolActions::actionFor(const SliceTool* tool) const {
@@ -74,13 +89,12 @@ void ToolActions::sync() {
   QAction* a = actionFor(tool);
   // A tool from outside the registry has no button; the indicator still names it.
   if (a) a->setChecked(true);
+  indicator_->setText(indicatorText(tool ? tool->name() : navigate_->text(), tool != nullptr));
   if (tool) {
-    indicator_->setText(tr("Tool: %1 (Esc: navigate)").arg(tool->name()));
     // The edit tools' state stands out: a click in a view edits the study.
     indicator_->setStyleSheet(
         "QLabel { background: #b06000; color: white; font-weight: bold; padding: 0 6px; }");
   } else {
-    indicator_->setText(tr("Tool: Navigate"));
     indicator_->setStyleSheet("QLabel { padding: 0 6px; }");
   }
 }

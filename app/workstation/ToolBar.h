@@ -41,6 +41,8 @@ class ToolActions : public QObject {
   /// Checks the active tool's action and names it in the indicator (the viewer's tool may change
   /// without the actions: a study closed, a pane that switches tools).
   void sync();
+  /// What the indicator says for the tool `name` (an edit tool also names the way back).
+  static QString indicatorText(const QString& name, bool editTool);
 
   SliceViewerModel& viewer_;
   QActionGroup* group_;

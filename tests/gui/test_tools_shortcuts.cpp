@@ -42,6 +42,13 @@ using namespace viren;
 
 namespace {
 
+/// For a look at a pane or the window as the user sees it: build/tests/output/NAME.
+void saveGrab(QWidget* w, const char* name) {
+  const QString dir = QString(VIREN_BINARY_DIR) + "/tests/output";
+  QDir().mkpath(dir);
+  w->grab().save(dir + "/" + name);
+}
+
 class ToolsAndShortcuts : public test::WorkstationSuite {
  protected:
   static void SetUpTestSuite() {
@@ -105,13 +112,6 @@ QWidget* dockedPane(MainWindow& w, const char* paneName) {
   return pane;
 }
 
-/// For a look at the pane as the user sees it: build/tests/output/NAME.
-void saveGrab(QWidget* w, const char* name) {
-  const QString dir = QString(VIREN_BINARY_DIR) + "/tests/output";
-  QDir().mkpath(dir);
-  w->grab().save(dir + "/" + name);
-}
-
 std::size_t seedCount(Study& s) {
   std::size_t n = 0;
   for (const auto& item : s.itemsOf<SeedsItem>()) n += item->points().size();
@@ -150,6 +150,9 @@ TEST_F(ToolsAndShortcuts, ToolBarSwitchesToolsAndEscReturnsToNavigate) {
   EXPECT_TRUE(seeds->isChecked());
   EXPECT_FALSE(navigate->isChecked());
   EXPECT_TRUE(indicator->text().contains("Seeds")) << indicator->text().toStdString();
+  // The whole text fits: the status bar does not cut the tool's name off.
+  EXPECT_GE(indicator->width(), indicator->fontMetrics().horizontalAdvance(indicator->text()));
+  saveGrab(&w, "workstation_seeds_tool.png");
 
   // Esc from a spin box of the Segmentation pane (not a view): back to navigate.
   QWidget* pane = dockedPane(w, "SegmentationPane");
