@@ -258,6 +258,7 @@ TEST_F(ToolsAndShortcuts, ShortcutDialogListsTheRegisteredShortcuts) {
     listed |=
         d.table()->item(r, 0)->text() == "F2" && d.table()->item(r, 1)->text().contains("Lung");
   EXPECT_TRUE(listed);
+  saveGrab(&d, "shortcuts_dialog.png");
 }
 
 TEST_F(ToolsAndShortcuts, SegmentationPresetSetsTheRangeAndAutoShowsItsRange) {
