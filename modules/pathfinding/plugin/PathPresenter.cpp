@@ -2,6 +2,7 @@
 
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <algorithm>
 
 #include "PathViewModel.h"
 #include "PublishCenterlineCommand.h"
@@ -44,17 +45,27 @@ PathPresenter::PathPresenter(Study& study, ModuleContext& modules, PathViewModel
     : study_(study), modules_(modules), view_(view) {
   // The mask choices are derived from the study's items, so any change to them refreshes the pane.
   // The connections use `this` as context, so they end with the presenter.
-  connect(&study_, &Study::itemAdded, this, [this](ItemId) { emit inputsChanged(); });
-  connect(&study_, &Study::itemRemoved, this, [this](ItemId id) {
-    if (id == mask_) mask_ = 0;
+  // The slice views draw the study's paths (computed here, read from a file, restored by an
+  // undo), so the overlays follow the items too.
+  connect(&study_, &Study::itemAdded, this, [this](ItemId) {
+    updateOverlays();
     emit inputsChanged();
   });
-  connect(&study_, &Study::itemChanged, this, [this](ItemId) { emit inputsChanged(); });
+  connect(&study_, &Study::itemRemoved, this, [this](ItemId id) {
+    if (id == mask_) mask_ = 0;
+    updateOverlays();
+    emit inputsChanged();
+  });
+  connect(&study_, &Study::itemChanged, this, [this](ItemId) {
+    updateOverlays();
+    emit inputsChanged();
+  });
   connect(&study_, &Study::activeVolumeChanged, this, [this](ItemId id) {
     // A result on another grid would be drawn over the wrong images: drop it.
     auto v = study_.itemAs<VolumeItem>(id);
     if (result_ && (!v || !v->volume()->geometry().approxEquals(result_->mask->geometry(), 1e-4)))
       clearResult();
+    updateOverlays();
     emit inputsChanged();
   });
   // aboutToClear, not cleared: the job must be stopped and the results dropped while the items
@@ -401,18 +412,25 @@ void PathPresenter::updateOverlays() {
   } else {
     view_.removeMarker(kSkeletonOverlay);
   }
-  if (result_ && showPath_ && !result_->result.path.pointsMm.empty()) {
-    PathMarker o;
-    o.id = kPathOverlay;
-    o.polyline = true;
-    o.points = result_->result.path.pointsMm;
-    o.color = pathOverlayColor(kPathOverlay);
-    o.lineWidth = 2.5;
-    o.fadeMm = 1e9;  // the whole route projected, faded off the slice
-    view_.setMarker(std::move(o));
-  } else {
-    view_.removeMarker(kPathOverlay);
-  }
+  // Every path of the active volume in the study (the published result is one of them): a
+  // path read with --path or File > Open Item is drawn like a computed one.
+  std::vector<QString> drawn;
+  if (showPath_)
+    for (const auto& item : study_.itemsOf<PathItem>()) {
+      if (!study_.belongsToActiveVolume(item->id()) || item->data().pointsMm.size() < 2) continue;
+      PathMarker o;
+      o.id = QString("%1/%2").arg(kPathOverlay).arg(item->id());
+      o.polyline = true;
+      o.points = item->data().pointsMm;
+      o.color = pathOverlayColor(kPathOverlay);
+      o.lineWidth = 2.5;
+      o.fadeMm = 1e9;  // the whole route projected, faded off the slice
+      drawn.push_back(o.id);
+      view_.setMarker(std::move(o));
+    }
+  for (const QString& old : pathMarkers_)
+    if (std::find(drawn.begin(), drawn.end(), old) == drawn.end()) view_.removeMarker(old);
+  pathMarkers_ = std::move(drawn);
 }
 
 void PathPresenter::savePath(const std::string& file) const {

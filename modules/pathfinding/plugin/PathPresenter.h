@@ -193,6 +193,9 @@ class PathPresenter : public QObject {
   std::optional<path::ProposedEnds> proposal_;
   /// Counts study closes: a job started before the last one finishes into nothing.
   int generation_ = 0;
+  /// The path markers drawn now (one per path item of the active volume), so the ones of paths
+  /// that went away are removed.
+  std::vector<QString> pathMarkers_;
 };
 
 }  // namespace viren

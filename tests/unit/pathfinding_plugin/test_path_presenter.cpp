@@ -44,6 +44,13 @@ class FakeView : public PathViewModel {
   Vec3 crosshair() const override { return cross; }
   void setMarker(PathMarker m) override { markers[m.id] = std::move(m); }
   void removeMarker(const QString& id) override { markers.erase(id); }
+  /// The path polylines drawn (one marker per path item, "pathfinding.path/<id>").
+  std::size_t pathMarkers() const {
+    std::size_t n = 0;
+    for (const auto& [id, m] : markers)
+      n += id.startsWith(QString(PathPresenter::kPathOverlay) + "/") && m.polyline ? 1 : 0;
+    return n;
+  }
   void runJob(BackgroundJob* job) override {
     QObject::connect(job, &BackgroundJob::finished, job, &QObject::deleteLater);
     if (refuseJobs) {
@@ -133,14 +140,14 @@ TEST(PathPresenter, StartTargetComputePublishUndoRedo) {
   // The end points are drawn over the slices; no path yet.
   EXPECT_EQ(f.view.markers.count(PathPresenter::kStartOverlay), 1u);
   EXPECT_EQ(f.view.markers.at(PathPresenter::kTargetOverlay).label, "T");
-  EXPECT_EQ(f.view.markers.count(PathPresenter::kPathOverlay), 0u);
+  EXPECT_EQ(f.view.pathMarkers(), 0u);
 
   const std::size_t undoBefore = f.study.undoStack().count();
   ASSERT_TRUE(f.computeAndWait());
   EXPECT_EQ(f.view.jobsStarted, 1);
   ASSERT_NE(f.presenter->result(), nullptr);
   EXPECT_GT(f.presenter->result()->result.path.lengthMm, 35.0);
-  EXPECT_EQ(f.view.markers.count(PathPresenter::kPathOverlay), 1u);
+  EXPECT_EQ(f.view.pathMarkers(), 1u);
   EXPECT_EQ(f.view.markers.count(PathPresenter::kSkeletonOverlay), 1u);
 
   // One undo step put three items in, referring to each other, with their provenance.
@@ -298,4 +305,23 @@ TEST(PathPresenter, ClosingTheStudyStopsTheJobAndForgetsEverything) {
   QCoreApplication::processEvents();
   EXPECT_TRUE(f.study.items().empty());
   EXPECT_EQ(f.presenter->result(), nullptr);
+}
+
+TEST(PathPresenter, PathsReadIntoTheStudyAreDrawnOverTheSlices) {
+  Fixture f;
+  PathData d;
+  d.pointsMm = {{0, 0, -20}, {0, 0, 0}, {0, 0, 20}};
+  auto item = std::make_shared<PathItem>(d);
+  item->setProvenance({{f.study.activeVolume()}, "read PATH.json", ""});
+  f.study.addItemUndoable(item);
+  ASSERT_EQ(f.view.pathMarkers(), 1u) << "a path read from a file is drawn like a computed one";
+  const PathMarker& m =
+      f.view.markers.at(QString("%1/%2").arg(PathPresenter::kPathOverlay).arg(item->id()));
+  EXPECT_EQ(m.points.size(), 3u);
+  f.presenter->setShowPath(false);
+  EXPECT_EQ(f.view.pathMarkers(), 0u);
+  f.presenter->setShowPath(true);
+  EXPECT_EQ(f.view.pathMarkers(), 1u);
+  f.study.undoStack().undo();
+  EXPECT_EQ(f.view.pathMarkers(), 0u) << "the undone path's line goes with it";
 }
