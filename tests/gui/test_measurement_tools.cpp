@@ -108,6 +108,10 @@ TEST_F(MeasurementGui, RulerPlaceDragUndoRedoEscDelete) {
   MainWindow w(*modules, *plugins, {false, false});
   w.resize(1400, 900);
   w.show();
+  // Active, as a click into it would make it without a window manager: the workstation's
+  // shortcuts (Esc: back to navigate) then compete with the tool for the keys.
+  QApplication::setActiveWindow(&w);
+  ASSERT_EQ(QApplication::activeWindow(), &w);
   ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(phantomPath)).first);
   QAction* ruler = findAction(&w, "Ruler");
   ASSERT_NE(ruler, nullptr);
@@ -176,6 +180,11 @@ TEST_F(MeasurementGui, RulerPlaceDragUndoRedoEscDelete) {
   const QPoint pe = f.worldToScreen({0, 30, z}).toPoint();
   click(axial, pd);
   QTest::keyClick(axial, Qt::Key_Escape);
+  // The first Esc cancels the placement and keeps the tool; the next goes back to navigation.
+  EXPECT_NE(w.viewer().activeTool(), nullptr);
+  EXPECT_EQ(measurements(w).size(), 1u);
+  QTest::keyClick(axial, Qt::Key_Escape);
+  EXPECT_EQ(w.viewer().activeTool(), nullptr);
   // Where Esc also ends the tool (back to navigation), pick the ruler again: choosing the tool
   // that is active changes nothing, so this cannot hide a placement Esc did not cancel.
   ruler->trigger();
@@ -423,6 +432,7 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   MainWindow w(*modules, *plugins, {false, false});
   w.resize(1200, 800);
   w.show();
+  QApplication::setActiveWindow(&w);  // the Esc shortcut competes with the view for the key
   ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
   auto* view = w.findChild<QOpenGLWidget*>("EndoscopicView");
   ASSERT_NE(view, nullptr);
@@ -479,6 +489,16 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   EXPECT_TRUE(inSlices);
   w.study().undoStack().undo();
   EXPECT_TRUE(measurements(w).empty());
+
+  // Esc drops a first wall point: the next two clicks make the ruler.
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, {view->width() / 2, y / 3});
+  QTest::keyClick(view, Qt::Key_Escape);
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, left);
+  EXPECT_TRUE(measurements(w).empty());
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, right);
+  ASSERT_EQ(measurements(w).size(), 1u);
+  EXPECT_NEAR(measurementValue(measurements(w)[0]->data())->value, diameter, 1e-6);
+  w.study().undoStack().undo();
 
   // Surface mode: the same two clicks pick the lumen's surface mesh (vtkCellPicker). The mesh is
   // the lumen mask's half level (between the last voxel centre inside, r < 6, and the first

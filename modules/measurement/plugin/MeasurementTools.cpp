@@ -173,11 +173,22 @@ void MeasurementTool::paint(SliceView& view, QPainter& p) {
 }
 
 bool MeasurementTool::eventFilter(QObject* watched, QEvent* event) {
-  if (event->type() != QEvent::KeyPress) return QObject::eventFilter(watched, event);
+  const bool override = event->type() == QEvent::ShortcutOverride;
+  if (event->type() != QEvent::KeyPress && !override) return QObject::eventFilter(watched, event);
   auto* view = qobject_cast<SliceView*>(watched);
   // Only while one of the measurement tools is this view's tool.
   if (!view || view->model().activeTool() != this) return false;
   const int key = static_cast<QKeyEvent*>(event)->key();
+  // Esc is also the workstation's "back to navigate" shortcut: while a placement or a drag is
+  // under way the first Esc is this tool's (the override sends it here as a key press), the
+  // next one goes back to navigation.
+  if (override) {
+    if (key == Qt::Key_Escape && (presenter_.placing() || presenter_.dragging())) {
+      event->accept();
+      return true;
+    }
+    return false;
+  }
   if (key == Qt::Key_Escape && (presenter_.placing() || presenter_.dragging())) {
     presenter_.cancelDrag();
     presenter_.cancelPlacement();

@@ -124,6 +124,8 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
   connect(&nav_.study(), &Study::activeVolumeChanged, this, &EndoscopicView::scheduleRender);
   measureActors_ = new MeasurementActors(nav_.study(), {volumeRenderer_, surfaceRenderer_}, this);
   connect(measureActors_, &MeasurementActors::changed, this, &EndoscopicView::scheduleRender);
+  // Esc drops the first end of a wall ruler (before it means back to navigate).
+  installEventFilter(measureActors_);
 }
 
 EndoscopicView::~EndoscopicView() = default;
@@ -425,14 +427,6 @@ void EndoscopicView::keyPressEvent(QKeyEvent* e) {
       break;
     case Qt::Key_Home:
       s.lookAlongPath();
-      break;
-    case Qt::Key_Escape:
-      // Drops the first end of a wall ruler; otherwise Esc is the main window's.
-      if (!measureActors_->pending()) {
-        QVTKOpenGLNativeWidget::keyPressEvent(e);
-        return;
-      }
-      measureActors_->setPending(std::nullopt);
       break;
     default:
       // Unhandled keys go to the base class so that shortcuts of the main window still work.

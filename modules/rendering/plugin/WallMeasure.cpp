@@ -1,5 +1,7 @@
 #include "WallMeasure.h"
 
+#include <QKeyEvent>
+
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -87,6 +89,20 @@ vtkPolyData* MeasurementActors::data() const { return data_; }
 void MeasurementActors::setPending(const std::optional<Vec3>& p) {
   pending_ = p;
   rebuild();
+}
+
+bool MeasurementActors::eventFilter(QObject* watched, QEvent* event) {
+  const bool override = event->type() == QEvent::ShortcutOverride;
+  if ((override || event->type() == QEvent::KeyPress) && pending_ &&
+      static_cast<QKeyEvent*>(event)->key() == Qt::Key_Escape) {
+    if (override) {
+      event->accept();  // the key press comes here, not to the shortcut
+    } else {
+      setPending(std::nullopt);
+    }
+    return true;
+  }
+  return QObject::eventFilter(watched, event);
 }
 
 void MeasurementActors::rebuild() {

@@ -53,6 +53,11 @@ class MeasurementActors : public QObject {
  signals:
   void changed();
 
+ protected:
+  /// Installed on a view that places rulers: Esc drops the pending point (taking the key from
+  /// the workstation's Esc shortcut only while there is one).
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
   Study& study_;
   std::optional<Vec3> pending_;
