@@ -159,12 +159,13 @@ TEST(PathfindingGui, CenterlineThroughTubeAndErrorForStartOutside) {
                   .arg(w.study().itemsOf<LumenItem>()[0]->volumeMl(), 0, 'f', 1));
     EXPECT_TRUE(child<QLabel>(pane, "PathMeshVolumeValue")->text().startsWith("mesh encloses "));
 
-    // Overlays in the slice views: skeleton, path, start and target markers.
+    // Overlays in the slice views: skeleton, the published path item, start and target markers.
     QStringList ids;
     for (const WorldOverlay& ov : w.viewer().overlays().world) ids << ov.id;
-    for (const char* id :
-         {"pathfinding.skeleton", "pathfinding.path", "pathfinding.start", "pathfinding.target"})
-      EXPECT_TRUE(ids.contains(id)) << id;
+    for (const QString& id :
+         {QString("pathfinding.skeleton"), QString("pathfinding.path/%1").arg(paths[0]->id()),
+          QString("pathfinding.start"), QString("pathfinding.target")})
+      EXPECT_TRUE(ids.contains(id)) << id.toStdString();
 
     // The axial view (a fixed-size view of the same viewer state): at the start slice the start
     // marker's green; at z = 0 the path in full colour where it crosses the slice, gone when the
