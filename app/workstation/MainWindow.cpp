@@ -68,7 +68,8 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   // their background work through the runJob callback, never on their own threads.
   ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
                                               this, [this](BackgroundJob* j) { runJob(j); },
-                                              &itemLoaders_, &itemSavers_, &layoutPresets_});
+                                              &itemLoaders_, &itemSavers_, &layoutPresets_,
+                                              &keyHelp_});
   // Switching the active volume re-points the slice views and the title at the new volume.
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
   // Label maps and seeds of the study are drawn in every slice view.
@@ -436,7 +437,7 @@ void MainWindow::createMenus() {
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Keyboard Shortcuts..."), this, [this] {
-    ShortcutsDialog d(menuBar(), this);
+    ShortcutsDialog d(menuBar(), keyHelp_.all(), this);
     d.exec();
   });
   help->addAction(tr("&Modules..."), this, [this] {

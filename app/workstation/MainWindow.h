@@ -132,6 +132,7 @@ class MainWindow : public QMainWindow {
   ItemLoaderRegistry itemLoaders_;
   ItemSaverRegistry itemSavers_;
   LayoutPresetRegistry layoutPresets_;
+  KeyHelpRegistry keyHelp_;
   QString saveFolder_;
   bool closeAfterSave_ = false;  ///< Quit chose Save: close without asking again once saved
   std::unique_ptr<UiContext> ui_;

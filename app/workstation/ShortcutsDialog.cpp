@@ -9,6 +9,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "viren/ui/UiModuleInterface.h"
+
 namespace viren {
 
 namespace {
@@ -41,10 +43,13 @@ QList<ShortcutEntry> registeredShortcuts(const QMenuBar* bar) {
   return out;
 }
 
-ShortcutsDialog::ShortcutsDialog(const QMenuBar* bar, QWidget* parent) : QDialog(parent) {
+ShortcutsDialog::ShortcutsDialog(const QMenuBar* bar, const std::vector<KeyHelpEntry*>& viewKeys,
+                                 QWidget* parent)
+    : QDialog(parent) {
   setObjectName("ShortcutsDialog");
   setWindowTitle(tr("Keyboard Shortcuts"));
-  const QList<ShortcutEntry> rows = registeredShortcuts(bar);
+  QList<ShortcutEntry> rows = registeredShortcuts(bar);
+  for (const KeyHelpEntry* k : viewKeys) rows.push_back({k->keys, k->action, k->context});
   table_ = new QTableWidget(rows.size(), 3, this);
   table_->setObjectName("ShortcutsTable");
   table_->setHorizontalHeaderLabels({tr("Keys"), tr("Action"), tr("Menu")});

@@ -1,18 +1,21 @@
 #pragma once
 /// \file ShortcutsDialog.h
 /// Help > Keyboard Shortcuts: a table of every shortcut the window's menus register (the actions
-/// themselves, read when the dialog opens), so the list cannot drift from what the keys do. Keys
-/// that belong to one widget while it has the focus (the endoscopic view's flight keys) are that
-/// view's own and not in the table; its pane says them.
+/// themselves, read when the dialog opens), so the list cannot drift from what the keys do, and
+/// the keys views handle themselves while they have the focus (the endoscopic view's flight
+/// keys), from the KeyHelpRegistry the view's plugin fills from its own key table.
 
 #include <QDialog>
 #include <QList>
 #include <QString>
+#include <vector>
 
 class QMenuBar;
 class QTableWidget;
 
 namespace viren {
+
+struct KeyHelpEntry;
 
 /// One registered shortcut: the keys (native text, alternatives joined by ", "), the action's
 /// text and its menu path ("View > Window/Level").
@@ -26,7 +29,9 @@ QList<ShortcutEntry> registeredShortcuts(const QMenuBar* bar);
 class ShortcutsDialog : public QDialog {
   Q_OBJECT
  public:
-  explicit ShortcutsDialog(const QMenuBar* bar, QWidget* parent = nullptr);
+  /// `viewKeys`: the views' own keys, listed after the menus' shortcuts.
+  explicit ShortcutsDialog(const QMenuBar* bar, const std::vector<KeyHelpEntry*>& viewKeys = {},
+                           QWidget* parent = nullptr);
   QTableWidget* table() const { return table_; }
 
  private:

@@ -21,6 +21,7 @@
 #include <QRegularExpression>
 #include <QTableWidget>
 #include <QTest>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <cmath>
@@ -259,6 +260,33 @@ TEST_F(ToolsAndShortcuts, ShortcutDialogListsTheRegisteredShortcuts) {
         d.table()->item(r, 0)->text() == "F2" && d.table()->item(r, 1)->text().contains("Lung");
   EXPECT_TRUE(listed);
   saveGrab(&d, "shortcuts_dialog.png");
+
+  // Help > Keyboard Shortcuts as the user opens it: the menus' shortcuts and the endoscopic
+  // view's flight keys (from the table its key handling uses).
+  QAction* help = nullptr;
+  for (QAction* m : w.menuBar()->actions())
+    if (m->menu())
+      for (QAction* a : m->menu()->actions())
+        if (a->text().contains("Keyboard Shortcuts")) help = a;
+  ASSERT_TRUE(help);
+  int rows = 0;
+  bool flight = false, space = false;
+  QTimer::singleShot(200, [&] {
+    auto* dialog = qobject_cast<ShortcutsDialog*>(QApplication::activeModalWidget());
+    if (!dialog) return;
+    rows = dialog->table()->rowCount();
+    for (int r = 0; r < rows; ++r) {
+      const QString keys = dialog->table()->item(r, 0)->text();
+      const QString where = dialog->table()->item(r, 2)->text();
+      flight |= keys.split(", ").contains("W") && where.contains("Endoscopic view");
+      space |= keys == "Space" && dialog->table()->item(r, 1)->text().contains("autopilot");
+    }
+    dialog->accept();
+  });
+  help->trigger();
+  EXPECT_GT(rows, all.size()) << "the view keys follow the menus' shortcuts";
+  EXPECT_TRUE(flight);
+  EXPECT_TRUE(space);
 }
 
 TEST_F(ToolsAndShortcuts, SegmentationPresetSetsTheRangeAndAutoShowsItsRange) {

@@ -7,6 +7,7 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QWheelEvent>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -365,70 +366,90 @@ void EndoscopicView::resizeEvent(QResizeEvent* e) {
 
 // Key steps: 1 mm / 3 degrees per press, Shift five times as much; the step along the path is
 // coarser (5 / 25 mm) because it is for skipping ahead, not steering.
+namespace {
+double moveMm(bool shift) { return shift ? 5.0 : 1.0; }
+double turnRad(bool shift) { return (shift ? 15.0 : 3.0) * M_PI / 180; }
+double alongMm(bool shift) { return shift ? 25.0 : 5.0; }
+}  // namespace
+
+const std::vector<FlightKey>& flightKeys() {
+  using N = NavigationPresenter;
+  static const std::vector<FlightKey> keys = {
+      {{Qt::Key_W, Qt::Key_Up},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Forward 1 mm (Shift: 5 mm)"),
+       [](N& s, bool shift) {
+         s.moveLocal({0, 0, moveMm(shift)});
+       }},
+      {{Qt::Key_S, Qt::Key_Down},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Back 1 mm (Shift: 5 mm)"),
+       [](N& s, bool shift) {
+         s.moveLocal({0, 0, -moveMm(shift)});
+       }},
+      // A positive yaw turns left (Camera.h), so the left arrow passes a positive angle.
+      {{Qt::Key_Left},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Turn left 3 degrees (Shift: 15)"),
+       [](N& s, bool shift) { s.turn(turnRad(shift), 0); }},
+      {{Qt::Key_Right},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Turn right 3 degrees (Shift: 15)"),
+       [](N& s, bool shift) { s.turn(-turnRad(shift), 0); }},
+      // Shift+A/D moves sideways by 1 mm rather than turning: Shift is the sideways modifier for
+      // these two keys, not the "five times" one.
+      {{Qt::Key_A},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Turn left 3 degrees (Shift: 1 mm left)"),
+       [](N& s, bool shift) {
+         shift ? s.moveLocal({-1, 0, 0}) : s.turn(turnRad(false), 0);
+       }},
+      {{Qt::Key_D},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Turn right 3 degrees (Shift: 1 mm right)"),
+       [](N& s, bool shift) {
+         shift ? s.moveLocal({1, 0, 0}) : s.turn(-turnRad(false), 0);
+       }},
+      // Q / E: up and down in camera axes (+y is the camera's up).
+      {{Qt::Key_Q},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Up 1 mm (Shift: 5 mm)"),
+       [](N& s, bool shift) {
+         s.moveLocal({0, moveMm(shift), 0});
+       }},
+      {{Qt::Key_E},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Down 1 mm (Shift: 5 mm)"),
+       [](N& s, bool shift) {
+         s.moveLocal({0, -moveMm(shift), 0});
+       }},
+      {{Qt::Key_Z},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Roll left 3 degrees (Shift: 15)"),
+       [](N& s, bool shift) { s.turn(0, 0, -turnRad(shift)); }},
+      {{Qt::Key_X},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Roll right 3 degrees (Shift: 15)"),
+       [](N& s, bool shift) { s.turn(0, 0, turnRad(shift)); }},
+      {{Qt::Key_PageUp},
+       QT_TRANSLATE_NOOP("EndoscopicView", "5 mm ahead along the path (Shift: 25 mm)"),
+       [](N& s, bool shift) { s.stepAlongPath(alongMm(shift)); }},
+      {{Qt::Key_PageDown},
+       QT_TRANSLATE_NOOP("EndoscopicView", "5 mm back along the path (Shift: 25 mm)"),
+       [](N& s, bool shift) { s.stepAlongPath(-alongMm(shift)); }},
+      {{Qt::Key_Space},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Start / stop the autopilot"),
+       [](N& s, bool) { s.toggleAutopilot(); }},
+      {{Qt::Key_R},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Reverse the flight direction"),
+       [](N& s, bool) { s.reverse(); }},
+      {{Qt::Key_Home},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Look along the path again"),
+       [](N& s, bool) { s.lookAlongPath(); }},
+  };
+  return keys;
+}
+
 void EndoscopicView::keyPressEvent(QKeyEvent* e) {
   const bool shift = e->modifiers() & Qt::ShiftModifier;
-  const double move = shift ? 5.0 : 1.0;                  // mm
-  const double turn = (shift ? 15.0 : 3.0) * M_PI / 180;  // radians
-  const double along = shift ? 25.0 : 5.0;                // mm
-  NavigationPresenter& s = nav_;
-  switch (e->key()) {
-    case Qt::Key_Up:
-    case Qt::Key_W:
-      s.moveLocal({0, 0, move});
-      break;
-    case Qt::Key_Down:
-    case Qt::Key_S:
-      s.moveLocal({0, 0, -move});
-      break;
-    // A positive yaw turns left (Camera.h), so the left arrow passes a positive angle.
-    case Qt::Key_Left:
-      s.turn(turn, 0);
-      break;
-    case Qt::Key_Right:
-      s.turn(-turn, 0);
-      break;
-    // Shift+A/D moves sideways by 1 mm rather than turning: Shift is the sideways modifier for
-    // these two keys, not the "five times" one.
-    case Qt::Key_A:
-      shift ? s.moveLocal({-1, 0, 0}) : s.turn(turn, 0);
-      break;
-    case Qt::Key_D:
-      shift ? s.moveLocal({1, 0, 0}) : s.turn(-turn, 0);
-      break;
-    // Q / E: up and down in camera axes (+y is the camera's up).
-    case Qt::Key_Q:
-      s.moveLocal({0, move, 0});
-      break;
-    case Qt::Key_E:
-      s.moveLocal({0, -move, 0});
-      break;
-    case Qt::Key_Z:
-      s.turn(0, 0, -turn);
-      break;
-    case Qt::Key_X:
-      s.turn(0, 0, turn);
-      break;
-    case Qt::Key_PageUp:
-      s.stepAlongPath(along);
-      break;
-    case Qt::Key_PageDown:
-      s.stepAlongPath(-along);
-      break;
-    case Qt::Key_Space:
-      s.toggleAutopilot();
-      break;
-    case Qt::Key_R:
-      s.reverse();
-      break;
-    case Qt::Key_Home:
-      s.lookAlongPath();
-      break;
-    default:
-      // Unhandled keys go to the base class so that shortcuts of the main window still work.
-      QVTKOpenGLNativeWidget::keyPressEvent(e);
+  for (const FlightKey& k : flightKeys())
+    if (std::find(k.keys.begin(), k.keys.end(), e->key()) != k.keys.end()) {
+      k.act(nav_, shift);
+      e->accept();
       return;
-  }
-  e->accept();
+    }
+  // Unhandled keys go to the base class so that shortcuts of the main window still work.
+  QVTKOpenGLNativeWidget::keyPressEvent(e);
 }
 
 void EndoscopicView::mousePressEvent(QMouseEvent* e) {

@@ -21,6 +21,7 @@
 #include <QPoint>
 #include <QTimer>
 #include <memory>
+#include <vector>
 
 #include <vtkSmartPointer.h>
 
@@ -37,6 +38,17 @@ namespace viren {
 class NavigationPresenter;
 class SliceViewerModel;
 class Volume;
+
+/// One flight key binding of the endoscopic view: its keys, what they do, and the action. The
+/// view's key handling and Help > Keyboard Shortcuts (KeyHelpEntry) are both built from this one
+/// table, so the help says what the keys do.
+struct FlightKey {
+  std::vector<int> keys;  ///< Qt::Key values
+  const char* help;       ///< translatable text (context "EndoscopicView")
+  void (*act)(NavigationPresenter& navigation, bool shift);
+};
+/// The flight keys, in the order Help lists them.
+const std::vector<FlightKey>& flightKeys();
 
 class EndoscopicView : public QVTKOpenGLNativeWidget {
   Q_OBJECT

@@ -1,10 +1,13 @@
 #include "RenderingModule.h"
 
+#include <QCoreApplication>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QMainWindow>
+#include <QStringList>
 
 #include "EndoscopicPane.h"
+#include "EndoscopicView.h"
 #include "NavigationPresenter.h"
 #include "OverviewPane.h"
 #include "UiNavigationHost.h"
@@ -84,6 +87,16 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
           "viren.rendering.overview", tr("Overview"), Qt::RightDockWidgetArea,
           [s](UiContext&, QWidget* parent) -> QWidget* { return new OverviewPane(*s, parent); },
           PaneRole::View}));
+  // The flight keys for Help > Keyboard Shortcuts, from the table the view's key handling uses.
+  if (ui.keyHelp)
+    for (const FlightKey& k : flightKeys()) {
+      QStringList keys;
+      for (int key : k.keys) keys << QKeySequence(key).toString(QKeySequence::NativeText);
+      ui.keyHelp->add(name,
+                      std::make_unique<KeyHelpEntry>(KeyHelpEntry{
+                          keys.join(", "), QCoreApplication::translate("EndoscopicView", k.help),
+                          tr("Endoscopic view (with the focus)")}));
+    }
   // The Navigate menu's entries, without default shortcuts: the keys belong to the endoscopic view
   // while it has the focus.
   auto action = [&](const QString& text, std::function<void(UiContext&)> f) {

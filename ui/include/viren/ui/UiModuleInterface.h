@@ -115,12 +115,22 @@ struct LayoutPresetEntry {
   std::function<void(LayoutManager& layouts)> apply;
 };
 
+/// Keys a view handles itself while it has the focus (the endoscopic view's flight keys), for
+/// Help > Keyboard Shortcuts beside the menus' shortcuts. The view builds its key handling and
+/// these entries from one table, so the list says what the keys do.
+struct KeyHelpEntry {
+  QString keys;     ///< native text ("W, Up")
+  QString action;   ///< what they do
+  QString context;  ///< where ("Endoscopic view (with the focus)")
+};
+
 using PaneRegistry = Registry<PaneFactory>;
 using ActionRegistry = Registry<ActionEntry>;
 using ToolRegistry = Registry<SliceTool>;
 using ItemLoaderRegistry = Registry<ItemLoader>;
 using ItemSaverRegistry = Registry<ItemSaver>;
 using LayoutPresetRegistry = Registry<LayoutPresetEntry>;
+using KeyHelpRegistry = Registry<KeyHelpEntry>;
 
 /// What UI modules get: the study, the slice viewer state, the logic registries, the UI
 /// registries to fill, and a way to run long work with the status bar's progress and cancel.
@@ -138,6 +148,7 @@ struct UiContext {
   ItemLoaderRegistry* itemLoaders = nullptr;      ///< filled by plugins (may be null in tests)
   ItemSaverRegistry* itemSavers = nullptr;        ///< filled by plugins (may be null in tests)
   LayoutPresetRegistry* layoutPresets = nullptr;  ///< filled by plugins (may be null in tests)
+  KeyHelpRegistry* keyHelp = nullptr;             ///< filled by plugins (may be null in tests)
 };
 
 class UiModuleInterface {
