@@ -46,6 +46,9 @@ viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pa
   viren_core)
 viren_unit_tests(viren_segmentation_plugin_tests unit/segmentation_plugin viren_segmentation_ui
   viren_core)
+# The analysis panes' presenter (lumen profile, cross-section, CPR) without a display.
+viren_unit_tests(viren_measurement_plugin_tests unit/measurement_plugin
+  viren_measurement_presenter viren_core)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and

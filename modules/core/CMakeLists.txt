@@ -20,6 +20,7 @@ add_library(viren_core SHARED
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h
   include/viren/core/BackgroundJob.h
+  src/NavigationPosition.cpp include/viren/core/NavigationPosition.h
 )
 target_include_directories(viren_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(viren_core PUBLIC Qt5::Core VTK::CommonCore VTK::CommonDataModel

@@ -1,6 +1,27 @@
-# viren_plugin_measurement: `viren-cli profile` (cross-sections and stenoses along a path) and
-# `viren-cli cpr` (curved planar reformation).
+# The measurement plugin in three parts, so that tests link what they test (as the pathfinding
+# plugin's):
+# - viren_measurement_presenter: what the analysis panes share (AnalysisPresenter: the path and
+#   its lumen, the profile's background job, the position along the path, the cross-section and
+#   the CPR); QtCore/QtGui and the logic only, no QtWidgets (tested without a display);
+# - viren_measurement_ui: the Lumen profile (QtCharts), Cross-section and CPR panes and their
+#   registration with the workstation;
+# - viren_plugin_measurement: the module entry point and `viren-cli profile` / `cpr`.
+find_package(Qt5 5.15 REQUIRED COMPONENTS Charts)
+
+add_library(viren_measurement_presenter STATIC AnalysisPresenter.cpp AnalysisPresenter.h)
+set_target_properties(viren_measurement_presenter PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(viren_measurement_presenter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(viren_measurement_presenter PUBLIC viren_measurement_logic viren_core
+  Qt5::Gui)
+
+add_library(viren_measurement_ui STATIC
+  ProfilePane.cpp ProfilePane.h CrossSectionPane.cpp CrossSectionPane.h CprPane.cpp CprPane.h
+  AnalysisUi.cpp AnalysisUi.h WindowedImage.h)
+set_target_properties(viren_measurement_ui PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(viren_measurement_ui PUBLIC viren_measurement_presenter viren_ui
+  Qt5::Charts)
+
 viren_add_plugin(NAME measurement
   SOURCES MeasurementModule.cpp MeasurementModule.h ProfileCommand.cpp CprCommand.cpp
           measurement.json
-  LIBS viren_measurement_logic viren_core Qt5::Gui)
+  LIBS viren_measurement_ui viren_measurement_logic viren_core Qt5::Gui)

@@ -1,12 +1,23 @@
 #include "MeasurementModule.h"
 
+#include "AnalysisPresenter.h"
+#include "AnalysisUi.h"
 #include "viren/core/CliCommand.h"
 
 namespace viren {
+
+MeasurementModule::MeasurementModule() = default;
+MeasurementModule::~MeasurementModule() = default;
 
 void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
   c.commands.add(name, makeProfileCommand());
   c.commands.add(name, makeCprCommand());
 }
+
+void MeasurementModule::initializeUi(UiContext& ui, const std::string& name) {
+  analysis_ = registerAnalysisPanes(ui, name);
+}
+
+void MeasurementModule::aboutToShutdown() { analysis_.reset(); }
 
 }  // namespace viren

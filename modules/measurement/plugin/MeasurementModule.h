@@ -1,22 +1,35 @@
 #pragma once
 /// \file MeasurementModule.h
 /// The measurement module: quantitative analysis along the optimal path (`viren-cli profile`:
-/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation).
+/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation) and, in the
+/// workstation, the Lumen profile, Cross-section and CPR panes (AnalysisPresenter.h) and the
+/// "Vessel analysis" layout.
 
 #include <QObject>
 #include <memory>
 #include <string>
 
 #include "viren/core/ModuleInterface.h"
+#include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
 
-class MeasurementModule : public QObject, public ModuleInterface {
+class AnalysisPresenter;
+
+class MeasurementModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "measurement.json")
-  Q_INTERFACES(viren::ModuleInterface)
+  Q_INTERFACES(viren::ModuleInterface viren::UiModuleInterface)
  public:
+  MeasurementModule();
+  ~MeasurementModule() override;
   void initialize(ModuleContext& context, const std::string& moduleName) override;
+  void initializeUi(UiContext& context, const std::string& moduleName) override;
+  void aboutToShutdown() override;
+
+ private:
+  /// One presenter for the three panes (they show the same path, position and results).
+  std::unique_ptr<AnalysisPresenter> analysis_;
 };
 
 /// `viren-cli profile MASK --path PATH.json [--step-mm S] [--label N] [--min-stenosis PCT]

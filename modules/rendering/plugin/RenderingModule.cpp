@@ -69,6 +69,25 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   // The pane factories capture the raw pointer: the module owns the presenter and only lets go of
   // it in aboutToShutdown().
   NavigationPresenter* s = navigation_.get();
+  // The camera's place along the path, for the panes of other plugins (NavigationPosition.h):
+  // published whenever the camera or the path changes, and moves asked for there obeyed.
+  NavigationPosition* position = &ui.viewer.navigation();
+  auto publish = [s, position] {
+    const nav::dvec3& p = s->camera().position;
+    if (s->frames())
+      position->publish(s->pathItem(), s->pathPosition(), {p.x, p.y, p.z});
+    else
+      position->clear();
+  };
+  QObject::connect(s, &NavigationPresenter::cameraChanged, position, publish);
+  QObject::connect(s, &NavigationPresenter::pathChanged, position, publish);
+  QObject::connect(position, &NavigationPosition::moveRequested, s,
+                   [s](qulonglong path, double sMm) {
+                     // Another path of the active volume is flown first (the presenter refuses
+                     // one it does not fly).
+                     if (path != 0 && path != s->pathItem()) s->setPathItem(path);
+                     if (path == s->pathItem() && s->frames()) s->jumpToPath(sMm);
+                   });
   ui.panes.add(name,
                std::make_unique<PaneFactory>(PaneFactory{
                    "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "viren/core/ImageGeometry.h"
+#include "viren/core/NavigationPosition.h"
 #include "viren/ui/WindowLevel.h"
 
 namespace viren {
@@ -89,6 +90,10 @@ class SliceViewerModel : public QObject {
   /// Closing a study: no volume, no overlays, no remembered window/level.
   void reset();
 
+  /// The endoscope camera's place along the path, shared by the panes of every plugin
+  /// (NavigationPosition.h): the navigation publishes it, the others follow it.
+  NavigationPosition& navigation() { return navigation_; }
+
  signals:
   void volumeChanged();
   void crosshairChanged(const viren::Vec3& world);
@@ -104,6 +109,7 @@ class SliceViewerModel : public QObject {
   bool anonymized_ = false;
   SliceTool* tool_ = nullptr;
   SliceOverlays overlays_;
+  NavigationPosition navigation_;
   /// Window/level per volume shown (weak: a volume closed is forgotten with it).
   std::vector<std::pair<std::weak_ptr<const Volume>, WindowLevel>> wlPerVolume_;
   WindowLevel* storedWindowLevel(const Volume* v);

@@ -1,0 +1,56 @@
+#pragma once
+/// \file NavigationPosition.h
+/// Where the endoscope camera is along the path, for every pane that shows it (the lumen
+/// profile's marker, the cross-section at the camera, the CPR's row), and the way such a pane
+/// asks the camera to go somewhere (a click on the profile). Plugins do not know each other: the
+/// navigation (the rendering plugin, which owns the camera) publishes its position here and obeys
+/// moveRequested(); the others read position() and call requestMove(). Without a navigation
+/// (its plugin absent) nothing obeys the request, and the requester shows the point itself.
+///
+/// One instance per workstation, owned by the slice viewer's shared state
+/// (SliceViewerModel::navigation()); QtCore only, so headless presenters take it too.
+
+#include <QObject>
+
+#include "viren/core/StudyItem.h"
+#include "viren/core/Vec3.h"
+
+namespace viren {
+
+class NavigationPosition : public QObject {
+  Q_OBJECT
+  Q_PROPERTY(double arcLength READ arcLengthMm)
+  Q_PROPERTY(qulonglong pathId READ pathIdValue)
+ public:
+  explicit NavigationPosition(QObject* parent = nullptr) : QObject(parent) {}
+
+  /// The path item the camera flies along (0: no path, the position means nothing).
+  ItemId pathId() const { return pathId_; }
+  /// The camera's arc length on that path (mm from its start; the nearest path point when the
+  /// camera flies off the path).
+  double arcLengthMm() const { return s_; }
+  /// The camera's world position (LPS mm).
+  const Vec3& pointMm() const { return point_; }
+  bool valid() const { return pathId_ != 0; }
+
+  /// The camera's owner reports where it is; emits changed() when anything differs.
+  void publish(ItemId path, double sMm, const Vec3& pointMm);
+  /// The camera's owner has no path any more.
+  void clear() { publish(0, 0, {0, 0, 0}); }
+  /// Asks the camera's owner to go to arc length `sMm` on `path` (emits moveRequested; the
+  /// position changes once the camera has moved).
+  Q_INVOKABLE void requestMove(qulonglong path, double sMm);
+
+  qulonglong pathIdValue() const { return pathId_; }
+
+ signals:
+  void changed();
+  void moveRequested(qulonglong path, double sMm);
+
+ private:
+  ItemId pathId_ = 0;
+  double s_ = 0;
+  Vec3 point_{0, 0, 0};
+};
+
+}  // namespace viren

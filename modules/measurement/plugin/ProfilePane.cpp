@@ -1,0 +1,309 @@
+#include "ProfilePane.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineSeries>
+#include <QMouseEvent>
+#include <QPushButton>
+#include <QScatterSeries>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <algorithm>
+
+#include "AnalysisPresenter.h"
+#include "viren/ui/FormWidgets.h"
+
+using namespace QtCharts;
+
+namespace viren {
+
+/// The chart view: a left click inside the plot area inspects (and flies to) that arc length.
+class ProfileChartView : public QChartView {
+ public:
+  ProfileChartView(QChart* chart, AnalysisPresenter& p, QLineSeries* reference)
+      : QChartView(chart), p_(p), reference_(reference) {
+    setRenderHint(QPainter::Antialiasing);
+    setObjectName("ProfileChart");
+    setCursor(Qt::CrossCursor);
+    setToolTip(tr("Click to move the camera to that point of the path"));
+  }
+
+ protected:
+  void mousePressEvent(QMouseEvent* e) override {
+    if (e->button() == Qt::LeftButton && p_.frames() &&
+        chart()->plotArea().contains(chart()->mapFromScene(mapToScene(e->pos())))) {
+      const QPointF v =
+          chart()->mapToValue(chart()->mapFromScene(mapToScene(e->pos())), reference_);
+      p_.setPosition(v.x());
+      e->accept();
+      return;
+    }
+    QChartView::mousePressEvent(e);
+  }
+
+ private:
+  AnalysisPresenter& p_;
+  QLineSeries* reference_;
+};
+
+namespace {
+
+QLineSeries* lineSeries(const QString& name, const QColor& color, Qt::PenStyle style) {
+  auto* s = new QLineSeries;
+  s->setName(name);
+  QPen pen(color, 2);
+  pen.setStyle(style);
+  s->setPen(pen);
+  return s;
+}
+
+QTableWidgetItem* cell(double value, int decimals) {
+  auto* i = new QTableWidgetItem(QString::number(value, 'f', decimals));
+  i->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+  i->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEnabled);
+  return i;
+}
+
+}  // namespace
+
+ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent), p_(p) {
+  setObjectName("ProfilePane");
+  auto* layout = new QVBoxLayout(this);
+  hint_ = new QLabel;
+  hint_->setObjectName("ProfileHint");
+  hint_->setWordWrap(true);
+  layout->addWidget(hint_);
+
+  auto* controls = new QHBoxLayout;
+  step_ = doubleSpinBox(0.1, 20, p_.stepMm(), 0.5, " mm", 1);
+  step_->setObjectName("ProfileStep");
+  step_->setToolTip(tr("Distance between the cross-sections along the path"));
+  minStenosis_ = doubleSpinBox(1, 99, p_.minStenosisPercent(), 5, " %", 0);
+  minStenosis_->setObjectName("ProfileMinStenosis");
+  minStenosis_->setToolTip(tr("Smallest diameter stenosis reported"));
+  compute_ = new QPushButton(tr("Compute"));
+  compute_->setObjectName("ProfileCompute");
+  controls->addWidget(new QLabel(tr("Step")));
+  controls->addWidget(step_);
+  controls->addWidget(new QLabel(tr("Min. stenosis")));
+  controls->addWidget(minStenosis_);
+  controls->addWidget(compute_);
+  controls->addStretch(1);
+  layout->addLayout(controls);
+
+  chart_ = new QChart;
+  chart_->legend()->setAlignment(Qt::AlignBottom);
+  chart_->setMargins(QMargins(4, 4, 4, 4));
+  area_ = lineSeries(tr("Area (mm²)"), QColor(120, 120, 120), Qt::DashLine);
+  equivalent_ = lineSeries(tr("Equivalent Ø"), QColor(30, 110, 220), Qt::SolidLine);
+  minFeret_ = lineSeries(tr("Min Feret Ø"), QColor(0, 160, 90), Qt::SolidLine);
+  maxFeret_ = lineSeries(tr("Max Feret Ø"), QColor(230, 130, 0), Qt::SolidLine);
+  marker_ = lineSeries(tr("Camera"), QColor(220, 200, 0), Qt::SolidLine);
+  stenoses_ = new QScatterSeries;
+  stenoses_->setName(tr("Stenosis"));
+  stenoses_->setMarkerShape(QScatterSeries::MarkerShapeCircle);
+  stenoses_->setMarkerSize(11);
+  stenoses_->setColor(QColor(220, 30, 30));
+  axisS_ = new QValueAxis;
+  axisS_->setTitleText(tr("Arc length (mm)"));
+  axisS_->setLabelFormat("%.0f");
+  axisD_ = new QValueAxis;
+  axisD_->setTitleText(tr("Diameter (mm)"));
+  axisD_->setLabelFormat("%.1f");
+  axisA_ = new QValueAxis;
+  axisA_->setTitleText(tr("Area (mm²)"));
+  axisA_->setLabelFormat("%.0f");
+  chart_->addAxis(axisS_, Qt::AlignBottom);
+  chart_->addAxis(axisD_, Qt::AlignLeft);
+  chart_->addAxis(axisA_, Qt::AlignRight);
+  for (QLineSeries* s : {area_, equivalent_, minFeret_, maxFeret_, marker_}) chart_->addSeries(s);
+  chart_->addSeries(stenoses_);
+  area_->attachAxis(axisS_);
+  area_->attachAxis(axisA_);
+  for (QXYSeries* s :
+       std::initializer_list<QXYSeries*>{equivalent_, minFeret_, maxFeret_, marker_, stenoses_}) {
+    s->attachAxis(axisS_);
+    s->attachAxis(axisD_);
+  }
+  view_ = new ProfileChartView(chart_, p_, equivalent_);
+  view_->setMinimumHeight(140);
+
+  table_ = new QTableWidget(0, 5);
+  table_->setObjectName("ProfileStenoses");
+  table_->setHorizontalHeaderLabels({tr("s (mm)"), tr("Min Ø (mm)"), tr("Ref. Ø (mm)"),
+                                     tr("Ø stenosis %"), tr("Area stenosis %")});
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->verticalHeader()->hide();
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setMinimumHeight(50);
+  flyThere_ = new QPushButton(tr("Fly there"));
+  flyThere_->setObjectName("ProfileFlyThere");
+  flyThere_->setToolTip(tr("Move the camera to the selected stenosis"));
+  // The stenosis list beside its button, under the plot (a splitter between them), so the pane
+  // stays low enough for a half-height dock.
+  auto* below = new QWidget;
+  auto* belowLayout = new QHBoxLayout(below);
+  belowLayout->setContentsMargins(0, 0, 0, 0);
+  belowLayout->addWidget(table_, 1);
+  belowLayout->addWidget(flyThere_, 0, Qt::AlignTop);
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(view_);
+  split->addWidget(below);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 1);
+  layout->addWidget(split, 1);
+
+  connect(step_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+          [this](double v) { p_.setStepMm(v); });
+  connect(minStenosis_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+          [this](double v) { p_.setMinStenosisPercent(v); });
+  connect(compute_, &QPushButton::clicked, this, [this] {
+    if (p_.computing())
+      p_.cancelProfile();
+    else
+      p_.computeProfile();
+  });
+  connect(flyThere_, &QPushButton::clicked, this, &ProfilePane::flyToSelectedStenosis);
+  connect(table_, &QTableWidget::cellDoubleClicked, this, &ProfilePane::flyToSelectedStenosis);
+  connect(table_, &QTableWidget::itemSelectionChanged, this, &ProfilePane::updateState);
+  connect(&p_, &AnalysisPresenter::pathChanged, this, &ProfilePane::updateState);
+  connect(&p_, &AnalysisPresenter::computingChanged, this, &ProfilePane::updateState);
+  connect(&p_, &AnalysisPresenter::profileChanged, this, [this] {
+    rebuildCurves();
+    rebuildStenoses();
+    updateState();
+  });
+  connect(&p_, &AnalysisPresenter::stenosesChanged, this, [this] {
+    rebuildStenoses();
+    updateState();
+  });
+  connect(&p_, &AnalysisPresenter::positionChanged, this, &ProfilePane::updateMarker);
+  // A failure is said in the hint line (no modal box over a flight).
+  connect(&p_, &AnalysisPresenter::failed, this, [this](const QString& m) {
+    hint_->setText(m);
+    hint_->show();
+  });
+  rebuildCurves();
+  rebuildStenoses();
+  updateState();
+}
+
+void ProfilePane::updateState() {
+  const QString hint = p_.hint();
+  if (!hint.isEmpty()) {
+    hint_->setText(hint);
+  } else if (p_.computing()) {
+    hint_->setText(tr("Computing the cross-sections along the path..."));
+  } else if (const measure::LumenProfile* pr = p_.profile()) {
+    hint_->setText(tr("%1 cross-sections over %2 mm, %3 stenoses of at least %4 %")
+                       .arg(pr->samples.size())
+                       .arg(pr->lengthMm, 0, 'f', 1)
+                       .arg(pr->stenoses.size())
+                       .arg(p_.minStenosisPercent(), 0, 'f', 0));
+  } else {
+    hint_->setText(tr("Press Compute for the lumen profile."));
+  }
+  compute_->setText(p_.computing() ? tr("Cancel") : tr("Compute"));
+  compute_->setEnabled(p_.computing() || (p_.path() && p_.lumen()));
+  flyThere_->setEnabled(!table_->selectedItems().isEmpty());
+}
+
+void ProfilePane::rebuildCurves() {
+  QVector<QPointF> a, e, mn, mx;
+  const measure::LumenProfile* pr = p_.profile();
+  double dMax = 1, aMax = 1;
+  if (pr)
+    for (const measure::ProfileSample& s : pr->samples) {
+      const measure::CrossSection& c = s.section;
+      a.append(QPointF(s.sMm, c.areaMm2));
+      e.append(QPointF(s.sMm, c.equivalentDiameterMm));
+      mn.append(QPointF(s.sMm, c.minDiameterMm));
+      mx.append(QPointF(s.sMm, c.maxDiameterMm));
+      dMax = std::max(dMax, c.maxDiameterMm);
+      aMax = std::max(aMax, c.areaMm2);
+    }
+  area_->replace(a);
+  equivalent_->replace(e);
+  minFeret_->replace(mn);
+  maxFeret_->replace(mx);
+  axisS_->setRange(0, std::max(1.0, p_.pathLengthMm()));
+  axisD_->setRange(0, dMax * 1.1);
+  axisA_->setRange(0, aMax * 1.1);
+  updateMarker();
+}
+
+void ProfilePane::rebuildStenoses() {
+  QVector<QPointF> pts;
+  table_->setRowCount(0);
+  if (const measure::LumenProfile* pr = p_.profile()) {
+    table_->setRowCount(static_cast<int>(pr->stenoses.size()));
+    int row = 0;
+    for (const measure::Stenosis& s : pr->stenoses) {
+      pts.append(QPointF(s.sMm, s.minDiameterMm));
+      table_->setItem(row, 0, cell(s.sMm, 1));
+      table_->setItem(row, 1, cell(s.minDiameterMm, 2));
+      table_->setItem(row, 2, cell(s.referenceDiameterMm, 2));
+      table_->setItem(row, 3, cell(s.diameterStenosisPercent, 0));
+      table_->setItem(row, 4, cell(s.areaStenosisPercent, 0));
+      table_->item(row, 0)->setData(Qt::UserRole, s.sMm);
+      ++row;
+    }
+  }
+  stenoses_->replace(pts);
+}
+
+void ProfilePane::updateMarker() {
+  if (!p_.frames()) {
+    marker_->clear();
+    return;
+  }
+  const double s = p_.positionMm();
+  marker_->replace(QVector<QPointF>{{s, axisD_->min()}, {s, axisD_->max()}});
+}
+
+void ProfilePane::flyToSelectedStenosis() {
+  const QList<QTableWidgetItem*> sel = table_->selectedItems();
+  if (sel.isEmpty()) return;
+  if (QTableWidgetItem* first = table_->item(sel.front()->row(), 0))
+    p_.setPosition(first->data(Qt::UserRole).toDouble());
+}
+
+double ProfilePane::markerS() const { return marker_->count() > 0 ? marker_->at(0).x() : -1.0; }
+
+QVariantList ProfilePane::arcLengths() const {
+  QVariantList out;
+  for (const QPointF& q : equivalent_->pointsVector()) out << q.x();
+  return out;
+}
+
+QVariantList ProfilePane::equivalentDiameters() const {
+  QVariantList out;
+  for (const QPointF& q : equivalent_->pointsVector()) out << q.y();
+  return out;
+}
+
+QVariantList ProfilePane::areas() const {
+  QVariantList out;
+  for (const QPointF& q : area_->pointsVector()) out << q.y();
+  return out;
+}
+
+int ProfilePane::stenosisRows() const { return table_->rowCount(); }
+
+QObject* ProfilePane::analysis() const { return &p_; }
+
+QPoint ProfilePane::plotPointAt(double sMm) const {
+  const double d = (axisD_->min() + axisD_->max()) / 2;
+  const QPointF scene = chart_->mapToScene(chart_->mapToPosition({sMm, d}, equivalent_));
+  return view_->mapFromScene(scene);
+}
+
+}  // namespace viren
