@@ -80,7 +80,7 @@ void CprImageView::paintEvent(QPaintEvent*) {
     else
       column.lineTo(q);
   }
-  g.setPen(QPen(QColor(80, 160, 255, 110), 1, Qt::DashLine));
+  g.setPen(QPen(QColor(80, 160, 255, 170), 1, Qt::DashLine));
   g.drawPath(column);
   const int row = cameraRow();
   if (row >= 0) {

@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
+#include <cmath>
 
 #include "AnalysisPresenter.h"
 #include "viren/ui/FormWidgets.h"
@@ -61,6 +62,24 @@ QLineSeries* lineSeries(const QString& name, const QColor& color, Qt::PenStyle s
   pen.setStyle(style);
   s->setPen(pen);
   return s;
+}
+
+/// Ticks at round values (1, 2 or 5 times a power of ten) from 0, about `ticks` of them up to
+/// `maxValue`; `extend`: the axis ends at the tick above the maximum (else at the maximum).
+void roundTicks(QValueAxis* axis, double maxValue, int ticks, bool extend) {
+  const double raw = maxValue / ticks;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * magnitude >= raw) {
+      step = m * magnitude;
+      break;
+    }
+  axis->setTickType(QValueAxis::TicksDynamic);
+  axis->setTickAnchor(0);
+  axis->setTickInterval(step);
+  axis->setRange(0, extend ? std::ceil(maxValue / step) * step : maxValue);
+  axis->setLabelFormat(step < 1 ? "%.1f" : "%.0f");
 }
 
 QTableWidgetItem* cell(double value, int decimals) {
@@ -157,8 +176,10 @@ ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(view_);
   split->addWidget(below);
-  split->setStretchFactor(0, 3);
+  split->setStretchFactor(0, 4);
   split->setStretchFactor(1, 1);
+  // Proportions (QSplitter scales them to its height): most of it for the plot.
+  split->setSizes({800, 200});
   layout->addWidget(split, 1);
 
   connect(step_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
@@ -235,8 +256,9 @@ void ProfilePane::rebuildCurves() {
   minFeret_->replace(mn);
   maxFeret_->replace(mx);
   axisS_->setRange(0, std::max(1.0, p_.pathLengthMm()));
-  axisD_->setRange(0, dMax * 1.1);
-  axisA_->setRange(0, aMax * 1.1);
+  roundTicks(axisS_, std::max(1.0, p_.pathLengthMm()), 8, false);
+  roundTicks(axisD_, dMax * 1.1, 5, true);
+  roundTicks(axisA_, aMax * 1.1, 5, true);
   updateMarker();
 }
 
