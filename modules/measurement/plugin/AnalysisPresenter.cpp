@@ -48,8 +48,11 @@ AnalysisPresenter::AnalysisPresenter(Study& study, NavigationPosition& navigatio
 
 AnalysisPresenter::~AnalysisPresenter() {
   // A job still running reports to nobody: its finished handler is disconnected with us, and the
-  // main window (which owns it) ends it. Our own CPR job is ours to stop.
-  if (profileJob_) profileJob_->cancel();
+  // main window ends the one it owns. Our own jobs are ours to stop.
+  if (profileJob_) {
+    profileJob_->cancel();
+    if (profileJob_->parent() == this) profileJob_->wait();
+  }
   if (cprJob_) {
     cprJob_->cancel();
     cprJob_->wait();
@@ -120,7 +123,7 @@ void AnalysisPresenter::resolve() {
   emit cprChanged();
   emit positionChanged(positionMm_);
   updateSection();
-  if (path_ && lumen_) computeProfile();
+  if (path_ && lumen_) startProfile(false);
   if (path_) startCpr();
 }
 
@@ -146,7 +149,7 @@ void AnalysisPresenter::forget() {
 void AnalysisPresenter::setStepMm(double mm) {
   if (!(mm > 0) || mm == options_.stepMm) return;
   options_.stepMm = mm;
-  if (path_ && lumen_) computeProfile();
+  if (path_ && lumen_) startProfile(false);
 }
 
 void AnalysisPresenter::setMinStenosisPercent(double percent) {
@@ -158,7 +161,9 @@ void AnalysisPresenter::setMinStenosisPercent(double percent) {
   }
 }
 
-void AnalysisPresenter::computeProfile() {
+void AnalysisPresenter::computeProfile() { startProfile(true); }
+
+void AnalysisPresenter::startProfile(bool inStatusBar) {
   if (!path_ || !lumen_) {
     emit failed(hint());
     return;
@@ -169,16 +174,21 @@ void AnalysisPresenter::computeProfile() {
   const std::shared_ptr<const Volume> mask = lumen_->lumen();
   const std::vector<Vec3> points = path_->data().pointsMm;
   const measure::ProfileOptions options = options_;
-  auto* job = new BackgroundJob(tr("Lumen profile"), [result, mask, points, options](Progress& p) {
-    p.setMessage("cross-sections along the path");
-    *result = measure::computeProfile(*mask, points, options, p.range());
-  });
+  auto* job = new BackgroundJob(
+      tr("Lumen profile"),
+      [result, mask, points, options](Progress& p) {
+        p.setMessage("cross-sections along the path");
+        *result = measure::computeProfile(*mask, points, options, p.range());
+      },
+      inStatusBar ? nullptr : this);
   profileJob_ = job;
   emit computingChanged(true);
   const unsigned generation = generation_;
+  connect(job, &BackgroundJob::progressChanged, this, &AnalysisPresenter::profileProgress);
   connect(job, &BackgroundJob::finished, this,
           [this, job, result, generation](bool ok, bool canceled, const QString& error) {
             if (profileJob_ == job) profileJob_ = nullptr;
+            if (job->parent() == this) job->deleteLater();  // ours; else the main window's
             emit computingChanged(computing());
             if (generation != generation_) return;  // another path meanwhile
             if (ok) {
@@ -190,7 +200,10 @@ void AnalysisPresenter::computeProfile() {
               emit failed(tr("The lumen profile could not be computed: %1").arg(error));
             }
           });
-  runJob_(job);
+  if (inStatusBar)
+    runJob_(job);
+  else
+    job->start();
 }
 
 void AnalysisPresenter::cancelProfile() {

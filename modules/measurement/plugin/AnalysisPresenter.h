@@ -4,10 +4,11 @@
 /// the path analysed (a PathItem of the active volume: the one the endoscope flies, else the
 /// newest), the lumen it was computed in (the LumenItem the path names; this module prepares no
 /// lumen of its own), the lumen profile computed from them (measure::computeProfile, a
-/// background job through the workstation's job slot, with progress and cancel in the status
-/// bar), the position inspected along the path (the camera's, NavigationPosition.h, or one the
-/// user picked), the cross-section there and the curved planar reformation of the active volume
-/// (its own background job when the image is large, progress and cancel in the CPR pane).
+/// background job: through the workstation's job slot with progress and cancel in the status bar
+/// when the user asks for it, a job of its own with progress and cancel in the pane when a new
+/// path starts it), the position inspected along the path (the camera's, NavigationPosition.h, or
+/// one the user picked), the cross-section there and the curved planar reformation of the active
+/// volume (its own background job when the image is large, progress and cancel in the CPR pane).
 ///
 /// It knows the study and the navigation position, not QWidget: tests run it without a display.
 /// The study's aboutToClear() stops its jobs and forgets everything; results of a job for a path
@@ -80,8 +81,11 @@ class AnalysisPresenter : public QObject {
   /// A new step recomputes the profile; a new threshold only grades it again (findStenoses).
   void setStepMm(double mm);
   void setMinStenosisPercent(double percent);
-  /// Starts the profile's job (a running one is canceled first). The panes call it on their
-  /// button; a new path or lumen starts it on its own.
+  /// Starts the profile's job through the workstation's job slot (progress and cancel in the
+  /// status bar; refused while other work holds it), a running one canceled first: the pane's
+  /// Compute button and Tools > Measure. A new path, lumen or step starts it on its own instead,
+  /// as a job of the presenter's own (profileProgress; progress and cancel in the pane), so that
+  /// automatic work never takes the slot from what the user starts (opening, saving).
   void computeProfile();
   void cancelProfile();
   bool computing() const { return profileJob_ != nullptr; }
@@ -117,6 +121,7 @@ class AnalysisPresenter : public QObject {
   /// Only the stenoses changed (a new threshold).
   void stenosesChanged();
   void computingChanged(bool computing);
+  void profileProgress(double fraction, const QString& message);
   void positionChanged(double sMm);
   void sectionChanged();
   void cprChanged();
@@ -132,6 +137,7 @@ class AnalysisPresenter : public QObject {
   /// Picks the path again; a different path, content or lumen resets the results.
   void resolve();
   void forget();
+  void startProfile(bool inStatusBar);
   void updateSection();
   void startCpr();
   void onNavigationChanged();

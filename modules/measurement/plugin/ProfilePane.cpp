@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QLineSeries>
 #include <QMouseEvent>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QScatterSeries>
 #include <QSplitter>
@@ -19,6 +20,7 @@
 
 #include "AnalysisPresenter.h"
 #include "viren/ui/FormWidgets.h"
+#include "viren/ui/JobProgressBar.h"
 
 using namespace QtCharts;
 
@@ -115,6 +117,11 @@ ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent
   controls->addWidget(compute_);
   controls->addStretch(1);
   layout->addLayout(controls);
+  progress_ = new QProgressBar;
+  progress_->setObjectName("ProfileProgress");
+  styleJobProgressBar(progress_);
+  progress_->hide();
+  layout->addWidget(progress_);
 
   chart_ = new QChart;
   chart_->legend()->setAlignment(Qt::AlignBottom);
@@ -207,6 +214,8 @@ ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent
     updateState();
   });
   connect(&p_, &AnalysisPresenter::positionChanged, this, &ProfilePane::updateMarker);
+  connect(&p_, &AnalysisPresenter::profileProgress, this,
+          [this](double f, const QString&) { showJobFraction(progress_, f, false); });
   // A failure is said in the hint line (no modal box over a flight).
   connect(&p_, &AnalysisPresenter::failed, this, [this](const QString& m) {
     hint_->setText(m);
@@ -232,6 +241,8 @@ void ProfilePane::updateState() {
   } else {
     hint_->setText(tr("Press Compute for the lumen profile."));
   }
+  if (p_.computing() && progress_->isHidden()) showJobFraction(progress_, 0, false);
+  progress_->setVisible(p_.computing());
   compute_->setText(p_.computing() ? tr("Cancel") : tr("Compute"));
   compute_->setEnabled(p_.computing() || (p_.path() && p_.lumen()));
   flyThere_->setEnabled(!table_->selectedItems().isEmpty());

@@ -11,6 +11,7 @@
 
 class QDoubleSpinBox;
 class QLabel;
+class QProgressBar;
 class QPushButton;
 class QTableWidget;
 
@@ -60,6 +61,7 @@ class ProfilePane : public QWidget {
   QDoubleSpinBox* step_ = nullptr;
   QDoubleSpinBox* minStenosis_ = nullptr;
   QPushButton* compute_ = nullptr;
+  QProgressBar* progress_ = nullptr;
   ProfileChartView* view_ = nullptr;
   QtCharts::QChart* chart_ = nullptr;
   QtCharts::QLineSeries *area_ = nullptr, *equivalent_ = nullptr, *minFeret_ = nullptr,

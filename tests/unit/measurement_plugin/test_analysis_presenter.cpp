@@ -74,7 +74,7 @@ TEST(AnalysisPresenter, SaysWhatIsMissing) {
   f.addLumenAndPath(false);
   EXPECT_EQ(p.pathItem(), f.pathId);
   EXPECT_TRUE(p.hint().startsWith("The path has no lumen yet")) << p.hint().toStdString();
-  EXPECT_EQ(f.jobsRun, 0);  // nothing to compute the profile on
+  EXPECT_FALSE(p.computing());  // nothing to compute the profile on
   EXPECT_EQ(p.section(), nullptr);
   // The CPR needs no lumen: the volume along the path.
   ASSERT_NE(p.cpr(), nullptr);
@@ -86,8 +86,16 @@ TEST(AnalysisPresenter, ProfileOfTheTubeWithItsStenosis) {
   AnalysisPresenter p(f.study, f.navigation, f.runJob);
   f.addLumenAndPath();
   EXPECT_TRUE(p.hint().isEmpty());
-  EXPECT_EQ(f.jobsRun, 1);  // started on its own for the new path
+  // Started on its own for the new path, as a job of its own (not the workstation's slot).
+  EXPECT_TRUE(p.computing());
+  EXPECT_EQ(f.jobsRun, 0);
   ASSERT_TRUE(waitFor([&] { return p.profile() != nullptr; }));
+  EXPECT_FALSE(p.computing());
+  // Compute (the button) goes through the workstation's job slot.
+  p.computeProfile();
+  EXPECT_EQ(f.jobsRun, 1);
+  ASSERT_TRUE(waitFor([&] { return !p.computing(); }));
+  ASSERT_NE(p.profile(), nullptr);
   const measure::LumenProfile& pr = *p.profile();
   EXPECT_NEAR(pr.lengthMm, test::StenosisTube::kLengthMm, 1e-6);
   EXPECT_EQ(pr.samples.size(), 81u);
@@ -104,9 +112,9 @@ TEST(AnalysisPresenter, ProfileOfTheTubeWithItsStenosis) {
   p.setMinStenosisPercent(60);
   EXPECT_TRUE(p.profile()->stenoses.empty());
   EXPECT_EQ(f.jobsRun, 1);
-  // A new step computes again.
+  // A new step computes again (on its own).
   p.setStepMm(2);
-  EXPECT_EQ(f.jobsRun, 2);
+  EXPECT_TRUE(p.computing());
   ASSERT_TRUE(waitFor([&] { return p.profile() && p.profile()->samples.size() == 41u; }));
 }
 
