@@ -161,6 +161,15 @@ TEST(MeasurementGui, ProfileCrossSectionAndCprOfATube) {
   // Rows every 0.8 mm (the smallest spacing): the camera at s = 50 is row 62 or 63.
   EXPECT_NEAR(cpr->property("cameraRow").toInt(), 50 / 0.8, 1.0);
 
+  // A click on the CPR's row of s = 20 mm (row 25) moves the camera there.
+  QPoint rowPoint;
+  QMetaObject::invokeMethod(cpr, "viewPointAtRow", Q_RETURN_ARG(QPoint, rowPoint), Q_ARG(int, 25));
+  QTest::mouseClick(w.findChild<QWidget*>("CprView"), Qt::LeftButton, {}, rowPoint);
+  QTest::qWait(20);
+  EXPECT_NEAR(nav->property("pathPosition").toDouble(), 25 * 0.8, 0.01);
+  EXPECT_EQ(cpr->property("cameraRow").toInt(), 25);
+  EXPECT_NEAR(profile->property("markerS").toDouble(), 20.0, 0.01);
+
   // A threshold above the narrowing: no stenosis listed, the curve unchanged.
   w.findChild<QDoubleSpinBox*>("ProfileMinStenosis")->setValue(60);
   EXPECT_EQ(profile->property("stenosisRows").toInt(), 0);

@@ -58,6 +58,13 @@ int CprImageView::cameraRow() const {
   return static_cast<int>(r);
 }
 
+QPoint CprImageView::widgetPoint(double column, int row) const {
+  const QRectF t = target();
+  if (image_.isNull()) return {};
+  const double k = t.width() / image_.width();
+  return QPointF(t.left() + (column + 0.5) * k, t.top() + (row + 0.5) * k).toPoint();
+}
+
 void CprImageView::paintEvent(QPaintEvent*) {
   QPainter g(this);
   g.fillRect(rect(), Qt::black);
@@ -209,6 +216,15 @@ double CprPane::pathColumn(int row) const {
   const auto img = p_.cpr();
   if (!img || row < 0 || row >= img->rows) return -1;
   return img->pathColumn[static_cast<std::size_t>(row)];
+}
+
+}  // namespace viren
+
+namespace viren {
+
+QPoint CprPane::viewPointAtRow(int row) const {
+  const double column = pathColumn(row);
+  return column < 0 ? QPoint() : view_->widgetPoint(column, row);
 }
 
 }  // namespace viren

@@ -31,6 +31,8 @@ class CprImageView : public QWidget {
   const QImage& image() const { return image_; }
   /// The image's row nearest to the position inspected (-1 without an image).
   int cameraRow() const;
+  /// The centre of image pixel (column, row) in the widget (tests click it).
+  QPoint widgetPoint(double column, int row) const;
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -58,6 +60,8 @@ class CprPane : public QWidget {
   QImage image() const { return view_->image(); }
   /// The path's column in `row` (fractional; -1 without an image), for tests.
   Q_INVOKABLE double pathColumn(int row) const;
+  /// Where the path's pixel of `row` is in the image view (CprView) (tests click it).
+  Q_INVOKABLE QPoint viewPointAtRow(int row) const;
 
  private:
   void applyOptions();

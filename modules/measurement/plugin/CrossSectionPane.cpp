@@ -6,6 +6,7 @@
 #include <QPainterPath>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <tuple>
 
 #include "AnalysisPresenter.h"
 #include "WindowedImage.h"
@@ -79,11 +80,15 @@ void SectionImageView::paintEvent(QPaintEvent*) {
   g.setPen(QPen(QColor(80, 160, 255), 1, Qt::DashLine));
   const double r = c->inscribedDiameterMm / 2 * k;
   g.drawEllipse(map(c->inscribedCentre), r, r);
-  // A scale bar of 10 mm in the bottom-left corner.
+  // A scale bar of 10 mm in the bottom-left corner, white on a dark halo (readable on air and
+  // on bone alike).
   const QPointF a(target.left() + 10, target.bottom() - 12);
-  g.setPen(QPen(Qt::white, 2));
-  g.drawLine(a, a + QPointF(10 * k, 0));
-  g.drawText(a + QPointF(0, -5), tr("10 mm"));
+  for (const auto& [colour, width, shift] :
+       {std::tuple{QColor(0, 0, 0, 200), 4.0, 1.0}, std::tuple{QColor(Qt::white), 2.0, 0.0}}) {
+    g.setPen(QPen(colour, width));
+    g.drawLine(a, a + QPointF(10 * k, 0));
+    g.drawText(a + QPointF(shift, -5 + shift), tr("10 mm"));
+  }
 }
 
 CrossSectionPane::CrossSectionPane(AnalysisPresenter& p, SliceViewerModel& viewer, QWidget* parent)
