@@ -2,8 +2,9 @@
 # works too). Screenshots are compared with tests/baselines within a tolerance.
 add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp
   test_enhancement.cpp test_segmentation.cpp test_progress_cancel.cpp test_save_guard.cpp
-  test_study_lifecycle.cpp test_pathfinding.cpp test_surface.cpp test_endoscopic.cpp
-  test_measurement.cpp)
+  test_study_lifecycle.cpp test_pathfinding.cpp test_surface.cpp test_endoscopic.cpp)
+# The Lumen profile, Cross-section and CPR panes on a tube with a narrowing.
+target_sources(viren_gui_tests PRIVATE test_measurement.cpp)
 target_include_directories(viren_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 # GDCM: test_progress_cancel writes a DICOM series; surface logic: test_surface reads the mesh.
