@@ -3,8 +3,6 @@
 add_executable(viren_gui_tests gui_main.cpp test_slice_view.cpp test_main_window.cpp
   test_enhancement.cpp test_segmentation.cpp test_progress_cancel.cpp test_save_guard.cpp
   test_study_lifecycle.cpp test_pathfinding.cpp test_surface.cpp test_endoscopic.cpp)
-# The Lumen profile, Cross-section and CPR panes on a tube with a narrowing.
-target_sources(viren_gui_tests PRIVATE test_measurement.cpp)
 target_include_directories(viren_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 # GDCM: test_progress_cancel writes a DICOM series; surface logic: test_surface reads the mesh.
@@ -12,6 +10,8 @@ target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic v
   GTest::gtest Qt5::Test gdcmMSFF gdcmDSED gdcmCommon)
 get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
 add_dependencies(viren_gui_tests ${plugins})
+# The Lumen profile, Cross-section and CPR panes on a tube with a narrowing.
+target_sources(viren_gui_tests PRIVATE test_measurement.cpp)
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
 
