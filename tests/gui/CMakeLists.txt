@@ -11,6 +11,8 @@ target_link_libraries(viren_gui_tests PRIVATE viren_workstation viren_io_logic v
   GTest::gtest Qt5::Test gdcmMSFF gdcmDSED gdcmCommon)
 get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
 add_dependencies(viren_gui_tests ${plugins})
+# The Lumen profile, Cross-section and CPR panes on a tube with a narrowing.
+target_sources(viren_gui_tests PRIVATE test_measurement.cpp)
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
 

@@ -1,8 +1,10 @@
 #pragma once
 /// \file MeasurementModule.h
 /// The measurement module: quantitative analysis along the optimal path (`viren-cli profile`:
-/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation) and the measurements'
-/// exchange with 3D Slicer (`viren-cli markups`).
+/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation), the measurements'
+/// exchange with 3D Slicer (`viren-cli markups`, the markups item loader and saver) and, in the
+/// workstation, the Lumen profile, Cross-section and CPR panes (AnalysisPresenter.h) and the
+/// "Vessel analysis" layout.
 
 #include <QObject>
 #include <memory>
@@ -13,14 +15,24 @@
 
 namespace viren {
 
+class AnalysisPresenter;
+
 class MeasurementModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "measurement.json")
   Q_INTERFACES(viren::ModuleInterface viren::UiModuleInterface)
  public:
+  MeasurementModule();
+  ~MeasurementModule() override;
   void initialize(ModuleContext& context, const std::string& moduleName) override;
-  /// The markups item loader (`viren --markups FILE`) and the measurements' saver.
+  /// The markups item loader (`viren --markups FILE`), the measurements' saver and the
+  /// analysis panes.
   void initializeUi(UiContext& context, const std::string& moduleName) override;
+  void aboutToShutdown() override;
+
+ private:
+  /// One presenter for the three panes (they show the same path, position and results).
+  std::unique_ptr<AnalysisPresenter> analysis_;
 };
 
 /// `viren-cli profile MASK --path PATH.json [--step-mm S] [--label N] [--min-stenosis PCT]
