@@ -487,6 +487,23 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   for (const WorldOverlay& ov : w.viewer().overlays().world)
     inSlices |= ov.id == QString("measurement.%1.line").arg(ms[0]->id());
   EXPECT_TRUE(inSlices);
+  // Selecting its row in the Measurements pane flies the endoscope back to it: to the path
+  // point nearest its location (its first end), s = z + 34 on this path.
+  for (int i = 0; i < 4; ++i) QTest::keyClick(view, Qt::Key_PageDown);
+  QTest::qWait(50);
+  const double away = w.viewer().navigation().arcLengthMm();
+  auto* table = w.findChild<QTableWidget*>("MeasurementTable");
+  ASSERT_NE(table, nullptr);
+  ASSERT_EQ(table->rowCount(), 1);
+  table->clearSelection();
+  table->selectRow(0);
+  QTest::qWait(50);
+  const double there = ends[0][2] + 34;
+  std::printf("camera at s = %.2f mm, after selecting the ruler's row %.2f mm (its end at %.2f)\n",
+              away, w.viewer().navigation().arcLengthMm(), there);
+  EXPECT_GT(std::abs(away - there), 10);
+  EXPECT_NEAR(w.viewer().navigation().arcLengthMm(), there, 0.6);
+  EXPECT_LT(distance(w.viewer().crosshair(), ends[0]), 1e-6);
   w.study().undoStack().undo();
   EXPECT_TRUE(measurements(w).empty());
 

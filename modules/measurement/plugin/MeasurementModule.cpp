@@ -1,5 +1,7 @@
 #include "MeasurementModule.h"
 
+#include "AnalysisPresenter.h"
+#include "AnalysisUi.h"
 #include "MarkupsItems.h"
 #include "MeasurementUi.h"
 #include "viren/core/CliCommand.h"
@@ -19,10 +21,14 @@ void MeasurementModule::initialize(ModuleContext& c, const std::string& name) {
 void MeasurementModule::initializeUi(UiContext& ui, const std::string& name) {
   if (ui.itemLoaders) ui.itemLoaders->add(name, makeMarkupsLoader());
   if (ui.itemSavers) ui.itemSavers->add(name, makeMeasurementSaver());
+  analysis_ = registerAnalysisPanes(ui, name);
   measurementUi_ = registerMeasurementUi(ui, name);
 }
 
-// The panes and tools refer to the presenter, the presenter to the study: it goes first.
-void MeasurementModule::aboutToShutdown() { measurementUi_.reset(); }
+// The panes and tools refer to their presenters, the presenters to the study: they go first.
+void MeasurementModule::aboutToShutdown() {
+  measurementUi_.reset();
+  analysis_.reset();
+}
 
 }  // namespace viren

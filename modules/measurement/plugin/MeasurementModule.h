@@ -1,9 +1,11 @@
 #pragma once
 /// \file MeasurementModule.h
 /// The measurement module: quantitative analysis along the optimal path (`viren-cli profile`:
-/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation) and the measurements'
-/// exchange with 3D Slicer (`viren-cli markups`); in the workstation, the measurement tools of
-/// the slice views and the Measurements pane (MeasurementUi.h).
+/// cross-sections and stenoses; `viren-cli cpr`: curved planar reformation), the measurements'
+/// exchange with 3D Slicer (`viren-cli markups`, the markups item loader and saver) and, in the
+/// workstation, the Lumen profile, Cross-section and CPR panes (AnalysisPresenter.h) and the
+/// "Vessel analysis" layout, the measurement tools of the slice views and the Measurements pane
+/// (MeasurementUi.h).
 
 #include <QObject>
 #include <memory>
@@ -14,6 +16,7 @@
 
 namespace viren {
 
+class AnalysisPresenter;
 class MeasurementUi;
 
 class MeasurementModule : public QObject, public ModuleInterface, public UiModuleInterface {
@@ -24,12 +27,14 @@ class MeasurementModule : public QObject, public ModuleInterface, public UiModul
   MeasurementModule();
   ~MeasurementModule() override;
   void initialize(ModuleContext& context, const std::string& moduleName) override;
-  /// The markups item loader (`viren --markups FILE`), the measurements' saver, and the
-  /// measurement tools with the Measurements pane (registerMeasurementUi).
+  /// The markups item loader (`viren --markups FILE`), the measurements' saver, the analysis
+  /// panes, and the measurement tools with the Measurements pane (registerMeasurementUi).
   void initializeUi(UiContext& context, const std::string& moduleName) override;
   void aboutToShutdown() override;
 
  private:
+  /// One presenter for the three panes (they show the same path, position and results).
+  std::unique_ptr<AnalysisPresenter> analysis_;
   std::unique_ptr<MeasurementUi> measurementUi_;  ///< tools, overlays, Measurements pane
 };
 

@@ -20,6 +20,7 @@
 #include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/LabelMap.h"
+#include "viren/core/NavigationPosition.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/measure/Markups.h"
@@ -117,14 +118,25 @@ MeasurementPane::MeasurementPane(UiContext& ui, MeasurementPresenter& presenter,
   connect(along, &QPushButton::clicked, this, [this] { addPathLengthBetweenSelected(); });
   connect(statsButton_, &QPushButton::clicked, this, &MeasurementPane::computeSegmentStatistics);
 
-  // Selecting a row selects the measurement (drawn thicker) and brings the crosshair to it.
+  // Selecting a row selects the measurement (drawn thicker) and brings the crosshair and the
+  // endoscope camera to it.
   connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
     if (refreshing_) return;
     const auto ids = selectedIds();
     if (ids.size() != 1) return;
     presenter_.setSelected(ids.front());
-    if (auto m = presenter_.study().itemAs<MeasurementItem>(ids.front()))
-      if (const auto loc = measurementLocation(m->data())) ui_.viewer.setCrosshair(*loc);
+    auto m = presenter_.study().itemAs<MeasurementItem>(ids.front());
+    const auto loc = m ? measurementLocation(m->data()) : std::optional<Vec3>{};
+    if (!loc) return;
+    // The endoscope flies to the path point nearest the measurement (NavigationPosition.h: the
+    // navigation obeys; without one nothing moves but the crosshair).
+    NavigationPosition& camera = ui_.viewer.navigation();
+    if (camera.valid()) {
+      const double s = presenter_.pathDistanceMm(*loc, camera.pathId());
+      if (std::isfinite(s)) camera.requestMove(camera.pathId(), s);
+    }
+    // After the camera, which the slice views follow: the crosshair is on the measurement.
+    ui_.viewer.setCrosshair(*loc);
   });
   connect(table_, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* it) {
     if (refreshing_) return;

@@ -121,11 +121,13 @@ std::vector<DrawnMeasurement> MeasurementPresenter::drawn() const {
   return out;
 }
 
-double MeasurementPresenter::pathDistanceMm(const Vec3& p) const {
+double MeasurementPresenter::pathDistanceMm(const Vec3& p, ItemId pathId) const {
   const auto paths = study_.itemsOf<PathItem>();
-  if (paths.empty() || paths.back()->data().pointsMm.size() < 2) return std::nan("");
+  std::shared_ptr<PathItem> path = paths.empty() ? nullptr : paths.back();
+  if (pathId) path = study_.itemAs<PathItem>(pathId);
+  if (!path || path->data().pointsMm.size() < 2) return std::nan("");
   try {
-    return nav::PathFrames(paths.back()->data().pointsMm).nearestS(nav::toGlm(p));
+    return nav::PathFrames(path->data().pointsMm).nearestS(nav::toGlm(p));
   } catch (const std::exception&) {
     return std::nan("");  // a path of one distinct point has no arc length
   }

@@ -86,8 +86,9 @@ class MeasurementPresenter : public QObject {
   /// Adds measurements read from a file as one undo step; returns the ids added.
   std::vector<ItemId> addAll(const std::vector<NamedMeasurement>& items, const QString& text);
 
-  /// Arc length (mm) of the nearest point of the study's latest path, NaN without one.
-  double pathDistanceMm(const Vec3& p) const;
+  /// Arc length (mm) of the nearest point of path item `pathId` (0: the study's latest path),
+  /// NaN without one.
+  double pathDistanceMm(const Vec3& p, ItemId pathId = 0) const;
   /// The study's latest path between arc lengths `s0` and `s1` (either order) as a polyline
   /// following it (the points at s0 and s1 interpolated, the path's own points between); empty
   /// without a path.
