@@ -147,6 +147,32 @@ TEST(MeasurementGui, ProfileCrossSectionAndCprOfATube) {
   EXPECT_NEAR(nav->property("pathPosition").toDouble(), test::StenosisTube::kNarrowS, 1.0);
   EXPECT_NEAR(section->property("areaMm2").toDouble(), 9 * M_PI, 3.0);
 
+  // References the user picks: A at s = 30 and B at s = 70 (both healthy, 12 mm) grade the
+  // narrowing between them (6 mm: 50 %); Automatic goes back to the automatic grading.
+  auto* refA = w.findChild<QPushButton*>("ProfileReferenceA");
+  auto* refB = w.findChild<QPushButton*>("ProfileReferenceB");
+  auto* refAuto = w.findChild<QPushButton*>("ProfileReferenceAuto");
+  ASSERT_TRUE(refA && refB && refAuto);
+  EXPECT_FALSE(refB->isEnabled()) << "B only after A";
+  QMetaObject::invokeMethod(nav, "jumpTo", Q_ARG(double, 30.0));
+  QTest::qWait(20);
+  QTest::mouseClick(refA, Qt::LeftButton);
+  ASSERT_TRUE(refB->isEnabled());
+  QMetaObject::invokeMethod(nav, "jumpTo", Q_ARG(double, 70.0));
+  QTest::qWait(20);
+  QTest::mouseClick(refB, Qt::LeftButton);
+  ASSERT_EQ(table->rowCount(), 1);
+  EXPECT_NEAR(table->item(0, 0)->text().toDouble(), test::StenosisTube::kNarrowS, 1.0);
+  EXPECT_NEAR(table->item(0, 2)->text().toDouble(), 12, 0.5);
+  EXPECT_NEAR(table->item(0, 3)->text().toDouble(), 50, 5);
+  EXPECT_TRUE(w.findChild<QLabel*>("ProfileHint")->text().contains("references at 30.0 and 70.0"));
+  QTest::mouseClick(refAuto, Qt::LeftButton);
+  EXPECT_FALSE(w.findChild<QLabel*>("ProfileHint")->text().contains("references at"));
+  ASSERT_EQ(table->rowCount(), 1);
+  table->selectRow(0);  // back to the narrowing for the CPR's camera row below
+  QTest::mouseClick(w.findChild<QPushButton*>("ProfileFlyThere"), Qt::LeftButton);
+  QTest::qWait(20);
+
   // The CPR: rows along the path, the lumen dark in the path's (centre) column, tissue beside it;
   // the camera's row marked.
   ASSERT_GT(cpr->property("imageRows").toInt(), 90);

@@ -161,6 +161,27 @@ void AnalysisPresenter::setMinStenosisPercent(double percent) {
   }
 }
 
+void AnalysisPresenter::setReferencePoints(std::optional<std::pair<double, double>> s) {
+  if (s) {
+    if (s->first > s->second) std::swap(s->first, s->second);
+    if (!(s->second > s->first)) return;
+    options_.stenosis.referenceS = *s;
+  } else {
+    // first > second means "no user references" (Profile.h).
+    options_.stenosis.referenceS = {1, 0};
+  }
+  if (profile_) {
+    profile_->stenoses = measure::findStenoses(profile_->samples, options_.stenosis);
+    emit stenosesChanged();
+  }
+}
+
+std::optional<std::pair<double, double>> AnalysisPresenter::referencePoints() const {
+  const auto& r = options_.stenosis.referenceS;
+  if (r.first > r.second) return std::nullopt;
+  return r;
+}
+
 void AnalysisPresenter::computeProfile() { startProfile(true); }
 
 void AnalysisPresenter::startProfile(bool inStatusBar) {

@@ -19,6 +19,7 @@
 #include <QString>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "viren/core/BackgroundJob.h"
@@ -81,6 +82,11 @@ class AnalysisPresenter : public QObject {
   /// A new step recomputes the profile; a new threshold only grades it again (findStenoses).
   void setStepMm(double mm);
   void setMinStenosisPercent(double percent);
+  /// Two healthy reference points the user picked (arc lengths, mm): the narrowest point
+  /// between them is graded against their mean diameter instead of the automatic references.
+  /// nullopt goes back to the automatic grading. The pair is sorted; equal points are refused.
+  void setReferencePoints(std::optional<std::pair<double, double>> sMm);
+  std::optional<std::pair<double, double>> referencePoints() const;
   /// Starts the profile's job through the workstation's job slot (progress and cancel in the
   /// status bar; refused while other work holds it), a running one canceled first: the pane's
   /// Compute button and Tools > Measure. A new path, lumen or step starts it on its own instead,

@@ -175,11 +175,25 @@ ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent
   flyThere_->setToolTip(tr("Move the camera to the selected stenosis"));
   // The stenosis list beside its button, under the plot (a splitter between them), so the pane
   // stays low enough for a half-height dock.
+  refA_ = new QPushButton(tr("Reference A here"));
+  refA_->setObjectName("ProfileReferenceA");
+  refA_->setToolTip(
+      tr("A healthy reference at the camera; then B: the narrowest point between "
+         "them is graded against their mean diameter"));
+  refB_ = new QPushButton(tr("Reference B here"));
+  refB_->setObjectName("ProfileReferenceB");
+  refB_->setToolTip(refA_->toolTip());
+  refAuto_ = new QPushButton(tr("Automatic references"));
+  refAuto_->setObjectName("ProfileReferenceAuto");
+  refAuto_->setToolTip(tr("References from the healthy segments beside each narrowing"));
   auto* below = new QWidget;
   auto* belowLayout = new QHBoxLayout(below);
   belowLayout->setContentsMargins(0, 0, 0, 0);
   belowLayout->addWidget(table_, 1);
-  belowLayout->addWidget(flyThere_, 0, Qt::AlignTop);
+  auto* buttons = new QVBoxLayout;
+  for (QPushButton* b : {flyThere_, refA_, refB_, refAuto_}) buttons->addWidget(b);
+  buttons->addStretch(1);
+  belowLayout->addLayout(buttons);
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(view_);
   split->addWidget(below);
@@ -200,6 +214,21 @@ ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent
       p_.computeProfile();
   });
   connect(flyThere_, &QPushButton::clicked, this, &ProfilePane::flyToSelectedStenosis);
+  connect(refA_, &QPushButton::clicked, this, [this] {
+    pendingA_ = p_.positionMm();
+    updateState();
+  });
+  connect(refB_, &QPushButton::clicked, this, [this] {
+    if (!pendingA_ || std::abs(*pendingA_ - p_.positionMm()) < 1e-6) return;
+    p_.setReferencePoints(std::make_pair(*pendingA_, p_.positionMm()));
+    pendingA_.reset();
+    updateState();
+  });
+  connect(refAuto_, &QPushButton::clicked, this, [this] {
+    pendingA_.reset();
+    p_.setReferencePoints(std::nullopt);
+    updateState();
+  });
   connect(table_, &QTableWidget::cellDoubleClicked, this, &ProfilePane::flyToSelectedStenosis);
   connect(table_, &QTableWidget::itemSelectionChanged, this, &ProfilePane::updateState);
   connect(&p_, &AnalysisPresenter::pathChanged, this, &ProfilePane::updateState);
@@ -241,11 +270,22 @@ void ProfilePane::updateState() {
   } else {
     hint_->setText(tr("Press Compute for the lumen profile."));
   }
+  if (const auto refs = p_.referencePoints(); refs && hint.isEmpty() && !p_.computing())
+    hint_->setText(hint_->text() + tr("; references at %1 and %2 mm")
+                                       .arg(refs->first, 0, 'f', 1)
+                                       .arg(refs->second, 0, 'f', 1));
+  else if (pendingA_ && hint.isEmpty())
+    hint_->setText(hint_->text() +
+                   tr("; reference A at %1 mm: fly to B").arg(*pendingA_, 0, 'f', 1));
   if (p_.computing() && progress_->isHidden()) showJobFraction(progress_, 0, false);
   progress_->setVisible(p_.computing());
   compute_->setText(p_.computing() ? tr("Cancel") : tr("Compute"));
   compute_->setEnabled(p_.computing() || (p_.path() && p_.lumen()));
   flyThere_->setEnabled(!table_->selectedItems().isEmpty());
+  const bool profiled = p_.profile() != nullptr;
+  refA_->setEnabled(profiled);
+  refB_->setEnabled(profiled && pendingA_.has_value());
+  refAuto_->setEnabled(profiled && (p_.referencePoints() || pendingA_));
 }
 
 void ProfilePane::rebuildCurves() {

@@ -8,6 +8,7 @@
 
 #include <QVariantList>
 #include <QWidget>
+#include <optional>
 
 class QDoubleSpinBox;
 class QLabel;
@@ -70,6 +71,10 @@ class ProfilePane : public QWidget {
   QtCharts::QValueAxis *axisS_ = nullptr, *axisD_ = nullptr, *axisA_ = nullptr;
   QTableWidget* table_ = nullptr;
   QPushButton* flyThere_ = nullptr;
+  /// The user's healthy references: A at the camera, then B at the camera grades the narrowest
+  /// point between them; Automatic goes back to the automatic references.
+  QPushButton *refA_ = nullptr, *refB_ = nullptr, *refAuto_ = nullptr;
+  std::optional<double> pendingA_;
 };
 
 }  // namespace viren
