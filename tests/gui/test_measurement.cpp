@@ -20,6 +20,8 @@
 #include "StenosisTube.h"
 #include "TestData.h"
 #include "viren/core/DerivedItems.h"
+#include "viren/core/Measurement.h"
+#include "viren/core/Measurement.h"
 #include "viren/core/NavigationPosition.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
@@ -169,6 +171,15 @@ TEST(MeasurementGui, ProfileCrossSectionAndCprOfATube) {
   QTest::mouseClick(refAuto, Qt::LeftButton);
   EXPECT_FALSE(w.findChild<QLabel*>("ProfileHint")->text().contains("references at"));
   ASSERT_EQ(table->rowCount(), 1);
+  // The stenosis into the study's measurements: a point at the narrowing, graded in its name.
+  QTest::mouseClick(w.findChild<QPushButton*>("ProfileStenosesToMeasurements"), Qt::LeftButton);
+  const auto points = w.study().itemsOf<MeasurementItem>();
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0]->data().kind, MeasurementKind::Point);
+  EXPECT_NE(points[0]->name().find("Stenosis 5"), std::string::npos) << points[0]->name();
+  EXPECT_NE(points[0]->data().description.find("area stenosis"), std::string::npos);
+  w.study().undoStack().undo();
+  EXPECT_TRUE(w.study().itemsOf<MeasurementItem>().empty());
   table->selectRow(0);  // back to the narrowing for the CPR's camera row below
   QTest::mouseClick(w.findChild<QPushButton*>("ProfileFlyThere"), Qt::LeftButton);
   QTest::qWait(20);

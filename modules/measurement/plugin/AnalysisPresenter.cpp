@@ -5,8 +5,10 @@
 
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
+#include "viren/core/Measurement.h"
 #include "viren/core/NavigationPosition.h"
 #include "viren/core/Study.h"
+#include "viren/core/StudyCommands.h"
 #include "viren/core/Vec3.h"
 #include "viren/core/Volume.h"
 #include "viren/measure/Sampling.h"
@@ -180,6 +182,35 @@ std::optional<std::pair<double, double>> AnalysisPresenter::referencePoints() co
   const auto& r = options_.stenosis.referenceS;
   if (r.first > r.second) return std::nullopt;
   return r;
+}
+
+std::size_t AnalysisPresenter::addStenosesToStudy() {
+  if (!profile_ || profile_->stenoses.empty()) return 0;
+  auto add = std::make_unique<CompoundCommand>("Add stenoses to the measurements");
+  for (const measure::Stenosis& st : profile_->stenoses) {
+    MeasurementData m;
+    m.kind = MeasurementKind::Point;
+    m.pointsMm = {st.pointMm};
+    m.color = {230, 40, 40};
+    m.description = QString(
+                        "s = %1 mm; min diameter %2 mm; reference %3 mm; diameter stenosis "
+                        "%4 %; area stenosis %5 %")
+                        .arg(st.sMm, 0, 'f', 1)
+                        .arg(st.minDiameterMm, 0, 'f', 1)
+                        .arg(st.referenceDiameterMm, 0, 'f', 1)
+                        .arg(st.diameterStenosisPercent, 0, 'f', 0)
+                        .arg(st.areaStenosisPercent, 0, 'f', 0)
+                        .toStdString();
+    auto item = std::make_shared<MeasurementItem>(m);
+    item->setName(QString("Stenosis %1 % at %2 mm")
+                      .arg(st.diameterStenosisPercent, 0, 'f', 0)
+                      .arg(st.sMm, 0, 'f', 1)
+                      .toStdString());
+    item->setProvenance({{path_->id()}, "stenosis grading", m.description});
+    add->append(makeAddItemCommand(study_, item, "Add stenoses to the measurements"));
+  }
+  study_.undoStack().push(std::move(add));
+  return profile_->stenoses.size();
 }
 
 void AnalysisPresenter::computeProfile() { startProfile(true); }

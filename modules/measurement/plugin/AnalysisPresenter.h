@@ -87,6 +87,10 @@ class AnalysisPresenter : public QObject {
   /// nullopt goes back to the automatic grading. The pair is sorted; equal points are refused.
   void setReferencePoints(std::optional<std::pair<double, double>> sMm);
   std::optional<std::pair<double, double>> referencePoints() const;
+  /// Puts the profile's stenoses into the study as Point measurements at their narrowest
+  /// points (named with their grading, the values in the description), one undo step, so the
+  /// Measurements pane lists them and flies the camera there. Returns how many were added.
+  std::size_t addStenosesToStudy();
   /// Starts the profile's job through the workstation's job slot (progress and cancel in the
   /// status bar; refused while other work holds it), a running one canceled first: the pane's
   /// Compute button and Tools > Measure. A new path, lumen or step starts it on its own instead,

@@ -186,12 +186,17 @@ ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent
   refAuto_ = new QPushButton(tr("Automatic references"));
   refAuto_->setObjectName("ProfileReferenceAuto");
   refAuto_->setToolTip(tr("References from the healthy segments beside each narrowing"));
+  toMeasurements_ = new QPushButton(tr("Add to measurements"));
+  toMeasurements_->setObjectName("ProfileStenosesToMeasurements");
+  toMeasurements_->setToolTip(
+      tr("The stenoses as points in the study's measurements (one undo "
+         "step): listed in the Measurements pane, saved with the study"));
   auto* below = new QWidget;
   auto* belowLayout = new QHBoxLayout(below);
   belowLayout->setContentsMargins(0, 0, 0, 0);
   belowLayout->addWidget(table_, 1);
   auto* buttons = new QVBoxLayout;
-  for (QPushButton* b : {flyThere_, refA_, refB_, refAuto_}) buttons->addWidget(b);
+  for (QPushButton* b : {flyThere_, toMeasurements_, refA_, refB_, refAuto_}) buttons->addWidget(b);
   buttons->addStretch(1);
   belowLayout->addLayout(buttons);
   auto* split = new QSplitter(Qt::Vertical);
@@ -214,6 +219,7 @@ ProfilePane::ProfilePane(AnalysisPresenter& p, QWidget* parent) : QWidget(parent
       p_.computeProfile();
   });
   connect(flyThere_, &QPushButton::clicked, this, &ProfilePane::flyToSelectedStenosis);
+  connect(toMeasurements_, &QPushButton::clicked, this, [this] { p_.addStenosesToStudy(); });
   connect(refA_, &QPushButton::clicked, this, [this] {
     pendingA_ = p_.positionMm();
     updateState();
@@ -283,6 +289,7 @@ void ProfilePane::updateState() {
   compute_->setEnabled(p_.computing() || (p_.path() && p_.lumen()));
   flyThere_->setEnabled(!table_->selectedItems().isEmpty());
   const bool profiled = p_.profile() != nullptr;
+  toMeasurements_->setEnabled(profiled && !p_.profile()->stenoses.empty());
   refA_->setEnabled(profiled);
   refB_->setEnabled(profiled && pendingA_.has_value());
   refAuto_->setEnabled(profiled && (p_.referencePoints() || pendingA_));

@@ -74,6 +74,7 @@ class ProfilePane : public QWidget {
   /// The user's healthy references: A at the camera, then B at the camera grades the narrowest
   /// point between them; Automatic goes back to the automatic references.
   QPushButton *refA_ = nullptr, *refB_ = nullptr, *refAuto_ = nullptr;
+  QPushButton* toMeasurements_ = nullptr;  ///< the stenoses into the Measurements pane
   std::optional<double> pendingA_;
 };
 
