@@ -21,7 +21,6 @@
 #include "TestData.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/Measurement.h"
-#include "viren/core/Measurement.h"
 #include "viren/core/NavigationPosition.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
