@@ -13,6 +13,7 @@
 #include <QComboBox>
 #include <QFile>
 #include <QItemSelectionModel>
+#include <QLineEdit>
 #include <QLineF>
 #include <QOpenGLWidget>
 #include <QPushButton>
@@ -454,6 +455,20 @@ TEST_F(MeasurementGui, WallToWallRulerInTheEndoscopicViewIsTheTubeDiameter) {
   const QPoint right(view->width() / 2 + view->width() * 2 / 5, y);
   const std::size_t stepsBefore = w.study().undoStack().count();
   const int yellowBefore = yellowPixelsOnRow(view->grabFramebuffer(), y, left.x(), right.x());
+  // Shift+click: the crosshair on the wall point, and a path end set there from the Centerline
+  // pane ("Set start here" takes the crosshair): a path end picked in 3D.
+  QTest::mouseClick(view, Qt::LeftButton, Qt::ShiftModifier, left);
+  const Vec3 cross = w.viewer().crosshair();
+  EXPECT_NEAR(std::hypot(cross[0], cross[1]), radius, 0.2) << "the crosshair is on the wall";
+  auto* setStart = w.findChild<QPushButton*>("SetStartButton");
+  ASSERT_NE(setStart, nullptr);
+  setStart->click();
+  auto* startEdit = w.findChild<QLineEdit*>("PathStartEdit");
+  ASSERT_NE(startEdit, nullptr);
+  const QStringList xyz = startEdit->text().split(',');
+  ASSERT_EQ(xyz.size(), 3) << startEdit->text().toStdString();
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(xyz[a].trimmed().toDouble(), cross[a], 0.05);
+  EXPECT_TRUE(measurements(w).empty()) << "a Shift+click measures nothing";
   QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, left);
   EXPECT_TRUE(measurements(w).empty());  // the first end only
   QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier, right);

@@ -95,7 +95,8 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
       tr("Endoscopic view: click to give it the keyboard. W/S or Up/Down forward and back, "
          "A/D or Left/Right turn, Q/E up and down, Shift+A/D sideways, Z/X roll, "
          "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
-         "path; left drag turns, wheel moves; Ctrl+click two wall points to measure."));
+         "path; left drag turns, wheel moves; Ctrl+click two wall points to measure; Shift+click "
+         "puts the crosshair on the wall."));
 
   // Every change that alters the image only schedules a render: several signals in one pass of the
   // event loop (a move changes the camera and the state) cost one frame.
@@ -462,6 +463,9 @@ void EndoscopicView::mousePressEvent(QMouseEvent* e) {
   setFocus(Qt::MouseFocusReason);
   if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier)) {
     measureClick(e->pos());
+  } else if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)) {
+    // The crosshair on the wall point: the slices show it, a path end can be set there.
+    if (const std::optional<Vec3> p = pickWall(e->pos())) nav_.setCrosshairAt(*p);
   } else if (e->button() == Qt::LeftButton) {
     dragging_ = true;
     dragFrom_ = e->pos();

@@ -158,6 +158,10 @@ class NavigationPresenter : public QObject {
   void turn(double yaw, double pitch, double roll = 0) { controller_.turn(yaw, pitch, roll); }
   /// To arc length s on the path (clamped), looking along the path in the current direction.
   void jumpToPath(double s) { controller_.jumpTo(s); }
+  /// Puts the slice views' crosshair on a point picked in 3D (a wall or surface point), without
+  /// moving the camera: the slices show it, and the panes that take the crosshair (the
+  /// Centerline pane's Set start / target here) use it.
+  void setCrosshairAt(const Vec3& worldMm) { host_.setCrosshair(worldMm); }
   /// To the path point nearest to `world` (overview clicks).
   void jumpToNearest(const Vec3& world) {
     controller_.jumpToNearest({world[0], world[1], world[2]});

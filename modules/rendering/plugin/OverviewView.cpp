@@ -44,7 +44,8 @@ OverviewView::OverviewView(NavigationPresenter& navigation, QWidget* parent)
   scene_ = std::make_unique<OverviewScene>(renderer_);
   setToolTip(
       tr("Overview: left drag rotates, right drag or wheel zooms, middle drag pans; "
-         "click the path (or double-click the surface) to move the endoscope there"));
+         "click the path (or double-click the surface) to move the endoscope there; "
+         "Shift+click the surface to put the crosshair there"));
 
   // A zero-interval single shot coalesces the many change signals of one event-loop pass (a camera
   // move, a state change) into one render.
@@ -202,7 +203,13 @@ void OverviewView::mouseReleaseEvent(QMouseEvent* e) {
                      QLineF(pressPos_, e->pos()).length() < kClickSlopPx;
   if (e->button() == pressButton_) pressButton_ = Qt::NoButton;
   e->accept();
-  if (click) pickPathAt(e->pos());
+  if (click && (e->modifiers() & Qt::ShiftModifier)) {
+    // Shift+click: the crosshair on the surface point (a path end can be set there).
+    if (scene_->surfaceOpacity() > 0)
+      if (const auto w = pickWorld(e->pos(), scene_->surfaceActor())) nav_.setCrosshairAt(*w);
+  } else if (click) {
+    pickPathAt(e->pos());
+  }
 }
 
 void OverviewView::mouseDoubleClickEvent(QMouseEvent* e) {
