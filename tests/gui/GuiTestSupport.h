@@ -2,6 +2,7 @@
 // Shared steps of the workstation GUI tests: load the module plugins, open a file and wait.
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QSettings>
 #include <QString>
 #include <QTest>
@@ -18,6 +19,14 @@
 #include "viren/io/Phantoms.h"
 
 namespace viren::test {
+
+/// The action of `w` (a menu or tool bar entry) whose text without mnemonics is `text`; null
+/// when there is none.
+inline QAction* findAction(QWidget* w, const QString& text) {
+  for (QAction* a : w->findChildren<QAction*>())
+    if (a->text().remove('&') == text) return a;
+  return nullptr;
+}
 
 /// Discovers and loads the plugins of the build tree (VIREN_PLUGIN_PATH is set by ctest).
 inline void loadPlugins(PluginManager& plugins, ModuleContext& modules) {

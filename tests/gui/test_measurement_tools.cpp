@@ -41,11 +41,7 @@ using namespace viren;
 
 namespace {
 
-QAction* findAction(QWidget* w, const QString& text) {
-  for (QAction* a : w->findChildren<QAction*>())
-    if (a->text().remove('&') == text) return a;
-  return nullptr;
-}
+using test::findAction;
 
 std::vector<std::shared_ptr<MeasurementItem>> measurements(MainWindow& w) {
   return w.study().itemsOf<MeasurementItem>();

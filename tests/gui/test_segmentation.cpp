@@ -24,11 +24,7 @@
 using namespace viren;
 
 namespace {
-QAction* findAction(QWidget* w, const QString& text) {
-  for (QAction* a : w->findChildren<QAction*>())
-    if (a->text().remove('&') == text) return a;
-  return nullptr;
-}
+using test::findAction;
 
 std::int64_t labelCount(Study& s) {
   auto maps = s.itemsOf<LabelMapItem>();
