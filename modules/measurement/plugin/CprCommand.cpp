@@ -13,6 +13,7 @@
 #include <ostream>
 
 #include "MeasurementModule.h"
+#include "WindowedImage.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/CliArgs.h"
 #include "viren/core/Error.h"
@@ -25,21 +26,16 @@ namespace viren {
 
 namespace {
 
-/// 8-bit grey image of the CPR through the window (width, level); rows top to bottom = the path
-/// from its start.
+/// The CPR as an 8-bit grey PNG through the window (width, level), with the slice views'
+/// mapping (WindowedImage.h); rows top to bottom = the path from its start.
 void writeWindowedPng(const measure::CprImage& img, double width, double level,
                       const std::string& file) {
-  QImage q(img.columns, img.rows, QImage::Format_Grayscale8);
-  const double lo = level - width / 2;
-  for (int r = 0; r < img.rows; ++r) {
-    uchar* line = q.scanLine(r);
-    for (int c = 0; c < img.columns; ++c)
-      line[c] = static_cast<uchar>(std::clamp((img.at(c, r) - lo) / width * 255.0, 0.0, 255.0));
-  }
+  const QImage q = windowedImage(img.values, img.columns, img.rows, WindowLevel{width, level});
   QByteArray bytes;
   QBuffer buffer(&bytes);
   buffer.open(QIODevice::WriteOnly);
-  if (!q.save(&buffer, "PNG")) throw IoError("cannot encode the reformatted image as PNG");
+  if (q.isNull() || !q.save(&buffer, "PNG"))
+    throw IoError("cannot encode the reformatted image as PNG");
   writeFileAtomically(file,
                       std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 }
