@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "PlaneAxes.h"
 #include "viren/core/AtomicFile.h"
 #include "viren/core/Error.h"
 #include "viren/measure/Sampling.h"
@@ -107,10 +108,7 @@ CprImage curvedPlanarReformation(const Volume& volume, const std::vector<Vec3>& 
     const auto& fr = frames.frames();
     Vec3 axis = unit(sub(nav::fromGlm(fr.back().position), nav::fromGlm(fr.front().position)));
     if (!(norm(axis) > 0.5)) axis = nav::fromGlm(fr.front().tangent);  // a closed loop
-    Vec3 v0 = nav::fromGlm(fr.front().normal);
-    v0 = sub(v0, scale(axis, dot(v0, axis)));
-    if (!(norm(v0) > 1e-6)) v0 = std::abs(axis[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    v0 = unit(sub(v0, scale(axis, dot(v0, axis))));
+    const Vec3 v0 = detail::unitAcross(nav::fromGlm(fr.front().normal), axis);
     const Vec3 v = unit(rotateAbout(v0, axis, angle));
     // Length across v along the path, per frame: rows are spaced evenly in it.
     const Vec3 p0 = nav::fromGlm(fr.front().position);

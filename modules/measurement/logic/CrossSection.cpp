@@ -6,6 +6,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "PlaneAxes.h"
 #include "viren/core/Error.h"
 #include "viren/grid/DistanceTransform.h"
 #include "viren/grid/FloodFill.h"
@@ -343,13 +344,8 @@ CrossSection measureCrossSection(const LinearSampler& mask, const Vec3& pointMm,
   const double tl = norm(tangent);
   if (!(tl > 0)) throw Error("cross-section: the path's tangent is zero");
   cs.tangent = scale(tangent, 1 / tl);
-  Vec3 u = sub(uHint, scale(cs.tangent, dot(uHint, cs.tangent)));
-  if (!(norm(u) > 1e-6)) {
-    // A hint along the tangent: any axis across it will do.
-    const Vec3 axis = std::abs(cs.tangent[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    u = sub(axis, scale(cs.tangent, dot(axis, cs.tangent)));
-  }
-  cs.uAxis = scale(u, 1 / norm(u));
+  // A hint along the tangent: any axis across it will do.
+  cs.uAxis = detail::unitAcross(uHint, cs.tangent);
   cs.vAxis = cross(cs.tangent, cs.uAxis);
 
   const Volume& volume = mask.volume();
