@@ -188,6 +188,13 @@ void AtomicFile::finish() {
 }
 
 // A direct (special file) write has nothing to rename; committing only marks it done.
+void AtomicFile::commitTogether(std::initializer_list<AtomicFile*> files) {
+  for (AtomicFile* f : files)
+    if (f) f->finish();
+  for (AtomicFile* f : files)
+    if (f) f->commit();
+}
+
 void AtomicFile::commit() {
   finish();
   if (!direct_) {

@@ -504,11 +504,7 @@ void MetaImageWriter::write(const Volume& volume, const std::string& path,
     (head ? *head : data).write(header(volume, dataName, -1));
     writeVoxelsLittleEndian(volume, data, false, progress);
   }
-  // Both synced and checked before either replaces an old file.
-  data.finish();
-  if (head) head->finish();
-  data.commit();
-  if (head) head->commit();
+  AtomicFile::commitTogether({&data, head.get()});
   progress.setFraction(1.0);
 }
 

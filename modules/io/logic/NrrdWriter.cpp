@@ -141,11 +141,7 @@ void NrrdWriter::write(const Volume& volume, const std::string& path,
     data.write(header(volume, compress_, ""));
   }
   writeVoxelsLittleEndian(volume, data, compress_, progress);
-  // Both synced and checked before either replaces an old file.
-  data.finish();
-  if (head) head->finish();
-  data.commit();
-  if (head) head->commit();
+  AtomicFile::commitTogether({&data, head.get()});
   progress.setFraction(1.0);
 }
 

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,6 +44,10 @@ class AtomicFile {
   void commit();
   /// Removes the temporary file (also done by the destructor when not committed).
   void discard() noexcept;
+  /// The files of one writer (a .nhdr or .mhd header and its data file; null entries are
+  /// skipped): every one finished (synced and checked) before any is renamed, so a failure leaves
+  /// all the old files.
+  static void commitTogether(std::initializer_list<AtomicFile*> files);
 
   const std::string& target() const { return target_; }
   const std::string& tempPath() const { return temp_; }
