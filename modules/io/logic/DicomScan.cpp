@@ -148,7 +148,9 @@ ProbeStatus probeFile(const std::string& path, ProbedFile& out) {
   if (!sc.dicom) return ProbeStatus::NotDicom;
   if (!sc.ok && !sc.pixelDataTruncated) return ProbeStatus::Unreadable;
   if (sc.directory) return ProbeStatus::NotImage;
-  if (!sc.hasPixelData) return ProbeStatus::NotImage;
+  // An image's header (Rows) that ends cleanly before its pixel data: a file cut at an element
+  // boundary, counted with the truncated ones rather than taken for an object without pixels.
+  if (!sc.hasPixelData) return sc.hasRows ? ProbeStatus::Unreadable : ProbeStatus::NotImage;
 
   // GDCM parses only the bytes before the pixel data: they were checked element by element, so
   // GDCM never meets a truncated element, and the pixel data is not read while scanning.

@@ -282,6 +282,7 @@ class StructureWalker {
       }
       ++elements_;
       const bool pixelData = g == 0x7FE0 && (e == 0x0010 || e == 0x0008 || e == 0x0009);
+      if (depth == 0 && g == 0x0028 && e == 0x0010) result_.hasRows = true;
       if (depth == 0 && pixelData && !result_.hasPixelData) {
         result_.hasPixelData = true;
         result_.pixelDataStart = elementStart;

@@ -17,6 +17,7 @@ struct StructureCheck {
   bool dicom = false;         ///< looks like DICOM (preamble, or a plausible first element)
   bool ok = false;            ///< well formed and complete
   bool hasPixelData = false;  ///< a top-level pixel data element
+  bool hasRows = false;       ///< a top-level Rows (0028,0010): an image, with or without pixels
   bool directory = false;     ///< a DICOMDIR (Media Storage Directory Storage)
   bool bigEndian = false;
   bool pixelDataTruncated = false;   ///< everything before the pixel data is intact

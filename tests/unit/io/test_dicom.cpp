@@ -612,12 +612,26 @@ TEST(DicomSeriesReader, FileTruncatedInItsHeaderIsSkipped) {
   EXPECT_EQ(v.geometry().dimensions[2], 5);
   ASSERT_EQ(v.metadata().extra.count("skipped_files"), 1u);
 
-  // Only truncated files left: a clear message.
-  const fs::path only = viren::test::scratchDir("dicom_trunc_only");
-  writeAll(only / "cut", bytes.substr(0, 500));
-  std::string msg = readErrorOf(only);
-  EXPECT_NE(msg.find("no DICOM files found"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("truncated or corrupt"), std::string::npos) << msg;
+  // Only truncated files left: a clear message. The cuts are placed by the elements they cut,
+  // not at fixed offsets: GDCM's generated UIDs vary in length from run to run.
+  const auto tagAt = [&](std::uint16_t g, std::uint16_t e) {
+    const char t[4] = {static_cast<char>(g & 0xFF), static_cast<char>(g >> 8),
+                       static_cast<char>(e & 0xFF), static_cast<char>(e >> 8)};
+    const std::size_t at = bytes.find(std::string(t, 4), 132);
+    EXPECT_NE(at, std::string::npos);
+    return at;
+  };
+  const std::size_t name = tagAt(0x0010, 0x0010);  // Patient's Name, explicit VR: value at +8
+  const std::size_t rowsTag = tagAt(0x0028, 0x0010);
+  // Inside Patient's Name's value; just after Rows (an element boundary: an image header with
+  // no pixel data). A cut in the pixel data is the next test's.
+  for (std::size_t cut : {name + 8 + 4, rowsTag + 10}) {
+    const fs::path only = viren::test::scratchDir("dicom_trunc_only");
+    writeAll(only / "cut", bytes.substr(0, cut));
+    std::string msg = readErrorOf(only);
+    EXPECT_NE(msg.find("no DICOM files found"), std::string::npos) << cut << ": " << msg;
+    EXPECT_NE(msg.find("1 truncated or corrupt"), std::string::npos) << cut << ": " << msg;
+  }
 }
 
 TEST(DicomSeriesReader, FileTruncatedInItsPixelDataFailsClearly) {
