@@ -69,7 +69,7 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
                                               this, [this](BackgroundJob* j) { runJob(j); },
                                               &itemLoaders_, &itemSavers_, &layoutPresets_,
-                                              &keyHelp_});
+                                              &keyHelp_, &sessionState_, &keyImages_});
   // Switching the active volume re-points the slice views and the title at the new volume.
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
   // Label maps and seeds of the study are drawn in every slice view.

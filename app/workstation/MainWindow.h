@@ -133,6 +133,8 @@ class MainWindow : public QMainWindow {
   ItemSaverRegistry itemSavers_;
   LayoutPresetRegistry layoutPresets_;
   KeyHelpRegistry keyHelp_;
+  SessionStateRegistry sessionState_;
+  KeyImageSourceRegistry keyImages_;
   QString saveFolder_;
   bool closeAfterSave_ = false;  ///< Quit chose Save: close without asking again once saved
   std::unique_ptr<UiContext> ui_;

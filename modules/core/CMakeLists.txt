@@ -17,6 +17,7 @@ add_library(viren_core SHARED
   src/DerivedItems.cpp
   src/MaskChoices.cpp
   src/Measurement.cpp
+  src/Finding.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h

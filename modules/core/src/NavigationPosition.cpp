@@ -12,4 +12,8 @@ void NavigationPosition::publish(ItemId path, double sMm, const Vec3& pointMm) {
 
 void NavigationPosition::requestMove(qulonglong path, double sMm) { emit moveRequested(path, sMm); }
 
+void NavigationPosition::requestPose(ItemId path, double sMm, const CameraPose& pose) {
+  emit poseRequested(path, sMm, pose);
+}
+
 }  // namespace viren

@@ -4,14 +4,20 @@
 /// when it offers panes, menu actions or slice-view tools. Kept out of viren_core so that core
 /// and logic libraries never see QtWidgets.
 
+#include <QImage>
+#include <QJsonObject>
 #include <QKeySequence>
+#include <QSize>
 #include <QString>
 #include <QStringList>
 #include <QtPlugin>
 #include <functional>
+#include <map>
 
 #include "viren/core/Progress.h"
 #include "viren/core/Registry.h"
+#include "viren/core/StudyItem.h"
+#include "viren/core/Vec3.h"
 
 class QMouseEvent;
 class QPainter;
@@ -124,6 +130,29 @@ struct KeyHelpEntry {
   QString context;  ///< where ("Endoscopic view (with the focus)")
 };
 
+/// A part of the workstation's state that a session keeps (the window layout, window/level and
+/// crosshair; the camera, path flown, mode and keyframes; ...), as one JSON object under `key` in
+/// the session manifest's "ui" (session::Snapshot::uiJson). `save` runs on the GUI thread when a
+/// session is saved; `restore` after a session's items are in the study, with `idMap` (the
+/// session file's item ids -> the study's) for the ids the object names. An object restore does
+/// not understand is ignored, never an error.
+struct SessionStateEntry {
+  QString key;  ///< "layout", "navigation", ...
+  std::function<QJsonObject()> save;
+  std::function<void(const QJsonObject& state, const std::map<ItemId, ItemId>& idMap)> restore;
+};
+
+/// A view whose picture a finding keeps as a key image (the endoscopic view, the slice views,
+/// the overview). `grab` renders what the view shows at `pointMm` (the slices through the point,
+/// the overview with the finding markers, the endoscopic view from its current camera) into an
+/// image of about `size`, on the GUI thread; a null image when it cannot (no volume, no path).
+struct KeyImageSource {
+  QString view;   ///< KeyImage::view: "endoscopic", "axial", "coronal", "sagittal", "overview"
+  QString title;  ///< "Endoscopic view"
+  int order = 0;  ///< key images are taken and shown in ascending order
+  std::function<QImage(const Vec3& pointMm, QSize size)> grab;
+};
+
 using PaneRegistry = Registry<PaneFactory>;
 using ActionRegistry = Registry<ActionEntry>;
 using ToolRegistry = Registry<SliceTool>;
@@ -131,6 +160,8 @@ using ItemLoaderRegistry = Registry<ItemLoader>;
 using ItemSaverRegistry = Registry<ItemSaver>;
 using LayoutPresetRegistry = Registry<LayoutPresetEntry>;
 using KeyHelpRegistry = Registry<KeyHelpEntry>;
+using SessionStateRegistry = Registry<SessionStateEntry>;
+using KeyImageSourceRegistry = Registry<KeyImageSource>;
 
 /// What UI modules get: the study, the slice viewer state, the logic registries, the UI
 /// registries to fill, and a way to run long work with the status bar's progress and cancel.
@@ -149,6 +180,8 @@ struct UiContext {
   ItemSaverRegistry* itemSavers = nullptr;        ///< filled by plugins (may be null in tests)
   LayoutPresetRegistry* layoutPresets = nullptr;  ///< filled by plugins (may be null in tests)
   KeyHelpRegistry* keyHelp = nullptr;             ///< filled by plugins (may be null in tests)
+  SessionStateRegistry* sessionState = nullptr;   ///< filled by plugins (may be null in tests)
+  KeyImageSourceRegistry* keyImages = nullptr;    ///< filled by plugins (may be null in tests)
 };
 
 class UiModuleInterface {

@@ -12,6 +12,7 @@
 
 #include <QObject>
 
+#include "viren/core/Finding.h"
 #include "viren/core/StudyItem.h"
 #include "viren/core/Vec3.h"
 
@@ -35,22 +36,37 @@ class NavigationPosition : public QObject {
 
   /// The camera's owner reports where it is; emits changed() when anything differs.
   void publish(ItemId path, double sMm, const Vec3& pointMm);
+  /// The camera's full pose (position, view direction, up, field of view), which a finding
+  /// marked anywhere keeps; the owner publishes it with every move (no signal of its own: read
+  /// it on changed()). Without a navigation it stays the default.
+  const CameraPose& camera() const { return camera_; }
+  void publishCamera(const CameraPose& pose) { camera_ = pose; }
   /// The camera's owner has no path any more.
-  void clear() { publish(0, 0, {0, 0, 0}); }
+  void clear() {
+    camera_ = CameraPose{};
+    publish(0, 0, {0, 0, 0});
+  }
   /// Asks the camera's owner to go to arc length `sMm` on `path` (emits moveRequested; the
   /// position changes once the camera has moved).
   Q_INVOKABLE void requestMove(qulonglong path, double sMm);
+
+  /// Asks the camera's owner to fly `path` and put the camera exactly at `pose` (a finding's
+  /// camera restored: its arc length `sMm` on the path, its position and view), emitting
+  /// poseRequested.
+  void requestPose(ItemId path, double sMm, const CameraPose& pose);
 
   qulonglong pathIdValue() const { return pathId_; }
 
  signals:
   void changed();
   void moveRequested(qulonglong path, double sMm);
+  void poseRequested(qulonglong path, double sMm, const viren::CameraPose& pose);
 
  private:
   ItemId pathId_ = 0;
   double s_ = 0;
   Vec3 point_{0, 0, 0};
+  CameraPose camera_;
 };
 
 }  // namespace viren

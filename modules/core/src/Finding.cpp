@@ -1,0 +1,102 @@
+#include "viren/core/Finding.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "viren/core/Error.h"
+#include "viren/core/Measurement.h"
+#include "viren/core/Study.h"
+
+namespace viren {
+
+namespace {
+bool finite(const Vec3& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
+}  // namespace
+
+std::string confidenceName(FindingConfidence c) {
+  switch (c) {
+    case FindingConfidence::Low:
+      return "low";
+    case FindingConfidence::Medium:
+      return "medium";
+    case FindingConfidence::High:
+      return "high";
+    case FindingConfidence::Unspecified:
+      break;
+  }
+  return "unspecified";
+}
+
+FindingConfidence confidenceFromName(const std::string& name) {
+  std::string n = name;
+  std::transform(n.begin(), n.end(), n.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  for (auto c : {FindingConfidence::Low, FindingConfidence::Medium, FindingConfidence::High})
+    if (n == confidenceName(c)) return c;
+  return FindingConfidence::Unspecified;
+}
+
+std::vector<std::string> defaultFindingCategories() {
+  return {"polyp", "mass", "stenosis", "diverticulum", "other"};
+}
+
+std::string findingProblem(const FindingData& f) {
+  if (f.category.empty()) return "a finding needs a category";
+  if (!finite(f.pointMm)) return "the finding's point has a coordinate that is not a finite number";
+  if (f.hasCamera && (!finite(f.camera.positionMm) || !finite(f.camera.forward) ||
+                      !finite(f.camera.up) || !std::isfinite(f.camera.fieldOfViewDeg)))
+    return "the finding's camera pose is not finite";
+  if (!std::isfinite(f.sizeMm) || f.sizeMm < 0)
+    return "a finding's size must be a finite number of mm, 0 or more";
+  if (!std::isfinite(f.arcLengthMm) || !std::isfinite(f.distanceFromStartMm) ||
+      !std::isfinite(f.cameraArcLengthMm))
+    return "the finding's distances along the path are not finite";
+  return {};
+}
+
+double findingSizeMm(const Study& study, const FindingData& f) {
+  if (f.sizeRulerId != 0)
+    if (auto m = study.itemAs<MeasurementItem>(f.sizeRulerId))
+      if (m->data().kind == MeasurementKind::Ruler && m->data().pointsMm.size() == 2)
+        return rulerLengthMm(m->data().pointsMm[0], m->data().pointsMm[1]);
+  return f.sizeMm;
+}
+
+std::vector<std::shared_ptr<FindingItem>> findingsInPathOrder(const Study& study, ItemId volume) {
+  std::vector<std::shared_ptr<FindingItem>> out;
+  for (auto& f : study.itemsOf<FindingItem>())
+    if (volume == 0 || study.sourceVolumeOf(f->id()) == volume) out.push_back(f);
+  // Stable: findings without a path (arc length -1) keep their study order, after the others.
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    const double sa = a->data().arcLengthMm, sb = b->data().arcLengthMm;
+    const bool ha = a->data().pathId != 0 && sa >= 0, hb = b->data().pathId != 0 && sb >= 0;
+    if (ha != hb) return ha;
+    return ha && sa < sb;
+  });
+  return out;
+}
+
+FindingEditCommand::FindingEditCommand(Study& study, ItemId finding, FindingData after,
+                                       std::string text)
+    : study_(study), id_(finding), after_(std::move(after)), text_(std::move(text)) {
+  auto item = study_.itemAs<FindingItem>(id_);
+  if (!item) throw Error("no finding with id " + std::to_string(id_));
+  before_ = item->data();
+  if (const std::string why = findingProblem(after_); !why.empty()) throw Error(why);
+}
+
+// Looked up by id on each redo/undo: the item may have been removed and put back meanwhile.
+void FindingEditCommand::apply(const FindingData& d) {
+  auto item = study_.itemAs<FindingItem>(id_);
+  if (!item) throw Error("the finding of this edit is no longer in the study");
+  item->setData(d);
+  study_.notifyItemChanged(id_);
+}
+
+void FindingEditCommand::redo() { apply(after_); }
+void FindingEditCommand::undo() { apply(before_); }
+
+}  // namespace viren

@@ -1,0 +1,26 @@
+#pragma once
+/// \file ReportModule.h
+/// The report module: findings, sessions and reports.
+
+#include <QObject>
+#include <memory>
+#include <string>
+
+#include "viren/core/ModuleInterface.h"
+#include "viren/ui/UiModuleInterface.h"
+
+namespace viren {
+
+class ReportModule : public QObject, public ModuleInterface, public UiModuleInterface {
+  Q_OBJECT
+  Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "report.json")
+  Q_INTERFACES(viren::ModuleInterface viren::UiModuleInterface)
+ public:
+  ReportModule();
+  ~ReportModule() override;
+  void initialize(ModuleContext& context, const std::string& moduleName) override;
+  void initializeUi(UiContext& context, const std::string& moduleName) override;
+  void aboutToShutdown() override;
+};
+
+}  // namespace viren
