@@ -63,7 +63,7 @@ add_executable(viren_render_tests test_endoscopic_render.cpp)
 target_include_directories(viren_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_render_tests PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_render_tests PRIVATE viren_test_main viren_rendering_logic
-  viren_io_logic Qt5::Gui opencv_core opencv_videoio)
+  viren_io_logic Qt5::Gui opencv_core opencv_videoio VTK::RenderingCore)
 gtest_discover_tests(viren_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
 
 # Every layout preset fits 1366 x 768 and 1920 x 1080, with a window manager (openbox) and

@@ -19,6 +19,8 @@ namespace {
 // Shared by both commands (declared here, defined below the first user) so --fov, --size and
 // --preset mean the same in render and flythrough.
 void parseFrameOptions(const CliArgs& a, render::FrameOptions& o);
+// --overlay (the arc length) and --marker X,Y,Z:LABEL..., the same in both commands.
+render::FlyThroughOverlay parseOverlay(const CliArgs& a);
 
 // One frame at one arc length: for scripted screenshots and for checking a GPU / Mesa setup
 // without the GUI.
@@ -30,22 +32,28 @@ class RenderCommand : public CliCommand {
   }
   std::string usage() const override {
     return "usage: viren-cli render IN --path PATH.json --at S_MM [--fov DEG] [--size WxH]\n"
-           "                         [--preset air|contrast] [--backward] -o FRAME.png\n"
+           "                         [--preset air|contrast] [--backward] [--overlay]\n"
+           "                         [--marker X,Y,Z:LABEL]... -o FRAME.png\n"
            "Renders the endoscopic view (perspective GPU ray casting) of volume IN from the\n"
            "camera at arc length S_MM (mm from the first point) along the path's points_mm\n"
            "(viren-cli centerline), looking along the path (or back with --backward), its up\n"
            "transported without twist. --fov: vertical field of view, 30..140 degrees (default\n"
            "100); --size default 512x512; --preset: air (colon, airway; default) or contrast\n"
-           "(aorta). Needs an OpenGL context (a display, e.g. Xvfb). Prints one JSON line\n"
+           "(aorta). --overlay draws the arc length (\"12.3 / 68.0 mm\"); each --marker rings\n"
+           "the world point X,Y,Z (LPS mm) with LABEL where it is in view, and names it with\n"
+           "its distance while within 30 mm (\"Finding LABEL 12.3 mm ahead\").\n"
+           "Needs an OpenGL context (a display, e.g. Xvfb). Prints one JSON line\n"
            "{\"output\", \"width\", \"height\", \"at_mm\", \"fov_deg\", \"frame_seconds\"}.\n"
            "Exit 0, or 2 with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     // Value options, flags, then aliases: -o is the short form of --out.
-    CliArgs a(args, {"path", "at", "fov", "size", "preset", "out"}, {"backward"}, {{"-o", "out"}});
+    CliArgs a(args, {"path", "at", "fov", "size", "preset", "out", "marker"},
+              {"backward", "overlay"}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one input volume; see --help");
     render::FrameOptions o;
     parseFrameOptions(a, o);
+    const render::FlyThroughOverlay overlay = parseOverlay(a);
     const double at = a.number("at", 0);
     // No default for --at: silently rendering at the path's start would hide a forgotten argument.
     if (!a.has("at")) throw Error("--at S_MM is required (arc length along the path)");
@@ -65,7 +73,10 @@ class RenderCommand : public CliCommand {
                                       {a.required("path")});
     render::EndoscopicRenderer renderer(in);
     // --backward looks from s back towards the path's start (cameraAt's direction -1).
-    const render::Frame f = renderer.render(frames.cameraAt(at, a.flag("backward") ? -1 : 1), o);
+    const nav::Camera camera = frames.cameraAt(at, a.flag("backward") ? -1 : 1);
+    render::Frame f = renderer.render(camera, o);
+    if (!overlay.empty())
+      render::drawOverlay(f, camera, o.fieldOfViewDeg, at, frames.length(), overlay);
     render::writePng(f, out);
     QJsonObject j;  // QJsonDocument: paths escaped, never a bare inf or nan
     j["output"] = QString::fromStdString(out);
@@ -78,6 +89,19 @@ class RenderCommand : public CliCommand {
     return kExitOk;
   }
 };
+
+render::FlyThroughOverlay parseOverlay(const CliArgs& a) {
+  render::FlyThroughOverlay ov;
+  ov.arcLength = a.flag("overlay");
+  for (const std::string& m : a.values("marker")) {
+    const auto colon = m.find(':');
+    if (colon == std::string::npos || colon + 1 == m.size())
+      throw Error("--marker wants X,Y,Z:LABEL (world LPS mm, then the label), not '" + m + "'");
+    const Vec3 p = CliArgs::parseVec3(m.substr(0, colon), "--marker");
+    ov.markers.push_back({nav::toGlm(p), m.substr(colon + 1)});
+  }
+  return ov;
+}
 
 void parseFrameOptions(const CliArgs& a, render::FrameOptions& o) {
   o.fieldOfViewDeg = a.number("fov", o.fieldOfViewDeg);
@@ -101,24 +125,26 @@ class FlyThroughCommand : public CliCommand {
   std::string usage() const override {
     return "usage: viren-cli flythrough IN --path PATH.json -o FLY.mp4 [--fps N] [--size WxH]\n"
            "                             [--fov DEG] [--speed MM_PER_S] [--preset air|contrast]\n"
-           "                             [--backward]\n"
+           "                             [--backward] [--overlay] [--marker X,Y,Z:LABEL]...\n"
            "Renders the endoscopic view of IN along the path's points_mm (viren-cli centerline)\n"
            "at --speed mm/s (default 10), --fps frames per second (default 25): frame i at arc\n"
            "length i x speed / fps, to the path's end (from the end with --backward). .mp4\n"
            "(MPEG-4) or .avi (Motion JPEG); at most 100000 frames (a larger count is refused\n"
-           "with the number it would be). Progress on stderr; prints one JSON line\n"
+           "with the number it would be). --overlay and --marker draw into every frame as in\n"
+           "viren-cli render. Progress on stderr; prints one JSON line\n"
            "{\"output\", \"frames\", \"fps\", \"path_mm\"}.\n"
            "Exit 0, or 2 with the reason on stderr for bad input.\n";
   }
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
-    CliArgs a(args, {"path", "fps", "size", "fov", "speed", "preset", "out"}, {"backward"},
-              {{"-o", "out"}});
+    CliArgs a(args, {"path", "fps", "size", "fov", "speed", "preset", "out", "marker"},
+              {"backward", "overlay"}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one input volume; see --help");
     render::FlyThroughOptions o;
     parseFrameOptions(a, o.frame);
     o.fps = a.number("fps", o.fps);
     o.speedMmPerS = a.number("speed", o.speedMmPerS);
     o.direction = a.flag("backward") ? -1 : 1;
+    o.overlay = parseOverlay(a);
     // The same limits as writeFlyThrough, reported with the option names before anything is read.
     if (!(o.fps >= 1 && o.fps <= 120)) throw Error("--fps must be 1 to 120");
     if (!(o.speedMmPerS > 0 && o.speedMmPerS <= 1000))

@@ -63,6 +63,11 @@ TEST(RenderCli, BadInputExitsTwoWithReason) {
       {"flythrough " + ct + " --path " + path + " --fps 1e999 -o " + mp4,
        "--fps: '1e999' is too large"},
       {"flythrough " + ct + " --path " + path + " --fov -inf -o " + mp4, "--fov"},
+      // Issue 14: the overlay's markers are X,Y,Z:LABEL.
+      {"render " + ct + " --path " + path + " --at 5 --marker 1,2:polyp -o " + png, "--marker"},
+      {"render " + ct + " --path " + path + " --at 5 --marker 1,2,3 -o " + png,
+       "--marker wants X,Y,Z:LABEL"},
+      {"flythrough " + ct + " --path " + path + " --marker 1,2,3: -o " + mp4, "--marker wants"},
   };
   for (const Case& c : cases) {
     const auto r = runCli(c.args);
@@ -96,6 +101,36 @@ TEST(RenderCli, WritesAFrameOfTheRequestedSize) {
   EXPECT_EQ(j["width"].toInt(), 96);
   EXPECT_DOUBLE_EQ(j["at_mm"].toDouble(), 20);
   EXPECT_GT(j["frame_seconds"].toDouble(), 0);
+}
+
+// --overlay draws the arc length into the bottom left corner and nothing else; --marker rings a
+// point on the path's axis 5 mm ahead, which lies at the frame's centre.
+TEST(RenderCli, OverlayDrawsTheArcLengthAndTheMarkers) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no display: the endoscopic view needs OpenGL";
+  const auto dir = viren::test::scratchDir("render_cli_overlay");
+  const std::string ct = (dir / "tube.nrrd").string();
+  ASSERT_EQ(runCli("phantom tube -o " + ct).code, 0);
+  const std::string base = "render " + ct + " --path " + writePath(dir) + " --at 20 --size 96x64 ";
+  const std::string plain = (dir / "plain.png").string(), arc = (dir / "arc.png").string(),
+                    mark = (dir / "mark.png").string();
+  ASSERT_EQ(runCli(base + "-o " + plain).code, 0);
+  ASSERT_EQ(runCli(base + "--overlay -o " + arc).code, 0);
+  ASSERT_EQ(runCli(base + "--marker 0,0,35:1 -o " + mark).code, 0);
+  const QImage a(QString::fromStdString(plain)), b(QString::fromStdString(arc)),
+      m(QString::fromStdString(mark));
+  ASSERT_EQ(a.size(), b.size());
+  int changed = 0, above = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x)
+      if (a.pixel(x, y) != b.pixel(x, y)) ++(y >= a.height() - 20 ? changed : above);
+  EXPECT_GT(changed, 20);
+  EXPECT_EQ(above, 0);
+  // The ring (radius 5 px) around the centre (48, 32) in the marker colour (255, 190, 0).
+  const QColor ring = m.pixelColor(48 + 5, 32);
+  EXPECT_GT(ring.red(), 220);
+  EXPECT_GT(ring.green(), 150);
+  EXPECT_LT(ring.blue(), 60);
+  EXPECT_EQ(m.pixel(48, 32), a.pixel(48, 32));
 }
 
 TEST(RenderCli, FlyThroughWritesTheFramesOfItsSpeed) {
