@@ -8,6 +8,7 @@ add_library(viren_workstation STATIC
   workstation/MainWindow.cpp workstation/MainWindow.h workstation/MainWindowStudy.cpp
   workstation/Launcher.cpp workstation/Launcher.h
   workstation/ModulesDialog.cpp workstation/ModulesDialog.h
+  workstation/ModuleActions.cpp workstation/ModuleActions.h
   workstation/ToolBar.cpp workstation/ToolBar.h workstation/Shortcuts.cpp workstation/Shortcuts.h
   workstation/ShortcutsDialog.cpp workstation/ShortcutsDialog.h
   ${PROJECT_SOURCE_DIR}/resources/viren.qrc)

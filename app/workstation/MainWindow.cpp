@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "ModuleActions.h"
 #include "ModulesDialog.h"
 #include "Shortcuts.h"
 #include "ShortcutsDialog.h"
@@ -431,8 +432,7 @@ void MainWindow::createMenus() {
       QMenu* sub = childMenu(menu->actions(), parts[i]);
       menu = sub ? sub : menu->addMenu(parts[i]);
     }
-    menu->addAction(
-        entry->text, this, [this, entry] { entry->trigger(*ui_); }, entry->shortcut);
+    addModuleAction(menu, *entry, *ui_);
   }
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));

@@ -27,16 +27,6 @@ namespace viren {
 
 namespace {
 
-// An integer spin box with range, value and unit suffix; the widgets are parented when the
-// layouts take them.
-QSpinBox* intSpinBox(int lo, int hi, int value, const QString& suffix) {
-  auto* s = new QSpinBox;
-  s->setRange(lo, hi);
-  s->setValue(value);
-  s->setSuffix(suffix);
-  return s;
-}
-
 /// The mesh file filters of the file dialog and the extension each stands for.
 const std::pair<const char*, const char*> kFilters[] = {{"STL (*.stl)", ".stl"},
                                                         {"Wavefront OBJ (*.obj)", ".obj"},
@@ -160,21 +150,11 @@ SurfaceExportSettings SurfaceDialog::settings() const {
 // Preselects the filter that matches the typed file name, and appends the chosen filter's
 // extension when the user typed none: writeSurface picks the format by extension.
 void SurfaceDialog::browse() {
-  QStringList filters;
-  for (const auto& [filter, ext] : kFilters) filters << tr(filter);
-  QString selected = filters[0];
-  const QString current = file_->text().trimmed();
-  for (int i = 0; i < filters.size(); ++i)
-    if (current.endsWith(kFilters[i].second, Qt::CaseInsensitive)) selected = filters[i];
-  const QString start = current.isEmpty() ? QDir::home().filePath("surface.stl") : current;
-  QString file = QFileDialog::getSaveFileName(this, tr("Export surface"), start, filters.join(";;"),
-                                              &selected);
+  std::vector<std::pair<QString, QString>> filters;
+  for (const auto& [filter, ext] : kFilters) filters.emplace_back(tr(filter), ext);
+  const QString file = saveFileByExtension(this, tr("Export surface"), file_->text().trimmed(),
+                                           QDir::home().filePath("surface.stl"), filters);
   if (file.isEmpty()) return;
-  bool known = false;
-  for (const auto& [filter, ext] : kFilters) known |= file.endsWith(ext, Qt::CaseInsensitive);
-  if (!known)  // no extension typed: the chosen filter's
-    for (int i = 0; i < filters.size(); ++i)
-      if (filters[i] == selected) file += kFilters[i].second;
   file_->setText(file);
   setStatus({}, false);
 }

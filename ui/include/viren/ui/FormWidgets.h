@@ -4,8 +4,13 @@
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QSpinBox>
 #include <QString>
+#include <QStringList>
 #include <algorithm>
+#include <utility>
+#include <vector>
 
 #include "viren/core/LabelMap.h"
 #include "viren/core/Study.h"
@@ -22,6 +27,38 @@ inline QDoubleSpinBox* doubleSpinBox(double lo, double hi, double value, double 
   s->setValue(value);
   s->setSuffix(suffix);
   return s;
+}
+
+/// An integer spin box over [lo, hi] with a unit suffix (e.g. " px").
+inline QSpinBox* intSpinBox(int lo, int hi, int value, const QString& suffix) {
+  auto* s = new QSpinBox;
+  s->setRange(lo, hi);
+  s->setValue(value);
+  s->setSuffix(suffix);
+  return s;
+}
+
+/// Asks for a file to write whose extension picks its format (a mesh, a video): `filters` are
+/// (file dialog filter, ".ext") pairs. The filter of the extension `current` ends in is
+/// preselected; the dialog starts at `current`, or at `fallback` when it is empty; the chosen
+/// filter's extension is appended when the user typed none. Empty when canceled.
+inline QString saveFileByExtension(QWidget* parent, const QString& title, const QString& current,
+                                   const QString& fallback,
+                                   const std::vector<std::pair<QString, QString>>& filters) {
+  QStringList names;
+  for (const auto& f : filters) names << f.first;
+  QString selected = names.value(0);
+  for (const auto& f : filters)
+    if (current.endsWith(f.second, Qt::CaseInsensitive)) selected = f.first;
+  QString file = QFileDialog::getSaveFileName(parent, title, current.isEmpty() ? fallback : current,
+                                              names.join(";;"), &selected);
+  if (file.isEmpty()) return file;
+  bool known = false;
+  for (const auto& f : filters) known |= file.endsWith(f.second, Qt::CaseInsensitive);
+  if (!known)  // no extension typed: the chosen filter's
+    for (const auto& f : filters)
+      if (f.first == selected) file += f.second;
+  return file;
 }
 
 /// Fills a label choice for mask item `mask`: a label map's labels after "All labels" (data = the

@@ -63,6 +63,10 @@ struct ActionEntry {
   QString text;
   QKeySequence shortcut;
   std::function<void(UiContext&)> trigger;
+  /// Whether the action can be used now (e.g. only with a path); empty: always. The main window
+  /// asks each time the action's menu opens; the trigger checks again (a shortcut bypasses the
+  /// menu).
+  std::function<bool(UiContext&)> enabled = {};
 };
 
 /// An interaction tool for the slice views (navigate, seed, brush, ruler...). The active tool
