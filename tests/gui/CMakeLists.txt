@@ -95,3 +95,13 @@ target_link_libraries(viren_measurement_gui_tests PRIVATE viren_workstation vire
 add_dependencies(viren_measurement_gui_tests ${plugins})
 gtest_discover_tests(viren_measurement_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+
+# File > Export fly-through video... through the main window (issue 14).
+add_executable(viren_video_gui_tests gui_main.cpp test_video_export.cpp)
+target_include_directories(viren_video_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_video_gui_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_video_gui_tests PRIVATE viren_workstation viren_io_logic
+  viren_rendering_logic GTest::gtest Qt5::Test)
+add_dependencies(viren_video_gui_tests ${plugins})
+gtest_discover_tests(viren_video_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
+  ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")

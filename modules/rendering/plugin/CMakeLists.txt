@@ -25,6 +25,7 @@ target_link_libraries(viren_rendering_ui PUBLIC viren_navigation_presenter viren
   viren_surface_logic viren_core viren_ui ${rendering_vtk})
 viren_add_plugin(NAME rendering
   SOURCES RenderingModule.cpp RenderingModule.h RenderCommand.cpp rendering.json
+          VideoExporter.cpp VideoExporter.h VideoExportDialog.cpp VideoExportDialog.h
   LIBS viren_rendering_ui)
 vtk_module_autoinit(TARGETS viren_plugin_rendering
   MODULES VTK::FiltersCore VTK::InteractionStyle VTK::RenderingCore VTK::RenderingFreeType

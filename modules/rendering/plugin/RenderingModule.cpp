@@ -11,6 +11,7 @@
 #include "NavigationPresenter.h"
 #include "OverviewPane.h"
 #include "UiNavigationHost.h"
+#include "VideoExporter.h"
 #include "viren/ui/LayoutManager.h"
 
 namespace viren {
@@ -132,6 +133,14 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   action(tr("Look along the path"), [s](UiContext&) { s->lookAlongPath(); });
   action(tr("Store camera pose"), [s](UiContext&) { s->storeKeyframe(); });
   action(tr("Play keyframes"), [s](UiContext&) { s->playKeyframes(); });
+  // File > Export fly-through video..., enabled while the active volume has a path.
+  video_ = std::make_unique<VideoExporter>(
+      ui, [s] { return s->pathItem(); }, [s] { return s->fieldOfView(); });
+  VideoExporter* video = video_.get();
+  ActionEntry exportVideo{"File", tr("Export fly-through video..."), QKeySequence(),
+                          [video](UiContext&) { video->openDialog(); }};
+  exportVideo.enabled = [video](UiContext&) { return video->canExport(); };
+  ui.actions.add(name, std::make_unique<ActionEntry>(std::move(exportVideo)));
   if (ui.layoutPresets)
     ui.layoutPresets->add(name, std::make_unique<LayoutPresetEntry>(LayoutPresetEntry{
                                     "Endoscopy",
@@ -141,6 +150,8 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
 }
 
 void RenderingModule::aboutToShutdown() {
+  // The exporter refers to the UiContext (study, main window): it goes while they exist.
+  video_.reset();
   // The presenter refers to the host, so it goes first.
   navigation_.reset();
   host_.reset();

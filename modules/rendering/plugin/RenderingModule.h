@@ -15,6 +15,7 @@ namespace viren {
 
 class NavigationHost;
 class NavigationPresenter;
+class VideoExporter;
 
 class RenderingModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
@@ -30,6 +31,7 @@ class RenderingModule : public QObject, public ModuleInterface, public UiModuleI
  private:
   std::unique_ptr<NavigationHost> host_;
   std::unique_ptr<NavigationPresenter> navigation_;
+  std::unique_ptr<VideoExporter> video_;  ///< File > Export fly-through video...
 };
 
 /// `viren-cli render IN --path PATH.json --at S_MM [--fov DEG] [--size WxH]
