@@ -101,7 +101,7 @@ add_executable(viren_video_gui_tests gui_main.cpp test_video_export.cpp)
 target_include_directories(viren_video_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_video_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_video_gui_tests PRIVATE viren_workstation viren_io_logic
-  viren_rendering_logic GTest::gtest Qt5::Test)
+  viren_rendering_logic GTest::gtest Qt5::Test opencv_core opencv_videoio)
 add_dependencies(viren_video_gui_tests ${plugins})
 gtest_discover_tests(viren_video_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")

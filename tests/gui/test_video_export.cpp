@@ -19,6 +19,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QOpenGLWidget>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSpinBox>
@@ -29,6 +30,8 @@
 #include <fstream>
 #include <functional>
 
+#include <opencv2/videoio.hpp>
+
 #include "GuiTestSupport.h"
 #include "SmallDisk.h"
 #include "StenosisTube.h"
@@ -37,6 +40,7 @@
 #include "viren/core/Study.h"
 #include "viren/nav/PathFrames.h"
 #include "viren/render/FlyThrough.h"
+#include "viren/ui/LayoutManager.h"
 
 using namespace viren;
 
@@ -147,10 +151,15 @@ TEST_F(VideoExportGui, ExportsTheTubeWithItsFrames) {
   openTube(w);
   EXPECT_TRUE(action->isEnabled());
 
+  // The endoscopic view on screen (its own OpenGL widget) while the export renders offscreen.
+  ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
+  auto* view = w.findChild<QOpenGLWidget*>("EndoscopicView");
+  ASSERT_NE(view, nullptr);
+  QTest::qWait(300);
   const auto out = dir / "tube_fly.avi";
   render::FlyThroughOptions o;
-  o.frame.width = 64;
-  o.frame.height = 48;
+  o.frame.width = 160;
+  o.frame.height = 120;
   o.speedMmPerS = 100;
   o.fps = 10;  // 10 mm per frame along 80 mm: 9 frames
   const int expected = render::flyThroughFrameCount(
@@ -172,7 +181,8 @@ TEST_F(VideoExportGui, ExportsTheTubeWithItsFrames) {
     EXPECT_TRUE(child<QCheckBox>(d, "VideoFindingsOverlay")->text().contains("1 findings"));
     EXPECT_TRUE(child<QCheckBox>(d, "VideoFindingsOverlay")->isChecked());
     EXPECT_TRUE(child<QCheckBox>(d, "VideoArcLengthOverlay")->isChecked());
-    fill(d, 64, 48, 100, 10, out.string());
+    fill(d, 160, 120, 100, 10, out.string());
+    o.frame.fieldOfViewDeg = child<QSpinBox>(d, "VideoFov")->value();
     EXPECT_TRUE(child<QLabel>(d, "VideoDialogStatus")->text().startsWith("9 frames, 0.9 s"))
         << child<QLabel>(d, "VideoDialogStatus")->text().toStdString();
     clock.start();
@@ -197,6 +207,35 @@ TEST_F(VideoExportGui, ExportsTheTubeWithItsFrames) {
   EXPECT_GT(ticks, 3);
   EXPECT_LT(longestPause, 2000);
   test::waitIdle(w);
+  // Frame 1 (10 mm along, the finding 10 mm ahead and 5.5 mm up): its marker's colour around the
+  // point where the camera sees it.
+  const nav::Camera camera = nav::PathFrames(test::StenosisTube::path().pointsMm).cameraAt(10);
+  const auto fp = render::projectToFrame(camera, o.frame.fieldOfViewDeg, 160, 120, {0, 5.5, -20});
+  ASSERT_TRUE(fp);
+  cv::VideoCapture cap(out.string());
+  cv::Mat frame;
+  ASSERT_TRUE(cap.read(frame) && cap.read(frame));
+  int near = 0, far = 0;
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x) {
+      const cv::Vec3b bgr = frame.at<cv::Vec3b>(y, x);
+      if (!(bgr[2] > 200 && bgr[1] > 140 && bgr[1] < 235 && bgr[0] < 80)) continue;
+      const bool around = std::abs(x - fp->x) < 12 && std::abs(y - fp->y) < 12;
+      // The label is drawn right of the ring in the same colour.
+      const bool label = x > fp->x && x < fp->x + 60 && std::abs(y - fp->y) < 16;
+      ++(around || label ? near : far);
+    }
+  EXPECT_GT(near, 8);
+  EXPECT_EQ(far, 0);
+  // The endoscopic view still renders after the offscreen frames.
+  const int rendered = view->property("framesRendered").toInt();
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_PageUp);  // 5 mm along the path: a new frame
+  QTest::qWait(500);
+  EXPECT_GT(view->property("framesRendered").toInt(), rendered);
+  // Without a path the action is disabled again.
+  for (const auto& p : w.study().itemsOf<PathItem>()) w.study().removeItem(p->id());
+  EXPECT_FALSE(action->isEnabled());
 }
 
 TEST_F(VideoExportGui, DialogRefusesBadSettingsWithTheReason) {
@@ -272,6 +311,33 @@ TEST_F(VideoExportGui, CancelMidwayLeavesNoFile) {
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(filesIn(folder), 0u);  // no temporary file either
   EXPECT_EQ(w.findChild<QMessageBox*>("VideoErrorBox"), nullptr);
+}
+
+// The window closed while an export runs: it cancels and waits for the job, whose worker is
+// waiting for a frame from the GUI thread; it sees the cancel and ends (no hang), and no file is
+// left.
+TEST_F(VideoExportGui, ClosingTheWindowDuringAnExportEndsIt) {
+  const auto folder = test::scratchDir("gui_video_close");
+  const auto out = folder / "long.avi";
+  QElapsedTimer clock;
+  {
+    MainWindow w(*modules, *plugins, {false, false});
+    openTube(w);
+    QAction* action = test::findAction(&w, "Export fly-through video...");
+    ASSERT_NE(action, nullptr);
+    withDialog(action, [&](QDialog* d) {
+      fill(d, 96, 64, 1, 25, out.string());
+      clickExport(d);
+    });
+    ASSERT_TRUE(w.isBusy());
+    QTest::qWait(300);
+    clock.start();
+  }
+  std::printf("window closed during the export: %lld ms\n",
+              static_cast<long long>(clock.elapsed()));
+  EXPECT_LT(clock.elapsed(), 5000);
+  QTest::qWait(100);
+  EXPECT_EQ(filesIn(folder), 0u);
 }
 
 TEST_F(VideoExportGui, ReadOnlyFolderFailsAndKeepsTheOldVideo) {
