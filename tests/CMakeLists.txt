@@ -28,6 +28,8 @@ viren_unit_tests(viren_core_tests unit/core viren_core Qt5::Test)
 add_dependencies(viren_core_tests viren_fake_plugins)
 target_compile_definitions(viren_core_tests PRIVATE
   VIREN_FAKE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fakeplugins/out")
+# The session file (core's Session.h) with the io module's NRRD reader and writer registered.
+viren_unit_tests(viren_session_tests unit/session viren_io_logic viren_core Qt5::Core ZLIB::ZLIB)
 viren_unit_tests(viren_io_tests unit/io viren_io_logic viren_core gdcmMSFF gdcmDSED gdcmCommon
   ZLIB::ZLIB VTK::IOXML)
 

@@ -18,6 +18,10 @@ add_library(viren_core SHARED
   src/MaskChoices.cpp
   src/Measurement.cpp
   src/Finding.cpp
+  src/Session.cpp
+  src/SessionRead.cpp
+  src/SessionJson.cpp
+  src/SessionArchive.cpp
   include/viren/core/Study.h
   include/viren/core/UndoStack.h
   include/viren/core/PluginManager.h
@@ -26,5 +30,5 @@ add_library(viren_core SHARED
 )
 target_include_directories(viren_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(viren_core PUBLIC Qt5::Core VTK::CommonCore VTK::CommonDataModel
-  PRIVATE Threads::Threads)
+  PRIVATE Threads::Threads ZLIB::ZLIB)
 install(TARGETS viren_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

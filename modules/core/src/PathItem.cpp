@@ -47,8 +47,15 @@ PathData readPathJson(const std::string& file) {
   if (!f.open(QIODevice::ReadOnly)) throw IoError("cannot open " + file);
   // Checked before readAll: a mistaken or hostile file must not be pulled into memory whole.
   if (f.size() > (std::int64_t(1) << 30)) throw IoError(file + " is larger than 1 GB: not a path");
+  const QByteArray bytes = f.readAll();
+  return parsePathJson(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
+                       file);
+}
+
+PathData parsePathJson(std::string_view text, const std::string& file) {
   QJsonParseError pe;
-  const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &pe);
+  const QJsonDocument doc = QJsonDocument::fromJson(
+      QByteArray::fromRawData(text.data(), static_cast<int>(text.size())), &pe);
   if (pe.error != QJsonParseError::NoError || !doc.isObject())
     throw IoError(file + " is not JSON: " + pe.errorString().toStdString());
   const QJsonObject o = doc.object();
@@ -76,6 +83,28 @@ PathData readPathJson(const std::string& file) {
     if (pts.size() >= 2) d.skeletonMm.push_back(std::move(pts));
   }
   return d;
+}
+
+std::string pathJsonText(const PathData& d, int decimals) {
+  const double scale = decimals >= 0 ? std::pow(10.0, decimals) : 0;
+  auto mm = [scale](double v) { return scale > 0 ? std::round(v * scale) / scale : v; };
+  auto points = [&mm](const std::vector<Vec3>& pts) {
+    QJsonArray a;
+    for (const Vec3& p : pts) a.append(QJsonArray{mm(p[0]), mm(p[1]), mm(p[2])});
+    return a;
+  };
+  QJsonObject o;
+  o["points_mm"] = points(d.pointsMm);
+  QJsonArray radius;
+  for (double r : d.radiusMm) radius.append(mm(r));
+  if (!radius.isEmpty()) o["radius_mm"] = radius;
+  o["length_mm"] = mm(d.lengthMm());
+  // The preparation, so that the lumen is prepared again the same way when the path is read.
+  o["preparation"] = QJsonObject{{"fill_cavities", d.fillCavities}, {"close_mm", d.closeMm}};
+  QJsonArray branches;
+  for (const auto& b : d.skeletonMm) branches.append(QJsonObject{{"points_mm", points(b)}});
+  o["skeleton"] = QJsonObject{{"branches", branches}};
+  return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString() + "\n";
 }
 
 }  // namespace viren

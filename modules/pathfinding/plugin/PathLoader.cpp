@@ -1,11 +1,7 @@
 #include "PathLoader.h"
 
 #include <QFileInfo>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <QObject>
-#include <cmath>
 
 #include "viren/core/AtomicFile.h"
 #include "viren/core/BackgroundJob.h"
@@ -78,21 +74,6 @@ std::unique_ptr<ItemLoader> makePathLoader() {
   return l;
 }
 
-namespace {
-
-/// mm with 4 decimals, as centerlineToJson writes them (a rounded double prints short).
-// 0.1 micrometre is far below any voxel size, so the rounding loses nothing that matters.
-double mm4(double v) { return std::round(v * 1e4) / 1e4; }
-
-// Points as [x, y, z] arrays in world LPS mm, the PATH.json contract.
-QJsonArray pointsJson(const std::vector<Vec3>& pts) {
-  QJsonArray a;
-  for (const Vec3& p : pts) a.append(QJsonArray{mm4(p[0]), mm4(p[1]), mm4(p[2])});
-  return a;
-}
-
-}  // namespace
-
 std::unique_ptr<ItemSaver> makePathSaver() {
   auto saver = std::make_unique<ItemSaver>();
   saver->typeName = "path";
@@ -101,20 +82,10 @@ std::unique_ptr<ItemSaver> makePathSaver() {
     // The copy lets the save run in the background while the item may be edited or removed.
     const PathData d = dynamic_cast<const PathItem&>(item).data();  // a copy: small
     return std::function<void(const Progress::Range&)>([d, file](const Progress::Range&) {
-      QJsonObject o;
-      o["points_mm"] = pointsJson(d.pointsMm);
-      QJsonArray radius;
-      for (double r : d.radiusMm) radius.append(mm4(r));
-      if (!radius.isEmpty()) o["radius_mm"] = radius;
-      o["length_mm"] = mm4(d.lengthMm());
-      // The preparation is saved so that the lumen can be prepared again the same way when the path
-      // is read back (see prepareLumen).
-      o["preparation"] = QJsonObject{{"fill_cavities", d.fillCavities}, {"close_mm", d.closeMm}};
-      QJsonArray branches;
-      for (const auto& b : d.skeletonMm) branches.append(QJsonObject{{"points_mm", pointsJson(b)}});
-      o["skeleton"] = QJsonObject{{"branches", branches}};
-      const QByteArray text = QJsonDocument(o).toJson(QJsonDocument::Compact) + "\n";
-      writeFileAtomically(file, std::string_view(text.constData(), text.size()));
+      // 4 decimals (0.1 micrometre), as centerlineToJson writes them. The preparation is saved
+      // so that the lumen can be prepared again the same way when the path is read back (see
+      // prepareLumen).
+      writeFileAtomically(file, pathJsonText(d, 4));
     });
   };
   return saver;

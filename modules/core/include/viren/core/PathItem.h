@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "viren/core/ImageGeometry.h"
@@ -49,5 +50,13 @@ class PathItem : public StudyItem {
 /// negative close_mm. The range of close_mm is checked by path::readPathJson (pathfinding logic,
 /// CenterlineParameters.h), which the workstation's "path" item loader uses.
 PathData readPathJson(const std::string& file);
+/// readPathJson of PATH.json text held in memory (a session's entry); `file` names it in messages.
+PathData parsePathJson(std::string_view text, const std::string& file);
+/// The PATH.json text of `d` (points_mm, radius_mm when there are radii, length_mm,
+/// preparation, skeleton.branches), lengths rounded to `decimals` places (the workstation's
+/// Save Study Work writes 4, as centerlineToJson does) or, with -1, in full double precision,
+/// which readPathJson reads back exactly (the session's paths). The lumen and surface ids are
+/// not written (they name items of a study).
+std::string pathJsonText(const PathData& d, int decimals = -1);
 
 }  // namespace viren

@@ -53,6 +53,10 @@ struct SaveOptions {
 /// place), the active volume, and the workstation's state as one JSON object text.
 struct Snapshot {
   std::vector<std::shared_ptr<const StudyItem>> items;
+  /// The study id of each item (the copies are not in a study, so their own id() is 0). When
+  /// it does not match `items` one for one, each item's id() is used, and items without one get
+  /// fresh ids in the file.
+  std::vector<ItemId> ids;
   ItemId activeVolume = 0;
   std::string uiJson = "{}";
 };
