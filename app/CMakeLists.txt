@@ -9,7 +9,7 @@ add_library(viren_workstation STATIC
   workstation/Launcher.cpp workstation/Launcher.h
   workstation/ModulesDialog.cpp workstation/ModulesDialog.h
   workstation/ToolBar.cpp workstation/ToolBar.h workstation/Shortcuts.cpp workstation/Shortcuts.h
-  workstation/ShortcutsDialog.cpp workstation/ShortcutsDialog.h
+  workstation/ShortcutsDialog.cpp workstation/ShortcutsDialog.h workstation/KeyImages.cpp
   ${PROJECT_SOURCE_DIR}/resources/viren.qrc)
 target_include_directories(viren_workstation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/workstation)
 target_link_libraries(viren_workstation PUBLIC viren_ui viren_core Qt5::Widgets)

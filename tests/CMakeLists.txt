@@ -53,6 +53,9 @@ viren_unit_tests(viren_measurement_plugin_tests unit/measurement_plugin
 # The Measurements presenter (placing, dragging, the table's rows) without a display.
 viren_unit_tests(viren_measurement_tools_tests unit/measurement_tools
   viren_measurement_tools_presenter viren_core)
+# The Findings presenter (marking, the pane's rows, edits) without a display.
+viren_unit_tests(viren_report_plugin_tests unit/report_plugin viren_report_findings_presenter
+  viren_core)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and

@@ -70,6 +70,7 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
                                               this, [this](BackgroundJob* j) { runJob(j); },
                                               &itemLoaders_, &itemSavers_, &layoutPresets_,
                                               &keyHelp_, &sessionState_, &keyImages_});
+  registerSliceKeyImages(keyImages_, *viewer_);  // findings' key images of the slices
   // Switching the active volume re-points the slice views and the title at the new volume.
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
   // Label maps and seeds of the study are drawn in every slice view.
@@ -431,8 +432,7 @@ void MainWindow::createMenus() {
       QMenu* sub = childMenu(menu->actions(), parts[i]);
       menu = sub ? sub : menu->addMenu(parts[i]);
     }
-    menu->addAction(
-        entry->text, this, [this, entry] { entry->trigger(*ui_); }, entry->shortcut);
+    toolActions->addModuleAction(menu, *entry, *ui_);
   }
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));

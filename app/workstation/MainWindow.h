@@ -27,6 +27,11 @@ class Study;
 
 /// The workstation window: dockable panes (three linked slice views, the study pane, and what
 /// the module plugins offer), menus, the status bar with cursor readout and job progress.
+/// The key image sources of the three slice views (KeyImages.cpp): "axial", "coronal" and
+/// "sagittal", each the whole slice through the finding's point as `viewer` shows it (window/
+/// level, label maps, the world overlays with the finding markers), the point marked.
+void registerSliceKeyImages(KeyImageSourceRegistry& registry, SliceViewerModel& viewer);
+
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:

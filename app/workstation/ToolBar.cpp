@@ -84,6 +84,18 @@ QAction* ToolActions::actionFor(const SliceTool* tool) const {
   return nullptr;
 }
 
+QAction* ToolActions::addModuleAction(QMenu* menu, ActionEntry& entry, UiContext& ui) {
+  ActionEntry* e = &entry;
+  UiContext* context = &ui;
+  QAction* a = menu->addAction(
+      entry.text, this, [e, context] { e->trigger(*context); }, entry.shortcut);
+  if (entry.toolBar) {
+    toolBar_->addSeparator();
+    toolBar_->addAction(a);
+  }
+  return a;
+}
+
 void ToolActions::sync() {
   SliceTool* tool = viewer_.activeTool();
   QAction* a = actionFor(tool);

@@ -36,6 +36,9 @@ class ToolActions : public QObject {
   QLabel* indicator() const { return indicator_; }
   /// The action of `tool` (null: navigate).
   QAction* actionFor(const SliceTool* tool) const;
+  /// A module's action in `menu`, triggering it with `ui`; also on the tool bar when the
+  /// entry asks (ActionEntry::toolBar).
+  QAction* addModuleAction(QMenu* menu, ActionEntry& entry, UiContext& ui);
 
  private:
   /// Checks the active tool's action and names it in the indicator (the viewer's tool may change

@@ -95,3 +95,13 @@ target_link_libraries(viren_measurement_gui_tests PRIVATE viren_workstation vire
 add_dependencies(viren_measurement_gui_tests ${plugins})
 gtest_discover_tests(viren_measurement_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+
+# Findings through the main window (issue 14): marking, the Findings pane, key images.
+add_executable(viren_findings_gui_tests gui_main.cpp test_findings.cpp)
+target_include_directories(viren_findings_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_findings_gui_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_findings_gui_tests PRIVATE viren_workstation viren_io_logic
+  GTest::gtest Qt5::Test)
+add_dependencies(viren_findings_gui_tests ${plugins})
+gtest_discover_tests(viren_findings_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
+  ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")

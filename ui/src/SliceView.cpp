@@ -2,6 +2,7 @@
 
 #include <QFocusEvent>
 #include <QKeyEvent>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -164,6 +165,8 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
     if (model_.volume()) model_.setCrosshair(frame().screenToWorld(e->pos()));
   } else if (e->button() == Qt::RightButton) {
     drag_ = Drag::WindowLevel;
+    pressPos_ = e->pos();
+    pressWindowLevel_ = model_.windowLevel();
   } else if (e->button() == Qt::MiddleButton || e->button() == Qt::LeftButton) {
     drag_ = Drag::Pan;
   }
@@ -207,7 +210,19 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
 // Only a drag the tool accepted ends in the tool, so it never sees a release without a press.
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   if (drag_ == Drag::Tool && model_.activeTool()) model_.activeTool()->mouseRelease(*this, e);
+  // A right click that hardly moved is a click, not a window/level drag: the context menu.
+  const bool menu = drag_ == Drag::WindowLevel && e->button() == Qt::RightButton &&
+                    (e->pos() - pressPos_).manhattanLength() <= 3 &&
+                    model_.contextMenu().size() > 0 && model_.volume();
   drag_ = Drag::None;
+  if (!menu) return;
+  model_.setWindowLevel(pressWindowLevel_);
+  const Vec3 world = frame().screenToWorld(e->pos());
+  QMenu m(this);
+  m.setObjectName("SliceContextMenu");
+  for (SliceMenuEntry* entry : model_.contextMenu().all())
+    m.addAction(entry->text, this, [entry, world] { entry->trigger(world); });
+  m.exec(mapToGlobal(e->pos()));
 }
 
 void SliceView::focusInEvent(QFocusEvent* e) {

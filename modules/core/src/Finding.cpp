@@ -43,6 +43,22 @@ std::vector<std::string> defaultFindingCategories() {
   return {"polyp", "mass", "stenosis", "diverticulum", "other"};
 }
 
+std::array<std::uint8_t, 3> findingCategoryColor(const std::string& category) {
+  static const std::vector<std::pair<std::string, std::array<std::uint8_t, 3>>> fixed = {
+      {"polyp", {255, 80, 80}},
+      {"mass", {255, 150, 40}},
+      {"stenosis", {80, 160, 255}},
+      {"diverticulum", {190, 110, 255}},
+      {"other", {120, 230, 120}}};
+  for (const auto& [name, color] : fixed)
+    if (name == category) return color;
+  // FNV-1a of the name: the same category keeps its colour across runs and machines.
+  std::uint32_t h = 2166136261u;
+  for (unsigned char ch : category) h = (h ^ ch) * 16777619u;
+  return {static_cast<std::uint8_t>(96 + h % 160), static_cast<std::uint8_t>(96 + (h >> 8) % 160),
+          static_cast<std::uint8_t>(96 + (h >> 16) % 160)};
+}
+
 std::string findingProblem(const FindingData& f) {
   if (f.category.empty()) return "a finding needs a category";
   if (!finite(f.pointMm)) return "the finding's point has a coordinate that is not a finite number";

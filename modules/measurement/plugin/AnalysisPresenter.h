@@ -67,6 +67,8 @@ class AnalysisPresenter : public QObject {
   ItemId pathItem() const { return pathId_; }
   const PathData* path() const { return path_ ? &path_->data() : nullptr; }
   std::shared_ptr<const nav::PathFrames> frames() const { return frames_; }
+  /// The navigation position it follows (a finding is requested through it: requestFinding).
+  NavigationPosition& navigation() const { return navigation_; }
   double pathLengthMm() const { return frames_ ? frames_->length() : 0.0; }
   /// The path's lumen (null when the path names none, or it is not in the study).
   std::shared_ptr<const LumenItem> lumen() const { return lumen_; }

@@ -2,11 +2,13 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QContextMenuEvent>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineSeries>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QProgressBar>
 #include <QPushButton>
@@ -19,6 +21,7 @@
 #include <cmath>
 
 #include "AnalysisPresenter.h"
+#include "viren/core/NavigationPosition.h"
 #include "viren/ui/FormWidgets.h"
 #include "viren/ui/JobProgressBar.h"
 
@@ -48,6 +51,20 @@ class ProfileChartView : public QChartView {
       return;
     }
     QChartView::mousePressEvent(e);
+  }
+  // Right click in the plot: a finding at the path point of that arc length (the report
+  // plugin marks it; NavigationPosition::requestFinding).
+  void contextMenuEvent(QContextMenuEvent* e) override {
+    const QPointF at = chart()->mapFromScene(mapToScene(e->pos()));
+    if (!p_.frames() || !chart()->plotArea().contains(at)) return QChartView::contextMenuEvent(e);
+    const double s = std::clamp(chart()->mapToValue(at, reference_).x(), 0.0, p_.pathLengthMm());
+    QMenu menu(this);
+    menu.setObjectName("ProfileContextMenu");
+    menu.addAction(tr("Mark finding here"), this, [this, s] {
+      const auto q = p_.frames()->at(s).position;
+      p_.navigation().requestFinding({q.x, q.y, q.z}, false);
+    });
+    menu.exec(e->globalPos());
   }
 
  private:

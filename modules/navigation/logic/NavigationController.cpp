@@ -177,6 +177,19 @@ void NavigationController::jumpToNearest(const dvec3& world) {
   if (path_) jumpTo(path_->nearestS(world));
 }
 
+void NavigationController::setCamera(const Camera& c) {
+  if (!path_) return;
+  stopAutopilot();
+  const Camera before = camera_;
+  camera_ = c;
+  try {
+    rebuild(mode_);
+  } catch (const std::exception& e) {
+    camera_ = before;  // the navigator kept its camera
+    failed(e.what());
+  }
+}
+
 void NavigationController::toggleAutopilot() {
   if (running_) {
     stopAutopilot();

@@ -442,6 +442,9 @@ const std::vector<FlightKey>& flightKeys() {
       {{Qt::Key_Home},
        QT_TRANSLATE_NOOP("EndoscopicView", "Look along the path again"),
        [](N& s, bool) { s.lookAlongPath(); }},
+      {{Qt::Key_M},
+       QT_TRANSLATE_NOOP("EndoscopicView", "Mark a finding at the wall point under the mouse"),
+       [](N& s, bool) { s.requestFindingMark(); }},
   };
   return keys;
 }

@@ -168,6 +168,11 @@ class NavigationPresenter : public QObject {
   }
   /// Looks along the path again, the turn undone (keeps the position on the path).
   void lookAlongPath() { controller_.lookAlongPath(); }
+  /// Puts the camera at a stored pose (a finding's): NavigationController::setCamera.
+  void setCameraPose(const nav::Camera& c) { controller_.setCamera(c); }
+  /// M in the endoscopic view: asks for a finding at the wall point under the mouse (the view's
+  /// owner picks it and asks NavigationPosition::requestFinding; FindingLink.h).
+  void requestFindingMark() { emit findingMarkRequested(); }
 
   // The same, as the properties above give them.
   double pathLength() const { return frames() ? frames()->length() : 0.0; }
@@ -212,6 +217,8 @@ class NavigationPresenter : public QObject {
   void stateChanged();
   /// Something the user asked for could not be done; `message` says why.
   void failed(const QString& message);
+  /// M was pressed in the endoscopic view (requestFindingMark).
+  void findingMarkRequested();
 
  private:
   void connectStudy();

@@ -3,6 +3,8 @@
 /// endoscope's frustum glyph moved on every camera change, picking on the path and the surface.
 #include "OverviewView.h"
 
+#include "FindingLink.h"
+
 #include <QLineF>
 #include <QMouseEvent>
 #include <QVariant>
@@ -66,6 +68,9 @@ OverviewView::OverviewView(NavigationPresenter& navigation, QWidget* parent)
   // The study's measurements (a wall ruler, ROIs drawn in the slices) as lines in the scene.
   auto* measurements = new MeasurementActors(nav_.study(), {renderer_.Get()}, this);
   connect(measurements, &MeasurementActors::changed, this, &OverviewView::requestRender);
+  // The findings (FindingLink.h) as numbered spheres in their category's colour.
+  auto* findings = new FindingActors(nav_.study(), {renderer_.Get()}, this);
+  connect(findings, &FindingActors::changed, this, &OverviewView::requestRender);
   rebuildPath();
 }
 

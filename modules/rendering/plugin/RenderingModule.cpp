@@ -8,6 +8,7 @@
 
 #include "EndoscopicPane.h"
 #include "EndoscopicView.h"
+#include "FindingLink.h"
 #include "NavigationPresenter.h"
 #include "OverviewPane.h"
 #include "UiNavigationHost.h"
@@ -77,10 +78,13 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   NavigationPosition* position = &ui.viewer.navigation();
   auto publish = [s, position] {
     const nav::dvec3& p = s->camera().position;
-    if (s->frames())
+    if (s->frames()) {
+      // The pose first: readers take it on changed() (a finding keeps it).
+      position->publishCamera(cameraPoseOf(*s));
       position->publish(s->pathItem(), s->pathPosition(), {p.x, p.y, p.z});
-    else
+    } else {
       position->clear();
+    }
   };
   QObject::connect(s, &NavigationPresenter::cameraChanged, position, publish);
   QObject::connect(s, &NavigationPresenter::pathChanged, position, publish);
@@ -91,6 +95,8 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
                      if (path != 0 && path != s->pathItem()) s->setPathItem(path);
                      if (path == s->pathItem() && s->frames()) s->jumpToPath(sMm);
                    });
+  // Findings: M and the view's centre pick, the camera pose restored, key images (FindingLink.h).
+  registerFindingLink(ui, name, *s);
   ui.panes.add(name,
                std::make_unique<PaneFactory>(PaneFactory{
                    "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,

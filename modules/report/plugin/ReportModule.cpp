@@ -1,5 +1,6 @@
 #include "ReportModule.h"
 
+#include "FindingsUi.h"
 #include "viren/core/CliCommand.h"
 
 namespace viren {
@@ -10,8 +11,10 @@ ReportModule::~ReportModule() = default;
 void ReportModule::initialize(ModuleContext&, const std::string&) {}
 
 // The GUI parts exist only in the workstation (a headless run never calls initializeUi).
-void ReportModule::initializeUi(UiContext&, const std::string&) {}
+void ReportModule::initializeUi(UiContext& ui, const std::string& name) {
+  findings_ = std::make_unique<FindingsUi>(ui, name);
+}
 
-void ReportModule::aboutToShutdown() {}
+void ReportModule::aboutToShutdown() { findings_.reset(); }
 
 }  // namespace viren

@@ -2,10 +2,12 @@
 /// \file SliceView.h
 /// One linked slice view (axial, coronal or sagittal). Mouse: wheel moves through slices,
 /// left click/drag sets the shared crosshair, right-drag changes window (x) and level (y),
-/// middle-drag or Shift+left-drag pans, Ctrl+wheel zooms. Keys: Up/Down and Page Up/Down move
-/// through slices, +/- zoom, Home resets zoom and pan (the workstation also has them as
-/// application-wide shortcuts acting on the current view). With an edit tool active, the first
-/// left click into a view without the keyboard focus only focuses it (no stray seed or paint).
+/// a right click without a drag opens the menu of SliceViewerModel::contextMenu() (when it has
+/// entries) at that world point, middle-drag or Shift+left-drag pans, Ctrl+wheel zooms. Keys:
+/// Up/Down and Page Up/Down move through slices, +/- zoom, Home resets zoom and pan (the
+/// workstation also has them as application-wide shortcuts acting on the current view). With an
+/// edit tool active, the first left click into a view without the keyboard focus only focuses it
+/// (no stray seed or paint).
 ///
 /// While the mouse is over the view, cursorMoved is emitted whenever what lies under it changes
 /// (the mouse moved, or the slice, zoom, pan or volume changed by wheel, keys, another view or
@@ -15,6 +17,7 @@
 #include <QWidget>
 
 #include "viren/ui/SliceRenderer.h"
+#include "viren/ui/WindowLevel.h"
 
 namespace viren {
 
@@ -69,6 +72,8 @@ class SliceView : public QWidget {
   bool cacheValid_ = false;
   Drag drag_ = Drag::None;
   QPoint lastPos_;
+  QPoint pressPos_;               ///< where the right button went down (a click opens the menu)
+  WindowLevel pressWindowLevel_;  ///< window/level then (a click does not change it)
   double wheelRemainder_ = 0;
   bool hovering_ = false;        ///< the mouse is over the view (moved or wheeled there, not left)
   QPoint hoverPos_;              ///< its position, widget pixels

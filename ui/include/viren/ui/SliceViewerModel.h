@@ -6,11 +6,13 @@
 #include <QColor>
 #include <QObject>
 #include <QString>
+#include <functional>
 #include <memory>
 #include <vector>
 
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/NavigationPosition.h"
+#include "viren/core/Registry.h"
 #include "viren/ui/WindowLevel.h"
 
 namespace viren {
@@ -44,6 +46,15 @@ struct SliceOverlays {
   std::vector<Vec3> seeds;          ///< world mm
   std::vector<WorldOverlay> world;  ///< drawn in order, after the seeds
 };
+
+/// An entry of the slice views' right-click menu (a right click without a window/level drag),
+/// which a plugin registers under its module name ("Mark finding here"): `trigger` gets the
+/// world point clicked (LPS mm, on the view's plane).
+struct SliceMenuEntry {
+  QString text;
+  std::function<void(const Vec3& worldMm)> trigger;
+};
+using SliceMenuRegistry = Registry<SliceMenuEntry>;
 
 class SliceViewerModel : public QObject {
   Q_OBJECT
@@ -93,6 +104,8 @@ class SliceViewerModel : public QObject {
   /// The endoscope camera's place along the path, shared by the panes of every plugin
   /// (NavigationPosition.h): the navigation publishes it, the others follow it.
   NavigationPosition& navigation() { return navigation_; }
+  /// The slice views' right-click menu entries (SliceMenuEntry); none: no menu.
+  SliceMenuRegistry& contextMenu() { return contextMenu_; }
 
  signals:
   void volumeChanged();
@@ -110,6 +123,7 @@ class SliceViewerModel : public QObject {
   SliceTool* tool_ = nullptr;
   SliceOverlays overlays_;
   NavigationPosition navigation_;
+  SliceMenuRegistry contextMenu_;
   /// Window/level per volume shown (weak: a volume closed is forgotten with it).
   std::vector<std::pair<std::weak_ptr<const Volume>, WindowLevel>> wlPerVolume_;
   WindowLevel* storedWindowLevel(const Volume* v);

@@ -63,6 +63,7 @@ struct ActionEntry {
   QString text;
   QKeySequence shortcut;
   std::function<void(UiContext&)> trigger;
+  bool toolBar = false;  ///< also a button on the Tools tool bar ("Mark finding")
 };
 
 /// An interaction tool for the slice views (navigate, seed, brush, ruler...). The active tool

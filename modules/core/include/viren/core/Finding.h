@@ -49,6 +49,9 @@ FindingConfidence confidenceFromName(const std::string& name);
 /// The categories a finding may have by default: polyp, mass, stenosis, diverticulum, other.
 /// The workstation's list is configurable (settings); any non-empty category is accepted.
 std::vector<std::string> defaultFindingCategories();
+/// The colour (RGB) a finding of `category` is drawn in (markers in the overview and the slice
+/// views, the Findings pane): fixed for the default categories, a stable hash colour for others.
+std::array<std::uint8_t, 3> findingCategoryColor(const std::string& category);
 
 struct FindingData {
   std::string category = "other";

@@ -55,12 +55,31 @@ class NavigationPosition : public QObject {
   /// poseRequested.
   void requestPose(ItemId path, double sMm, const CameraPose& pose);
 
+  /// Asks the plugin that keeps findings (the report plugin) to mark one at `pointMm` (world
+  /// LPS mm), emitting findingRequested. `fromCamera`: the point was picked in the endoscopic
+  /// view, so the finding keeps the camera's pose as it is (camera()); otherwise it gets a camera
+  /// on the path looking at the point. Nothing happens without such a plugin.
+  void requestFinding(const Vec3& pointMm, bool fromCamera = false) {
+    emit findingRequested(pointMm, fromCamera);
+  }
+  /// Asks the camera's owner to pick the wall point at the centre of its view and to
+  /// requestFinding() it (fromCamera). Returns whether one was requested (false: no navigation,
+  /// no path, or no wall at the centre), so the caller can mark elsewhere (the crosshair).
+  bool requestFindingAtView() {
+    bool picked = false;
+    emit findingAtViewRequested(&picked);
+    return picked;
+  }
+
   qulonglong pathIdValue() const { return pathId_; }
 
  signals:
   void changed();
   void moveRequested(qulonglong path, double sMm);
   void poseRequested(qulonglong path, double sMm, const viren::CameraPose& pose);
+  void findingRequested(const viren::Vec3& pointMm, bool fromCamera);
+  /// The receiver (direct connection) sets `*picked` when it requested a finding.
+  void findingAtViewRequested(bool* picked);
 
  private:
   ItemId pathId_ = 0;

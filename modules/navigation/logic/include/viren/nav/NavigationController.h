@@ -87,6 +87,12 @@ class NavigationController {
   void jumpToNearest(const dvec3& world);
   /// Looks along the path again at the camera's path position (the turn undone).
   void lookAlongPath() { jumpTo(s_); }
+  /// Puts the camera at the pose `c` (a finding's camera restored): the autopilot and a keyframe
+  /// playback stop, the current mode's navigator starts from `c` (planned and guided modes at
+  /// the path point nearest to c.position with the view's turn kept, so a pose taken on the
+  /// path comes back exactly; manual flight where the clearance allows). Without a path nothing
+  /// happens.
+  void setCamera(const Camera& c);
 
   // --- autopilot and keyframes ------------------------------------------------------------------
   /// Starts or stops the autopilot (a running keyframe playback stops as well). At the end it
