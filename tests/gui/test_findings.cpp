@@ -3,14 +3,21 @@
 // tube's radius) with five key images (endoscopic, axial, coronal, sagittal, overview, all
 // PNGs); selecting the finding in the Findings pane after flying elsewhere puts the camera back
 // at the stored pose; undo of the mark removes it; the slice view's right-click menu marks at
-// the clicked point; the Mark finding action is on the Tools tool bar.
+// the clicked point; the Mark finding action is on the Tools tool bar; the lumen profile's
+// right-click menu marks at the path point of that arc length, and the edit dialog is one undo
+// step.
 #include <gtest/gtest.h>
 
+#include <QAbstractScrollArea>
 #include <QAction>
 #include <QApplication>
+#include <QComboBox>
+#include <QContextMenuEvent>
 #include <QCursor>
 #include <QMenu>
 #include <QOpenGLWidget>
+#include <QPlainTextEdit>
+#include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
@@ -176,4 +183,73 @@ TEST_F(FindingsGui, MarkInTheEndoscopicViewFlyBackUndoAndSliceMenu) {
   // Marked from a slice: a camera on the path at the nearest point, looking at it.
   EXPECT_TRUE(fs[0]->data().hasCamera);
   EXPECT_NEAR(fs[0]->data().camera.positionMm[2], world[2], 1e-6);
+}
+
+TEST_F(FindingsGui, LumenProfileMenuMarksAtThePathPoint) {
+  const test::StenosisTube tube;
+  const std::string ctPath = (dir / "tube_profile.nrrd").string();
+  writeVolume(modules->writers, *tube.ct, ctPath, nullProgress().range());
+  MainWindow w(*modules, *plugins, {false, false});
+  w.resize(1400, 900);
+  w.show();
+  QApplication::setActiveWindow(&w);
+  ASSERT_TRUE(w.layouts().applyPreset("Vessel analysis"));
+  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
+  PathData pd = test::StenosisTube::path();
+  pd.lumenId = w.study().addItem(std::make_shared<LumenItem>(tube.lumen, LumenParameters{}));
+  const ItemId pathId = w.study().addItem(std::make_shared<PathItem>(pd));
+  test::waitIdle(w);
+  auto* profile = w.findChild<QWidget*>("ProfilePane");
+  auto* chart = w.findChild<QAbstractScrollArea*>("ProfileChart");
+  ASSERT_TRUE(profile && chart);
+  for (int i = 0; i < 500 && profile->property("arcLengths").toList().size() != 81; ++i)
+    QTest::qWait(20);
+  QPoint at;
+  QMetaObject::invokeMethod(profile, "plotPointAt", Q_RETURN_ARG(QPoint, at), Q_ARG(double, 30.0));
+  bool found = false;
+  chooseFromNextPopup("Mark finding here", &found);
+  // The chart view is a QGraphicsView: its events arrive at its viewport.
+  QContextMenuEvent menu(QContextMenuEvent::Mouse, at, chart->viewport()->mapToGlobal(at));
+  QApplication::sendEvent(chart->viewport(), &menu);
+  QTest::qWait(50);
+  EXPECT_TRUE(found) << "the profile's menu has the entry";
+  const auto fs = findings(w);
+  ASSERT_EQ(fs.size(), 1u);
+  const FindingData& d = fs[0]->data();
+  std::printf("finding from the profile at s = %.2f mm (asked 30), %.2g mm off the path\n",
+              d.arcLengthMm, std::hypot(d.pointMm[0], d.pointMm[1]));
+  EXPECT_EQ(d.pathId, pathId);
+  EXPECT_NEAR(d.arcLengthMm, 30.0, 0.5);  // a pixel of the plot
+  EXPECT_NEAR(std::hypot(d.pointMm[0], d.pointMm[1]), 0, 1e-9) << "on the path";
+  EXPECT_NEAR(d.pointMm[2], d.arcLengthMm - 40, 1e-9);
+
+  // Edited through the pane's dialog: one undo step, undone as one.
+  auto* table = w.findChild<QTableWidget*>("FindingsTable");
+  ASSERT_NE(table, nullptr);
+  QTest::qWait(50);
+  table->selectRow(0);
+  const std::size_t steps = w.study().undoStack().count();
+  bool edited = false;
+  QTimer::singleShot(300, [&edited] {
+    QWidget* dialog = QApplication::activeModalWidget();
+    if (!dialog) return;
+    auto* category = dialog->findChild<QComboBox*>("FindingCategory");
+    auto* note = dialog->findChild<QPlainTextEdit*>("FindingNote");
+    if (dialog->objectName() == "FindingDialog" && category && note) {
+      category->setCurrentText("stenosis");
+      note->setPlainText("narrowing");
+      edited = true;
+      QMetaObject::invokeMethod(dialog, "accept");
+    } else {
+      QMetaObject::invokeMethod(dialog, "reject");
+    }
+  });
+  w.findChild<QPushButton*>("EditFindingButton")->click();
+  ASSERT_TRUE(edited) << "the finding dialog opened";
+  EXPECT_EQ(fs[0]->data().category, "stenosis");
+  EXPECT_EQ(fs[0]->data().note, "narrowing");
+  EXPECT_EQ(w.study().undoStack().count(), steps + 1);
+  w.study().undoStack().undo();
+  EXPECT_EQ(fs[0]->data().category, "polyp");
+  EXPECT_TRUE(fs[0]->data().note.empty());
 }
