@@ -20,7 +20,6 @@
 #include <algorithm>
 #include <iostream>
 
-#include "ModuleActions.h"
 #include "ModulesDialog.h"
 #include "Shortcuts.h"
 #include "ShortcutsDialog.h"
@@ -71,6 +70,7 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
                                               this, [this](BackgroundJob* j) { runJob(j); },
                                               &itemLoaders_, &itemSavers_, &layoutPresets_,
                                               &keyHelp_, &sessionState_, &keyImages_});
+  registerSliceKeyImages(keyImages_, *viewer_);  // findings' key images of the slices
   // Switching the active volume re-points the slice views and the title at the new volume.
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
   // Label maps and seeds of the study are drawn in every slice view.
@@ -432,7 +432,7 @@ void MainWindow::createMenus() {
       QMenu* sub = childMenu(menu->actions(), parts[i]);
       menu = sub ? sub : menu->addMenu(parts[i]);
     }
-    addModuleAction(menu, *entry, *ui_);
+    toolActions->addModuleAction(menu, *entry, *ui_);
   }
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));

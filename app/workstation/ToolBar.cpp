@@ -9,6 +9,7 @@
 #include <QToolBar>
 #include <algorithm>
 
+#include "ModuleActions.h"
 #include "viren/ui/SliceViewerModel.h"
 
 namespace viren {
@@ -82,6 +83,16 @@ QAction* ToolActions::actionFor(const SliceTool* tool) const {
   for (QAction* a : group_->actions())
     if (toolOf(a) == tool) return a;
   return nullptr;
+}
+
+QAction* ToolActions::addModuleAction(QMenu* menu, ActionEntry& entry, UiContext& ui) {
+  // Placed and enabled as every module action (ModuleActions.h), then on the tool bar too.
+  QAction* a = viren::addModuleAction(menu, entry, ui);
+  if (entry.toolBar) {
+    toolBar_->addSeparator();
+    toolBar_->addAction(a);
+  }
+  return a;
 }
 
 void ToolActions::sync() {

@@ -67,6 +67,7 @@ struct ActionEntry {
   /// asks each time the action's menu opens; the trigger checks again (a shortcut bypasses the
   /// menu).
   std::function<bool(UiContext&)> enabled = {};
+  bool toolBar = false;  ///< also a button on the Tools tool bar ("Mark finding")
 };
 
 /// An interaction tool for the slice views (navigate, seed, brush, ruler...). The active tool
