@@ -29,7 +29,9 @@ add_dependencies(viren_core_tests viren_fake_plugins)
 target_compile_definitions(viren_core_tests PRIVATE
   VIREN_FAKE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fakeplugins/out")
 # The session file (core's Session.h) with the io module's NRRD reader and writer registered.
-viren_unit_tests(viren_session_tests unit/session viren_io_logic viren_core Qt5::Core ZLIB::ZLIB)
+# GDCM: a DICOM series referenced by its Series Instance UID (tests/common/DicomSeriesWriter.h).
+viren_unit_tests(viren_session_tests unit/session viren_io_logic viren_core Qt5::Core ZLIB::ZLIB
+  gdcmMSFF gdcmDSED gdcmCommon)
 viren_unit_tests(viren_io_tests unit/io viren_io_logic viren_core gdcmMSFF gdcmDSED gdcmCommon
   ZLIB::ZLIB VTK::IOXML)
 

@@ -14,6 +14,7 @@
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/io/DicomSeriesReader.h"
 #include "viren/io/NrrdFormat.h"
 
 namespace viren::test {
@@ -23,6 +24,7 @@ struct Registries {
   WriterRegistry writers;
   Registries() {
     readers.add("io", std::make_unique<io::NrrdReader>());
+    readers.add("io", std::make_unique<io::DicomSeriesReader>());
     writers.add("io", std::make_unique<io::NrrdWriter>());
   }
 };

@@ -12,6 +12,7 @@
 
 #include <zlib.h>
 
+#include "DicomSeriesWriter.h"
 #include "SessionTestData.h"
 #include "SmallDisk.h"
 #include "viren/core/DerivedItems.h"
@@ -326,6 +327,47 @@ TEST(Session, NewerVersionRefusedOlderMigratedUnknownTypeSkipped) {
   EXPECT_THROW(
       session::readSession((dir / "wrong.viren").string(), r.readers, {}, nullProgress().range()),
       IoError);
+}
+
+// A folder of two series: the session keeps the smaller one by its Series Instance UID (read
+// through one of its own files), not the folder's largest, also after the folder moved.
+TEST(Session, DicomSeriesIsReferencedByItsUid) {
+  const fs::path dir = scratchDir("session_dicom");
+  fs::create_directories(dir / "case" / "dicom");
+  for (int k = 0; k < 5; ++k)
+    ASSERT_TRUE(writeSmallCtSlice((dir / "case" / "dicom" / ("a" + std::to_string(k))).string(), k,
+                                  8, 6, "large", "1.2.826.0.1.3680043.2.1125.1"));
+  for (int k = 0; k < 3; ++k)
+    ASSERT_TRUE(writeSmallCtSlice((dir / "case" / "dicom" / ("b" + std::to_string(k))).string(), k,
+                                  10, 4, "small", "1.2.826.0.1.3680043.2.1125.2"));
+  Registries r;
+  auto v = std::make_shared<Volume>(
+      readVolume(r.readers, (dir / "case" / "dicom" / "b0").string(), nullProgress().range()));
+  ASSERT_EQ(v->geometry().dimensions, (std::array<std::int64_t, 3>{10, 4, 3}));
+  Study study;
+  auto vi = std::make_shared<VolumeItem>(v);
+  vi->setName("small");
+  study.addItem(vi);
+  session::writeSession(session::snapshotOf(study), (dir / "case" / "s.viren").string(), r.writers,
+                        {}, nullProgress().range());
+  const QJsonObject m =
+      QJsonDocument::fromJson(QByteArray::fromStdString(manifestText(dir / "case" / "s.viren")))
+          .object();
+  const QJsonObject item = m.value("items").toArray().at(0).toObject();
+  EXPECT_EQ(item.value("series_instance_uid").toString(), "1.2.826.0.1.3680043.2.1125.2");
+  EXPECT_EQ(item.value("files").toArray().size(), 3);
+  // The path it was read from (one file of the series), relative to the session.
+  EXPECT_EQ(item.value("relative_path").toString(), "dicom/b0");
+  fs::rename(dir / "case", dir / "moved");
+  auto loaded = session::readSession((dir / "moved" / "s.viren").string(), r.readers, {},
+                                     nullProgress().range());
+  ASSERT_EQ(loaded.items.size(), 1u);
+  auto back = std::dynamic_pointer_cast<VolumeItem>(loaded.items[0].item);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->volume()->geometry().dimensions, (std::array<std::int64_t, 3>{10, 4, 3}));
+  EXPECT_TRUE(sameVoxels(*back->volume(), *v));
+  ASSERT_EQ(loaded.warnings.size(), 1u);
+  EXPECT_NE(loaded.warnings[0].find("relative to the session"), std::string::npos);
 }
 
 TEST(Session, FullDiskAndReadOnlyTargetKeepTheOldFile) {
