@@ -1,6 +1,7 @@
-# viren-cli: the pipeline without a display (QtCore only).
+# viren-cli: the pipeline without a display (QtCore; QtGui's offscreen platform for the commands
+# that lay out text).
 add_executable(viren-cli cli/main.cpp cli/ProgressPrinter.cpp cli/ProgressPrinter.h)
-target_link_libraries(viren-cli PRIVATE viren_core VTK::CommonCore)
+target_link_libraries(viren-cli PRIVATE viren_core VTK::CommonCore Qt5::Gui)
 install(TARGETS viren-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The workstation window as a library, so GUI tests drive the same code the program runs.

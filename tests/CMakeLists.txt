@@ -53,6 +53,10 @@ viren_unit_tests(viren_measurement_plugin_tests unit/measurement_plugin
 # The Measurements presenter (placing, dragging, the table's rows) without a display.
 viren_unit_tests(viren_measurement_tools_tests unit/measurement_tools
   viren_measurement_tools_presenter viren_core)
+# The report logic (content, HTML, PDF, DICOM read back with GDCM) headless; the rendered key
+# images and the overview under a display (tests skip without one).
+viren_unit_tests(viren_report_tests unit/report viren_report_logic viren_core Qt5::Gui
+  gdcmMSFF gdcmDSED gdcmCommon)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and

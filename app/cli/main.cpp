@@ -1,9 +1,12 @@
 // viren-cli: runs VirEn's pipeline without a display. Sub-commands come from the module plugins.
 #include <QCoreApplication>
+#include <QGuiApplication>
 #include <atomic>
 #include <csignal>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <string_view>
 
 #include <vtkOutputWindow.h>
 
@@ -53,6 +56,15 @@ int listModules(const PluginManager& pm) {
   }
   return kExitOk;
 }
+// The command (the first argument that is not the global --allow-external-data) lays out text.
+bool needsGuiApplication(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--allow-external-data") continue;
+    return a == "report";
+  }
+  return false;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,8 +72,16 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   // A QCoreApplication, not a QApplication: no display is needed, and the plugins' Qt code
-  // (metadata, JSON, files) still works.
-  QCoreApplication app(argc, argv);
+  // (metadata, JSON, files) still works. The commands that lay out text (the report's PDF and
+  // plots: QTextDocument, QPainter's fonts) get a QGuiApplication on Qt's offscreen platform,
+  // which needs no display either.
+  std::unique_ptr<QCoreApplication> application;
+  if (needsGuiApplication(argc, argv)) {
+    if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+    application = std::make_unique<QGuiApplication>(argc, argv);
+  } else {
+    application = std::make_unique<QCoreApplication>(argc, argv);
+  }
   QCoreApplication::setApplicationName("viren-cli");
   QCoreApplication::setApplicationVersion(VIREN_VERSION);
   // VTK's errors and warnings go to stderr (never to stdout, which carries the CLI's JSON), so a

@@ -2,4 +2,5 @@
 # and `viren-cli session`, report export (`viren-cli report`, File > Export report).
 viren_add_plugin(NAME report
   SOURCES ReportModule.cpp ReportModule.h report.json
-  LIBS viren_report_logic viren_core viren_ui Qt5::Gui)
+    ReportCommand.cpp ReportExport.h ReportExporter.cpp
+  LIBS viren_report_logic viren_core viren_ui Qt5::Gui Qt5::Widgets)

@@ -1,5 +1,7 @@
 #include "ReportModule.h"
 
+#include "ReportExport.h"
+
 #include "viren/core/CliCommand.h"
 
 namespace viren {
@@ -7,11 +9,21 @@ namespace viren {
 ReportModule::ReportModule() = default;
 ReportModule::~ReportModule() = default;
 
-void ReportModule::initialize(ModuleContext&, const std::string&) {}
+void ReportModule::initialize(ModuleContext& c, const std::string& name) {
+  c.commands.add(name, makeReportCommand());
+}
 
 // The GUI parts exist only in the workstation (a headless run never calls initializeUi).
-void ReportModule::initializeUi(UiContext&, const std::string&) {}
+void ReportModule::initializeUi(UiContext& ui, const std::string& name) {
+  // File > Export report...: the exporter lives until aboutToShutdown (the action holds a raw
+  // pointer to it).
+  reportExporter_ = std::make_unique<ReportExporter>(ui);
+  ReportExporter* exporter = reportExporter_.get();
+  ui.actions.add(name, std::make_unique<ActionEntry>(
+                           ActionEntry{"File", tr("Export report..."), QKeySequence(),
+                                       [exporter](UiContext&) { exporter->openDialog(); }}));
+}
 
-void ReportModule::aboutToShutdown() {}
+void ReportModule::aboutToShutdown() { reportExporter_.reset(); }
 
 }  // namespace viren

@@ -11,6 +11,8 @@
 
 namespace viren {
 
+class ReportExporter;
+
 class ReportModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "report.json")
@@ -21,6 +23,9 @@ class ReportModule : public QObject, public ModuleInterface, public UiModuleInte
   void initialize(ModuleContext& context, const std::string& moduleName) override;
   void initializeUi(UiContext& context, const std::string& moduleName) override;
   void aboutToShutdown() override;
+
+ private:
+  std::unique_ptr<ReportExporter> reportExporter_;
 };
 
 }  // namespace viren

@@ -1,1 +1,0 @@
-// The report logic's sources are the other files of this folder (the library's GLOB).
