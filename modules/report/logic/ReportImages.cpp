@@ -184,11 +184,23 @@ void requireOpenGl(const char* what) {
                 " needs an OpenGL context: set DISPLAY (a display or Xvfb, e.g. xvfb-run)");
 }
 
-QImage overviewImage(vtkPolyData* surface, const std::vector<Vec3>& path,
-                     const std::vector<Vec3>& markers, int highlight, int size) {
+struct OverviewRenderer::Impl {
+  vtkSmartPointer<vtkRenderer> renderer;
+  vtkSmartPointer<vtkRenderWindow> window;
+  std::vector<vtkSmartPointer<vtkSphereSource>> spheres;
+  std::vector<vtkSmartPointer<vtkActor>> sphereActors;
+  std::vector<Vec3> markers;
+  bool empty = true;
+};
+
+OverviewRenderer::OverviewRenderer(vtkPolyData* surface, const std::vector<Vec3>& path,
+                                   const std::vector<Vec3>& markers)
+    : impl_(std::make_unique<Impl>()) {
   requireGuiApplication("the overview image");
   requireOpenGl("the overview image");
-  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  impl_->markers = markers;
+  auto& renderer = impl_->renderer;
+  renderer = vtkSmartPointer<vtkRenderer>::New();
   renderer->SetBackground(1, 1, 1);
   if (surface && surface->GetNumberOfPoints() > 0) {
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
@@ -216,31 +228,46 @@ QImage overviewImage(vtkPolyData* surface, const std::vector<Vec3>& path,
     actor->GetProperty()->SetLineWidth(3);
     renderer->AddActor(actor);
   }
-  for (std::size_t i = 0; i < markers.size(); ++i) {
+  for (const Vec3& m : markers) {
     auto sphere = vtkSmartPointer<vtkSphereSource>::New();
-    sphere->SetCenter(markers[i][0], markers[i][1], markers[i][2]);
-    sphere->SetRadius(static_cast<int>(i) == highlight ? 4.5 : 3);
+    sphere->SetCenter(m[0], m[1], m[2]);
+    sphere->SetRadius(3);
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     mapper->SetInputConnection(sphere->GetOutputPort());
     auto actor = vtkSmartPointer<vtkActor>::New();
     actor->SetMapper(mapper);
     actor->GetProperty()->SetColor(0.9, 0.1, 0.1);
     renderer->AddActor(actor);
+    impl_->spheres.push_back(sphere);
+    impl_->sphereActors.push_back(actor);
   }
-  if (renderer->GetActors()->GetNumberOfItems() == 0) return {};
+  impl_->empty = renderer->GetActors()->GetNumberOfItems() == 0;
+  if (impl_->empty) return;
   // Seen from anterior (LPS: the camera on -y looking along +y), superior (+z) up.
   vtkCamera* cam = renderer->GetActiveCamera();
   cam->SetFocalPoint(0, 0, 0);
   cam->SetPosition(0, -1, 0);
   cam->SetViewUp(0, 0, 1);
   renderer->ResetCamera();
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
-  window->AddRenderer(renderer);
-  window->SetSize(size, size);
-  window->Render();
+  impl_->window = vtkSmartPointer<vtkRenderWindow>::New();
+  impl_->window->SetOffScreenRendering(1);
+  impl_->window->AddRenderer(renderer);
+}
+
+OverviewRenderer::~OverviewRenderer() = default;
+
+QImage OverviewRenderer::render(int highlight, int size) {
+  if (impl_->empty) return {};
+  for (std::size_t i = 0; i < impl_->spheres.size(); ++i) {
+    const bool h = static_cast<int>(i) == highlight;
+    impl_->spheres[i]->SetRadius(h ? 4.5 : 3);
+    impl_->sphereActors[i]->GetProperty()->SetColor(h ? 1.0 : 0.9, h ? 0.8 : 0.1, 0.1);
+  }
+  vtkRenderer* renderer = impl_->renderer;
+  impl_->window->SetSize(size, size);
+  impl_->window->Render();
   auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
-  grab->SetInput(window);
+  grab->SetInput(impl_->window);
   grab->SetInputBufferTypeToRGB();
   grab->ReadFrontBufferOff();
   grab->Update();
@@ -261,8 +288,9 @@ QImage overviewImage(vtkPolyData* surface, const std::vector<Vec3>& path,
   font.setPixelSize(std::max(10, size / 32));
   font.setBold(true);
   p.setFont(font);
-  for (std::size_t i = 0; i < markers.size(); ++i) {
-    renderer->SetWorldPoint(markers[i][0], markers[i][1], markers[i][2], 1);
+  for (std::size_t i = 0; i < impl_->markers.size(); ++i) {
+    const Vec3& m = impl_->markers[i];
+    renderer->SetWorldPoint(m[0], m[1], m[2], 1);
     renderer->WorldToDisplay();
     double d[3];
     renderer->GetDisplayPoint(d);
@@ -272,6 +300,7 @@ QImage overviewImage(vtkPolyData* surface, const std::vector<Vec3>& path,
     p.setPen(static_cast<int>(i) == highlight ? QColor(200, 0, 0) : QColor(20, 20, 20));
     p.drawText(at, QString::number(i + 1));
   }
+  p.end();
   return img.convertToFormat(QImage::Format_RGB32);
 }
 
@@ -315,9 +344,10 @@ int renderMissingImages(ReportInput& in, const ReportOptions& o, const Progress:
   for (const auto& f : in.findings) markers.push_back(f.pointMm);
   const std::vector<Vec3> path = in.hasPath ? in.path.pointsMm : std::vector<Vec3>{};
   progress.setMessage("rendering the overview");
+  // One scene for the report's overview and every finding's (its marker enlarged).
+  detail::OverviewRenderer overviews(in.surface, path, markers);
   // Nothing to show (no surface, path or finding): no overview.
-  if (const QImage overview = detail::overviewImage(in.surface, path, markers, -1, o.overviewSize);
-      !overview.isNull())
+  if (const QImage overview = overviews.render(-1, o.overviewSize); !overview.isNull())
     in.overviewPng = encodePng(overview);
   std::unique_ptr<render::EndoscopicRenderer> endoscope;
   int added = 0;
@@ -353,9 +383,7 @@ int renderMissingImages(ReportInput& in, const ReportOptions& o, const Progress:
     for (int a = 0; a < 3; ++a)
       f.keyImages.push_back(
           {views[a], encodePng(detail::sliceImage(*in.ct, f.pointMm, a, size, o.window, o.level))});
-    if (const QImage overview =
-            detail::overviewImage(in.surface, path, markers, static_cast<int>(i), size);
-        !overview.isNull())
+    if (const QImage overview = overviews.render(static_cast<int>(i), size); !overview.isNull())
       f.keyImages.push_back({"overview", encodePng(overview)});
     added += static_cast<int>(f.keyImages.size());
   }

@@ -4,6 +4,7 @@
 
 #include <QImage>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,22 @@ QImage sliceImage(const Volume& ct, const Vec3& pointMm, int axis, int size, dou
 /// Throws viren::Error when offscreen OpenGL cannot work here (an X11 build without DISPLAY).
 void requireOpenGl(const char* what);
 
-/// The overview: the organ's surface, the path and numbered markers (the one at `highlight`
-/// drawn larger; -1: none), seen from anterior. Needs an OpenGL context.
-QImage overviewImage(vtkPolyData* surface, const std::vector<Vec3>& path,
-                     const std::vector<Vec3>& markers, int highlight, int size);
+/// The overview: the organ's surface, the path and numbered markers, seen from anterior; one
+/// scene rendered as often as asked (the report's overview, each finding's). Needs an OpenGL
+/// context (viren::Error otherwise).
+class OverviewRenderer {
+ public:
+  OverviewRenderer(vtkPolyData* surface, const std::vector<Vec3>& path,
+                   const std::vector<Vec3>& markers);
+  ~OverviewRenderer();
+  /// The image of `size` pixels with the marker at `highlight` enlarged (-1: none); a null image
+  /// when there is nothing to show.
+  QImage render(int highlight, int size);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// The report's body (no <html> or <head>): `imageSource` gives an image's src attribute from its
 /// PNG bytes (a data URI for the page, a resource name for the PDF).
