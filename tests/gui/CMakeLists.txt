@@ -13,6 +13,8 @@ get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
 add_dependencies(viren_gui_tests ${plugins})
 # The Lumen profile, Cross-section and CPR panes on a tube with a narrowing.
 target_sources(viren_gui_tests PRIVATE test_measurement.cpp)
+# File > Export report... (the report plugin's exporter) on a tube with two findings.
+target_sources(viren_gui_tests PRIVATE test_report_export.cpp)
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
 

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <QAction>
+#include <QApplication>
+#include <QDialog>
 #include <QSettings>
 #include <QString>
 #include <QTest>
+#include <QTimer>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 
@@ -26,6 +30,22 @@ inline QAction* findAction(QWidget* w, const QString& text) {
   for (QAction* a : w->findChildren<QAction*>())
     if (a->text().remove('&') == text) return a;
   return nullptr;
+}
+
+/// Triggers `action` (which opens a modal dialog) and runs `drive` on the dialog once it shows;
+/// a dialog `drive` leaves open is rejected, so the test never hangs in exec().
+inline void withDialog(QAction* action, const std::function<void(QDialog*)>& drive) {
+  bool ran = false;
+  QTimer::singleShot(200, [&] {
+    auto* d = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+    ran = true;
+    EXPECT_NE(d, nullptr);
+    if (!d) return;
+    drive(d);
+    if (d->isVisible()) d->reject();
+  });
+  action->trigger();
+  EXPECT_TRUE(ran);
 }
 
 /// Discovers and loads the plugins of the build tree (VIREN_PLUGIN_PATH is set by ctest).

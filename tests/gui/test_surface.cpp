@@ -60,21 +60,6 @@ QAction* menuAction(MainWindow& w, const QString& top, const QString& sub, const
   return nullptr;
 }
 
-/// Triggers `action` (which opens a modal dialog) and runs `drive` on the dialog once it shows.
-void withDialog(QAction* action, const std::function<void(QDialog*)>& drive) {
-  bool ran = false;
-  QTimer::singleShot(200, [&] {
-    auto* d = qobject_cast<QDialog*>(QApplication::activeModalWidget());
-    ran = true;
-    EXPECT_NE(d, nullptr);
-    if (!d) return;
-    drive(d);
-    if (d->isVisible()) d->reject();  // never leave the test hanging in exec()
-  });
-  action->trigger();
-  EXPECT_TRUE(ran);
-}
-
 QMessageBox* waitForBox(MainWindow& w, const char* name) {
   for (int i = 0; i < 100; ++i) {
     for (QMessageBox* b : w.findChildren<QMessageBox*>(name))
@@ -135,7 +120,7 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
     // Fill the dialog: no file yet keeps it open with the reason; Browse... with the VTP filter
     // and a name without extension gives a .vtp file; Export closes it and starts the job.
     const std::string vtp = (dir / "colon_lumen.vtp").string();
-    withDialog(exportAction, [&](QDialog* d) {
+    test::withDialog(exportAction, [&](QDialog* d) {
       EXPECT_EQ(d->objectName(), "SurfaceExportDialog");
       auto* mask = child<QComboBox>(d, "SurfaceMaskCombo");
       ASSERT_NE(mask, nullptr);
@@ -210,7 +195,7 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
     // The dialog remembers the settings; a folder that does not exist keeps it open; then STL
     // with 50 % decimation.
     const std::string stl = (dir / "colon_lumen_half.stl").string();
-    withDialog(exportAction, [&](QDialog* d) {
+    test::withDialog(exportAction, [&](QDialog* d) {
       EXPECT_EQ(child<QSpinBox>(d, "SurfaceSmoothing")->value(), 20);
       auto* file = child<QLineEdit>(d, "SurfaceFileEdit");
       EXPECT_EQ(file->text().toStdString(), vtp);
@@ -243,7 +228,7 @@ TEST(SurfaceGui, ExportDialogRunsInTheBackgroundAndReportsTheMesh) {
     auto empty = LabelMapItem::emptyLike(lumen);
     empty->setName("empty");
     const ItemId emptyId = w.study().addItem(empty);
-    withDialog(exportAction, [&](QDialog* d) {
+    test::withDialog(exportAction, [&](QDialog* d) {
       auto* mask = child<QComboBox>(d, "SurfaceMaskCombo");
       EXPECT_EQ(mask->count(), 2);
       mask->setCurrentIndex(mask->findData(QVariant::fromValue<qulonglong>(emptyId)));
