@@ -6,11 +6,14 @@
 
 namespace viren {
 
+std::unique_ptr<CliCommand> makeSessionCommand();  // SessionCommand.cpp
+
 ReportModule::ReportModule() = default;
 ReportModule::~ReportModule() = default;
 
-void ReportModule::initialize(ModuleContext& c, const std::string& name) {
-  c.commands.add(name, makeReportCommand());
+void ReportModule::initialize(ModuleContext& context, const std::string& moduleName) {
+  context.commands.add(moduleName, makeSessionCommand());
+  context.commands.add(moduleName, makeReportCommand());
 }
 
 // The GUI parts exist only in the workstation (a headless run never calls initializeUi).
