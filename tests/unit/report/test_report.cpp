@@ -139,10 +139,18 @@ TEST(Report, AnonymizeRemovesNameIdAndBirthDateEverywhere) {
   EXPECT_NE(html.find("anonymized"), std::string::npos);
   const std::string pdf = reportPdf(c);
   const DicomFiles dicom = reportDicom(c, pdf);
+  // The page's text without its images (base64 holds any three letters by chance), then the
+  // binary files, searched for texts long enough not to occur in them by chance.
+  const std::string text =
+      QString::fromStdString(html)
+          .replace(QRegularExpression("data:image/png;base64,[A-Za-z0-9+/=]+"), "")
+          .toStdString();
+  for (const char* secret : {"DOE", "JANE", "PID-998877", "19610203", "1961-02-03"})
+    EXPECT_EQ(text.find(secret), std::string::npos) << secret;
   std::vector<std::string> all{html, pdf, dicom.pdfInstance};
   for (const auto& k : dicom.keyImageInstances) all.push_back(k);
   for (const std::string& out : all)
-    for (const char* secret : {"DOE", "JANE", "PID-998877", "19610203", "1961-02-03"})
+    for (const char* secret : {"DOE^JANE", "DOE JANE", "PID-998877", "19610203", "1961-02-03"})
       EXPECT_EQ(out.find(secret), std::string::npos) << secret;
   gdcm::Reader r;
   const gdcm::DataSet ds = readDicom(dicom.pdfInstance, r);
