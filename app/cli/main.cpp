@@ -56,6 +56,14 @@ int listModules(const PluginManager& pm) {
   }
   return kExitOk;
 }
+QtMessageHandler g_qtHandler = nullptr;
+// QtGui's start without XDG_RUNTIME_DIR (a batch job, a container) says so on stderr, though
+// nothing of the command needs that folder: that one line is dropped, every other message kept.
+void filterQtMessages(QtMsgType type, const QMessageLogContext& context, const QString& text) {
+  if (text.startsWith("QStandardPaths: XDG_RUNTIME_DIR not set")) return;
+  if (g_qtHandler) g_qtHandler(type, context, text);
+}
+
 // The command (the first argument that is not the global --allow-external-data) lays out text.
 bool needsGuiApplication(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
@@ -78,6 +86,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<QCoreApplication> application;
   if (needsGuiApplication(argc, argv)) {
     if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+    g_qtHandler = qInstallMessageHandler(filterQtMessages);
     application = std::make_unique<QGuiApplication>(argc, argv);
   } else {
     application = std::make_unique<QCoreApplication>(argc, argv);
