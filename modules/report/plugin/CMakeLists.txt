@@ -18,5 +18,6 @@ target_link_libraries(viren_report_findings_ui PUBLIC viren_report_findings_pres
 
 viren_add_plugin(NAME report
   SOURCES ReportModule.cpp ReportModule.h SessionCommand.cpp report.json
+    ReportCommand.cpp ReportExport.h ReportExporter.cpp
   LIBS viren_report_findings_ui viren_report_logic viren_navigation_logic viren_pathfinding_logic
-       viren_core viren_ui Qt5::Gui)
+       viren_core viren_ui Qt5::Gui Qt5::Widgets)

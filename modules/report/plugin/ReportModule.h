@@ -12,6 +12,7 @@
 namespace viren {
 
 class FindingsUi;
+class ReportExporter;
 
 class ReportModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
@@ -26,6 +27,7 @@ class ReportModule : public QObject, public ModuleInterface, public UiModuleInte
 
  private:
   std::unique_ptr<FindingsUi> findings_;  ///< FindingsUi.h
+  std::unique_ptr<ReportExporter> reportExporter_;
 };
 
 }  // namespace viren
