@@ -1,6 +1,7 @@
 #include "viren/ui/LayoutManager.h"
 
 #include <QAction>
+#include <QDataStream>
 #include <QDockWidget>
 #include <QMenu>
 #include <QScreen>
@@ -127,11 +128,32 @@ bool LayoutManager::restoreUserLayout(const QString& key) {
   if (s.value(key + "/version").toInt() != kLayoutVersion) return false;
   const QByteArray geometry = s.value(key + "/geometry").toByteArray();
   const QByteArray state = s.value(key + "/state").toByteArray();
+  return restore(geometry, state);
+}
+
+bool LayoutManager::restore(const QByteArray& geometry, const QByteArray& state) {
   if (state.isEmpty()) return false;
   if (!geometry.isEmpty()) window_->restoreGeometry(geometry);
   const bool ok = window_->restoreState(state, kLayoutVersion);
   fitToScreen();  // saved on a larger screen
   return ok;
+}
+
+// The same three values as saveUserLayout, in a QDataStream instead of three settings keys.
+QByteArray LayoutManager::layoutState() const {
+  QByteArray blob;
+  QDataStream out(&blob, QIODevice::WriteOnly);
+  out << qint32(kLayoutVersion) << window_->saveGeometry() << window_->saveState(kLayoutVersion);
+  return blob;
+}
+
+bool LayoutManager::restoreLayoutState(const QByteArray& blob) {
+  QDataStream in(blob);
+  qint32 version = 0;
+  QByteArray geometry, state;
+  in >> version >> geometry >> state;
+  if (in.status() != QDataStream::Ok || version != kLayoutVersion) return false;
+  return restore(geometry, state);
 }
 
 void LayoutManager::populateViewMenu(QMenu* viewMenu) {

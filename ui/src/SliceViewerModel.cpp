@@ -83,6 +83,28 @@ void SliceViewerModel::setWindowLevel(const WindowLevel& wl) {
   emit windowLevelChanged();
 }
 
+std::optional<WindowLevel> SliceViewerModel::windowLevelOf(const Volume* v) const {
+  if (v && v == volume_.get()) return wl_;
+  for (const auto& [weak, wl] : wlPerVolume_)
+    if (!weak.expired() && weak.lock().get() == v) return wl;
+  return std::nullopt;
+}
+
+void SliceViewerModel::setWindowLevelOf(const std::shared_ptr<const Volume>& v,
+                                        const WindowLevel& wl) {
+  if (!v) return;
+  if (v == volume_) {
+    setWindowLevel(wl);  // stores it too
+    return;
+  }
+  WindowLevel w = wl;
+  w.window = std::max(w.window, 1e-3);  // as setWindowLevel: never a zero window
+  if (WindowLevel* stored = storedWindowLevel(v.get()))
+    *stored = w;
+  else
+    wlPerVolume_.push_back({v, w});
+}
+
 void SliceViewerModel::setActiveTool(SliceTool* tool) {
   if (tool == tool_) return;
   tool_ = tool;

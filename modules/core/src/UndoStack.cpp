@@ -52,6 +52,13 @@ void UndoStack::setClean() {
   if (!wasClean) emit cleanChanged(true);
 }
 
+void UndoStack::resetClean() {
+  const bool wasClean = isClean();
+  // No index reaches it: the stack never holds this many commands.
+  cleanIndex_ = static_cast<std::size_t>(-1);
+  if (wasClean) emit cleanChanged(false);
+}
+
 void UndoStack::clear() {
   const bool wasClean = isClean();
   commands_.clear();

@@ -285,4 +285,32 @@ bool NavigationController::playKeyframes(double secondsPerKey) {
   return true;
 }
 
+// The navigator is rebuilt from the saved pose (so the next command continues from there), then
+// the pose is set exactly: a planned navigator would otherwise undo a turn the user had made.
+bool NavigationController::restore(const Camera& camera, int direction, NavigationMode mode,
+                                   const std::vector<Keyframe>& keys) {
+  if (!path_) {
+    failed("There is no path to restore the camera on.");
+    return false;
+  }
+  stopAutopilot();
+  keys_.clear();
+  for (const Keyframe& k : keys) keys_.store(k.camera);
+  direction_ = direction < 0 ? -1 : 1;
+  camera_ = camera;
+  bool modeRestored = !needsClearance(mode) || clearance_;
+  try {
+    rebuild(modeRestored ? mode : NavigationMode::Planned);
+  } catch (const std::exception& e) {
+    failed(e.what());
+    modeRestored = false;
+    camera_ = camera;
+    rebuild(NavigationMode::Planned);  // needs only the path
+  }
+  mode_ = modeRestored ? mode : NavigationMode::Planned;
+  setPose(camera);
+  stateChanged();
+  return modeRestored;
+}
+
 }  // namespace viren::nav

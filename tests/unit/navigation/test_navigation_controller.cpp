@@ -318,3 +318,47 @@ TEST(NavigationController, KeyframesPlayBackAndTheModeTakesOver) {
   EXPECT_EQ(c.clearance(), nullptr);
   EXPECT_EQ(c.pathPosition(), 0.0);
 }
+
+// A session opened: the flight as it was saved (pose exactly, direction, keyframes, mode); a
+// guided mode before the clearance is there gives planned navigation with the pose, and false.
+TEST(NavigationController, RestorePutsTheSavedFlightBack) {
+  const ColonLumen& l = lumen();
+  NavigationController saved;
+  saved.setPath(l.path);
+  saved.setClearance(l.clearance);
+  saved.setMode(NavigationMode::GuidedSoft);
+  for (double s : {8.0, 12.0}) {
+    saved.jumpTo(s);
+    saved.storeKeyframe();
+  }
+  saved.jumpTo(21);
+  saved.reverse();
+  saved.turn(0.2, -0.1, 0);  // a view the path alone would not give
+  const Camera pose = saved.camera();
+  const double s = saved.pathPosition();
+
+  NavigationController c;
+  std::vector<std::string> messages;
+  c.setListener({nullptr, nullptr, [&](const std::string& m) { messages.push_back(m); }});
+  EXPECT_FALSE(c.restore(pose, -1, NavigationMode::GuidedSoft, saved.keyframes().keys()));
+  ASSERT_EQ(messages.size(), 1u) << "no path: refused with the reason";
+  c.setPath(l.path);
+  // No clearance yet: planned, the pose and keyframes restored all the same.
+  EXPECT_FALSE(c.restore(pose, -1, NavigationMode::GuidedSoft, saved.keyframes().keys()));
+  EXPECT_EQ(c.mode(), NavigationMode::Planned);
+  EXPECT_LT(glm::length(c.camera().position - pose.position), 1e-9);
+  EXPECT_LT(glm::length(c.camera().forward() - pose.forward()), 1e-9);
+  EXPECT_EQ(c.direction(), -1);
+  EXPECT_NEAR(c.pathPosition(), s, 1e-6);
+  ASSERT_EQ(c.keyframes().keys().size(), 2u);
+  EXPECT_LT(glm::length(c.keyframes().keys()[1].camera.position - l.path->at(12).position), 1e-9);
+  // With the clearance the guided mode is back, the pose still exact.
+  c.setClearance(l.clearance);
+  EXPECT_TRUE(c.restore(pose, -1, NavigationMode::GuidedSoft, saved.keyframes().keys()));
+  EXPECT_EQ(c.mode(), NavigationMode::GuidedSoft);
+  EXPECT_LT(glm::length(c.camera().position - pose.position), 1e-9);
+  EXPECT_LT(glm::length(c.camera().up() - pose.up()), 1e-9);
+  // The flight goes on from there: a step along the path in the restored (backward) direction.
+  c.stepAlongPath(2);
+  EXPECT_NEAR(c.pathPosition(), s - 2, 0.3);
+}

@@ -49,12 +49,19 @@ class LayoutManager : public QObject {
   /// Restores what saveUserLayout stored; false when nothing valid was stored.
   bool restoreUserLayout(const QString& key = "layout/user");
 
+  /// The window's geometry and dock state as one blob (what a session keeps), and back; false
+  /// (nothing changed) for a blob that is not one or of another layout version.
+  QByteArray layoutState() const;
+  bool restoreLayoutState(const QByteArray& blob);
+
   /// Adds "show/hide" entries for every pane and the presets to `viewMenu`.
   void populateViewMenu(QMenu* viewMenu);
 
   QMainWindow* window() const { return window_; }
 
  private:
+  bool restore(const QByteArray& geometry, const QByteArray& state);
+
   QMainWindow* window_;
   QMap<QString, QDockWidget*> docks_;
   QStringList order_;

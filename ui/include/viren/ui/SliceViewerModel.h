@@ -7,6 +7,7 @@
 #include <QObject>
 #include <QString>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "viren/core/ImageGeometry.h"
@@ -63,6 +64,10 @@ class SliceViewerModel : public QObject {
 
   const WindowLevel& windowLevel() const { return wl_; }
   void setWindowLevel(const WindowLevel& wl);
+  /// The window/level kept for `v` (the one it is shown with again), if it was shown.
+  std::optional<WindowLevel> windowLevelOf(const Volume* v) const;
+  /// Sets the window/level kept for `v` (a session restored); applied now when `v` is shown.
+  void setWindowLevelOf(const std::shared_ptr<const Volume>& v, const WindowLevel& wl);
 
   /// The tool that gets the slice views' left-button events (null: crosshair navigation).
   SliceTool* activeTool() const { return tool_; }

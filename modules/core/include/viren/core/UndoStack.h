@@ -44,6 +44,9 @@ class UndoStack : public QObject {
   /// Marks the current state as saved; isClean() is true until the next change.
   void setClean();
   bool isClean() const { return index_ == cleanIndex_; }
+  /// No state is the saved one any more (work recovered after a crash, never saved as it is):
+  /// isClean() stays false until the next setClean().
+  void resetClean();
   void clear();
 
  signals:

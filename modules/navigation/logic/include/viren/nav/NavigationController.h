@@ -107,6 +107,14 @@ class NavigationController {
   bool playKeyframes(double secondsPerKey = 2.0);
   bool playingKeyframes() const { return keys_.playing(); }
 
+  /// Puts the flight back as a saved reading left it (a session opened): the travel direction,
+  /// the stored keyframes, the mode (its navigator built from `camera`) and then `camera`
+  /// exactly. Without a path nothing changes (false, failed() says why); a mode that cannot
+  /// start yet (a guided mode before the clearance is there) gives planned navigation, with
+  /// the pose still restored, and false, so the caller may set the mode once it can.
+  bool restore(const Camera& camera, int direction, NavigationMode mode,
+               const std::vector<Keyframe>& keys);
+
  private:
   NavigatorContext context() const { return {path_, clearance_, minClearance_, collision_}; }
   /// A navigator for `m` from the camera; throws (and keeps the old one) when it cannot start.
