@@ -24,7 +24,8 @@ target_include_directories(viren_rendering_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(viren_rendering_ui PUBLIC viren_navigation_presenter viren_rendering_logic viren_navigation_logic
   viren_surface_logic viren_core viren_ui ${rendering_vtk})
 viren_add_plugin(NAME rendering
-  SOURCES RenderingModule.cpp RenderingModule.h RenderCommand.cpp rendering.json
+  SOURCES RenderingModule.cpp RenderingModule.h RenderCommand.cpp NavigationSessionState.cpp
+    NavigationSessionState.h rendering.json
   LIBS viren_rendering_ui)
 vtk_module_autoinit(TARGETS viren_plugin_rendering
   MODULES VTK::FiltersCore VTK::InteractionStyle VTK::RenderingCore VTK::RenderingFreeType

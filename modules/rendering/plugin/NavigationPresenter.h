@@ -185,6 +185,11 @@ class NavigationPresenter : public QObject {
   const std::vector<nav::Keyframe>& keyframes() const { return controller_.keyframes().keys(); }
   void storeKeyframe() { controller_.storeKeyframe(); }
   void clearKeyframes() { controller_.clearKeyframes(); }
+  /// A saved flight put back (NavigationController::restore); false while its mode must wait.
+  bool restoreFlight(const nav::Camera& c, int direction, Mode m,
+                     const std::vector<nav::Keyframe>& keys) {
+    return controller_.restore(c, direction, m, keys);
+  }
   /// Plays the stored poses, `secondsPerKey` from one to the next; false with fewer than two.
   bool playKeyframes(double secondsPerKey = 2.0) {
     return controller_.playKeyframes(secondsPerKey);

@@ -9,6 +9,7 @@
 #include "EndoscopicPane.h"
 #include "EndoscopicView.h"
 #include "NavigationPresenter.h"
+#include "NavigationSessionState.h"
 #include "OverviewPane.h"
 #include "UiNavigationHost.h"
 #include "viren/ui/LayoutManager.h"
@@ -132,6 +133,7 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   action(tr("Look along the path"), [s](UiContext&) { s->lookAlongPath(); });
   action(tr("Store camera pose"), [s](UiContext&) { s->storeKeyframe(); });
   action(tr("Play keyframes"), [s](UiContext&) { s->playKeyframes(); });
+  registerNavigationState(ui, name, *s);  // the flight a session keeps
   if (ui.layoutPresets)
     ui.layoutPresets->add(name, std::make_unique<LayoutPresetEntry>(LayoutPresetEntry{
                                     "Endoscopy",
