@@ -6,6 +6,8 @@ install(TARGETS viren-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The workstation window as a library, so GUI tests drive the same code the program runs.
 add_library(viren_workstation STATIC
   workstation/MainWindow.cpp workstation/MainWindow.h workstation/MainWindowStudy.cpp
+  workstation/MainWindowFile.cpp workstation/MainWindowSession.cpp
+  workstation/SessionState.cpp workstation/SessionState.h workstation/Autosave.cpp workstation/Autosave.h
   workstation/Launcher.cpp workstation/Launcher.h
   workstation/ModulesDialog.cpp workstation/ModulesDialog.h
   workstation/ToolBar.cpp workstation/ToolBar.h workstation/Shortcuts.cpp workstation/Shortcuts.h

@@ -23,8 +23,8 @@ Launcher::Launcher(MainWindow& window) : w_(window) {
   parser_.setApplicationDescription("VirEn virtual endoscopy workstation");
   parser_.addHelpOption();
   parser_.addVersionOption();
-  parser_.addPositionalArgument("path", "Volume file or DICOM folder to open");
-  parser_.addOptions({screenshot_, size_, layout_, noSettings_, crosshair_});
+  parser_.addPositionalArgument("path", "Volume file, DICOM folder or session (.viren) to open");
+  parser_.addOptions({screenshot_, size_, layout_, noSettings_, crosshair_, recover_});
   // The workstation knows no item format itself: each loader a plugin registered is an option.
   std::vector<ItemLoader*> loaders = w_.itemLoaders().all();
   // By the loaders' declared order (a path refers to its label map, so the label map loads
@@ -107,6 +107,32 @@ void Launcher::openStudy() {
       if (screenshot()) grabAndQuit();
     });
   };
+  // A non-interactive start (--screenshot, --no-settings) never asks; --recover never asks.
+  const bool autoRecover = parser_.isSet(recover_);
+  if (!autoRecover && !useSettings()) {
+    openPositional(then);
+    return;
+  }
+  w_.offerRecovery(autoRecover, [this, then, autoRecover](bool recovered, const QString& what) {
+    if (!recovered) {
+      if (autoRecover)
+        std::cerr << "viren: --recover: "
+                  << (what.isEmpty() ? std::string("no unsaved work to recover")
+                                     : what.toStdString())
+                  << "\n";
+      openPositional(then);
+      return;
+    }
+    std::cout << "viren: recovered the unsaved work of " << what.toStdString() << "\n";
+    if (!parser_.positionalArguments().isEmpty())
+      std::cerr << "viren: " << parser_.positionalArguments().front().toStdString()
+                << " not opened: the recovered work is the open study\n";
+    reapplyLayout();
+    if (applyCrosshair()) then();
+  });
+}
+
+void Launcher::openPositional(std::function<void()> then) {
   const QStringList pos = parser_.positionalArguments();
   if (pos.isEmpty()) {
     then();
@@ -117,8 +143,15 @@ void Launcher::openStudy() {
       if (screenshot()) fail(2);
       return;
     }
+    if (!w_.sessionFile().isEmpty()) reapplyLayout();
     if (applyCrosshair()) then();
   });
+}
+
+void Launcher::reapplyLayout() {
+  if (screenshot()) w_.resize(screenshotSize_);
+  if (parser_.isSet(layout_)) w_.layouts().applyPreset(parser_.value(layout_));
+  if (screenshot()) w_.resize(screenshotSize_);
 }
 
 // Recursive through the callbacks rather than a loop: each item loads in a job, and the

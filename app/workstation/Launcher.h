@@ -1,10 +1,13 @@
 #pragma once
 /// \file Launcher.h
-/// The workstation's command line: `viren [FILE_OR_DICOM_DIR] [--crosshair X,Y,Z] [--layout NAME]
-/// [--screenshot OUT.png] [--size WxH] [--no-settings]`, plus one `--<option> FILE` per item
-/// loader the plugins registered (`--labelmap MASK` from the segmentation plugin, `--path
-/// PATH.json` from the pathfinding plugin). It opens the study, loads the items in the loaders'
-/// order, and for --screenshot grabs the window once every job has finished and exits.
+/// The workstation's command line: `viren [FILE_OR_DICOM_DIR_OR_SESSION] [--crosshair X,Y,Z]
+/// [--layout NAME] [--screenshot OUT.png] [--size WxH] [--no-settings] [--recover]`, plus one
+/// `--<option> FILE` per item loader the plugins registered (`--labelmap MASK` from the
+/// segmentation plugin, `--path PATH.json` from the pathfinding plugin). It offers the unsaved
+/// work of a run that ended without saving (an interactive start; --recover takes the newest
+/// without asking, also with --no-settings or --screenshot), opens the study (a `.viren`
+/// session as a session, with --layout applied over its saved layout), loads the items in the
+/// loaders' order, and for --screenshot grabs the window once every job has finished and exits.
 
 #include <QCommandLineParser>
 #include <QSize>
@@ -34,6 +37,10 @@ class Launcher {
 
  private:
   void openStudy();
+  /// Opens the positional argument (if any), then `then`.
+  void openPositional(std::function<void()> then);
+  /// --layout and --size again once a session restored its own layout and window geometry.
+  void reapplyLayout();
   /// Loads the item options in order from `next`, then calls `finished`.
   void loadItems(std::size_t next, std::function<void()> finished);
   bool applyCrosshair();
@@ -50,6 +57,10 @@ class Launcher {
   QCommandLineOption layout_{"layout", "Layout preset to apply (default: Slices).", "NAME"};
   QCommandLineOption noSettings_{"no-settings", "Do not restore or save the user's layout."};
   QCommandLineOption crosshair_{"crosshair", "Crosshair position in world LPS mm.", "X,Y,Z"};
+  QCommandLineOption recover_{"recover",
+                              "Recover the newest unsaved work of a run that ended without saving "
+                              "(from the recovery folder; VIREN_RECOVERY_DIR overrides it) "
+                              "without asking."};
   /// The plugins' item loaders with their options, in load order.
   std::vector<std::pair<const ItemLoader*, QCommandLineOption>> items_;
   QSize screenshotSize_;

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "Autosave.h"
 #include "ModulesDialog.h"
 #include "Shortcuts.h"
 #include "ShortcutsDialog.h"
@@ -48,8 +49,6 @@ namespace {
 // are indexed by the same orientation value, so the order must match the enum.
 const char* kPaneIds[3] = {pane::kAxial, pane::kCoronal, pane::kSagittal};
 constexpr const char* kStudyPaneId = pane::kStudy;
-// Length of File > Open Recent; older entries drop off the end.
-constexpr int kMaxRecent = 10;
 }  // namespace
 
 MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options options,
@@ -82,6 +81,7 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   // Order matters: panes before the UI modules (they add their own panes and look up ours),
   // presets once every pane exists, menus last so they list every registered action and tool.
   createPanes();
+  setUpSessions();  // the workstation's session state first: it is restored before the plugins'
   loadUiModules();
   registerPresets();
   createStatusBar();
@@ -138,6 +138,7 @@ MainWindow::~MainWindow() {
     job_->cancel();
     job_->wait();
   }
+  autosave_->clear();  // a clean exit: no recovery to offer at the next start
 }
 
 void MainWindow::createPanes() {
@@ -295,58 +296,7 @@ void MainWindow::createStatusBar() {
 }
 
 void MainWindow::createMenus() {
-  QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(
-      tr("&Open File..."), this,
-      [this] {
-        QStringList filters;
-        QStringList all;
-        // The filter list is built from the registered readers, so a format plugin's extensions
-        // appear without the workstation knowing them.
-        for (auto* r : modules_.readers.all()) {
-          QStringList pats;
-          for (const auto& f : r->fileFilters()) pats << QString::fromStdString(f);
-          if (pats.isEmpty()) continue;
-          all << pats;
-          filters << QString("%1 (%2)").arg(QString::fromStdString(r->formatName()),
-                                            pats.join(' '));
-        }
-        filters.prepend(tr("All volumes (%1)").arg(all.join(' ')));
-        // DICOM files often have no extension at all, hence the catch-all filter.
-        filters << tr("DICOM files (*)");
-        const QString path =
-            QFileDialog::getOpenFileName(this, tr("Open volume"), QString(), filters.join(";;"));
-        if (!path.isEmpty()) openPath(path);
-      },
-      QKeySequence::Open);
-  file->addAction(
-      tr("Open &DICOM Folder..."), this,
-      [this] {
-        const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
-        if (!dir.isEmpty()) openPath(dir);
-      },
-      QKeySequence(tr("Ctrl+Shift+O")));
-  recentMenu_ = file->addMenu(tr("Open &Recent"));
-  rebuildRecentMenu();
-  // The plugins' item loaders (label map, path): the workstation knows none of the formats.
-  for (auto* loader : itemLoaders_.all())
-    file->addAction(tr("Open %1...").arg(loader->description), this, [this, loader] {
-      const QString path = QFileDialog::getOpenFileName(
-          this, tr("Open %1").arg(loader->description), QString(), loader->fileFilter);
-      if (!path.isEmpty()) loadItem(*loader, path);
-    });
-  file->addAction(tr("&Add Volume to Study..."), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Add a volume of this patient"));
-    if (!path.isEmpty()) addVolumeToStudy(path);
-  });
-  file->addAction(tr("&Close Study"), this, &MainWindow::closeStudy, QKeySequence::Close);
-  file->addSeparator();
-  // The menu item has nobody waiting for the result; the save reports its own errors.
-  file->addAction(
-      tr("Save Study &Work..."), this, [this] { saveStudyWork([](bool) {}); }, QKeySequence::Save);
-  file->addAction(tr("&Save Volume As..."), this, &MainWindow::saveVolumeAs, QKeySequence::SaveAs);
-  file->addSeparator();
-  file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
+  createFileMenu();
 
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   QAction* undo = edit->addAction(
@@ -592,31 +542,6 @@ void MainWindow::updateCursorReadout(const Vec3& w, bool inside) {
     text += tr("   outside the volume");
   }
   cursorLabel_->setText(text);
-}
-
-void MainWindow::addRecent(const QString& path) {
-  // Absolute paths, so the same file opened from two working directories is one entry.
-  const QString abs = QFileInfo(path).absoluteFilePath();
-  recent_.removeAll(abs);
-  recent_.prepend(abs);
-  while (recent_.size() > kMaxRecent) recent_.removeLast();
-  if (options_.useSettings) QSettings().setValue("recentFiles", recent_);
-  rebuildRecentMenu();
-}
-
-void MainWindow::rebuildRecentMenu() {
-  if (!recentMenu_) return;
-  recentMenu_->clear();
-  for (const QString& p : recent_) recentMenu_->addAction(p, this, [this, p] { openPath(p); });
-  if (!recent_.isEmpty()) {
-    recentMenu_->addSeparator();
-    recentMenu_->addAction(tr("Clear"), this, [this] {
-      recent_.clear();
-      if (options_.useSettings) QSettings().remove("recentFiles");
-      rebuildRecentMenu();
-    });
-  }
-  recentMenu_->setEnabled(!recent_.isEmpty());
 }
 
 // Non-interactive runs must never block on a dialog nobody will click.

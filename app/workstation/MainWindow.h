@@ -16,6 +16,7 @@ class QMenu;
 
 namespace viren {
 
+class Autosave;
 class BackgroundJob;
 class Volume;
 class LayoutManager;
@@ -64,6 +65,32 @@ class MainWindow : public QMainWindow {
   /// (and `done(false, why)`) when no plugin registered one.
   bool loadItem(const QString& option, const QString& file,
                 std::function<void(bool ok, const QString& error)> done = {});
+  /// Opens a session (`.viren`, docs/SESSION.md) as the study: asks about the open study's
+  /// unsaved work, reads in a job, and only then closes the open study, adds the session's
+  /// items and restores the workstation's state (SessionStateEntry); a file that cannot be read
+  /// (corrupt, of a newer version) is shown in a dialog and the open study stays as it was.
+  /// openPath() sends a session file here. `done(ok, error)` afterwards.
+  void openSession(const QString& file,
+                   std::function<void(bool ok, const QString& error)> done = {});
+  /// File > Save Session: into the session file the study was opened from or saved as, else as
+  /// Save As (a file dialog; not interactive: fails without a session file).
+  void saveSession(std::function<void(bool ok)> done);
+  /// File > Save Session As: a file dialog with "Embed volumes", then writeSession().
+  void saveSessionAs(std::function<void(bool ok)> done);
+  /// Writes the study as a session to `file` in a job (the snapshot taken now, on the GUI
+  /// thread); on success the study is clean and `file` its session; a failure leaves an
+  /// existing `file` as it was and says why (a dialog, or stderr when not interactive).
+  void writeSession(const QString& file, bool embedVolumes,
+                    std::function<void(bool ok, const QString& error)> done);
+  /// The session file the study belongs to ("" for none: saving asks where).
+  const QString& sessionFile() const { return sessionFile_; }
+  /// At start: offers the unsaved work of earlier runs that ended without saving (Autosave's
+  /// orphans, newest first: Recover / Discard / Later), or recovers the newest without asking
+  /// when `autoAccept`. Recovered work opens as unsaved, with no session file. `done(recovered,
+  /// what)`: what was recovered ("<time>: N items: ...").
+  void offerRecovery(bool autoAccept,
+                     std::function<void(bool recovered, const QString& what)> done);
+  Autosave& autosave() { return *autosave_; }
   /// Runs a job with the status bar's progress bar and cancel button (takes ownership).
   void runJob(BackgroundJob* job);
   bool isBusy() const { return job_ != nullptr; }
@@ -98,11 +125,19 @@ class MainWindow : public QMainWindow {
                          std::function<void()> cancel);
   /// Closes the study now: every item, the views' volume and overlays, the panes' state.
   void clearStudy();
-  /// The items Save would write ("name (type)").
-  QStringList unsavedWork() const;
   const ItemSaver* saverFor(const StudyItem& item) const;
   void createPanes();
   void createMenus();
+  /// The File menu (MainWindowFile.cpp).
+  void createFileMenu();
+  /// The session's state entries, the autosave (MainWindowSession.cpp); from the constructor.
+  void setUpSessions();
+  /// The job that writes `snapshot` of the study to `file` (not started).
+  BackgroundJob* sessionWriteJob(const QString& file, bool embedVolumes);
+  /// Reads `file` in a job, then replaces the study with it; `recovered`: work of a crashed
+  /// run (opens as unsaved, with no session file).
+  void readSession(const QString& file, bool recovered,
+                   std::function<void(bool, const QString&)> done);
   void createStatusBar();
   void registerPresets();
   void loadUiModules();
@@ -149,6 +184,9 @@ class MainWindow : public QMainWindow {
   QMenu* recentMenu_ = nullptr;
   QStringList recent_;
   BackgroundJob* job_ = nullptr;
+  QString sessionFile_;        ///< the study's session ("" for none)
+  bool embedVolumes_ = false;  ///< the last Save As's choice, kept by Save
+  Autosave* autosave_ = nullptr;
 };
 
 }  // namespace viren

@@ -5,7 +5,6 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMessageBox>
-#include <QPushButton>
 #include <QStatusBar>
 #include <QTimer>
 #include <iostream>
@@ -15,6 +14,7 @@
 #include "viren/core/Error.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/ModuleInterface.h"
+#include "viren/core/Session.h"
 #include "viren/core/Study.h"
 #include "viren/core/Volume.h"
 #include "viren/core/VolumeIO.h"
@@ -113,6 +113,12 @@ void MainWindow::readInBackground(
 }
 
 void MainWindow::openPath(const QString& path, std::function<void(bool, const QString&)> done) {
+  // A session (told by its content, not its name) opens as one: from the command line, the
+  // recent files and a drop alike.
+  if (session::isSessionFile(path.toStdString())) {
+    openSession(path, std::move(done));
+    return;
+  }
   if (job_) {  // one job at a time; the notice says which one runs
     const QString why = tr("\"Open %1\" was not started: \"%2\" is still running.")
                             .arg(QFileInfo(path).fileName(), job_->title());
@@ -251,17 +257,6 @@ void MainWindow::closeStudy() {
       tr("Close study"), [this] { clearStudy(); }, [] {});
 }
 
-// Must list the same items saveStudyWork writes; isDerivedVolume is shared for that reason.
-QStringList MainWindow::unsavedWork() const {
-  QStringList names;
-  for (const auto& item : study_->items()) {
-    if (isDerivedVolume(*item) || saverFor(*item))
-      names << QString("%1 (%2)").arg(QString::fromStdString(item->name()),
-                                      QString::fromStdString(item->typeName()));
-  }
-  return names;
-}
-
 // Savers are matched by the item's type name, which plugins register with their saver;
 // items without one (seeds, lumens, surfaces) are not written.
 const ItemSaver* MainWindow::saverFor(const StudyItem& item) const {
@@ -277,21 +272,16 @@ void MainWindow::whenStudyMayClose(const QString& title, std::function<void()> p
     proceed();
     return;
   }
-  const QStringList work = unsavedWork();
   QMessageBox box(QMessageBox::Warning, title,
-                  tr("The open study has unsaved changes. Save its work before closing it?"),
+                  tr("The open study has unsaved changes. Save the session before closing it?"),
                   QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
   box.setObjectName("UnsavedStudyBox");
   box.setDefaultButton(QMessageBox::Save);
   box.setInformativeText(
-      work.isEmpty()
-          ? tr("Nothing of it can be written to a file (seeds, edits undone since).")
-          : tr("Save writes into a folder you choose: %1. Lumens and surfaces are computed "
-               "again from their label map.")
-                .arg(work.join(", ")));
-  // A study can be modified yet have nothing Save could write; offering Save would only
-  // pretend to keep the work.
-  if (work.isEmpty()) box.button(QMessageBox::Save)->setEnabled(false);
+      sessionFile_.isEmpty()
+          ? tr("Save writes the whole reading (items, views, camera, layout) into a session "
+               "file you choose.")
+          : tr("Save writes the whole reading into %1.").arg(sessionFile_));
   switch (box.exec()) {
     case QMessageBox::Discard:
       proceed();
@@ -299,7 +289,7 @@ void MainWindow::whenStudyMayClose(const QString& title, std::function<void()> p
     case QMessageBox::Save:
       // The save runs in a job; closing (or opening the next study) waits for its outcome, and a
       // failed save keeps the study open.
-      saveStudyWork([proceed, cancel](bool ok) { ok ? proceed() : cancel(); });
+      saveSession([proceed, cancel](bool ok) { ok ? proceed() : cancel(); });
       return;
     default:
       cancel();

@@ -16,6 +16,21 @@ target_sources(viren_gui_tests PRIVATE test_measurement.cpp)
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
 
+# Sessions in the workstation: save and open, the unsaved-changes questions, read-only and full
+# targets, autosave and recovery; and crash recovery end to end (SIGKILL, then --recover).
+add_executable(viren_session_gui_tests gui_main.cpp test_session.cpp)
+target_include_directories(viren_session_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_session_gui_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_session_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
+  Qt5::Test)
+add_dependencies(viren_session_gui_tests ${plugins})
+gtest_discover_tests(viren_session_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
+  ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+add_test(NAME gui.session.crash_recovery
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/session_recovery_test.sh $<TARGET_FILE:viren-cli>
+    $<TARGET_FILE:viren> ${CMAKE_CURRENT_BINARY_DIR}/session_recovery)
+set_tests_properties(gui.session.crash_recovery PROPERTIES LABELS gui TIMEOUT 180)
+
 # The Overview pane on its own (the rendering panes' library, no main window).
 add_executable(viren_overview_tests gui_main.cpp test_overview.cpp)
 target_include_directories(viren_overview_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
