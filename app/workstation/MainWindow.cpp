@@ -96,6 +96,8 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
 // nor overwrite the user's saved layout and recent files.
 void MainWindow::setOptions(Options options) {
   options_ = options;
+  // The user's autosave interval only when settings are used (else the default).
+  autosave_->setIntervalSeconds(Autosave::configuredIntervalSeconds(options_.useSettings));
   if (options_.useSettings) {
     layouts_->restoreUserLayout();
     recent_ = QSettings().value("recentFiles").toStringList();

@@ -57,7 +57,6 @@ void MainWindow::setUpSessions() {
                      },
                      [this](const QString& message) { statusBar()->showMessage(message, 10000); }},
       this);
-  autosave_->setIntervalSeconds(Autosave::configuredIntervalSeconds(options_.useSettings));
   connect(&study_->undoStack(), &UndoStack::changed, autosave_, &Autosave::noteEdit);
   // A study closed (its work discarded, or another opened) leaves nothing to recover.
   connect(study_.get(), &Study::cleared, autosave_, [this] {

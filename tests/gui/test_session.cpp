@@ -9,9 +9,11 @@
 
 #include <QAbstractButton>
 #include <QApplication>
+#include <QCheckBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
+#include <QFileDialog>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QMessageBox>
@@ -431,4 +433,48 @@ TEST_F(SessionGui, DiscardDeletesAnOrphanedRecovery) {
   EXPECT_FALSE(recovered);
   EXPECT_FALSE(fs::exists(recordFile));
   EXPECT_FALSE(fs::exists(recoveryFile));
+}
+
+// Save As: Qt's file dialog with the "Embed volumes" check box; checked, the volume travels in
+// the session (NRRD inside it), unchecked the session refers to the study's file.
+TEST_F(SessionGui, SaveAsOffersEmbeddingTheVolumes) {
+  MainWindow w(*modules, *plugins, {false, true});
+  w.show();
+  ASSERT_TRUE(openAndWait(w, QString::fromStdString(phantomPath)).first);
+  addWork(w);
+  auto saveAs = [&](const fs::path& file, bool embed) {
+    fs::remove(file);
+    bool seen = false;
+    auto* timer = new QTimer(qApp);
+    timer->setInterval(20);
+    QObject::connect(timer, &QTimer::timeout, [timer, file, embed, &seen] {
+      auto* d = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      if (!d || d->objectName() != "SaveSessionDialog") return;
+      auto* check = d->findChild<QCheckBox*>("EmbedVolumesCheck");
+      if (!check) return;
+      seen = true;
+      timer->deleteLater();
+      check->setChecked(embed);
+      d->selectFile(QString::fromStdString(file.string()));
+      d->accept();
+    });
+    timer->start();
+    bool finished = false, ok = false;
+    w.saveSessionAs([&](bool o) {
+      finished = true;
+      ok = o;
+    });
+    for (int i = 0; i < 1500 && !finished; ++i) QTest::qWait(20);
+    EXPECT_TRUE(seen) << "the dialog with its check box";
+    return finished && ok;
+  };
+  const fs::path embedded = dir / "embedded.viren", referencing = dir / "referencing.viren";
+  ASSERT_TRUE(saveAs(embedded, true));
+  EXPECT_EQ(w.sessionFile(), QString::fromStdString(embedded.string()));
+  addWork(w);
+  ASSERT_TRUE(saveAs(referencing, false));
+  const auto volumeBytes = fs::file_size(phantomPath);
+  EXPECT_GT(fs::file_size(embedded), volumeBytes) << "the volume is inside";
+  EXPECT_LT(fs::file_size(referencing) + volumeBytes / 2, fs::file_size(embedded));
+  EXPECT_FALSE(w.study().isModified());
 }
