@@ -19,6 +19,7 @@
 #include "MainWindow.h"
 #include "SessionState.h"
 #include "viren/core/BackgroundJob.h"
+#include "viren/core/DerivedItems.h"
 #include "viren/core/Error.h"
 #include "viren/core/ModuleInterface.h"
 #include "viren/core/Session.h"
@@ -58,6 +59,24 @@ void MainWindow::setUpSessions() {
                      [this](const QString& message) { statusBar()->showMessage(message, 10000); }},
       this);
   connect(&study_->undoStack(), &UndoStack::changed, autosave_, &Autosave::noteEdit);
+  // A lumen or surface prepared again from the study's own items (the navigation does so after a
+  // session is opened: a session does not store them) is no edit: a clean study stays clean.
+  // `derived` is set while such an item is added, `wasClean` is the stack before the push.
+  struct Derivation {
+    bool derived = false, wasClean = true;
+  };
+  auto d = std::make_shared<Derivation>();
+  connect(study_.get(), &Study::itemAdded, this, [this, d](ItemId id) {
+    auto item = study_->item(id);
+    if (std::dynamic_pointer_cast<LumenItem>(item) || std::dynamic_pointer_cast<SurfaceItem>(item))
+      d->derived = true;
+  });
+  connect(&study_->undoStack(), &UndoStack::changed, this, [this, d] {
+    UndoStack& undo = study_->undoStack();
+    if (d->derived && d->wasClean && !undo.isClean() && undo.canUndo()) undo.setClean();
+    d->derived = false;
+    d->wasClean = undo.isClean();
+  });
   // A study closed (its work discarded, or another opened) leaves nothing to recover.
   connect(study_.get(), &Study::cleared, autosave_, [this] {
     autosave_->clear();
@@ -228,6 +247,7 @@ void MainWindow::readSession(const QString& file, bool recovered,
               if (recovered) {
                 // Work never saved as it is: modified, and saving asks where.
                 study_->undoStack().resetClean();
+                autosave_->noteEdit();  // and not yet in this process's recovery file
               } else {
                 sessionFile_ = QFileInfo(file).absoluteFilePath();
                 autosave_->setSessionFile(sessionFile_);

@@ -38,8 +38,8 @@ echo "killed $pid; left: $(ls recovery | tr '\n' ' ')"
 "$VIREN" --no-settings --recover --screenshot shot.png >second.log 2>&1 || fail "recovering run: $(cat second.log)"
 cat second.log
 grep -q "recovered the unsaved work of" second.log || fail "nothing recovered"
-grep -q "head.nrrd (volume)" second.log || fail "the volume was not recovered"
-grep -q "(labelmap)" second.log || fail "the label map (the edit) was not recovered"
+grep -q "Synthetic head phantom (volume)" second.log || fail "the volume was not recovered"
+grep -q "edit.seg.nrrd (labelmap)" second.log || fail "the label map (the edit) was not recovered"
 [ -s shot.png ] || fail "no screenshot"
 # The recovering run ended cleanly: the old recovery and record are gone, and none of its own.
 [ ! -e "$recovered" ] || fail "the recovered file is still there"

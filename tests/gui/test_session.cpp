@@ -30,6 +30,7 @@
 #include "SmallDisk.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/PathItem.h"
+#include "viren/core/Session.h"
 #include "viren/core/Study.h"
 #include "viren/ui/LayoutManager.h"
 #include "viren/ui/SliceViewerModel.h"
@@ -191,8 +192,11 @@ TEST_F(SessionGui, SaveAndOpenGiveTheReadingBack) {
   ASSERT_FALSE(w.layouts().dock("viren.rendering.overview")->isVisible());
   const auto [ok, error] = openAndWait(w, QString::fromStdString(file.string()));
   ASSERT_TRUE(ok) << error.toStdString();
-  EXPECT_FALSE(w.study().isModified()) << "a session opened is its saved state";
+  EXPECT_FALSE(w.study().isModified())
+      << "a session opened is its saved state: " << w.study().undoStack().undoText() << " "
+      << w.study().undoStack().count();
   waitIdle(w);  // the navigation prepares the path's lumen again
+  EXPECT_FALSE(w.study().isModified()) << "the lumen and surface prepared again are no edit";
   EXPECT_EQ(w.sessionFile(), QFileInfo(QString::fromStdString(file.string())).absoluteFilePath());
   ASSERT_EQ(w.study().itemsOf<VolumeItem>().size(), 1u);
   ASSERT_EQ(w.study().itemsOf<LabelMapItem>().size(), 1u);
@@ -456,7 +460,7 @@ TEST_F(SessionGui, SaveAsOffersEmbeddingTheVolumes) {
       timer->deleteLater();
       check->setChecked(embed);
       d->selectFile(QString::fromStdString(file.string()));
-      d->accept();
+      static_cast<QDialog*>(d)->accept();  // QFileDialog::accept, as its Save button
     });
     timer->start();
     bool finished = false, ok = false;
