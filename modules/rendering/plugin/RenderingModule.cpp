@@ -10,6 +10,7 @@
 #include "EndoscopicView.h"
 #include "FindingLink.h"
 #include "NavigationPresenter.h"
+#include "NavigationSessionState.h"
 #include "OverviewPane.h"
 #include "UiNavigationHost.h"
 #include "VideoExporter.h"
@@ -147,6 +148,7 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
                           [video](UiContext&) { video->openDialog(); }};
   exportVideo.enabled = [video](UiContext&) { return video->canExport(); };
   ui.actions.add(name, std::make_unique<ActionEntry>(std::move(exportVideo)));
+  registerNavigationState(ui, name, *s);  // the flight a session keeps
   if (ui.layoutPresets)
     ui.layoutPresets->add(name, std::make_unique<LayoutPresetEntry>(LayoutPresetEntry{
                                     "Endoscopy",
