@@ -86,7 +86,9 @@ void MainWindow::createFileMenu() {
       QKeySequence::SaveAs);
   file->addAction(tr("Export Study &Work..."), this, [this] { saveStudyWork([](bool) {}); });
   file->addAction(tr("Save &Volume As..."), this, &MainWindow::saveVolumeAs);
-  file->addSeparator();
+  // The plugins' File actions (Export report..., Export fly-through video...) go here, with the
+  // saves (ModuleActions.h).
+  file->addSeparator()->setObjectName("ModuleActionsAnchor");
   file->addAction(tr("&Preferences..."), this, [this] {
     QDialog d(this);
     d.setObjectName("PreferencesDialog");
@@ -110,6 +112,7 @@ void MainWindow::createFileMenu() {
     autosave_->setIntervalSeconds(minutes->value() * 60);
     if (options_.useSettings) QSettings().setValue("session/autosaveMinutes", minutes->value());
   });
+  file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
 }
 

@@ -13,10 +13,13 @@ QAction* addModuleAction(QMenu* menu, const ActionEntry& entry, UiContext& ui) {
   auto* action = new QAction(entry.text, menu);
   action->setShortcut(entry.shortcut);
   QObject::connect(action, &QAction::triggered, menu, [e, &ui] { e->trigger(ui); });
-  // Before the separator above Quit (or before Quit itself), else at the end (null).
+  // Before the menu's anchor (the File menu's "ModuleActionsAnchor" separator after the saves),
+  // else before the separator above Quit (or before Quit itself), else at the end (null).
   QAction* before = nullptr;
   const QList<QAction*> actions = menu->actions();
-  for (int i = 0; i < actions.size(); ++i)
+  for (int i = 0; i < actions.size() && !before; ++i)
+    if (actions[i]->objectName() == "ModuleActionsAnchor") before = actions[i];
+  for (int i = 0; i < actions.size() && !before; ++i)
     if (!actions[i]->shortcut().isEmpty() &&
         actions[i]->shortcut() == QKeySequence(QKeySequence::Quit))
       before = i > 0 && actions[i - 1]->isSeparator() ? actions[i - 1] : actions[i];

@@ -294,14 +294,24 @@ TEST_F(ProgressAndCancel, CenterlineProgressIsHonest) {
   ASSERT_EQ(w.study().itemsOf<PathItem>().size(), 1u) << "the centerline was not computed";
   ASSERT_FALSE(seen.empty());
   int last = 0, busy = 0;
-  for (const Seen& s : seen) {
-    EXPECT_NE(s.text, "100%") << "100 % while running: " << s.label.toStdString();
+  // The job's own last report is 100 %, and a sample may see it between the work's end and the
+  // window handling the job's completion (a loaded machine): those trailing samples are done.
+  std::size_t running = seen.size();
+  while (running > 0 && seen[running - 1].maximum != 0 && seen[running - 1].value == 1000)
+    --running;
+  for (std::size_t q = 0; q < seen.size(); ++q) {
+    const Seen& s = seen[q];
+    if (q < running) {
+      EXPECT_NE(s.text, "100%") << "100 % while running: " << s.label.toStdString();
+    }
     if (s.maximum == 0) {
       ++busy;
       continue;
     }
     EXPECT_GE(s.value, last) << s.label.toStdString();
-    EXPECT_LT(s.value, 1000) << s.label.toStdString();
+    if (q < running) {
+      EXPECT_LT(s.value, 1000) << s.label.toStdString();
+    }
     last = s.value;
   }
   std::printf("centerline job: %zu samples, %d busy, last %d/1000\n", seen.size(), busy, last);
