@@ -123,7 +123,11 @@ std::string htmlBody(const ReportContent& c,
 
   h << "<h2 id=\"profile\">Lumen profile</h2>\n";
   if (c.profilePng.empty()) {
-    h << "<p>No lumen profile (the study has no path with a lumen).</p>\n";
+    // Why not, as the procedure says it (a profile that failed), else the usual reason.
+    std::string why = "the study has no path with a lumen";
+    for (const auto& [label, value] : c.procedure)
+      if (label == "Lumen profile") why = value;
+    h << "<p>No lumen profile (" << escapeHtml(why) << ").</p>\n";
   } else {
     h << "<p><img src=\"" << imageSource(c.profilePng)
       << "\" width=\"640\" alt=\"Lumen profile\"></p>\n";
