@@ -109,29 +109,12 @@ VideoExportDialog::VideoExportDialog(VideoExporter& exporter, QWidget* parent)
   lookForm->addRow(QString(), findings_);
   outer->addWidget(look);
 
-  auto* outBox = new QGroupBox(tr("Output"));
-  auto* outForm = new QFormLayout(outBox);
-  file_ = new QLineEdit(s.file);
-  file_->setObjectName("VideoFileEdit");
-  file_->setToolTip(tr("The extension picks the codec: .mp4 (MPEG-4) or .avi (Motion JPEG)"));
-  auto* browse = new QPushButton(tr("Browse..."));
-  browse->setObjectName("VideoBrowseButton");
-  auto* fileRow = new QHBoxLayout;
-  fileRow->addWidget(file_, 1);
-  fileRow->addWidget(browse);
-  outForm->addRow(tr("File"), fileRow);
-  outer->addWidget(outBox);
-
-  status_ = new QLabel;
-  status_->setObjectName("VideoDialogStatus");
-  status_->setWordWrap(true);
-  outer->addWidget(status_);
-  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-  buttons->setObjectName("VideoDialogButtons");
-  buttons->button(QDialogButtonBox::Ok)->setText(tr("Export"));
-  outer->addWidget(buttons);
-  connect(buttons, &QDialogButtonBox::accepted, this, &VideoExportDialog::accept);
-  connect(buttons, &QDialogButtonBox::rejected, this, &VideoExportDialog::reject);
+  const ExportDialogEnd end =
+      addExportDialogEnd(this, outer, "Video", s.file,
+                         tr("The extension picks the codec: .mp4 (MPEG-4) or .avi (Motion JPEG)"));
+  file_ = end.file;
+  status_ = end.status;
+  QPushButton* browse = end.browse;
   connect(browse, &QPushButton::clicked, this, &VideoExportDialog::browse);
   // The status line follows every change: the frame count is what a user tunes speed and fps
   // for.

@@ -90,31 +90,14 @@ SurfaceDialog::SurfaceDialog(SurfaceExporter& exporter, QWidget* parent)
   meshForm->addRow(tr("Decimation"), decimation_);
   outer->addWidget(meshBox);
 
-  auto* outBox = new QGroupBox(tr("Output"));
-  auto* outForm = new QFormLayout(outBox);
-  file_ = new QLineEdit(s.file);
-  file_->setObjectName("SurfaceFileEdit");
+  const ExportDialogEnd end =
+      addExportDialogEnd(this, outer, "Surface", s.file,
+                         tr("The extension picks the format: .stl, .obj, .ply or .vtp"));
+  file_ = end.file;
   file_->setPlaceholderText(tr("mesh.stl (STL, OBJ, PLY or VTP)"));
-  file_->setToolTip(tr("The extension picks the format: .stl, .obj, .ply or .vtp"));
-  auto* browse = new QPushButton(tr("Browse..."));
-  browse->setObjectName("SurfaceBrowseButton");
-  auto* fileRow = new QHBoxLayout;
-  fileRow->addWidget(file_, 1);
-  fileRow->addWidget(browse);
-  outForm->addRow(tr("File"), fileRow);
-  outer->addWidget(outBox);
+  status_ = end.status;
+  QPushButton* browse = end.browse;
 
-  status_ = new QLabel;
-  status_->setObjectName("SurfaceDialogStatus");
-  status_->setWordWrap(true);
-  outer->addWidget(status_);
-  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-  buttons->setObjectName("SurfaceDialogButtons");
-  buttons->button(QDialogButtonBox::Ok)->setText(tr("Export"));
-  outer->addWidget(buttons);
-
-  connect(buttons, &QDialogButtonBox::accepted, this, &SurfaceDialog::accept);
-  connect(buttons, &QDialogButtonBox::rejected, this, &SurfaceDialog::reject);
   connect(browse, &QPushButton::clicked, this, &SurfaceDialog::browse);
   // Another mask has other labels: refill the label list (0 = every nonzero voxel).
   connect(mask_, qOverload<int>(&QComboBox::currentIndexChanged), this,

@@ -2,9 +2,17 @@
 /// \file FormWidgets.h
 /// Small builders for the module panes' option forms.
 
+#include <QBoxLayout>
 #include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
 #include <QSpinBox>
 #include <QString>
 #include <QStringList>
@@ -59,6 +67,45 @@ inline QString saveFileByExtension(QWidget* parent, const QString& title, const 
     for (const auto& f : filters)
       if (f.first == selected) file += f.second;
   return file;
+}
+
+/// The end of an export dialog (the surface's, the video's), added to `outer`: an "Output" group
+/// with the file field (`file`, `toolTip`) and Browse..., the word-wrapped status line, and
+/// Export / Cancel wired to the dialog's accept() / reject(). The widgets are named `prefix` +
+/// "FileEdit", "BrowseButton", "DialogStatus", "DialogButtons" (for tests).
+struct ExportDialogEnd {
+  QLineEdit* file;
+  QPushButton* browse;
+  QLabel* status;
+  QDialogButtonBox* buttons;
+};
+inline ExportDialogEnd addExportDialogEnd(QDialog* dialog, QBoxLayout* outer, const QString& prefix,
+                                          const QString& file, const QString& toolTip) {
+  ExportDialogEnd end{};
+  auto* outBox = new QGroupBox(QObject::tr("Output"));
+  auto* outForm = new QFormLayout(outBox);
+  end.file = new QLineEdit(file);
+  end.file->setObjectName(prefix + "FileEdit");
+  end.file->setToolTip(toolTip);
+  end.browse = new QPushButton(QObject::tr("Browse..."));
+  end.browse->setObjectName(prefix + "BrowseButton");
+  auto* fileRow = new QHBoxLayout;
+  fileRow->addWidget(end.file, 1);
+  fileRow->addWidget(end.browse);
+  outForm->addRow(QObject::tr("File"), fileRow);
+  outer->addWidget(outBox);
+
+  end.status = new QLabel;
+  end.status->setObjectName(prefix + "DialogStatus");
+  end.status->setWordWrap(true);
+  outer->addWidget(end.status);
+  end.buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  end.buttons->setObjectName(prefix + "DialogButtons");
+  end.buttons->button(QDialogButtonBox::Ok)->setText(QObject::tr("Export"));
+  outer->addWidget(end.buttons);
+  QObject::connect(end.buttons, &QDialogButtonBox::accepted, dialog, &QDialog::accept);
+  QObject::connect(end.buttons, &QDialogButtonBox::rejected, dialog, &QDialog::reject);
+  return end;
 }
 
 /// Fills a label choice for mask item `mask`: a label map's labels after "All labels" (data = the
