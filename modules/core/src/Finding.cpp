@@ -10,12 +10,6 @@
 
 namespace viren {
 
-namespace {
-bool finite(const Vec3& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-}
-}  // namespace
-
 std::string confidenceName(FindingConfidence c) {
   switch (c) {
     case FindingConfidence::Low:
@@ -61,9 +55,10 @@ std::array<std::uint8_t, 3> findingCategoryColor(const std::string& category) {
 
 std::string findingProblem(const FindingData& f) {
   if (f.category.empty()) return "a finding needs a category";
-  if (!finite(f.pointMm)) return "the finding's point has a coordinate that is not a finite number";
-  if (f.hasCamera && (!finite(f.camera.positionMm) || !finite(f.camera.forward) ||
-                      !finite(f.camera.up) || !std::isfinite(f.camera.fieldOfViewDeg)))
+  if (!isFinite(f.pointMm))
+    return "the finding's point has a coordinate that is not a finite number";
+  if (f.hasCamera && (!isFinite(f.camera.positionMm) || !isFinite(f.camera.forward) ||
+                      !isFinite(f.camera.up) || !std::isfinite(f.camera.fieldOfViewDeg)))
     return "the finding's camera pose is not finite";
   if (!std::isfinite(f.sizeMm) || f.sizeMm < 0)
     return "a finding's size must be a finite number of mm, 0 or more";

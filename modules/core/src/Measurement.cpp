@@ -13,10 +13,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-bool finite(const Vec3& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-}
-
 Vec3 unit(const Vec3& a) {
   const double n = norm(a);
   return n > 0 ? scale(a, 1.0 / n) : Vec3{0, 0, 0};
@@ -109,7 +105,7 @@ std::size_t maximumPoints(MeasurementKind kind) {
 std::string measurementProblem(const MeasurementData& m) {
   const std::string kind = measurementKindName(m.kind);
   for (const Vec3& p : m.pointsMm)
-    if (!finite(p)) return "a " + kind + " point has a coordinate that is not a finite number";
+    if (!isFinite(p)) return "a " + kind + " point has a coordinate that is not a finite number";
   if (m.pointsMm.size() < minimumPoints(m.kind))
     return "a " + kind + " needs at least " + std::to_string(minimumPoints(m.kind)) +
            " points, this one has " + std::to_string(m.pointsMm.size());
@@ -183,7 +179,7 @@ double polygonPerimeterMm(const std::vector<Vec3>& points) {
 
 EllipseGeometry ellipseGeometry(const std::vector<Vec3>& points) {
   EllipseGeometry e;
-  if (points.size() != 3 || !finite(points[0]) || !finite(points[1]) || !finite(points[2]))
+  if (points.size() != 3 || !isFinite(points[0]) || !isFinite(points[1]) || !isFinite(points[2]))
     return e;
   e.centre = points[0];
   const Vec3 da = sub(points[1], e.centre);
@@ -272,7 +268,7 @@ MeasurementEditCommand::MeasurementEditCommand(Study& study, ItemId measurement,
   // The "before" state is captured now, i.e. before push() redoes the command.
   before_ = item->data();
   for (const Vec3& p : after_.pointsMm)
-    if (!finite(p)) throw Error("a measurement point must have finite coordinates");
+    if (!isFinite(p)) throw Error("a measurement point must have finite coordinates");
   // A ruler does not turn into an angle: the tools make a new item for another kind, and the
   // views' handles assume the kind stays.
   if (after_.kind != before_.kind) throw Error("an edit cannot change a measurement's kind");

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "viren/core/Error.h"
+#include "viren/core/Vec3.h"
 
 namespace viren {
 
@@ -33,8 +34,7 @@ std::vector<Vec3> readPoints(const QJsonArray& pts, const std::string& file, con
     if (p.size() != 3 || !p[0].isDouble() || !p[1].isDouble() || !p[2].isDouble())
       throw IoError(file + ": " + what + " must hold [x, y, z] number triples");
     const Vec3 q{p[0].toDouble(), p[1].toDouble(), p[2].toDouble()};
-    if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]))
-      throw IoError(file + ": " + what + " holds a point that is not finite");
+    if (!isFinite(q)) throw IoError(file + ": " + what + " holds a point that is not finite");
     out.push_back(q);
   }
   return out;

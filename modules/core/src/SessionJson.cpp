@@ -8,6 +8,7 @@
 #include "viren/core/AtomicFile.h"
 
 #include "viren/core/Error.h"
+#include "viren/core/Vec3.h"
 
 namespace viren::session::detail {
 
@@ -113,8 +114,7 @@ Vec3 JsonIn::vec3(const QJsonValue& v, const char* what) const {
   if (!v.isArray() || a.size() != 3 || !a[0].isDouble() || !a[1].isDouble() || !a[2].isDouble())
     fail(std::string(what) + " must be an [x, y, z] number triple");
   const Vec3 p{a[0].toDouble(), a[1].toDouble(), a[2].toDouble()};
-  if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-    fail(std::string(what) + " is not finite");
+  if (!isFinite(p)) fail(std::string(what) + " is not finite");
   return p;
 }
 

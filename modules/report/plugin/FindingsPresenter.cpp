@@ -8,6 +8,7 @@
 #include "viren/core/NavigationPosition.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
+#include "viren/core/Vec3.h"
 #include "viren/core/Volume.h"
 #include "viren/nav/PathFrames.h"
 
@@ -127,7 +128,7 @@ FindingData FindingsPresenter::locate(const Vec3& pointMm, bool fromCamera) cons
 
 ItemId FindingsPresenter::mark(const Vec3& pointMm, bool fromCamera,
                                const std::function<std::vector<KeyImage>(const Vec3&)>& keyImages) {
-  if (!std::isfinite(pointMm[0]) || !std::isfinite(pointMm[1]) || !std::isfinite(pointMm[2]))
+  if (!isFinite(pointMm))
     throw Error("the finding's point has a coordinate that is not a finite number");
   FindingData data = locate(pointMm, fromCamera);
   if (const std::string why = findingProblem(data); !why.empty()) throw Error(why);

@@ -19,5 +19,9 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 /// Euclidean distance of two world positions (mm).
 inline double distance(const Vec3& a, const Vec3& b) { return norm(sub(a, b)); }
+/// Whether every coordinate is a finite number (no NaN, no infinity).
+inline bool isFinite(const Vec3& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
 
 }  // namespace viren
