@@ -36,7 +36,7 @@ set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 set(CMAKE_AUTOUIC ON)
 
-find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Sql Test)
 # Debian's VTK 9.1 CMake config refers to MPI::MPI_C: without it the generate step fails far from
 # the cause, so a missing MPI is a configure error here.
 find_package(MPI REQUIRED COMPONENTS C)
@@ -53,6 +53,9 @@ add_library(libdeflate::libdeflate UNKNOWN IMPORTED)
 set_target_properties(libdeflate::libdeflate PROPERTIES IMPORTED_LOCATION "${LIBDEFLATE_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${LIBDEFLATE_INCLUDE_DIR}")
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo videoio)
+# DICOM networking (C-ECHO, C-FIND, C-GET, C-MOVE, C-STORE) and the study database's header
+# reading: DCMTK (Debian libdcmtk-dev). GDCM stays the image reader.
+find_package(DCMTK REQUIRED CONFIG)
 
 # Directory-scoped, so they reach only the targets VirEn builds (never the imported libraries).
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

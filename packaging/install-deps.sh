@@ -15,6 +15,12 @@ PACKAGES=(
   libopencv-dev libglm-dev libhidapi-dev zlib1g-dev libdeflate-dev
   # NIfTI's reference quaternion conversion (nifticlib)
   libnifti2-dev
+  # DICOM networking (DCMTK) and the local study database (SQLite through Qt SQL)
+  libdcmtk-dev libqt5sql5-sqlite
+  # the PACS tests: a real DICOM server (Orthanc) and DCMTK's own tools as a second peer
+  orthanc dcmtk
+  # the cohort workflow (packaging/workflows/)
+  snakemake
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # headless rendering and GUI tests

@@ -68,7 +68,11 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
                                               this, [this](BackgroundJob* j) { runJob(j); },
                                               &itemLoaders_, &itemSavers_, &layoutPresets_,
-                                              &keyHelp_, &sessionState_, &keyImages_});
+                                              &keyHelp_, &sessionState_, &keyImages_,
+                                              &dropHandlers_});
+  ui_->openPath = [this](const QString& path, std::function<void(bool, const QString&)> done) {
+    openPath(path, std::move(done));
+  };
   registerSliceKeyImages(keyImages_, *viewer_);  // findings' key images of the slices
   // Switching the active volume re-points the slice views and the title at the new volume.
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);
@@ -615,12 +619,19 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
   if (e->mimeData()->hasUrls()) e->acceptProposedAction();
 }
 
+// A plugin's drop handler (the DICOM database's import of folders) comes first; otherwise the
+// first local file opens as a study.
 void MainWindow::dropEvent(QDropEvent* e) {
+  QStringList paths;
   for (const QUrl& url : e->mimeData()->urls())
-    if (url.isLocalFile()) {
-      openPath(url.toLocalFile());
-      break;  // one load at a time
+    if (url.isLocalFile()) paths << url.toLocalFile();
+  if (paths.isEmpty()) return;
+  for (DropHandler* handler : dropHandlers_.all())
+    if (handler->accepts && handler->accepts(paths)) {
+      handler->handle(*ui_, paths);
+      return;
     }
+  openPath(paths.front());  // one load at a time
 }
 
 }  // namespace viren

@@ -175,6 +175,7 @@ class MainWindow : public QMainWindow {
   KeyHelpRegistry keyHelp_;
   SessionStateRegistry sessionState_;
   KeyImageSourceRegistry keyImages_;
+  DropHandlerRegistry dropHandlers_;
   QString saveFolder_;
   bool closeAfterSave_ = false;  ///< Quit chose Save: close without asking again once saved
   std::unique_ptr<UiContext> ui_;

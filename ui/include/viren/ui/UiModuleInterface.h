@@ -158,6 +158,16 @@ struct KeyImageSource {
   std::function<QImage(const Vec3& pointMm, QSize size)> grab;
 };
 
+/// What a plugin does with files and folders dropped on the main window (the DICOM database
+/// imports folders). The main window offers a drop to each handler in registration order; the
+/// first whose `accepts` says yes gets every path of it. With none, the first path opens as a
+/// study (a volume, a DICOM folder or a session), as it always has.
+struct DropHandler {
+  QString id;  ///< "viren.dicomnet.import"
+  std::function<bool(const QStringList& paths)> accepts;
+  std::function<void(UiContext&, const QStringList& paths)> handle;
+};
+
 using PaneRegistry = Registry<PaneFactory>;
 using ActionRegistry = Registry<ActionEntry>;
 using ToolRegistry = Registry<SliceTool>;
@@ -167,6 +177,7 @@ using LayoutPresetRegistry = Registry<LayoutPresetEntry>;
 using KeyHelpRegistry = Registry<KeyHelpEntry>;
 using SessionStateRegistry = Registry<SessionStateEntry>;
 using KeyImageSourceRegistry = Registry<KeyImageSource>;
+using DropHandlerRegistry = Registry<DropHandler>;
 
 /// What UI modules get: the study, the slice viewer state, the logic registries, the UI
 /// registries to fill, and a way to run long work with the status bar's progress and cancel.
@@ -187,6 +198,16 @@ struct UiContext {
   KeyHelpRegistry* keyHelp = nullptr;             ///< filled by plugins (may be null in tests)
   SessionStateRegistry* sessionState = nullptr;   ///< filled by plugins (may be null in tests)
   KeyImageSourceRegistry* keyImages = nullptr;    ///< filled by plugins (may be null in tests)
+  DropHandlerRegistry* dropHandlers = nullptr;    ///< filled by plugins (may be null in tests)
+  /// Opens a file or folder as the workstation's File > Open does (a volume, the series of a
+  /// DICOM file or folder, a session; the question about unsaved work first), then calls `done`
+  /// on the GUI thread. Empty in tests without a main window.
+  std::function<void(const QString& path, std::function<void(bool ok, const QString& error)> done)>
+      openPath;
+  /// `viren --db FILE`: the local study database (empty: StudyDb::defaultPath()). The launcher
+  /// sets it after the plugins are loaded, so a plugin reads it when it first opens the database,
+  /// not in initializeUi.
+  QString studyDatabase;
 };
 
 class UiModuleInterface {
