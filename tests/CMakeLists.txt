@@ -72,6 +72,11 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic v
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic
   ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_cli_tests viren-cli)
+# The local study database and DICOM networking (modules/dicomnet/logic); GDCM writes the
+# synthetic instances (tests/common/DicomSeriesWriter.h). The `viren-cli db` tests run the built
+# viren-cli with the dicomnet plugin.
+viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
+add_dependencies(viren_dicomnet_tests viren-cli viren_plugin_dicomnet)
 
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -1,6 +1,6 @@
 #include "DicomnetModule.h"
 
-#include "DicomBrowserUi.h"
+// #include "DicomBrowserUi.h"  // until merge
 
 #include "viren/core/CliCommand.h"
 
@@ -11,16 +11,17 @@ DicomnetModule::~DicomnetModule() = default;
 
 void DicomnetModule::initialize(ModuleContext& context, const std::string& moduleName) {
   context.commands.add(moduleName, makeDbCommand());
-  context.commands.add(moduleName, makePacsCommand());
+  // context.commands.add(moduleName, makePacsCommand());  // until merge
 }
 
 // The browser pane, the PACS nodes dialog, the drop import and File > Send to PACS exist only in
 // the workstation (a headless run never calls initializeUi).
-void DicomnetModule::initializeUi(UiContext& ui, const std::string& name) {
-  browser_ = std::make_unique<DicomBrowserUi>(ui, name);
+void DicomnetModule::initializeUi(UiContext& /*ui*/, const std::string& /*name*/) {
+  // browser_ = std::make_unique<DicomBrowserUi>(ui, name);  // until merge
 }
 
 // The pane's background work refers to the study and the window: it goes first.
-void DicomnetModule::aboutToShutdown() { browser_.reset(); }
+void DicomnetModule::aboutToShutdown() { /* browser_.reset(); until merge */
+}
 
 }  // namespace viren

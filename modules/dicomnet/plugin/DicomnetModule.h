@@ -29,7 +29,7 @@ class DicomnetModule : public QObject, public ModuleInterface, public UiModuleIn
   void aboutToShutdown() override;
 
  private:
-  std::unique_ptr<DicomBrowserUi> browser_;  ///< DicomBrowserUi.h
+  // std::unique_ptr<DicomBrowserUi> browser_;  ///< DicomBrowserUi.h  // until merge
 };
 
 }  // namespace viren
