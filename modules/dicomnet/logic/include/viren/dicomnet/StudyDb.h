@@ -4,10 +4,11 @@
 /// series, instances with their usual attributes and file paths) in one SQLite file through Qt
 /// SQL, with the copied files in a storage folder beside it.
 ///
-/// - One file, by default `<user data folder>/studies.sqlite` (QStandardPaths::AppDataLocation;
-///   `viren-cli db --db FILE` and the workstation's `--db FILE` choose another); the copies go
-///   to `<file without .sqlite>.storage/<Study UID>/<Series UID>/<SOP UID>.dcm`, so one series
-///   is one folder (the workstation opens it by its first file).
+/// - One file, by default `<user data folder>/VirEn/studies.sqlite` (QStandardPaths::
+///   GenericDataLocation, ~/.local/share on Linux: the same file for the workstation and
+///   viren-cli; `viren-cli db --db FILE` and the workstation's `--db FILE` choose another); the
+///   copies go to `<file without .sqlite>.storage/<Study UID>/<Series UID>/<SOP UID>.dcm`, so one
+///   series is one folder (the workstation opens it by its first file).
 /// - Schema versioned (`PRAGMA user_version`), migrated forward on open; a newer version than
 ///   this build knows is refused with IoError, never written.
 /// - Crash-safe: WAL journal, each batch of an import in one transaction; a file is copied
@@ -110,11 +111,11 @@ enum class ImportMode {
 };
 
 struct ImportResult {
-  int filesSeen = 0;   ///< files looked at
-  int added = 0;       ///< instances added
-  int duplicates = 0;  ///< already in the database (same SOP Instance UID)
-  int skipped = 0;     ///< not DICOM, or without the UIDs (DICOMDIR, other files)
-  int failed = 0;      ///< DICOM but could not be copied or recorded
+  int filesSeen = 0;                    ///< files looked at
+  int added = 0;                        ///< instances added
+  int duplicates = 0;                   ///< already in the database (same SOP Instance UID)
+  int skipped = 0;                      ///< not DICOM, or without the UIDs (DICOMDIR, other files)
+  int failed = 0;                       ///< DICOM but could not be copied or recorded
   std::vector<std::string> errors;      ///< one line per failure (the first 20)
   std::vector<std::string> studyUids;   ///< studies that got instances, in first-seen order
   std::vector<std::string> seriesUids;  ///< series that got instances, in first-seen order
@@ -125,8 +126,9 @@ class StudyDb {
   /// The schema this build writes (PRAGMA user_version).
   static constexpr int kSchemaVersion = 1;
 
-  /// `<user data folder>/studies.sqlite` (QStandardPaths::AppDataLocation of the running
-  /// application; the folder is created on open).
+  /// `<user data folder>/VirEn/studies.sqlite` (QStandardPaths::GenericDataLocation, e.g.
+  /// $XDG_DATA_HOME or ~/.local/share, so that the workstation and viren-cli, whose application
+  /// names differ, share one database; the folder is created on open).
   static std::string defaultPath();
 
   /// Opens `file`, creating it (and its folder) when absent and migrating an older schema.
