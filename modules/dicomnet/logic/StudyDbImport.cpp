@@ -4,10 +4,12 @@
 
 #include <QDateTime>
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 #include <vector>
 
 #include "StudyDbSql.h"
@@ -22,7 +24,7 @@ namespace {
 
 /// Files per transaction: few enough that a kill loses little, many enough that the commits'
 /// syncs do not dominate.
-constexpr int kBatchFiles = 100;
+constexpr std::size_t kBatchFiles = 100;
 constexpr std::size_t kMaxErrors = 20;
 
 void addError(ImportResult& r, const std::string& line) {
@@ -84,6 +86,23 @@ void copyFile(const std::string& from, const std::string& to) {
   out.commit();
 }
 
+/// Threads that read headers and copy files side by side: the work waits on the disk (each
+/// copy's sync), not on the processor.
+constexpr std::size_t kThreads = 4;
+
+/// Runs f(0) ... f(n - 1) on up to kThreads threads (f must not throw).
+template <class F>
+void parallelFor(std::size_t n, const F& f) {
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) f(i);
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < std::min(kThreads, n); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
 /// The import's prepared statements and the rows it has found or made (ids of this run's
 /// transaction; a failed batch throws, so they never outlive a rollback in use).
 class Importer {
@@ -143,57 +162,105 @@ class Importer {
     batchCopies_.clear();
   }
 
-  void importFile(const std::string& path) {
-    ++result_.filesSeen;
-    std::string why;
-    const std::optional<DicomHeader> h = readDicomHeader(path, &why);
-    if (!h) {
-      ++result_.skipped;
-      return;
+  /// Imports one batch of files in four steps: their headers read side by side; the new
+  /// instances told from duplicates (the database); their copies made side by side (each synced
+  /// by AtomicFile, so the syncs overlap); their rows inserted in order. `done` counts the files
+  /// of earlier batches for the progress. Returns false when canceled: the rows inserted so far
+  /// stay for the commit, the copies of the files not reached are removed.
+  bool importBatch(const std::vector<std::string>& files, std::size_t done, std::size_t total,
+                   const Progress::Range& progress) {
+    struct Item {
+      std::optional<DicomHeader> header;
+      bool add = false;       // a new instance
+      std::string stored;     // its path in the database
+      std::string error;      // the copy failed
+      bool copyMade = false;  // a new file in storage
+    };
+    std::vector<Item> items(files.size());
+    parallelFor(items.size(), [&](std::size_t i) {
+      if (!progress.isCanceled()) items[i].header = readDicomHeader(files[i]);
+    });
+    std::set<std::string> inBatch;
+    for (Item& it : items) {
+      ++result_.filesSeen;
+      if (!it.header) continue;
+      sql::run(findInstance_, {qs(it.header->sopInstanceUid)}, file_);
+      const bool known = findInstance_.next();
+      findInstance_.finish();
+      if (known || !inBatch.insert(it.header->sopInstanceUid).second) continue;
+      it.add = true;
+      it.stored = mode_ == ImportMode::Copy ? storagePath(*it.header) : it.header->path;
     }
-    sql::run(findInstance_, {qs(h->sopInstanceUid)}, file_);
-    const bool known = findInstance_.next();
-    findInstance_.finish();
-    if (known) {
-      ++result_.duplicates;
-      return;
-    }
-    std::string stored = h->path;
-    if (mode_ == ImportMode::Copy) {
-      const fs::path dir =
-          fs::path(storage_) / safeName(h->studyInstanceUid) / safeName(h->seriesInstanceUid);
-      stored = (dir / (safeName(h->sopInstanceUid) + ".dcm")).string();
-      try {
-        std::error_code ec;
-        fs::create_directories(dir, ec);
-        if (ec) throw IoError("cannot create " + dir.string() + ": " + ec.message());
-        // The file may be its own copy already (the storage folder imported again).
-        if (!sameFile(h->path, stored)) {
-          copyFile(h->path, stored);
-          batchCopies_.push_back(stored);
+    if (mode_ == ImportMode::Copy)
+      parallelFor(items.size(), [&](std::size_t i) {
+        Item& it = items[i];
+        if (!it.add || progress.isCanceled()) return;
+        try {
+          std::error_code ec;
+          const fs::path dir = fs::path(it.stored).parent_path();
+          fs::create_directories(dir, ec);
+          if (ec) throw IoError("cannot create " + dir.string() + ": " + ec.message());
+          // The file may be its own copy already (the storage folder imported again).
+          if (!sameFile(it.header->path, it.stored)) {
+            copyFile(it.header->path, it.stored);
+            it.copyMade = true;
+          }
+        } catch (const std::exception& e) {
+          it.error = e.what();
         }
-      } catch (const Error& e) {
-        ++result_.failed;
-        addError(result_, h->path + ": " + e.what());
-        return;
+      });
+    for (const Item& it : items)
+      if (it.copyMade) batchCopies_.push_back(it.stored);
+
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      if (progress.isCanceled()) {
+        std::error_code ec;
+        for (std::size_t k = i; k < items.size(); ++k)
+          if (items[k].copyMade) fs::remove(items[k].stored, ec);
+        return false;
       }
+      const Item& it = items[i];
+      if (!it.header) {
+        ++result_.skipped;
+      } else if (!it.add) {
+        ++result_.duplicates;
+      } else if (!it.error.empty()) {
+        ++result_.failed;
+        addError(result_, it.header->path + ": " + it.error);
+      } else {
+        addRow(*it.header, it.stored);
+      }
+      const std::size_t n = done + i + 1;
+      progress.setMessage("importing " + std::to_string(n) + " of " + std::to_string(total) +
+                          " files");
+      progress.setFraction(static_cast<double>(n) / static_cast<double>(total));
     }
-    std::error_code ec;
-    const auto size = fs::file_size(stored, ec);
-    const qlonglong series = seriesRow(*h);
-    sql::run(addInstance_,
-             {series, qs(h->sopInstanceUid), qs(h->sopClassUid), h->instanceNumber, h->rows,
-              h->columns, qs(stored), mode_ == ImportMode::Copy ? 1 : 0,
-              ec ? qlonglong(-1) : static_cast<qlonglong>(size)},
-             file_);
-    ++result_.added;
-    if (newStudies_.insert(h->studyInstanceUid).second)
-      result_.studyUids.push_back(h->studyInstanceUid);
-    if (newSeries_.insert(h->seriesInstanceUid).second)
-      result_.seriesUids.push_back(h->seriesInstanceUid);
+    return true;
   }
 
  private:
+  std::string storagePath(const DicomHeader& h) const {
+    return (fs::path(storage_) / safeName(h.studyInstanceUid) / safeName(h.seriesInstanceUid) /
+            (safeName(h.sopInstanceUid) + ".dcm"))
+        .string();
+  }
+
+  void addRow(const DicomHeader& h, const std::string& stored) {
+    std::error_code ec;
+    const auto size = fs::file_size(stored, ec);
+    const qlonglong series = seriesRow(h);
+    sql::run(addInstance_,
+             {series, qs(h.sopInstanceUid), qs(h.sopClassUid), h.instanceNumber, h.rows, h.columns,
+              qs(stored), mode_ == ImportMode::Copy ? 1 : 0,
+              ec ? qlonglong(-1) : static_cast<qlonglong>(size)},
+             file_);
+    ++result_.added;
+    if (newStudies_.insert(h.studyInstanceUid).second)
+      result_.studyUids.push_back(h.studyInstanceUid);
+    if (newSeries_.insert(h.seriesInstanceUid).second)
+      result_.seriesUids.push_back(h.seriesInstanceUid);
+  }
+
   /// The id of a row found by `find` with `key`, or made by `add` with `values`.
   qlonglong row(QSqlQuery& find, std::initializer_list<QVariant> key, QSqlQuery& add,
                 std::initializer_list<QVariant> values) {
@@ -252,25 +319,16 @@ ImportResult StudyDb::import(const std::vector<std::string>& paths, ImportMode m
   const std::vector<std::string> files = listFiles(paths, result);
   progress.throwIfCanceled();
   Importer importer(d_->db, d_->file, d_->storage, mode, result);
-  importer.begin();
   try {
-    int inBatch = 0;
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      if (progress.isCanceled()) {
-        importer.commit();
-        progress.throwIfCanceled();
-      }
-      importer.importFile(files[i]);
-      if (++inBatch == kBatchFiles) {
-        importer.commit();
-        importer.begin();
-        inBatch = 0;
-      }
-      progress.setMessage("importing " + std::to_string(i + 1) + " of " +
-                          std::to_string(files.size()) + " files");
-      progress.setFraction(static_cast<double>(i + 1) / static_cast<double>(files.size()));
+    for (std::size_t first = 0; first < files.size(); first += kBatchFiles) {
+      const auto end =
+          files.begin() + static_cast<std::ptrdiff_t>(std::min(files.size(), first + kBatchFiles));
+      importer.begin();
+      const bool complete = importer.importBatch(
+          {files.begin() + static_cast<std::ptrdiff_t>(first), end}, first, files.size(), progress);
+      importer.commit();
+      if (!complete) progress.throwIfCanceled();
     }
-    importer.commit();
   } catch (const Canceled&) {
     throw;
   } catch (...) {

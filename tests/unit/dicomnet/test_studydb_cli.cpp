@@ -226,7 +226,7 @@ int committedInstances(const std::string& file) {
 }
 
 TEST_F(DbCli, KilledImportLeavesAConsistentDatabaseAndASecondImportCompletesIt) {
-  constexpr int kSeries = 5, kPerSeries = 100, kTotal = kSeries * kPerSeries;
+  constexpr int kSeries = 8, kPerSeries = 100, kTotal = kSeries * kPerSeries;
   const std::string study = newUid();
   for (int s = 0; s < kSeries; ++s)
     ASSERT_FALSE(writeSeries(dir_ / "in" / ("s" + std::to_string(s)), study, kPerSeries).empty());
@@ -249,6 +249,7 @@ TEST_F(DbCli, KilledImportLeavesAConsistentDatabaseAndASecondImportCompletesIt) 
   const int committed = committedInstances(db_);
   ASSERT_GE(committed, 100);
   ASSERT_LT(committed, kTotal) << "the import finished before the kill";
+  std::printf("killed with %d of %d instances committed\n", committed, kTotal);
 
   // The database opens, is intact, and every row has its file.
   {
