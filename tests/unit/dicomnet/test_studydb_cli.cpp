@@ -296,6 +296,36 @@ TEST_F(DbCli, KilledImportLeavesAConsistentDatabaseAndASecondImportCompletesIt) 
   EXPECT_EQ(open.studies()[0].series.size(), static_cast<std::size_t>(kSeries));
 }
 
+TEST_F(DbCli, InterruptedImportCommitsWhatItDidAndLeavesNoStrayCopy) {
+  const std::string study = newUid();
+  for (int s = 0; s < 8; ++s)
+    ASSERT_FALSE(writeSeries(dir_ / "in" / ("s" + std::to_string(s)), study, 100).empty());
+  QProcess p;
+  start(p, withDb({"import", q(dir_ / "in")}));
+  ASSERT_TRUE(p.waitForStarted(10000));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline && p.state() == QProcess::Running &&
+         committedInstances(db_) < 100)
+    QThread::msleep(2);
+  ASSERT_EQ(p.state(), QProcess::Running) << "the import ended before it could be stopped";
+  p.terminate();  // SIGTERM: viren-cli cancels like Ctrl-C
+  ASSERT_TRUE(p.waitForFinished(30000));
+  EXPECT_EQ(p.exitStatus(), QProcess::NormalExit);
+  EXPECT_EQ(p.exitCode(), 128 + 15);
+  EXPECT_NE(p.readAllStandardError().toStdString().find("canceled"), std::string::npos);
+  StudyDb open(db_);
+  const std::vector<InstanceRecord> inst = open.studyInstances(study);
+  EXPECT_GE(inst.size(), 100u);
+  EXPECT_LT(inst.size(), 800u);
+  // Every copy in storage is an instance's: the copies of the files not reached were removed,
+  // and no temporary file is left.
+  std::set<std::string> rows, files;
+  for (const InstanceRecord& i : inst) rows.insert(i.path);
+  for (const auto& e : fs::recursive_directory_iterator(open.storageDir()))
+    if (e.is_regular_file()) files.insert(e.path().string());
+  EXPECT_EQ(files, rows);
+}
+
 // The closing figure: the time to import a folder of 500 files (5 series of 100 slices
 // of 64 x 64), by copy and by link. Printed, not asserted as a time.
 TEST_F(DbCli, ImportOfFiveHundredFilesIsTimed) {
