@@ -29,4 +29,17 @@ const ThresholdPreset* presetForRange(double lower, double upper) {
   return nullptr;
 }
 
+const ThresholdPreset* presetById(const std::string& id) {
+  for (const ThresholdPreset& p : thresholdPresets())
+    if (id == p.id) return &p;
+  return nullptr;
+}
+
+std::string presetIdList() {
+  std::string list;
+  for (const ThresholdPreset& p : thresholdPresets())
+    list += (list.empty() ? "" : ", ") + std::string(p.id);
+  return list;
+}
+
 }  // namespace viren::seg

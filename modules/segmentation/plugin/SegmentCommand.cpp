@@ -1,6 +1,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <cctype>
+#include <cstdio>
 #include <ostream>
 
 #include "SegmentationModule.h"
@@ -12,6 +13,7 @@
 #include "viren/seg/Morphology.h"
 #include "viren/seg/RegionGrower.h"
 #include "viren/seg/SegmentParameters.h"
+#include "viren/seg/SegmentPresets.h"
 
 namespace viren {
 namespace {
@@ -31,6 +33,26 @@ bool isLabelMapPath(const std::string& p) {
          endsWith(p, ".nii.gz");
 }
 
+/// "air|lung-airway|cta", from the table the pane lists.
+std::string presetChoices() {
+  std::string c;
+  for (const seg::ThresholdPreset& p : seg::thresholdPresets())
+    c += (c.empty() ? "" : "|") + std::string(p.id);
+  return c;
+}
+
+/// One usage line per preset: id, range and the pane's name.
+std::string presetLines() {
+  std::string lines;
+  for (const seg::ThresholdPreset& p : seg::thresholdPresets()) {
+    char line[160];
+    std::snprintf(line, sizeof line, "                      %-12s %g..%g HU (%s)\n", p.id, p.lower,
+                  p.upper, p.name);
+    lines += line;
+  }
+  return lines;
+}
+
 class SegmentCommand : public CliCommand {
  public:
   std::string name() const override { return "segment"; }
@@ -41,10 +63,17 @@ class SegmentCommand : public CliCommand {
     return "usage: viren-cli segment IN --seed X,Y,Z [--seed X,Y,Z ...] --lower L --upper U\n"
            "                         [--connectivity 6|26] [--fill-holes] [--max-distance MM]\n"
            "                         [--name NAME] -o MASK\n"
+           "       viren-cli segment IN --seed X,Y,Z --preset " +
+           presetChoices() +
+           " [--lower L] [--upper U]\n"
+           "                         [...] -o MASK\n"
            "       viren-cli segment IN --seed X,Y,Z --auto [--multiplier 2.5] [--iterations 4]\n"
            "                         [--radius 1] [...] -o MASK\n"
            "Region growing from seeds in world coordinates (LPS mm, as `info` reports them):\n"
            "voxels connected to a seed through values in [L, U] (inclusive, HU for CT).\n"
+           "  --preset          the task's range (the Segmentation pane's presets); --lower or\n"
+           "                    --upper given as well replaces that limit:\n" +
+           presetLines() +
            "  --auto            confidence connected: the range is mean +- multiplier * stddev\n"
            "                    of the region (first of the (2*radius+1)^3 voxels around the\n"
            "                    seeds), re-estimated --iterations times; --lower/--upper unused\n"
@@ -65,7 +94,7 @@ class SegmentCommand : public CliCommand {
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     const CliArgs a(args,
                     {"seed", "lower", "upper", "connectivity", "max-distance", "out", "multiplier",
-                     "iterations", "radius", "name"},
+                     "iterations", "radius", "name", "preset"},
                     {"fill-holes", "auto"}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one input volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
@@ -88,15 +117,23 @@ class SegmentCommand : public CliCommand {
     const bool automatic = a.flag("auto");
     // Options of the other mode are refused rather than ignored, so a script cannot believe it set
     // a range that was never used.
-    if (automatic && (a.has("lower") || a.has("upper")))
-      throw Error("--auto computes the range itself: leave out --lower and --upper");
+    if (automatic && (a.has("lower") || a.has("upper") || a.has("preset")))
+      throw Error("--auto computes the range itself: leave out --preset, --lower and --upper");
     if (!automatic && (a.has("multiplier") || a.has("iterations") || a.has("radius")))
       throw Error("--multiplier, --iterations and --radius belong to --auto");
+    const seg::ThresholdPreset* preset = nullptr;
+    if (a.has("preset")) {
+      preset = seg::presetById(a.required("preset"));
+      if (!preset)
+        throw Error("unknown --preset '" + a.required("preset") +
+                    "' (have: " + seg::presetIdList() + ")");
+    }
     double lower = 0, upper = 0;
     if (!automatic) {
-      lower = a.requiredNumber("lower");
+      // A preset's limits are defaults: --lower or --upper replaces the one given.
+      lower = preset ? a.number("lower", preset->lower) : a.requiredNumber("lower");
       seg::kLower.check(lower, "--lower");
-      upper = a.requiredNumber("upper");
+      upper = preset ? a.number("upper", preset->upper) : a.requiredNumber("upper");
       seg::kUpper.check(upper, "--upper");
     }
     // Limits and defaults from the same table the pane's spin boxes use (SegmentParameters.h).
@@ -153,6 +190,7 @@ class SegmentCommand : public CliCommand {
     j["upper"] = upper;
     j["connectivity"] = static_cast<double>(connectivity);
     j["mode"] = automatic ? "confidence" : "threshold";
+    if (preset) j["preset"] = preset->id;
     j["output"] = QString::fromStdString(out);
     ctx.out << QJsonDocument(j).toJson(QJsonDocument::Compact).toStdString() << "\n";
     ctx.err << "wrote " << out << "\n";

@@ -362,11 +362,10 @@ void SegmentationPane::refresh() {
 }
 
 void SegmentationPane::selectPreset(const QString& id) {
-  for (const seg::ThresholdPreset& p : seg::thresholdPresets())
-    if (id == p.id) {
-      lower_->setValue(p.lower);
-      upper_->setValue(p.upper);
-    }
+  if (const seg::ThresholdPreset* p = seg::presetById(id.toStdString())) {
+    lower_->setValue(p->lower);
+    upper_->setValue(p->upper);
+  }
   syncPreset();
   // Custom chosen by hand stays Custom, even on a preset's range, until the range is edited.
   if (id.isEmpty()) preset_->setCurrentIndex(preset_->count() - 1);

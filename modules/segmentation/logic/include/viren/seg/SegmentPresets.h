@@ -3,9 +3,11 @@
 /// Threshold ranges per task for region growing, offered by the Segmentation pane as presets
 /// (the pane's "Custom" is any other range). A colon or an airway is air in the lumen; a CT
 /// angiogram's lumen is contrast-enhanced blood: one default range cannot serve both, and the
-/// airway's range used to be the pane's only one. `viren-cli segment` keeps its own defaults
-/// (SegmentParameters.h): the presets are the pane's, the CLI contract is unchanged.
+/// airway's range used to be the pane's only one. `viren-cli segment --preset ID` takes the same
+/// table (its --lower/--upper override a preset's limit), so a batch run (the cohort workflow,
+/// packaging/workflows/cohort) names the task instead of copying the numbers.
 
+#include <string>
 #include <vector>
 
 namespace viren::seg {
@@ -24,5 +26,11 @@ const std::vector<ThresholdPreset>& thresholdPresets();
 
 /// The preset whose range is [lower, upper] (to 0.01 HU), or null: a custom range.
 const ThresholdPreset* presetForRange(double lower, double upper);
+
+/// The preset with this id ("air", ...), or null.
+const ThresholdPreset* presetById(const std::string& id);
+
+/// The ids in the table's order, comma separated ("air, lung-airway, cta"), for messages.
+std::string presetIdList();
 
 }  // namespace viren::seg
