@@ -117,3 +117,15 @@ foreach(src ${fuzz_srcs})
 endforeach()
 
 add_subdirectory(gui)
+
+# The cohort workflow (packaging/workflows/cohort, Snakemake) on three synthetic colon studies:
+# `run` (every output, the summary's three rows, a rerun with nothing to do, a failed and a
+# missing study in the summary) and `resume` (a run killed midway, resumed). Skipped (77)
+# without snakemake.
+foreach(mode run resume)
+  add_test(NAME workflow.cohort.${mode}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/cohort_workflow_test.sh
+      $<TARGET_FILE:viren-cli> ${PROJECT_SOURCE_DIR}/packaging/workflows/cohort ${mode})
+  set_tests_properties(workflow.cohort.${mode} PROPERTIES LABELS workflow TIMEOUT 180
+    SKIP_RETURN_CODE 77 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+endforeach()
