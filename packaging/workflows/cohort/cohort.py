@@ -28,6 +28,8 @@ import sys
 
 COLUMNS = ["study", "source", "preset", "seeds", "start", "end", "findings"]
 STUDY_ID = r"[A-Za-z0-9][A-Za-z0-9._-]*"
+# Folders of OUT that are not studies.
+RESERVED = ("logs", "pacs")
 _POINT = re.compile(r"^\s*[-+0-9.eE]+\s*,\s*[-+0-9.eE]+\s*,\s*[-+0-9.eE]+\s*$")
 # The per-study steps in pipeline order: the file that says a step is done and its log's name.
 STEPS = [
@@ -66,8 +68,11 @@ def read_sheet(path):
             raise SheetError(f"{path}: row {n} has {len(cells)} cells for {len(header)} columns")
         row = {c: "" for c in COLUMNS}
         row.update({h: v.strip() for h, v in zip(header, cells)})
-        if not re.fullmatch(STUDY_ID, row["study"]):
-            raise SheetError(f"{path}: row {n}: study id '{row['study']}' is not [A-Za-z0-9._-]")
+        if not re.fullmatch(STUDY_ID, row["study"]) or row["study"] in RESERVED:
+            raise SheetError(
+                f"{path}: row {n}: study id '{row['study']}' is not [A-Za-z0-9][A-Za-z0-9._-]*"
+                f" or is one of the result folder's own names ({', '.join(RESERVED)})"
+            )
         if row["study"] in seen:
             raise SheetError(f"{path}: row {n}: study '{row['study']}' is listed twice")
         seen.add(row["study"])
@@ -115,7 +120,7 @@ def pacs_matches(path, key):
     for m in matches:
         uid = str(m.get("StudyInstanceUID", "")).strip()
         ident = str(m.get(key, "")).strip()
-        if uid and re.fullmatch(STUDY_ID, ident):
+        if uid and re.fullmatch(STUDY_ID, ident) and ident not in RESERVED:
             studies.setdefault(ident, uid)
         else:
             unusable.append(f"{uid or '?'}: {key} '{ident}' is not a usable study id")
