@@ -4,7 +4,7 @@
 #   cohort_workflow_test.sh VIREN_CLI WORKFLOW_DIR run     complete run: every output, a summary
 #       of three "ok" rows; a rerun has nothing to do; a study that fails and one whose source is
 #       missing get their rows ("failed" with the step and log, "missing") and the done studies
-#       are not redone
+#       are not redone; without those two rows the summary is whole again
 #   cohort_workflow_test.sh VIREN_CLI WORKFLOW_DIR resume  the run killed (SIGKILL, the whole
 #       process group) midway: no partial output is left looking done; --unlock and a rerun
 #       complete it without redoing the finished steps; a third run has nothing to do
@@ -110,7 +110,15 @@ assert "outside" in rows["S04"]["detail"], rows["S04"]
 assert rows["S05"]["status"] == "missing" and "not found" in rows["S05"]["detail"], rows["S05"]
 print("failed run summary:", {s: (r["status"], r["detail"]) for s, r in rows.items() if s in ("S04", "S05")})
 PY
-  echo "PASS: complete run, rerun with nothing to do, a failed and a missing study in the summary"
+  # The two rows taken out again: the incomplete summary is out of date, the complete one comes
+  # back without a study being redone.
+  sed -i '/^S0[45]/d' studies/studies.tsv
+  smk >fixed.log 2>&1 || { cat fixed.log; fail "the run after the fix exited non-zero"; }
+  grep -q "^rule segment:" fixed.log && { cat fixed.log; fail "a study was redone"; }
+  grep -Eq "^(local)?rule cohort_summary:" fixed.log || { cat fixed.log; fail "the summary was not rewritten"; }
+  check_complete
+  nothing_to_do
+  echo "PASS: complete run, rerun with nothing to do, a failed and a missing study in the summary, whole again without them"
   exit 0
 fi
 
@@ -146,7 +154,7 @@ for f in results/*/*.viren; do
 done
 smk --unlock >unlock.log 2>&1 || { cat unlock.log; fail "unlock"; }
 smk >resume.log 2>&1 || { cat resume.log; fail "the resumed run exited non-zero"; }
-jobs_resumed=$(grep -c '^rule ' resume.log)
+jobs_resumed=$(grep -Ec "^(local)?rule " resume.log)
 # 20 jobs in a whole run (5 steps and study.json for 3 studies, the summary, all).
 [ "$jobs_resumed" -lt 20 ] || { cat resume.log; fail "the resumed run redid finished steps"; }
 check_complete
