@@ -1,5 +1,6 @@
 // `viren-cli segment`: the command-line contract (JSON summary, mask geometry and seg.nrrd keys,
-// NIfTI output, --auto) and exit code 2 for seeds outside the volume or the range.
+// NIfTI output, --auto, --preset from SegmentPresets.h's table) and exit code 2 for seeds outside
+// the volume or the range.
 #include <gtest/gtest.h>
 
 #include <QJsonDocument>
@@ -15,6 +16,7 @@
 #include "viren/io/NrrdFormat.h"
 #include "viren/seg/LabelMapIO.h"
 #include "viren/seg/Morphology.h"
+#include "viren/seg/SegmentPresets.h"
 
 using namespace viren;
 using namespace viren::segtest;
@@ -154,4 +156,82 @@ TEST(SegmentCli, BadSeedsAndArgumentsExitTwo) {
   EXPECT_NE(r.out.find("--max-distance"), std::string::npos);
   r = runCli("modules");
   EXPECT_NE(r.out.find("segmentation 0.1.0  running"), std::string::npos) << r.out;
+}
+
+// Each preset is its table range: the same exit code and region as the range spelled out, the
+// range and the preset's id in the JSON line (cta's 150..600 HU does not take the air seed).
+TEST(SegmentCli, PresetIsThePaneTablesRange) {
+  const CliPhantom cp = writePhantom("seg_cli_preset");
+  const std::string out = (cp.dir / "m.seg.nrrd").string();
+  const std::string head = "segment " + cp.input + " --seed " + vec(cp.p.seed) + " ";
+  ASSERT_EQ(seg::thresholdPresets().size(), 3u);
+  for (const seg::ThresholdPreset& p : seg::thresholdPresets()) {
+    char range[96];
+    std::snprintf(range, sizeof range, "--lower %g --upper %g", p.lower, p.upper);
+    const viren::test::CliResult named = runCli(head + "--preset " + p.id + " -o " + out);
+    const viren::test::CliResult spelled = runCli(head + range + " -o " + out);
+    EXPECT_EQ(named.code, spelled.code) << p.id << ": " << named.err;
+    if (named.code != 0) {
+      EXPECT_NE(named.err.find("outside the threshold range"), std::string::npos) << named.err;
+      continue;
+    }
+    const QJsonObject j = json(named.out);
+    EXPECT_EQ(j["preset"].toString(), p.id);
+    EXPECT_EQ(j["lower"].toDouble(), p.lower);
+    EXPECT_EQ(j["upper"].toDouble(), p.upper);
+    EXPECT_GT(j["voxels"].toDouble(), 1000) << p.id;
+    EXPECT_EQ(j["voxels"].toDouble(), json(spelled.out)["voxels"].toDouble()) << p.id;
+    EXPECT_FALSE(json(spelled.out).contains("preset"));
+  }
+  // The air seed is in both air presets' ranges and outside cta's.
+  EXPECT_EQ(runCli(head + "--preset air -o " + out).code, 0);
+  EXPECT_EQ(runCli(head + "--preset lung-airway -o " + out).code, 0);
+  EXPECT_EQ(runCli(head + "--preset cta -o " + out).code, 2);
+}
+
+TEST(SegmentCli, PresetLimitReplacedByLowerOrUpper) {
+  const CliPhantom cp = writePhantom("seg_cli_preset_limits");
+  const std::string out = (cp.dir / "m.seg.nrrd").string();
+  const std::string head = "segment " + cp.input + " --seed " + vec(cp.p.seed) + " ";
+  const seg::ThresholdPreset* air = seg::presetById("air");
+  ASSERT_NE(air, nullptr);
+  const viren::test::CliResult upper = runCli(head + "--preset air --upper -480 -o " + out);
+  ASSERT_EQ(upper.code, 0) << upper.err;
+  EXPECT_EQ(json(upper.out)["lower"].toDouble(), air->lower);
+  EXPECT_EQ(json(upper.out)["upper"].toDouble(), -480);
+  EXPECT_EQ(json(upper.out)["preset"].toString(), "air");
+  const viren::test::CliResult spelled =
+      runCli(head + "--lower " + std::to_string(air->lower) + " --upper -480 -o " + out);
+  ASSERT_EQ(spelled.code, 0) << spelled.err;
+  EXPECT_EQ(json(upper.out)["voxels"].toDouble(), json(spelled.out)["voxels"].toDouble());
+  const viren::test::CliResult lower = runCli(head + "--preset air --lower -1050 -o " + out);
+  ASSERT_EQ(lower.code, 0) << lower.err;
+  EXPECT_EQ(json(lower.out)["lower"].toDouble(), -1050);
+  EXPECT_EQ(json(lower.out)["upper"].toDouble(), air->upper);
+}
+
+TEST(SegmentCli, BadPresetExitsTwoListingThePresets) {
+  const CliPhantom cp = writePhantom("seg_cli_preset_bad");
+  const std::string out = (cp.dir / "m.seg.nrrd").string();
+  const std::string head = "segment " + cp.input + " --seed " + vec(cp.p.seed) + " ";
+  EXPECT_EQ(seg::presetById("bone"), nullptr);
+  EXPECT_EQ(seg::presetIdList(), "air, lung-airway, cta");
+  viren::test::CliResult r = runCli(head + "--preset bone -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown --preset 'bone' (have: " + seg::presetIdList() + ")"),
+            std::string::npos)
+      << r.err;
+  r = runCli(head + "--preset air --auto -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--auto computes the range itself"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The usage lists every preset of the table with its range.
+  r = runCli("segment --help");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--preset air|lung-airway|cta"), std::string::npos) << r.out;
+  for (const seg::ThresholdPreset& p : seg::thresholdPresets()) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%-12s %g..%g HU", p.id, p.lower, p.upper);
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  }
 }
