@@ -36,7 +36,7 @@ set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 set(CMAKE_AUTOUIC ON)
 
-find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Sql Test)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Concurrent Sql Network Test)
 # Debian's VTK 9.1 CMake config refers to MPI::MPI_C: without it the generate step fails far from
 # the cause, so a missing MPI is a configure error here.
 find_package(MPI REQUIRED COMPONENTS C)

@@ -20,7 +20,12 @@ function(viren_unit_tests name dir)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(${name} PRIVATE ${VIREN_TEST_DEFS})
   target_link_libraries(${name} PRIVATE viren_test_main ${ARGN})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # Each test's CTest TIMEOUT: ${name}_TIMEOUT where set before the call, else CTest's 1500 s.
+  set(timeout 1500)
+  if(DEFINED ${name}_TIMEOUT)
+    set(timeout ${${name}_TIMEOUT})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT ${timeout})
 endfunction()
 
 add_subdirectory(fakeplugins)
@@ -72,6 +77,21 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic v
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic
   ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_cli_tests viren-cli)
+
+# A real DICOM server for the network tests (Debian's Orthanc as a child process on free ports,
+# filled through its REST API) and the synthetic DICOM data they send it.
+add_library(viren_orthanc_fixture STATIC common/OrthancServer.cpp)
+target_include_directories(viren_orthanc_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(viren_orthanc_fixture PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_orthanc_fixture PUBLIC Qt5::Core Qt5::Network
+  PRIVATE DCMTK::dcmdata DCMTK::ofstd gdcmMSFF gdcmDSED gdcmCommon)
+
+# The study database and DICOM networking (against the Orthanc fixture; skips without Orthanc).
+# A hang guard: every test ends within 180 s.
+set(viren_dicomnet_tests_TIMEOUT 180)
+viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
+target_link_libraries(viren_dicomnet_tests PRIVATE viren_orthanc_fixture)
+add_dependencies(viren_dicomnet_tests viren-cli)
 
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
