@@ -149,3 +149,10 @@ foreach(mode run resume)
   set_tests_properties(workflow.cohort.${mode} PROPERTIES LABELS workflow TIMEOUT 180
     SKIP_RETURN_CODE 77 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
 endforeach()
+# Its PACS source against Debian's Orthanc (free ports, temporary configuration): two studies
+# stored, queried, retrieved and prepared. Skipped (77) without snakemake, Orthanc or `pacs`.
+add_test(NAME workflow.cohort.pacs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/cohort_pacs_test.sh $<TARGET_FILE:viren-cli>
+    ${PROJECT_SOURCE_DIR}/packaging/workflows/cohort)
+set_tests_properties(workflow.cohort.pacs PROPERTIES LABELS workflow TIMEOUT 180
+  SKIP_RETURN_CODE 77 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
