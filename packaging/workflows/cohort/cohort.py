@@ -196,7 +196,7 @@ COLUMNS_OUT = [
 ]
 
 
-def _replace(path, text):
+def replace_file(path, text):
     """Writes `path` through a temporary file in its folder and a rename: never half written."""
     tmp = f"{path}.part{os.getpid()}"
     with open(tmp, "w", encoding="utf-8") as f:
@@ -221,8 +221,8 @@ def write_summary(out, records, tsv, js):
     counts = {}
     for r in records:
         counts[r["status"]] = counts.get(r["status"], 0) + 1
-    _replace(tsv, "\n".join(lines) + "\n")
-    _replace(js, json.dumps({"studies": records, "counts": counts}, indent=2) + "\n")
+    replace_file(tsv, "\n".join(lines) + "\n")
+    replace_file(js, json.dumps({"studies": records, "counts": counts}, indent=2) + "\n")
     return counts
 
 
@@ -241,7 +241,7 @@ def main(argv):
     if len(argv) >= 5 and argv[0] == "study":
         out, study, params, output = argv[1:5]
         record = study_record(out, study, json.loads(params))
-        _replace(output, json.dumps(record, indent=2) + "\n")
+        replace_file(output, json.dumps(record, indent=2) + "\n")
         return 0
     if len(argv) >= 5 and argv[0] == "summary":
         out, tsv, js, skipped = argv[1:5]

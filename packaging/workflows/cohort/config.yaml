@@ -61,3 +61,4 @@ pacs:
     # study_date: 20260101-20261231
     # patient_name: "DOE*"
     # patient_id: ""
+    # accession: ""      # AccessionNumber
