@@ -20,7 +20,12 @@ function(viren_unit_tests name dir)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(${name} PRIVATE ${VIREN_TEST_DEFS})
   target_link_libraries(${name} PRIVATE viren_test_main ${ARGN})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # Each test's CTest TIMEOUT: ${name}_TIMEOUT where set before the call, else CTest's 1500 s.
+  set(timeout 1500)
+  if(DEFINED ${name}_TIMEOUT)
+    set(timeout ${${name}_TIMEOUT})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT ${timeout})
 endfunction()
 
 add_subdirectory(fakeplugins)
@@ -78,6 +83,21 @@ add_dependencies(viren_cli_tests viren-cli)
 viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_dicomnet_tests viren-cli viren_plugin_dicomnet)
 
+# A real DICOM server for the network tests (Debian's Orthanc as a child process on free ports,
+# filled through its REST API) and the synthetic DICOM data they send it.
+add_library(viren_orthanc_fixture STATIC common/OrthancServer.cpp)
+target_include_directories(viren_orthanc_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(viren_orthanc_fixture PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_orthanc_fixture PUBLIC Qt5::Core Qt5::Network
+  PRIVATE DCMTK::dcmdata DCMTK::ofstd gdcmMSFF gdcmDSED gdcmCommon)
+
+# The study database and DICOM networking (against the Orthanc fixture; skips without Orthanc).
+# A hang guard: every test ends within 180 s.
+set(viren_dicomnet_tests_TIMEOUT 180)
+viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
+target_link_libraries(viren_dicomnet_tests PRIVATE viren_orthanc_fixture)
+add_dependencies(viren_dicomnet_tests viren-cli)
+
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 add_executable(viren_benchmarks ${bench_srcs})
@@ -122,3 +142,22 @@ foreach(src ${fuzz_srcs})
 endforeach()
 
 add_subdirectory(gui)
+
+# The cohort workflow (packaging/workflows/cohort, Snakemake) on three synthetic colon studies:
+# `run` (every output, the summary's three rows, a rerun with nothing to do, a failed and a
+# missing study in the summary) and `resume` (a run killed midway, resumed). Skipped (77)
+# without snakemake.
+foreach(mode run resume)
+  add_test(NAME workflow.cohort.${mode}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/cohort_workflow_test.sh
+      $<TARGET_FILE:viren-cli> ${PROJECT_SOURCE_DIR}/packaging/workflows/cohort ${mode})
+  set_tests_properties(workflow.cohort.${mode} PROPERTIES LABELS workflow TIMEOUT 180
+    SKIP_RETURN_CODE 77 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+endforeach()
+# Its PACS source against Debian's Orthanc (free ports, temporary configuration): two studies
+# stored, queried, retrieved and prepared. Skipped (77) without snakemake, Orthanc or `pacs`.
+add_test(NAME workflow.cohort.pacs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/cohort_pacs_test.sh $<TARGET_FILE:viren-cli>
+    ${PROJECT_SOURCE_DIR}/packaging/workflows/cohort)
+set_tests_properties(workflow.cohort.pacs PROPERTIES LABELS workflow TIMEOUT 180
+  SKIP_RETURN_CODE 77 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
