@@ -77,12 +77,6 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic v
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic
   ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_cli_tests viren-cli)
-# The local study database and DICOM networking (modules/dicomnet/logic); GDCM writes the
-# synthetic instances (tests/common/DicomSeriesWriter.h). The `viren-cli db` tests run the built
-# viren-cli with the dicomnet plugin.
-viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
-add_dependencies(viren_dicomnet_tests viren-cli viren_plugin_dicomnet)
-
 # A real DICOM server for the network tests (Debian's Orthanc as a child process on free ports,
 # filled through its REST API) and the synthetic DICOM data they send it.
 add_library(viren_orthanc_fixture STATIC common/OrthancServer.cpp)
@@ -91,12 +85,15 @@ target_compile_definitions(viren_orthanc_fixture PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_orthanc_fixture PUBLIC Qt5::Core Qt5::Network
   PRIVATE DCMTK::dcmdata DCMTK::ofstd gdcmMSFF gdcmDSED gdcmCommon)
 
-# The study database and DICOM networking (against the Orthanc fixture; skips without Orthanc).
-# A hang guard: every test ends within 180 s.
+# The local study database and DICOM networking (modules/dicomnet/logic; the network against the
+# Orthanc fixture, skipped without Orthanc); GDCM writes the synthetic instances
+# (tests/common/DicomSeriesWriter.h). The `viren-cli db` and `pacs` tests run the built viren-cli
+# with the dicomnet plugin. A hang guard: every test ends within 180 s.
 set(viren_dicomnet_tests_TIMEOUT 180)
-viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
+viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core
+  Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
 target_link_libraries(viren_dicomnet_tests PRIVATE viren_orthanc_fixture)
-add_dependencies(viren_dicomnet_tests viren-cli)
+add_dependencies(viren_dicomnet_tests viren-cli viren_plugin_dicomnet)
 
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
