@@ -24,7 +24,7 @@ Launcher::Launcher(MainWindow& window) : w_(window) {
   parser_.addHelpOption();
   parser_.addVersionOption();
   parser_.addPositionalArgument("path", "Volume file, DICOM folder or session (.viren) to open");
-  parser_.addOptions({screenshot_, size_, layout_, noSettings_, crosshair_, recover_});
+  parser_.addOptions({screenshot_, size_, layout_, noSettings_, crosshair_, recover_, db_});
   // The workstation knows no item format itself: each loader a plugin registered is an option.
   std::vector<ItemLoader*> loaders = w_.itemLoaders().all();
   // By the loaders' declared order (a path refers to its label map, so the label map loads
@@ -39,6 +39,16 @@ Launcher::Launcher(MainWindow& window) : w_(window) {
 
 bool Launcher::parse(const QStringList& arguments) {
   parser_.process(arguments);  // --help, --version and unknown options exit here, as in Qt
+  if (parser_.isSet(db_)) {
+    const QString db = parser_.value(db_);
+    if (db.trimmed().isEmpty() || QFileInfo(db).isDir()) {
+      std::cerr << "viren: --db takes a database file, not '" << db.toStdString() << "'\n";
+      return false;
+    }
+    // Read by the plugins when they first open the database (after this, before the window
+    // shows).
+    w_.uiContext().studyDatabase = QFileInfo(db).absoluteFilePath();
+  }
   if (screenshot()) {
     try {  // the one strict size parser of viren-cli: "1400x900junk" is refused
       const auto wh =

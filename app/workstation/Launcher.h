@@ -1,9 +1,9 @@
 #pragma once
 /// \file Launcher.h
 /// The workstation's command line: `viren [FILE_OR_DICOM_DIR_OR_SESSION] [--crosshair X,Y,Z]
-/// [--layout NAME] [--screenshot OUT.png] [--size WxH] [--no-settings] [--recover]`, plus one
-/// `--<option> FILE` per item loader the plugins registered (`--labelmap MASK` from the
-/// segmentation plugin, `--path PATH.json` from the pathfinding plugin). It offers the unsaved
+/// [--layout NAME] [--screenshot OUT.png] [--size WxH] [--no-settings] [--recover] [--db FILE]`,
+/// plus one `--<option> FILE` per item loader the plugins registered (`--labelmap MASK` from
+/// the segmentation plugin, `--path PATH.json` from the pathfinding plugin). It offers the unsaved
 /// work of a run that ended without saving (an interactive start; --recover takes the newest
 /// without asking, also with --no-settings or --screenshot), opens the study (a `.viren`
 /// session as a session, with --layout applied over its saved layout), loads the items in the
@@ -61,6 +61,10 @@ class Launcher {
                               "Recover the newest unsaved work of a run that ended without saving "
                               "(from the recovery folder; VIREN_RECOVERY_DIR overrides it) "
                               "without asking."};
+  QCommandLineOption db_{"db",
+                         "The local study database of the DICOM browser (default: studies.sqlite "
+                         "in the user's data folder).",
+                         "FILE"};
   /// The plugins' item loaders with their options, in load order.
   std::vector<std::pair<const ItemLoader*, QCommandLineOption>> items_;
   QSize screenshotSize_;

@@ -65,11 +65,10 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   // The context handed to every UI module. It holds references into this window (registries,
   // study, viewer), so it is built after them and must not outlive the window; plugins start
   // their background work through the runJob callback, never on their own threads.
-  ui_ = std::make_unique<UiContext>(UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_,
-                                              this, [this](BackgroundJob* j) { runJob(j); },
-                                              &itemLoaders_, &itemSavers_, &layoutPresets_,
-                                              &keyHelp_, &sessionState_, &keyImages_,
-                                              &dropHandlers_});
+  ui_ = std::make_unique<UiContext>(
+      UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_, this,
+                [this](BackgroundJob* j) { runJob(j); }, &itemLoaders_, &itemSavers_,
+                &layoutPresets_, &keyHelp_, &sessionState_, &keyImages_, &dropHandlers_});
   ui_->openPath = [this](const QString& path, std::function<void(bool, const QString&)> done) {
     openPath(path, std::move(done));
   };
@@ -101,6 +100,8 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
 // nor overwrite the user's saved layout and recent files.
 void MainWindow::setOptions(Options options) {
   options_ = options;
+  ui_->useSettings = options.useSettings;
+  ui_->interactive = options.interactive;
   // The user's autosave interval only when settings are used (else the default).
   autosave_->setIntervalSeconds(Autosave::configuredIntervalSeconds(options_.useSettings));
   if (options_.useSettings) {

@@ -100,6 +100,8 @@ class MainWindow : public QMainWindow {
   void runJob(BackgroundJob* job);
   bool isBusy() const { return job_ != nullptr; }
 
+  /// What the UI modules were given (the launcher sets studyDatabase from `--db`).
+  UiContext& uiContext() { return *ui_; }
   Study& study() { return *study_; }
   const ItemLoaderRegistry& itemLoaders() const { return itemLoaders_; }
   SliceViewerModel& viewer() { return *viewer_; }

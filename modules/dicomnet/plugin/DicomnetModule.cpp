@@ -10,8 +10,8 @@ DicomnetModule::DicomnetModule() = default;
 DicomnetModule::~DicomnetModule() = default;
 
 void DicomnetModule::initialize(ModuleContext& context, const std::string& moduleName) {
-  context.commands.add(moduleName, makeDbCommand());
-  context.commands.add(moduleName, makePacsCommand());
+  // context.commands.add(moduleName, makeDbCommand());  // until merge
+  // context.commands.add(moduleName, makePacsCommand());  // until merge
 }
 
 // The browser pane, the PACS nodes dialog, the drop import and File > Send to PACS exist only in

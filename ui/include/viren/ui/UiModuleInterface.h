@@ -203,11 +203,17 @@ struct UiContext {
   /// DICOM file or folder, a session; the question about unsaved work first), then calls `done`
   /// on the GUI thread. Empty in tests without a main window.
   std::function<void(const QString& path, std::function<void(bool ok, const QString& error)> done)>
-      openPath;
+      openPath = {};
   /// `viren --db FILE`: the local study database (empty: StudyDb::defaultPath()). The launcher
   /// sets it after the plugins are loaded, so a plugin reads it when it first opens the database,
   /// not in initializeUi.
-  QString studyDatabase;
+  QString studyDatabase = {};
+  /// Whether plugins may read and write the user's settings (QSettings): false under
+  /// `viren --no-settings`, `--screenshot` and in tests (MainWindow::Options::useSettings; set
+  /// again when the options change, so read it when the settings are first needed).
+  bool useSettings = true;
+  /// Whether errors may be shown in dialogs (false: stderr; MainWindow::Options::interactive).
+  bool interactive = true;
 };
 
 class UiModuleInterface {
