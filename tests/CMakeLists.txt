@@ -64,6 +64,10 @@ viren_unit_tests(viren_report_plugin_tests unit/report_plugin viren_report_findi
 # images and the overview under a display (tests skip without one).
 viren_unit_tests(viren_report_tests unit/report viren_report_logic viren_core Qt5::Gui
   gdcmMSFF gdcmDSED gdcmCommon)
+# The DICOM browser's presenter (the tree from a study database of synthetic DICOM, filters,
+# query trees, the drop rule, thumbnails) and the PACS nodes' validation and settings.
+viren_unit_tests(viren_dicomnet_plugin_tests unit/dicomnet_plugin viren_dicomnet_presenter
+  viren_core Qt5::Gui gdcmMSFF gdcmDSED gdcmCommon)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and

@@ -50,6 +50,9 @@ struct DicomIdentity {
   std::string studyDescription;  ///< (0008,1030)
   std::string seriesNumber;      ///< (0020,0011)
   std::string institutionName;   ///< (0008,0080)
+  std::string studyInstanceUid;  ///< (0020,000D); empty: GDCM makes one per file
+  std::string accessionNumber;   ///< (0008,0050)
+  std::string modality;          ///< (0008,0060), replacing a writer's own (writeSmallCtSlice: CT)
 };
 
 /// Writes the non-empty values of `id` into the data set.
@@ -66,7 +69,10 @@ inline void setDicomIdentity(gdcm::DataSet& ds, const DicomIdentity& id) {
               {0x0008, 0x0020, gdcm::VR::DA, id.studyDate},
               {0x0008, 0x1030, gdcm::VR::LO, id.studyDescription},
               {0x0020, 0x0011, gdcm::VR::IS, id.seriesNumber},
-              {0x0008, 0x0080, gdcm::VR::LO, id.institutionName}};
+              {0x0008, 0x0080, gdcm::VR::LO, id.institutionName},
+              {0x0020, 0x000D, gdcm::VR::UI, id.studyInstanceUid},
+              {0x0008, 0x0050, gdcm::VR::SH, id.accessionNumber},
+              {0x0008, 0x0060, gdcm::VR::CS, id.modality}};
   for (const auto& t : tags)
     if (!t.value.empty()) setDicomString(ds, t.group, t.element, t.vr, t.value);
 }
