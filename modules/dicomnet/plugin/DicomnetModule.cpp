@@ -1,12 +1,10 @@
 #include "DicomnetModule.h"
 
-// #include "DicomBrowserUi.h"  // until merge
+#include "DicomBrowserUi.h"
 
 #include "viren/core/CliCommand.h"
 
 namespace viren {
-
-class DicomBrowserUi {};  // until merge (the gui helper's DicomBrowserUi.h)
 
 DicomnetModule::DicomnetModule() = default;
 DicomnetModule::~DicomnetModule() = default;
@@ -19,9 +17,7 @@ void DicomnetModule::initialize(ModuleContext& context, const std::string& modul
 // The browser pane, the PACS nodes dialog, the drop import and File > Send to PACS exist only in
 // the workstation (a headless run never calls initializeUi).
 void DicomnetModule::initializeUi(UiContext& ui, const std::string& name) {
-  // browser_ = std::make_unique<DicomBrowserUi>(ui, name);  // until merge
-  (void)ui;    // until merge
-  (void)name;  // until merge
+  browser_ = std::make_unique<DicomBrowserUi>(ui, name);
 }
 
 // The pane's background work refers to the study and the window: it goes first.
