@@ -134,11 +134,12 @@ gtest_discover_tests(viren_findings_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 # The DICOM browser through the main window (issue 15): drop import, the pane's tree, search and
 # opening, the PACS nodes dialog; against a real Orthanc (skipped when absent) the query, the
 # retrieve and the pane's screenshot after a query.
-add_executable(viren_dicomnet_gui_tests gui_main.cpp test_dicom_browser.cpp)
+add_executable(viren_dicomnet_gui_tests gui_main.cpp test_dicom_browser.cpp
+  test_dicom_browser_pacs.cpp)
 target_include_directories(viren_dicomnet_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_dicomnet_gui_tests PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_dicomnet_gui_tests PRIVATE viren_workstation viren_io_logic
-  GTest::gtest Qt5::Test gdcmMSFF gdcmDSED gdcmCommon)
+  viren_orthanc_fixture GTest::gtest Qt5::Test gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_dicomnet_gui_tests ${plugins})
 gtest_discover_tests(viren_dicomnet_gui_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS gui TIMEOUT 180

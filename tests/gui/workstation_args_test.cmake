@@ -1,5 +1,6 @@
 # Issue 10: the workstation refuses a non-finite --crosshair and a --size with trailing text
-# (exit 2 and the reason on stderr), through the same parsers as viren-cli.
+# (exit 2 and the reason on stderr), through the same parsers as viren-cli; issue 15: a --db
+# that is a folder.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${CLI} phantom tube --size 24,24,16 -o ${WORK}/tube.nrrd RESULT_VARIABLE rc)
@@ -8,7 +9,8 @@ if(NOT rc EQUAL 0)
 endif()
 foreach(case "--crosshair;nan,0,0;'nan' is not a number"
              "--crosshair;1,inf,2;'inf' is not a finite number"
-             "--size;1400x900junk;'1400x900junk' is not 2 whole numbers")
+             "--size;1400x900junk;'1400x900junk' is not 2 whole numbers"
+             "--db;${WORK};--db takes a database file")
   list(GET case 0 option)
   list(GET case 1 value)
   list(GET case 2 reason)

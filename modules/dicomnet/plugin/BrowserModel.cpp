@@ -98,6 +98,10 @@ QString displayName(const std::string& dicomName) {
   return out;
 }
 
+QString countOf(int n, const QString& singular, const QString& plural) {
+  return QStringLiteral("%1 %2").arg(n).arg(n == 1 ? singular : plural);
+}
+
 QString displayDate(const std::string& yyyymmdd) {
   const QDate d = QDate::fromString(q(yyyymmdd), "yyyyMMdd");
   return d.isValid() ? d.toString(Qt::ISODate) : q(yyyymmdd);

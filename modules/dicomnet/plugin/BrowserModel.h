@@ -43,6 +43,8 @@ enum class BrowserLevel { Patient = 1, Study = 2, Series = 3 };
 
 /// "DOE^JANE^^^" -> "DOE, JANE"; empty -> "(no name)".
 QString displayName(const std::string& dicomName);
+/// "1 study", "3 studies": `n` with the singular or the plural noun.
+QString countOf(int n, const QString& singular, const QString& plural);
 /// "20240315" -> "2024-03-15"; anything else as given.
 QString displayDate(const std::string& yyyymmdd);
 

@@ -57,7 +57,8 @@ void DicomBrowserPane::query() {
         fillFromFind(model_, studies);
         tree_->expandToDepth(0);
         for (int c = 0; c < kColumnCount; ++c) tree_->resizeColumnToContents(c);
-        setStatus(tr("%n stud(y/ies) at %1", nullptr, static_cast<int>(studies.size())).arg(name));
+        setStatus(tr("%1 at %2")
+                      .arg(countOf(static_cast<int>(studies.size()), "study", "studies"), name));
         updateButtons();
       });
 }
@@ -156,9 +157,9 @@ void DicomBrowserPane::retrieveSelected() {
           emit owner_.databaseChanged({});  // canceled while importing: what was committed stays
           return;
         }
-        QString text =
-            tr("Retrieved %n instance(s) from %1", nullptr, retrieved->completed).arg(name);
-        if (retrieved->failed) text += tr(", %n failed at the node", nullptr, retrieved->failed);
+        QString text = tr("Retrieved %1 from %2")
+                           .arg(countOf(retrieved->completed, "instance", "instances"), name);
+        if (retrieved->failed) text += tr(", %1 failed at the node").arg(retrieved->failed);
         text += QStringLiteral("; ") + DicomBrowserUi::importSummary(*imported) + '.';
         setStatus(text);
         emit owner_.databaseChanged({studyUid});

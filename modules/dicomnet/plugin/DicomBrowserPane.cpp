@@ -312,8 +312,9 @@ void DicomBrowserPane::refreshLocal() {
   fillFromDatabase(model_, studies);
   tree_->expandToDepth(0);
   for (int c = 0; c < kColumnCount; ++c) tree_->resizeColumnToContents(c);
-  setStatus(tr("%n stud(y/ies) in %1", nullptr, static_cast<int>(studies.size()))
-                .arg(QDir::toNativeSeparators(QString::fromStdString(db->file()))));
+  setStatus(tr("%1 in %2")
+                .arg(countOf(static_cast<int>(studies.size()), "study", "studies"),
+                     QDir::toNativeSeparators(QString::fromStdString(db->file()))));
   applyThumbnails();
   renderMissingThumbnails();
   for (const QString& uid : std::exchange(pendingSelect_, {}))

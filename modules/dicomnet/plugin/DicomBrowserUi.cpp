@@ -2,6 +2,7 @@
 
 #include <QDockWidget>
 #include <QFileInfo>
+#include <QMainWindow>
 #include <QMessageBox>
 #include <iostream>
 
@@ -14,11 +15,33 @@
 #include "viren/core/Study.h"
 #include "viren/core/StudyItem.h"
 #include "viren/core/Volume.h"
+#include "viren/ui/LayoutManager.h"
 #include "viren/ui/UiModuleInterface.h"
 
 namespace viren {
 
 using namespace dicomnet;
+
+namespace {
+
+/// The "DICOM Browser" layout: the browser on the left (55 % of the width), the axial view on
+/// the right above the coronal and sagittal views, every other pane hidden. Shares of the
+/// window, so it fits 1366 as 1920 pixels.
+void arrangeBrowser(LayoutManager& lm) {
+  QMainWindow* w = lm.window();
+  QDockWidget *br = lm.dock(DicomBrowserUi::kPaneId), *ax = lm.dock(pane::kAxial),
+              *co = lm.dock(pane::kCoronal), *sa = lm.dock(pane::kSagittal);
+  w->addDockWidget(Qt::LeftDockWidgetArea, br);
+  w->addDockWidget(Qt::RightDockWidgetArea, ax);
+  w->splitDockWidget(ax, co, Qt::Vertical);
+  w->splitDockWidget(co, sa, Qt::Horizontal);
+  lm.showOnly({DicomBrowserUi::kPaneId, pane::kAxial, pane::kCoronal, pane::kSagittal});
+  const int W = w->width(), H = w->height();
+  w->resizeDocks({br, ax}, {W * 55 / 100, W * 45 / 100}, Qt::Horizontal);
+  w->resizeDocks({ax, co}, {H * 55 / 100, H * 45 / 100}, Qt::Vertical);
+}
+
+}  // namespace
 
 DicomBrowserUi::DicomBrowserUi(UiContext& ui, const std::string& moduleName)
     : ui_(ui), name_(moduleName), nodes_(std::make_unique<NodeStore>(ui.useSettings)) {
@@ -30,6 +53,11 @@ DicomBrowserUi::DicomBrowserUi(UiContext& ui, const std::string& moduleName)
                    },
                    PaneRole::View};
   ui.panes.add(name_, std::make_unique<PaneFactory>(std::move(pane)));
+  if (ui.layoutPresets)
+    ui.layoutPresets->add(name_, std::make_unique<LayoutPresetEntry>(LayoutPresetEntry{
+                                     tr("DICOM Browser"),
+                                     {kPaneId, pane::kAxial, pane::kCoronal, pane::kSagittal},
+                                     arrangeBrowser}));
   registerActions();
   registerDropHandler();
 }
@@ -78,10 +106,10 @@ void DicomBrowserUi::startJob(const QString& title, std::function<void(Progress&
 
 QString DicomBrowserUi::importSummary(const ImportResult& r) {
   QStringList parts;
-  parts << tr("%n instance(s) added", nullptr, r.added);
-  if (r.duplicates) parts << tr("%n already in the database", nullptr, r.duplicates);
-  if (r.skipped) parts << tr("%n file(s) not DICOM", nullptr, r.skipped);
-  if (r.failed) parts << tr("%n failed", nullptr, r.failed);
+  parts << countOf(r.added, "instance", "instances") + tr(" added");
+  if (r.duplicates) parts << tr("%1 already in the database").arg(r.duplicates);
+  if (r.skipped) parts << countOf(r.skipped, "file", "files") + tr(" not DICOM");
+  if (r.failed) parts << tr("%1 failed").arg(r.failed);
   return parts.join(", ");
 }
 

@@ -14,6 +14,7 @@
 #include <QVBoxLayout>
 #include <memory>
 
+#include "BrowserModel.h"
 #include "DicomBrowserUi.h"
 #include "viren/dicomnet/Dimse.h"
 #include "viren/ui/UiModuleInterface.h"
@@ -41,8 +42,9 @@ SendToPacsDialog::SendToPacsDialog(DicomBrowserUi& owner, QWidget* parent)
   nodeRow->addWidget(node_, 1);
   outer->addLayout(nodeRow);
 
-  study_ = new QRadioButton(tr("The open study's DICOM series (%n file(s))", nullptr,
-                               static_cast<int>(studyFiles_.size())));
+  study_ =
+      new QRadioButton(tr("The open study's DICOM series (%1)")
+                           .arg(countOf(static_cast<int>(studyFiles_.size()), "file", "files")));
   study_->setObjectName("sendStudy");
   study_->setEnabled(!studyFiles_.isEmpty());
   study_->setToolTip(studyFiles_.isEmpty() ? tr("The open study was not read from DICOM files")
@@ -93,14 +95,14 @@ void SendToPacsDialog::chooseFiles() {
   files_->setChecked(true);
   updateSummary();
   if (chosen_.size() < picked.size())
-    summary_->setText(summary_->text() + tr(" (%n chosen file(s) are not DICOM and are left out)",
-                                            nullptr,
-                                            static_cast<int>(picked.size() - chosen_.size())));
+    summary_->setText(summary_->text() +
+                      tr(" (%1 of the chosen files are not DICOM and are left out)")
+                          .arg(picked.size() - chosen_.size()));
 }
 
 void SendToPacsDialog::updateSummary() {
   const int n = static_cast<int>(filesToSend().size());
-  summary_->setText(tr("%n file(s) to send.", nullptr, n));
+  summary_->setText(countOf(n, "file", "files") + tr(" to send."));
 }
 
 void SendToPacsDialog::send() {
@@ -128,13 +130,13 @@ void SendToPacsDialog::send() {
           if (!canceled) owner->showError(tr("Send to %1").arg(name), error);
           return;
         }
-        QString text = tr("%n instance(s) sent to %1.", nullptr, result->sent).arg(name);
+        QString text =
+            tr("%1 sent to %2.").arg(countOf(result->sent, "instance", "instances"), name);
         if (result->failed) {
           QStringList lines;
           for (const std::string& e : result->errors) lines << QString::fromStdString(e);
-          owner->showError(
-              tr("Send to %1").arg(name),
-              text + tr(" %n failed:", nullptr, result->failed) + "\n" + lines.join('\n'));
+          owner->showError(tr("Send to %1").arg(name),
+                           text + tr(" %1 failed:").arg(result->failed) + "\n" + lines.join('\n'));
         } else if (owner->ui().interactive && owner->ui().mainWindow) {
           QMessageBox::information(owner->ui().mainWindow, tr("Send to %1").arg(name), text);
         }
