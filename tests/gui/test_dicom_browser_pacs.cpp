@@ -14,11 +14,13 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QRadioButton>
 #include <QSpinBox>
 #include <QTest>
 #include <QTreeView>
 #include <memory>
 
+#include "DicomBrowserTestSupport.h"
 #include "GuiTestSupport.h"
 #include "ImageCompare.h"
 #include "MainWindow.h"
@@ -226,6 +228,31 @@ TEST_F(DicomBrowserPacs, RetrieveAStudyByMove) {
   ASSERT_EQ(model->rowCount(), 1);
   EXPECT_EQ(model->index(0, 0).data().toString(), "DOE, JOHN");
   EXPECT_EQ(model->index(0, 7, model->index(0, 0)).data().toString(), "5");
+}
+
+// File > Send to PACS... with a node: the open study's DICOM files (the 4 slices of the series
+// opened) go to the node by C-STORE (Orthanc counts them).
+TEST_F(DicomBrowserPacs, SendTheOpenStudyToPacs) {
+  ASSERT_TRUE(test::writeBrowserStudies(dir / "to_send"));
+  MainWindow w(*modules, *plugins, {false, false});
+  w.uiContext().studyDatabase = QString::fromStdString((dir / "send.sqlite").string());
+  w.show();
+  QAction* send = test::findAction(&w, "Send to PACS...");
+  ASSERT_NE(send, nullptr);
+  ASSERT_TRUE(test::openAndWait(
+                  w, QString::fromStdString((dir / "to_send" / "ct_prone" / "s0.dcm").string()))
+                  .first);
+  addNode(w, false);
+  const int before = server->countInstances();
+  test::withDialog(send, [](QDialog* d) {
+    auto* study = d->findChild<QRadioButton*>("sendStudy");
+    ASSERT_TRUE(study->isEnabled());
+    EXPECT_TRUE(study->text().contains("4 files")) << study->text().toStdString();
+    study->setChecked(true);
+    d->findChild<QPushButton*>("sendButton")->click();
+  });
+  test::waitIdle(w);
+  EXPECT_EQ(server->countInstances(), before + 4);
 }
 
 // The pane after a query with the first study's series expanded, against the baseline (text
