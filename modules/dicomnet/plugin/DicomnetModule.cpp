@@ -10,7 +10,7 @@ DicomnetModule::DicomnetModule() = default;
 DicomnetModule::~DicomnetModule() = default;
 
 void DicomnetModule::initialize(ModuleContext& context, const std::string& moduleName) {
-  // context.commands.add(moduleName, makeDbCommand());  // until merge
+  context.commands.add(moduleName, makeDbCommand());
   // context.commands.add(moduleName, makePacsCommand());  // until merge
 }
 
