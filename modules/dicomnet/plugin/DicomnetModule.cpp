@@ -11,7 +11,7 @@ DicomnetModule::~DicomnetModule() = default;
 
 void DicomnetModule::initialize(ModuleContext& context, const std::string& moduleName) {
   context.commands.add(moduleName, makeDbCommand());
-  // context.commands.add(moduleName, makePacsCommand());  // until merge
+  context.commands.add(moduleName, makePacsCommand());
 }
 
 // The browser pane, the PACS nodes dialog, the drop import and File > Send to PACS exist only in
