@@ -47,7 +47,9 @@ void drop(MainWindow& w, const QStringList& paths) {
   for (const QString& p : paths) urls << QUrl::fromLocalFile(p);
   data.setUrls(urls);
   QDropEvent event(QPointF(200, 200), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
-  QApplication::sendEvent(&w, &event);
+  // Straight to the window's event handler: QApplication::notify passes a drop only during a
+  // drag it runs itself.
+  static_cast<QObject&>(w).event(&event);
 }
 
 }  // namespace
@@ -108,10 +110,12 @@ TEST_F(DicomBrowserGui, DroppedFolderIsImportedShownSearchedAndOpened) {
   tree->scrollTo(series);
   const QRect r = tree->visualRect(series);
   ASSERT_FALSE(r.isEmpty());
+  // As a mouse does it: a click, then the double click (QTest's sends only the latter).
+  QTest::mouseClick(tree->viewport(), Qt::LeftButton, Qt::NoModifier, r.center());
   QTest::mouseDClick(tree->viewport(), Qt::LeftButton, Qt::NoModifier, r.center());
   for (int i = 0; i < 50 && !w.isBusy() && !w.viewer().volume(); ++i) QTest::qWait(20);
   test::waitIdle(w);
-  ASSERT_TRUE(w.viewer().volume());
+  ASSERT_TRUE(w.viewer().volume()) << w.findChild<QLabel*>("dicomStatus")->text().toStdString();
   EXPECT_EQ(w.viewer().volume()->geometry().dimensions,
             (std::array<std::int64_t, 3>{test::kBrowserCols, test::kBrowserRows, 6}));
   EXPECT_EQ(w.viewer().volume()->metadata().seriesDescription, "Supine");

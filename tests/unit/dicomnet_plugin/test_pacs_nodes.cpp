@@ -91,7 +91,7 @@ TEST(PacsNodes, SettingsRoundTripAndBadEntriesLeftOut) {
   EXPECT_TRUE(back.nodes[1].useMove);
   EXPECT_EQ(settings.value("other/key").toInt(), 7);
   // A hand-edited entry with a bad port is left out; a bad local AE falls back to the default.
-  settings.setValue("dicomnet/nodes/1/port", 70000);
+  settings.setValue("dicomnet/nodes/2/port", 70000);  // QSettings arrays count from 1
   settings.setValue("dicomnet/localAet", "WAY_TOO_LONG_AE_TITLE");
   const NodeSettings edited = loadNodeSettings(settings);
   ASSERT_EQ(edited.nodes.size(), 1u);
