@@ -215,6 +215,7 @@ TEST_F(DicomBrowserPacs, RetrieveAStudyByMove) {
   MainWindow w(*modules, *plugins, {false, false});
   w.uiContext().studyDatabase = QString::fromStdString((dir / "move.sqlite").string());
   w.show();
+  ASSERT_TRUE(w.layouts().applyPreset("DICOM Browser"));  // the local list fills when shown
   addNode(w, true);
   QTreeView* tree = query(w, "DOE*");
   QAbstractItemModel* model = tree->model();
@@ -228,6 +229,49 @@ TEST_F(DicomBrowserPacs, RetrieveAStudyByMove) {
   ASSERT_EQ(model->rowCount(), 1);
   EXPECT_EQ(model->index(0, 0).data().toString(), "DOE, JOHN");
   EXPECT_EQ(model->index(0, 7, model->index(0, 0)).data().toString(), "5");
+}
+
+// The pane after a query, with the first CT study expanded and its supine series retrieved (its
+// thumbnail shown), against the baseline (text rendering is the same on the same fonts; a 24
+// level tolerance and 2 % of pixels allow for antialiasing). With VIREN_BROWSER_SHOT set, the
+// whole window is written there once the retrieved series is open (for a look by eye).
+TEST_F(DicomBrowserPacs, ScreenshotAfterQuery) {
+  MainWindow w(*modules, *plugins, {false, false});
+  w.uiContext().studyDatabase = QString::fromStdString((dir / "shot.sqlite").string());
+  w.resize(1400, 900);
+  w.show();
+  ASSERT_TRUE(w.layouts().applyPreset("DICOM Browser"));
+  addNode(w, false);
+  // Fixed dates in the (disabled) date fields: the screenshot must not show today.
+  w.findChild<QDateEdit*>("dicomDateFrom")->setDate(QDate(2024, 3, 8));
+  w.findChild<QDateEdit*>("dicomDateTo")->setDate(QDate(2024, 3, 15));
+  QTreeView* tree = query(w, "");
+  QAbstractItemModel* model = tree->model();
+  ASSERT_EQ(model->rowCount(), 2);
+  const QModelIndex anna = model->index(0, 0);  // the newest study's patient first
+  ASSERT_EQ(anna.data().toString(), "SMITH, ANNA");
+  const QModelIndex ct = model->index(0, 0, anna);
+  ASSERT_EQ(ct.data().toString(), "CT Colonography");
+  expandStudy(w, tree, ct);
+  ASSERT_EQ(model->rowCount(ct), 2);
+  tree->setCurrentIndex(model->index(0, 0, ct));
+  w.findChild<QPushButton*>("dicomRetrieve")->click();
+  test::waitIdle(w);  // the retrieve, then the thumbnail
+  QTest::qWait(200);
+  EXPECT_FALSE(model->index(0, 0, ct).data(Qt::DecorationRole).isNull());
+  auto* dock = w.findChild<QDockWidget*>("viren.dicomnet.browser");
+  ASSERT_TRUE(dock->isVisible());
+  // The pane at the size the preset gives it in the 1400 x 900 window.
+  const QImage shot = dock->widget()->grab().toImage();
+  const std::string why = test::checkBaseline(shot, "dicom_browser_query", 24, 0.02);
+  EXPECT_TRUE(why.empty()) << why;
+  if (const QByteArray out = qgetenv("VIREN_BROWSER_SHOT"); !out.isEmpty()) {
+    w.findChild<QPushButton*>("dicomOpenRetrieved")->click();
+    for (int i = 0; i < 50 && !w.isBusy() && !w.viewer().volume(); ++i) QTest::qWait(20);
+    test::waitIdle(w);
+    QTest::qWait(300);
+    w.grab().save(QString::fromLocal8Bit(out));
+  }
 }
 
 // File > Send to PACS... with a node: the open study's DICOM files (the 4 slices of the series
@@ -253,33 +297,4 @@ TEST_F(DicomBrowserPacs, SendTheOpenStudyToPacs) {
   });
   test::waitIdle(w);
   EXPECT_EQ(server->countInstances(), before + 4);
-}
-
-// The pane after a query with the first study's series expanded, against the baseline (text
-// rendering is the same on the same fonts; a 24 level tolerance and 2 % of pixels allow for
-// antialiasing). The whole window is written to VIREN_BROWSER_SHOT when set (for a look).
-TEST_F(DicomBrowserPacs, ScreenshotAfterQuery) {
-  MainWindow w(*modules, *plugins, {false, false});
-  w.uiContext().studyDatabase = QString::fromStdString((dir / "shot.sqlite").string());
-  w.resize(1400, 900);
-  w.show();
-  ASSERT_TRUE(w.layouts().applyPreset("DICOM Browser"));
-  addNode(w, false);
-  // Fixed dates in the (disabled) date fields: the screenshot must not show today.
-  w.findChild<QDateEdit*>("dicomDateFrom")->setDate(QDate(2024, 3, 8));
-  w.findChild<QDateEdit*>("dicomDateTo")->setDate(QDate(2024, 3, 15));
-  QTreeView* tree = query(w, "");
-  QAbstractItemModel* model = tree->model();
-  ASSERT_EQ(model->rowCount(), 2);
-  expandStudy(w, tree, model->index(0, 0, model->index(0, 0)));
-  tree->setCurrentIndex(model->index(0, 0, model->index(0, 0, model->index(0, 0))));
-  QTest::qWait(200);
-  auto* dock = w.findChild<QDockWidget*>("viren.dicomnet.browser");
-  ASSERT_TRUE(dock->isVisible());
-  if (const QByteArray out = qgetenv("VIREN_BROWSER_SHOT"); !out.isEmpty())
-    w.grab().save(QString::fromLocal8Bit(out));
-  // The pane at the size the preset gives it in the 1400 x 900 window.
-  const QImage shot = dock->widget()->grab().toImage();
-  const std::string why = test::checkBaseline(shot, "dicom_browser_query", 24, 0.02);
-  EXPECT_TRUE(why.empty()) << why;
 }

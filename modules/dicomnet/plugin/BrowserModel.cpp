@@ -4,6 +4,7 @@
 #include <QFileInfo>
 #include <QMap>
 #include <algorithm>
+#include <tuple>
 
 namespace viren::dicomnet {
 
@@ -189,8 +190,18 @@ void fillFromDatabase(QStandardItemModel& model, const std::vector<StudyRecord>&
   }
 }
 
-void fillFromFind(QStandardItemModel& model, const std::vector<FindMatch>& studies) {
+void fillFromFind(QStandardItemModel& model, const std::vector<FindMatch>& answer) {
   setHeaders(model);
+  // As the database lists them, whatever order the node answered in: newest study first (then
+  // by study time and UID, so that the tree is the same on every query).
+  std::vector<FindMatch> studies = answer;
+  std::stable_sort(studies.begin(), studies.end(), [](const FindMatch& a, const FindMatch& b) {
+    const auto key = [](const FindMatch& m) {
+      return std::make_tuple(value(m, "StudyDate"), value(m, "StudyTime"));
+    };
+    if (key(a) != key(b)) return key(a) > key(b);
+    return value(a, "StudyInstanceUID") < value(b, "StudyInstanceUID");
+  });
   QMap<QString, QStandardItem*> patients;
   for (const FindMatch& m : studies) {
     QStandardItem* patient =

@@ -74,8 +74,8 @@ std::vector<FindMatch> mergeMatches(const std::vector<std::vector<FindMatch>>& a
 /// Fills `model` (cleared, headers set) with the database's studies, grouped under their
 /// patients (by patient ID and name), in the order given.
 void fillFromDatabase(QStandardItemModel& model, const std::vector<StudyRecord>& studies);
-/// Fills `model` with the study-level matches of a PACS query (each study's series come later,
-/// addSeriesMatches, when it is expanded).
+/// Fills `model` with the study-level matches of a PACS query, newest study first (each study's
+/// series come later, addSeriesMatches, when it is expanded).
 void fillFromFind(QStandardItemModel& model, const std::vector<FindMatch>& studies);
 /// Puts the series-level matches under `study` (its old children replaced), by series number.
 void addSeriesMatches(QStandardItem* study, const std::vector<FindMatch>& series);

@@ -6,6 +6,7 @@
 #include <QFileInfo>
 #include <QLabel>
 #include <QPushButton>
+#include <QTimer>
 #include <QTreeView>
 #include <QUuid>
 #include <filesystem>
@@ -56,7 +57,7 @@ void DicomBrowserPane::query() {
         const std::vector<FindMatch> studies = mergeMatches(*answers);
         fillFromFind(model_, studies);
         tree_->expandToDepth(0);
-        for (int c = 0; c < kColumnCount; ++c) tree_->resizeColumnToContents(c);
+        fitColumns();
         setStatus(tr("%1 at %2")
                       .arg(countOf(static_cast<int>(studies.size()), "study", "studies"), name));
         updateButtons();
@@ -99,8 +100,9 @@ void DicomBrowserPane::onExpanded(const QModelIndex& index) {
           return;
         }
         addSeriesMatches(s, *answer);
-        for (int c = 0; c < kColumnCount; ++c) tree_->resizeColumnToContents(c);
+        QTimer::singleShot(0, this, &DicomBrowserPane::fitColumns);
         applyThumbnails();  // series already retrieved show their picture
+        renderMissingThumbnails();
         updateButtons();
       });
 }
@@ -163,6 +165,7 @@ void DicomBrowserPane::retrieveSelected() {
         text += QStringLiteral("; ") + DicomBrowserUi::importSummary(*imported) + '.';
         setStatus(text);
         emit owner_.databaseChanged({studyUid});
+        renderMissingThumbnails();  // the retrieved series' pictures in the node's tree
         if (imported->added + imported->duplicates > 0) {
           retrievedStudy_ = studyUid;
           retrievedSeries_ = seriesUid;

@@ -17,6 +17,7 @@
 #include <QTreeView>
 #include <QUuid>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <filesystem>
 
 #include "DicomBrowserUi.h"
@@ -215,10 +216,20 @@ void DicomBrowserPane::buildUi() {
   connect(openRetrieved_, &QPushButton::clicked, this,
           [this] { openLocalStudy(retrievedStudy_, retrievedSeries_); });
   connect(tree_, &QTreeView::expanded, this, &DicomBrowserPane::onExpanded);
+  // Once the expanded rows are laid out.
+  connect(tree_, &QTreeView::expanded, this,
+          [this] { QTimer::singleShot(0, this, &DicomBrowserPane::fitColumns); });
   connect(tree_, &QTreeView::doubleClicked, this, &DicomBrowserPane::onDoubleClicked);
   connect(tree_->selectionModel(), &QItemSelectionModel::currentChanged, this,
           &DicomBrowserPane::updateButtons);
   sourceChanged();
+}
+
+// Each column as wide as its text (of the rows shown), the name column at least wide enough for
+// a series' thumbnail, number and description two levels down.
+void DicomBrowserPane::fitColumns() {
+  for (int c = 0; c < kColumnCount; ++c) tree_->resizeColumnToContents(c);
+  tree_->setColumnWidth(kColName, std::max(tree_->columnWidth(kColName), 260));
 }
 
 bool DicomBrowserPane::isLocal() const { return source_->currentIndex() <= kLocalSource; }
@@ -243,6 +254,7 @@ void DicomBrowserPane::sourceChanged() {
   importButton_->setVisible(local);
   removeButton_->setVisible(local);
   retrieveButton_->setVisible(!local);
+  openButton_->setVisible(local);
   openRetrieved_->hide();
   model_.clear();
   if (local) {
@@ -311,7 +323,7 @@ void DicomBrowserPane::refreshLocal() {
   }
   fillFromDatabase(model_, studies);
   tree_->expandToDepth(0);
-  for (int c = 0; c < kColumnCount; ++c) tree_->resizeColumnToContents(c);
+  fitColumns();
   setStatus(tr("%1 in %2")
                 .arg(countOf(static_cast<int>(studies.size()), "study", "studies"),
                      QDir::toNativeSeparators(QString::fromStdString(db->file()))));
@@ -360,13 +372,16 @@ void DicomBrowserPane::applyThumbnails() {
         const QString uid = series->data(kRoleSeriesUid).toString();
         if (uid.isEmpty()) continue;
         const QImage image = owner_.thumbnails().get(uid);
-        series->setIcon(image.isNull() ? empty : thumbnailIcon(image));
+        // A series of a node shows a picture once it is in the database (retrieved).
+        if (!image.isNull())
+          series->setIcon(thumbnailIcon(image));
+        else if (isLocal())
+          series->setIcon(empty);
       }
     }
 }
 
 void DicomBrowserPane::renderMissingThumbnails() {
-  if (!isLocal()) return;
   if (thumbJob_) {  // one renderer at a time; it looks again when it ends
     thumbsAgain_ = true;
     return;
@@ -384,7 +399,7 @@ void DicomBrowserPane::renderMissingThumbnails() {
         if (uid.isEmpty() || owner_.thumbnails().contains(uid)) continue;
         try {
           const std::vector<InstanceRecord> files = db->instances(uid.toStdString());
-          if (files.empty()) continue;
+          if (files.empty()) continue;  // a node's series not retrieved (yet)
           todo.emplace_back(uid, files[files.size() / 2].path);
         } catch (const std::exception&) {
           owner_.thumbnails().putFailed(uid);

@@ -71,6 +71,7 @@ class DicomBrowserPane : public QWidget {
   /// Thumbnails: cached ones as icons now, the missing ones rendered in a background job.
   void applyThumbnails();
   void renderMissingThumbnails();
+  void fitColumns();
 
   DicomBrowserUi& owner_;
   QStandardItemModel model_;
