@@ -229,7 +229,7 @@ void DicomBrowserPane::buildUi() {
 // a series' thumbnail, number and description two levels down.
 void DicomBrowserPane::fitColumns() {
   for (int c = 0; c < kColumnCount; ++c) tree_->resizeColumnToContents(c);
-  tree_->setColumnWidth(kColName, std::max(tree_->columnWidth(kColName), 260));
+  tree_->setColumnWidth(kColName, std::max(tree_->columnWidth(kColName), 240));
 }
 
 bool DicomBrowserPane::isLocal() const { return source_->currentIndex() <= kLocalSource; }

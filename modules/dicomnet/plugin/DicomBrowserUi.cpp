@@ -4,6 +4,7 @@
 #include <QFileInfo>
 #include <QMainWindow>
 #include <QMessageBox>
+#include <QScrollArea>
 #include <iostream>
 
 #include "BrowserModel.h"
@@ -24,21 +25,25 @@ using namespace dicomnet;
 
 namespace {
 
-/// The "DICOM Browser" layout: the browser on the left (55 % of the width), the axial view on
-/// the right above the coronal and sagittal views, every other pane hidden. Shares of the
-/// window, so it fits 1366 as 1920 pixels.
+/// The "DICOM Browser" layout: the browser on the left (56 % of the width) where the Slices presets
+/// put the study pane, the axial view beside it and the coronal and sagittal views stacked on
+/// the right (the docks split as in "Axial focus", which the other presets rearrange cleanly),
+/// every other pane hidden. Shares of the window, so it fits 1366 as 1920 pixels.
 void arrangeBrowser(LayoutManager& lm) {
   QMainWindow* w = lm.window();
   QDockWidget *br = lm.dock(DicomBrowserUi::kPaneId), *ax = lm.dock(pane::kAxial),
               *co = lm.dock(pane::kCoronal), *sa = lm.dock(pane::kSagittal);
-  w->addDockWidget(Qt::LeftDockWidgetArea, br);
+  // In the study pane's place (tabbed with it; the study pane stays hidden), so that the docks
+  // are split exactly as after "Axial focus".
+  QDockWidget* st = lm.dock(pane::kStudy);
+  w->addDockWidget(Qt::LeftDockWidgetArea, st);
+  w->tabifyDockWidget(st, br);
   w->addDockWidget(Qt::RightDockWidgetArea, ax);
-  w->splitDockWidget(ax, co, Qt::Vertical);
-  w->splitDockWidget(co, sa, Qt::Horizontal);
+  w->splitDockWidget(ax, co, Qt::Horizontal);
+  w->splitDockWidget(co, sa, Qt::Vertical);
   lm.showOnly({DicomBrowserUi::kPaneId, pane::kAxial, pane::kCoronal, pane::kSagittal});
-  const int W = w->width(), H = w->height();
-  w->resizeDocks({br, ax}, {W * 55 / 100, W * 45 / 100}, Qt::Horizontal);
-  w->resizeDocks({ax, co}, {H * 55 / 100, H * 45 / 100}, Qt::Vertical);
+  const int W = w->width();
+  w->resizeDocks({br, ax, co}, {W * 56 / 100, W * 26 / 100, W * 18 / 100}, Qt::Horizontal);
 }
 
 }  // namespace
@@ -48,8 +53,16 @@ DicomBrowserUi::DicomBrowserUi(UiContext& ui, const std::string& moduleName)
   // A tree with thumbnails wants the room of a view, not a tab of a tool column.
   PaneFactory pane{kPaneId, tr("DICOM Browser"), Qt::LeftDockWidgetArea,
                    [this](UiContext&, QWidget* parent) -> QWidget* {
-                     pane_ = new DicomBrowserPane(*this, parent);
-                     return pane_;
+                     // In a scroll area: the pane's rows of controls do not set a minimum
+                     // width for the dock, so other layouts can squeeze it while they
+                     // rearrange the docks (it scrolls when it is narrower than its controls).
+                     auto* scroll = new QScrollArea(parent);
+                     scroll->setObjectName("DicomBrowserScroll");
+                     scroll->setWidgetResizable(true);
+                     scroll->setFrameShape(QFrame::NoFrame);
+                     pane_ = new DicomBrowserPane(*this);
+                     scroll->setWidget(pane_);
+                     return scroll;
                    },
                    PaneRole::View};
   ui.panes.add(name_, std::make_unique<PaneFactory>(std::move(pane)));

@@ -47,16 +47,22 @@ void arrangeVesselAnalysis(LayoutManager& lm) {
   QMainWindow* w = lm.window();
   QDockWidget *cpr = lm.dock(kCprPaneId), *profile = lm.dock(kProfilePaneId),
               *section = lm.dock(kCrossSectionPaneId), *axial = lm.dock(pane::kAxial);
+  const QStringList tools = lm.toolPaneIds();
+  const QStringList shown = QStringList{cpr->objectName(), profile->objectName(),
+                                        section->objectName(), axial->objectName()} +
+                            tools;
+  // What this layout does not show is hidden first: views of the previous layout still shown
+  // in the right area (the coronal and sagittal views of the DICOM Browser layout) would share
+  // its height with the CPR while it is docked below them, and grow the window.
+  for (const QString& id : lm.paneIds())
+    if (!shown.contains(id)) lm.dock(id)->hide();
   // Docked left to right: the CPR, the middle column, the tools (as the Endoscopy preset does).
   w->addDockWidget(Qt::RightDockWidgetArea, cpr);
-  const QStringList tools = lm.toolPaneIds();
   QDockWidget* first = lm.tabColumn(tools, cpr);
   w->splitDockWidget(cpr, profile, Qt::Horizontal);
   w->splitDockWidget(profile, section, Qt::Vertical);
   w->splitDockWidget(section, axial, Qt::Horizontal);
-  lm.showOnly(QStringList{cpr->objectName(), profile->objectName(), section->objectName(),
-                          axial->objectName()} +
-              tools);
+  lm.showOnly(shown);
   // Shares of the current window (resizeDocks takes pixels), so it fits 1366 as 1920 pixels.
   const int W = w->width(), H = w->height();
   if (first)
