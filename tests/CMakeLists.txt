@@ -83,8 +83,8 @@ add_dependencies(viren_cli_tests viren-cli)
 add_library(viren_orthanc_fixture STATIC common/OrthancServer.cpp)
 target_include_directories(viren_orthanc_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_compile_definitions(viren_orthanc_fixture PRIVATE ${VIREN_TEST_DEFS})
-target_link_libraries(viren_orthanc_fixture PUBLIC Qt5::Core Qt5::Network
-  PRIVATE DCMTK::dcmdata DCMTK::ofstd gdcmMSFF gdcmDSED gdcmCommon)
+target_link_libraries(viren_orthanc_fixture PUBLIC Qt5::Core Qt5::Network DCMTK::dcmdata
+  DCMTK::ofstd PRIVATE gdcmMSFF gdcmDSED gdcmCommon)
 
 # The study database and DICOM networking (against the Orthanc fixture; skips without Orthanc).
 # A hang guard: every test ends within 180 s.

@@ -55,8 +55,10 @@ OrthancServer::~OrthancServer() { stop(); }
 void OrthancServer::stop() {
   if (!process_) return;
   if (process_->state() != QProcess::NotRunning) {
+    // Orthanc takes seconds to stop in order; its storage is thrown away, so after a short
+    // grace it is killed.
     process_->terminate();
-    if (!process_->waitForFinished(10000)) {
+    if (!process_->waitForFinished(300)) {
       process_->kill();
       process_->waitForFinished(5000);
     }
@@ -231,6 +233,7 @@ namespace {
 
 void setIdentity(gdcm::DataSet& ds, const SyntheticSeries& s) {
   DicomIdentity id;
+  id.characterSet = s.characterSet;
   id.patientName = s.patientName;
   id.patientId = s.patientId;
   id.patientBirthDate = s.patientBirthDate;

@@ -47,7 +47,8 @@ class OrthancServer {
   /// (kOrthancMissing when the executable is absent, the tail of its log when it exits or does
   /// not answer) in `why`.
   bool start(std::string* why);
-  /// Terminates Orthanc (SIGTERM, 10 s, then SIGKILL). Also done by the destructor.
+  /// Stops Orthanc (SIGTERM, 0.3 s, then SIGKILL: its storage is thrown away). Also done by
+  /// the destructor.
   void stop();
 
   int dicomPort() const { return dicomPort_; }
@@ -78,6 +79,7 @@ class OrthancServer {
 /// A synthetic series for the server: `slices` axial int16 slices of `cols` x `rows` voxels
 /// (CT Image Storage, explicit VR little endian), SOP Instance UIDs `<seriesUid>.<k+1>`.
 struct SyntheticSeries {
+  std::string characterSet;  ///< (0008,0005), e.g. "ISO_IR 100" for a Latin-1 patientName
   std::string patientName = "DOE^JANE";
   std::string patientId = "P1";
   std::string patientBirthDate = "19700101";

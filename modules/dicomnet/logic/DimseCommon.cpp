@@ -140,7 +140,7 @@ bool contains(const std::string& text, const char* part) {
 }  // namespace
 
 std::string describe(const OFCondition& cond, const PacsNode& node, const LocalAe& local,
-                     const NetOptions& options) {
+                     const NetOptions& options, bool afterRequest) {
   const std::string address = node.host + ":" + std::to_string(node.port);
   const std::string text = cond.text();
   if (cond == DUL_ASSOCIATIONREJECTED)
@@ -152,10 +152,12 @@ std::string describe(const OFCondition& cond, const PacsNode& node, const LocalA
                                                   : options.dimseTimeoutSeconds) +
            " s";
   if (cond == DUL_PEERABORTEDASSOCIATION)
-    return "connection dropped: " + nodeName(node) +
-           " aborted the association (a node does so when it does not know or allow the "
-           "calling AE title " +
-           local.aet + ")";
+    return afterRequest ? "connection dropped: " + nodeName(node) +
+                              " aborted the association (a node does so when it does not know "
+                              "or allow the calling AE title " +
+                              local.aet + ")"
+                        : "connection dropped: " + nodeName(node) +
+                              " closed the connection without answering the association request";
   if (cond == DUL_NETWORKCLOSED || cond == DUL_PEERREQUESTEDRELEASE ||
       contains(text, "connection reset") || contains(text, "broken pipe") ||
       contains(text, "closed"))
@@ -172,7 +174,8 @@ std::string describe(const OFCondition& cond, const PacsNode& node, const LocalA
   if (contains(text, "unreachable")) return "cannot connect to " + address + " (unreachable)";
   if (cond == DUL_REQUESTASSOCIATIONFAILED || contains(text, "tcp initialization"))
     return "cannot connect to " + address + " (" + text + ")";
-  if (cond == DUL_ILLEGALPDU || cond == DUL_UNEXPECTEDPDU || cond == DUL_ILLEGALPDULENGTH)
+  if (cond == DUL_ILLEGALPDU || cond == DUL_UNEXPECTEDPDU || cond == DUL_ILLEGALPDULENGTH ||
+      contains(text, "pdu"))
     return nodeName(node) + " answered with something that is not DICOM (" + text + ")";
   return "network error with " + nodeName(node) + ": " + text;
 }
@@ -201,12 +204,12 @@ void Scu::connect() {
   OFCondition cond = initNetwork();
   if (cond.bad()) throw DimseError("cannot set up the network: " + std::string(cond.text()));
   cond = negotiateAssociation();
-  if (cond.bad()) throw DimseError(describe(cond, node_, local_, options_));
+  if (cond.bad()) throw DimseError(describe(cond, node_, local_, options_, false));
 }
 
 void Scu::check(const OFCondition& cond, const std::string& what) const {
   if (cond.good()) return;
-  throw DimseError(what + ": " + describe(cond, node_, local_, options_));
+  throw DimseError(what + ": " + describe(cond, node_, local_, options_, true));
 }
 
 T_ASC_PresentationContextID Scu::contextFor(const std::string& abstractSyntax,

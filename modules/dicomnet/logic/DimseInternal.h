@@ -32,8 +32,10 @@ std::string nodeName(const PacsNode& node);
 
 /// The message of a failed network step: connection refused or impossible, no answer within
 /// the timeout, the connection dropped, a refused association (with the reason the node gave).
+/// `afterRequest`: the association was accepted and a request sent (an abort then usually means
+/// the node does not allow the calling AE title that operation).
 std::string describe(const OFCondition& cond, const PacsNode& node, const LocalAe& local,
-                     const NetOptions& options);
+                     const NetOptions& options, bool afterRequest);
 
 /// A DcmSCU set up for `node` from `local` with the timeouts (connect and association:
 /// connectTimeoutSeconds; each DIMSE message: dimseTimeoutSeconds, non-blocking).

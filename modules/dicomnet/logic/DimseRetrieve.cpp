@@ -68,8 +68,12 @@ struct RetrieveState {
   }
 };
 
+std::string scope(const std::string& studyUid, const std::string& seriesUid) {
+  return seriesUid.empty() ? "study " + studyUid : "series " + seriesUid;
+}
+
 RetrieveResult finish(RetrieveState& state, const RetrieveResponse* last, Uint16 finalStatus,
-                      const PacsNode& node, const std::string& what) {
+                      const PacsNode& node, const std::string& what, const std::string& scope) {
   RetrieveResult r;
   {
     std::lock_guard<std::mutex> lock(state.mutex);
@@ -83,9 +87,9 @@ RetrieveResult finish(RetrieveState& state, const RetrieveResponse* last, Uint16
   const bool okStatus = finalStatus == STATUS_Success || (finalStatus & 0xF000) == 0xB000;
   if (!okStatus && r.completed == 0)
     throw DimseError(
-        what + " refused by " + nodeName(node) + ": " +
+        what + " of " + scope + " refused by " + nodeName(node) + ": " +
         (what == "C-GET" ? DU_cgetStatusString(finalStatus) : DU_cmoveStatusString(finalStatus)) +
-        " (status " + hexStatus(finalStatus) + ")");
+        " (status " + hexStatus(finalStatus) + "); does the node have it?");
   if (!okStatus && r.failed == 0) r.failed = std::max(0, state.expected.load() - r.completed);
   state.progress.setFraction(1);
   return r;
@@ -335,10 +339,6 @@ void addQueryRetrieveContext(Scu& scu, const char* model) {
   scu.addPresentationContext(model, syntaxes);
 }
 
-std::string scope(const std::string& studyUid, const std::string& seriesUid) {
-  return seriesUid.empty() ? "study " + studyUid : "series " + seriesUid;
-}
-
 }  // namespace
 
 RetrieveResult get(const PacsNode& node, const LocalAe& local, const std::string& studyUid,
@@ -377,7 +377,8 @@ RetrieveResult get(const PacsNode& node, const LocalAe& local, const std::string
                         std::to_string(state.received.load()) + " instances");
   }
   scu.release();
-  return finish(state, scu.last.seen ? &scu.last : nullptr, scu.last.m_status, node, "C-GET");
+  return finish(state, scu.last.seen ? &scu.last : nullptr, scu.last.m_status, node, "C-GET",
+                scope(studyUid, seriesUid));
 }
 
 RetrieveResult move(const PacsNode& node, const LocalAe& local, const std::string& studyUid,
@@ -419,7 +420,8 @@ RetrieveResult move(const PacsNode& node, const LocalAe& local, const std::strin
         (refused.empty() ? std::string()
                          : " (an association to another AE title came from " + refused + ")"));
   }
-  return finish(state, scu.last.seen ? &scu.last : nullptr, scu.last.m_status, node, "C-MOVE");
+  return finish(state, scu.last.seen ? &scu.last : nullptr, scu.last.m_status, node, "C-MOVE",
+                scope(studyUid, seriesUid));
 }
 
 }  // namespace viren::dicomnet
