@@ -92,6 +92,12 @@ set(viren_dicomnet_tests_TIMEOUT 180)
 viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_core Qt5::Core Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
 target_link_libraries(viren_dicomnet_tests PRIVATE viren_orthanc_fixture)
 add_dependencies(viren_dicomnet_tests viren-cli)
+# Retrieve time of a 134-slice series by C-GET and C-MOVE from a local Orthanc, DCMTK's getscu
+# and movescu timed beside (tools/bench_pacs_retrieve.cpp; reported, never asserted).
+add_executable(viren_bench_pacs_retrieve ${PROJECT_SOURCE_DIR}/tools/bench_pacs_retrieve.cpp)
+target_compile_definitions(viren_bench_pacs_retrieve PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_bench_pacs_retrieve PRIVATE viren_orthanc_fixture viren_dicomnet_logic
+  viren_core)
 
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
