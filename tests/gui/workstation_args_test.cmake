@@ -1,6 +1,6 @@
 # Issue 10: the workstation refuses a non-finite --crosshair and a --size with trailing text
 # (exit 2 and the reason on stderr), through the same parsers as viren-cli; issue 15: a --db
-# that is a folder.
+# that is a folder, and a --db file the DICOM browser opens.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${CLI} phantom tube --size 24,24,16 -o ${WORK}/tube.nrrd RESULT_VARIABLE rc)
@@ -28,3 +28,14 @@ foreach(case "--crosshair;nan,0,0;'nan' is not a number"
     message(FATAL_ERROR "viren ${option} ${value} wrote a screenshot")
   endif()
 endforeach()
+# `--db FILE` reaches the DICOM browser: with its layout shown the pane opens (and so creates)
+# the database named on the command line.
+execute_process(COMMAND ${VIREN} ${WORK}/tube.nrrd --no-settings --screenshot ${WORK}/db.png
+                        --layout "DICOM Browser" --db ${WORK}/fresh.sqlite
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "viren --db: exit ${rc}: ${err}")
+endif()
+if(NOT EXISTS ${WORK}/fresh.sqlite)
+  message(FATAL_ERROR "viren --db ${WORK}/fresh.sqlite: the browser did not open that database")
+endif()
