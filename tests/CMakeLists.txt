@@ -69,6 +69,10 @@ viren_unit_tests(viren_report_plugin_tests unit/report_plugin viren_report_findi
 # images and the overview under a display (tests skip without one).
 viren_unit_tests(viren_report_tests unit/report viren_report_logic viren_core Qt5::Gui
   gdcmMSFF gdcmDSED gdcmCommon)
+# The DICOM browser's presenter (the tree from a study database of synthetic DICOM, filters,
+# query trees, the drop rule, thumbnails) and the PACS nodes' validation and settings.
+viren_unit_tests(viren_dicomnet_plugin_tests unit/dicomnet_plugin viren_dicomnet_presenter
+  viren_core Qt5::Gui gdcmMSFF gdcmDSED gdcmCommon)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
@@ -77,13 +81,14 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic v
 viren_unit_tests(viren_cli_tests unit/cli Qt5::Core Qt5::Gui viren_surface_logic viren_io_logic
   ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
 add_dependencies(viren_cli_tests viren-cli)
+
 # A real DICOM server for the network tests (Debian's Orthanc as a child process on free ports,
 # filled through its REST API) and the synthetic DICOM data they send it.
 add_library(viren_orthanc_fixture STATIC common/OrthancServer.cpp)
 target_include_directories(viren_orthanc_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_compile_definitions(viren_orthanc_fixture PRIVATE ${VIREN_TEST_DEFS})
-target_link_libraries(viren_orthanc_fixture PUBLIC Qt5::Core Qt5::Network
-  PRIVATE DCMTK::dcmdata DCMTK::ofstd gdcmMSFF gdcmDSED gdcmCommon)
+target_link_libraries(viren_orthanc_fixture PUBLIC Qt5::Core Qt5::Network DCMTK::dcmdata
+  DCMTK::ofstd PRIVATE gdcmMSFF gdcmDSED gdcmCommon)
 
 # The local study database and DICOM networking (modules/dicomnet/logic; the network against the
 # Orthanc fixture, skipped without Orthanc); GDCM writes the synthetic instances
@@ -94,6 +99,12 @@ viren_unit_tests(viren_dicomnet_tests unit/dicomnet viren_dicomnet_logic viren_c
   Qt5::Sql gdcmMSFF gdcmDSED gdcmCommon)
 target_link_libraries(viren_dicomnet_tests PRIVATE viren_orthanc_fixture)
 add_dependencies(viren_dicomnet_tests viren-cli viren_plugin_dicomnet)
+# Retrieve time of a 134-slice series by C-GET and C-MOVE from a local Orthanc, DCMTK's getscu
+# and movescu timed beside (tools/bench_pacs_retrieve.cpp; reported, never asserted).
+add_executable(viren_bench_pacs_retrieve ${PROJECT_SOURCE_DIR}/tools/bench_pacs_retrieve.cpp)
+target_compile_definitions(viren_bench_pacs_retrieve PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_bench_pacs_retrieve PRIVATE viren_orthanc_fixture viren_dicomnet_logic
+  viren_core)
 
 # Benchmarks (reported, never asserted as timings).
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -101,6 +101,8 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
 // nor overwrite the user's saved layout and recent files.
 void MainWindow::setOptions(Options options) {
   options_ = options;
+  ui_->useSettings = options.useSettings;
+  ui_->interactive = options.interactive;
   // The user's autosave interval only when settings are used (else the default).
   autosave_->setIntervalSeconds(Autosave::configuredIntervalSeconds(options_.useSettings));
   if (options_.useSettings) {

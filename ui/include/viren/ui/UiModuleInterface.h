@@ -208,6 +208,12 @@ struct UiContext {
   /// sets it after the plugins are loaded, so a plugin reads it when it first opens the database,
   /// not in initializeUi.
   QString studyDatabase = {};
+  /// Whether plugins may read and write the user's settings (QSettings): false under
+  /// `viren --no-settings`, `--screenshot` and in tests (MainWindow::Options::useSettings; set
+  /// again when the options change, so read it when the settings are first needed).
+  bool useSettings = true;
+  /// Whether errors may be shown in dialogs (false: stderr; MainWindow::Options::interactive).
+  bool interactive = true;
 };
 
 class UiModuleInterface {
