@@ -7,8 +7,12 @@
 #include <dcmtk/dcmdata/dcfilefo.h>
 #include <dcmtk/dcmdata/dcuid.h>
 #include <dcmtk/dcmnet/assoc.h>
+#include <dcmtk/dcmnet/dcmtrans.h>
 #include <dcmtk/dcmnet/diutil.h>
 #include <dcmtk/oflog/oflog.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -180,6 +184,29 @@ std::string describe(const OFCondition& cond, const PacsNode& node, const LocalA
   return "network error with " + nodeName(node) + ": " + text;
 }
 
+namespace {
+
+// Acknowledges what it reads at once (TCP_QUICKACK, reset by Linux after a while, so set
+// before every read): a peer with Nagle's algorithm on then sends its next small write without
+// waiting for our delayed ACK.
+class NoDelayConnection : public DcmTCPConnection {
+ public:
+  using DcmTCPConnection::DcmTCPConnection;
+  ssize_t read(void* buf, size_t nbyte) override {
+    int one = 1;
+    ::setsockopt(getSocket(), IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
+    return DcmTCPConnection::read(buf, nbyte);
+  }
+};
+
+}  // namespace
+
+DcmTransportConnection* NoDelayLayer::createConnection(DcmNativeSocketType openSocket, OFBool) {
+  int one = 1;
+  ::setsockopt(openSocket, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  return new NoDelayConnection(openSocket);
+}
+
 Scu::Scu(const PacsNode& node, const LocalAe& local, const NetOptions& options)
     : node_(node), local_(local), options_(options) {
   initDcmtk();
@@ -202,6 +229,8 @@ Scu::Scu(const PacsNode& node, const LocalAe& local, const NetOptions& options)
 
 void Scu::connect() {
   OFCondition cond = initNetwork();
+  if (cond.bad()) throw DimseError("cannot set up the network: " + std::string(cond.text()));
+  cond = useSecureConnection(&layer_);
   if (cond.bad()) throw DimseError("cannot set up the network: " + std::string(cond.text()));
   cond = negotiateAssociation();
   if (cond.bad()) throw DimseError(describe(cond, node_, local_, options_, false));

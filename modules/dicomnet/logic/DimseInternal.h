@@ -5,6 +5,7 @@
 /// that say what happened, the presentation contexts, and the writing of a received instance.
 
 #include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmnet/dcmlayer.h>
 #include <dcmtk/dcmnet/scu.h>
 
 #include <string>
@@ -37,6 +38,20 @@ std::string nodeName(const PacsNode& node);
 std::string describe(const OFCondition& cond, const PacsNode& node, const LocalAe& local,
                      const NetOptions& options, bool afterRequest);
 
+/// Plain TCP connections with Nagle's algorithm off (TCP_NODELAY; Debian's DCMTK leaves it
+/// on). DCMTK writes a PDU's header and body separately: with Nagle on, the body waits for the
+/// peer's delayed ACK of the header, about 40 ms per message, so a C-GET answering each
+/// instance with a C-STORE response took 43 ms more per instance. Reads acknowledge at once
+/// (TCP_QUICKACK), for a peer that leaves Nagle on (Orthanc sending a C-MOVE's instances).
+/// Installed as the
+/// association's "secure" transport layer, which is what DCMTK lets one replace; the
+/// connection stays plain TCP, no TLS.
+class NoDelayLayer : public DcmTransportLayer {
+ public:
+  DcmTransportConnection* createConnection(DcmNativeSocketType openSocket,
+                                           OFBool useSecureLayer) override;
+};
+
 /// A DcmSCU set up for `node` from `local` with the timeouts (connect and association:
 /// connectTimeoutSeconds; each DIMSE message: dimseTimeoutSeconds, non-blocking).
 class Scu : public DcmSCU {
@@ -60,6 +75,7 @@ class Scu : public DcmSCU {
   PacsNode node_;
   LocalAe local_;
   NetOptions options_;
+  NoDelayLayer layer_;
 };
 
 /// The transfer syntaxes the C-MOVE storage SCP accepts, the compressed ones first (what the

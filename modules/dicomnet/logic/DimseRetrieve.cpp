@@ -168,6 +168,7 @@ class StoreReceiver {
       throw DimseError("the C-MOVE storage SCP cannot listen on port " +
                        std::to_string(local.port) + ": " + text);
     }
+    ASC_setTransportLayer(net_, &layer_, OFFalse);
     for (const std::string& uid : storageSopClasses(1000)) abstract_.push_back(uid);
     abstract_.push_back(UID_VerificationSOPClass);
     transfer_ = acceptedTransferSyntaxes();
@@ -198,9 +199,9 @@ class StoreReceiver {
         continue;
       }
       T_ASC_Association* assoc = nullptr;
-      const OFCondition cond =
-          ASC_receiveAssociation(net_, &assoc, ASC_DEFAULTMAXPDU * 4, nullptr, nullptr, OFFalse,
-                                 DUL_NOBLOCK, options_.connectTimeoutSeconds);
+      const OFCondition cond = ASC_receiveAssociation(
+          net_, &assoc, ASC_DEFAULTMAXPDU * 4, nullptr, nullptr,
+          OFTrue /* NoDelayLayer's plain TCP */, DUL_NOBLOCK, options_.connectTimeoutSeconds);
       if (cond.good()) handle(assoc);
       if (assoc) {
         ASC_dropSCPAssociation(assoc);
@@ -296,6 +297,7 @@ class StoreReceiver {
   NetOptions options_;
   RetrieveState& state_;
   T_ASC_Network* net_ = nullptr;
+  NoDelayLayer layer_;
   std::vector<std::string> abstract_, transfer_;
   std::atomic<bool> stop_{false};
   std::mutex mutex_;

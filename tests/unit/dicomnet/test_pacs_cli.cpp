@@ -97,7 +97,9 @@ TEST(PacsCli, GetByCGetAndByCMoveIntoAFolderInfoReads) {
   EXPECT_EQ(o.value("method").toString(), "C-GET");
   EXPECT_EQ(o.value("completed").toInt(), 10);
   EXPECT_EQ(o.value("failed").toInt(), 0);
-  EXPECT_NE(r.err.find("C-GET: 10 of 10 instances"), std::string::npos) << r.err;  // progress
+  // (The progress lines depend on how long it takes; DimseGet.StudyAndSeries checks the
+  // reports per instance.)
+  EXPECT_NE(r.err.find("retrieved 10 instances into"), std::string::npos) << r.err;
   CliResult info = runCli("info " + out.string());
   ASSERT_EQ(info.code, 0) << info.err;
   QJsonArray dims = json(info).object().value("dimensions").toArray();
