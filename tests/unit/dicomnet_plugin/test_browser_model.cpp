@@ -6,8 +6,11 @@
 
 #include <QCoreApplication>
 #include <QFile>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "BrowserModel.h"
 #include "DicomSeriesWriter.h"
@@ -291,4 +294,29 @@ TEST(BrowserModel, DropRule) {
   EXPECT_FALSE(dropIsForImport({q(a), q(nrrd)}));              // mixed files: opened
   EXPECT_FALSE(dropIsForImport({}));
   std::filesystem::remove_all(dir);
+}
+
+// A real JPEG-2000 CT slice (../shared/data/dicom_jpeg2000_series): GDCM decodes it, the window
+// of its header (or its min/max) gives a picture with contrast, not a flat square.
+TEST(BrowserModel, ThumbnailOfARealJpeg2000Slice) {
+  VIREN_REQUIRE_SHARED_DATA(series, "dicom_jpeg2000_series");
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(series))
+    if (e.is_regular_file()) files.push_back(e.path());
+  ASSERT_FALSE(files.empty());
+  std::sort(files.begin(), files.end());
+  std::string why;
+  const QImage t = renderThumbnail(files[files.size() / 2].string(), 96, &why);
+  ASSERT_FALSE(t.isNull()) << why;
+  EXPECT_EQ(std::max(t.width(), t.height()), 96);
+  double sum = 0, sum2 = 0;
+  for (int y = 0; y < t.height(); ++y)
+    for (int x = 0; x < t.width(); ++x) {
+      const double g = qGray(t.pixel(x, y));
+      sum += g;
+      sum2 += g * g;
+    }
+  const double n = double(t.width()) * t.height();
+  const double sd = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+  EXPECT_GT(sd, 20.0) << "a flat thumbnail (grey level spread " << sd << ")";
 }
