@@ -1,8 +1,9 @@
 // The DICOM browser in the workstation (issue 15): a folder dropped on the window is imported
 // into the study database and the DICOM Browser pane shows it selected; the search filters the
-// tree; a double click on a series opens it in the slice views; Tools > PACS Nodes... saves a
-// node in the settings and refuses an invalid one; File > Send to PACS... is enabled only with a
-// node. The PACS side (query, retrieve, screenshot) is in test_dicom_browser_pacs.cpp.
+// tree; a double click on a series opens it in the slice views; Remove Study removes a study with
+// its copied files; Tools > PACS Nodes... saves a node in the settings and refuses an invalid one,
+// and keeps it in memory only without settings. The PACS side (query, retrieve, screenshot) is in
+// test_dicom_browser_pacs.cpp.
 #include <gtest/gtest.h>
 
 #include <QAbstractItemModel>
@@ -119,9 +120,21 @@ TEST_F(DicomBrowserGui, DroppedFolderIsImportedShownSearchedAndOpened) {
   EXPECT_EQ(w.viewer().volume()->geometry().dimensions,
             (std::array<std::int64_t, 3>{test::kBrowserCols, test::kBrowserRows, 6}));
   EXPECT_EQ(w.viewer().volume()->metadata().seriesDescription, "Supine");
-  // The open study's DICOM files are what Send to PACS offers; without a node it is disabled.
   QAction* send = test::findAction(&w, "Send to PACS...");
   ASSERT_NE(send, nullptr);
+
+  // Remove Study (no question when not interactive): John's study goes, with its copies.
+  const QModelIndex john = model->index(1, 0);
+  ASSERT_EQ(john.data().toString(), "DOE, JOHN");
+  const auto johnsCopies = dir / "drop.storage" / "1.2.826.0.1.3680043.9.7.103";
+  EXPECT_TRUE(std::filesystem::exists(johnsCopies));  // dropped files are copied
+  tree->setCurrentIndex(model->index(0, 0, john));
+  auto* remove = w.findChild<QPushButton*>("dicomRemove");
+  ASSERT_TRUE(remove->isEnabled());
+  remove->click();
+  ASSERT_EQ(model->rowCount(), 1);
+  EXPECT_EQ(model->index(0, 0).data().toString(), "SMITH, ANNA");
+  EXPECT_FALSE(std::filesystem::exists(johnsCopies));
 }
 
 TEST_F(DicomBrowserGui, NodesDialogSavesANodeAndRefusesAnInvalidOne) {
