@@ -53,13 +53,13 @@ enum class QueryLevel { Study, Series };
 /// A C-FIND query (Study Root). Empty fields are returned but not matched.
 struct FindQuery {
   QueryLevel level = QueryLevel::Study;
-  std::string patientName;      ///< wildcards '*' and '?'
+  std::string patientName;  ///< wildcards '*' and '?'
   std::string patientId;
-  std::string studyDateFrom;    ///< YYYYMMDD; with studyDateTo a range, empty ends open
+  std::string studyDateFrom;  ///< YYYYMMDD; with studyDateTo a range, empty ends open
   std::string studyDateTo;
-  std::string modality;         ///< study level: ModalitiesInStudy; series level: Modality
+  std::string modality;  ///< study level: ModalitiesInStudy; series level: Modality
   std::string accessionNumber;
-  std::string studyInstanceUid; ///< required for the series level (the study's series)
+  std::string studyInstanceUid;  ///< required for the series level (the study's series)
 };
 
 /// One match: DICOM keyword -> value, e.g. "PatientName", "PatientID", "PatientBirthDate",
@@ -73,7 +73,8 @@ using FindMatch = std::map<std::string, std::string>;
 /// C-FIND. Throws DimseError (also for a series-level query without studyInstanceUid) or
 /// Canceled.
 std::vector<FindMatch> find(const PacsNode& node, const LocalAe& local, const FindQuery& query,
-                            const NetOptions& options = {}, const Progress::Range* progress = nullptr);
+                            const NetOptions& options = {},
+                            const Progress::Range* progress = nullptr);
 
 struct RetrieveResult {
   int completed = 0;               ///< instances received and written
