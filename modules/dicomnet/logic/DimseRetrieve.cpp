@@ -413,14 +413,19 @@ RetrieveResult move(const PacsNode& node, const LocalAe& local, const std::strin
   scu.release();
   if (const std::string error = state.error(); !error.empty() && state.received == 0)
     throw IoError("C-MOVE: " + error);
-  if (scu.last.seen && (scu.last.m_status & 0xF000) == 0xA000 && state.received == 0) {
+  // Nothing arrived and the node says it failed: a refused destination (0xA801), or a node
+  // that could not reach it (Orthanc answers 0xC000 when nothing listens where it knows VIREN).
+  const Uint16 status = scu.last.m_status;
+  if (scu.last.seen && status != STATUS_Success && (status & 0xF000) != 0xB000 &&
+      state.received == 0) {
     const std::string refused = receiver.refusedCaller();
-    throw DimseError(
-        "C-MOVE refused by " + nodeName(node) + ": " + DU_cmoveStatusString(scu.last.m_status) +
-        " (status " + hexStatus(scu.last.m_status) + "); the node must know the destination " +
-        local.aet + " at this host, port " + std::to_string(local.port) +
-        (refused.empty() ? std::string()
-                         : " (an association to another AE title came from " + refused + ")"));
+    throw DimseError("C-MOVE of " + scope(studyUid, seriesUid) + " refused by " + nodeName(node) +
+                     ": " + DU_cmoveStatusString(status) + " (status " + hexStatus(status) +
+                     "); the node must have it and know the destination " + local.aet +
+                     " at this host, port " + std::to_string(local.port) +
+                     (refused.empty()
+                          ? std::string()
+                          : " (an association to another AE title came from " + refused + ")"));
   }
   return finish(state, scu.last.seen ? &scu.last : nullptr, scu.last.m_status, node, "C-MOVE",
                 scope(studyUid, seriesUid));

@@ -161,5 +161,24 @@ TEST(DimseMove, UnknownCallingAetIsAClearError) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(15));
 }
 
+// Orthanc knows VIREN at env.movePort; the workstation listens on another port, so the node
+// cannot deliver: nothing arrives and the error names the destination it must know.
+TEST(DimseMove, DestinationTheNodeCannotReachIsAClearError) {
+  VIREN_START_PACS(env);
+  const LocalAe elsewhere{"VIREN", freeTcpPort()};
+  ASSERT_NE(elsewhere.port, env.movePort);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    move(env.node(), elsewhere, PacsTestEnv::kStudyA1, "", (env.dir / "m").string(),
+         nullProgress().range());
+    FAIL() << "a C-MOVE the node could not deliver succeeded";
+  } catch (const DimseError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("know the destination VIREN"), std::string::npos) << what;
+    EXPECT_NE(what.find(std::to_string(elsewhere.port)), std::string::npos) << what;
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+}
+
 }  // namespace
 }  // namespace viren::test
