@@ -132,6 +132,8 @@ TEST_F(DicomBrowserGui, DroppedFolderIsImportedShownSearchedAndOpened) {
   auto* remove = w.findChild<QPushButton*>("dicomRemove");
   ASSERT_TRUE(remove->isEnabled());
   remove->click();
+  EXPECT_TRUE(w.isBusy());  // in the background, with the status bar's progress
+  test::waitIdle(w);
   ASSERT_EQ(model->rowCount(), 1);
   EXPECT_EQ(model->index(0, 0).data().toString(), "SMITH, ANNA");
   EXPECT_FALSE(std::filesystem::exists(johnsCopies));

@@ -533,17 +533,22 @@ void DicomBrowserPane::removeSelected() {
                             QMessageBox::Yes | QMessageBox::Cancel,
                             QMessageBox::Cancel) != QMessageBox::Yes)
     return;
-  QString why;
-  StudyDb* db = owner_.database(&why);
-  try {
-    if (!db) throw IoError(why.toStdString());
-    db->removeStudy(uid.toStdString());
-  } catch (const std::exception& e) {
-    owner_.showError(tr("Remove Study"), QString::fromUtf8(e.what()));
-    return;
-  }
-  emit owner_.databaseChanged({});
-  setStatus(tr("Study removed."));
+  // Deleting a large study's copies takes a while: in the background, on the worker's own
+  // connection (StudyDb.h: one per thread), with the workstation's progress and one-job rule.
+  const std::string file = owner_.databaseFile();
+  owner_.startJob(
+      tr("Removing a study from the database"),
+      [file, uid](Progress& p) {
+        p.setBusy("Removing the study and its copied files");
+        StudyDb db(file);
+        if (!db.removeStudy(uid.toStdString())) throw IoError("the study is no longer in " + file);
+      },
+      [this](bool ok, bool canceled, const QString& error) {
+        if (!ok && !canceled) owner_.showError(tr("Remove Study"), error);
+        if (canceled && !error.isEmpty()) setStatus(error);  // refused: another job runs
+        emit owner_.databaseChanged({});
+        if (ok) setStatus(tr("Study removed."));
+      });
 }
 
 }  // namespace viren
