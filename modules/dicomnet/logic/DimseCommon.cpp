@@ -214,10 +214,10 @@ Scu::Scu(const PacsNode& node, const LocalAe& local, const NetOptions& options)
   checkAet(local_.aet, "the calling AE title");
   if (options_.connectTimeoutSeconds < 1 || options_.dimseTimeoutSeconds < 1)
     throw DimseError("timeouts must be at least 1 s");
-  setAETitle(local_.aet.c_str());
-  setPeerHostName(node_.host.c_str());
+  setAETitle(local_.aet);
+  setPeerHostName(node_.host);
   setPeerPort(static_cast<Uint16>(node_.port));
-  setPeerAETitle(node_.calledAet.c_str());
+  setPeerAETitle(node_.calledAet);
   setMaxReceivePDULength(ASC_DEFAULTMAXPDU * 4);
   // A global DCMTK setting (TCP connect); every call sets it to its own value.
   setConnectionTimeout(options_.connectTimeoutSeconds);
@@ -243,7 +243,7 @@ void Scu::check(const OFCondition& cond, const std::string& what) const {
 
 T_ASC_PresentationContextID Scu::contextFor(const std::string& abstractSyntax,
                                             const std::string& what) {
-  const T_ASC_PresentationContextID id = findAnyPresentationContextID(abstractSyntax.c_str(), "");
+  const T_ASC_PresentationContextID id = findAnyPresentationContextID(abstractSyntax, "");
   if (id == 0)
     throw DimseError(nodeName(node_) + " does not offer " + what + " (" +
                      dcmFindNameOfUID(abstractSyntax.c_str(), abstractSyntax.c_str()) + ")");
@@ -360,7 +360,7 @@ std::string writeInstance(DcmDataset& dataset, const std::string& outDir) {
   OFString uid;
   if (dataset.findAndGetOFString(DCM_SOPInstanceUID, uid).bad() || uid.empty())
     throw IoError("received an instance without SOP Instance UID");
-  std::string name(uid.c_str());
+  std::string name(uid);
   // A UID is digits and dots; anything else must not reach a path.
   for (char& c : name)
     if (!std::isdigit(static_cast<unsigned char>(c)) && c != '.') c = '_';

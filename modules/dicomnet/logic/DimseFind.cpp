@@ -54,11 +54,10 @@ bool isAscii(const std::string& s) {
 }
 
 std::string trim(const OFString& value) {
-  std::string s(value.c_str());
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
+  const auto b = value.find_first_not_of(" \t\r\n");
+  if (b == OFString_npos) return {};
+  const auto e = value.find_last_not_of(" \t\r\n");
+  return std::string(value.substr(b, e - b + 1));
 }
 
 // The DICOM date range of a query: "FROM-TO", "FROM-", "-TO", "DATE", or empty.

@@ -357,7 +357,7 @@ RetrieveResult get(const PacsNode& node, const LocalAe& local, const std::string
   for (const auto& [sop, syntaxes] : getStorageContexts()) {
     OFList<OFString> list;
     for (const std::string& ts : syntaxes) list.push_back(ts.c_str());
-    scu.addPresentationContext(sop.c_str(), list, ASC_SC_ROLE_SCUSCP);
+    scu.addPresentationContext(sop, list, ASC_SC_ROLE_SCUSCP);
   }
   progress.setBusy("C-GET of " + scope(studyUid, seriesUid) + " from " + nodeName(node));
   scu.connect();
@@ -399,7 +399,7 @@ RetrieveResult move(const PacsNode& node, const LocalAe& local, const std::strin
   scu.connect();
   const T_ASC_PresentationContextID id =
       scu.contextFor(UID_MOVEStudyRootQueryRetrieveInformationModel, "Study Root C-MOVE");
-  const OFCondition cond = scu.sendMOVERequest(id, local.aet.c_str(), &keys, nullptr);
+  const OFCondition cond = scu.sendMOVERequest(id, local.aet, &keys, nullptr);
   receiver.stop();
   if (scu.canceled || (progress.isCanceled() && cond.good())) {
     scu.abort();

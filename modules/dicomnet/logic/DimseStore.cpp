@@ -44,7 +44,7 @@ bool inspect(const std::string& file, Outgoing& out, std::string& why) {
   }
   ff.getMetaInfo()->findAndGetOFString(DCM_TransferSyntaxUID, ts);
   if (ts.empty()) ts = DcmXfer(ff.getDataset()->getOriginalXfer()).getXferID();
-  out = {file, sopClass.c_str(), ts.c_str()};
+  out = {file, sopClass, ts};
   return true;
 }
 
@@ -92,7 +92,7 @@ StoreResult store(const PacsNode& node, const LocalAe& local, const std::vector<
       for (const char* other :
            {UID_LittleEndianExplicitTransferSyntax, UID_LittleEndianImplicitTransferSyntax})
         if (ts != other) syntaxes.push_back(other);
-    scu.addPresentationContext(sopClass.c_str(), syntaxes);
+    scu.addPresentationContext(sopClass, syntaxes);
   }
   progress.setBusy("C-STORE to " + nodeName(node));
   scu.connect();

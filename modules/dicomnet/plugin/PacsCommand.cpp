@@ -101,7 +101,7 @@ class PacsCommand : public CliCommand {
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     if (args.empty()) throw Error("expected a sub-command: echo, find, get or store");
-    const std::string sub = args[0];
+    const std::string& sub = args[0];
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     std::set<std::string> values = kNodeOptions, flags;
     if (sub == "find") {
