@@ -21,6 +21,7 @@
 #include <mutex>
 
 #include "DimseInternal.h"
+#include "FileWalk.h"
 #include "viren/core/AtomicFile.h"
 
 namespace viren::dicomnet {
@@ -436,10 +437,8 @@ std::vector<std::string> collectDicomFiles(const std::vector<std::string>& paths
     const auto status = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(status)) throw DimseError("no such file or folder: " + path);
     if (std::filesystem::is_directory(status)) {
-      for (auto it = std::filesystem::recursive_directory_iterator(
-               path, std::filesystem::directory_options::skip_permission_denied, ec);
-           !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
-        if (it->is_regular_file() && isDicomFile(it->path())) out.push_back(it->path().string());
+      for (const std::string& file : regularFilesUnder(path, true, ec))
+        if (isDicomFile(file)) out.push_back(file);
       if (ec) throw DimseError("cannot read the folder " + path + ": " + ec.message());
     } else if (isDicomFile(path)) {
       out.push_back(path);

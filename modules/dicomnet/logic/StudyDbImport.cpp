@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "FileWalk.h"
 #include "StudyDbSql.h"
 #include "viren/core/AtomicFile.h"
 
@@ -43,9 +44,7 @@ std::vector<std::string> listFiles(const std::vector<std::string>& paths, Import
     if (fs::is_regular_file(st)) {
       found.push_back(p);
     } else if (fs::is_directory(st)) {
-      fs::recursive_directory_iterator it(p, fs::directory_options::skip_permission_denied, ec);
-      for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-        if (!it->is_symlink(ec) && it->is_regular_file(ec)) found.push_back(it->path().string());
+      found = regularFilesUnder(p, false, ec);
       if (ec) addError(result, p + ": cannot list the folder: " + ec.message());
       std::sort(found.begin(), found.end());
     } else {
