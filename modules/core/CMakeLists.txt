@@ -14,6 +14,8 @@ add_library(viren_core SHARED
   src/CliArgs.cpp
   src/LabelMap.cpp
   src/PathItem.cpp
+  src/LumenPreset.cpp include/viren/core/LumenPreset.h
+  src/AnalysedPath.cpp include/viren/core/AnalysedPath.h
   src/DerivedItems.cpp
   src/MaskChoices.cpp
   src/Measurement.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "viren/core/AnalysedPath.h"
 #include "viren/core/BackgroundJob.h"
 #include "viren/core/Error.h"
 #include "viren/core/Measurement.h"
@@ -79,16 +80,7 @@ QString AnalysisPresenter::hint() const {
   return {};
 }
 
-ItemId AnalysisPresenter::choosePath() const {
-  if (navigation_.valid()) {
-    const ItemId flown = navigation_.pathId();
-    if (study_.itemAs<PathItem>(flown) && study_.belongsToActiveVolume(flown)) return flown;
-  }
-  ItemId newest = 0;
-  for (const auto& p : study_.itemsOf<PathItem>())
-    if (study_.belongsToActiveVolume(p->id())) newest = p->id();
-  return newest;
-}
+ItemId AnalysisPresenter::choosePath() const { return analysedPath(study_, navigation_); }
 
 void AnalysisPresenter::resolve() {
   const ItemId id = choosePath();

@@ -28,14 +28,6 @@
 
 namespace viren::render {
 
-// The names are what the CLI and the pane's settings use; an unknown one is an error rather than
-// a silent default, so a typo in a script does not render with the wrong lumen.
-LumenPreset parseLumenPreset(const std::string& name) {
-  if (name == "air") return LumenPreset::Air;
-  if (name == "contrast") return LumenPreset::Contrast;
-  throw Error("unknown lumen preset '" + name + "' (use air or contrast)");
-}
-
 // The renderer's VTK objects stay behind the pimpl so that the public header need not pull in
 // VTK's rendering headers.
 struct EndoscopicRenderer::Impl {
@@ -52,12 +44,14 @@ namespace {
 void applyPreset(vtkVolumeProperty* p, LumenPreset preset) {
   auto color = vtkSmartPointer<vtkColorTransferFunction>::New();
   auto opacity = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  // The ramp's ends are the preset's (LumenPreset.h, shared with the unfolded views).
+  const LumenWall wall = lumenWall(preset);
   if (preset == LumenPreset::Air) {
     // Air (below about -700 HU) transparent; the mucosa and wall (-500 HU and up) opaque,
     // coloured like tissue.
     opacity->AddPoint(-1024, 0.0);
-    opacity->AddPoint(-700, 0.0);
-    opacity->AddPoint(-500, 0.6);
+    opacity->AddPoint(wall.lumenHu, 0.0);
+    opacity->AddPoint(wall.wallHu, 0.6);
     opacity->AddPoint(3000, 0.9);
     color->AddRGBPoint(-1024, 0.0, 0.0, 0.0);
     color->AddRGBPoint(-600, 0.75, 0.45, 0.40);
@@ -67,8 +61,8 @@ void applyPreset(vtkVolumeProperty* p, LumenPreset preset) {
     // Contrast blood (about 200 HU and more) transparent; the vessel wall and soft tissue
     // (below about 150 HU) opaque.
     opacity->AddPoint(-1024, 0.9);
-    opacity->AddPoint(120, 0.9);
-    opacity->AddPoint(180, 0.0);
+    opacity->AddPoint(wall.wallHu, 0.9);
+    opacity->AddPoint(wall.lumenHu, 0.0);
     opacity->AddPoint(3000, 0.0);
     color->AddRGBPoint(-1024, 0.3, 0.2, 0.2);
     color->AddRGBPoint(40, 0.85, 0.45, 0.40);

@@ -15,6 +15,7 @@
 
 #include <vtkSmartPointer.h>
 
+#include "viren/core/LumenPreset.h"
 #include "viren/core/Volume.h"
 #include "viren/nav/Camera.h"
 
@@ -26,9 +27,9 @@ class vtkVolumeProperty;
 
 namespace viren::render {
 
-enum class LumenPreset { Air, Contrast };
-/// "air" / "contrast" (throws viren::Error with the names otherwise).
-LumenPreset parseLumenPreset(const std::string& name);
+// The presets and their names live in core (LumenPreset.h), shared with the unfolded views.
+using viren::LumenPreset;
+using viren::parseLumenPreset;
 
 struct FrameOptions {
   int width = 512, height = 512;

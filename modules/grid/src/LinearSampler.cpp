@@ -1,10 +1,10 @@
-#include "viren/measure/Sampling.h"
+#include "viren/grid/LinearSampler.h"
 
 #include <cmath>
 
 #include "viren/core/Error.h"
 
-namespace viren::measure {
+namespace viren::grid {
 
 LinearSampler::LinearSampler(const Volume& volume, double outside)
     : volume_(volume), outside_(outside), dims_(volume.geometry().dimensions) {
@@ -62,4 +62,4 @@ double LinearSampler::atIndex(const Vec3& x) const {
                         [&](auto* p) { return interpolate(p, x); });
 }
 
-}  // namespace viren::measure
+}  // namespace viren::grid
