@@ -73,10 +73,11 @@ class WallCaster {
   }
 
  private:
-  /// Gradient normal (towards the lumen) lit by a headlight at the ray's origin: ambient 0.25,
+  /// Gradient normal (towards the lumen; central differences 1.5 voxels wide, which smooths the
+  /// voxels' staircase) lit by a headlight at the ray's origin: ambient 0.25,
   /// diffuse 0.7, specular 0.3 with power 20, as the endoscopic view's volume property.
   void shade(const Vec3& p, const Vec3& dir, std::uint8_t* rgb) const {
-    const double h = minSpacing_;
+    const double h = 1.5 * minSpacing_;
     Vec3 g{0, 0, 0};
     for (int a = 0; a < 3; ++a) {
       Vec3 e{0, 0, 0};

@@ -1,5 +1,7 @@
 #include "CoverageModule.h"
 
+#include "UnfoldPresenter.h"
+#include "UnfoldUi.h"
 #include "viren/core/CliCommand.h"
 
 namespace viren {
@@ -8,16 +10,15 @@ CoverageModule::CoverageModule() = default;
 CoverageModule::~CoverageModule() = default;
 
 void CoverageModule::initialize(ModuleContext& context, const std::string& moduleName) {
-  (void)context;
-  (void)moduleName;
+  context.commands.add(moduleName, makeUnfoldCommand());
 }
 
 // The panes exist only in the workstation (a headless run never calls initializeUi).
 void CoverageModule::initializeUi(UiContext& ui, const std::string& name) {
-  (void)ui;
-  (void)name;
+  unfold_ = registerUnfoldPanes(ui, name);
 }
 
-void CoverageModule::aboutToShutdown() {}
+// The panes refer to the presenter, the presenter to the study: it goes while they exist.
+void CoverageModule::aboutToShutdown() { unfold_.reset(); }
 
 }  // namespace viren

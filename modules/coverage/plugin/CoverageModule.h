@@ -13,6 +13,7 @@
 namespace viren {
 
 class CliCommand;
+class UnfoldPresenter;
 
 class CoverageModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
@@ -24,6 +25,13 @@ class CoverageModule : public QObject, public ModuleInterface, public UiModuleIn
   void initialize(ModuleContext& context, const std::string& moduleName) override;
   void initializeUi(UiContext& context, const std::string& moduleName) override;
   void aboutToShutdown() override;
+
+ private:
+  /// The Unfolded and Unfolded cube panes' presenter (UnfoldUi.h).
+  std::unique_ptr<UnfoldPresenter> unfold_;
 };
+
+/// `viren-cli unfold` (UnfoldCommand.cpp): the unfolded views as a PNG.
+std::unique_ptr<CliCommand> makeUnfoldCommand();
 
 }  // namespace viren
