@@ -13,6 +13,9 @@ get_property(plugins GLOBAL PROPERTY VIREN_PLUGINS)
 add_dependencies(viren_gui_tests ${plugins})
 # The Lumen profile, Cross-section and CPR panes on a tube with a narrowing.
 target_sources(viren_gui_tests PRIVATE test_measurement.cpp)
+# The Unfolded and Unfolded cube panes on the colon phantom with its centre curve as the path.
+target_sources(viren_gui_tests PRIVATE test_unfold.cpp)
+target_link_libraries(viren_gui_tests PRIVATE viren_navigation_logic)
 # File > Export report... (the report plugin's exporter) on a tube with two findings.
 target_sources(viren_gui_tests PRIVATE test_report_export.cpp)
 gtest_discover_tests(viren_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui

@@ -246,6 +246,8 @@ void UnfoldedPane::showState() {
   hint_->setVisible(!hint.isEmpty());
 }
 
+QImage UnfoldedPane::image() const { return p_.unfoldedImage(); }
+bool UnfoldedPane::computing() const { return p_.computing(); }
 int UnfoldedPane::imageRows() const { return p_.unfoldedImage().height(); }
 int UnfoldedPane::imageColumns() const { return p_.unfoldedImage().width(); }
 int UnfoldedPane::cameraRow() const { return p_.cameraRow(); }
@@ -363,6 +365,8 @@ void UnfoldCubePane::showState() {
                         .arg(p_.cubeComputing() ? tr(" (following the camera...)") : QString()));
 }
 
+QImage UnfoldCubePane::image() const { return p_.cubeImage(); }
+bool UnfoldCubePane::computing() const { return p_.cubeComputing(); }
 double UnfoldCubePane::position() const { return p_.cubePositionMm(); }
 QPoint UnfoldCubePane::viewPoint(int x, int y) const { return view_->widgetPoint(x, y); }
 

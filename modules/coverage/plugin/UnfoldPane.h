@@ -8,6 +8,7 @@
 /// one UnfoldPresenter; the unfolding is computed in the background with progress and cancel in
 /// the Unfolded pane, the cube off the GUI thread as the camera moves.
 
+#include <QImage>
 #include <QWidget>
 
 class QComboBox;
@@ -60,8 +61,12 @@ class UnfoldedPane : public QWidget {
   Q_PROPERTY(int imageRows READ imageRows)
   Q_PROPERTY(int imageColumns READ imageColumns)
   Q_PROPERTY(int cameraRow READ cameraRow)
+  Q_PROPERTY(QImage image READ image)
+  Q_PROPERTY(bool computing READ computing)
  public:
   UnfoldedPane(UnfoldPresenter& p, QWidget* parent = nullptr);
+  QImage image() const;
+  bool computing() const;
   int imageRows() const;
   int imageColumns() const;
   int cameraRow() const;
@@ -106,8 +111,12 @@ class CubeView : public QWidget {
 class UnfoldCubePane : public QWidget {
   Q_OBJECT
   Q_PROPERTY(double position READ position)
+  Q_PROPERTY(QImage image READ image)
+  Q_PROPERTY(bool computing READ computing)
  public:
   UnfoldCubePane(UnfoldPresenter& p, QWidget* parent = nullptr);
+  QImage image() const;
+  bool computing() const;
   double position() const;
   /// Where pixel (x, y) of the cube's image is in the view (CubeView), for tests.
   Q_INVOKABLE QPoint viewPoint(int x, int y) const;
