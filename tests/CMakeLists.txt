@@ -50,9 +50,10 @@ viren_unit_tests(viren_pathfinding_tests unit/pathfinding viren_pathfinding_logi
   viren_segmentation_logic viren_io_logic viren_core)
 viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core)
 viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logic viren_io_logic viren_core)
-# The unfolded views (cylindrical and cube) against analytic tubes and cavities.
+# The unfolded views (cylindrical and cube) against analytic tubes and cavities and the colon
+# phantom.
 set(viren_unfold_tests_TIMEOUT 120)
-viren_unit_tests(viren_unfold_tests unit/unfold viren_coverage_logic viren_core)
+viren_unit_tests(viren_unfold_tests unit/unfold viren_coverage_logic viren_io_logic viren_core)
 # The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
 # without a display or a main window (fake view models).
 viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui

@@ -11,6 +11,7 @@
 
 #include "viren/core/Error.h"
 #include "viren/coverage/Unfold.h"
+#include "viren/io/Phantoms.h"
 
 namespace viren::coverage {
 namespace {
@@ -381,6 +382,85 @@ TEST(Unfold, ContrastPreset) {
   // With the air preset the bright lumen is wall already: every ray stops on the path.
   const UnfoldImage air = unfoldCylindrical(ct, path, 32, 8);
   EXPECT_NEAR(std::hypot(air.hit(5, 4)[0], air.hit(5, 4)[1]), 0, 1e-9);
+}
+
+}  // namespace
+}  // namespace viren::coverage
+
+namespace viren::coverage {
+namespace {
+
+/// The colon phantom's curve point nearest to arc length `s` (its index).
+std::size_t curveIndex(const ColonLayout& l, double s) {
+  const auto it = std::lower_bound(l.arcMm.begin(), l.arcMm.end(), s);
+  return std::min(static_cast<std::size_t>(it - l.arcMm.begin()), l.arcMm.size() - 1);
+}
+
+/// The unfolded image's column of world direction `d` at the path frame `f`.
+double columnOf(const nav::PathFrame& f, const Vec3& d, int width) {
+  const Vec3 n = nav::fromGlm(f.normal), b = nav::fromGlm(glm::cross(f.tangent, f.normal));
+  double a = std::atan2(dot(d, b), dot(d, n));
+  if (a < 0) a += 2 * M_PI;
+  return a / (2 * M_PI) * width;
+}
+
+// The colon phantom (96 x 96 x 72 voxels, noise 20 HU) unfolded along its centre curve: both
+// polyps stand out of the wall at their arc length and angle, and every haustral fold narrows
+// the lumen at its arc length and deepest angle, while the wall half way between folds lies at
+// the lumen's radius.
+TEST(Unfold, ColonPhantomShowsFoldsAndPolyps) {
+  PhantomOptions o;
+  o.kind = "colon";
+  o.dimensions = {96, 96, 72};
+  const Volume ct = makePhantom(o);
+  const ColonLayout l = colonLayout(o);
+  const nav::PathFrames path(l.curveMm);
+  const double L = path.length();
+  const int W = 180, H = static_cast<int>(std::lround(L)) + 1;  // 2 degrees, 1 mm
+  const UnfoldImage img = unfoldCylindrical(ct, path, W, H);
+  EXPECT_GT(img.hitFraction(), 0.99);
+  auto rowOf = [&](double s) { return static_cast<int>(std::lround(s / L * (H - 1))); };
+  auto depth = [&](int c, int r) {
+    const int cc = ((c % W) + W) % W;
+    return distance(img.hit(cc, r), nav::fromGlm(path.at(img.rowS[r]).position));
+  };
+  ASSERT_EQ(l.polyps.size(), 2u);
+  for (const ColonPolyp& p : l.polyps) {
+    const int r0 = rowOf(p.arcMm);
+    const double c0 = columnOf(path.at(p.arcMm), p.direction, W);
+    // The nearest wall within +-10 rows and +-20 columns is the polyp's top.
+    double best = 1e9;
+    int br = -1, bc = -1;
+    for (int r = std::max(0, r0 - 10); r <= std::min(H - 1, r0 + 10); ++r)
+      for (int c = static_cast<int>(c0) - 20; c <= static_cast<int>(c0) + 20; ++c)
+        if (depth(c, r) < best) {
+          best = depth(c, r);
+          br = r;
+          bc = c;
+        }
+    const double radius = l.radiusMm[curveIndex(l, p.arcMm)];
+    EXPECT_LT(best, radius - p.radiusMm) << "polyp at " << p.arcMm;
+    EXPECT_NEAR(br, r0, 3) << "polyp at " << p.arcMm;
+    EXPECT_NEAR(bc, c0, 4) << "polyp at " << p.arcMm;
+  }
+  ASSERT_GE(l.foldArcMm.size(), 5u);
+  for (std::size_t k = 0; k < l.foldArcMm.size(); ++k) {
+    const std::size_t i = curveIndex(l, l.foldArcMm[k]);
+    const Vec3 d = add(scale(l.frameNormal[i], std::cos(l.foldAngleRad[k])),
+                       scale(l.frameBinormal[i], std::sin(l.foldAngleRad[k])));
+    const int c = static_cast<int>(std::lround(columnOf(path.at(l.foldArcMm[k]), d, W)));
+    const int r = rowOf(l.foldArcMm[k]);
+    // The fold's crest: at least half its depth inside the lumen's radius.
+    double crest = 1e9;
+    for (int dr = -2; dr <= 2; ++dr) crest = std::min(crest, depth(c, r + dr));
+    EXPECT_LT(crest, l.radiusMm[i] - l.foldDepthMm / 2) << "fold at " << l.foldArcMm[k];
+    // Half way to the next fold the wall is back at the radius (within 1.5 mm).
+    const double mid = l.foldArcMm[k] + 11 * l.scale;
+    if (mid < L - 15 * l.scale) {
+      EXPECT_NEAR(depth(c, rowOf(mid)), l.radiusMm[curveIndex(l, mid)], 1.5)
+          << "between folds at " << mid;
+    }
+  }
 }
 
 }  // namespace
