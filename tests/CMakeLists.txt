@@ -63,6 +63,8 @@ viren_unit_tests(viren_segmentation_plugin_tests unit/segmentation_plugin viren_
 # The analysis panes' presenter (lumen profile, cross-section, CPR) without a display.
 viren_unit_tests(viren_measurement_plugin_tests unit/measurement_plugin
   viren_measurement_presenter viren_core)
+# The unfolded views' presenter (the Unfolded and Unfolded cube panes' state) without a display.
+viren_unit_tests(viren_unfold_plugin_tests unit/unfold_plugin viren_coverage_presenter viren_core)
 # The Measurements presenter (placing, dragging, the table's rows) without a display.
 viren_unit_tests(viren_measurement_tools_tests unit/measurement_tools
   viren_measurement_tools_presenter viren_core)
