@@ -28,6 +28,7 @@ class WallCaster {
       : sampler_(ct, ct.range().first), wall_(lumenWall(o.preset)), maxRayMm_(o.maxRayMm) {
     const auto& sp = ct.geometry().spacing;
     minSpacing_ = std::min({sp[0], sp[1], sp[2]});
+    gradientMm_ = std::max({sp[0], sp[1], sp[2]});
     stepMm_ = o.stepMm > 0 ? o.stepMm : minSpacing_ / 2;
     // +1 on the wall's side of the level, -1 on the lumen's: a crossing is a sign change.
     sign_ = wall_.wallHu > wall_.lumenHu ? 1 : -1;
@@ -73,16 +74,23 @@ class WallCaster {
   }
 
  private:
-  /// Gradient normal (towards the lumen; central differences 1.5 voxels wide, which smooths the
-  /// voxels' staircase) lit by a headlight at the ray's origin: ambient 0.25,
-  /// diffuse 0.7, specular 0.3 with power 20, as the endoscopic view's volume property.
+  /// Gradient normal (towards the lumen; central differences 1.5 of the largest voxel spacing
+  /// wide, averaged over a cube, so that thick slices' staircase and the noise do not ripple the
+  /// shading) lit by a headlight at the ray's origin: ambient 0.25, diffuse 0.7, specular 0.3 with
+  /// power 20, as the endoscopic view's volume property.
   void shade(const Vec3& p, const Vec3& dir, std::uint8_t* rgb) const {
-    const double h = 1.5 * minSpacing_;
+    const double h = 1.5 * gradientMm_;
+    // The gradient averaged over the 8 corners of a cube of edge h around the hit point: a box
+    // filter of the field's derivative, which the slices' staircase and the noise cannot ripple.
     Vec3 g{0, 0, 0};
-    for (int a = 0; a < 3; ++a) {
-      Vec3 e{0, 0, 0};
-      e[a] = h;
-      g[a] = level(sampler_.index(add(p, e))) - level(sampler_.index(sub(p, e)));
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3 q = add(p, Vec3{(corner & 1 ? 0.5 : -0.5) * h, (corner & 2 ? 0.5 : -0.5) * h,
+                                 (corner & 4 ? 0.5 : -0.5) * h});
+      for (int a = 0; a < 3; ++a) {
+        Vec3 e{0, 0, 0};
+        e[a] = h;
+        g[a] += level(sampler_.index(add(q, e))) - level(sampler_.index(sub(q, e)));
+      }
     }
     const Vec3 n = unit(scale(g, -1));
     // The light and the eye both sit at the ray's origin: n.l = n.h.
@@ -96,7 +104,7 @@ class WallCaster {
 
   grid::LinearSampler sampler_;
   LumenWall wall_;
-  double maxRayMm_ = 60, stepMm_ = 0.5, minSpacing_ = 1, sign_ = 1;
+  double maxRayMm_ = 60, stepMm_ = 0.5, minSpacing_ = 1, gradientMm_ = 1, sign_ = 1;
   Vec3 base_{1, 1, 1};
 };
 
