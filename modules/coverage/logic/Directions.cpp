@@ -15,9 +15,12 @@ Directions parseDirections(const std::string& text) {
 
 std::string directionsName(Directions d) {
   switch (d) {
-    case Directions::Forward: return "forward";
-    case Directions::Backward: return "backward";
-    case Directions::Both: break;
+    case Directions::Forward:
+      return "forward";
+    case Directions::Backward:
+      return "backward";
+    case Directions::Both:
+      break;
   }
   return "both";
 }

@@ -106,8 +106,11 @@ struct Patch {
   /// field of view of BestViewOptions). Valid when hasView.
   bool hasView = false;
   CameraPose view;
-  double viewArcMm = -1;        ///< the view's arc length on the path
-  double viewSeenAreaMm2 = 0;   ///< the patch's area that view shows
+  double viewArcMm = -1;       ///< the view's arc length on the path
+  double viewSeenAreaMm2 = 0;  ///< the patch's area that view shows
+  /// (Added for the review.) Every triangle that view counts as seen, ascending (the patch's
+  /// and others'): what visiting the patch adds to the seen map. Filled with the view.
+  std::vector<std::int32_t> viewVisible{};
 };
 
 /// The unseen patches of `seen`, largest area first (ties: smallest first triangle id). Their
@@ -116,7 +119,7 @@ std::vector<Patch> unseenPatches(const WallMesh& wall, const std::vector<std::ui
 
 struct BestViewOptions {
   double fieldOfViewDeg = 90;
-  int size = 128;            ///< id buffer edge (pixels)
+  int size = 128;  ///< id buffer edge (pixels)
   ViewCriteria criteria;
   double candidateStepMm = 2;  ///< path positions tried (within criteria.maxDistanceMm of it)
   int maxCandidates = 32;      ///< at most this many positions per patch (evenly thinned)
@@ -141,6 +144,11 @@ struct FlightOptions {
   double stepMm = 1;  ///< one frame every stepMm along the path
   int size = 256;     ///< frame edge (pixels)
   ViewCriteria criteria;
+  // (Added.) The best views of the patches (findBestViews; its field of view and criteria are
+  // the flight's, its id buffer edge `size`):
+  double candidateStepMm = 2;  ///< path positions tried per patch
+  int maxCandidates = 32;      ///< at most this many per patch
+  int maxPatchViews = -1;      ///< views for the largest this many patches only (-1: all)
 };
 
 struct CoverageResult {
@@ -150,6 +158,7 @@ struct CoverageResult {
   int frames = 0;
   std::vector<std::uint8_t> seen;  ///< per triangle of the wall
   std::vector<Patch> patches;      ///< largest first, with views
+  double pathLengthMm = 0;         ///< (added) the path's arc length
 };
 
 /// The automatic fly-through along `pathMm` (rotation-minimising frames, camera looking along the
@@ -161,6 +170,42 @@ CoverageResult simulateFlight(const VisibilityRenderer& renderer, const std::vec
 /// `viren-cli coverage`'s JSON (wall_area_mm2, seen_area_mm2, seen_percent, frames, patches
 /// with area_mm2, centroid_mm, view {position_mm, direction, up, arc_mm, seen_area_mm2}).
 std::string coverageToJson(const CoverageResult& result, const FlightOptions& options);
+
+/// (Added.) The guided review of the missed patches: the reader flies the path (once per
+/// direction flown) at a reading speed, then visits every listed patch's best view in turn and
+/// dwells there. Patches smaller than minPatchAreaMm2 are not visited.
+struct ReviewOptions {
+  double readingSpeedMmPerS = 15;  ///< fly-through speed while reading (mm/s)
+  double dwellSPerPatch = 3;       ///< time at each visited patch (s), the move there included
+  double minPatchAreaMm2 = 0;      ///< smallest patch visited (mm2)
+};
+
+struct ReviewResult {
+  ReviewOptions options;
+  double seenAreaMm2 = 0;  ///< after the review
+  double seenPercent = 0;
+  int patchesVisited = 0;          ///< patches with a view that were visited
+  double flightTimeS = 0;          ///< flown length / reading speed
+  double dwellTimeS = 0;           ///< patchesVisited x dwell
+  double readingTimeS = 0;         ///< flightTimeS + dwellTimeS
+  std::vector<std::uint8_t> seen;  ///< the seen map after the review
+};
+
+/// The seen map `seen` with, for every patch of at least minPatchAreaMm2 that has a view, the
+/// triangles its view shows (Patch::viewVisible) added; the reading time of flying
+/// `flownLengthMm` (the path's length times the directions flown) and visiting them. Throws
+/// viren::Error for a seen map of another size or a speed <= 0 or a dwell < 0.
+ReviewResult reviewPatches(const WallMesh& wall, const std::vector<std::uint8_t>& seen,
+                           const std::vector<Patch>& patches, double flownLengthMm,
+                           const ReviewOptions& options = {});
+/// The path length the flight flew: once per direction.
+double flownLengthMm(const CoverageResult& result, Directions directions);
+
+/// coverageToJson with a "review" object: {seen_area_mm2, seen_percent, patches_visited,
+/// flight_time_s, dwell_time_s, reading_time_s, reading_speed_mm_per_s, dwell_s_per_patch,
+/// min_patch_area_mm2}.
+std::string coverageToJson(const CoverageResult& result, const FlightOptions& options,
+                           const ReviewResult& review);
 
 /// A copy of `mesh` with a per-triangle unsigned char cell array "seen" (0/1) from `seen`.
 vtkSmartPointer<vtkPolyData> meshWithSeen(vtkPolyData* mesh, const std::vector<std::uint8_t>& seen);
