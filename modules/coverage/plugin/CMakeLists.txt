@@ -17,6 +17,7 @@ if(COVERAGE_PRESENTER_SOURCES OR COVERAGE_UI_SOURCES)
 endif()
 
 set(COVERAGE_PLUGIN_LIBS viren_coverage_logic viren_surface_logic viren_pathfinding_logic
+  viren_measurement_logic
   viren_core viren_ui Qt5::Gui Qt5::Widgets)
 if(COVERAGE_PRESENTER_SOURCES)
   add_library(viren_coverage_presenter STATIC ${COVERAGE_PRESENTER_SOURCES})

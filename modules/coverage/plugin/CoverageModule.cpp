@@ -8,8 +8,7 @@ CoverageModule::CoverageModule() = default;
 CoverageModule::~CoverageModule() = default;
 
 void CoverageModule::initialize(ModuleContext& context, const std::string& moduleName) {
-  (void)context;
-  (void)moduleName;
+  context.commands.add(moduleName, makeCoverageCommand());
 }
 
 // The panes exist only in the workstation (a headless run never calls initializeUi).

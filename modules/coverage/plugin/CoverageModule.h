@@ -26,4 +26,7 @@ class CoverageModule : public QObject, public ModuleInterface, public UiModuleIn
   void aboutToShutdown() override;
 };
 
+/// `viren-cli coverage` (CoverageCommand.cpp).
+std::unique_ptr<CliCommand> makeCoverageCommand();
+
 }  // namespace viren
