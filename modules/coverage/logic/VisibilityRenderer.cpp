@@ -23,6 +23,9 @@ struct VisibilityRenderer::Grid {
   };
   std::vector<Cell> cells;          ///< non-empty cells only
   std::vector<std::int32_t> order;  ///< triangle ids, grouped by cell
+  /// The triangles' corners (x, y, z of each, mm) in `order`: the render reads them in
+  /// sequence instead of gathering vertices from all over the mesh (cache misses dominated).
+  std::vector<std::array<float, 9>> corners;
 };
 
 namespace {
@@ -73,12 +76,61 @@ struct CamPoint {
   double x, y, z;
 };
 
+// Coarse occlusion: per tile of 8 x 8 pixels the farthest surface drawn (as the smallest 1/z;
+// 0 while a pixel is empty), refreshed lazily where pixels were written; a cell whose box lies
+// behind every pixel of the tiles its projection covers is skipped.
+class OcclusionTiles {
+ public:
+  static constexpr int kTile = 8;
+  OcclusionTiles(int width, int height, const std::vector<float>& invDepth)
+      : width_(width),
+        height_(height),
+        tilesX_((width + kTile - 1) / kTile),
+        minInvZ_(static_cast<std::size_t>(tilesX_) *
+                     static_cast<std::size_t>((height + kTile - 1) / kTile),
+                 0.0F),
+        dirty_(minInvZ_.size(), 0),
+        invDepth_(invDepth) {}
+
+  void touch(int x, int y) {
+    dirty_[static_cast<std::size_t>((y / kTile) * tilesX_ + x / kTile)] = 1;
+  }
+
+  /// Whether every pixel of the tiles over [x0, x1] x [y0, y1] holds a surface nearer than
+  /// 1 / maxInvZ.
+  bool hidden(int x0, int y0, int x1, int y1, double maxInvZ) {
+    for (int ty = y0 / kTile; ty <= y1 / kTile; ++ty)
+      for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) {
+        const auto t = static_cast<std::size_t>(ty * tilesX_ + tx);
+        if (dirty_[t] != 0) refresh(tx, ty, t);
+        if (!(minInvZ_[t] > maxInvZ)) return false;
+      }
+    return true;
+  }
+
+ private:
+  void refresh(int tx, int ty, std::size_t t) {
+    float m = std::numeric_limits<float>::infinity();
+    for (int y = ty * kTile; y < std::min(height_, (ty + 1) * kTile); ++y)
+      for (int x = tx * kTile; x < std::min(width_, (tx + 1) * kTile); ++x)
+        m = std::min(m, invDepth_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
+                                  static_cast<std::size_t>(x)]);
+    minInvZ_[t] = m;
+    dirty_[t] = 0;
+  }
+
+  int width_, height_, tilesX_;
+  std::vector<float> minInvZ_;
+  std::vector<std::uint8_t> dirty_;
+  const std::vector<float>& invDepth_;
+};
+
 // Rasterises one triangle of camera-space points (all z >= near) into the buffers.
 class Rasteriser {
  public:
   Rasteriser(const View& v, double farMm, std::vector<float>& invDepth,
-             std::vector<std::int32_t>& ids)
-      : v_(v), minInvZ_(1 / farMm), invDepth_(invDepth), ids_(ids) {}
+             std::vector<std::int32_t>& ids, OcclusionTiles& tiles)
+      : v_(v), minInvZ_(1 / farMm), invDepth_(invDepth), ids_(ids), tiles_(tiles) {}
 
   void triangle(const CamPoint& a, const CamPoint& b, const CamPoint& c, std::int32_t id) {
     Screen p[3] = {project(a), project(b), project(c)};
@@ -125,6 +177,7 @@ class Rasteriser {
           if (iz >= minInvZ_ && iz > invDepth_[index]) {
             invDepth_[index] = static_cast<float>(iz);
             ids_[index] = id;
+            tiles_.touch(x, y);
           }
         }
         w[0] += dx[0];
@@ -152,6 +205,7 @@ class Rasteriser {
   double minInvZ_;
   std::vector<float>& invDepth_;
   std::vector<std::int32_t>& ids_;
+  OcclusionTiles& tiles_;
 };
 
 // The triangle's camera-space points clipped against z >= near, drawn as one or two triangles.
@@ -170,6 +224,33 @@ void drawClipped(Rasteriser& raster, const CamPoint (&c)[3], std::int32_t id) {
   }
   if (n >= 3) raster.triangle(poly[0], poly[1], poly[2], id);
   if (n == 4) raster.triangle(poly[0], poly[2], poly[3], id);
+}
+
+// Whether the cell's box, wholly in front of the near plane, projects onto tiles that already
+// hold nearer surfaces at every pixel.
+bool occluded(const View& v, const Vec3& lo, const Vec3& hi, OcclusionTiles& tiles) {
+  double minZ = std::numeric_limits<double>::infinity();
+  double x0 = minZ, y0 = minZ, x1 = -minZ, y1 = -minZ;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p{(corner & 1) != 0 ? hi[0] : lo[0], (corner & 2) != 0 ? hi[1] : lo[1],
+                 (corner & 4) != 0 ? hi[2] : lo[2]};
+    const Vec3 d = sub(p, v.eye);
+    const double z = dot(d, v.f);
+    if (z < kNearMm) return false;
+    minZ = std::min(minZ, z);
+    const double sx = (dot(d, v.r) / z / v.tanH + 1) * 0.5 * v.width;
+    const double sy = (1 - dot(d, v.u) / z / v.tanV) * 0.5 * v.height;
+    x0 = std::min(x0, sx);
+    x1 = std::max(x1, sx);
+    y0 = std::min(y0, sy);
+    y1 = std::max(y1, sy);
+  }
+  const int px0 = std::max(0, static_cast<int>(std::floor(std::max(x0, -1.0))));
+  const int px1 = std::min(v.width - 1, static_cast<int>(std::floor(std::min(x1, 1e9))));
+  const int py0 = std::max(0, static_cast<int>(std::floor(std::max(y0, -1.0))));
+  const int py1 = std::min(v.height - 1, static_cast<int>(std::floor(std::min(y1, 1e9))));
+  if (px0 > px1 || py0 > py1) return true;  // projects beside the image
+  return tiles.hidden(px0, py0, px1, py1, 1 / minZ);
 }
 
 }  // namespace
@@ -204,8 +285,13 @@ VisibilityRenderer::VisibilityRenderer(std::shared_ptr<const WallMesh> wall)
   std::sort(keyed.begin(), keyed.end());
   auto grid = std::make_shared<Grid>();
   grid->order.resize(n);
+  grid->corners.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     grid->order[i] = keyed[i].second;
+    for (int j = 0; j < 3; ++j)
+      for (int a = 0; a < 3; ++a)
+        grid->corners[i][static_cast<std::size_t>(3 * j + a)] = static_cast<float>(
+            w.vertices[static_cast<std::size_t>(w.triangles[keyed[i].second][j])][a]);
     if (i == 0 || keyed[i].first != keyed[i - 1].first) {
       Grid::Cell cell;
       cell.begin = cell.end = static_cast<std::uint32_t>(i);
@@ -265,16 +351,20 @@ IdBuffer VisibilityRenderer::render(const CameraPose& camera, int width, int hei
   }
   std::sort(visible.begin(), visible.end());
 
-  Rasteriser raster(v, farMm, invDepth, out.ids);
-  const WallMesh& w = *wall_;
+  OcclusionTiles tiles(width, height, invDepth);
+  Rasteriser raster(v, farMm, invDepth, out.ids, tiles);
   for (const auto& [d2, ci] : visible) {
     const Grid::Cell& c = grid_->cells[ci];
+    if (occluded(v, c.lo, c.hi, tiles)) continue;
     for (std::uint32_t k = c.begin; k < c.end; ++k) {
       const std::int32_t t = grid_->order[k];
+      const std::array<float, 9>& corner = grid_->corners[k];
       CamPoint p[3];
       int behind = 0, beyond = 0, left = 0, right = 0, below = 0, above = 0;
       for (int j = 0; j < 3; ++j) {
-        const Vec3 d = sub(w.vertices[static_cast<std::size_t>(w.triangles[t][j])], v.eye);
+        const Vec3 d{corner[static_cast<std::size_t>(3 * j)] - v.eye[0],
+                     corner[static_cast<std::size_t>(3 * j + 1)] - v.eye[1],
+                     corner[static_cast<std::size_t>(3 * j + 2)] - v.eye[2]};
         p[j] = {dot(d, v.r), dot(d, v.u), dot(d, v.f)};
         behind += p[j].z < kNearMm;
         beyond += p[j].z > farMm;
@@ -310,13 +400,18 @@ std::vector<std::int32_t> VisibilityRenderer::visibleTriangles(const CameraPose&
   const double max2 = criteria.maxDistanceMm * criteria.maxDistanceMm;
   for (int y = 0; y < height; ++y) {
     const double sy = (1 - 2 * (y + 0.5) / height) * v.tanV;
+    std::int32_t last = -1;
     for (int x = 0; x < width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
                             static_cast<std::size_t>(x);
-      if (buffer.ids[i] < 0) continue;
+      // Neighbouring pixels mostly show one triangle: taken once per run.
+      if (buffer.ids[i] < 0 || buffer.ids[i] == last) continue;
       const double sx = (2 * (x + 0.5) / width - 1) * v.tanH;
       const double z = buffer.depthMm[i];
-      if (z * z * (1 + sx * sx + sy * sy) <= max2) ids.push_back(buffer.ids[i]);
+      if (z * z * (1 + sx * sx + sy * sy) <= max2) {
+        ids.push_back(buffer.ids[i]);
+        last = buffer.ids[i];
+      }
     }
   }
   std::sort(ids.begin(), ids.end());
