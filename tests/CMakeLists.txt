@@ -52,7 +52,7 @@ viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core
 viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logic viren_io_logic viren_core)
 # The coverage logic (issue 16): tube phantoms through the surface module's mesh.
 viren_unit_tests(viren_coverage_tests unit/coverage viren_coverage_logic viren_surface_logic
-  viren_navigation_logic viren_core)
+  viren_navigation_logic viren_core Qt5::Core)
 # The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
 # without a display or a main window (fake view models).
 viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui

@@ -41,6 +41,16 @@ std::vector<CameraPose> flightCameras(const nav::PathFrames& path, const FlightO
   return cameras;
 }
 
+BestViewOptions bestViewOptions(const FlightOptions& options) {
+  BestViewOptions bv;
+  bv.fieldOfViewDeg = options.fieldOfViewDeg;
+  bv.size = options.size;
+  bv.criteria = options.criteria;
+  bv.candidateStepMm = options.candidateStepMm;
+  bv.maxCandidates = options.maxCandidates;
+  return bv;
+}
+
 QJsonArray json3(const Vec3& v) { return QJsonArray{v[0], v[1], v[2]}; }
 
 QJsonObject coverageObject(const CoverageResult& r, const FlightOptions& o) {
@@ -143,13 +153,8 @@ CoverageResult simulateFlight(const VisibilityRenderer& renderer, const std::vec
   r.patches = unseenPatches(wall, r.seen);
   progress.sub(0.7, 0.75).setFraction(1);
   progress.setMessage("finding the views of " + std::to_string(r.patches.size()) + " patches");
-  BestViewOptions bv;
-  bv.fieldOfViewDeg = options.fieldOfViewDeg;
-  bv.size = options.size;
-  bv.criteria = options.criteria;
-  bv.candidateStepMm = options.candidateStepMm;
-  bv.maxCandidates = options.maxCandidates;
-  findBestViews(renderer, path, r.patches, bv, progress.sub(0.75, 1), options.maxPatchViews);
+  findBestViews(renderer, path, r.patches, bestViewOptions(options), progress.sub(0.75, 1),
+                options.maxPatchViews);
   return r;
 }
 
@@ -164,15 +169,60 @@ ReviewResult reviewPatches(const WallMesh& wall, const std::vector<std::uint8_t>
   r.options = options;
   r.seen = seen;
   for (const Patch& p : patches) {
-    if (!p.hasView || p.areaMm2 < options.minPatchAreaMm2) continue;
+    // A patch that no view on the path shows is not visited: it cannot be seen from the path.
+    if (!p.hasView || !(p.viewSeenAreaMm2 > 0) || p.areaMm2 < options.minPatchAreaMm2) continue;
     ++r.patchesVisited;
     markSeen(wall, p.viewVisible, r.seen);
   }
   r.seenAreaMm2 = seenAreaMm2(wall, r.seen);
   r.seenPercent = wall.totalAreaMm2 > 0 ? 100 * r.seenAreaMm2 / wall.totalAreaMm2 : 0;
+  r.rounds.push_back({r.patchesVisited, r.seenPercent});
   r.flightTimeS = std::max(0.0, flownLengthMm) / options.readingSpeedMmPerS;
   r.dwellTimeS = r.patchesVisited * options.dwellSPerPatch;
   r.readingTimeS = r.flightTimeS + r.dwellTimeS;
+  return r;
+}
+
+ReviewResult reviewInRounds(const VisibilityRenderer& renderer, const std::vector<Vec3>& pathMm,
+                            const CoverageResult& flight, const FlightOptions& options,
+                            const ReviewOptions& review, const Progress::Range& progress) {
+  if (review.rounds < 1) throw Error("the review needs at least one round");
+  const WallMesh& wall = renderer.wall();
+  ReviewResult r = reviewPatches(wall, flight.seen, flight.patches,
+                                 flownLengthMm(flight, options.directions), review);
+  const nav::PathFrames path(pathMm);
+  for (int round = 2; round <= review.rounds; ++round) {
+    progress.throwIfCanceled();
+    progress.setMessage("review round " + std::to_string(round));
+    std::vector<Patch> left = unseenPatches(wall, r.seen);
+    left.erase(std::remove_if(left.begin(), left.end(),
+                              [&](const Patch& p) { return p.areaMm2 < review.minPatchAreaMm2; }),
+               left.end());
+    const double begin = static_cast<double>(round - 2) / (review.rounds - 1);
+    const double end = static_cast<double>(round - 1) / (review.rounds - 1);
+    findBestViews(renderer, path, left, bestViewOptions(options), progress.sub(begin, end),
+                  options.maxPatchViews);
+    ReviewRound step;
+    double added = 0;
+    for (const Patch& p : left) {
+      if (!p.hasView || !(p.viewSeenAreaMm2 > 0)) continue;
+      ++step.patchesVisited;
+      added += markSeen(wall, p.viewVisible, r.seen);
+    }
+    r.patchesVisited += step.patchesVisited;
+    r.seenAreaMm2 = seenAreaMm2(wall, r.seen);
+    r.seenPercent = wall.totalAreaMm2 > 0 ? 100 * r.seenAreaMm2 / wall.totalAreaMm2 : 0;
+    step.seenPercent = r.seenPercent;
+    r.rounds.push_back(step);
+    if (step.patchesVisited == 0) {
+      r.rounds.pop_back();
+      break;  // nothing more to see from the path
+    }
+    if (!(added > 0)) break;
+  }
+  r.dwellTimeS = r.patchesVisited * review.dwellSPerPatch;
+  r.readingTimeS = r.flightTimeS + r.dwellTimeS;
+  progress.setFraction(1);
   return r;
 }
 
@@ -197,6 +247,11 @@ std::string coverageToJson(const CoverageResult& result, const FlightOptions& op
   rv["reading_speed_mm_per_s"] = review.options.readingSpeedMmPerS;
   rv["dwell_s_per_patch"] = review.options.dwellSPerPatch;
   rv["min_patch_area_mm2"] = review.options.minPatchAreaMm2;
+  QJsonArray rounds;
+  for (const ReviewRound& round : review.rounds)
+    rounds.append(QJsonObject{{"patches_visited", round.patchesVisited},
+                              {"seen_percent", round.seenPercent}});
+  rv["rounds"] = rounds;
   j["review"] = rv;
   return toText(j);
 }

@@ -39,6 +39,7 @@ class CoverageCommand : public CliCommand {
            "                          [--size N] [--label N] [--max-angle DEG]\n"
            "                          [--max-distance-mm D] [--patch-views N]\n"
            "                          [--reading-speed MM_S] [--dwell-s S] [--min-patch-mm2 A]\n"
+           "                          [--review-rounds N]\n"
            "                          -o COVERAGE.json [--map MESH.vtp]\n"
            "Flies the path offscreen and records which part of the wall the endoscopic view\n"
            "has shown. The wall is the surface of the lumen (MASK's object, prepared as the\n"
@@ -64,6 +65,8 @@ class CoverageCommand : public CliCommand {
            "  --reading-speed  the review's fly-through speed, mm/s (default 15)\n"
            "  --dwell-s        the review's time at each visited patch, s (default 3)\n"
            "  --min-patch-mm2  the review visits patches of at least this area (default 0)\n"
+           "  --review-rounds  1 (default): the review visits the listed patches; N: then the\n"
+           "                   patches still unseen get views and are visited, N - 1 times\n"
            "  -o, --out        COVERAGE.json: wall_area_mm2, seen_area_mm2, seen_percent,\n"
            "                   frames, options, patches [{area_mm2, centroid_mm, view\n"
            "                   {position_mm, direction, up, arc_mm, seen_area_mm2}}] and\n"
@@ -79,7 +82,7 @@ class CoverageCommand : public CliCommand {
     const CliArgs a(
         args,
         {"path", "fov", "directions", "step-mm", "size", "label", "max-angle", "max-distance-mm",
-         "patch-views", "reading-speed", "dwell-s", "min-patch-mm2", "out", "map"},
+         "patch-views", "reading-speed", "dwell-s", "min-patch-mm2", "review-rounds", "out", "map"},
         {}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
@@ -124,6 +127,9 @@ class CoverageCommand : public CliCommand {
       throw Error("--dwell-s must be 0 to 3600 s");
     review.minPatchAreaMm2 = a.number("min-patch-mm2", review.minPatchAreaMm2);
     if (!(review.minPatchAreaMm2 >= 0)) throw Error("--min-patch-mm2 must be 0 or more");
+    const std::int64_t rounds = a.integer("review-rounds", review.rounds);
+    if (rounds < 1 || rounds > 20) throw Error("--review-rounds must be 1 to 20");
+    review.rounds = static_cast<int>(rounds);
 
     // The path first: a missing or malformed PATH.json fails before a large mask is read.
     std::vector<std::string> outputs{out};
@@ -142,9 +148,9 @@ class CoverageCommand : public CliCommand {
     auto wall = std::make_shared<coverage::WallMesh>(coverage::wallMeshFrom(surface.mesh));
     const coverage::VisibilityRenderer renderer(wall);
     const coverage::CoverageResult result =
-        coverage::simulateFlight(renderer, path.pointsMm, o, ctx.progress.range(0.3, 0.97));
-    const coverage::ReviewResult reviewed = coverage::reviewPatches(
-        *wall, result.seen, result.patches, coverage::flownLengthMm(result, o.directions), review);
+        coverage::simulateFlight(renderer, path.pointsMm, o, ctx.progress.range(0.3, 0.9));
+    const coverage::ReviewResult reviewed = coverage::reviewInRounds(
+        renderer, path.pointsMm, result, o, review, ctx.progress.range(0.9, 0.99));
     writeFileAtomically(out, coverage::coverageToJson(result, o, reviewed));
     if (!map.empty()) surface::writeSurface(coverage::meshWithSeen(surface.mesh, result.seen), map);
     ctx.progress.setFraction(1);

@@ -149,8 +149,12 @@ TEST(CoverageFlight, PatchListFindsAPolypBehindAFold) {
       reviewPatches(m, fwd.seen, fwd.patches, flownLengthMm(fwd, o.directions));
   EXPECT_GT(review.seenPercent, fwd.seenPercent);
   int withView = 0;
-  for (const Patch& p : fwd.patches) withView += p.hasView ? 1 : 0;
-  EXPECT_EQ(review.patchesVisited, withView);
+  int shown = 0;
+  for (const Patch& p : fwd.patches) {
+    withView += p.hasView ? 1 : 0;
+    shown += p.hasView && p.viewSeenAreaMm2 > 0 ? 1 : 0;
+  }
+  EXPECT_EQ(review.patchesVisited, shown);
   EXPECT_EQ(withView, static_cast<int>(std::min<std::size_t>(5, fwd.patches.size())));
   EXPECT_GE(seenFraction(m, review.seen, polyp), seenFraction(m, byView, polyp));
 }

@@ -178,32 +178,50 @@ struct ReviewOptions {
   double readingSpeedMmPerS = 15;  ///< fly-through speed while reading (mm/s)
   double dwellSPerPatch = 3;       ///< time at each visited patch (s), the move there included
   double minPatchAreaMm2 = 0;      ///< smallest patch visited (mm2)
+  /// Rounds of the review (reviewInRounds): 1 visits the flight's patches; each further round
+  /// visits the best views of the patches still unseen after the previous one.
+  int rounds = 1;
+};
+
+/// One round of a review: the patches it visited and the seen percentage after it.
+struct ReviewRound {
+  int patchesVisited = 0;
+  double seenPercent = 0;
 };
 
 struct ReviewResult {
   ReviewOptions options;
   double seenAreaMm2 = 0;  ///< after the review
   double seenPercent = 0;
-  int patchesVisited = 0;          ///< patches with a view that were visited
-  double flightTimeS = 0;          ///< flown length / reading speed
-  double dwellTimeS = 0;           ///< patchesVisited x dwell
-  double readingTimeS = 0;         ///< flightTimeS + dwellTimeS
-  std::vector<std::uint8_t> seen;  ///< the seen map after the review
+  int patchesVisited = 0;             ///< patches with a view that were visited
+  double flightTimeS = 0;             ///< flown length / reading speed
+  double dwellTimeS = 0;              ///< patchesVisited x dwell
+  double readingTimeS = 0;            ///< flightTimeS + dwellTimeS
+  std::vector<std::uint8_t> seen;     ///< the seen map after the review
+  std::vector<ReviewRound> rounds{};  ///< per round (reviewPatches: one)
 };
 
-/// The seen map `seen` with, for every patch of at least minPatchAreaMm2 that has a view, the
+/// The seen map `seen` with, for every patch of at least minPatchAreaMm2 whose view shows some
+/// of it (viewSeenAreaMm2 > 0; one no position shows is not visited), the
 /// triangles its view shows (Patch::viewVisible) added; the reading time of flying
 /// `flownLengthMm` (the path's length times the directions flown) and visiting them. Throws
 /// viren::Error for a seen map of another size or a speed <= 0 or a dwell < 0.
 ReviewResult reviewPatches(const WallMesh& wall, const std::vector<std::uint8_t>& seen,
                            const std::vector<Patch>& patches, double flownLengthMm,
                            const ReviewOptions& options = {});
+/// The review in options.rounds rounds: the first is reviewPatches of the flight's patches; each
+/// further one takes the unseen patches left (unseenPatches), finds their best views with the
+/// flight's options (findBestViews, at most options.maxPatchViews) and visits them; it stops
+/// early when no view shows anything more. Throws viren::Error for rounds < 1, Canceled.
+ReviewResult reviewInRounds(const VisibilityRenderer& renderer, const std::vector<Vec3>& pathMm,
+                            const CoverageResult& flight, const FlightOptions& options,
+                            const ReviewOptions& review, const Progress::Range& progress);
 /// The path length the flight flew: once per direction.
 double flownLengthMm(const CoverageResult& result, Directions directions);
 
 /// coverageToJson with a "review" object: {seen_area_mm2, seen_percent, patches_visited,
 /// flight_time_s, dwell_time_s, reading_time_s, reading_speed_mm_per_s, dwell_s_per_patch,
-/// min_patch_area_mm2}.
+/// min_patch_area_mm2, rounds [{patches_visited, seen_percent}]}.
 std::string coverageToJson(const CoverageResult& result, const FlightOptions& options,
                            const ReviewResult& review);
 
