@@ -48,18 +48,20 @@ defaults:
   preset: air
 report:
   format: html
+options:
+  coverage: "--size 128 --step-mm 2"
 YAML
 smk() {
   snakemake -s "$wf/Snakefile" --directory "$run_dir" --configfile config.yaml \
     --profile "$wf/profiles/local" --cores 2 "$@"
 }
-outputs=(lumen.seg.nrrd segment.json path.json profile.json session.viren report.html report.json study.json)
+outputs=(lumen.seg.nrrd segment.json path.json profile.json coverage.json session.viren report.html report.json study.json)
 check_complete() {
   for s in S01 S02 S03; do
     for f in "${outputs[@]}"; do
       [ -s "results/$s/$f" ] || fail "missing results/$s/$f"
     done
-    for r in segment centerline profile session report; do
+    for r in segment centerline profile coverage session report; do
       [ -f "results/logs/$s/$r.log" ] || fail "missing log results/logs/$s/$r.log"
     done
   done
@@ -73,6 +75,8 @@ for r in rows:
     assert float(r["volume_ml"]) > 20, r
     assert float(r["path_length_mm"]) > 60, r
     assert int(r["profile_samples"]) > 60, r
+    assert 50 < float(r["coverage_seen_percent"]) < 100, r
+    assert float(r["coverage_review_seen_percent"]) >= float(r["coverage_seen_percent"]), r
     assert r["report"] == f"{r['study']}/report.html", r
 s = json.load(open("results/cohort_summary.json"))
 assert s["counts"] == {"ok": 3}, s["counts"]
@@ -155,8 +159,8 @@ done
 smk --unlock >unlock.log 2>&1 || { cat unlock.log; fail "unlock"; }
 smk >resume.log 2>&1 || { cat resume.log; fail "the resumed run exited non-zero"; }
 jobs_resumed=$(grep -Ec "^(local)?rule " resume.log)
-# 20 jobs in a whole run (5 steps and study.json for 3 studies, the summary, all).
-[ "$jobs_resumed" -lt 20 ] || { cat resume.log; fail "the resumed run redid finished steps"; }
+# 23 jobs in a whole run (6 steps and study.json for 3 studies, the summary, all).
+[ "$jobs_resumed" -lt 23 ] || { cat resume.log; fail "the resumed run redid finished steps"; }
 check_complete
 nothing_to_do
 echo "PASS: killed with $done_before outputs done, resumed with $jobs_resumed jobs, then nothing to do"

@@ -37,6 +37,7 @@ STEPS = [
     ("segment", "segment.json"),
     ("centerline", "path.json"),
     ("profile", "profile.json"),
+    ("coverage", "coverage.json"),
     ("session", "session.viren"),
     ("report", "report.json"),
     ("study_summary", "study.json"),
@@ -142,6 +143,7 @@ def study_record(out, study, p):
     path = _read_json(os.path.join(base, "path.json")) or {}
     prof = _read_json(os.path.join(base, "profile.json")) or {}
     rep = _read_json(os.path.join(base, "report.json")) or {}
+    cov = _read_json(os.path.join(base, "coverage.json")) or {}
     stenoses = prof.get("stenoses", [])
     worst = max((s.get("diameter_stenosis_percent", 0) for s in stenoses), default=None)
     findings = split_list(p.get("findings", ""))
@@ -158,6 +160,9 @@ def study_record(out, study, p):
         "profile_samples": len(prof.get("samples", [])),
         "stenoses": len(stenoses),
         "max_diameter_stenosis_percent": worst,
+        "coverage_seen_percent": cov.get("seen_percent"),
+        "coverage_unseen_patches": len(cov.get("patches", [])) if cov else None,
+        "coverage_review_seen_percent": (cov.get("review") or {}).get("seen_percent"),
         "findings": len(findings),
         "finding_categories": ";".join(f.split(":")[1] for f in findings if ":" in f),
         "key_images": rep.get("key_images_rendered"),
@@ -192,6 +197,7 @@ def study_status(out, study, steps):
 COLUMNS_OUT = [
     "study", "status", "detail", "preset", "lower", "upper", "voxels", "volume_ml",
     "path_length_mm", "profile_samples", "stenoses", "max_diameter_stenosis_percent",
+    "coverage_seen_percent", "coverage_unseen_patches", "coverage_review_seen_percent",
     "findings", "finding_categories", "key_images", "report", "logs",
 ]
 

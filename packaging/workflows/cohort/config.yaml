@@ -34,6 +34,7 @@ options:
   segment: ""           # e.g. --max-distance 150 (leak guard) or --fill-holes
   centerline: ""
   profile: ""
+  coverage: ""           # e.g. --size 128 --step-mm 2 (faster), --directions forward
   session: ""            # e.g. --embed: the session carries its volume
   report: ""             # e.g. --anonymize
   pacs_get: ""           # e.g. --move --port-in 11112
