@@ -1,7 +1,8 @@
 // Coverage benchmark (issue 16): the CPU triangle-id buffer on the colon phantom's wall (the
 // lumen of `viren-cli phantom colon` thresholded at -500 HU, the surface module's mesh at full
 // resolution) at 128, 160 and 256 px from cameras along the centre curve, and the whole
-// offscreen flight (both directions, a frame every mm, 160 px, no patch views). The phantom on
+// offscreen flight (both directions, a frame every mm, 160 px, no patch views) on one and on two
+// threads (wall time). The phantom on
 // its default grid (1 x 1 x 1.5 mm) and on a grid of half the spacing (eight times the voxels,
 // about four times the triangles). Reported, never asserted.
 
@@ -85,6 +86,7 @@ void BM_CoverageFlight(benchmark::State& state) {
   viren::coverage::FlightOptions o;
   o.size = 160;
   o.maxPatchViews = 0;
+  o.threads = static_cast<int>(state.range(1));
   double seen = 0;
   int frames = 0;
   for (auto _ : state) {
@@ -97,6 +99,10 @@ void BM_CoverageFlight(benchmark::State& state) {
   state.counters["frames"] = frames;
   state.counters["seen_percent"] = seen;
 }
-BENCHMARK(BM_CoverageFlight)->Arg(0)->Arg(1)->ArgName("fine")->Unit(benchmark::kSecond);
+BENCHMARK(BM_CoverageFlight)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"fine", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace

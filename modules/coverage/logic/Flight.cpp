@@ -48,6 +48,7 @@ BestViewOptions bestViewOptions(const FlightOptions& options) {
   bv.criteria = options.criteria;
   bv.candidateStepMm = options.candidateStepMm;
   bv.maxCandidates = options.maxCandidates;
+  bv.threads = options.threads;
   return bv;
 }
 
@@ -109,8 +110,11 @@ CoverageResult simulateFlight(const VisibilityRenderer& renderer, const std::vec
   const std::vector<CameraPose> cameras = flightCameras(path, options);
 
   // The frames split over the threads (each its own seen map, merged at the end).
-  const unsigned threads =
-      cameras.size() < 8 ? 1U : std::max(1U, std::min(2U, std::thread::hardware_concurrency()));
+  if (options.threads < 0 || options.threads > 64) throw Error("threads must be 0 to 64");
+  const unsigned wanted = options.threads > 0
+                              ? static_cast<unsigned>(options.threads)
+                              : std::max(1U, std::min(2U, std::thread::hardware_concurrency()));
+  const unsigned threads = cameras.size() < 8 ? 1U : wanted;
   std::vector<std::vector<std::uint8_t>> seen(threads, std::vector<std::uint8_t>(wall.size(), 0));
   std::vector<std::exception_ptr> errors(threads);
   std::atomic<std::size_t> done{0};
@@ -196,7 +200,10 @@ ReviewResult reviewInRounds(const VisibilityRenderer& renderer, const std::vecto
     progress.setMessage("review round " + std::to_string(round));
     std::vector<Patch> left = unseenPatches(wall, r.seen);
     left.erase(std::remove_if(left.begin(), left.end(),
-                              [&](const Patch& p) { return p.areaMm2 < review.minPatchAreaMm2; }),
+                              [&](const Patch& p) {
+                                return p.areaMm2 < std::max(review.minPatchAreaMm2,
+                                                            review.laterMinPatchAreaMm2);
+                              }),
                left.end());
     const double begin = static_cast<double>(round - 2) / (review.rounds - 1);
     const double end = static_cast<double>(round - 1) / (review.rounds - 1);
@@ -247,6 +254,7 @@ std::string coverageToJson(const CoverageResult& result, const FlightOptions& op
   rv["reading_speed_mm_per_s"] = review.options.readingSpeedMmPerS;
   rv["dwell_s_per_patch"] = review.options.dwellSPerPatch;
   rv["min_patch_area_mm2"] = review.options.minPatchAreaMm2;
+  rv["later_min_patch_area_mm2"] = review.options.laterMinPatchAreaMm2;
   QJsonArray rounds;
   for (const ReviewRound& round : review.rounds)
     rounds.append(QJsonObject{{"patches_visited", round.patchesVisited},

@@ -3,8 +3,12 @@
 /// camera on the path that sees most of it.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <limits>
 #include <numeric>
+#include <thread>
 
 #include "viren/core/Error.h"
 #include "viren/coverage/Coverage.h"
@@ -102,12 +106,92 @@ std::vector<Patch> unseenPatches(const WallMesh& wall, const std::vector<std::ui
   return patches;
 }
 
+namespace {
+
+// The camera at path frame `fr` looking at `target` (up: the frame's normal made orthogonal,
+// else its tangent); false where the target is at the camera or the up is degenerate.
+bool lookingAt(const nav::PathFrame& fr, const Vec3& target, double fov, CameraPose& pose) {
+  const Vec3 eye = nav::fromGlm(fr.position);
+  Vec3 dir = sub(target, eye);
+  const double len = norm(dir);
+  if (!(len > 1e-6)) return false;
+  dir = scale(dir, 1 / len);
+  for (const Vec3& axis : {nav::fromGlm(fr.normal), nav::fromGlm(fr.tangent)}) {
+    const Vec3 up = sub(axis, scale(dir, dot(axis, dir)));
+    if (norm(up) < 1e-6) continue;
+    pose.positionMm = eye;
+    pose.forward = dir;
+    pose.up = scale(up, 1 / norm(up));
+    pose.fieldOfViewDeg = fov;
+    return true;
+  }
+  return false;
+}
+
+// The best view of one patch among the candidate frames (see findBestViews).
+void bestView(const VisibilityRenderer& renderer, const std::vector<nav::PathFrame>& frames,
+              Patch& patch, const BestViewOptions& options) {
+  const WallMesh& wall = renderer.wall();
+  const Vec3& target = patch.centroidMm;
+  // The path positions within the viewing distance of the patch (or the nearest one).
+  std::vector<std::size_t> near;
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const double d = distance(nav::fromGlm(frames[i].position), target);
+    if (d < best) {
+      best = d;
+      nearest = i;
+    }
+    if (d <= options.criteria.maxDistanceMm && d > 1e-6) near.push_back(i);
+  }
+  if (near.empty()) near.push_back(nearest);
+  if (near.size() > static_cast<std::size_t>(options.maxCandidates)) {
+    std::vector<std::size_t> thinned;
+    const auto m = static_cast<std::size_t>(options.maxCandidates);
+    for (std::size_t k = 0; k < m; ++k) thinned.push_back(near[k * near.size() / m]);
+    near = std::move(thinned);
+  }
+  // Candidates compared on a searchSize buffer; the winner rendered again at `size` (its
+  // visible set is what visiting it shows). Without any area seen: the best-facing one.
+  const int search =
+      options.searchSize > 0 ? std::min(options.searchSize, options.size) : options.size;
+  double bestArea = -1, bestFacing = -1;
+  std::size_t chosen = near.size();
+  CameraPose chosenPose;
+  for (std::size_t c = 0; c < near.size(); ++c) {
+    CameraPose pose;
+    if (!lookingAt(frames[near[c]], target, options.fieldOfViewDeg, pose)) continue;
+    const double area = sharedArea(
+        wall, patch.triangles, renderer.visibleTriangles(pose, search, search, options.criteria));
+    double facing = 0;
+    for (const std::int32_t t : patch.triangles)
+      facing += wall.areaMm2[static_cast<std::size_t>(t)] *
+                std::abs(dot(wall.normals[static_cast<std::size_t>(t)], pose.forward));
+    if (area > bestArea || (area == bestArea && area == 0 && facing > bestFacing)) {
+      bestArea = area;
+      bestFacing = facing;
+      chosen = c;
+      chosenPose = pose;
+    }
+  }
+  if (chosen == near.size()) return;
+  patch.hasView = true;
+  patch.view = chosenPose;
+  patch.viewArcMm = frames[near[chosen]].s;
+  patch.viewVisible =
+      renderer.visibleTriangles(chosenPose, options.size, options.size, options.criteria);
+  patch.viewSeenAreaMm2 = sharedArea(wall, patch.triangles, patch.viewVisible);
+}
+
+}  // namespace
+
 void findBestViews(const VisibilityRenderer& renderer, const nav::PathFrames& path,
                    std::vector<Patch>& patches, const BestViewOptions& options,
                    const Progress::Range& progress, int count) {
   if (options.candidateStepMm <= 0 || options.maxCandidates < 1 || options.size < 8)
     throw Error("best views need a candidate step above 0, candidates and an id buffer >= 8 px");
-  const WallMesh& wall = renderer.wall();
+  if (options.threads < 0 || options.threads > 64) throw Error("threads must be 0 to 64");
   const std::size_t todo =
       count < 0 ? patches.size() : std::min(patches.size(), static_cast<std::size_t>(count));
   const double length = path.length();
@@ -116,68 +200,32 @@ void findBestViews(const VisibilityRenderer& renderer, const nav::PathFrames& pa
   frames.reserve(static_cast<std::size_t>(steps) + 1);
   for (int i = 0; i <= steps; ++i) frames.push_back(path.at(length * i / steps));
 
-  for (std::size_t pi = 0; pi < todo; ++pi) {
-    progress.throwIfCanceled();
-    Patch& patch = patches[pi];
-    const Vec3& target = patch.centroidMm;
-    // The path positions within the viewing distance of the patch (or the nearest one).
-    std::vector<std::size_t> near;
-    std::size_t nearest = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      const double d = distance(nav::fromGlm(frames[i].position), target);
-      if (d < best) {
-        best = d;
-        nearest = i;
+  // The patches shared out over the threads (each patch's view is independent of the others).
+  const unsigned wanted = options.threads > 0
+                              ? static_cast<unsigned>(options.threads)
+                              : std::max(1U, std::min(2U, std::thread::hardware_concurrency()));
+  const unsigned threads = todo < 2 ? 1U : wanted;
+  std::atomic<std::size_t> next{0}, done{0};
+  std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](unsigned tid) {
+    try {
+      for (std::size_t pi = next++; pi < todo; pi = next++) {
+        if (progress.isCanceled()) return;
+        bestView(renderer, frames, patches[pi], options);
+        const std::size_t n = ++done;
+        if (tid == 0) progress.setFraction(static_cast<double>(n) / static_cast<double>(todo));
       }
-      if (d <= options.criteria.maxDistanceMm && d > 1e-6) near.push_back(i);
+    } catch (...) {
+      errors[tid] = std::current_exception();
     }
-    if (near.empty()) near.push_back(nearest);
-    if (near.size() > static_cast<std::size_t>(options.maxCandidates)) {
-      std::vector<std::size_t> thinned;
-      const std::size_t m = static_cast<std::size_t>(options.maxCandidates);
-      for (std::size_t k = 0; k < m; ++k) thinned.push_back(near[k * near.size() / m]);
-      near = std::move(thinned);
-    }
-    // The patch's normals for the fallback: the candidate they face best.
-    double bestArea = -1, bestFacing = -1;
-    for (const std::size_t i : near) {
-      const nav::PathFrame& fr = frames[i];
-      const Vec3 eye = nav::fromGlm(fr.position);
-      Vec3 dir = sub(target, eye);
-      const double len = norm(dir);
-      if (!(len > 1e-6)) continue;
-      dir = scale(dir, 1 / len);
-      Vec3 up = nav::fromGlm(fr.normal);
-      up = sub(up, scale(dir, dot(up, dir)));
-      if (norm(up) < 1e-6)
-        up = sub(nav::fromGlm(fr.tangent), scale(dir, dot(nav::fromGlm(fr.tangent), dir)));
-      if (norm(up) < 1e-6) continue;
-      up = scale(up, 1 / norm(up));
-      CameraPose pose;
-      pose.positionMm = eye;
-      pose.forward = dir;
-      pose.up = up;
-      pose.fieldOfViewDeg = options.fieldOfViewDeg;
-      std::vector<std::int32_t> visible =
-          renderer.visibleTriangles(pose, options.size, options.size, options.criteria);
-      const double area = sharedArea(wall, patch.triangles, visible);
-      double facing = 0;
-      for (const std::int32_t t : patch.triangles)
-        facing += wall.areaMm2[static_cast<std::size_t>(t)] *
-                  std::abs(dot(wall.normals[static_cast<std::size_t>(t)], dir));
-      if (area > bestArea || (area == bestArea && area == 0 && facing > bestFacing)) {
-        bestArea = area;
-        bestFacing = facing;
-        patch.hasView = true;
-        patch.view = pose;
-        patch.viewArcMm = fr.s;
-        patch.viewSeenAreaMm2 = area;
-        patch.viewVisible = std::move(visible);
-      }
-    }
-    progress.setFraction(static_cast<double>(pi + 1) / static_cast<double>(todo));
-  }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  progress.throwIfCanceled();
   progress.setFraction(1);
 }
 

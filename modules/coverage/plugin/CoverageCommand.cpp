@@ -39,7 +39,7 @@ class CoverageCommand : public CliCommand {
            "                          [--size N] [--label N] [--max-angle DEG]\n"
            "                          [--max-distance-mm D] [--patch-views N]\n"
            "                          [--reading-speed MM_S] [--dwell-s S] [--min-patch-mm2 A]\n"
-           "                          [--review-rounds N]\n"
+           "                          [--review-rounds N] [--round-min-patch-mm2 A]\n"
            "                          -o COVERAGE.json [--map MESH.vtp]\n"
            "Flies the path offscreen and records which part of the wall the endoscopic view\n"
            "has shown. The wall is the surface of the lumen (MASK's object, prepared as the\n"
@@ -67,6 +67,8 @@ class CoverageCommand : public CliCommand {
            "  --min-patch-mm2  the review visits patches of at least this area (default 0)\n"
            "  --review-rounds  1 (default): the review visits the listed patches; N: then the\n"
            "                   patches still unseen get views and are visited, N - 1 times\n"
+           "  --round-min-patch-mm2  the smallest patch visited in the rounds after the first\n"
+           "                   (default 1 mm2)\n"
            "  -o, --out        COVERAGE.json: wall_area_mm2, seen_area_mm2, seen_percent,\n"
            "                   frames, options, patches [{area_mm2, centroid_mm, view\n"
            "                   {position_mm, direction, up, arc_mm, seen_area_mm2}}] and\n"
@@ -79,11 +81,11 @@ class CoverageCommand : public CliCommand {
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
     const auto t0 = std::chrono::steady_clock::now();
-    const CliArgs a(
-        args,
-        {"path", "fov", "directions", "step-mm", "size", "label", "max-angle", "max-distance-mm",
-         "patch-views", "reading-speed", "dwell-s", "min-patch-mm2", "review-rounds", "out", "map"},
-        {}, {{"-o", "out"}});
+    const CliArgs a(args,
+                    {"path", "fov", "directions", "step-mm", "size", "label", "max-angle",
+                     "max-distance-mm", "patch-views", "reading-speed", "dwell-s", "min-patch-mm2",
+                     "review-rounds", "round-min-patch-mm2", "out", "map"},
+                    {}, {{"-o", "out"}});
     a.requirePositional(1, 1, "one mask volume (file or DICOM folder)");
     const std::string in = a.positional()[0];
     const std::string pathFile = a.required("path");
@@ -130,6 +132,8 @@ class CoverageCommand : public CliCommand {
     const std::int64_t rounds = a.integer("review-rounds", review.rounds);
     if (rounds < 1 || rounds > 20) throw Error("--review-rounds must be 1 to 20");
     review.rounds = static_cast<int>(rounds);
+    review.laterMinPatchAreaMm2 = a.number("round-min-patch-mm2", review.laterMinPatchAreaMm2);
+    if (!(review.laterMinPatchAreaMm2 >= 0)) throw Error("--round-min-patch-mm2 must be 0 or more");
 
     // The path first: a missing or malformed PATH.json fails before a large mask is read.
     std::vector<std::string> outputs{out};

@@ -123,6 +123,10 @@ struct BestViewOptions {
   ViewCriteria criteria;
   double candidateStepMm = 2;  ///< path positions tried (within criteria.maxDistanceMm of it)
   int maxCandidates = 32;      ///< at most this many positions per patch (evenly thinned)
+  /// (Added.) The id buffer edge the candidates are compared on (0: size); the chosen view is
+  /// rendered at `size` for viewSeenAreaMm2 and viewVisible.
+  int searchSize = 128;
+  int threads = 0;  ///< (added) patches shared over this many threads; 0: two where there are
 };
 
 /// Fills the view of each of the first `count` patches (all: count < 0): among path positions
@@ -149,6 +153,7 @@ struct FlightOptions {
   double candidateStepMm = 2;  ///< path positions tried per patch
   int maxCandidates = 32;      ///< at most this many per patch
   int maxPatchViews = -1;      ///< views for the largest this many patches only (-1: all)
+  int threads = 0;  ///< (added) frames rendered on this many threads; 0: two where there are
 };
 
 struct CoverageResult {
@@ -181,6 +186,9 @@ struct ReviewOptions {
   /// Rounds of the review (reviewInRounds): 1 visits the flight's patches; each further round
   /// visits the best views of the patches still unseen after the previous one.
   int rounds = 1;
+  /// Smallest patch visited in the rounds after the first (mm2; at least minPatchAreaMm2): the
+  /// leftovers of a visited patch are mostly slivers a reader would not go to.
+  double laterMinPatchAreaMm2 = 1;
 };
 
 /// One round of a review: the patches it visited and the seen percentage after it.
