@@ -13,7 +13,7 @@ the seen percentage of the flight, after the review of the listed patches (round
 took (the command's own "seconds": lumen, wall mesh, flight, patches and their views).
 
 Usage: tools/coverage_table.py [--cli build/bin/viren-cli] [--data /work/shared/data]
-       [--work DIR] [--rounds 2] [--extra "--size 160"] [--markdown OUT.md]
+       [--work DIR] [--rounds 3] [--extra "--size 160"] [--markdown OUT.md]
 Needs VIREN_PLUGIN_PATH (or the default plugin folder) for viren-cli's plugins.
 """
 import argparse
@@ -74,6 +74,9 @@ def measure(cli, mask, path, directions, fov, rounds, extra, work):
         "rounds": len(review["rounds"]),
         "visited": review["patches_visited"],
         "reading": review["reading_time_s"],
+        # Round 1 alone: the flight at the reading speed and a dwell per listed patch visited.
+        "reading1": review["flight_time_s"]
+        + review["rounds"][0]["patches_visited"] * review["dwell_s_per_patch"],
         "wall_mm2": c["wall_area_mm2"],
         "seconds": line["seconds"],
         "process_s": wall,
@@ -86,7 +89,7 @@ def main():
     ap.add_argument("--cli", default="build/bin/viren-cli")
     ap.add_argument("--data", default="/work/shared/data")
     ap.add_argument("--work", default="")
-    ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--extra", default="", help="more options for every coverage run")
     ap.add_argument("--markdown", default="", help="also write the table here")
     a = ap.parse_args()
@@ -98,15 +101,17 @@ def main():
         cases.append(airway)
     extra = a.extra.split()
     rows = ["| case | directions | fov | frames | seen % | patches | after review (round 1) % "
-            f"| after {a.rounds} rounds % | patches visited | reading time s | seconds |",
-            "|---|---|---|---|---|---|---|---|---|---|---|"]
+            f"| reading time round 1 s | after {a.rounds} rounds % | patches visited "
+            "| reading time s | seconds |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, mask, path in cases:
         for directions in ("forward", "backward", "both"):
             for fov in (60, 90, 120):
                 m = measure(a.cli, mask, path, directions, fov, a.rounds, extra, work)
                 rows.append(
                     f"| {name} | {directions} | {fov} | {m['frames']} | {m['seen']:.1f} "
-                    f"| {m['patches']} | {m['round1']:.2f} | {m['final']:.2f} | {m['visited']} "
+                    f"| {m['patches']} | {m['round1']:.2f} | {m['reading1']:.0f} "
+                    f"| {m['final']:.2f} | {m['visited']} "
                     f"| {m['reading']:.0f} | {m['seconds']:.1f} |")
                 print(rows[-1], flush=True)
     text = "\n".join(rows) + "\n"
