@@ -2,9 +2,9 @@
 // lumen of `viren-cli phantom colon` thresholded at -500 HU, the surface module's mesh at full
 // resolution) at 128, 160 and 256 px from cameras along the centre curve, and the whole
 // offscreen flight (both directions, a frame every mm, 160 px, no patch views) on one and on two
-// threads (wall time). The phantom on
-// its default grid (1 x 1 x 1.5 mm) and on a grid of half the spacing (eight times the voxels,
-// about four times the triangles). Reported, never asserted.
+// threads (wall time). The phantom on its default grid (1 x 1 x 1.5 mm, fine 0: 69k
+// triangles), on one of half the spacing (fine 1: 279k) and of a third (fine 2: 635k; about a
+// minute to generate). Reported, never asserted.
 
 #include <benchmark/benchmark.h>
 
@@ -26,15 +26,18 @@ struct ColonWall {
 };
 
 const ColonWall& colonWall(int fine) {
-  static ColonWall walls[2];
+  static ColonWall walls[3];
   ColonWall& w = walls[fine];
   if (w.renderer) return w;
   viren::PhantomOptions o;
   o.kind = "colon";
   o.noiseHu = 0;
-  if (fine != 0) {
+  if (fine == 1) {
     o.dimensions = {255, 255, 191};
     o.spacing = {0.5, 0.5, 0.75};
+  } else if (fine == 2) {
+    o.dimensions = {384, 384, 288};
+    o.spacing = {1.0 / 3, 1.0 / 3, 0.5};
   }
   const viren::Volume ct = viren::makePhantom(o);
   viren::Volume mask(ct.geometry(), viren::ScalarType::UInt8);
@@ -77,7 +80,7 @@ void BM_CoverageIdBuffer(benchmark::State& state) {
       benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_CoverageIdBuffer)
-    ->ArgsProduct({{128, 160, 256}, {0, 1}})
+    ->ArgsProduct({{128, 160, 256}, {0, 1, 2}})
     ->ArgNames({"px", "fine"})
     ->Unit(benchmark::kMillisecond);
 
@@ -100,7 +103,7 @@ void BM_CoverageFlight(benchmark::State& state) {
   state.counters["seen_percent"] = seen;
 }
 BENCHMARK(BM_CoverageFlight)
-    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
     ->ArgNames({"fine", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
