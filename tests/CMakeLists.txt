@@ -54,6 +54,10 @@ viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logi
 # phantom.
 set(viren_unfold_tests_TIMEOUT 120)
 viren_unit_tests(viren_unfold_tests unit/unfold viren_coverage_logic viren_io_logic viren_core)
+
+# The coverage logic (issue 16): tube phantoms through the surface module's mesh.
+viren_unit_tests(viren_coverage_tests unit/coverage viren_coverage_logic viren_surface_logic
+  viren_navigation_logic viren_core Qt5::Core)
 # The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
 # without a display or a main window (fake view models).
 viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui
@@ -119,7 +123,8 @@ target_include_directories(viren_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 target_compile_definitions(viren_benchmarks PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_logic viren_core
   viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic viren_rendering_logic
-  viren_navigation_logic viren_measurement_logic ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
+  viren_navigation_logic viren_measurement_logic viren_coverage_logic viren_surface_logic ZLIB::ZLIB
+  gdcmMSFF gdcmDSED gdcmCommon)
 
 # A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
 # absent): proves the benchmark binary works; its figures are printed, never asserted.

@@ -11,6 +11,8 @@ CoverageModule::~CoverageModule() = default;
 
 void CoverageModule::initialize(ModuleContext& context, const std::string& moduleName) {
   context.commands.add(moduleName, makeUnfoldCommand());
+
+  context.commands.add(moduleName, makeCoverageCommand());
 }
 
 // The panes exist only in the workstation (a headless run never calls initializeUi).

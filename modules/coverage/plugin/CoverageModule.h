@@ -34,4 +34,7 @@ class CoverageModule : public QObject, public ModuleInterface, public UiModuleIn
 /// `viren-cli unfold` (UnfoldCommand.cpp): the unfolded views as a PNG.
 std::unique_ptr<CliCommand> makeUnfoldCommand();
 
+/// `viren-cli coverage` (CoverageCommand.cpp).
+std::unique_ptr<CliCommand> makeCoverageCommand();
+
 }  // namespace viren
