@@ -1,6 +1,7 @@
 #include "viren/core/DerivedItems.h"
 
 #include "viren/core/ByteScan.h"
+#include "viren/core/Study.h"
 
 namespace viren {
 
@@ -11,6 +12,16 @@ double LumenItem::volumeMl() const {
   const std::int64_t n =
       countNonZeroBytes(static_cast<const std::uint8_t*>(lumen_->data()), g.voxelCount());
   return static_cast<double>(n) * g.spacing[0] * g.spacing[1] * g.spacing[2] / 1000.0;
+}
+
+std::shared_ptr<CoverageItem> coverageOfSurface(const Study& study, ItemId surface) {
+  auto s = surface ? study.itemAs<SurfaceItem>(surface) : nullptr;
+  if (!s || !s->mesh()) return nullptr;
+  const auto polys = static_cast<std::size_t>(s->mesh()->GetNumberOfPolys());
+  const auto items = study.itemsOf<CoverageItem>();
+  for (auto it = items.rbegin(); it != items.rend(); ++it)
+    if ((*it)->surfaceId() == surface && (*it)->triangleCount() == polys) return *it;
+  return nullptr;
 }
 
 }  // namespace viren

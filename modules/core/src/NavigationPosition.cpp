@@ -3,7 +3,8 @@
 namespace viren {
 
 void NavigationPosition::publish(ItemId path, double sMm, const Vec3& pointMm) {
-  if (path == pathId_ && sMm == s_ && pointMm == point_) return;
+  if (path == pathId_ && sMm == s_ && pointMm == point_ && !cameraMoved_) return;
+  cameraMoved_ = false;
   pathId_ = path;
   s_ = sMm;
   point_ = pointMm;

@@ -1,5 +1,7 @@
 #include "CoverageModule.h"
 
+#include "CoveragePresenter.h"
+#include "CoverageUi.h"
 #include "viren/core/CliCommand.h"
 
 namespace viren {
@@ -14,10 +16,10 @@ void CoverageModule::initialize(ModuleContext& context, const std::string& modul
 
 // The panes exist only in the workstation (a headless run never calls initializeUi).
 void CoverageModule::initializeUi(UiContext& ui, const std::string& name) {
-  (void)ui;
-  (void)name;
+  coverage_ = registerCoverageUi(ui, name);
 }
 
-void CoverageModule::aboutToShutdown() {}
+// The pane refers to the presenter, the presenter to the study: it goes first.
+void CoverageModule::aboutToShutdown() { coverage_.reset(); }
 
 }  // namespace viren

@@ -13,6 +13,7 @@
 namespace viren {
 
 class CliCommand;
+class CoveragePresenter;
 
 class CoverageModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
@@ -24,6 +25,9 @@ class CoverageModule : public QObject, public ModuleInterface, public UiModuleIn
   void initialize(ModuleContext& context, const std::string& moduleName) override;
   void initializeUi(UiContext& context, const std::string& moduleName) override;
   void aboutToShutdown() override;
+
+ private:
+  std::unique_ptr<CoveragePresenter> coverage_;  ///< the live coverage (initializeUi)
 };
 
 }  // namespace viren

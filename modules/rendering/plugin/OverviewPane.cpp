@@ -79,6 +79,14 @@ OverviewPane::OverviewPane(NavigationPresenter& navigation, QWidget* parent)
   showPath_->setToolTip(tr("The path flown; click it to move the endoscope there"));
   showCamera_->setToolTip(tr("The endoscope: its view frustum, image plane and up direction"));
 
+  showCoverage_ = new QCheckBox(tr("Coverage"));
+  showCoverage_->setObjectName("OverviewShowCoverage");
+  showCoverage_->setToolTip(
+      tr("Colour the surface by what the endoscope has shown: green seen, red unseen, blue "
+         "reviewed (the Coverage pane)"));
+  showCoverage_->setChecked(view_->coverageVisible());
+  connect(showCoverage_, &QCheckBox::toggled, view_, &OverviewView::setCoverageVisible);
+
   reset_ = new QPushButton(tr("Reset view"));
   reset_->setObjectName("OverviewResetView");
   reset_->setToolTip(tr("Look from anterior again, fitting the organ"));
@@ -125,7 +133,12 @@ OverviewPane::OverviewPane(NavigationPresenter& navigation, QWidget* parent)
   layout->setSpacing(4);
   layout->addWidget(stack_, 1);
   layout->addWidget(controlsBox_);
-  layout->addWidget(info_);
+  // The coverage colours beside the read-out: the control row keeps its width.
+  auto* infoRow = new QHBoxLayout;
+  infoRow->setContentsMargins(0, 0, 0, 0);
+  infoRow->addWidget(info_, 1);
+  infoRow->addWidget(showCoverage_, 0, Qt::AlignTop);
+  layout->addLayout(infoRow);
 
   // The path decides the hint / view switch and the enabled controls; the other signals only
   // change the read-out text.
@@ -157,8 +170,8 @@ void OverviewPane::updateState() {
   const bool hasPath = nav_.path() != nullptr;
   // static_cast to QWidget*: the conditional needs one type for the view and the label.
   stack_->setCurrentWidget(hasPath ? static_cast<QWidget*>(view_) : hint_);
-  for (QWidget* w :
-       std::initializer_list<QWidget*>{showSurface_, showSkeleton_, showPath_, showCamera_, reset_})
+  for (QWidget* w : std::initializer_list<QWidget*>{showSurface_, showSkeleton_, showPath_,
+                                                    showCamera_, showCoverage_, reset_})
     w->setEnabled(hasPath);
   opacity_->setEnabled(hasPath && showSurface_->isChecked());
   updateInfo();

@@ -2,10 +2,11 @@
 /// \file OverviewPane.h
 /// The Overview pane (id "viren.rendering.overview"): the OverviewView (the organ's surface,
 /// skeleton, path and the endoscope's frustum) over a compact control row: surface opacity
-/// (0-100 %), check boxes for the surface, skeleton, path and camera, and "Reset view" (in two
-/// lines when the pane is narrow); below it a line with the surface's area (mm²) and enclosed
-/// volume (ml) and the camera's position along the path. Without a path the view's place shows
-/// a one-line hint on how to get one.
+/// (0-100 %), check boxes for the surface, skeleton, path and camera, and "Reset view" (in
+/// two lines when the pane is narrow); below it a line with the surface's area (mm²) and enclosed
+/// volume (ml) and the camera's position along the path, and beside it "Coverage" (the surface
+/// coloured seen / unseen / reviewed from the study's coverage of the wall; off by default).
+/// Without a path the view's place shows a one-line hint on how to get one.
 
 #include <QWidget>
 
@@ -53,6 +54,7 @@ class OverviewPane : public QWidget {
   QCheckBox* showSkeleton_ = nullptr;
   QCheckBox* showPath_ = nullptr;
   QCheckBox* showCamera_ = nullptr;
+  QCheckBox* showCoverage_ = nullptr;
   QPushButton* reset_ = nullptr;
   QLabel* info_ = nullptr;
   QWidget* opacityGroup_ = nullptr;  ///< "Opacity", the slider and its value

@@ -5,14 +5,17 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkConeSource.h>
 #include <vtkMath.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSphereSource.h>
 #include <vtkTubeFilter.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <cmath>
@@ -99,6 +102,18 @@ const QColor& OverviewScene::skeletonColor() {
 }
 const QColor& OverviewScene::cameraColor() {
   static const QColor c(255, 205, 40);
+  return c;
+}
+const QColor& OverviewScene::seenColor() {
+  static const QColor c(70, 190, 90);
+  return c;
+}
+const QColor& OverviewScene::unseenColor() {
+  static const QColor c(230, 50, 40);
+  return c;
+}
+const QColor& OverviewScene::reviewedColor() {
+  static const QColor c(70, 120, 240);
   return c;
 }
 
@@ -214,8 +229,13 @@ void OverviewScene::setSurface(vtkPolyData* mesh) {
   if (surface_) renderer_->RemoveActor(surface_);
   surface_ = nullptr;
   // An empty mesh would make VTK's bounds uninitialised; no actor is better than an empty one.
+  surfaceData_ = nullptr;
+  hasCoverage_ = false;
   if (!mesh || mesh->GetNumberOfPoints() == 0) return;
-  surface_ = actorFor(mesh);
+  // The study's mesh is never modified: the colours go on a copy that shares its arrays.
+  surfaceData_ = vtkSmartPointer<vtkPolyData>::New();
+  surfaceData_->ShallowCopy(mesh);
+  surface_ = actorFor(surfaceData_);
   surface_->GetProperty()->SetColor(0.90, 0.72, 0.50);
   surface_->GetProperty()->SetOpacity(opacity_);
   surface_->GetProperty()->SetSpecular(0.2);
@@ -260,6 +280,56 @@ void OverviewScene::setCamera(const nav::Camera* cam, double fovDegrees, double 
   marker_->SetRadius(std::clamp(0.08 * d, 0.3, 2.5));
   // The glyph may have left the depth range the overview camera clips to.
   renderer_->ResetCameraClippingRange();
+}
+
+void OverviewScene::setCoverage(const std::vector<std::uint8_t>* states) {
+  hasCoverage_ = false;
+  // Only a mesh of polygons alone lines up one state per cell.
+  if (states && surfaceData_ && surfaceData_->GetNumberOfVerts() == 0 &&
+      surfaceData_->GetNumberOfLines() == 0 && surfaceData_->GetNumberOfStrips() == 0 &&
+      static_cast<std::size_t>(surfaceData_->GetNumberOfPolys()) == states->size()) {
+    if (!coverageColours_) {
+      coverageColours_ = vtkSmartPointer<vtkUnsignedCharArray>::New();
+      coverageColours_->SetName("coverage");
+      coverageColours_->SetNumberOfComponents(3);
+    }
+    coverageColours_->SetNumberOfTuples(static_cast<vtkIdType>(states->size()));
+    const QColor* colours[3] = {&unseenColor(), &seenColor(), &reviewedColor()};
+    unsigned char* out = coverageColours_->GetPointer(0);
+    for (std::size_t i = 0; i < states->size(); ++i) {
+      const QColor& c = *colours[(*states)[i] <= 2 ? (*states)[i] : 0];
+      out[3 * i] = static_cast<unsigned char>(c.red());
+      out[3 * i + 1] = static_cast<unsigned char>(c.green());
+      out[3 * i + 2] = static_cast<unsigned char>(c.blue());
+    }
+    coverageColours_->Modified();  // the only thing that changes: the mapper uploads the colours
+    if (surfaceData_->GetCellData()->GetArray("coverage") != coverageColours_)
+      surfaceData_->GetCellData()->AddArray(coverageColours_);
+    hasCoverage_ = true;
+  } else if (surfaceData_ && surfaceData_->GetCellData()->GetArray("coverage")) {
+    surfaceData_->GetCellData()->RemoveArray("coverage");
+  }
+  applyCoverageColours();
+}
+
+void OverviewScene::setCoverageVisible(bool visible) {
+  showCoverage_ = visible;
+  applyCoverageColours();
+}
+
+bool OverviewScene::coverageShown() const { return surface_ && hasCoverage_ && showCoverage_; }
+
+void OverviewScene::applyCoverageColours() {
+  if (!surface_) return;
+  vtkMapper* m = surface_->GetMapper();
+  if (coverageShown()) {
+    m->SetScalarModeToUseCellFieldData();
+    m->SelectColorArray("coverage");
+    m->SetColorModeToDirectScalars();
+    m->ScalarVisibilityOn();
+  } else {
+    m->ScalarVisibilityOff();
+  }
 }
 
 void OverviewScene::setSurfaceOpacity(double opacity) {

@@ -7,11 +7,16 @@
 /// quad, the up vector as an arrow, the position as a small sphere). It fills a vtkRenderer that
 /// OverviewView shows in its QVTKOpenGLNativeWidget, or an offscreen render window in a test.
 /// The camera glyph's points are moved in place on every camera change; nothing else is rebuilt.
+/// The surface may be coloured by the wall's coverage (issue 16: seen, unseen, reviewed per
+/// triangle, CoverageItem): a colour array on the scene's own shallow copy of the mesh, filled
+/// in place on each change; off by default, and without coverage the surface is as before.
 
 #include <QColor>
 #include <QString>
 #include <QStringList>
 #include <array>
+#include <cstdint>
+#include <vector>
 
 #include <vtkSmartPointer.h>
 
@@ -24,6 +29,7 @@ class vtkPoints;
 class vtkPolyData;
 class vtkRenderer;
 class vtkSphereSource;
+class vtkUnsignedCharArray;
 
 namespace viren {
 
@@ -54,6 +60,10 @@ class OverviewScene {
   static const QColor& pathColor();
   static const QColor& skeletonColor();
   static const QColor& cameraColor();
+  /// Colours of the surface's triangles when coloured by coverage.
+  static const QColor& seenColor();
+  static const QColor& unseenColor();
+  static const QColor& reviewedColor();
 
   /// Adds the scene's actors to `renderer` (the widget's, or an offscreen window's).
   explicit OverviewScene(vtkSmartPointer<vtkRenderer> renderer);
@@ -68,6 +78,15 @@ class OverviewScene {
   void setSurface(vtkPolyData* mesh);
   /// The camera glyph at `camera` with the image plane at `distanceMm` (null: no glyph).
   void setCamera(const nav::Camera* camera, double fovDegrees, double aspect, double distanceMm);
+  /// The coverage of the surface's triangles (CoverageItem::states(): 0 unseen, 1 seen, 2
+  /// reviewed; one per polygon, in cell order), copied into the colour array; null, or a count
+  /// that is not the surface's polygon count: none.
+  void setCoverage(const std::vector<std::uint8_t>* states);
+  /// Whether the surface shows the coverage's colours (when there is one); default false.
+  void setCoverageVisible(bool visible);
+  bool coverageVisible() const { return showCoverage_; }
+  /// The surface is coloured now (visible, with a coverage that fits it).
+  bool coverageShown() const;
   /// Opacity of the lumen surface, 0 (invisible) .. 1 (opaque); default 0.3.
   void setSurfaceOpacity(double opacity);
   double surfaceOpacity() const { return opacity_; }
@@ -87,7 +106,11 @@ class OverviewScene {
 
  private:
   void buildCameraGlyph();
+  void applyCoverageColours();
   vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkPolyData> surfaceData_;  ///< shallow copy of the mesh: its own cell data
+  vtkSmartPointer<vtkUnsignedCharArray> coverageColours_;
+  bool hasCoverage_ = false, showCoverage_ = false;
   vtkSmartPointer<vtkActor> surface_, skeleton_, path_;
   // The camera glyph; its points are moved on every camera change.
   vtkSmartPointer<vtkPoints> frustumPoints_, planePoints_, upPoints_;

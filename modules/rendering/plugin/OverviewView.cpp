@@ -20,6 +20,9 @@
 
 #include "NavigationPresenter.h"
 #include "WallMeasure.h"
+#include "viren/core/DerivedItems.h"
+#include "viren/core/PathItem.h"
+#include "viren/core/Study.h"
 #include "viren/ui/VtkScene.h"
 
 namespace viren {
@@ -56,6 +59,13 @@ OverviewView::OverviewView(NavigationPresenter& navigation, QWidget* parent)
   connect(&renderTimer_, &QTimer::timeout, this, &OverviewView::renderNow);
 
   connect(&nav_, &NavigationPresenter::pathChanged, this, &OverviewView::rebuildPath);
+  // The wall's coverage (a CoverageItem of the surface shown) changes its colours only.
+  auto onCoverage = [this](ItemId id) {
+    if (nav_.study().itemAs<CoverageItem>(id)) updateCoverage();
+  };
+  connect(&nav_.study(), &Study::itemAdded, this, onCoverage);
+  connect(&nav_.study(), &Study::itemChanged, this, onCoverage);
+  connect(&nav_.study(), &Study::itemRemoved, this, [this](ItemId) { updateCoverage(); });
   connect(&nav_, &NavigationPresenter::surfaceChanged, this, [this] {
     rebuildSurface();
     if (autoFit_) resetCamera();
@@ -88,7 +98,26 @@ void OverviewView::rebuildPath() {
 
 void OverviewView::rebuildSurface() {
   scene_->setSurface(nav_.surface());
+  updateCoverage();
   updateParts();
+  requestRender();
+}
+
+void OverviewView::updateCoverage() {
+  const bool before = scene_->coverageShown();
+  const PathData* path = nav_.path();
+  std::shared_ptr<CoverageItem> c =
+      path && nav_.surface() ? coverageOfSurface(nav_.study(), path->surfaceId) : nullptr;
+  scene_->setCoverage(c ? &c->states() : nullptr);
+  if (before != scene_->coverageShown() || scene_->coverageShown()) {
+    setProperty("coverageShown", scene_->coverageShown());
+    requestRender();
+  }
+}
+
+void OverviewView::setCoverageVisible(bool visible) {
+  scene_->setCoverageVisible(visible);
+  setProperty("coverageShown", scene_->coverageShown());
   requestRender();
 }
 

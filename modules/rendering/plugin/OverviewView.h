@@ -11,7 +11,8 @@
 /// 4 px apart) on the path moves the endoscope to the nearest path point; a double click on the
 /// surface (or the path) does the same with the picked point. The view starts looking from
 /// anterior with superior up (patient's left on screen right) and fits the scene again when the
-/// path changes.
+/// path changes. With setCoverageVisible the surface is coloured seen / unseen / reviewed from
+/// the study's CoverageItem of the path's surface (through core: no coverage plugin needed).
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QColor>
@@ -64,6 +65,14 @@ class OverviewView : public QVTKOpenGLNativeWidget {
   /// have finished, the others a path) and are visible; also the widget's "parts" property.
   QStringList parts() const { return parts_; }
 
+  /// Colours the surface by the coverage of its triangles (seen, unseen, reviewed: the
+  /// CoverageItem of the surface shown, if any); off by default. The colours follow the item's
+  /// Study::itemChanged.
+  void setCoverageVisible(bool visible);
+  bool coverageVisible() const { return scene_->coverageVisible(); }
+  /// The surface shows coverage colours now (also the widget's "coverageShown" property).
+  bool coverageShown() const { return scene_->coverageShown(); }
+
   /// The camera glyph as last drawn (world mm); zero without a path.
   const Frustum& frustum() const { return scene_->frustum(); }
   /// The VTK pipeline shown.
@@ -107,6 +116,8 @@ class OverviewView : public QVTKOpenGLNativeWidget {
   void rebuildSurface();
   /// Moves the camera glyph to the navigation's camera.
   void updateCamera();
+  /// The colours from the coverage of the surface shown (core's coverageOfSurface).
+  void updateCoverage();
   void updateParts();
   void requestRender();
   /// Logical widget pixels -> VTK display coordinates (device pixels, origin bottom left).

@@ -7,11 +7,15 @@
 ///   navigation's collision field, the measurement and the coverage modules take it as it is.
 /// - SurfaceItem: the triangle mesh of a lumen (marching cubes, world LPS mm), with its area and
 ///   the volume it encloses.
-/// Their provenance names the item they were derived from (label map -> lumen -> surface), so the
+/// - CoverageItem: which triangles of a SurfaceItem's mesh the reader has seen (issue 16).
+/// Their provenance names the item they were derived from (label map -> lumen -> surface ->
+/// coverage), so the
 /// study pane can show the derivation tree and closing a study removes them with their source.
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -20,6 +24,8 @@
 #include "viren/core/Volume.h"
 
 namespace viren {
+
+class Study;
 
 /// How a lumen was prepared from its mask (PATH.json "preparation").
 struct LumenParameters {
@@ -62,5 +68,65 @@ class SurfaceItem : public StudyItem {
   double areaMm2_ = 0;
   double enclosedVolumeMl_ = 0;
 };
+
+/// The wall coverage of one SurfaceItem (its provenance's only source): one byte per triangle of
+/// the surface's mesh, in its cell order (the coverage module's WallMesh), the criteria that
+/// counted a triangle as seen and what was flown. The coverage module's presenter owns the
+/// updates (on the GUI thread, through CoverageItem::setStates or states() followed by
+/// Study::notifyItemChanged); the overview colours the surface from it. Not kept as a session
+/// item: the session's "coverage" state stores it, and it is restored once its surface is
+/// prepared again.
+class CoverageItem : public StudyItem {
+ public:
+  /// Values of states().
+  static constexpr std::uint8_t kUnseen = 0;
+  static constexpr std::uint8_t kSeen = 1;
+  static constexpr std::uint8_t kReviewed = 2;  ///< unseen, but the reader marked it reviewed
+  /// When a triangle in the camera's id buffer counted as seen (coverage::ViewCriteria) and the
+  /// id buffer's edge (pixels).
+  struct Criteria {
+    double maxAngleDeg = 80;
+    double maxDistanceMm = 100;
+    int passSize = 160;
+    bool operator==(const Criteria& o) const = default;
+  };
+
+  CoverageItem(ItemId surfaceId, std::size_t triangles)
+      : surfaceId_(surfaceId), states_(triangles, kUnseen) {
+    setProvenance({{surfaceId}, "wall coverage", {}});
+  }
+  std::string typeName() const override { return "coverage"; }
+  /// The SurfaceItem whose triangles states() describes.
+  ItemId surfaceId() const { return surfaceId_; }
+  std::size_t triangleCount() const { return states_.size(); }
+  const std::vector<std::uint8_t>& states() const { return states_; }
+  std::vector<std::uint8_t>& states() { return states_; }
+  /// Replaces the states (same size: anything else is refused and returns false).
+  bool setStates(std::vector<std::uint8_t> states) {
+    if (states.size() != states_.size()) return false;
+    states_ = std::move(states);
+    return true;
+  }
+  const Criteria& criteria() const { return criteria_; }
+  void setCriteria(const Criteria& c) { criteria_ = c; }
+  /// What was flown, as a sentence ("live flight, 240 frames"; "automatic fly-through both
+  /// directions, 90 degrees, step 1 mm").
+  const std::string& flown() const { return flown_; }
+  void setFlown(std::string text) { flown_ = std::move(text); }
+  /// Frames (visibility passes) merged into the states.
+  int frames() const { return frames_; }
+  void setFrames(int n) { frames_ = n; }
+
+ private:
+  ItemId surfaceId_ = 0;
+  std::vector<std::uint8_t> states_;
+  Criteria criteria_;
+  std::string flown_;
+  int frames_ = 0;
+};
+
+/// The newest CoverageItem of `surface` in `study` whose triangle count matches the surface's
+/// mesh (null: none, or `surface` is 0 or not a SurfaceItem).
+std::shared_ptr<CoverageItem> coverageOfSurface(const Study& study, ItemId surface);
 
 }  // namespace viren

@@ -38,9 +38,15 @@ class NavigationPosition : public QObject {
   void publish(ItemId path, double sMm, const Vec3& pointMm);
   /// The camera's full pose (position, view direction, up, field of view), which a finding
   /// marked anywhere keeps; the owner publishes it with every move (no signal of its own: read
-  /// it on changed()). Without a navigation it stays the default.
+  /// it on changed()). Without a navigation it stays the default. A pose that differs from the
+  /// last one makes the next publish() emit changed() even at the same place (the camera turned
+  /// on the spot: the coverage follows the view, not only the position).
   const CameraPose& camera() const { return camera_; }
-  void publishCamera(const CameraPose& pose) { camera_ = pose; }
+  void publishCamera(const CameraPose& pose) {
+    if (pose == camera_) return;
+    camera_ = pose;
+    cameraMoved_ = true;
+  }
   /// The camera's owner has no path any more.
   void clear() {
     camera_ = CameraPose{};
@@ -86,6 +92,7 @@ class NavigationPosition : public QObject {
   double s_ = 0;
   Vec3 point_{0, 0, 0};
   CameraPose camera_;
+  bool cameraMoved_ = false;  ///< publishCamera changed the pose since the last changed()
 };
 
 }  // namespace viren
