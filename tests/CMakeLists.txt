@@ -53,6 +53,12 @@ viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logi
 # The coverage logic (issue 16): tube phantoms through the surface module's mesh.
 viren_unit_tests(viren_coverage_tests unit/coverage viren_coverage_logic viren_surface_logic
   viren_navigation_logic viren_core)
+# The live coverage's presenter (issue 16) without a display: the coverage logic's tube phantom.
+if(TARGET viren_coverage_presenter)
+  set(viren_coverage_plugin_tests_TIMEOUT 300)
+  viren_unit_tests(viren_coverage_plugin_tests unit/coverage_plugin viren_coverage_presenter
+    viren_surface_logic viren_navigation_logic viren_core)
+endif()
 # The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
 # without a display or a main window (fake view models).
 viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui
