@@ -144,3 +144,14 @@ add_dependencies(viren_dicomnet_gui_tests ${plugins})
 gtest_discover_tests(viren_dicomnet_gui_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS gui TIMEOUT 180
   ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+
+# The live coverage through the main window (issue 16): the Coverage pane after a short flight
+# and the overview coloured seen / unseen against a baseline.
+add_executable(viren_coverage_gui_tests gui_main.cpp test_coverage.cpp)
+target_include_directories(viren_coverage_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_coverage_gui_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_coverage_gui_tests PRIVATE viren_workstation viren_io_logic
+  GTest::gtest Qt5::Test)
+add_dependencies(viren_coverage_gui_tests ${plugins})
+gtest_discover_tests(viren_coverage_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
+  TIMEOUT 300 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")

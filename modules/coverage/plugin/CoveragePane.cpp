@@ -197,6 +197,8 @@ CoveragePane::CoveragePane(CoveragePresenter& presenter, QWidget* parent)
 
 CoveragePane::~CoveragePane() = default;
 
+QObject* CoveragePane::presenterObject() const { return &p_; }
+
 int CoveragePane::currentRow() const {
   const auto rows = table_->selectionModel()->selectedRows();
   return rows.isEmpty() ? -1 : rows.front().row();

@@ -44,6 +44,8 @@ void askAndRunFlight(CoveragePresenter& presenter, QWidget* parent);
 
 class CoveragePane : public QWidget {
   Q_OBJECT
+  /// The presenter, for tests and scripting (its properties and invokable methods).
+  Q_PROPERTY(QObject* presenter READ presenterObject)
  public:
   /// `presenter` must outlive the pane.
   explicit CoveragePane(CoveragePresenter& presenter, QWidget* parent = nullptr);
@@ -54,6 +56,7 @@ class CoveragePane : public QWidget {
   QLabel* hintLabel() const { return hint_; }
   QTableWidget* table() const { return table_; }
   QCheckBox* liveBox() const { return live_; }
+  QObject* presenterObject() const;
 
  private:
   void updateState();

@@ -54,10 +54,16 @@ std::vector<std::uint8_t> seenOnly(const std::vector<std::uint8_t>& states) {
   return seen;
 }
 
+/// Whether the patch is reviewed: none of its triangles is left unseen and not reviewed (some
+/// may have been seen since the patches were listed), and at least one is marked reviewed.
 bool allReviewed(const coverage::Patch& p, const std::vector<std::uint8_t>& states) {
-  for (const std::int32_t t : p.triangles)
-    if (states[static_cast<std::size_t>(t)] != CoverageItem::kReviewed) return false;
-  return !p.triangles.empty();
+  bool any = false;
+  for (const std::int32_t t : p.triangles) {
+    const std::uint8_t s = states[static_cast<std::size_t>(t)];
+    if (s == CoverageItem::kUnseen) return false;
+    any = any || s == CoverageItem::kReviewed;
+  }
+  return any;
 }
 
 QJsonObject criteriaJson(const CoverageItem::Criteria& c) {

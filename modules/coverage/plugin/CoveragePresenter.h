@@ -50,7 +50,7 @@ class LiveVisibility;
 /// One row of the Coverage pane's patch table.
 struct PatchRow {
   coverage::Patch patch;
-  bool reviewed = false;  ///< every triangle of the patch is marked reviewed
+  bool reviewed = false;  ///< marked reviewed (no triangle of it left unseen and unreviewed)
 };
 
 class CoveragePresenter : public QObject {
@@ -61,6 +61,12 @@ class CoveragePresenter : public QObject {
   Q_PROPERTY(bool live READ live WRITE setLive)
   Q_PROPERTY(bool ready READ ready)
   Q_PROPERTY(QString hint READ hint)
+  Q_PROPERTY(int passesPending READ passesPending)
+  Q_PROPERTY(int frames READ frames)
+  Q_PROPERTY(double seenAreaMm2 READ seenAreaMm2)
+  Q_PROPERTY(double reviewedAreaMm2 READ reviewedAreaMm2)
+  Q_PROPERTY(bool patchesComputing READ patchesComputing)
+  Q_PROPERTY(int selectedPatch READ selectedPatch)
  public:
   using RunJob = std::function<void(BackgroundJob*)>;
   /// `study` and `navigation` must outlive the presenter.
@@ -100,7 +106,7 @@ class CoveragePresenter : public QObject {
   /// Passes queued or running (0 when idle): tests wait for it.
   int passesPending() const { return pending_; }
   /// Clears the coverage (one undo step).
-  void reset();
+  Q_INVOKABLE void reset();
 
   // --- the unseen patches -----------------------------------------------------------------------
   const std::vector<PatchRow>& patches() const { return patches_; }
@@ -109,19 +115,19 @@ class CoveragePresenter : public QObject {
   /// Whether the patches are older than the coverage (recomputed when the flight rests).
   bool patchesStale() const { return patchesDirty_; }
   /// Recomputes the patches and their views now (a running computation is restarted).
-  void computePatches();
+  Q_INVOKABLE void computePatches();
   int bestViewCount() const { return bestViews_; }
   void setBestViewCount(int n) { bestViews_ = n; }
   int restDelayMs() const { return restTimer_.interval(); }
   void setRestDelayMs(int ms) { restTimer_.setInterval(ms); }
   /// Selects patch `index` (-1: none) and, when it has a view, asks the camera to go there.
-  void selectPatch(int index);
+  Q_INVOKABLE void selectPatch(int index);
   int selectedPatch() const { return selected_; }
   /// Marks the unseen triangles of patch `index` reviewed (one undo step).
-  void markReviewed(int index);
+  Q_INVOKABLE void markReviewed(int index);
   /// Selects the first unreviewed patch after the selected one (wrapping) and flies there;
   /// returns its index, -1 when every patch is reviewed.
-  int selectNextUnreviewed();
+  Q_INVOKABLE int selectNextUnreviewed();
 
   // --- the automatic fly-through ----------------------------------------------------------------
   /// simulateFlight along the path as a job through RunJob (progress and cancel in the status
