@@ -123,6 +123,8 @@ target_compile_definitions(viren_benchmarks PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_logic viren_core
   viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic viren_rendering_logic
   viren_navigation_logic viren_measurement_logic ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
+# The endoscopic frame rate with the live coverage on and off (bench_coverage_live.cpp).
+target_link_libraries(viren_benchmarks PRIVATE viren_coverage_presenter viren_surface_logic)
 
 # A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
 # absent): proves the benchmark binary works; its figures are printed, never asserted.

@@ -1,9 +1,9 @@
 // The live coverage through the workstation (issue 16): a straight tube with one narrowing
 // (tests/common/StenosisTube.h) opened as the CT, its lumen and the path along its axis in the
-// study, the Endoscopy layout with the Coverage pane. The pane says what is missing without a
-// path; after a short forward flight it shows the seen percentage and the unseen patches largest
-// first; a row flies the camera to the patch's view; Mark reviewed and Edit > Undo; the overview
-// coloured seen / unseen (green / red) against a stored baseline; Reset.
+// study, the Coverage layout (endoscopic view, overview, Coverage pane). The pane says what is
+// missing without a path; after a short forward flight it shows the seen percentage and the
+// unseen patches largest first; a row flies the camera to the patch's view; Mark reviewed and
+// Edit > Undo; the overview coloured seen / unseen (green / red) against a stored baseline; Reset.
 #include <gtest/gtest.h>
 
 #include <QCheckBox>
@@ -54,13 +54,14 @@ TEST(CoverageGui, LiveCoveragePatchesAndTheColouredOverviewOfATube) {
   writeVolume(modules.writers, *tube.ct, ctPath, nullProgress().range());
 
   MainWindow w(modules, plugins, {false, false});
-  w.resize(1400, 900);
+  w.resize(1100, 760);  // small: the endoscopic view renders in software under Xvfb
   w.show();
-  ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
+  ASSERT_TRUE(w.layouts().presetNames().contains("Coverage"));
+  ASSERT_TRUE(w.layouts().applyPreset("Coverage"));
   QDockWidget* dock = w.layouts().dock("viren.coverage.coverage");
   ASSERT_NE(dock, nullptr);
-  dock->show();
-  dock->raise();
+  EXPECT_TRUE(dock->isVisible());
+  EXPECT_TRUE(w.layouts().dock("viren.rendering.overview")->isVisible());
   auto* pane = w.findChild<QWidget*>("CoveragePane");
   ASSERT_NE(pane, nullptr);
   QObject* p = pane->property("presenter").value<QObject*>();
@@ -89,12 +90,12 @@ TEST(CoverageGui, LiveCoveragePatchesAndTheColouredOverviewOfATube) {
   const auto surface = w.study().itemsOf<SurfaceItem>().front();
   EXPECT_EQ(coverage->surfaceId(), surface->id());
 
-  // A short forward flight, 2 mm a step to 40 mm (before the narrowing), each view counted.
+  // A short forward flight, 4 mm a step to 40 mm (before the narrowing), each view counted.
   QObject* nav =
       w.findChild<QOpenGLWidget*>("EndoscopicView")->property("navigation").value<QObject*>();
   ASSERT_NE(nav, nullptr);
   int frames = p->property("frames").toInt();
-  for (double s = 0; s <= 40; s += 2) {
+  for (double s = 0; s <= 40; s += 4) {
     QMetaObject::invokeMethod(nav, "jumpTo", Q_ARG(double, s));
     ASSERT_TRUE(waitFor([&] {
       return p->property("passesPending").toInt() == 0 && p->property("frames").toInt() > frames;
@@ -105,9 +106,10 @@ TEST(CoverageGui, LiveCoveragePatchesAndTheColouredOverviewOfATube) {
   const double seen = p->property("seenPercent").toDouble();
   EXPECT_GT(seen, 20);
   EXPECT_LT(seen, 90);  // the far end, behind the narrowing and the start cap stay unseen
-  QTest::qWait(300);    // the item's throttled notification
-  EXPECT_TRUE(summary->text().startsWith(QString("Seen %1 %").arg(seen, 0, 'f', 1)))
-      << summary->text().toStdString();
+  // The pane follows the item's throttled notifications (at most four a second).
+  EXPECT_TRUE(waitFor(
+      [&] { return summary->text().startsWith(QString("Seen %1 %").arg(seen, 0, 'f', 1)); }, 3000))
+      << summary->text().toStdString() << " vs " << seen;
 
   // The flight rests: the patches are listed, largest first.
   ASSERT_TRUE(waitFor([&] {
@@ -137,6 +139,10 @@ TEST(CoverageGui, LiveCoveragePatchesAndTheColouredOverviewOfATube) {
   EXPECT_EQ(w.study().undoStack().undoText(), "Mark patch reviewed");
   w.study().undoStack().undo();
   EXPECT_EQ(table->item(0, 3)->text(), "no");
+
+  // The whole layout, for a look (not compared: the pane's text depends on the fonts).
+  const QString outDir = QString(VIREN_BINARY_DIR) + "/tests/output";
+  w.grab().save(outDir + "/coverage_layout.png");
 
   // The overview coloured by the coverage: green seen, red unseen; off, as before.
   auto* overview = w.findChild<QOpenGLWidget*>("OverviewView");

@@ -1,10 +1,12 @@
 #include "CoverageUi.h"
 
+#include <QDockWidget>
 #include <QMainWindow>
 #include <QStatusBar>
 
 #include "CoveragePane.h"
 #include "CoveragePresenter.h"
+#include "viren/ui/LayoutManager.h"
 #include "viren/ui/SliceViewerModel.h"
 #include "viren/ui/UiModuleInterface.h"
 
@@ -18,12 +20,17 @@ std::unique_ptr<CoveragePresenter> registerCoverageUi(UiContext& ui, const std::
       std::make_unique<PaneFactory>(PaneFactory{
           kCoveragePaneId, QObject::tr("Coverage"), Qt::RightDockWidgetArea,
           [p](UiContext&, QWidget* parent) -> QWidget* { return new CoveragePane(*p, parent); },
-          PaneRole::Tool}));
+          PaneRole::View}));
   ui.actions.add(owner,
                  std::make_unique<ActionEntry>(ActionEntry{
                      "Navigate", QObject::tr("Automatic fly-through coverage..."), QKeySequence(),
                      [p](UiContext& c) { askAndRunFlight(*p, c.mainWindow); },
                      [p](UiContext&) { return p->ready() && !p->flightRunning(); }}));
+  if (ui.layoutPresets)
+    ui.layoutPresets->add(
+        owner,
+        std::make_unique<LayoutPresetEntry>(LayoutPresetEntry{
+            "Coverage", {kEndoscopicPaneId, kOverviewPaneId, kCoveragePaneId}, arrangeCoverage}));
   if (ui.sessionState)
     ui.sessionState->add(owner,
                          std::make_unique<SessionStateEntry>(SessionStateEntry{
@@ -37,6 +44,26 @@ std::unique_ptr<CoveragePresenter> registerCoverageUi(UiContext& ui, const std::
     QObject::connect(p, &CoveragePresenter::warning, window,
                      [window](const QString& m) { window->statusBar()->showMessage(m, 15000); });
   return presenter;
+}
+
+void arrangeCoverage(LayoutManager& lm) {
+  QMainWindow* w = lm.window();
+  QDockWidget *en = lm.dock(kEndoscopicPaneId), *ov = lm.dock(kOverviewPaneId),
+              *cov = lm.dock(kCoveragePaneId);
+  const QStringList tools = lm.toolPaneIds();
+  // Left to right: the endoscopic view, the overview over the coverage, the tools (as the
+  // Endoscopy preset docks them).
+  w->addDockWidget(Qt::RightDockWidgetArea, en);
+  QDockWidget* first = lm.tabColumn(tools, en);
+  w->splitDockWidget(en, ov, Qt::Horizontal);
+  w->splitDockWidget(ov, cov, Qt::Vertical);
+  lm.showOnly(QStringList{en->objectName(), ov->objectName(), cov->objectName()} + tools);
+  const int W = w->width(), H = w->height();
+  if (first)
+    w->resizeDocks({en, ov, first}, {W * 44 / 100, W * 36 / 100, W * 20 / 100}, Qt::Horizontal);
+  else
+    w->resizeDocks({en, ov}, {W * 55 / 100, W * 45 / 100}, Qt::Horizontal);
+  w->resizeDocks({ov, cov}, {H * 55 / 100, H * 45 / 100}, Qt::Vertical);
 }
 
 }  // namespace viren
