@@ -5,9 +5,10 @@
 // every frame's pose goes to the CoveragePresenter through the NavigationPosition, as the
 // workstation publishes it: its visibility pass (160 x 160 at the camera's field of view) runs on
 // the presenter's worker thread, at most one in flight and the latest pose queued, merged on this
-// thread between frames. Counters: passes per frame (below 1 when the passes cannot keep up and
-// poses are dropped) and the seen percentage at the end. Needs a display (Xvfb: Mesa llvmpipe,
-// which renders on the same CPU cores as the passes); reported, never asserted.
+// thread between frames; BM_LiveVisibilityPass times one pass alone. Counters: passes per frame
+// (below 1 when the passes cannot keep up and poses are dropped) and the seen percentage at the
+// end. Needs a display (Xvfb: Mesa llvmpipe, which renders on the same CPU cores as the passes);
+// reported, never asserted.
 
 #include <benchmark/benchmark.h>
 
@@ -125,5 +126,25 @@ BENCHMARK(BM_EndoscopicFrameWithLiveCoverage)
     ->ArgNames({"coverage", "moving"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// One visibility pass alone (what the worker thread does per pose): 160 x 160 at 100 degrees
+/// along the same path, on this thread.
+void BM_LiveVisibilityPass(benchmark::State& state) {
+  const Colon& c = colon();
+  auto wall = std::make_shared<const coverage::WallMesh>(coverage::wallMeshFrom(c.mesh));
+  const coverage::VisibilityRenderer renderer(wall);
+  const nav::PathFrames frames(c.path);
+  double s = 0;
+  std::size_t seen = 0;
+  for (auto _ : state) {
+    s = s + 1 > frames.length() ? 0 : s + 1;
+    const nav::Camera cam = frames.cameraAt(s);
+    const CameraPose pose{nav::fromGlm(cam.position), nav::fromGlm(cam.forward()),
+                          nav::fromGlm(cam.up()), 100};
+    seen += renderer.visibleTriangles(pose, 160, 160, {}).size();
+  }
+  state.counters["triangles_per_pass"] = static_cast<double>(seen) / state.iterations();
+}
+BENCHMARK(BM_LiveVisibilityPass)->Unit(benchmark::kMillisecond);
 
 }  // namespace
