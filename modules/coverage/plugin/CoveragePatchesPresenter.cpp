@@ -253,10 +253,11 @@ bool CoveragePresenter::runFlight(const coverage::FlightOptions& options) {
             emit flightRunningChanged(false);
             if (generation != generation_ || !item_) return;
             if (!ok) {
-              if (job->wasRefused())
+              if (job->wasRefused()) {
                 emit failed(tr("The automatic fly-through was not started: %1").arg(error));
-              else if (!canceled)
+              } else if (!canceled) {
                 emit failed(tr("The automatic fly-through failed: %1").arg(error));
+              }
               return;
             }
             if (result->seen.size() != item_->triangleCount()) return;

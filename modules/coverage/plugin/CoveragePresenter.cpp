@@ -239,10 +239,11 @@ void CoveragePresenter::startWall() {
             if (wallJob_ == job) wallJob_ = nullptr;
             job->deleteLater();
             if (generation != generation_) return;
-            if (ok)
+            if (ok) {
               adoptWall(*result);
-            else if (!canceled)
+            } else if (!canceled) {
               emit failed(tr("The wall cannot be prepared for the coverage: %1").arg(error));
+            }
             emit stateChanged();
           });
   job->start();
