@@ -89,6 +89,7 @@ void CoveragePresenter::recount() {
     }
   }
   seenKey_ = key;
+  if (item_) item_->setAreas(wallAreaMm2(), seenMm2_, reviewedMm2_);
   if (seenKey_ != patchesKey_) {
     patchesDirty_ = true;
     restTimer_.start();

@@ -308,6 +308,7 @@ void CoveragePresenter::onPassDone(unsigned generation, const std::vector<std::i
     seenMm2_ += added;
     patchesDirty_ = true;
   }
+  item_->setAreas(wall.totalAreaMm2, seenMm2_, reviewedMm2_);
   // The patches wait until the flight rests.
   restTimer_.start();
   scheduleNotify();

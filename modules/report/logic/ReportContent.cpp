@@ -83,6 +83,11 @@ ReportInput gatherInput(const Study& study, ItemId volume) {
     in.path = p->data();
     if (auto l = study.itemAs<LumenItem>(p->data().lumenId)) in.lumen = l->lumen();
     if (auto s = study.itemAs<SurfaceItem>(p->data().surfaceId)) in.surface = s->mesh();
+    if (auto c = coverageOfSurface(study, p->data().surfaceId); c && c->seenPercent() >= 0) {
+      in.coverageSeenPercent = c->seenPercent();
+      in.coverageReviewedPercent = 100.0 * c->reviewedAreaMm2() / c->wallAreaMm2();
+      in.coverageFlown = c->flown();
+    }
     break;
   }
   if (!in.lumen)
@@ -168,6 +173,13 @@ ReportContent buildContent(const ReportInput& in, const ReportOptions& o,
                                                       : std::string("-"));
   c.procedure.emplace_back("Path length",
                            in.hasPath ? oneDecimal(in.path.lengthMm()) + " mm" : std::string("-"));
+  if (in.coverageSeenPercent >= 0) {
+    std::string v = oneDecimal(in.coverageSeenPercent) + " %";
+    if (in.coverageReviewedPercent > 0)
+      v += ", " + oneDecimal(in.coverageReviewedPercent) + " % more reviewed";
+    if (!in.coverageFlown.empty()) v += " (" + in.coverageFlown + ")";
+    c.procedure.emplace_back("Wall seen", v);
+  }
   c.procedure.emplace_back("Findings", std::to_string(in.findings.size()));
 
   for (std::size_t i = 0; i < in.findings.size(); ++i) {

@@ -154,6 +154,9 @@ TEST(CoveragePresenter, PosesPublishedGrowTheSeenAreaWithThrottledNotifications)
   for (std::size_t i = 0; i < states.size(); ++i)
     if (states[i] == CoverageItem::kSeen) seen += p.renderer()->wall().areaMm2[i];
   EXPECT_NEAR(seen, p.seenAreaMm2(), 1e-6 * seen);
+  // ... and the item's own (what the report shows).
+  EXPECT_NEAR(p.item()->seenAreaMm2(), p.seenAreaMm2(), 1e-6 * seen);
+  EXPECT_NEAR(p.item()->seenPercent(), p.seenPercent(), 1e-9);
   // Turning on the spot is a new view too.
   const double before = p.seenPercent();
   const int frames = p.frames();

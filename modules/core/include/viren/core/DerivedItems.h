@@ -116,6 +116,18 @@ class CoverageItem : public StudyItem {
   /// Frames (visibility passes) merged into the states.
   int frames() const { return frames_; }
   void setFrames(int n) { frames_ = n; }
+  /// The wall's area and the areas seen and reviewed (mm2), as the coverage module last counted
+  /// them with the states (what the report shows); 0 until counted.
+  double wallAreaMm2() const { return wallMm2_; }
+  double seenAreaMm2() const { return seenMm2_; }
+  double reviewedAreaMm2() const { return reviewedMm2_; }
+  void setAreas(double wallMm2, double seenMm2, double reviewedMm2) {
+    wallMm2_ = wallMm2;
+    seenMm2_ = seenMm2;
+    reviewedMm2_ = reviewedMm2;
+  }
+  /// Seen area over the wall's (percent); -1 before the areas are counted.
+  double seenPercent() const { return wallMm2_ > 0 ? 100.0 * seenMm2_ / wallMm2_ : -1.0; }
 
  private:
   ItemId surfaceId_ = 0;
@@ -123,6 +135,7 @@ class CoverageItem : public StudyItem {
   Criteria criteria_;
   std::string flown_;
   int frames_ = 0;
+  double wallMm2_ = 0, seenMm2_ = 0, reviewedMm2_ = 0;
 };
 
 /// The newest CoverageItem of `surface` in `study` whose triangle count matches the surface's

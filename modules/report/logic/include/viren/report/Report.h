@@ -63,6 +63,11 @@ struct ReportInput {
   std::vector<double> findingSizesMm;
   std::vector<NamedMeasurement> measurements;
   std::string overviewPng;  ///< rendered by renderMissingImages (empty: none)
+  /// The wall's coverage of the path flown (CoverageItem of its surface): seen percent (-1:
+  /// none), reviewed percent and what was flown.
+  double coverageSeenPercent = -1;
+  double coverageReviewedPercent = 0;
+  std::string coverageFlown;
 };
 
 /// Takes the report's input from `study` for `volume` (0: the active volume). Throws
