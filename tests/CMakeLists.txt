@@ -52,7 +52,7 @@ viren_unit_tests(viren_surface_tests unit/surface viren_surface_logic viren_core
 viren_unit_tests(viren_measurement_tests unit/measurement viren_measurement_logic viren_io_logic viren_core)
 # The coverage logic (issue 16): tube phantoms through the surface module's mesh.
 viren_unit_tests(viren_coverage_tests unit/coverage viren_coverage_logic viren_surface_logic
-  viren_navigation_logic viren_core)
+  viren_navigation_logic viren_core Qt5::Core)
 # The live coverage's presenter (issue 16) without a display: the coverage logic's tube phantom.
 if(TARGET viren_coverage_presenter)
   set(viren_coverage_plugin_tests_TIMEOUT 300)
@@ -122,9 +122,10 @@ target_include_directories(viren_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 target_compile_definitions(viren_benchmarks PRIVATE ${VIREN_TEST_DEFS})
 target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_logic viren_core
   viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic viren_rendering_logic
-  viren_navigation_logic viren_measurement_logic ZLIB::ZLIB gdcmMSFF gdcmDSED gdcmCommon)
+  viren_navigation_logic viren_measurement_logic viren_coverage_logic viren_surface_logic ZLIB::ZLIB
+  gdcmMSFF gdcmDSED gdcmCommon)
 # The endoscopic frame rate with the live coverage on and off (bench_coverage_live.cpp).
-target_link_libraries(viren_benchmarks PRIVATE viren_coverage_presenter viren_surface_logic)
+target_link_libraries(viren_benchmarks PRIVATE viren_coverage_presenter)
 
 # A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
 # absent): proves the benchmark binary works; its figures are printed, never asserted.

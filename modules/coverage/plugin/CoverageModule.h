@@ -30,4 +30,7 @@ class CoverageModule : public QObject, public ModuleInterface, public UiModuleIn
   std::unique_ptr<CoveragePresenter> coverage_;  ///< the live coverage (initializeUi)
 };
 
+/// `viren-cli coverage` (CoverageCommand.cpp).
+std::unique_ptr<CliCommand> makeCoverageCommand();
+
 }  // namespace viren
