@@ -28,6 +28,7 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "SmallDisk.h"
+#include "viren/core/DerivedItems.h"
 #include "viren/core/LabelMap.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Session.h"
@@ -145,6 +146,7 @@ TEST_F(SessionGui, SaveAndOpenGiveTheReadingBack) {
   QVector3D camera;
   double arcLength = 0;
   std::size_t items = 0;
+  std::vector<std::uint8_t> coverage;  ///< the wall's coverage when saved (coverage plugin)
   {
     MainWindow w(*modules, *plugins, {false, false});
     w.resize(1200, 800);
@@ -176,6 +178,15 @@ TEST_F(SessionGui, SaveAndOpenGiveTheReadingBack) {
     ASSERT_EQ(nav->property("mode").toInt(), 1);
     camera = nav->property("cameraPosition").value<QVector3D>();
     arcLength = nav->property("pathPosition").toDouble();
+    // The coverage plugin counts what the camera has shown; its state goes with the session.
+    for (int i = 0; i < 500 && (w.study().itemsOf<CoverageItem>().empty() ||
+                                w.study().itemsOf<CoverageItem>().front()->frames() == 0);
+         ++i)
+      QTest::qWait(20);
+    if (const PluginSpec* c = plugins->plugin("coverage"); c && c->state == PluginState::Running) {
+      ASSERT_EQ(w.study().itemsOf<CoverageItem>().size(), 1u);
+      coverage = w.study().itemsOf<CoverageItem>().front()->states();
+    }
     items = w.study().items().size();
     const auto [ok, error] = save(w, file);
     ASSERT_TRUE(ok) << error.toStdString();
@@ -212,6 +223,21 @@ TEST_F(SessionGui, SaveAndOpenGiveTheReadingBack) {
   EXPECT_NEAR(nav->property("pathPosition").toDouble(), arcLength, 1e-3);
   EXPECT_LT(distance(nav->property("cameraPosition").value<QVector3D>(), camera), 1e-3);
   EXPECT_EQ(nav->property("mode").toInt(), 1) << "the guided mode once the path is prepared";
+  // The coverage is back on the surface prepared again (the camera's view counted on top).
+  if (!coverage.empty()) {
+    for (int i = 0; i < 500 && w.study().itemsOf<CoverageItem>().empty(); ++i) QTest::qWait(20);
+    ASSERT_EQ(w.study().itemsOf<CoverageItem>().size(), 1u);
+    const auto restored = w.study().itemsOf<CoverageItem>().front();
+    ASSERT_EQ(restored->states().size(), coverage.size());
+    EXPECT_EQ(restored->surfaceId(), w.study().itemsOf<PathItem>().front()->data().surfaceId);
+    std::size_t seen = 0, lost = 0;
+    for (std::size_t t = 0; t < coverage.size(); ++t) {
+      seen += coverage[t] != CoverageItem::kUnseen;
+      lost += coverage[t] != CoverageItem::kUnseen && restored->states()[t] != coverage[t];
+    }
+    EXPECT_GT(seen, 0u);
+    EXPECT_EQ(lost, 0u);
+  }
 }
 
 TEST_F(SessionGui, TheUnsavedQuestionOnOpenOffersSavingTheSession) {
