@@ -8,6 +8,7 @@
 
 #include <QCheckBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QOpenGLWidget>
 #include <QPushButton>
@@ -191,6 +192,18 @@ TEST(CoverageGui, LiveCoveragePatchesAndTheColouredOverviewOfATube) {
   EXPECT_GT(count(overview->grabFramebuffer(), false), 500);
   colour->setChecked(false);
   EXPECT_FALSE(overview->property("coverageShown").toBool());
+
+  // The criteria: the next passes count with them, and the item says so.
+  auto* angle = w.findChild<QDoubleSpinBox*>("CoverageMaxAngle");
+  ASSERT_NE(angle, nullptr);
+  EXPECT_EQ(coverage->criteria().maxAngleDeg, 80);
+  angle->setValue(60);
+  frames = p->property("frames").toInt();
+  QMetaObject::invokeMethod(nav, "jumpTo", Q_ARG(double, 30.0));
+  ASSERT_TRUE(waitFor([&] {
+    return p->property("passesPending").toInt() == 0 && p->property("frames").toInt() > frames;
+  }));
+  EXPECT_EQ(coverage->criteria().maxAngleDeg, 60);
   overview->setMinimumSize(0, 0);
   overview->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);
 }

@@ -123,6 +123,29 @@ CoveragePane::CoveragePane(CoveragePresenter& presenter, QWidget* parent)
   row->addWidget(flight_);
   body->addLayout(row);
 
+  // When a triangle in view counts as seen: from the next pass on.
+  auto* criteria = new QHBoxLayout;
+  angle_ = doubleSpinBox(10, 90, p_.criteria().maxAngleDeg, 5, tr(" deg"));
+  angle_->setObjectName("CoverageMaxAngle");
+  angle_->setToolTip(tr("Largest angle between the wall's normal and the direction to the camera"));
+  distance_ = doubleSpinBox(5, 500, p_.criteria().maxDistanceMm, 5, tr(" mm"));
+  distance_->setObjectName("CoverageMaxDistance");
+  distance_->setToolTip(tr("Farthest distance from the camera at which the wall counts as seen"));
+  criteria->addWidget(new QLabel(tr("Seen facing within"), body_));
+  criteria->addWidget(angle_);
+  criteria->addWidget(new QLabel(tr("nearer than"), body_));
+  criteria->addWidget(distance_);
+  criteria->addStretch(1);
+  body->addLayout(criteria);
+  auto applyCriteria = [this] {
+    CoverageItem::Criteria c = p_.criteria();
+    c.maxAngleDeg = angle_->value();
+    c.maxDistanceMm = distance_->value();
+    p_.setCriteria(c);
+  };
+  connect(angle_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, applyCriteria);
+  connect(distance_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, applyCriteria);
+
   auto* patchRow = new QHBoxLayout;
   patchInfo_ = new QLabel(body_);
   patchInfo_->setObjectName("CoveragePatchInfo");
@@ -210,6 +233,9 @@ void CoveragePane::updateState() {
   hint_->setVisible(!hint.isEmpty());
   body_->setEnabled(p_.ready());
   live_->setChecked(p_.live());
+  // A session's criteria restored show here (setValue to the same value emits nothing).
+  angle_->setValue(p_.criteria().maxAngleDeg);
+  distance_->setValue(p_.criteria().maxDistanceMm);
   if (p_.ready()) message_->hide();
   updateSummary();
 }

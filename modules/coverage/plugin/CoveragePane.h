@@ -1,7 +1,8 @@
 #pragma once
 /// \file CoveragePane.h
 /// The Coverage pane (id "viren.coverage.coverage"): the seen percentage and areas (mm2) of the
-/// wall of the path flown, "Live coverage" on/off, Reset, the unseen patches largest first (area,
+/// wall of the path flown, "Live coverage" on/off, Reset, when a triangle counts as seen (facing
+/// the camera within an angle, nearer than a distance), the unseen patches largest first (area,
 /// the arc length of the view that shows each best, reviewed) with Fly there, Mark reviewed and
 /// Next unreviewed, Find patches now and the automatic fly-through. Without a path or surface the
 /// pane says what is missing instead. Everything goes through the CoveragePresenter.
@@ -72,6 +73,8 @@ class CoveragePane : public QWidget {
   QCheckBox* live_ = nullptr;
   QPushButton* reset_ = nullptr;
   QPushButton* flight_ = nullptr;
+  QDoubleSpinBox* angle_ = nullptr;
+  QDoubleSpinBox* distance_ = nullptr;
   QPushButton* find_ = nullptr;
   QLabel* patchInfo_ = nullptr;
   QTableWidget* table_ = nullptr;
