@@ -100,7 +100,15 @@ CoveragePresenter::CoveragePresenter(Study& study, NavigationPosition& navigatio
   connect(&restTimer_, &QTimer::timeout, this, [this] {
     if (patchesDirty_ && ready()) startPatches();
   });
-  connect(&study_, &Study::itemAdded, this, [this] { resolve(); });
+  connect(&study_, &Study::itemAdded, this, [this](ItemId id) {
+    // A surface back (an undo of its removal): its coverage with it.
+    if (const auto it = orphans_.find(id); it != orphans_.end() && study_.itemAs<SurfaceItem>(id)) {
+      const auto items = std::move(it->second);
+      orphans_.erase(it);
+      for (const auto& c : items) study_.addItem(c);
+    }
+    resolve();
+  });
   connect(&study_, &Study::itemRemoved, this, [this](ItemId id) {
     if (item_ && id == item_->id()) {
       // The coverage item was deleted: a fresh one for the same wall.
@@ -108,10 +116,22 @@ CoveragePresenter::CoveragePresenter(Study& study, NavigationPosition& navigatio
       if (renderer_) adoptWall(renderer_);
     }
     resolve();
+    // A surface gone (replaced by a new centerline's, or undone): its coverage leaves the study
+    // with it and comes back with it. (Study::clear removes derived items first: none then.)
+    if (clearing_) return;
+    std::vector<std::shared_ptr<CoverageItem>> gone;
+    for (const auto& c : study_.itemsOf<CoverageItem>())
+      if (c->surfaceId() == id) gone.push_back(c);
+    for (const auto& c : gone) study_.removeItem(c->id());
+    if (!gone.empty()) orphans_[id] = std::move(gone);
   });
   connect(&study_, &Study::itemChanged, this, &CoveragePresenter::onItemChanged);
   connect(&study_, &Study::activeVolumeChanged, this, [this] { resolve(); });
-  connect(&study_, &Study::aboutToClear, this, &CoveragePresenter::forget);
+  connect(&study_, &Study::aboutToClear, this, [this] {
+    clearing_ = true;
+    forget();
+  });
+  connect(&study_, &Study::cleared, this, [this] { clearing_ = false; });
   connect(&navigation_, &NavigationPosition::changed, this,
           &CoveragePresenter::onNavigationChanged);
   resolve();
@@ -213,6 +233,7 @@ void CoveragePresenter::forget() {
   selected_ = -1;
   seenMm2_ = reviewedMm2_ = 0;
   restore_.reset();
+  orphans_.clear();
   emit coverageChanged();
   emit patchesChanged();
   emit selectionChanged(-1);

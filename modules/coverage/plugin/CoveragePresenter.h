@@ -4,7 +4,8 @@
 /// - follows the path the endoscope flies (NavigationPosition) and that path's SurfaceItem
 ///   (PathData::surfaceId); when the surface appears, builds its WallMesh and VisibilityRenderer
 ///   in a background job of its own, then finds or adds the surface's CoverageItem (not an undo
-///   step: a derived item, as the surface is);
+///   step: a derived item, as the surface is); a surface removed takes its coverage items out of
+///   the study, and an undo that brings the surface back brings them back;
 /// - for each camera move (NavigationPosition::changed() and camera()) runs a visibility pass
 ///   (passSize x passSize pixels at the camera's field of view) on a worker thread of its own, at
 ///   most one in flight and only the latest pose queued, so the GUI thread and the flight never
@@ -208,6 +209,9 @@ class CoveragePresenter : public QObject {
     int frames = 0;
   };
   std::optional<PendingRestore> restore_;
+  /// Coverage items taken out of the study with their surface, by the surface's id.
+  std::map<ItemId, std::vector<std::shared_ptr<CoverageItem>>> orphans_;
+  bool clearing_ = false;  ///< Study::clear is removing the items
 };
 
 }  // namespace viren

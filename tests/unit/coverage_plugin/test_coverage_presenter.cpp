@@ -4,8 +4,8 @@
 // passes on the worker thread, the item's notifications throttled), the patches are listed
 // largest first and add up to the unseen area, a selected patch asks the camera to its view,
 // reviewed marks, reset and the fly-through's result are undo steps, the session's state comes
-// back (and a surface of another triangle count refuses it), and a study closed meanwhile is
-// forgotten.
+// back (and a surface of another triangle count refuses it), a surface removed takes its coverage
+// with it (and an undo brings both back), and a study closed meanwhile is forgotten.
 #include <gtest/gtest.h>
 
 #include <QCoreApplication>
@@ -20,6 +20,7 @@
 #include "viren/core/NavigationPosition.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
+#include "viren/core/StudyCommands.h"
 
 using namespace viren;
 
@@ -350,6 +351,22 @@ TEST(CoveragePresenter, StudyClosedMeanwhileIsForgotten) {
   CoveragePresenter q(g.study, g.navigation, g.runJob);
   g.fly(0);
   ASSERT_TRUE(waitFor([&] { return q.ready(); }));
+  g.fly(4);
+  ASSERT_TRUE(waitFor([&] { return idle(q) && q.frames() > 0; }));
+  const auto states = q.item()->states();
+  // Removed as a centerline's replacement is (undoably): its coverage leaves with it...
+  g.study.undoStack().push(makeRemoveItemCommand(g.study, g.surfaceId));
+  EXPECT_FALSE(q.ready());
+  EXPECT_TRUE(g.study.itemsOf<CoverageItem>().empty());
+  // ... and comes back with it.
+  g.study.undoStack().undo();
+  ASSERT_EQ(g.study.itemsOf<CoverageItem>().size(), 1u);
+  ASSERT_TRUE(waitFor([&] { return q.ready() && idle(q); }));
+  EXPECT_EQ(q.item(), g.study.itemsOf<CoverageItem>().front());
+  std::size_t lost = 0;
+  for (std::size_t i = 0; i < states.size(); ++i)
+    lost += states[i] == CoverageItem::kSeen && q.item()->states()[i] != CoverageItem::kSeen;
+  EXPECT_EQ(lost, 0u);
   g.study.removeItem(g.surfaceId);
   EXPECT_FALSE(q.ready());
 }
