@@ -58,6 +58,12 @@ viren_unit_tests(viren_unfold_tests unit/unfold viren_coverage_logic viren_io_lo
 # The coverage logic (issue 16): tube phantoms through the surface module's mesh.
 viren_unit_tests(viren_coverage_tests unit/coverage viren_coverage_logic viren_surface_logic
   viren_navigation_logic viren_core Qt5::Core)
+# The live coverage's presenter (issue 16) without a display: the coverage logic's tube phantom.
+if(TARGET viren_coverage_presenter)
+  set(viren_coverage_plugin_tests_TIMEOUT 300)
+  viren_unit_tests(viren_coverage_plugin_tests unit/coverage_plugin viren_coverage_presenter
+    viren_surface_logic viren_navigation_logic viren_core)
+endif()
 # The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
 # without a display or a main window (fake view models).
 viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui
@@ -125,6 +131,8 @@ target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_log
   viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic viren_rendering_logic
   viren_navigation_logic viren_measurement_logic viren_coverage_logic viren_surface_logic ZLIB::ZLIB
   gdcmMSFF gdcmDSED gdcmCommon)
+# The endoscopic frame rate with the live coverage on and off (bench_coverage_live.cpp).
+target_link_libraries(viren_benchmarks PRIVATE viren_coverage_presenter)
 
 # A short smoke run of the benchmarks on the real JPEG-2000 series (skips itself when the data is
 # absent): proves the benchmark binary works; its figures are printed, never asserted.

@@ -15,6 +15,8 @@ namespace viren {
 class CliCommand;
 class UnfoldPresenter;
 
+class CoveragePresenter;
+
 class CoverageModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
   Q_PLUGIN_METADATA(IID VIREN_MODULE_IID FILE "coverage.json")
@@ -29,6 +31,8 @@ class CoverageModule : public QObject, public ModuleInterface, public UiModuleIn
  private:
   /// The Unfolded and Unfolded cube panes' presenter (UnfoldUi.h).
   std::unique_ptr<UnfoldPresenter> unfold_;
+
+  std::unique_ptr<CoveragePresenter> coverage_;  ///< the live coverage (initializeUi)
 };
 
 /// `viren-cli unfold` (UnfoldCommand.cpp): the unfolded views as a PNG.
