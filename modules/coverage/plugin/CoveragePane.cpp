@@ -95,7 +95,11 @@ void askAndRunFlight(CoveragePresenter& presenter, QWidget* parent) {
 CoveragePane::CoveragePane(CoveragePresenter& presenter, QWidget* parent)
     : QWidget(parent), p_(presenter) {
   setObjectName("CoveragePane");
+  // Compact: the pane sits under the overview in the Coverage layout, which must fit a
+  // 1366 x 768 screen (tests/gui/test_layout_fit.cpp).
   auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(6, 6, 6, 6);
+  layout->setSpacing(4);
   hint_ = new QLabel(this);
   hint_->setObjectName("CoverageHint");
   hint_->setWordWrap(true);
@@ -104,6 +108,7 @@ CoveragePane::CoveragePane(CoveragePresenter& presenter, QWidget* parent)
   body_ = new QWidget(this);
   auto* body = new QVBoxLayout(body_);
   body->setContentsMargins(0, 0, 0, 0);
+  body->setSpacing(4);
   summary_ = new QLabel(body_);
   summary_->setObjectName("CoverageSummary");
   summary_->setWordWrap(true);

@@ -51,19 +51,19 @@ void arrangeCoverage(LayoutManager& lm) {
   QDockWidget *en = lm.dock(kEndoscopicPaneId), *ov = lm.dock(kOverviewPaneId),
               *cov = lm.dock(kCoveragePaneId);
   const QStringList tools = lm.toolPaneIds();
-  // Left to right: the endoscopic view, the overview over the coverage, the tools (as the
-  // Endoscopy preset docks them).
+  // Left to right: the endoscopic view, the overview, the coverage pane raised in front of the
+  // tools' tabs (stacked under the overview it made the window taller than a 1366 x 768 screen).
   w->addDockWidget(Qt::RightDockWidgetArea, en);
   QDockWidget* first = lm.tabColumn(tools, en);
   w->splitDockWidget(en, ov, Qt::Horizontal);
-  w->splitDockWidget(ov, cov, Qt::Vertical);
-  lm.showOnly(QStringList{en->objectName(), ov->objectName(), cov->objectName()} + tools);
-  const int W = w->width(), H = w->height();
   if (first)
-    w->resizeDocks({en, ov, first}, {W * 44 / 100, W * 36 / 100, W * 20 / 100}, Qt::Horizontal);
+    w->tabifyDockWidget(first, cov);
   else
-    w->resizeDocks({en, ov}, {W * 55 / 100, W * 45 / 100}, Qt::Horizontal);
-  w->resizeDocks({ov, cov}, {H * 55 / 100, H * 45 / 100}, Qt::Vertical);
+    w->splitDockWidget(ov, cov, Qt::Horizontal);
+  lm.showOnly(QStringList{en->objectName(), ov->objectName(), cov->objectName()} + tools);
+  cov->raise();
+  const int W = w->width();
+  w->resizeDocks({en, ov, cov}, {W * 40 / 100, W * 34 / 100, W * 26 / 100}, Qt::Horizontal);
 }
 
 }  // namespace viren
