@@ -50,20 +50,15 @@ void arrangeCoverage(LayoutManager& lm) {
   QMainWindow* w = lm.window();
   QDockWidget *en = lm.dock(kEndoscopicPaneId), *ov = lm.dock(kOverviewPaneId),
               *cov = lm.dock(kCoveragePaneId);
-  const QStringList tools = lm.toolPaneIds();
-  // Left to right: the endoscopic view, the overview, the coverage pane raised in front of the
-  // tools' tabs (stacked under the overview it made the window taller than a 1366 x 768 screen).
+  // Left to right: the endoscopic view, the overview, the coverage pane: three columns (the pane
+  // stacked under the overview made the window taller than a 1366 x 768 screen with decorations,
+  // and tabbed with the tools it opened behind them). The tools stay in the View menu.
   w->addDockWidget(Qt::RightDockWidgetArea, en);
-  QDockWidget* first = lm.tabColumn(tools, en);
   w->splitDockWidget(en, ov, Qt::Horizontal);
-  if (first)
-    w->tabifyDockWidget(first, cov);
-  else
-    w->splitDockWidget(ov, cov, Qt::Horizontal);
-  lm.showOnly(QStringList{en->objectName(), ov->objectName(), cov->objectName()} + tools);
-  cov->raise();
+  w->splitDockWidget(ov, cov, Qt::Horizontal);
+  lm.showOnly(QStringList{en->objectName(), ov->objectName(), cov->objectName()});
   const int W = w->width();
-  w->resizeDocks({en, ov, cov}, {W * 40 / 100, W * 34 / 100, W * 26 / 100}, Qt::Horizontal);
+  w->resizeDocks({en, ov, cov}, {W * 40 / 100, W * 32 / 100, W * 28 / 100}, Qt::Horizontal);
 }
 
 }  // namespace viren
