@@ -116,6 +116,15 @@ TEST(CoverageGui, LiveCoveragePatchesAndTheColouredOverviewOfATube) {
   ASSERT_TRUE(waitFor([&] {
     return p->property("patchCount").toInt() > 0 && !p->property("patchesComputing").toBool();
   }));
+  // The table lists the patches of at least the smallest area listed (1 mm2 by default); 0
+  // lists every one.
+  auto* minArea = w.findChild<QDoubleSpinBox*>("CoverageMinPatchArea");
+  ASSERT_NE(minArea, nullptr);
+  EXPECT_DOUBLE_EQ(minArea->value(), 1);
+  EXPECT_LE(table->rowCount(), p->property("patchCount").toInt());
+  for (int r = 0; r < table->rowCount(); ++r)
+    EXPECT_GE(table->item(r, 1)->data(Qt::UserRole).toDouble(), 1);
+  minArea->setValue(0);
   ASSERT_EQ(table->rowCount(), p->property("patchCount").toInt());
   for (int r = 1; r < table->rowCount(); ++r)
     EXPECT_GE(table->item(r - 1, 1)->data(Qt::UserRole).toDouble(),

@@ -156,9 +156,17 @@ CoveragePane::CoveragePane(CoveragePresenter& presenter, QWidget* parent)
   patchInfo_->setObjectName("CoveragePatchInfo");
   find_ = button(tr("Find patches"), "CoverageFindPatches", body_);
   find_->setToolTip(tr("List the unseen patches now (they are listed when the flight rests)"));
+  minArea_ = doubleSpinBox(0, 10000, 1, 1, tr(" mm²"), 1);
+  minArea_->setObjectName("CoverageMinPatchArea");
+  minArea_->setToolTip(tr("List the patches of at least this area (0: every patch)"));
   patchRow->addWidget(patchInfo_, 1);
+  patchRow->addWidget(new QLabel(tr("from"), body_));
+  patchRow->addWidget(minArea_);
   patchRow->addWidget(find_);
   body->addLayout(patchRow);
+
+  connect(minArea_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+          [this] { fillTable(); });
 
   table_ = new QTableWidget(0, 4, body_);
   table_->setObjectName("CoveragePatchTable");
@@ -193,7 +201,18 @@ CoveragePane::CoveragePane(CoveragePresenter& presenter, QWidget* parent)
   connect(find_, &QPushButton::clicked, this, [this] { p_.computePatches(); });
   connect(flyThere_, &QPushButton::clicked, this, [this] { p_.selectPatch(currentRow()); });
   connect(review_, &QPushButton::clicked, this, [this] { p_.markReviewed(currentRow()); });
-  connect(next_, &QPushButton::clicked, this, [this] { p_.selectNextUnreviewed(); });
+  // The next unreviewed patch among those listed (the slivers below the smallest area listed
+  // are not offered one by one).
+  connect(next_, &QPushButton::clicked, this, [this] {
+    const int n = listedCount();
+    for (int k = 1; k <= n; ++k) {
+      const int i = (p_.selectedPatch() + k + n) % n;
+      if (!p_.patches()[static_cast<std::size_t>(i)].reviewed) {
+        p_.selectPatch(i);
+        return;
+      }
+    }
+  });
   // A click on a row flies there, as a double click on a measurement does.
   connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
     if (!filling_ && currentRow() != p_.selectedPatch()) p_.selectPatch(currentRow());
@@ -263,17 +282,28 @@ void CoveragePane::updateSummary() {
   if (p_.patchesComputing())
     info = tr("Finding the unseen patches...");
   else if (p_.ready())
-    info = tr("%n unseen patch(es)", nullptr, p_.patchCount()) +
+    info = tr("%n unseen patch(es), %1 listed", nullptr, p_.patchCount()).arg(listedCount()) +
            (p_.patchesStale() ? tr(" (older than the coverage)") : QString());
   patchInfo_->setText(info);
   updateButtons();
 }
 
+int CoveragePane::listedCount() const {
+  const auto& rows = p_.patches();
+  const double minArea = minArea_ ? minArea_->value() : 0;
+  int n = 0;
+  while (n < static_cast<int>(rows.size()) &&
+         rows[static_cast<std::size_t>(n)].patch.areaMm2 >= minArea)
+    ++n;
+  return n;
+}
+
 void CoveragePane::fillTable() {
   filling_ = true;
   const auto& rows = p_.patches();
-  table_->setRowCount(static_cast<int>(rows.size()));
-  for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
+  const int listed = listedCount();
+  table_->setRowCount(listed);
+  for (int i = 0; i < listed; ++i) {
     const PatchRow& r = rows[static_cast<std::size_t>(i)];
     table_->setItem(i, 0, cell(QString::number(i + 1), i + 1));
     table_->setItem(i, 1, cell(QString::number(r.patch.areaMm2, 'f', 1), r.patch.areaMm2));
@@ -284,7 +314,7 @@ void CoveragePane::fillTable() {
     reviewed->setTextAlignment(Qt::AlignCenter);
     table_->setItem(i, 3, reviewed);
   }
-  if (p_.selectedPatch() >= 0)
+  if (p_.selectedPatch() >= 0 && p_.selectedPatch() < listed)
     table_->selectRow(p_.selectedPatch());
   else
     table_->clearSelection();

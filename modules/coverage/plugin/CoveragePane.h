@@ -77,6 +77,10 @@ class CoveragePane : public QWidget {
   QDoubleSpinBox* distance_ = nullptr;
   QPushButton* find_ = nullptr;
   QLabel* patchInfo_ = nullptr;
+  /// The smallest patch listed (mm2): a flight leaves hundreds of slivers of a few mm2 that no
+  /// reader visits one by one; the patches are largest first, so the table is their head.
+  QDoubleSpinBox* minArea_ = nullptr;
+  int listedCount() const;
   QTableWidget* table_ = nullptr;
   QPushButton* flyThere_ = nullptr;
   QPushButton* review_ = nullptr;
