@@ -6,10 +6,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <thread>
 
+#include "Parallel.h"
 #include "viren/core/Error.h"
 #include "viren/coverage/Coverage.h"
 #include "viren/nav/PathFrames.h"
@@ -111,38 +109,15 @@ CoverageResult simulateFlight(const VisibilityRenderer& renderer, const std::vec
 
   // The frames split over the threads (each its own seen map, merged at the end).
   if (options.threads < 0 || options.threads > 64) throw Error("threads must be 0 to 64");
-  const unsigned wanted = options.threads > 0
-                              ? static_cast<unsigned>(options.threads)
-                              : std::max(1U, std::min(2U, std::thread::hardware_concurrency()));
-  const unsigned threads = cameras.size() < 8 ? 1U : wanted;
+  const unsigned threads = cameras.size() < 8 ? 1U : threadCount(options.threads);
   std::vector<std::vector<std::uint8_t>> seen(threads, std::vector<std::uint8_t>(wall.size(), 0));
-  std::vector<std::exception_ptr> errors(threads);
-  std::atomic<std::size_t> done{0};
   const Progress::Range flight = progress.sub(0, 0.7);
   flight.setMessage("flying the path offscreen (" + std::to_string(cameras.size()) + " frames)");
-  auto work = [&](unsigned tid) {
-    try {
-      for (std::size_t k = tid; k < cameras.size(); k += threads) {
-        if (progress.isCanceled()) return;
-        markSeen(
-            wall,
-            renderer.visibleTriangles(cameras[k], options.size, options.size, options.criteria),
-            seen[tid]);
-        const std::size_t n = ++done;
-        if (tid == 0)
-          flight.setFraction(static_cast<double>(n) / static_cast<double>(cameras.size()));
-      }
-    } catch (...) {
-      errors[tid] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-  progress.throwIfCanceled();
+  parallelFor(cameras.size(), threads, flight, [&](std::size_t k, unsigned tid) {
+    markSeen(wall,
+             renderer.visibleTriangles(cameras[k], options.size, options.size, options.criteria),
+             seen[tid]);
+  });
   for (unsigned t = 1; t < threads; ++t)
     for (std::size_t i = 0; i < wall.size(); ++i) seen[0][i] |= seen[t][i];
 

@@ -3,13 +3,11 @@
 /// camera on the path that sees most of it.
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <numeric>
-#include <thread>
 
+#include "Parallel.h"
 #include "viren/core/Error.h"
 #include "viren/coverage/Coverage.h"
 #include "viren/nav/PathFrames.h"
@@ -201,32 +199,9 @@ void findBestViews(const VisibilityRenderer& renderer, const nav::PathFrames& pa
   for (int i = 0; i <= steps; ++i) frames.push_back(path.at(length * i / steps));
 
   // The patches shared out over the threads (each patch's view is independent of the others).
-  const unsigned wanted = options.threads > 0
-                              ? static_cast<unsigned>(options.threads)
-                              : std::max(1U, std::min(2U, std::thread::hardware_concurrency()));
-  const unsigned threads = todo < 2 ? 1U : wanted;
-  std::atomic<std::size_t> next{0}, done{0};
-  std::vector<std::exception_ptr> errors(threads);
-  auto work = [&](unsigned tid) {
-    try {
-      for (std::size_t pi = next++; pi < todo; pi = next++) {
-        if (progress.isCanceled()) return;
-        bestView(renderer, frames, patches[pi], options);
-        const std::size_t n = ++done;
-        if (tid == 0) progress.setFraction(static_cast<double>(n) / static_cast<double>(todo));
-      }
-    } catch (...) {
-      errors[tid] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-  progress.throwIfCanceled();
-  progress.setFraction(1);
+  const unsigned threads = todo < 2 ? 1U : threadCount(options.threads);
+  parallelFor(todo, threads, progress,
+              [&](std::size_t pi, unsigned) { bestView(renderer, frames, patches[pi], options); });
 }
 
 }  // namespace viren::coverage

@@ -1,12 +1,10 @@
 #include "viren/coverage/Unfold.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <functional>
 #include <string>
-#include <thread>
 
+#include "Parallel.h"
 #include "viren/core/Error.h"
 #include "viren/grid/LinearSampler.h"
 
@@ -108,35 +106,12 @@ class WallCaster {
   Vec3 base_{1, 1, 1};
 };
 
-/// Runs row(r) for r in [0, rows) on `threads` std::threads (rows handed out one at a time),
-/// reporting the fraction done from the first thread; stops early when canceled and then throws
-/// Canceled; a row's exception is rethrown here.
+/// Runs row(r) for r in [0, rows) on `threads` (1 .. 16) threads (Parallel.h).
 void forRows(int rows, int threads, const Progress::Range& progress,
              const std::function<void(int)>& row) {
-  threads = std::clamp(threads, 1, 16);
-  std::atomic<int> next{0}, done{0};
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  auto work = [&](int index) {
-    try {
-      for (int r = next++; r < rows; r = next++) {
-        if (progress.isCanceled()) return;
-        row(r);
-        const int d = ++done;
-        if (index == 0) progress.setFraction(static_cast<double>(d) / rows);
-      }
-    } catch (...) {
-      errors[static_cast<std::size_t>(index)] = std::current_exception();
-      next = rows;  // the others stop too
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(threads));
-  for (int i = 0; i < threads; ++i) pool.emplace_back(work, i);
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-  progress.throwIfCanceled();
-  progress.setFraction(1);
+  parallelFor(static_cast<std::size_t>(std::max(rows, 0)),
+              static_cast<unsigned>(std::clamp(threads, 1, 16)), progress,
+              [&](std::size_t r, unsigned) { row(static_cast<int>(r)); });
 }
 
 void checkOptions(const Volume& ct, const UnfoldOptions& o) {
