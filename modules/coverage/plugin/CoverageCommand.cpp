@@ -76,7 +76,8 @@ class CoverageCommand : public CliCommand {
            "  --map            MESH.vtp: the wall with a per-triangle cell array \"seen\" (0/1)\n"
            "Prints one JSON line: {\"output\", \"seen_percent\", \"patches\",\n"
            "\"review_seen_percent\", \"seconds\"}. Exit 2 with the reason on stderr for bad\n"
-           "arguments, an unreadable mask, a missing or malformed path.\n";
+           "arguments, an unreadable mask, a missing or malformed path, or a path that leaves\n"
+           "the mask's object (another study's, or of another label).\n";
   }
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
@@ -146,6 +147,7 @@ class CoverageCommand : public CliCommand {
     const Volume lumen =
         path::prepareLumen(measure::selectLabel(mask, static_cast<int>(label)),
                            {path.fillCavities, path.closeMm}, ctx.progress.range(0.1, 0.2));
+    coverage::requirePathInside(lumen, path.pointsMm, true);
     ctx.progress.setMessage("extracting the wall");
     const surface::SurfaceResult surface =
         surface::extractSurface(lumen, {}, ctx.progress.range(0.2, 0.3));

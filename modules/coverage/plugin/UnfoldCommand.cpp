@@ -18,6 +18,7 @@
 #include "viren/core/Error.h"
 #include "viren/core/PathItem.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/coverage/Coverage.h"
 #include "viren/path/CenterlineParameters.h"
 
 namespace viren {
@@ -67,7 +68,8 @@ class UnfoldCommand : public CliCommand {
            "  -o, --out     IMAGE.png (RGB)\n"
            "Prints one JSON line: {\"output\", \"mode\", \"width\", \"height\", \"length_mm\",\n"
            "\"wall_fraction\" (pixels that show the wall), \"at_mm\" (cube), \"seconds\"}.\n"
-           "Exit 2 with the reason on stderr for bad arguments, an unreadable volume or path.\n";
+           "Exit 2 with the reason on stderr for bad arguments, an unreadable volume or path, or\n"
+           "a path whose points lie outside the volume (another study's).\n";
   }
 
   int run(const std::vector<std::string>& args, CliContext& ctx) const override {
@@ -117,6 +119,7 @@ class UnfoldCommand : public CliCommand {
     }
     ctx.progress.setMessage("reading " + in);
     const Volume volume = readInputVolume(ctx, in, ctx.progress.range(0, 0.3), {out}, {pathFile});
+    coverage::requirePathInside(volume, path.pointsMm, false);
     ctx.progress.setMessage(cube ? "casting the cube's faces" : "unfolding along the path");
     const coverage::UnfoldImage img =
         cube ? coverage::unfoldCube(volume, frames, atMm, width > 0 ? width / 4 : 128, o,

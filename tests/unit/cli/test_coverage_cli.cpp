@@ -165,6 +165,11 @@ TEST_F(CoverageCli, BadInputExitsTwoWithAReason) {
   expectRefused(base + file("broken.json") + " -o " + out, "broken.json");
   std::ofstream(file("one.json")) << "{\"points_mm\": [[1,2,3]]}";
   expectRefused(base + file("one.json") + " -o " + out, "point");
+  // A path of another study (outside the mask's grid), and one beside the object in its grid.
+  std::ofstream(file("elsewhere.json")) << "{\"points_mm\": [[9000, 0, 0], [9010, 0, 0]]}";
+  expectRefused(base + file("elsewhere.json") + " -o " + out, "outside the volume");
+  std::ofstream(file("beside.json")) << "{\"points_mm\": [[0,0,-17],[9.5,0,5],[0,0,17]]}";
+  expectRefused(base + file("beside.json") + " -o " + out, "is it the path of this");
   expectRefused(base + path_ + " --fov 5 -o " + out, "--fov");
   expectRefused(base + path_ + " --fov wide -o " + out, "fov");
   expectRefused(base + path_ + " --directions sideways -o " + out, "--directions");

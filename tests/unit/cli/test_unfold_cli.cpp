@@ -120,10 +120,13 @@ TEST_F(UnfoldCli, BadInputExits2WithAReason) {
   const std::string out = file("bad.png");
   std::ofstream(file("malformed.json")) << "{\"points_mm\": [[0, 0, 0]";
   std::ofstream(file("one_point.json")) << "{\"points_mm\": [[0, 0, 0]]}";
+  // A path of another study: far outside the volume.
+  std::ofstream(file("elsewhere.json")) << "{\"points_mm\": [[9000, 0, 0], [9010, 0, 0]]}";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"unfold " + ct_ + " --path " + file("missing.json") + " -o " + out, "missing.json"},
       {"unfold " + ct_ + " --path " + file("malformed.json") + " -o " + out, "malformed"},
       {"unfold " + ct_ + " --path " + file("one_point.json") + " -o " + out, "point"},
+      {"unfold " + ct_ + " --path " + file("elsewhere.json") + " -o " + out, "outside the volume"},
       {"unfold " + ct_ + " -o " + out, "--path"},
       {base(), "--out"},
       {base() + " --mode spiral -o " + out, "--mode"},

@@ -27,6 +27,7 @@
 #include "viren/core/Finding.h"  // CameraPose
 #include "viren/core/Progress.h"
 #include "viren/core/Vec3.h"
+#include "viren/core/Volume.h"
 
 namespace viren::nav {
 class PathFrames;
@@ -232,6 +233,12 @@ double flownLengthMm(const CoverageResult& result, Directions directions);
 /// min_patch_area_mm2, rounds [{patches_visited, seen_percent}]}.
 std::string coverageToJson(const CoverageResult& result, const FlightOptions& options,
                            const ReviewResult& review);
+
+/// Throws viren::Error naming the first point of `pathMm` that lies outside `volume`'s grid, or,
+/// with `inObject`, where `volume` (a 0/1 lumen) interpolates below 0.5: the path is not one of
+/// this study (or of this mask and label). The commands check it before flying or unfolding, so
+/// that a wrong PATH.json is an error instead of an empty result.
+void requirePathInside(const Volume& volume, const std::vector<Vec3>& pathMm, bool inObject);
 
 /// A copy of `mesh` with a per-triangle unsigned char cell array "seen" (0/1) from `seen`.
 vtkSmartPointer<vtkPolyData> meshWithSeen(vtkPolyData* mesh, const std::vector<std::uint8_t>& seen);
