@@ -157,8 +157,10 @@ class CoverageCommand : public CliCommand {
         coverage::simulateFlight(renderer, path.pointsMm, o, ctx.progress.range(0.3, 0.9));
     const coverage::ReviewResult reviewed = coverage::reviewInRounds(
         renderer, path.pointsMm, result, o, review, ctx.progress.range(0.9, 0.99));
-    writeFileAtomically(out, coverage::coverageToJson(result, o, reviewed));
+    // The map first: the JSON is what says the run succeeded, so a map that cannot be written
+    // (a full disk) leaves no COVERAGE.json behind.
     if (!map.empty()) surface::writeSurface(coverage::meshWithSeen(surface.mesh, result.seen), map);
+    writeFileAtomically(out, coverage::coverageToJson(result, o, reviewed));
     ctx.progress.setFraction(1);
 
     QJsonObject j;
