@@ -9,6 +9,7 @@ add_library(viren_ui SHARED
   src/LayoutManager.cpp include/viren/ui/LayoutManager.h
   src/StudyPane.cpp include/viren/ui/StudyPane.h
   src/SaveGuard.cpp include/viren/ui/SaveGuard.h
+  src/KeyBindings.cpp include/viren/ui/KeyBindings.h
   include/viren/ui/UiModuleInterface.h
   include/viren/ui/JobProgressBar.h
 )

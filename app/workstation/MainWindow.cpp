@@ -65,14 +65,14 @@ MainWindow::MainWindow(ModuleContext& modules, PluginManager& plugins, Options o
   // The context handed to every UI module. It holds references into this window (registries,
   // study, viewer), so it is built after them and must not outlive the window; plugins start
   // their background work through the runJob callback, never on their own threads.
-  ui_ = std::make_unique<UiContext>(
-      UiContext{*study_, *viewer_, modules_, panes_, actions_, tools_, this,
-                [this](BackgroundJob* j) { runJob(j); }, &itemLoaders_, &itemSavers_,
-                &layoutPresets_, &keyHelp_, &sessionState_, &keyImages_, &dropHandlers_,
-                [this](const QString& path, std::function<void(bool, const QString&)> done) {
-                  openPath(path, std::move(done));
-                },
-                QString()});
+  ui_ = std::make_unique<UiContext>(UiContext{
+      *study_, *viewer_, modules_, panes_, actions_, tools_, this,
+      [this](BackgroundJob* j) { runJob(j); }, &itemLoaders_, &itemSavers_, &layoutPresets_,
+      &keyHelp_, &sessionState_, &keyImages_, &dropHandlers_, &keyBindings_,
+      [this](const QString& path, std::function<void(bool, const QString&)> done) {
+        openPath(path, std::move(done));
+      },
+      QString()});
   registerSliceKeyImages(keyImages_, *viewer_);  // findings' key images of the slices
   // Switching the active volume re-points the slice views and the title at the new volume.
   connect(study_.get(), &Study::activeVolumeChanged, this, &MainWindow::onActiveVolumeChanged);

@@ -6,6 +6,7 @@
 
 #include "viren/core/ImageGeometry.h"
 #include "viren/core/StudyItem.h"
+#include "viren/ui/KeyBindings.h"
 #include "viren/ui/UiModuleInterface.h"
 
 class QLabel;
@@ -178,6 +179,7 @@ class MainWindow : public QMainWindow {
   SessionStateRegistry sessionState_;
   KeyImageSourceRegistry keyImages_;
   DropHandlerRegistry dropHandlers_;
+  KeyBindings keyBindings_;  ///< every rebindable key (KeyBindings.h)
   QString saveFolder_;
   bool closeAfterSave_ = false;  ///< Quit chose Save: close without asking again once saved
   std::unique_ptr<UiContext> ui_;

@@ -90,6 +90,20 @@ std::vector<std::shared_ptr<FindingItem>> findingsInPathOrder(const Study& study
   return out;
 }
 
+FindingAhead nextFindingAlongPath(const Study& study, ItemId volume, ItemId path, double sMm,
+                                  int direction, double skipMm) {
+  FindingAhead best;
+  const auto all = findingsInPathOrder(study, volume);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const FindingData& d = all[i]->data();
+    if (path == 0 || d.pathId != path || d.arcLengthMm < 0) continue;
+    const double ahead = (direction >= 0 ? 1.0 : -1.0) * (d.arcLengthMm - sMm);
+    if (ahead <= skipMm) continue;
+    if (!best.finding || ahead < best.distanceMm) best = {all[i], static_cast<int>(i) + 1, ahead};
+  }
+  return best;
+}
+
 FindingEditCommand::FindingEditCommand(Study& study, ItemId finding, FindingData after,
                                        std::string text)
     : study_(study), id_(finding), after_(std::move(after)), text_(std::move(text)) {

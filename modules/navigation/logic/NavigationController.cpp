@@ -4,6 +4,7 @@
 #include "viren/nav/NavigationController.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 
@@ -144,6 +145,42 @@ void NavigationController::move(const dvec3& localMm) {
   interruptKeyframes();
   if (!navigator_) return;
   command([&](Navigator& n) { n.move(localMm); });
+}
+
+void NavigationController::drive(const dvec3& translationMmPerS, const dvec3& rotationRadPerS,
+                                 double seconds) {
+  const double dt = std::clamp(std::isfinite(seconds) ? seconds : 0.0, 0.0, kMaxTickSeconds);
+  const dvec3 d = translationMmPerS * dt, r = rotationRadPerS * dt;
+  const auto finite = [](const dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
+  if (!navigator_ || dt <= 0 || !finite(d) || !finite(r)) return;
+  const bool moves = glm::length(d) > 0, turns = glm::length(r) > 0;
+  if (!moves && !turns) return;
+  // The device takes over from the autopilot and a keyframe playback, as a key press does.
+  if (running_) stopAutopilot();
+  // A refusal (the wall, a point that breaks the clearance) is reported at most once a second:
+  // a device held against the wall asks again on every tick.
+  std::string refusal;
+  try {
+    if (moves) {
+      if (mode_ == NavigationMode::Planned || mode_ == NavigationMode::GuidedOnPath)
+        navigator_->step(d.z);  // along the path in the travel direction
+      else
+        navigator_->move(d);
+    }
+    if (turns) navigator_->turn(r.x, r.y, r.z);
+  } catch (const std::exception& e) {
+    refusal = e.what();
+  }
+  sync();
+  if (refusal.empty()) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (lastDriveRefusal_.time_since_epoch().count() == 0 ||
+      now - lastDriveRefusal_ >= std::chrono::seconds(1)) {
+    lastDriveRefusal_ = now;
+    failed(refusal);
+  }
 }
 
 void NavigationController::turn(double yaw, double pitch, double roll) {

@@ -168,6 +168,11 @@ class NavigationPresenter : public QObject {
   }
   /// Looks along the path again, the turn undone (keeps the position on the path).
   void lookAlongPath() { controller_.lookAlongPath(); }
+  /// An input device's velocity command (NavigationController::drive, in the mode that is on).
+  void drive(const nav::dvec3& translationMmPerS, const nav::dvec3& rotationRadPerS,
+             double seconds) {
+    controller_.drive(translationMmPerS, rotationRadPerS, seconds);
+  }
   /// Puts the camera at a stored pose (a finding's): NavigationController::setCamera.
   void setCameraPose(const nav::Camera& c) { controller_.setCamera(c); }
   /// M in the endoscopic view: asks for a finding at the wall point under the mouse (the view's

@@ -9,6 +9,7 @@
 #include "EndoscopicPane.h"
 #include "EndoscopicView.h"
 #include "FindingLink.h"
+#include "InputLink.h"
 #include "NavigationPresenter.h"
 #include "NavigationSessionState.h"
 #include "OverviewPane.h"
@@ -99,6 +100,8 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
                    });
   // Findings: M and the view's centre pick, the camera pose restored, key images (FindingLink.h).
   registerFindingLink(ui, name, *s);
+  // Input devices: their motion and button actions applied, the mode published (InputLink.h).
+  registerInputLink(ui, *s);
   ui.panes.add(name,
                std::make_unique<PaneFactory>(PaneFactory{
                    "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,

@@ -26,6 +26,7 @@ class QWidget;
 namespace viren {
 
 class BackgroundJob;
+class KeyBindings;
 class LayoutManager;
 class ModuleContext;
 class SliceView;
@@ -199,6 +200,9 @@ struct UiContext {
   SessionStateRegistry* sessionState = nullptr;   ///< filled by plugins (may be null in tests)
   KeyImageSourceRegistry* keyImages = nullptr;    ///< filled by plugins (may be null in tests)
   DropHandlerRegistry* dropHandlers = nullptr;    ///< filled by plugins (may be null in tests)
+  /// Every rebindable key (KeyBindings.h): menu actions, slice navigation, flight keys; edited in
+  /// the Input settings (may be null in tests).
+  KeyBindings* keyBindings = nullptr;
   /// Opens a file or folder as the workstation's File > Open does (a volume, the series of a
   /// DICOM file or folder, a session; the question about unsaved work first), then calls `done`
   /// on the GUI thread. Empty in tests without a main window.

@@ -105,6 +105,19 @@ double findingSizeMm(const Study& study, const FindingData& f);
 std::vector<std::shared_ptr<FindingItem>> findingsInPathOrder(const Study& study,
                                                               ItemId volume = 0);
 
+/// The finding next along `path` from arc length `sMm` in the travel `direction` (+1: towards the
+/// path's end), among findingsInPathOrder(study, volume) located on that path: the nearest one
+/// whose arcLengthMm lies more than `skipMm` ahead (so the finding the camera stands at is
+/// passed by "next"). `number` is its place in that order, from 1 (the Findings pane's and the
+/// report's number). Null when there is none.
+struct FindingAhead {
+  std::shared_ptr<FindingItem> finding;
+  int number = 0;
+  double distanceMm = 0;  ///< along the path, >= 0
+};
+FindingAhead nextFindingAlongPath(const Study& study, ItemId volume, ItemId path, double sMm,
+                                  int direction, double skipMm = 0.5);
+
 /// Undoable change of a finding (stores the data before and after). Throws viren::Error when
 /// the item is not a finding of the study or findingProblem(after) is not empty.
 class FindingEditCommand : public UndoCommand {

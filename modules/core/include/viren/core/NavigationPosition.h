@@ -11,12 +11,49 @@
 /// (SliceViewerModel::navigation()); QtCore only, so headless presenters take it too.
 
 #include <QObject>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "viren/core/Finding.h"
 #include "viren/core/StudyItem.h"
 #include "viren/core/Vec3.h"
 
 namespace viren {
+
+/// A velocity command for the endoscope from an input device (a 6-DOF controller; the input
+/// module's InputProfile turns the device's axes into it), in camera axes: translation in mm/s
+/// (x right, y up, z forward) and rotation in rad/s (yaw, positive left; pitch, positive up;
+/// roll). The camera's owner applies it for `seconds` (the time since the input module's previous
+/// command, measured on its own clock, so the speed does not depend on the rendering's frame
+/// rate) through nav::NavigationController::drive, in the navigation mode that is on.
+struct NavigationMotion {
+  Vec3 translationMmPerS{0, 0, 0};
+  Vec3 rotationRadPerS{0, 0, 0};
+  double seconds = 0;
+};
+
+/// What an input device's button (or any other source) can ask of the navigation. The names
+/// (navigationActionName) are what input profiles store.
+enum class NavigationAction {
+  None = 0,
+  ToggleAutopilot,  ///< start / stop the autopilot
+  Reverse,          ///< reverse the flight direction
+  MarkFinding,      ///< mark a finding at the wall in the centre of the view
+  ResetView,        ///< look along the path again
+  NextFinding,      ///< fly to the next finding along the travel direction
+  PreviousFinding,  ///< fly to the previous finding
+  ToggleMode,       ///< next navigation mode (planned, guided on path, guided soft, manual)
+};
+/// Every action except None, in the order the input settings list them.
+const std::vector<NavigationAction>& navigationActions();
+/// "autopilot", "reverse", "mark-finding", "reset-view", "next-finding", "previous-finding",
+/// "toggle-mode"; "none" for None.
+std::string navigationActionName(NavigationAction a);
+/// What the user reads ("Start / stop the autopilot").
+std::string navigationActionTitle(NavigationAction a);
+/// The action named `name` (navigationActionName); nullopt for an unknown name.
+std::optional<NavigationAction> navigationActionFromName(const std::string& name);
 
 class NavigationPosition : public QObject {
   Q_OBJECT
@@ -77,6 +114,21 @@ class NavigationPosition : public QObject {
     return picked;
   }
 
+  /// An input device asks the camera's owner to move (emits motionRequested; applied at once
+  /// by a direct connection). Nothing happens without a navigation.
+  void requestMotion(const NavigationMotion& motion) { emit motionRequested(motion); }
+  /// An input device's button asks for `action` (emits actionRequested).
+  void requestAction(NavigationAction action) { emit actionRequested(static_cast<int>(action)); }
+
+  /// What the camera's owner says about its flight, for a head-up display elsewhere and for the
+  /// input settings (the mode's name, the autopilot's speed in mm/s); set with every state change.
+  const std::string& modeName() const { return modeName_; }
+  double speedMmPerS() const { return speed_; }
+  void publishState(const std::string& modeName, double speedMmPerS) {
+    modeName_ = modeName;
+    speed_ = speedMmPerS;
+  }
+
   qulonglong pathIdValue() const { return pathId_; }
 
  signals:
@@ -86,6 +138,9 @@ class NavigationPosition : public QObject {
   void findingRequested(const viren::Vec3& pointMm, bool fromCamera);
   /// The receiver (direct connection) sets `*picked` when it requested a finding.
   void findingAtViewRequested(bool* picked);
+  void motionRequested(const viren::NavigationMotion& motion);
+  /// `action`: a NavigationAction.
+  void actionRequested(int action);
 
  private:
   ItemId pathId_ = 0;
@@ -93,6 +148,8 @@ class NavigationPosition : public QObject {
   Vec3 point_{0, 0, 0};
   CameraPose camera_;
   bool cameraMoved_ = false;  ///< publishCamera changed the pose since the last changed()
+  std::string modeName_;
+  double speed_ = 0;
 };
 
 }  // namespace viren

@@ -12,6 +12,7 @@
 /// keyframes. A command that cannot be done leaves the camera where it was and reports why
 /// through Listener::failed; nothing throws out of a command.
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -94,6 +95,18 @@ class NavigationController {
   /// happens.
   void setCamera(const Camera& c);
 
+  /// A velocity command (an input device) applied for `seconds` (at most kMaxTickSeconds), in
+  /// the mode that is on: `translationMmPerS` in camera axes (x right, y up, z forward) and
+  /// `rotationRadPerS` (yaw left, pitch up, roll). Planned and guided-on-path navigation take the
+  /// forward component along the path in the travel direction (backwards when negative) and turn
+  /// the view freely; guided soft navigation moves in all three axes, pulled back to the path;
+  /// manual flight moves and turns in six degrees of freedom, stopped at the wall when collision
+  /// is on. A running autopilot or keyframe playback stops when the command moves the camera. A
+  /// move that the mode refuses (the wall, the path's end) leaves the camera where it is and is
+  /// reported through Listener::failed at most once per second, so a device held against the
+  /// wall does not flood the status bar.
+  void drive(const dvec3& translationMmPerS, const dvec3& rotationRadPerS, double seconds);
+
   // --- autopilot and keyframes ------------------------------------------------------------------
   /// Starts or stops the autopilot (a running keyframe playback stops as well). At the end it
   /// would run into, it reverses first.
@@ -149,6 +162,7 @@ class NavigationController {
   double minClearance_ = 0.5;
   double speed_ = 10;
   bool running_ = false;  ///< the autopilot or a keyframe playback runs
+  std::chrono::steady_clock::time_point lastDriveRefusal_{};  ///< drive()'s last failed() call
   KeyframePlayer keys_;
 };
 

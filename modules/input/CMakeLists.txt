@@ -1,0 +1,2 @@
+add_subdirectory(logic)
+add_subdirectory(plugin)
