@@ -60,9 +60,15 @@ class HidBackend {
 /// hidapi's hidraw backend (hid_init once per process; hid_exit never, other users may share it).
 std::unique_ptr<HidBackend> makeHidapiBackend();
 
+/// Why a device node cannot be opened for want of permission, with what to do about it (the
+/// hidapi backend's message, and the fake backend's for a denied device).
+std::string noPermissionMessage(const std::string& path);
+
 /// The backend the workstation and viren-cli use: a FakeHidBackend replaying the file
 /// `VIREN_HID_REPLAY` names when that variable is set (throws viren::Error when it cannot be
-/// read), else hidapi's.
+/// read), else hidapi's. The replay's steps up to its first `wait` or `loop` run before this
+/// returns (so the devices a script attaches first are there at the first enumeration), the
+/// rest on the replay thread.
 std::unique_ptr<HidBackend> makeDefaultBackend();
 
 /// A scripted backend (see the file comment). Thread-safe: the test or the replay thread
@@ -96,10 +102,16 @@ class FakeHidBackend : public HidBackend {
   /// Runs `steps` at once on the caller's thread, waits included.
   void run(const std::vector<Step>& steps);
   /// Runs `steps` on a thread of its own (a `loop` step repeats until stop or destruction).
-  void startReplay(std::vector<Step> steps);
+  void startReplay(std::vector<Step> steps) { startReplay(std::move(steps), 0); }
+  /// The same from step `from` (the steps before it ran already, with run()); a `loop` goes
+  /// back to step 0.
+  void startReplay(std::vector<Step> steps, std::size_t from);
   void stopReplay();
   /// Reports queued but not read yet, over all devices.
   std::size_t pending() const;
+  /// The most reports queued per device; older ones are dropped beyond it (as a device's
+  /// kernel buffer does when nobody reads).
+  static constexpr std::size_t kMaxQueued = 1024;
 
  private:
   struct Slot;
