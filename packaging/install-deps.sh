@@ -35,4 +35,26 @@ PACKAGES=(
   clang-format clang-tidy
 )
 
-exec "$(dirname "${BASH_SOURCE[0]}")/apt-install.sh" install-deps "${PACKAGES[@]}"
+here="$(dirname "${BASH_SOURCE[0]}")"
+"$here/apt-install.sh" install-deps "${PACKAGES[@]}"
+
+# The 6-DOF devices' udev rule (packaging/udev/70-viren-6dof.rules): the logged-in user may open
+# their hidraw nodes. Installed as root; udev reloaded where there is one (a container without
+# udev just gets the file, and the script does not fail).
+rule="$here/udev/70-viren-6dof.rules"
+if [ "$(id -u)" -eq 0 ]; then
+  mkdir -p /etc/udev/rules.d
+  install -m 0644 "$rule" /etc/udev/rules.d/70-viren-6dof.rules
+  echo "install-deps: installed /etc/udev/rules.d/70-viren-6dof.rules (6-DOF devices)"
+  if command -v udevadm >/dev/null 2>&1; then
+    if udevadm control --reload-rules 2>/dev/null && udevadm trigger 2>/dev/null; then
+      echo "install-deps: udev rules reloaded; plug the 6-DOF device in again"
+    else
+      echo "install-deps: udev is not running here (a container?): the rule applies once it is"
+    fi
+  fi
+else
+  echo "install-deps: not root: to use 6-DOF devices without root, run" \
+    "sudo install -m 0644 $rule /etc/udev/rules.d/ && sudo udevadm control --reload-rules" \
+    "&& sudo udevadm trigger"
+fi

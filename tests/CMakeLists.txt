@@ -91,6 +91,11 @@ viren_unit_tests(viren_dicomnet_plugin_tests unit/dicomnet_plugin viren_dicomnet
   viren_core Qt5::Gui gdcmMSFF gdcmDSED gdcmCommon)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
+# The input logic (issue 17): the device table and decoder, the fake HID backend and the
+# DeviceManager's threads, the axis processing and profiles, the whole chain to the camera on
+# synthetic tubes, and the property test of random device input in the lumen.
+set(viren_input_tests_TIMEOUT 120)
+viren_unit_tests(viren_input_tests unit/input viren_input_logic viren_navigation_logic viren_core)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
 # takes the colon phantom's centre curve (colonCentreCurve).
 # GDCM: the info test writes a DICOM series with tests/common/DicomSeriesWriter.h.

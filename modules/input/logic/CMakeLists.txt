@@ -12,3 +12,6 @@ target_include_directories(viren_input_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(viren_input_logic PUBLIC viren_core viren_navigation_logic
   PRIVATE PkgConfig::HIDAPI_HIDRAW Qt5::Core Threads::Threads)
 install(TARGETS viren_input_logic LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The udev rule that lets the logged-in user open the devices' hidraw nodes (packaging/udev).
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/udev/70-viren-6dof.rules
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/viren/udev)
