@@ -96,6 +96,10 @@ viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic v
 # synthetic tubes, and the property test of random device input in the lumen.
 set(viren_input_tests_TIMEOUT 120)
 viren_unit_tests(viren_input_tests unit/input viren_input_logic viren_navigation_logic viren_core)
+# `viren-cli input-devices` and `hid-decode` (issue 17): the built viren-cli with the input
+# plugin; the devices through the fake backend (VIREN_HID_REPLAY).
+viren_unit_tests(viren_input_cli_tests unit/input_cli Qt5::Core)
+add_dependencies(viren_input_cli_tests viren-cli viren_plugin_input)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
 # takes the colon phantom's centre curve (colonCentreCurve).
 # GDCM: the info test writes a DICOM series with tests/common/DicomSeriesWriter.h.

@@ -27,4 +27,9 @@ class InputModule : public QObject, public ModuleInterface, public UiModuleInter
   void aboutToShutdown() override;
 };
 
+/// `viren-cli input-devices` (InputDevicesCommand.cpp).
+std::unique_ptr<CliCommand> makeInputDevicesCommand();
+/// `viren-cli hid-decode` (HidDecodeCommand.cpp).
+std::unique_ptr<CliCommand> makeHidDecodeCommand();
+
 }  // namespace viren
