@@ -140,6 +140,8 @@ target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_log
   viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic viren_rendering_logic
   viren_navigation_logic viren_measurement_logic viren_coverage_logic viren_surface_logic ZLIB::ZLIB
   gdcmMSFF gdcmDSED gdcmCommon)
+# The latency from a 6-DOF device's report to the camera's move (bench_input.cpp).
+target_link_libraries(viren_benchmarks PRIVATE viren_input_logic)
 # The endoscopic frame rate with the live coverage on and off (bench_coverage_live.cpp).
 target_link_libraries(viren_benchmarks PRIVATE viren_coverage_presenter)
 

@@ -1,8 +1,8 @@
 #pragma once
-// Synthetic lumens for the input chain's tests: a straight tube on an oblique, anisotropic grid
-// and a bent tube (an arc of a torus), each a binary mask with its centre line as the path and
-// the mask's clearance (nav::MaskClearance). The masks are analytic (distance to the centre
-// line), so they are built in milliseconds.
+// Synthetic lumens for the input chain's tests and benchmark: a straight tube on an oblique,
+// anisotropic grid and a bent tube (an arc of a torus), each a binary mask with its centre line as
+// the path and the mask's clearance (nav::MaskClearance). The masks are analytic (distance to the
+// centre line), so they are built in milliseconds.
 
 #include <algorithm>
 #include <cmath>
