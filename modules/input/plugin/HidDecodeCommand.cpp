@@ -55,10 +55,12 @@ class HidDecodeCommand : public CliCommand {
     std::uint16_t vendor = 0, product = 0;
     input::parseVidPid(deviceText, vendor, product);
     const input::KnownDevice* device = input::findKnownDevice(vendor, product);
-    if (!device)
-      throw Error("--device " + deviceText +
-                  " is not a 6-DOF device VirEn knows (the table in "
-                  "modules/input/logic/DeviceTable.cpp; README lists them)");
+    if (!device) {
+      std::string known;
+      for (const input::KnownDevice& d : input::knownDevices())
+        known += (known.empty() ? "" : ", ") + input::vidPidText(d.vendor, d.product);
+      throw Error("--device " + deviceText + " is not a 6-DOF device VirEn knows (" + known + ")");
+    }
     std::ifstream file;
     std::istream* in = &std::cin;
     std::string source = "stdin";
