@@ -8,6 +8,7 @@
 #include <QJsonObject>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -66,6 +67,9 @@ class HidDecodeCommand : public CliCommand {
     std::string source = "stdin";
     if (!a.positional().empty()) {
       source = a.positional()[0];
+      std::error_code ec;
+      if (std::filesystem::is_directory(source, ec))
+        throw IoError("cannot read " + source + ": it is a folder, not a file of reports");
       file.open(source, std::ios::binary);
       if (!file) throw IoError("cannot read " + source + ": " + std::strerror(errno));
       in = &file;

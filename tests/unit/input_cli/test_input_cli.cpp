@@ -119,6 +119,7 @@ TEST_F(InputCli, BadArgumentsExit2) {
         "hid-decode --device xyz:c626 '" + file + "'", "hid-decode '" + file + "'",
         "hid-decode --device 046d:c626 '" + (dir_ / "missing.txt").string() + "'",
         "hid-decode --device 046d:c626 '" + file + "' '" + file + "'",
+        "hid-decode --device 046d:c626 '" + dir_.string() + "'",
         std::string("input-devices extra")}) {
     const auto r = runCli(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
