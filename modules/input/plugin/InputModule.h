@@ -14,6 +14,7 @@
 namespace viren {
 
 class CliCommand;
+class InputService;
 
 class InputModule : public QObject, public ModuleInterface, public UiModuleInterface {
   Q_OBJECT
@@ -25,6 +26,9 @@ class InputModule : public QObject, public ModuleInterface, public UiModuleInter
   void initialize(ModuleContext& context, const std::string& moduleName) override;
   void initializeUi(UiContext& context, const std::string& moduleName) override;
   void aboutToShutdown() override;
+
+ private:
+  std::unique_ptr<InputService> service_;
 };
 
 }  // namespace viren
