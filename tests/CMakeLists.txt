@@ -64,6 +64,13 @@ if(TARGET viren_coverage_presenter)
   viren_unit_tests(viren_coverage_plugin_tests unit/coverage_plugin viren_coverage_presenter
     viren_surface_logic viren_navigation_logic viren_core)
 endif()
+# The input plugin's service (issue 17) without a display: a fake HID backend drives a
+# NavigationPosition.
+if(TARGET viren_input_service)
+  set(viren_input_plugin_tests_TIMEOUT 120)
+  viren_unit_tests(viren_input_plugin_tests unit/input_plugin viren_input_service viren_core
+    Qt5::Core)
+endif()
 # The Centerline and Segmentation panes' presenters and the item loaders their plugins register,
 # without a display or a main window (fake view models).
 viren_unit_tests(viren_pathfinding_plugin_tests unit/pathfinding_plugin viren_pathfinding_ui
