@@ -74,6 +74,11 @@ InputKeysPage::InputKeysPage(KeyBindings* bindings, QWidget* parent)
   editRow->addWidget(clear_);
   editRow->addWidget(reset_);
   layout->addLayout(editRow);
+  if (bindings_->commands().empty()) {
+    auto* none = new QLabel(tr("No rebindable keys are registered in this window."), this);
+    none->setObjectName("InputKeysNone");
+    layout->insertWidget(1, none);
+  }
   conflictLabel_ = new QLabel(this);
   conflictLabel_->setObjectName("InputKeyConflicts");
   conflictLabel_->setStyleSheet("color: #c00000;");
