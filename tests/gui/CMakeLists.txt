@@ -165,8 +165,8 @@ gtest_discover_tests(viren_coverage_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 add_executable(viren_input_gui_tests gui_main.cpp test_input.cpp)
 target_include_directories(viren_input_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_definitions(viren_input_gui_tests PRIVATE ${VIREN_TEST_DEFS})
-target_link_libraries(viren_input_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
-  Qt5::Test)
+target_link_libraries(viren_input_gui_tests PRIVATE viren_workstation viren_io_logic
+  viren_input_logic GTest::gtest Qt5::Test)
 add_dependencies(viren_input_gui_tests ${plugins})
 gtest_discover_tests(viren_input_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   TIMEOUT 180 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")

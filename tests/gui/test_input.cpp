@@ -16,9 +16,11 @@
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFileDialog>
+#include <QInputDialog>
 #include <QKeySequenceEdit>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QMessageBox>
 #include <QOpenGLWidget>
 #include <QPushButton>
@@ -28,6 +30,8 @@
 #include <QTest>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <sstream>
 
 #include "GuiTestSupport.h"
 #include "ImageCompare.h"
@@ -39,6 +43,7 @@
 #include "viren/core/PathItem.h"
 #include "viren/core/Study.h"
 #include "viren/core/VolumeIO.h"
+#include "viren/input/Profile.h"
 #include "viren/ui/KeyBindings.h"
 #include "viren/ui/LayoutManager.h"
 #include "viren/ui/SliceViewerModel.h"
@@ -196,6 +201,7 @@ TEST_F(InputGui, TheDeviceFliesTheCameraAlongThePathAndStopsWhenItVanishes) {
   QTest::qWait(1000);
   const double s1 = position.arcLengthMm();
   const double speed = (s1 - s0) / (t.elapsed() / 1000.0);
+  std::cout << "measured: the camera flew " << speed << " mm/s along the path\n";
   EXPECT_GT(speed, 10) << s0 << " -> " << s1;
   EXPECT_LT(speed, 25) << s0 << " -> " << s1;
   EXPECT_GT(nav->property("pathPosition").toDouble(), s0);
@@ -314,6 +320,14 @@ TEST_F(InputGui, TheSettingsDialogShowsTheAxesLiveFindsKeyConflictsAndKeepsProfi
     });
     d->findChild<QPushButton*>("InputProfileExport")->click();
     ASSERT_TRUE(std::filesystem::exists(exported));
+    {
+      // The applied key is in the profile (the commands whose keys differ from the defaults).
+      const input::InputProfile written =
+          input::profileFromJson((std::stringstream() << std::ifstream(exported).rdbuf()).str());
+      EXPECT_EQ(written.maxSpeedMmPerS, 33);
+      EXPECT_EQ(written.keys.at("test.input.b"), std::vector<std::string>{"Ctrl+Alt+L"});
+      EXPECT_EQ(written.keys.count("test.input.a"), 0u);
+    }
     d->findChild<QPushButton*>("InputProfileReset")->click();
     EXPECT_EQ(maxSpeed->value(), 20);
     EXPECT_EQ(sensitivity->value(), 1);
@@ -342,6 +356,23 @@ TEST_F(InputGui, TheSettingsDialogShowsTheAxesLiveFindsKeyConflictsAndKeepsProfi
     EXPECT_EQ(maxSpeed->value(), 33);
     EXPECT_EQ(sensitivity->value(), 0.5);
     EXPECT_EQ(button1()->currentData().toString(), "mark-finding");
+    // Save as... keeps it under a name, Delete forgets it.
+    auto* list = d->findChild<QListWidget*>("InputProfileList");
+    ASSERT_NE(list, nullptr);
+    EXPECT_EQ(list->count(), 0);
+    whenModal(d, [](QDialog* m) {
+      auto* ask = qobject_cast<QInputDialog*>(m);
+      ASSERT_NE(ask, nullptr);
+      ask->setTextValue("Mine");
+      m->accept();
+    });
+    d->findChild<QPushButton*>("InputProfileSave")->click();
+    ASSERT_EQ(list->count(), 1);
+    EXPECT_EQ(list->item(0)->text(), "Mine");
+    EXPECT_EQ(d->findChild<QLabel*>("InputProfileName")->text(), "Profile: Mine");
+    list->setCurrentRow(0);
+    d->findChild<QPushButton*>("InputProfileDelete")->click();
+    EXPECT_EQ(list->count(), 0);
     // The imported keys: B as applied.
     tabs->setCurrentIndex(3);
     keys->setCurrentCell(rowB, 1);
