@@ -98,6 +98,15 @@ viren_unit_tests(viren_dicomnet_plugin_tests unit/dicomnet_plugin viren_dicomnet
   viren_core Qt5::Gui gdcmMSFF gdcmDSED gdcmCommon)
 viren_unit_tests(viren_navigation_tests unit/navigation viren_navigation_logic viren_navigation_presenter
   viren_segmentation_logic viren_core)
+# The input logic (issue 17): the device table and decoder, the fake HID backend and the
+# DeviceManager's threads, the axis processing and profiles, the whole chain to the camera on
+# synthetic tubes, and the property test of random device input in the lumen.
+set(viren_input_tests_TIMEOUT 120)
+viren_unit_tests(viren_input_tests unit/input viren_input_logic viren_navigation_logic viren_core)
+# `viren-cli input-devices` and `hid-decode` (issue 17): the built viren-cli with the input
+# plugin; the devices through the fake backend (VIREN_HID_REPLAY).
+viren_unit_tests(viren_input_cli_tests unit/input_cli Qt5::Core)
+add_dependencies(viren_input_cli_tests viren-cli viren_plugin_input)
 # The CLI contracts run the built viren-cli; the surface test re-reads meshes (readSurface) and
 # takes the colon phantom's centre curve (colonCentreCurve).
 # GDCM: the info test writes a DICOM series with tests/common/DicomSeriesWriter.h.
@@ -138,6 +147,8 @@ target_link_libraries(viren_benchmarks PRIVATE benchmark::benchmark viren_io_log
   viren_enhancement_logic viren_segmentation_logic viren_pathfinding_logic viren_rendering_logic
   viren_navigation_logic viren_measurement_logic viren_coverage_logic viren_surface_logic ZLIB::ZLIB
   gdcmMSFF gdcmDSED gdcmCommon)
+# The latency from a 6-DOF device's report to the camera's move (bench_input.cpp).
+target_link_libraries(viren_benchmarks PRIVATE viren_input_logic)
 # The endoscopic frame rate with the live coverage on and off (bench_coverage_live.cpp).
 target_link_libraries(viren_benchmarks PRIVATE viren_coverage_presenter)
 

@@ -31,4 +31,9 @@ class InputModule : public QObject, public ModuleInterface, public UiModuleInter
   std::unique_ptr<InputService> service_;
 };
 
+/// `viren-cli input-devices` (InputDevicesCommand.cpp).
+std::unique_ptr<CliCommand> makeInputDevicesCommand();
+/// `viren-cli hid-decode` (HidDecodeCommand.cpp).
+std::unique_ptr<CliCommand> makeHidDecodeCommand();
+
 }  // namespace viren
