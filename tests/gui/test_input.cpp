@@ -157,6 +157,7 @@ TEST_F(InputGui, TheDeviceFliesTheCameraAlongThePathAndStopsWhenItVanishes) {
   ASSERT_TRUE(waitFor([&] { return log.find("connected") >= 0; }, 3000));
   const auto& first = log.messages[size_t(log.find("connected"))];
   EXPECT_TRUE(first.second.contains("SpaceMouse Compact")) << first.second.toStdString();
+  std::cout << "measured: connected said " << first.first << " ms after the window began\n";
   EXPECT_LE(first.first, 2000);
 
   ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
@@ -209,8 +210,12 @@ TEST_F(InputGui, TheDeviceFliesTheCameraAlongThePathAndStopsWhenItVanishes) {
   const size_t from = log.messages.size();
   ASSERT_TRUE(waitFor([&] { return log.find("disconnected", from) >= 0; }, 3000));
   const int gone2 = log.find("disconnected", from);
-  // Pushing 2.5 s in the script: the messages are that far apart (within a scan period each).
-  EXPECT_NEAR(log.messages[size_t(gone2)].first - log.messages[size_t(back)].first, 2500, 1000);
+  // Attached 3.2 s in the script (0.7 s, then pushing 2.5 s): the messages are that far apart,
+  // each within a scan period (500 ms) and a tick of its event.
+  EXPECT_NEAR(log.messages[size_t(gone2)].first - log.messages[size_t(back)].first, 3200, 700);
+  std::cout << "measured: connected to disconnected "
+            << log.messages[size_t(gone2)].first - log.messages[size_t(back)].first
+            << " ms (3200 in the script)\n";
   const double s2 = position.arcLengthMm();
   QTest::qWait(400);
   EXPECT_NEAR(position.arcLengthMm(), s2, 1e-6);
