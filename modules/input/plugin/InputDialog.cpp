@@ -28,6 +28,7 @@
 #include "InputKeysUi.h"
 #include "InputService.h"
 #include "viren/core/AtomicFile.h"
+#include "viren/core/NavigationPosition.h"
 #include "viren/input/Devices.h"
 #include "viren/ui/KeyBindings.h"
 
@@ -357,7 +358,15 @@ void InputDialog::showAxes(const input::DeviceState& raw, const input::Processed
                        .arg(m.translationMmPerS[2], 0, 'f', 1)
                        .arg(m.rotationRadPerS[0] * kRadToDeg, 0, 'f', 1)
                        .arg(m.rotationRadPerS[1] * kRadToDeg, 0, 'f', 1)
-                       .arg(m.rotationRadPerS[2] * kRadToDeg, 0, 'f', 1));
+                       .arg(m.rotationRadPerS[2] * kRadToDeg, 0, 'f', 1) +
+                   navigationText());
+}
+
+QString InputDialog::navigationText() const {
+  // The camera's owner says its mode (guided modes use the forward motion along the path and
+  // the turns; manual all six).
+  const std::string& mode = service_.navigation().modeName();
+  return mode.empty() ? QString() : tr("\nNavigation: %1").arg(QString::fromStdString(mode));
 }
 
 void InputDialog::showProfile() {

@@ -85,6 +85,7 @@ class InputDialog : public QDialog {
   void refreshDevices();
   void refreshSaved();
   void showAxes(const input::DeviceState& raw, const input::ProcessedAxes& processed);
+  QString navigationText() const;
   void axesEdited();
   void liveApply();
   void keysEdited();

@@ -65,6 +65,8 @@ class InputService : public QObject {
   /// The last state read from the active device and its processing by the current profile.
   const input::DeviceState& lastState() const { return lastState_; }
   const input::ProcessedAxes& lastAxes() const { return lastAxes_; }
+  /// Where the motions go (the mode and speed the camera's owner publishes, for the dialog).
+  const NavigationPosition& navigation() const { return navigation_; }
   /// How many motions were requested so far (tests, the dialog).
   qulonglong motionCount() const { return motions_; }
 
