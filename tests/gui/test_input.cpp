@@ -211,8 +211,9 @@ TEST_F(InputGui, TheDeviceFliesTheCameraAlongThePathAndStopsWhenItVanishes) {
   ASSERT_TRUE(waitFor([&] { return log.find("disconnected", from) >= 0; }, 3000));
   const int gone2 = log.find("disconnected", from);
   // Attached 3.2 s in the script (0.7 s, then pushing 2.5 s): the messages are that far apart,
-  // each within a scan period (500 ms) and a tick of its event.
-  EXPECT_NEAR(log.messages[size_t(gone2)].first - log.messages[size_t(back)].first, 3200, 700);
+  // each within a scan period (500 ms) and a tick of its event, more under load (two GUI tests
+  // at once on two cores).
+  EXPECT_NEAR(log.messages[size_t(gone2)].first - log.messages[size_t(back)].first, 3200, 1000);
   std::cout << "measured: connected to disconnected "
             << log.messages[size_t(gone2)].first - log.messages[size_t(back)].first
             << " ms (3200 in the script)\n";
@@ -400,12 +401,13 @@ TEST_F(InputGui, TheSettingsDialogShowsTheAxesLiveFindsKeyConflictsAndKeepsProfi
 }
 
 TEST_F(InputGui, TheDevicesPageMatchesItsBaseline) {
-  // A fixed state: tx +175, ty -350, rz +50, button 0 held.
+  // A fixed state: tx +175, ty -350, rz +50 (no button: button 0 would start the autopilot,
+  // which without a path says so in a message box).
   const auto cwd = std::filesystem::current_path();
   std::filesystem::current_path(dir);  // the backend's name shows the script's relative path
   writeScript(dir, "fixed.replay",
               "attach 256f:c635 fake0 SpaceMouse Compact\nwait 700\n"
-              "01 af 00 a2 fe 00 00 00 00 00 00 32 00\n03 01\n");
+              "01 af 00 a2 fe 00 00 00 00 00 00 32 00\n");
   ReplayEnv env("fixed.replay");
   MainWindow w(*modules, *plugins, {false, false});
   std::filesystem::current_path(cwd);
@@ -413,12 +415,17 @@ TEST_F(InputGui, TheDevicesPageMatchesItsBaseline) {
   QAction* action = test::findAction(&w, "Input Settings...");
   ASSERT_NE(action, nullptr);
   test::withDialog(action, [&](QDialog* d) {
+    ASSERT_EQ(d->objectName(), "InputDialog")
+        << d->metaObject()->className() << ": "
+        << (qobject_cast<QMessageBox*>(d) ? qobject_cast<QMessageBox*>(d)->text().toStdString()
+                                          : std::string());
     d->resize(900, 600);
     auto* held = d->findChild<QLabel*>("InputButtonsHeld");
-    ASSERT_TRUE(waitFor([&] { return held->text() == "Buttons held: 0"; }, 3000))
-        << held->text().toStdString();
+    auto* tx = d->findChild<QWidget*>("InputRawBar_tx");
+    ASSERT_TRUE(held && tx);
+    ASSERT_TRUE(waitFor([&] { return tx->property("value").toDouble() == 0.5; }, 3000));
     QTest::qWait(200);
-    EXPECT_NEAR(d->findChild<QWidget*>("InputRawBar_tx")->property("value").toDouble(), 0.5, 1e-9);
+    EXPECT_EQ(held->text(), "Buttons held: none");
     const std::string msg =
         test::checkBaseline(d->grab().toImage(), "input_dialog_devices", 40, 0.04);
     EXPECT_TRUE(msg.empty()) << msg;

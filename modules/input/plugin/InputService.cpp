@@ -60,7 +60,11 @@ std::vector<input::DeviceStatus> InputService::deviceList() const {
 void InputService::onTimer() {
   // The seconds since the previous tick on this clock, whatever the rendering does; a stall
   // (a modal dialog, a debugger) moves the camera at most half a second's worth.
-  const double seconds = std::min(0.5, static_cast<double>(clock_.restart()) / 1000.0);
+  // Nanoseconds: a late timer fires twice within a millisecond, and whole milliseconds would
+  // make an 8 ms tick's seconds 12 % wrong either way.
+  const qint64 now = clock_.nsecsElapsed();
+  const double seconds = std::min(0.5, static_cast<double>(now - lastTickNs_) * 1e-9);
+  lastTickNs_ = now;
   tick(seconds);
 }
 
@@ -84,7 +88,7 @@ void InputService::stopDevice() {
 
 void InputService::tick(double seconds) {
   takeEvents();
-  if (!manager_ || navigationGone_) return;
+  if (!manager_ || navigationGone_ || seconds <= 0) return;
   const auto snapshot = manager_->active();
   if (!snapshot) {
     if (activePath_) stopDevice();

@@ -90,7 +90,8 @@ class InputService : public QObject {
   void saveProfile(const QString& name, input::InputProfile profile);
   void deleteSavedProfile(const QString& name);
 
-  /// One tick now (tests): the events, then the drive with `seconds` since the previous tick.
+  /// One tick now (tests): the events, then the drive with `seconds` since the previous tick
+  /// (none for 0 seconds: a timer that fired twice at once).
   void tick(double seconds);
 
  signals:
@@ -115,6 +116,7 @@ class InputService : public QObject {
   QString backendError_;
   QTimer timer_;
   QElapsedTimer clock_;
+  qint64 lastTickNs_ = 0;  ///< clock_ at the previous tick
   QElapsedTimer axesClock_;
   input::InputDriver driver_;
   input::InputProfile profile_ = input::defaultProfile();
