@@ -312,6 +312,9 @@ void MainWindow::createMenus() {
       tr("&Undo"), this, [this] { study_->undoStack().undo(); }, QKeySequence::Undo);
   QAction* redo = edit->addAction(
       tr("&Redo"), this, [this] { study_->undoStack().redo(); }, QKeySequence::Redo);
+  // Stable ids for the key bindings: the texts name the command to undo.
+  undo->setObjectName("edit:undo");
+  redo->setObjectName("edit:redo");
   // The menu texts name the command that would be undone or redone ("Undo Paint").
   auto refreshUndo = [this, undo, redo] {
     const UndoStack& u = study_->undoStack();
@@ -364,6 +367,9 @@ void MainWindow::createMenus() {
     if (viewer_->volume()) viewer_->setCrosshair(viewer_->volume()->geometry().worldCenter());
   });
   new SliceNavigationKeys(*this, view, views_);
+  // The views' own arrow keys give way to the rebindable actions (SliceView::keyPressEvent).
+  for (SliceView* v : views_)
+    if (v) v->setProperty("viren.keysFromBindings", true);
 
   // Tools: crosshair navigation plus what modules registered (menu, tool bar, status bar
   // indicator, Esc), then module actions by menu.
@@ -411,6 +417,9 @@ void MainWindow::createMenus() {
                            .arg(VIREN_VERSION));
   });
   makeShortcutsApplicationWide(menuBar());
+  // Every menu action (the modules' too, they are in the menus now) and tool as a rebindable
+  // command; Open Recent's entries come and go with the files.
+  registerMenuKeyBindings(keyBindings_, menuBar(), toolActions->toolBar(), {recentMenu_});
 }
 
 // The single place where background work starts. The window owns the job (Qt parent) from

@@ -15,29 +15,19 @@
 #include <QMenuBar>
 #include <QPlainTextEdit>
 #include <QTextEdit>
+#include <QToolBar>
 #include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <vector>
 
+#include "viren/ui/KeyBindings.h"
 #include "viren/ui/SliceView.h"
 
 namespace viren {
 
 namespace {
-
-bool isNavigationKey(int key) {
-  switch (key) {
-    case Qt::Key_Up:
-    case Qt::Key_Down:
-    case Qt::Key_PageUp:
-    case Qt::Key_PageDown:
-    case Qt::Key_Plus:
-    case Qt::Key_Equal:
-    case Qt::Key_Minus:
-    case Qt::Key_Home:
-      return true;
-    default:
-      return false;
-  }
-}
 
 /// Widgets whose own use of the navigation keys comes before the slice views' (a spin box steps
 /// its value with Up, a text field moves to its start with Home).
@@ -68,6 +58,7 @@ SliceNavigationKeys::SliceNavigationKeys(QMainWindow& window, QMenu* viewMenu,
     a->setObjectName("nav:" + name);
     a->setShortcuts(keys);
     a->setShortcutContext(Qt::ApplicationShortcut);
+    actions_ << a;
     connect(a, &QAction::triggered, this, [this, act] {
       if (SliceView* v = currentView()) act(*v);
     });
@@ -95,6 +86,16 @@ SliceNavigationKeys::SliceNavigationKeys(QMainWindow& window, QMenu* viewMenu,
   });
 }
 
+bool SliceNavigationKeys::isNavigationKey(int key, Qt::KeyboardModifiers modifiers) const {
+  modifiers &= ~Qt::KeypadModifier;
+  // With and without Shift: "+" is Shift+= on many layouts, and Qt's shortcut map tries both.
+  const QKeySequence exact(key | static_cast<int>(modifiers));
+  const QKeySequence unshifted(key | static_cast<int>(modifiers & ~Qt::ShiftModifier));
+  for (const QAction* a : actions_)
+    if (a->shortcuts().contains(exact) || a->shortcuts().contains(unshifted)) return true;
+  return false;
+}
+
 SliceView* SliceNavigationKeys::currentView() const {
   if (auto* v = qobject_cast<SliceView*>(QApplication::focusWidget())) return v;
   for (SliceView* v : views_)
@@ -109,12 +110,15 @@ bool SliceNavigationKeys::eventFilter(QObject* watched, QEvent* event) {
   if (event->type() == QEvent::ShortcutOverride) {
     auto* k = static_cast<QKeyEvent*>(event);
     // Accepting the override sends the key to the focused widget instead of the shortcut.
-    if (isNavigationKey(k->key()) && ownsNavigationKeys(watched)) k->accept();
+    if (isNavigationKey(k->key(), k->modifiers()) && ownsNavigationKeys(watched)) k->accept();
     // Esc closes an open popup (a combo box's list, a menu) or a dialog that is not modal (a
     // message box beside the panes) before it means "back to navigate".
     if (k->key() == Qt::Key_Escape) {
       auto* w = qobject_cast<QWidget*>(watched);
-      if (QApplication::activePopupWidget() || (w && qobject_cast<QDialog*>(w->window())))
+      // So does the endoscopic view's full-screen window (its Esc leaves full screen).
+      if (QApplication::activePopupWidget() ||
+          (w && (qobject_cast<QDialog*>(w->window()) ||
+                 w->window()->property("viren.keepsEscape").toBool())))
         k->accept();
     }
   } else if (event->type() == QEvent::Enter) {
@@ -126,6 +130,63 @@ bool SliceNavigationKeys::eventFilter(QObject* watched, QEvent* event) {
 void makeShortcutsApplicationWide(QMenuBar* bar) {
   for (QAction* a : bar->actions())
     if (a->menu()) applicationWide(a->menu());
+}
+
+namespace {
+
+QString plainText(QString text) { return text.section('\t', 0, 0).remove('&'); }
+
+/// Every action of `menu` (its submenus' too) that `skip` does not exclude, with its path.
+void collectActions(const QMenu* menu, const QString& path, const QList<const QMenu*>& skip,
+                    std::vector<std::pair<QAction*, QString>>& out) {
+  if (skip.contains(menu)) return;
+  for (QAction* a : menu->actions()) {
+    if (a->menu()) {
+      collectActions(a->menu(), path + "/" + plainText(a->text()), skip, out);
+      continue;
+    }
+    if (a->isSeparator() || plainText(a->text()).isEmpty()) continue;
+    out.emplace_back(a, path);
+  }
+}
+
+}  // namespace
+
+void registerMenuKeyBindings(KeyBindings& bindings, QMenuBar* bar, QToolBar* tools,
+                             const QList<const QMenu*>& skip) {
+  std::vector<std::pair<QAction*, QString>> found;
+  for (QAction* a : bar->actions())
+    if (a->menu()) collectActions(a->menu(), plainText(a->text()), skip, found);
+  if (tools)
+    for (QAction* a : tools->actions())
+      if (!a->isSeparator() && !a->menu() && !plainText(a->text()).isEmpty())
+        found.emplace_back(a, QObject::tr("Tool bar"));
+  auto actions = std::make_shared<std::map<QString, QPointer<QAction>>>();
+  std::set<const QAction*> seen;
+  for (const auto& [a, path] : found) {
+    if (!seen.insert(a).second) continue;  // a tool in the Tools menu and on the tool bar
+    QString id =
+        a->objectName().isEmpty() ? "menu:" + path + "/" + plainText(a->text()) : a->objectName();
+    // Two entries of one menu with the same text (a module's and the window's): numbered.
+    for (int n = 2; actions->count(id); ++n)
+      id = (a->objectName().isEmpty() ? "menu:" + path + "/" + plainText(a->text())
+                                      : a->objectName()) +
+           QString("#%1").arg(n);
+    const QString context =
+        id.startsWith("nav:") ? KeyBindings::kSliceViews : KeyBindings::kApplication;
+    QList<QKeySequence> defaults;
+    for (const QKeySequence& k : a->shortcuts())
+      if (!k.isEmpty()) defaults << k;
+    bindings.add(
+        {id, path.split('/').join(" > ") + " > " + plainText(a->text()), context, defaults});
+    (*actions)[id] = a;
+  }
+  QObject::connect(&bindings, &KeyBindings::changed, bar, [&bindings, actions](const QString& id) {
+    auto it = actions->find(id);
+    if (it == actions->end() || !it->second) return;
+    it->second->setShortcuts(bindings.keys(id));
+    it->second->setShortcutContext(Qt::ApplicationShortcut);
+  });
 }
 
 }  // namespace viren

@@ -158,3 +158,14 @@ target_link_libraries(viren_coverage_gui_tests PRIVATE viren_workstation viren_i
 add_dependencies(viren_coverage_gui_tests ${plugins})
 gtest_discover_tests(viren_coverage_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
   TIMEOUT 300 ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")
+# Key bindings and the full-screen endoscopic view (issue 17): menu actions, slice navigation
+# and flight keys rebound through KeyBindings, Help showing the keys; F11 full screen with the
+# HUD and stereo, back into the pane.
+add_executable(viren_keys_gui_tests gui_main.cpp test_key_bindings.cpp test_endoscopic_fullscreen.cpp)
+target_include_directories(viren_keys_gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+target_compile_definitions(viren_keys_gui_tests PRIVATE ${VIREN_TEST_DEFS})
+target_link_libraries(viren_keys_gui_tests PRIVATE viren_workstation viren_io_logic GTest::gtest
+  Qt5::Test)
+add_dependencies(viren_keys_gui_tests ${plugins})
+gtest_discover_tests(viren_keys_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui
+  ENVIRONMENT "VIREN_PLUGIN_PATH=${VIREN_PLUGIN_OUTPUT_DIR}")

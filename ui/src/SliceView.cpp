@@ -237,6 +237,13 @@ void SliceView::leaveEvent(QEvent*) {
 }
 
 void SliceView::keyPressEvent(QKeyEvent* e) {
+  // In the workstation these keys are its rebindable application-wide actions (View > Slice
+  // Navigation, KeyBindings): a key that reaches the view is not bound there, not even when it is
+  // one of these defaults.
+  if (property("viren.keysFromBindings").toBool()) {
+    QWidget::keyPressEvent(e);
+    return;
+  }
   switch (e->key()) {
     case Qt::Key_Up:
       stepSlices(1);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 
 namespace viren::nav {
@@ -25,6 +26,7 @@ void NavigationController::failed(const std::string& message) {
 // clearance (computed from the old lumen; the caller sets the new one when it is ready).
 void NavigationController::setPath(std::shared_ptr<const PathFrames> path) {
   running_ = false;
+  lastDriveRefusal_ = {};  // a new flight: its first refusal is told
   keys_.clear();  // poses along another path
   navigator_.reset();
   clearance_.reset();
@@ -159,12 +161,15 @@ void NavigationController::drive(const dvec3& translationMmPerS, const dvec3& ro
   if (!moves && !turns) return;
   // The device takes over from the autopilot and a keyframe playback, as a key press does.
   if (running_) stopAutopilot();
-  // A refusal (the wall, a point that breaks the clearance) is reported at most once a second:
-  // a device held against the wall asks again on every tick.
+  // A refusal (the wall, the path's end, a point that breaks the clearance) is reported at most
+  // once a second: a device held against the wall asks again on every tick.
+  const bool alongPath = mode_ == NavigationMode::Planned || mode_ == NavigationMode::GuidedOnPath;
+  const dvec3 before = camera_.position;
+  const double sBefore = s_;
   std::string refusal;
   try {
     if (moves) {
-      if (mode_ == NavigationMode::Planned || mode_ == NavigationMode::GuidedOnPath)
+      if (alongPath)
         navigator_->step(d.z);  // along the path in the travel direction
       else
         navigator_->move(d);
@@ -174,6 +179,23 @@ void NavigationController::drive(const dvec3& translationMmPerS, const dvec3& ro
     refusal = e.what();
   }
   sync();
+  // The navigators stop at the wall and at the path's ends without an error: a move asked for
+  // that did not happen (a sideways push on the path is no move there) is the refusal.
+  if (refusal.empty() && moves && (!alongPath || d.z != 0)) {
+    const double asked = alongPath ? std::abs(d.z) : glm::length(d);
+    const bool stuck = alongPath ? std::abs(s_ - sBefore) < 1e-6 * asked + 1e-12
+                                 : glm::length(camera_.position - before) < 1e-3 * asked;
+    const int towards = alongPath ? (d.z > 0 ? direction_ : -direction_) : 0;
+    if (stuck && alongPath && path_ &&
+        ((towards > 0 && s_ >= path_->length() - 1e-6) || (towards < 0 && s_ <= 1e-6)))
+      refusal = "The camera is at the end of the path.";
+    else if (stuck) {
+      char text[96];
+      std::snprintf(text, sizeof text, "The wall stops the camera (it keeps %.1f mm from it).",
+                    minClearance_);
+      refusal = text;
+    }
+  }
   if (refusal.empty()) return;
   const auto now = std::chrono::steady_clock::now();
   if (lastDriveRefusal_.time_since_epoch().count() == 0 ||

@@ -19,7 +19,8 @@ add_library(viren_rendering_ui STATIC
   UiNavigationHost.h OverviewScene.cpp OverviewScene.h EndoscopicView.cpp EndoscopicView.h
   EndoscopicPane.cpp EndoscopicPane.h OverviewView.cpp OverviewView.h
   OverviewPane.cpp OverviewPane.h WallMeasure.cpp WallMeasure.h EndoscopicViewMeasure.cpp
-  FindingLink.cpp FindingLink.h InputLink.cpp InputLink.h)
+  FindingLink.cpp FindingLink.h InputLink.cpp InputLink.h EndoscopicViewKeys.cpp
+  EndoscopicViewHud.cpp EndoscopicFullScreen.cpp)
 set_target_properties(viren_rendering_ui PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(viren_rendering_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(viren_rendering_ui PUBLIC viren_navigation_presenter viren_rendering_logic viren_navigation_logic

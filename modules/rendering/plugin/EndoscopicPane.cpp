@@ -235,6 +235,12 @@ void EndoscopicPane::addViewOptions(QVBoxLayout* top) {
   opts->addWidget(new QLabel(tr("Subvolume")), 2, 0, Qt::AlignRight);
   opts->addWidget(subvolume_, 2, 1);
   opts->addWidget(adaptive_, 2, 2, 1, 2);
+  hud_ = new QCheckBox(tr("HUD"));
+  hud_->setObjectName("EndoHud");
+  hud_->setToolTip(
+      tr("The navigation HUD over the view (arc length, mode, speed, next finding; always on "
+         "in full screen, F11); key H"));
+  opts->addWidget(hud_, 3, 0);
   opts->addWidget(frameTime_, 3, 1);
   opts->addWidget(follow_, 3, 2, 1, 2);
   opts->setColumnStretch(1, 1);
@@ -252,6 +258,10 @@ void EndoscopicPane::addViewOptions(QVBoxLayout* top) {
   });
   connect(stereo_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int i) { view_->setStereo(static_cast<EndoscopicView::Stereo>(i)); });
+  // The view's own keys (V, H) change these too.
+  connect(view_, &EndoscopicView::stereoChanged, stereo_, &QComboBox::setCurrentIndex);
+  connect(hud_, &QCheckBox::toggled, view_, &EndoscopicView::setHudShown);
+  connect(view_, &EndoscopicView::hudShownChanged, hud_, &QCheckBox::setChecked);
   connect(subvolume_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
           [this](double v) { view_->setSubvolumeSize(v); });
   // These two options are the view's alone (no other pane shares them), so they bypass the

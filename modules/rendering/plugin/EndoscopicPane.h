@@ -6,9 +6,15 @@
 /// degrees, stereo, subvolume, adaptive refinement, frame-time readout, slice views following
 /// the camera). Everything it does goes through the NavigationPresenter, so the overview and the
 /// slice views follow. Problems are shown in a (non-blocking) message box.
+///
+/// Full screen (EndoscopicFullScreen.cpp): the view leaves the pane for a frameless window
+/// covering a screen, with the navigation HUD; F11 (View > Endoscopic view full screen) or Esc
+/// puts it back where it was in the pane, so the docks never change.
 
 #include <QPointer>
 #include <QWidget>
+#include <functional>
+#include <string>
 
 class QCheckBox;
 class QComboBox;
@@ -17,6 +23,7 @@ class QLabel;
 class QMessageBox;
 class QProgressBar;
 class QPushButton;
+class QScreen;
 class QSlider;
 class QSpinBox;
 class QVBoxLayout;
@@ -24,6 +31,7 @@ class QVBoxLayout;
 namespace viren {
 
 class SliceViewerModel;
+struct UiContext;
 
 class EndoscopicView;
 class NavigationPresenter;
@@ -35,6 +43,15 @@ class EndoscopicPane : public QWidget {
   /// Where the view's corner overlay learns whether the display is anonymized.
   void setIdentitySource(const SliceViewerModel* viewer);
   EndoscopicView* view() const { return view_; }
+
+  /// Shows the view full screen on `screen` (null: the screen the pane's window is on); on
+  /// another screen while full screen, it moves there.
+  void enterFullScreen(QScreen* screen);
+  /// The view back in the pane, where it was (nothing when not full screen).
+  void leaveFullScreen();
+  bool isViewFullScreen() const { return fullScreen_ != nullptr; }
+  /// The full-screen window while it is shown (object name "EndoscopicFullScreen"), else null.
+  QWidget* fullScreenWindow() const { return fullScreen_; }
 
  private:
   // The pane's rows, top to bottom (the view between the preparation row and the options).
@@ -73,7 +90,17 @@ class EndoscopicPane : public QWidget {
   QProgressBar* prepBar_ = nullptr;
   QPushButton* retryPrep_ = nullptr;
   QPointer<QMessageBox> errorBox_;
+  QCheckBox* hud_ = nullptr;
+  QPointer<QWidget> fullScreen_;  ///< the full-screen window (it owns the view meanwhile)
+  int viewIndex_ = -1;            ///< the view's place in the pane's layout
   bool syncing_ = false;
 };
+
+/// View > "Endoscopic view full screen" (F11: on the main window's screen; again: back) and
+/// "Endoscopic view full screen on screen..." (a list of QGuiApplication::screens() to pick
+/// from), as ActionEntry items of module `name` (so the main window makes them rebindable).
+/// `pane` finds the pane (null before it exists: the actions then say so).
+void registerFullScreenActions(UiContext& ui, const std::string& name,
+                               std::function<EndoscopicPane*()> pane);
 
 }  // namespace viren

@@ -90,12 +90,14 @@ EndoscopicView::EndoscopicView(NavigationPresenter& navigation, QWidget* parent)
   hint_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   hint_->GetPositionCoordinate()->SetValue(0.5, 0.5);
   volumeRenderer_->AddActor2D(hint_);
+  createHud();
 
   setToolTip(
       tr("Endoscopic view: click to give it the keyboard. W/S or Up/Down forward and back, "
          "A/D or Left/Right turn, Q/E up and down, Shift+A/D sideways, Z/X roll, "
          "Page Up/Down along the path, Space autopilot, R reverse, Home look along the "
-         "path; left drag turns, wheel moves; Ctrl+click two wall points to measure; Shift+click "
+         "path, V stereo, H HUD (the keys can be rebound: Input settings); left drag turns, wheel "
+         "moves; Ctrl+click two wall points to measure; Shift+click "
          "puts the crosshair on the wall."));
 
   // Every change that alters the image only schedules a render: several signals in one pass of the
@@ -162,6 +164,7 @@ void EndoscopicView::setStereo(Stereo s) {
       window_->SetStereoTypeToSplitViewportHorizontal();
     window_->StereoRenderOn();
   }
+  emit stereoChanged(static_cast<int>(s));
   scheduleRender();
 }
 
@@ -361,6 +364,7 @@ void EndoscopicView::placeIdentity() {
   studyLabel_->adjustSize();
   patientLabel_->move(6, 6);
   studyLabel_->move(width() - studyLabel_->width() - 6, 6);
+  updateHud();  // below the patient corner
 }
 
 void EndoscopicView::resizeEvent(QResizeEvent* e) {
@@ -368,97 +372,6 @@ void EndoscopicView::resizeEvent(QResizeEvent* e) {
   timeLabel_->move(6, height() - timeLabel_->height() - 6);
   placeIdentity();
   scheduleRender();
-}
-
-// Key steps: 1 mm / 3 degrees per press, Shift five times as much; the step along the path is
-// coarser (5 / 25 mm) because it is for skipping ahead, not steering.
-namespace {
-double moveMm(bool shift) { return shift ? 5.0 : 1.0; }
-double turnRad(bool shift) { return (shift ? 15.0 : 3.0) * M_PI / 180; }
-double alongMm(bool shift) { return shift ? 25.0 : 5.0; }
-}  // namespace
-
-const std::vector<FlightKey>& flightKeys() {
-  using N = NavigationPresenter;
-  static const std::vector<FlightKey> keys = {
-      {{Qt::Key_W, Qt::Key_Up},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Forward 1 mm (Shift: 5 mm)"),
-       [](N& s, bool shift) {
-         s.moveLocal({0, 0, moveMm(shift)});
-       }},
-      {{Qt::Key_S, Qt::Key_Down},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Back 1 mm (Shift: 5 mm)"),
-       [](N& s, bool shift) {
-         s.moveLocal({0, 0, -moveMm(shift)});
-       }},
-      // A positive yaw turns left (Camera.h), so the left arrow passes a positive angle.
-      {{Qt::Key_Left},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Turn left 3 degrees (Shift: 15)"),
-       [](N& s, bool shift) { s.turn(turnRad(shift), 0); }},
-      {{Qt::Key_Right},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Turn right 3 degrees (Shift: 15)"),
-       [](N& s, bool shift) { s.turn(-turnRad(shift), 0); }},
-      // Shift+A/D moves sideways by 1 mm rather than turning: Shift is the sideways modifier for
-      // these two keys, not the "five times" one.
-      {{Qt::Key_A},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Turn left 3 degrees (Shift: 1 mm left)"),
-       [](N& s, bool shift) {
-         shift ? s.moveLocal({-1, 0, 0}) : s.turn(turnRad(false), 0);
-       }},
-      {{Qt::Key_D},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Turn right 3 degrees (Shift: 1 mm right)"),
-       [](N& s, bool shift) {
-         shift ? s.moveLocal({1, 0, 0}) : s.turn(-turnRad(false), 0);
-       }},
-      // Q / E: up and down in camera axes (+y is the camera's up).
-      {{Qt::Key_Q},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Up 1 mm (Shift: 5 mm)"),
-       [](N& s, bool shift) {
-         s.moveLocal({0, moveMm(shift), 0});
-       }},
-      {{Qt::Key_E},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Down 1 mm (Shift: 5 mm)"),
-       [](N& s, bool shift) {
-         s.moveLocal({0, -moveMm(shift), 0});
-       }},
-      {{Qt::Key_Z},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Roll left 3 degrees (Shift: 15)"),
-       [](N& s, bool shift) { s.turn(0, 0, -turnRad(shift)); }},
-      {{Qt::Key_X},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Roll right 3 degrees (Shift: 15)"),
-       [](N& s, bool shift) { s.turn(0, 0, turnRad(shift)); }},
-      {{Qt::Key_PageUp},
-       QT_TRANSLATE_NOOP("EndoscopicView", "5 mm ahead along the path (Shift: 25 mm)"),
-       [](N& s, bool shift) { s.stepAlongPath(alongMm(shift)); }},
-      {{Qt::Key_PageDown},
-       QT_TRANSLATE_NOOP("EndoscopicView", "5 mm back along the path (Shift: 25 mm)"),
-       [](N& s, bool shift) { s.stepAlongPath(-alongMm(shift)); }},
-      {{Qt::Key_Space},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Start / stop the autopilot"),
-       [](N& s, bool) { s.toggleAutopilot(); }},
-      {{Qt::Key_R},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Reverse the flight direction"),
-       [](N& s, bool) { s.reverse(); }},
-      {{Qt::Key_Home},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Look along the path again"),
-       [](N& s, bool) { s.lookAlongPath(); }},
-      {{Qt::Key_M},
-       QT_TRANSLATE_NOOP("EndoscopicView", "Mark a finding at the wall point under the mouse"),
-       [](N& s, bool) { s.requestFindingMark(); }},
-  };
-  return keys;
-}
-
-void EndoscopicView::keyPressEvent(QKeyEvent* e) {
-  const bool shift = e->modifiers() & Qt::ShiftModifier;
-  for (const FlightKey& k : flightKeys())
-    if (std::find(k.keys.begin(), k.keys.end(), e->key()) != k.keys.end()) {
-      k.act(nav_, shift);
-      e->accept();
-      return;
-    }
-  // Unhandled keys go to the base class so that shortcuts of the main window still work.
-  QVTKOpenGLNativeWidget::keyPressEvent(e);
 }
 
 void EndoscopicView::mousePressEvent(QMouseEvent* e) {

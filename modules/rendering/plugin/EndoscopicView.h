@@ -13,7 +13,9 @@
 ///
 /// Keys (the view takes the keyboard focus on click): Up/W forward, Down/S back, Left/A and
 /// Right/D turn, Q/E up/down, Shift+A/D sideways, Z/X roll, Page Up/Down along the path, Space
-/// autopilot, R reverse, Home look along the path; Shift moves five times farther. Mouse: left
+/// autopilot, R reverse, Home look along the path, V the next stereo mode, H the HUD; Shift moves
+/// five times farther. Each is a KeyBindings command (context kEndoscopicView, id
+/// "endoscopic.forward" ...; EndoscopicViewKeys.cpp), so the reader can rebind them. Mouse: left
 /// drag turns the view, wheel moves forward and back. Ctrl+click on the wall twice measures the
 /// 3D distance between the two wall points (a polyp's size): a Ruler measurement of the study,
 /// drawn here, in the overview and in the slice views (WallMeasure.h); Esc drops a first point.
@@ -24,10 +26,12 @@
 #include <QTimer>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <vtkSmartPointer.h>
 
+#include "viren/core/Registry.h"
 #include "viren/core/Vec3.h"
 #include "viren/render/EndoscopicRenderer.h"
 
@@ -44,16 +48,29 @@ class NavigationPresenter;
 class SliceViewerModel;
 class Volume;
 
-/// One flight key binding of the endoscopic view: its keys, what they do, and the action. The
-/// view's key handling and Help > Keyboard Shortcuts (KeyHelpEntry) are both built from this one
-/// table, so the help says what the keys do.
+class EndoscopicView;
+class KeyBindings;
+struct KeyHelpEntry;
+
+/// One flight key command of the endoscopic view: its KeyBindings id, its default keys, what it
+/// does, and the action. The view's key handling, the KeyBindings commands and Help > Keyboard
+/// Shortcuts (KeyHelpEntry) are all built from this one table, so the help says what the keys do.
 struct FlightKey {
-  std::vector<int> keys;  ///< Qt::Key values
+  const char* id;         ///< KeyBindings command id ("endoscopic.forward")
+  std::vector<int> keys;  ///< the default keys, Qt::Key values without modifiers
   const char* help;       ///< translatable text (context "EndoscopicView")
-  void (*act)(NavigationPresenter& navigation, bool shift);
+  /// `shift`: Shift was held and the command is not bound with it (the larger step).
+  void (*act)(EndoscopicView& view, NavigationPresenter& navigation, bool shift);
 };
 /// The flight keys, in the order Help lists them.
 const std::vector<FlightKey>& flightKeys();
+/// The flight key command `id` (null for another id).
+const FlightKey* flightKey(const QString& id);
+/// Registers every flight key as a KeyBindings command (context kEndoscopicView) and its row in
+/// Help > Keyboard Shortcuts, which follows the command's current keys while `context` lives
+/// (the module's object that goes before its help rows do). Either may be null.
+void registerFlightKeys(KeyBindings* bindings, Registry<KeyHelpEntry>* help,
+                        const std::string& module, QObject* context);
 
 class EndoscopicView : public QVTKOpenGLNativeWidget {
   Q_OBJECT
@@ -66,6 +83,8 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   Q_PROPERTY(QString frameTimeText READ frameTimeText)
   Q_PROPERTY(bool frameTimeShown READ frameTimeShown)
   Q_PROPERTY(QString hint READ hintText)
+  Q_PROPERTY(QString hudText READ hudText)
+  Q_PROPERTY(bool hudVisible READ hudVisible)
  public:
   enum class Display { Volume = 0, Surface = 1, SideBySide = 2 };
   enum class Stereo { Off = 0, Anaglyph = 1, SideBySide = 2 };
@@ -89,6 +108,26 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   bool adaptive() const { return adaptive_; }
   void setFrameTimeShown(bool on);
   bool frameTimeShown() const { return showTime_; }
+  /// Off -> anaglyph -> side by side -> off (the flight key V).
+  void cycleStereo();
+
+  /// Where the flight keys are looked up (null: the defaults of flightKeys(), as in tests).
+  void setKeyBindings(const KeyBindings* bindings) { bindings_ = bindings; }
+  /// The flight key command a key press means ("" for none): the key with its modifiers, else,
+  /// with Shift held, the key without Shift (`*shift` then says so: the larger step).
+  QString flightCommandFor(int key, Qt::KeyboardModifiers modifiers, bool* shift) const;
+
+  /// The navigation HUD (EndoscopicViewHud.cpp): arc length along the path, mode, autopilot
+  /// speed and the next finding ahead, over the top-left of the view. Shown in full screen, and
+  /// in the docked view while setHudShown(true) (the pane's "HUD" box, the flight key H).
+  void setHudShown(bool on);
+  bool hudShown() const { return hudShown_; }
+  /// The full-screen window sets this while it holds the view (the HUD is shown there).
+  void setFullScreenMode(bool on);
+  bool fullScreenMode() const { return fullScreen_; }
+  bool hudVisible() const;
+  /// The HUD's lines as shown (computed while it is visible).
+  QString hudText() const;
 
   /// The last frame: seconds it took (GPU included) and whether it was a coarse one.
   double lastFrameSeconds() const { return lastSeconds_; }
@@ -113,6 +152,8 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
 
  signals:
   void frameRendered(double seconds, bool coarse);
+  void stereoChanged(int stereo);    ///< EndoscopicView::Stereo
+  void hudShownChanged(bool shown);  ///< setHudShown (the flight key H included)
 
  protected:
   void keyPressEvent(QKeyEvent* e) override;
@@ -143,6 +184,11 @@ class EndoscopicView : public QVTKOpenGLNativeWidget {
   const SliceViewerModel* identity_ = nullptr;
   void updateIdentity();
   void placeIdentity();
+  QLabel* hud_ = nullptr;  ///< the navigation HUD (EndoscopicViewHud.cpp)
+  bool hudShown_ = false, fullScreen_ = false;
+  void createHud();
+  void updateHud();
+  const KeyBindings* bindings_ = nullptr;
   std::unique_ptr<render::EndoscopicVolume> volume_;
   std::shared_ptr<const Volume> volumeSource_;
   Display display_ = Display::Volume;

@@ -102,12 +102,15 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
   registerFindingLink(ui, name, *s);
   // Input devices: their motion and button actions applied, the mode published (InputLink.h).
   registerInputLink(ui, *s);
+  QPointer<QWidget>* endoscopic = &endoscopicPane_;
   ui.panes.add(name,
                std::make_unique<PaneFactory>(PaneFactory{
                    "viren.rendering.endoscopic", tr("Endoscopic view"), Qt::RightDockWidgetArea,
-                   [s](UiContext& c, QWidget* parent) -> QWidget* {
+                   [s, endoscopic](UiContext& c, QWidget* parent) -> QWidget* {
                      auto* pane = new EndoscopicPane(*s, parent);
                      pane->setIdentitySource(&c.viewer);
+                     pane->view()->setKeyBindings(c.keyBindings);
+                     *endoscopic = pane;
                      return pane;
                    },
                    PaneRole::View}));
@@ -117,16 +120,12 @@ void RenderingModule::initializeUi(UiContext& ui, const std::string& name) {
           "viren.rendering.overview", tr("Overview"), Qt::RightDockWidgetArea,
           [s](UiContext&, QWidget* parent) -> QWidget* { return new OverviewPane(*s, parent); },
           PaneRole::View}));
-  // The flight keys for Help > Keyboard Shortcuts, from the table the view's key handling uses.
-  if (ui.keyHelp)
-    for (const FlightKey& k : flightKeys()) {
-      QStringList keys;
-      for (int key : k.keys) keys << QKeySequence(key).toString(QKeySequence::NativeText);
-      ui.keyHelp->add(name,
-                      std::make_unique<KeyHelpEntry>(KeyHelpEntry{
-                          keys.join(", "), QCoreApplication::translate("EndoscopicView", k.help),
-                          tr("Endoscopic view (with the focus)")}));
-    }
+  // The flight keys as rebindable commands, and their rows in Help > Keyboard Shortcuts, from
+  // the table the view's key handling uses.
+  registerFlightKeys(ui.keyBindings, ui.keyHelp, name, s);
+  // View > Endoscopic view full screen (F11) and ... on screen... (EndoscopicFullScreen.cpp).
+  registerFullScreenActions(
+      ui, name, [endoscopic] { return qobject_cast<EndoscopicPane*>(endoscopic->data()); });
   // The Navigate menu's entries, without default shortcuts: the keys belong to the endoscopic view
   // while it has the focus.
   auto action = [&](const QString& text, std::function<void(UiContext&)> f) {

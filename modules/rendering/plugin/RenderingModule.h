@@ -6,6 +6,8 @@
 /// the endoscope camera), sharing one NavigationPresenter, with the Navigate menu.
 
 #include <QObject>
+#include <QPointer>
+#include <QWidget>
 #include <memory>
 
 #include "viren/core/ModuleInterface.h"
@@ -32,6 +34,7 @@ class RenderingModule : public QObject, public ModuleInterface, public UiModuleI
   std::unique_ptr<NavigationHost> host_;
   std::unique_ptr<NavigationPresenter> navigation_;
   std::unique_ptr<VideoExporter> video_;  ///< File > Export fly-through video...
+  QPointer<QWidget> endoscopicPane_;      ///< the EndoscopicPane, for the full-screen actions
 };
 
 /// `viren-cli render IN --path PATH.json --at S_MM [--fov DEG] [--size WxH]

@@ -102,9 +102,10 @@ class NavigationController {
   /// the view freely; guided soft navigation moves in all three axes, pulled back to the path;
   /// manual flight moves and turns in six degrees of freedom, stopped at the wall when collision
   /// is on. A running autopilot or keyframe playback stops when the command moves the camera. A
-  /// move that the mode refuses (the wall, the path's end) leaves the camera where it is and is
-  /// reported through Listener::failed at most once per second, so a device held against the
-  /// wall does not flood the status bar.
+  /// move that the mode refuses (the wall, the path's end: the camera did not move although the
+  /// command asked it to) leaves the camera where it is and is reported through Listener::failed
+  /// at most once per second, so a device held against the wall does not flood the status bar.
+  /// A command with a non-finite value, or `seconds` <= 0 or NaN, is ignored.
   void drive(const dvec3& translationMmPerS, const dvec3& rotationRadPerS, double seconds);
 
   // --- autopilot and keyframes ------------------------------------------------------------------
