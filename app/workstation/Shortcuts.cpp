@@ -22,6 +22,7 @@
 #include <set>
 #include <vector>
 
+#include "ShortcutsDialog.h"
 #include "viren/ui/KeyBindings.h"
 #include "viren/ui/SliceView.h"
 
@@ -134,18 +135,16 @@ void makeShortcutsApplicationWide(QMenuBar* bar) {
 
 namespace {
 
-QString plainText(QString text) { return text.section('\t', 0, 0).remove('&'); }
-
 /// Every action of `menu` (its submenus' too) that `skip` does not exclude, with its path.
 void collectActions(const QMenu* menu, const QString& path, const QList<const QMenu*>& skip,
                     std::vector<std::pair<QAction*, QString>>& out) {
   if (skip.contains(menu)) return;
   for (QAction* a : menu->actions()) {
     if (a->menu()) {
-      collectActions(a->menu(), path + "/" + plainText(a->text()), skip, out);
+      collectActions(a->menu(), path + "/" + plainMenuText(a->text()), skip, out);
       continue;
     }
-    if (a->isSeparator() || plainText(a->text()).isEmpty()) continue;
+    if (a->isSeparator() || plainMenuText(a->text()).isEmpty()) continue;
     out.emplace_back(a, path);
   }
 }
@@ -156,29 +155,27 @@ void registerMenuKeyBindings(KeyBindings& bindings, QMenuBar* bar, QToolBar* too
                              const QList<const QMenu*>& skip) {
   std::vector<std::pair<QAction*, QString>> found;
   for (QAction* a : bar->actions())
-    if (a->menu()) collectActions(a->menu(), plainText(a->text()), skip, found);
+    if (a->menu()) collectActions(a->menu(), plainMenuText(a->text()), skip, found);
   if (tools)
     for (QAction* a : tools->actions())
-      if (!a->isSeparator() && !a->menu() && !plainText(a->text()).isEmpty())
+      if (!a->isSeparator() && !a->menu() && !plainMenuText(a->text()).isEmpty())
         found.emplace_back(a, QObject::tr("Tool bar"));
   auto actions = std::make_shared<std::map<QString, QPointer<QAction>>>();
   std::set<const QAction*> seen;
   for (const auto& [a, path] : found) {
     if (!seen.insert(a).second) continue;  // a tool in the Tools menu and on the tool bar
-    QString id =
-        a->objectName().isEmpty() ? "menu:" + path + "/" + plainText(a->text()) : a->objectName();
+    const QString base = a->objectName().isEmpty() ? "menu:" + path + "/" + plainMenuText(a->text())
+                                                   : a->objectName();
     // Two entries of one menu with the same text (a module's and the window's): numbered.
-    for (int n = 2; actions->count(id); ++n)
-      id = (a->objectName().isEmpty() ? "menu:" + path + "/" + plainText(a->text())
-                                      : a->objectName()) +
-           QString("#%1").arg(n);
+    QString id = base;
+    for (int n = 2; actions->count(id); ++n) id = base + QString("#%1").arg(n);
     const QString context =
         id.startsWith("nav:") ? KeyBindings::kSliceViews : KeyBindings::kApplication;
     QList<QKeySequence> defaults;
     for (const QKeySequence& k : a->shortcuts())
       if (!k.isEmpty()) defaults << k;
     bindings.add(
-        {id, path.split('/').join(" > ") + " > " + plainText(a->text()), context, defaults});
+        {id, path.split('/').join(" > ") + " > " + plainMenuText(a->text()), context, defaults});
     (*actions)[id] = a;
   }
   QObject::connect(&bindings, &KeyBindings::changed, bar, [&bindings, actions](const QString& id) {

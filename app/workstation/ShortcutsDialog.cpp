@@ -15,31 +15,31 @@ namespace viren {
 
 namespace {
 
-QString plain(QString text) {
-  // "&Undo Paint\tCtrl+Z": the mnemonic marker and a tab-separated accelerator text go.
-  text = text.section('\t', 0, 0);
-  return text.remove('&');
-}
-
 void collect(const QMenu* menu, const QString& path, QList<ShortcutEntry>& out) {
   for (const QAction* a : menu->actions()) {
     if (a->menu()) {
-      collect(a->menu(), path + " > " + plain(a->text()), out);
+      collect(a->menu(), path + " > " + plainMenuText(a->text()), out);
       continue;
     }
     QStringList keys;
     for (const QKeySequence& k : a->shortcuts())
       if (!k.isEmpty()) keys << k.toString(QKeySequence::NativeText);
-    if (!keys.isEmpty()) out.push_back({keys.join(", "), plain(a->text()), path});
+    if (!keys.isEmpty()) out.push_back({keys.join(", "), plainMenuText(a->text()), path});
   }
 }
 
 }  // namespace
 
+QString plainMenuText(QString text) {
+  // "&Undo Paint\tCtrl+Z": the mnemonic marker and a tab-separated accelerator text go.
+  text = text.section('\t', 0, 0);
+  return text.remove('&');
+}
+
 QList<ShortcutEntry> registeredShortcuts(const QMenuBar* bar) {
   QList<ShortcutEntry> out;
   for (const QAction* a : bar->actions())
-    if (a->menu()) collect(a->menu(), plain(a->text()), out);
+    if (a->menu()) collect(a->menu(), plainMenuText(a->text()), out);
   return out;
 }
 

@@ -25,6 +25,9 @@ struct ShortcutEntry {
 
 /// Every action with a shortcut in `bar`'s menus and submenus, in menu order.
 QList<ShortcutEntry> registeredShortcuts(const QMenuBar* bar);
+/// A menu entry's text as the user reads it: without the '&' mnemonic markers and a
+/// tab-separated accelerator text ("&Undo Paint\tCtrl+Z" -> "Undo Paint").
+QString plainMenuText(QString text);
 
 class ShortcutsDialog : public QDialog {
   Q_OBJECT

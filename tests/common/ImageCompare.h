@@ -12,6 +12,18 @@
 
 namespace viren::test {
 
+/// Mean brightness of an image (0..255).
+inline double meanLevel(const QImage& img0) {
+  const QImage img = img0.convertToFormat(QImage::Format_RGB32);
+  double sum = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const QRgb p = img.pixel(x, y);
+      sum += (qRed(p) + qGreen(p) + qBlue(p)) / 3.0;
+    }
+  return sum / std::max(1, img.width() * img.height());
+}
+
 struct ImageDiff {
   bool sameSize = false;
   double fractionDifferent = 1.0;  ///< pixels whose max channel difference exceeds the tolerance

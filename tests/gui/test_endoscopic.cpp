@@ -48,18 +48,6 @@ Vec3 tubeCentre(double z, double halfZ) {
   return {18 * std::sin(t * M_PI), 10 * std::sin(t * M_PI * 0.5), z};
 }
 
-/// Mean brightness of an image (0..255).
-double meanLevel(const QImage& img0) {
-  const QImage img = img0.convertToFormat(QImage::Format_RGB32);
-  double sum = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) {
-      const QRgb p = img.pixel(x, y);
-      sum += (qRed(p) + qGreen(p) + qBlue(p)) / 3.0;
-    }
-  return sum / (img.width() * img.height());
-}
-
 double dist(const QVector3D& a, const Vec3& b) {
   return std::hypot(a.x() - b[0], a.y() - b[1], a.z() - b[2]);
 }
@@ -157,7 +145,7 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   EXPECT_NEAR(length, item->data().lengthMm(), 0.5);
   EXPECT_NEAR(s->property("pathPosition").toDouble(), 0.0, 1e-6);
   const QImage first = view->grabFramebuffer();
-  EXPECT_GT(meanLevel(first), 15.0);  // the wall, lit, not a black frame
+  EXPECT_GT(test::meanLevel(first), 15.0);  // the wall, lit, not a black frame
   // A new path does not move the slice views' crosshair (the user may be elsewhere); moving the
   // camera does (below).
   EXPECT_EQ(w.viewer().crosshair(), crosshairBefore);
@@ -280,12 +268,12 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   display->setCurrentIndex(1);
   emit display->activated(1);
   const QImage surface = grabAtRest();
-  EXPECT_GT(meanLevel(surface), 15.0);
+  EXPECT_GT(test::meanLevel(surface), 15.0);
   display->setCurrentIndex(2);
   emit display->activated(2);
   const QImage both = grabAtRest();
-  EXPECT_GT(meanLevel(both.copy(0, 0, both.width() / 2, both.height())), 10.0);
-  EXPECT_GT(meanLevel(both.copy(both.width() / 2, 0, both.width() / 2, both.height())), 10.0);
+  EXPECT_GT(test::meanLevel(both.copy(0, 0, both.width() / 2, both.height())), 10.0);
+  EXPECT_GT(test::meanLevel(both.copy(both.width() / 2, 0, both.width() / 2, both.height())), 10.0);
   display->setCurrentIndex(0);
   emit display->activated(0);
 
@@ -301,8 +289,8 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   emit stereo->activated(2);
   const QImage sbs = grabAtRest();
   EXPECT_GT(test::compareImages(sbs, rest, 30).fractionDifferent, 0.05);
-  EXPECT_GT(meanLevel(sbs.copy(0, 0, sbs.width() / 2, sbs.height())), 15.0);
-  EXPECT_GT(meanLevel(sbs.copy(sbs.width() / 2, 0, sbs.width() / 2, sbs.height())), 15.0);
+  EXPECT_GT(test::meanLevel(sbs.copy(0, 0, sbs.width() / 2, sbs.height())), 15.0);
+  EXPECT_GT(test::meanLevel(sbs.copy(sbs.width() / 2, 0, sbs.width() / 2, sbs.height())), 15.0);
   stereo->setCurrentIndex(0);
   emit stereo->activated(0);
 
@@ -314,7 +302,7 @@ TEST(EndoscopicGui, FlyThroughTheTubeWithEveryControl) {
   sub->setValue(40);
   const QImage subImg = grabAtRest();
   EXPECT_LT(view->property("voxelsSent").toLongLong(), whole / 2);
-  EXPECT_GT(meanLevel(subImg), 15.0);
+  EXPECT_GT(test::meanLevel(subImg), 15.0);
   sub->setValue(0);
   grabAtRest();
   EXPECT_EQ(view->property("voxelsSent").toLongLong(), whole);

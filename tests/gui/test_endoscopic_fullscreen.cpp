@@ -35,17 +35,6 @@ class FullScreenGui : public test::WorkstationSuite {
   static void SetUpTestSuite() { setUpSuite("gui_fullscreen"); }
 };
 
-double meanLevel(const QImage& img0) {
-  const QImage img = img0.convertToFormat(QImage::Format_RGB32);
-  double sum = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) {
-      const QRgb p = img.pixel(x, y);
-      sum += (qRed(p) + qGreen(p) + qBlue(p)) / 3.0;
-    }
-  return sum / std::max(1, img.width() * img.height());
-}
-
 /// Pixels clearly cyan (green and blue well above red): the anaglyph's right eye at edges.
 int cyanPixels(const QImage& img0) {
   const QImage img = img0.convertToFormat(QImage::Format_RGB32);
@@ -60,8 +49,8 @@ int cyanPixels(const QImage& img0) {
 
 /// The mean level of a 9 x 9 box centred at the fractions (fx, fy) of the image.
 double boxLevel(const QImage& img, double fx, double fy) {
-  return meanLevel(img.copy(static_cast<int>(fx * img.width()) - 4,
-                            static_cast<int>(fy * img.height()) - 4, 9, 9));
+  return test::meanLevel(img.copy(static_cast<int>(fx * img.width()) - 4,
+                                  static_cast<int>(fy * img.height()) - 4, 9, 9));
 }
 
 /// Waits until the view has drawn a frame after `before` frames (at most 5 s); the frame count.
@@ -123,7 +112,7 @@ TEST_F(FullScreenGui, EnterHudStereoLeave) {
               static_cast<int>(QGuiApplication::screens().size()));
   frames = waitForFrame(view, frames);
   QTest::qWait(400);  // the full-quality frame
-  EXPECT_GT(meanLevel(view->grabFramebuffer()), 15.0) << "the new context draws the wall";
+  EXPECT_GT(test::meanLevel(view->grabFramebuffer()), 15.0) << "the new context draws the wall";
   std::printf("full-screen frame: %.0f ms\n", view->property("lastFrameSeconds").toDouble() * 1000);
 
   // The HUD against the presenter: at the start of the path, planned, 10 mm/s, no finding.
@@ -195,7 +184,7 @@ TEST_F(FullScreenGui, EnterHudStereoLeave) {
     const double diff = test::compareImages(img, mono, 6).fractionDifferent;
     std::printf("stereo %d in full screen: %.1f %% of pixels differ from mono, %d cyan pixels\n",
                 mode, diff * 100, cyanPixels(img));
-    EXPECT_GT(meanLevel(img), 10.0);
+    EXPECT_GT(test::meanLevel(img), 10.0);
     if (mode == 1) {
       // Anaglyph: the right eye's image in cyan, so the hole's edge has cyan fringes, and every
       // colour of the wall changes.
@@ -222,7 +211,7 @@ TEST_F(FullScreenGui, EnterHudStereoLeave) {
   EXPECT_FALSE(view->property("hudVisible").toBool());
   EXPECT_GT(waitForFrame(view, frames), frames);
   QTest::qWait(400);
-  EXPECT_GT(meanLevel(view->grabFramebuffer()), 15.0) << "drawn again in the main window";
+  EXPECT_GT(test::meanLevel(view->grabFramebuffer()), 15.0) << "drawn again in the main window";
 
   // F11 twice (in and out) through the action; then the docked view's HUD toggle (H).
   QAction* toggle = test::findAction(&w, "Endoscopic view full screen");

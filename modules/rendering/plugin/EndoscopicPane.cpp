@@ -384,8 +384,10 @@ void EndoscopicPane::openPath() {
 void EndoscopicPane::showError(const QString& message) {
   // One box at a time: a new message replaces the previous one rather than stacking up dialogs.
   if (errorBox_) errorBox_->deleteLater();
-  errorBox_ =
-      new QMessageBox(QMessageBox::Warning, tr("Endoscopic view"), message, QMessageBox::Ok, this);
+  // Over the full-screen window while the view is there (the pane is hidden behind it then).
+  QWidget* parent = fullScreen_ ? fullScreen_.data() : static_cast<QWidget*>(this);
+  errorBox_ = new QMessageBox(QMessageBox::Warning, tr("Endoscopic view"), message, QMessageBox::Ok,
+                              parent);
   errorBox_->setObjectName("EndoErrorBox");
   errorBox_->setAttribute(Qt::WA_DeleteOnClose);
   errorBox_->open();  // not exec(): the autopilot and jobs carry on
