@@ -93,6 +93,11 @@ void EndoscopicPane::enterFullScreen(QScreen* screen) {
   view_->installEventFilter(w);
   view_->setFullScreenMode(true);
   place(w, screen);
+  // The screen unplugged while the view is on it: back into the pane (Qt would move the window
+  // to another screen, not full size there).
+  connect(qApp, &QGuiApplication::screenRemoved, w, [this, w](QScreen* gone) {
+    if (w->screen() == gone) leaveFullScreen();
+  });
   w->showFullScreen();
   w->raise();
   w->activateWindow();

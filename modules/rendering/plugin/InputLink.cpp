@@ -1,6 +1,9 @@
 #include "InputLink.h"
 
+#include <QMainWindow>
 #include <QObject>
+#include <QPointer>
+#include <QStatusBar>
 
 #include "NavigationPresenter.h"
 #include "viren/core/Finding.h"
@@ -91,6 +94,12 @@ void registerInputLink(UiContext& ui, NavigationPresenter& navigation) {
       case NavigationAction::None:
         break;
     }
+  });
+  // A device held against the wall is told so in the status bar (at most once a second), not
+  // in a message box each time.
+  QPointer<QMainWindow> window = qobject_cast<QMainWindow*>(ui.mainWindow);
+  QObject::connect(s, &NavigationPresenter::driveRefused, s, [window](const QString& why) {
+    if (window) window->statusBar()->showMessage(why, 3000);
   });
   auto publishState = [s, position] {
     position->publishState(NavigationPresenter::modeName(s->mode()).toStdString(), s->speed());

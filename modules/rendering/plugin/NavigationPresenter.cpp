@@ -63,7 +63,12 @@ NavigationPresenter::NavigationPresenter(NavigationHost& host) : host_(host) {
     syncTimer();
     emit stateChanged();
   };
-  l.failed = [this](const std::string& m) { emit failed(QString::fromStdString(m)); };
+  l.failed = [this](const std::string& m) {
+    if (driving_)
+      emit driveRefused(QString::fromStdString(m));
+    else
+      emit failed(QString::fromStdString(m));
+  };
   controller_.setListener(std::move(l));
   connectStudy();
 }

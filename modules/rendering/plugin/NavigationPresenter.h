@@ -169,9 +169,13 @@ class NavigationPresenter : public QObject {
   /// Looks along the path again, the turn undone (keeps the position on the path).
   void lookAlongPath() { controller_.lookAlongPath(); }
   /// An input device's velocity command (NavigationController::drive, in the mode that is on).
+  /// What it cannot do (the wall, the path's end; at most once a second) comes as driveRefused,
+  /// not failed: a status-bar line, not a message box, for a device held there.
   void drive(const nav::dvec3& translationMmPerS, const nav::dvec3& rotationRadPerS,
              double seconds) {
+    driving_ = true;
     controller_.drive(translationMmPerS, rotationRadPerS, seconds);
+    driving_ = false;
   }
   /// Puts the camera at a stored pose (a finding's): NavigationController::setCamera.
   void setCameraPose(const nav::Camera& c) { controller_.setCamera(c); }
@@ -227,6 +231,8 @@ class NavigationPresenter : public QObject {
   void stateChanged();
   /// Something the user asked for could not be done; `message` says why.
   void failed(const QString& message);
+  /// A device's motion the mode did not make (drive()).
+  void driveRefused(const QString& message);
   /// M was pressed in the endoscopic view (requestFindingMark).
   void findingMarkRequested();
 
@@ -277,6 +283,7 @@ class NavigationPresenter : public QObject {
   QElapsedTimer clock_;
   QTimer restTimer_;  ///< fires 250 ms after the last move
   bool moving_ = false;
+  bool driving_ = false;  ///< inside drive(): a refusal is driveRefused
   bool followSlices_ = true;
 };
 

@@ -109,6 +109,18 @@ TEST(NavigationPresenter, PreparesPublishesFliesAndForgetsWithoutADisplay) {
   EXPECT_FALSE(nav.autopilotRunning());
   EXPECT_TRUE(runUntil([&] { return !nav.moving(); }, 2000));
 
+  // A device driving into the wall in manual flight: stopped there, and told once a second as
+  // driveRefused (a status-bar line), not failed (a message box).
+  int refused = 0, failures = 0;
+  QObject::connect(&nav, &NavigationPresenter::driveRefused, [&](const QString&) { ++refused; });
+  QObject::connect(&nav, &NavigationPresenter::failed, [&](const QString&) { ++failures; });
+  nav.setMode(NavigationPresenter::Mode::Manual);
+  for (int i = 0; i < 40; ++i) nav.drive({40, 0, 0}, {0, 0, 0}, 0.05);
+  EXPECT_GE(nav.clearance()->at(nav.camera().position), nav.minClearanceMm());
+  EXPECT_EQ(refused, 1);
+  EXPECT_EQ(failures, 0);
+  nav.setMode(NavigationPresenter::Mode::Planned);
+
   // Closing the study forgets the path and all that went with it.
   study.clear();
   EXPECT_EQ(nav.path(), nullptr);
