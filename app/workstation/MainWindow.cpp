@@ -420,6 +420,12 @@ void MainWindow::createMenus() {
   // Every menu action (the modules' too, they are in the menus now) and tool as a rebindable
   // command; Open Recent's entries come and go with the files.
   registerMenuKeyBindings(keyBindings_, menuBar(), toolActions->toolBar(), {recentMenu_});
+  // Two modules (or a module and the window) that claim one key: said on the console, the Input
+  // settings' key editor shows them too. The workstation's own defaults have none (tested).
+  for (const KeyBindings::Conflict& c : keyBindings_.conflicts())
+    qWarning("viren: the key %s is bound to both %s and %s",
+             qPrintable(c.key.toString(QKeySequence::PortableText)), qPrintable(c.first),
+             qPrintable(c.second));
 }
 
 // The single place where background work starts. The window owns the job (Qt parent) from

@@ -1,5 +1,6 @@
 #include "viren/ui/SliceView.h"
 
+#include <QAction>
 #include <QFocusEvent>
 #include <QKeyEvent>
 #include <QMenu>
@@ -237,14 +238,31 @@ void SliceView::leaveEvent(QEvent*) {
 }
 
 void SliceView::keyPressEvent(QKeyEvent* e) {
+  int key = e->key();
   // In the workstation these keys are its rebindable application-wide actions (View > Slice
-  // Navigation, KeyBindings): a key that reaches the view is not bound there, not even when it is
-  // one of these defaults.
+  // Navigation, "nav:*", KeyBindings). A key that reaches the view (its window is not the active
+  // one, so no shortcut fired) does here what the action it is bound to now does, and a default
+  // key bound elsewhere does nothing.
   if (property("viren.keysFromBindings").toBool()) {
-    QWidget::keyPressEvent(e);
-    return;
+    // With and without Shift: "+" is Shift+= on many layouts (Qt's shortcut map tries both).
+    const Qt::KeyboardModifiers m = e->modifiers() & ~Qt::KeypadModifier;
+    const QKeySequence keys[2] = {
+        QKeySequence(e->key() | static_cast<int>(m)),
+        QKeySequence(e->key() | static_cast<int>(m & ~Qt::ShiftModifier))};
+    // The actions' object names and the default key of each (Shortcuts.cpp).
+    static const std::pair<const char*, int> actions[] = {
+        {"nav:next", Qt::Key_Up},       {"nav:previous", Qt::Key_Down},
+        {"nav:next10", Qt::Key_PageUp}, {"nav:previous10", Qt::Key_PageDown},
+        {"nav:zoomIn", Qt::Key_Plus},   {"nav:zoomOut", Qt::Key_Minus},
+        {"nav:reset", Qt::Key_Home}};
+    key = 0;
+    for (QAction* a : window()->findChildren<QAction*>())
+      for (const auto& [name, meaning] : actions)
+        if (a->objectName() == name &&
+            (a->shortcuts().contains(keys[0]) || a->shortcuts().contains(keys[1])))
+          key = meaning;
   }
-  switch (e->key()) {
+  switch (key) {
     case Qt::Key_Up:
       stepSlices(1);
       break;
