@@ -27,7 +27,7 @@ void NavigationController::failed(const std::string& message) {
 void NavigationController::setPath(std::shared_ptr<const PathFrames> path) {
   running_ = false;
   lastDriveRefusal_ = {};  // a new flight: its first refusal is told
-  keys_.clear();  // poses along another path
+  keys_.clear();           // poses along another path
   navigator_.reset();
   clearance_.reset();
   path_ = std::move(path);
