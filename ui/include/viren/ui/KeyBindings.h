@@ -29,7 +29,7 @@
 namespace viren {
 
 struct KeyCommand {
-  QString id;       ///< stable ("nav:next", "endoscopic.forward", "action:File/Open...")
+  QString id;       ///< stable ("nav:next", "endoscopic.forward", "menu:File/Open...")
   QString name;     ///< what it does, as the user reads it
   QString context;  ///< KeyBindings::kApplication, kSliceViews or kEndoscopicView
   QList<QKeySequence> defaults;
