@@ -18,41 +18,48 @@ namespace viren {
 namespace {
 
 /// The next or previous finding along the path (NextFinding / PreviousFinding): its own camera
-/// when it was marked from one, else its path point looking along the path.
-void flyToFinding(NavigationPresenter& s, bool next) {
-  if (!s.frames()) {
-    emit s.failed(QObject::tr("Findings are flown to along a path: open or compute one first."));
-    return;
-  }
+/// when it was marked from one, else its path point looking along the path. Returns why not
+/// ("" when it flew there).
+QString flyToFinding(NavigationPresenter& s, bool next) {
   const int direction = next ? s.direction() : -s.direction();
   const FindingAhead f = nextFindingAlongPath(s.study(), s.study().activeVolume(), s.pathItem(),
                                               s.pathPosition(), direction);
-  if (!f.finding) {
-    emit s.failed(next ? QObject::tr("There is no finding ahead on this path.")
-                       : QObject::tr("There is no finding behind on this path."));
-    return;
-  }
+  if (!f.finding)
+    return next ? QObject::tr("There is no finding ahead on this path.")
+                : QObject::tr("There is no finding behind on this path.");
   const FindingData& d = f.finding->data();
   if (d.hasCamera) {
     try {
       s.setCameraPose(nav::Camera::looking(nav::toGlm(d.camera.positionMm),
                                            nav::toGlm(d.camera.forward), nav::toGlm(d.camera.up)));
-      return;
+      return {};
     } catch (const std::exception&) {
       // A degenerate stored pose: the finding's path point instead.
     }
   }
   s.jumpToPath(d.arcLengthMm);
+  return {};
 }
 
-/// Planned -> guided on path -> guided soft -> manual -> planned; a mode that cannot start yet
-/// (the collision field is being computed) is refused with the presenter's message.
-void nextMode(NavigationPresenter& s) {
+/// Planned -> guided on path -> guided soft -> manual -> planned, skipping the modes that need
+/// the collision field while it is not there yet (being prepared). Returns why no other mode
+/// can start ("" when the mode changed).
+QString nextMode(NavigationPresenter& s) {
   using M = NavigationPresenter::Mode;
   const M order[] = {M::Planned, M::GuidedOnPath, M::GuidedSoft, M::Manual};
   int i = 0;
   while (i < 4 && order[i] != s.mode()) ++i;
-  s.setMode(order[(i + 1) % 4]);
+  for (int k = 1; k < 4; ++k) {
+    const M m = order[(i + k) % 4];
+    const bool needsField =
+        m == M::GuidedOnPath || m == M::GuidedSoft || (m == M::Manual && s.collision());
+    if (needsField && !s.prepared()) continue;
+    s.setMode(m);
+    return {};
+  }
+  return QObject::tr(
+      "The other navigation modes need the lumen's collision field, which is not "
+      "there yet.");
 }
 
 }  // namespace
@@ -65,8 +72,22 @@ void registerInputLink(UiContext& ui, NavigationPresenter& navigation) {
         if (!s->frames()) return;
         s->drive(nav::toGlm(m.translationMmPerS), nav::toGlm(m.rotationRadPerS), m.seconds);
       });
-  QObject::connect(position, &NavigationPosition::actionRequested, s, [s, position](int a) {
-    switch (static_cast<NavigationAction>(a)) {
+  // A device's refusals go to the status bar, not to the pane's message box: a button pressed
+  // by mistake, or a device held against the wall (at most once a second), must not stop the
+  // reading with a dialog.
+  QPointer<QMainWindow> window = qobject_cast<QMainWindow*>(ui.mainWindow);
+  auto tell = [window](const QString& why) {
+    if (window && !why.isEmpty()) window->statusBar()->showMessage(why, 3000);
+  };
+  QObject::connect(position, &NavigationPosition::actionRequested, s, [s, position, tell](int a) {
+    const auto action = static_cast<NavigationAction>(a);
+    if (action == NavigationAction::None) return;
+    if (!s->frames()) {
+      tell(QObject::tr("%1: there is no path to fly; compute a centerline or open a PATH.json.")
+               .arg(QString::fromStdString(navigationActionTitle(action))));
+      return;
+    }
+    switch (action) {
       case NavigationAction::ToggleAutopilot:
         s->toggleAutopilot();
         break;
@@ -75,32 +96,27 @@ void registerInputLink(UiContext& ui, NavigationPresenter& navigation) {
         break;
       case NavigationAction::MarkFinding:
         if (!position->requestFindingAtView())
-          emit s->failed(QObject::tr(
-              "A finding is marked on the wall at the centre of the endoscopic view, while "
-              "flying a path."));
+          tell(
+              QObject::tr("There is no wall at the centre of the endoscopic view to mark a "
+                          "finding on."));
         break;
       case NavigationAction::ResetView:
         s->lookAlongPath();
         break;
       case NavigationAction::NextFinding:
-        flyToFinding(*s, true);
+        tell(flyToFinding(*s, true));
         break;
       case NavigationAction::PreviousFinding:
-        flyToFinding(*s, false);
+        tell(flyToFinding(*s, false));
         break;
       case NavigationAction::ToggleMode:
-        nextMode(*s);
+        tell(nextMode(*s));
         break;
       case NavigationAction::None:
         break;
     }
   });
-  // A device held against the wall is told so in the status bar (at most once a second), not
-  // in a message box each time.
-  QPointer<QMainWindow> window = qobject_cast<QMainWindow*>(ui.mainWindow);
-  QObject::connect(s, &NavigationPresenter::driveRefused, s, [window](const QString& why) {
-    if (window) window->statusBar()->showMessage(why, 3000);
-  });
+  QObject::connect(s, &NavigationPresenter::driveRefused, s, tell);
   auto publishState = [s, position] {
     position->publishState(NavigationPresenter::modeName(s->mode()).toStdString(), s->speed());
   };
