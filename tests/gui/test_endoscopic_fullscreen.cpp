@@ -20,6 +20,7 @@
 #include "ImageCompare.h"
 #include "MainWindow.h"
 #include "StenosisTube.h"
+#include "TubeFlight.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/Finding.h"
 #include "viren/core/Study.h"
@@ -64,21 +65,13 @@ int waitForFrame(QOpenGLWidget* view, int before) {
 
 TEST_F(FullScreenGui, EnterHudStereoLeave) {
   const test::StenosisTube tube;
-  const std::string ctPath = (dir / "tube.nrrd").string();
-  writeVolume(modules->writers, *tube.ct, ctPath, nullProgress().range());
   MainWindow w(*modules, *plugins, {false, false});
-  w.resize(1400, 900);
-  w.show();
-  QApplication::setActiveWindow(&w);
-  ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
+  const ItemId pathId = test::openTubeFlight(w, *modules, dir, tube);
+  ASSERT_NE(pathId, 0u);
   auto* view = w.findChild<QOpenGLWidget*>("EndoscopicView");
   ASSERT_NE(view, nullptr);
   QObject* s = view->property("navigation").value<QObject*>();
   ASSERT_NE(s, nullptr);
-  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
-  PathData pd = test::StenosisTube::path();
-  pd.lumenId = w.study().addItem(std::make_shared<LumenItem>(tube.lumen, LumenParameters{}));
-  const ItemId pathId = w.study().addItem(std::make_shared<PathItem>(pd));
   test::waitIdle(w);
   // The lumen's surface from inside: a full-screen frame of the volume rendering takes seconds
   // on a software OpenGL (7 s on llvmpipe at 1600 x 1200), the surface milliseconds; the move

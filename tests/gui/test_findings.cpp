@@ -28,6 +28,7 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "StenosisTube.h"
+#include "TubeFlight.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/Finding.h"
 #include "viren/core/NavigationPosition.h"
@@ -68,19 +69,11 @@ void chooseFromNextPopup(const QString& text, bool* found) {
 
 TEST_F(FindingsGui, MarkInTheEndoscopicViewFlyBackUndoAndSliceMenu) {
   const test::StenosisTube tube;
-  const std::string ctPath = (dir / "tube.nrrd").string();
-  writeVolume(modules->writers, *tube.ct, ctPath, nullProgress().range());
   MainWindow w(*modules, *plugins, {false, false});
-  w.resize(1400, 900);
-  w.show();
-  QApplication::setActiveWindow(&w);
-  ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
+  const ItemId pathId = test::openTubeFlight(w, *modules, dir, tube);
+  ASSERT_NE(pathId, 0u);
   auto* view = w.findChild<QOpenGLWidget*>("EndoscopicView");
   ASSERT_NE(view, nullptr);
-  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
-  PathData pd = test::StenosisTube::path();
-  pd.lumenId = w.study().addItem(std::make_shared<LumenItem>(tube.lumen, LumenParameters{}));
-  const ItemId pathId = w.study().addItem(std::make_shared<PathItem>(pd));
   test::waitIdle(w);
   // The action is in the Tools menu and on the Tools tool bar.
   auto* toolBar = w.findChild<QToolBar*>("ToolsToolBar");
@@ -114,7 +107,8 @@ TEST_F(FindingsGui, MarkInTheEndoscopicViewFlyBackUndoAndSliceMenu) {
   EXPECT_GT(d.pointMm[2], atMark.positionMm[2]) << "ahead of the camera";
   EXPECT_EQ(d.pathId, pathId);
   EXPECT_NEAR(d.arcLengthMm, d.pointMm[2] + 40, 1e-6);
-  EXPECT_NEAR(d.distanceFromStartMm, distance(d.pointMm, pd.pointsMm.front()), 1e-9);
+  EXPECT_NEAR(d.distanceFromStartMm,
+              distance(d.pointMm, test::StenosisTube::path().pointsMm.front()), 1e-9);
   EXPECT_TRUE(d.hasCamera);
   EXPECT_EQ(d.camera, atMark);
   EXPECT_NEAR(d.cameraArcLengthMm, 15, 1e-6);

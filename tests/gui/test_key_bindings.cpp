@@ -17,6 +17,7 @@
 #include "MainWindow.h"
 #include "ShortcutsDialog.h"
 #include "StenosisTube.h"
+#include "TubeFlight.h"
 #include "viren/core/DerivedItems.h"
 #include "viren/core/Study.h"
 #include "viren/core/VolumeIO.h"
@@ -83,21 +84,12 @@ TEST_F(KeyBindingsGui, DefaultsAreRegisteredWithoutConflicts) {
 
 TEST_F(KeyBindingsGui, ReboundMenuActionAndFlightKeyTakeEffectAndHelpShowsThem) {
   const test::StenosisTube tube;
-  const std::string ctPath = (dir / "tube.nrrd").string();
-  writeVolume(modules->writers, *tube.ct, ctPath, nullProgress().range());
   MainWindow w(*modules, *plugins, {false, false});
-  w.resize(1400, 900);
-  w.show();
-  QApplication::setActiveWindow(&w);
-  ASSERT_TRUE(w.layouts().applyPreset("Endoscopy"));
+  ASSERT_NE(test::openTubeFlight(w, *modules, dir, tube), 0u);
   auto* view = w.findChild<QOpenGLWidget*>("EndoscopicView");
   ASSERT_NE(view, nullptr);
   QObject* s = view->property("navigation").value<QObject*>();
   ASSERT_NE(s, nullptr);
-  ASSERT_TRUE(test::openAndWait(w, QString::fromStdString(ctPath)).first);
-  PathData pd = test::StenosisTube::path();
-  pd.lumenId = w.study().addItem(std::make_shared<LumenItem>(tube.lumen, LumenParameters{}));
-  w.study().addItem(std::make_shared<PathItem>(pd));
   test::waitIdle(w);
   KeyBindings& kb = *w.uiContext().keyBindings;
 

@@ -228,28 +228,38 @@ void detachAll(FakeHidBackend& backend, std::vector<std::string>& attached) {
 
 }  // namespace
 
+/// The device steps of a script (attach, deny, detach, report); false for waits and loops, which
+/// run() and the replay thread each treat their own way.
+bool FakeHidBackend::applyDeviceStep(const Step& s, std::vector<std::string>& attached) {
+  switch (s.kind) {
+    case Step::Kind::Attach:
+    case Step::Kind::Deny:
+      attach(s.device, s.kind == Step::Kind::Deny);
+      attached.push_back(s.device.path);
+      return true;
+    case Step::Kind::Detach:
+      detach(s.device.path);
+      return true;
+    case Step::Kind::Report:
+      push(s.device.path, s.report);
+      return true;
+    case Step::Kind::Wait:
+    case Step::Kind::Loop:
+      return false;
+  }
+  return false;
+}
+
 void FakeHidBackend::run(const std::vector<Step>& steps) {
   std::vector<std::string> attached;
   for (const Step& s : steps) {
-    switch (s.kind) {
-      case Step::Kind::Attach:
-      case Step::Kind::Deny:
-        attach(s.device, s.kind == Step::Kind::Deny);
-        attached.push_back(s.device.path);
-        break;
-      case Step::Kind::Detach:
-        detach(s.device.path);
-        break;
-      case Step::Kind::Wait:
-        std::this_thread::sleep_for(std::chrono::milliseconds(s.waitMs));
-        break;
-      case Step::Kind::Report:
-        push(s.device.path, s.report);
-        break;
-      case Step::Kind::Loop:
-        // run() does not repeat: a loop ends it, as the replay's would start over.
-        detachAll(*this, attached);
-        return;
+    if (applyDeviceStep(s, attached)) continue;
+    if (s.kind == Step::Kind::Wait) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(s.waitMs));
+    } else {
+      // run() does not repeat: a loop ends it, as the replay's would start over.
+      detachAll(*this, attached);
+      return;
     }
   }
 }
@@ -279,28 +289,15 @@ void FakeHidBackend::startReplay(std::vector<Step> steps, std::size_t from) {
         if (stopReplay_) return;
       }
       const Step& s = steps[i++];
-      switch (s.kind) {
-        case Step::Kind::Attach:
-        case Step::Kind::Deny:
-          attach(s.device, s.kind == Step::Kind::Deny);
-          attached.push_back(s.device.path);
-          break;
-        case Step::Kind::Detach:
-          detach(s.device.path);
-          break;
-        case Step::Kind::Wait:
-          waited = waited || s.waitMs > 0;
-          if (!pause(s.waitMs)) return;
-          break;
-        case Step::Kind::Report:
-          push(s.device.path, s.report);
-          break;
-        case Step::Kind::Loop:
-          detachAll(*this, attached);
-          if (!waited && !pause(100)) return;
-          waited = false;
-          i = 0;
-          break;
+      if (applyDeviceStep(s, attached)) continue;
+      if (s.kind == Step::Kind::Wait) {
+        waited = waited || s.waitMs > 0;
+        if (!pause(s.waitMs)) return;
+      } else {  // loop
+        detachAll(*this, attached);
+        if (!waited && !pause(100)) return;
+        waited = false;
+        i = 0;
       }
     }
   });

@@ -116,6 +116,7 @@ class FakeHidBackend : public HidBackend {
  private:
   struct Slot;
   class Device;
+  bool applyDeviceStep(const Step& s, std::vector<std::string>& attached);
   std::string name_ = "fake";
   mutable std::mutex mutex_;
   std::condition_variable cv_;
