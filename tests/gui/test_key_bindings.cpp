@@ -58,6 +58,16 @@ TEST_F(KeyBindingsGui, DefaultsAreRegisteredWithoutConflicts) {
                 c.first.toStdString().c_str(), c.second.toStdString().c_str());
   EXPECT_TRUE(conflicts.empty());
   std::printf("%zu commands registered\n", kb->commands().size());
+  // An application-wide Shift+W would take the forward key's 5 mm step (Shift+W is not bound
+  // in the endoscopic view): a conflict, though no command names Shift+W twice.
+  ASSERT_NE(kb->command("edit:undo"), nullptr);
+  const QKeySequence shiftW(static_cast<int>(Qt::SHIFT) | static_cast<int>(Qt::Key_W));
+  const auto shifted = kb->conflicts({{"edit:undo", {shiftW}}});
+  ASSERT_EQ(shifted.size(), 1u);
+  EXPECT_EQ(shifted[0].key, shiftW);
+  EXPECT_TRUE((shifted[0].first == "endoscopic.forward") !=
+              (shifted[0].second == "endoscopic.forward"))
+      << shifted[0].first.toStdString() << " / " << shifted[0].second.toStdString();
   // The window's actions by their object names, a module's action without a default key by
   // its menu path, the slice navigation keys and the flight keys with their contexts.
   ASSERT_NE(kb->command("edit:undo"), nullptr);

@@ -63,12 +63,25 @@ std::vector<KeyBindings::Conflict> KeyBindings::conflicts(
     auto b = bindings.find(id);
     return b != bindings.end() ? b->second : keys(id);
   };
+  // The endoscopic view's flight keys also answer with Shift (the larger or sideways step)
+  // where Shift+key is not bound: an application-wide Shift+key would take that step away.
+  const auto withShift = [](QList<QKeySequence> keys) {
+    const int n = keys.size();
+    for (int k = 0; k < n; ++k)
+      if (keys[k].count() == 1 && !(keys[k][0] & Qt::ShiftModifier))
+        keys << QKeySequence(static_cast<int>(keys[k][0] | Qt::ShiftModifier));
+    return keys;
+  };
+  const auto asSeenBy = [&](const KeyCommand& c, const KeyCommand& other) {
+    QList<QKeySequence> keys = keysOf(c.id);
+    return c.context == kEndoscopicView && other.context == kApplication ? withShift(keys) : keys;
+  };
   std::vector<Conflict> out;
   for (size_t i = 0; i < commands_.size(); ++i) {
-    const QList<QKeySequence> ki = keysOf(commands_[i].id);
     for (size_t j = i + 1; j < commands_.size(); ++j) {
       if (!overlap(commands_[i].context, commands_[j].context)) continue;
-      const QList<QKeySequence> kj = keysOf(commands_[j].id);
+      const QList<QKeySequence> ki = asSeenBy(commands_[i], commands_[j]);
+      const QList<QKeySequence> kj = asSeenBy(commands_[j], commands_[i]);
       for (const QKeySequence& k : ki)
         if (!k.isEmpty() && kj.contains(k)) out.push_back({k, commands_[i].id, commands_[j].id});
     }

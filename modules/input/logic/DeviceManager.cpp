@@ -11,6 +11,9 @@
 
 #include "viren/input/DeviceManager.h"
 
+#include <pthread.h>
+#include <signal.h>
+
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -28,6 +31,15 @@ namespace viren::input {
 namespace {
 
 constexpr int kReadTimeoutMs = 50;  ///< a reader notices stop() within this
+
+/// The manager's threads take no signals: hidapi's read returns -1 when its poll() is
+/// interrupted (EINTR), which would read as an unplugged device; the process's signal handlers
+/// (viren-cli's SIGINT / SIGTERM cancel) run on the other threads.
+void blockSignalsOnThisThread() {
+  sigset_t all;
+  sigfillset(&all);
+  pthread_sigmask(SIG_BLOCK, &all, nullptr);
+}
 constexpr std::size_t kMaxEvents = 100;
 
 std::string deviceTitle(const DeviceStatus& d) {
@@ -136,10 +148,12 @@ struct DeviceManager::Impl {
       DeviceSnapshot copy;
       {
         const std::lock_guard lock(o.stateMutex);
+        const std::uint64_t held = o.snapshot.state.buttons;
         try {
           if (applyReport(o.snapshot.device.known.format, buffer, static_cast<std::size_t>(n),
                           o.snapshot.state))
             ++o.snapshot.reports;
+          o.snapshot.pressedSinceTaken |= o.snapshot.state.buttons & ~held;
         } catch (const Error&) {
           ++o.snapshot.malformed;
         }
@@ -243,7 +257,10 @@ struct DeviceManager::Impl {
               deviceTitle(o->snapshot.device) + " connected");
       }
       Open* raw = o.get();
-      o->reader = std::thread([this, raw] { readLoop(*raw); });
+      o->reader = std::thread([this, raw] {
+        blockSignalsOnThisThread();
+        readLoop(*raw);
+      });
     }
 
     // The list of what is attached now.
@@ -297,7 +314,10 @@ void DeviceManager::start() {
   if (impl_->scanThread.joinable()) return;
   impl_->stopping = false;
   impl_->rescan = false;
-  impl_->scanThread = std::thread([this] { impl_->scanLoop(); });
+  impl_->scanThread = std::thread([this] {
+    blockSignalsOnThisThread();
+    impl_->scanLoop();
+  });
 }
 
 void DeviceManager::stop() {
@@ -343,6 +363,17 @@ std::optional<DeviceSnapshot> DeviceManager::active() const {
     if (o->failed.load()) continue;
     const std::lock_guard lock(o->stateMutex);
     return o->snapshot;
+  }
+  return std::nullopt;
+}
+
+std::optional<DeviceSnapshot> DeviceManager::takeActive() {
+  for (const auto& o : impl_->openByAge()) {
+    if (o->failed.load()) continue;
+    const std::lock_guard lock(o->stateMutex);
+    DeviceSnapshot copy = o->snapshot;
+    o->snapshot.pressedSinceTaken = 0;
+    return copy;
   }
   return std::nullopt;
 }

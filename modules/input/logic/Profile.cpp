@@ -108,12 +108,13 @@ ProcessedAxes processAxes(const DeviceState& state, const InputProfile& profile)
   return out;
 }
 
-DriveStep InputDriver::step(const DeviceState& state, const InputProfile& profile, double seconds) {
+DriveStep InputDriver::step(const DeviceState& state, const InputProfile& profile, double seconds,
+                            std::uint64_t pressedSince) {
   DriveStep s;
   s.axes = processAxes(state, profile);
   s.motion = s.axes.motion;
   s.motion.seconds = std::isfinite(seconds) && seconds > 0 ? seconds : 0;
-  const std::uint64_t pressed = state.buttons & ~lastButtons_;
+  const std::uint64_t pressed = (state.buttons & ~lastButtons_) | pressedSince;
   for (int b = 0; b < 64; ++b) {
     if (!(pressed & (std::uint64_t{1} << b))) continue;
     const auto it = profile.buttons.find(b);

@@ -191,10 +191,10 @@ QWidget* InputDialog::makeAxesPage() {
     motionCombos_[k] = new QComboBox(page);
     motionCombos_[k]->setObjectName("InputMotion_" + a);
     for (int m = -1; m < 6; ++m) motionCombos_[k]->addItem(tr(kMotionTitles[m + 1]), m);
-    deadZones_[k] = spin(page, "InputDeadZone_" + a, 0, 0.9, 0.01, 2);
+    deadZones_[k] = spin(page, "InputDeadZone_" + a, 0, 0.9, 0.01, 3);
     deadZones_[k]->setToolTip(tr("Deflections below this fraction of the full scale give 0"));
-    sensitivities_[k] = spin(page, "InputSensitivity_" + a, 0, 10, 0.1, 2);
-    curves_[k] = spin(page, "InputCurve_" + a, 1, 4, 0.1, 2);
+    sensitivities_[k] = spin(page, "InputSensitivity_" + a, 0, 10, 0.1, 3);
+    curves_[k] = spin(page, "InputCurve_" + a, 1, 4, 0.1, 3);
     curves_[k]->setToolTip(tr("Response exponent: 1 linear, 2 quadratic, 3 cubic"));
     inverts_[k] = new QCheckBox(page);
     inverts_[k]->setObjectName("InputInvert_" + a);
@@ -211,10 +211,10 @@ QWidget* InputDialog::makeAxesPage() {
   }
   layout->addLayout(grid);
   auto* form = new QFormLayout;
-  fullScale_ = spin(page, "InputFullScale", 1, 32767, 10, 0);
+  fullScale_ = spin(page, "InputFullScale", 1, 32767, 10, 1);
   fullScale_->setToolTip(tr("The raw value of a full deflection"));
-  maxSpeed_ = spin(page, "InputMaxSpeed", 0.1, 200, 1, 1, tr(" mm/s"));
-  maxTurn_ = spin(page, "InputMaxTurn", 1, 360, 5, 0, tr(" °/s"));
+  maxSpeed_ = spin(page, "InputMaxSpeed", 0.01, 200, 1, 2, tr(" mm/s"));
+  maxTurn_ = spin(page, "InputMaxTurn", 0.1, 360, 5, 1, tr(" °/s"));
   dominant_ = new QCheckBox(tr("Only the axis deflected most moves the camera"), page);
   dominant_->setObjectName("InputDominantAxis");
   form->addRow(tr("Full scale:"), fullScale_);

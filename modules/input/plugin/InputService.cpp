@@ -89,7 +89,7 @@ void InputService::stopDevice() {
 void InputService::tick(double seconds) {
   takeEvents();
   if (!manager_ || navigationGone_ || seconds <= 0) return;
-  const auto snapshot = manager_->active();
+  const auto snapshot = manager_->takeActive();
   if (!snapshot) {
     if (activePath_) stopDevice();
     return;
@@ -98,8 +98,11 @@ void InputService::tick(double seconds) {
     driver_.reset();
     activePath_ = snapshot->device.info.path;
     timer_.setInterval(kDriveIntervalMs);
+    // The idle poll's interval is no time the device was driving.
+    seconds = std::min(seconds, kDriveIntervalMs * 1e-3);
   }
-  const input::DriveStep step = driver_.step(snapshot->state, profile_, seconds);
+  const input::DriveStep step =
+      driver_.step(snapshot->state, profile_, seconds, snapshot->pressedSinceTaken);
   const bool changed = !(snapshot->state == lastState_) || step.axes.value != lastAxes_.value;
   lastState_ = snapshot->state;
   lastAxes_ = step.axes;

@@ -1,6 +1,7 @@
 #include "InputUi.h"
 
 #include <QMainWindow>
+#include <QPointer>
 #include <QStatusBar>
 #include <QTimer>
 #include <memory>
@@ -89,16 +90,21 @@ std::unique_ptr<InputService> registerInputUi(UiContext& ui, const std::string& 
   // main window's own key commands are registered by then too.
   KeyBindings* bindings = ui.keyBindings;
   bool* useSettings = &ui.useSettings;
-  QTimer::singleShot(0, context, [s, bindings, useSettings] {
-    s->setUseSettings(*useSettings);
-    if (bindings) linkKeys(*s, *bindings);
+  // Guarded: the module replaces the service when another main window is made, and this
+  // window's action and the pending start must not reach the old one then.
+  QPointer<InputService> guarded(s);
+  QTimer::singleShot(0, context, [guarded, bindings, useSettings] {
+    if (!guarded) return;
+    guarded->setUseSettings(*useSettings);
+    if (bindings) linkKeys(*guarded, *bindings);
   });
-  ui.actions.add(owner,
-                 std::make_unique<ActionEntry>(ActionEntry{
-                     "Edit", QObject::tr("Input Settings..."), QKeySequence(), [s](UiContext& c) {
-                       InputDialog d(*s, c.keyBindings, c.mainWindow);
-                       d.exec();
-                     }}));
+  ui.actions.add(
+      owner, std::make_unique<ActionEntry>(ActionEntry{
+                 "Edit", QObject::tr("Input Settings..."), QKeySequence(), [guarded](UiContext& c) {
+                   if (!guarded) return;
+                   InputDialog d(*guarded, c.keyBindings, c.mainWindow);
+                   d.exec();
+                 }}));
   return service;
 }
 

@@ -159,11 +159,17 @@ void NavigationController::drive(const dvec3& translationMmPerS, const dvec3& ro
   if (!navigator_ || dt <= 0 || !finite(d) || !finite(r)) return;
   const bool moves = glm::length(d) > 0, turns = glm::length(r) > 0;
   if (!moves && !turns) return;
-  // The device takes over from the autopilot and a keyframe playback, as a key press does.
-  if (running_) stopAutopilot();
+  const bool alongPath = mode_ == NavigationMode::Planned || mode_ == NavigationMode::GuidedOnPath;
+  // A move the mode applies (on the path: the forward component) takes over from the autopilot
+  // and a keyframe playback; a turn only ends a playback, as a key's turn does: the autopilot
+  // flies on under a turned view (planned) or along the turned view (manual).
+  if (moves && (!alongPath || d.z != 0)) {
+    if (running_) stopAutopilot();
+  } else {
+    interruptKeyframes();
+  }
   // A refusal (the wall, the path's end, a point that breaks the clearance) is reported at most
   // once a second: a device held against the wall asks again on every tick.
-  const bool alongPath = mode_ == NavigationMode::Planned || mode_ == NavigationMode::GuidedOnPath;
   const dvec3 before = camera_.position;
   const double sBefore = s_;
   std::string refusal;

@@ -4,6 +4,7 @@
 #include <QObject>
 #include <QPointer>
 #include <QStatusBar>
+#include <cmath>
 
 #include "NavigationPresenter.h"
 #include "viren/core/Finding.h"
@@ -22,20 +23,33 @@ namespace {
 /// ("" when it flew there).
 QString flyToFinding(NavigationPresenter& s, bool next) {
   const int direction = next ? s.direction() : -s.direction();
-  const FindingAhead f = nextFindingAlongPath(s.study(), s.study().activeVolume(), s.pathItem(),
-                                              s.pathPosition(), direction);
+  const auto find = [&](double from) {
+    return nextFindingAlongPath(s.study(), s.study().activeVolume(), s.pathItem(), from, direction);
+  };
+  FindingAhead f = find(s.pathPosition());
+  // A finding marked from the camera keeps a pose a few mm before its wall point: standing
+  // there (flown to it before), "next" means the one after it, not the same one again.
+  for (int guard = 0; f.finding && guard < 1000; ++guard) {
+    const FindingData& d = f.finding->data();
+    if (!d.hasCamera || d.cameraArcLengthMm < 0 ||
+        std::abs(d.cameraArcLengthMm - s.pathPosition()) > 0.5)
+      break;
+    f = find(d.arcLengthMm);
+  }
   if (!f.finding)
     return next ? QObject::tr("There is no finding ahead on this path.")
                 : QObject::tr("There is no finding behind on this path.");
   const FindingData& d = f.finding->data();
   if (d.hasCamera) {
     try {
-      s.setCameraPose(nav::Camera::looking(nav::toGlm(d.camera.positionMm),
-                                           nav::toGlm(d.camera.forward), nav::toGlm(d.camera.up)));
-      return {};
+      const nav::Camera pose = nav::Camera::looking(
+          nav::toGlm(d.camera.positionMm), nav::toGlm(d.camera.forward), nav::toGlm(d.camera.up));
+      s.setCameraPose(pose);
+      if (glm::length(s.camera().position - pose.position) < 1e-3) return {};
     } catch (const std::exception&) {
-      // A degenerate stored pose: the finding's path point instead.
+      // A degenerate stored pose.
     }
+    // A pose the mode refused: the finding's path point instead.
   }
   s.jumpToPath(d.arcLengthMm);
   return {};
@@ -87,34 +101,38 @@ void registerInputLink(UiContext& ui, NavigationPresenter& navigation) {
                .arg(QString::fromStdString(navigationActionTitle(action))));
       return;
     }
-    switch (action) {
-      case NavigationAction::ToggleAutopilot:
-        s->toggleAutopilot();
-        break;
-      case NavigationAction::Reverse:
-        s->reverse();
-        break;
-      case NavigationAction::MarkFinding:
-        if (!position->requestFindingAtView())
-          tell(
-              QObject::tr("There is no wall at the centre of the endoscopic view to mark a "
-                          "finding on."));
-        break;
-      case NavigationAction::ResetView:
-        s->lookAlongPath();
-        break;
-      case NavigationAction::NextFinding:
-        tell(flyToFinding(*s, true));
-        break;
-      case NavigationAction::PreviousFinding:
-        tell(flyToFinding(*s, false));
-        break;
-      case NavigationAction::ToggleMode:
-        tell(nextMode(*s));
-        break;
-      case NavigationAction::None:
-        break;
-    }
+    // What the commands refuse (a mode that cannot start, a pose that breaks the clearance)
+    // comes as driveRefused: the status bar.
+    s->asDevice([&] {
+      switch (action) {
+        case NavigationAction::ToggleAutopilot:
+          s->toggleAutopilot();
+          break;
+        case NavigationAction::Reverse:
+          s->reverse();
+          break;
+        case NavigationAction::MarkFinding:
+          if (!position->requestFindingAtView())
+            tell(
+                QObject::tr("There is no wall at the centre of the endoscopic view to mark a "
+                            "finding on."));
+          break;
+        case NavigationAction::ResetView:
+          s->lookAlongPath();
+          break;
+        case NavigationAction::NextFinding:
+          tell(flyToFinding(*s, true));
+          break;
+        case NavigationAction::PreviousFinding:
+          tell(flyToFinding(*s, false));
+          break;
+        case NavigationAction::ToggleMode:
+          tell(nextMode(*s));
+          break;
+        case NavigationAction::None:
+          break;
+      }
+    });
   });
   QObject::connect(s, &NavigationPresenter::driveRefused, s, tell);
   auto publishState = [s, position] {

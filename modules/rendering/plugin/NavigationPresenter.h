@@ -177,6 +177,15 @@ class NavigationPresenter : public QObject {
     controller_.drive(translationMmPerS, rotationRadPerS, seconds);
     driving_ = false;
   }
+  /// Runs `f` (an input device's button action) with its refusals reported as driveRefused, as
+  /// drive()'s are: a status-bar line, not a message box.
+  template <typename F>
+  void asDevice(F&& f) {
+    const bool was = driving_;
+    driving_ = true;
+    f();
+    driving_ = was;
+  }
   /// Puts the camera at a stored pose (a finding's): NavigationController::setCamera.
   void setCameraPose(const nav::Camera& c) { controller_.setCamera(c); }
   /// M in the endoscopic view: asks for a finding at the wall point under the mouse (the view's

@@ -10,6 +10,7 @@
 #include "viren/core/Error.h"
 #include "viren/input/DeviceManager.h"
 #include "viren/input/Hid.h"
+#include "viren/input/Profile.h"
 
 using namespace viren;
 using namespace viren::input;
@@ -356,4 +357,30 @@ TEST(DeviceManager, DestructorStopsEverything) {
     ASSERT_TRUE(waitFor([&] { return m.active().has_value(); }));
   }
   EXPECT_LT(Clock::now() - t0, 1000ms);
+}
+
+// A press and release that both come between two polls (a GUI thread busy rendering) still act
+// once: the reader latches the press until takeActive() takes it.
+TEST(DeviceManager, APressBetweenTwoPollsIsLatchedUntilTaken) {
+  auto owned = std::make_unique<FakeHidBackend>();
+  FakeHidBackend& b = *owned;
+  DeviceManager m(std::move(owned), 100ms);
+  m.start();
+  b.attach(device("fake0"));
+  ASSERT_TRUE(waitFor([&] { return m.active().has_value(); }));
+  b.push("fake0", {3, 0x02});  // button 1 down
+  b.push("fake0", {3, 0x00});  // and up again
+  ASSERT_TRUE(waitFor([&] { return m.active()->reports == 2; }));
+  EXPECT_EQ(m.active()->state.buttons, 0u);
+  const auto taken = m.takeActive();
+  ASSERT_TRUE(taken);
+  EXPECT_EQ(taken->pressedSinceTaken, 0x02u);
+  EXPECT_EQ(m.takeActive()->pressedSinceTaken, 0u) << "taken once";
+  InputProfile profile = defaultProfile();
+  profile.buttons = {{1, NavigationAction::Reverse}};
+  InputDriver driver;
+  const DriveStep step = driver.step(taken->state, profile, 0.008, taken->pressedSinceTaken);
+  ASSERT_EQ(step.actions.size(), 1u);
+  EXPECT_EQ(step.actions[0], NavigationAction::Reverse);
+  EXPECT_TRUE(driver.step(taken->state, profile, 0.008).actions.empty());
 }

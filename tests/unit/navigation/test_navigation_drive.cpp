@@ -177,10 +177,15 @@ TEST_F(Drive, AMovingCommandStopsTheAutopilotAndAKeyframePlayback) {
   ASSERT_TRUE(c.autopilotRunning());
   c.drive({0, 0, 0}, {0, 0, 0}, 0.1);  // nothing asked: the autopilot runs on
   EXPECT_TRUE(c.autopilotRunning());
-  c.drive({0, 0, 0}, {0.2, 0, 0}, 0.1);
+  c.drive({0, 0, 0}, {0.2, 0, 0}, 0.1);  // a turn: the autopilot flies on under it
+  EXPECT_TRUE(c.autopilotRunning());
+  c.drive({5, 0, 0}, {0, 0, 0}, 0.1);  // a sideways push is no move on the path
+  EXPECT_TRUE(c.autopilotRunning());
+  c.drive({0, 0, 2}, {0, 0, 0}, 0.1);  // a move along the path takes over
   EXPECT_FALSE(c.autopilotRunning());
+  const double stoppedAt = c.pathPosition();
   c.tick(0.5);
-  EXPECT_NEAR(c.pathPosition(), 10, 1e-9) << "stopped";
+  EXPECT_NEAR(c.pathPosition(), stoppedAt, 1e-9) << "stopped";
   c.storeKeyframe();
   c.jumpTo(30);
   c.storeKeyframe();

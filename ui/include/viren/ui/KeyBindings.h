@@ -12,7 +12,8 @@
 ///   them itself has the focus;
 /// - kEndoscopicView: the flight keys, while the endoscopic view has the focus.
 /// Two commands conflict when they share a key and their contexts overlap: the same context, or
-/// either one kApplication (an application-wide shortcut takes the key from every view). The
+/// either one kApplication (an application-wide shortcut takes the key from every view; a flight
+/// key K also stands for Shift+K there, its larger or sideways step, unless Shift+K is bound). The
 /// slice navigation keys and the flight keys may share keys (Up, Page Up, Home): the focused
 /// endoscopic view keeps them.
 ///

@@ -41,6 +41,9 @@ struct DeviceSnapshot {
   DeviceState state;
   std::uint64_t reports = 0;    ///< reports decoded since it was opened
   std::uint64_t malformed = 0;  ///< reports refused by applyReport
+  /// Buttons that went down since the last takeActive() (latched by the reader, so a press and
+  /// release between two polls of a stalled GUI thread still acts).
+  std::uint64_t pressedSinceTaken = 0;
   std::chrono::steady_clock::time_point lastReport{};
 };
 
@@ -71,6 +74,8 @@ class DeviceManager {
   std::vector<DeviceEvent> takeEvents();
   /// The device that drives: the open one opened first (nullopt without one).
   std::optional<DeviceSnapshot> active() const;
+  /// active(), and its pressedSinceTaken cleared: what the drive's poll takes.
+  std::optional<DeviceSnapshot> takeActive();
   /// Every open device's snapshot.
   std::vector<DeviceSnapshot> snapshots() const;
   /// Called on a reader thread after each decoded report (latency benchmark, tests); set it

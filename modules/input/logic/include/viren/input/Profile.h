@@ -93,8 +93,11 @@ struct DriveStep {
 
 class InputDriver {
  public:
-  /// The step for `state` after `seconds` since the previous one.
-  DriveStep step(const DeviceState& state, const InputProfile& profile, double seconds);
+  /// The step for `state` after `seconds` since the previous one; `pressedSince`: buttons the
+  /// reader saw go down since the previous step (DeviceSnapshot::pressedSinceTaken), which act
+  /// even when they are up again by now.
+  DriveStep step(const DeviceState& state, const InputProfile& profile, double seconds,
+                 std::uint64_t pressedSince = 0);
   /// Forgets the buttons held (a device vanished: its buttons count as released).
   void reset() { lastButtons_ = 0; }
 
