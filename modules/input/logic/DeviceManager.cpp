@@ -12,7 +12,7 @@
 #include "viren/input/DeviceManager.h"
 
 #include <pthread.h>
-#include <signal.h>
+#include <csignal>
 
 #include <algorithm>
 #include <atomic>
