@@ -76,8 +76,25 @@ class HidDecodeCommand : public CliCommand {
     }
     input::DeviceState state;
     std::string line;
-    for (long number = 1; std::getline(*in, line); ++number) {
+    // A HID report is at most 64 bytes (192 characters as hex); a longer line (a binary file,
+    // /dev/zero) is refused before it fills the memory.
+    constexpr std::size_t kMaxLine = 4096;
+    const auto readLine = [&](std::string& out) {
+      out.clear();
+      for (int c; (c = in->get()) != std::char_traits<char>::eof();) {
+        if (c == '\n') return true;
+        if (out.size() >= kMaxLine) return true;  // refused below, by its length
+        out.push_back(static_cast<char>(c));
+      }
+      return !out.empty();
+    };
+    for (long number = 1; readLine(line); ++number) {
       if (ctx.progress.isCanceled()) throw Canceled();
+      if (line.size() >= kMaxLine) {
+        ctx.out.flush();
+        throw Error(source + " line " + std::to_string(number) + ": longer than " +
+                    std::to_string(kMaxLine) + " characters: not a report of hex bytes");
+      }
       if (line.find_first_not_of(" \t\r\f\v") == std::string::npos) continue;
       try {
         const std::vector<std::uint8_t> report = input::parseHexReport(line);

@@ -110,6 +110,10 @@ TEST_F(InputCli, MalformedLinesExit2NamingTheLine) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("line 1"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("13"), std::string::npos) << r.err;
+  // An endless line (/dev/zero) is refused by its length instead of filling the memory.
+  const auto zero = runCli("hid-decode --device 046d:c626 /dev/zero");
+  EXPECT_EQ(zero.code, 2);
+  EXPECT_NE(zero.err.find("line 1: longer than 4096 characters"), std::string::npos) << zero.err;
 }
 
 TEST_F(InputCli, BadArgumentsExit2) {
