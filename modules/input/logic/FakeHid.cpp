@@ -319,12 +319,20 @@ std::unique_ptr<HidBackend> makeDefaultBackend() {
   if (!in)
     throw Error(std::string("cannot read the HID replay VIREN_HID_REPLAY=") + file + ": " +
                 std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
+  // A replay script is text of a few kB: a larger file (a recording of hours, /dev/zero) is
+  // refused before it fills the memory.
+  constexpr std::size_t kMaxScriptBytes = 16u << 20;
+  std::string text;
+  char chunk[65536];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxScriptBytes)
+      throw Error(std::string("the HID replay ") + file + " is larger than 16 MiB: not a script");
+  }
   if (in.bad()) throw Error(std::string("cannot read the HID replay ") + file);
   std::vector<FakeHidBackend::Step> steps;
   try {
-    steps = FakeHidBackend::parseScript(text.str());
+    steps = FakeHidBackend::parseScript(text);
   } catch (const Error& e) {
     throw Error(std::string("the HID replay ") + file + ": " + e.what());
   }
