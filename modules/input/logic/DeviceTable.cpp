@@ -1,5 +1,6 @@
 #include <cctype>
 #include <cstdio>
+#include <optional>
 
 #include "viren/core/Error.h"
 #include "viren/input/Devices.h"
@@ -49,21 +50,24 @@ std::string vidPidText(std::uint16_t vendor, std::uint16_t product) {
 
 namespace {
 
+/// The value of 1 to `maxDigits` hex digits; nullopt for anything else.
+std::optional<unsigned> hexValue(const std::string& digits, std::size_t maxDigits) {
+  if (digits.empty() || digits.size() > maxDigits) return std::nullopt;
+  unsigned v = 0;
+  for (char ch : digits) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (!std::isxdigit(u)) return std::nullopt;
+    v = v * 16 + static_cast<unsigned>(std::isdigit(u) ? u - '0' : std::tolower(u) - 'a' + 10);
+  }
+  return v;
+}
+
 /// One to four hex digits, optional 0x.
 std::uint16_t parseHex16(std::string s, const std::string& whole) {
   if (s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) s = s.substr(2);
-  if (s.empty() || s.size() > 4)
-    throw Error("'" + whole + "' is not VID:PID (hexadecimal, e.g. 046d:c626)");
-  unsigned v = 0;
-  for (char c : s) {
-    if (!std::isxdigit(static_cast<unsigned char>(c)))
-      throw Error("'" + whole + "' is not VID:PID (hexadecimal, e.g. 046d:c626)");
-    v = v * 16 +
-        static_cast<unsigned>(std::isdigit(static_cast<unsigned char>(c))
-                                  ? c - '0'
-                                  : std::tolower(static_cast<unsigned char>(c)) - 'a' + 10);
-  }
-  return static_cast<std::uint16_t>(v);
+  const std::optional<unsigned> v = hexValue(s, 4);
+  if (!v) throw Error("'" + whole + "' is not VID:PID (hexadecimal, e.g. 046d:c626)");
+  return static_cast<std::uint16_t>(*v);
 }
 
 std::int16_t le16(const std::uint8_t* p) {
@@ -137,16 +141,9 @@ std::vector<std::uint8_t> parseHexReport(const std::string& line) {
     std::size_t j = i;
     while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
     const std::string token = line.substr(i, j - i);
-    if (token.size() > 2)
-      throw Error("'" + token + "' is not a byte (one or two hex digits, blank-separated)");
-    unsigned v = 0;
-    for (char ch : token) {
-      const unsigned char u = static_cast<unsigned char>(ch);
-      if (!std::isxdigit(u))
-        throw Error("'" + token + "' is not a byte (one or two hex digits, blank-separated)");
-      v = v * 16 + static_cast<unsigned>(std::isdigit(u) ? u - '0' : std::tolower(u) - 'a' + 10);
-    }
-    out.push_back(static_cast<std::uint8_t>(v));
+    const std::optional<unsigned> v = hexValue(token, 2);
+    if (!v) throw Error("'" + token + "' is not a byte (one or two hex digits, blank-separated)");
+    out.push_back(static_cast<std::uint8_t>(*v));
     i = j;
   }
   if (out.empty()) throw Error("an empty report line");
